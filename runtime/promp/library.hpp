@@ -1,0 +1,60 @@
+// The ProMP library (runtime/promp/): DOF names, categories and primitives, and its versioned
+// JSON file format (docs/promp-library.md). Loading validates everything, so the runtime and the
+// inducer can trust a loaded Library.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "runtime/promp/categories.hpp"
+#include "runtime/promp/expected.hpp"
+#include "runtime/promp/promp.hpp"
+
+namespace mpg::promp {
+
+/// The schema version this build reads and writes ("version" in the file).
+inline constexpr int kLibrarySchemaVersion = 1;
+/// The value of the "format" field.
+inline constexpr std::string_view kLibraryFormat = "mpg.promp-library";
+
+/// Every primitive of a task over the same D DOFs, plus the categories of Sec. 5.
+struct Library {
+  std::vector<std::string> dof_names;  ///< D names, e.g. "arm_1" ... "arm_7", "hand"
+  std::vector<Category> categories;    ///< category definitions (name, DOFs, threshold)
+  std::vector<ProMP> primitives;       ///< in file order, names unique
+
+  /// The primitive called `name`, or nullptr.
+  [[nodiscard]] const ProMP* find(std::string_view name) const;
+  /// Index of the primitive called `name`, or -1.
+  [[nodiscard]] int index_of(std::string_view name) const;
+  /// Primitive names in library order.
+  [[nodiscard]] std::vector<std::string> names() const;
+};
+
+/// Checks one primitive against D DOFs: basis, duration, sizes, finiteness, symmetry and
+/// positive-definiteness of Sigma_w, symmetry and PSD of Sigma_obs. The message names the field.
+std::optional<std::string> check_promp(const ProMP& promp, int n_dofs);
+/// Checks a whole library (DOF names, categories, every primitive, unique names).
+std::optional<std::string> check_library(const Library& library);
+
+/// Parses and validates a library file. Errors read "FILE: primitive 'NAME': field 'F': ..."
+/// (JSON syntax errors as "FILE:LINE:COL: ...").
+Expected<Library> parse_library(std::string_view json_text, std::string_view filename);
+/// Reads `path` and parses it.
+Expected<Library> load_library(const std::string& path);
+/// Serialises a library (schema version kLibrarySchemaVersion), one matrix row per line, with
+/// `significant_digits` digits per number.
+std::string library_to_json(const Library& library, int significant_digits = 10);
+
+/// Parses a categories file, {"categories": [{"name", "dofs", "threshold"}...]}, where each DOF
+/// is an index or one of `dof_names`. Validated against dof_names.size() DOFs.
+Expected<std::vector<Category>> parse_categories(std::string_view json_text,
+                                                 std::string_view filename,
+                                                 const std::vector<std::string>& dof_names);
+
+/// Reads a whole text file; the Error names the path.
+Expected<std::string> read_text_file(const std::string& path);
+
+}  // namespace mpg::promp

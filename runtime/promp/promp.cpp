@@ -1,0 +1,195 @@
+// The ProMP model (runtime/promp/): Eq. 5 and 6 at a phase, via-point conditioning and sampling.
+// Psi = I_D (x) phi^T is never formed; its blocks are applied directly to mu_w and Sigma_w.
+#include "runtime/promp/promp.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <numeric>
+
+namespace mpg::promp {
+
+Workspace::Workspace(const Basis& basis, int n_dofs)
+    : phi(basis.n),
+      dphi(basis.n),
+      Sigma_PsiT(static_cast<Eigen::Index>(n_dofs) * basis.n, n_dofs),
+      S(n_dofs, n_dofs),
+      innovation(n_dofs),
+      llt(n_dofs) {}
+
+namespace {
+
+// Mean and covariance of Psi w for a per-DOF feature vector f (phi or dphi / duration).
+void project(const ProMP& p, const Eigen::VectorXd& f, Workspace& ws, Gaussian& out) {
+  const int D = p.n_dofs;
+  const Eigen::Index n = p.basis.n;
+  out.mean.resize(D);
+  out.cov.resize(D, D);
+  ws.Sigma_PsiT.resize(p.n_weights(), D);
+  for (int d = 0; d < D; ++d) {
+    out.mean(d) = p.mu_w.segment(d * n, n).dot(f);
+    ws.Sigma_PsiT.col(d).noalias() = p.Sigma_w.middleCols(d * n, n) * f;
+  }
+  for (int a = 0; a < D; ++a) {
+    for (int b = 0; b <= a; ++b) {
+      const double v = f.dot(ws.Sigma_PsiT.col(b).segment(a * n, n));
+      out.cov(a, b) = v;
+      out.cov(b, a) = v;
+    }
+  }
+  out.cov += p.Sigma_obs;
+}
+
+}  // namespace
+
+void position_distribution(const ProMP& promp, double z, Workspace& ws, Gaussian& out) {
+  basis_values(promp.basis, z, ws.phi);
+  project(promp, ws.phi, ws, out);  // Eq. 5
+}
+
+Gaussian position_distribution(const ProMP& promp, double z) {
+  Workspace ws(promp.basis, promp.n_dofs);
+  Gaussian g;
+  position_distribution(promp, z, ws, g);
+  return g;
+}
+
+void velocity_distribution(const ProMP& promp, double z, Workspace& ws, Gaussian& out) {
+  basis_values_and_derivatives(promp.basis, z, ws.phi, ws.dphi);
+  ws.dphi /= promp.duration;  // d/dt = (d/dz) (dz/dt), z = t / duration
+  project(promp, ws.dphi, ws, out);  // Eq. 6
+}
+
+Gaussian velocity_distribution(const ProMP& promp, double z) {
+  Workspace ws(promp.basis, promp.n_dofs);
+  Gaussian g;
+  velocity_distribution(promp, z, ws, g);
+  return g;
+}
+
+Eigen::MatrixXd mean_trajectory(const ProMP& promp, const Eigen::VectorXd& phases) {
+  const Eigen::MatrixXd Phi = basis_matrix(promp.basis, phases);
+  const Eigen::Index n = promp.basis.n;
+  Eigen::MatrixXd out(phases.size(), promp.n_dofs);
+  for (int d = 0; d < promp.n_dofs; ++d) out.col(d).noalias() = Phi * promp.mu_w.segment(d * n, n);
+  return out;
+}
+
+bool condition_into(const ProMP& promp, const ViaPoint& via, Workspace& ws, ProMP& out,
+                    std::string& error) {
+  const int D = promp.n_dofs;
+  const Eigen::Index n = promp.basis.n;
+  if (!std::isfinite(via.z) || via.z < 0.0 || via.z > 1.0) {
+    error = fmt::format("via point for '{}': phase must be in [0, 1], got {}", promp.name, via.z);
+    return false;
+  }
+  const int k = via.dofs.empty() ? D : static_cast<int>(via.dofs.size());
+  for (int dof : via.dofs) {
+    if (dof < 0 || dof >= D) {
+      error = fmt::format("via point for '{}': DOF index {} out of range [0, {})", promp.name,
+                          dof, D);
+      return false;
+    }
+  }
+  if (via.y.size() != k) {
+    error = fmt::format("via point for '{}': y has size {}, expected {}", promp.name,
+                        via.y.size(), k);
+    return false;
+  }
+  if (!via.y.allFinite()) {
+    error = fmt::format("via point for '{}': y is not finite", promp.name);
+    return false;
+  }
+  const bool has_cov = via.Sigma_y.size() != 0;
+  if (has_cov && (via.Sigma_y.rows() != k || via.Sigma_y.cols() != k)) {
+    error = fmt::format("via point for '{}': Sigma_y is {}x{}, expected {}x{}", promp.name,
+                        via.Sigma_y.rows(), via.Sigma_y.cols(), k, k);
+    return false;
+  }
+  if (has_cov && !via.Sigma_y.allFinite()) {
+    error = fmt::format("via point for '{}': Sigma_y is not finite", promp.name);
+    return false;
+  }
+  auto dof_at = [&](int i) { return via.dofs.empty() ? i : via.dofs[static_cast<size_t>(i)]; };
+
+  basis_values(promp.basis, via.z, ws.phi);
+  ws.Sigma_PsiT.resize(promp.n_weights(), k);
+  ws.S.resize(k, k);
+  ws.innovation.resize(k);
+  for (int i = 0; i < k; ++i) {
+    const Eigen::Index d = dof_at(i);
+    ws.Sigma_PsiT.col(i).noalias() = promp.Sigma_w.middleCols(d * n, n) * ws.phi;
+    ws.innovation(i) = via.y(i) - promp.mu_w.segment(d * n, n).dot(ws.phi);
+  }
+  for (int a = 0; a < k; ++a) {
+    for (int b = 0; b <= a; ++b) {
+      const double v = ws.phi.dot(ws.Sigma_PsiT.col(b).segment(dof_at(a) * n, n));
+      ws.S(a, b) = v;
+      ws.S(b, a) = v;
+    }
+  }
+  if (has_cov) ws.S += via.Sigma_y;
+  ws.llt.compute(ws.S);
+  if (ws.llt.info() != Eigen::Success) {
+    error = fmt::format(
+        "via point for '{}': Sigma_y + Psi Sigma_w Psi^T is not positive definite (the "
+        "primitive is already pinned at phase {})",
+        promp.name, via.z);
+    return false;
+  }
+  if (&out != &promp) out = promp;
+  // A = Sigma_w Psi^T L^-T, so that K (y - Psi mu) = A L^-1 innovation and K Psi Sigma = A A^T.
+  ws.llt.matrixU().solveInPlace<Eigen::OnTheRight>(ws.Sigma_PsiT);
+  ws.llt.matrixL().solveInPlace(ws.innovation);
+  out.mu_w.noalias() += ws.Sigma_PsiT * ws.innovation;
+  out.Sigma_w.selfadjointView<Eigen::Lower>().rankUpdate(ws.Sigma_PsiT, -1.0);
+  out.Sigma_w.triangularView<Eigen::StrictlyUpper>() = out.Sigma_w.transpose();
+  return true;
+}
+
+Expected<ProMP> condition(const ProMP& promp, const ViaPoint& via) {
+  Workspace ws(promp.basis, promp.n_dofs);
+  ProMP out = promp;
+  std::string error;
+  if (!condition_into(promp, via, ws, out, error)) return make_error(std::move(error));
+  return out;
+}
+
+Eigen::MatrixXd sample_weights(const ProMP& promp, std::mt19937_64& rng, int count) {
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(promp.Sigma_w);
+  const Eigen::VectorXd sd = eig.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+  const Eigen::MatrixXd A = eig.eigenvectors() * sd.asDiagonal();
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::MatrixXd eps(promp.n_weights(), count);
+  for (Eigen::Index j = 0; j < eps.cols(); ++j)
+    for (Eigen::Index i = 0; i < eps.rows(); ++i) eps(i, j) = normal(rng);
+  Eigen::MatrixXd out = A * eps;
+  out.colwise() += promp.mu_w;
+  return out;
+}
+
+Eigen::MatrixXd sample_trajectory(const ProMP& promp, const Eigen::VectorXd& phases,
+                                  std::mt19937_64& rng, bool observation_noise) {
+  ProMP sampled = promp;
+  sampled.mu_w = sample_weights(promp, rng, 1).col(0);
+  Eigen::MatrixXd traj = mean_trajectory(sampled, phases);
+  if (observation_noise) {
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(promp.Sigma_obs);
+    const Eigen::MatrixXd A =
+        eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+    std::normal_distribution<double> normal(0.0, 1.0);
+    Eigen::VectorXd e(promp.n_dofs);
+    for (Eigen::Index t = 0; t < traj.rows(); ++t) {
+      for (Eigen::Index d = 0; d < e.size(); ++d) e(d) = normal(rng);
+      traj.row(t) += (A * e).transpose();
+    }
+  }
+  return traj;
+}
+
+Eigen::VectorXd linspace_phases(int n) {
+  return Eigen::VectorXd::LinSpaced(std::max(n, 2), 0.0, 1.0);
+}
+
+}  // namespace mpg::promp

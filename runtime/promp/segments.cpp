@@ -1,0 +1,222 @@
+// Recorded segments (runtime/promp/): CSV reading/writing with positioned errors, and learning
+// a library from a set of segments.
+#include "runtime/promp/segments.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <map>
+#include <set>
+
+namespace mpg::promp {
+
+std::string primitive_name_from_path(std::string_view path) {
+  if (auto slash = path.find_last_of("/\\"); slash != std::string_view::npos) {
+    path = path.substr(slash + 1);
+  }
+  if (auto dot = path.rfind('.'); dot != std::string_view::npos && dot > 0) path = path.substr(0, dot);
+  size_t k = path.size();
+  while (k > 0 && path[k - 1] >= '0' && path[k - 1] <= '9') --k;
+  if (k < path.size() && k > 1 && (path[k - 1] == '_' || path[k - 1] == '-')) path = path.substr(0, k - 1);
+  return std::string(path);
+}
+
+namespace {
+
+std::string_view trim(std::string_view s) {
+  auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+  while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
+  while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+struct Field {
+  std::string_view text;  // trimmed
+  int column;             // 1-based byte column of the field start
+};
+
+std::vector<Field> split_fields(std::string_view line) {
+  std::vector<Field> out;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = line.find(',', start);
+    const size_t end = comma == std::string_view::npos ? line.size() : comma;
+    std::string_view raw = line.substr(start, end - start);
+    size_t lead = 0;
+    while (lead < raw.size() && (raw[lead] == ' ' || raw[lead] == '\t')) ++lead;
+    out.push_back(Field{trim(raw), static_cast<int>(start + lead) + 1});
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+Expected<Segment> parse_segment_csv(std::string_view text, std::string_view filename) {
+  Segment seg;
+  seg.source = std::string(filename);
+  int time_col = -1, prim_col = -1;
+  std::vector<int> dof_cols;
+  size_t n_fields = 0;
+  bool have_header = false;
+  std::vector<double> times;
+  std::vector<double> values;  // row-major T x D
+  std::string primitive;
+  int line_no = 0, last_line = 0;
+  size_t pos = 0;
+  while (pos < text.size()) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(pos, end - pos);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    pos = end + 1;
+    ++line_no;
+    if (trim(line).empty() || trim(line).front() == '#') continue;
+    const std::vector<Field> fields = split_fields(line);
+    if (!have_header) {
+      have_header = true;
+      n_fields = fields.size();
+      std::set<std::string_view> seen;
+      for (size_t i = 0; i < fields.size(); ++i) {
+        const Field& f = fields[i];
+        if (f.text.empty()) {
+          return make_error(fmt::format("{}:{}:{}: empty column name in the header", filename, line_no, f.column));
+        }
+        if (!seen.insert(f.text).second) {
+          return make_error(fmt::format("{}:{}:{}: duplicate column '{}'", filename, line_no, f.column, f.text));
+        }
+        if (f.text == "time" || f.text == "t") {
+          time_col = static_cast<int>(i);
+        } else if (f.text == "primitive") {
+          prim_col = static_cast<int>(i);
+        } else {
+          dof_cols.push_back(static_cast<int>(i));
+          seg.dof_names.emplace_back(f.text);
+        }
+      }
+      if (time_col < 0) {
+        return make_error(fmt::format("{}:{}:1: the header has no 'time' column", filename, line_no));
+      }
+      if (dof_cols.empty()) {
+        return make_error(fmt::format("{}:{}:1: the header has no DOF columns (zero DOFs)", filename, line_no));
+      }
+      continue;
+    }
+    if (fields.size() != n_fields) {
+      const int col = fields.size() > n_fields ? fields[n_fields].column : static_cast<int>(line.size()) + 1;
+      return make_error(fmt::format("{}:{}:{}: ragged row: {} fields, the header has {}", filename,
+                                    line_no, col, fields.size(), n_fields));
+    }
+    last_line = line_no;
+    for (size_t i = 0; i < fields.size(); ++i) {
+      const Field& f = fields[i];
+      if (static_cast<int>(i) == prim_col) {
+        if (primitive.empty()) {
+          primitive = std::string(f.text);
+          if (primitive.empty()) {
+            return make_error(fmt::format("{}:{}:{}: empty primitive name", filename, line_no, f.column));
+          }
+        } else if (f.text != primitive) {
+          return make_error(fmt::format("{}:{}:{}: primitive '{}' differs from '{}' in earlier rows "
+                                        "(one segment per file)", filename, line_no, f.column, f.text, primitive));
+        }
+        continue;
+      }
+      double v = 0.0;
+      const char* first = f.text.data();
+      const char* last = first + f.text.size();
+      if (!f.text.empty() && *first == '+') ++first;
+      auto [ptr, ec] = std::from_chars(first, last, v);
+      if (f.text.empty() || ec != std::errc() || ptr != last) {
+        return make_error(fmt::format("{}:{}:{}: '{}' is not a number", filename, line_no, f.column, f.text));
+      }
+      if (!std::isfinite(v)) {
+        return make_error(fmt::format("{}:{}:{}: '{}' is not a finite number", filename, line_no, f.column, f.text));
+      }
+      if (static_cast<int>(i) == time_col) {
+        if (!times.empty() && !(v > times.back())) {
+          return make_error(fmt::format("{}:{}:{}: time {} does not increase (previous {})", filename,
+                                        line_no, f.column, v, times.back()));
+        }
+        times.push_back(v);
+      }
+    }
+    for (int c : dof_cols) {
+      double v = 0.0;
+      const Field& f = fields[static_cast<size_t>(c)];
+      const char* first = f.text.data();
+      if (*first == '+') ++first;
+      std::from_chars(first, f.text.data() + f.text.size(), v);
+      values.push_back(v);
+    }
+  }
+  if (!have_header) return make_error(fmt::format("{}: empty file (no header)", filename));
+  if (times.size() < 2) {
+    return make_error(fmt::format("{}:{}:1: {} sample(s); a segment needs at least 2", filename,
+                                  std::max(last_line, 1), times.size()));
+  }
+  const auto T = static_cast<Eigen::Index>(times.size());
+  const auto D = static_cast<Eigen::Index>(dof_cols.size());
+  seg.demo.time = Eigen::Map<const Eigen::VectorXd>(times.data(), T);
+  seg.demo.positions =
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(values.data(), T, D);
+  seg.primitive = primitive.empty() ? primitive_name_from_path(filename) : primitive;
+  if (seg.primitive.empty()) return make_error(fmt::format("{}: cannot tell the primitive from the file name", filename));
+  return seg;
+}
+
+Expected<Segment> read_segment_csv(const std::string& path) {
+  auto text = read_text_file(path);
+  if (!text) return make_error(text.error());
+  return parse_segment_csv(*text, path);
+}
+
+std::string segment_to_csv(const Segment& segment, int digits) {
+  std::string out = "time";
+  for (const std::string& d : segment.dof_names) out += "," + d;
+  out += '\n';
+  const Demonstration& demo = segment.demo;
+  for (Eigen::Index t = 0; t < demo.time.size(); ++t) {
+    out += fmt::format("{:.{}g}", demo.time(t), digits);
+    for (Eigen::Index d = 0; d < demo.positions.cols(); ++d) {
+      const double v = demo.positions(t, d);
+      out += fmt::format(",{:.{}g}", v == 0.0 ? 0.0 : v, digits);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+Expected<Library> learn_library(const std::vector<Segment>& segments, const LearnOptions& options,
+                                std::vector<Category> categories) {
+  if (segments.empty()) return make_error("no segments to learn from");
+  Library lib;
+  lib.dof_names = segments.front().dof_names;
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<Demonstration>> by_name;
+  for (const Segment& s : segments) {
+    if (s.dof_names != lib.dof_names) {
+      return make_error(fmt::format("{}: DOF columns [{}] differ from [{}] in {}", s.source,
+                                    fmt::join(s.dof_names, ","), fmt::join(lib.dof_names, ","),
+                                    segments.front().source));
+    }
+    auto [it, inserted] = by_name.try_emplace(s.primitive);
+    if (inserted) order.push_back(s.primitive);
+    it->second.push_back(s.demo);
+  }
+  if (auto bad = check_categories(categories, static_cast<int>(lib.dof_names.size()))) {
+    return make_error(fmt::format("categories: {}", *bad));
+  }
+  lib.categories = std::move(categories);
+  for (const std::string& name : order) {
+    auto p = learn_promp(name, by_name[name], options);
+    if (!p) return make_error(p.error());
+    lib.primitives.push_back(std::move(p).value());
+  }
+  return lib;
+}
+
+}  // namespace mpg::promp
