@@ -1,0 +1,127 @@
+// Internal to grammar/: the probabilistic Earley chart that earley.cpp fills (inside, Viterbi and
+// count passes) and inside_outside.cpp walks backwards (outside pass). Not part of the public API;
+// callers hold it through ParseWorkspace.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "grammar/compiled_grammar.hpp"
+
+namespace mpg::grammar::detail {
+
+/// An Earley item (production p, dot d ≥ 1, origin k) ending at the position whose item range
+/// holds it. Items with d = 0 (predictions) are never stored: the predicted non-terminals of a
+/// position are a bitset and their forward mass a vector (Stolcke 1995, Sec. 4.4).
+struct Item {
+  std::uint32_t state = 0;   ///< first_state(p) + d
+  std::uint32_t origin = 0;  ///< k
+  double inside = 0.0;       ///< γ̃: inner probability, scaled by 1/∏ c_t over (k, j]
+  double viterbi = 0.0;      ///< ln of the best partial derivation (unscaled, nats)
+  std::uint64_t count = 0;   ///< number of partial derivations, saturating
+  std::uint32_t next = kNone;     ///< next item waiting for the same symbol, or next complete
+                                  ///< item of the same origin (an item is one or the other)
+  std::uint32_t bp_left = kNone;  ///< Viterbi: item with dot d − 1 (kNone when d = 1)
+  std::uint32_t bp_child = kNone;  ///< Viterbi: constituent for β[d−1] (kNone: a terminal)
+};
+
+/// A completed non-terminal A over [origin, end) of one group, after the unit closure:
+/// β(A) = Σ_B R_U[A][B] β'(B) (Stolcke 1995, Eq. 22-23).
+struct Constituent {
+  std::uint32_t nt = 0;
+  std::uint32_t origin = 0;
+  double inside = 0.0;        ///< β̃(A), scaled like an item
+  double inside_prime = 0.0;  ///< β̃'(A): derivations whose top production is not a unit one
+  double viterbi = 0.0;       ///< ln of the best derivation of A over the span
+  std::uint64_t count = 0;    ///< derivations of A over the span, saturating
+  std::uint32_t source = kNone;     ///< Viterbi: B with A ⇒* B by units and the best β'(B)
+  std::uint32_t best_item = kNone;  ///< Viterbi: best complete non-unit item of A, if any
+};
+
+/// All constituents [origin, end) finalized together, and the edges they fed.
+struct Group {
+  std::uint32_t origin = 0;
+  std::uint32_t cons_begin = 0, cons_end = 0;
+  std::uint32_t edge_begin = 0, edge_end = 0;
+  std::uint32_t complete_head = kNone;  ///< list of the complete items (via Item::next)
+};
+
+/// target += left × child (left = kNone: a predicted production, factor ρ; child = kNone: a
+/// scanned terminal, factor 1/c_end).
+struct Edge {
+  std::uint32_t target = 0, left = kNone, child = kNone;
+};
+
+/// The chart and every scratch array, reused from sequence to sequence: after the first few
+/// sequences the hot path allocates nothing.
+class Chart {
+ public:
+  /// Fills the chart for `codes` (terminal codes; kNone for a symbol unknown to the grammar).
+  /// `edges` records the hypergraph for the outside pass.
+  void run(const CompiledGrammar& g, std::span<const std::uint32_t> codes, bool edges);
+  /// Maps a sequence of ir ids to terminal codes in `codes` (kNone for non-terminals and
+  /// symbols the grammar does not know).
+  void set_input(const CompiledGrammar& g, std::span<const ir::SymbolId> sequence);
+
+  // Results of run().
+  bool ok = false;
+  std::uint32_t fail_position = kNone;
+  std::uint32_t root = kNone;  ///< constituent of START over [0, n)
+  double log_scale = 0.0;      ///< Σ ln c_t
+
+  std::uint32_t n = 0;
+  std::vector<Item> items;
+  std::vector<std::uint32_t> pos_begin;  ///< items of position j: [pos_begin[j], pos_begin[j+1])
+  std::vector<Constituent> cons;
+  std::vector<std::uint32_t> step_cons_begin;  ///< constituents ending at j
+  std::vector<Group> groups;
+  std::vector<std::uint32_t> step_group_begin;  ///< groups of step j (in creation order)
+  std::vector<Edge> edges;
+  std::vector<std::uint32_t> scan_edge_begin, scan_edge_end;  ///< per step
+  std::vector<double> inv_scale;  ///< 1/c_j per position
+  std::vector<std::uint32_t> codes;  ///< input buffer of set_input()
+
+  // Scratch for the outside pass (inside_outside.cpp).
+  std::vector<double> outside_item, outside_cons, outside_prime;
+  std::vector<std::uint32_t> nt_cons, nt_stamp, touched;
+
+ private:
+  void reset(const CompiledGrammar& g, std::uint32_t length);
+  std::uint32_t find_or_add(const CompiledGrammar& g, std::uint32_t state, std::uint32_t origin,
+                            bool& added);
+  void grow_table(const CompiledGrammar& g);
+  std::uint32_t push_item(const CompiledGrammar& g, std::uint32_t state, std::uint32_t origin);
+  void advance(const CompiledGrammar& g, std::uint32_t left, std::uint32_t child,
+               double child_inside, double child_viterbi, std::uint64_t child_count);
+  void predict_advance(const CompiledGrammar& g, std::uint32_t position, std::uint32_t code,
+                       std::uint32_t child, double child_inside, double child_viterbi,
+                       std::uint64_t child_count);
+  void finalize_group(const CompiledGrammar& g, std::uint32_t origin, std::uint32_t end);
+  void end_step(const CompiledGrammar& g, std::uint32_t j);
+  [[nodiscard]] bool predicted(std::uint32_t position, std::uint32_t nt) const {
+    return (pred_[std::size_t{position} * words_ + nt / 64] >> (nt % 64)) & 1U;
+  }
+
+  bool record_edges_ = false;
+  std::uint32_t ncode_ = 0, nnt_ = 0, words_ = 1;
+  std::uint32_t generation_ = 0;
+  std::uint32_t current_step_begin_ = 0;
+  std::vector<std::uint32_t> heads_;  // (n+1) × ncode: items waiting for a code at a position
+  std::vector<std::uint64_t> pred_;   // (n+1) × words
+  std::vector<double> pmass_;         // (n+1) × nnt: forward mass a_j[X] of predicted X
+  // Dedup of (state, origin) for items of the current step (dot ≥ 2 only).
+  std::vector<std::uint64_t> table_key_;
+  std::vector<std::uint32_t> table_val_, table_stamp_;
+  std::uint32_t table_mask_ = 0, table_used_ = 0;
+  // Complete items per origin in the current step.
+  std::vector<std::uint32_t> complete_head_, complete_stamp_;
+  std::vector<std::uint32_t> heap_;
+  // Per-non-terminal scratch of finalize_group / end_step.
+  std::vector<double> beta_prime_, beta_, vit_prime_, vit_, wait_mass_;
+  std::vector<std::uint64_t> count_prime_, count_;
+  std::vector<std::uint32_t> best_item_, source_, touched_prime_, touched_;
+  std::vector<std::uint8_t> flag_prime_, flag_;
+};
+
+}  // namespace mpg::grammar::detail

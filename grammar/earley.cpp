@@ -1,0 +1,520 @@
+// The forward pass of the probabilistic Earley parser (Stolcke 1995) and the Viterbi tree
+// (grammar/). Inner probabilities are scaled per position by the forward mass c_t (Sec. 4.4's
+// α, Eq. 10 of the paper needs only their product), so 100,000 terminals neither underflow nor
+// overflow; Viterbi scores are plain log sums.
+#include "grammar/earley.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "grammar/chart.hpp"
+
+namespace mpg::grammar {
+namespace detail {
+namespace {
+
+constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+
+inline std::uint64_t sat_add(std::uint64_t a, std::uint64_t b) {
+  std::uint64_t r = 0;
+  return __builtin_add_overflow(a, b, &r) ? UINT64_MAX : r;
+}
+inline std::uint64_t sat_mul(std::uint64_t a, std::uint64_t b) {
+  if (a == 0 || b == 0) return 0;
+  std::uint64_t r = 0;
+  return __builtin_mul_overflow(a, b, &r) ? UINT64_MAX : r;
+}
+inline std::uint32_t hash_slot(std::uint64_t key, std::uint32_t mask) {
+  return static_cast<std::uint32_t>((key * 0x9E3779B97F4A7C15ULL) >> 32) & mask;
+}
+
+}  // namespace
+
+void Chart::reset(const CompiledGrammar& g, std::uint32_t length) {
+  n = length;
+  ncode_ = g.code_count();
+  nnt_ = g.nonterminal_count();
+  words_ = g.bitset_words();
+  ok = false;
+  fail_position = kNone;
+  root = kNone;
+  log_scale = 0.0;
+  items.clear();
+  cons.clear();
+  groups.clear();
+  edges.clear();
+  const std::size_t positions = std::size_t{n} + 1;
+  pos_begin.assign(positions + 1, 0);
+  step_cons_begin.assign(positions + 1, 0);
+  step_group_begin.assign(positions + 1, 0);
+  scan_edge_begin.assign(positions, 0);
+  scan_edge_end.assign(positions, 0);
+  inv_scale.assign(positions, 1.0);
+  heads_.assign(positions * ncode_, kNone);
+  pred_.assign(positions * words_, 0);
+  pmass_.assign(positions * nnt_, 0.0);
+  complete_head_.assign(positions, kNone);
+  complete_stamp_.assign(positions, 0);
+  heap_.clear();
+  if (beta_.size() < nnt_) {
+    beta_prime_.resize(nnt_);
+    beta_.resize(nnt_);
+    vit_prime_.resize(nnt_);
+    vit_.resize(nnt_);
+    wait_mass_.resize(nnt_);
+    count_prime_.resize(nnt_);
+    count_.resize(nnt_);
+    best_item_.resize(nnt_);
+    source_.resize(nnt_);
+    flag_prime_.assign(nnt_, 0);
+    flag_.assign(nnt_, 0);
+  }
+  touched_prime_.clear();
+  touched_.clear();
+  if (table_key_.empty()) {
+    table_key_.assign(1024, 0);
+    table_val_.assign(1024, 0);
+    table_stamp_.assign(1024, 0);
+    table_mask_ = 1023;
+  }
+  // Stamps of the dedup table and of complete_stamp_ compare against generation_; restart them
+  // long before the counter wraps.
+  if (generation_ > 0xF0000000U) {
+    generation_ = 0;
+    std::fill(table_stamp_.begin(), table_stamp_.end(), 0);
+  }
+  std::fill(complete_stamp_.begin(), complete_stamp_.end(), 0);
+}
+
+void Chart::grow_table(const CompiledGrammar& g) {
+  const std::size_t size = table_key_.size() * 2;
+  table_key_.assign(size, 0);
+  table_val_.assign(size, 0);
+  table_stamp_.assign(size, 0);
+  table_mask_ = static_cast<std::uint32_t>(size - 1);
+  table_used_ = 0;
+  // Re-insert the current step's items of dot ≥ 2 (the only ones ever looked up).
+  for (std::uint32_t idx = current_step_begin_; idx < items.size(); ++idx) {
+    const Item& it = items[idx];
+    const std::uint32_t p = g.state_production(it.state);
+    if (it.state - g.first_state(p) < 2) continue;
+    const std::uint64_t key = (std::uint64_t{it.state} << 32) | it.origin;
+    std::uint32_t slot = hash_slot(key, table_mask_);
+    while (table_stamp_[slot] == generation_) slot = (slot + 1) & table_mask_;
+    table_stamp_[slot] = generation_;
+    table_key_[slot] = key;
+    table_val_[slot] = idx;
+    ++table_used_;
+  }
+}
+
+std::uint32_t Chart::push_item(const CompiledGrammar& g, std::uint32_t state,
+                               std::uint32_t origin) {
+  const auto idx = static_cast<std::uint32_t>(items.size());
+  Item& it = items.emplace_back();
+  it.state = state;
+  it.origin = origin;
+  it.viterbi = kNegInf;
+  if (g.state_next(state) == kNone) {
+    // Complete: joins the list of its origin; a new origin becomes a pending group.
+    if (complete_stamp_[origin] != generation_) {
+      complete_stamp_[origin] = generation_;
+      complete_head_[origin] = kNone;
+      heap_.push_back(origin);
+      std::push_heap(heap_.begin(), heap_.end());
+    }
+    it.next = complete_head_[origin];
+    complete_head_[origin] = idx;
+  }
+  return idx;
+}
+
+std::uint32_t Chart::find_or_add(const CompiledGrammar& g, std::uint32_t state,
+                                 std::uint32_t origin, bool& added) {
+  if (2 * (table_used_ + 1) > table_key_.size()) grow_table(g);
+  const std::uint64_t key = (std::uint64_t{state} << 32) | origin;
+  std::uint32_t slot = hash_slot(key, table_mask_);
+  while (table_stamp_[slot] == generation_) {
+    if (table_key_[slot] == key) {
+      added = false;
+      return table_val_[slot];
+    }
+    slot = (slot + 1) & table_mask_;
+  }
+  const std::uint32_t idx = push_item(g, state, origin);
+  table_stamp_[slot] = generation_;
+  table_key_[slot] = key;
+  table_val_[slot] = idx;
+  ++table_used_;
+  added = true;
+  return idx;
+}
+
+// Completion (Stolcke 1995, Sec. 4.4): item `left` (dot d ≥ 1) moves over a child into
+// (p, d + 1, origin) at the current position: γ += γ(left) · β(child).
+void Chart::advance(const CompiledGrammar& g, std::uint32_t left, std::uint32_t child,
+                    double child_inside, double child_viterbi, std::uint64_t child_count) {
+  const Item l = items[left];
+  bool added = false;
+  const std::uint32_t idx = find_or_add(g, l.state + 1, l.origin, added);
+  Item& t = items[idx];
+  t.inside += l.inside * child_inside;
+  t.count = sat_add(t.count, sat_mul(l.count, child_count));
+  const double v = l.viterbi + child_viterbi;
+  if (v > t.viterbi) {
+    t.viterbi = v;
+    t.bp_left = left;
+    t.bp_child = child;
+  }
+  if (record_edges_) edges.push_back({idx, left, child});
+}
+
+// Prediction followed by one completion or scan: every predicted production q at `position`
+// whose β starts with `code` becomes (q, 1, position), γ = ρ_q · β(child). Each is created once.
+void Chart::predict_advance(const CompiledGrammar& g, std::uint32_t position, std::uint32_t code,
+                            std::uint32_t child, double child_inside, double child_viterbi,
+                            std::uint64_t child_count) {
+  for (std::uint32_t q : g.starting_with(code)) {
+    if (!predicted(position, g.lhs(q))) continue;
+    const std::uint32_t idx = push_item(g, g.first_state(q) + 1, position);
+    Item& t = items[idx];
+    t.inside = g.prob(q) * child_inside;
+    t.count = child_count;
+    t.viterbi = g.log_prob(q) + child_viterbi;
+    t.bp_child = child;
+    if (record_edges_) edges.push_back({idx, kNone, child});
+  }
+}
+
+// All complete items over [origin, end) are known: sum them into β', close over unit
+// productions (β = R_U β', Stolcke 1995 Eq. 22), record the constituents and advance every item
+// at `origin` waiting for them.
+void Chart::finalize_group(const CompiledGrammar& g, std::uint32_t origin, std::uint32_t end) {
+  (void)end;
+  Group grp;
+  grp.origin = origin;
+  grp.complete_head = complete_head_[origin];
+  for (std::uint32_t idx = grp.complete_head; idx != kNone; idx = items[idx].next) {
+    const Item& it = items[idx];
+    const std::uint32_t a = g.lhs(g.state_production(it.state));
+    if (!flag_prime_[a]) {
+      flag_prime_[a] = 1;
+      touched_prime_.push_back(a);
+      beta_prime_[a] = 0.0;
+      count_prime_[a] = 0;
+      vit_prime_[a] = kNegInf;
+      best_item_[a] = kNone;
+    }
+    beta_prime_[a] += it.inside;
+    count_prime_[a] = sat_add(count_prime_[a], it.count);
+    if (it.viterbi > vit_prime_[a]) {
+      vit_prime_[a] = it.viterbi;
+      best_item_[a] = idx;
+    }
+  }
+  for (std::uint32_t b : touched_prime_) {
+    for (const ClosureEntry& e : g.unit_column(b)) {
+      const std::uint32_t a = e.other;
+      if (!flag_[a]) {
+        flag_[a] = 1;
+        touched_.push_back(a);
+        beta_[a] = 0.0;
+        count_[a] = 0;
+        vit_[a] = kNegInf;
+        source_[a] = kNone;
+      }
+      beta_[a] += e.value * beta_prime_[b];
+      count_[a] = sat_add(count_[a], sat_mul(e.chains, count_prime_[b]));
+      const double v = e.viterbi_log + vit_prime_[b];
+      if (v > vit_[a]) {
+        vit_[a] = v;
+        source_[a] = b;
+      }
+    }
+  }
+  grp.cons_begin = static_cast<std::uint32_t>(cons.size());
+  for (std::uint32_t a : touched_) {
+    Constituent& c = cons.emplace_back();
+    c.nt = a;
+    c.origin = origin;
+    c.inside = beta_[a];
+    c.viterbi = vit_[a];
+    c.count = count_[a];
+    c.source = source_[a];
+    if (flag_prime_[a]) {
+      c.inside_prime = beta_prime_[a];
+      c.best_item = best_item_[a];
+    }
+    flag_[a] = 0;
+  }
+  for (std::uint32_t b : touched_prime_) flag_prime_[b] = 0;
+  touched_prime_.clear();
+  touched_.clear();
+  grp.cons_end = static_cast<std::uint32_t>(cons.size());
+  grp.edge_begin = static_cast<std::uint32_t>(edges.size());
+  for (std::uint32_t ci = grp.cons_begin; ci < grp.cons_end; ++ci) {
+    const Constituent c = cons[ci];
+    for (std::uint32_t left = heads_[std::size_t{origin} * ncode_ + c.nt]; left != kNone;
+         left = items[left].next)
+      advance(g, left, ci, c.inside, c.viterbi, c.count);
+    predict_advance(g, origin, c.nt, ci, c.inside, c.viterbi, c.count);
+  }
+  grp.edge_end = static_cast<std::uint32_t>(edges.size());
+  groups.push_back(grp);
+}
+
+// Position j is complete: link its waiting items, pick the scale c_j = Σ α̃ of the waiting items
+// (α = a_origin[lhs] · γ, Stolcke's forward probability), rescale everything ending at j, and
+// predict for j: the bitset of predicted non-terminals and a_j = Σ_Y α(waiting for Y) R_L[Y].
+void Chart::end_step(const CompiledGrammar& g, std::uint32_t j) {
+  const std::uint32_t begin = pos_begin[j];
+  const auto end = static_cast<std::uint32_t>(items.size());
+  double c = 0.0;
+  for (std::uint32_t idx = begin; idx < end; ++idx) {
+    Item& it = items[idx];
+    const std::uint32_t next = g.state_next(it.state);
+    if (next == kNone) continue;
+    std::uint32_t& head = heads_[std::size_t{j} * ncode_ + next];
+    it.next = head;
+    head = idx;
+    const std::uint32_t lhs = g.lhs(g.state_production(it.state));
+    const double alpha = pmass_[std::size_t{it.origin} * nnt_ + lhs] * it.inside;
+    c += alpha;
+    if (next < nnt_) {
+      if (!flag_[next]) {
+        flag_[next] = 1;
+        touched_.push_back(next);
+        wait_mass_[next] = 0.0;
+      }
+      wait_mass_[next] += alpha;
+    }
+  }
+  if (!(c > 0.0) || !std::isfinite(c)) c = 1.0;
+  const double scale = 1.0 / c;
+  for (std::uint32_t idx = begin; idx < end; ++idx) items[idx].inside *= scale;
+  for (std::size_t ci = step_cons_begin[j]; ci < cons.size(); ++ci) {
+    cons[ci].inside *= scale;
+    cons[ci].inside_prime *= scale;
+  }
+  inv_scale[j] = scale;
+  log_scale += std::log(c);
+  if (j < n) {
+    std::uint64_t* bits = pred_.data() + std::size_t{j} * words_;
+    double* mass = pmass_.data() + std::size_t{j} * nnt_;
+    for (std::uint32_t y : touched_) {
+      const std::uint64_t* lc = g.left_corner_bits(y);
+      for (std::uint32_t w = 0; w < words_; ++w) bits[w] |= lc[w];
+      const double wy = wait_mass_[y] * scale;
+      for (const ClosureEntry& e : g.left_corner_row(y)) mass[e.other] += wy * e.value;
+    }
+  }
+  for (std::uint32_t y : touched_) flag_[y] = 0;
+  touched_.clear();
+}
+
+void Chart::run(const CompiledGrammar& g, std::span<const std::uint32_t> input, bool with_edges) {
+  reset(g, static_cast<std::uint32_t>(input.size()));
+  record_edges_ = with_edges;
+  // Position 0: START is predicted, with forward mass a_0 = R_L[START].
+  {
+    const std::uint64_t* lc = g.left_corner_bits(g.start());
+    std::copy(lc, lc + words_, pred_.begin());
+    for (const ClosureEntry& e : g.left_corner_row(g.start())) pmass_[e.other] = e.value;
+  }
+  if (n == 0) {
+    fail_position = 0;
+    return;
+  }
+  for (std::uint32_t j = 1; j <= n; ++j) {
+    const std::uint32_t i = j - 1;
+    const std::uint32_t t = input[i];
+    ++generation_;
+    table_used_ = 0;
+    current_step_begin_ = static_cast<std::uint32_t>(items.size());
+    pos_begin[j] = current_step_begin_;
+    step_cons_begin[j] = static_cast<std::uint32_t>(cons.size());
+    step_group_begin[j] = static_cast<std::uint32_t>(groups.size());
+    scan_edge_begin[j] = static_cast<std::uint32_t>(edges.size());
+    if (t == kNone || g.is_nonterminal(t)) {
+      fail_position = i;
+      return;
+    }
+    // Scanning (Stolcke 1995, Sec. 4.4): waiting items move over w_i, and predicted
+    // productions that start with it begin.
+    for (std::uint32_t left = heads_[std::size_t{i} * ncode_ + t]; left != kNone;
+         left = items[left].next)
+      advance(g, left, kNone, 1.0, 0.0, 1);
+    predict_advance(g, i, t, kNone, 1.0, 0.0, 1);
+    scan_edge_end[j] = static_cast<std::uint32_t>(edges.size());
+    if (items.size() == current_step_begin_) {
+      fail_position = i;
+      return;
+    }
+    // Completion, latest origin first: constituents over [k, j) only feed items of origin < k
+    // (no ε), so each group is final when it is popped.
+    while (!heap_.empty()) {
+      std::pop_heap(heap_.begin(), heap_.end());
+      const std::uint32_t k = heap_.back();
+      heap_.pop_back();
+      finalize_group(g, k, j);
+    }
+    end_step(g, j);
+  }
+  pos_begin[n + 1] = static_cast<std::uint32_t>(items.size());
+  step_cons_begin[n + 1] = static_cast<std::uint32_t>(cons.size());
+  step_group_begin[n + 1] = static_cast<std::uint32_t>(groups.size());
+  // START over [0, n) lives in the group of origin 0 of the last step, popped last.
+  if (!groups.empty() && step_group_begin[n] < groups.size() && groups.back().origin == 0) {
+    const Group& grp = groups.back();
+    for (std::uint32_t ci = grp.cons_begin; ci < grp.cons_end; ++ci)
+      if (cons[ci].nt == g.start()) root = ci;
+  }
+  if (root == kNone || !(cons[root].inside > 0.0)) {
+    root = kNone;
+    fail_position = n;
+    return;
+  }
+  ok = true;
+}
+
+void Chart::set_input(const CompiledGrammar& g, std::span<const ir::SymbolId> sequence) {
+  codes.resize(sequence.size());
+  for (std::size_t i = 0; i < sequence.size(); ++i) {
+    const std::uint32_t code = g.code_of(sequence[i]);
+    codes[i] = (code == kNone || g.is_nonterminal(code)) ? kNone : code;
+  }
+}
+
+}  // namespace detail
+
+ParseWorkspace::ParseWorkspace() : chart_(std::make_unique<detail::Chart>()) {}
+ParseWorkspace::~ParseWorkspace() = default;
+ParseWorkspace::ParseWorkspace(ParseWorkspace&&) noexcept = default;
+ParseWorkspace& ParseWorkspace::operator=(ParseWorkspace&&) noexcept = default;
+
+namespace {
+
+// The Viterbi tree of constituent `root`, built with an explicit stack (left-recursive chains of
+// 100,000 terminals are far deeper than the call stack).
+ParseTree build_tree(const CompiledGrammar& g, const detail::Chart& chart) {
+  ParseTree tree;
+  struct Work {
+    std::uint32_t node, constituent, end;
+  };
+  std::vector<Work> stack;
+  auto node_for = [&](std::uint32_t code, std::uint32_t begin, std::uint32_t end) {
+    tree.nodes.push_back({g.symbol_of(code), kNone, begin, end, {}});
+    return static_cast<std::uint32_t>(tree.nodes.size() - 1);
+  };
+  // Find the constituent of `nt` among those of the group that holds `ci`.
+  // (A group's constituents are contiguous.)
+  auto sibling = [&](std::uint32_t ci, std::uint32_t nt, std::uint32_t end) {
+    const std::uint32_t lo = chart.step_cons_begin[end], hi = chart.step_cons_begin[end + 1];
+    const std::uint32_t origin = chart.cons[ci].origin;
+    for (std::uint32_t s = ci; s >= lo && s != kNone && chart.cons[s].origin == origin; --s)
+      if (chart.cons[s].nt == nt) return s;
+    for (std::uint32_t s = ci + 1; s < hi && chart.cons[s].origin == origin; ++s)
+      if (chart.cons[s].nt == nt) return s;
+    return kNone;
+  };
+  stack.push_back({node_for(chart.cons[chart.root].nt, 0, chart.n), chart.root, chart.n});
+  std::vector<std::uint32_t> kids;
+  while (!stack.empty()) {
+    Work w = stack.back();
+    stack.pop_back();
+    const detail::Constituent* c = &chart.cons[w.constituent];
+    const std::uint32_t begin = c->origin;
+    std::uint32_t node = w.node;
+    // The unit chain A → C → … → source.
+    std::uint32_t a = c->nt;
+    while (a != c->source) {
+      std::uint32_t prod = kNone;
+      for (const ClosureEntry& e : g.unit_column(c->source))
+        if (e.other == a) prod = e.first_production;
+      const std::uint32_t next = g.rhs(prod)[0];
+      tree.nodes[node].production = prod;
+      const std::uint32_t child = node_for(next, begin, w.end);
+      tree.nodes[node].children.push_back(child);
+      node = child;
+      a = next;
+    }
+    const std::uint32_t src = sibling(w.constituent, c->source, w.end);
+    const std::uint32_t best = chart.cons[src].best_item;
+    const std::uint32_t prod = g.state_production(chart.items[best].state);
+    tree.nodes[node].production = prod;
+    // Walk the item chain back from the complete item, children right to left.
+    kids.clear();
+    std::uint32_t item = best, pos = w.end;
+    std::vector<Work> pending;
+    const auto rhs = g.rhs(prod);
+    for (std::size_t d = rhs.size(); d-- > 0;) {
+      const detail::Item& it = chart.items[item];
+      std::uint32_t child_begin = 0;
+      if (it.bp_child == kNone) {
+        child_begin = pos - 1;
+        kids.push_back(node_for(rhs[d], child_begin, pos));
+      } else {
+        child_begin = chart.cons[it.bp_child].origin;
+        const std::uint32_t k = node_for(rhs[d], child_begin, pos);
+        kids.push_back(k);
+        pending.push_back({k, it.bp_child, pos});
+      }
+      pos = child_begin;
+      item = it.bp_left;
+    }
+    std::reverse(kids.begin(), kids.end());
+    tree.nodes[node].children = kids;
+    stack.insert(stack.end(), pending.begin(), pending.end());
+  }
+  return tree;
+}
+
+}  // namespace
+
+ParseResult parse(const CompiledGrammar& grammar, std::span<const ir::SymbolId> sequence,
+                  ParseWorkspace& workspace, const ParseOptions& options) {
+  detail::Chart& chart = workspace.chart();
+  chart.set_input(grammar, sequence);
+  chart.run(grammar, chart.codes, false);
+  ParseResult result;
+  result.ok = chart.ok;
+  result.fail_position = chart.fail_position;
+  if (!chart.ok) return result;
+  const detail::Constituent& root = chart.cons[chart.root];
+  result.log_prob = std::log(root.inside) + chart.log_scale;
+  result.viterbi_log_prob = root.viterbi;
+  result.parse_count = root.count;
+  if (options.tree) result.tree = build_tree(grammar, chart);
+  return result;
+}
+
+std::string format_tree(const CompiledGrammar& grammar, const ParseTree& tree) {
+  std::string out;
+  if (tree.nodes.empty()) return out;
+  const ir::SymbolTable& symbols = grammar.symbols();
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> stack{{0, 0}};  // node, depth
+  while (!stack.empty()) {
+    auto [node, depth] = stack.back();
+    stack.pop_back();
+    const ParseTree::Node& nd = tree.nodes[node];
+    out.append(2 * std::size_t{depth}, ' ');
+    out += symbols.name(nd.symbol);
+    if (nd.production != kNone) {
+      out += " ->";
+      for (std::uint32_t code : grammar.rhs(nd.production)) {
+        out += ' ';
+        out += symbols.name(grammar.symbol_of(code));
+      }
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "  (%.6g)", grammar.prob(nd.production));
+      out += buf;
+    }
+    out += '\n';
+    for (auto it = nd.children.rbegin(); it != nd.children.rend(); ++it)
+      stack.push_back({*it, depth + 1});
+  }
+  return out;
+}
+
+}  // namespace mpg::grammar

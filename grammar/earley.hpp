@@ -1,0 +1,85 @@
+// The probabilistic Earley parser (Stolcke 1995) of the PCFG engine (grammar/): for one terminal
+// sequence d, ln p(d|G) summed over all parse trees (the factor of Eq. 10), the Viterbi tree and
+// its probability, and the number of parses. Any production form, no CNF, unit cycles allowed.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "grammar/compiled_grammar.hpp"
+#include "ir/grammar.hpp"
+
+namespace mpg::grammar {
+
+namespace detail {
+class Chart;
+}
+
+/// A sequence of terminals, as ir symbol ids.
+using Sequence = std::vector<ir::SymbolId>;
+
+/// A parse tree in one flat array; nodes[0] is the root (START over the whole sequence).
+struct ParseTree {
+  struct Node {
+    ir::SymbolId symbol = ir::kNoSymbol;
+    std::uint32_t production = kNone;  ///< flat production index; kNone for a terminal leaf
+    std::uint32_t begin = 0, end = 0;  ///< the terminals [begin, end) it spans (0-based)
+    std::vector<std::uint32_t> children;  ///< node indices, left to right
+  };
+  std::vector<Node> nodes;
+};
+
+/// What parse() computes for one sequence.
+struct ParseResult {
+  bool ok = false;  ///< the sequence is in the language (p > 0)
+  /// On failure: the 0-based index of the first terminal that no item can scan, or the length of
+  /// the sequence when all of it is a proper prefix of the language (it ends too early).
+  std::uint32_t fail_position = kNone;
+  /// ln p(d|G) over all parse trees (nats); −∞ on failure. Computed with per-position scaling,
+  /// so it neither underflows nor overflows for long sequences.
+  double log_prob = -std::numeric_limits<double>::infinity();
+  /// ln of the probability of the most probable parse tree (nats).
+  double viterbi_log_prob = -std::numeric_limits<double>::infinity();
+  /// Number of distinct parse trees, saturating at UINT64_MAX (also for infinitely many, as a
+  /// unit cycle gives).
+  std::uint64_t parse_count = 0;
+  /// The Viterbi tree, when ParseOptions::tree was set and the parse succeeded.
+  std::optional<ParseTree> tree;
+};
+
+struct ParseOptions {
+  bool tree = false;  ///< build the Viterbi tree
+};
+
+/// A reusable chart. Keep one per thread and pass it to every parse: it grows to the largest
+/// sequence seen and is then reused without allocating.
+class ParseWorkspace {
+ public:
+  ParseWorkspace();
+  ~ParseWorkspace();
+  ParseWorkspace(ParseWorkspace&&) noexcept;
+  ParseWorkspace& operator=(ParseWorkspace&&) noexcept;
+  ParseWorkspace(const ParseWorkspace&) = delete;
+  ParseWorkspace& operator=(const ParseWorkspace&) = delete;
+
+  /// The chart (for the engine's own passes).
+  [[nodiscard]] detail::Chart& chart() { return *chart_; }
+
+ private:
+  std::unique_ptr<detail::Chart> chart_;
+};
+
+/// Parses `sequence` (terminal symbol ids; a non-terminal or unknown id fails at its position).
+ParseResult parse(const CompiledGrammar& grammar, std::span<const ir::SymbolId> sequence,
+                  ParseWorkspace& workspace, const ParseOptions& options = {});
+
+/// The tree as an indented text block, one node per line: `A -> b C  (p = 0.7)` for inner nodes
+/// and terminal names for leaves.
+std::string format_tree(const CompiledGrammar& grammar, const ParseTree& tree);
+
+}  // namespace mpg::grammar
