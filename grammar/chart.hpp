@@ -84,7 +84,8 @@ class Chart {
 
   // Scratch for the outside pass (inside_outside.cpp).
   std::vector<double> outside_item, outside_cons, outside_prime;
-  std::vector<std::uint32_t> nt_cons, nt_stamp, touched;
+  std::vector<std::uint32_t> nt_cons, nt_stamp, prime_stamp, touched;
+  std::uint32_t stamp = 0;
 
  private:
   void reset(const CompiledGrammar& g, std::uint32_t length);

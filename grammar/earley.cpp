@@ -393,6 +393,11 @@ ParseWorkspace::~ParseWorkspace() = default;
 ParseWorkspace::ParseWorkspace(ParseWorkspace&&) noexcept = default;
 ParseWorkspace& ParseWorkspace::operator=(ParseWorkspace&&) noexcept = default;
 
+ParseWorkspace& thread_workspace() {
+  thread_local ParseWorkspace workspace;
+  return workspace;
+}
+
 namespace {
 
 // The Viterbi tree of constituent `root`, built with an explicit stack (left-recursive chains of

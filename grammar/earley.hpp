@@ -74,6 +74,10 @@ class ParseWorkspace {
   std::unique_ptr<detail::Chart> chart_;
 };
 
+/// The calling thread's own workspace (one per thread, kept for the thread's lifetime): what
+/// the parallel scoring and EM use, so repeated calls from the inducer reuse their charts.
+ParseWorkspace& thread_workspace();
+
 /// Parses `sequence` (terminal symbol ids; a non-terminal or unknown id fails at its position).
 ParseResult parse(const CompiledGrammar& grammar, std::span<const ir::SymbolId> sequence,
                   ParseWorkspace& workspace, const ParseOptions& options = {});

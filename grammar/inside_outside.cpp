@@ -1,0 +1,200 @@
+// The outside pass over the Earley hypergraph and EM re-estimation (Baker 1979; Stolcke 1995,
+// Sec. 5.2) of the PCFG engine (grammar/). The chart's edges are replayed in reverse creation
+// order, which is a reverse topological order because there are no ε-productions.
+#include "grammar/inside_outside.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "grammar/chart.hpp"
+
+namespace mpg::grammar {
+namespace {
+
+using detail::Chart;
+
+// Outside probabilities, normalized so that outside × inside is a posterior: the root starts at
+// 1/β̃(START, 0, n). Adds weight · posterior of every production use to counts.
+void outside_pass(const CompiledGrammar& g, Chart& c, double weight, std::span<double> counts) {
+  const std::uint32_t nnt = g.nonterminal_count();
+  c.outside_item.assign(c.items.size(), 0.0);
+  c.outside_cons.assign(c.cons.size(), 0.0);
+  if (c.outside_prime.size() < nnt) {
+    c.outside_prime.assign(nnt, 0.0);
+    c.nt_cons.assign(nnt, kNone);
+    c.nt_stamp.assign(nnt, 0);
+    c.prime_stamp.assign(nnt, 0);
+  }
+  c.outside_cons[c.root] = 1.0 / c.cons[c.root].inside;
+  for (std::uint32_t j = c.n; j >= 1; --j) {
+    for (std::uint32_t gi = c.step_group_begin[j + 1]; gi-- > c.step_group_begin[j];) {
+      const detail::Group& grp = c.groups[gi];
+      // Edges fed by this group's constituents: target = left · child.
+      for (std::uint32_t e = grp.edge_end; e-- > grp.edge_begin;) {
+        const detail::Edge& edge = c.edges[e];
+        const double w = c.outside_item[edge.target];
+        if (w == 0.0) continue;
+        if (edge.left != kNone) {
+          c.outside_item[edge.left] += w * c.cons[edge.child].inside;
+          c.outside_cons[edge.child] += w * c.items[edge.left].inside;
+        } else {
+          c.outside_cons[edge.child] += w * g.prob(g.state_production(c.items[edge.target].state));
+        }
+      }
+      // β = R_U β'  ⇒  ω' = R_Uᵀ ω.
+      ++c.stamp;
+      for (std::uint32_t ci = grp.cons_begin; ci < grp.cons_end; ++ci) {
+        c.nt_cons[c.cons[ci].nt] = ci;
+        c.nt_stamp[c.cons[ci].nt] = c.stamp;
+      }
+      c.touched.clear();
+      for (std::uint32_t ci = grp.cons_begin; ci < grp.cons_end; ++ci) {
+        const double w = c.outside_cons[ci];
+        if (w == 0.0) continue;
+        for (const ClosureEntry& e : g.unit_row(c.cons[ci].nt)) {
+          if (c.prime_stamp[e.other] != c.stamp) {
+            c.prime_stamp[e.other] = c.stamp;
+            c.outside_prime[e.other] = 0.0;
+            c.touched.push_back(e.other);
+          }
+          c.outside_prime[e.other] += w * e.value;
+        }
+      }
+      // Unit productions A → C inside the closure: E[c] = ω'(A) ρ β(C).
+      for (std::uint32_t a : c.touched)
+        for (std::uint32_t p : g.productions_of(a)) {
+          if (!g.is_unit(p)) continue;
+          const std::uint32_t child = g.rhs(p)[0];
+          if (c.nt_stamp[child] != c.stamp) continue;
+          counts[p] += weight * c.outside_prime[a] * g.prob(p) * c.cons[c.nt_cons[child]].inside;
+        }
+      // Complete non-unit items: outside = ω'(lhs), E[c] = outside · γ.
+      for (std::uint32_t idx = grp.complete_head; idx != kNone; idx = c.items[idx].next) {
+        const std::uint32_t p = g.state_production(c.items[idx].state);
+        const std::uint32_t a = g.lhs(p);
+        const double w = c.prime_stamp[a] == c.stamp ? c.outside_prime[a] : 0.0;
+        c.outside_item[idx] = w;
+        counts[p] += weight * w * c.items[idx].inside;
+      }
+    }
+    // Scan edges of step j: the terminal's scaled inside is 1/c_j.
+    for (std::uint32_t e = c.scan_edge_end[j]; e-- > c.scan_edge_begin[j];) {
+      const detail::Edge& edge = c.edges[e];
+      if (edge.left != kNone)
+        c.outside_item[edge.left] += c.outside_item[edge.target] * c.inv_scale[j];
+    }
+  }
+}
+
+}  // namespace
+
+ParseResult expected_counts(const CompiledGrammar& grammar, std::span<const ir::SymbolId> sequence,
+                            ParseWorkspace& workspace, double weight, std::span<double> counts) {
+  Chart& chart = workspace.chart();
+  chart.set_input(grammar, sequence);
+  chart.run(grammar, chart.codes, true);
+  ParseResult result;
+  result.ok = chart.ok;
+  result.fail_position = chart.fail_position;
+  if (!chart.ok) return result;
+  const detail::Constituent& root = chart.cons[chart.root];
+  result.log_prob = std::log(root.inside) + chart.log_scale;
+  result.viterbi_log_prob = root.viterbi;
+  result.parse_count = root.count;
+  outside_pass(grammar, chart, weight, counts);
+  return result;
+}
+
+std::vector<double> maximize(const CompiledGrammar& grammar, std::span<const double> counts,
+                             std::span<const double> previous, const EmOptions& options) {
+  const std::uint32_t np = grammar.production_count();
+  std::vector<double> out(previous.begin(), previous.end());
+  // Flat order is rule-major, so each rule is a contiguous run [b, e).
+  for (std::uint32_t b = 0; b < np;) {
+    std::uint32_t e = b + 1;
+    while (e < np && grammar.ref(e).rule == grammar.ref(b).rule) ++e;
+    double total = 0.0;
+    for (std::uint32_t p = b; p < e; ++p) total += counts[p];
+    if (total > 0.0) {
+      bool floored = false;
+      std::vector<double> rho(e - b);
+      for (std::uint32_t p = b; p < e; ++p) {
+        rho[p - b] = counts[p] / total;
+        if (rho[p - b] < options.floor) {
+          rho[p - b] = options.floor;
+          floored = true;
+        }
+      }
+      double sum = 1.0;
+      if (floored) {
+        sum = 0.0;
+        for (double r : rho) sum += r;
+      }
+      for (std::uint32_t p = b; p < e; ++p)
+        out[p] = rho[p - b] > 0.0 ? std::log(rho[p - b] / sum)
+                                  : -std::numeric_limits<double>::infinity();
+    }
+    b = e;
+  }
+  return out;
+}
+
+Expected<EmResult> reestimate(CompiledGrammar& grammar, const Corpus& corpus,
+                              const EmOptions& options) {
+  const std::size_t d = corpus.distinct();
+  const std::size_t np = grammar.production_count();
+  std::vector<double> rows(d * np);
+  std::vector<ParseResult> results(d);
+  EmResult out;
+  out.log_probs = grammar.log_probs();
+  double previous = -std::numeric_limits<double>::infinity();
+  std::vector<double> total(np);
+  for (int it = 0; it < options.max_iterations; ++it) {
+    // E-step: one row of expected counts per distinct sequence, so the sum below has a fixed
+    // order whatever the threads did.
+    auto one = [&](std::size_t i) {
+      std::span<double> row(rows.data() + i * np, np);
+      std::fill(row.begin(), row.end(), 0.0);
+      results[i] = expected_counts(grammar, corpus.sequences[i], thread_workspace(), 1.0, row);
+    };
+    if (options.parallel && d > 1) {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, d, 8),
+                        [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t i = r.begin(); i < r.end(); ++i) one(i);
+                        });
+    } else {
+      for (std::size_t i = 0; i < d; ++i) one(i);
+    }
+    double ll = 0.0;
+    std::fill(total.begin(), total.end(), 0.0);
+    for (std::size_t i = 0; i < d; ++i) {
+      if (!results[i].ok)
+        return Error{"demonstration " + std::to_string(i + 1) +
+                     " is not in the language (parsing fails at terminal " +
+                     std::to_string(results[i].fail_position + 1) + ")"};
+      const auto w = static_cast<double>(corpus.counts[i]);
+      ll += w * results[i].log_prob;
+      for (std::size_t p = 0; p < np; ++p) total[p] += w * rows[i * np + p];
+    }
+    if (it == 0) out.initial_log_likelihood = ll;
+    out.log_likelihood = ll;
+    out.iterations = it + 1;
+    // M-step (Baker 1979): ρ_p = E[c_p] / Σ_{q ∈ R_A} E[c_q].
+    std::vector<double> next = maximize(grammar, total, out.log_probs, options);
+    if (auto ok = grammar.set_log_probs(next); !ok) return Error{ok.error()};
+    out.log_probs = std::move(next);
+    const double improvement = ll - previous;
+    if (improvement <= options.tolerance * std::max(1.0, std::abs(ll))) {
+      out.converged = true;
+      break;
+    }
+    previous = ll;
+  }
+  return out;
+}
+
+}  // namespace mpg::grammar

@@ -1,0 +1,60 @@
+// Inside–outside re-estimation (Baker 1979) of production probabilities on the Earley chart
+// (grammar/): expected production counts per sequence, and EM over a corpus until the
+// log-likelihood ln p(D|G) (Eq. 10) stops improving. Runs inside every MCMC step of the inducer.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "grammar/compiled_grammar.hpp"
+#include "grammar/corpus.hpp"
+#include "grammar/earley.hpp"
+#include "grammar/expected.hpp"
+
+namespace mpg::grammar {
+
+/// Parses `sequence` and adds weight · E[c(p) | d, G] to counts[p] for every production p (flat
+/// order, counts.size() == production_count()), the expected number of uses of p in a parse of
+/// d. Returns the parse result (no tree); counts are untouched on failure.
+ParseResult expected_counts(const CompiledGrammar& grammar, std::span<const ir::SymbolId> sequence,
+                            ParseWorkspace& workspace, double weight, std::span<double> counts);
+
+struct EmOptions {
+  /// Stop when ln p(D|G) improves by less than this between two E-steps (nats).
+  double tolerance = 1e-9;
+  /// Stop after this many E-steps at most.
+  int max_iterations = 200;
+  /// Zero-count policy. A production whose re-estimated probability c_p / c_A is below `floor`
+  /// gets probability `floor` and its rule is renormalized, so no production disappears: the
+  /// structure (and every flat index the inducer holds) stays valid, log_prob stays finite and
+  /// the grammar still parses every sequence it parsed before. Deleting productions is left to
+  /// the inducer's structural operators. With floor = 0 the result is the exact maximum-
+  /// likelihood estimate and unused productions get ρ = 0 (log_prob = −∞). A rule whose
+  /// left-hand side is never used by the corpus (c_A = 0) keeps its probabilities.
+  double floor = 1e-6;
+  bool parallel = true;  ///< E-step on all TBB worker threads (bit-identical to serial)
+};
+
+struct EmResult {
+  std::vector<double> log_probs;  ///< re-estimated ln ρ per production, flat order (nats)
+  double initial_log_likelihood = 0.0;  ///< ln p(D|G) with the probabilities given (nats)
+  /// ln p(D|G) at the last E-step (nats). The returned log_probs are that E-step's M-step, one
+  /// EM step further, so their likelihood is at least this (EM never decreases it).
+  double log_likelihood = 0.0;
+  int iterations = 0;      ///< E-steps run
+  bool converged = false;  ///< stopped by the tolerance rather than max_iterations
+};
+
+/// Runs EM from `grammar`'s current probabilities and leaves `grammar` set to the result.
+/// Fails when a corpus sequence is not in the language (naming it and the failing position) or
+/// when an M-step gives an inconsistent grammar.
+Expected<EmResult> reestimate(CompiledGrammar& grammar, const Corpus& corpus,
+                              const EmOptions& options = {});
+
+/// The M-step alone: new ln ρ from expected counts (flat order) under `options.floor`;
+/// `previous` supplies the probabilities of rules with no counts.
+std::vector<double> maximize(const CompiledGrammar& grammar, std::span<const double> counts,
+                             std::span<const double> previous, const EmOptions& options = {});
+
+}  // namespace mpg::grammar
