@@ -308,6 +308,8 @@ Expected<Library> parse_library(std::string_view text, std::string_view filename
   } catch (const json::parse_error& e) {
     const size_t at = e.byte > 0 ? e.byte - 1 : 0;
     return make_error(fmt::format("{}:{}: invalid JSON: {}", filename, line_col(text, at), e.what()));
+  } catch (const json::exception& e) {  // e.g. out_of_range.406: number overflow
+    return make_error(fmt::format("{}: invalid JSON: {}", filename, e.what()));
   }
   Ctx ctx{std::string(filename), std::nullopt};
   auto failed = [&]() { return make_error(ctx.error.value_or(std::string(filename) + ": invalid library")); };
@@ -463,6 +465,8 @@ Expected<std::vector<Category>> parse_categories(std::string_view text, std::str
   } catch (const json::parse_error& e) {
     const size_t at = e.byte > 0 ? e.byte - 1 : 0;
     return make_error(fmt::format("{}:{}: invalid JSON: {}", filename, line_col(text, at), e.what()));
+  } catch (const json::exception& e) {  // e.g. out_of_range.406: number overflow
+    return make_error(fmt::format("{}: invalid JSON: {}", filename, e.what()));
   }
   Ctx ctx{std::string(filename), std::nullopt};
   std::vector<Category> out;

@@ -1,0 +1,128 @@
+// Unit tests of CSV segments and demonstration files (runtime/promp/segments.hpp, demos.hpp):
+// the format, positioned errors for each malformed case, and learning a library from segments.
+#include <catch2/catch.hpp>
+#include <fmt/format.h>
+
+#include "runtime/promp/demos.hpp"
+#include "runtime/promp/segments.hpp"
+
+using namespace mpg::promp;
+
+namespace {
+
+std::string error_of(const std::string& text, const std::string& name = "seg/pick_near_01.csv") {
+  auto r = parse_segment_csv(text, name);
+  REQUIRE_FALSE(r.ok());
+  return r.error();
+}
+
+}  // namespace
+
+TEST_CASE("primitive names come from the file name", "[promp][csv]") {
+  CHECK(primitive_name_from_path("segments/pick_near_03.csv") == "pick_near");
+  CHECK(primitive_name_from_path("close-12.csv") == "close");
+  CHECK(primitive_name_from_path("/a/b/home.csv") == "home");
+  CHECK(primitive_name_from_path("take_board_7.csv") == "take_board");
+  CHECK(primitive_name_from_path("arm2.csv") == "arm2");
+}
+
+TEST_CASE("a well-formed CSV segment parses", "[promp][csv]") {
+  auto r = parse_segment_csv("# comment\ntime, j1 ,j2\n0,1,2\n0.5,1.5,+2.5\n\n1.0,2,3e0\n",
+                             "data/reach_2.csv");
+  REQUIRE(r.ok());
+  CHECK(r->primitive == "reach");
+  CHECK(r->dof_names == std::vector<std::string>{"j1", "j2"});
+  REQUIRE(r->demo.time.size() == 3);
+  CHECK(r->demo.time(1) == 0.5);
+  CHECK(r->demo.positions(1, 1) == 2.5);
+  CHECK(r->demo.positions(2, 0) == 2.0);
+}
+
+TEST_CASE("a primitive column overrides the file name", "[promp][csv]") {
+  auto r = parse_segment_csv("j1,time,primitive\n1,0,grasp\n2,1,grasp\n", "x.csv");
+  REQUIRE(r.ok());
+  CHECK(r->primitive == "grasp");
+  CHECK(r->dof_names == std::vector<std::string>{"j1"});
+  CHECK(r->demo.positions(1, 0) == 2.0);
+  CHECK_THAT(error_of("j1,time,primitive\n1,0,grasp\n2,1,open\n"),
+             Catch::Contains(":3:5:") && Catch::Contains("differs"));
+}
+
+TEST_CASE("malformed CSV: ragged rows", "[promp][csv][malformed]") {
+  CHECK_THAT(error_of("time,j1,j2\n0,1,2\n1,2\n"),
+             Catch::StartsWith("seg/pick_near_01.csv:3:") && Catch::Contains("ragged row: 2 fields, the header has 3"));
+  CHECK_THAT(error_of("time,j1\n0,1\n1,2,3\n"), Catch::StartsWith("seg/pick_near_01.csv:3:5:"));
+}
+
+TEST_CASE("malformed CSV: non-numbers", "[promp][csv][malformed]") {
+  CHECK_THAT(error_of("time,j1,j2\n0,1,2\n1,abc,3\n"),
+             Catch::StartsWith("seg/pick_near_01.csv:3:3:") && Catch::Contains("'abc' is not a number"));
+  CHECK_THAT(error_of("time,j1\n0,1\n1, \n"), Catch::Contains(":3:") && Catch::Contains("is not a number"));
+  CHECK_THAT(error_of("time,j1\n0,1\n1,1.5x\n"), Catch::Contains("'1.5x' is not a number"));
+  CHECK_THAT(error_of("time,j1\n0,nan\n1,1\n"), Catch::Contains(":2:3:") && Catch::Contains("not a finite number"));
+}
+
+TEST_CASE("malformed CSV: fewer than 2 samples", "[promp][csv][malformed]") {
+  CHECK_THAT(error_of("time,j1\n0,1\n"), Catch::Contains("1 sample(s); a segment needs at least 2"));
+  CHECK_THAT(error_of("time,j1\n"), Catch::Contains("0 sample(s)"));
+  CHECK_THAT(error_of(""), Catch::Contains("empty file"));
+}
+
+TEST_CASE("malformed CSV: header problems", "[promp][csv][malformed]") {
+  CHECK_THAT(error_of("j1,j2\n0,1\n1,2\n"), Catch::Contains(":1:1:") && Catch::Contains("no 'time' column"));
+  CHECK_THAT(error_of("time\n0\n1\n"), Catch::Contains("zero DOFs"));
+  CHECK_THAT(error_of("time,j1,j1\n0,1,1\n1,2,2\n"), Catch::Contains(":1:9:") && Catch::Contains("duplicate column 'j1'"));
+}
+
+TEST_CASE("malformed CSV: time must increase", "[promp][csv][malformed]") {
+  CHECK_THAT(error_of("time,j1\n0,1\n0.5,2\n0.5,3\n"), Catch::Contains(":4:1:") && Catch::Contains("does not increase"));
+}
+
+TEST_CASE("segments round-trip through CSV and learn a library", "[promp][csv]") {
+  std::vector<Segment> segs;
+  for (int m = 0; m < 4; ++m) {
+    Segment s;
+    s.primitive = std::string(m < 2 ? "a" : "b");
+    s.dof_names = {"x", "y"};
+    s.source = fmt::format("s{}.csv", m);
+    const int T = 20 + 5 * m;
+    s.demo.time = Eigen::VectorXd::LinSpaced(T, 0.0, 1.0 + 0.1 * m);
+    s.demo.positions.resize(T, 2);
+    for (int t = 0; t < T; ++t) {
+      s.demo.positions(t, 0) = std::sin(t * 0.1) + 0.01 * m;
+      s.demo.positions(t, 1) = m < 2 ? 0.0 : 1.0;
+    }
+    auto back = parse_segment_csv(segment_to_csv(s, 8), s.source);
+    REQUIRE(back.ok());
+    CHECK((back->demo.positions - s.demo.positions).cwiseAbs().maxCoeff() < 1e-7);
+    back->primitive = s.primitive;
+    segs.push_back(*back);
+  }
+  LearnOptions opt;
+  opt.basis = make_basis(BasisKind::Rbf, 5);
+  auto lib = learn_library(segs, opt, {Category{"all", {0, 1}, 0.0}});
+  REQUIRE(lib.ok());
+  CHECK(lib->names() == std::vector<std::string>{"a", "b"});
+  CHECK(lib->primitives[1].n_demos == 2);
+  CHECK_FALSE(check_library(*lib).has_value());
+  segs[3].dof_names = {"x", "z"};
+  auto bad = learn_library(segs, opt, {});
+  REQUIRE_FALSE(bad.ok());
+  CHECK_THAT(bad.error(), Catch::Contains("s3.csv") && Catch::Contains("differ"));
+}
+
+TEST_CASE("demonstration files tokenise and resolve", "[promp][demos]") {
+  const auto demos = parse_demos("# header\n  a b  c # trailing\n\n\tb a\n");
+  REQUIRE(demos.size() == 2);
+  CHECK(demos[0].size() == 3);
+  CHECK(demos[0][2].name == "c");
+  CHECK(demos[0][2].line == 2);
+  CHECK(demos[0][2].column == 8);
+  CHECK(demos[1][0].column == 2);
+  auto ok = resolve_demos(demos, {"a", "b", "c"}, "d.txt");
+  REQUIRE(ok.ok());
+  CHECK(ok->at(1) == std::vector<int>{1, 0});
+  auto bad = resolve_demos(demos, {"a", "b"}, "d.txt");
+  REQUIRE_FALSE(bad.ok());
+  CHECK(bad.error() == "d.txt:2:8: unknown primitive 'c' in demonstration 1");
+}
