@@ -1,0 +1,66 @@
+// Reads demonstrations files (grammar/): words to terminal ids, with positions for diagnostics.
+#include "grammar/demos.hpp"
+
+#include <string>
+
+namespace mpg::grammar {
+namespace {
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+
+}  // namespace
+
+std::optional<Demonstrations> read_demonstrations(const SourceManager& sources, FileId file,
+                                                  const ir::SymbolTable& symbols,
+                                                  Diagnostics& diagnostics) {
+  const std::string& text = sources.file(file).text();
+  Demonstrations out;
+  bool failed = false;
+  std::uint32_t line = 1;
+  const auto size = static_cast<std::uint32_t>(text.size());
+  for (std::uint32_t pos = 0; pos <= size; ++line) {
+    std::uint32_t eol = pos;
+    while (eol < size && text[eol] != '\n') ++eol;
+    std::uint32_t end = pos;
+    while (end < eol && text[end] != '#') ++end;  // `#` starts a comment
+    Sequence seq;
+    SourceRange range{file, 0, 0};
+    for (std::uint32_t i = pos; i < end;) {
+      if (is_space(text[i])) {
+        ++i;
+        continue;
+      }
+      std::uint32_t j = i;
+      while (j < end && !is_space(text[j])) ++j;
+      const std::string_view word(text.data() + i, j - i);
+      const SourceRange where{file, i, j};
+      const auto id = symbols.find(word);
+      if (!id) {
+        std::string msg = "unknown terminal '";
+        msg.append(word).append("'");
+        diagnostics.error(where, std::move(msg));
+        failed = true;
+      } else if (!symbols.is_terminal(*id)) {
+        std::string msg = "'";
+        msg.append(word).append("' is a non-terminal; demonstrations hold terminals only");
+        diagnostics.error(where, std::move(msg));
+        failed = true;
+      } else {
+        seq.push_back(*id);
+      }
+      if (range.end == 0) range.begin = i;
+      range.end = j;
+      i = j;
+    }
+    if (range.end != 0) {
+      out.sequences.push_back(std::move(seq));
+      out.ranges.push_back(range);
+      out.lines.push_back(line);
+    }
+    pos = eol + 1;
+  }
+  if (failed) return std::nullopt;
+  return out;
+}
+
+}  // namespace mpg::grammar

@@ -1,0 +1,55 @@
+// Unit tests of the demonstrations reader (grammar/demos.hpp): comments, blank lines, repeats,
+// and clang-style errors naming file:line:col.
+#include <catch2/catch.hpp>
+#include <sstream>
+
+#include "grammar/demos.hpp"
+#include "grammar_builder.hpp"
+
+using namespace mpg;
+using namespace mpg::grammar;
+
+TEST_CASE("demonstrations: comments, blank lines and repeats", "[demos]") {
+  auto b = test::build(
+      "START -> MOVE : 1.0\n"
+      "MOVE -> pick close place open home : 1.0\n");
+  SourceManager sources;
+  const FileId f = sources.add("demos.txt",
+                               "# tic-tac-toe turns\n"
+                               "pick close place open home\n"
+                               "\n"
+                               "   \t\n"
+                               "pick  close\tplace open home   # the same again\r\n"
+                               "home#no space before the comment\n"
+                               "pick close place open home");  // no final newline
+  Diagnostics diags;
+  auto d = read_demonstrations(sources, f, b.symbols, diags);
+  REQUIRE(d);
+  CHECK_FALSE(diags.has_errors());
+  REQUIRE(d->sequences.size() == 4);
+  CHECK(d->sequences[0] == test::seq(b.symbols, "pick close place open home"));
+  CHECK(d->sequences[1] == d->sequences[0]);
+  CHECK(d->sequences[2] == test::seq(b.symbols, "home"));
+  CHECK(d->sequences[3] == d->sequences[0]);
+  CHECK(d->lines == std::vector<std::uint32_t>{2, 5, 6, 7});
+  const Corpus c = d->corpus();
+  CHECK(c.distinct() == 2);
+  CHECK(c.counts == std::vector<std::uint64_t>{3, 1});
+  CHECK(c.total() == 4);
+}
+
+TEST_CASE("demonstrations: unknown terminals are errors at file:line:col", "[demos]") {
+  auto b = test::build("START -> a b : 1.0\n");
+  SourceManager sources;
+  const FileId f = sources.add("d.txt", "a b\n  a  bogus\nSTART b\n");
+  Diagnostics diags;
+  auto d = read_demonstrations(sources, f, b.symbols, diags);
+  CHECK_FALSE(d);
+  REQUIRE(diags.error_count() == 2);
+  std::ostringstream out;
+  diags.print(out, sources);
+  const std::string text = out.str();
+  CHECK_THAT(text, Catch::Contains("d.txt:2:6: error: unknown terminal 'bogus'"));
+  CHECK_THAT(text, Catch::Contains("d.txt:3:1: error: 'START' is a non-terminal"));
+  CHECK(format_position(sources, diags.all()[0].range) == "d.txt:2:6");
+}
