@@ -1,0 +1,36 @@
+# Build helpers shared by every layer: warnings, sanitizers, library and test registration.
+
+# Applies the project's warning and sanitizer flags to TARGET.
+function(mpg_target_options target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+  if(MPG_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(MPG_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                             -fno-sanitize-recover=undefined)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+# mpg_add_library(NAME SOURCES... [DEPS targets...]) defines mpg_NAME with the alias mpg::NAME.
+function(mpg_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(mpg_${name} STATIC ${ARG_SOURCES})
+  add_library(mpg::${name} ALIAS mpg_${name})
+  target_include_directories(mpg_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
+  target_link_libraries(mpg_${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  mpg_target_options(mpg_${name})
+endfunction()
+
+# add_mpg_test(NAME SOURCES... [DEPS targets...]) builds one Catch2 test binary and registers
+# every test case in it with CTest.
+function(add_mpg_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} mpg_catch_main)
+  target_compile_definitions(${name} PRIVATE MPG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  mpg_target_options(${name})
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES TIMEOUT 300)
+endfunction()

@@ -1,0 +1,147 @@
+// The owned syntax tree of one .mpg file (frontend/). The PEGTL parser builds it directly; the
+// checker reads it and lowers it into ir::Program. No PEGTL type appears here.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ir/program.hpp"
+#include "ir/source.hpp"
+
+namespace mpg::frontend::ast {
+
+/// An identifier with where it was written.
+struct Name {
+  std::string text;
+  SourceRange range;
+};
+
+/// `number`, `list<point>`, `map<list<point>>`, `terminal`, …
+struct Type {
+  std::string name;  ///< "number", "int", "bool", "string", "point", "list", "map", …
+  std::unique_ptr<Type> elem;
+  SourceRange range;
+};
+
+enum class ExprKind : std::uint8_t {
+  Number, Int, Bool, String, List, Map, Name, Member, Index, Call, Unary, Binary
+};
+
+struct Expr {
+  ExprKind kind = ExprKind::Int;
+  SourceRange range;
+  std::uint8_t op = 0;  ///< ir::UnaryOp / ir::BinaryOp
+  double number = 0.0;
+  std::int64_t integer = 0;  ///< Int literal; Bool literal
+  std::string text;          ///< Name, Member (attribute), Call (function), String literal
+  SourceRange text_range;    ///< where `text` is written (Member: the attribute name)
+  /// Member: [object]; Index: [object, index]; Call: args; Unary: [operand];
+  /// Binary: [lhs, rhs]; List: elements; Map: key, value, key, value…
+  std::vector<std::unique_ptr<Expr>> args;
+};
+
+enum class StmtKind : std::uint8_t { Assign, Let, Assert, For, Expr };
+
+struct Stmt {
+  StmtKind kind = StmtKind::Expr;
+  SourceRange range;
+  std::unique_ptr<Expr> target;  ///< Assign
+  std::unique_ptr<Expr> value;   ///< Assign, Let, Assert, For (the list), Expr
+  Name name;                     ///< Let, For
+  std::vector<Stmt> body;        ///< For
+};
+
+struct Param {
+  Name name;
+  Type type;
+  bool inout = false;
+  std::unique_ptr<Expr> default_value;
+  SourceRange range;
+};
+
+struct AttrDecl {
+  Name name;
+  ir::AttrKind kind = ir::AttrKind::Inherited;
+  bool host = false;
+  Type type;
+  std::unique_ptr<Expr> default_value;
+  SourceRange range;
+};
+
+struct Attributes {
+  ir::AttrScope scope = ir::AttrScope::Symbols;
+  std::vector<Name> symbols;
+  std::vector<AttrDecl> attrs;
+  SourceRange range;
+};
+
+struct TerminalDecl {
+  std::vector<Name> symbols;
+  std::vector<std::pair<Name, std::unique_ptr<Expr>>> values;
+  SourceRange range;
+};
+
+struct Extern {
+  Name name;
+  std::vector<Param> params;
+  std::optional<Type> result;
+  SourceRange range;
+};
+
+struct Alternative {
+  std::vector<Name> symbols;
+  std::optional<double> probability;
+  SourceRange probability_range;
+  bool has_block = false;
+  std::vector<Stmt> block;
+  SourceRange range;
+};
+
+struct Rule {
+  Name lhs;
+  std::vector<Alternative> alternatives;
+  SourceRange range;
+};
+
+struct Start {
+  Name symbol;
+  std::vector<Param> params;
+  bool has_block = false;
+  std::vector<Stmt> block;
+  SourceRange range;
+};
+
+struct Scheme {
+  ir::SchemeKind kind = ir::SchemeKind::Terminal;
+  Name symbol_var;
+  Name lhs_var;
+  std::vector<Param> params;
+  std::vector<Stmt> body;
+  SourceRange range;
+};
+
+struct Use {
+  Name module;
+  SourceRange range;
+};
+
+/// Items in source order, so the printer and the checker see them as written.
+struct File {
+  bool is_module = false;  ///< `module NAME` instead of `grammar NAME`
+  Name name;
+  std::vector<Use> uses;
+  std::optional<std::string> library;
+  SourceRange library_range;
+  std::vector<TerminalDecl> terminals;
+  std::vector<Attributes> attributes;
+  std::vector<Extern> externs;
+  std::vector<Start> starts;
+  std::vector<Rule> rules;
+  std::vector<Scheme> schemes;
+  std::vector<ir::Comment> comments;
+};
+
+}  // namespace mpg::frontend::ast

@@ -1,0 +1,523 @@
+// Stage 2 of the front end (frontend/): declarations, symbols, rules and probabilities, grammar
+// well-formedness (reachable, productive), then one block per production via BlockBuilder.
+#include <cmath>
+#include <fmt/format.h>
+#include <set>
+
+#include "frontend/checker.hpp"
+
+namespace mpg::frontend {
+
+namespace {
+
+class Checker {
+ public:
+  Checker(const ParsedProgram& parsed, const CompileOptions& options, Diagnostics& diagnostics)
+      : parsed_(parsed), options_(options), diagnostics_(diagnostics),
+        lowering_(program_, diagnostics) {}
+
+  std::optional<ir::Program> run();
+
+ private:
+  void add_intrinsics();
+  void declare_terminals(const ast::File& f, ir::ModuleId origin);
+  void declare_rules(const ast::File& f);
+  void declare_attributes(const ast::File& f, ir::ModuleId origin);
+  void layout_attributes();
+  void terminal_values(const ast::File& f, ir::ModuleId origin);
+  void declare_externs(const ast::File& f, ir::ModuleId origin);
+  void declare_schemes(const ast::File& f, ir::ModuleId origin);
+  void declare_start();
+  void lower_rules();
+  void lower_start();
+  void check_grammar();
+  std::vector<ir::Param> lower_params(const std::vector<ast::Param>& params, bool builtin);
+  template <typename F>
+  void each_file(F&& f) {
+    for (std::size_t i = 0; i < parsed_.modules.size(); ++i)
+      f(parsed_.modules[i], static_cast<ir::ModuleId>(i + 1));
+    f(parsed_.main, ir::kMainModule);
+  }
+  std::vector<std::string> symbol_names(ir::SymbolKind kind) const {
+    std::vector<std::string> out;
+    for (ir::SymbolId i = 0; i < program_.symbols.size(); ++i)
+      if (program_.symbols[i].kind == kind) out.push_back(program_.symbols[i].name);
+    return out;
+  }
+
+  const ParsedProgram& parsed_;
+  const CompileOptions& options_;
+  Diagnostics& diagnostics_;
+  ir::Program program_;
+  StatementLowering lowering_;
+  std::vector<const ast::Scheme*> schemes_;
+  std::vector<const ast::Rule*> rule_ast_;  // parallel to program_.grammar.rules
+};
+
+void Checker::add_intrinsics() {
+  for (const char* name : {"producible", "empty", "len", "point"}) {
+    ir::Function f;
+    f.name = name;
+    f.intrinsic = true;
+    f.result = std::string_view(name) == "len"     ? ir::kIntType
+               : std::string_view(name) == "point" ? ir::kPointType
+                                                   : ir::kBoolType;
+    program_.functions.push_back(std::move(f));
+  }
+}
+
+void Checker::declare_terminals(const ast::File& f, ir::ModuleId origin) {
+  for (const ast::TerminalDecl& d : f.terminals) {
+    ir::TerminalDecl out;
+    out.range = d.range;
+    out.origin = origin;
+    for (const ast::Name& n : d.symbols) {
+      if (auto existing = program_.symbols.find(n.text)) {
+        auto& e = diagnostics_.error(n.range, fmt::format("duplicate terminal '{}'", n.text));
+        e.notes.push_back({program_.symbols[*existing].range, "previously declared here"});
+        continue;
+      }
+      out.symbols.push_back(program_.symbols.intern(n.text, ir::SymbolKind::Terminal, n.range));
+    }
+    program_.terminal_decls.push_back(std::move(out));
+  }
+}
+
+void Checker::declare_rules(const ast::File& f) {
+  if (f.is_module && !f.rules.empty())
+    diagnostics_.error(f.rules.front().range, "modules cannot define rules");
+  for (const ast::Rule& r : f.rules) {
+    if (f.is_module) break;
+    if (auto existing = program_.symbols.find(r.lhs.text)) {
+      const ir::Symbol& s = program_.symbols[*existing];
+      auto& e = diagnostics_.error(
+          r.lhs.range, s.kind == ir::SymbolKind::Terminal
+                           ? fmt::format("'{}' is a terminal and cannot have a rule", r.lhs.text)
+                           : fmt::format("duplicate rule for '{}'; add alternatives with '|'",
+                                         r.lhs.text));
+      e.notes.push_back({s.range, s.kind == ir::SymbolKind::Terminal ? "declared as a terminal here"
+                                                                     : "first defined here"});
+      continue;
+    }
+    ir::Rule rule;
+    rule.lhs = program_.symbols.intern(r.lhs.text, ir::SymbolKind::NonTerminal, r.lhs.range);
+    rule.range = r.lhs.range;
+    program_.grammar.rules.push_back(std::move(rule));
+    rule_ast_.push_back(&r);
+  }
+}
+
+void Checker::declare_attributes(const ast::File& f, ir::ModuleId origin) {
+  for (const ast::Attributes& block : f.attributes) {
+    ir::AttrGroup group;
+    group.scope = block.scope;
+    group.range = block.range;
+    group.origin = origin;
+    for (const ast::Name& n : block.symbols) {
+      auto id = program_.symbols.find(n.text);
+      if (!id) {
+        diagnostics_.error(n.range, fmt::format("attributes for unknown symbol '{}'", n.text));
+        continue;
+      }
+      group.symbols.push_back(*id);
+    }
+    for (const ast::AttrDecl& a : block.attrs) {
+      ir::AttrDecl decl;
+      decl.name = a.name.text;
+      decl.kind = a.kind;
+      decl.host = a.host;
+      decl.type = lowering_.resolve_type(a.type, false);
+      decl.range = a.name.range;
+      decl.origin = origin;
+      if (a.host && a.kind != ir::AttrKind::Synthesized)
+        diagnostics_.error(a.range, "an extern attribute is computed by the runtime, so it must "
+                                    "be synthesized");
+      if (a.default_value) decl.default_value = lowering_.lower_constant(*a.default_value, decl.type);
+      program_.attributes.push_back(std::move(decl));
+      group.attributes.push_back(static_cast<ir::AttrId>(program_.attributes.size() - 1));
+    }
+    program_.attr_groups.push_back(std::move(group));
+  }
+}
+
+void Checker::layout_attributes() {
+  program_.symbol_attributes.assign(program_.symbols.size(), {});
+  auto add = [&](ir::SymbolId s, ir::AttrId a) {
+    auto& list = program_.symbol_attributes[s];
+    for (ir::AttrId other : list) {
+      if (program_.attributes[other].name != program_.attributes[a].name) continue;
+      auto& e = diagnostics_.error(program_.attributes[a].range,
+                                   fmt::format("duplicate attribute '{}' for '{}'",
+                                               program_.attributes[a].name,
+                                               program_.symbols.name(s)));
+      e.notes.push_back({program_.attributes[other].range, "previously declared here"});
+      return;
+    }
+    list.push_back(a);
+  };
+  for (int pass = 0; pass < 2; ++pass)
+    for (const ir::AttrGroup& g : program_.attr_groups) {
+      if ((pass == 0) == (g.scope == ir::AttrScope::Symbols)) continue;
+      for (ir::AttrId a : g.attributes) {
+        if (g.scope == ir::AttrScope::Symbols) {
+          for (ir::SymbolId s : g.symbols) add(s, a);
+          continue;
+        }
+        auto kind = g.scope == ir::AttrScope::AllTerminals ? ir::SymbolKind::Terminal
+                                                           : ir::SymbolKind::NonTerminal;
+        for (ir::SymbolId s = 0; s < program_.symbols.size(); ++s)
+          if (program_.symbols[s].kind == kind) add(s, a);
+      }
+    }
+}
+
+void Checker::terminal_values(const ast::File& f, ir::ModuleId origin) {
+  std::size_t index = 0;
+  for (ir::TerminalDecl& decl : program_.terminal_decls) {
+    if (decl.origin != origin) continue;
+    const ast::TerminalDecl& d = f.terminals[index++];
+    for (const auto& [name, value] : d.values) {
+      std::optional<ir::AttrId> found;
+      bool all = !decl.symbols.empty();
+      for (ir::SymbolId s : decl.symbols) {
+        int i = -1;
+        for (std::size_t k = 0; k < program_.symbol_attributes[s].size(); ++k)
+          if (program_.attributes[program_.symbol_attributes[s][k]].name == name.text)
+            i = static_cast<int>(k);
+        if (i < 0) all = false;
+        else found = program_.symbol_attributes[s][static_cast<std::size_t>(i)];
+      }
+      if (!found || !all) {
+        diagnostics_.error(name.range,
+                           fmt::format("unknown attribute '{}' for terminal{} {}", name.text,
+                                       decl.symbols.size() == 1 ? "" : "s",
+                                       d.symbols.empty() ? "" : "'" + d.symbols[0].text + "'"));
+        continue;
+      }
+      const ir::AttrDecl& a = program_.attributes[*found];
+      if (a.kind != ir::AttrKind::Inherited || a.host) {
+        diagnostics_.error(name.range, fmt::format("only inherited attributes can be given in a "
+                                                   "terminal declaration; '{}' is not",
+                                                   name.text));
+        continue;
+      }
+      decl.values.emplace_back(*found, lowering_.lower_constant(*value, a.type));
+    }
+  }
+}
+
+std::vector<ir::Param> Checker::lower_params(const std::vector<ast::Param>& params, bool builtin) {
+  std::vector<ir::Param> out;
+  for (const ast::Param& p : params) {
+    ir::Param q;
+    q.name = p.name.text;
+    q.type = lowering_.resolve_type(p.type, builtin);
+    q.inout = p.inout;
+    q.range = p.range;
+    if (p.inout && !builtin) diagnostics_.error(p.range, "only builtin parameters can be inout");
+    if (p.default_value) q.default_value = lowering_.lower_constant(*p.default_value, q.type);
+    for (const ir::Param& other : out)
+      if (other.name == q.name)
+        diagnostics_.error(p.name.range, fmt::format("duplicate parameter '{}'", q.name));
+    out.push_back(std::move(q));
+  }
+  return out;
+}
+
+void Checker::declare_externs(const ast::File& f, ir::ModuleId origin) {
+  for (const ast::Extern& e : f.externs) {
+    if (auto existing = program_.find_function(e.name.text)) {
+      auto& d = diagnostics_.error(e.name.range, fmt::format("duplicate builtin '{}'", e.name.text));
+      if (program_.functions[*existing].intrinsic) d.notes.push_back({{}, "it is built in"});
+      else d.notes.push_back({program_.functions[*existing].range, "previously declared here"});
+      continue;
+    }
+    ir::Function fn;
+    fn.name = e.name.text;
+    fn.params = lower_params(e.params, true);
+    fn.result = e.result ? lowering_.resolve_type(*e.result, false) : ir::kVoidType;
+    fn.range = e.name.range;
+    fn.origin = origin;
+    program_.functions.push_back(std::move(fn));
+  }
+}
+
+void Checker::declare_schemes(const ast::File& f, ir::ModuleId origin) {
+  for (const ast::Scheme& s : f.schemes) {
+    ir::Scheme out;
+    out.kind = s.kind;
+    out.symbol_var = s.symbol_var.text;
+    out.lhs_var = s.lhs_var.text;
+    out.range = s.range;
+    out.origin = origin;
+    if (s.kind == ir::SchemeKind::Start) {
+      out.params = lower_params(s.params, false);
+      if (s.kind == ir::SchemeKind::Start)
+        for (const ir::Param& p : out.params) program_.start_params.push_back(p);
+    } else if (s.symbol_var.text == s.lhs_var.text) {
+      diagnostics_.error(s.lhs_var.range, "the scheme's two variables need different names");
+    }
+    // Keep the template for the printer; it is type-checked per symbol when applied.
+    Diagnostics scratch;
+    StatementLowering templ(program_, scratch);
+    Scope scope;
+    scope.occurrences = {ir::kNoSymbol, ir::kNoSymbol};
+    scope.attr_offset = {0, 0};
+    scope.scheme = &s;
+    scope.scheme_target = 1;
+    scope.start_block = s.kind == ir::SchemeKind::Start;
+    scope.params = &out.params;
+    scope.template_mode = true;
+    out.body = templ.lower_block(s.body, scope);
+    program_.schemes.push_back(std::move(out));
+    schemes_.push_back(&s);
+  }
+}
+
+void Checker::declare_start() {
+  const auto& starts = parsed_.main.starts;
+  for (std::size_t i = 1; i < starts.size(); ++i) {
+    auto& e = diagnostics_.error(starts[i].range, "duplicate start declaration");
+    e.notes.push_back({starts[0].range, "the start symbol is declared here"});
+  }
+  std::string name = starts.empty() ? "START" : starts[0].symbol.text;
+  SourceRange where = starts.empty() ? parsed_.main.name.range : starts[0].symbol.range;
+  auto id = program_.symbols.find(name);
+  if (!id) {
+    auto& e = diagnostics_.error(where, starts.empty()
+                                            ? "no start symbol: declare one with 'start NAME' "
+                                              "or define a rule for START"
+                                            : fmt::format("start symbol '{}' has no rule{}", name,
+                                                          [&] {
+                                                            std::string c = closest_name(
+                                                                name, symbol_names(
+                                                                          ir::SymbolKind::NonTerminal));
+                                                            return c.empty() ? std::string()
+                                                                             : "; did you mean '" + c + "'?";
+                                                          }()));
+    (void)e;
+    return;
+  }
+  if (program_.symbols.is_terminal(*id)) {
+    diagnostics_.error(where, fmt::format("the start symbol '{}' is a terminal", name));
+    return;
+  }
+  program_.grammar.start = *id;
+  program_.start_range = where;
+  if (!starts.empty()) {
+    std::vector<ir::Param> user = lower_params(starts[0].params, false);
+    program_.user_start_param_count = static_cast<std::uint32_t>(user.size());
+    for (const ir::Param& scheme_param : program_.start_params)
+      for (const ir::Param& p : user)
+        if (p.name == scheme_param.name)
+          diagnostics_.error(p.range, fmt::format("start parameter '{}' is already a parameter "
+                                                  "of the start scheme",
+                                                  p.name));
+    user.insert(user.end(), program_.start_params.begin(), program_.start_params.end());
+    program_.start_params = std::move(user);
+    program_.start_has_written_block = starts[0].has_block;
+  }
+}
+
+void Checker::lower_rules() {
+  BlockBuilder builder(program_, diagnostics_, schemes_);
+  for (std::size_t r = 0; r < program_.grammar.rules.size(); ++r) {
+    ir::Rule& rule = program_.grammar.rules[r];
+    const ast::Rule& src = *rule_ast_[r];
+    double given = 0.0;
+    int missing = 0;
+    bool bad = false;
+    for (const ast::Alternative& alt : src.alternatives) {
+      ir::Production p;
+      p.range = alt.range;
+      std::vector<SourceRange> ranges{src.lhs.range};
+      std::vector<ir::SymbolId> occurrences{rule.lhs};
+      for (const ast::Name& n : alt.symbols) {
+        auto id = program_.symbols.find(n.text);
+        ranges.push_back(n.range);
+        if (!id) {
+          std::vector<std::string> all = symbol_names(ir::SymbolKind::NonTerminal);
+          for (auto& t : symbol_names(ir::SymbolKind::Terminal)) all.push_back(t);
+          std::string c = closest_name(n.text, all);
+          auto& e = diagnostics_.error(n.range, fmt::format("undefined symbol '{}'{}", n.text,
+                                                            c.empty() ? "" : "; did you mean '" + c + "'?"));
+          if (c.empty())
+            e.notes.push_back({{}, "declare terminals with 'terminal NAME'; non-terminals need a "
+                                   "rule 'NAME -> …'"});
+          bad = true;
+          occurrences.push_back(ir::kNoSymbol);
+          continue;
+        }
+        p.rhs.push_back(*id);
+        occurrences.push_back(*id);
+      }
+      if (alt.probability) {
+        double rho = *alt.probability;
+        if (!(rho > 0.0 && rho <= 1.0)) {
+          diagnostics_.error(alt.probability_range,
+                             fmt::format("probability {} is outside (0, 1]", rho));
+          bad = true;
+        } else {
+          given += rho;
+          p.log_prob = std::log(rho);
+        }
+      } else {
+        ++missing;
+        p.log_prob = std::nan("");
+      }
+      for (const ir::Production& other : rule.productions)
+        if (!bad && other.rhs == p.rhs) {
+          auto& e = diagnostics_.error(alt.range, fmt::format("duplicate alternative for '{}'",
+                                                              src.lhs.text));
+          e.notes.push_back({other.range, "the same alternative is here"});
+        }
+      if (!bad) {
+        BlockInput input;
+        input.occurrences = occurrences;
+        input.occurrence_ranges = ranges;
+        input.written = &alt.block;
+        program_.blocks.push_back(builder.build(input));
+        p.block = static_cast<ir::BlockId>(program_.blocks.size() - 1);
+      }
+      rule.productions.push_back(std::move(p));
+    }
+    if (bad) continue;
+    // Productions without a probability share what the others leave.
+    if (missing > 0) {
+      double rest = 1.0 - given;
+      if (rest <= options_.probability_tolerance) {
+        diagnostics_.error(src.lhs.range,
+                           fmt::format("the probabilities of '{}' already sum to {}, leaving "
+                                       "nothing for its {} alternative{} without one",
+                                       src.lhs.text, given, missing, missing == 1 ? "" : "s"));
+        continue;
+      }
+      for (ir::Production& p : rule.productions)
+        if (std::isnan(p.log_prob)) p.log_prob = std::log(rest / missing);
+      given = 1.0;
+    }
+    if (std::abs(given - 1.0) > options_.probability_tolerance) {
+      if (options_.renormalize) {
+        for (ir::Production& p : rule.productions) p.log_prob -= std::log(given);
+        diagnostics_.warning(Warning::Renormalized, src.lhs.range,
+                             fmt::format("the probabilities of '{}' summed to {}; rescaled to 1",
+                                         src.lhs.text, given));
+      } else {
+        auto& e = diagnostics_.error(
+            src.lhs.range, fmt::format("the probabilities of '{}' sum to {}, not 1", src.lhs.text,
+                                       given));
+        e.notes.push_back({{}, "use --renormalize to rescale them"});
+      }
+    }
+  }
+}
+
+void Checker::lower_start() {
+  if (program_.grammar.start == ir::kNoSymbol) return;
+  BlockBuilder builder(program_, diagnostics_, schemes_);
+  BlockInput input;
+  input.occurrences = {ir::kNoSymbol, program_.grammar.start};
+  input.occurrence_ranges = {program_.start_range, program_.start_range};
+  input.start_block = true;
+  input.params = &program_.start_params;
+  const auto& starts = parsed_.main.starts;
+  if (!starts.empty()) input.written = &starts[0].block;
+  program_.blocks.push_back(builder.build(input));
+  program_.start_block = static_cast<ir::BlockId>(program_.blocks.size() - 1);
+}
+
+void Checker::check_grammar() {
+  const ir::Grammar& g = program_.grammar;
+  if (g.start == ir::kNoSymbol) return;
+  std::size_t n = program_.symbols.size();
+  // Reachability from the start symbol.
+  std::vector<bool> reached(n, false);
+  std::vector<ir::SymbolId> work{g.start};
+  reached[g.start] = true;
+  while (!work.empty()) {
+    ir::SymbolId s = work.back();
+    work.pop_back();
+    if (const ir::Rule* r = g.find_rule(s))
+      for (const ir::Production& p : r->productions)
+        for (ir::SymbolId x : p.rhs)
+          if (!reached[x]) {
+            reached[x] = true;
+            work.push_back(x);
+          }
+  }
+  for (const ir::Rule& r : g.rules)
+    if (!reached[r.lhs])
+      diagnostics_.warning(Warning::Unreachable, r.range,
+                           fmt::format("'{}' is unreachable from the start symbol '{}'",
+                                       program_.symbols.name(r.lhs),
+                                       program_.symbols.name(g.start)));
+  // Productivity: the least fixpoint of "some production has only productive symbols".
+  std::vector<bool> productive(n, false);
+  for (ir::SymbolId s = 0; s < n; ++s) productive[s] = program_.symbols.is_terminal(s);
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (const ir::Rule& r : g.rules) {
+      if (productive[r.lhs]) continue;
+      for (const ir::Production& p : r.productions) {
+        bool all = !p.rhs.empty();
+        for (ir::SymbolId x : p.rhs) all = all && productive[x];
+        if (all) {
+          productive[r.lhs] = changed = true;
+          break;
+        }
+      }
+    }
+  }
+  for (const ir::Rule& r : g.rules)
+    if (!productive[r.lhs]) {
+      auto& e = diagnostics_.error(r.range,
+                                   fmt::format("'{}' is unproductive: it derives no string of "
+                                               "terminals",
+                                               program_.symbols.name(r.lhs)));
+      e.notes.push_back({{}, "every alternative uses a non-terminal that never ends"});
+    }
+}
+
+std::optional<ir::Program> Checker::run() {
+  const ast::File& main = parsed_.main;
+  if (main.is_module) {
+    diagnostics_.error(main.name.range, "this is a module; compile a file that starts with "
+                                        "'grammar NAME'");
+    return std::nullopt;
+  }
+  program_.name = main.name.text;
+  program_.name_range = main.name.range;
+  for (const ast::Use& u : main.uses) program_.uses.push_back({u.module.text, u.range});
+  for (const ast::File& m : parsed_.modules) program_.modules.push_back(m.name.text);
+  program_.library = main.library;
+  program_.library_range = main.library_range;
+  add_intrinsics();
+  each_file([&](const ast::File& f, ir::ModuleId o) { declare_terminals(f, o); });
+  each_file([&](const ast::File& f, ir::ModuleId) { declare_rules(f); });
+  each_file([&](const ast::File& f, ir::ModuleId o) { declare_attributes(f, o); });
+  layout_attributes();
+  each_file([&](const ast::File& f, ir::ModuleId o) { terminal_values(f, o); });
+  each_file([&](const ast::File& f, ir::ModuleId o) { declare_externs(f, o); });
+  each_file([&](const ast::File& f, ir::ModuleId o) { declare_schemes(f, o); });
+  for (const ast::File& m : parsed_.modules)
+    if (!m.starts.empty()) diagnostics_.error(m.starts.front().range, "modules cannot declare a start symbol");
+  for (const ast::File& m : parsed_.modules)
+    if (m.library) diagnostics_.error(m.library_range, "modules cannot name a library");
+  declare_start();
+  lower_rules();
+  lower_start();
+  check_grammar();
+  program_.comments = main.comments;
+  if (diagnostics_.has_errors()) return std::nullopt;
+  return std::move(program_);
+}
+
+}  // namespace
+
+std::optional<ir::Program> check(const ParsedProgram& parsed, const CompileOptions& options,
+                                 Diagnostics& diagnostics) {
+  Checker checker(parsed, options, diagnostics);
+  return checker.run();
+}
+
+}  // namespace mpg::frontend

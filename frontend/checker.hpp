@@ -1,0 +1,135 @@
+// Stage 2 of the front end (frontend/): semantic analysis of the parsed files and lowering into
+// ir::Program. Internal to frontend/; callers use frontend.hpp.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "frontend/ast.hpp"
+#include "frontend/frontend.hpp"
+#include "ir/diagnostics.hpp"
+#include "ir/program.hpp"
+
+namespace mpg::frontend {
+
+/// The main file and the modules it uses, in the order their declarations apply.
+struct ParsedProgram {
+  ast::File main;
+  std::vector<ast::File> modules;  ///< module k is ModuleId k + 1
+};
+
+/// Checks everything and lowers it. Reports every semantic error of the run; returns the program
+/// only when there were none.
+std::optional<ir::Program> check(const ParsedProgram& parsed, const CompileOptions& options,
+                                 Diagnostics& diagnostics);
+
+/// One access of a statement to an attribute or symbol of an occurrence, for scheduling.
+struct Access {
+  enum Kind : std::uint8_t { ReadResult, WriteInput, Producible } kind;
+  std::uint32_t occurrence;
+  std::uint32_t statement;  ///< index of the top-level statement it belongs to
+  SourceRange range;
+  std::string what;  ///< `B.depth` as written, for messages
+};
+
+/// What the statements of one scope (production, start block or scheme instance) may refer to.
+struct Scope {
+  std::vector<ir::SymbolId> occurrences;  ///< [lhs or none, rhs…]
+  std::vector<std::uint32_t> attr_offset;
+  /// Scheme instance: the two variable names and the occurrence `symbol_var` stands for.
+  const ast::Scheme* scheme = nullptr;
+  std::uint32_t scheme_target = 0;
+  bool start_block = false;
+  const std::vector<ir::Param>* params = nullptr;
+  /// Template mode: lower without types or slots (a scheme body kept for the printer).
+  bool template_mode = false;
+
+  struct Local {
+    std::string name;
+    ir::TypeId type;
+    std::uint32_t slot;
+  };
+  std::vector<Local> locals;
+  std::uint32_t local_count = 0;
+  std::vector<Access> accesses;
+  std::uint32_t statement = 0;
+};
+
+/// Types and lowers expressions and statements of one scope into the program's arenas.
+class StatementLowering {
+ public:
+  StatementLowering(ir::Program& program, Diagnostics& diagnostics)
+      : program_(program), diagnostics_(diagnostics) {}
+
+  /// Lowers a top-level statement list; scope.statement is advanced per statement.
+  std::vector<ir::StmtId> lower_block(const std::vector<ast::Stmt>& stmts, Scope& scope);
+  /// Lowers a constant expression (defaults, terminal values) against an expected type.
+  ir::ExprId lower_constant(const ast::Expr& e, ir::TypeId expected);
+  /// Resolves an ast type; reports unknown names. `symbols_ok` allows terminal/nonterminal.
+  ir::TypeId resolve_type(const ast::Type& t, bool symbols_ok);
+
+ private:
+  ir::StmtId lower_stmt(const ast::Stmt& s, Scope& scope, int depth);
+  ir::ExprId lower_expr(const ast::Expr& e, Scope& scope, bool as_argument = false);
+  ir::ExprId lower_call(const ast::Expr& e, Scope& scope);
+  ir::ExprId lower_binary(const ast::Expr& e, Scope& scope);
+  ir::ExprId lower_attr(const ast::Expr& e, std::uint32_t occurrence, Scope& scope);
+  /// Lowers the left of `=` or an inout argument: its root attribute is written, not read.
+  ir::ExprId lower_target(const ast::Expr& e, Scope& scope);
+  ir::ExprId index_of(const ast::Expr& e, ir::ExprId object, ir::ExprId index);
+  /// The occurrence an expression names (`A`, `A[2]`, a scheme variable), or nullopt.
+  std::optional<std::uint32_t> occurrence_of(const ast::Expr& e, Scope& scope, bool report);
+  bool is_lvalue(ir::ExprId e) const;
+  void note_write(ir::ExprId target, Scope& scope);
+  ir::ExprId error_expr(SourceRange r);
+  ir::ExprId make(ir::ExprKind kind, ir::TypeId type, SourceRange r);
+  std::string occurrence_name(std::uint32_t occurrence, const Scope& scope) const;
+
+  ir::Program& program_;
+  Diagnostics& diagnostics_;
+  bool writing_target_ = false;
+};
+
+/// The suggestion for a misspelt name among `candidates` (edit distance ≤ 2), or "".
+std::string closest_name(std::string_view name, const std::vector<std::string>& candidates);
+
+}  // namespace mpg::frontend
+
+namespace mpg::frontend {
+
+/// Everything needed to build the statement block of one production or of the start block.
+struct BlockInput {
+  std::vector<ir::SymbolId> occurrences;       ///< [lhs (kNoSymbol for start), rhs…]
+  std::vector<SourceRange> occurrence_ranges;  ///< where each occurrence is written
+  const std::vector<ast::Stmt>* written = nullptr;
+  bool start_block = false;
+  const std::vector<ir::Param>* params = nullptr;
+};
+
+/// Applies schemes and orders evaluation for whole blocks, reporting each scheme error once.
+class BlockBuilder {
+ public:
+  BlockBuilder(ir::Program& program, Diagnostics& diagnostics,
+               std::vector<const ast::Scheme*> schemes)
+      : program_(program), diagnostics_(diagnostics), schemes_(std::move(schemes)) {}
+
+  /// Lowers the written statements, instantiates the schemes for every occurrence and inserts
+  /// the Eval points (Sec. 8.1's ordering convention, see docs/language.md).
+  ir::Block build(const BlockInput& input);
+
+ private:
+  struct Instance {
+    std::vector<ir::StmtId> stmts;
+    std::vector<Access> accesses;
+  };
+  Instance instantiate(const BlockInput& input, std::uint32_t occurrence, Scope& base);
+
+  ir::Program& program_;
+  Diagnostics& diagnostics_;
+  std::vector<const ast::Scheme*> schemes_;
+  std::vector<std::string> reported_;  // scheme errors already reported
+};
+
+}  // namespace mpg::frontend

@@ -1,0 +1,39 @@
+// The front end's one entry point: .mpg text → owned AST → checked → ir::Program.
+// PEGTL stays inside frontend/; callers see only this header and ir/.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "ir/diagnostics.hpp"
+#include "ir/program.hpp"
+#include "ir/source.hpp"
+
+namespace mpg::frontend {
+
+/// Finds the source text of a module named in `use NAME`; nullopt when there is none.
+using ModuleResolver = std::function<std::optional<std::string>(std::string_view name)>;
+
+struct CompileOptions {
+  ModuleResolver resolve_module;  ///< usually mpg::stdlib::find_module
+  /// Rescale the probabilities of each left-hand side to sum to 1 instead of reporting an error.
+  bool renormalize = false;
+  /// Tolerance of the sum-to-one check.
+  double probability_tolerance = 1e-6;
+  /// Depth limit of nested expressions and blocks (deeper input is reported, never a crash).
+  int max_nesting = 256;
+};
+
+/// Parses, checks and lowers the file `file` of `sources`. Every diagnostic goes to
+/// `diagnostics`; returns the program when there were no errors.
+std::optional<ir::Program> compile(SourceManager& sources, FileId file,
+                                   const CompileOptions& options, Diagnostics& diagnostics);
+
+/// Convenience: adds `text` under `name` to `sources` and compiles it.
+std::optional<ir::Program> compile_text(SourceManager& sources, std::string name,
+                                        std::string text, const CompileOptions& options,
+                                        Diagnostics& diagnostics);
+
+}  // namespace mpg::frontend

@@ -1,0 +1,795 @@
+// Stage 1 of the front end (frontend/): runs the PEGTL grammar with actions that build the owned
+// AST directly, so no parse tree and no PEGTL type outlives this file.
+#include "frontend/parser.hpp"
+
+#include <charconv>
+#include <fmt/format.h>
+#include <map>
+#include <tao/pegtl.hpp>
+
+#include "frontend/parser_errors.hpp"
+#include "frontend/parser_grammar.hpp"
+
+namespace mpg::frontend {
+namespace {
+
+namespace pg = tao::pegtl;
+using namespace peg;
+
+/// Everything the actions build, as stacks: expressions, open statement lists, pending items.
+struct State {
+  const char* base = nullptr;
+  FileId file = kNoFile;
+  int depth = 0;
+  int max_depth = 256;
+  ast::File out;
+  std::map<std::uint32_t, ir::Comment> comments;  // keyed by offset: matches may repeat
+
+  std::vector<std::unique_ptr<ast::Expr>> exprs;
+  std::vector<std::size_t> marks;
+  std::vector<std::vector<ast::Stmt>> blocks;
+  std::vector<ast::Name> names;  // pending names (let, for, member, terminal values)
+  std::vector<ast::Type> types;
+  bool pending_assign = false;
+
+  ast::Rule rule;
+  ast::Alternative alt;
+  ast::TerminalDecl terminal;
+  ast::Attributes attrs;
+  ast::AttrDecl attr;
+  ast::Param param;
+  std::vector<ast::Param> params;
+  bool has_default = false;
+  bool has_result = false;
+  ast::Extern ext;
+  ast::Start start;
+  ast::Scheme scheme;
+
+  template <typename In>
+  SourceRange range(const In& in) const {
+    auto b = static_cast<std::uint32_t>(in.begin() - base);
+    auto e = static_cast<std::uint32_t>(in.end() - base);
+    // Drop the trailing padding that tokens carry.
+    while (e > b && (base[e - 1] == ' ' || base[e - 1] == '\n' || base[e - 1] == '\t' ||
+                     base[e - 1] == '\r'))
+      --e;
+    return {file, b, e};
+  }
+  std::unique_ptr<ast::Expr> pop() {
+    auto e = std::move(exprs.back());
+    exprs.pop_back();
+    return e;
+  }
+  ast::Type pop_type() {
+    ast::Type t = std::move(types.back());
+    types.pop_back();
+    return t;
+  }
+  ast::Name pop_name() {
+    ast::Name n = std::move(names.back());
+    names.pop_back();
+    return n;
+  }
+  std::vector<ast::Stmt> pop_block() {
+    auto b = std::move(blocks.back());
+    blocks.pop_back();
+    return b;
+  }
+  void push(ast::ExprKind kind, SourceRange r, std::vector<std::unique_ptr<ast::Expr>> args = {}) {
+    auto e = std::make_unique<ast::Expr>();
+    e->kind = kind;
+    e->range = r;
+    e->args = std::move(args);
+    exprs.push_back(std::move(e));
+  }
+  std::vector<std::unique_ptr<ast::Expr>> take_since_mark() {
+    std::size_t m = marks.back();
+    marks.pop_back();
+    std::vector<std::unique_ptr<ast::Expr>> args;
+    for (std::size_t i = m; i < exprs.size(); ++i) args.push_back(std::move(exprs[i]));
+    exprs.resize(m);
+    return args;
+  }
+  void binary(ir::BinaryOp op) {
+    auto rhs = pop();
+    auto lhs = pop();
+    SourceRange r{file, lhs->range.begin, rhs->range.end};
+    std::vector<std::unique_ptr<ast::Expr>> args;
+    args.push_back(std::move(lhs));
+    args.push_back(std::move(rhs));
+    push(ast::ExprKind::Binary, r, std::move(args));
+    exprs.back()->op = static_cast<std::uint8_t>(op);
+  }
+  void add_stmt(ast::Stmt s) { blocks.back().push_back(std::move(s)); }
+};
+
+template <typename Rule>
+struct action : pg::nothing<Rule> {};
+
+template <typename Rule>
+struct name_action {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.names.push_back({in.string(), st.range(in)});
+  }
+};
+
+// Comments are kept for the printer.
+template <typename Rule>
+struct comment_action {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    auto b = static_cast<std::uint32_t>(in.begin() - st.base);
+    bool own_line = true;
+    for (std::uint32_t i = b; i > 0 && st.base[i - 1] != '\n'; --i)
+      if (st.base[i - 1] != ' ' && st.base[i - 1] != '\t') own_line = false;
+    st.comments[b] = ir::Comment{st.range(in), in.string(), own_line};
+  }
+};
+template <> struct action<line_comment> : comment_action<line_comment> {};
+template <> struct action<block_comment> : comment_action<block_comment> {};
+
+// Literals.
+template <>
+struct action<number_literal> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    std::string text = in.string();
+    bool is_int = text.find_first_of(".eE") == std::string::npos;
+    st.push(is_int ? ast::ExprKind::Int : ast::ExprKind::Number, st.range(in));
+    auto& e = *st.exprs.back();
+    if (is_int) {
+      auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), e.integer);
+      if (ec != std::errc()) {
+        e.kind = ast::ExprKind::Number;  // too large for int: keep it as a number
+        e.number = std::strtod(text.c_str(), nullptr);
+      }
+    } else {
+      e.number = std::strtod(text.c_str(), nullptr);
+    }
+  }
+};
+
+std::string unescape(std::string_view quoted) {
+  std::string out;
+  for (std::size_t i = 1; i + 1 < quoted.size(); ++i) {
+    char c = quoted[i];
+    if (c == '\\' && i + 2 < quoted.size()) {
+      char n = quoted[++i];
+      out.push_back(n == 'n' ? '\n' : n == 't' ? '\t' : n);
+    } else {
+      out.push_back(c);
+    }
+  }
+  return out;
+}
+
+template <>
+struct action<string_literal> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.push(ast::ExprKind::String, st.range(in));
+    st.exprs.back()->text = unescape(in.string_view());
+  }
+};
+template <>
+struct action<kw_true> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.push(ast::ExprKind::Bool, st.range(in));
+    st.exprs.back()->integer = 1;
+  }
+};
+template <>
+struct action<kw_false> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.push(ast::ExprKind::Bool, st.range(in));
+  }
+};
+
+// Marks for variadic constructs.
+template <typename Rule>
+struct mark_action {
+  template <typename In>
+  static void apply(const In&, State& st) {
+    st.marks.push_back(st.exprs.size());
+  }
+};
+template <> struct action<list_open> : mark_action<list_open> {};
+template <> struct action<map_open> : mark_action<map_open> {};
+template <> struct action<call_open> : mark_action<call_open> {};
+
+template <>
+struct action<list_literal> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.push(ast::ExprKind::List, st.range(in), st.take_since_mark());
+  }
+};
+template <>
+struct action<map_literal> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.push(ast::ExprKind::Map, st.range(in), st.take_since_mark());
+  }
+};
+template <>
+struct action<name_expr> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.push(ast::ExprKind::Name, st.range(in));
+    st.exprs.back()->text = in.string();
+    st.exprs.back()->text_range = st.range(in);
+  }
+};
+template <>
+struct action<call_args> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    auto args = st.take_since_mark();
+    auto& callee = *st.exprs.back();
+    callee.kind = ast::ExprKind::Call;
+    callee.args = std::move(args);
+    callee.range.end = st.range(in).end;
+  }
+};
+template <> struct action<member_name> : name_action<member_name> {};
+template <>
+struct action<member> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    ast::Name name = st.pop_name();
+    auto object = st.pop();
+    SourceRange r{st.file, object->range.begin, st.range(in).end};
+    std::vector<std::unique_ptr<ast::Expr>> args;
+    args.push_back(std::move(object));
+    st.push(ast::ExprKind::Member, r, std::move(args));
+    st.exprs.back()->text = std::move(name.text);
+    st.exprs.back()->text_range = name.range;
+  }
+};
+template <>
+struct action<index> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    auto idx = st.pop();
+    auto object = st.pop();
+    SourceRange r{st.file, object->range.begin, st.range(in).end};
+    std::vector<std::unique_ptr<ast::Expr>> args;
+    args.push_back(std::move(object));
+    args.push_back(std::move(idx));
+    st.push(ast::ExprKind::Index, r, std::move(args));
+  }
+};
+
+template <typename Rule, ir::UnaryOp Op>
+struct unary_action {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    auto operand = st.pop();
+    std::vector<std::unique_ptr<ast::Expr>> args;
+    args.push_back(std::move(operand));
+    st.push(ast::ExprKind::Unary, st.range(in), std::move(args));
+    st.exprs.back()->op = static_cast<std::uint8_t>(Op);
+  }
+};
+template <> struct action<neg_expr> : unary_action<neg_expr, ir::UnaryOp::Neg> {};
+template <> struct action<not_apply> : unary_action<not_apply, ir::UnaryOp::Not> {};
+
+template <>
+struct action<mul_tail> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    char c = *in.begin();
+    st.binary(c == '*' ? ir::BinaryOp::Mul : c == '/' ? ir::BinaryOp::Div : ir::BinaryOp::Mod);
+  }
+};
+template <>
+struct action<add_tail> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.binary(*in.begin() == '+' ? ir::BinaryOp::Add : ir::BinaryOp::Sub);
+  }
+};
+template <>
+struct action<cmp_tail> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    std::string_view s = in.string_view();
+    using B = ir::BinaryOp;
+    B op = s.starts_with("==")   ? B::Eq
+           : s.starts_with("!=") ? B::Ne
+           : s.starts_with("<=") ? B::Le
+           : s.starts_with(">=") ? B::Ge
+           : s.starts_with("<")  ? B::Lt
+           : s.starts_with(">")  ? B::Gt
+                                 : B::In;
+    st.binary(op);
+  }
+};
+template <>
+struct action<and_tail> {
+  template <typename In>
+  static void apply(const In&, State& st) {
+    st.binary(ir::BinaryOp::And);
+  }
+};
+template <>
+struct action<or_tail> {
+  template <typename In>
+  static void apply(const In&, State& st) {
+    st.binary(ir::BinaryOp::Or);
+  }
+};
+
+// Statements.
+template <>
+struct action<assign_value> {
+  template <typename In>
+  static void apply(const In&, State& st) {
+    st.pending_assign = true;
+  }
+};
+template <>
+struct action<assign_or_expr> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    ast::Stmt s;
+    s.range = st.range(in);
+    s.value = st.pop();
+    if (st.pending_assign) {
+      s.kind = ast::StmtKind::Assign;
+      s.target = st.pop();
+      st.pending_assign = false;
+    }
+    st.add_stmt(std::move(s));
+  }
+};
+template <>
+struct action<assert_stmt> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    ast::Stmt s;
+    s.kind = ast::StmtKind::Assert;
+    s.range = st.range(in);
+    s.value = st.pop();
+    st.add_stmt(std::move(s));
+  }
+};
+template <> struct action<let_name> : name_action<let_name> {};
+template <>
+struct action<let_stmt> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    ast::Stmt s;
+    s.kind = ast::StmtKind::Let;
+    s.range = st.range(in);
+    s.value = st.pop();
+    s.name = st.pop_name();
+    st.add_stmt(std::move(s));
+  }
+};
+template <> struct action<for_name> : name_action<for_name> {};
+template <>
+struct action<for_stmt> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    ast::Stmt s;
+    s.kind = ast::StmtKind::For;
+    s.range = st.range(in);
+    s.body = st.pop_block();
+    s.value = st.pop();
+    s.name = st.pop_name();
+    st.add_stmt(std::move(s));
+  }
+};
+template <>
+struct action<block_open> {
+  template <typename In>
+  static void apply(const In&, State& st) {
+    st.blocks.emplace_back();
+  }
+};
+
+// Types and parameters.
+template <>
+struct action<type_name> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.types.push_back({in.string(), nullptr, st.range(in)});
+  }
+};
+template <>
+struct action<type_args> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    ast::Type inner = st.pop_type();
+    st.types.back().elem = std::make_unique<ast::Type>(std::move(inner));
+    st.types.back().range.end = st.range(in).end;
+  }
+};
+template <>
+struct action<param_inout> {
+  template <typename In>
+  static void apply(const In&, State& st) {
+    st.param.inout = true;
+  }
+};
+template <> struct action<param_name> : name_action<param_name> {};
+template <>
+struct action<param_default> {
+  template <typename In>
+  static void apply(const In&, State& st) {
+    st.has_default = true;
+  }
+};
+template <>
+struct action<param> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.param.range = st.range(in);
+    if (st.has_default) st.param.default_value = st.pop();
+    st.param.type = st.pop_type();
+    st.param.name = st.pop_name();
+    st.params.push_back(std::move(st.param));
+    st.param = {};
+    st.has_default = false;
+  }
+};
+
+// Items.
+template <> struct action<header_name> : name_action<header_name> {};
+template <>
+struct action<grammar_header> {
+  template <typename In>
+  static void apply(const In&, State& st) {
+    st.out.name = st.pop_name();
+  }
+};
+template <>
+struct action<module_header> {
+  template <typename In>
+  static void apply(const In&, State& st) {
+    st.out.name = st.pop_name();
+    st.out.is_module = true;
+  }
+};
+template <> struct action<use_name> : name_action<use_name> {};
+template <>
+struct action<use_item> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.out.uses.push_back({st.pop_name(), st.range(in)});
+  }
+};
+template <>
+struct action<library_path> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.out.library = unescape(in.string_view());
+    st.out.library_range = st.range(in);
+  }
+};
+template <>
+struct action<terminal_name> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.terminal.symbols.push_back({in.string(), st.range(in)});
+  }
+};
+template <> struct action<terminal_value_name> : name_action<terminal_value_name> {};
+template <>
+struct action<terminal_value> {
+  template <typename In>
+  static void apply(const In&, State& st) {
+    auto value = st.pop();
+    st.terminal.values.emplace_back(st.pop_name(), std::move(value));
+  }
+};
+template <>
+struct action<terminal_item> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.terminal.range = st.range(in);
+    st.out.terminals.push_back(std::move(st.terminal));
+    st.terminal = {};
+  }
+};
+template <>
+struct action<attrs_all_terminals> {
+  template <typename In>
+  static void apply(const In&, State& st) {
+    st.attrs.scope = ir::AttrScope::AllTerminals;
+  }
+};
+template <>
+struct action<attrs_all_nonterminals> {
+  template <typename In>
+  static void apply(const In&, State& st) {
+    st.attrs.scope = ir::AttrScope::AllNonTerminals;
+  }
+};
+template <>
+struct action<attrs_symbol> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.attrs.symbols.push_back({in.string(), st.range(in)});
+  }
+};
+template <>
+struct action<attr_host> {
+  template <typename In>
+  static void apply(const In&, State& st) {
+    st.attr.host = true;
+  }
+};
+template <>
+struct action<attr_kind> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    std::string_view s = in.string_view();
+    st.attr.kind = s == "inherited"     ? ir::AttrKind::Inherited
+                   : s == "synthesized" ? ir::AttrKind::Synthesized
+                                        : ir::AttrKind::Threaded;
+  }
+};
+template <> struct action<attr_name> : name_action<attr_name> {};
+template <>
+struct action<attr_default> {
+  template <typename In>
+  static void apply(const In&, State& st) {
+    st.has_default = true;
+  }
+};
+template <>
+struct action<attr_decl> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.attr.range = st.range(in);
+    if (st.has_default) st.attr.default_value = st.pop();
+    st.attr.type = st.pop_type();
+    st.attr.name = st.pop_name();
+    st.attrs.attrs.push_back(std::move(st.attr));
+    st.attr = {};
+    st.has_default = false;
+  }
+};
+template <>
+struct action<attributes_item> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.attrs.range = st.range(in);
+    st.out.attributes.push_back(std::move(st.attrs));
+    st.attrs = {};
+  }
+};
+template <> struct action<extern_name> : name_action<extern_name> {};
+template <>
+struct action<extern_result> {
+  template <typename In>
+  static void apply(const In&, State& st) {
+    st.has_result = true;
+  }
+};
+template <>
+struct action<extern_item> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    ast::Extern e;
+    e.range = st.range(in);
+    if (st.has_result) e.result = st.pop_type();
+    st.has_result = false;
+    e.name = st.pop_name();
+    e.params = std::move(st.params);
+    st.params.clear();
+    st.out.externs.push_back(std::move(e));
+  }
+};
+template <> struct action<start_name> : name_action<start_name> {};
+template <>
+struct action<start_block> {
+  template <typename In>
+  static void apply(const In&, State& st) {
+    st.start.block = st.pop_block();
+    st.start.has_block = true;
+  }
+};
+template <>
+struct action<start_item> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.start.range = st.range(in);
+    st.start.symbol = st.pop_name();
+    st.start.params = std::move(st.params);
+    st.params.clear();
+    st.out.starts.push_back(std::move(st.start));
+    st.start = {};
+  }
+};
+template <>
+struct action<scheme_terminal> {
+  template <typename In>
+  static void apply(const In&, State& st) {
+    st.scheme.kind = ir::SchemeKind::Terminal;
+  }
+};
+template <>
+struct action<scheme_nonterminal> {
+  template <typename In>
+  static void apply(const In&, State& st) {
+    st.scheme.kind = ir::SchemeKind::NonTerminal;
+  }
+};
+template <>
+struct action<scheme_start> {
+  template <typename In>
+  static void apply(const In&, State& st) {
+    st.scheme.kind = ir::SchemeKind::Start;
+  }
+};
+template <>
+struct action<scheme_var> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.scheme.symbol_var = {in.string(), st.range(in)};
+  }
+};
+template <>
+struct action<scheme_lhs_var> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.scheme.lhs_var = {in.string(), st.range(in)};
+  }
+};
+template <>
+struct action<scheme_body> {
+  template <typename In>
+  static void apply(const In&, State& st) {
+    st.scheme.body = st.pop_block();
+  }
+};
+template <>
+struct action<scheme_item> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.scheme.range = st.range(in);
+    st.scheme.params = std::move(st.params);
+    st.params.clear();
+    st.out.schemes.push_back(std::move(st.scheme));
+    st.scheme = {};
+  }
+};
+template <>
+struct action<lhs_name> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.rule = {};
+    st.rule.lhs = {in.string(), st.range(in)};
+    st.alt = {};
+  }
+};
+template <>
+struct action<rhs_symbol> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.alt.symbols.push_back({in.string(), st.range(in)});
+  }
+};
+template <>
+struct action<probability_value> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.alt.probability = std::strtod(in.string().c_str(), nullptr);
+    st.alt.probability_range = st.range(in);
+  }
+};
+template <>
+struct action<alt_block> {
+  template <typename In>
+  static void apply(const In&, State& st) {
+    st.alt.block = st.pop_block();
+    st.alt.has_block = true;
+  }
+};
+template <>
+struct action<alternative> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.alt.range = st.range(in);
+    st.rule.alternatives.push_back(std::move(st.alt));
+    st.alt = {};
+  }
+};
+template <>
+struct action<rule_item> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.rule.range = st.range(in);
+    st.out.rules.push_back(std::move(st.rule));
+    st.rule = {};
+  }
+};
+
+// Control: error messages from the table, and a depth limit on the recursive rules so that
+// deeply nested input is a diagnostic, not a stack overflow.
+template <typename Rule>
+struct control : pg::must_if<errors>::control<Rule> {};
+
+template <typename Rule>
+struct depth_control : pg::must_if<errors>::control<Rule> {
+  template <typename In>
+  static void start(const In& in, State& st) {
+    if (++st.depth > st.max_depth)
+      throw pg::parse_error(
+          fmt::format("nesting is too deep (more than {} levels)", st.max_depth), in);
+  }
+  template <typename In>
+  static void success(const In&, State& st) {
+    --st.depth;
+  }
+  template <typename In>
+  static void failure(const In& in, State& st) {
+    --st.depth;
+    pg::must_if<errors>::control<Rule>::failure(in, st);
+  }
+};
+template <> struct control<expr> : depth_control<expr> {};
+template <> struct control<not_apply> : depth_control<not_apply> {};
+template <> struct control<neg_expr> : depth_control<neg_expr> {};
+template <> struct control<for_stmt> : depth_control<for_stmt> {};
+
+// Reports the first NUL byte or invalid UTF-8 sequence; returns false if there is one.
+bool check_encoding(const SourceFile& file, FileId id, Diagnostics& diagnostics) {
+  const std::string& t = file.text();
+  std::size_t i = 0;
+  while (i < t.size()) {
+    auto c = static_cast<unsigned char>(t[i]);
+    if (c == 0) {
+      diagnostics.error({id, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i + 1)},
+                        "file contains a NUL byte; is it a binary file?");
+      return false;
+    }
+    std::size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+    bool ok = len > 0 && i + len <= t.size();
+    for (std::size_t k = 1; ok && k < len; ++k) ok = (static_cast<unsigned char>(t[i + k]) >> 6) == 0x2;
+    if (ok && len == 2) ok = c >= 0xc2;  // overlong
+    if (!ok) {
+      diagnostics.error({id, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i + 1)},
+                        fmt::format("invalid UTF-8 byte 0x{:02x}", c));
+      return false;
+    }
+    i += len;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::optional<ast::File> parse(const SourceManager& sources, FileId id, Diagnostics& diagnostics,
+                               int max_nesting) {
+  const SourceFile& file = sources.file(id);
+  if (file.text().size() > (std::size_t{1} << 30)) {
+    diagnostics.error({id, 0, 0}, "file is larger than 1 GiB");
+    return std::nullopt;
+  }
+  if (!check_encoding(file, id, diagnostics)) return std::nullopt;
+  State st;
+  st.base = file.text().data();
+  st.file = id;
+  st.max_depth = max_nesting;
+  st.blocks.emplace_back();  // never used for items; keeps add_stmt safe
+  pg::memory_input<pg::tracking_mode::lazy> in(file.text().data(), file.text().size(),
+                                               file.name());
+  try {
+    pg::parse<peg::file, action, control>(in, st);
+  } catch (const pg::parse_error& e) {
+    auto at = static_cast<std::uint32_t>(e.positions().empty() ? 0 : e.positions().front().byte);
+    diagnostics.error({id, at, at + 1}, std::string(e.message()));
+    return std::nullopt;
+  }
+  for (auto& [offset, c] : st.comments) st.out.comments.push_back(std::move(c));
+  return std::move(st.out);
+}
+
+}  // namespace mpg::frontend

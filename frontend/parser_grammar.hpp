@@ -1,0 +1,237 @@
+// The PEGTL grammar of .mpg (frontend/). Rules only: actions are in parser.cpp, error messages in
+// parser_errors.hpp. Tokens carry their trailing padding (white space and comments).
+#pragma once
+
+#include <tao/pegtl.hpp>
+
+namespace mpg::frontend::peg {
+
+using namespace tao::pegtl;
+
+// clang-format off
+struct line_comment : seq<two<'/'>, star<not_one<'\n'>>> {};
+struct block_comment_end : until<string<'*', '/'>> {};
+struct block_comment : seq<string<'/', '*'>, must<block_comment_end>> {};
+struct comment : sor<line_comment, block_comment> {};
+struct ws : star<sor<one<' ', '\t', '\r', '\n', '\f', '\v'>, comment>> {};
+
+template<typename R> struct tok : seq<R, ws> {};
+
+struct ident_first : ranges<'a', 'z', 'A', 'Z', '_'> {};
+struct ident_other : ranges<'a', 'z', 'A', 'Z', '0', '9', '_'> {};
+template<typename Key> struct key : seq<Key, not_at<ident_other>> {};
+
+struct kw_grammar : key<TAO_PEGTL_STRING("grammar")> {};
+struct kw_module : key<TAO_PEGTL_STRING("module")> {};
+struct kw_use : key<TAO_PEGTL_STRING("use")> {};
+struct kw_library : key<TAO_PEGTL_STRING("library")> {};
+struct kw_terminal : key<TAO_PEGTL_STRING("terminal")> {};
+struct kw_nonterminal : key<TAO_PEGTL_STRING("nonterminal")> {};
+struct kw_attributes : key<TAO_PEGTL_STRING("attributes")> {};
+struct kw_inherited : key<TAO_PEGTL_STRING("inherited")> {};
+struct kw_synthesized : key<TAO_PEGTL_STRING("synthesized")> {};
+struct kw_threaded : key<TAO_PEGTL_STRING("threaded")> {};
+struct kw_extern : key<TAO_PEGTL_STRING("extern")> {};
+struct kw_inout : key<TAO_PEGTL_STRING("inout")> {};
+struct kw_start : key<TAO_PEGTL_STRING("start")> {};
+struct kw_scheme : key<TAO_PEGTL_STRING("scheme")> {};
+struct kw_assert : key<TAO_PEGTL_STRING("assert")> {};
+struct kw_for : key<TAO_PEGTL_STRING("for")> {};
+struct kw_in : key<TAO_PEGTL_STRING("in")> {};
+struct kw_let : key<TAO_PEGTL_STRING("let")> {};
+struct kw_true : key<TAO_PEGTL_STRING("true")> {};
+struct kw_false : key<TAO_PEGTL_STRING("false")> {};
+struct kw_and : key<TAO_PEGTL_STRING("and")> {};
+struct kw_or : key<TAO_PEGTL_STRING("or")> {};
+struct kw_not : key<TAO_PEGTL_STRING("not")> {};
+
+struct keyword : sor<kw_grammar, kw_module, kw_use, kw_library, kw_terminal, kw_nonterminal,
+                     kw_attributes, kw_inherited, kw_synthesized, kw_threaded, kw_extern,
+                     kw_inout, kw_start, kw_scheme, kw_assert, kw_for, kw_in, kw_let, kw_true,
+                     kw_false, kw_and, kw_or, kw_not> {};
+
+struct identifier : seq<not_at<keyword>, ident_first, star<ident_other>> {};
+
+// Punctuation.
+struct arrow : tok<string<'-', '>'>> {};
+struct bar : tok<one<'|'>> {};
+struct comma : tok<one<','>> {};
+struct colon : tok<one<':'>> {};
+struct semi : tok<one<';'>> {};
+struct lbrace : tok<one<'{'>> {};
+struct rbrace : tok<one<'}'>> {};
+struct lparen : tok<one<'('>> {};
+struct rparen : tok<one<')'>> {};
+struct lbracket : tok<one<'['>> {};
+struct rbracket : tok<one<']'>> {};
+struct langle : tok<one<'<'>> {};
+struct rangle : tok<one<'>'>> {};
+struct assign_op : tok<seq<one<'='>, not_at<one<'='>>>> {};
+
+// Literals.
+struct digits : plus<digit> {};
+struct fraction : seq<one<'.'>, digits> {};
+struct exponent : seq<one<'e', 'E'>, opt<one<'+', '-'>>, must<digits>> {};
+struct number_literal : seq<digits, opt<fraction>, opt<exponent>> {};
+struct escape : seq<one<'\\'>, must<one<'"', '\\', 'n', 't'>>> {};
+struct string_char : sor<escape, seq<not_at<one<'"'>>, not_at<one<'\n'>>, any>> {};
+struct string_body : seq<star<string_char>, must<one<'"'>>> {};
+struct string_literal : seq<one<'"'>, must<string_body>> {};
+
+// Types.
+struct type;
+struct type_name : sor<kw_terminal, kw_nonterminal, identifier> {};
+struct type_args : seq<langle, must<type>, must<rangle>> {};
+struct type : seq<tok<type_name>, opt<type_args>> {};
+
+// Expressions, lowest precedence first. `expr` is the nesting point whose depth is limited.
+struct expr;
+struct expr_list_end : sor<rbracket, seq<list<expr, comma>, opt<comma>, must<rbracket>>> {};
+struct list_open : lbracket {};
+struct list_literal : seq<list_open, must<expr_list_end>> {};
+struct map_entry : seq<expr, must<colon>, must<expr>> {};
+struct map_end : sor<rbrace, seq<list<map_entry, comma>, opt<comma>, must<rbrace>>> {};
+struct map_open : lbrace {};
+struct map_literal : seq<map_open, must<map_end>> {};
+struct paren_end : seq<expr, must<rparen>> {};
+struct paren_expr : seq<lparen, must<paren_end>> {};
+struct call_open : lparen {};
+struct call_end : sor<rparen, seq<list<expr, comma>, must<rparen>>> {};
+struct call_args : seq<call_open, must<call_end>> {};
+struct name_expr : identifier {};
+struct call_or_name : seq<tok<name_expr>, opt<call_args>> {};
+struct number_expr : tok<number_literal> {};
+struct string_expr : tok<string_literal> {};
+struct true_expr : tok<kw_true> {};
+struct false_expr : tok<kw_false> {};
+struct primary : sor<number_expr, string_expr, true_expr, false_expr, list_literal, map_literal,
+                     paren_expr, call_or_name> {};
+struct member_name : identifier {};
+struct member : seq<tok<one<'.'>>, must<tok<member_name>>> {};
+struct index_end : seq<expr, must<rbracket>> {};
+struct index : seq<lbracket, must<index_end>> {};
+struct postfix : seq<primary, star<sor<member, index>>> {};
+struct neg_op : tok<seq<one<'-'>, not_at<one<'>'>>>> {};
+struct unary;
+struct neg_expr : seq<neg_op, must<unary>> {};
+struct unary : sor<neg_expr, postfix> {};
+struct mul_op : tok<one<'*', '/', '%'>> {};
+struct mul_tail : seq<mul_op, must<unary>> {};
+struct mul_expr : seq<unary, star<mul_tail>> {};
+struct add_op : tok<sor<one<'+'>, seq<one<'-'>, not_at<one<'>'>>>>> {};
+struct add_tail : seq<add_op, must<mul_expr>> {};
+struct add_expr : seq<mul_expr, star<add_tail>> {};
+struct cmp_op : tok<sor<string<'=', '='>, string<'!', '='>, string<'<', '='>, string<'>', '='>,
+                        one<'<'>, one<'>'>, kw_in>> {};
+struct cmp_tail : seq<cmp_op, must<add_expr>> {};
+struct cmp_expr : seq<add_expr, opt<cmp_tail>> {};
+struct not_expr;
+struct not_op : tok<kw_not> {};
+struct not_apply : seq<not_op, must<not_expr>> {};
+struct not_expr : sor<not_apply, cmp_expr> {};
+struct and_tail : seq<tok<kw_and>, must<not_expr>> {};
+struct and_expr : seq<not_expr, star<and_tail>> {};
+struct or_tail : seq<tok<kw_or>, must<and_expr>> {};
+struct expr : seq<and_expr, star<or_tail>> {};
+
+// Statements.
+struct block_body;
+struct block;
+struct block_open : lbrace {};
+struct stmt_expr : expr {};
+struct assign_value : expr {};
+struct assign_or_expr : seq<stmt_expr, opt<assign_op, must<assign_value>>> {};
+struct assert_value : expr {};
+struct assert_stmt : seq<tok<kw_assert>, opt<colon>, must<assert_value>> {};
+struct let_name : identifier {};
+struct let_value : expr {};
+struct let_stmt : seq<tok<kw_let>, must<tok<let_name>>, must<assign_op>, must<let_value>> {};
+struct for_name : identifier {};
+struct for_list : expr {};
+struct for_body : seq<block_open, must<block_body>> {};
+struct for_stmt : seq<tok<kw_for>, opt<colon>, must<tok<for_name>>, must<tok<kw_in>>,
+                      must<for_list>, must<for_body>> {};
+struct statement : sor<assert_stmt, let_stmt, for_stmt, assign_or_expr> {};
+struct block_close : rbrace {};
+struct block_body : seq<star<sor<semi, statement>>, must<block_close>> {};
+struct block : seq<block_open, must<block_body>> {};
+
+// Parameters (of externs, start symbols and start schemes).
+struct param_inout : tok<kw_inout> {};
+struct param_name : identifier {};
+struct param_default : expr {};
+struct param : seq<opt<param_inout>, tok<param_name>, must<colon>, must<type>,
+                   opt<assign_op, must<param_default>>> {};
+struct params_end : sor<rparen, seq<list<param, comma>, must<rparen>>> {};
+struct params : seq<lparen, must<params_end>> {};
+
+// Items.
+struct header_name : identifier {};
+struct grammar_header : seq<tok<kw_grammar>, must<tok<header_name>>> {};
+struct module_header : seq<tok<kw_module>, must<tok<header_name>>> {};
+struct header : sor<grammar_header, module_header> {};
+
+struct use_name : identifier {};
+struct use_item : seq<tok<kw_use>, must<tok<use_name>>> {};
+struct library_path : string_literal {};
+struct library_item : seq<tok<kw_library>, must<tok<library_path>>> {};
+
+struct terminal_name : identifier {};
+struct terminal_value_name : identifier {};
+struct terminal_value : seq<tok<terminal_value_name>, must<assign_op>, must<expr>> {};
+struct terminal_values_end : seq<star<sor<semi, comma, terminal_value>>, must<rbrace>> {};
+struct terminal_values : seq<lbrace, must<terminal_values_end>> {};
+struct terminal_item : seq<tok<kw_terminal>, must<list<tok<terminal_name>, comma>>,
+                           opt<terminal_values>> {};
+
+struct attr_host : tok<kw_extern> {};
+struct attr_kind : sor<kw_inherited, kw_synthesized, kw_threaded> {};
+struct attr_name : identifier {};
+struct attr_default : expr {};
+struct attr_decl : seq<opt<attr_host>, tok<attr_kind>, must<tok<attr_name>>, must<colon>,
+                       must<type>, opt<assign_op, must<attr_default>>> {};
+struct attrs_all_terminals : tok<kw_terminal> {};
+struct attrs_all_nonterminals : tok<kw_nonterminal> {};
+struct attrs_symbol : identifier {};
+struct attrs_target : sor<attrs_all_terminals, attrs_all_nonterminals,
+                          list<tok<attrs_symbol>, comma>> {};
+struct attrs_body : seq<star<sor<semi, attr_decl>>, must<rbrace>> {};
+struct attributes_item : seq<tok<kw_attributes>, must<attrs_target>, must<lbrace>,
+                             must<attrs_body>> {};
+
+struct extern_name : identifier {};
+struct extern_result : seq<arrow, must<type>> {};
+struct extern_item : seq<tok<kw_extern>, must<tok<extern_name>>, must<params>,
+                         opt<extern_result>> {};
+
+struct start_name : identifier {};
+struct start_block : block {};
+struct start_item : seq<tok<kw_start>, must<tok<start_name>>, opt<params>, opt<start_block>> {};
+
+struct scheme_var : identifier {};
+struct scheme_lhs_var : identifier {};
+struct scheme_terminal : tok<kw_terminal> {};
+struct scheme_nonterminal : tok<kw_nonterminal> {};
+struct scheme_start : tok<kw_start> {};
+struct scheme_symbol_head : seq<sor<scheme_terminal, scheme_nonterminal>, must<tok<scheme_var>>,
+                                must<tok<kw_in>>, must<tok<scheme_lhs_var>>> {};
+struct scheme_start_head : seq<scheme_start, must<tok<scheme_var>>, opt<params>> {};
+struct scheme_body : block {};
+struct scheme_item : seq<tok<kw_scheme>, must<sor<scheme_symbol_head, scheme_start_head>>,
+                         must<scheme_body>> {};
+
+struct rhs_symbol : seq<identifier, not_at<ws, string<'-', '>'>>> {};
+struct probability_value : number_literal {};
+struct probability : seq<lparen, must<tok<probability_value>>, must<rparen>> {};
+struct alt_block : block {};
+struct alternative : seq<plus<tok<rhs_symbol>>, opt<probability>, opt<alt_block>> {};
+struct alt_start : bar {};
+struct lhs_name : identifier {};
+struct rule_item : seq<tok<lhs_name>, arrow, must<alternative>, star<alt_start, must<alternative>>> {};
+
+struct item : sor<use_item, library_item, terminal_item, attributes_item, extern_item,
+                  start_item, scheme_item, rule_item> {};
+struct file : seq<ws, must<header>, star<item>, must<eof>> {};
+// clang-format on
+
+}  // namespace mpg::frontend::peg

@@ -1,0 +1,173 @@
+// Stage 2 of the front end (frontend/): builds each production's executed statement list. Schemes
+// are instantiated per occurrence and every right-hand symbol gets an Eval point that respects the
+// paper's convention (Sec. 8.1): a symbol is evaluated before its results are read, left to right.
+#include <algorithm>
+#include <fmt/format.h>
+
+#include "frontend/checker.hpp"
+
+namespace mpg::frontend {
+
+namespace {
+const char* scheme_title(const ast::Scheme& s) {
+  switch (s.kind) {
+    case ir::SchemeKind::Terminal: return "terminal";
+    case ir::SchemeKind::NonTerminal: return "nonterminal";
+    case ir::SchemeKind::Start: return "start";
+  }
+  return "";
+}
+
+bool triggers_eval(const Access& a, std::uint32_t occurrence) {
+  return a.occurrence == occurrence && a.kind != Access::WriteInput;
+}
+}  // namespace
+
+BlockBuilder::Instance BlockBuilder::instantiate(const BlockInput& input, std::uint32_t occurrence,
+                                                 Scope& base) {
+  Instance out;
+  ir::SymbolId sym = input.occurrences[occurrence];
+  bool terminal = program_.symbols.is_terminal(sym);
+  for (const ast::Scheme* scheme : schemes_) {
+    bool applies = input.start_block ? scheme->kind == ir::SchemeKind::Start
+                                     : scheme->kind == (terminal ? ir::SchemeKind::Terminal
+                                                                 : ir::SchemeKind::NonTerminal);
+    if (!applies) continue;
+    Scope scope;
+    scope.occurrences = base.occurrences;
+    scope.attr_offset = base.attr_offset;
+    scope.scheme = scheme;
+    scope.scheme_target = occurrence;
+    scope.start_block = input.start_block;
+    scope.params = input.params;
+    scope.local_count = base.local_count;
+    Diagnostics scratch;
+    StatementLowering lowering(program_, scratch);
+    std::uint32_t offset = static_cast<std::uint32_t>(out.stmts.size());
+    for (ir::StmtId s : lowering.lower_block(scheme->body, scope)) out.stmts.push_back(s);
+    for (Access a : scope.accesses) {
+      a.statement += offset;
+      out.accesses.push_back(std::move(a));
+    }
+    base.local_count = scope.local_count;
+    for (const Diagnostic& d : scratch.all()) {
+      std::string key = fmt::format("{}|{}|{}|{}", static_cast<const void*>(scheme),
+                                    program_.symbols.name(sym), d.range.begin, d.message);
+      if (std::find(reported_.begin(), reported_.end(), key) != reported_.end()) continue;
+      reported_.push_back(key);
+      auto& e = diagnostics_.error(
+          d.range, fmt::format("scheme '{} {}' does not type-check for '{}': {}",
+                               scheme_title(*scheme), scheme->symbol_var.text,
+                               program_.symbols.name(sym), d.message));
+      e.notes.push_back({input.occurrence_ranges[occurrence],
+                         fmt::format("applied to '{}' here", program_.symbols.name(sym))});
+    }
+  }
+  return out;
+}
+
+ir::Block BlockBuilder::build(const BlockInput& input) {
+  ir::Block block;
+  auto& layout = block.layout;
+  layout.occurrences = input.occurrences;
+  for (ir::SymbolId s : input.occurrences) {
+    layout.attr_offset.push_back(layout.slot_count);
+    if (s != ir::kNoSymbol)
+      layout.slot_count += static_cast<std::uint32_t>(program_.symbol_attributes[s].size());
+  }
+  Scope scope;
+  scope.occurrences = input.occurrences;
+  scope.attr_offset = layout.attr_offset;
+  scope.start_block = input.start_block;
+  scope.params = input.params;
+  StatementLowering lowering(program_, diagnostics_);
+  static const std::vector<ast::Stmt> kNone;
+  const auto& written_ast = input.written ? *input.written : kNone;
+  block.written = lowering.lower_block(written_ast, scope);
+
+  const std::uint32_t n = static_cast<std::uint32_t>(input.occurrences.size());
+  const auto user_count = static_cast<std::uint32_t>(block.written.size());
+  auto stmt_range = [&](std::uint32_t s) { return program_.stmts[block.written[s]].range; };
+
+  // u_i: the first user statement that needs occurrence i evaluated; P_i = min over k ≥ i.
+  std::vector<std::uint32_t> first_need(n, user_count), explicit_eval(n, user_count), point(n);
+  std::vector<std::uint32_t> forced_by(n, 0);
+  for (const Access& a : scope.accesses) {
+    if (a.kind == Access::WriteInput) continue;
+    first_need[a.occurrence] = std::min(first_need[a.occurrence], a.statement);
+    if (a.kind == Access::Producible)
+      explicit_eval[a.occurrence] = std::min(explicit_eval[a.occurrence], a.statement);
+  }
+  std::uint32_t running = user_count, running_by = 0;
+  for (std::uint32_t i = n; i-- > 1;) {
+    if (first_need[i] <= running) {
+      running = first_need[i];
+      running_by = i;
+    }
+    point[i] = running;
+    forced_by[i] = running_by;
+  }
+  for (const Access& a : scope.accesses) {
+    std::uint32_t i = a.occurrence;
+    if (i == 0) continue;
+    std::string name = program_.symbols.name(input.occurrences[i]);
+    if (a.kind == Access::WriteInput && a.statement >= point[i]) {
+      auto& d = diagnostics_.error(a.range, fmt::format("inherited attribute '{}' is assigned "
+                                                        "after '{}' is evaluated",
+                                                        a.what, name));
+      d.notes.push_back({stmt_range(point[i]),
+                         forced_by[i] == i
+                             ? fmt::format("'{}' is evaluated here", name)
+                             : fmt::format("'{}' is evaluated here, left to right before '{}'",
+                                           name,
+                                           program_.symbols.name(input.occurrences[forced_by[i]]))});
+    }
+    if (a.kind == Access::ReadResult && explicit_eval[i] < user_count &&
+        a.statement < explicit_eval[i]) {
+      auto& d = diagnostics_.error(a.range, fmt::format("'{}' is read before '{}' is evaluated",
+                                                        a.what, name));
+      d.notes.push_back({stmt_range(explicit_eval[i]),
+                         fmt::format("'{}' is evaluated by producible({}) here", name, name)});
+    }
+    if (a.kind == Access::Producible && a.statement == explicit_eval[i] && point[i] < a.statement &&
+        forced_by[i] != i) {
+      auto& d = diagnostics_.error(
+          stmt_range(point[i]),
+          fmt::format("'{}' needs '{}' evaluated first (symbols are evaluated left to right), but "
+                      "'{}' is evaluated later by producible({})",
+                      program_.symbols.name(input.occurrences[forced_by[i]]), name, name, name));
+      d.notes.push_back({a.range, fmt::format("producible({}) is here", name)});
+    }
+  }
+
+  // Assemble: the scheme instance (with its Eval) of each occurrence right before its point.
+  auto emit_occurrence = [&](std::uint32_t i) {
+    Instance inst = instantiate(input, i, scope);
+    std::uint32_t q = static_cast<std::uint32_t>(inst.stmts.size());
+    for (const Access& a : inst.accesses)
+      if (triggers_eval(a, i)) q = std::min(q, a.statement);
+    for (const Access& a : inst.accesses)
+      if (a.kind == Access::WriteInput && a.occurrence == i && a.statement >= q)
+        diagnostics_.error(a.range, fmt::format("scheme assigns inherited attribute '{}' after "
+                                                "the symbol is evaluated",
+                                                a.what));
+    ir::Stmt eval;
+    eval.kind = ir::StmtKind::Eval;
+    eval.index = i;
+    eval.range = input.occurrence_ranges[i];
+    for (std::uint32_t k = 0; k < inst.stmts.size(); ++k) {
+      if (k == q) block.executed.push_back(program_.add(eval));
+      block.executed.push_back(inst.stmts[k]);
+    }
+    if (q == inst.stmts.size()) block.executed.push_back(program_.add(eval));
+  };
+  for (std::uint32_t s = 0; s <= user_count; ++s) {
+    for (std::uint32_t i = 1; i < n; ++i)
+      if (point[i] == s) emit_occurrence(i);
+    if (s < user_count) block.executed.push_back(block.written[s]);
+  }
+  layout.local_count = scope.local_count;
+  return block;
+}
+
+}  // namespace mpg::frontend

@@ -1,0 +1,72 @@
+// The diagnostics sink and its clang-style printer, shared by every stage (ir/). Stages report
+// into a Diagnostics; the driver prints them once, sorted by position.
+#pragma once
+
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "ir/source.hpp"
+
+namespace mpg {
+
+enum class Severity : std::uint8_t { Error, Warning, Note };
+
+/// Warnings that can be switched off one by one (`-Wno-NAME`) or all at once (`-w`).
+enum class Warning : std::uint8_t {
+  Unreachable,   ///< a non-terminal that START never derives
+  Renormalized,  ///< probabilities of a rule were rescaled by --renormalize
+  UnusedAttribute,
+  Count
+};
+/// The flag name of a warning, as in `-Wno-unreachable`.
+const char* warning_name(Warning w);
+/// Parses a flag name; returns Warning::Count when unknown.
+Warning warning_from_name(std::string_view name);
+
+/// An attached explanation, printed after its diagnostic.
+struct DiagnosticNote {
+  SourceRange range;  ///< may be invalid: the note then has no position
+  std::string message;
+};
+
+struct Diagnostic {
+  Severity severity = Severity::Error;
+  SourceRange range;  ///< may be invalid for whole-run errors
+  std::string message;
+  std::vector<DiagnosticNote> notes;
+  Warning warning = Warning::Count;  ///< which warning, for Severity::Warning
+};
+
+/// Collects diagnostics of one run. Never throws; printing sorts them by file and offset.
+class Diagnostics {
+ public:
+  Diagnostic& error(SourceRange range, std::string message);
+  /// Records a warning unless it is disabled; returns a scratch diagnostic when it is.
+  Diagnostic& warning(Warning kind, SourceRange range, std::string message);
+
+  void disable(Warning w) { disabled_[static_cast<int>(w)] = true; }
+  void disable_all_warnings();
+  void set_warnings_as_errors(bool on) { warnings_as_errors_ = on; }
+
+  [[nodiscard]] bool has_errors() const;
+  [[nodiscard]] std::size_t error_count() const;
+  [[nodiscard]] const std::vector<Diagnostic>& all() const { return items_; }
+  void clear() { items_.clear(); }
+
+  /// Prints `file:line:col: error: message`, the source line and a caret, then the notes.
+  /// Diagnostics are sorted by (file, offset); stable for equal positions.
+  void print(std::ostream& out, const SourceManager& sources, bool color = false) const;
+
+ private:
+  std::vector<Diagnostic> items_;
+  Diagnostic scratch_;
+  bool disabled_[static_cast<int>(Warning::Count)] = {};
+  bool warnings_as_errors_ = false;
+};
+
+/// Formats one position as `file:line:col` (or the file name alone for an invalid range).
+std::string format_position(const SourceManager& sources, SourceRange range);
+
+}  // namespace mpg

@@ -1,0 +1,357 @@
+// The canonical .mpg printer (ir/): what `mpgc fmt` writes and the inducer emits. Items come in a
+// fixed order, comments stay with the item, alternative or statement that follows them.
+#include "ir/printer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fmt/format.h>
+
+#include "ir/printer_expr.hpp"
+
+namespace mpg::ir {
+
+std::string format_probability(double log_prob) {
+  double rho = std::exp(log_prob);
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::string s = fmt::format("{:.{}g}", rho, digits);
+    if (std::log(std::strtod(s.c_str(), nullptr)) == log_prob) {
+      if (s.find_first_of(".e") == std::string::npos) s += ".0";
+      return s;
+    }
+  }
+  return fmt::format("{:.17g}", rho);
+}
+
+namespace {
+
+const char* kind_name(AttrKind k) {
+  switch (k) {
+    case AttrKind::Inherited: return "inherited";
+    case AttrKind::Synthesized: return "synthesized";
+    case AttrKind::Threaded: return "threaded";
+  }
+  return "";
+}
+
+/// Assigns each comment to the node it precedes (leading) or ends the line of (trailing).
+class CommentPlacer {
+ public:
+  CommentPlacer(const Program& p, bool enabled) : program_(p), enabled_(enabled) {}
+
+  void add_anchor(SourceRange r) {
+    if (r.valid() && r.file == 0) anchors_.push_back(r);
+  }
+  void place() {
+    if (!enabled_) return;
+    std::sort(anchors_.begin(), anchors_.end(),
+              [](SourceRange a, SourceRange b) { return a.begin < b.begin; });
+    for (std::size_t c = 0; c < program_.comments.size(); ++c) {
+      const Comment& cm = program_.comments[c];
+      if (!cm.own_line) {
+        // Trailing: the innermost anchor that ends right before it.
+        const SourceRange* best = nullptr;
+        for (const SourceRange& a : anchors_)
+          if (a.end <= cm.range.begin && (!best || a.end > best->end ||
+                                          (a.end == best->end && a.begin > best->begin)))
+            best = &a;
+        if (best) {
+          trailing_.emplace_back(*best, c);
+          continue;
+        }
+      }
+      auto it = std::find_if(anchors_.begin(), anchors_.end(),
+                             [&](SourceRange a) { return a.begin >= cm.range.end; });
+      if (it == anchors_.end()) tail_.push_back(c);
+      else leading_.emplace_back(*it, c);
+    }
+  }
+  /// Emits the comments that precede `r`, each on its own line at `indent`.
+  void leading(SourceRange r, const std::string& indent, std::string& out) const {
+    for (const auto& [a, c] : leading_)
+      if (a == r) out += indent + program_.comments[c].text + "\n";
+  }
+  /// The comment that ends `r`'s line, with its separating space, or "".
+  std::string trailing(SourceRange r) const {
+    std::string s;
+    for (const auto& [a, c] : trailing_)
+      if (a == r) s += " " + program_.comments[c].text;
+    return s;
+  }
+  void tail(std::string& out) const {
+    for (std::size_t c : tail_) out += program_.comments[c].text + "\n";
+  }
+
+ private:
+  const Program& program_;
+  bool enabled_;
+  std::vector<SourceRange> anchors_;
+  std::vector<std::pair<SourceRange, std::size_t>> leading_, trailing_;
+  std::vector<std::size_t> tail_;
+};
+
+class Printer {
+ public:
+  Printer(const Program& p, const PrintOptions& o)
+      : p_(p), o_(o), comments_(p, o.comments && !o.expand) {}
+
+  std::string run();
+
+ private:
+  bool shown(ModuleId origin) const { return o_.expand || origin == kMainModule; }
+  std::string type(TypeId t) const { return p_.types.name(t); }
+  std::string params(const std::vector<Param>& ps, std::size_t count) const;
+  void stmts(const std::vector<StmtId>& list, const OccurrenceNamer& name,
+             const std::string& indent);
+  void stmt(StmtId id, const OccurrenceNamer& name, const std::string& indent);
+  void block(const std::vector<StmtId>& list, const OccurrenceNamer& name,
+             const std::string& indent, const std::string& close_indent);
+  OccurrenceNamer production_namer(const FrameLayout& layout) const;
+  const std::vector<StmtId>& block_stmts(BlockId b) const {
+    static const std::vector<StmtId> kNone;
+    if (b == kNoBlock) return kNone;
+    return o_.expand ? p_.blocks[b].executed : p_.blocks[b].written;
+  }
+  bool has_visible_stmts(const std::vector<StmtId>& list) const {
+    return std::any_of(list.begin(), list.end(),
+                       [&](StmtId s) { return p_.stmts[s].kind != StmtKind::Eval; });
+  }
+  void section() {
+    if (!out_.empty() && out_.back() == '\n' && out_.size() > 1 && out_[out_.size() - 2] != '\n')
+      out_ += "\n";
+  }
+  void anchors();
+
+  const Program& p_;
+  const PrintOptions& o_;
+  CommentPlacer comments_;
+  std::string out_;
+};
+
+std::string Printer::params(const std::vector<Param>& ps, std::size_t count) const {
+  std::string s;
+  for (std::size_t i = 0; i < count && i < ps.size(); ++i) {
+    const Param& q = ps[i];
+    if (i) s += ", ";
+    s += fmt::format("{}{}: {}", q.inout ? "inout " : "", q.name, type(q.type));
+    if (q.default_value != kNoExpr)
+      s += " = " + print_expr(p_, q.default_value, [](std::uint32_t) { return std::string(); });
+  }
+  return s;
+}
+
+OccurrenceNamer Printer::production_namer(const FrameLayout& layout) const {
+  return [this, &layout](std::uint32_t occ) -> std::string {
+    SymbolId sym = layout.occurrences[occ];
+    if (sym == kNoSymbol) return "?";
+    int count = 0, index = 0;
+    for (std::uint32_t i = 0; i < layout.occurrences.size(); ++i) {
+      if (layout.occurrences[i] != sym) continue;
+      ++count;
+      if (i == occ) index = count;
+    }
+    const std::string& n = p_.symbols.name(sym);
+    return count > 1 ? fmt::format("{}[{}]", n, index) : n;
+  };
+}
+
+void Printer::stmt(StmtId id, const OccurrenceNamer& name, const std::string& indent) {
+  const Stmt& s = p_.stmts[id];
+  if (s.kind == StmtKind::Eval) return;
+  comments_.leading(s.range, indent, out_);
+  out_ += indent;
+  switch (s.kind) {
+    case StmtKind::Assign:
+      out_ += print_expr(p_, s.target, name) + " = " + print_expr(p_, s.value, name);
+      break;
+    case StmtKind::Let: out_ += fmt::format("let {} = {}", s.name, print_expr(p_, s.value, name)); break;
+    case StmtKind::Assert: out_ += "assert " + print_expr(p_, s.value, name); break;
+    case StmtKind::Expr: out_ += print_expr(p_, s.value, name); break;
+    case StmtKind::For:
+      out_ += fmt::format("for {} in {} {{{}\n", s.name, print_expr(p_, s.value, name),
+                          comments_.trailing(s.range));
+      stmts(s.body, name, indent + "  ");
+      out_ += indent + "}\n";
+      return;
+    case StmtKind::Eval: return;
+  }
+  out_ += comments_.trailing(s.range) + "\n";
+}
+
+void Printer::stmts(const std::vector<StmtId>& list, const OccurrenceNamer& name,
+                    const std::string& indent) {
+  for (StmtId s : list) stmt(s, name, indent);
+}
+
+void Printer::block(const std::vector<StmtId>& list, const OccurrenceNamer& name,
+                    const std::string& indent, const std::string& close_indent) {
+  out_ += " {\n";
+  stmts(list, name, indent);
+  out_ += close_indent + "}";
+}
+
+void Printer::anchors() {
+  auto add_stmts = [&](auto&& self, const std::vector<StmtId>& list) -> void {
+    for (StmtId s : list) {
+      comments_.add_anchor(p_.stmts[s].range);
+      self(self, p_.stmts[s].body);
+    }
+  };
+  comments_.add_anchor(p_.name_range);
+  for (const ModuleUse& u : p_.uses) comments_.add_anchor(u.range);
+  comments_.add_anchor(p_.library_range);
+  for (const TerminalDecl& t : p_.terminal_decls) comments_.add_anchor(t.range);
+  for (const AttrGroup& g : p_.attr_groups) {
+    comments_.add_anchor(g.range);
+    for (AttrId a : g.attributes) comments_.add_anchor(p_.attributes[a].range);
+  }
+  for (const Function& f : p_.functions) comments_.add_anchor(f.range);
+  comments_.add_anchor(p_.start_range);
+  if (p_.start_block != kNoBlock) add_stmts(add_stmts, p_.blocks[p_.start_block].written);
+  for (const Scheme& s : p_.schemes) {
+    comments_.add_anchor(s.range);
+    add_stmts(add_stmts, s.body);
+  }
+  for (const Rule& r : p_.grammar.rules) {
+    comments_.add_anchor(r.range);
+    for (const Production& pr : r.productions) {
+      comments_.add_anchor(pr.range);
+      if (pr.block != kNoBlock) add_stmts(add_stmts, p_.blocks[pr.block].written);
+    }
+  }
+  comments_.place();
+}
+
+std::string Printer::run() {
+  anchors();
+  comments_.leading(p_.name_range, "", out_);
+  out_ += fmt::format("grammar {}{}\n", p_.name, comments_.trailing(p_.name_range));
+  if (!o_.expand && !p_.uses.empty()) {
+    section();
+    for (const ModuleUse& u : p_.uses) {
+      comments_.leading(u.range, "", out_);
+      out_ += fmt::format("use {}{}\n", u.name, comments_.trailing(u.range));
+    }
+  }
+  if (p_.library) {
+    section();
+    comments_.leading(p_.library_range, "", out_);
+    out_ += fmt::format("library {}{}\n", quote(*p_.library), comments_.trailing(p_.library_range));
+  }
+  auto none = [](std::uint32_t) { return std::string(); };
+  bool first = true;
+  for (const TerminalDecl& t : p_.terminal_decls) {
+    if (!shown(t.origin) || t.symbols.empty()) continue;
+    if (first) section();
+    first = false;
+    comments_.leading(t.range, "", out_);
+    std::string names;
+    for (SymbolId s : t.symbols) names += (names.empty() ? "" : ", ") + p_.symbols.name(s);
+    out_ += "terminal " + names;
+    if (!t.values.empty()) {
+      out_ += " {";
+      for (std::size_t i = 0; i < t.values.size(); ++i)
+        out_ += fmt::format("{} {} = {}", i ? "," : "", p_.attributes[t.values[i].first].name,
+                            print_expr(p_, t.values[i].second, none));
+      out_ += " }";
+    }
+    out_ += comments_.trailing(t.range) + "\n";
+  }
+  for (const AttrGroup& g : p_.attr_groups) {
+    if (!shown(g.origin)) continue;
+    section();
+    comments_.leading(g.range, "", out_);
+    std::string target = g.scope == AttrScope::AllTerminals      ? "terminal"
+                         : g.scope == AttrScope::AllNonTerminals ? "nonterminal"
+                                                                 : "";
+    for (SymbolId s : g.symbols) target += (target.empty() ? "" : ", ") + p_.symbols.name(s);
+    out_ += fmt::format("attributes {} {{\n", target);
+    for (AttrId a : g.attributes) {
+      const AttrDecl& d = p_.attributes[a];
+      comments_.leading(d.range, "  ", out_);
+      out_ += fmt::format("  {}{} {}: {}", d.host ? "extern " : "", kind_name(d.kind), d.name,
+                          type(d.type));
+      if (d.default_value != kNoExpr) out_ += " = " + print_expr(p_, d.default_value, none);
+      out_ += comments_.trailing(d.range) + "\n";
+    }
+    out_ += "}\n";
+  }
+  first = true;
+  for (const Function& f : p_.functions) {
+    if (f.intrinsic || !shown(f.origin)) continue;
+    if (first) section();
+    first = false;
+    comments_.leading(f.range, "", out_);
+    out_ += fmt::format("extern {}({})", f.name, params(f.params, f.params.size()));
+    if (f.result != kVoidType) out_ += " -> " + type(f.result);
+    out_ += comments_.trailing(f.range) + "\n";
+  }
+  if (p_.grammar.start != kNoSymbol) {
+    section();
+    comments_.leading(p_.start_range, "", out_);
+    std::size_t count = o_.expand ? p_.start_params.size() : p_.user_start_param_count;
+    out_ += "start " + p_.symbols.name(p_.grammar.start);
+    if (count > 0) out_ += "(" + params(p_.start_params, count) + ")";
+    const auto& list = block_stmts(p_.start_block);
+    if (has_visible_stmts(list)) {
+      SymbolId start = p_.grammar.start;
+      block(list, [&](std::uint32_t) { return p_.symbols.name(start); }, "  ", "");
+    }
+    out_ += comments_.trailing(p_.start_range) + "\n";
+  }
+  if (!o_.expand)
+    for (const Scheme& s : p_.schemes) {
+      if (!shown(s.origin)) continue;
+      section();
+      comments_.leading(s.range, "", out_);
+      if (s.kind == SchemeKind::Start)
+        out_ += fmt::format("scheme start {}{}", s.symbol_var,
+                            s.params.empty() ? "" : "(" + params(s.params, s.params.size()) + ")");
+      else
+        out_ += fmt::format("scheme {} {} in {}",
+                            s.kind == SchemeKind::Terminal ? "terminal" : "nonterminal",
+                            s.symbol_var, s.lhs_var);
+      block(s.body, [&](std::uint32_t occ) { return occ == 0 ? s.lhs_var : s.symbol_var; }, "  ",
+            "");
+      out_ += comments_.trailing(s.range) + "\n";
+    }
+  if (!p_.grammar.rules.empty()) section();
+  for (const Rule& r : p_.grammar.rules) {
+    comments_.leading(r.range, "", out_);
+    const std::string& lhs = p_.symbols.name(r.lhs);
+    std::string column(lhs.size() + 4, ' ');
+    for (std::size_t i = 0; i < r.productions.size(); ++i) {
+      const Production& pr = r.productions[i];
+      if (i > 0) {
+        comments_.leading(pr.range, column, out_);
+        out_ += std::string(lhs.size() + 2, ' ') + "| ";
+      } else {
+        out_ += lhs + " -> ";
+      }
+      for (std::size_t k = 0; k < pr.rhs.size(); ++k)
+        out_ += (k ? " " : "") + p_.symbols.name(pr.rhs[k]);
+      out_ += " (" + format_probability(pr.log_prob) + ")";
+      const auto& list = block_stmts(pr.block);
+      if (has_visible_stmts(list)) block(list, production_namer(p_.blocks[pr.block].layout),
+                                         column + "  ", column);
+      out_ += comments_.trailing(pr.range) + "\n";
+    }
+  }
+  if (o_.comments && !o_.expand) {
+    std::string tail;
+    comments_.tail(tail);
+    if (!tail.empty()) {
+      section();
+      out_ += tail;
+    }
+  }
+  return out_;
+}
+
+}  // namespace
+
+std::string print_mpg(const Program& program, const PrintOptions& options) {
+  return Printer(program, options).run();
+}
+
+}  // namespace mpg::ir

@@ -1,0 +1,66 @@
+// Shared plumbing of the mpgc driver (tools/): exit codes, subcommand registration, loading a
+// grammar with diagnostics on stderr, atomic output files. Subcommands stay thin on top of it.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "frontend/frontend.hpp"
+#include "ir/diagnostics.hpp"
+#include "ir/program.hpp"
+
+namespace mpg::cli {
+
+/// Exit codes: 0 success, 1 diagnostics (bad input), 2 usage errors, 3 unsatisfiable targets.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitDiagnostics = 1;
+inline constexpr int kExitUsage = 2;
+inline constexpr int kExitUnsatisfiable = 3;
+
+/// What a subcommand does once CLI11 has parsed its flags; returns the exit code.
+using Action = std::function<int()>;
+
+/// Handed to every add_*_command: the root app and the slot for the chosen action.
+struct Registry {
+  CLI::App& root;
+  Action& action;
+};
+
+/// Flags shared by every subcommand that reads grammars (warnings, renormalisation, color).
+struct CompileFlags {
+  std::vector<std::string> no_warnings;  ///< -Wno-NAME
+  bool no_warnings_at_all = false;       ///< -w
+  bool warnings_as_errors = false;       ///< -Werror
+  bool renormalize = false;              ///< --renormalize
+  void add_to(CLI::App& app);
+};
+
+/// A loaded program with the sources and diagnostics it was compiled with.
+struct Loaded {
+  SourceManager sources;
+  Diagnostics diagnostics;
+  std::optional<ir::Program> program;
+};
+
+/// Reads and compiles one .mpg file; prints its diagnostics on stderr. `program` is empty on
+/// errors. Stdlib modules resolve through mpg::stdlib.
+Loaded load_program(const std::string& path, const CompileFlags& flags);
+/// Prints a Loaded's diagnostics to stderr (with color when stderr is a terminal).
+void print_diagnostics(const Loaded& loaded);
+
+/// Reads a whole file; returns nullopt and sets `error` when it cannot be read.
+std::optional<std::string> read_file(const std::string& path, std::string& error);
+/// Writes `contents` to `path` through a temporary file in the same folder and a rename, so a
+/// failed run never leaves a partly written output. Returns false and sets `error` on failure.
+bool write_file_atomic(const std::string& path, std::string_view contents, std::string& error);
+
+// One registrar per subcommand family, each in its own cmd_*.cpp.
+void add_check_command(Registry& registry);
+void add_fmt_command(Registry& registry);
+void add_compile_command(Registry& registry);
+
+}  // namespace mpg::cli

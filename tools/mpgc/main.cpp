@@ -1,0 +1,39 @@
+// mpgc: the command-line driver. Registers every subcommand, parses flags, runs one action.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <fmt/format.h>
+
+#include "tools/mpgc/driver.hpp"
+
+int main(int argc, char** argv) {
+  using namespace mpg::cli;
+  CLI::App app{"mpgc: compile, analyse, learn and run movement primitive grammars (.mpg)", "mpgc"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "mpgc 0.1.0");
+  Action action;
+  Registry registry{app, action};
+  add_check_command(registry);
+  add_fmt_command(registry);
+  add_compile_command(registry);
+  // Further subcommand families register here (one line each).
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitUsage;
+  }
+  if (!action) return kExitUsage;
+  try {
+    return action();
+  } catch (const std::exception& e) {
+    std::fputs(fmt::format("mpgc: internal error: {}\n", e.what()).c_str(), stderr);
+    return 70;
+  }
+}
