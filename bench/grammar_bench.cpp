@@ -1,0 +1,211 @@
+// Benchmark of the PCFG engine (bench/, grammar/): Earley parsing throughput on 1 thread and on
+// all cores, inside–outside to convergence, and one 100,000-terminal sequence (time and peak
+// memory). Run by hand: `bench_grammar [distinct-sequences]`; numbers go in the notes.
+#include <sys/resource.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <set>
+#include <string>
+
+#include "grammar/corpus.hpp"
+#include "grammar/inside_outside.hpp"
+#include "grammar/sampler.hpp"
+
+using namespace mpg;
+using namespace mpg::grammar;
+
+namespace {
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+long peak_rss_kib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;
+}
+
+struct Assembly {
+  ir::SymbolTable symbols;
+  ir::Grammar grammar;
+};
+
+// Any number of board and screw turns (Table 4: take, close, give, open, home). `left` picks
+// TURNS → TURNS TURN (linear-time for Earley) instead of TURNS → TURN TURNS.
+Assembly assembly(bool left, double p_more) {
+  Assembly a;
+  auto nt = [&](const char* n) { return a.symbols.intern(n, ir::SymbolKind::NonTerminal); };
+  auto t = [&](const char* n) { return a.symbols.intern(n, ir::SymbolKind::Terminal); };
+  const auto start = nt("START"), turns = nt("TURNS"), turn = nt("TURN"), board = nt("BOARD"),
+             screw = nt("SCREW");
+  a.grammar.start = start;
+  auto prod = [](std::vector<ir::SymbolId> rhs, double p) {
+    ir::Production x;
+    x.rhs = std::move(rhs);
+    x.log_prob = std::log(p);
+    return x;
+  };
+  a.grammar.rules.push_back({start, {prod({turns}, 1.0)}, {}});
+  a.grammar.rules.push_back(
+      {turns,
+       {prod(left ? std::vector{turns, turn} : std::vector{turn, turns}, p_more),
+        prod({turn}, 1 - p_more)},
+       {}});
+  a.grammar.rules.push_back({turn, {prod({board}, 0.5), prod({screw}, 0.5)}, {}});
+  a.grammar.rules.push_back(
+      {board,
+       {prod({t("take_board"), t("close_board"), t("give_board"), t("open_board"), t("home")},
+             1.0)},
+       {}});
+  a.grammar.rules.push_back(
+      {screw,
+       {prod({t("take_screw"), t("close_screw"), t("give_screw"), t("open_screw"), t("home")},
+             1.0)},
+       {}});
+  return a;
+}
+
+// `count` distinct sequences with lengths in [lo, hi], sampled with a fixed seed.
+Corpus distinct_samples(const CompiledGrammar& g, std::size_t count, std::size_t lo,
+                        std::size_t hi, std::uint64_t seed) {
+  Rng rng(seed);
+  std::set<Sequence> seen;
+  Corpus c;
+  while (c.distinct() < count) {
+    auto s = sample(g, rng);
+    if (!s) {
+      std::fprintf(stderr, "sampling failed: %s\n", s.error().c_str());
+      std::exit(1);
+    }
+    if (s->size() < lo || s->size() > hi || !seen.insert(*s).second) continue;
+    c.sequences.push_back(std::move(*s));
+    c.counts.push_back(1);
+  }
+  return c;
+}
+
+// Best of `reps` timings of scoring `corpus` with `threads` threads.
+double time_score(const CompiledGrammar& g, const Corpus& corpus, int threads, int reps,
+                  double& ll) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                            static_cast<std::size_t>(threads));
+  double best = 1e300;
+  for (int r = 0; r < reps; ++r) {
+    const double t0 = now();
+    const CorpusScore s = score(g, corpus, {.parallel = threads > 1});
+    best = std::min(best, now() - t0);
+    ll = s.log_likelihood;
+    if (s.first_failure != kNone) {
+      std::fprintf(stderr, "sequence %u failed to parse\n", s.first_failure);
+      std::exit(1);
+    }
+  }
+  return best;
+}
+
+void throughput(const char* name, const CompiledGrammar& g, const Corpus& corpus, int cores) {
+  std::size_t terminals = 0;
+  for (const Sequence& s : corpus.sequences) terminals += s.size();
+  double ll1 = 0, lln = 0;
+  const double t1 = time_score(g, corpus, 1, 5, ll1);
+  const double tn = time_score(g, corpus, cores, 5, lln);
+  const auto n = static_cast<double>(corpus.distinct());
+  std::printf("%-34s %6zu seqs, %5.1f terminals/seq: 1 thread %9.0f seq/s (%5.2f us/seq), "
+              "%d threads %9.0f seq/s, speed-up %.2fx, totals %s\n",
+              name, corpus.distinct(), static_cast<double>(terminals) / n, n / t1, 1e6 * t1 / n,
+              cores, n / tn, t1 / tn, ll1 == lln ? "bit-identical" : "DIFFER");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::size_t distinct = argc > 1 ? std::strtoul(argv[1], nullptr, 10) : 10000;
+  const int cores = tbb::info::default_concurrency();
+  std::printf("PCFG engine benchmark: %d cores\n\n", cores);
+
+  // 1. One 100,000-terminal sequence (20,000 turns), first, so that ru_maxrss is its peak.
+  {
+    Assembly a = assembly(true, 0.9);
+    auto g = CompiledGrammar::compile(a.symbols, a.grammar);
+    if (!g) return std::fprintf(stderr, "%s\n", g.error().c_str()), 1;
+    Rng rng(7);
+    Sequence s;
+    for (int k = 0; k < 20000; ++k) {
+      const char* w[2][5] = {{"take_board", "close_board", "give_board", "open_board", "home"},
+                             {"take_screw", "close_screw", "give_screw", "open_screw", "home"}};
+      const int kind = static_cast<int>(rng.next() & 1);
+      for (const char* x : w[kind]) s.push_back(*a.symbols.find(x));
+    }
+    const long rss0 = peak_rss_kib();
+    ParseWorkspace ws;
+    const double t0 = now();
+    const ParseResult r = parse(*g, s, ws);
+    const double t1 = now();
+    const long rss1 = peak_rss_kib();
+    const double t4 = now();
+    const ParseResult again = parse(*g, s, ws);
+    const double t5 = now();
+    std::printf("100,000 terminals (left-recursive): ln p = %.6f nats, parse %.1f ms with a new "
+                "workspace, %.1f ms reusing it; peak RSS %.1f MiB (+%.1f MiB for the chart)\n",
+                r.log_prob, 1e3 * (t1 - t0), 1e3 * (t5 - t4), rss1 / 1024.0,
+                (rss1 - rss0) / 1024.0);
+    if (again.log_prob != r.log_prob) std::printf("  (repeated parse differs!)\n");
+    std::vector<double> counts(g->production_count());
+    const double t2 = now();
+    const ParseResult r2 = expected_counts(*g, s, ws, 1.0, counts);
+    const double t3 = now();
+    const long rss2 = peak_rss_kib();
+    std::printf("100,000 terminals, inside-outside: ln p = %.6f nats, %.1f ms, peak RSS %.1f "
+                "MiB\n\n",
+                r2.log_prob, 1e3 * (t3 - t2), rss2 / 1024.0);
+  }
+
+  // 2. Throughput on distinct sequences of 20-80 terminals, and on 40-terminal sequences.
+  for (bool left : {true, false}) {
+    Assembly a = assembly(left, 0.85);
+    auto g = CompiledGrammar::compile(a.symbols, a.grammar);
+    if (!g) return std::fprintf(stderr, "%s\n", g.error().c_str()), 1;
+    const Corpus corpus = distinct_samples(*g, distinct, 20, 80, 1);
+    throughput(left ? "left-recursive, 20-80 terminals" : "right-recursive, 20-80 terminals", *g,
+               corpus, cores);
+    // 40 terminals = 8 turns: only 256 distinct sequences exist, so parse each of them many
+    // times as separate corpus entries (no deduplication happens inside score()).
+    Corpus forty = distinct_samples(*g, 256, 40, 40, 2);
+    Corpus rep;
+    for (int k = 0; k < 40; ++k)
+      for (std::size_t i = 0; i < forty.distinct(); ++i) {
+        rep.sequences.push_back(forty.sequences[i]);
+        rep.counts.push_back(1);
+      }
+    throughput(left ? "left-recursive, 40 terminals" : "right-recursive, 40 terminals", *g, rep,
+               cores);
+
+    // 3. Inside-outside to convergence on the 20-80 corpus, from uniform probabilities.
+    for (int threads : {1, cores}) {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                                static_cast<std::size_t>(threads));
+      auto fresh = assembly(left, 0.5);
+      auto g2 = CompiledGrammar::compile(fresh.symbols, fresh.grammar);
+      const double t0 = now();
+      auto em = reestimate(*g2, corpus, {.tolerance = 1e-9, .parallel = threads > 1});
+      const double t1 = now();
+      if (!em) return std::fprintf(stderr, "%s\n", em.error().c_str()), 1;
+      std::printf("  inside-outside, %d thread(s): %d E-steps (%s) in %.3f s (%.2f ms/E-step), "
+                  "ln p(D|G) %.3f -> %.3f; rho(more turns) = %.4f, rho(board) = %.4f\n",
+                  threads, em->iterations, em->converged ? "converged" : "max iterations",
+                  t1 - t0, 1e3 * (t1 - t0) / em->iterations, em->initial_log_likelihood,
+                  em->log_likelihood, std::exp(em->log_probs[1]), std::exp(em->log_probs[3]));
+    }
+    std::printf("\n");
+  }
+  std::printf("peak RSS of the whole run: %.1f MiB\n", peak_rss_kib() / 1024.0);
+  return 0;
+}
