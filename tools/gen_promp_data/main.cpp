@@ -1,0 +1,254 @@
+// gen_promp_data: the seeded example-data generator (tools/). Simulates a 7-DOF arm with a 1-DOF
+// hand performing the demonstrations of examples/<task>/demos.txt, writes the CSV segments,
+// learns the library with mpg::promp, checks the designed categories and connectivity, and
+// draws docs/figures/. Usage: gen_promp_data [REPO_ROOT] [--seed N]
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "runtime/promp/connectivity.hpp"
+#include "runtime/promp/demos.hpp"
+#include "runtime/promp/library.hpp"
+#include "runtime/promp/segments.hpp"
+#include "tools/gen_promp_data/svg.hpp"
+#include "tools/gen_promp_data/tasks.hpp"
+
+namespace fs = std::filesystem;
+using namespace mpg;
+
+namespace {
+
+constexpr int kDemosPerPrimitive = 10;  // segments shipped per primitive
+constexpr double kRate = 25.0;          // Hz
+constexpr double kNoise = 0.002;        // observation noise sd, rad / closure
+constexpr int kBasis = 8;               // RBFs per DOF in the example libraries
+constexpr int kDigits = 5;              // significant digits in the CSVs
+
+const std::vector<std::string> kDofNames = {"arm_1", "arm_2", "arm_3", "arm_4", "arm_5",
+                                            "arm_6", "arm_7", "hand"};
+
+double min_jerk(double s) { return s * s * s * (10.0 - 15.0 * s + 6.0 * s * s); }
+
+bool write_text(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  return static_cast<bool>(out);
+}
+
+// Simulates one primitive from `state`; returns the segment and advances state and clock.
+promp::Segment simulate(const std::string& name, const gen::PrimitiveSpec& spec, Eigen::VectorXd& state,
+                        double& clock, std::mt19937_64& rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::VectorXd goal = state;
+  if (spec.arm) {
+    for (int j = 0; j < 7; ++j) goal(j) = spec.goal(j) + spec.goal_sd * normal(rng);
+  } else {
+    goal(7) = spec.goal(0) + spec.goal_sd * normal(rng);
+  }
+  const double duration = spec.duration * std::clamp(1.0 + 0.08 * normal(rng), 0.8, 1.2);
+  const int T = static_cast<int>(std::lround(duration * kRate)) + 1;
+  const double bump_gain = 1.0 + 0.2 * normal(rng);
+  promp::Segment seg;
+  seg.primitive = name;
+  seg.dof_names = kDofNames;
+  seg.demo.time.resize(T);
+  seg.demo.positions.resize(T, 8);
+  for (int k = 0; k < T; ++k) {
+    const double tau = static_cast<double>(k) / (T - 1);
+    Eigen::VectorXd q = state + (goal - state) * min_jerk(tau);
+    if (spec.arm) {
+      const double sn = std::sin(std::numbers::pi * tau);
+      q.head(7) += bump_gain * sn * sn * spec.bump;
+    }
+    for (int d = 0; d < 8; ++d) q(d) += kNoise * normal(rng);
+    seg.demo.time(k) = clock + tau * duration;
+    seg.demo.positions.row(k) = q.transpose();
+  }
+  clock += duration;
+  state = goal;
+  return seg;
+}
+
+struct Report {
+  int failures = 0;
+  void check(bool ok, const std::string& what) {
+    if (!ok) ++failures;
+    std::printf("  [%s] %s\n", ok ? "ok" : "FAIL", what.c_str());
+  }
+};
+
+int run_task(const gen::Task& task, const fs::path& root, std::uint64_t seed) {
+  const fs::path dir = root / "examples" / task.name;
+  std::printf("== %s\n", task.name.c_str());
+  auto demo_text = promp::read_text_file((dir / "demos.txt").string());
+  if (!demo_text) {
+    std::fprintf(stderr, "%s\n", demo_text.error().c_str());
+    return 1;
+  }
+  const auto demos = promp::parse_demos(*demo_text);
+  for (const auto& d : demos)
+    for (const auto& t : d)
+      if (!task.primitives.count(t.name)) {
+        std::fprintf(stderr, "%s/demos.txt:%d:%d: unknown primitive '%s'\n", dir.c_str(), t.line, t.column,
+                     t.name.c_str());
+        return 1;
+      }
+
+  // Replay the demonstrations (every line starts at home with the hand open) until every
+  // primitive has kDemosPerPrimitive segments.
+  std::mt19937_64 rng(seed);
+  std::map<std::string, std::vector<promp::Segment>> segments;
+  auto done = [&] {
+    return std::all_of(task.primitives.begin(), task.primitives.end(), [&](const auto& kv) {
+      return segments[kv.first].size() >= static_cast<size_t>(kDemosPerPrimitive);
+    });
+  };
+  for (int pass = 0; pass < 20 && !done(); ++pass) {
+    for (const auto& demo : demos) {
+      // The robot rests where a previous turn left it: at home (with home's spread), hand open.
+      std::normal_distribution<double> normal(0.0, 1.0);
+      const gen::PrimitiveSpec& home = task.primitives.at("home");
+      // Recordings begin with the robot parked near home, looser than home's own precise end.
+      Eigen::VectorXd state(8);
+      for (int j = 0; j < 7; ++j) state(j) = home.goal(j) + 0.02 * normal(rng);
+      state(7) = 0.02 * normal(rng);
+      double clock = 0.0;
+      for (const auto& t : demo) {
+        promp::Segment seg = simulate(t.name, task.primitives.at(t.name), state, clock, rng);
+        auto& list = segments[t.name];
+        if (list.size() < static_cast<size_t>(kDemosPerPrimitive)) list.push_back(std::move(seg));
+      }
+    }
+  }
+
+  const fs::path seg_dir = dir / "segments";
+  fs::create_directories(seg_dir);
+  for (const auto& entry : fs::directory_iterator(seg_dir))
+    if (entry.path().extension() == ".csv") fs::remove(entry.path());
+  for (const auto& [name, list] : segments) {
+    for (size_t k = 0; k < list.size(); ++k) {
+      const fs::path file = seg_dir / fmt::format("{}_{:02}.csv", name, k + 1);
+      if (!write_text(file, promp::segment_to_csv(list[k], kDigits))) {
+        std::fprintf(stderr, "%s: cannot write\n", file.c_str());
+        return 1;
+      }
+    }
+  }
+
+  // Learn from the shipped files, exactly as `mpgc promp learn` would.
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(seg_dir))
+    if (entry.path().extension() == ".csv") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  std::vector<promp::Segment> read_back;
+  for (const auto& f : files) {
+    auto s = promp::read_segment_csv(f.string());
+    if (!s) {
+      std::fprintf(stderr, "%s\n", s.error().c_str());
+      return 1;
+    }
+    read_back.push_back(std::move(s).value());
+  }
+  auto cats_text = promp::read_text_file((dir / "categories.json").string());
+  if (!cats_text) {
+    std::fprintf(stderr, "%s\n", cats_text.error().c_str());
+    return 1;
+  }
+  auto cats = promp::parse_categories(*cats_text, (dir / "categories.json").string(), kDofNames);
+  if (!cats) {
+    std::fprintf(stderr, "%s\n", cats.error().c_str());
+    return 1;
+  }
+  promp::LearnOptions options;
+  options.basis = promp::make_basis(promp::BasisKind::Rbf, kBasis);
+  auto lib = promp::learn_library(read_back, options, *cats);
+  if (!lib) {
+    std::fprintf(stderr, "%s\n", lib.error().c_str());
+    return 1;
+  }
+  const fs::path lib_path = dir / (task.name + ".promp.json");
+  if (!write_text(lib_path, promp::library_to_json(*lib, 7))) return 1;
+  auto loaded = promp::load_library(lib_path.string());
+  if (!loaded) {
+    std::fprintf(stderr, "reloading: %s\n", loaded.error().c_str());
+    return 1;
+  }
+
+  auto resolved = promp::resolve_demos(demos, loaded->names(), (dir / "demos.txt").string());
+  if (!resolved) {
+    std::fprintf(stderr, "%s\n", resolved.error().c_str());
+    return 1;
+  }
+  auto rel = promp::compute_connectivity(*loaded, *resolved);
+  if (!rel) {
+    std::fprintf(stderr, "%s\n", rel.error().c_str());
+    return 1;
+  }
+  std::printf("  %zu segments, %zu primitives, epsilon = %.3f (min pair %s -> %s)\n", files.size(),
+              loaded->primitives.size(), rel->epsilon, rel->primitives[static_cast<size_t>(rel->min_pair_from)].c_str(),
+              rel->primitives[static_cast<size_t>(rel->min_pair_to)].c_str());
+  Report report;
+  const int arm = 0, hand = 1;
+  for (size_t i = 0; i < rel->primitives.size(); ++i) {
+    const bool is_arm = task.primitives.at(rel->primitives[i]).arm;
+    const auto& psi = rel->psi_vel[i];
+    report.check(rel->categories[i] == std::vector<int>{is_arm ? arm : hand},
+                 fmt::format("{} is exactly {} (psi arm max {:.3f}, hand {:.3f})", rel->primitives[i],
+                             is_arm ? "arm" : "hand", psi.head(7).maxCoeff(), psi(7)));
+  }
+  auto idx = [&](const std::string& n) { return loaded->index_of(n); };
+  for (const auto& [a, b] : promp::demonstrated_pairs(*resolved, rel->categories)) {
+    report.check(rel->connectible(a, b), fmt::format("demonstrated {} -> {} connects (overlap {:.3f})",
+                                                     rel->primitives[static_cast<size_t>(a)],
+                                                     rel->primitives[static_cast<size_t>(b)], rel->overlap(a, b)));
+  }
+  for (const auto& [a, b] : task.incompatible) {
+    report.check(!rel->connectible(idx(a), idx(b)),
+                 fmt::format("designed-incompatible {} -> {} does not connect (overlap {:.3f})", a, b,
+                             rel->overlap(idx(a), idx(b))));
+  }
+  for (const auto& [a, b] : task.compatible_unseen) {
+    report.check(rel->connectible(idx(a), idx(b)),
+                 fmt::format("undemonstrated {} -> {} connects (overlap {:.3f})", a, b, rel->overlap(idx(a), idx(b))));
+  }
+
+  const fs::path fig = root / "docs" / "figures";
+  fs::create_directories(fig);
+  write_text(fig / (task.name + "_overlap_arm.svg"),
+             gen::overlap_svg(*rel, arm, fmt::format("{}: transition overlap of the arm primitives", task.name)));
+  write_text(fig / (task.name + "_overlap_hand.svg"),
+             gen::overlap_svg(*rel, hand, fmt::format("{}: transition overlap of the hand primitives", task.name)));
+  write_text(fig / (task.name + "_psi_vel.svg"),
+             gen::psi_vel_svg(*loaded, *rel, fmt::format("{}: maximal velocity psi_vel per DOF", task.name)));
+  return report.failures == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  fs::path root = ".";
+  std::uint64_t seed = 20260514;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--seed" && i + 1 < argc) {
+      seed = std::stoull(argv[++i]);
+    } else if (arg == "-h" || arg == "--help") {
+      std::printf("usage: gen_promp_data [REPO_ROOT] [--seed N]\n");
+      return 0;
+    } else {
+      root = arg;
+    }
+  }
+  int rc = 0;
+  rc |= run_task(gen::tictactoe_task(), root, seed);
+  rc |= run_task(gen::assembly_task(), root, seed + 1);
+  return rc;
+}

@@ -1,0 +1,37 @@
+// Simulated tasks of the example data generator (tools/gen_promp_data/): key poses of a 7-DOF
+// arm with a 1-DOF hand for the paper's tic-tac-toe and toolbox assembly primitives.
+#pragma once
+
+#include <Eigen/Core>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace mpg::gen {
+
+/// How one primitive moves the simulated robot: the arm (DOFs 0..6) or the hand (DOF 7).
+struct PrimitiveSpec {
+  bool arm = true;             ///< moves the arm (else the hand)
+  Eigen::VectorXd goal;        ///< arm: 7 joint angles (rad); hand: 1 closure in [0, 1]
+  double goal_sd = 0.0;        ///< per-demonstration spread of the goal (rad or closure)
+  double duration = 2.0;       ///< mean duration, s
+  Eigen::VectorXd bump;        ///< arm only: mid-course offset amplitude per joint (rad)
+};
+
+/// A task: its primitives and the designed facts the example library must reproduce.
+struct Task {
+  std::string name;                                 ///< "tictactoe" / "assembly"
+  std::map<std::string, PrimitiveSpec> primitives;  ///< by terminal name
+  /// Designed-incompatible pairs of the same category (must not connect).
+  std::vector<std::pair<std::string, std::string>> incompatible;
+  /// Designed-compatible pairs that the demonstrations never show (must connect).
+  std::vector<std::pair<std::string, std::string>> compatible_unseen;
+};
+
+/// The tic-tac-toe task (Sec. 9.1).
+Task tictactoe_task();
+/// The toolbox assembly task (Sec. 9.2).
+Task assembly_task();
+
+}  // namespace mpg::gen
