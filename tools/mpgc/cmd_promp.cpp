@@ -1,0 +1,287 @@
+// `mpgc promp learn|show|connect`: learn a ProMP library from CSV segments, print it, and print
+// its connectivity (Sec. 5-6) for a demonstrations file (tools/). Thin layer over mpg::promp.
+#include <algorithm>
+#include <filesystem>
+#include <fmt/format.h>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "runtime/promp/connectivity.hpp"
+#include "runtime/promp/demos.hpp"
+#include "runtime/promp/library.hpp"
+#include "runtime/promp/segments.hpp"
+#include "tools/mpgc/driver.hpp"
+
+namespace mpg::cli {
+
+namespace {
+
+int fail(const std::string& message) {
+  std::cerr << "mpgc: " << message << "\n";
+  return kExitDiagnostics;
+}
+
+// Expands directories to their *.csv files (sorted); keeps files as given.
+bool collect_segment_files(const std::vector<std::string>& inputs, std::vector<std::string>& out,
+                           std::string& error) {
+  namespace fs = std::filesystem;
+  for (const std::string& in : inputs) {
+    std::error_code ec;
+    if (fs::is_directory(in, ec)) {
+      std::vector<std::string> found;
+      for (const auto& e : fs::directory_iterator(in, ec))
+        if (e.path().extension() == ".csv") found.push_back(e.path().string());
+      if (ec) {
+        error = fmt::format("{}: {}", in, ec.message());
+        return false;
+      }
+      if (found.empty()) {
+        error = fmt::format("{}: no .csv segments in this folder", in);
+        return false;
+      }
+      std::sort(found.begin(), found.end());
+      out.insert(out.end(), found.begin(), found.end());
+    } else {
+      out.push_back(in);
+    }
+  }
+  return true;
+}
+
+std::string dof_list(const std::vector<int>& dofs) {
+  std::string s;
+  for (size_t i = 0; i < dofs.size(); ++i) s += fmt::format("{}{}", i ? "," : "", dofs[i]);
+  return s;
+}
+
+std::string category_list(const promp::ConnectivityRelation& rel, size_t i) {
+  std::string s;
+  for (int c : rel.categories[i]) s += (s.empty() ? "" : ",") + rel.category_names[static_cast<size_t>(c)];
+  return s.empty() ? "-" : s;
+}
+
+int run_learn(const std::vector<std::string>& inputs, const std::string& output, int basis_n,
+              const std::string& kind, const std::string& categories_path) {
+  std::vector<std::string> files;
+  std::string error;
+  if (!collect_segment_files(inputs, files, error)) return fail(error);
+  std::vector<promp::Segment> segments;
+  for (const std::string& f : files) {
+    auto s = promp::read_segment_csv(f);
+    if (!s) return fail(s.error());
+    segments.push_back(std::move(s).value());
+  }
+  const std::vector<std::string>& dofs = segments.front().dof_names;
+  std::vector<promp::Category> categories;
+  if (categories_path.empty()) {
+    // No chains given: one category with every DOF, so every moving primitive is compared.
+    promp::Category all{"all", {}, 0.0};
+    for (size_t d = 0; d < dofs.size(); ++d) all.dofs.push_back(static_cast<int>(d));
+    categories.push_back(std::move(all));
+  } else {
+    auto text = promp::read_text_file(categories_path);
+    if (!text) return fail(text.error());
+    auto cats = promp::parse_categories(*text, categories_path, dofs);
+    if (!cats) return fail(cats.error());
+    categories = std::move(cats).value();
+  }
+  promp::LearnOptions options;
+  options.basis = promp::make_basis(*promp::basis_kind_from_name(kind), basis_n);
+  auto lib = promp::learn_library(segments, options, std::move(categories));
+  if (!lib) return fail(lib.error());
+  if (auto bad = promp::check_library(*lib)) return fail(fmt::format("learned library is invalid: {}", *bad));
+  if (!write_file_atomic(output, promp::library_to_json(*lib), error)) return fail(error);
+  std::cerr << fmt::format("mpgc: learned {} primitives over {} DOFs from {} segments -> {}\n",
+                           lib->primitives.size(), dofs.size(), segments.size(), output);
+  return kExitOk;
+}
+
+int run_show(const std::string& path) {
+  auto lib = promp::load_library(path);
+  if (!lib) return fail(lib.error());
+  std::cout << fmt::format("{}: schema version {}, {} DOFs, {} primitives, {} categories\n", path,
+                           promp::kLibrarySchemaVersion, lib->dof_names.size(), lib->primitives.size(),
+                           lib->categories.size());
+  std::cout << "\ncategories:\n";
+  for (const auto& c : lib->categories) {
+    std::string names;
+    for (int d : c.dofs) names += (names.empty() ? "" : ",") + lib->dof_names[static_cast<size_t>(d)];
+    std::cout << fmt::format("  {:<10} threshold {:<6g} DOFs {} ({})\n", c.name, c.threshold, dof_list(c.dofs), names);
+  }
+  size_t width = 9;
+  for (const auto& p : lib->primitives) width = std::max(width, p.name.size());
+  std::cout << "\nprimitives (psi_vel per DOF, Eq. 7, units/s):\n";
+  std::string header = fmt::format("  {:<{}} {:>9} {:>7} {:>5}  {:<12}", "name", width, "basis", "dur[s]", "demos", "categories");
+  for (const auto& d : lib->dof_names) header += fmt::format(" {:>7}", d.substr(0, 7));
+  std::cout << header << "\n";
+  for (const auto& p : lib->primitives) {
+    const Eigen::VectorXd psi = promp::psi_vel(p);
+    std::string cats;
+    for (int c : promp::assign_categories(psi, lib->categories))
+      cats += (cats.empty() ? "" : ",") + lib->categories[static_cast<size_t>(c)].name;
+    std::string row = fmt::format("  {:<{}} {:>9} {:>7.3f} {:>5}  {:<12}", p.name, width,
+                                  fmt::format("{}x{}", promp::basis_kind_name(p.basis.kind), p.basis.n),
+                                  p.duration, p.n_demos, cats.empty() ? "-" : cats);
+    for (Eigen::Index d = 0; d < psi.size(); ++d) row += fmt::format(" {:>7.3f}", psi(d));
+    std::cout << row << "\n";
+  }
+  return kExitOk;
+}
+
+int run_connect(const std::string& path, const std::string& demos_path, double alpha, double n_std,
+                bool as_json) {
+  auto lib = promp::load_library(path);
+  if (!lib) return fail(lib.error());
+  auto text = promp::read_text_file(demos_path);
+  if (!text) return fail(text.error());
+  auto demos = promp::resolve_demos(promp::parse_demos(*text), lib->names(), demos_path);
+  if (!demos) return fail(demos.error());
+  promp::ConnectivityOptions options;
+  options.alpha = alpha;
+  options.n_std = n_std;
+  auto rel = promp::compute_connectivity(*lib, *demos, options);
+  if (!rel) return fail(fmt::format("{}: {}", path, rel.error()));
+  const size_t P = rel->primitives.size();
+  if (rel->epsilon <= 0.0) {
+    std::cerr << "mpgc: warning: epsilon is 0 (a demonstrated pair does not overlap at all), so every "
+                 "pair that shares a category counts as connectible\n";
+  }
+  auto names_of = [&](const std::vector<int>& idx) {
+    std::vector<std::string> out;
+    for (int i : idx) out.push_back(rel->primitives[static_cast<size_t>(i)]);
+    return out;
+  };
+  if (as_json) {
+    nlohmann::json j;
+    j["library"] = path;
+    j["alpha"] = rel->alpha;
+    j["n_std"] = rel->n_std;
+    j["epsilon"] = rel->epsilon;
+    j["primitives"] = rel->primitives;
+    j["category_names"] = rel->category_names;
+    if (rel->min_pair_from >= 0) {
+      j["min_pair"] = {rel->primitives[static_cast<size_t>(rel->min_pair_from)],
+                       rel->primitives[static_cast<size_t>(rel->min_pair_to)]};
+    }
+    nlohmann::json overlap = nlohmann::json::array();
+    for (size_t i = 0; i < P; ++i) {
+      nlohmann::json row = nlohmann::json::array();
+      for (size_t k = 0; k < P; ++k) {
+        const double v = rel->overlap(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k));
+        row.push_back(std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v));
+      }
+      overlap.push_back(std::move(row));
+    }
+    j["overlap"] = std::move(overlap);
+    for (size_t i = 0; i < P; ++i) {
+      const std::string& n = rel->primitives[i];
+      std::vector<std::string> cats;
+      for (int c : rel->categories[i]) cats.push_back(rel->category_names[static_cast<size_t>(c)]);
+      j["categories"][n] = cats;
+      j["con_forward"][n] = names_of(rel->con_forward[i]);
+      j["con_backward"][n] = names_of(rel->con_backward[i]);
+    }
+    std::cout << j.dump(2) << "\n";
+    return kExitOk;
+  }
+  size_t width = 4;
+  for (const auto& n : rel->primitives) width = std::max(width, n.size());
+  std::cout << fmt::format("transition overlap, row -> column (n = {} std; '-' no shared category, "
+                           "'*' connectible):\n", rel->n_std);
+  std::string header = fmt::format("  {:<{}}", "", width);
+  for (const auto& n : rel->primitives) header += fmt::format(" {:>{}}", n, std::max<size_t>(6, n.size()));
+  std::cout << header << "\n";
+  for (size_t i = 0; i < P; ++i) {
+    std::string row = fmt::format("  {:<{}}", rel->primitives[i], width);
+    for (size_t k = 0; k < P; ++k) {
+      const size_t w = std::max<size_t>(6, rel->primitives[k].size());
+      const double v = rel->overlap(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k));
+      const bool con = rel->connectible(static_cast<int>(i), static_cast<int>(k));
+      row += std::isnan(v) ? fmt::format(" {:>{}}", "-", w)
+                           : fmt::format(" {:>{}}", fmt::format("{}{:.2f}", con ? "*" : "", v), w);
+    }
+    std::cout << row << "\n";
+  }
+  if (rel->min_pair_from >= 0) {
+    const double m = rel->overlap(rel->min_pair_from, rel->min_pair_to);
+    std::cout << fmt::format("\nepsilon = alpha * min demonstrated overlap = {} * {:.4f} ({} -> {}) = {:.4f}\n",
+                             rel->alpha, m, rel->primitives[static_cast<size_t>(rel->min_pair_from)],
+                             rel->primitives[static_cast<size_t>(rel->min_pair_to)], rel->epsilon);
+  } else {
+    std::cout << fmt::format("\nepsilon = {:.4f}\n", rel->epsilon);
+  }
+  std::cout << "\ncategories and Con sets:\n";
+  for (size_t i = 0; i < P; ++i) {
+    std::cout << fmt::format("  {:<{}} [{}]\n", rel->primitives[i], width, category_list(*rel, i));
+    std::cout << fmt::format("  {:<{}}   Con-> {{{}}}\n", "", width, fmt::join(names_of(rel->con_forward[i]), ", "));
+    std::cout << fmt::format("  {:<{}}   Con<- {{{}}}\n", "", width, fmt::join(names_of(rel->con_backward[i]), ", "));
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_promp_command(Registry& registry) {
+  auto* promp_cmd = registry.root.add_subcommand("promp", "Learn, inspect and connect ProMP libraries");
+  promp_cmd->require_subcommand(1);
+
+  struct LearnOptions {
+    std::vector<std::string> segments;
+    std::string output;
+    int basis = 10;
+    std::string kind = "rbf";
+    std::string categories;
+  };
+  auto learn = std::make_shared<LearnOptions>();
+  auto* learn_cmd = promp_cmd->add_subcommand("learn", "Learn a library from CSV segments (files or folders)");
+  learn_cmd->add_option("SEGMENTS", learn->segments, "CSV segment files or folders of them")->required();
+  learn_cmd->add_option("-o,--output", learn->output, "Library file to write")->required();
+  learn_cmd->add_option("--basis", learn->basis, "Basis functions per DOF")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  learn_cmd->add_option("--basis-kind", learn->kind, "rbf (strokes) or von_mises (rhythmic)")
+      ->check(CLI::IsMember({"rbf", "von_mises"}))
+      ->capture_default_str();
+  learn_cmd->add_option("--categories", learn->categories,
+                        "Categories file {\"categories\": [{name, dofs, threshold}]}");
+  learn_cmd->callback([learn, &registry] {
+    registry.action = [learn] {
+      return run_learn(learn->segments, learn->output, learn->basis, learn->kind, learn->categories);
+    };
+  });
+
+  auto show_file = std::make_shared<std::string>();
+  auto* show_cmd = promp_cmd->add_subcommand("show", "Print the primitives, categories and psi_vel per DOF");
+  show_cmd->add_option("LIBRARY", *show_file, "Library file")->required();
+  show_cmd->callback([show_file, &registry] {
+    registry.action = [show_file] { return run_show(*show_file); };
+  });
+
+  struct ConnectOptions {
+    std::string library;
+    std::string demos;
+    double alpha = 0.95;
+    double n_std = 2.0;
+    bool json = false;
+  };
+  auto connect = std::make_shared<ConnectOptions>();
+  auto* connect_cmd = promp_cmd->add_subcommand(
+      "connect", "Print the overlap matrix, the threshold and the Con sets (Sec. 6)");
+  connect_cmd->add_option("LIBRARY", connect->library, "Library file")->required();
+  connect_cmd->add_option("--demos", connect->demos, "Demonstrations: one per line, '#' comments")->required();
+  connect_cmd->add_option("--alpha", connect->alpha, "epsilon = alpha * min demonstrated overlap")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  connect_cmd->add_option("--n-std", connect->n_std, "Interval half-width in standard deviations")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  connect_cmd->add_flag("--json", connect->json, "Print JSON instead of tables");
+  connect_cmd->callback([connect, &registry] {
+    registry.action = [connect] {
+      return run_connect(connect->library, connect->demos, connect->alpha, connect->n_std, connect->json);
+    };
+  });
+}
+
+}  // namespace mpg::cli
