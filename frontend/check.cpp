@@ -430,6 +430,9 @@ void Checker::check_grammar() {
   const ir::Grammar& g = program_.grammar;
   if (g.start == ir::kNoSymbol) return;
   std::size_t n = program_.symbols.size();
+  // Rules by left-hand side, so that both passes below are linear in the grammar's size.
+  std::vector<const ir::Rule*> rule_of(n, nullptr);
+  for (const ir::Rule& r : g.rules) rule_of[r.lhs] = &r;
   // Reachability from the start symbol.
   std::vector<bool> reached(n, false);
   std::vector<ir::SymbolId> work{g.start};
@@ -437,7 +440,7 @@ void Checker::check_grammar() {
   while (!work.empty()) {
     ir::SymbolId s = work.back();
     work.pop_back();
-    if (const ir::Rule* r = g.find_rule(s))
+    if (const ir::Rule* r = rule_of[s])
       for (const ir::Production& p : r->productions)
         for (ir::SymbolId x : p.rhs)
           if (!reached[x]) {
@@ -451,20 +454,33 @@ void Checker::check_grammar() {
                            fmt::format("'{}' is unreachable from the start symbol '{}'",
                                        program_.symbols.name(r.lhs),
                                        program_.symbols.name(g.start)));
-  // Productivity: the least fixpoint of "some production has only productive symbols".
+  // Productivity, the least fixpoint of "some production has only productive symbols", by
+  // counting each production's not-yet-productive symbols (linear, not one pass per level).
   std::vector<bool> productive(n, false);
-  for (ir::SymbolId s = 0; s < n; ++s) productive[s] = program_.symbols.is_terminal(s);
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (const ir::Rule& r : g.rules) {
-      if (productive[r.lhs]) continue;
-      for (const ir::Production& p : r.productions) {
-        bool all = !p.rhs.empty();
-        for (ir::SymbolId x : p.rhs) all = all && productive[x];
-        if (all) {
-          productive[r.lhs] = changed = true;
-          break;
-        }
+  std::vector<std::vector<std::pair<const ir::Rule*, std::size_t>>> uses(n);
+  std::vector<std::vector<std::size_t>> pending(g.rules.size());
+  std::vector<ir::SymbolId> ready;
+  for (ir::SymbolId s = 0; s < n; ++s)
+    if (program_.symbols.is_terminal(s)) {
+      productive[s] = true;
+      ready.push_back(s);
+    }
+  for (std::size_t ri = 0; ri < g.rules.size(); ++ri) {
+    const ir::Rule& r = g.rules[ri];
+    pending[ri].resize(r.productions.size());
+    for (std::size_t k = 0; k < r.productions.size(); ++k) {
+      pending[ri][k] = r.productions[k].rhs.size();
+      for (ir::SymbolId x : r.productions[k].rhs) uses[x].emplace_back(&r, k);
+    }
+  }
+  while (!ready.empty()) {
+    ir::SymbolId s = ready.back();
+    ready.pop_back();
+    for (auto [r, k] : uses[s]) {
+      auto ri = static_cast<std::size_t>(r - g.rules.data());
+      if (--pending[ri][k] == 0 && !productive[r->lhs]) {
+        productive[r->lhs] = true;
+        ready.push_back(r->lhs);
       }
     }
   }
@@ -485,6 +501,11 @@ std::optional<ir::Program> Checker::run() {
                                         "'grammar NAME'");
     return std::nullopt;
   }
+  // Rough upper bounds from the source size keep the arenas from reallocating while lowering.
+  std::size_t bytes = 0;
+  for (const ast::Rule& r : main.rules) bytes += r.range.end - r.range.begin;
+  program_.exprs.reserve(bytes / 6);
+  program_.stmts.reserve(bytes / 24);
   program_.name = main.name.text;
   program_.name_range = main.name.range;
   for (const ast::Use& u : main.uses) program_.uses.push_back({u.module.text, u.range});

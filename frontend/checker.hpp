@@ -31,7 +31,7 @@ struct Access {
   std::uint32_t occurrence;
   std::uint32_t statement;  ///< index of the top-level statement it belongs to
   SourceRange range;
-  std::string what;  ///< `B.depth` as written, for messages
+  ir::AttrId attr = 0;  ///< the attribute, for ReadResult and WriteInput
 };
 
 /// What the statements of one scope (production, start block or scheme instance) may refer to.
@@ -85,8 +85,12 @@ class StatementLowering {
   void note_write(ir::ExprId target, Scope& scope);
   ir::ExprId error_expr(SourceRange r);
   ir::ExprId make(ir::ExprKind kind, ir::TypeId type, SourceRange r);
+
+ public:
+  /// `A`, `A[2]` or the scheme variable naming an occurrence, for messages and printing.
   std::string occurrence_name(std::uint32_t occurrence, const Scope& scope) const;
 
+ private:
   ir::Program& program_;
   Diagnostics& diagnostics_;
   bool writing_target_ = false;

@@ -152,7 +152,6 @@ ir::ExprId StatementLowering::lower_attr(const ast::Expr& e, std::uint32_t occur
   }
   ir::SymbolId sym = scope.occurrences[occurrence];
   const auto& attrs = program_.symbol_attributes[sym];
-  std::string who = occurrence_name(occurrence, scope);
   for (std::uint32_t i = 0; i < attrs.size(); ++i) {
     const ir::AttrDecl& decl = program_.attributes[attrs[i]];
     if (decl.name != e.text) continue;
@@ -164,14 +163,13 @@ ir::ExprId StatementLowering::lower_attr(const ast::Expr& e, std::uint32_t occur
     x.text = decl.name;
     bool result = decl.kind != ir::AttrKind::Inherited;
     if (occurrence >= 1 && result && !writing_target_)
-      scope.accesses.push_back({Access::ReadResult, occurrence, scope.statement, e.range,
-                                who + "." + decl.name});
+      scope.accesses.push_back({Access::ReadResult, occurrence, scope.statement, e.range, attrs[i]});
     return id;
   }
   std::vector<std::string> names;
   for (ir::AttrId a : attrs) names.push_back(program_.attributes[a].name);
   diagnostics_.error(e.text_range.valid() ? e.text_range : e.range,
-                     fmt::format("'{}' has no attribute '{}'{}", who, e.text,
+                     fmt::format("'{}' has no attribute '{}'{}", occurrence_name(occurrence, scope), e.text,
                                  did_you_mean(e.text, names)));
   return error_expr(e.range);
 }
@@ -194,6 +192,12 @@ void StatementLowering::note_write(ir::ExprId target, Scope& scope) {
   }
   if (x->kind != ir::ExprKind::Attr || scope.template_mode) return;
   const ir::AttrDecl& decl = program_.attributes[x->attr];
+  if (x->index >= 1 && decl.kind == ir::AttrKind::Inherited && !decl.host) {
+    scope.accesses.push_back({Access::WriteInput, x->index, scope.statement, x->range, x->attr});
+    return;
+  }
+  if (decl.kind == ir::AttrKind::Threaded && !decl.host) return;
+  if (x->index == 0 && decl.kind == ir::AttrKind::Synthesized && !decl.host) return;
   std::string who = occurrence_name(x->index, scope);
   if (decl.host) {
     diagnostics_.error(x->range, fmt::format("'{}.{}' is computed by the runtime (extern) and "
@@ -211,9 +215,6 @@ void StatementLowering::note_write(ir::ExprId target, Scope& scope) {
                               "symbol: '{}' computes it itself",
                               who, decl.name, who));
     d.notes.push_back({decl.range, fmt::format("'{}' is declared synthesized here", decl.name)});
-  } else if (x->index >= 1 && decl.kind == ir::AttrKind::Inherited) {
-    scope.accesses.push_back(
-        {Access::WriteInput, x->index, scope.statement, x->range, who + "." + decl.name});
   }
 }
 
@@ -342,8 +343,8 @@ ir::ExprId StatementLowering::lower_expr(const ast::Expr& e, Scope& scope, bool 
         ir::ExprId id = make(ir::ExprKind::Symbol,
                              terminal ? ir::kTerminalType : ir::kNonTerminalType, e.range);
         program_.exprs[id].index = *occ;
-        program_.exprs[id].text = occurrence_name(*occ, scope);
         if (!as_argument && !scope.template_mode) {
+          program_.exprs[id].text = occurrence_name(*occ, scope);
           diagnostics_.error(e.range, fmt::format("'{}' is a symbol, not a value; use one of its "
                                                   "attributes, such as '{}.NAME'",
                                                   program_.exprs[id].text,
@@ -518,8 +519,7 @@ ir::ExprId StatementLowering::lower_call(const ast::Expr& e, Scope& scope) {
         fail(e.args[0]->range, "producible() of the left-hand side: a production cannot ask "
                                "whether its own symbol is producible");
       } else {
-        scope.accesses.push_back({Access::Producible, a.index, scope.statement, e.range,
-                                  fmt::format("producible({})", a.text)});
+        scope.accesses.push_back({Access::Producible, a.index, scope.statement, e.range, 0});
       }
     } else {
       ir::TypeId t = type_of(0);
@@ -547,7 +547,7 @@ ir::ExprId StatementLowering::lower_call(const ast::Expr& e, Scope& scope) {
         continue;
       }
       if (a.kind == ir::ExprKind::Symbol) {
-        fail(e.args[i]->range, fmt::format("'{}' is a symbol, not a value", a.text));
+        fail(e.args[i]->range, fmt::format("'{}' is a symbol, not a value", occurrence_name(a.index, scope)));
         continue;
       }
       if (!types.assignable(a.type, p.type))

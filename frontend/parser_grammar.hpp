@@ -2,7 +2,9 @@
 // parser_errors.hpp. Tokens carry their trailing padding (white space and comments).
 #pragma once
 
+#include <string_view>
 #include <tao/pegtl.hpp>
+#include <tao/pegtl/contrib/analyze_traits.hpp>
 
 namespace mpg::frontend::peg {
 
@@ -45,12 +47,27 @@ struct kw_and : key<TAO_PEGTL_STRING("and")> {};
 struct kw_or : key<TAO_PEGTL_STRING("or")> {};
 struct kw_not : key<TAO_PEGTL_STRING("not")> {};
 
-struct keyword : sor<kw_grammar, kw_module, kw_use, kw_library, kw_terminal, kw_nonterminal,
-                     kw_attributes, kw_inherited, kw_synthesized, kw_threaded, kw_extern,
-                     kw_inout, kw_start, kw_scheme, kw_assert, kw_for, kw_in, kw_let, kw_true,
-                     kw_false, kw_and, kw_or, kw_not> {};
-
-struct identifier : seq<not_at<keyword>, ident_first, star<ident_other>> {};
+// An identifier that is not a keyword. Written as a custom rule: scanning the word once and then
+// looking it up is several times faster than trying every keyword at every identifier.
+bool is_keyword(std::string_view word) noexcept;
+struct identifier {
+  using rule_t = identifier;
+  using subs_t = empty_list;
+  static constexpr bool first(char c) noexcept {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+  }
+  static constexpr bool other(char c) noexcept { return first(c) || (c >= '0' && c <= '9'); }
+  template <typename ParseInput>
+  [[nodiscard]] static bool match(ParseInput& in) noexcept(noexcept(in.size(0))) {
+    const std::size_t available = in.size(64);
+    if (available == 0 || !first(in.peek_char())) return false;
+    std::size_t n = 1;
+    while (other(n < in.size(n + 1) ? in.peek_char(n) : '\0')) ++n;
+    if (is_keyword(std::string_view(in.current(), n))) return false;
+    in.bump(n);
+    return true;
+  }
+};
 
 // Punctuation.
 struct arrow : tok<string<'-', '>'>> {};
@@ -234,4 +251,18 @@ struct item : sor<use_item, library_item, terminal_item, attributes_item, extern
 struct file : seq<ws, must<header>, star<item>, must<eof>> {};
 // clang-format on
 
+inline bool is_keyword(std::string_view word) noexcept {
+  static constexpr std::string_view kKeywords[] = {
+      "grammar", "module",  "use",   "library", "terminal", "nonterminal", "attributes",
+      "inherited", "synthesized", "threaded", "extern", "inout", "start", "scheme", "assert",
+      "for", "in", "let", "true", "false", "and", "or", "not"};
+  for (std::string_view k : kKeywords)
+    if (k == word) return true;
+  return false;
+}
+
 }  // namespace mpg::frontend::peg
+
+template <typename Name>
+struct tao::pegtl::analyze_traits<Name, mpg::frontend::peg::identifier>
+    : analyze_any_traits<> {};

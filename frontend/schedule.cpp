@@ -26,6 +26,7 @@ bool triggers_eval(const Access& a, std::uint32_t occurrence) {
 BlockBuilder::Instance BlockBuilder::instantiate(const BlockInput& input, std::uint32_t occurrence,
                                                  Scope& base) {
   Instance out;
+  if (schemes_.empty()) return out;
   ir::SymbolId sym = input.occurrences[occurrence];
   bool terminal = program_.symbols.is_terminal(sym);
   for (const ast::Scheme* scheme : schemes_) {
@@ -110,11 +111,12 @@ ir::Block BlockBuilder::build(const BlockInput& input) {
   for (const Access& a : scope.accesses) {
     std::uint32_t i = a.occurrence;
     if (i == 0) continue;
-    std::string name = program_.symbols.name(input.occurrences[i]);
+    std::string name = lowering.occurrence_name(i, scope);
+    auto what = [&] { return name + "." + program_.attributes[a.attr].name; };
     if (a.kind == Access::WriteInput && a.statement >= point[i]) {
       auto& d = diagnostics_.error(a.range, fmt::format("inherited attribute '{}' is assigned "
                                                         "after '{}' is evaluated",
-                                                        a.what, name));
+                                                        what(), name));
       d.notes.push_back({stmt_range(point[i]),
                          forced_by[i] == i
                              ? fmt::format("'{}' is evaluated here", name)
@@ -125,7 +127,7 @@ ir::Block BlockBuilder::build(const BlockInput& input) {
     if (a.kind == Access::ReadResult && explicit_eval[i] < user_count &&
         a.statement < explicit_eval[i]) {
       auto& d = diagnostics_.error(a.range, fmt::format("'{}' is read before '{}' is evaluated",
-                                                        a.what, name));
+                                                        what(), name));
       d.notes.push_back({stmt_range(explicit_eval[i]),
                          fmt::format("'{}' is evaluated by producible({}) here", name, name)});
     }
@@ -150,7 +152,7 @@ ir::Block BlockBuilder::build(const BlockInput& input) {
       if (a.kind == Access::WriteInput && a.occurrence == i && a.statement >= q)
         diagnostics_.error(a.range, fmt::format("scheme assigns inherited attribute '{}' after "
                                                 "the symbol is evaluated",
-                                                a.what));
+                                                program_.attributes[a.attr].name));
     ir::Stmt eval;
     eval.kind = ir::StmtKind::Eval;
     eval.index = i;

@@ -4,7 +4,7 @@
 namespace mpg::ir {
 
 SymbolId SymbolTable::intern(std::string_view name, SymbolKind kind, SourceRange range) {
-  auto it = index_.find(std::string(name));
+  auto it = index_.find(name);
   if (it != index_.end()) return it->second;
   auto id = static_cast<SymbolId>(symbols_.size());
   symbols_.push_back({std::string(name), kind, range});
@@ -13,7 +13,7 @@ SymbolId SymbolTable::intern(std::string_view name, SymbolKind kind, SourceRange
 }
 
 std::optional<SymbolId> SymbolTable::find(std::string_view name) const {
-  auto it = index_.find(std::string(name));
+  auto it = index_.find(name);
   if (it == index_.end()) return std::nullopt;
   return it->second;
 }

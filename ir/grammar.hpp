@@ -47,8 +47,12 @@ class SymbolTable {
   [[nodiscard]] const std::string& name(SymbolId id) const { return symbols_[id].name; }
 
  private:
+  struct NameHash {
+    using is_transparent = void;
+    std::size_t operator()(std::string_view s) const { return std::hash<std::string_view>{}(s); }
+  };
   std::vector<Symbol> symbols_;
-  std::unordered_map<std::string, SymbolId> index_;
+  std::unordered_map<std::string, SymbolId, NameHash, std::equal_to<>> index_;
 };
 
 /// One alternative r ∈ R_A of a rule: a non-empty right-hand side β and its probability ρ.
