@@ -129,7 +129,11 @@ void throughput(const char* name, const CompiledGrammar& g, const Corpus& corpus
 int main(int argc, char** argv) {
   const std::size_t distinct = argc > 1 ? std::strtoul(argv[1], nullptr, 10) : 10000;
   const int cores = tbb::info::default_concurrency();
-  std::printf("PCFG engine benchmark: %d cores\n\n", cores);
+  double load[3] = {0, 0, 0};
+  getloadavg(load, 3);
+  // Other processes on the machine take cores away from the multi-thread runs: say how busy.
+  std::printf("PCFG engine benchmark: %d cores, load average %.2f %.2f %.2f\n\n", cores, load[0],
+              load[1], load[2]);
 
   // 1. One 100,000-terminal sequence (20,000 turns), first, so that ru_maxrss is its peak.
   {

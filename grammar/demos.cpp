@@ -24,6 +24,7 @@ std::optional<Demonstrations> read_demonstrations(const SourceManager& sources, 
     std::uint32_t end = pos;
     while (end < eol && text[end] != '#') ++end;  // `#` starts a comment
     Sequence seq;
+    std::vector<SourceRange> words;
     SourceRange range{file, 0, 0};
     for (std::uint32_t i = pos; i < end;) {
       if (is_space(text[i])) {
@@ -34,6 +35,7 @@ std::optional<Demonstrations> read_demonstrations(const SourceManager& sources, 
       while (j < end && !is_space(text[j])) ++j;
       const std::string_view word(text.data() + i, j - i);
       const SourceRange where{file, i, j};
+      words.push_back(where);
       const auto id = symbols.find(word);
       if (!id) {
         std::string msg = "unknown terminal '";
@@ -56,6 +58,7 @@ std::optional<Demonstrations> read_demonstrations(const SourceManager& sources, 
       out.sequences.push_back(std::move(seq));
       out.ranges.push_back(range);
       out.lines.push_back(line);
+      out.words.push_back(std::move(words));
     }
     pos = eol + 1;
   }

@@ -18,6 +18,7 @@ struct Demonstrations {
   std::vector<Sequence> sequences;
   std::vector<SourceRange> ranges;  ///< each demonstration's text, first to last terminal
   std::vector<std::uint32_t> lines;  ///< each demonstration's 1-based line
+  std::vector<std::vector<SourceRange>> words;  ///< each terminal's text, per demonstration
 
   /// The multiset of the demonstrations.
   [[nodiscard]] Corpus corpus() const { return Corpus::from(sequences); }

@@ -62,6 +62,7 @@ bool write_file_atomic(const std::string& path, std::string_view contents, std::
 void add_check_command(Registry& registry);
 void add_fmt_command(Registry& registry);
 void add_compile_command(Registry& registry);
+void add_pcfg_commands(Registry& registry);  ///< parse, sample, fit (cmd_pcfg.cpp)
 void add_promp_command(Registry& registry);
 
 }  // namespace mpg::cli

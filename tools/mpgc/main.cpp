@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   add_check_command(registry);
   add_fmt_command(registry);
   add_compile_command(registry);
+  add_pcfg_commands(registry);
   add_promp_command(registry);
   // Further subcommand families register here (one line each).
   try {

@@ -32,6 +32,9 @@ TEST_CASE("demonstrations: comments, blank lines and repeats", "[demos]") {
   CHECK(d->sequences[2] == test::seq(b.symbols, "home"));
   CHECK(d->sequences[3] == d->sequences[0]);
   CHECK(d->lines == std::vector<std::uint32_t>{2, 5, 6, 7});
+  REQUIRE(d->words[1].size() == 5);
+  CHECK(sources.file(f).line_column(d->words[1][2].begin).column == 13);
+  CHECK(d->words[1][2].end - d->words[1][2].begin == 5);
   const Corpus c = d->corpus();
   CHECK(c.distinct() == 2);
   CHECK(c.counts == std::vector<std::uint64_t>{3, 1});
