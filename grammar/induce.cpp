@@ -1,0 +1,266 @@
+// Metropolis-Hastings grammar search (grammar/, Sec. 7.3): proposals from the operator mixture
+// (Eq. 16), acceptance by Eq. 21 with the reverse move, posteriors memoised by canonical hash,
+// K chains in parallel with TBB, each seeded from (seed, chain) only.
+#include "grammar/induce.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "grammar/inside_outside.hpp"
+
+namespace mpg::grammar {
+
+namespace {
+
+constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+
+struct Entry {
+  Score score;
+  Domains domains;
+};
+
+}  // namespace
+
+Scorer::Scorer(const InductionProblem& problem, const PriorParams& params)
+    : problem_(&problem), params_(params) {
+  for (const std::string& t : problem.alphabet) symbols_.intern(t, ir::SymbolKind::Terminal);
+}
+
+Score Scorer::score(const InductionGrammar& grammar, bool fit, std::span<const double> log_probs) {
+  Score s;
+  const Deduplicated d = dedup(grammar);
+  while (nonterminal_ids_.size() < d.grammar.rules.size()) {
+    std::string name = std::to_string(nonterminal_ids_.size());
+    name.insert(name.begin(), 'N');
+    nonterminal_ids_.push_back(symbols_.intern(name, ir::SymbolKind::NonTerminal));
+  }
+  const ir::Grammar irg = to_ir(d.grammar, nonterminal_ids_, fit ? std::span<const double>{} : log_probs);
+  auto compiled = CompiledGrammar::compile(symbols_, irg);
+  if (!compiled) return s;
+  if (fit) {
+    EmOptions em_options;
+    em_options.parallel = false;
+    if (!reestimate(*compiled, problem_->corpus, em_options)) return s;
+  }
+  std::vector<double> counts(compiled->production_count(), 0.0);
+  ParseWorkspace& ws = thread_workspace();
+  double ll = 0.0;
+  const Corpus& corpus = problem_->corpus;
+  for (std::size_t i = 0; i < corpus.sequences.size(); ++i) {
+    const ParseResult r = expected_counts(*compiled, corpus.sequences[i], ws,
+                                          static_cast<double>(corpus.counts[i]), counts);
+    if (!r.ok) return s;
+    ll += static_cast<double>(corpus.counts[i]) * r.log_prob;
+  }
+  s.valid = true;
+  s.log_likelihood = ll;
+  s.log_probs = compiled->log_probs();
+  s.log_priors = log_priors(d.grammar, s.log_probs, problem_->alphabet.size(), params_);
+  s.usage.resize(d.production_map.size());
+  for (std::size_t i = 0; i < s.usage.size(); ++i)
+    s.usage[i] = counts[d.production_map[i]] / static_cast<double>(d.multiplicity[i]);
+  return s;
+}
+
+double Schedule::at(int i, int n) const {
+  if (kind == Kind::Constant || n <= 1) return t0;
+  const double f = static_cast<double>(i) / static_cast<double>(n - 1);
+  if (kind == Kind::Linear) return t0 + (t_end - t0) * f;
+  return t0 * std::pow(t_end / t0, f);
+}
+
+InduceOptions paper_options() {
+  InduceOptions o;
+  o.prior = PriorKind::GrammarPoisson;
+  o.proposal.chunk = ChunkProposal::Uniform;
+  o.mode = ProposalMode::Paper;
+  o.schedule = Schedule{Schedule::Kind::Geometric, 1.0, 0.1};
+  o.chains = 1;
+  return o;
+}
+
+std::uint64_t chain_seed(std::uint64_t seed, int chain) {
+  std::uint64_t state = seed * 0x9e3779b97f4a7c15ull + static_cast<std::uint64_t>(chain) + 1;
+  splitmix64(state);
+  return splitmix64(state);
+}
+
+ProposalProbs proposal_probs(ProposalMode mode, const OpWeights& w, const CanonicalGrammar& cur,
+                             const Domains& cur_domains, const Move& m,
+                             const CanonicalGrammar& nxt, const Domains& nxt_domains) {
+  const Op rop = complement(m.op);
+  const auto old_n = static_cast<std::uint32_t>(cur.grammar.rules.size());
+  double lq_f = log_op_prob(cur_domains, w, m.op);
+  double lq_r = log_op_prob(nxt_domains, w, rop);
+  if (mode == ProposalMode::Exact) {
+    const std::uint32_t hint = m.op == Op::Merge ? nxt.relabel[std::min(m.a, m.b)] : UINT32_MAX;
+    lq_f += exact_log_move_prob(cur.grammar, cur_domains, m.op, nxt.hash, m.a);
+    lq_r += exact_log_move_prob(nxt.grammar, nxt_domains, rop, cur.hash, hint);
+    return {lq_f, lq_r};
+  }
+  const bool paper = mode == ProposalMode::Paper;
+  lq_f += log_move_prob(cur.grammar, cur_domains, m);
+  const Domains& nd = nxt_domains;
+  switch (m.op) {
+    case Op::Merge: {  // reverse: split the merged non-terminal (Eq. 17)
+      const std::uint32_t mm = nxt.relabel[std::min(m.a, m.b)];
+      const bool in = std::find(nd.split.begin(), nd.split.end(), mm) != nd.split.end();
+      lq_r += (in || paper) && nd.split.size() > 0
+                  ? -std::log(static_cast<double>(nd.split.size())) +
+                        log_split_assignment(nxt.grammar.rules[mm].size(),
+                                             occurrences(nxt.grammar, mm))
+                  : kNegInf;
+      break;
+    }
+    case Op::Split: {  // reverse: merge A_j and A_k (Eq. 18), if they are compatible
+      std::uint32_t j = nxt.relabel[m.a], k = nxt.relabel[old_n];
+      if (j > k) std::swap(j, k);
+      const bool in = std::find(nd.merge.begin(), nd.merge.end(), std::make_pair(j, k)) !=
+                      nd.merge.end();
+      lq_r += (in || paper) && nd.merge.size() > 0
+                  ? -std::log(static_cast<double>(nd.merge.size()))
+                  : kNegInf;
+      break;
+    }
+    case Op::Chunk: {  // reverse: insert the new non-terminal (Eq. 20)
+      const std::uint32_t c = nxt.relabel[old_n];
+      const bool in = std::find(nd.insert.begin(), nd.insert.end(), c) != nd.insert.end();
+      lq_r += (in || paper) && nd.insert.size() > 0
+                  ? -std::log(static_cast<double>(nd.insert.size()))
+                  : kNegInf;
+      break;
+    }
+    case Op::Insert: {  // reverse: chunk the inserted production (Eq. 19)
+      Rhs r = cur.grammar.rules[m.a][0];
+      for (Sym& s : r)
+        if (is_nonterminal_sym(s)) {
+          std::uint32_t k = nonterminal_index(s);
+          if (k > m.a) --k;
+          s = nonterminal_sym(nxt.relabel[k]);
+        }
+      const std::size_t idx = nd.find_chunk(r);
+      if (paper) {
+        lq_r += nd.chunk.empty() ? kNegInf
+                                 : (idx == SIZE_MAX
+                                        ? -std::log(static_cast<double>(nd.chunk.size()))
+                                        : std::log(nd.chunk_prob[idx]));
+      } else {
+        const bool back = idx != SIZE_MAX &&
+                          canonicalize(apply_chunk(nxt.grammar, r)).hash == cur.hash;
+        lq_r += back ? std::log(nd.chunk_prob[idx]) : kNegInf;
+      }
+      break;
+    }
+  }
+  return {lq_f, lq_r};
+}
+
+ChainResult run_chain(const InductionProblem& problem, const InduceOptions& options, int chain) {
+  ChainResult result;
+  Rng rng(chain_seed(options.seed, chain));
+  Scorer scorer(problem, options.eta);
+  const std::size_t alphabet = problem.alphabet.size();
+  const OpWeights& w = options.proposal.weights;
+  std::unordered_map<std::uint64_t, std::unique_ptr<Entry>> cache;
+  auto lookup = [&](const CanonicalGrammar& c) -> Entry& {
+    auto& slot = cache[c.hash];
+    if (!slot) {
+      slot = std::make_unique<Entry>();
+      slot->score = scorer.score(c.grammar);
+      if (slot->score.valid)
+        slot->domains =
+            compute_domains(c.grammar, problem.relation, options.proposal, slot->score.usage);
+    }
+    return *slot;
+  };
+  CanonicalGrammar cur = canonicalize(initial_grammar(problem.corpus));
+  Entry* ce = &lookup(cur);
+  result.best = cur;
+  result.best_score = ce->score;
+  if (!ce->score.valid) return result;
+  double cur_lp = ce->score.log_posterior(options.prior);
+  double best_lp = cur_lp;
+  const int n = options.iterations;
+  for (int i = 0; i < n; ++i) {
+    ++result.iterations;
+    TraceRow row;
+    row.chain = chain;
+    row.iteration = i + 1;
+    row.temperature = options.schedule.at(i, n);
+    row.log_likelihood = row.log_posterior = std::numeric_limits<double>::quiet_NaN();
+    row.log_priors.fill(std::numeric_limits<double>::quiet_NaN());
+    bool any = false;
+    for (Op o : kOps) any |= ce->domains.size(o) > 0 && w[o] > 0.0;
+    if (!any) break;
+    const Move m = sample_move(cur.grammar, ce->domains, options.proposal, rng);
+    row.op = m.op;
+    const double u = rng.uniform();
+    const InductionGrammar raw = apply_move(cur.grammar, m);
+    bool accept = false;
+    if (is_valid(raw, alphabet)) {
+      CanonicalGrammar nxt = canonicalize(raw);
+      Entry& ne = lookup(nxt);
+      if (ne.score.valid) {
+        row.valid = true;
+        row.log_likelihood = ne.score.log_likelihood;
+        row.log_priors = ne.score.log_priors;
+        const double lp = ne.score.log_posterior(options.prior);
+        row.log_posterior = lp;
+        const ProposalProbs q = proposal_probs(options.mode, w, cur, ce->domains, m, nxt,
+                                               ne.domains);
+        const double lq_f = q.log_forward, lq_r = q.log_reverse;
+        double log_alpha = (lp - cur_lp) / row.temperature;
+        if (options.hastings) log_alpha += lq_r - lq_f;
+        if (lq_r == kNegInf && options.hastings) log_alpha = kNegInf;
+        accept = std::log(u) < log_alpha;
+        if (accept) {
+          cur = std::move(nxt);
+          ce = &ne;
+          cur_lp = lp;
+          ++result.accepted;
+          if (lp > best_lp) {
+            best_lp = lp;
+            result.best = cur;
+            result.best_score = ce->score;
+            result.best_iteration = i + 1;
+          }
+        }
+      }
+    }
+    row.accepted = accept;
+    row.current_log_posterior = cur_lp;
+    row.current_hash = cur.hash;
+    if (options.trace) result.trace.push_back(row);
+    if (options.progress && chain == 0 && ((i + 1) % 10 == 0 || i + 1 == n))
+      options.progress(i + 1, result.accepted, best_lp);
+  }
+  return result;
+}
+
+InduceResult induce(const InductionProblem& problem, const InduceOptions& options) {
+  InduceResult out;
+  const int k = std::max(1, options.chains);
+  out.chains.resize(static_cast<std::size_t>(k));
+  tbb::parallel_for(0, k, [&](int c) { out.chains[static_cast<std::size_t>(c)] = run_chain(problem, options, c); });
+  double best = kNegInf;
+  for (int c = 0; c < k; ++c) {
+    const ChainResult& r = out.chains[static_cast<std::size_t>(c)];
+    out.iterations += r.iterations;
+    out.accepted += r.accepted;
+    const double lp = r.best_score.valid ? r.best_score.log_posterior(options.prior) : kNegInf;
+    if (c == 0 || lp > best) {
+      best = lp;
+      out.best = r.best;
+      out.best_score = r.best_score;
+      out.best_chain = c;
+      out.best_iteration = r.best_iteration;
+    }
+  }
+  out.best_dedup = dedup(out.best.grammar);
+  return out;
+}
+
+}  // namespace mpg::grammar

@@ -1,0 +1,151 @@
+// The grammar inducer (grammar/, Sec. 7): scores grammars by p(D|G)p(G) (Eq. 9-15, parameters
+// re-estimated by inside-outside) and searches them by Metropolis-Hastings over the operators
+// of operators.hpp (Eq. 16-21), K seeded chains in parallel. The driver is `mpgc induce`.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "grammar/compiled_grammar.hpp"
+#include "grammar/connectivity_relation.hpp"
+#include "grammar/corpus.hpp"
+#include "grammar/induce_grammar.hpp"
+#include "grammar/operators.hpp"
+#include "grammar/prior.hpp"
+
+namespace mpg::grammar {
+
+/// What to induce from: the terminal alphabet A, the demonstrations over it (terminal t is
+/// alphabet index t) and the connectivity relation.
+struct InductionProblem {
+  std::vector<std::string> alphabet;
+  Corpus corpus;
+  ConnectivityRelation relation;  ///< ConnectivityRelation::everything() without a library
+};
+
+/// The score of one grammar state.
+struct Score {
+  bool valid = false;  ///< structurally valid and generates every demonstration
+  double log_likelihood = -INFINITY;              ///< ln p(D|G), Eq. 10 (nats)
+  std::array<double, kPriorCount> log_priors{};   ///< ln p(G) per PriorKind (nats)
+  std::vector<double> log_probs;  ///< ln ρ of the deduplicated grammar, rule-major
+  std::vector<double> usage;      ///< expected uses in D of each state production (multiset order)
+  [[nodiscard]] double log_posterior(PriorKind kind) const {
+    return log_likelihood + log_priors[static_cast<std::size_t>(kind)];
+  }
+};
+
+/// Scores grammars of one problem. Not thread-safe: keep one per chain.
+class Scorer {
+ public:
+  Scorer(const InductionProblem& problem, const PriorParams& params);
+  /// Scores `grammar` (duplicates are merged first). With `fit`, ρ is re-estimated by EM from
+  /// uniform starting values; otherwise `log_probs` (deduplicated, rule-major) are used as given.
+  Score score(const InductionGrammar& grammar, bool fit = true,
+              std::span<const double> log_probs = {});
+
+ private:
+  const InductionProblem* problem_;
+  PriorParams params_;
+  ir::SymbolTable symbols_;
+  std::vector<ir::SymbolId> nonterminal_ids_;
+};
+
+/// The three ways of computing the proposal probabilities q(G'|G) and q(G|G') of Eq. 21.
+enum class ProposalMode : std::uint8_t {
+  Paper,    ///< Eq. 16-20 as printed, reverse by formula without checking it maps back
+  Formula,  ///< Eq. 16-20 by formula; a reverse move that does not give G back counts as 0
+  Exact,    ///< every choice that gives the same grammar, enumerated (small grammars only)
+};
+
+/// ln q(G', op'|G) and ln q(G, op̄'|G') of Eq. 21 (each including p(op|·) of Eq. 16).
+struct ProposalProbs {
+  double log_forward = 0.0;
+  double log_reverse = 0.0;
+};
+/// The proposal probabilities of move `m` from `cur` to `nxt` (= canonicalize(apply_move(cur, m)),
+/// whose relabel maps the raw indices of apply_move).
+ProposalProbs proposal_probs(ProposalMode mode, const OpWeights& weights,
+                             const CanonicalGrammar& cur, const Domains& cur_domains,
+                             const Move& m, const CanonicalGrammar& nxt,
+                             const Domains& nxt_domains);
+
+/// Temperature schedule T_i, i = 0 … n−1.
+struct Schedule {
+  enum class Kind : std::uint8_t { Geometric, Linear, Constant } kind = Kind::Geometric;
+  double t0 = 0.3;     ///< T_0
+  double t_end = 0.03;  ///< T_{n−1} (Geometric, Linear)
+  [[nodiscard]] double at(int i, int n) const;
+};
+
+/// One trace row: one MCMC iteration of one chain.
+struct TraceRow {
+  int chain = 0;
+  int iteration = 0;
+  Op op = Op::Merge;
+  bool valid = false;     ///< the proposal was a valid grammar generating D
+  bool accepted = false;
+  double temperature = 1.0;
+  /// Of the proposal (valid) or NaN: ln p(D|G'), ln p(G') per prior, ln posterior (search prior).
+  double log_likelihood = 0.0;
+  std::array<double, kPriorCount> log_priors{};
+  double log_posterior = 0.0;
+  /// Of the current state after the step.
+  double current_log_posterior = 0.0;
+  std::uint64_t current_hash = 0;  ///< canonical hash of the current state after the step
+};
+
+struct InduceOptions {
+  PriorKind prior = PriorKind::GeometricPoisson;  ///< the prior the chain targets
+  PriorParams eta;
+  ProposalOptions proposal;
+  ProposalMode mode = ProposalMode::Formula;
+  bool hastings = true;  ///< include q(G|G')/q(G'|G) in Eq. 21
+  Schedule schedule;
+  int iterations = 400;
+  std::uint64_t seed = 1;
+  int chains = 4;
+  bool trace = true;  ///< keep every TraceRow
+  /// Called now and then from chain 0 with (iteration, accepted so far, best posterior).
+  std::function<void(int, int, double)> progress;
+};
+
+/// The paper's method as printed (--mode paper): Grammar Poisson prior, uniform chunk domain,
+/// Eq. 16-21 by formula, T from 1 decaying, one chain.
+InduceOptions paper_options();
+
+struct ChainResult {
+  CanonicalGrammar best;
+  Score best_score;
+  int best_iteration = 0;  ///< 0 = the initial grammar
+  int accepted = 0;
+  int iterations = 0;
+  std::vector<TraceRow> trace;
+};
+
+struct InduceResult {
+  CanonicalGrammar best;  ///< the state with the highest posterior seen over all chains
+  Deduplicated best_dedup;  ///< its printed form: duplicates merged
+  Score best_score;
+  int best_chain = 0, best_iteration = 0;
+  int iterations = 0, accepted = 0;  ///< summed over chains
+  std::vector<ChainResult> chains;
+};
+
+/// One chain from the initial grammar, seeded by (options.seed, chain).
+ChainResult run_chain(const InductionProblem& problem, const InduceOptions& options, int chain);
+
+/// options.chains chains in parallel (TBB); the result depends only on the seed and the chain
+/// count. Ties on the posterior go to the lower chain index.
+InduceResult induce(const InductionProblem& problem, const InduceOptions& options);
+
+/// The per-chain seed: splitmix64 of (seed, chain).
+std::uint64_t chain_seed(std::uint64_t seed, int chain);
+
+}  // namespace mpg::grammar

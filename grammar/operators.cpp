@@ -1,0 +1,397 @@
+// The operators of Sec. 7.2 and their move probabilities (Eq. 16-20) over the inducer's compact
+// grammar (grammar/). Domains follow the paper with the changes of docs/induction.md.
+#include "grammar/operators.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+
+namespace mpg::grammar {
+
+namespace {
+
+constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+
+double log_add(double a, double b) {
+  if (a == kNegInf) return b;
+  if (b == kNegInf) return a;
+  const double m = std::max(a, b);
+  return m + std::log(std::exp(a - m) + std::exp(b - m));
+}
+
+std::size_t uniform_index(Rng& rng, std::size_t n) {
+  const auto i = static_cast<std::size_t>(rng.uniform() * static_cast<double>(n));
+  return i < n ? i : n - 1;
+}
+
+// Removes rule `a` and shifts every reference to a non-terminal above it down by one.
+void erase_rule(InductionGrammar& g, std::uint32_t a) {
+  g.rules.erase(g.rules.begin() + a);
+  for (auto& rule : g.rules)
+    for (Rhs& p : rule)
+      for (Sym& s : p)
+        if (is_nonterminal_sym(s) && nonterminal_index(s) > a) s = nonterminal_sym(nonterminal_index(s) - 1);
+}
+
+struct RhsHash {
+  std::size_t operator()(const Rhs& r) const {
+    std::uint64_t h = 1469598103934665603ull;
+    for (Sym s : r) h = (h ^ s) * 1099511628211ull;
+    return static_cast<std::size_t>(h);
+  }
+};
+
+}  // namespace
+
+std::string_view op_name(Op op) {
+  switch (op) {
+    case Op::Merge: return "merge";
+    case Op::Split: return "split";
+    case Op::Chunk: return "chunk";
+    case Op::Insert: return "insert";
+  }
+  return "?";
+}
+
+Op complement(Op op) {
+  switch (op) {
+    case Op::Merge: return Op::Split;
+    case Op::Split: return Op::Merge;
+    case Op::Chunk: return Op::Insert;
+    case Op::Insert: return Op::Chunk;
+  }
+  return op;
+}
+
+std::size_t Domains::size(Op op) const {
+  switch (op) {
+    case Op::Merge: return merge.size();
+    case Op::Split: return split.size();
+    case Op::Chunk: return chunk.size();
+    case Op::Insert: return insert.size();
+  }
+  return 0;
+}
+
+std::size_t Domains::find_chunk(const Rhs& r) const {
+  for (std::size_t i = 0; i < chunk.size(); ++i)
+    if (chunk[i] == r) return i;
+  return SIZE_MAX;
+}
+
+Domains compute_domains(const InductionGrammar& grammar, const ConnectivityRelation& relation,
+                        const ProposalOptions& options, std::span<const double> usage) {
+  Domains d;
+  const auto n = static_cast<std::uint32_t>(grammar.rules.size());
+  // split and insert.
+  std::vector<std::size_t> occ(n, 0);
+  for (const auto& rule : grammar.rules)
+    for (const Rhs& p : rule)
+      for (Sym s : p)
+        if (is_nonterminal_sym(s)) ++occ[nonterminal_index(s)];
+  for (std::uint32_t k = 1; k < n; ++k) {
+    const auto& rule = grammar.rules[k];
+    if (rule.size() >= 2 && occ[k] >= 2) d.split.push_back(k);
+    // A unit production A → B is never inserted: no chunk of length ≥ 2 would undo it.
+    if (rule.size() == 1 && rule[0].size() >= 2) d.insert.push_back(k);
+  }
+  // merge: equal signatures (Sec. 7.2.2).
+  const auto sig = merge_signatures(grammar, relation);
+  for (std::uint32_t j = 1; j < n; ++j)
+    for (std::uint32_t k = j + 1; k < n; ++k)
+      if (sig[j] == sig[k]) d.merge.emplace_back(j, k);
+  // chunk: every distinct subsequence of length ≥ 2, with its occurrences' contexts and usage.
+  struct Info {
+    std::size_t count = 0;
+    double weight = 0.0;
+    bool left_diverse = false, right_diverse = false;
+    Sym left = 0, right = 0;
+  };
+  std::unordered_map<Rhs, std::uint32_t, RhsHash> index;
+  std::vector<Info> info;
+  constexpr Sym kBoundary = UINT32_MAX;
+  std::size_t flat = 0;
+  Rhs key;
+  for (const auto& rule : grammar.rules)
+    for (const Rhs& p : rule) {
+      const bool sole = rule.size() == 1;
+      const double u = flat < usage.size() ? usage[flat] : 0.0;
+      ++flat;
+      for (std::size_t i = 0; i + 2 <= p.size(); ++i) {
+        key.assign(p.begin() + static_cast<std::ptrdiff_t>(i), p.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+        for (std::size_t j = i + 1; j < p.size(); ++j) {
+          key.push_back(p[j]);
+          // The whole sole production of A would only hide A behind a unit production A → C.
+          if (sole && i == 0 && j + 1 == p.size()) continue;
+          auto [it, fresh] = index.try_emplace(key, static_cast<std::uint32_t>(info.size()));
+          if (fresh) {
+            d.chunk.push_back(key);
+            info.emplace_back();
+          }
+          Info& e = info[it->second];
+          const Sym left = i == 0 ? kBoundary : p[i - 1];
+          const Sym right = j + 1 == p.size() ? kBoundary : p[j + 1];
+          if (e.count == 0) {
+            // A production boundary is a context of its own, never equal to another.
+            e.left = left;
+            e.right = right;
+            e.left_diverse = left == kBoundary;
+            e.right_diverse = right == kBoundary;
+          } else {
+            if (left == kBoundary || left != e.left) e.left_diverse = true;
+            if (right == kBoundary || right != e.right) e.right_diverse = true;
+          }
+          ++e.count;
+          e.weight += u;
+        }
+      }
+    }
+  const std::size_t m = d.chunk.size();
+  d.chunk_prob.assign(m, m ? 1.0 / static_cast<double>(m) : 0.0);
+  if (options.chunk == ChunkProposal::MaximalRepeats && m > 0) {
+    std::vector<double> w(m, 0.0);
+    double total = 0.0;
+    for (std::size_t i = 0; i < m; ++i) {
+      const Info& e = info[i];
+      if (e.count >= 2 && e.left_diverse && e.right_diverse) {
+        w[i] = e.weight * static_cast<double>(d.chunk[i].size() - 1);
+        total += w[i];
+      }
+    }
+    if (total > 0.0) {
+      const double eps = options.chunk_uniform_mix;
+      for (std::size_t i = 0; i < m; ++i)
+        d.chunk_prob[i] = (1.0 - eps) * w[i] / total + eps / static_cast<double>(m);
+    }
+  }
+  return d;
+}
+
+InductionGrammar apply_merge(const InductionGrammar& grammar, std::uint32_t a, std::uint32_t b) {
+  if (a > b) std::swap(a, b);
+  InductionGrammar g = grammar;
+  auto& ra = g.rules[a];
+  ra.insert(ra.end(), g.rules[b].begin(), g.rules[b].end());
+  const Sym sb = nonterminal_sym(b), sa = nonterminal_sym(a);
+  for (auto& rule : g.rules)
+    for (Rhs& p : rule) std::replace(p.begin(), p.end(), sb, sa);
+  erase_rule(g, b);
+  return g;
+}
+
+InductionGrammar apply_split(const InductionGrammar& grammar, std::uint32_t a,
+                             std::span<const char> production_side,
+                             std::span<const char> occurrence_side) {
+  InductionGrammar g = grammar;
+  const auto k = static_cast<std::uint32_t>(g.rules.size());
+  const Sym sa = nonterminal_sym(a), sk = nonterminal_sym(k);
+  std::size_t o = 0;
+  for (auto& rule : g.rules)
+    for (Rhs& p : rule)
+      for (Sym& s : p)
+        if (s == sa) {
+          if (o < occurrence_side.size() && occurrence_side[o]) s = sk;
+          ++o;
+        }
+  std::vector<Rhs> keep, moved;
+  for (std::size_t i = 0; i < g.rules[a].size(); ++i)
+    (i < production_side.size() && production_side[i] ? moved : keep).push_back(g.rules[a][i]);
+  g.rules[a] = std::move(keep);
+  g.rules.push_back(std::move(moved));
+  return g;
+}
+
+InductionGrammar apply_chunk(const InductionGrammar& grammar, const Rhs& r) {
+  InductionGrammar g = grammar;
+  const Sym c = nonterminal_sym(static_cast<std::uint32_t>(g.rules.size()));
+  Rhs out;
+  for (auto& rule : g.rules)
+    for (Rhs& p : rule) {
+      if (p.size() < r.size()) continue;
+      out.clear();
+      std::size_t i = 0;
+      bool changed = false;
+      while (i < p.size()) {
+        if (i + r.size() <= p.size() && std::equal(r.begin(), r.end(), p.begin() + static_cast<std::ptrdiff_t>(i))) {
+          out.push_back(c);
+          i += r.size();
+          changed = true;
+        } else {
+          out.push_back(p[i++]);
+        }
+      }
+      if (changed) p = out;
+    }
+  g.rules.push_back({r});
+  return g;
+}
+
+InductionGrammar apply_insert(const InductionGrammar& grammar, std::uint32_t a) {
+  InductionGrammar g = grammar;
+  const Rhs r = g.rules[a][0];
+  const Sym sa = nonterminal_sym(a);
+  Rhs out;
+  for (std::size_t k = 0; k < g.rules.size(); ++k) {
+    if (k == a) continue;
+    for (Rhs& p : g.rules[k]) {
+      if (std::find(p.begin(), p.end(), sa) == p.end()) continue;
+      out.clear();
+      for (Sym s : p) {
+        if (s == sa) out.insert(out.end(), r.begin(), r.end());
+        else out.push_back(s);
+      }
+      p = out;
+    }
+  }
+  erase_rule(g, a);
+  return g;
+}
+
+InductionGrammar apply_move(const InductionGrammar& grammar, const Move& move) {
+  switch (move.op) {
+    case Op::Merge: return apply_merge(grammar, move.a, move.b);
+    case Op::Split: return apply_split(grammar, move.a, move.production_side, move.occurrence_side);
+    case Op::Chunk: return apply_chunk(grammar, move.chunk);
+    case Op::Insert: return apply_insert(grammar, move.a);
+  }
+  return grammar;
+}
+
+double log_op_prob(const Domains& domains, const OpWeights& weights, Op op) {
+  double total = 0.0;
+  for (Op o : kOps)
+    if (domains.size(o) > 0) total += weights[o];
+  if (domains.size(op) == 0 || weights[op] <= 0.0 || total <= 0.0) return kNegInf;
+  return std::log(weights[op] / total);  // Eq. 16
+}
+
+double log_split_assignment(std::size_t productions, std::size_t occurrences) {
+  // ln(2^n − 2) = n ln 2 + ln(1 − 2^{1−n}), stable for large n.
+  auto log_pow2_minus_2 = [](std::size_t n) {
+    const double dn = static_cast<double>(n);
+    return dn * std::log(2.0) + std::log1p(-std::exp2(1.0 - dn));
+  };
+  return std::log(2.0) - log_pow2_minus_2(productions) - log_pow2_minus_2(occurrences);  // Eq. 17
+}
+
+Move sample_move(const InductionGrammar& grammar, const Domains& domains,
+                 const ProposalOptions& options, Rng& rng) {
+  double total = 0.0;
+  for (Op o : kOps)
+    if (domains.size(o) > 0) total += options.weights[o];
+  double u = rng.uniform() * total;
+  Op op = Op::Merge;
+  for (Op o : kOps) {
+    if (domains.size(o) == 0 || options.weights[o] <= 0.0) continue;
+    op = o;
+    if (u < options.weights[o]) break;
+    u -= options.weights[o];
+  }
+  Move m;
+  m.op = op;
+  switch (op) {
+    case Op::Merge: {
+      const auto& pr = domains.merge[uniform_index(rng, domains.merge.size())];
+      m.a = pr.first;
+      m.b = pr.second;
+      break;
+    }
+    case Op::Split: {
+      m.a = domains.split[uniform_index(rng, domains.split.size())];
+      const std::size_t r = grammar.rules[m.a].size();
+      const std::size_t nocc = occurrences(grammar, m.a);
+      auto draw = [&](std::vector<char>& side, std::size_t count) {
+        side.assign(count, 0);
+        for (;;) {
+          std::size_t ones = 0;
+          for (auto& s : side) {
+            s = static_cast<char>(rng.next() >> 63);
+            ones += static_cast<std::size_t>(s);
+          }
+          if (ones > 0 && ones < count) return;
+        }
+      };
+      draw(m.production_side, r);
+      draw(m.occurrence_side, nocc);
+      break;
+    }
+    case Op::Chunk: {
+      double v = rng.uniform();
+      std::size_t i = 0;
+      for (; i + 1 < domains.chunk_prob.size(); ++i) {
+        if (v < domains.chunk_prob[i]) break;
+        v -= domains.chunk_prob[i];
+      }
+      m.chunk = domains.chunk[i];
+      break;
+    }
+    case Op::Insert: m.a = domains.insert[uniform_index(rng, domains.insert.size())]; break;
+  }
+  return m;
+}
+
+double log_move_prob(const InductionGrammar& grammar, const Domains& domains, const Move& move) {
+  const double n = static_cast<double>(domains.size(move.op));
+  if (n == 0) return kNegInf;
+  switch (move.op) {
+    case Op::Merge: return -std::log(n);  // Eq. 18
+    case Op::Split:                       // Eq. 17
+      return -std::log(n) + log_split_assignment(grammar.rules[move.a].size(), occurrences(grammar, move.a));
+    case Op::Chunk: {  // Eq. 19 (uniform q_chunk) or the maximal-repeat proposal
+      const std::size_t i = domains.find_chunk(move.chunk);
+      return i == SIZE_MAX ? kNegInf : std::log(domains.chunk_prob[i]);
+    }
+    case Op::Insert: return -std::log(n);  // Eq. 20
+  }
+  return kNegInf;
+}
+
+double exact_log_move_prob(const InductionGrammar& grammar, const Domains& domains, Op op,
+                           std::uint64_t target_hash, std::uint32_t split_hint,
+                           std::size_t max_split_bits) {
+  double total = kNegInf;
+  const double n = static_cast<double>(domains.size(op));
+  if (n == 0) return kNegInf;
+  auto hits = [&](const InductionGrammar& g) {
+    return is_valid(g, SIZE_MAX) && canonicalize(g).hash == target_hash;
+  };
+  switch (op) {
+    case Op::Merge:
+      for (const auto& [j, k] : domains.merge)
+        if (hits(apply_merge(grammar, j, k))) total = log_add(total, -std::log(n));
+      break;
+    case Op::Insert:
+      for (std::uint32_t a : domains.insert)
+        if (hits(apply_insert(grammar, a))) total = log_add(total, -std::log(n));
+      break;
+    case Op::Chunk:
+      for (std::size_t i = 0; i < domains.chunk.size(); ++i)
+        if (hits(apply_chunk(grammar, domains.chunk[i])))
+          total = log_add(total, std::log(domains.chunk_prob[i]));
+      break;
+    case Op::Split:
+      for (std::uint32_t a : domains.split) {
+        const std::size_t r = grammar.rules[a].size(), nocc = occurrences(grammar, a);
+        if (r + nocc > max_split_bits) {
+          if (a == split_hint) total = log_add(total, -std::log(n) + log_split_assignment(r, nocc));
+          continue;
+        }
+        const double each = -std::log(n) - std::log(std::exp2(static_cast<double>(r)) - 2.0) -
+                            std::log(std::exp2(static_cast<double>(nocc)) - 2.0);
+        std::vector<char> ps(r), os(nocc);
+        for (std::uint64_t pm = 1; pm + 1 < (std::uint64_t{1} << r); ++pm) {
+          for (std::size_t i = 0; i < r; ++i) ps[i] = static_cast<char>((pm >> i) & 1);
+          for (std::uint64_t om = 1; om + 1 < (std::uint64_t{1} << nocc); ++om) {
+            for (std::size_t i = 0; i < nocc; ++i) os[i] = static_cast<char>((om >> i) & 1);
+            const InductionGrammar g = apply_split(grammar, a, ps, os);
+            if (hits(g)) total = log_add(total, each);
+          }
+        }
+      }
+      break;
+  }
+  return total;
+}
+
+}  // namespace mpg::grammar

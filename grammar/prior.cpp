@@ -1,0 +1,104 @@
+// The grammar priors (grammar/): Eq. 13-15 as printed and the baselines of Sec. 9, each formula
+// written out in docs/induction.md.
+#include "grammar/prior.hpp"
+
+#include <cmath>
+
+namespace mpg::grammar {
+
+namespace {
+
+// ln of the uniform Dirichlet density (concentration 1) over a k-dimensional ρ_A: ln (k − 1)!.
+double log_dirichlet_uniform(std::size_t k) { return std::lgamma(static_cast<double>(k)); }
+
+// MDL(r) = (1 + |r|) log2(|A| + |V|) bits (Sec. 7.1.2).
+double mdl_bits(std::size_t length, std::size_t alphabet, std::size_t nonterminals) {
+  return (1.0 + static_cast<double>(length)) *
+         std::log2(static_cast<double>(alphabet + nonterminals));
+}
+
+}  // namespace
+
+std::string_view prior_name(PriorKind kind) {
+  switch (kind) {
+    case PriorKind::GrammarPoisson: return "grammar-poisson";
+    case PriorKind::GeometricPoisson: return "geometric-poisson";
+    case PriorKind::Mdl: return "mdl";
+    case PriorKind::PoissonMdl: return "poisson-mdl";
+    case PriorKind::AvgPoisson: return "avg-poisson";
+  }
+  return "?";
+}
+
+std::optional<PriorKind> parse_prior(std::string_view name) {
+  for (std::size_t i = 0; i < kPriorCount; ++i) {
+    const auto k = static_cast<PriorKind>(i);
+    if (prior_name(k) == name) return k;
+  }
+  return std::nullopt;
+}
+
+double log_poisson(double k, double lambda) {
+  return k * std::log(lambda) - lambda - std::lgamma(k + 1.0);
+}
+
+double log_prior(PriorKind kind, const InductionGrammar& grammar, std::span<const double> log_probs,
+                 std::size_t alphabet_size, const PriorParams& params) {
+  const std::size_t n_rules = grammar.rules.size();  // |R| = |V|, START included
+  const double dn = static_cast<double>(n_rules);
+  switch (kind) {
+    case PriorKind::GrammarPoisson:
+    case PriorKind::GeometricPoisson: {
+      // γ(A) = Pois(|R_A|; η_RA) · Σ_r ρ_r Pois(|r|; η_r)   (Eq. 14, 15)
+      double log_sum = -INFINITY, sum_log = 0.0;
+      std::size_t flat = 0;
+      for (const auto& rule : grammar.rules) {
+        double mix = 0.0;
+        for (const Rhs& p : rule)
+          mix += std::exp(log_probs[flat++] + log_poisson(static_cast<double>(p.size()), params.eta_r));
+        const double log_gamma =
+            log_poisson(static_cast<double>(rule.size()), params.eta_RA) + std::log(mix);
+        sum_log += log_gamma;
+        log_sum = log_sum == -INFINITY
+                      ? log_gamma
+                      : std::max(log_sum, log_gamma) +
+                            std::log1p(std::exp(-std::abs(log_sum - log_gamma)));
+      }
+      const double log_pr = log_poisson(dn, params.eta_R);
+      if (kind == PriorKind::GrammarPoisson) return log_pr - std::log(dn) + log_sum;  // Eq. 13
+      return log_pr + sum_log / dn;  // geometric mean of γ
+    }
+    case PriorKind::Mdl:
+    case PriorKind::PoissonMdl:
+    case PriorKind::AvgPoisson: {
+      double log_p = 0.0, length_sum = 0.0;
+      std::size_t productions = 0;
+      for (const auto& rule : grammar.rules) {
+        log_p += log_dirichlet_uniform(rule.size());  // Eq. 12 with Dir(1, …, 1)
+        for (const Rhs& p : rule) {
+          const double bits = mdl_bits(p.size(), alphabet_size, n_rules);
+          if (kind == PriorKind::Mdl) log_p -= bits;  // exp(−MDL), MDL as energy
+          if (kind == PriorKind::PoissonMdl)
+            log_p += log_poisson(static_cast<double>(p.size()), params.eta_r) - bits;
+          length_sum += static_cast<double>(p.size());
+          ++productions;
+        }
+      }
+      if (kind == PriorKind::AvgPoisson)
+        log_p += log_poisson(length_sum / static_cast<double>(productions), params.eta_r);
+      return log_p;
+    }
+  }
+  return 0.0;
+}
+
+std::array<double, kPriorCount> log_priors(const InductionGrammar& grammar,
+                                           std::span<const double> log_probs,
+                                           std::size_t alphabet_size, const PriorParams& params) {
+  std::array<double, kPriorCount> out{};
+  for (std::size_t i = 0; i < kPriorCount; ++i)
+    out[i] = log_prior(static_cast<PriorKind>(i), grammar, log_probs, alphabet_size, params);
+  return out;
+}
+
+}  // namespace mpg::grammar

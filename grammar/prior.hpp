@@ -1,0 +1,43 @@
+// Grammar priors p(G) of Sec. 7.1.2, 7.1.3 and 9 (grammar/, inducer): the Grammar Poisson prior
+// of Eq. 13-15, its geometric-mean variant, and the baselines MDL, Poisson + MDL and Avg. Poisson.
+// All return ln p(G) in nats over a grammar without duplicate productions and its ρ.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <span>
+#include <string_view>
+
+#include "grammar/induce_grammar.hpp"
+
+namespace mpg::grammar {
+
+/// The priors. GrammarPoisson is the paper's (Eq. 13); GeometricPoisson replaces the
+/// arithmetic mean of γ over the rules by the geometric mean.
+enum class PriorKind : std::uint8_t { GrammarPoisson, GeometricPoisson, Mdl, PoissonMdl, AvgPoisson };
+inline constexpr std::size_t kPriorCount = 5;
+/// "grammar-poisson", "geometric-poisson", "mdl", "poisson-mdl", "avg-poisson".
+std::string_view prior_name(PriorKind kind);
+std::optional<PriorKind> parse_prior(std::string_view name);
+
+/// Hyper-parameters of Eq. 13-15.
+struct PriorParams {
+  double eta_R = 5.0;   ///< η_R: expected number of rules |R|
+  double eta_RA = 2.0;  ///< η_{R_A}: expected productions per rule |R_A|
+  double eta_r = 3.0;   ///< η_r: expected symbols per production |r|
+};
+
+/// ln Pois(k; λ) = k ln λ − λ − ln k!, for real k ≥ 0 (Γ continuation).
+double log_poisson(double k, double lambda);
+
+/// ln p(G) under `kind`. `grammar` must have no duplicate productions; `log_probs` holds ln ρ
+/// rule-major; `alphabet_size` is |A|.
+double log_prior(PriorKind kind, const InductionGrammar& grammar, std::span<const double> log_probs,
+                 std::size_t alphabet_size, const PriorParams& params);
+
+/// ln p(G) under every prior, indexed by PriorKind.
+std::array<double, kPriorCount> log_priors(const InductionGrammar& grammar,
+                                           std::span<const double> log_probs,
+                                           std::size_t alphabet_size, const PriorParams& params);
+
+}  // namespace mpg::grammar

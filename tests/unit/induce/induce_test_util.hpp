@@ -1,0 +1,108 @@
+// Helpers of the inducer tests (tests/unit/induce/): a tiny text form of InductionGrammar and of
+// demonstration corpora, so each test states its grammar in one line.
+#pragma once
+
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "grammar/induce.hpp"
+
+namespace mpg::induce_test {
+
+/// Parses "START -> A | B ; A -> a b ; B -> c" into an InductionGrammar: upper-case words are
+/// non-terminals (START first, the others by first definition), lower-case words terminals of
+/// `alphabet`.
+inline grammar::InductionGrammar parse(const std::string& text,
+                                       const std::vector<std::string>& alphabet) {
+  using namespace mpg::grammar;
+  std::vector<std::string> rules;
+  std::stringstream ss(text);
+  std::string part;
+  while (std::getline(ss, part, ';')) rules.push_back(part);
+  std::vector<std::string> names;
+  for (const std::string& r : rules) {
+    std::stringstream rs(r);
+    std::string lhs;
+    rs >> lhs;
+    names.push_back(lhs);
+  }
+  InductionGrammar g;
+  g.rules.resize(names.size());
+  for (std::size_t k = 0; k < rules.size(); ++k) {
+    std::stringstream rs(rules[k]);
+    std::string w;
+    rs >> w >> w;  // lhs, "->"
+    Rhs cur;
+    while (rs >> w) {
+      if (w == "|") {
+        g.rules[k].push_back(cur);
+        cur.clear();
+        continue;
+      }
+      if (std::isupper(static_cast<unsigned char>(w[0]))) {
+        std::size_t i = 0;
+        while (names[i] != w) ++i;
+        cur.push_back(nonterminal_sym(static_cast<std::uint32_t>(i)));
+      } else {
+        std::size_t i = 0;
+        while (alphabet[i] != w) ++i;
+        cur.push_back(static_cast<Sym>(i));
+      }
+    }
+    g.rules[k].push_back(cur);
+  }
+  return g;
+}
+
+/// A problem over `alphabet` from "a b x2 ; c b" (a trailing xN repeats the demonstration).
+inline grammar::InductionProblem problem(const std::vector<std::string>& alphabet,
+                                         const std::string& demos) {
+  using namespace mpg::grammar;
+  InductionProblem p;
+  p.alphabet = alphabet;
+  std::stringstream ss(demos);
+  std::string part;
+  while (std::getline(ss, part, ';')) {
+    std::stringstream ds(part);
+    std::string w;
+    Sequence seq;
+    std::uint64_t count = 1;
+    while (ds >> w) {
+      if (w[0] == 'x' && w.size() > 1 && std::isdigit(static_cast<unsigned char>(w[1]))) {
+        count = std::stoull(w.substr(1));
+        continue;
+      }
+      std::size_t i = 0;
+      while (alphabet[i] != w) ++i;
+      seq.push_back(static_cast<ir::SymbolId>(i));
+    }
+    p.corpus.add(seq, count);
+  }
+  p.relation = ConnectivityRelation::everything(alphabet.size());
+  return p;
+}
+
+}  // namespace mpg::induce_test
+
+namespace mpg::induce_test {
+
+/// "START -> N1 | N2 ; N1 -> a b" for messages.
+inline std::string show(const grammar::InductionGrammar& g, const std::vector<std::string>& alphabet) {
+  using namespace mpg::grammar;
+  std::ostringstream out;
+  for (std::size_t k = 0; k < g.rules.size(); ++k) {
+    if (k) out << " ; ";
+    out << 'N' << k << " ->";
+    for (std::size_t i = 0; i < g.rules[k].size(); ++i) {
+      if (i) out << " |";
+      for (Sym s : g.rules[k][i]) {
+        if (is_nonterminal_sym(s)) out << " N" << nonterminal_index(s);
+        else out << ' ' << alphabet[s];
+      }
+    }
+  }
+  return out.str();
+}
+
+}  // namespace mpg::induce_test
