@@ -355,7 +355,7 @@ void Checker::lower_rules() {
         double rho = *alt.probability;
         if (!(rho > 0.0 && rho <= 1.0)) {
           diagnostics_.error(alt.probability_range,
-                             fmt::format("probability {} is outside (0, 1]", rho));
+                             fmt::format("probability {:.10g} is outside (0, 1]", rho));
           bad = true;
         } else {
           given += rho;
@@ -400,11 +400,11 @@ void Checker::lower_rules() {
       if (options_.renormalize) {
         for (ir::Production& p : rule.productions) p.log_prob -= std::log(given);
         diagnostics_.warning(Warning::Renormalized, src.lhs.range,
-                             fmt::format("the probabilities of '{}' summed to {}; rescaled to 1",
+                             fmt::format("the probabilities of '{}' summed to {:.10g}; rescaled to 1",
                                          src.lhs.text, given));
       } else {
         auto& e = diagnostics_.error(
-            src.lhs.range, fmt::format("the probabilities of '{}' sum to {}, not 1", src.lhs.text,
+            src.lhs.range, fmt::format("the probabilities of '{}' sum to {:.10g}, not 1", src.lhs.text,
                                        given));
         e.notes.push_back({{}, "use --renormalize to rescale them"});
       }

@@ -2,6 +2,7 @@
 // AST directly, so no parse tree and no PEGTL type outlives this file.
 #include "frontend/parser.hpp"
 
+#include <cctype>
 #include <charconv>
 #include <fmt/format.h>
 #include <map>
@@ -24,6 +25,7 @@ struct State {
   int max_depth = 256;
   ast::File out;
   std::map<std::uint32_t, ir::Comment> comments;  // keyed by offset: matches may repeat
+  std::map<std::uint32_t, std::uint32_t> comment_ends;  // end offset ↦ begin offset
 
   std::vector<std::unique_ptr<ast::Expr>> exprs;
   std::vector<std::size_t> marks;
@@ -49,10 +51,16 @@ struct State {
   SourceRange range(const In& in) const {
     auto b = static_cast<std::uint32_t>(in.begin() - base);
     auto e = static_cast<std::uint32_t>(in.end() - base);
-    // Drop the trailing padding that tokens carry.
-    while (e > b && (base[e - 1] == ' ' || base[e - 1] == '\n' || base[e - 1] == '\t' ||
-                     base[e - 1] == '\r'))
-      --e;
+    // Drop the trailing padding that tokens carry: white space and the comments in it (each
+    // comment has been recorded by the time the enclosing rule's action runs).
+    for (;;) {
+      while (e > b && (base[e - 1] == ' ' || base[e - 1] == '\n' || base[e - 1] == '\t' ||
+                       base[e - 1] == '\r'))
+        --e;
+      auto c = comment_ends.find(e);
+      if (c == comment_ends.end() || c->second < b) break;
+      e = c->second;
+    }
     return {file, b, e};
   }
   std::unique_ptr<ast::Expr> pop() {
@@ -123,7 +131,9 @@ struct comment_action {
     bool own_line = true;
     for (std::uint32_t i = b; i > 0 && st.base[i - 1] != '\n'; --i)
       if (st.base[i - 1] != ' ' && st.base[i - 1] != '\t') own_line = false;
-    st.comments[b] = ir::Comment{st.range(in), in.string(), own_line};
+    auto e = static_cast<std::uint32_t>(in.end() - st.base);
+    st.comments[b] = ir::Comment{{st.file, b, e}, in.string(), own_line};
+    st.comment_ends[e] = b;
   }
 };
 template <> struct action<line_comment> : comment_action<line_comment> {};
@@ -785,7 +795,21 @@ std::optional<ast::File> parse(const SourceManager& sources, FileId id, Diagnost
     pg::parse<peg::file, action, control>(in, st);
   } catch (const pg::parse_error& e) {
     auto at = static_cast<std::uint32_t>(e.positions().empty() ? 0 : e.positions().front().byte);
-    diagnostics.error({id, at, at + 1}, std::string(e.message()));
+    std::string message(e.message());
+    const std::string& text = file.text();
+    if (message == "unterminated block comment") {
+      // Point at the comment's opening, not at the end of the file.
+      std::size_t open = text.rfind("/*", at);
+      if (open != std::string::npos) at = static_cast<std::uint32_t>(open);
+    } else if (message.size() == 12 && message.starts_with("expected '") &&
+               std::string_view(")]}>").find(message[10]) != std::string_view::npos) {
+      // A missing closer belongs right after the last token, as clang reports it, even when
+      // the next token is on a later line.
+      std::uint32_t back = at;
+      while (back > 0 && std::isspace(static_cast<unsigned char>(text[back - 1]))) --back;
+      if (text.find('\n', back) < at) at = back;
+    }
+    diagnostics.error({id, at, at + 1}, std::move(message));
     return std::nullopt;
   }
   for (auto& [offset, c] : st.comments) st.out.comments.push_back(std::move(c));
