@@ -17,6 +17,17 @@ namespace mpg::cli {
 
 namespace {
 
+// CLI11's PositiveNumber prints the whole double range; this says what is wrong.
+const CLI::Validator kPositive(
+    [](std::string& value) -> std::string {
+      try {
+        if (std::stod(value) > 0.0) return {};
+      } catch (const std::exception&) {
+      }
+      return "must be a number > 0, got " + value;
+    },
+    "> 0");
+
 int fail(const std::string& message) {
   std::cerr << "mpgc: " << message << "\n";
   return kExitDiagnostics;
@@ -62,7 +73,7 @@ std::string category_list(const promp::ConnectivityRelation& rel, size_t i) {
 }
 
 int run_learn(const std::vector<std::string>& inputs, const std::string& output, int basis_n,
-              const std::string& kind, const std::string& categories_path) {
+              const std::string& kind, const std::string& categories_path, int digits) {
   std::vector<std::string> files;
   std::string error;
   if (!collect_segment_files(inputs, files, error)) return fail(error);
@@ -91,7 +102,7 @@ int run_learn(const std::vector<std::string>& inputs, const std::string& output,
   auto lib = promp::learn_library(segments, options, std::move(categories));
   if (!lib) return fail(lib.error());
   if (auto bad = promp::check_library(*lib)) return fail(fmt::format("learned library is invalid: {}", *bad));
-  if (!write_file_atomic(output, promp::library_to_json(*lib), error)) return fail(error);
+  if (!write_file_atomic(output, promp::library_to_json(*lib, digits), error)) return fail(error);
   std::cerr << fmt::format("mpgc: learned {} primitives over {} DOFs from {} segments -> {}\n",
                            lib->primitives.size(), dofs.size(), segments.size(), output);
   return kExitOk;
@@ -121,7 +132,7 @@ int run_show(const std::string& path) {
     for (int c : promp::assign_categories(psi, lib->categories))
       cats += (cats.empty() ? "" : ",") + lib->categories[static_cast<size_t>(c)].name;
     std::string row = fmt::format("  {:<{}} {:>9} {:>7.3f} {:>5}  {:<12}", p.name, width,
-                                  fmt::format("{}x{}", promp::basis_kind_name(p.basis.kind), p.basis.n),
+                                  fmt::format("{}/{}", promp::basis_kind_name(p.basis.kind), p.basis.n),
                                   p.duration, p.n_demos, cats.empty() ? "-" : cats);
     for (Eigen::Index d = 0; d < psi.size(); ++d) row += fmt::format(" {:>7.3f}", psi(d));
     std::cout << row << "\n";
@@ -232,6 +243,7 @@ void add_promp_command(Registry& registry) {
     int basis = 10;
     std::string kind = "rbf";
     std::string categories;
+    int digits = 10;
   };
   auto learn = std::make_shared<LearnOptions>();
   auto* learn_cmd = promp_cmd->add_subcommand("learn", "Learn a library from CSV segments (files or folders)");
@@ -245,9 +257,13 @@ void add_promp_command(Registry& registry) {
       ->capture_default_str();
   learn_cmd->add_option("--categories", learn->categories,
                         "Categories file {\"categories\": [{name, dofs, threshold}]}");
+  learn_cmd->add_option("--digits", learn->digits, "Significant digits per number in the file")
+      ->check(CLI::Range(6, 17))
+      ->capture_default_str();
   learn_cmd->callback([learn, &registry] {
     registry.action = [learn] {
-      return run_learn(learn->segments, learn->output, learn->basis, learn->kind, learn->categories);
+      return run_learn(learn->segments, learn->output, learn->basis, learn->kind, learn->categories,
+                       learn->digits);
     };
   });
 
@@ -271,10 +287,10 @@ void add_promp_command(Registry& registry) {
   connect_cmd->add_option("LIBRARY", connect->library, "Library file")->required();
   connect_cmd->add_option("--demos", connect->demos, "Demonstrations: one per line, '#' comments")->required();
   connect_cmd->add_option("--alpha", connect->alpha, "epsilon = alpha * min demonstrated overlap")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositive)
       ->capture_default_str();
   connect_cmd->add_option("--n-std", connect->n_std, "Interval half-width in standard deviations")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositive)
       ->capture_default_str();
   connect_cmd->add_flag("--json", connect->json, "Print JSON instead of tables");
   connect_cmd->callback([connect, &registry] {

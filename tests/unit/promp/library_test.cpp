@@ -240,3 +240,21 @@ TEST_CASE("load_library reports a missing file", "[promp][library]") {
   REQUIRE_FALSE(r.ok());
   CHECK_THAT(r.error(), Catch::Contains("/nonexistent/lib.json"));
 }
+
+TEST_CASE("truncated and corrupted libraries fail cleanly", "[promp][library][malformed]") {
+  const std::string text = library_to_json(small_library());
+  // Every prefix (strided) is either invalid JSON or an incomplete library: never a crash.
+  for (size_t len = 0; len < text.size(); len += 7) {
+    auto r = parse_library(std::string_view(text).substr(0, len), "lib.json");
+    CHECK_FALSE(r.ok());
+  }
+  // Replace single characters by structural junk.
+  for (size_t at = 0; at < text.size(); at += 11) {
+    for (char c : {'x', '[', '}', '-', '"'}) {
+      std::string bad = text;
+      bad[at] = c;
+      auto r = parse_library(bad, "lib.json");
+      if (!r.ok()) CHECK_FALSE(r.error().empty());
+    }
+  }
+}

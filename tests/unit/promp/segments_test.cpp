@@ -126,3 +126,16 @@ TEST_CASE("demonstration files tokenise and resolve", "[promp][demos]") {
   REQUIRE_FALSE(bad.ok());
   CHECK(bad.error() == "d.txt:2:8: unknown primitive 'c' in demonstration 1");
 }
+
+TEST_CASE("truncated CSV segments fail cleanly or parse", "[promp][csv][malformed]") {
+  const std::string text = "time,a,b\n0,1,2\n0.5,1.5,2.5\n1.0,2,3\n1.5,2.5,3.5\n";
+  for (size_t len = 0; len <= text.size(); ++len) {
+    auto r = parse_segment_csv(std::string_view(text).substr(0, len), "x.csv");
+    if (r.ok()) {
+      CHECK(r->demo.time.size() >= 2);
+      CHECK(r->demo.positions.rows() == r->demo.time.size());
+    } else {
+      CHECK_THAT(r.error(), Catch::StartsWith("x.csv"));
+    }
+  }
+}
