@@ -177,7 +177,9 @@ ir::ExprId StatementLowering::lower_attr(const ast::Expr& e, std::uint32_t occur
 bool StatementLowering::is_lvalue(ir::ExprId e) const {
   const ir::Expr& x = program_.exprs[e];
   if (x.type == ir::kErrorType) return true;
-  if (x.kind == ir::ExprKind::Attr || x.kind == ir::ExprKind::Var) return true;
+  // Params count as l-values here so that assigning one reports "read-only", not a shape error.
+  if (x.kind == ir::ExprKind::Attr || x.kind == ir::ExprKind::Var || x.kind == ir::ExprKind::Param)
+    return true;
   if (x.kind == ir::ExprKind::Index) return is_lvalue(x.args[0]);
   return false;
 }

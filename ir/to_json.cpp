@@ -100,7 +100,8 @@ class JsonWriter {
     j["version"] = 1;
     j["grammar"] = p_.name;
     j["uses"] = json::array();
-    for (const ModuleUse& u : p_.uses) j["uses"].push_back(u.name);
+    if (!o_.expand)  // expanded programs stand alone
+      for (const ModuleUse& u : p_.uses) j["uses"].push_back(u.name);
     j["library"] = p_.library ? json(*p_.library) : json(nullptr);
     j["symbols"] = json::array();
     for (SymbolId s = 0; s < p_.symbols.size(); ++s) {

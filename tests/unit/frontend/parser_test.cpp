@@ -1,0 +1,88 @@
+// Unit tests of the PEGTL grammar and the AST it builds (frontend/).
+#include <catch2/catch.hpp>
+#include <tao/pegtl/contrib/analyze.hpp>
+
+#include "frontend/parser.hpp"
+#include "frontend/parser_grammar.hpp"
+
+using namespace mpg;
+
+TEST_CASE("the grammar has no infinite loops or left recursion") {
+  CHECK(tao::pegtl::analyze<frontend::peg::file>(-1) == 0);
+}
+
+namespace {
+std::optional<frontend::ast::File> parse_text(const std::string& text, Diagnostics& d) {
+  static SourceManager sources;
+  FileId id = sources.add("p.mpg", text);
+  return frontend::parse(sources, id, d);
+}
+}  // namespace
+
+TEST_CASE("rules, alternatives, probabilities and blocks become AST nodes") {
+  Diagnostics d;
+  auto f = parse_text(
+      "grammar g\nterminal a, b { keywords = [\"x\"] }\nS -> a S b (0.3) { assert S[1].n > 0 }\n"
+      "  | a b (0.7)\nT -> a\n",
+      d);
+  REQUIRE(f);
+  CHECK(f->name.text == "g");
+  REQUIRE(f->terminals.size() == 1);
+  CHECK(f->terminals[0].symbols.size() == 2);
+  CHECK(f->terminals[0].values.size() == 1);
+  REQUIRE(f->rules.size() == 2);
+  const auto& s = f->rules[0];
+  REQUIRE(s.alternatives.size() == 2);
+  CHECK(s.alternatives[0].symbols.size() == 3);
+  CHECK(*s.alternatives[0].probability == Approx(0.3));
+  CHECK(s.alternatives[0].block.size() == 1);
+  CHECK(s.alternatives[0].block[0].kind == frontend::ast::StmtKind::Assert);
+  CHECK_FALSE(f->rules[1].alternatives[0].probability.has_value());
+}
+
+TEST_CASE("operators bind by precedence and associate to the left") {
+  Diagnostics d;
+  auto f = parse_text("grammar g\nS -> a (1.0) { x = 1 - 2 - 3 * 4 }\n", d);
+  REQUIRE(f);
+  const auto& stmt = f->rules[0].alternatives[0].block[0];
+  REQUIRE(stmt.kind == frontend::ast::StmtKind::Assign);
+  const auto& top = *stmt.value;  // (1 - 2) - (3 * 4)
+  REQUIRE(top.kind == frontend::ast::ExprKind::Binary);
+  CHECK(static_cast<ir::BinaryOp>(top.op) == ir::BinaryOp::Sub);
+  CHECK(top.args[0]->kind == frontend::ast::ExprKind::Binary);
+  CHECK(static_cast<ir::BinaryOp>(top.args[1]->op) == ir::BinaryOp::Mul);
+}
+
+TEST_CASE("keywords are not identifiers, but may prefix them") {
+  Diagnostics d;
+  CHECK_FALSE(parse_text("grammar g\nterminal in\n", d));
+  Diagnostics ok;
+  auto f = parse_text("grammar g\nterminal input, format\nS -> input format (1.0)\n", ok);
+  REQUIRE(f);
+  CHECK(f->terminals[0].symbols[1].text == "format");
+}
+
+TEST_CASE("comments are kept with their positions") {
+  Diagnostics d;
+  auto f = parse_text("grammar g // trailing\n/* block */\n// own line\nS -> a (1.0)\n", d);
+  REQUIRE(f);
+  REQUIRE(f->comments.size() == 3);
+  CHECK_FALSE(f->comments[0].own_line);
+  CHECK(f->comments[1].own_line);
+  CHECK(f->comments[2].text == "// own line");
+}
+
+TEST_CASE("syntax errors carry a position; nesting is bounded") {
+  Diagnostics d;
+  CHECK_FALSE(parse_text("grammar g\nS -> a (0.5\n", d));
+  REQUIRE(d.all().size() == 1);
+  CHECK(d.all()[0].message == "expected ')'");
+  Diagnostics deep;
+  std::string text = "grammar g\nS -> a (1.0) { x = " + std::string(5000, '(') + "1" +
+                     std::string(5000, ')') + " }\n";
+  CHECK_FALSE(parse_text(text, deep));
+  CHECK(deep.all()[0].message.find("nesting is too deep") == 0);
+  Diagnostics nul;
+  CHECK_FALSE(parse_text(std::string("grammar g\n\0", 11), nul));
+  CHECK(nul.all()[0].message.find("NUL") != std::string::npos);
+}

@@ -1,0 +1,1 @@
+add_mpg_test(ir_test SOURCES ir_test.cpp DEPS mpg::ir)
