@@ -27,6 +27,13 @@ double now() {
       .count();
 }
 
+double cpu_seconds() {  // user + system time of all threads of the process
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 long peak_rss_kib() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -94,14 +101,16 @@ Corpus distinct_samples(const CompiledGrammar& g, std::size_t count, std::size_t
 
 // Best of `reps` timings of scoring `corpus` with `threads` threads.
 double time_score(const CompiledGrammar& g, const Corpus& corpus, int threads, int reps,
-                  double& ll) {
+                  double& ll, double& cpu) {
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                             static_cast<std::size_t>(threads));
   double best = 1e300;
+  cpu = 1e300;
   for (int r = 0; r < reps; ++r) {
-    const double t0 = now();
+    const double t0 = now(), c0 = cpu_seconds();
     const CorpusScore s = score(g, corpus, {.parallel = threads > 1});
     best = std::min(best, now() - t0);
+    cpu = std::min(cpu, cpu_seconds() - c0);
     ll = s.log_likelihood;
     if (s.first_failure != kNone) {
       std::fprintf(stderr, "sequence %u failed to parse\n", s.first_failure);
@@ -114,14 +123,17 @@ double time_score(const CompiledGrammar& g, const Corpus& corpus, int threads, i
 void throughput(const char* name, const CompiledGrammar& g, const Corpus& corpus, int cores) {
   std::size_t terminals = 0;
   for (const Sequence& s : corpus.sequences) terminals += s.size();
-  double ll1 = 0, lln = 0;
-  const double t1 = time_score(g, corpus, 1, 5, ll1);
-  const double tn = time_score(g, corpus, cores, 5, lln);
+  double ll1 = 0, lln = 0, cpu1 = 0, cpun = 0;
+  const double t1 = time_score(g, corpus, 1, 7, ll1, cpu1);
+  const double tn = time_score(g, corpus, cores, 7, lln, cpun);
   const auto n = static_cast<double>(corpus.distinct());
+  // CPU time per sequence in the parallel run against the serial one: 1.0 means the threads add
+  // no work, so on idle cores the speed-up would be the thread count.
   std::printf("%-34s %6zu seqs, %5.1f terminals/seq: 1 thread %9.0f seq/s (%5.2f us/seq), "
-              "%d threads %9.0f seq/s, speed-up %.2fx, totals %s\n",
+              "%d threads %9.0f seq/s, speed-up %.2fx (CPU time parallel/serial %.2f), "
+              "totals %s\n",
               name, corpus.distinct(), static_cast<double>(terminals) / n, n / t1, 1e6 * t1 / n,
-              cores, n / tn, t1 / tn, ll1 == lln ? "bit-identical" : "DIFFER");
+              cores, n / tn, t1 / tn, cpun / cpu1, ll1 == lln ? "bit-identical" : "DIFFER");
 }
 
 }  // namespace

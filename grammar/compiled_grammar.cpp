@@ -156,28 +156,32 @@ Expected<Closure> close(std::uint32_t nonterminals, const std::vector<Edge>& edg
       }
     }
 
-  // Chain counts: infinite when a cycle lies on some chain a ⇒* v ⇒* b, else the finite sum of
-  // path counts (paths are then shorter than n).
+  // Chain counts: chains[a] = e_a + Σ_{a→c} mult(a, c) · chains[c], infinite wherever a cycle
+  // lies on a chain. A successor in another strongly connected component reaches strictly fewer
+  // nodes, so ascending reach-set size visits successors first: O(u² + u·E), not u⁴.
   c.chains.assign(un * un, 0);
-  std::vector<std::uint64_t> power(un * un, 0), next(un * un, 0);
-  for (std::size_t i = 0; i < un; ++i) power[i * un + i] = 1;
-  for (std::size_t len = 0; len <= un; ++len) {
-    for (std::size_t i = 0; i < un * un; ++i) c.chains[i] = sat_add(c.chains[i], power[i]);
-    std::fill(next.begin(), next.end(), 0);
-    for (std::size_t i = 0; i < un; ++i)
-      for (std::size_t k = 0; k < un; ++k) {
-        if (!power[i * un + k]) continue;
-        for (std::size_t j = 0; j < un; ++j)
-          if (mult[k * un + j])
-            next[i * un + j] = sat_add(next[i * un + j], sat_mul(power[i * un + k], mult[k * un + j]));
-      }
-    power.swap(next);
+  std::vector<std::uint32_t> order(un), reach_size(un, 0);
+  for (std::size_t a = 0; a < un; ++a) {
+    order[a] = static_cast<std::uint32_t>(a);
+    for (std::size_t b = 0; b < un; ++b) reach_size[a] += c.reach[a * un + b];
   }
-  for (std::size_t a = 0; a < un; ++a)
-    for (std::size_t v = 0; v < un; ++v)
-      if (cyclic[v] && c.reach[a * un + v])
-        for (std::size_t b = 0; b < un; ++b)
-          if (c.reach[v * un + b]) c.chains[a * un + b] = kInfinite;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t x, std::uint32_t y) { return reach_size[x] < reach_size[y]; });
+  for (std::uint32_t a : order) {
+    std::uint64_t* row = c.chains.data() + std::size_t{a} * un;
+    if (cyclic[a]) {
+      for (std::size_t b = 0; b < un; ++b)
+        if (c.reach[a * un + b]) row[b] = kInfinite;
+      continue;
+    }
+    row[a] = 1;
+    for (std::size_t k = 0; k < un; ++k) {
+      const std::uint64_t m = mult[a * un + k];
+      if (!m) continue;
+      const std::uint64_t* sub = c.chains.data() + k * un;
+      for (std::size_t b = 0; b < un; ++b) row[b] = sat_add(row[b], sat_mul(m, sub[b]));
+    }
+  }
   return c;
 }
 

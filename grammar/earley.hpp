@@ -76,6 +76,9 @@ class ParseWorkspace {
 
 /// The calling thread's own workspace (one per thread, kept for the thread's lifetime): what
 /// the parallel scoring and EM use, so repeated calls from the inducer reuse their charts.
+/// score() and reestimate() may run parses on this thread's workspace (as a TBB worker), so a
+/// chart is only meaningful until the next engine call on the same thread; ParseResult owns
+/// everything it returns.
 ParseWorkspace& thread_workspace();
 
 /// Parses `sequence` (terminal symbol ids; a non-terminal or unknown id fails at its position).

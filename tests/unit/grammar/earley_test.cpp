@@ -146,6 +146,31 @@ TEST_CASE("a unit cycle has its closed form", "[earley]") {
   CHECK(r.log_prob == Approx(std::log(0.5 * 0.5 * 0.5 * 0.5 * px_c * px_d * px_d * px_c)));
 }
 
+TEST_CASE("acyclic unit chains are counted and summed", "[earley]") {
+  // S ⇒ A ⇒ C, S ⇒ B ⇒ C, S ⇒ B ⇒ A ⇒ C: three unit chains to C, two to D through B.
+  auto b = build(
+      "S -> A : 0.5 | B : 0.3 | x : 0.2\n"
+      "A -> C : 0.6 | a : 0.4\n"
+      "B -> C : 0.1 | A : 0.7 | D : 0.2\n"
+      "C -> c : 1.0\n"
+      "D -> C : 0.5 | d : 0.5\n");
+  const CompiledGrammar g = compile_ok(b);
+  ParseWorkspace ws;
+  const ParseResult r = parse(g, seq(b.symbols, "c"), ws, {.tree = true});
+  REQUIRE(r.ok);
+  CHECK(r.parse_count == 4);  // S-A-C, S-B-C, S-B-A-C, S-B-D-C
+  const double p = 0.5 * 0.6 + 0.3 * (0.1 + 0.7 * 0.6 + 0.2 * 0.5);
+  CHECK(std::exp(r.log_prob) == Approx(p).epsilon(1e-12));
+  CHECK(std::exp(r.viterbi_log_prob) == Approx(0.3).epsilon(1e-12));
+  REQUIRE(r.tree);
+  CHECK(format_tree(g, *r.tree) ==
+        "S -> A  (0.5)\n"
+        "  A -> C  (0.6)\n"
+        "    C -> c  (1)\n"
+        "      c\n");
+  CHECK(parse(g, seq(b.symbols, "a"), ws).parse_count == 2);  // S-A-a, S-B-A-a
+}
+
 TEST_CASE("left recursion", "[earley]") {
   auto b = build(
       "S -> S a : 0.4 | T : 0.6\n"
