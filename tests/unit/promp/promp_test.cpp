@@ -7,6 +7,7 @@
 
 #include "runtime/promp/learn.hpp"
 #include "runtime/promp/promp.hpp"
+#include "runtime/promp/reachability.hpp"
 #include "tests/unit/promp/test_helpers.hpp"
 
 using namespace mpg::promp;
@@ -264,4 +265,20 @@ TEST_CASE("sampled weights have the ProMP's moments", "[promp][sample]") {
   CHECK(traj.rows() == 11);
   CHECK(traj.cols() == 2);
   CHECK(traj.allFinite());
+}
+
+TEST_CASE("reachability uses n standard deviations of Eq. 5", "[promp][reachable]") {
+  const ProMP p = random_promp(2, 6, 77);
+  const Gaussian g = position_distribution(p, 0.3);
+  const Eigen::Vector2d sd(std::sqrt(g.cov(0, 0)), std::sqrt(g.cov(1, 1)));
+  CHECK(reachable_at(p, 0.3, g.mean));
+  CHECK(reachable_at(p, 0.3, g.mean + 1.9 * sd));
+  CHECK_FALSE(reachable_at(p, 0.3, g.mean + Eigen::Vector2d(2.1 * sd(0), 0.0)));
+  CHECK(reachable_at(p, 0.3, g.mean + Eigen::Vector2d(2.1 * sd(0), 0.0), {}, 3.0));
+  CHECK(reachable_at(p, 0.3, Eigen::VectorXd::Constant(1, g.mean(1)), {1}));
+  // The best phase of a point on the mean trajectory is where it was taken.
+  const auto z = best_reachable_phase(p, position_distribution(p, 0.7).mean);
+  REQUIRE(z.has_value());
+  CHECK(*z == Approx(0.7).margin(0.011));
+  CHECK_FALSE(best_reachable_phase(p, Eigen::Vector2d(1e3, 1e3)).has_value());
 }
