@@ -49,9 +49,10 @@ double basis_center(const Basis& basis, int i) {
 
 namespace {
 
-// Unnormalised log-bump and its phase derivative factor: b_i = exp(e_i), db_i/dz = g_i b_i.
+// Unnormalised log-bumps e_i (b_i = exp(e_i)) and, when g is given, the factors g_i of
+// db_i/dz = g_i b_i. Writes into the caller's vectors: no allocation.
 void log_bumps(const Basis& basis, double z, Eigen::Ref<Eigen::VectorXd> e,
-               Eigen::VectorXd* g) {
+               Eigen::Ref<Eigen::VectorXd>* g) {
   const double w2 = basis.width * basis.width;
   for (int i = 0; i < basis.n; ++i) {
     const double c = basis_center(basis, i);
@@ -82,13 +83,12 @@ void basis_values(const Basis& basis, double z, Eigen::Ref<Eigen::VectorXd> phi)
 
 void basis_values_and_derivatives(const Basis& basis, double z, Eigen::Ref<Eigen::VectorXd> phi,
                                   Eigen::Ref<Eigen::VectorXd> dphi) {
-  Eigen::VectorXd g(basis.n);
-  log_bumps(basis, z, phi, &g);
+  log_bumps(basis, z, phi, &dphi);  // dphi holds g_i for now
   const double m = phi.maxCoeff();
   phi = (phi.array() - m).exp().matrix();
   const double s = phi.sum();
   // b_i' = g_i b_i; phi_i' = (b_i' - phi_i S') / S with S' = sum_j b_j'.
-  dphi = g.cwiseProduct(phi);
+  dphi = dphi.cwiseProduct(phi);
   const double ds = dphi.sum();
   phi /= s;
   dphi = (dphi - phi * ds) / s;
