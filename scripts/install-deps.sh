@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages mpg builds with (run as root). Skips apt when all are present.
+set -euo pipefail
+packages=(cmake ninja-build g++ make tao-pegtl-dev libeigen3-dev libfmt-dev catch2 libcli11-dev
+          nlohmann-json3-dev libtbb-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Installs, builds and runs every test twice: a Release build with -Wall -Wextra -Werror, then an
+# ASan+UBSan build. Both through ctest (Catch2 unit tests, golden tests, statistical tests).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+bash scripts/install-deps.sh
+jobs=$(nproc)
+bash scripts/build.sh build release
+ctest --test-dir build --output-on-failure -j "$jobs"
+bash scripts/build.sh build-sanitize sanitize
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build-sanitize --output-on-failure -j "$jobs"
