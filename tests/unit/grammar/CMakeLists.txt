@@ -5,3 +5,9 @@ if(TARGET mpg::grammar)
             corpus_test.cpp
     DEPS mpg::grammar)
 endif()
+# End to end through mpgc (needs the mpgc target built).
+if(TARGET mpgc)
+  add_test(NAME mpgc_pcfg_cli
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:mpgc>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_test)
+endif()

@@ -1,0 +1,48 @@
+#!/bin/sh
+# End-to-end test of `mpgc parse|sample|fit` (tools/mpgc/cmd_pcfg.cpp) on the Table 2 grammar and
+# the 15 tic-tac-toe demonstrations: exit codes, the fitted probabilities, `mpgc check` on the
+# output, seeded sampling, and positions of errors. Usage: cli_test.sh MPGC SOURCE_DIR WORK_DIR
+set -eu
+mpgc=$1
+src=$2
+work=$3
+mkdir -p "$work"
+g=$src/examples/tictactoe/table2.mpg
+d=$src/examples/tictactoe/demos.txt
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+"$mpgc" parse "$g" --demos "$d" > "$work/parse.txt" || fail "parse exited $?"
+grep -q '^total log-likelihood .* nats (15 demonstrations, 4 distinct)$' "$work/parse.txt" ||
+  fail "parse total line"
+"$mpgc" parse "$g" --demos "$d" --tree --json > "$work/parse.json" || fail "parse --json"
+grep -q '"ok": true' "$work/parse.json" || fail "parse --json ok"
+grep -q '"symbol": "START"' "$work/parse.json" || fail "parse --json tree"
+
+"$mpgc" fit "$g" --demos "$d" -o "$work/fit.mpg" > "$work/fit.txt" || fail "fit exited $?"
+grep -q 'pick_near TO (0.4)' "$work/fit.mpg" || fail "fit: pick_near 0.4"
+grep -q 'pick_far TO (0.6)' "$work/fit.mpg" || fail "fit: pick_far 0.6"
+grep -q 'LEFT home (0.466666666666666' "$work/fit.mpg" || fail "fit: LEFT 7/15"
+grep -q 'RIGHT home (0.533333333333333' "$work/fit.mpg" || fail "fit: RIGHT 8/15"
+"$mpgc" check "$work/fit.mpg" || fail "check of the fitted grammar"
+"$mpgc" fit "$g" --demos "$d" -o "$work/fit2.mpg" --json > "$work/fit.json" || fail "fit --json"
+grep -q '"converged": true' "$work/fit.json" || fail "fit --json converged"
+
+"$mpgc" sample "$g" -n 50 --seed 7 > "$work/s1.txt" || fail "sample"
+"$mpgc" sample "$g" -n 50 --seed 7 > "$work/s2.txt" || fail "sample"
+cmp -s "$work/s1.txt" "$work/s2.txt" || fail "same seed, different samples"
+[ "$(wc -l < "$work/s1.txt")" -eq 50 ] || fail "sample -n 50"
+"$mpgc" parse "$g" --demos "$work/s1.txt" > /dev/null || fail "samples do not parse"
+
+printf 'pick_far close place_right open home\npick_far close open home\n' > "$work/bad.txt"
+if "$mpgc" parse "$g" --demos "$work/bad.txt" > /dev/null 2> "$work/bad.err"; then
+  fail "parse of a sequence outside the language exited 0"
+fi
+grep -q 'bad.txt:2:16: error: demonstration is not in the language' "$work/bad.err" ||
+  fail "failing position"
+printf 'pick_far bogus\n' > "$work/unknown.txt"
+if "$mpgc" parse "$g" --demos "$work/unknown.txt" > /dev/null 2> "$work/unknown.err"; then
+  fail "unknown terminal exited 0"
+fi
+grep -q "unknown.txt:1:10: error: unknown terminal 'bogus'" "$work/unknown.err" ||
+  fail "unknown terminal position"
+echo "ok"
