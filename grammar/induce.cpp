@@ -183,6 +183,17 @@ ChainResult run_chain(const InductionProblem& problem, const InduceOptions& opti
   if (!ce->score.valid) return result;
   double cur_lp = ce->score.log_posterior(options.prior);
   double best_lp = cur_lp;
+  if (options.trace) {  // row 0: the initial grammar (index 0 of Fig. 8)
+    TraceRow row;
+    row.chain = chain;
+    row.valid = row.accepted = true;
+    row.temperature = options.schedule.at(0, options.iterations);
+    row.log_likelihood = ce->score.log_likelihood;
+    row.log_priors = ce->score.log_priors;
+    row.log_posterior = row.current_log_posterior = cur_lp;
+    row.current_hash = cur.hash;
+    result.trace.push_back(row);
+  }
   const int n = options.iterations;
   for (int i = 0; i < n; ++i) {
     ++result.iterations;

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   add_compile_command(registry);
   add_pcfg_commands(registry);
   add_promp_command(registry);
+  add_induce_commands(registry);
   // Further subcommand families register here (one line each).
   try {
     app.parse(argc, argv);

@@ -1,0 +1,301 @@
+// Names, languages, structure checks, trace files and SVG plots of the inducer (grammar/).
+#include "grammar/induce_report.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <sstream>
+
+namespace mpg::grammar {
+
+namespace {
+
+std::string upper(const std::string& s) {
+  std::string out = s;
+  for (char& c : out) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return out;
+}
+
+constexpr std::size_t kMaxName = 28;
+
+std::string join(const std::vector<std::string>& parts, const std::string& sep) {
+  std::string out;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (i) out += sep;
+    out += parts[i];
+  }
+  return out;
+}
+
+// A number with enough digits for a trace, "nan" for NaN.
+std::string num(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x < 0 ? "-inf" : "inf";
+  std::ostringstream o;
+  o.precision(10);
+  o << x;
+  return o.str();
+}
+
+std::string json_num(double x) { return std::isfinite(x) ? num(x) : "null"; }
+
+}  // namespace
+
+std::vector<std::string> nonterminal_names(const InductionGrammar& grammar,
+                                           const std::vector<std::string>& alphabet) {
+  const std::size_t n = grammar.rules.size();
+  std::vector<std::string> base(n);
+  std::vector<int> state(n, 0);  // 0 new, 1 in progress, 2 done
+  // Describes a symbol: a terminal by its upper-cased name, a non-terminal by its name.
+  std::function<std::string(std::uint32_t)> name_of;
+  auto part = [&](Sym s) {
+    return is_nonterminal_sym(s) ? name_of(nonterminal_index(s)) : upper(alphabet[s]);
+  };
+  const auto langs = finite_languages(grammar, 64, 64);
+  name_of = [&](std::uint32_t k) -> std::string {
+    if (k == 0) return "START";
+    if (state[k] == 2) return base[k];
+    if (state[k] == 1) return "REC";  // a recursive reference: named by its caller
+    state[k] = 1;
+    const auto& rule = grammar.rules[k];
+    std::string name;
+    if (langs[k] && !langs[k]->empty()) {
+      // A finite language: named by the terminals it produces.
+      const auto& lang = *langs[k];
+      std::vector<std::string> firsts, lasts;
+      for (const Rhs& y : lang) {
+        const std::string f = upper(alphabet[y.front()]), l = upper(alphabet[y.back()]);
+        if (std::find(firsts.begin(), firsts.end(), f) == firsts.end()) firsts.push_back(f);
+        if (std::find(lasts.begin(), lasts.end(), l) == lasts.end()) lasts.push_back(l);
+      }
+      if (lang.size() == 1 && lang.begin()->size() <= 3) {
+        std::vector<std::string> parts;
+        for (Sym t : *lang.begin()) parts.push_back(upper(alphabet[t]));
+        name = join(parts, "_");
+      } else {
+        const std::string head = firsts.size() <= 2 ? join(firsts, "_OR_") : firsts[0] + "_ETC";
+        const std::string tail = lasts.size() <= 2 ? join(lasts, "_OR_") : lasts[0] + "_ETC";
+        const bool single_terminal = lang.begin()->size() == 1 && lang.size() == firsts.size();
+        name = single_terminal ? head : head + "_TO_" + tail;
+        if (name.size() > kMaxName) name = head;
+      }
+    } else if (rule.size() == 1) {
+      std::vector<std::string> parts;
+      for (Sym s : rule[0]) parts.push_back(part(s));
+      name = join(parts, "_");
+      if (name.size() > kMaxName && parts.size() >= 2) name = parts.front() + "_TO_" + parts.back();
+    } else {
+      std::vector<std::string> heads;
+      for (const Rhs& p : rule) {
+        const std::string h = part(p.front());
+        if (std::find(heads.begin(), heads.end(), h) == heads.end()) heads.push_back(h);
+      }
+      name = heads.size() <= 2 ? join(heads, "_OR_") : heads[0] + "_ETC";
+      name = "REPEAT_" + name;
+    }
+    if (name.size() > 40) name.resize(40);
+    while (!name.empty() && name.back() == '_') name.pop_back();
+    if (name.empty() || !std::isalpha(static_cast<unsigned char>(name[0]))) name = "N_" + name;
+    base[k] = name;
+    state[k] = 2;
+    return name;
+  };
+  std::vector<std::string> names(n);
+  std::set<std::string> taken(alphabet.begin(), alphabet.end());
+  taken.insert("START");
+  if (n > 0) names[0] = "START";
+  for (std::uint32_t k = 1; k < n; ++k) {
+    std::string b = name_of(k);
+    std::string cand = b;
+    for (int i = 2; taken.count(cand); ++i) cand = b + "_" + std::to_string(i);
+    taken.insert(cand);
+    names[k] = cand;
+  }
+  return names;
+}
+
+std::vector<std::optional<std::set<Rhs>>> finite_languages(const InductionGrammar& grammar,
+                                                           std::size_t max_strings,
+                                                           std::size_t max_length) {
+  const std::size_t n = grammar.rules.size();
+  std::vector<std::optional<std::set<Rhs>>> lang(n);
+  std::vector<int> state(n, 0);
+  std::function<const std::optional<std::set<Rhs>>&(std::uint32_t)> get =
+      [&](std::uint32_t k) -> const std::optional<std::set<Rhs>>& {
+    if (state[k] != 0) return lang[k];  // done, or recursive (stays nullopt: infinite)
+    state[k] = 1;
+    std::set<Rhs> out;
+    bool ok = true;
+    for (const Rhs& p : grammar.rules[k]) {
+      std::set<Rhs> acc{Rhs{}};
+      for (Sym s : p) {
+        std::set<Rhs> next;
+        if (!is_nonterminal_sym(s)) {
+          for (Rhs r : acc) {
+            r.push_back(s);
+            next.insert(std::move(r));
+          }
+        } else {
+          const auto& sub = get(nonterminal_index(s));
+          if (!sub) {
+            ok = false;
+            break;
+          }
+          for (const Rhs& a : acc)
+            for (const Rhs& b : *sub) {
+              if (a.size() + b.size() > max_length || next.size() > max_strings) {
+                ok = false;
+                break;
+              }
+              Rhs r = a;
+              r.insert(r.end(), b.begin(), b.end());
+              next.insert(std::move(r));
+            }
+        }
+        if (!ok || next.size() > max_strings) {
+          ok = false;
+          break;
+        }
+        acc = std::move(next);
+      }
+      if (!ok) break;
+      out.insert(acc.begin(), acc.end());
+      if (out.size() > max_strings) {
+        ok = false;
+        break;
+      }
+    }
+    if (ok) lang[k] = std::move(out);
+    state[k] = 2;
+    return lang[k];
+  };
+  for (std::uint32_t k = 0; k < n; ++k) get(k);
+  return lang;
+}
+
+bool has_nonterminal_for(const InductionGrammar& grammar, const std::set<Rhs>& language) {
+  const auto langs = finite_languages(grammar);
+  for (std::size_t k = 1; k < langs.size(); ++k)
+    if (langs[k] && *langs[k] == language) return true;
+  return false;
+}
+
+std::size_t longest_production(const InductionGrammar& grammar) {
+  std::size_t m = 0;
+  for (const auto& rule : grammar.rules)
+    for (const Rhs& p : rule) m = std::max(m, p.size());
+  return m;
+}
+
+std::string trace_csv(const InduceResult& result, PriorKind prior) {
+  std::ostringstream o;
+  o << "chain,iteration,operator,valid,accepted,temperature,log_likelihood";
+  for (std::size_t i = 0; i < kPriorCount; ++i)
+    o << ",log_prior_" << prior_name(static_cast<PriorKind>(i));
+  o << ",log_posterior,current_log_posterior\n";
+  for (const ChainResult& c : result.chains)
+    for (const TraceRow& r : c.trace) {
+      o << r.chain << ',' << r.iteration << ',' << (r.iteration == 0 ? "initial" : op_name(r.op))
+        << ',' << int(r.valid) << ',' << int(r.accepted) << ',' << num(r.temperature) << ','
+        << num(r.log_likelihood);
+      for (double p : r.log_priors) o << ',' << num(p);
+      o << ',' << num(r.log_posterior) << ',' << num(r.current_log_posterior) << '\n';
+    }
+  (void)prior;
+  return o.str();
+}
+
+std::string trace_json(const InduceResult& result, PriorKind prior) {
+  std::ostringstream o;
+  o << "[";
+  bool first = true;
+  for (const ChainResult& c : result.chains)
+    for (const TraceRow& r : c.trace) {
+      o << (first ? "\n" : ",\n") << "  {\"chain\": " << r.chain << ", \"iteration\": "
+        << r.iteration << ", \"operator\": \""
+        << (r.iteration == 0 ? "initial" : op_name(r.op)) << "\", \"valid\": "
+        << (r.valid ? "true" : "false") << ", \"accepted\": " << (r.accepted ? "true" : "false")
+        << ", \"temperature\": " << json_num(r.temperature)
+        << ", \"log_likelihood\": " << json_num(r.log_likelihood) << ", \"log_prior\": {";
+      for (std::size_t i = 0; i < kPriorCount; ++i)
+        o << (i ? ", " : "") << '"' << prior_name(static_cast<PriorKind>(i))
+          << "\": " << json_num(r.log_priors[i]);
+      o << "}, \"log_posterior\": " << json_num(r.log_posterior)
+        << ", \"current_log_posterior\": " << json_num(r.current_log_posterior) << "}";
+      first = false;
+    }
+  o << "\n]\n";
+  (void)prior;
+  return o.str();
+}
+
+std::string posterior_plot_svg(const InduceResult& result, int chain, PriorKind prior,
+                               const std::string& title) {
+  std::vector<const TraceRow*> rows;
+  for (const TraceRow& r : result.chains.at(static_cast<std::size_t>(chain)).trace)
+    if (r.accepted && r.valid) rows.push_back(&r);
+  struct Panel {
+    std::string label;
+    std::vector<double> y;
+  };
+  std::vector<Panel> panels;
+  const PriorKind order[] = {PriorKind::GrammarPoisson, PriorKind::GeometricPoisson, PriorKind::Mdl,
+                             PriorKind::PoissonMdl, PriorKind::AvgPoisson};
+  for (PriorKind k : order) {
+    Panel p{"posterior, " + std::string(prior_name(k)), {}};
+    for (const TraceRow* r : rows)
+      p.y.push_back(r->log_likelihood + r->log_priors[static_cast<std::size_t>(k)]);
+    panels.push_back(std::move(p));
+  }
+  Panel lik{"likelihood p(D|G)", {}};
+  for (const TraceRow* r : rows) lik.y.push_back(r->log_likelihood);
+  panels.push_back(std::move(lik));
+  // Normalise each posterior as the paper does: exp(lp − max), so the best grammar is 1.
+  for (Panel& p : panels) {
+    double top = -INFINITY;
+    for (double v : p.y) top = std::max(top, v);
+    for (double& v : p.y) v = std::exp(v - top);
+  }
+  std::size_t best = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    if (rows[i]->log_likelihood + rows[i]->log_priors[static_cast<std::size_t>(prior)] >
+        rows[best]->log_likelihood + rows[best]->log_priors[static_cast<std::size_t>(prior)])
+      best = i;
+  const double w = 720, ph = 120, left = 60, right = 20, top = 40, gap = 30;
+  const double h = top + panels.size() * (ph + gap) + 20;
+  std::ostringstream o;
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\"" << h
+    << "\" font-family=\"sans-serif\" font-size=\"11\">\n";
+  o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  o << "<text x=\"" << left << "\" y=\"20\" font-size=\"14\">" << title << " (chain " << chain
+    << ", " << rows.size() << " accepted grammars)</text>\n";
+  const double n = std::max<double>(1.0, static_cast<double>(rows.size()) - 1.0);
+  for (std::size_t pi = 0; pi < panels.size(); ++pi) {
+    const double y0 = top + pi * (ph + gap);
+    const double pw = w - left - right;
+    o << "<rect x=\"" << left << "\" y=\"" << y0 << "\" width=\"" << pw << "\" height=\"" << ph
+      << "\" fill=\"none\" stroke=\"#888\"/>\n";
+    o << "<text x=\"" << left + 4 << "\" y=\"" << y0 + 13 << "\">" << panels[pi].label
+      << "</text>\n";
+    o << "<text x=\"" << left - 6 << "\" y=\"" << y0 + 4 << "\" text-anchor=\"end\">1</text>\n";
+    o << "<text x=\"" << left - 6 << "\" y=\"" << y0 + ph << "\" text-anchor=\"end\">0</text>\n";
+    o << "<polyline fill=\"none\" stroke=\"" << (pi + 1 == panels.size() ? "#c0392b" : "#1f5fa8")
+      << "\" stroke-width=\"1.2\" points=\"";
+    for (std::size_t i = 0; i < panels[pi].y.size(); ++i)
+      o << left + pw * static_cast<double>(i) / n << ',' << y0 + ph * (1.0 - panels[pi].y[i])
+        << ' ';
+    o << "\"/>\n";
+    const double bx = left + pw * static_cast<double>(best) / n;
+    o << "<line x1=\"" << bx << "\" y1=\"" << y0 << "\" x2=\"" << bx << "\" y2=\"" << y0 + ph
+      << "\" stroke=\"#333\" stroke-dasharray=\"4,3\"/>\n";
+  }
+  const double yb = top + panels.size() * (ph + gap) - gap + 14;
+  o << "<text x=\"" << left << "\" y=\"" << yb << "\">accepted grammar index (best under "
+    << prior_name(prior) << ": " << best << ")</text>\n";
+  o << "</svg>\n";
+  return o.str();
+}
+
+}  // namespace mpg::grammar

@@ -1,0 +1,46 @@
+// What the inducer hands to people (grammar/): readable non-terminal names, the finite language
+// of a non-terminal (memoised), the structure checks of the search-quality table, the trace as
+// CSV or JSON and the posterior plots of Fig. 8 and 11 as hand-written SVG.
+#pragma once
+
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "grammar/induce.hpp"
+
+namespace mpg::grammar {
+
+/// Readable, unique names for the non-terminals of a (canonical, deduplicated) grammar: START
+/// for rule 0, otherwise derived from what each produces (docs/induction.md, "Names"). Equal
+/// grammars get equal names. None equals a terminal of `alphabet`.
+std::vector<std::string> nonterminal_names(const InductionGrammar& grammar,
+                                           const std::vector<std::string>& alphabet);
+
+/// The language of every non-terminal as sets of terminal strings, memoised bottom-up; nullopt
+/// for a non-terminal whose language is infinite or exceeds `max_strings` strings or
+/// `max_length` terminals (so a deeply shared hierarchy costs its size, not its expansion).
+std::vector<std::optional<std::set<Rhs>>> finite_languages(const InductionGrammar& grammar,
+                                                           std::size_t max_strings = 256,
+                                                           std::size_t max_length = 256);
+
+/// True when some non-terminal other than START has exactly `language` as its language.
+bool has_nonterminal_for(const InductionGrammar& grammar, const std::set<Rhs>& language);
+
+/// Longest production |r| of the grammar (symbols).
+std::size_t longest_production(const InductionGrammar& grammar);
+
+/// The trace of every chain as CSV: chain, iteration, operator, valid, accepted, temperature,
+/// log-likelihood, the log-prior under each prior, log-posterior (search prior), current.
+std::string trace_csv(const InduceResult& result, PriorKind prior);
+/// The same rows as one JSON array of objects.
+std::string trace_json(const InduceResult& result, PriorKind prior);
+
+/// Fig. 8 / 11: per prior, the posterior of every accepted grammar of `chain` normalised to
+/// [0, 1], and the likelihood, in stacked panels; the dashed line marks the best posterior
+/// under `prior`. A self-contained SVG document.
+std::string posterior_plot_svg(const InduceResult& result, int chain, PriorKind prior,
+                               const std::string& title);
+
+}  // namespace mpg::grammar

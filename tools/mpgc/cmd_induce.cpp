@@ -1,0 +1,491 @@
+// `mpgc induce` and `mpgc score` (tools/): grammar induction by MCMC (grammar/induce.hpp) and the
+// likelihood, prior and posterior of any grammar. The ProMP library, when given, becomes the
+// inducer's abstract connectivity relation here, so grammar/ never sees runtime/.
+#include <tbb/global_control.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "grammar/demos.hpp"
+#include "grammar/induce.hpp"
+#include "grammar/induce_report.hpp"
+#include "ir/build.hpp"
+#include "ir/printer.hpp"
+#include "runtime/promp/connectivity.hpp"
+#include "runtime/promp/library.hpp"
+#include "tools/mpgc/driver.hpp"
+
+namespace mpg::cli {
+namespace {
+
+using nlohmann::json;
+
+json number_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+void fail(const std::string& command, const std::string& message) {
+  std::fputs(fmt::format("mpgc {}: error: {}\n", command, message).c_str(), stderr);
+}
+
+/// The prior flags shared by induce and score.
+struct PriorFlags {
+  std::string prior = "geometric-poisson";
+  double eta_rules = 5.0, eta_productions = 2.0, eta_length = 3.0;
+  void add_to(CLI::App& app) {
+    app.add_option("--prior", prior,
+                   "Prior: grammar-poisson (Eq. 13, the paper's), geometric-poisson (default), "
+                   "mdl, poisson-mdl, avg-poisson");
+    app.add_option("--eta-rules", eta_rules, "eta_R: expected number of rules (Eq. 13)");
+    app.add_option("--eta-productions", eta_productions,
+                   "eta_RA: expected productions per rule (Eq. 14)");
+    app.add_option("--eta-length", eta_length, "eta_r: expected symbols per production (Eq. 15)");
+  }
+  [[nodiscard]] grammar::PriorParams params() const {
+    return {eta_rules, eta_productions, eta_length};
+  }
+};
+
+/// Terminals of a demonstrations file in order of first appearance (words outside `#`
+/// comments); read_demonstrations checks the file itself.
+std::vector<std::string> demo_words(const std::string& text) {
+  std::vector<std::string> words;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+    std::istringstream ls(line);
+    std::string w;
+    while (ls >> w)
+      if (std::find(words.begin(), words.end(), w) == words.end()) words.push_back(w);
+  }
+  return words;
+}
+
+/// Demonstrations read against `symbols` (terminals interned first when `intern_words`).
+std::optional<grammar::Demonstrations> read_demos(const std::string& command,
+                                                  const std::string& path,
+                                                  ir::SymbolTable& symbols, bool intern_words) {
+  std::string error;
+  auto text = read_file(path, error);
+  if (!text) {
+    fail(command, error);
+    return std::nullopt;
+  }
+  if (intern_words)
+    for (const std::string& w : demo_words(*text)) symbols.intern(w, ir::SymbolKind::Terminal);
+  SourceManager sources;
+  const FileId f = sources.add(path, std::move(*text));
+  Diagnostics diags;
+  auto d = grammar::read_demonstrations(sources, f, symbols, diags);
+  if (!diags.all().empty()) {
+    std::ostringstream out;
+    diags.print(out, sources, ::isatty(STDERR_FILENO) != 0);
+    std::cerr << out.str();
+  }
+  if (d && d->sequences.empty()) {
+    fail(command, path + ": no demonstrations");
+    return std::nullopt;
+  }
+  return d;
+}
+
+/// The library's connectivity as the inducer's relation over `alphabet` (Sec. 6). Terminals
+/// missing from the library are in no category (not subject to connectivity).
+std::optional<grammar::ConnectivityRelation> library_relation(
+    const std::string& path, const std::vector<std::string>& alphabet,
+    const grammar::Corpus& corpus) {
+  auto lib = promp::load_library(path);
+  if (!lib) {
+    fail("induce", lib.error());
+    return std::nullopt;
+  }
+  std::vector<int> index(alphabet.size());
+  for (std::size_t t = 0; t < alphabet.size(); ++t) {
+    index[t] = lib->index_of(alphabet[t]);
+    if (index[t] < 0)
+      std::fputs(fmt::format("mpgc induce: warning: terminal '{}' is not in {}; it is not "
+                             "subject to connectivity\n", alphabet[t], path).c_str(), stderr);
+  }
+  std::vector<std::vector<int>> demos;
+  for (const grammar::Sequence& s : corpus.sequences) {
+    std::vector<int> d;
+    for (ir::SymbolId t : s)
+      if (index[t] >= 0) d.push_back(index[t]);
+    demos.push_back(std::move(d));
+  }
+  auto con = promp::compute_connectivity(*lib, demos);
+  if (!con) {
+    fail("induce", con.error());
+    return std::nullopt;
+  }
+  grammar::ConnectivityRelation rel;
+  rel.alphabet_size = alphabet.size();
+  rel.category_names = con->category_names;
+  rel.categories.resize(alphabet.size());
+  rel.connectible.assign(alphabet.size(), std::vector<char>(alphabet.size(), 0));
+  for (std::size_t t = 0; t < alphabet.size(); ++t) {
+    if (index[t] < 0) continue;
+    for (int c : con->categories[static_cast<std::size_t>(index[t])])
+      rel.categories[t].push_back(static_cast<std::uint32_t>(c));
+    for (std::size_t u = 0; u < alphabet.size(); ++u)
+      if (index[u] >= 0) rel.connectible[t][u] = con->connectible(index[t], index[u]) ? 1 : 0;
+  }
+  return rel;
+}
+
+/// "merge=1,split=1,chunk=2,insert=2" → η_op.
+std::optional<grammar::OpWeights> parse_weights(const std::string& text) {
+  grammar::OpWeights w;
+  std::istringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos) return std::nullopt;
+    const std::string key = item.substr(0, eq);
+    double v = 0;
+    try {
+      v = std::stod(item.substr(eq + 1));
+    } catch (...) {
+      return std::nullopt;
+    }
+    if (v < 0 || !std::isfinite(v)) return std::nullopt;
+    bool found = false;
+    for (grammar::Op op : grammar::kOps)
+      if (grammar::op_name(op) == key) {
+        w.eta[static_cast<int>(op)] = v;
+        found = true;
+      }
+    if (!found) return std::nullopt;
+  }
+  return w;
+}
+
+/// An identifier from a file name: "out/tic-tac.mpg" → "tic_tac".
+std::string grammar_name(const std::string& path) {
+  std::string stem = std::filesystem::path(path).stem().string();
+  for (char& c : stem)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  if (stem.empty() || std::isdigit(static_cast<unsigned char>(stem[0]))) stem = "induced_" + stem;
+  return stem;
+}
+
+struct InduceFlags {
+  std::string demos, library, output, trace, plot, mode = "default", chunk, schedule;
+  std::string op_weights;
+  std::vector<std::string> keywords;
+  int iterations = 400, chains = 4, threads = 0;
+  std::uint64_t seed = 1;
+  double t0 = 0.3, t_end = 0.03;
+  bool json = false, no_hastings = false;
+  PriorFlags prior;
+};
+
+int run_induce(const InduceFlags& o, const CLI::App& cmd) {
+  auto explicit_flag = [&](const char* name) { return cmd.get_option(name)->count() > 0; };
+  ir::SymbolTable symbols;
+  auto demos = read_demos("induce", o.demos, symbols, true);
+  if (!demos) return kExitDiagnostics;
+  grammar::InductionProblem problem;
+  for (std::size_t i = 0; i < symbols.size(); ++i) problem.alphabet.push_back(symbols.name(static_cast<ir::SymbolId>(i)));
+  problem.corpus = demos->corpus();
+  if (o.library.empty()) {
+    problem.relation = grammar::ConnectivityRelation::everything(problem.alphabet.size());
+  } else {
+    auto rel = library_relation(o.library, problem.alphabet, problem.corpus);
+    if (!rel) return kExitDiagnostics;
+    problem.relation = std::move(*rel);
+  }
+  // Options: the defaults, or the paper's method, then every explicit flag on top.
+  grammar::InduceOptions opt;
+  if (o.mode == "paper") {
+    opt = grammar::paper_options();
+  } else if (o.mode == "exact") {
+    opt.mode = grammar::ProposalMode::Exact;
+  } else if (o.mode != "default") {
+    fail("induce", "--mode must be default, paper or exact");
+    return kExitUsage;
+  }
+  if (o.mode != "paper" || explicit_flag("--prior")) {
+    auto kind = grammar::parse_prior(o.prior.prior);
+    if (!kind) {
+      fail("induce", "unknown prior '" + o.prior.prior + "'");
+      return kExitUsage;
+    }
+    opt.prior = *kind;
+  }
+  opt.eta = o.prior.params();
+  if (!o.op_weights.empty()) {
+    auto w = parse_weights(o.op_weights);
+    if (!w) {
+      fail("induce", "--op-weights wants merge=X,split=X,chunk=X,insert=X with X >= 0");
+      return kExitUsage;
+    }
+    opt.proposal.weights = *w;
+  }
+  if (!o.chunk.empty()) {
+    if (o.chunk == "uniform") opt.proposal.chunk = grammar::ChunkProposal::Uniform;
+    else if (o.chunk == "repeats") opt.proposal.chunk = grammar::ChunkProposal::MaximalRepeats;
+    else {
+      fail("induce", "--chunk must be uniform or repeats");
+      return kExitUsage;
+    }
+  }
+  if (!o.schedule.empty()) {
+    using K = grammar::Schedule::Kind;
+    if (o.schedule == "geometric") opt.schedule.kind = K::Geometric;
+    else if (o.schedule == "linear") opt.schedule.kind = K::Linear;
+    else if (o.schedule == "constant") opt.schedule.kind = K::Constant;
+    else {
+      fail("induce", "--schedule must be geometric, linear or constant");
+      return kExitUsage;
+    }
+  }
+  if (explicit_flag("--t0")) opt.schedule.t0 = o.t0;
+  if (explicit_flag("--t-end")) opt.schedule.t_end = o.t_end;
+  if (opt.schedule.t0 <= 0 || opt.schedule.t_end <= 0) {
+    fail("induce", "temperatures must be positive");
+    return kExitUsage;
+  }
+  if (explicit_flag("--chains")) opt.chains = o.chains;
+  if (opt.chains < 1 || o.iterations < 0) {
+    fail("induce", "--chains must be >= 1 and --iterations >= 0");
+    return kExitUsage;
+  }
+  if (o.no_hastings) opt.hastings = false;
+  opt.iterations = o.iterations;
+  opt.seed = o.seed;
+  opt.trace = !o.trace.empty() || !o.plot.empty();
+  std::map<std::string, std::vector<std::string>> keywords;
+  for (const std::string& k : o.keywords) {
+    const auto eq = k.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == k.size()) {
+      fail("induce", "--keyword wants TERMINAL=KEY");
+      return kExitUsage;
+    }
+    keywords[k.substr(0, eq)].push_back(k.substr(eq + 1));
+  }
+  const bool tty = ::isatty(STDERR_FILENO) != 0;
+  if (tty)
+    opt.progress = [&](int it, int acc, double best) {
+      std::fputs(fmt::format("\rinduce: iteration {}/{}  acceptance {:.0f}%  best log posterior "
+                             "{:.4f}   ", it, opt.iterations, it ? 100.0 * acc / it : 0.0, best)
+                     .c_str(), stderr);
+    };
+  std::unique_ptr<tbb::global_control> limit;
+  if (o.threads > 0)
+    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                  static_cast<std::size_t>(o.threads));
+  const grammar::InduceResult r = grammar::induce(problem, opt);
+  if (tty) std::fputs("\n", stderr);
+  if (!r.best_score.valid) {
+    fail("induce", "the initial grammar does not generate the demonstrations");
+    return kExitDiagnostics;
+  }
+  // The program: readable names, the re-estimated ρ, and the library's skeleton.
+  const grammar::InductionGrammar& g = r.best_dedup.grammar;
+  const auto names = grammar::nonterminal_names(g, problem.alphabet);
+  ir::SymbolTable out_symbols;
+  for (const std::string& t : problem.alphabet) out_symbols.intern(t, ir::SymbolKind::Terminal);
+  std::vector<ir::SymbolId> ids;
+  for (const std::string& n : names) ids.push_back(out_symbols.intern(n, ir::SymbolKind::NonTerminal));
+  const ir::Grammar irg = grammar::to_ir(g, ids, r.best_score.log_probs);
+  ir::ProgramSkeleton skel;
+  skel.name = grammar_name(o.output);
+  if (!o.library.empty()) {
+    skel.uses = {"sequencing"};
+    const auto out_dir = std::filesystem::absolute(o.output).parent_path();
+    skel.library = std::filesystem::relative(std::filesystem::absolute(o.library), out_dir).generic_string();
+  }
+  for (const auto& [t, keys] : keywords) {
+    if (std::find(problem.alphabet.begin(), problem.alphabet.end(), t) == problem.alphabet.end()) {
+      fail("induce", "--keyword: '" + t + "' is not a terminal of the demonstrations");
+      return kExitUsage;
+    }
+    if (o.library.empty()) {
+      fail("induce", "--keyword needs --library (keywords come with the sequencing scheme)");
+      return kExitUsage;
+    }
+  }
+  skel.keywords = keywords;
+  const std::string text = ir::print_mpg(ir::make_program(out_symbols, irg, skel));
+  std::string error;
+  if (!write_file_atomic(o.output, text, error)) {
+    fail("induce", error);
+    return kExitDiagnostics;
+  }
+  if (!o.trace.empty()) {
+    const bool as_json = o.trace.size() >= 5 && o.trace.substr(o.trace.size() - 5) == ".json";
+    const std::string t = as_json ? grammar::trace_json(r, opt.prior) : grammar::trace_csv(r, opt.prior);
+    if (!write_file_atomic(o.trace, t, error)) {
+      fail("induce", error);
+      return kExitDiagnostics;
+    }
+  }
+  if (!o.plot.empty()) {
+    const std::string svg = grammar::posterior_plot_svg(r, r.best_chain, opt.prior, skel.name);
+    if (!write_file_atomic(o.plot, svg, error)) {
+      fail("induce", error);
+      return kExitDiagnostics;
+    }
+  }
+  const auto pi = static_cast<std::size_t>(opt.prior);
+  if (o.json) {
+    json priors = json::object();
+    for (std::size_t i = 0; i < grammar::kPriorCount; ++i)
+      priors[std::string(grammar::prior_name(static_cast<grammar::PriorKind>(i)))] =
+          number_or_null(r.best_score.log_priors[i]);
+    json j = {{"output", o.output},
+              {"prior", grammar::prior_name(opt.prior)},
+              {"log_likelihood", number_or_null(r.best_score.log_likelihood)},
+              {"log_prior", number_or_null(r.best_score.log_priors[pi])},
+              {"log_posterior", number_or_null(r.best_score.log_posterior(opt.prior))},
+              {"log_priors", priors},
+              {"iterations", r.iterations},
+              {"accepted", r.accepted},
+              {"chains", opt.chains},
+              {"best_chain", r.best_chain},
+              {"best_iteration", r.best_iteration},
+              {"rules", g.rules.size()},
+              {"productions", g.production_count()}};
+    std::cout << j.dump() << '\n';
+  } else {
+    std::cout << fmt::format(
+        "{}: {} rules, {} productions; ln p(D|G) = {:.6f}, ln p(G) = {:.6f} ({}), ln posterior "
+        "= {:.6f}; best at iteration {} of chain {}; {} of {} proposals accepted\n",
+        o.output, g.rules.size(), g.production_count(), r.best_score.log_likelihood,
+        r.best_score.log_priors[pi], grammar::prior_name(opt.prior),
+        r.best_score.log_posterior(opt.prior), r.best_iteration, r.best_chain, r.accepted,
+        r.iterations);
+  }
+  return kExitOk;
+}
+
+struct ScoreFlags {
+  std::string grammar, demos;
+  bool fit = false, json = false;
+  PriorFlags prior;
+  CompileFlags flags;
+};
+
+int run_score(const ScoreFlags& o) {
+  Loaded loaded = load_program(o.grammar, o.flags);
+  if (!loaded.program) return kExitDiagnostics;
+  ir::Program& program = *loaded.program;
+  auto demos = read_demos("score", o.demos, program.symbols, false);
+  if (!demos) return kExitDiagnostics;
+  auto kind = grammar::parse_prior(o.prior.prior);
+  if (!kind) {
+    fail("score", "unknown prior '" + o.prior.prior + "'");
+    return kExitUsage;
+  }
+  // The alphabet: the demonstrations' terminals in first-appearance order, then the grammar's
+  // other terminals, so |A| is what `mpgc induce` uses on the same demonstrations.
+  grammar::InductionProblem problem;
+  std::vector<ir::SymbolId> to_alpha(program.symbols.size(), UINT32_MAX);
+  auto add = [&](ir::SymbolId id) {
+    if (to_alpha[id] != UINT32_MAX) return;
+    to_alpha[id] = static_cast<ir::SymbolId>(problem.alphabet.size());
+    problem.alphabet.push_back(program.symbols.name(id));
+  };
+  for (const grammar::Sequence& s : demos->sequences)
+    for (ir::SymbolId t : s) add(t);
+  for (const ir::Rule& rule : program.grammar.rules)
+    for (const ir::Production& p : rule.productions)
+      for (ir::SymbolId s : p.rhs)
+        if (program.symbols.is_terminal(s)) add(s);
+  for (grammar::Sequence s : demos->sequences) {
+    for (ir::SymbolId& t : s) t = to_alpha[t];
+    problem.corpus.add(s);
+  }
+  problem.relation = grammar::ConnectivityRelation::everything(problem.alphabet.size());
+  std::vector<double> log_probs;
+  auto g = grammar::from_ir(program.symbols, program.grammar, problem.alphabet, &log_probs);
+  if (!g) {
+    fail("score", o.grammar + ": " + g.error());
+    return kExitDiagnostics;
+  }
+  // Duplicate productions would be merged by the scorer; the file's ρ are kept as they are.
+  grammar::Scorer scorer(problem, o.prior.params());
+  const grammar::Deduplicated d = grammar::dedup(*g);
+  if (!o.fit && d.grammar.production_count() != g->production_count()) {
+    fail("score", o.grammar + ": duplicate productions; use --fit");
+    return kExitDiagnostics;
+  }
+  const grammar::Score s = scorer.score(*g, o.fit, log_probs);
+  const auto pi = static_cast<std::size_t>(*kind);
+  if (o.json) {
+    json priors = json::object();
+    for (std::size_t i = 0; i < grammar::kPriorCount; ++i)
+      priors[std::string(grammar::prior_name(static_cast<grammar::PriorKind>(i)))] =
+          number_or_null(s.valid ? s.log_priors[i] : -INFINITY);
+    json j = {{"grammar", o.grammar},
+              {"prior", grammar::prior_name(*kind)},
+              {"fit", o.fit},
+              {"generates_all", s.valid},
+              {"log_likelihood", number_or_null(s.log_likelihood)},
+              {"log_prior", number_or_null(s.valid ? s.log_priors[pi] : -INFINITY)},
+              {"log_posterior", number_or_null(s.valid ? s.log_posterior(*kind) : -INFINITY)},
+              {"log_priors", priors}};
+    std::cout << j.dump() << '\n';
+  } else if (s.valid) {
+    std::cout << fmt::format("log_likelihood {:.6f}\nlog_prior {:.6f}\nlog_posterior {:.6f}\n",
+                             s.log_likelihood, s.log_priors[pi], s.log_posterior(*kind));
+  } else {
+    std::cout << "log_likelihood -inf (some demonstration is not generated)\n";
+  }
+  return s.valid ? kExitOk : kExitDiagnostics;
+}
+
+}  // namespace
+
+void add_induce_commands(Registry& registry) {
+  {
+    auto* cmd = registry.root.add_subcommand(
+        "induce", "Induce a PCFG from demonstrations by MCMC over merge/split/chunk/insert");
+    auto o = std::make_shared<InduceFlags>();
+    cmd->add_option("--demos", o->demos, "Demonstrations file")->required();
+    cmd->add_option("--library", o->library, "ProMP library (connectivity, Sec. 6)");
+    cmd->add_option("-o,--output", o->output, "Output .mpg file")->required();
+    cmd->add_option("--iterations", o->iterations, "MCMC iterations per chain (400)");
+    cmd->add_option("--seed", o->seed, "Seed (1)");
+    cmd->add_option("--chains", o->chains, "Independent chains, run in parallel (4; paper: 1)");
+    cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)");
+    o->prior.add_to(*cmd);
+    cmd->add_option("--op-weights", o->op_weights,
+                    "eta_op of Eq. 16, e.g. merge=1,split=1,chunk=2,insert=2");
+    cmd->add_option("--mode", o->mode,
+                    "default, paper (Eq. 16-21 as printed, uniform chunks, one chain, T0 = 1) "
+                    "or exact (enumerated proposal probabilities)");
+    cmd->add_option("--chunk", o->chunk, "Chunk proposal: repeats (default) or uniform (paper)");
+    cmd->add_option("--schedule", o->schedule, "Temperature: geometric (default), linear, constant");
+    cmd->add_option("--t0", o->t0, "Initial temperature (0.3; paper mode 1)");
+    cmd->add_option("--t-end", o->t_end, "Final temperature (0.03; paper mode 0.1)");
+    cmd->add_flag("--no-hastings", o->no_hastings, "Drop q(G|G')/q(G'|G) from Eq. 21");
+    cmd->add_option("--keyword", o->keywords, "TERMINAL=KEY: a keyword of a terminal (repeatable)");
+    cmd->add_option("--trace", o->trace, "Trace file, CSV (or JSON for *.json)");
+    cmd->add_option("--plot", o->plot, "Posterior plot like Fig. 8/11 (SVG)");
+    cmd->add_flag("--json", o->json, "Print one JSON object");
+    cmd->callback([o, cmd, &registry] { registry.action = [o, cmd] { return run_induce(*o, *cmd); }; });
+  }
+  {
+    auto* cmd = registry.root.add_subcommand(
+        "score", "Natural-log likelihood, prior and posterior of a grammar on demonstrations");
+    auto o = std::make_shared<ScoreFlags>();
+    cmd->add_option("GRAMMAR", o->grammar, "Grammar file")->required();
+    cmd->add_option("--demos", o->demos, "Demonstrations file")->required();
+    o->prior.add_to(*cmd);
+    cmd->add_flag("--fit", o->fit, "Re-estimate the probabilities (inside-outside) first");
+    cmd->add_flag("--json", o->json, "Print one JSON object");
+    o->flags.add_to(*cmd);
+    cmd->callback([o, &registry] { registry.action = [o] { return run_score(*o); }; });
+  }
+}
+
+}  // namespace mpg::cli
