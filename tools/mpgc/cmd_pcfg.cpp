@@ -30,7 +30,42 @@ using nlohmann::json;
 // JSON has no infinities: −∞ (a sequence outside the language) is written as null.
 json number_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
-void print_errors(const Diagnostics& diags, const SourceManager& sources) {
+// With --json, every error also goes into the one JSON object the command prints, so stdout
+// holds a single object even when the grammar or the demonstrations cannot be read.
+struct JsonErrors {
+  bool on = false;
+  json list = json::array();
+};
+JsonErrors& json_errors() {
+  static JsonErrors errors;
+  return errors;
+}
+
+void record(const Diagnostics& diags, const SourceManager& sources) {
+  if (!json_errors().on) return;
+  for (const Diagnostic& d : diags.all()) {
+    if (d.severity != Severity::Error) continue;
+    json j = {{"message", d.message}};
+    if (d.range.valid() && d.range.file < sources.size()) {
+      const SourceFile& f = sources.file(d.range.file);
+      const LineColumn lc = f.line_column(d.range.begin);
+      j["file"] = f.name();
+      j["line"] = lc.line;
+      j["column"] = lc.column;
+    }
+    json_errors().list.push_back(std::move(j));
+  }
+}
+
+/// Exit status 1; with --json, first the object {"ok": false, "errors": [...]}.
+int failed() {
+  if (json_errors().on)
+    std::cout << json({{"ok", false}, {"errors", json_errors().list}}).dump(2) << '\n';
+  return kExitDiagnostics;
+}
+
+void print_errors(const Diagnostics& diags, const SourceManager& sources, bool to_json = true) {
+  if (to_json) record(diags, sources);
   if (diags.all().empty()) return;
   std::ostringstream out;
   diags.print(out, sources, ::isatty(STDERR_FILENO) != 0);
@@ -39,6 +74,7 @@ void print_errors(const Diagnostics& diags, const SourceManager& sources) {
 }
 
 void fail(const std::string& command, const std::string& message) {
+  if (json_errors().on) json_errors().list.push_back({{"message", message}});
   std::fputs(fmt::format("mpgc {}: error: {}\n", command, message).c_str(), stderr);
 }
 
@@ -52,6 +88,7 @@ std::unique_ptr<Engine> load_engine(const std::string& command, const std::strin
                                     const CompileFlags& flags) {
   auto e = std::make_unique<Engine>();
   e->loaded = load_program(path, flags);
+  record(e->loaded.diagnostics, e->loaded.sources);
   if (!e->loaded.program) return nullptr;
   auto c = grammar::CompiledGrammar::compile(e->loaded.program->symbols,
                                              e->loaded.program->grammar);
@@ -137,13 +174,14 @@ bool report_failures(const grammar::Demonstrations& demos, const std::vector<std
     diags.error(at, message);
     if (errors) {
       const LineColumn lc = e.loaded.sources.file(at.file).line_column(at.begin);
-      errors->push_back({{"line", lc.line},
+      errors->push_back({{"file", e.loaded.sources.file(at.file).name()},
+                         {"line", lc.line},
                          {"column", lc.column},
                          {"position", r.fail_position},
                          {"message", message}});
     }
   }
-  print_errors(diags, e.loaded.sources);
+  print_errors(diags, e.loaded.sources, false);
   return diags.error_count() == 0;
 }
 
@@ -174,11 +212,12 @@ struct ParseOpts {
 };
 
 int run_parse(const ParseOpts& o) {
+  json_errors().on = o.json;
   auto limit = thread_limit(o.threads);
   auto e = load_engine("parse", o.grammar, o.flags);
-  if (!e) return kExitDiagnostics;
+  if (!e) return failed();
   auto demos = load_demos(o.demos, *e);
-  if (!demos) return kExitDiagnostics;
+  if (!demos) return failed();
   const grammar::Corpus corpus = demos->corpus();
   const grammar::CorpusScore scored = grammar::score(*e->compiled, corpus, {.trees = o.tree});
   const std::vector<std::uint32_t> slot = slots(*demos, corpus);
@@ -250,12 +289,13 @@ struct SampleOpts {
 };
 
 int run_sample(const SampleOpts& o) {
+  json_errors().on = o.json;
   auto e = load_engine("sample", o.grammar, o.flags);
-  if (!e) return kExitDiagnostics;
+  if (!e) return failed();
   auto samples = grammar::sample(*e->compiled, o.n, o.seed, {.max_depth = o.max_depth});
   if (!samples) {
     fail("sample", fmt::format("{}: {}", o.grammar, samples.error()));
-    return kExitDiagnostics;
+    return failed();
   }
   const ir::SymbolTable& symbols = e->loaded.program->symbols;
   if (o.json) {
@@ -266,7 +306,8 @@ int run_sample(const SampleOpts& o) {
       seqs.push_back({{"terminals", terminals_json(symbols, s)},
                       {"log_likelihood", number_or_null(r.log_prob)}});
     }
-    json out = {{"grammar", e->loaded.program->name},
+    json out = {{"ok", true},
+                {"grammar", e->loaded.program->name},
                 {"seed", o.seed},
                 {"n", o.n},
                 {"sequences", std::move(seqs)}};
@@ -290,29 +331,30 @@ struct FitOpts {
 };
 
 int run_fit(const FitOpts& o) {
+  json_errors().on = o.json;
   auto limit = thread_limit(o.threads);
   auto e = load_engine("fit", o.grammar, o.flags);
-  if (!e) return kExitDiagnostics;
+  if (!e) return failed();
   auto demos = load_demos(o.demos, *e);
-  if (!demos) return kExitDiagnostics;
+  if (!demos) return failed();
   const grammar::Corpus corpus = demos->corpus();
   // Name every demonstration outside the language before EM, at its position.
   const grammar::CorpusScore scored = grammar::score(*e->compiled, corpus);
-  if (!report_failures(*demos, slots(*demos, corpus), scored, *e, nullptr))
-    return kExitDiagnostics;
+  if (!report_failures(*demos, slots(*demos, corpus), scored, *e, &json_errors().list))
+    return failed();
   auto em = grammar::reestimate(
       *e->compiled, corpus,
       {.tolerance = o.tolerance, .max_iterations = o.max_iterations, .floor = o.floor});
   if (!em) {
     fail("fit", em.error());
-    return kExitDiagnostics;
+    return failed();
   }
   ir::Program program = *e->loaded.program;
   grammar::apply_log_probs(*e->compiled, em->log_probs, program.grammar);
   std::string error;
   if (!write_file_atomic(o.output, ir::print_mpg(program), error)) {
     fail("fit", error);
-    return kExitDiagnostics;
+    return failed();
   }
   const grammar::CompiledGrammar& g = *e->compiled;
   const ir::SymbolTable& symbols = program.symbols;
@@ -326,7 +368,8 @@ int run_fit(const FitOpts& o) {
                        {"probability", std::exp(em->log_probs[p])},
                        {"log_prob", number_or_null(em->log_probs[p])}});
     }
-    json out = {{"grammar", program.name},
+    json out = {{"ok", true},
+                {"grammar", program.name},
                 {"output", o.output},
                 {"demonstrations", corpus.total()},
                 {"distinct", corpus.distinct()},
