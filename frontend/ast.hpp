@@ -4,8 +4,10 @@
 
 #include <cstdint>
 #include <memory>
+#include <memory_resource>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "ir/program.hpp"
@@ -30,17 +32,20 @@ enum class ExprKind : std::uint8_t {
   Number, Int, Bool, String, List, Map, Name, Member, Index, Call, Unary, Binary
 };
 
+/// An expression node. Nodes live in their File's pool (a monotonic arena): parsing allocates
+/// them by bumping a pointer and the whole tree goes at once, which keeps the front end fast.
 struct Expr {
+  explicit Expr(std::pmr::memory_resource* pool) : args(pool) {}
   ExprKind kind = ExprKind::Int;
   SourceRange range;
   std::uint8_t op = 0;  ///< ir::UnaryOp / ir::BinaryOp
   double number = 0.0;
   std::int64_t integer = 0;  ///< Int literal; Bool literal
-  std::string text;          ///< Name, Member (attribute), Call (function), String literal
+  std::string_view text;     ///< Name, Member, Call, String literal (in the pool or the source)
   SourceRange text_range;    ///< where `text` is written (Member: the attribute name)
   /// Member: [object]; Index: [object, index]; Call: args; Unary: [operand];
   /// Binary: [lhs, rhs]; List: elements; Map: key, value, key, value…
-  std::vector<std::unique_ptr<Expr>> args;
+  std::pmr::vector<Expr*> args;
 };
 
 enum class StmtKind : std::uint8_t { Assign, Let, Assert, For, Expr };
@@ -48,8 +53,8 @@ enum class StmtKind : std::uint8_t { Assign, Let, Assert, For, Expr };
 struct Stmt {
   StmtKind kind = StmtKind::Expr;
   SourceRange range;
-  std::unique_ptr<Expr> target;  ///< Assign
-  std::unique_ptr<Expr> value;   ///< Assign, Let, Assert, For (the list), Expr
+  Expr* target = nullptr;  ///< Assign
+  Expr* value = nullptr;   ///< Assign, Let, Assert, For (the list), Expr
   Name name;                     ///< Let, For
   std::vector<Stmt> body;        ///< For
 };
@@ -58,7 +63,7 @@ struct Param {
   Name name;
   Type type;
   bool inout = false;
-  std::unique_ptr<Expr> default_value;
+  Expr* default_value = nullptr;
   SourceRange range;
 };
 
@@ -67,7 +72,7 @@ struct AttrDecl {
   ir::AttrKind kind = ir::AttrKind::Inherited;
   bool host = false;
   Type type;
-  std::unique_ptr<Expr> default_value;
+  Expr* default_value = nullptr;
   SourceRange range;
 };
 
@@ -80,7 +85,7 @@ struct Attributes {
 
 struct TerminalDecl {
   std::vector<Name> symbols;
-  std::vector<std::pair<Name, std::unique_ptr<Expr>>> values;
+  std::vector<std::pair<Name, Expr*>> values;
   SourceRange range;
 };
 
@@ -130,6 +135,9 @@ struct Use {
 
 /// Items in source order, so the printer and the checker see them as written.
 struct File {
+  /// Owns every Expr of the file; stable when the File moves.
+  std::unique_ptr<std::pmr::monotonic_buffer_resource> pool =
+      std::make_unique<std::pmr::monotonic_buffer_resource>();
   bool is_module = false;  ///< `module NAME` instead of `grammar NAME`
   Name name;
   std::vector<Use> uses;

@@ -102,12 +102,12 @@ std::optional<std::uint32_t> StatementLowering::occurrence_of(const ast::Expr& e
   std::optional<std::int64_t> index;
   if (e.kind == ast::ExprKind::Index && e.args[0]->kind == ast::ExprKind::Name &&
       e.args[1]->kind == ast::ExprKind::Int) {
-    name = e.args[0].get();
+    name = e.args[0];
     index = e.args[1]->integer;
   } else if (e.kind != ast::ExprKind::Name) {
     return std::nullopt;
   }
-  const std::string& n = name->text;
+  std::string_view n = name->text;
   for (const auto& l : scope.locals)
     if (l.name == n) return std::nullopt;
   if (scope.params)

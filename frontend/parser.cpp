@@ -6,6 +6,7 @@
 #include <charconv>
 #include <fmt/format.h>
 #include <map>
+#include <new>
 #include <tao/pegtl.hpp>
 
 #include "frontend/parser_errors.hpp"
@@ -27,7 +28,7 @@ struct State {
   std::map<std::uint32_t, ir::Comment> comments;  // keyed by offset: matches may repeat
   std::map<std::uint32_t, std::uint32_t> comment_ends;  // end offset ↦ begin offset
 
-  std::vector<std::unique_ptr<ast::Expr>> exprs;
+  std::vector<ast::Expr*> exprs;
   std::vector<std::size_t> marks;
   std::vector<std::vector<ast::Stmt>> blocks;
   std::vector<ast::Name> names;  // pending names (let, for, member, terminal values)
@@ -63,8 +64,8 @@ struct State {
     }
     return {file, b, e};
   }
-  std::unique_ptr<ast::Expr> pop() {
-    auto e = std::move(exprs.back());
+  ast::Expr* pop() {
+    ast::Expr* e = exprs.back();
     exprs.pop_back();
     return e;
   }
@@ -83,30 +84,37 @@ struct State {
     blocks.pop_back();
     return b;
   }
-  void push(ast::ExprKind kind, SourceRange r, std::vector<std::unique_ptr<ast::Expr>> args = {}) {
-    auto e = std::make_unique<ast::Expr>();
+  /// A copy of `text` in the file's pool, alive as long as the AST.
+  std::string_view keep(std::string_view text) {
+    auto* p = static_cast<char*>(out.pool->allocate(text.size() + 1, 1));
+    std::copy(text.begin(), text.end(), p);
+    return {p, text.size()};
+  }
+  /// Allocates a node in the file's pool and pushes it; `args` become its children.
+  ast::Expr* push(ast::ExprKind kind, SourceRange r, std::initializer_list<ast::Expr*> args = {}) {
+    std::pmr::memory_resource* pool = out.pool.get();
+    auto* e = new (pool->allocate(sizeof(ast::Expr), alignof(ast::Expr))) ast::Expr(pool);
     e->kind = kind;
     e->range = r;
-    e->args = std::move(args);
-    exprs.push_back(std::move(e));
+    e->args.assign(args.begin(), args.end());
+    exprs.push_back(e);
+    return e;
   }
-  std::vector<std::unique_ptr<ast::Expr>> take_since_mark() {
+  /// Pushes a node whose children are everything pushed since the last mark.
+  ast::Expr* push_marked(ast::ExprKind kind, SourceRange r) {
     std::size_t m = marks.back();
     marks.pop_back();
-    std::vector<std::unique_ptr<ast::Expr>> args;
-    for (std::size_t i = m; i < exprs.size(); ++i) args.push_back(std::move(exprs[i]));
+    std::vector<ast::Expr*> children(exprs.begin() + static_cast<std::ptrdiff_t>(m), exprs.end());
     exprs.resize(m);
-    return args;
+    ast::Expr* e = push(kind, r);
+    e->args.assign(children.begin(), children.end());
+    return e;
   }
   void binary(ir::BinaryOp op) {
-    auto rhs = pop();
-    auto lhs = pop();
-    SourceRange r{file, lhs->range.begin, rhs->range.end};
-    std::vector<std::unique_ptr<ast::Expr>> args;
-    args.push_back(std::move(lhs));
-    args.push_back(std::move(rhs));
-    push(ast::ExprKind::Binary, r, std::move(args));
-    exprs.back()->op = static_cast<std::uint8_t>(op);
+    ast::Expr* rhs = pop();
+    ast::Expr* lhs = pop();
+    push(ast::ExprKind::Binary, {file, lhs->range.begin, rhs->range.end}, {lhs, rhs})->op =
+        static_cast<std::uint8_t>(op);
   }
   void add_stmt(ast::Stmt s) { blocks.back().push_back(std::move(s)); }
 };
@@ -179,7 +187,7 @@ struct action<string_literal> {
   template <typename In>
   static void apply(const In& in, State& st) {
     st.push(ast::ExprKind::String, st.range(in));
-    st.exprs.back()->text = unescape(in.string_view());
+    st.exprs.back()->text = st.keep(unescape(in.string_view()));
   }
 };
 template <>
@@ -214,14 +222,14 @@ template <>
 struct action<list_literal> {
   template <typename In>
   static void apply(const In& in, State& st) {
-    st.push(ast::ExprKind::List, st.range(in), st.take_since_mark());
+    st.push_marked(ast::ExprKind::List, st.range(in));
   }
 };
 template <>
 struct action<map_literal> {
   template <typename In>
   static void apply(const In& in, State& st) {
-    st.push(ast::ExprKind::Map, st.range(in), st.take_since_mark());
+    st.push_marked(ast::ExprKind::Map, st.range(in));
   }
 };
 template <>
@@ -229,7 +237,7 @@ struct action<name_expr> {
   template <typename In>
   static void apply(const In& in, State& st) {
     st.push(ast::ExprKind::Name, st.range(in));
-    st.exprs.back()->text = in.string();
+    st.exprs.back()->text = st.keep(in.string_view());
     st.exprs.back()->text_range = st.range(in);
   }
 };
@@ -237,10 +245,12 @@ template <>
 struct action<call_args> {
   template <typename In>
   static void apply(const In& in, State& st) {
-    auto args = st.take_since_mark();
-    auto& callee = *st.exprs.back();
+    std::size_t m = st.marks.back();
+    st.marks.pop_back();
+    ast::Expr& callee = *st.exprs[m - 1];
     callee.kind = ast::ExprKind::Call;
-    callee.args = std::move(args);
+    callee.args.assign(st.exprs.begin() + static_cast<std::ptrdiff_t>(m), st.exprs.end());
+    st.exprs.resize(m);
     callee.range.end = st.range(in).end;
   }
 };
@@ -250,26 +260,20 @@ struct action<member> {
   template <typename In>
   static void apply(const In& in, State& st) {
     ast::Name name = st.pop_name();
-    auto object = st.pop();
-    SourceRange r{st.file, object->range.begin, st.range(in).end};
-    std::vector<std::unique_ptr<ast::Expr>> args;
-    args.push_back(std::move(object));
-    st.push(ast::ExprKind::Member, r, std::move(args));
-    st.exprs.back()->text = std::move(name.text);
-    st.exprs.back()->text_range = name.range;
+    ast::Expr* object = st.pop();
+    ast::Expr* e = st.push(ast::ExprKind::Member, {st.file, object->range.begin, st.range(in).end},
+                           {object});
+    e->text = st.keep(name.text);
+    e->text_range = name.range;
   }
 };
 template <>
 struct action<index> {
   template <typename In>
   static void apply(const In& in, State& st) {
-    auto idx = st.pop();
-    auto object = st.pop();
-    SourceRange r{st.file, object->range.begin, st.range(in).end};
-    std::vector<std::unique_ptr<ast::Expr>> args;
-    args.push_back(std::move(object));
-    args.push_back(std::move(idx));
-    st.push(ast::ExprKind::Index, r, std::move(args));
+    ast::Expr* idx = st.pop();
+    ast::Expr* object = st.pop();
+    st.push(ast::ExprKind::Index, {st.file, object->range.begin, st.range(in).end}, {object, idx});
   }
 };
 
@@ -277,11 +281,8 @@ template <typename Rule, ir::UnaryOp Op>
 struct unary_action {
   template <typename In>
   static void apply(const In& in, State& st) {
-    auto operand = st.pop();
-    std::vector<std::unique_ptr<ast::Expr>> args;
-    args.push_back(std::move(operand));
-    st.push(ast::ExprKind::Unary, st.range(in), std::move(args));
-    st.exprs.back()->op = static_cast<std::uint8_t>(Op);
+    ast::Expr* operand = st.pop();
+    st.push(ast::ExprKind::Unary, st.range(in), {operand})->op = static_cast<std::uint8_t>(Op);
   }
 };
 template <> struct action<neg_expr> : unary_action<neg_expr, ir::UnaryOp::Neg> {};
@@ -493,8 +494,8 @@ template <>
 struct action<terminal_value> {
   template <typename In>
   static void apply(const In&, State& st) {
-    auto value = st.pop();
-    st.terminal.values.emplace_back(st.pop_name(), std::move(value));
+    ast::Expr* value = st.pop();
+    st.terminal.values.emplace_back(st.pop_name(), value);
   }
 };
 template <>
