@@ -98,7 +98,7 @@ class Chart {
   void predict_advance(const CompiledGrammar& g, std::uint32_t position, std::uint32_t code,
                        std::uint32_t child, double child_inside, double child_viterbi,
                        std::uint64_t child_count);
-  void finalize_group(const CompiledGrammar& g, std::uint32_t origin, std::uint32_t end);
+  void finalize_group(const CompiledGrammar& g, std::uint32_t origin);
   void end_step(const CompiledGrammar& g, std::uint32_t j);
   [[nodiscard]] bool predicted(std::uint32_t position, std::uint32_t nt) const {
     return (pred_[std::size_t{position} * words_ + nt / 64] >> (nt % 64)) & 1U;

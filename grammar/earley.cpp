@@ -187,11 +187,10 @@ void Chart::predict_advance(const CompiledGrammar& g, std::uint32_t position, st
   }
 }
 
-// All complete items over [origin, end) are known: sum them into β', close over unit
+// All complete items over [origin, current position) are known: sum them into β', close over unit
 // productions (β = R_U β', Stolcke 1995 Eq. 22), record the constituents and advance every item
 // at `origin` waiting for them.
-void Chart::finalize_group(const CompiledGrammar& g, std::uint32_t origin, std::uint32_t end) {
-  (void)end;
+void Chart::finalize_group(const CompiledGrammar& g, std::uint32_t origin) {
   Group grp;
   grp.origin = origin;
   grp.complete_head = complete_head_[origin];
@@ -357,7 +356,7 @@ void Chart::run(const CompiledGrammar& g, std::span<const std::uint32_t> input, 
       std::pop_heap(heap_.begin(), heap_.end());
       const std::uint32_t k = heap_.back();
       heap_.pop_back();
-      finalize_group(g, k, j);
+      finalize_group(g, k);
     }
     end_step(g, j);
   }
