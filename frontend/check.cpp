@@ -2,7 +2,7 @@
 // well-formedness (reachable, productive), then one block per production via BlockBuilder.
 #include <cmath>
 #include <fmt/format.h>
-#include <set>
+#include <map>
 
 #include "frontend/checker.hpp"
 
@@ -327,6 +327,7 @@ void Checker::lower_rules() {
     double given = 0.0;
     int missing = 0;
     bool bad = false;
+    std::map<std::vector<ir::SymbolId>, std::size_t> seen;  // right-hand side ↦ alternative
     for (const ast::Alternative& alt : src.alternatives) {
       ir::Production p;
       p.range = alt.range;
@@ -365,12 +366,14 @@ void Checker::lower_rules() {
         ++missing;
         p.log_prob = std::nan("");
       }
-      for (const ir::Production& other : rule.productions)
-        if (!bad && other.rhs == p.rhs) {
+      if (!bad) {
+        auto [it, fresh] = seen.emplace(p.rhs, rule.productions.size());
+        if (!fresh) {
           auto& e = diagnostics_.error(alt.range, fmt::format("duplicate alternative for '{}'",
                                                               src.lhs.text));
-          e.notes.push_back({other.range, "the same alternative is here"});
+          e.notes.push_back({rule.productions[it->second].range, "the same alternative is here"});
         }
+      }
       if (!bad) {
         BlockInput input;
         input.occurrences = occurrences;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <map>
+#include <set>
 #include <optional>
 #include <string>
 #include <vector>
@@ -133,7 +134,7 @@ class BlockBuilder {
   ir::Program& program_;
   Diagnostics& diagnostics_;
   std::vector<const ast::Scheme*> schemes_;
-  std::vector<std::string> reported_;  // scheme errors already reported
+  std::set<std::string> reported_;  // scheme errors already reported
 };
 
 }  // namespace mpg::frontend

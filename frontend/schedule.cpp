@@ -54,8 +54,7 @@ BlockBuilder::Instance BlockBuilder::instantiate(const BlockInput& input, std::u
     for (const Diagnostic& d : scratch.all()) {
       std::string key = fmt::format("{}|{}|{}|{}", static_cast<const void*>(scheme),
                                     program_.symbols.name(sym), d.range.begin, d.message);
-      if (std::find(reported_.begin(), reported_.end(), key) != reported_.end()) continue;
-      reported_.push_back(key);
+      if (!reported_.insert(key).second) continue;
       auto& e = diagnostics_.error(
           d.range, fmt::format("scheme '{} {}' does not type-check for '{}': {}",
                                scheme_title(*scheme), scheme->symbol_var.text,
