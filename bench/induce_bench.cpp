@@ -1,15 +1,21 @@
 // bench/induce_bench.cpp: times the inducer (grammar/induce.hpp): 400 iterations of one chain on
 // tic-tac-toe and on the assembly task (targets < 0.1 s and < 1 s), and a scaling run on 1,000
 // demonstrations sampled from the assembly grammar. Prints one line per run.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
+#include <set>
 #include <string>
 
 #include "grammar/compiled_grammar.hpp"
 #include "grammar/induce.hpp"
+#include "grammar/induce_report.hpp"
 #include "grammar/sampler.hpp"
+#include "runtime/promp/connectivity.hpp"
+#include "runtime/promp/library.hpp"
 
 using namespace mpg;
 using namespace mpg::grammar;
@@ -47,10 +53,150 @@ double run(const char* name, const InductionProblem& p, const InduceOptions& o) 
   return s;
 }
 
+// The library's connectivity over the problem's alphabet (as `mpgc induce --library` does).
+bool use_library(InductionProblem& p, const std::string& path) {
+  auto lib = promp::load_library(path);
+  if (!lib) return false;
+  std::vector<int> index;
+  for (const std::string& t : p.alphabet) index.push_back(lib->index_of(t));
+  std::vector<std::vector<int>> demos;
+  for (const Sequence& s : p.corpus.sequences) {
+    std::vector<int> d;
+    for (ir::SymbolId t : s)
+      if (index[t] >= 0) d.push_back(index[t]);
+    demos.push_back(d);
+  }
+  auto con = promp::compute_connectivity(*lib, demos);
+  if (!con) return false;
+  ConnectivityRelation rel;
+  rel.alphabet_size = p.alphabet.size();
+  rel.category_names = con->category_names;
+  rel.categories.resize(p.alphabet.size());
+  rel.connectible.assign(p.alphabet.size(), std::vector<char>(p.alphabet.size(), 0));
+  for (std::size_t t = 0; t < p.alphabet.size(); ++t) {
+    if (index[t] < 0) continue;
+    for (int c : con->categories[static_cast<std::size_t>(index[t])])
+      rel.categories[t].push_back(static_cast<std::uint32_t>(c));
+    for (std::size_t u = 0; u < p.alphabet.size(); ++u)
+      if (index[u] >= 0) rel.connectible[t][u] = con->connectible(index[t], index[u]) ? 1 : 0;
+  }
+  p.relation = std::move(rel);
+  return true;
+}
+
+Rhs terminals(const InductionProblem& p, const std::string& words) {
+  Rhs r;
+  std::istringstream in(words);
+  std::string w;
+  while (in >> w)
+    r.push_back(static_cast<Sym>(std::find(p.alphabet.begin(), p.alphabet.end(), w) - p.alphabet.begin()));
+  return r;
+}
+
+struct Task {
+  std::string name;
+  InductionProblem problem;
+  PriorParams eta;
+  OpWeights weights;
+  std::vector<std::set<Rhs>> turns;  ///< each must be some non-terminal's language…
+  std::set<Rhs> turns_alt;           ///< …or all of them one non-terminal's
+  std::size_t verbatim = 0;          ///< a production this long is a near-verbatim copy
+  double paper_table = 0;            ///< ln posterior of Table 2 / 4 under grammar-poisson
+};
+
+bool whole_turns(const Task& t, const InductionGrammar& g) {
+  const auto langs = finite_languages(g);
+  auto has = [&](const std::set<Rhs>& l) {
+    for (std::size_t k = 1; k < langs.size(); ++k)
+      if (langs[k] && *langs[k] == l) return true;
+    return false;
+  };
+  if (!t.turns_alt.empty() && has(t.turns_alt)) return true;
+  return std::all_of(t.turns.begin(), t.turns.end(), has);
+}
+
+// --table: seeds 1..20 for each prior × proposal on both tasks (docs/induction.md).
+int table(const std::string& root, int seeds, bool library) {
+  Task ttt{"tic-tac-toe", load(root + "/examples/tictactoe/demos.txt"), {5, 2, 3}, {}, {}, {}, 5, 0};
+  Task as{"assembly", load(root + "/examples/assembly/demos.txt"), {9, 2, 2}, OpWeights{{1, 1, 2, 2}}, {}, {}, 8, 0};
+  const Rhs l = terminals(ttt.problem, "close place_left open"), r = terminals(ttt.problem, "close place_right open");
+  ttt.turns = {{l}, {r}};
+  ttt.turns_alt = {l, r};
+  as.turns = {{terminals(as.problem, "take_board close_board give_board open_board home")},
+              {terminals(as.problem, "take_screw close_screw give_screw open_screw home")}};
+  {
+    Scorer s(ttt.problem, ttt.eta);
+    InductionGrammar t2;
+    auto sym = [&](const char* w) { return terminals(ttt.problem, w)[0]; };
+    t2.rules = {{{nonterminal_sym(1)}},
+                {{sym("pick_near"), nonterminal_sym(2)}, {sym("pick_far"), nonterminal_sym(2)}},
+                {{nonterminal_sym(3), sym("home")}, {nonterminal_sym(4), sym("home")}},
+                {l}, {r}};
+    ttt.paper_table = s.score(t2).log_posterior(PriorKind::GrammarPoisson);
+  }
+  as.paper_table = -9.314344347245132;  // mpgc score examples/assembly/table4.mpg --fit
+  if (library) {
+    if (!use_library(ttt.problem, root + "/examples/tictactoe/tictactoe.promp.json") ||
+        !use_library(as.problem, root + "/examples/assembly/assembly.promp.json")) {
+      std::fprintf(stderr, "cannot load the example libraries\n");
+      return 1;
+    }
+  }
+  struct Combo {
+    std::string name;
+    InduceOptions options;
+  };
+  std::vector<Combo> combos;
+  for (std::size_t k = 0; k < kPriorCount; ++k) {
+    const auto prior = static_cast<PriorKind>(k);
+    InduceOptions paper = paper_options();
+    paper.prior = prior;
+    InduceOptions def;
+    def.prior = prior;
+    combos.push_back({std::string(prior_name(prior)) + " / paper", paper});
+    combos.push_back({std::string(prior_name(prior)) + " / default", def});
+  }
+  std::printf("| prior / proposal | task | whole turns | no verbatim | >= table | median ln post. (paper prior) |\n");
+  std::printf("|---|---|---|---|---|---|\n");
+  for (const Combo& c : combos)
+    for (Task* t : {&ttt, &as}) {
+      int turns = 0, plain = 0, above = 0;
+      std::vector<double> lps;
+      for (int seed = 1; seed <= seeds; ++seed) {
+        InduceOptions o = c.options;
+        o.seed = static_cast<std::uint64_t>(seed);
+        o.eta = t->eta;
+        o.proposal.weights = t->weights;
+        o.trace = false;
+        const InduceResult res = induce(t->problem, o);
+        Scorer s(t->problem, t->eta);
+        const double lp = s.score(res.best_dedup.grammar).log_posterior(PriorKind::GrammarPoisson);
+        lps.push_back(lp);
+        turns += whole_turns(*t, res.best_dedup.grammar) ? 1 : 0;
+        plain += longest_production(res.best_dedup.grammar) < t->verbatim ? 1 : 0;
+        above += lp >= t->paper_table - 1e-9 ? 1 : 0;
+      }
+      std::sort(lps.begin(), lps.end());
+      const double med = lps.size() % 2 ? lps[lps.size() / 2] : 0.5 * (lps[lps.size() / 2 - 1] + lps[lps.size() / 2]);
+      std::printf("| %s | %s | %d/%d | %d/%d | %d/%d | %.4f |\n", c.name.c_str(), t->name.c_str(), turns, seeds, plain, seeds, above, seeds, med);
+    }
+  return 0;
+}
+
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IONBF, 0);
+  // --table [SEEDS] [--library]: the search-quality table (docs/induction.md).
+  if (argc >= 2 && std::strcmp(argv[1], "--table") == 0) {
+    bool library = false;
+    int seeds = 20;
+    for (int i = 2; i < argc; ++i) {
+      if (std::strcmp(argv[i], "--library") == 0) library = true;
+      else seeds = std::atoi(argv[i]);
+    }
+    return table(MPG_SOURCE_DIR, seeds, library);
+  }
   const std::string root = MPG_SOURCE_DIR;
   const InductionProblem ttt = load(root + "/examples/tictactoe/demos.txt");
   const InductionProblem assembly = load(root + "/examples/assembly/demos.txt");

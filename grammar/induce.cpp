@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 
+#include "grammar/induce_report.hpp"
 #include "grammar/inside_outside.hpp"
 
 namespace mpg::grammar {
@@ -21,6 +22,19 @@ struct Entry {
   Score score;
   Domains domains;
 };
+
+// The posteriors of two grammars tie when they agree to this relative tolerance (rounding of the
+// EM fixpoint); ties go to the grammar with more complete actions (docs/induction.md).
+constexpr double kTie = 1e-9;
+
+bool better(double lp, const InductionGrammar& g, double best_lp, const InductionGrammar& best,
+            const ConnectivityRelation& relation) {
+  const double tol = kTie * std::max(1.0, std::abs(best_lp));
+  if (lp > best_lp + tol) return true;
+  if (lp < best_lp - tol || relation.category_names.empty()) return false;
+  return complete_actions(dedup(g).grammar, relation) >
+         complete_actions(dedup(best).grammar, relation);
+}
 
 }  // namespace
 
@@ -232,7 +246,7 @@ ChainResult run_chain(const InductionProblem& problem, const InduceOptions& opti
           ce = &ne;
           cur_lp = lp;
           ++result.accepted;
-          if (lp > best_lp) {
+          if (better(lp, cur.grammar, best_lp, result.best.grammar, problem.relation)) {
             best_lp = lp;
             result.best = cur;
             result.best_score = ce->score;
@@ -262,7 +276,7 @@ InduceResult induce(const InductionProblem& problem, const InduceOptions& option
     out.iterations += r.iterations;
     out.accepted += r.accepted;
     const double lp = r.best_score.valid ? r.best_score.log_posterior(options.prior) : kNegInf;
-    if (c == 0 || lp > best) {
+    if (c == 0 || better(lp, r.best.grammar, best, out.best.grammar, problem.relation)) {
       best = lp;
       out.best = r.best;
       out.best_score = r.best_score;

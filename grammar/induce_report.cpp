@@ -182,6 +182,29 @@ bool has_nonterminal_for(const InductionGrammar& grammar, const std::set<Rhs>& l
   return false;
 }
 
+bool is_complete_action(std::span<const Sym> yield, const ConnectivityRelation& relation) {
+  if (relation.category_names.empty() || yield.size() < 2) return false;
+  const Sym first = yield.front(), last = yield.back();
+  if (is_nonterminal_sym(first) || is_nonterminal_sym(last)) return false;
+  if (!relation.connectible[last][first]) return false;
+  for (std::uint32_t c : relation.categories[first])
+    if (relation.in_category(last, c)) return true;
+  return false;
+}
+
+int complete_actions(const InductionGrammar& grammar, const ConnectivityRelation& relation) {
+  if (relation.category_names.empty()) return 0;
+  const auto langs = finite_languages(grammar, 64, 256);
+  int n = 0;
+  for (std::size_t k = 1; k < langs.size(); ++k) {
+    if (!langs[k] || langs[k]->empty()) continue;
+    bool all = true;
+    for (const Rhs& y : *langs[k]) all = all && is_complete_action(y, relation);
+    n += all ? 1 : 0;
+  }
+  return n;
+}
+
 std::size_t longest_production(const InductionGrammar& grammar) {
   std::size_t m = 0;
   for (const auto& rule : grammar.rules)

@@ -28,6 +28,16 @@ std::vector<std::optional<std::set<Rhs>>> finite_languages(const InductionGramma
 /// True when some non-terminal other than START has exactly `language` as its language.
 bool has_nonterminal_for(const InductionGrammar& grammar, const std::set<Rhs>& language);
 
+/// Whether a terminal string is a complete action under `relation`: it starts and ends with
+/// primitives of one category c and the last is connectible to the first, so that c ends where it
+/// started (e.g. `close place_left open` returns the hand). Only relations with named categories
+/// (from a library) say anything: without one, nothing is a complete action.
+bool is_complete_action(std::span<const Sym> yield, const ConnectivityRelation& relation);
+
+/// The tie-break between grammars of equal posterior: the number of non-terminals (START
+/// excluded) whose every yield is a complete action.
+int complete_actions(const InductionGrammar& grammar, const ConnectivityRelation& relation);
+
 /// Longest production |r| of the grammar (symbols).
 std::size_t longest_production(const InductionGrammar& grammar);
 

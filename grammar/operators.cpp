@@ -34,6 +34,17 @@ void erase_rule(InductionGrammar& g, std::uint32_t a) {
         if (is_nonterminal_sym(s) && nonterminal_index(s) > a) s = nonterminal_sym(nonterminal_index(s) - 1);
 }
 
+// A chunk that starts and ends with primitives of one category, the last connectible to the
+// first (see is_complete_action in induce_report.hpp).
+bool chunk_is_action(const Rhs& r, const ConnectivityRelation& relation) {
+  const Sym first = r.front(), last = r.back();
+  if (is_nonterminal_sym(first) || is_nonterminal_sym(last) || !relation.connectible[last][first])
+    return false;
+  for (std::uint32_t c : relation.categories[first])
+    if (relation.in_category(last, c)) return true;
+  return false;
+}
+
 struct RhsHash {
   std::size_t operator()(const Rhs& r) const {
     std::uint64_t h = 1469598103934665603ull;
@@ -154,7 +165,11 @@ Domains compute_domains(const InductionGrammar& grammar, const ConnectivityRelat
     double total = 0.0;
     for (std::size_t i = 0; i < m; ++i) {
       const Info& e = info[i];
-      if (e.count >= 2 && e.left_diverse && e.right_diverse) {
+      // Maximal repeats, and with a library also repeated complete actions (which a
+      // maximal repeat may hide: `close place_left open` is always followed by `home`).
+      const bool action = e.count >= 2 && !relation.category_names.empty() &&
+                          chunk_is_action(d.chunk[i], relation);
+      if ((e.count >= 2 && e.left_diverse && e.right_diverse) || action) {
         w[i] = e.weight * static_cast<double>(d.chunk[i].size() - 1);
         total += w[i];
       }
