@@ -65,5 +65,6 @@ void add_compile_command(Registry& registry);
 void add_pcfg_commands(Registry& registry);  ///< parse, sample, fit (cmd_pcfg.cpp)
 void add_promp_command(Registry& registry);
 void add_induce_commands(Registry& registry);  ///< induce, score (cmd_induce.cpp)
+void add_run_command(Registry& registry);  ///< run (cmd_run.cpp)
 
 }  // namespace mpg::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   add_pcfg_commands(registry);
   add_promp_command(registry);
   add_induce_commands(registry);
+  add_run_command(registry);
   // Further subcommand families register here (one line each).
   try {
     app.parse(argc, argv);

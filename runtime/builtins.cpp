@@ -1,0 +1,164 @@
+// Builtins (runtime/): intrinsics and the ProMP builtins of the sequencing scheme. reachable()
+// checks a transition point at the primitive's start and conditions the start on it; traverse()
+// scans phases for the best one and conditions there. See docs/runtime.md for the semantics.
+#include "runtime/builtins.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <limits>
+
+namespace mpg::runtime {
+
+const promp::ProMP& current_promp(const SymbolInfo& info, const TerminalState& state) {
+  return state.promp ? *state.promp : *info.primitive;
+}
+
+Eigen::VectorXd terminal_endpoint(const SymbolInfo& info, const TerminalState& state) {
+  promp::Gaussian g = promp::position_distribution(current_promp(info, state), 1.0);
+  if (state.carry.size() == g.mean.size()) g.mean += state.carry;
+  return g.mean;
+}
+
+namespace {
+
+/// Where a point is farthest from the primitive at phase z, in standard deviations.
+struct Distance {
+  double sigmas = 0.0;
+  int dof = 0;
+};
+
+Distance distance_at(const promp::ProMP& p, double z, const Eigen::VectorXd& y,
+                     const std::vector<int>& dofs, promp::Workspace& ws, promp::Gaussian& g) {
+  promp::position_distribution(p, z, ws, g);
+  Distance d{-1.0, 0};
+  for (int k : dofs) {
+    double sd = std::sqrt(std::max(g.cov(k, k), 1e-300));
+    double s = std::abs(y[k] - g.mean[k]) / sd;
+    if (s > d.sigmas) d = {s, k};
+  }
+  return d;
+}
+
+const SymbolInfo& terminal_info(CallContext& ctx, std::size_t arg, const char* builtin) {
+  const SymbolInfo& info = ctx.exe.symbols[ctx.symbol(arg)];
+  if (!info.primitive)
+    throw EvalError{fmt::format("{}({}, …) needs a ProMP library (give --library or a `library` "
+                                "line)", builtin, info.name), {}};
+  return info;
+}
+
+void check_size(const CallContext& ctx, const Eigen::VectorXd& y, const char* what) {
+  if (y.size() != ctx.exe.n_dofs)
+    throw EvalError{fmt::format("{} has {} entries, expected {} (the library's DOFs)", what,
+                                y.size(), ctx.exe.n_dofs), {}};
+}
+
+/// Conditions the state's primitive at phase z on y (the DOFs the primitive drives).
+void condition_on(const SymbolInfo& info, TerminalState& ts, double z, const Eigen::VectorXd& y) {
+  const PrompSettings& s = kPrompSettings;
+  promp::ViaPoint via;
+  via.z = z;
+  via.dofs = info.dofs;
+  via.y.resize(static_cast<Eigen::Index>(info.dofs.size()));
+  for (std::size_t k = 0; k < info.dofs.size(); ++k)
+    via.y[static_cast<Eigen::Index>(k)] = y[info.dofs[k]];
+  auto n = static_cast<Eigen::Index>(info.dofs.size());
+  via.Sigma_y = Eigen::MatrixXd::Identity(n, n) * (s.sigma_y * s.sigma_y);
+  auto r = promp::condition(current_promp(info, ts), via);
+  if (!r) throw EvalError{fmt::format("conditioning '{}' failed: {}", info.name, r.error()), {}};
+  ts.promp = std::make_shared<const promp::ProMP>(std::move(r.value()));
+}
+
+Value builtin_producible(CallContext&) { return Value::make_bool(true); }
+
+Value builtin_empty(CallContext& ctx) { return Value::make_bool(ctx.values[0].size() == 0); }
+
+Value builtin_len(CallContext& ctx) { return Value::make_int(ctx.values[0].size()); }
+
+Value builtin_point(CallContext& ctx) {
+  Eigen::VectorXd q(static_cast<Eigen::Index>(ctx.values.size()));
+  for (std::size_t i = 0; i < ctx.values.size(); ++i)
+    q[static_cast<Eigen::Index>(i)] = ctx.values[i].as_double();
+  return Value::make_point(std::move(q));
+}
+
+Value builtin_reachable(CallContext& ctx) {
+  const SymbolInfo& info = terminal_info(ctx, 0, "reachable");
+  TerminalState& ts = ctx.terminal(0);
+  const Eigen::VectorXd& p = ctx.values[1].point;
+  check_size(ctx, p, "the point given to reachable()");
+  const promp::ProMP& pr = current_promp(info, ts);
+  promp::Workspace ws(pr.basis, pr.n_dofs);
+  promp::Gaussian g;
+  Distance d = distance_at(pr, 0.0, p, info.dofs, ws, g);
+  if (d.sigmas > kPrompSettings.n_std) {
+    if (ctx.detail)
+      *ctx.detail = fmt::format("the transition point is {:.1f} σ from the start of {} (DOF {})",
+                                d.sigmas, info.name, ctx.exe.dof_names[static_cast<std::size_t>(d.dof)]);
+    return Value::make_bool(false);
+  }
+  if (!ts.started) {
+    // The DOFs the primitive does not drive start where the transition point is: shift them.
+    ts.carry = Eigen::VectorXd::Zero(p.size());
+    std::vector<bool> driven(static_cast<std::size_t>(p.size()), false);
+    for (int k : info.dofs) driven[static_cast<std::size_t>(k)] = true;
+    for (Eigen::Index k = 0; k < p.size(); ++k)
+      if (!driven[static_cast<std::size_t>(k)]) ts.carry[k] = p[k] - g.mean[k];
+    condition_on(info, ts, 0.0, p);
+    ts.conditionings.push_back({"transition", 0.0, p, d.sigmas});
+    ts.started = true;
+  }
+  return Value::make_bool(true);
+}
+
+Value builtin_traverse(CallContext& ctx) {
+  const SymbolInfo& info = terminal_info(ctx, 0, "traverse");
+  TerminalState& ts = ctx.terminal(0);
+  Value& points = *ctx.refs[1];
+  std::string what = ctx.label.empty() ? "via point" : fmt::format("target '{}'", ctx.label);
+  if (points.list.empty()) {
+    if (ctx.detail) *ctx.detail = fmt::format("no {} left for {}", what, info.name);
+    return Value::make_bool(false);
+  }
+  const Eigen::VectorXd& y = points.list.front().point;
+  check_size(ctx, y, ctx.label.empty() ? "a via point" : "a target point");
+  const promp::ProMP& pr = current_promp(info, ts);
+  promp::Workspace ws(pr.basis, pr.n_dofs);
+  promp::Gaussian g;
+  int n = kPrompSettings.n_phases;
+  Distance best{std::numeric_limits<double>::infinity(), 0};
+  double best_z = 0.0;
+  for (int k = 0; k < n; ++k) {
+    double z = static_cast<double>(k) / (n - 1);
+    Distance d = distance_at(pr, z, y, info.dofs, ws, g);
+    if (d.sigmas < best.sigmas) {
+      best = d;
+      best_z = z;
+    }
+  }
+  if (best.sigmas > kPrompSettings.n_std) {
+    if (ctx.detail)
+      *ctx.detail = fmt::format("{} is {:.1f} σ outside {} (closest at phase {:.2f}, DOF {})", what,
+                                best.sigmas, info.name, best_z,
+                                ctx.exe.dof_names[static_cast<std::size_t>(best.dof)]);
+    return Value::make_bool(false);
+  }
+  condition_on(info, ts, best_z, y);
+  ts.conditionings.push_back({ctx.label.empty() ? "viapoints" : ctx.label, best_z, y, best.sigmas});
+  points.list.erase(points.list.begin());
+  return Value::make_bool(true);
+}
+
+}  // namespace
+
+BuiltinFn find_builtin(std::string_view name) {
+  if (name == "producible") return builtin_producible;
+  if (name == "empty") return builtin_empty;
+  if (name == "len") return builtin_len;
+  if (name == "point") return builtin_point;
+  if (name == "reachable") return builtin_reachable;
+  if (name == "traverse") return builtin_traverse;
+  return nullptr;
+}
+
+}  // namespace mpg::runtime

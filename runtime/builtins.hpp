@@ -1,0 +1,52 @@
+// Builtins of the runtime (runtime/): the intrinsics (producible, empty, len, point) and the
+// ProMP builtins of `use sequencing` (reachable, traverse, the endpoint of a terminal), bound by
+// name at lowering. Semantics and tolerances: docs/runtime.md.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "runtime/executable.hpp"
+#include "runtime/state.hpp"
+
+namespace mpg::runtime {
+
+/// Numeric settings of the ProMP builtins.
+struct PrompSettings {
+  double n_std = 2.0;     ///< reachability radius in standard deviations (paper: 2 sigma)
+  double sigma_y = 1e-6;  ///< std. dev. of every conditioning observation, joint units
+  int n_phases = 101;     ///< phases scanned by traverse for the best phase (0, 0.01, …, 1)
+};
+inline const PrompSettings kPrompSettings{};
+
+/// Everything a builtin sees of its call: its arguments and the frame's terminal states.
+class CallContext {
+ public:
+  const Executable& exe;
+  Frame& frame;
+  std::vector<Value> values;             ///< per argument (by value; None for inout/symbolic)
+  std::vector<Value*> refs;              ///< per argument: the l-value of inout arguments
+  std::vector<std::uint32_t> occurrence; ///< per argument: the occurrence of symbolic arguments
+  std::string label;                     ///< traverse: the target key or attribute of arg 1
+  std::string* detail = nullptr;         ///< why a check failed, for explanations
+
+  /// The terminal state of symbolic argument `i`.
+  TerminalState& terminal(std::size_t i) { return frame.terminals[occurrence[i]]; }
+  /// The symbol of symbolic argument `i`.
+  [[nodiscard]] ir::SymbolId symbol(std::size_t i) const {
+    return code->occurrences[occurrence[i]];
+  }
+  const Code* code = nullptr;  ///< the production the call is in
+};
+
+/// The builtin called `name`, or nullptr.
+BuiltinFn find_builtin(std::string_view name);
+
+/// The primitive of terminal occurrence `state` (conditioned, or the library's).
+const promp::ProMP& current_promp(const SymbolInfo& info, const TerminalState& state);
+/// The endpoint of a terminal: the end (phase 1) of its conditioned mean, plus the carry on the
+/// DOFs it does not drive. Size D.
+Eigen::VectorXd terminal_endpoint(const SymbolInfo& info, const TerminalState& state);
+
+}  // namespace mpg::runtime

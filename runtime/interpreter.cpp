@@ -1,0 +1,527 @@
+// The attribute interpreter (runtime/): runs productions statement by statement with Eval points,
+// evaluates the productions of a non-terminal from the same incoming attribute set, orders the
+// result sets by seeded weighted sampling without replacement and backtracks chronologically.
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "runtime/builtins.hpp"
+#include "runtime/runtime.hpp"
+
+namespace mpg::runtime {
+
+namespace {
+
+/// splitmix64: the portable mixer behind positions and the ordering RNG.
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+/// The position of occurrence `occ` in the use of production `code` at position `pos`.
+std::uint64_t child_position(std::uint64_t pos, std::uint32_t code, std::uint32_t occ) {
+  return mix(mix(pos ^ (0x5851f42d4c957f2dULL * (code + 1))) ^ (occ + 1));
+}
+
+std::string source_text(const SourceManager* sources, SourceRange r) {
+  if (!sources || !r.valid() || r.file >= sources->size()) return {};
+  const std::string& t = sources->file(r.file).text();
+  if (r.end > t.size() || r.begin > r.end) return {};
+  return t.substr(r.begin, r.end - r.begin);
+}
+
+class Interpreter {
+ public:
+  Interpreter(const Executable& exe, State& st, const RunOptions& opts)
+      : exe_(exe), st_(st), opts_(opts) {}
+
+  /// Every producible production of `sym` from `incoming`, in the seeded weighted order.
+  std::vector<ResultSet> evaluate(ir::SymbolId sym, const Value* incoming, std::uint64_t pos,
+                                  int depth, Explanation* why) {
+    const SymbolInfo& info = exe_.symbols[sym];
+    if (depth > st_.limits.max_depth)
+      throw EvalError{fmt::format("recursion depth budget of {} exceeded while evaluating '{}'",
+                                  st_.limits.max_depth, info.name),
+                      {}};
+    std::string key;
+    bool memo = st_.memoise && !why && !st_.log;
+    if (memo) {
+      key.append(reinterpret_cast<const char*>(&pos), sizeof pos);
+      key.append(reinterpret_cast<const char*>(&sym), sizeof sym);
+      for (std::size_t k = 0; k < info.kinds.size(); ++k)
+        if (info.kinds[k] != ir::AttrKind::Synthesized) encode(incoming[k], key);
+      auto it = st_.memo.find(key);
+      if (it != st_.memo.end()) {
+        ++st_.memo_hits;
+        return it->second;
+      }
+    }
+    struct Candidate {
+      double key;
+      std::size_t index;
+      ResultSet set;
+    };
+    std::vector<Candidate> ok;
+    std::uint64_t rng = mix(st_.seed ^ mix(pos));
+    for (std::size_t i = 0; i < info.productions.size(); ++i) {
+      std::uint32_t cid = info.productions[i];
+      const Code& c = exe_.codes[cid];
+      rng += 0x9e3779b97f4a7c15ULL;
+      double u = (static_cast<double>(mix(rng) >> 11) + 0.5) * 0x1.0p-53;  // in (0, 1)
+      Frame f = make_frame(c, incoming);
+      std::vector<Failure> failures;
+      log_event("enter", info.name, c.label, depth, nullptr);
+      bool success = run_code(c, cid, f, pos, depth, why ? &failures : nullptr);
+      log_event(success ? "producible" : "unproducible", info.name, c.label, depth,
+                success ? &f : nullptr);
+      if (success) {
+        ResultSet rs;
+        std::uint32_t n = static_cast<std::uint32_t>(info.kinds.size());
+        rs.lhs.assign(f.slots.begin(), f.slots.begin() + n);
+        auto node = std::make_shared<TreeNode>();
+        node->symbol = sym;
+        node->code = static_cast<int>(cid);
+        node->attributes = rs.lhs;
+        node->children.assign(f.children.begin() + 1, f.children.end());
+        rs.tree = std::move(node);
+        // Efraimidis-Spirakis: key u^(1/p), compared in logs; larger comes first.
+        ok.push_back({std::log(u) / c.probability, i, std::move(rs)});
+      } else if (why) {
+        for (Failure& fl : failures) why->failures.push_back(std::move(fl));
+      }
+    }
+    std::stable_sort(ok.begin(), ok.end(),
+                     [](const Candidate& a, const Candidate& b) { return a.key > b.key; });
+    std::vector<ResultSet> out;
+    out.reserve(ok.size());
+    for (Candidate& c : ok) out.push_back(std::move(c.set));
+    if (memo) st_.memo.emplace(std::move(key), out);
+    return out;
+  }
+
+  Frame make_frame(const Code& c, const Value* incoming) const {
+    Frame f;
+    f.slots.resize(c.slot_count);
+    for (std::size_t i = 0; i < c.occurrences.size(); ++i) {
+      ir::SymbolId s = c.occurrences[i];
+      if (s == ir::kNoSymbol) continue;
+      const SymbolInfo& info = exe_.symbols[s];
+      for (std::size_t k = 0; k < info.initial.size(); ++k)
+        f.slots[c.offset[i] + k] = (i == 0 && incoming && info.kinds[k] != ir::AttrKind::Synthesized)
+                                       ? incoming[k]
+                                       : info.initial[k];
+    }
+    f.locals.resize(c.local_count);
+    f.terminals.resize(c.occurrences.size());
+    f.children.resize(c.occurrences.size());
+    return f;
+  }
+
+  /// Runs one production in `f` with chronological backtracking over its Eval points.
+  bool run_code(const Code& c, std::uint32_t cid, Frame& f, std::uint64_t pos, int depth,
+                std::vector<Failure>* failures) {
+    struct Choice {
+      std::size_t at;
+      Frame before;
+      std::vector<ResultSet> sets;
+      std::size_t next;
+    };
+    std::vector<Choice> choices;
+    step(c.range);
+    std::size_t i = 0;
+    while (true) {
+      bool good = true;
+      if (i == c.top.size()) return true;
+      const Instr& in = exe_.instrs[c.top[i]];
+      if (in.op == InstrOp::Eval && !exe_.symbols[c.occurrences[in.index]].terminal) {
+        step(in.range);
+        ir::SymbolId sym = c.occurrences[in.index];
+        std::shared_ptr<Explanation> child;
+        if (failures) {
+          child = std::make_shared<Explanation>();
+          child->symbol = sym;
+        }
+        trace_.emplace_back(in.range, exe_.symbols[sym].name);
+        std::vector<ResultSet> sets = evaluate(sym, &f.slots[c.offset[in.index]],
+                                               child_position(pos, cid, in.index), depth + 1,
+                                               child.get());
+        trace_.pop_back();
+        if (sets.empty()) {
+          good = false;
+          if (failures && failures->size() < 4)
+            failures->push_back({cid, in.range,
+                                 fmt::format("{} is not producible", exe_.symbols[sym].name),
+                                 child});
+        } else {
+          if (sets.size() > 1) choices.push_back({i, f, {}, 1});
+          apply(c, f, in.index, sets[0]);
+          if (sets.size() > 1) choices.back().sets = std::move(sets);
+          ++i;
+          continue;
+        }
+      } else {
+        good = exec(c, cid, in, f, failures);
+        if (good) {
+          ++i;
+          continue;
+        }
+      }
+      // Backtrack to the most recent Eval point with a result set left.
+      while (!choices.empty() && choices.back().next == choices.back().sets.size())
+        choices.pop_back();
+      if (choices.empty()) return false;
+      Choice& ch = choices.back();
+      f = ch.before;
+      const Instr& at = exe_.instrs[c.top[ch.at]];
+      log_event("backtrack", exe_.symbols[c.occurrences[at.index]].name, c.label, depth, nullptr);
+      apply(c, f, at.index, ch.sets[ch.next++]);
+      i = ch.at + 1;
+    }
+  }
+
+  void apply(const Code& c, Frame& f, std::uint32_t occ, const ResultSet& rs) const {
+    const SymbolInfo& info = exe_.symbols[c.occurrences[occ]];
+    for (std::size_t k = 0; k < info.kinds.size(); ++k)
+      if (info.kinds[k] != ir::AttrKind::Inherited) f.slots[c.offset[occ] + k] = rs.lhs[k];
+    f.children[occ] = rs.tree;
+  }
+
+  void step(SourceRange r) {
+    if (++st_.steps > st_.limits.max_steps)
+      throw EvalError{fmt::format("evaluation step budget of {} exceeded", st_.limits.max_steps), r};
+  }
+
+  /// Executes one statement; false when an assert failed.
+  bool exec(const Code& c, std::uint32_t cid, const Instr& in, Frame& f,
+            std::vector<Failure>* failures) {
+    step(in.range);
+    switch (in.op) {
+      case InstrOp::Assign: {
+        Value v = eval(c, in.value, f);
+        *lvalue(c, in.target, f) = std::move(v);
+        return true;
+      }
+      case InstrOp::Let: f.locals[in.index] = eval(c, in.value, f); return true;
+      case InstrOp::Expr: eval(c, in.value, f); return true;
+      case InstrOp::Assert: {
+        detail_.clear();
+        bool holds = eval(c, in.value, f).truthy();
+        if (st_.log) {
+          nlohmann::json j{{"event", "assert"},
+                           {"production", c.label},
+                           {"assert", source_text(opts_.sources, in.range)},
+                           {"at", position(in.range)},
+                           {"outcome", holds}};
+          if (!holds && !detail_.empty()) j["detail"] = detail_;
+          *st_.log += j.dump() + "\n";
+        }
+        if (!holds && failures && failures->size() < 4) {
+          std::string text = source_text(opts_.sources, in.range);
+          std::string msg = text.empty() ? "assert failed" : fmt::format("`{}` failed", text);
+          if (!detail_.empty()) msg += ": " + detail_;
+          failures->push_back({cid, in.range, std::move(msg), nullptr});
+        }
+        return holds;
+      }
+      case InstrOp::For: {
+        Value seq = eval(c, in.value, f);
+        auto body = [&](Value x) {
+          f.locals[in.index] = std::move(x);
+          for (std::uint32_t b : in.body)
+            if (!exec(c, cid, exe_.instrs[b], f, failures)) return false;
+          return true;
+        };
+        if (seq.kind == Value::Kind::Map) {
+          for (const auto& e : seq.map)
+            if (!body(Value::make_string(e.first))) return false;
+        } else {
+          for (Value& e : seq.list)
+            if (!body(std::move(e))) return false;
+        }
+        return true;
+      }
+      case InstrOp::Eval: {  // terminals: fix the primitive, compute its endpoint
+        ir::SymbolId sym = c.occurrences[in.index];
+        const SymbolInfo& info = exe_.symbols[sym];
+        TerminalState& ts = f.terminals[in.index];
+        if (info.endpoint_slot >= 0) {
+          if (!info.primitive)
+            throw EvalError{fmt::format("the endpoint of terminal '{}' needs a ProMP library "
+                                        "(give --library)", info.name), in.range};
+          f.slots[c.offset[in.index] + static_cast<std::uint32_t>(info.endpoint_slot)] =
+              Value::make_point(terminal_endpoint(info, ts));
+        }
+        auto node = std::make_shared<TreeNode>();
+        node->symbol = sym;
+        node->terminal = ts;
+        node->attributes.assign(f.slots.begin() + c.offset[in.index],
+                                f.slots.begin() + c.offset[in.index] +
+                                    static_cast<std::ptrdiff_t>(info.kinds.size()));
+        f.children[in.index] = std::move(node);
+        return true;
+      }
+    }
+    return true;
+  }
+
+  Value* lvalue(const Code& c, std::uint32_t id, Frame& f) {
+    const Node& n = exe_.nodes[id];
+    switch (n.op) {
+      case Op::Attr: return &f.slots[n.a];
+      case Op::Var: return &f.locals[n.a];
+      case Op::Index: {
+        Value* base = lvalue(c, n.args[0], f);
+        Value k = eval(c, n.args[1], f);
+        if (base->kind == Value::Kind::Map) return &base->at_key(k.text);
+        if (base->kind == Value::Kind::List) {
+          if (k.integer < 0 || k.integer >= base->size())
+            throw EvalError{fmt::format("index {} out of range (size {})", k.integer, base->size()),
+                            n.range};
+          return &base->list[static_cast<std::size_t>(k.integer)];
+        }
+        break;
+      }
+      default: break;
+    }
+    throw EvalError{"not an assignable expression", n.range};
+  }
+
+  Value eval(const Code& c, std::uint32_t id, Frame& f) {
+    const Node& n = exe_.nodes[id];
+    using K = Value::Kind;
+    switch (n.op) {
+      case Op::Const: return n.constant;
+      case Op::Attr: return f.slots[n.a];
+      case Op::Var: return f.locals[n.a];
+      case Op::Param: return params_[n.a];
+      case Op::Symbol: return Value{};
+      case Op::List: {
+        Value v = Value::make_list();
+        for (std::uint32_t a : n.args) v.list.push_back(eval(c, a, f));
+        return v;
+      }
+      case Op::Map: {
+        Value v = Value::make_map();
+        for (std::size_t i = 0; i + 1 < n.args.size(); i += 2) {
+          Value k = eval(c, n.args[i], f);
+          v.at_key(k.text) = eval(c, n.args[i + 1], f);
+        }
+        return v;
+      }
+      case Op::Index: {
+        Value base = eval(c, n.args[0], f);
+        Value k = eval(c, n.args[1], f);
+        if (base.kind == K::Map) {
+          const Value* e = base.find(k.text);
+          if (!e) throw EvalError{fmt::format("no key \"{}\" in the map", k.text), n.range};
+          return *e;
+        }
+        if (k.integer < 0 || k.integer >= base.size())
+          throw EvalError{fmt::format("index {} out of range (size {})", k.integer, base.size()),
+                          n.range};
+        if (base.kind == K::Point)
+          return Value::make_number(base.point[static_cast<Eigen::Index>(k.integer)]);
+        if (base.kind == K::String)
+          return Value::make_string(base.text.substr(static_cast<std::size_t>(k.integer), 1));
+        return base.list[static_cast<std::size_t>(k.integer)];
+      }
+      case Op::Call: return call(c, n, f);
+      case Op::Neg: {
+        Value v = eval(c, n.args[0], f);
+        if (v.kind == K::Int) v.integer = -v.integer;
+        else if (v.kind == K::Point) v.point = -v.point;
+        else v.number = -v.number;
+        return v;
+      }
+      case Op::Not: return Value::make_bool(!eval(c, n.args[0], f).truthy());
+      case Op::And:
+        return Value::make_bool(eval(c, n.args[0], f).truthy() && eval(c, n.args[1], f).truthy());
+      case Op::Or:
+        return Value::make_bool(eval(c, n.args[0], f).truthy() || eval(c, n.args[1], f).truthy());
+      default: break;
+    }
+    Value a = eval(c, n.args[0], f);
+    Value b = eval(c, n.args[1], f);
+    bool ints = a.kind == K::Int && b.kind == K::Int;
+    switch (n.op) {
+      case Op::Add:
+        if (ints) return Value::make_int(a.integer + b.integer);
+        if (a.kind == K::Point) return Value::make_point(a.point + b.point);
+        if (a.kind == K::String) return Value::make_string(a.text + b.text);
+        if (a.kind == K::List) {
+          for (Value& e : b.list) a.list.push_back(std::move(e));
+          return a;
+        }
+        return Value::make_number(a.as_double() + b.as_double());
+      case Op::Sub:
+        if (ints) return Value::make_int(a.integer - b.integer);
+        if (a.kind == K::Point) return Value::make_point(a.point - b.point);
+        return Value::make_number(a.as_double() - b.as_double());
+      case Op::Mul:
+        if (ints) return Value::make_int(a.integer * b.integer);
+        if (a.kind == K::Point) return Value::make_point(a.point * b.as_double());
+        if (b.kind == K::Point) return Value::make_point(b.point * a.as_double());
+        return Value::make_number(a.as_double() * b.as_double());
+      case Op::Div:
+        if (a.kind == K::Point) return Value::make_point(a.point / b.as_double());
+        return Value::make_number(a.as_double() / b.as_double());
+      case Op::Mod:
+        if (ints) {
+          if (b.integer == 0) throw EvalError{"modulo by zero", n.range};
+          return Value::make_int(a.integer % b.integer);
+        }
+        return Value::make_number(std::fmod(a.as_double(), b.as_double()));
+      case Op::Eq: return Value::make_bool(a == b);
+      case Op::Ne: return Value::make_bool(!(a == b));
+      case Op::Lt:
+      case Op::Le:
+      case Op::Gt:
+      case Op::Ge: {
+        int cmp = a.kind == K::String ? a.text.compare(b.text)
+                  : ints              ? (a.integer < b.integer) ? -1 : (a.integer > b.integer)
+                                      : (a.as_double() < b.as_double()) ? -1
+                                                                        : (a.as_double() > b.as_double());
+        bool r = n.op == Op::Lt ? cmp < 0 : n.op == Op::Le ? cmp <= 0 : n.op == Op::Gt ? cmp > 0
+                                                                                        : cmp >= 0;
+        return Value::make_bool(r);
+      }
+      case Op::In:
+        if (b.kind == K::Map) return Value::make_bool(b.find(a.text) != nullptr);
+        return Value::make_bool(std::find(b.list.begin(), b.list.end(), a) != b.list.end());
+      default: break;
+    }
+    throw EvalError{"internal: unknown operation", n.range};
+  }
+
+  Value call(const Code& c, const Node& n, Frame& f) {
+    const Builtin& b = exe_.builtins[n.a];
+    CallContext ctx{exe_, f, {}, {}, {}, {}, &detail_};
+    ctx.code = &c;
+    std::size_t k = n.args.size();
+    ctx.values.resize(k);
+    ctx.refs.assign(k, nullptr);
+    ctx.occurrence.assign(k, 0);
+    for (std::size_t i = 0; i < k; ++i) {
+      const Node& a = exe_.nodes[n.args[i]];
+      if (i < b.symbolic.size() && b.symbolic[i]) {
+        ctx.occurrence[i] = a.a;
+      } else if (i < b.inout.size() && b.inout[i]) {
+        ctx.refs[i] = lvalue(c, n.args[i], f);
+        if (a.op == Op::Index) ctx.label = eval(c, a.args[1], f).text;
+      } else {
+        ctx.values[i] = eval(c, n.args[i], f);
+      }
+    }
+    try {
+      return b.fn(ctx);
+    } catch (EvalError& e) {
+      if (!e.range.valid()) e.range = n.range;
+      throw;
+    }
+  }
+
+  std::string position(SourceRange r) const {
+    return opts_.sources && r.valid() ? format_position(*opts_.sources, r) : std::string();
+  }
+
+  void log_event(const char* event, const std::string& symbol, const std::string& production,
+                 int depth, const Frame* f) {
+    if (!st_.log) return;
+    nlohmann::json j{{"event", event}, {"symbol", symbol}, {"production", production},
+                     {"depth", depth}};
+    if (f) {
+      const Code* c = nullptr;
+      for (const Code& x : exe_.codes)
+        if (x.label == production) c = &x;
+      if (c && c->lhs != ir::kNoSymbol) {
+        nlohmann::json attrs = nlohmann::json::object();
+        const auto& ids = exe_.program->symbol_attributes[c->lhs];
+        for (std::size_t k = 0; k < ids.size(); ++k)
+          attrs[exe_.program->attributes[ids[k]].name] = to_string(f->slots[k], 6);
+        j["attributes"] = attrs;
+      }
+    }
+    *st_.log += j.dump() + "\n";
+  }
+
+  std::vector<Value> params_;
+  std::vector<std::pair<SourceRange, std::string>> trace_;
+
+ private:
+  const Executable& exe_;
+  State& st_;
+  const RunOptions& opts_;
+  std::string detail_;
+};
+
+RunResult run_once(const Executable& exe, const RunOptions& opts, bool explain) {
+  RunResult result;
+  State st;
+  st.seed = opts.seed;
+  st.limits = opts.limits;
+  st.memoise = opts.memoise;
+  st.explain = explain;
+  st.log = explain ? nullptr : opts.log;
+  Interpreter in(exe, st, opts);
+  in.params_.resize(exe.param_names.size());
+  for (std::size_t i = 0; i < exe.param_names.size(); ++i) {
+    if (i < opts.params.size() && opts.params[i]) in.params_[i] = *opts.params[i];
+    else if (exe.param_defaults[i]) in.params_[i] = *exe.param_defaults[i];
+    else {
+      result.error = RunError{fmt::format("start parameter '{}' has no value and no default",
+                                          exe.param_names[i]), {}, {}};
+      return result;
+    }
+  }
+  const Code& start = exe.codes[exe.start_code];
+  try {
+    Frame f = in.make_frame(start, nullptr);
+    std::vector<Failure> failures;
+    bool ok = in.run_code(start, exe.start_code, f, 0x243f6a8885a308d3ULL, 0,
+                          explain ? &failures : nullptr);
+    result.ok = ok;
+    if (ok) {
+      result.tree = f.children[1];
+    } else if (explain) {
+      result.explanation = std::make_shared<Explanation>();
+      result.explanation->failures = std::move(failures);
+    }
+  } catch (const EvalError& e) {
+    result.error = RunError{e.message, e.range, in.trace_};
+  }
+  result.steps = st.steps;
+  result.memo_hits = st.memo_hits;
+  return result;
+}
+
+void collect(const TreeNode& n, std::vector<const TreeNode*>& out) {
+  if (n.code < 0) {
+    out.push_back(&n);
+    return;
+  }
+  for (const TreePtr& c : n.children)
+    if (c) collect(*c, out);
+}
+
+}  // namespace
+
+RunResult run(const Executable& exe, const RunOptions& options) {
+  RunResult r = run_once(exe, options, false);
+  if (!r.ok && !r.error && options.explain) {
+    RunResult why = run_once(exe, options, true);
+    r.explanation = std::move(why.explanation);
+    if (why.error) r.error = why.error;
+  }
+  return r;
+}
+
+std::vector<const TreeNode*> leaves(const TreeNode& tree) {
+  std::vector<const TreeNode*> out;
+  collect(tree, out);
+  return out;
+}
+
+}  // namespace mpg::runtime

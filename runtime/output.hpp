@@ -1,0 +1,54 @@
+// Presenting a run (runtime/): the produced sequence, the Fig. 9-like parse tree, the JSON object
+// of `mpgc run --json`, the concatenated trajectory and its CSV, and the exit-3 explanation.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ir/source.hpp"
+#include "runtime/runtime.hpp"
+
+namespace mpg::runtime {
+
+/// The terminal names of the produced sequence, space separated.
+std::string format_sequence(const Executable& exe, const TreeNode& tree);
+
+/// The parse tree like Fig. 9: each non-terminal with its chosen production and probability,
+/// each terminal with its keywords and the targets it was conditioned on.
+std::string format_tree(const Executable& exe, const TreeNode& tree);
+
+/// Why no sequence satisfies the targets: one line per failed alternative (which assert, where,
+/// by how much), children indented under the alternative they made unproducible.
+std::string format_explanation(const Executable& exe, const Explanation& why,
+                               const SourceManager* sources);
+
+/// The concatenated conditioned mean trajectory of a produced sequence.
+struct Trajectory {
+  std::vector<double> t;                ///< seconds from the start of the sequence
+  std::vector<int> segment;             ///< index of the primitive in the sequence, per sample
+  Eigen::MatrixXd mean;                 ///< samples x D, joint units
+  Eigen::MatrixXd sigma;                ///< samples x D, standard deviation, joint units
+  std::vector<double> segment_start;    ///< start time of each primitive, seconds
+  std::vector<double> jumps;            ///< max-abs jump at each transition (k -> k+1)
+  double duration = 0.0;                ///< seconds
+};
+
+/// The largest jump |end_k - start_{k+1}|_inf over the transitions of the sequence, joint units,
+/// one entry per transition (empty for one primitive or without a library).
+std::vector<double> transition_jumps(const Executable& exe, const TreeNode& tree);
+
+/// Samples every primitive of the sequence every `dt` seconds (phase t / duration) from its
+/// start up to, not including, its end; the last primitive also gets its end.
+Trajectory build_trajectory(const Executable& exe, const TreeNode& tree, double dt);
+
+/// CSV: `t,segment,primitive,<dof>…,<dof>_lo…,<dof>_hi…` with lo/hi = mean -/+ 2 sigma.
+std::string trajectory_csv(const Executable& exe, const TreeNode& tree, const Trajectory& traj);
+
+/// One JSON object (no newline): ok, seed, sequence, tree, conditioning, trajectory summary;
+/// or ok=false with the explanation lines or the error.
+std::string run_json(const Executable& exe, const RunResult& result, std::uint64_t seed,
+                     const SourceManager* sources);
+
+}  // namespace mpg::runtime

@@ -1,0 +1,57 @@
+// The runtime's entry point (runtime/): runs a lowered program for one seed with the evaluation
+// semantics of docs/language.md ("Evaluation semantics") and returns the parse tree, or the
+// explanation of why no sequence satisfies the targets. ir::lower -> runtime::lower -> run.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ir/source.hpp"
+#include "runtime/executable.hpp"
+#include "runtime/state.hpp"
+#include "runtime/value.hpp"
+
+namespace mpg::runtime {
+
+/// How to run.
+struct RunOptions {
+  std::uint64_t seed = 0;
+  /// One entry per start parameter (Executable::param_names); nullopt takes the default.
+  std::vector<std::optional<Value>> params;
+  Limits limits;
+  bool memoise = true;
+  /// When the start is unproducible, run again recording why every alternative failed.
+  bool explain = true;
+  std::string* log = nullptr;              ///< JSON lines of every evaluation step (--log)
+  const SourceManager* sources = nullptr;  ///< for source text and positions in logs
+};
+
+/// An error that stopped the run (not unsatisfiability): message and the stack of evaluation
+/// points (innermost last) that led there.
+struct RunError {
+  std::string message;
+  SourceRange range;
+  std::vector<std::pair<SourceRange, std::string>> trace;
+};
+
+/// The outcome of one run.
+struct RunResult {
+  bool ok = false;       ///< a sequence satisfies the targets
+  TreePtr tree;          ///< the start symbol's parse tree (ok only)
+  std::shared_ptr<Explanation> explanation;  ///< why not (!ok, no error, explain on)
+  std::optional<RunError> error;
+  std::uint64_t steps = 0;
+  std::uint64_t memo_hits = 0;
+};
+
+/// Runs the program once. Never throws for bad input; errors come back in RunResult::error.
+RunResult run(const Executable& exe, const RunOptions& options);
+
+/// The terminals of a tree, left to right: the produced sequence.
+std::vector<const TreeNode*> leaves(const TreeNode& tree);
+
+}  // namespace mpg::runtime

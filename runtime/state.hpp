@@ -1,0 +1,107 @@
+// The mutable side of a run (runtime/): per-terminal-occurrence ProMP conditioning, frames,
+// result sets and parse-tree nodes, and runtime::State with the memo table, counters and log.
+// The Executable stays immutable; every run owns one State (runs in parallel own one each).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "runtime/executable.hpp"
+#include "runtime/promp/promp.hpp"
+
+namespace mpg::runtime {
+
+/// One conditioning applied to a terminal occurrence's primitive.
+struct Conditioning {
+  std::string label;      ///< "transition", a target key ("stone"), or "viapoints"
+  double phase = 0.0;     ///< z in [0, 1]
+  Eigen::VectorXd point;  ///< the full D-dimensional point (only `dofs` of it were used)
+  double distance = 0.0;  ///< max over the DOFs of |y - mean| / sigma before conditioning
+};
+
+/// The primitive of one terminal occurrence as conditioned so far. Copy-on-write: conditioning
+/// replaces `promp` with a new object, so frame snapshots share unchanged primitives.
+struct TerminalState {
+  std::shared_ptr<const promp::ProMP> promp;  ///< null: the library primitive as it is
+  /// Added to the mean on the DOFs the primitive does not drive (outside its categories), so
+  /// that they start at the transition point: q_d(z) = mean_d(z) + carry_d.
+  Eigen::VectorXd carry;
+  std::vector<Conditioning> conditionings;
+  bool started = false;  ///< its start has been conditioned on a transition point
+};
+
+struct TreeNode;
+using TreePtr = std::shared_ptr<const TreeNode>;
+
+/// A node of the parse tree: a non-terminal with its chosen production, or a terminal with its
+/// final conditioning and endpoint.
+struct TreeNode {
+  ir::SymbolId symbol = ir::kNoSymbol;
+  int code = -1;  ///< Code id of the chosen production (-1 for terminals)
+  std::vector<TreePtr> children;
+  TerminalState terminal;  ///< terminals only
+  std::vector<Value> attributes;  ///< the symbol's attribute values when it was evaluated
+};
+
+/// What one producible production returns: the left-hand side's attribute values (synthesized
+/// and threaded ones are what the parent reads) and its subtree.
+struct ResultSet {
+  std::vector<Value> lhs;
+  TreePtr tree;
+};
+
+/// The activation of one production: attribute slots, locals, terminal states, subtrees.
+struct Frame {
+  std::vector<Value> slots;
+  std::vector<Value> locals;
+  std::vector<TerminalState> terminals;  ///< by occurrence (unused for non-terminals)
+  std::vector<TreePtr> children;         ///< by occurrence, once evaluated
+};
+
+/// One failed alternative, for the exit-3 explanation.
+struct Failure;
+/// The evaluation of one non-terminal in explain mode: why each production failed.
+struct Explanation {
+  ir::SymbolId symbol = ir::kNoSymbol;
+  std::vector<Failure> failures;  ///< one per unproducible production (at most a few each)
+};
+struct Failure {
+  std::uint32_t code = 0;      ///< the production
+  SourceRange range;           ///< the failed assert (or the Eval point of an unproducible child)
+  std::string message;         ///< "assert reachable(…) failed: …"
+  std::shared_ptr<Explanation> child;  ///< why the child was unproducible, if that was the cause
+};
+
+/// Budgets and numeric settings of a run.
+struct Limits {
+  int max_depth = 200;                  ///< nested non-terminal evaluations
+  std::uint64_t max_steps = 5'000'000;  ///< statements and production starts
+};
+
+/// The mutable state of one run: RNG seed, memo table, counters, log sink, explain switch.
+struct State {
+  std::uint64_t seed = 0;
+  Limits limits;
+  std::uint64_t steps = 0;
+  bool memoise = true;
+  bool explain = false;
+  std::string* log = nullptr;  ///< JSON lines are appended when set
+  std::unordered_map<std::string, std::vector<ResultSet>> memo;
+  std::uint64_t memo_hits = 0;
+};
+
+}  // namespace mpg::runtime
+
+namespace mpg::runtime {
+
+/// A run-time error inside an expression or builtin (wrong index, missing key, missing
+/// library, budget exceeded). Carries the position of the failing node when known.
+struct EvalError {
+  std::string message;
+  SourceRange range;
+};
+
+}  // namespace mpg::runtime

@@ -1,0 +1,336 @@
+// `mpgc run G.mpg [--library L] [--start …] [--target KEY=…] [--viapoint …] [--param N=V] …`:
+// binds the start parameters, runs the attribute interpreter for one or more seeds (tools/).
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <fmt/format.h>
+#include <iostream>
+#include <tbb/parallel_for.h>
+
+#include "runtime/output.hpp"
+#include "runtime/promp/library.hpp"
+#include "runtime/runtime.hpp"
+#include "tools/mpgc/driver.hpp"
+
+namespace mpg::cli {
+
+namespace {
+
+struct RunFlags {
+  std::string file, library, start, start_file, dot, trajectory, log;
+  std::vector<std::string> targets, viapoints, params;
+  std::uint64_t seed = 0;
+  int count = 1;
+  bool json = false, tree = false;
+  double dt = 0.01;
+  int max_depth = 200;
+  std::uint64_t max_steps = 5'000'000;
+  CompileFlags flags;
+};
+
+struct UsageError {
+  std::string message;
+};
+
+/// A point: `x1,…,xD` (commas or white space), or `PRIMITIVE[@PHASE]`, the mean of a library
+/// primitive at PHASE (default 1, its end).
+Eigen::VectorXd parse_point(const std::string& text, const std::string& what,
+                            const runtime::Executable& exe) {
+  std::string t = text;
+  while (!t.empty() && std::isspace(static_cast<unsigned char>(t.back()))) t.pop_back();
+  if (!t.empty() && (std::isalpha(static_cast<unsigned char>(t[0])) || t[0] == '_')) {
+    std::string name = t, phase = "1";
+    if (auto at = t.find('@'); at != std::string::npos) {
+      name = t.substr(0, at);
+      phase = t.substr(at + 1);
+    }
+    const promp::ProMP* p = exe.library ? exe.library->find(name) : nullptr;
+    if (!p) throw UsageError{fmt::format("{}: '{}' is neither numbers nor a library primitive", what, name)};
+    double z = 0;
+    try {
+      z = std::stod(phase);
+    } catch (...) {
+      throw UsageError{fmt::format("{}: bad phase '{}'", what, phase)};
+    }
+    if (!(z >= 0 && z <= 1)) throw UsageError{fmt::format("{}: phase {} outside [0, 1]", what, phase)};
+    return promp::position_distribution(*p, z).mean;
+  }
+  std::vector<double> xs;
+  std::size_t i = 0;
+  while (i < t.size()) {
+    while (i < t.size() && (t[i] == ',' || std::isspace(static_cast<unsigned char>(t[i])))) ++i;
+    if (i >= t.size()) break;
+    std::size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(t.substr(i), &used);
+    } catch (...) {
+      throw UsageError{fmt::format("{}: '{}' is not a list of numbers", what, text)};
+    }
+    xs.push_back(x);
+    i += used;
+  }
+  if (exe.library && static_cast<int>(xs.size()) != exe.n_dofs)
+    throw UsageError{fmt::format("{}: expected {} values (the library's DOFs: {}), got {}", what,
+                                 exe.n_dofs, fmt::join(exe.dof_names, ", "), xs.size())};
+  Eigen::VectorXd p(static_cast<Eigen::Index>(xs.size()));
+  for (std::size_t k = 0; k < xs.size(); ++k) p[static_cast<Eigen::Index>(k)] = xs[k];
+  return p;
+}
+
+runtime::Value parse_param(const std::string& text, ir::TypeId type, const std::string& name,
+                           const runtime::Executable& exe) {
+  const ir::TypeTable& types = exe.program->types;
+  std::string what = "--param " + name;
+  try {
+    switch (types.kind(type)) {
+      case ir::TypeKind::Int: {
+        std::size_t used = 0;
+        long long v = std::stoll(text, &used);
+        if (used != text.size()) break;
+        return runtime::Value::make_int(v);
+      }
+      case ir::TypeKind::Number: {
+        std::size_t used = 0;
+        double v = std::stod(text, &used);
+        if (used != text.size()) break;
+        return runtime::Value::make_number(v);
+      }
+      case ir::TypeKind::Bool:
+        if (text == "true" || text == "false") return runtime::Value::make_bool(text == "true");
+        break;
+      case ir::TypeKind::String: return runtime::Value::make_string(text);
+      case ir::TypeKind::Point: return runtime::Value::make_point(parse_point(text, what, exe));
+      default:
+        throw UsageError{fmt::format("{}: parameters of type {} cannot be given on the command line",
+                                     what, types.name(type))};
+    }
+  } catch (const std::logic_error&) {
+  }
+  throw UsageError{fmt::format("{}: '{}' is not a {}", what, text, types.name(type))};
+}
+
+std::vector<std::optional<runtime::Value>> bind_params(const RunFlags& o,
+                                                       const runtime::Executable& exe) {
+  std::vector<std::optional<runtime::Value>> params(exe.param_names.size());
+  auto need = [&](const char* name, const char* flag) {
+    int i = exe.param_index(name);
+    if (i < 0) throw UsageError{fmt::format("{} needs a start parameter '{}' (use sequencing)", flag, name)};
+    return static_cast<std::size_t>(i);
+  };
+  if (!o.start.empty() || !o.start_file.empty()) {
+    std::size_t i = need("initial", "--start");
+    std::string text = o.start;
+    if (!o.start_file.empty()) {
+      std::string error;
+      auto t = read_file(o.start_file, error);
+      if (!t) throw UsageError{error};
+      text = *t;
+    }
+    params[i] = runtime::Value::make_point(parse_point(text, "--start", exe));
+  }
+  if (!o.targets.empty()) {
+    std::size_t i = need("targets", "--target");
+    runtime::Value m = runtime::Value::make_map();
+    for (const std::string& t : o.targets) {
+      auto eq = t.find('=');
+      if (eq == std::string::npos || eq == 0)
+        throw UsageError{fmt::format("--target {}: expected KEY=x1,…,xD", t)};
+      runtime::Value& list = m.at_key(t.substr(0, eq));
+      list.kind = runtime::Value::Kind::List;
+      list.list.push_back(runtime::Value::make_point(
+          parse_point(t.substr(eq + 1), "--target " + t.substr(0, eq), exe)));
+    }
+    params[i] = std::move(m);
+  }
+  if (!o.viapoints.empty()) {
+    std::size_t i = need("viapoints", "--viapoint");
+    runtime::Value l = runtime::Value::make_list();
+    for (const std::string& v : o.viapoints)
+      l.list.push_back(runtime::Value::make_point(parse_point(v, "--viapoint", exe)));
+    params[i] = std::move(l);
+  }
+  for (const std::string& p : o.params) {
+    auto eq = p.find('=');
+    if (eq == std::string::npos) throw UsageError{fmt::format("--param {}: expected NAME=VALUE", p)};
+    std::string name = p.substr(0, eq);
+    int i = exe.param_index(name);
+    if (i < 0)
+      throw UsageError{fmt::format("--param {}: the start symbol has no parameter '{}' (it has: {})",
+                                   p, name, fmt::join(exe.param_names, ", "))};
+    params[static_cast<std::size_t>(i)] =
+        parse_param(p.substr(eq + 1), exe.param_types[static_cast<std::size_t>(i)], name, exe);
+  }
+  for (std::size_t i = 0; i < params.size(); ++i)
+    if (!params[i] && !exe.param_defaults[i])
+      throw UsageError{exe.param_names[i] == "initial"
+                           ? std::string("the start parameter 'initial' has no default: give --start "
+                                         "q1,…,qD or --start-file FILE")
+                           : fmt::format("the start parameter '{}' has no default: give --param {}=…",
+                                         exe.param_names[i], exe.param_names[i])};
+  return params;
+}
+
+std::string tree_dot(const runtime::Executable& exe, const runtime::TreeNode& root) {
+  std::string out = "digraph tree {\n  node [fontname=\"Helvetica\"];\n";
+  int next = 0;
+  auto walk = [&](auto&& self, const runtime::TreeNode& n) -> int {
+    int id = next++;
+    const auto& info = exe.symbols[n.symbol];
+    out += fmt::format("  n{} [label=\"{}\", shape={}];\n", id, info.name,
+                       n.code >= 0 ? "box" : "ellipse");
+    for (const auto& c : n.children) {
+      if (!c) continue;
+      int k = self(self, *c);
+      out += fmt::format("  n{} -> n{} [label=\"{:.2f}\"];\n", id, k,
+                         n.code >= 0 ? exe.codes[static_cast<std::size_t>(n.code)].probability : 1.0);
+    }
+    return id;
+  };
+  walk(walk, root);
+  return out + "}\n";
+}
+
+int run_command(const RunFlags& o) {
+  Loaded loaded = load_program(o.file, o.flags);
+  if (!loaded.program) return kExitDiagnostics;
+  std::optional<promp::Library> library;
+  std::string lib_path = o.library;
+  if (lib_path.empty() && loaded.program->library) {
+    namespace fs = std::filesystem;
+    fs::path p = fs::path(o.file).parent_path() / *loaded.program->library;
+    lib_path = p.lexically_normal().string();
+  }
+  if (!lib_path.empty()) {
+    auto lib = promp::load_library(lib_path);
+    if (!lib) {
+      std::cerr << "mpgc: " << lib.error() << "\n";
+      return kExitDiagnostics;
+    }
+    library = std::move(lib.value());
+  }
+  Diagnostics diags;
+  auto exe = runtime::lower(*loaded.program, library ? &*library : nullptr, diags);
+  if (!diags.all().empty()) {
+    Loaded shown;
+    diags.print(std::cerr, loaded.sources, false);
+  }
+  if (!exe) return kExitDiagnostics;
+  std::vector<std::optional<runtime::Value>> params;
+  try {
+    params = bind_params(o, *exe);
+  } catch (const UsageError& e) {
+    std::cerr << "mpgc: " << e.message << "\n";
+    return kExitUsage;
+  }
+  if (o.count < 1) {
+    std::cerr << "mpgc: -n must be at least 1\n";
+    return kExitUsage;
+  }
+  auto n = static_cast<std::size_t>(o.count);
+  std::vector<runtime::RunResult> results(n);
+  std::string log;
+  auto options_for = [&](std::size_t k) {
+    runtime::RunOptions ro;
+    ro.seed = o.seed + k;
+    ro.params = params;
+    ro.limits.max_depth = o.max_depth;
+    ro.limits.max_steps = o.max_steps;
+    ro.sources = &loaded.sources;
+    if (k == 0 && !o.log.empty()) ro.log = &log;
+    return ro;
+  };
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t k) {
+    results[k] = runtime::run(*exe, options_for(k));
+  });
+  int code = kExitOk;
+  std::string out;
+  for (std::size_t k = 0; k < n; ++k) {
+    const runtime::RunResult& r = results[k];
+    std::uint64_t seed = o.seed + k;
+    if (r.error) {
+      Diagnostics d;
+      auto& diag = d.error(r.error->range, fmt::format("run failed (seed {}): {}", seed, r.error->message));
+      for (auto it = r.error->trace.rbegin(); it != r.error->trace.rend(); ++it)
+        diag.notes.push_back({it->first, fmt::format("while evaluating '{}' here", it->second)});
+      d.print(std::cerr, loaded.sources, false);
+      code = kExitDiagnostics;
+    }
+    if (o.json) {
+      out += runtime::run_json(*exe, r, seed, &loaded.sources) + "\n";
+      if (!r.ok && !r.error && code == kExitOk) code = kExitUnsatisfiable;
+      continue;
+    }
+    if (r.error) continue;
+    std::string prefix = n > 1 ? fmt::format("seed {}: ", seed) : "";
+    if (!r.ok) {
+      std::cerr << fmt::format("mpgc: {}no sequence satisfies the targets; every alternative failed:\n",
+                               prefix);
+      if (r.explanation) std::cerr << runtime::format_explanation(*exe, *r.explanation, &loaded.sources);
+      if (code == kExitOk) code = kExitUnsatisfiable;
+      continue;
+    }
+    out += prefix + "sequence: " + runtime::format_sequence(*exe, *r.tree) + "\n";
+    if (o.tree) out += runtime::format_tree(*exe, *r.tree);
+  }
+  std::cout << out << std::flush;
+  const runtime::RunResult& first = results[0];
+  std::string error;
+  if (!o.log.empty() && !write_file_atomic(o.log, log, error)) {
+    std::cerr << "mpgc: " << error << "\n";
+    return kExitDiagnostics;
+  }
+  if (first.ok && first.tree) {
+    if (!o.dot.empty() && !write_file_atomic(o.dot, tree_dot(*exe, *first.tree), error)) {
+      std::cerr << "mpgc: " << error << "\n";
+      return kExitDiagnostics;
+    }
+    if (!o.trajectory.empty()) {
+      if (!exe->library) {
+        std::cerr << "mpgc: --trajectory needs a ProMP library\n";
+        return kExitUsage;
+      }
+      auto traj = runtime::build_trajectory(*exe, *first.tree, o.dt);
+      if (!write_file_atomic(o.trajectory, runtime::trajectory_csv(*exe, *first.tree, traj), error)) {
+        std::cerr << "mpgc: " << error << "\n";
+        return kExitDiagnostics;
+      }
+    }
+  }
+  return code;
+}
+
+}  // namespace
+
+void add_run_command(Registry& registry) {
+  auto* cmd = registry.root.add_subcommand(
+      "run", "Produce a sequence of primitives for given targets (attribute evaluation, Sec. 8)");
+  auto o = std::make_shared<RunFlags>();
+  cmd->add_option("FILE", o->file, "Grammar file")->required();
+  cmd->add_option("--library", o->library,
+                  "ProMP library (default: the grammar's `library \"…\"`, relative to the grammar)");
+  auto* start = cmd->add_option("--start", o->start,
+                                "Initial state q1,…,qD (or PRIMITIVE[@PHASE]: a primitive's mean)");
+  cmd->add_option("--start-file", o->start_file, "File holding the initial state")->excludes(start);
+  cmd->add_option("--target", o->targets, "KEY=x1,…,xD: a target point (repeat for more)");
+  cmd->add_option("--viapoint", o->viapoints, "x1,…,xD: a via point, in order (repeatable)");
+  cmd->add_option("--param", o->params, "NAME=VALUE for another start parameter (repeatable)");
+  cmd->add_option("--seed", o->seed, "Seed of the first run")->capture_default_str();
+  cmd->add_option("-n", o->count, "Number of runs (seeds S, S+1, …), in parallel")->capture_default_str();
+  cmd->add_flag("--json", o->json, "One JSON object per run and line");
+  cmd->add_flag("--tree", o->tree, "Print the parse tree (Fig. 9)");
+  cmd->add_option("--dot", o->dot, "Write the parse tree of the first run as Graphviz dot");
+  cmd->add_option("--trajectory", o->trajectory, "Write the first run's trajectory as CSV");
+  cmd->add_option("--dt", o->dt, "Trajectory sample period, seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--log", o->log, "Write every evaluation step of the first run as JSON lines");
+  cmd->add_option("--max-depth", o->max_depth, "Budget: nested non-terminal evaluations")
+      ->capture_default_str();
+  cmd->add_option("--max-steps", o->max_steps, "Budget: evaluation steps per run")
+      ->capture_default_str();
+  o->flags.add_to(*cmd);
+  cmd->callback([o, &registry] { registry.action = [o] { return run_command(*o); }; });
+}
+
+}  // namespace mpg::cli
