@@ -1,67 +1,10 @@
-// A minimal Expected<T>: a value or an error message, for the PCFG engine's fallible entry points
-// (grammar/). Bad user input (an inconsistent grammar, a sequence outside the language) is
-// returned this way, never thrown.
+// The PCFG engine's name for the project's one Expected type (ir/expected.hpp), so grammar/ code
+// can say Expected<T> and Error unqualified.
 #pragma once
 
-#include <cassert>
-#include <string>
-#include <utility>
-#include <variant>
+#include "ir/expected.hpp"
 
 namespace mpg::grammar {
-
-/// The error half of an Expected: a human-readable message (no trailing period or newline).
-struct Error {
-  std::string message;
-};
-
-/// Either a T or an Error. `if (auto r = f()) use(*r); else report(r.error());`
-template <class T>
-class Expected {
- public:
-  Expected(T value) : data_(std::move(value)) {}        // NOLINT(google-explicit-constructor)
-  Expected(Error error) : data_(std::move(error)) {}    // NOLINT(google-explicit-constructor)
-
-  [[nodiscard]] bool has_value() const { return data_.index() == 0; }
-  explicit operator bool() const { return has_value(); }
-
-  [[nodiscard]] T& value() {
-    assert(has_value());
-    return std::get<0>(data_);
-  }
-  [[nodiscard]] const T& value() const {
-    assert(has_value());
-    return std::get<0>(data_);
-  }
-  T& operator*() { return value(); }
-  const T& operator*() const { return value(); }
-  T* operator->() { return &value(); }
-  const T* operator->() const { return &value(); }
-
-  /// The message; only valid when !has_value().
-  [[nodiscard]] const std::string& error() const {
-    assert(!has_value());
-    return std::get<1>(data_).message;
-  }
-
- private:
-  std::variant<T, Error> data_;
-};
-
-/// Expected<void>: success or an Error.
-template <>
-class Expected<void> {
- public:
-  Expected() = default;
-  Expected(Error error) : error_(std::move(error.message)), ok_(false) {}  // NOLINT
-
-  [[nodiscard]] bool has_value() const { return ok_; }
-  explicit operator bool() const { return ok_; }
-  [[nodiscard]] const std::string& error() const { return error_; }
-
- private:
-  std::string error_;
-  bool ok_ = true;
-};
-
+using mpg::Error;
+using mpg::Expected;
 }  // namespace mpg::grammar
