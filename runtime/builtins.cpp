@@ -10,12 +10,18 @@
 namespace mpg::runtime {
 
 const promp::ProMP& current_promp(const SymbolInfo& info, const TerminalState& state) {
-  return state.promp ? *state.promp : *info.primitive;
+  return state.promp ? *state.promp : state.shaped ? *state.shaped : *info.primitive;
 }
+
+namespace {
+const promp::ProMP& shaped_promp(const SymbolInfo& info, const TerminalState& state) {
+  return state.shaped ? *state.shaped : *info.primitive;
+}
+}  // namespace
 
 Eigen::VectorXd terminal_endpoint(const SymbolInfo& info, const TerminalState& state) {
   promp::Gaussian g = promp::position_distribution(current_promp(info, state), 1.0);
-  if (state.carry.size() == g.mean.size()) g.mean += state.carry;
+  hold_undriven(info, state, g.mean);
   return g.mean;
 }
 
@@ -53,8 +59,9 @@ void check_size(const CallContext& ctx, const Eigen::VectorXd& y, const char* wh
                                 y.size(), ctx.exe.n_dofs), {}};
 }
 
-/// Conditions the state's primitive at phase z on y (the DOFs the primitive drives).
-void condition_on(const SymbolInfo& info, TerminalState& ts, double z, const Eigen::VectorXd& y) {
+/// `from` conditioned at phase z on y (the DOFs the primitive drives), with sigma_y.
+std::shared_ptr<const promp::ProMP> conditioned(const SymbolInfo& info, const promp::ProMP& from,
+                                                double z, const Eigen::VectorXd& y) {
   const PrompSettings& s = kPrompSettings;
   promp::ViaPoint via;
   via.z = z;
@@ -64,10 +71,26 @@ void condition_on(const SymbolInfo& info, TerminalState& ts, double z, const Eig
     via.y[static_cast<Eigen::Index>(k)] = y[info.dofs[k]];
   auto n = static_cast<Eigen::Index>(info.dofs.size());
   via.Sigma_y = Eigen::MatrixXd::Identity(n, n) * (s.sigma_y * s.sigma_y);
-  auto r = promp::condition(current_promp(info, ts), via);
+  auto r = promp::condition(from, via);
   if (!r) throw EvalError{fmt::format("conditioning '{}' failed: {}", info.name, r.error()), {}};
-  ts.promp = std::make_shared<const promp::ProMP>(std::move(r.value()));
+  return std::make_shared<const promp::ProMP>(std::move(r.value()));
 }
+
+}  // namespace
+
+void finish_terminal(const SymbolInfo& info, TerminalState& ts) {
+  if (!info.primitive) return;
+  ts.promp = ts.started ? conditioned(info, shaped_promp(info, ts), 0.0, ts.start) : ts.shaped;
+}
+
+void hold_undriven(const SymbolInfo& info, const TerminalState& ts, Eigen::VectorXd& mean) {
+  if (!ts.started || static_cast<std::size_t>(mean.size()) == info.dofs.size()) return;
+  Eigen::VectorXd driven = mean;
+  mean = ts.start;
+  for (int k : info.dofs) mean[k] = driven[k];
+}
+
+namespace {
 
 Value builtin_producible(CallContext&) { return Value::make_bool(true); }
 
@@ -87,7 +110,7 @@ Value builtin_reachable(CallContext& ctx) {
   TerminalState& ts = ctx.terminal(0);
   const Eigen::VectorXd& p = ctx.values[1].point;
   check_size(ctx, p, "the point given to reachable()");
-  const promp::ProMP& pr = current_promp(info, ts);
+  const promp::ProMP& pr = shaped_promp(info, ts);
   promp::Workspace ws(pr.basis, pr.n_dofs);
   promp::Gaussian g;
   Distance d = distance_at(pr, 0.0, p, info.dofs, ws, g);
@@ -98,13 +121,7 @@ Value builtin_reachable(CallContext& ctx) {
     return Value::make_bool(false);
   }
   if (!ts.started) {
-    // The DOFs the primitive does not drive start where the transition point is: shift them.
-    ts.carry = Eigen::VectorXd::Zero(p.size());
-    std::vector<bool> driven(static_cast<std::size_t>(p.size()), false);
-    for (int k : info.dofs) driven[static_cast<std::size_t>(k)] = true;
-    for (Eigen::Index k = 0; k < p.size(); ++k)
-      if (!driven[static_cast<std::size_t>(k)]) ts.carry[k] = p[k] - g.mean[k];
-    condition_on(info, ts, 0.0, p);
+    ts.start = p;
     ts.conditionings.push_back({"transition", 0.0, p, d.sigmas});
     ts.started = true;
   }
@@ -122,7 +139,7 @@ Value builtin_traverse(CallContext& ctx) {
   }
   const Eigen::VectorXd& y = points.list.front().point;
   check_size(ctx, y, ctx.label.empty() ? "a via point" : "a target point");
-  const promp::ProMP& pr = current_promp(info, ts);
+  const promp::ProMP& pr = shaped_promp(info, ts);
   promp::Workspace ws(pr.basis, pr.n_dofs);
   promp::Gaussian g;
   int n = kPrompSettings.n_phases;
@@ -143,7 +160,7 @@ Value builtin_traverse(CallContext& ctx) {
                                 ctx.exe.dof_names[static_cast<std::size_t>(best.dof)]);
     return Value::make_bool(false);
   }
-  condition_on(info, ts, best_z, y);
+  ts.shaped = conditioned(info, pr, best_z, y);
   ts.conditionings.push_back({ctx.label.empty() ? "viapoints" : ctx.label, best_z, y, best.sigmas});
   points.list.erase(points.list.begin());
   return Value::make_bool(true);

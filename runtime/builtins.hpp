@@ -43,10 +43,16 @@ class CallContext {
 /// The builtin called `name`, or nullptr.
 BuiltinFn find_builtin(std::string_view name);
 
-/// The primitive of terminal occurrence `state` (conditioned, or the library's).
+/// The primitive of terminal occurrence `state` as it runs: conditioned on its start and via
+/// points once evaluated, else on its via points so far, else the library's.
 const promp::ProMP& current_promp(const SymbolInfo& info, const TerminalState& state);
-/// The endpoint of a terminal: the end (phase 1) of its conditioned mean, plus the carry on the
-/// DOFs it does not drive. Size D.
+/// Evaluating a terminal: conditions the via-point-shaped primitive on its start (if started).
+void finish_terminal(const SymbolInfo& info, TerminalState& state);
+/// The DOFs a started primitive does not drive (outside its categories) stay where its start
+/// was: replaces those entries of a D-vector `mean` by the start point's.
+void hold_undriven(const SymbolInfo& info, const TerminalState& state, Eigen::VectorXd& mean);
+/// The endpoint of a terminal: the end (phase 1) of its conditioned mean on the DOFs it drives,
+/// its start on the others. Size D.
 Eigen::VectorXd terminal_endpoint(const SymbolInfo& info, const TerminalState& state);
 
 }  // namespace mpg::runtime

@@ -247,6 +247,7 @@ class Interpreter {
         ir::SymbolId sym = c.occurrences[in.index];
         const SymbolInfo& info = exe_.symbols[sym];
         TerminalState& ts = f.terminals[in.index];
+        finish_terminal(info, ts);
         if (info.endpoint_slot >= 0) {
           if (!info.primitive)
             throw EvalError{fmt::format("the endpoint of terminal '{}' needs a ProMP library "

@@ -63,7 +63,7 @@ void state_at(const Executable& exe, const TreeNode& leaf, double z, Eigen::Vect
   const SymbolInfo& info = exe.symbols[leaf.symbol];
   promp::Gaussian g = promp::position_distribution(current_promp(info, leaf.terminal), z);
   mean = g.mean;
-  if (leaf.terminal.carry.size() == mean.size()) mean += leaf.terminal.carry;
+  hold_undriven(info, leaf.terminal, mean);
   sigma = g.cov.diagonal().cwiseMax(0.0).cwiseSqrt();
 }
 

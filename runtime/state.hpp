@@ -23,12 +23,14 @@ struct Conditioning {
 };
 
 /// The primitive of one terminal occurrence as conditioned so far. Copy-on-write: conditioning
-/// replaces `promp` with a new object, so frame snapshots share unchanged primitives.
+/// replaces a pointer with a new object, so frame snapshots share unchanged primitives.
 struct TerminalState {
-  std::shared_ptr<const promp::ProMP> promp;  ///< null: the library primitive as it is
-  /// Added to the mean on the DOFs the primitive does not drive (outside its categories), so
-  /// that they start at the transition point: q_d(z) = mean_d(z) + carry_d.
-  Eigen::VectorXd carry;
+  /// Conditioned on the via points and targets traversed so far, not on the start: what
+  /// reachable() and traverse() check against. Null: the library primitive as it is.
+  std::shared_ptr<const promp::ProMP> shaped;
+  /// `shaped` conditioned on the start as well: what runs. Set when the terminal is evaluated.
+  std::shared_ptr<const promp::ProMP> promp;
+  Eigen::VectorXd start;  ///< the transition point it starts from (once started)
   std::vector<Conditioning> conditionings;
   bool started = false;  ///< its start has been conditioned on a transition point
 };

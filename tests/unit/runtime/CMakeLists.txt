@@ -1,0 +1,7 @@
+# tests/unit/runtime/: the attribute interpreter (mpg::runtime) on hand-written grammars, a^n b^n,
+# tic-tac-toe and assembly with the example libraries. One binary.
+if(TARGET mpg::runtime)
+  add_mpg_test(runtime_test
+    SOURCES interpreter_test.cpp sequencing_test.cpp
+    DEPS mpg::runtime mpg::frontend mpg::stdlib)
+endif()

@@ -1,0 +1,54 @@
+// Shared helpers of the runtime tests (tests/unit/runtime/): compile a grammar text, load an
+// example library, lower and run.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "frontend/frontend.hpp"
+#include "runtime/output.hpp"
+#include "runtime/promp/library.hpp"
+#include "runtime/runtime.hpp"
+#include "stdlib/stdlib.hpp"
+
+namespace mpg::test {
+
+/// A compiled and lowered program with everything it points into.
+struct Compiled {
+  SourceManager sources;
+  std::optional<ir::Program> program;
+  std::optional<promp::Library> library;
+  std::optional<runtime::Executable> exe;
+  std::string errors;
+};
+
+inline std::unique_ptr<Compiled> compile(const std::string& text,
+                                         const std::string& library_path = {}) {
+  auto c = std::make_unique<Compiled>();
+  Diagnostics d;
+  frontend::CompileOptions opts;
+  opts.resolve_module = stdlib::find_module;
+  c->program = frontend::compile_text(c->sources, "test.mpg", text, opts, d);
+  if (!library_path.empty()) {
+    auto lib = promp::load_library(library_path);
+    if (!lib) throw std::runtime_error(lib.error());
+    c->library = std::move(lib.value());
+  }
+  if (c->program)
+    c->exe = runtime::lower(*c->program, c->library ? &*c->library : nullptr, d);
+  std::ostringstream out;
+  d.print(out, c->sources);
+  c->errors = out.str();
+  return c;
+}
+
+inline std::string read_example(const std::string& rel) {
+  auto t = promp::read_text_file(std::string(MPG_SOURCE_DIR) + "/" + rel);
+  if (!t) throw std::runtime_error(t.error());
+  return t.value();
+}
+
+}  // namespace mpg::test
