@@ -116,7 +116,8 @@ bool whole_turns(const Task& t, const InductionGrammar& g) {
 }
 
 // --table: seeds 1..20 for each prior × proposal on both tasks (docs/induction.md).
-int table(const std::string& root, int seeds, bool library) {
+int table(const std::string& root, int seeds, bool library, const std::string& filter,
+          int chains, double t0, double t_end) {
   Task ttt{"tic-tac-toe", load(root + "/examples/tictactoe/demos.txt"), {5, 2, 3}, {}, {}, {}, 5, 0};
   Task as{"assembly", load(root + "/examples/assembly/demos.txt"), {9, 2, 2}, OpWeights{{1, 1, 2, 2}}, {}, {}, 8, 0};
   const Rhs l = terminals(ttt.problem, "close place_left open"), r = terminals(ttt.problem, "close place_right open");
@@ -153,6 +154,9 @@ int table(const std::string& root, int seeds, bool library) {
     paper.prior = prior;
     InduceOptions def;
     def.prior = prior;
+    if (chains > 0) def.chains = chains;
+    if (t0 > 0) def.schedule.t0 = t0;
+    if (t_end > 0) def.schedule.t_end = t_end;
     combos.push_back({std::string(prior_name(prior)) + " / paper", paper});
     combos.push_back({std::string(prior_name(prior)) + " / default", def});
   }
@@ -160,6 +164,7 @@ int table(const std::string& root, int seeds, bool library) {
   std::printf("|---|---|---|---|---|---|\n");
   for (const Combo& c : combos)
     for (Task* t : {&ttt, &as}) {
+      if (!filter.empty() && c.name.find(filter) == std::string::npos) continue;
       int turns = 0, plain = 0, above = 0;
       std::vector<double> lps;
       for (int seed = 1; seed <= seeds; ++seed) {
@@ -191,11 +196,18 @@ int main(int argc, char** argv) {
   if (argc >= 2 && std::strcmp(argv[1], "--table") == 0) {
     bool library = false;
     int seeds = 20;
+    std::string filter;
+    int chains = 0;
+    double t0 = 0, t_end = 0;
     for (int i = 2; i < argc; ++i) {
       if (std::strcmp(argv[i], "--library") == 0) library = true;
+      else if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc) filter = argv[++i];
+      else if (std::strcmp(argv[i], "--chains") == 0 && i + 1 < argc) chains = std::atoi(argv[++i]);
+      else if (std::strcmp(argv[i], "--t0") == 0 && i + 1 < argc) t0 = std::atof(argv[++i]);
+      else if (std::strcmp(argv[i], "--t-end") == 0 && i + 1 < argc) t_end = std::atof(argv[++i]);
       else seeds = std::atoi(argv[i]);
     }
-    return table(MPG_SOURCE_DIR, seeds, library);
+    return table(MPG_SOURCE_DIR, seeds, library, filter, chains, t0, t_end);
   }
   const std::string root = MPG_SOURCE_DIR;
   const InductionProblem ttt = load(root + "/examples/tictactoe/demos.txt");

@@ -110,7 +110,7 @@ struct InduceOptions {
   Schedule schedule;
   int iterations = 400;
   std::uint64_t seed = 1;
-  int chains = 4;
+  int chains = 16;
   bool trace = true;  ///< keep every TraceRow
   /// Called now and then from chain 0 with (iteration, accepted so far, best posterior).
   std::function<void(int, int, double)> progress;

@@ -187,8 +187,14 @@ bool is_complete_action(std::span<const Sym> yield, const ConnectivityRelation& 
   const Sym first = yield.front(), last = yield.back();
   if (is_nonterminal_sym(first) || is_nonterminal_sym(last)) return false;
   if (!relation.connectible[last][first]) return false;
-  for (std::uint32_t c : relation.categories[first])
-    if (relation.in_category(last, c)) return true;
+  for (std::uint32_t c : relation.categories[first]) {
+    if (!relation.in_category(last, c)) continue;
+    bool minimal = true;  // no interior primitive of c returns to the first one already
+    for (std::size_t i = 1; i + 1 < yield.size() && minimal; ++i)
+      if (relation.in_category(yield[i], c) && relation.connectible[yield[i]][first])
+        minimal = false;
+    if (minimal) return true;
+  }
   return false;
 }
 

@@ -30,7 +30,8 @@ bool has_nonterminal_for(const InductionGrammar& grammar, const std::set<Rhs>& l
 
 /// Whether a terminal string is a complete action under `relation`: it starts and ends with
 /// primitives of one category c and the last is connectible to the first, so that c ends where it
-/// started (e.g. `close place_left open` returns the hand). Only relations with named categories
+/// started (e.g. `close place_left open` returns the hand), and no interior primitive of c does
+/// so already (minimal: `B B` is not one when `B` is). Only relations with named categories
 /// (from a library) say anything: without one, nothing is a complete action.
 bool is_complete_action(std::span<const Sym> yield, const ConnectivityRelation& relation);
 

@@ -36,12 +36,21 @@ void erase_rule(InductionGrammar& g, std::uint32_t a) {
 
 // A chunk that starts and ends with primitives of one category, the last connectible to the
 // first (see is_complete_action in induce_report.hpp).
+// Minimal: no interior primitive of that category already returns to the first one, so `B B`
+// is not an action of its own when `B` is one.
 bool chunk_is_action(const Rhs& r, const ConnectivityRelation& relation) {
   const Sym first = r.front(), last = r.back();
   if (is_nonterminal_sym(first) || is_nonterminal_sym(last) || !relation.connectible[last][first])
     return false;
-  for (std::uint32_t c : relation.categories[first])
-    if (relation.in_category(last, c)) return true;
+  for (std::uint32_t c : relation.categories[first]) {
+    if (!relation.in_category(last, c)) continue;
+    bool minimal = true;
+    for (std::size_t i = 1; i + 1 < r.size() && minimal; ++i)
+      if (!is_nonterminal_sym(r[i]) && relation.in_category(r[i], c) &&
+          relation.connectible[r[i]][first])
+        minimal = false;
+    if (minimal) return true;
+  }
   return false;
 }
 

@@ -180,7 +180,7 @@ struct InduceFlags {
   std::string demos, library, output, trace, plot, mode = "default", chunk, schedule;
   std::string op_weights;
   std::vector<std::string> keywords;
-  int iterations = 400, chains = 4, threads = 0;
+  int iterations = 400, chains = 16, threads = 0;
   std::uint64_t seed = 1;
   double t0 = 0.3, t_end = 0.03;
   bool json = false, no_hastings = false;
@@ -455,7 +455,7 @@ void add_induce_commands(Registry& registry) {
     cmd->add_option("-o,--output", o->output, "Output .mpg file")->required();
     cmd->add_option("--iterations", o->iterations, "MCMC iterations per chain (400)");
     cmd->add_option("--seed", o->seed, "Seed (1)");
-    cmd->add_option("--chains", o->chains, "Independent chains, run in parallel (4; paper: 1)");
+    cmd->add_option("--chains", o->chains, "Independent chains, run in parallel (16; paper: 1)");
     cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)");
     o->prior.add_to(*cmd);
     cmd->add_option("--op-weights", o->op_weights,
