@@ -61,8 +61,8 @@ void check_size(const CallContext& ctx, const Eigen::VectorXd& y, const char* wh
 
 /// `from` conditioned at phase z on y (the DOFs the primitive drives), with sigma_y.
 std::shared_ptr<const promp::ProMP> conditioned(const SymbolInfo& info, const promp::ProMP& from,
-                                                double z, const Eigen::VectorXd& y) {
-  const PrompSettings& s = kPrompSettings;
+                                                double z, const Eigen::VectorXd& y,
+                                                const PrompSettings& s) {
   promp::ViaPoint via;
   via.z = z;
   via.dofs = info.dofs;
@@ -78,9 +78,9 @@ std::shared_ptr<const promp::ProMP> conditioned(const SymbolInfo& info, const pr
 
 }  // namespace
 
-void finish_terminal(const SymbolInfo& info, TerminalState& ts) {
+void finish_terminal(const SymbolInfo& info, TerminalState& ts, const PrompSettings& s) {
   if (!info.primitive) return;
-  ts.promp = ts.started ? conditioned(info, shaped_promp(info, ts), 0.0, ts.start) : ts.shaped;
+  ts.promp = ts.started ? conditioned(info, shaped_promp(info, ts), 0.0, ts.start, s) : ts.shaped;
 }
 
 void hold_undriven(const SymbolInfo& info, const TerminalState& ts, Eigen::VectorXd& mean) {
@@ -114,7 +114,7 @@ Value builtin_reachable(CallContext& ctx) {
   promp::Workspace ws(pr.basis, pr.n_dofs);
   promp::Gaussian g;
   Distance d = distance_at(pr, 0.0, p, info.dofs, ws, g);
-  if (d.sigmas > kPrompSettings.n_std) {
+  if (d.sigmas > ctx.settings->n_std) {
     if (ctx.detail)
       *ctx.detail = fmt::format("the transition point is {:.1f} σ from the start of {} (DOF {})",
                                 d.sigmas, info.name, ctx.exe.dof_names[static_cast<std::size_t>(d.dof)]);
@@ -142,7 +142,7 @@ Value builtin_traverse(CallContext& ctx) {
   const promp::ProMP& pr = shaped_promp(info, ts);
   promp::Workspace ws(pr.basis, pr.n_dofs);
   promp::Gaussian g;
-  int n = kPrompSettings.n_phases;
+  int n = ctx.settings->n_phases;
   Distance best{std::numeric_limits<double>::infinity(), 0};
   double best_z = 0.0;
   for (int k = 0; k < n; ++k) {
@@ -153,14 +153,14 @@ Value builtin_traverse(CallContext& ctx) {
       best_z = z;
     }
   }
-  if (best.sigmas > kPrompSettings.n_std) {
+  if (best.sigmas > ctx.settings->n_std) {
     if (ctx.detail)
       *ctx.detail = fmt::format("{} is {:.1f} σ outside {} (closest at phase {:.2f}, DOF {})", what,
                                 best.sigmas, info.name, best_z,
                                 ctx.exe.dof_names[static_cast<std::size_t>(best.dof)]);
     return Value::make_bool(false);
   }
-  ts.shaped = conditioned(info, pr, best_z, y);
+  ts.shaped = conditioned(info, pr, best_z, y, *ctx.settings);
   ts.conditionings.push_back({ctx.label.empty() ? "viapoints" : ctx.label, best_z, y, best.sigmas});
   points.list.erase(points.list.begin());
   return Value::make_bool(true);

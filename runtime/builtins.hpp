@@ -18,7 +18,6 @@ struct PrompSettings {
   double sigma_y = 1e-6;  ///< std. dev. of every conditioning observation, joint units
   int n_phases = 101;     ///< phases scanned by traverse for the best phase (0, 0.01, …, 1)
 };
-inline const PrompSettings kPrompSettings{};
 
 /// Everything a builtin sees of its call: its arguments and the frame's terminal states.
 class CallContext {
@@ -30,6 +29,7 @@ class CallContext {
   std::vector<std::uint32_t> occurrence; ///< per argument: the occurrence of symbolic arguments
   std::string label;                     ///< traverse: the target key or attribute of arg 1
   std::string* detail = nullptr;         ///< why a check failed, for explanations
+  const PrompSettings* settings = nullptr;
 
   /// The terminal state of symbolic argument `i`.
   TerminalState& terminal(std::size_t i) { return frame.terminals[occurrence[i]]; }
@@ -47,7 +47,7 @@ BuiltinFn find_builtin(std::string_view name);
 /// points once evaluated, else on its via points so far, else the library's.
 const promp::ProMP& current_promp(const SymbolInfo& info, const TerminalState& state);
 /// Evaluating a terminal: conditions the via-point-shaped primitive on its start (if started).
-void finish_terminal(const SymbolInfo& info, TerminalState& state);
+void finish_terminal(const SymbolInfo& info, TerminalState& state, const PrompSettings& settings);
 /// The DOFs a started primitive does not drive (outside its categories) stay where its start
 /// was: replaces those entries of a D-vector `mean` by the start point's.
 void hold_undriven(const SymbolInfo& info, const TerminalState& state, Eigen::VectorXd& mean);

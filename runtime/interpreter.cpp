@@ -247,7 +247,7 @@ class Interpreter {
         ir::SymbolId sym = c.occurrences[in.index];
         const SymbolInfo& info = exe_.symbols[sym];
         TerminalState& ts = f.terminals[in.index];
-        finish_terminal(info, ts);
+        finish_terminal(info, ts, opts_.promp);
         if (info.endpoint_slot >= 0) {
           if (!info.primitive)
             throw EvalError{fmt::format("the endpoint of terminal '{}' needs a ProMP library "
@@ -401,6 +401,7 @@ class Interpreter {
     const Builtin& b = exe_.builtins[n.a];
     CallContext ctx{exe_, f, {}, {}, {}, {}, &detail_};
     ctx.code = &c;
+    ctx.settings = &opts_.promp;
     std::size_t k = n.args.size();
     ctx.values.resize(k);
     ctx.refs.assign(k, nullptr);

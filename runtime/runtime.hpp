@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ir/source.hpp"
+#include "runtime/builtins.hpp"
 #include "runtime/executable.hpp"
 #include "runtime/state.hpp"
 #include "runtime/value.hpp"
@@ -23,6 +24,7 @@ struct RunOptions {
   /// One entry per start parameter (Executable::param_names); nullopt takes the default.
   std::vector<std::optional<Value>> params;
   Limits limits;
+  PrompSettings promp;  ///< reachability radius, conditioning sigma_y, phases scanned
   bool memoise = true;
   /// When the start is unproducible, run again recording why every alternative failed.
   bool explain = true;

@@ -23,6 +23,7 @@ struct RunFlags {
   int count = 1;
   bool json = false, tree = false;
   double dt = 0.01;
+  double n_std = 2.0;
   int max_depth = 200;
   std::uint64_t max_steps = 5'000'000;
   CompileFlags flags;
@@ -236,6 +237,7 @@ int run_command(const RunFlags& o) {
     ro.params = params;
     ro.limits.max_depth = o.max_depth;
     ro.limits.max_steps = o.max_steps;
+    ro.promp.n_std = o.n_std;
     ro.sources = &loaded.sources;
     if (k == 0 && !o.log.empty()) ro.log = &log;
     return ro;
@@ -325,6 +327,10 @@ void add_run_command(Registry& registry) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_option("--log", o->log, "Write every evaluation step of the first run as JSON lines");
+  cmd->add_option("--n-std", o->n_std,
+                  "Reachability radius in standard deviations (the paper's 2 sigma)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option("--max-depth", o->max_depth, "Budget: nested non-terminal evaluations")
       ->capture_default_str();
   cmd->add_option("--max-steps", o->max_steps, "Budget: evaluation steps per run")
