@@ -33,13 +33,19 @@ struct Distance {
   int dof = 0;
 };
 
+/// Only the marginal of each selected DOF is needed: mean_d = phi^T mu_w[d], var_d =
+/// phi^T Sigma_w[d, d] phi + Sigma_obs(d, d) (Eq. 5 per DOF block), O(n^2) per DOF.
 Distance distance_at(const promp::ProMP& p, double z, const Eigen::VectorXd& y,
-                     const std::vector<int>& dofs, promp::Workspace& ws, promp::Gaussian& g) {
-  promp::position_distribution(p, z, ws, g);
+                     const std::vector<int>& dofs, Eigen::VectorXd& phi) {
+  const Eigen::Index n = p.basis.n;
+  phi.resize(n);
+  promp::basis_values(p.basis, z, phi);
   Distance d{-1.0, 0};
   for (int k : dofs) {
-    double sd = std::sqrt(std::max(g.cov(k, k), 1e-300));
-    double s = std::abs(y[k] - g.mean[k]) / sd;
+    Eigen::Index o = static_cast<Eigen::Index>(k) * n;
+    double mean = phi.dot(p.mu_w.segment(o, n));
+    double var = phi.dot(p.Sigma_w.block(o, o, n, n) * phi) + p.Sigma_obs(k, k);
+    double s = std::abs(y[k] - mean) / std::sqrt(std::max(var, 1e-300));
     if (s > d.sigmas) d = {s, k};
   }
   return d;
@@ -111,9 +117,8 @@ Value builtin_reachable(CallContext& ctx) {
   const Eigen::VectorXd& p = ctx.values[1].point;
   check_size(ctx, p, "the point given to reachable()");
   const promp::ProMP& pr = shaped_promp(info, ts);
-  promp::Workspace ws(pr.basis, pr.n_dofs);
-  promp::Gaussian g;
-  Distance d = distance_at(pr, 0.0, p, info.dofs, ws, g);
+  Eigen::VectorXd phi;
+  Distance d = distance_at(pr, 0.0, p, info.dofs, phi);
   if (d.sigmas > ctx.settings->n_std) {
     if (ctx.detail)
       *ctx.detail = fmt::format("the transition point is {:.1f} σ from the start of {} (DOF {})",
@@ -140,14 +145,13 @@ Value builtin_traverse(CallContext& ctx) {
   const Eigen::VectorXd& y = points.list.front().point;
   check_size(ctx, y, ctx.label.empty() ? "a via point" : "a target point");
   const promp::ProMP& pr = shaped_promp(info, ts);
-  promp::Workspace ws(pr.basis, pr.n_dofs);
-  promp::Gaussian g;
+  Eigen::VectorXd phi;
   int n = ctx.settings->n_phases;
   Distance best{std::numeric_limits<double>::infinity(), 0};
   double best_z = 0.0;
   for (int k = 0; k < n; ++k) {
     double z = static_cast<double>(k) / (n - 1);
-    Distance d = distance_at(pr, z, y, info.dofs, ws, g);
+    Distance d = distance_at(pr, z, y, info.dofs, phi);
     if (d.sigmas < best.sigmas) {
       best = d;
       best_z = z;

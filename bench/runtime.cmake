@@ -1,0 +1,7 @@
+# bench/runtime.cmake: the runtime benchmark (tic-tac-toe end to end, batch throughput).
+if(TARGET mpg::runtime AND TARGET mpg::frontend)
+  add_executable(bench_runtime ${CMAKE_CURRENT_LIST_DIR}/runtime_bench.cpp)
+  target_link_libraries(bench_runtime PRIVATE mpg::runtime mpg::frontend mpg::stdlib fmt::fmt)
+  target_compile_definitions(bench_runtime PRIVATE MPG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  mpg_target_options(bench_runtime)
+endif()
