@@ -245,6 +245,9 @@ int main(int argc, char** argv) {
   }
   std::printf("scaling corpus: 1000 demonstrations, %zu distinct, %zu terminals\n",
               big.corpus.distinct(), terminals);
+  // The engine's closures are dense over the non-terminals of unit/left-corner chains, and the
+  // initial grammar has one unit production per distinct demonstration: few iterations here.
+  o.iterations = argc >= 2 ? std::atoi(argv[1]) : 10;
   run("assembly-like, 1000 demos, 1 chain", big, o);
   return 0;
 }
