@@ -70,10 +70,38 @@ std::vector<std::string> nonterminal_names(const InductionGrammar& grammar,
         if (std::find(firsts.begin(), firsts.end(), f) == firsts.end()) firsts.push_back(f);
         if (std::find(lasts.begin(), lasts.end(), l) == lasts.end()) lasts.push_back(l);
       }
+      const bool all_nt = rule.size() == 1 && rule[0].size() >= 2 && rule[0].size() <= 3 &&
+                          std::all_of(rule[0].begin(), rule[0].end(), is_nonterminal_sym);
       if (lang.size() == 1 && lang.begin()->size() <= 3) {
         std::vector<std::string> parts;
         for (Sym t : *lang.begin()) parts.push_back(upper(alphabet[t]));
         name = join(parts, "_");
+      } else if (all_nt) {
+        // A sequence of named parts: BOARD_SCREW.
+        std::vector<std::string> parts;
+        for (Sym s : rule[0]) parts.push_back(part(s));
+        name = join(parts, "_");
+        if (name.size() > kMaxName) name.clear();
+      } else if (lang.size() == 1) {
+        // One long string: the word most of its terminals share (take_board … open_board home
+        // → BOARD), if any.
+        std::map<std::string, int> words;
+        for (Sym t : *lang.begin()) {
+          std::set<std::string> seen;
+          std::istringstream in(alphabet[t]);
+          std::string w;
+          while (std::getline(in, w, '_'))
+            if (!w.empty() && seen.insert(w).second) ++words[w];
+        }
+        int best = 0;
+        for (const auto& [w, c] : words)
+          if (c > best) {
+            best = c;
+            name = upper(w);
+          }
+        if (2 * best <= static_cast<int>(lang.begin()->size())) name.clear();
+      }
+      if (!name.empty()) {
       } else {
         const std::string head = firsts.size() <= 2 ? join(firsts, "_OR_") : firsts[0] + "_ETC";
         const std::string tail = lasts.size() <= 2 ? join(lasts, "_OR_") : lasts[0] + "_ETC";
