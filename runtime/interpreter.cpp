@@ -73,9 +73,9 @@ class Interpreter {
       double u = (static_cast<double>(mix(rng) >> 11) + 0.5) * 0x1.0p-53;  // in (0, 1)
       Frame f = make_frame(c, incoming);
       std::vector<Failure> failures;
-      log_event("enter", info.name, c.label, depth, nullptr);
+      log_event("enter", info.name, c, depth, nullptr);
       bool success = run_code(c, cid, f, pos, depth, why ? &failures : nullptr);
-      log_event(success ? "producible" : "unproducible", info.name, c.label, depth,
+      log_event(success ? "producible" : "unproducible", info.name, c, depth,
                 success ? &f : nullptr);
       if (success) {
         ResultSet rs;
@@ -176,7 +176,7 @@ class Interpreter {
       Choice& ch = choices.back();
       f = ch.before;
       const Instr& at = exe_.instrs[c.top[ch.at]];
-      log_event("backtrack", exe_.symbols[c.occurrences[at.index]].name, c.label, depth, nullptr);
+      log_event("backtrack", exe_.symbols[c.occurrences[at.index]].name, c, depth, nullptr);
       apply(c, f, at.index, ch.sets[ch.next++]);
       i = ch.at + 1;
     }
@@ -429,18 +429,15 @@ class Interpreter {
     return opts_.sources && r.valid() ? format_position(*opts_.sources, r) : std::string();
   }
 
-  void log_event(const char* event, const std::string& symbol, const std::string& production,
-                 int depth, const Frame* f) {
+  void log_event(const char* event, const std::string& symbol, const Code& c, int depth,
+                 const Frame* f) {
     if (!st_.log) return;
-    nlohmann::json j{{"event", event}, {"symbol", symbol}, {"production", production},
+    nlohmann::json j{{"event", event}, {"symbol", symbol}, {"production", c.label},
                      {"depth", depth}};
     if (f) {
-      const Code* c = nullptr;
-      for (const Code& x : exe_.codes)
-        if (x.label == production) c = &x;
-      if (c && c->lhs != ir::kNoSymbol) {
+      if (c.lhs != ir::kNoSymbol) {
         nlohmann::json attrs = nlohmann::json::object();
-        const auto& ids = exe_.program->symbol_attributes[c->lhs];
+        const auto& ids = exe_.program->symbol_attributes[c.lhs];
         for (std::size_t k = 0; k < ids.size(); ++k)
           attrs[exe_.program->attributes[ids[k]].name] = to_string(f->slots[k], 6);
         j["attributes"] = attrs;

@@ -213,7 +213,6 @@ int run_command(const RunFlags& o) {
   Diagnostics diags;
   auto exe = runtime::lower(*loaded.program, library ? &*library : nullptr, diags);
   if (!diags.all().empty()) {
-    Loaded shown;
     diags.print(std::cerr, loaded.sources, false);
   }
   if (!exe) return kExitDiagnostics;

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fmt/format.h>
+#include <tbb/parallel_for.h>
 
 #include "helpers.hpp"
 #include "runtime/builtins.hpp"
@@ -149,4 +150,37 @@ TEST_CASE("assembly: the grammar runs; where it stops, it says why") {
                  Catch::Contains("σ from the start of"));
     }
   }
+}
+
+TEST_CASE("tic-tac-toe: runs in parallel give what sequential runs give") {
+  auto c = tictactoe();
+  auto tg = targets({{"stone", mean_at(*c, "pick_far", 1.0)}, {"field", mean_at(*c, "place_left", 1.0)}});
+  Eigen::VectorXd home = mean_at(*c, "home", 1.0);
+  std::vector<std::string> seq(64), par(64);
+  for (std::size_t i = 0; i < seq.size(); ++i)
+    seq[i] = runtime::run_json(*c->exe, run(*c, i, tg, home), i, &c->sources);
+  tbb::parallel_for(std::size_t{0}, par.size(), [&](std::size_t i) {
+    par[i] = runtime::run_json(*c->exe, run(*c, i, tg, home), i, &c->sources);
+  });
+  CHECK(seq == par);
+}
+
+TEST_CASE("the evaluation log records asserts with positions and outcomes") {
+  auto c = tictactoe();
+  Eigen::VectorXd field = mean_at(*c, "place_left", 1.0);
+  auto tg = targets({{"stone", mean_at(*c, "pick_far", 1.0)}, {"field", field}});
+  std::string log;
+  runtime::RunOptions o;
+  o.sources = &c->sources;
+  o.log = &log;
+  o.params.resize(c->exe->param_names.size());
+  o.params[static_cast<std::size_t>(c->exe->param_index("initial"))] =
+      runtime::Value::make_point(mean_at(*c, "home", 1.0));
+  o.params[static_cast<std::size_t>(c->exe->param_index("targets"))] = tg;
+  auto r = runtime::run(*c->exe, o);
+  REQUIRE(r.ok);
+  CHECK_THAT(log, Catch::Contains(R"("event":"assert")"));
+  CHECK_THAT(log, Catch::Contains(R"("outcome":false)"));  // pick_near cannot reach the stone
+  CHECK_THAT(log, Catch::Contains(R"("at":"<stdlib>/sequencing.mpg:36:5")"));
+  CHECK_THAT(log, Catch::Contains(R"("event":"producible")"));
 }
