@@ -1,56 +1,34 @@
-// Demonstration files (runtime/promp/): tokenising and resolving terminal names.
+// Demonstrations as primitive indices (runtime/promp/), read by grammar/'s reader.
 #include "runtime/promp/demos.hpp"
 
-#include <algorithm>
-#include <fmt/format.h>
+#include <sstream>
+
+#include "grammar/demos.hpp"
+#include "ir/diagnostics.hpp"
 
 namespace mpg::promp {
 
-std::vector<DemoSequence> parse_demos(std::string_view text) {
-  std::vector<DemoSequence> out;
-  int line = 1;
-  size_t pos = 0;
-  while (pos <= text.size()) {
-    size_t end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = text.size();
-    std::string_view row = text.substr(pos, end - pos);
-    if (auto hash = row.find('#'); hash != std::string_view::npos) row = row.substr(0, hash);
-    DemoSequence seq;
-    size_t i = 0;
-    auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; };
-    while (i < row.size()) {
-      while (i < row.size() && space(row[i])) ++i;
-      const size_t start = i;
-      while (i < row.size() && !space(row[i])) ++i;
-      if (i > start) {
-        seq.push_back(DemoToken{std::string(row.substr(start, i - start)), line,
-                                static_cast<int>(start) + 1});
-      }
+Expected<std::vector<std::vector<int>>> read_demos(std::string_view text,
+                                                   const std::vector<std::string>& names,
+                                                   std::string_view filename) {
+  // Primitives interned in order, so symbol ids are primitive indices.
+  ir::SymbolTable symbols;
+  for (const std::string& n : names) symbols.intern(n, ir::SymbolKind::Terminal);
+  SourceManager sources;
+  FileId file = sources.add(std::string(filename), std::string(text));
+  Diagnostics diagnostics;
+  auto demos = grammar::read_demonstrations(sources, file, symbols, diagnostics);
+  if (!demos) {
+    std::string message;
+    for (const Diagnostic& d : diagnostics.all()) {
+      if (!message.empty()) message += "\n";
+      message += format_position(sources, d.range) + ": " + d.message;
     }
-    if (!seq.empty()) out.push_back(std::move(seq));
-    if (end == text.size()) break;
-    pos = end + 1;
-    ++line;
+    return make_error(std::move(message));
   }
-  return out;
-}
-
-Expected<std::vector<std::vector<int>>> resolve_demos(const std::vector<DemoSequence>& demos,
-                                                      const std::vector<std::string>& names,
-                                                      std::string_view filename) {
   std::vector<std::vector<int>> out;
-  for (size_t k = 0; k < demos.size(); ++k) {
-    std::vector<int> seq;
-    for (const DemoToken& t : demos[k]) {
-      auto it = std::find(names.begin(), names.end(), t.name);
-      if (it == names.end()) {
-        return make_error(fmt::format("{}:{}:{}: unknown primitive '{}' in demonstration {}",
-                                      filename, t.line, t.column, t.name, k + 1));
-      }
-      seq.push_back(static_cast<int>(it - names.begin()));
-    }
-    out.push_back(std::move(seq));
-  }
+  for (const auto& sequence : demos->sequences)
+    out.emplace_back(sequence.begin(), sequence.end());
   return out;
 }
 

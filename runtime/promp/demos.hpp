@@ -1,5 +1,6 @@
-// Demonstration files (runtime/promp/): one demonstration per line, terminal names separated by
-// whitespace, '#' starts a comment. Used for the connectivity threshold (Sec. 6) and by mpgc.
+// Demonstration files for the ProMP library (runtime/promp/): the connectivity threshold of
+// Sec. 6 needs the demonstrated sequences as primitive indices. The file format and its reader
+// are the PCFG engine's (grammar/demos.hpp, docs/pcfg.md); this only maps words to primitives.
 #pragma once
 
 #include <string>
@@ -10,23 +11,10 @@
 
 namespace mpg::promp {
 
-/// One terminal occurrence with its 1-based position in the file.
-struct DemoToken {
-  std::string name;
-  int line = 1;
-  int column = 1;
-};
-
-/// One demonstration: a sequence of terminals.
-using DemoSequence = std::vector<DemoToken>;
-
-/// Splits a demonstration file into sequences (blank and comment-only lines are skipped).
-std::vector<DemoSequence> parse_demos(std::string_view text);
-
-/// Maps every terminal to its index in `names`; an unknown one is an Error
-/// "FILE:LINE:COL: unknown primitive 'x' in demonstration N".
-Expected<std::vector<std::vector<int>>> resolve_demos(const std::vector<DemoSequence>& demos,
-                                                      const std::vector<std::string>& names,
-                                                      std::string_view filename);
+/// Reads a demonstrations file: each demonstration as indices into `names`. An unknown word is
+/// an Error "FILE:LINE:COL: unknown terminal 'x'" (every such word is listed, one per line).
+Expected<std::vector<std::vector<int>>> read_demos(std::string_view text,
+                                                   const std::vector<std::string>& names,
+                                                   std::string_view filename);
 
 }  // namespace mpg::promp

@@ -93,14 +93,13 @@ int run_task(const gen::Task& task, const fs::path& root, std::uint64_t seed) {
     std::fprintf(stderr, "%s\n", demo_text.error().c_str());
     return 1;
   }
-  const auto demos = promp::parse_demos(*demo_text);
-  for (const auto& d : demos)
-    for (const auto& t : d)
-      if (!task.primitives.count(t.name)) {
-        std::fprintf(stderr, "%s/demos.txt:%d:%d: unknown primitive '%s'\n", dir.c_str(), t.line, t.column,
-                     t.name.c_str());
-        return 1;
-      }
+  std::vector<std::string> primitive_names;
+  for (const auto& entry : task.primitives) primitive_names.push_back(entry.first);
+  if (auto checked = promp::read_demos(*demo_text, primitive_names, (dir / "demos.txt").string());
+      !checked) {
+    std::fprintf(stderr, "%s\n", checked.error().c_str());
+    return 1;
+  }
 
   // Replay the demonstrations (every line starts at home with the hand open) until every
   // primitive has kDemosPerPrimitive segments.
@@ -182,7 +181,7 @@ int run_task(const gen::Task& task, const fs::path& root, std::uint64_t seed) {
     return 1;
   }
 
-  auto resolved = promp::resolve_demos(demos, loaded->names(), (dir / "demos.txt").string());
+  auto resolved = promp::read_demos(*demo_text, loaded->names(), (dir / "demos.txt").string());
   if (!resolved) {
     std::fprintf(stderr, "%s\n", resolved.error().c_str());
     return 1;

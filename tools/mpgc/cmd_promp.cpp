@@ -146,7 +146,7 @@ int run_connect(const std::string& path, const std::string& demos_path, double a
   if (!lib) return fail(lib.error());
   auto text = promp::read_text_file(demos_path);
   if (!text) return fail(text.error());
-  auto demos = promp::resolve_demos(promp::parse_demos(*text), lib->names(), demos_path);
+  auto demos = promp::read_demos(*text, lib->names(), demos_path);
   if (!demos) return fail(demos.error());
   promp::ConnectivityOptions options;
   options.alpha = alpha;

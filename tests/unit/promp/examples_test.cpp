@@ -29,7 +29,7 @@ Example load_example(const std::string& task) {
   REQUIRE(lib.ok());
   auto text = read_text_file(dir + "/demos.txt");
   REQUIRE(text.ok());
-  auto demos = resolve_demos(parse_demos(*text), lib->names(), dir + "/demos.txt");
+  auto demos = read_demos(*text, lib->names(), dir + "/demos.txt");
   REQUIRE(demos.ok());
   auto rel = compute_connectivity(*lib, *demos);  // alpha 0.95, n = 2 as in Fig. 6
   REQUIRE(rel.ok());

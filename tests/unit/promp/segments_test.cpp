@@ -111,20 +111,16 @@ TEST_CASE("segments round-trip through CSV and learn a library", "[promp][csv]")
   CHECK_THAT(bad.error(), Catch::Contains("s3.csv") && Catch::Contains("differ"));
 }
 
-TEST_CASE("demonstration files tokenise and resolve", "[promp][demos]") {
-  const auto demos = parse_demos("# header\n  a b  c # trailing\n\n\tb a\n");
-  REQUIRE(demos.size() == 2);
-  CHECK(demos[0].size() == 3);
-  CHECK(demos[0][2].name == "c");
-  CHECK(demos[0][2].line == 2);
-  CHECK(demos[0][2].column == 8);
-  CHECK(demos[1][0].column == 2);
-  auto ok = resolve_demos(demos, {"a", "b", "c"}, "d.txt");
+TEST_CASE("demonstration files resolve to primitive indices", "[promp][demos]") {
+  const std::string text = "# header\n  a b  c # trailing\n\n\tb a\n";
+  auto ok = read_demos(text, {"a", "b", "c"}, "d.txt");
   REQUIRE(ok.ok());
+  REQUIRE(ok->size() == 2);
+  CHECK(ok->at(0) == std::vector<int>{0, 1, 2});
   CHECK(ok->at(1) == std::vector<int>{1, 0});
-  auto bad = resolve_demos(demos, {"a", "b"}, "d.txt");
+  auto bad = read_demos(text, {"a", "b"}, "d.txt");
   REQUIRE_FALSE(bad.ok());
-  CHECK(bad.error() == "d.txt:2:8: unknown primitive 'c' in demonstration 1");
+  CHECK(bad.error() == "d.txt:2:8: unknown terminal 'c'");
 }
 
 TEST_CASE("truncated CSV segments fail cleanly or parse", "[promp][csv][malformed]") {
