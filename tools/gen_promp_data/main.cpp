@@ -95,9 +95,9 @@ int run_task(const gen::Task& task, const fs::path& root, std::uint64_t seed) {
   }
   std::vector<std::string> primitive_names;
   for (const auto& entry : task.primitives) primitive_names.push_back(entry.first);
-  if (auto checked = promp::read_demos(*demo_text, primitive_names, (dir / "demos.txt").string());
-      !checked) {
-    std::fprintf(stderr, "%s\n", checked.error().c_str());
+  auto demos = promp::read_demos(*demo_text, primitive_names, (dir / "demos.txt").string());
+  if (!demos) {
+    std::fprintf(stderr, "%s\n", demos.error().c_str());
     return 1;
   }
 
@@ -111,7 +111,7 @@ int run_task(const gen::Task& task, const fs::path& root, std::uint64_t seed) {
     });
   };
   for (int pass = 0; pass < 20 && !done(); ++pass) {
-    for (const auto& demo : demos) {
+    for (const auto& demo : *demos) {
       // The robot rests where a previous turn left it: at home (with home's spread), hand open.
       std::normal_distribution<double> normal(0.0, 1.0);
       const gen::PrimitiveSpec& home = task.primitives.at("home");
@@ -120,9 +120,10 @@ int run_task(const gen::Task& task, const fs::path& root, std::uint64_t seed) {
       for (int j = 0; j < 7; ++j) state(j) = home.goal(j) + 0.02 * normal(rng);
       state(7) = 0.02 * normal(rng);
       double clock = 0.0;
-      for (const auto& t : demo) {
-        promp::Segment seg = simulate(t.name, task.primitives.at(t.name), state, clock, rng);
-        auto& list = segments[t.name];
+      for (int index : demo) {
+        const std::string& name = primitive_names[static_cast<std::size_t>(index)];
+        promp::Segment seg = simulate(name, task.primitives.at(name), state, clock, rng);
+        auto& list = segments[name];
         if (list.size() < static_cast<size_t>(kDemosPerPrimitive)) list.push_back(std::move(seg));
       }
     }
