@@ -145,7 +145,7 @@ class Interpreter {
           child->symbol = sym;
         }
         trace_.emplace_back(in.range, exe_.symbols[sym].name);
-        std::vector<ResultSet> sets = evaluate(sym, &f.slots[c.offset[in.index]],
+        std::vector<ResultSet> sets = evaluate(sym, f.slots.data() + c.offset[in.index],
                                                child_position(pos, cid, in.index), depth + 1,
                                                child.get());
         trace_.pop_back();
