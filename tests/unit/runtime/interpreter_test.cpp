@@ -29,7 +29,9 @@ std::string sequence(const test::Compiled& c, const runtime::RunResult& r) {
 TEST_CASE("anbn: max_depth = k bounds the recursion, every sequence is in the language") {
   auto c = test::compile(test::read_example("examples/anbn/anbn.mpg"));
   REQUIRE(c->exe);
-  for (int k : {0, 1, 3}) {
+  // With max_depth = 0 no sequence qualifies (n >= 1): START is not producible.
+  CHECK_FALSE(run(*c, 7, {runtime::Value::make_int(0)}).tree);
+  for (int k : {1, 3}) {
     int longest = 0;
     for (std::uint64_t seed = 0; seed < 300; ++seed) {
       auto r = run(*c, seed, {runtime::Value::make_int(k)});
@@ -41,13 +43,13 @@ TEST_CASE("anbn: max_depth = k bounds the recursion, every sequence is in the la
       for (std::size_t i = 0; i < n; ++i) expect += "a ";
       for (std::size_t i = 0; i < n; ++i) expect += i + 1 < n ? "b " : "b";
       REQUIRE(s == expect);
-      // The grammar's max_depth counts recursive steps: A(0) -> a b, so n <= k + 1.
-      REQUIRE(static_cast<int>(n) <= k + 1);
+      // At most k a's.
+      REQUIRE(static_cast<int>(n) <= k);
       // START.depth (synthesized) is the number of a's.
       REQUIRE(r.tree->attributes[1].integer == static_cast<std::int64_t>(n));
       longest = std::max(longest, static_cast<int>(n));
     }
-    CHECK(longest == k + 1);  // the bound is reached for some seed
+    CHECK(longest == k);  // the bound is reached for some seed
   }
 }
 
