@@ -7,16 +7,14 @@
 #include <numeric>
 #include <unordered_set>
 
+#include "ir/mix.hpp"
+
 namespace mpg::grammar {
 
 namespace {
 
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
+/// splitmix64, the portable mixer shared by every stage.
+constexpr std::uint64_t mix(std::uint64_t x) { return mix64(x); }
 
 std::uint64_t combine(std::uint64_t h, std::uint64_t v) { return mix(h ^ (v + 0x632be59bd9b4e019ull)); }
 

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "ir/mix.hpp"
 #include "runtime/builtins.hpp"
 #include "runtime/runtime.hpp"
 
@@ -13,13 +14,8 @@ namespace mpg::runtime {
 
 namespace {
 
-/// splitmix64: the portable mixer behind positions and the ordering RNG.
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
+/// splitmix64, the portable mixer shared by every stage.
+constexpr std::uint64_t mix(std::uint64_t x) { return mix64(x); }
 
 /// The position of occurrence `occ` in the use of production `code` at position `pos`.
 std::uint64_t child_position(std::uint64_t pos, std::uint32_t code, std::uint32_t occ) {
