@@ -1,6 +1,7 @@
 // Builtins (runtime/): intrinsics and the ProMP builtins of the sequencing scheme. reachable()
 // checks a transition point at the primitive's start and conditions the start on it; traverse()
-// scans phases for the best one and conditions there. See docs/runtime.md for the semantics.
+// scans phases for the best one and conditions there; evaluating a terminal pins its start and
+// keeps its goal (the shaped end). See docs/runtime.md for the semantics.
 #include "runtime/builtins.hpp"
 
 #include <cmath>
@@ -86,7 +87,25 @@ std::shared_ptr<const promp::ProMP> conditioned(const SymbolInfo& info, const pr
 
 void finish_terminal(const SymbolInfo& info, TerminalState& ts, const PrompSettings& s) {
   if (!info.primitive) return;
-  ts.promp = ts.started ? conditioned(info, shaped_promp(info, ts), 0.0, ts.start, s) : ts.shaped;
+  if (!ts.started) {
+    ts.promp = ts.shaped;
+    return;
+  }
+  const promp::ProMP& shaped = shaped_promp(info, ts);
+  // The goal: the end of the primitive as its targets and via points shaped it, taken before
+  // the start is pinned (conditioning on the start must not move it, docs/runtime.md).
+  Eigen::VectorXd goal = promp::position_distribution(shaped, 1.0).mean;
+  auto started = conditioned(info, shaped, 0.0, ts.start, s);
+  bool end_pinned = false;  // a target or via point already fixed the end
+  for (const Conditioning& c : ts.conditionings)
+    if (c.label != "transition" && c.phase >= 1.0) end_pinned = true;
+  if (!s.pin_end || end_pinned) {
+    ts.promp = std::move(started);
+    return;
+  }
+  hold_undriven(info, ts, goal);
+  ts.promp = conditioned(info, *started, 1.0, goal, s);
+  ts.conditionings.push_back({"goal", 1.0, goal, 0.0});
 }
 
 void hold_undriven(const SymbolInfo& info, const TerminalState& ts, Eigen::VectorXd& mean) {

@@ -17,6 +17,10 @@ struct PrompSettings {
   double n_std = 2.0;     ///< reachability radius in standard deviations (paper: 2 sigma)
   double sigma_y = 1e-6;  ///< std. dev. of every conditioning observation, joint units
   int n_phases = 101;     ///< phases scanned by traverse for the best phase (0, 0.01, …, 1)
+  /// Pinning the start keeps the goal: a started primitive is also conditioned at phase 1 on
+  /// the end of its target-shaped mean, so where it started does not move where it ends.
+  /// false: the end follows the start through Sigma_w's start/end covariance (--free-end).
+  bool pin_end = true;
 };
 
 /// Everything a builtin sees of its call: its arguments and the frame's terminal states.
@@ -46,7 +50,9 @@ BuiltinFn find_builtin(std::string_view name);
 /// The primitive of terminal occurrence `state` as it runs: conditioned on its start and via
 /// points once evaluated, else on its via points so far, else the library's.
 const promp::ProMP& current_promp(const SymbolInfo& info, const TerminalState& state);
-/// Evaluating a terminal: conditions the via-point-shaped primitive on its start (if started).
+/// Evaluating a terminal: conditions the via-point-shaped primitive on its start (if started)
+/// and, with settings.pin_end, on its goal: the end of the shaped mean (unless a target or via
+/// point already fixed phase 1). Appends the goal to state.conditionings as "goal".
 void finish_terminal(const SymbolInfo& info, TerminalState& state, const PrompSettings& settings);
 /// The DOFs a started primitive does not drive (outside its categories) stay where its start
 /// was: replaces those entries of a D-vector `mean` by the start point's.

@@ -38,7 +38,7 @@ void tree_lines(const Executable& exe, const TreeNode& n, const std::string& pre
     std::string kw = keywords_text(info, n);
     if (!kw.empty()) line += fmt::format("  keywords: {}", kw);
     for (const Conditioning& cd : n.terminal.conditionings)
-      if (cd.label != "transition")
+      if (cd.label != "transition" && cd.label != "goal")  // the tree shows targets
         line += fmt::format("  {} = {} at phase {:.2f}", cd.label, point_text(cd.point, 2), cd.phase);
   }
   out += line + "\n";

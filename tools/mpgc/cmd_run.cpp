@@ -21,7 +21,7 @@ struct RunFlags {
   std::vector<std::string> targets, viapoints, params;
   std::uint64_t seed = 0;
   int count = 1;
-  bool json = false, tree = false;
+  bool json = false, tree = false, free_end = false;
   double dt = 0.01;
   double n_std = 2.0;
   int max_depth = 200;
@@ -237,6 +237,7 @@ int run_command(const RunFlags& o) {
     ro.limits.max_depth = o.max_depth;
     ro.limits.max_steps = o.max_steps;
     ro.promp.n_std = o.n_std;
+    ro.promp.pin_end = !o.free_end;
     ro.sources = &loaded.sources;
     if (k == 0 && !o.log.empty()) ro.log = &log;
     return ro;
@@ -330,6 +331,8 @@ void add_run_command(Registry& registry) {
                   "Reachability radius in standard deviations (the paper's 2 sigma)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_flag("--free-end", o->free_end,
+               "Let a primitive's end follow its pinned start (default: the start keeps the goal)");
   cmd->add_option("--max-depth", o->max_depth, "Budget: nested non-terminal evaluations")
       ->capture_default_str();
   cmd->add_option("--max-steps", o->max_steps, "Budget: evaluation steps per run")

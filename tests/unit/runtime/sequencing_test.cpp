@@ -1,8 +1,12 @@
 // Tests of `use sequencing` with the example ProMP libraries (runtime/): tic-tac-toe targets
 // decide the primitives, unsatisfiable targets are explained, trajectories are continuous and
-// pass their targets, runs are reproducible; the assembly grammar runs.
+// pass their targets, runs are reproducible; the assembly grammar hands over four boards and
+// four screws for the documented targets.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <map>
+#include <set>
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
@@ -132,24 +136,112 @@ TEST_CASE("tic-tac-toe: the trajectory is continuous and sampled as documented")
   CHECK(csv.rfind("t,segment,primitive,arm_1,", 0) == 0);
 }
 
-TEST_CASE("assembly: the grammar runs; where it stops, it says why") {
+namespace {
+
+/// The documented assembly target set (also tests/golden/run/assembly.args): four boards in a
+/// row, 0.02 rad apart in arm_1 around take_board's mean end, and four screws 0.015 rad apart
+/// around take_screw's, all within about 1 sigma; hand entries 0 (the arm primitives do not
+/// drive the hand).
+runtime::Value assembly_targets() {
+  runtime::Value m = runtime::Value::make_map();
+  auto add = [&](const char* key, std::vector<double> q) {
+    runtime::Value& l = m.at_key(key);
+    l.kind = runtime::Value::Kind::List;
+    l.list.push_back(runtime::Value::make_point(Eigen::Map<Eigen::VectorXd>(q.data(), 8)));
+  };
+  for (double a1 : {0.57, 0.59, 0.61, 0.63}) add("board", {a1, 0.31, -0.21, -1.60, 0.11, 1.92, 0.49, 0});
+  for (double a1 : {0.98, 0.995, 1.01, 1.025}) add("screw", {a1, 0.50, 0.19, -1.30, -0.11, 1.71, 1.20, 0});
+  return m;
+}
+
+std::unique_ptr<test::Compiled> assembly() {
   auto c = test::compile(test::read_example("examples/assembly/assembly.mpg"),
                          kDir + "assembly/assembly.promp.json");
   REQUIRE(c->exe);
-  Eigen::VectorXd home = promp::position_distribution(*c->library->find("home"), 1.0).mean;
-  for (std::uint64_t seed = 0; seed < 5; ++seed) {
-    auto r = run(*c, seed, runtime::Value::make_map(), home);
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("assembly: four board and four screw turns, continuous, through every target") {
+  auto c = assembly();
+  Eigen::VectorXd home = mean_at(*c, "home", 1.0);
+  auto tg = assembly_targets();
+  std::set<std::string> orders;
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    auto r = run(*c, seed, tg, home);
+    INFO("seed " << seed);
     REQUIRE_FALSE(r.error);
-    if (r.ok) {
-      for (double j : runtime::transition_jumps(*c->exe, *r.tree)) REQUIRE(j <= kJumpTolerance);
-    } else {
-      // With every start pinned to the previous end, the example data drift out of the 2 sigma
-      // start region of a later primitive; the explanation names it.
-      REQUIRE(r.explanation);
-      CHECK_THAT(runtime::format_explanation(*c->exe, *r.explanation, &c->sources),
-                 Catch::Contains("σ from the start of"));
+    REQUIRE(r.ok);
+    auto seq = runtime::leaves(*r.tree);
+    REQUIRE(seq.size() == 40);
+    std::string order;
+    std::map<std::string, int> taken;
+    for (std::size_t k = 0; k < seq.size(); k += 5) {  // one turn: take, close, give, open, home
+      std::string take = c->exe->symbols[seq[k]->symbol].name;
+      REQUIRE((take == "take_board" || take == "take_screw"));
+      std::string what = take.substr(5);
+      for (std::size_t i = 1; i < 5; ++i) {
+        const char* expect[] = {"", "close_", "give_", "open_", "home"};
+        std::string name = i == 4 ? "home" : expect[i] + what;
+        REQUIRE(c->exe->symbols[seq[k + i]->symbol].name == name);
+      }
+      // The k-th take of a kind traverses the k-th target of that kind.
+      const auto& cds = seq[k]->terminal.conditionings;
+      auto hit = std::find_if(cds.begin(), cds.end(),
+                              [&](const runtime::Conditioning& cd) { return cd.label == what; });
+      REQUIRE(hit != cds.end());
+      const auto& expected = tg.find(what)->list[static_cast<std::size_t>(taken[what]++)].point;
+      REQUIRE((hit->point - expected).cwiseAbs().maxCoeff() == 0.0);
+      order += what[0];
+    }
+    CHECK(taken["board"] == 4);
+    CHECK(taken["screw"] == 4);
+    orders.insert(order);
+    for (double j : runtime::transition_jumps(*c->exe, *r.tree)) REQUIRE(j <= kJumpTolerance);
+    check_targets_passed(*c, *r.tree);
+    // Pinning the start keeps the goal: every home ends at home's mean end, the start pose.
+    for (const runtime::TreeNode* leaf : seq)
+      if (c->exe->symbols[leaf->symbol].name == "home")
+        REQUIRE((runtime::terminal_endpoint(c->exe->symbols[leaf->symbol], leaf->terminal) - home)
+                    .head(7).cwiseAbs().maxCoeff() < 1e-6);
+    if (seed < 3) {  // same seed, same output
+      auto again = run(*c, seed, tg, home);
+      REQUIRE(runtime::run_json(*c->exe, again, seed, &c->sources) ==
+              runtime::run_json(*c->exe, r, seed, &c->sources));
     }
   }
+  // The three orders of Table 4: BB first (ASSEMBLE_BB) and the two ASSEMBLE_SB alternatives.
+  CHECK(orders == std::set<std::string>{"bbsbsbss", "sbsbsbsb", "bsbsbsbs"});
+}
+
+TEST_CASE("assembly: without the goal kept, starts drift out of reach, and it says so") {
+  auto c = assembly();
+  runtime::RunOptions o;
+  o.sources = &c->sources;
+  o.promp.pin_end = false;  // --free-end: the end follows the pinned start through Sigma_w
+  o.params.resize(c->exe->param_names.size());
+  o.params[static_cast<std::size_t>(c->exe->param_index("initial"))] =
+      runtime::Value::make_point(mean_at(*c, "home", 1.0));
+  o.params[static_cast<std::size_t>(c->exe->param_index("targets"))] = assembly_targets();
+  auto r = runtime::run(*c->exe, o);
+  REQUIRE_FALSE(r.error);
+  REQUIRE_FALSE(r.ok);
+  REQUIRE(r.explanation);
+  CHECK_THAT(runtime::format_explanation(*c->exe, *r.explanation, &c->sources),
+             Catch::Contains("σ from the start of"));
+}
+
+TEST_CASE("assembly: a missing screw target is explained") {
+  auto c = assembly();
+  auto tg = assembly_targets();
+  tg.at_key("screw").list.pop_back();  // only three screws for four screw turns
+  auto r = run(*c, 0, tg, mean_at(*c, "home", 1.0));
+  REQUIRE_FALSE(r.error);
+  REQUIRE_FALSE(r.ok);
+  REQUIRE(r.explanation);
+  CHECK_THAT(runtime::format_explanation(*c->exe, *r.explanation, &c->sources),
+             Catch::Contains("no target 'screw' left for take_screw"));
 }
 
 TEST_CASE("tic-tac-toe: runs in parallel give what sequential runs give") {
