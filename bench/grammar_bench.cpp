@@ -1,6 +1,8 @@
 // Benchmark of the PCFG engine (bench/, grammar/): Earley parsing throughput on 1 thread and on
-// all cores, inside–outside to convergence, and one 100,000-terminal sequence (time and peak
-// memory). Run by hand: `bench_grammar [distinct-sequences]`; numbers go in the notes.
+// all cores, inside–outside to convergence, one 100,000-terminal sequence (time and peak
+// memory), and the inducer's initial grammar on 1,000 demonstrations (compile, parse, EM step).
+// Run by hand: `bench_grammar [distinct-sequences]` or `bench_grammar --scaling`; numbers go in
+// docs/pcfg.md.
 #include <sys/resource.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
@@ -136,9 +138,71 @@ void throughput(const char* name, const CompiledGrammar& g, const Corpus& corpus
               cores, n / tn, t1 / tn, cpun / cpu1, ll1 == lln ? "bit-identical" : "DIFFER");
 }
 
+// The inducer's initial grammar (Table 3) on the scaling corpus of bench/induce_bench.cpp: 1,000
+// demonstrations of 4-10 board or screw turns, START -> DEMO_i (relative frequency) and DEMO_i ->
+// its sequence. One unit production per distinct demonstration: the case the sparse closures of
+// compiled_grammar.cpp exist for.
+int scaling() {
+  Assembly a;
+  a.grammar.start = a.symbols.intern("START", ir::SymbolKind::NonTerminal);
+  std::vector<ir::SymbolId> t;
+  for (const char* w : {"take_board", "close_board", "give_board", "open_board", "home",
+                        "take_screw", "close_screw", "give_screw", "open_screw"})
+    t.push_back(a.symbols.intern(w, ir::SymbolKind::Terminal));
+  const std::vector<ir::SymbolId> board = {t[0], t[1], t[2], t[3], t[4]},
+                                  screw = {t[5], t[6], t[7], t[8], t[4]};
+  Rng rng(2024);
+  Corpus corpus;
+  for (int d = 0; d < 1000; ++d) {
+    Sequence s;
+    const int turns = 4 + static_cast<int>(rng.uniform() * 7);
+    for (int k = 0; k < turns; ++k) {
+      const auto& turn = rng.uniform() < 0.5 ? board : screw;
+      s.insert(s.end(), turn.begin(), turn.end());
+    }
+    corpus.add(s);
+  }
+  ir::Rule start{a.grammar.start, {}, {}};
+  for (std::size_t i = 0; i < corpus.distinct(); ++i) {
+    const ir::SymbolId demo =
+        a.symbols.intern("DEMO_" + std::to_string(i), ir::SymbolKind::NonTerminal);
+    ir::Production unit;
+    unit.rhs = {demo};
+    unit.log_prob = std::log(static_cast<double>(corpus.counts[i]) / 1000.0);
+    start.productions.push_back(unit);
+    ir::Production body;
+    body.rhs = corpus.sequences[i];
+    body.log_prob = 0.0;
+    a.grammar.rules.push_back({demo, {body}, {}});
+  }
+  a.grammar.rules.insert(a.grammar.rules.begin(), std::move(start));
+  std::printf("initial grammar of 1000 demonstrations: %zu distinct, %zu rules\n",
+              corpus.distinct(), a.grammar.rules.size());
+  double t0 = now();
+  auto g = CompiledGrammar::compile(a.symbols, a.grammar);
+  const double t_compile = now() - t0;
+  if (!g) return std::fprintf(stderr, "%s\n", g.error().c_str()), 1;
+  t0 = now();
+  if (auto ok = g->set_log_probs(g->log_probs()); !ok)
+    return std::fprintf(stderr, "%s\n", ok.error().c_str()), 1;
+  const double t_set = now() - t0;
+  t0 = now();
+  const CorpusScore s = score(*g, corpus, {.parallel = false});
+  const double t_parse = now() - t0;
+  t0 = now();
+  auto em = reestimate(*g, corpus, {.max_iterations = 1, .parallel = false});
+  const double t_em = now() - t0;
+  if (!em) return std::fprintf(stderr, "%s\n", em.error().c_str()), 1;
+  std::printf("  compile %.1f ms, set_log_probs %.1f ms, parse all (1 thread) %.1f ms, "
+              "one EM step (1 thread) %.1f ms; ln p(D|G) = %.4f\n",
+              1e3 * t_compile, 1e3 * t_set, 1e3 * t_parse, 1e3 * t_em, s.log_likelihood);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "--scaling") return scaling();
   const std::size_t distinct = argc > 1 ? std::strtoul(argv[1], nullptr, 10) : 10000;
   const int cores = tbb::info::default_concurrency();
   double load[3] = {0, 0, 0};

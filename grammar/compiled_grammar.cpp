@@ -1,5 +1,6 @@
 // Compiles an ir::Grammar into the PCFG engine's flat tables and computes the unit and
-// left-corner closures (Stolcke 1995, Sec. 4.5, 4.7) with a guarded Eigen inversion (grammar/).
+// left-corner closures (Stolcke 1995, Sec. 4.5, 4.7) sparsely: strongly connected components in
+// topological order, with a guarded dense Eigen inversion only inside cyclic ones (grammar/).
 #include "grammar/compiled_grammar.hpp"
 
 #include <Eigen/Dense>
@@ -23,22 +24,19 @@ std::uint64_t sat_mul(std::uint64_t a, std::uint64_t b) {
   return __builtin_mul_overflow(a, b, &r) ? kInfinite : r;
 }
 
-/// A closure R = (I − P)⁻¹ = Σₖ Pᵏ over the non-terminals, with its Viterbi (max-product) and
-/// chain-count counterparts, for one relation (unit or left corner). `edges` are
-/// (from, to, production, ρ).
+/// One production A → B… of a relation (unit or left corner) over the non-terminals.
 struct Edge {
   std::uint32_t from, to, production;
   double prob;
 };
 
+/// A closure R = (I − P)⁻¹ = Σₖ Pᵏ (Stolcke 1995, Eq. 20 for R_L, Eq. 23 for R_U), with its
+/// Viterbi (max-product) and chain-count counterparts, as sparse rows over non-terminal codes:
+/// row A holds every B with A ⇒* B, the diagonal first, then the others in order of their first
+/// appearance in the relation's edges. A non-terminal outside the relation has the identity row.
 struct Closure {
-  // Only pairs (a, b) with a ⇒* b structurally; dense over `members` (local indices).
-  std::vector<std::uint32_t> members;  // non-terminal codes in the relation
-  Eigen::MatrixXd value;
-  Eigen::MatrixXd viterbi_log;
-  std::vector<std::uint64_t> chains;  // row-major
-  std::vector<std::uint32_t> first_production;
-  std::vector<std::uint8_t> reach;  // reflexive-transitive, row-major
+  std::vector<std::uint32_t> begin;  // size nonterminals + 1
+  std::vector<ClosureEntry> rows;
 };
 
 std::string join_names(const ir::SymbolTable& symbols, const std::vector<ir::SymbolId>& ids) {
@@ -51,138 +49,301 @@ std::string join_names(const ir::SymbolTable& symbols, const std::vector<ir::Sym
   return out;
 }
 
+/// P aggregated per pair (a, b) of local indices: parallel productions A → B… add up.
+struct Arc {
+  std::uint32_t to = 0;
+  double prob = 0.0;       ///< P[a][b] = Σ ρ
+  std::uint64_t mult = 0;  ///< number of productions a → b
+  double best_log = -std::numeric_limits<double>::infinity();
+  std::uint32_t best_production = kNone;  ///< the most probable one (first on ties)
+};
+
+/// Strongly connected components of the arc graph (Tarjan 1972, iterative): comp[v] is the
+/// component of v, and components are numbered in reverse topological order, so every arc
+/// leaving component k enters a component below k.
+std::uint32_t strong_components(const std::vector<std::uint32_t>& arc_begin,
+                                const std::vector<Arc>& arcs, std::vector<std::uint32_t>& comp) {
+  const auto n = static_cast<std::uint32_t>(arc_begin.size() - 1);
+  std::vector<std::uint32_t> index(n, kNone), low(n, 0), stack, next_arc(n, 0);
+  std::vector<std::uint8_t> on_stack(n, 0);
+  std::vector<std::uint32_t> call;
+  comp.assign(n, kNone);
+  std::uint32_t counter = 0, components = 0;
+  for (std::uint32_t root = 0; root < n; ++root) {
+    if (index[root] != kNone) continue;
+    call.push_back(root);
+    index[root] = low[root] = counter++;
+    stack.push_back(root);
+    on_stack[root] = 1;
+    next_arc[root] = arc_begin[root];
+    while (!call.empty()) {
+      const std::uint32_t v = call.back();
+      if (next_arc[v] < arc_begin[v + 1]) {
+        const std::uint32_t w = arcs[next_arc[v]++].to;
+        if (index[w] == kNone) {
+          index[w] = low[w] = counter++;
+          stack.push_back(w);
+          on_stack[w] = 1;
+          next_arc[w] = arc_begin[w];
+          call.push_back(w);
+        } else if (on_stack[w]) {
+          low[v] = std::min(low[v], index[w]);
+        }
+        continue;
+      }
+      call.pop_back();
+      if (!call.empty()) low[call.back()] = std::min(low[call.back()], low[v]);
+      if (low[v] == index[v]) {
+        std::uint32_t w = kNone;
+        do {
+          w = stack.back();
+          stack.pop_back();
+          on_stack[w] = 0;
+          comp[w] = components;
+        } while (w != v);
+        ++components;
+      }
+    }
+  }
+  return components;
+}
+
+/// R = (I − P)⁻¹ component by component. Ordering the non-terminals by strongly connected
+/// components makes P block triangular, so for a in component C
+///   R[a][·] = Σ_{c∈C} Q[a][c] · T_c,  Q = (I − P_CC)⁻¹,  T_c = e_c + Σ_{c→y, y∉C} P[c][y] R[y][·],
+/// with the rows R[y] of later components already known. Q is 1 for an acyclic singleton and a
+/// guarded dense inverse only inside a cyclic component. For a non-negative P, R exists with
+/// R ≥ 0 exactly when every diagonal block has spectral radius below 1 (Σₖ Pᵏ converges). The
+/// Viterbi closure is the same recursion in the (max, +) semiring with a Floyd–Warshall W in
+/// place of Q; chain counts are infinite from every node of a cyclic component.
 Expected<Closure> close(std::uint32_t nonterminals, const std::vector<Edge>& edges,
                         const char* what, const CompiledGrammar& g) {
-  Closure c;
-  std::vector<std::uint32_t> local(nonterminals, kNone);
+  constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+  std::vector<std::uint32_t> local(nonterminals, kNone), members;
   for (const Edge& e : edges)
     for (std::uint32_t v : {e.from, e.to})
       if (local[v] == kNone) {
-        local[v] = static_cast<std::uint32_t>(c.members.size());
-        c.members.push_back(v);
+        local[v] = static_cast<std::uint32_t>(members.size());
+        members.push_back(v);
       }
-  const auto n = static_cast<Eigen::Index>(c.members.size());
-  const auto un = static_cast<std::size_t>(n);
-  Eigen::MatrixXd p = Eigen::MatrixXd::Zero(n, n);
-  std::vector<std::uint64_t> mult(un * un, 0);
-  c.viterbi_log = Eigen::MatrixXd::Constant(n, n, -std::numeric_limits<double>::infinity());
-  c.first_production.assign(un * un, kNone);
-  for (const Edge& e : edges) {
-    const std::uint32_t a = local[e.from], b = local[e.to];
-    p(a, b) += e.prob;
-    mult[a * un + b] = sat_add(mult[a * un + b], 1);
-    const double lv = std::log(e.prob);
-    if (lv > c.viterbi_log(a, b)) {
-      c.viterbi_log(a, b) = lv;
-      c.first_production[a * un + b] = e.production;
-    }
-  }
-  // Structural reachability (reflexive-transitive), so that entries the inversion leaves at
-  // rounding noise are exact zeros.
-  c.reach.assign(un * un, 0);
-  for (std::size_t a = 0; a < un; ++a) {
-    std::vector<std::uint32_t> stack{static_cast<std::uint32_t>(a)};
-    c.reach[a * un + a] = 1;
-    while (!stack.empty()) {
-      const std::uint32_t v = stack.back();
-      stack.pop_back();
-      for (std::size_t w = 0; w < un; ++w)
-        if (mult[v * un + w] && !c.reach[a * un + w]) {
-          c.reach[a * un + w] = 1;
-          stack.push_back(static_cast<std::uint32_t>(w));
-        }
-    }
-  }
-  // On a cycle: some v ⇒⁺ v.
-  std::vector<std::uint8_t> cyclic(un, 0);
-  for (std::size_t v = 0; v < un; ++v)
-    for (std::size_t w = 0; w < un && !cyclic[v]; ++w)
-      if (mult[v * un + w] && c.reach[w * un + v]) cyclic[v] = 1;
+  const auto un = static_cast<std::uint32_t>(members.size());
 
-  auto inconsistent = [&](const std::string& detail) -> Error {
+  // Arcs grouped by source and sorted by target; stable, so parallel productions stay in
+  // production order (the first of equally probable ones is the Viterbi choice).
+  std::vector<std::uint32_t> arc_begin(un + 1, 0);
+  std::vector<Arc> arcs;
+  {
+    std::vector<std::uint32_t> order(edges.size());
+    std::iota(order.begin(), order.end(), 0U);
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) {
+      const std::uint32_t ax = local[edges[x].from], ay = local[edges[y].from];
+      return ax != ay ? ax < ay : local[edges[x].to] < local[edges[y].to];
+    });
+    std::uint32_t last_from = kNone;
+    for (std::uint32_t k : order) {
+      const Edge& e = edges[k];
+      const std::uint32_t a = local[e.from], b = local[e.to];
+      if (a != last_from || arcs.back().to != b) {
+        arcs.push_back({b, 0.0, 0, kNegInf, kNone});
+        ++arc_begin[a + 1];
+        last_from = a;
+      }
+      Arc& arc = arcs.back();
+      arc.prob += e.prob;
+      arc.mult = sat_add(arc.mult, 1);
+      const double lv = std::log(e.prob);
+      if (lv > arc.best_log) {
+        arc.best_log = lv;
+        arc.best_production = e.production;
+      }
+    }
+    std::partial_sum(arc_begin.begin(), arc_begin.end(), arc_begin.begin());
+  }
+
+  std::vector<std::uint32_t> comp;
+  const std::uint32_t ncomp = strong_components(arc_begin, arcs, comp);
+  std::vector<std::uint32_t> comp_begin(ncomp + 1, 0), comp_nodes(un);
+  for (std::uint32_t v = 0; v < un; ++v) ++comp_begin[comp[v] + 1];
+  std::partial_sum(comp_begin.begin(), comp_begin.end(), comp_begin.begin());
+  {
+    std::vector<std::uint32_t> fill(comp_begin.begin(), comp_begin.end() - 1);
+    for (std::uint32_t v = 0; v < un; ++v) comp_nodes[fill[comp[v]]++] = v;  // ascending v
+  }
+
+  auto inconsistent = [&](std::span<const std::uint32_t> cycle, const std::string& detail) {
     std::vector<ir::SymbolId> names;
-    for (std::size_t v = 0; v < un; ++v)
-      if (cyclic[v]) names.push_back(g.symbol_of(c.members[v]));
+    for (std::uint32_t v : cycle) names.push_back(g.symbol_of(members[v]));
     std::string msg = std::string("inconsistent grammar: the ") + what + " closure (I - P)^-1 " +
                       detail;
     if (!names.empty()) msg += " (cycle through " + join_names(g.symbols(), names) + ")";
     return Error{msg};
   };
 
-  // R = (I − P)⁻¹. For a non-negative P it exists with R ≥ 0 exactly when the spectral radius
-  // of P is below 1, i.e. when Σₖ Pᵏ converges; anything else is an inconsistent grammar.
-  if (n > 0) {
-    const Eigen::MatrixXd a = Eigen::MatrixXd::Identity(n, n) - p;
-    Eigen::FullPivLU<Eigen::MatrixXd> lu(a);
-    lu.setThreshold(1e-12);
-    if (!lu.isInvertible()) return inconsistent("is singular: a cycle carries probability 1");
-    c.value = lu.inverse();
-    const double residual =
-        (a * c.value - Eigen::MatrixXd::Identity(n, n)).cwiseAbs().maxCoeff();
-    if (!std::isfinite(residual) || residual > 1e-8)
-      return inconsistent("is numerically singular");
-    for (Eigen::Index i = 0; i < n; ++i)
-      for (Eigen::Index j = 0; j < n; ++j) {
-        double& v = c.value(i, j);
-        if (!c.reach[static_cast<std::size_t>(i) * un + static_cast<std::size_t>(j)]) {
-          v = 0.0;
-          continue;
-        }
-        if (!std::isfinite(v) || v <= 0.0 || v > 1e12)
-          return inconsistent("does not converge: a cycle carries probability >= 1");
-      }
-  } else {
-    c.value.resize(0, 0);
-  }
-
-  // Viterbi closure: max-product over chains (Floyd–Warshall in log space). Cycles have
-  // product < 1 once the inversion succeeded, so the best chains are simple paths.
-  for (Eigen::Index i = 0; i < n; ++i) {
-    c.viterbi_log(i, i) = 0.0;
-    c.first_production[static_cast<std::size_t>(i) * un + static_cast<std::size_t>(i)] = kNone;
-  }
-  for (std::size_t k = 0; k < un; ++k)
-    for (std::size_t i = 0; i < un; ++i) {
-      const double ik = c.viterbi_log(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k));
-      if (ik == -std::numeric_limits<double>::infinity()) continue;
-      for (std::size_t j = 0; j < un; ++j) {
-        const double cand =
-            ik + c.viterbi_log(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(j));
-        double& ij = c.viterbi_log(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
-        if (cand > ij && i != j) {
-          ij = cand;
-          c.first_production[i * un + j] = c.first_production[i * un + k];
-        }
-      }
+  // Rows in local indices, filled in component order (successors first).
+  struct Entry {
+    std::uint32_t to;
+    double value, viterbi_log;
+    std::uint64_t chains;
+    std::uint32_t first_production;
+  };
+  std::vector<std::vector<Entry>> row(un);
+  // Dense scratch over local indices with a touched list, reset after each use.
+  std::vector<double> acc_value(un, 0.0), acc_vit(un, kNegInf);
+  std::vector<std::uint64_t> acc_chains(un, 0);
+  std::vector<std::uint32_t> acc_first(un, kNone), touched;
+  std::vector<std::uint8_t> mark(un, 0);
+  auto touch = [&](std::uint32_t x) {
+    if (!mark[x]) {
+      mark[x] = 1;
+      touched.push_back(x);
     }
-
-  // Chain counts: chains[a] = e_a + Σ_{a→c} mult(a, c) · chains[c], infinite wherever a cycle
-  // lies on a chain. A successor in another strongly connected component reaches strictly fewer
-  // nodes, so ascending reach-set size visits successors first: O(u² + u·E), not u⁴.
-  c.chains.assign(un * un, 0);
-  std::vector<std::uint32_t> order(un), reach_size(un, 0);
-  for (std::size_t a = 0; a < un; ++a) {
-    order[a] = static_cast<std::uint32_t>(a);
-    for (std::size_t b = 0; b < un; ++b) reach_size[a] += c.reach[a * un + b];
+  };
+  std::vector<std::vector<Entry>> t;  // T_c (value), U_c (Viterbi) and K_c (counts) per c ∈ C
+  for (std::uint32_t k = 0; k < ncomp; ++k) {
+    const std::span<const std::uint32_t> nodes(comp_nodes.data() + comp_begin[k],
+                                               comp_begin[k + 1] - comp_begin[k]);
+    const auto m = static_cast<Eigen::Index>(nodes.size());
+    const auto um = nodes.size();
+    auto at = [&](std::uint32_t v) {
+      return static_cast<Eigen::Index>(std::lower_bound(nodes.begin(), nodes.end(), v) -
+                                       nodes.begin());
+    };
+    bool cyclic = um > 1;
+    for (std::uint32_t a : nodes)
+      for (std::uint32_t i = arc_begin[a]; i < arc_begin[a + 1]; ++i)
+        if (arcs[i].to == a) cyclic = true;
+    // Q = (I − P_CC)⁻¹ and the best chains W inside the component (with their first production).
+    Eigen::MatrixXd q = Eigen::MatrixXd::Ones(1, 1), w = Eigen::MatrixXd::Zero(1, 1);
+    std::vector<std::uint32_t> first(um * um, kNone);
+    if (cyclic) {
+      Eigen::MatrixXd p = Eigen::MatrixXd::Zero(m, m);
+      w = Eigen::MatrixXd::Constant(m, m, kNegInf);
+      for (Eigen::Index i = 0; i < m; ++i)
+        for (std::uint32_t x = arc_begin[nodes[static_cast<std::size_t>(i)]];
+             x < arc_begin[nodes[static_cast<std::size_t>(i)] + 1]; ++x) {
+          const Arc& arc = arcs[x];
+          if (comp[arc.to] != k) continue;
+          const Eigen::Index j = at(arc.to);
+          p(i, j) = arc.prob;
+          w(i, j) = arc.best_log;
+          first[static_cast<std::size_t>(i) * um + static_cast<std::size_t>(j)] =
+              arc.best_production;
+        }
+      const Eigen::MatrixXd a = Eigen::MatrixXd::Identity(m, m) - p;
+      Eigen::FullPivLU<Eigen::MatrixXd> lu(a);
+      lu.setThreshold(1e-12);
+      if (!lu.isInvertible())
+        return inconsistent(nodes, "is singular: a cycle carries probability 1");
+      q = lu.inverse();
+      const double residual = (a * q - Eigen::MatrixXd::Identity(m, m)).cwiseAbs().maxCoeff();
+      if (!std::isfinite(residual) || residual > 1e-8)
+        return inconsistent(nodes, "is numerically singular");
+      // Cycles have product < 1 once the inversion succeeded, so best chains are simple paths.
+      for (Eigen::Index i = 0; i < m; ++i) {
+        w(i, i) = 0.0;
+        first[static_cast<std::size_t>(i) * um + static_cast<std::size_t>(i)] = kNone;
+      }
+      for (std::size_t c = 0; c < um; ++c)
+        for (std::size_t i = 0; i < um; ++i) {
+          const double ic = w(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c));
+          if (ic == kNegInf) continue;
+          for (std::size_t j = 0; j < um; ++j) {
+            const double cand = ic + w(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(j));
+            double& ij = w(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+            if (cand > ij && i != j) {
+              ij = cand;
+              first[i * um + j] = first[i * um + c];
+            }
+          }
+        }
+    }
+    // T_c over the arcs that leave the component (their rows are final).
+    t.assign(um, {});
+    for (std::size_t ci = 0; ci < um; ++ci) {
+      const std::uint32_t c = nodes[ci];
+      touch(c);
+      acc_value[c] = 1.0;
+      acc_vit[c] = 0.0;
+      acc_chains[c] = 1;
+      for (std::uint32_t x = arc_begin[c]; x < arc_begin[c + 1]; ++x) {
+        const Arc& arc = arcs[x];
+        if (comp[arc.to] == k) continue;
+        for (const Entry& e : row[arc.to]) {
+          touch(e.to);
+          acc_value[e.to] += arc.prob * e.value;
+          acc_chains[e.to] = sat_add(acc_chains[e.to], sat_mul(arc.mult, e.chains));
+          const double v = arc.best_log + e.viterbi_log;
+          if (v > acc_vit[e.to]) {
+            acc_vit[e.to] = v;
+            acc_first[e.to] = arc.best_production;
+          }
+        }
+      }
+      std::sort(touched.begin(), touched.end());
+      for (std::uint32_t x : touched) {
+        t[ci].push_back({x, acc_value[x], acc_vit[x], acc_chains[x], acc_first[x]});
+        acc_value[x] = 0.0;
+        acc_vit[x] = kNegInf;
+        acc_chains[x] = 0;
+        acc_first[x] = kNone;
+        mark[x] = 0;
+      }
+      touched.clear();
+    }
+    // R[a][·] = Σ_c Q[a][c] T_c and V[a][·] = max_c W[a][c] + U_c.
+    for (std::size_t ai = 0; ai < um; ++ai) {
+      const std::uint32_t a = nodes[ai];
+      if (!cyclic) {
+        row[a] = std::move(t[0]);
+      } else {
+        for (std::size_t ci = 0; ci < um; ++ci) {
+          const double qac = q(static_cast<Eigen::Index>(ai), static_cast<Eigen::Index>(ci));
+          const double wac = w(static_cast<Eigen::Index>(ai), static_cast<Eigen::Index>(ci));
+          for (const Entry& e : t[ci]) {
+            touch(e.to);
+            acc_value[e.to] += qac * e.value;
+            const double v = wac + e.viterbi_log;
+            if (v > acc_vit[e.to]) {
+              acc_vit[e.to] = v;
+              acc_first[e.to] = ci == ai ? e.first_production : first[ai * um + ci];
+            }
+          }
+        }
+        std::sort(touched.begin(), touched.end());
+        for (std::uint32_t x : touched) {
+          row[a].push_back({x, acc_value[x], acc_vit[x], kInfinite, x == a ? kNone : acc_first[x]});
+          acc_value[x] = 0.0;
+          acc_vit[x] = kNegInf;
+          acc_first[x] = kNone;
+          mark[x] = 0;
+        }
+        touched.clear();
+      }
+      for (const Entry& e : row[a])
+        if (!std::isfinite(e.value) || e.value <= 0.0 || e.value > 1e12)
+          return inconsistent(cyclic ? nodes : std::span<const std::uint32_t>{},
+                              "does not converge: a cycle carries probability >= 1");
+    }
   }
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::uint32_t x, std::uint32_t y) { return reach_size[x] < reach_size[y]; });
-  for (std::uint32_t a : order) {
-    std::uint64_t* row = c.chains.data() + std::size_t{a} * un;
-    if (cyclic[a]) {
-      for (std::size_t b = 0; b < un; ++b)
-        if (c.reach[a * un + b]) row[b] = kInfinite;
+
+  // Sparse rows over codes: the diagonal first, then the others by local index.
+  Closure out;
+  out.begin.assign(nonterminals + 1, 0);
+  for (std::uint32_t x = 0; x < nonterminals; ++x) {
+    out.begin[x] = static_cast<std::uint32_t>(out.rows.size());
+    const std::uint32_t lx = local[x];
+    if (lx == kNone) {
+      out.rows.push_back({x, 1.0, 0.0, 1, kNone});
       continue;
     }
-    row[a] = 1;
-    for (std::size_t k = 0; k < un; ++k) {
-      const std::uint64_t m = mult[a * un + k];
-      if (!m) continue;
-      const std::uint64_t* sub = c.chains.data() + k * un;
-      for (std::size_t b = 0; b < un; ++b) row[b] = sat_add(row[b], sat_mul(m, sub[b]));
-    }
+    for (const Entry& e : row[lx])
+      if (e.to == lx) out.rows.push_back({x, e.value, 0.0, e.chains, kNone});
+    for (const Entry& e : row[lx])
+      if (e.to != lx)
+        out.rows.push_back({members[e.to], e.value, e.viterbi_log, e.chains, e.first_production});
   }
-  return c;
+  out.begin[nonterminals] = static_cast<std::uint32_t>(out.rows.size());
+  return out;
 }
 
 }  // namespace
@@ -316,38 +477,26 @@ Expected<void> CompiledGrammar::build_closures() {
   auto lc = close(nnt, lc_edges, "left-corner", *this);
   if (!lc) return Error{lc.error()};
 
-  // Sparse rows and columns (identity for non-terminals outside the relation).
-  auto fill = [nnt](const Closure& c, bool by_column, std::vector<std::uint32_t>& begin,
-                    std::vector<ClosureEntry>& out) {
-    std::vector<std::uint32_t> local(nnt, kNone);
-    for (std::uint32_t i = 0; i < c.members.size(); ++i) local[c.members[i]] = i;
-    const std::size_t un = c.members.size();
-    begin.assign(nnt + 1, 0);
-    out.clear();
-    for (std::uint32_t x = 0; x < nnt; ++x) {
-      begin[x] = static_cast<std::uint32_t>(out.size());
-      const std::uint32_t lx = local[x];
-      // The diagonal first: it is what a constituent contributes to itself.
-      ClosureEntry self{x, 1.0, 0.0, 1, kNone};
-      if (lx != kNone) {
-        self.value = c.value(lx, lx);
-        self.chains = c.chains[lx * un + lx];
+  unit_row_begin_ = std::move(unit->begin);
+  unit_row_ = std::move(unit->rows);
+  lc_row_begin_ = std::move(lc->begin);
+  lc_row_ = std::move(lc->rows);
+  // Columns of R_U by transposition: the diagonal first, then the rows A in row order.
+  unit_col_begin_.assign(nnt + 1, 0);
+  for (std::uint32_t a = 0; a < nnt; ++a)
+    for (const ClosureEntry& e : unit_row(a)) ++unit_col_begin_[e.other + 1];
+  std::partial_sum(unit_col_begin_.begin(), unit_col_begin_.end(), unit_col_begin_.begin());
+  unit_col_.assign(unit_row_.size(), {});
+  {
+    std::vector<std::uint32_t> fill(unit_col_begin_.begin(), unit_col_begin_.end() - 1);
+    for (std::uint32_t b = 0; b < nnt; ++b) unit_col_[fill[b]++] = unit_row(b)[0];
+    for (std::uint32_t a = 0; a < nnt; ++a)
+      for (const ClosureEntry& e : unit_row(a).subspan(1)) {
+        ClosureEntry t = e;
+        t.other = a;
+        unit_col_[fill[e.other]++] = t;
       }
-      out.push_back(self);
-      if (lx == kNone) continue;
-      for (std::uint32_t ly = 0; ly < un; ++ly) {
-        if (ly == lx) continue;
-        const std::uint32_t a = by_column ? ly : lx, b = by_column ? lx : ly;
-        if (!c.reach[a * un + b]) continue;
-        out.push_back({c.members[ly], c.value(a, b), c.viterbi_log(a, b), c.chains[a * un + b],
-                       c.first_production[a * un + b]});
-      }
-    }
-    begin[nnt] = static_cast<std::uint32_t>(out.size());
-  };
-  fill(*unit, true, unit_col_begin_, unit_col_);
-  fill(*unit, false, unit_row_begin_, unit_row_);
-  fill(*lc, false, lc_row_begin_, lc_row_);
+  }
   lc_bits_.assign(std::size_t{nnt} * words_, 0);
   for (std::uint32_t y = 0; y < nnt; ++y)
     for (const ClosureEntry& e : left_corner_row(y))
