@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 
+#include "grammar/induce_polish.hpp"
 #include "grammar/induce_report.hpp"
 #include "grammar/inside_outside.hpp"
 
@@ -22,19 +23,6 @@ struct Entry {
   Score score;
   Domains domains;
 };
-
-// The posteriors of two grammars tie when they agree to this relative tolerance (rounding of the
-// EM fixpoint); ties go to the grammar with more complete actions (docs/induction.md).
-constexpr double kTie = 1e-9;
-
-bool better(double lp, const InductionGrammar& g, double best_lp, const InductionGrammar& best,
-            const ConnectivityRelation& relation) {
-  const double tol = kTie * std::max(1.0, std::abs(best_lp));
-  if (lp > best_lp + tol) return true;
-  if (lp < best_lp - tol || relation.category_names.empty()) return false;
-  return complete_actions(dedup(g).grammar, relation) >
-         complete_actions(dedup(best).grammar, relation);
-}
 
 }  // namespace
 
@@ -93,6 +81,8 @@ InduceOptions paper_options() {
   o.mode = ProposalMode::Paper;
   o.schedule = Schedule{Schedule::Kind::Geometric, 1.0, 0.1};
   o.chains = 1;
+  o.polish = false;
+  o.tie = TieBreak::First;
   return o;
 }
 
@@ -178,6 +168,8 @@ ChainResult run_chain(const InductionProblem& problem, const InduceOptions& opti
   Scorer scorer(problem, options.eta);
   const std::size_t alphabet = problem.alphabet.size();
   const OpWeights& w = options.proposal.weights;
+  const Frames frames = frequent_frames(problem.corpus, alphabet);
+  const Frames* chunk_frames = options.proposal.frames ? &frames : nullptr;
   std::unordered_map<std::uint64_t, std::unique_ptr<Entry>> cache;
   auto lookup = [&](const CanonicalGrammar& c) -> Entry& {
     auto& slot = cache[c.hash];
@@ -186,7 +178,8 @@ ChainResult run_chain(const InductionProblem& problem, const InduceOptions& opti
       slot->score = scorer.score(c.grammar);
       if (slot->score.valid)
         slot->domains =
-            compute_domains(c.grammar, problem.relation, options.proposal, slot->score.usage);
+            compute_domains(c.grammar, problem.relation, options.proposal, slot->score.usage,
+                            chunk_frames);
     }
     return *slot;
   };
@@ -197,6 +190,7 @@ ChainResult run_chain(const InductionProblem& problem, const InduceOptions& opti
   if (!ce->score.valid) return result;
   double cur_lp = ce->score.log_posterior(options.prior);
   double best_lp = cur_lp;
+  TieKey best_key = tie_key(cur.grammar, ce->score, problem.relation, frames, options.tie);
   if (options.trace) {  // row 0: the initial grammar (index 0 of Fig. 8)
     TraceRow row;
     row.chain = chain;
@@ -246,8 +240,12 @@ ChainResult run_chain(const InductionProblem& problem, const InduceOptions& opti
           ce = &ne;
           cur_lp = lp;
           ++result.accepted;
-          if (better(lp, cur.grammar, best_lp, result.best.grammar, problem.relation)) {
+          const TieKey key = options.tie == TieBreak::First
+                                 ? TieKey{}
+                                 : tie_key(cur.grammar, ce->score, problem.relation, frames, options.tie);
+          if (better(lp, key, best_lp, best_key, options.tie)) {
             best_lp = lp;
+            best_key = key;
             result.best = cur;
             result.best_score = ce->score;
             result.best_iteration = i + 1;
@@ -262,6 +260,15 @@ ChainResult run_chain(const InductionProblem& problem, const InduceOptions& opti
     if (options.progress && chain == 0 && ((i + 1) % 10 == 0 || i + 1 == n))
       options.progress(i + 1, result.accepted, best_lp);
   }
+  result.chain_log_posterior = best_lp;
+  if (options.polish) {  // the deterministic greedy ascent from the chain's best
+    PolishResult p = polish(problem, scorer, options.prior, result.best, options.tie, frames);
+    if (p.score.valid) {
+      result.polish_steps = p.steps;
+      result.best = std::move(p.grammar);
+      result.best_score = std::move(p.score);
+    }
+  }
   return result;
 }
 
@@ -269,15 +276,20 @@ InduceResult induce(const InductionProblem& problem, const InduceOptions& option
   InduceResult out;
   const int k = std::max(1, options.chains);
   out.chains.resize(static_cast<std::size_t>(k));
+  const Frames frames = frequent_frames(problem.corpus, problem.alphabet.size());
   tbb::parallel_for(0, k, [&](int c) { out.chains[static_cast<std::size_t>(c)] = run_chain(problem, options, c); });
   double best = kNegInf;
+  TieKey best_key;
   for (int c = 0; c < k; ++c) {
     const ChainResult& r = out.chains[static_cast<std::size_t>(c)];
     out.iterations += r.iterations;
     out.accepted += r.accepted;
     const double lp = r.best_score.valid ? r.best_score.log_posterior(options.prior) : kNegInf;
-    if (c == 0 || better(lp, r.best.grammar, best, out.best.grammar, problem.relation)) {
+    const TieKey key =
+        tie_key(r.best.grammar, r.best_score, problem.relation, frames, options.tie);
+    if (c == 0 || better(lp, key, best, best_key, options.tie)) {
       best = lp;
+      best_key = key;
       out.best = r.best;
       out.best_score = r.best_score;
       out.best_chain = c;

@@ -76,6 +76,13 @@ ProposalProbs proposal_probs(ProposalMode mode, const OpWeights& weights,
                              const Move& m, const CanonicalGrammar& nxt,
                              const Domains& nxt_domains);
 
+/// How grammars of equal posterior are ordered (the key is in induce_polish.hpp).
+enum class TieBreak : std::uint8_t {
+  Structure,  ///< default: complete actions (with a library), then frame instances
+  Actions,    ///< complete actions only
+  First,      ///< the first one found (the paper)
+};
+
 /// Temperature schedule T_i, i = 0 … n−1.
 struct Schedule {
   enum class Kind : std::uint8_t { Geometric, Linear, Constant } kind = Kind::Geometric;
@@ -111,6 +118,10 @@ struct InduceOptions {
   int iterations = 400;
   std::uint64_t seed = 1;
   int chains = 16;
+  /// Greedy polish of each chain's best grammar (induce_polish.hpp); off in the paper's method.
+  bool polish = true;
+  /// How grammars of equal posterior are ordered (induce_polish.hpp); the paper: First.
+  TieBreak tie = TieBreak::Structure;
   bool trace = true;  ///< keep every TraceRow
   /// Called now and then from chain 0 with (iteration, accepted so far, best posterior).
   std::function<void(int, int, double)> progress;
@@ -124,6 +135,8 @@ struct ChainResult {
   CanonicalGrammar best;
   Score best_score;
   int best_iteration = 0;  ///< 0 = the initial grammar
+  double chain_log_posterior = 0.0;  ///< of the chain's best before the polish
+  int polish_steps = 0;    ///< greedy moves of the polish
   int accepted = 0;
   int iterations = 0;
   std::vector<TraceRow> trace;

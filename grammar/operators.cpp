@@ -100,8 +100,34 @@ std::size_t Domains::find_chunk(const Rhs& r) const {
   return SIZE_MAX;
 }
 
+bool Frames::has(Sym a, Sym b) const {
+  return a < alphabet && b < alphabet && frequent[a * alphabet + b] != 0;
+}
+
+Frames frequent_frames(const Corpus& corpus, std::size_t alphabet_size) {
+  Frames f;
+  f.alphabet = alphabet_size;
+  f.frequent.assign(alphabet_size * alphabet_size, 0);
+  // The first filler seen per frame (UINT32_MAX: none yet); a second distinct one makes it frequent.
+  std::vector<Sym> filler(alphabet_size * alphabet_size, UINT32_MAX);
+  for (const Sequence& s : corpus.sequences)
+    for (std::size_t i = 0; i + 2 < s.size(); ++i) {
+      if (s[i] >= alphabet_size || s[i + 2] >= alphabet_size) continue;
+      const std::size_t key = s[i] * alphabet_size + s[i + 2];
+      if (filler[key] == UINT32_MAX) filler[key] = s[i + 1];
+      else if (filler[key] != s[i + 1]) f.frequent[key] = 1;
+    }
+  return f;
+}
+
+bool is_frame_instance(std::span<const Sym> r, const Frames& frames) {
+  return r.size() == 3 && !is_nonterminal_sym(r[0]) && !is_nonterminal_sym(r[2]) &&
+         frames.has(r[0], r[2]);
+}
+
 Domains compute_domains(const InductionGrammar& grammar, const ConnectivityRelation& relation,
-                        const ProposalOptions& options, std::span<const double> usage) {
+                        const ProposalOptions& options, std::span<const double> usage,
+                        const Frames* frames) {
   Domains d;
   const auto n = static_cast<std::uint32_t>(grammar.rules.size());
   // split and insert.
@@ -174,11 +200,12 @@ Domains compute_domains(const InductionGrammar& grammar, const ConnectivityRelat
     double total = 0.0;
     for (std::size_t i = 0; i < m; ++i) {
       const Info& e = info[i];
-      // Maximal repeats, and with a library also repeated complete actions (which a
-      // maximal repeat may hide: `close place_left open` is always followed by `home`).
+      // Maximal repeats, and repeated frame instances and (with a library) complete actions,
+      // which a maximal repeat may hide: `close place_left open` is always followed by `home`.
       const bool action = e.count >= 2 && !relation.category_names.empty() &&
                           chunk_is_action(d.chunk[i], relation);
-      if ((e.count >= 2 && e.left_diverse && e.right_diverse) || action) {
+      const bool frame = e.count >= 2 && frames && is_frame_instance(d.chunk[i], *frames);
+      if ((e.count >= 2 && e.left_diverse && e.right_diverse) || action || frame) {
         w[i] = e.weight * static_cast<double>(d.chunk[i].size() - 1);
         total += w[i];
       }

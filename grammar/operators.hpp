@@ -33,13 +33,28 @@ struct OpWeights {
 enum class ChunkProposal : std::uint8_t {
   Uniform,         ///< Eq. 19: 1/|Ω_chunk|
   MaximalRepeats,  ///< (1-ε)·w(r)/Σw + ε/|Ω_chunk|, w = usage × (|r|-1) on maximal repeats
+                   ///< (and repeated complete actions and frame instances)
 };
 
 struct ProposalOptions {
   OpWeights weights;
   ChunkProposal chunk = ChunkProposal::MaximalRepeats;
   double chunk_uniform_mix = 0.1;  ///< ε: the uniform share of the maximal-repeat proposal
+  bool frames = true;  ///< MaximalRepeats also weights repeated frame instances (Frames)
 };
+
+/// Frequent frames of the demonstrations (Mintz 2003, "frequent frames"): pairs (a, b) of
+/// terminals such that `a x b` occurs for at least two distinct terminals x. A frame marks where
+/// demonstrations vary between two fixed neighbours (`close _ open` with place_left and
+/// place_right); docs/induction.md, "Frames".
+struct Frames {
+  std::size_t alphabet = 0;
+  std::vector<char> frequent;  ///< frequent[a · alphabet + b]
+  [[nodiscard]] bool has(Sym a, Sym b) const;
+};
+Frames frequent_frames(const Corpus& corpus, std::size_t alphabet_size);
+/// Whether r = a y b with a, b terminals forming a frequent frame (y any symbol).
+bool is_frame_instance(std::span<const Sym> r, const Frames& frames);
 
 /// The domains Ω_op of one grammar (Sec. 7.2), with the chunk distribution q_chunk(r).
 struct Domains {
@@ -56,9 +71,11 @@ struct Domains {
 
 /// Computes every Ω_op of `grammar`. `usage` holds the expected number of uses of each production
 /// (rule-major, the multiset order of `grammar`) in the demonstrations; it weights maximal
-/// repeats and may be empty for ChunkProposal::Uniform.
+/// repeats and may be empty for ChunkProposal::Uniform. With `frames`, repeated frame instances
+/// get the weight of a maximal repeat as well.
 Domains compute_domains(const InductionGrammar& grammar, const ConnectivityRelation& relation,
-                        const ProposalOptions& options, std::span<const double> usage);
+                        const ProposalOptions& options, std::span<const double> usage,
+                        const Frames* frames = nullptr);
 
 /// One application of an operator.
 struct Move {

@@ -177,13 +177,13 @@ std::string grammar_name(const std::string& path) {
 }
 
 struct InduceFlags {
-  std::string demos, library, output, trace, plot, mode = "default", chunk, schedule;
+  std::string demos, library, output, trace, plot, mode = "default", chunk, schedule, tie_break;
   std::string op_weights;
   std::vector<std::string> keywords;
   int iterations = 400, chains = 16, threads = 0;
   std::uint64_t seed = 1;
   double t0 = 0.3, t_end = 0.03;
-  bool json = false, no_hastings = false;
+  bool json = false, no_hastings = false, no_polish = false, no_frames = false;
   PriorFlags prior;
 };
 
@@ -259,6 +259,17 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
     return kExitUsage;
   }
   if (o.no_hastings) opt.hastings = false;
+  if (o.no_polish) opt.polish = false;
+  if (o.no_frames) opt.proposal.frames = false;
+  if (!o.tie_break.empty()) {
+    if (o.tie_break == "structure") opt.tie = grammar::TieBreak::Structure;
+    else if (o.tie_break == "actions") opt.tie = grammar::TieBreak::Actions;
+    else if (o.tie_break == "first") opt.tie = grammar::TieBreak::First;
+    else {
+      fail("induce", "--tie-break must be structure, actions or first");
+      return kExitUsage;
+    }
+  }
   opt.iterations = o.iterations;
   opt.seed = o.seed;
   opt.trace = !o.trace.empty() || !o.plot.empty();
@@ -352,6 +363,7 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
               {"chains", opt.chains},
               {"best_chain", r.best_chain},
               {"best_iteration", r.best_iteration},
+              {"polish_steps", r.chains[static_cast<std::size_t>(r.best_chain)].polish_steps},
               {"rules", g.rules.size()},
               {"productions", g.production_count()}};
     std::cout << j.dump() << '\n';
@@ -468,6 +480,13 @@ void add_induce_commands(Registry& registry) {
     cmd->add_option("--t0", o->t0, "Initial temperature (0.3; paper mode 1)");
     cmd->add_option("--t-end", o->t_end, "Final temperature (0.03; paper mode 0.1)");
     cmd->add_flag("--no-hastings", o->no_hastings, "Drop q(G|G')/q(G'|G) from Eq. 21");
+    cmd->add_flag("--no-polish", o->no_polish,
+                  "Skip the greedy polish of each chain's best grammar (paper mode: skipped)");
+    cmd->add_flag("--no-frames", o->no_frames,
+                  "Do not weight frame instances (a x b) in the repeats chunk proposal");
+    cmd->add_option("--tie-break", o->tie_break,
+                    "Equal posteriors: structure (default: complete actions, then frames), "
+                    "actions, or first (paper)");
     cmd->add_option("--keyword", o->keywords, "TERMINAL=KEY: a keyword of a terminal (repeatable)");
     cmd->add_option("--trace", o->trace, "Trace file, CSV (or JSON for *.json)");
     cmd->add_option("--plot", o->plot, "Posterior plot like Fig. 8/11 (SVG)");

@@ -1,0 +1,186 @@
+// Polish and tie-break of the inducer (grammar/): boundary shifts, the structural tie key and the
+// deterministic greedy ascent run on every chain's best grammar (docs/induction.md).
+#include "grammar/induce_polish.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+
+#include "grammar/induce_report.hpp"
+
+namespace mpg::grammar {
+
+std::optional<InductionGrammar> apply_shift(const InductionGrammar& grammar, const Shift& sh) {
+  const std::uint32_t k = sh.k;
+  if (k == 0 || k >= grammar.rules.size() || grammar.rules[k].empty()) return std::nullopt;
+  const Sym sk = nonterminal_sym(k);
+  InductionGrammar g = grammar;
+  if (sh.extend) {
+    // The common neighbour x of every occurrence of k.
+    std::optional<Sym> x;
+    for (const auto& rule : g.rules)
+      for (const Rhs& p : rule)
+        for (std::size_t i = 0; i < p.size(); ++i) {
+          if (p[i] != sk) continue;
+          if (sh.right ? i + 1 == p.size() : i == 0) return std::nullopt;
+          const Sym n = sh.right ? p[i + 1] : p[i - 1];
+          if (n == sk || (x && *x != n)) return std::nullopt;
+          x = n;
+        }
+    if (!x) return std::nullopt;
+    // Every occurrence has x on that side (checked above, x ≠ k): drop those x.
+    for (auto& rule : g.rules)
+      for (Rhs& p : rule) {
+        Rhs out;
+        out.reserve(p.size());
+        for (std::size_t i = 0; i < p.size(); ++i) {
+          out.push_back(p[i]);
+          if (sh.right && p[i] == sk) ++i;
+          if (!sh.right && i + 1 < p.size() && p[i + 1] == sk) out.pop_back();
+        }
+        p = std::move(out);
+      }
+    for (Rhs& p : g.rules[k]) {
+      if (sh.right) p.push_back(*x);
+      else p.insert(p.begin(), *x);
+    }
+    return g;
+  }
+  // Shrink: the common end symbol x of every production of k.
+  std::optional<Sym> x;
+  for (const Rhs& p : g.rules[k]) {
+    if (p.size() < 2) return std::nullopt;
+    const Sym e = sh.right ? p.back() : p.front();
+    if (e == sk || (x && *x != e)) return std::nullopt;
+    x = e;
+  }
+  for (Rhs& p : g.rules[k]) {
+    if (sh.right) p.pop_back();
+    else p.erase(p.begin());
+  }
+  for (auto& rule : g.rules)
+    for (Rhs& p : rule) {
+      if (std::find(p.begin(), p.end(), sk) == p.end()) continue;
+      Rhs out;
+      out.reserve(p.size() + 2);
+      for (Sym s : p) {
+        if (s == sk && !sh.right) out.push_back(*x);
+        out.push_back(s);
+        if (s == sk && sh.right) out.push_back(*x);
+      }
+      p = std::move(out);
+    }
+  return g;
+}
+
+TieKey tie_key(const InductionGrammar& grammar, const Score& score,
+               const ConnectivityRelation& relation, const Frames& frames, TieBreak tie) {
+  TieKey key;
+  if (tie == TieBreak::First || !score.valid) return key;
+  const Deduplicated d = dedup(grammar);
+  if (!relation.category_names.empty()) key.actions = complete_actions(d.grammar, relation);
+  if (tie == TieBreak::Actions) return key;
+  const auto langs = finite_languages(d.grammar, 64, 64);
+  for (std::size_t k = 1; k < langs.size(); ++k) {
+    if (!langs[k] || langs[k]->empty()) continue;
+    bool all = true;
+    for (const Rhs& y : *langs[k]) all = all && is_frame_instance(y, frames);
+    key.frames += all ? 1 : 0;
+  }
+  return key;
+}
+
+bool better(double lp, const TieKey& key, double best_lp, const TieKey& best_key, TieBreak tie) {
+  const double tol = kTieTolerance * std::max(1.0, std::abs(best_lp));
+  if (lp > best_lp + tol) return true;
+  if (lp < best_lp - tol || tie == TieBreak::First) return false;
+  if (key.actions != best_key.actions) return key.actions > best_key.actions;
+  return key.frames > best_key.frames;
+}
+
+PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind prior,
+                    const CanonicalGrammar& start, TieBreak tie, const Frames& frames,
+                    const PolishOptions& options) {
+  const std::size_t alphabet = problem.alphabet.size();
+  struct Entry {
+    bool valid = false;
+    double lp = -std::numeric_limits<double>::infinity();
+    TieKey key;
+  };
+  std::unordered_map<std::uint64_t, Entry> seen;
+  PolishResult out;
+  out.grammar = canonicalize(dedup(start.grammar).grammar);
+  out.score = scorer.score(out.grammar.grammar);
+  if (!out.score.valid) return out;
+  double lp = out.score.log_posterior(prior);
+  TieKey key = tie_key(out.grammar.grammar, out.score, problem.relation, frames, tie);
+  seen[out.grammar.hash] = {true, lp, key};
+  ProposalOptions all;
+  all.chunk = ChunkProposal::Uniform;
+  for (int step = 0; step < options.max_steps; ++step) {
+    const InductionGrammar& g = out.grammar.grammar;
+    const Domains d = compute_domains(g, problem.relation, all, {});
+    std::vector<InductionGrammar> next;
+    for (const auto& [j, k] : d.merge) next.push_back(apply_merge(g, j, k));
+    for (std::uint32_t a : d.split) {
+      const std::size_t r = g.rules[a].size(), nocc = occurrences(g, a);
+      if (r + nocc > options.max_split_bits) continue;
+      std::vector<char> ps(r), os(nocc);
+      // Assignments and their mirror images give the same grammar: production 0 stays on side 0.
+      for (std::uint64_t pm = 2; pm + 1 < (std::uint64_t{1} << r); pm += 2) {
+        for (std::size_t i = 0; i < r; ++i) ps[i] = static_cast<char>((pm >> i) & 1);
+        for (std::uint64_t om = 1; om + 1 < (std::uint64_t{1} << nocc); ++om) {
+          for (std::size_t i = 0; i < nocc; ++i) os[i] = static_cast<char>((om >> i) & 1);
+          next.push_back(apply_split(g, a, ps, os));
+        }
+      }
+    }
+    for (const Rhs& r : d.chunk) next.push_back(apply_chunk(g, r));
+    ProposalOptions repeats;
+    repeats.chunk_uniform_mix = 0.0;
+    for (std::uint32_t a : d.insert) {
+      next.push_back(apply_insert(g, a));
+      // insert ∘ chunk: re-chunk the inserted material along a maximal repeat, frame instance
+      // or complete action (the chunks the proposal weights), skipping the intermediate grammar.
+      const InductionGrammar gi = next.back();
+      const std::vector<double> ones(gi.production_count(), 1.0);
+      const Domains di = compute_domains(gi, problem.relation, repeats, ones, &frames);
+      for (std::size_t i = 0; i < di.chunk.size(); ++i)
+        if (di.chunk_prob[i] > 0.0 && di.chunk_prob.size() > 1) next.push_back(apply_chunk(gi, di.chunk[i]));
+    }
+    for (std::uint32_t k = 1; k < g.rules.size(); ++k)
+      for (bool right : {false, true})
+        for (bool extend : {false, true})
+          if (auto s = apply_shift(g, Shift{k, right, extend})) next.push_back(std::move(*s));
+    std::optional<CanonicalGrammar> best;
+    Score best_score;
+    double best_lp = lp;
+    TieKey best_key = key;
+    for (const InductionGrammar& raw : next) {
+      if (!is_valid(raw, alphabet)) continue;
+      CanonicalGrammar c = canonicalize(dedup(raw).grammar);
+      if (!is_valid(c.grammar, alphabet)) continue;
+      auto [it, fresh] = seen.try_emplace(c.hash);
+      if (!fresh) continue;  // scored before: not better than a grammar already left behind
+      Score s = scorer.score(c.grammar);
+      if (!s.valid) continue;
+      it->second = {true, s.log_posterior(prior), tie_key(c.grammar, s, problem.relation, frames, tie)};
+      if (better(it->second.lp, it->second.key, best_lp, best_key, tie)) {
+        best_lp = it->second.lp;
+        best_key = it->second.key;
+        best = std::move(c);
+        best_score = std::move(s);
+      }
+    }
+    if (!best) break;
+    out.grammar = std::move(*best);
+    out.score = std::move(best_score);
+    lp = best_lp;
+    key = best_key;
+    ++out.steps;
+  }
+  return out;
+}
+
+}  // namespace mpg::grammar
