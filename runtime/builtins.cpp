@@ -4,7 +4,9 @@
 // keeps its goal (the shaped end). See docs/runtime.md for the semantics.
 #include "runtime/builtins.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <fmt/format.h>
 #include <limits>
 
@@ -35,21 +37,43 @@ struct Distance {
 };
 
 /// Only the marginal of each selected DOF is needed: mean_d = phi^T mu_w[d], var_d =
-/// phi^T Sigma_w[d, d] phi + Sigma_obs(d, d) (Eq. 5 per DOF block), O(n^2) per DOF.
-Distance distance_at(const promp::ProMP& p, double z, const Eigen::VectorXd& y,
-                     const std::vector<int>& dofs, Eigen::VectorXd& phi) {
+/// phi^T Sigma_w[d, d] phi + Sigma_obs(d, d) (Eq. 5 per DOF block), O(n^2) per DOF. `phi` holds
+/// the basis values at the phase; `tmp` is scratch of size n (no allocation in the scan).
+Distance distance_at(const promp::ProMP& p, const Eigen::Ref<const Eigen::VectorXd>& phi,
+                     const Eigen::VectorXd& y, const std::vector<int>& dofs, Eigen::VectorXd& tmp) {
   const Eigen::Index n = p.basis.n;
-  phi.resize(n);
-  promp::basis_values(p.basis, z, phi);
   Distance d{-1.0, 0};
   for (int k : dofs) {
     Eigen::Index o = static_cast<Eigen::Index>(k) * n;
     double mean = phi.dot(p.mu_w.segment(o, n));
-    double var = phi.dot(p.Sigma_w.block(o, o, n, n) * phi) + p.Sigma_obs(k, k);
+    tmp.noalias() = p.Sigma_w.block(o, o, n, n) * phi;
+    double var = phi.dot(tmp) + p.Sigma_obs(k, k);
     double s = std::abs(y[k] - mean) / std::sqrt(std::max(var, 1e-300));
     if (s > d.sigmas) d = {s, k};
   }
   return d;
+}
+
+/// The basis values at the phases 0, 1/(m-1), …, 1 (row k: phase k/(m-1)), cached per thread
+/// for the last basis and phase count asked for (a library almost always has one basis).
+const Eigen::MatrixXd& scan_basis(const promp::Basis& basis, int m) {
+  struct Cache {
+    promp::Basis basis;
+    int m = 0;
+    Eigen::MatrixXd phi;  // m x n
+  };
+  thread_local Cache cache;
+  if (cache.m != m || !(cache.basis == basis)) {
+    cache.basis = basis;
+    cache.m = m;
+    cache.phi.resize(m, basis.n);
+    Eigen::VectorXd row(basis.n);
+    for (int k = 0; k < m; ++k) {
+      promp::basis_values(basis, static_cast<double>(k) / (m - 1), row);
+      cache.phi.row(k) = row.transpose();
+    }
+  }
+  return cache.phi;
 }
 
 const SymbolInfo& terminal_info(CallContext& ctx, std::size_t arg, const char* builtin) {
@@ -66,21 +90,36 @@ void check_size(const CallContext& ctx, const Eigen::VectorXd& y, const char* wh
                                 y.size(), ctx.exe.n_dofs), {}};
 }
 
-/// `from` conditioned at phase z on y (the DOFs the primitive drives), with sigma_y.
-std::shared_ptr<const promp::ProMP> conditioned(const SymbolInfo& info, const promp::ProMP& from,
-                                                double z, const Eigen::VectorXd& y,
-                                                const PrompSettings& s) {
+/// `from` conditioned at phase z_i on y_i (the DOFs the primitive drives) for each (z_i, y_i) of
+/// `points` in turn, each with sigma_y. One copy of `from`, conditioned in place.
+std::shared_ptr<const promp::ProMP> conditioned(
+    const SymbolInfo& info, const promp::ProMP& from,
+    std::initializer_list<std::pair<double, const Eigen::VectorXd*>> points, const PrompSettings& s) {
+  auto k = static_cast<Eigen::Index>(info.dofs.size());
   promp::ViaPoint via;
-  via.z = z;
   via.dofs = info.dofs;
-  via.y.resize(static_cast<Eigen::Index>(info.dofs.size()));
-  for (std::size_t k = 0; k < info.dofs.size(); ++k)
-    via.y[static_cast<Eigen::Index>(k)] = y[info.dofs[k]];
-  auto n = static_cast<Eigen::Index>(info.dofs.size());
-  via.Sigma_y = Eigen::MatrixXd::Identity(n, n) * (s.sigma_y * s.sigma_y);
-  auto r = promp::condition(from, via);
-  if (!r) throw EvalError{fmt::format("conditioning '{}' failed: {}", info.name, r.error()), {}};
-  return std::make_shared<const promp::ProMP>(std::move(r.value()));
+  via.y.resize(k);
+  via.Sigma_y = Eigen::MatrixXd::Identity(k, k) * (s.sigma_y * s.sigma_y);
+  promp::Workspace ws(from.basis, from.n_dofs);
+  promp::ProMP out = from;
+  std::string error;
+  for (const auto& [z, y] : points) {
+    via.z = z;
+    for (Eigen::Index i = 0; i < k; ++i) via.y[i] = (*y)[info.dofs[static_cast<std::size_t>(i)]];
+    if (!promp::condition_into(out, via, ws, out, error))
+      throw EvalError{fmt::format("conditioning '{}' failed: {}", info.name, error), {}};
+  }
+  return std::make_shared<const promp::ProMP>(std::move(out));
+}
+
+/// The mean of `p` at phase 1 (its end), all D DOFs.
+Eigen::VectorXd end_mean(const promp::ProMP& p) {
+  Eigen::VectorXd phi(p.basis.n);
+  promp::basis_values(p.basis, 1.0, phi);
+  Eigen::VectorXd m(p.n_dofs);
+  for (int d = 0; d < p.n_dofs; ++d)
+    m[d] = phi.dot(p.mu_w.segment(static_cast<Eigen::Index>(d) * p.basis.n, p.basis.n));
+  return m;
 }
 
 }  // namespace
@@ -94,17 +133,16 @@ void finish_terminal(const SymbolInfo& info, TerminalState& ts, const PrompSetti
   const promp::ProMP& shaped = shaped_promp(info, ts);
   // The goal: the end of the primitive as its targets and via points shaped it, taken before
   // the start is pinned (conditioning on the start must not move it, docs/runtime.md).
-  Eigen::VectorXd goal = promp::position_distribution(shaped, 1.0).mean;
-  auto started = conditioned(info, shaped, 0.0, ts.start, s);
   bool end_pinned = false;  // a target or via point already fixed the end
   for (const Conditioning& c : ts.conditionings)
     if (c.label != "transition" && c.phase >= 1.0) end_pinned = true;
   if (!s.pin_end || end_pinned) {
-    ts.promp = std::move(started);
+    ts.promp = conditioned(info, shaped, {{0.0, &ts.start}}, s);
     return;
   }
+  Eigen::VectorXd goal = end_mean(shaped);
   hold_undriven(info, ts, goal);
-  ts.promp = conditioned(info, *started, 1.0, goal, s);
+  ts.promp = conditioned(info, shaped, {{0.0, &ts.start}, {1.0, &goal}}, s);
   ts.conditionings.push_back({"goal", 1.0, goal, 0.0});
 }
 
@@ -136,8 +174,9 @@ Value builtin_reachable(CallContext& ctx) {
   const Eigen::VectorXd& p = ctx.values[1].point;
   check_size(ctx, p, "the point given to reachable()");
   const promp::ProMP& pr = shaped_promp(info, ts);
-  Eigen::VectorXd phi;
-  Distance d = distance_at(pr, 0.0, p, info.dofs, phi);
+  Eigen::VectorXd phi(pr.basis.n), tmp(pr.basis.n);
+  promp::basis_values(pr.basis, 0.0, phi);
+  Distance d = distance_at(pr, phi, p, info.dofs, tmp);
   if (d.sigmas > ctx.settings->n_std) {
     if (ctx.detail)
       *ctx.detail = fmt::format("the transition point is {:.1f} σ from the start of {} (DOF {})",
@@ -164,16 +203,32 @@ Value builtin_traverse(CallContext& ctx) {
   const Eigen::VectorXd& y = points.list.front().point;
   check_size(ctx, y, ctx.label.empty() ? "a via point" : "a target point");
   const promp::ProMP& pr = shaped_promp(info, ts);
-  Eigen::VectorXd phi;
-  int n = ctx.settings->n_phases;
+  int n = std::max(ctx.settings->n_phases, 2);
+  // All phases at once, per DOF: means Phi mu_w[d], variances rowsum((Phi Sigma_w[d,d]) .* Phi).
+  const Eigen::MatrixXd& phis = scan_basis(pr.basis, n);
+  const Eigen::Index nb = pr.basis.n;
+  Eigen::VectorXd worst = Eigen::VectorXd::Constant(n, -1.0);  // per phase: max over DOFs, in σ
+  Eigen::VectorXi worst_dof = Eigen::VectorXi::Zero(n);
+  Eigen::MatrixXd tmp(n, nb);
+  for (int dof : info.dofs) {
+    Eigen::Index o = static_cast<Eigen::Index>(dof) * nb;
+    tmp.noalias() = phis * pr.Sigma_w.block(o, o, nb, nb);
+    Eigen::VectorXd var = tmp.cwiseProduct(phis).rowwise().sum().array() + pr.Sigma_obs(dof, dof);
+    Eigen::VectorXd mean = phis * pr.mu_w.segment(o, nb);
+    for (int k = 0; k < n; ++k) {
+      double s = std::abs(y[dof] - mean[k]) / std::sqrt(std::max(var[k], 1e-300));
+      if (s > worst[k]) {
+        worst[k] = s;
+        worst_dof[k] = dof;
+      }
+    }
+  }
   Distance best{std::numeric_limits<double>::infinity(), 0};
   double best_z = 0.0;
   for (int k = 0; k < n; ++k) {
-    double z = static_cast<double>(k) / (n - 1);
-    Distance d = distance_at(pr, z, y, info.dofs, phi);
-    if (d.sigmas < best.sigmas) {
-      best = d;
-      best_z = z;
+    if (worst[k] < best.sigmas) {
+      best = {worst[k], worst_dof[k]};
+      best_z = static_cast<double>(k) / (n - 1);
     }
   }
   if (best.sigmas > ctx.settings->n_std) {
@@ -183,7 +238,7 @@ Value builtin_traverse(CallContext& ctx) {
                                 ctx.exe.dof_names[static_cast<std::size_t>(best.dof)]);
     return Value::make_bool(false);
   }
-  ts.shaped = conditioned(info, pr, best_z, y, *ctx.settings);
+  ts.shaped = conditioned(info, pr, {{best_z, &y}}, *ctx.settings);
   ts.conditionings.push_back({ctx.label.empty() ? "viapoints" : ctx.label, best_z, y, best.sigmas});
   points.list.erase(points.list.begin());
   return Value::make_bool(true);

@@ -39,3 +39,13 @@ echo "== mpgc run $grammar: a stone only pick_near reaches, the right field"
 $mpgc run "$grammar" --library build/tictactoe.promp.json --start home \
   --target stone=pick_near --target field=place_right --tree --trajectory build/trajectory_near_right.csv
 echo "trajectories: build/trajectory_far_left.csv, build/trajectory_near_right.csv"
+# The toolbox assembly of Sec. 9.2 (examples/assembly): four boards and four screws to hand over,
+# in the order they are to be taken; every take reaches its target, every home re-homes.
+echo "== mpgc run examples/assembly/assembly.mpg: four boards, four screws"
+boards=""
+for a1 in 0.57 0.59 0.61 0.63; do boards+=" --target board=$a1,0.31,-0.21,-1.60,0.11,1.92,0.49,0"; done
+screws=""
+for a1 in 0.98 0.995 1.01 1.025; do screws+=" --target screw=$a1,0.50,0.19,-1.30,-0.11,1.71,1.20,0"; done
+# shellcheck disable=SC2086  # the target flags are meant to split
+$mpgc run examples/assembly/assembly.mpg --start home $boards $screws --trajectory build/trajectory_assembly.csv
+echo "trajectory: build/trajectory_assembly.csv"

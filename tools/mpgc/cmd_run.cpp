@@ -5,6 +5,9 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <iostream>
+#include <sstream>
+#include <optional>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
 #include "runtime/output.hpp"
@@ -21,6 +24,7 @@ struct RunFlags {
   std::vector<std::string> targets, viapoints, params;
   std::uint64_t seed = 0;
   int count = 1;
+  int threads = 0;  // 0: all cores
   bool json = false, tree = false, free_end = false;
   double dt = 0.01;
   double n_std = 2.0;
@@ -228,7 +232,6 @@ int run_command(const RunFlags& o) {
     return kExitUsage;
   }
   auto n = static_cast<std::size_t>(o.count);
-  std::vector<runtime::RunResult> results(n);
   std::string log;
   auto options_for = [&](std::size_t k) {
     runtime::RunOptions ro;
@@ -242,41 +245,62 @@ int run_command(const RunFlags& o) {
     if (k == 0 && !o.log.empty()) ro.log = &log;
     return ro;
   };
-  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t k) {
-    results[k] = runtime::run(*exe, options_for(k));
-  });
-  int code = kExitOk;
-  std::string out;
-  for (std::size_t k = 0; k < n; ++k) {
-    const runtime::RunResult& r = results[k];
-    std::uint64_t seed = o.seed + k;
+  // Each run is formatted as soon as it ends and only the first seed's result (for --dot,
+  // --trajectory) is kept, so -n 10000 holds text, not 10000 trees of conditioned ProMPs.
+  struct Printed {
+    std::string out, err;
+    int code = kExitOk;
+  };
+  auto print_run = [&](const runtime::RunResult& r, std::uint64_t seed) {
+    Printed p;
     if (r.error) {
       Diagnostics d;
       auto& diag = d.error(r.error->range, fmt::format("run failed (seed {}): {}", seed, r.error->message));
       for (auto it = r.error->trace.rbegin(); it != r.error->trace.rend(); ++it)
         diag.notes.push_back({it->first, fmt::format("while evaluating '{}' here", it->second)});
-      d.print(std::cerr, loaded.sources, false);
-      code = kExitDiagnostics;
+      std::ostringstream err;
+      d.print(err, loaded.sources, false);
+      p.err = err.str();
+      p.code = kExitDiagnostics;
     }
     if (o.json) {
-      out += runtime::run_json(*exe, r, seed, &loaded.sources) + "\n";
-      if (!r.ok && !r.error && code == kExitOk) code = kExitUnsatisfiable;
-      continue;
+      p.out = runtime::run_json(*exe, r, seed, &loaded.sources) + "\n";
+      if (!r.ok && !r.error) p.code = kExitUnsatisfiable;
+      return p;
     }
-    if (r.error) continue;
+    if (r.error) return p;
     std::string prefix = n > 1 ? fmt::format("seed {}: ", seed) : "";
     if (!r.ok) {
-      std::cerr << fmt::format("mpgc: {}no sequence satisfies the targets; every alternative failed:\n",
-                               prefix);
-      if (r.explanation) std::cerr << runtime::format_explanation(*exe, *r.explanation, &loaded.sources);
-      if (code == kExitOk) code = kExitUnsatisfiable;
-      continue;
+      p.err = fmt::format("mpgc: {}no sequence satisfies the targets; every alternative failed:\n",
+                          prefix);
+      if (r.explanation) p.err += runtime::format_explanation(*exe, *r.explanation, &loaded.sources);
+      p.code = kExitUnsatisfiable;
+      return p;
     }
-    out += prefix + "sequence: " + runtime::format_sequence(*exe, *r.tree) + "\n";
-    if (o.tree) out += runtime::format_tree(*exe, *r.tree);
+    p.out = prefix + "sequence: " + runtime::format_sequence(*exe, *r.tree) + "\n";
+    if (o.tree) p.out += runtime::format_tree(*exe, *r.tree);
+    return p;
+  };
+  std::vector<Printed> printed(n);
+  runtime::RunResult first;
+  std::optional<tbb::global_control> limit;
+  if (o.threads > 0)
+    limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(o.threads));
+  tbb::parallel_for(std::size_t{0}, n, [&](std::size_t k) {
+    runtime::RunResult r = runtime::run(*exe, options_for(k));
+    printed[k] = print_run(r, o.seed + k);
+    if (k == 0) first = std::move(r);
+  });
+  // Exit 1 if any run failed with an error, else 3 if any found no sequence, else 0.
+  int code = kExitOk;
+  std::string out;
+  for (const Printed& p : printed) {
+    std::cerr << p.err;
+    out += p.out;
+    if (p.code == kExitDiagnostics) code = kExitDiagnostics;
+    if (p.code == kExitUnsatisfiable && code == kExitOk) code = kExitUnsatisfiable;
   }
   std::cout << out << std::flush;
-  const runtime::RunResult& first = results[0];
   std::string error;
   if (!o.log.empty() && !write_file_atomic(o.log, log, error)) {
     std::cerr << "mpgc: " << error << "\n";
@@ -319,6 +343,9 @@ void add_run_command(Registry& registry) {
   cmd->add_option("--param", o->params, "NAME=VALUE for another start parameter (repeatable)");
   cmd->add_option("--seed", o->seed, "Seed of the first run")->capture_default_str();
   cmd->add_option("-n", o->count, "Number of runs (seeds S, S+1, …), in parallel")->capture_default_str();
+  cmd->add_option("--threads", o->threads,
+                  "Threads for -n (default: all cores); the output does not depend on it")
+      ->check(CLI::Range(1, 1024));
   cmd->add_flag("--json", o->json, "One JSON object per run and line");
   cmd->add_flag("--tree", o->tree, "Print the parse tree (Fig. 9)");
   cmd->add_option("--dot", o->dot, "Write the parse tree of the first run as Graphviz dot");

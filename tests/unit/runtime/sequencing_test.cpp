@@ -70,6 +70,24 @@ void check_targets_passed(const test::Compiled& c, const runtime::TreeNode& tree
   }
 }
 
+/// Every primitive of the sequence, as conditioned, stays inside its library tube: at every
+/// phase 0, 0.01, …, 1 its mean is within `n_std` sigma (Eq. 5) of the library primitive's mean
+/// on the DOFs it drives. Conditioning bends the primitive, it does not throw it out.
+void check_within_tube(const test::Compiled& c, const runtime::TreeNode& tree, double n_std) {
+  for (const runtime::TreeNode* leaf : runtime::leaves(tree)) {
+    const auto& info = c.exe->symbols[leaf->symbol];
+    for (int k = 0; k <= 100; ++k) {
+      double z = k / 100.0;
+      auto lib = promp::position_distribution(*info.primitive, z);
+      auto now = promp::position_distribution(runtime::current_promp(info, leaf->terminal), z);
+      for (int d : info.dofs) {
+        INFO(info.name << " at phase " << z << ", DOF " << d);
+        REQUIRE(std::abs(now.mean[d] - lib.mean[d]) <= n_std * std::sqrt(lib.cov(d, d)));
+      }
+    }
+  }
+}
+
 }  // namespace
 
 TEST_CASE("tic-tac-toe: the stone target decides pick_far or pick_near in 100 of 100 seeds") {
@@ -127,6 +145,7 @@ TEST_CASE("tic-tac-toe: the trajectory is continuous and sampled as documented")
   double worst = 0;
   for (double j : traj.jumps) worst = std::max(worst, j);
   CHECK(worst <= kJumpTolerance);
+  check_within_tube(*c, *r.tree, 2.0);
   // Consecutive samples never differ by more than the fastest primitive moves in 10 ms, plus
   // the tolerance: no jumps anywhere, not only at the transitions.
   for (Eigen::Index i = 1; i < traj.mean.rows(); ++i)
@@ -200,6 +219,7 @@ TEST_CASE("assembly: four board and four screw turns, continuous, through every 
     orders.insert(order);
     for (double j : runtime::transition_jumps(*c->exe, *r.tree)) REQUIRE(j <= kJumpTolerance);
     check_targets_passed(*c, *r.tree);
+    check_within_tube(*c, *r.tree, 2.0);
     // Pinning the start keeps the goal: every home ends at home's mean end, the start pose.
     for (const runtime::TreeNode* leaf : seq)
       if (c->exe->symbols[leaf->symbol].name == "home")
@@ -276,3 +296,4 @@ TEST_CASE("the evaluation log records asserts with positions and outcomes") {
   CHECK_THAT(log, Catch::Contains(R"("at":"<stdlib>/sequencing.mpg:36:5")"));
   CHECK_THAT(log, Catch::Contains(R"("event":"producible")"));
 }
+
