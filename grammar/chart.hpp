@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "grammar/compiled_grammar.hpp"
+#include "grammar/earley.hpp"
 
 namespace mpg::grammar::detail {
 
@@ -57,12 +58,11 @@ struct Edge {
 /// sequences the hot path allocates nothing.
 class Chart {
  public:
-  /// Fills the chart for `codes` (terminal codes; kNone for a symbol unknown to the grammar).
-  /// `edges` records the hypergraph for the outside pass.
-  void run(const CompiledGrammar& g, std::span<const std::uint32_t> codes, bool edges);
-  /// Maps a sequence of ir ids to terminal codes in `codes` (kNone for non-terminals and
-  /// symbols the grammar does not know).
-  void set_input(const CompiledGrammar& g, std::span<const ir::SymbolId> sequence);
+  /// What parse() and expected_counts() share: maps `sequence` to terminal codes, fills the
+  /// chart (recording the hypergraph for the outside pass when `edges`) and returns ok, the
+  /// failing position, ln p, the Viterbi score and the parse count of the root. The tree and the
+  /// outside pass are the callers' own walks over the chart.
+  ParseResult parse(const CompiledGrammar& g, std::span<const ir::SymbolId> sequence, bool edges);
 
   // Results of run().
   bool ok = false;
@@ -80,7 +80,7 @@ class Chart {
   std::vector<Edge> edges;
   std::vector<std::uint32_t> scan_edge_begin, scan_edge_end;  ///< per step
   std::vector<double> inv_scale;  ///< 1/c_j per position
-  std::vector<std::uint32_t> codes;  ///< input buffer of set_input()
+  std::vector<std::uint32_t> codes;  ///< input buffer of parse()
 
   // Scratch for the outside pass (inside_outside.cpp).
   std::vector<double> outside_item, outside_cons, outside_prime;
@@ -88,6 +88,12 @@ class Chart {
   std::uint32_t stamp = 0;
 
  private:
+  /// Fills the chart for `codes` (terminal codes; kNone for a symbol unknown to the grammar).
+  /// `edges` records the hypergraph for the outside pass.
+  void run(const CompiledGrammar& g, std::span<const std::uint32_t> codes, bool edges);
+  /// Maps a sequence of ir ids to terminal codes in `codes` (kNone for non-terminals and
+  /// symbols the grammar does not know).
+  void set_input(const CompiledGrammar& g, std::span<const ir::SymbolId> sequence);
   void reset(const CompiledGrammar& g, std::uint32_t length);
   std::uint32_t find_or_add(const CompiledGrammar& g, std::uint32_t state, std::uint32_t origin,
                             bool& added);

@@ -385,6 +385,22 @@ void Chart::set_input(const CompiledGrammar& g, std::span<const ir::SymbolId> se
   }
 }
 
+ParseResult Chart::parse(const CompiledGrammar& g, std::span<const ir::SymbolId> sequence,
+                         bool with_edges) {
+  set_input(g, sequence);
+  run(g, codes, with_edges);
+  ParseResult result;
+  result.ok = ok;
+  result.fail_position = fail_position;
+  if (!ok) return result;
+  // ln p = ln β̃(START, 0, n) + Σ_j ln c_j (the scaled inner probability and the scales).
+  const Constituent& top = cons[root];
+  result.log_prob = std::log(top.inside) + log_scale;
+  result.viterbi_log_prob = top.viterbi;
+  result.parse_count = top.count;
+  return result;
+}
+
 }  // namespace detail
 
 ParseWorkspace::ParseWorkspace() : chart_(std::make_unique<detail::Chart>()) {}
@@ -479,17 +495,8 @@ ParseTree build_tree(const CompiledGrammar& g, const detail::Chart& chart) {
 ParseResult parse(const CompiledGrammar& grammar, std::span<const ir::SymbolId> sequence,
                   ParseWorkspace& workspace, const ParseOptions& options) {
   detail::Chart& chart = workspace.chart();
-  chart.set_input(grammar, sequence);
-  chart.run(grammar, chart.codes, false);
-  ParseResult result;
-  result.ok = chart.ok;
-  result.fail_position = chart.fail_position;
-  if (!chart.ok) return result;
-  const detail::Constituent& root = chart.cons[chart.root];
-  result.log_prob = std::log(root.inside) + chart.log_scale;
-  result.viterbi_log_prob = root.viterbi;
-  result.parse_count = root.count;
-  if (options.tree) result.tree = build_tree(grammar, chart);
+  ParseResult result = chart.parse(grammar, sequence, false);
+  if (result.ok && options.tree) result.tree = build_tree(grammar, chart);
   return result;
 }
 

@@ -95,17 +95,8 @@ void outside_pass(const CompiledGrammar& g, Chart& c, double weight, std::span<d
 ParseResult expected_counts(const CompiledGrammar& grammar, std::span<const ir::SymbolId> sequence,
                             ParseWorkspace& workspace, double weight, std::span<double> counts) {
   Chart& chart = workspace.chart();
-  chart.set_input(grammar, sequence);
-  chart.run(grammar, chart.codes, true);
-  ParseResult result;
-  result.ok = chart.ok;
-  result.fail_position = chart.fail_position;
-  if (!chart.ok) return result;
-  const detail::Constituent& root = chart.cons[chart.root];
-  result.log_prob = std::log(root.inside) + chart.log_scale;
-  result.viterbi_log_prob = root.viterbi;
-  result.parse_count = root.count;
-  outside_pass(grammar, chart, weight, counts);
+  ParseResult result = chart.parse(grammar, sequence, true);
+  if (result.ok) outside_pass(grammar, chart, weight, counts);
   return result;
 }
 

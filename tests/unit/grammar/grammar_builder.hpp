@@ -1,8 +1,10 @@
 // Test helper for tests/unit/grammar: builds an ir::SymbolTable + ir::Grammar from a compact
 // text ("A -> a B : 0.7 | b : 0.3", one rule per line), so the engine is tested without the
-// front end. Names starting with a lower-case letter are terminals.
+// front end, and compiles it (a failure fails the test). Names starting with a lower-case letter
+// are terminals.
 #pragma once
 
+#include <catch2/catch.hpp>
 #include <cctype>
 #include <cmath>
 #include <sstream>
@@ -61,6 +63,13 @@ inline Built build(std::string_view spec) {
     rule->productions.push_back(prod);
   }
   return b;
+}
+
+/// The compiled grammar of `b`; a compile error fails the calling test.
+inline CompiledGrammar compile_ok(const Built& b) {
+  auto g = CompiledGrammar::compile(b.symbols, b.grammar);
+  if (!g) FAIL("compile failed: " << g.error());
+  return std::move(*g);
 }
 
 /// Terminal ids of a space-separated sequence (names are interned if new).
