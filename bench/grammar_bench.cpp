@@ -178,20 +178,28 @@ int scaling() {
   a.grammar.rules.insert(a.grammar.rules.begin(), std::move(start));
   std::printf("initial grammar of 1000 demonstrations: %zu distinct, %zu rules\n",
               corpus.distinct(), a.grammar.rules.size());
-  double t0 = now();
+  // Best of 5 of each step (the machine is shared).
+  auto best_of = [](auto&& step) {
+    double best = 1e300;
+    for (int r = 0; r < 5; ++r) {
+      const double t0 = now();
+      step();
+      best = std::min(best, now() - t0);
+    }
+    return best;
+  };
   auto g = CompiledGrammar::compile(a.symbols, a.grammar);
-  const double t_compile = now() - t0;
   if (!g) return std::fprintf(stderr, "%s\n", g.error().c_str()), 1;
-  t0 = now();
-  if (auto ok = g->set_log_probs(g->log_probs()); !ok)
-    return std::fprintf(stderr, "%s\n", ok.error().c_str()), 1;
-  const double t_set = now() - t0;
-  t0 = now();
-  const CorpusScore s = score(*g, corpus, {.parallel = false});
-  const double t_parse = now() - t0;
-  t0 = now();
-  auto em = reestimate(*g, corpus, {.max_iterations = 1, .parallel = false});
-  const double t_em = now() - t0;
+  const double t_compile = best_of([&] { (void)CompiledGrammar::compile(a.symbols, a.grammar); });
+  const std::vector<double> initial = g->log_probs();
+  const double t_set = best_of([&] { (void)g->set_log_probs(initial); });
+  CorpusScore s;
+  const double t_parse = best_of([&] { s = score(*g, corpus, {.parallel = false}); });
+  Expected<EmResult> em = Error{"not run"};
+  const double t_em = best_of([&] {
+    (void)g->set_log_probs(initial);
+    em = reestimate(*g, corpus, {.max_iterations = 1, .parallel = false});
+  });
   if (!em) return std::fprintf(stderr, "%s\n", em.error().c_str()), 1;
   std::printf("  compile %.1f ms, set_log_probs %.1f ms, parse all (1 thread) %.1f ms, "
               "one EM step (1 thread) %.1f ms; ln p(D|G) = %.4f\n",

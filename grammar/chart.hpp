@@ -117,6 +117,7 @@ class Chart {
   std::vector<std::uint32_t> heads_;  // (n+1) × ncode: items waiting for a code at a position
   std::vector<std::uint64_t> pred_;   // (n+1) × words
   std::vector<double> pmass_;         // (n+1) × nnt: forward mass a_j[X] of predicted X
+  std::vector<std::size_t> heads_written_, pmass_written_;  // slots to clear at the next reset
   // Dedup of (state, origin) for items of the current step (dot ≥ 2 only).
   std::vector<std::uint64_t> table_key_;
   std::vector<std::uint32_t> table_val_, table_stamp_;

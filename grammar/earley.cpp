@@ -51,9 +51,15 @@ void Chart::reset(const CompiledGrammar& g, std::uint32_t length) {
   scan_edge_begin.assign(positions, 0);
   scan_edge_end.assign(positions, 0);
   inv_scale.assign(positions, 1.0);
-  heads_.assign(positions * ncode_, kNone);
+  // heads_ and pmass_ are (n+1) × symbols but sparsely used: undo the previous sequence's
+  // writes (kept in the old layout) instead of clearing all of them, then grow.
+  for (std::size_t slot : heads_written_) heads_[slot] = kNone;
+  for (std::size_t slot : pmass_written_) pmass_[slot] = 0.0;
+  heads_written_.clear();
+  pmass_written_.clear();
+  if (heads_.size() < positions * ncode_) heads_.resize(positions * ncode_, kNone);
+  if (pmass_.size() < positions * nnt_) pmass_.resize(positions * nnt_, 0.0);
   pred_.assign(positions * words_, 0);
-  pmass_.assign(positions * nnt_, 0.0);
   complete_head_.assign(positions, kNone);
   complete_stamp_.assign(positions, 0);
   heap_.clear();
@@ -274,7 +280,9 @@ void Chart::end_step(const CompiledGrammar& g, std::uint32_t j) {
     Item& it = items[idx];
     const std::uint32_t next = g.state_next(it.state);
     if (next == kNone) continue;
-    std::uint32_t& head = heads_[std::size_t{j} * ncode_ + next];
+    const std::size_t slot = std::size_t{j} * ncode_ + next;
+    std::uint32_t& head = heads_[slot];
+    if (head == kNone) heads_written_.push_back(slot);
     it.next = head;
     head = idx;
     const std::uint32_t lhs = g.lhs(g.state_production(it.state));
@@ -300,12 +308,16 @@ void Chart::end_step(const CompiledGrammar& g, std::uint32_t j) {
   log_scale += std::log(c);
   if (j < n) {
     std::uint64_t* bits = pred_.data() + std::size_t{j} * words_;
-    double* mass = pmass_.data() + std::size_t{j} * nnt_;
+    const std::size_t row = std::size_t{j} * nnt_;
     for (std::uint32_t y : touched_) {
       const std::uint64_t* lc = g.left_corner_bits(y);
       for (std::uint32_t w = 0; w < words_; ++w) bits[w] |= lc[w];
       const double wy = wait_mass_[y] * scale;
-      for (const ClosureEntry& e : g.left_corner_row(y)) mass[e.other] += wy * e.value;
+      for (const ClosureEntry& e : g.left_corner_row(y)) {
+        double& m = pmass_[row + e.other];
+        if (m == 0.0) pmass_written_.push_back(row + e.other);
+        m += wy * e.value;
+      }
     }
   }
   for (std::uint32_t y : touched_) flag_[y] = 0;
@@ -319,7 +331,10 @@ void Chart::run(const CompiledGrammar& g, std::span<const std::uint32_t> input, 
   {
     const std::uint64_t* lc = g.left_corner_bits(g.start());
     std::copy(lc, lc + words_, pred_.begin());
-    for (const ClosureEntry& e : g.left_corner_row(g.start())) pmass_[e.other] = e.value;
+    for (const ClosureEntry& e : g.left_corner_row(g.start())) {
+      pmass_[e.other] = e.value;
+      pmass_written_.push_back(e.other);
+    }
   }
   if (n == 0) {
     fail_position = 0;
