@@ -48,8 +48,8 @@ double run(const char* name, const InductionProblem& p, const InduceOptions& o) 
   const auto t0 = std::chrono::steady_clock::now();
   const ChainResult r = run_chain(p, o, 0);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("%-34s %4d iterations  %8.4f s  accepted %3d  best ln posterior %.4f\n", name,
-              r.iterations, s, r.accepted, r.best_score.log_posterior(o.prior));
+  std::printf("%-36s %4d iterations  %8.4f s  accepted %3d  polish %d steps  best ln posterior %.4f\n",
+              name, r.iterations, s, r.accepted, r.polish_steps, r.best_score.log_posterior(o.prior));
   return s;
 }
 
@@ -159,13 +159,26 @@ int table(const std::string& root, int seeds, bool library, const std::string& f
     if (t_end > 0) def.schedule.t_end = t_end;
     combos.push_back({std::string(prior_name(prior)) + " / paper", paper});
     combos.push_back({std::string(prior_name(prior)) + " / default", def});
+    if (prior != PriorKind::GeometricPoisson) continue;
+    // Ablations of the default: each of its additions over the repeats proposal taken away.
+    InduceOptions no_polish = def, no_frames = def, first = def, bare = def;
+    no_polish.polish = false;
+    no_frames.proposal.frames = false;
+    first.tie = TieBreak::First;
+    bare.polish = false;
+    bare.proposal.frames = false;
+    bare.tie = TieBreak::Actions;
+    combos.push_back({std::string(prior_name(prior)) + " / default, no polish", no_polish});
+    combos.push_back({std::string(prior_name(prior)) + " / default, no frame chunks", no_frames});
+    combos.push_back({std::string(prior_name(prior)) + " / default, tie-break first", first});
+    combos.push_back({std::string(prior_name(prior)) + " / repeats only (previous default)", bare});
   }
-  std::printf("| prior / proposal | task | whole turns | no verbatim | >= table | median ln post. (paper prior) |\n");
-  std::printf("|---|---|---|---|---|---|\n");
+  std::printf("| prior / proposal | task | whole turns | no verbatim | generates D | >= table | median ln post. (paper prior) |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
   for (const Combo& c : combos)
     for (Task* t : {&ttt, &as}) {
       if (!filter.empty() && c.name.find(filter) == std::string::npos) continue;
-      int turns = 0, plain = 0, above = 0;
+      int turns = 0, plain = 0, above = 0, generates = 0;
       std::vector<double> lps;
       for (int seed = 1; seed <= seeds; ++seed) {
         InduceOptions o = c.options;
@@ -175,7 +188,9 @@ int table(const std::string& root, int seeds, bool library, const std::string& f
         o.trace = false;
         const InduceResult res = induce(t->problem, o);
         Scorer s(t->problem, t->eta);
-        const double lp = s.score(res.best_dedup.grammar).log_posterior(PriorKind::GrammarPoisson);
+        const Score sc = s.score(res.best_dedup.grammar);
+        const double lp = sc.log_posterior(PriorKind::GrammarPoisson);
+        generates += sc.valid ? 1 : 0;
         lps.push_back(lp);
         turns += whole_turns(*t, res.best_dedup.grammar) ? 1 : 0;
         plain += longest_production(res.best_dedup.grammar) < t->verbatim ? 1 : 0;
@@ -183,7 +198,8 @@ int table(const std::string& root, int seeds, bool library, const std::string& f
       }
       std::sort(lps.begin(), lps.end());
       const double med = lps.size() % 2 ? lps[lps.size() / 2] : 0.5 * (lps[lps.size() / 2 - 1] + lps[lps.size() / 2]);
-      std::printf("| %s | %s | %d/%d | %d/%d | %d/%d | %.4f |\n", c.name.c_str(), t->name.c_str(), turns, seeds, plain, seeds, above, seeds, med);
+      std::printf("| %s | %s | %d/%d | %d/%d | %d/%d | %d/%d | %.4f |\n", c.name.c_str(),
+                  t->name.c_str(), turns, seeds, plain, seeds, generates, seeds, above, seeds, med);
     }
   return 0;
 }
@@ -216,12 +232,19 @@ int main(int argc, char** argv) {
   o.trace = false;
   o.eta = PriorParams{5, 2, 3};
   run("tic-tac-toe, 1 chain", ttt, o);
+  o.polish = false;
+  run("tic-tac-toe, 1 chain, no polish", ttt, o);
+  o.polish = true;
   o.eta = PriorParams{9, 2, 2};
   o.proposal.weights.eta = {1, 1, 2, 2};
   run("assembly, 1 chain", assembly, o);
-  o.mode = ProposalMode::Paper;
-  o.proposal.chunk = ChunkProposal::Uniform;
-  run("assembly, 1 chain, paper mode", assembly, o);
+  o.polish = false;
+  run("assembly, 1 chain, no polish", assembly, o);
+  InduceOptions paper = paper_options();
+  paper.trace = false;
+  paper.eta = PriorParams{9, 2, 2};
+  paper.proposal.weights.eta = {1, 1, 2, 2};
+  run("assembly, 1 chain, paper mode", assembly, paper);
   o = InduceOptions{};
   o.trace = false;
   o.eta = PriorParams{9, 2, 2};

@@ -1,0 +1,168 @@
+// Unit tests of the polish and tie-break (grammar/induce_polish.hpp): boundary shifts, frequent
+// frames, the frame-weighted chunk proposal, the tie key and the greedy ascent on tic-tac-toe.
+#include <catch2/catch.hpp>
+
+#include "grammar/induce_polish.hpp"
+#include "grammar/induce_report.hpp"
+#include "induce_test_util.hpp"
+
+using namespace mpg;
+using namespace mpg::grammar;
+using induce_test::parse;
+using induce_test::show;
+
+namespace {
+
+const std::vector<std::string> kAbcde = {"a", "b", "c", "d", "e"};
+const std::vector<std::string> kTtt = {"pick_far",   "close", "place_right", "open",
+                                       "home",       "pick_near", "place_left"};
+const std::string kTttDemos =
+    "pick_far close place_right open home x5 ; pick_near close place_right open home x3 ;"
+    "pick_far close place_left open home x4 ; pick_near close place_left open home x3";
+
+Rhs words(const std::vector<std::string>& alphabet, const std::string& text) {
+  return parse("START -> " + text, alphabet).rules[0][0];
+}
+
+bool whole_turns(const InductionGrammar& g) {
+  const Rhs l = words(kTtt, "close place_left open"), r = words(kTtt, "close place_right open");
+  return has_nonterminal_for(g, {l, r}) || (has_nonterminal_for(g, {l}) && has_nonterminal_for(g, {r}));
+}
+
+// The optimum of the issue (Table 2's structure with the pick under each place): START → N1
+// home | N2 home, N1 → pick L, N2 → pick R, L and R whole turns. ln posterior −24.9798.
+const char* kTurns =
+    "START -> N1 home | N2 home ; N1 -> pick_far L | pick_near L ; N2 -> pick_far R | pick_near R ;"
+    "L -> close place_left open ; R -> close place_right open";
+// A grammar of exactly the same posterior that a chain found (seed 1 before the polish): the
+// turn split as `close place_right` + `open home`.
+const char* kSplitTurns =
+    "START -> pick_far C2 | pick_near C1 ; C1 -> close place_left OH | CR OH ;"
+    "C2 -> close place_left OH | CR OH ; CR -> close place_right ; OH -> open home";
+
+}  // namespace
+
+TEST_CASE("boundary shifts move one symbol across an end and keep the language", "[polish]") {
+  const InductionGrammar g = parse("START -> A d | b A d ; A -> a c", kAbcde);
+  const auto ext = apply_shift(g, Shift{1, true, true});
+  REQUIRE(ext);
+  CHECK(*ext == parse("START -> A | b A ; A -> a c d", kAbcde));
+  const auto back = apply_shift(*ext, Shift{1, true, false});
+  REQUIRE(back);
+  CHECK(*back == g);
+  CHECK(finite_languages(*ext)[0] == finite_languages(g)[0]);
+  // Left: the first occurrence of A starts a production, so nothing precedes every occurrence.
+  CHECK_FALSE(apply_shift(g, Shift{1, false, true}));
+  // Shrink left: both productions of A start with a.
+  const InductionGrammar h = parse("START -> b A | A e ; A -> a c | a d", kAbcde);
+  const auto shr = apply_shift(h, Shift{1, false, false});
+  REQUIRE(shr);
+  CHECK(*shr == parse("START -> b a A | a A e ; A -> c | d", kAbcde));
+  CHECK(finite_languages(*shr)[0] == finite_languages(h)[0]);
+  // Shrink right: the productions end differently.
+  CHECK_FALSE(apply_shift(h, Shift{1, true, false}));
+  // Never START.
+  CHECK_FALSE(apply_shift(h, Shift{0, true, false}));
+}
+
+TEST_CASE("frequent frames: a x b for two distinct x", "[polish]") {
+  const auto p = induce_test::problem(kAbcde, "a b c ; a d c ; a b e ; e b e");
+  const Frames f = frequent_frames(p.corpus, kAbcde.size());
+  CHECK(f.has(0, 2));        // a _ c: b, d
+  CHECK_FALSE(f.has(0, 4));  // a _ e: b only
+  CHECK_FALSE(f.has(4, 4));  // e _ e: b only
+  CHECK(is_frame_instance(words(kAbcde, "a e c"), f));
+  CHECK(is_frame_instance(Rhs{0, nonterminal_sym(1), 2}, f));
+  CHECK_FALSE(is_frame_instance(words(kAbcde, "a b e"), f));
+  CHECK_FALSE(is_frame_instance(words(kAbcde, "a c"), f));
+  CHECK_FALSE(is_frame_instance(words(kAbcde, "a b c d"), f));
+}
+
+TEST_CASE("repeats proposal weights frame instances that are no maximal repeat", "[polish]") {
+  const auto p = induce_test::problem(kTtt, kTttDemos);
+  const InductionGrammar g = initial_grammar(p.corpus);
+  const Frames f = frequent_frames(p.corpus, kTtt.size());
+  const std::vector<double> usage(g.production_count(), 1.0);
+  const Domains with = compute_domains(g, p.relation, ProposalOptions{}, usage, &f);
+  const Domains without = compute_domains(g, p.relation, ProposalOptions{}, usage, nullptr);
+  const Rhs turn = words(kTtt, "close place_left open");
+  const std::size_t i = with.find_chunk(turn);
+  REQUIRE(i != SIZE_MAX);
+  REQUIRE(without.find_chunk(turn) == i);
+  const double uniform_share = 0.1 / static_cast<double>(with.chunk.size());
+  CHECK(without.chunk_prob[i] == Approx(uniform_share));  // always followed by home
+  CHECK(with.chunk_prob[i] > 10 * uniform_share);
+}
+
+TEST_CASE("the tie key counts frame instances; better() uses it only on ties", "[polish]") {
+  const auto p = induce_test::problem(kTtt, kTttDemos);
+  const Frames f = frequent_frames(p.corpus, kTtt.size());
+  Scorer scorer(p, PriorParams{5, 2, 3});
+  const InductionGrammar turns = parse(kTurns, kTtt), split = parse(kSplitTurns, kTtt);
+  const Score st = scorer.score(turns), ss = scorer.score(split);
+  REQUIRE(st.valid);
+  REQUIRE(ss.valid);
+  const double lt = st.log_posterior(PriorKind::GrammarPoisson);
+  const double ls = ss.log_posterior(PriorKind::GrammarPoisson);
+  CHECK(lt == Approx(-24.9798).margin(1e-4));
+  CHECK(std::abs(lt - ls) < kTieTolerance * std::abs(lt));  // an exact tie
+  const TieKey kt = tie_key(turns, st, p.relation, f, TieBreak::Structure);
+  const TieKey ks = tie_key(split, ss, p.relation, f, TieBreak::Structure);
+  CHECK(kt.frames == 2);
+  CHECK(ks.frames == 0);
+  CHECK(better(lt, kt, ls, ks, TieBreak::Structure));
+  CHECK_FALSE(better(ls, ks, lt, kt, TieBreak::Structure));
+  CHECK_FALSE(better(lt, kt, ls, ks, TieBreak::First));
+  // A better posterior wins whatever the key.
+  CHECK(better(ls + 0.01, ks, lt, kt, TieBreak::Structure));
+}
+
+TEST_CASE("polish walks the tie to whole turns, and leaves it with tie-break first", "[polish]") {
+  const auto p = induce_test::problem(kTtt, kTttDemos);
+  const Frames f = frequent_frames(p.corpus, kTtt.size());
+  Scorer scorer(p, PriorParams{5, 2, 3});
+  const CanonicalGrammar start = canonicalize(parse(kSplitTurns, kTtt));
+  const double l0 = scorer.score(start.grammar).log_posterior(PriorKind::GeometricPoisson);
+  const PolishResult r = polish(p, scorer, PriorKind::GeometricPoisson, start, TieBreak::Structure, f);
+  REQUIRE(r.score.valid);
+  INFO(show(r.grammar.grammar, kTtt));
+  CHECK(r.steps >= 1);
+  CHECK(r.score.log_posterior(PriorKind::GeometricPoisson) >= l0 - 1e-9);
+  CHECK(whole_turns(r.grammar.grammar));
+  const PolishResult first = polish(p, scorer, PriorKind::GeometricPoisson, start, TieBreak::First, f);
+  CHECK(first.steps == 0);
+  CHECK_FALSE(whole_turns(first.grammar.grammar));
+}
+
+TEST_CASE("polish from Table 3 climbs and still generates every demonstration", "[polish]") {
+  const auto p = induce_test::problem(kTtt, kTttDemos);
+  const Frames f = frequent_frames(p.corpus, kTtt.size());
+  Scorer scorer(p, PriorParams{5, 2, 3});
+  const CanonicalGrammar start = canonicalize(initial_grammar(p.corpus));
+  const double l0 = scorer.score(start.grammar).log_posterior(PriorKind::GeometricPoisson);
+  const PolishResult r = polish(p, scorer, PriorKind::GeometricPoisson, start, TieBreak::Structure, f);
+  REQUIRE(r.score.valid);
+  CHECK(r.steps >= 3);
+  CHECK(r.score.log_posterior(PriorKind::GeometricPoisson) > l0 + 0.5);
+  CHECK(scorer.score(r.grammar.grammar).valid);
+}
+
+TEST_CASE("default induction finds whole turns on tic-tac-toe without a library; paper mode does not polish",
+          "[polish]") {
+  const auto p = induce_test::problem(kTtt, kTttDemos);
+  InduceOptions o;
+  o.eta = PriorParams{5, 2, 3};
+  o.trace = false;
+  o.seed = 1;
+  const InduceResult r = induce(p, o);
+  INFO(show(r.best_dedup.grammar, kTtt));
+  CHECK(whole_turns(r.best_dedup.grammar));
+  Scorer scorer(p, o.eta);
+  CHECK(scorer.score(r.best_dedup.grammar).log_posterior(PriorKind::GrammarPoisson) >=
+        -25.0711);
+  InduceOptions paper = paper_options();
+  paper.eta = o.eta;
+  paper.trace = false;
+  const InduceResult q = induce(p, paper);
+  for (const ChainResult& c : q.chains) CHECK(c.polish_steps == 0);
+}
