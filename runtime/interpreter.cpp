@@ -386,7 +386,13 @@ class Interpreter {
         return Value::make_bool(r);
       }
       case Op::In:
-        if (b.kind == K::Map) return Value::make_bool(b.find(a.text) != nullptr);
+        if (b.kind == K::Map) {
+          if (b.find(a.text)) return Value::make_bool(true);
+          std::string keys;  // for the explanation, should an assert fail on it
+          for (const auto& e : b.map) keys += (keys.empty() ? "keys: '" : ", '") + e.first + "'";
+          detail_ = fmt::format("'{}' is not a key ({})", a.text, keys.empty() ? "the map is empty" : keys);
+          return Value::make_bool(false);
+        }
         return Value::make_bool(std::find(b.list.begin(), b.list.end(), a) != b.list.end());
       default: break;
     }

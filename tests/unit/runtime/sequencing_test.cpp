@@ -252,7 +252,7 @@ TEST_CASE("assembly: without the goal kept, starts drift out of reach, and it sa
              Catch::Contains("σ from the start of"));
 }
 
-TEST_CASE("assembly: a missing screw target is explained") {
+TEST_CASE("assembly: missing screw targets are explained") {
   auto c = assembly();
   auto tg = assembly_targets();
   tg.at_key("screw").list.pop_back();  // only three screws for four screw turns
@@ -262,6 +262,13 @@ TEST_CASE("assembly: a missing screw target is explained") {
   REQUIRE(r.explanation);
   CHECK_THAT(runtime::format_explanation(*c->exe, *r.explanation, &c->sources),
              Catch::Contains("no target 'screw' left for take_screw"));
+  runtime::Value boards_only = runtime::Value::make_map();
+  boards_only.at_key("board") = *assembly_targets().find("board");
+  auto none = run(*c, 0, boards_only, mean_at(*c, "home", 1.0));
+  REQUIRE_FALSE(none.ok);
+  REQUIRE(none.explanation);
+  CHECK_THAT(runtime::format_explanation(*c->exe, *none.explanation, &c->sources),
+             Catch::Contains("`assert key in A.targets` failed: 'screw' is not a key (keys: 'board')"));
 }
 
 TEST_CASE("tic-tac-toe: runs in parallel give what sequential runs give") {
