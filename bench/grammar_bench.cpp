@@ -195,11 +195,11 @@ int scaling() {
   const double t_set = best_of([&] { (void)g->set_log_probs(initial); });
   CorpusScore s;
   const double t_parse = best_of([&] { s = score(*g, corpus, {.parallel = false}); });
+  // The initial grammar is already the maximum-likelihood estimate, so every repetition does
+  // the same work: an E-step and an M-step (which recomputes the closures).
   Expected<EmResult> em = Error{"not run"};
-  const double t_em = best_of([&] {
-    (void)g->set_log_probs(initial);
-    em = reestimate(*g, corpus, {.max_iterations = 1, .parallel = false});
-  });
+  const double t_em =
+      best_of([&] { em = reestimate(*g, corpus, {.max_iterations = 1, .parallel = false}); });
   if (!em) return std::fprintf(stderr, "%s\n", em.error().c_str()), 1;
   std::printf("  compile %.1f ms, set_log_probs %.1f ms, parse all (1 thread) %.1f ms, "
               "one EM step (1 thread) %.1f ms; ln p(D|G) = %.4f\n",
