@@ -225,7 +225,9 @@ Value builtin_traverse(CallContext& ctx) {
   }
   Distance best{std::numeric_limits<double>::infinity(), 0};
   double best_z = 0.0;
-  for (int k = 0; k < n; ++k) {
+  // A started primitive's phase 0 is its transition point (pinned when it is evaluated): a
+  // via point or target there would pull the start off the previous end. Scan phases > 0.
+  for (int k = ts.started ? 1 : 0; k < n; ++k) {
     if (worst[k] < best.sigmas) {
       best = {worst[k], worst_dof[k]};
       best_z = static_cast<double>(k) / (n - 1);

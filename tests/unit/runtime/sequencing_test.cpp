@@ -235,6 +235,32 @@ TEST_CASE("assembly: four board and four screw turns, continuous, through every 
   CHECK(orders == std::set<std::string>{"bbsbsbss", "sbsbsbsb", "bsbsbsbs"});
 }
 
+TEST_CASE("tic-tac-toe: a via point at a primitive's start does not pull the start away") {
+  auto c = tictactoe();
+  auto tg = targets({{"stone", mean_at(*c, "pick_far", 1.0)}, {"field", mean_at(*c, "place_left", 1.0)}});
+  Eigen::VectorXd home = mean_at(*c, "home", 1.0);
+  runtime::RunOptions o;
+  o.sources = &c->sources;
+  o.params.resize(c->exe->param_names.size());
+  o.params[static_cast<std::size_t>(c->exe->param_index("initial"))] = runtime::Value::make_point(home);
+  o.params[static_cast<std::size_t>(c->exe->param_index("targets"))] = tg;
+  // pick_far's start mean: within 2 sigma of pick_far at phase 0, but not the transition point.
+  o.params[static_cast<std::size_t>(c->exe->param_index("viapoints"))] =
+      runtime::Value::make_list({runtime::Value::make_point(mean_at(*c, "pick_far", 0.0))});
+  auto r = runtime::run(*c->exe, o);
+  REQUIRE(r.ok);
+  auto seq = runtime::leaves(*r.tree);
+  const auto& first = seq.front()->terminal;
+  auto via = std::find_if(first.conditionings.begin(), first.conditionings.end(),
+                          [](const runtime::Conditioning& cd) { return cd.label == "viapoints"; });
+  REQUIRE(via != first.conditionings.end());
+  CHECK(via->phase > 0.0);  // phase 0 is the transition's
+  auto start = promp::position_distribution(
+      runtime::current_promp(c->exe->symbols[seq.front()->symbol], first), 0.0);
+  CHECK((start.mean - home).head(7).cwiseAbs().maxCoeff() <= kJumpTolerance);
+  for (double j : runtime::transition_jumps(*c->exe, *r.tree)) REQUIRE(j <= kJumpTolerance);
+}
+
 TEST_CASE("assembly: without the goal kept, starts drift out of reach, and it says so") {
   auto c = assembly();
   runtime::RunOptions o;
