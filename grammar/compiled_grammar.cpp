@@ -30,7 +30,7 @@ struct Edge {
   double prob;
 };
 
-/// A closure R = (I − P)⁻¹ = Σₖ Pᵏ (Stolcke 1995, Eq. 20 for R_L, Eq. 23 for R_U), with its
+/// A closure R = (I − P)⁻¹ = Σₖ Pᵏ (Stolcke 1995, Sec. 4.5 and 4.7), with its
 /// Viterbi (max-product) and chain-count counterparts, as sparse rows over non-terminal codes:
 /// row A holds every B with A ⇒* B, the diagonal first, then the others in order of their first
 /// appearance in the relation's edges. A non-terminal outside the relation has the identity row.

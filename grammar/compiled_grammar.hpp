@@ -1,6 +1,7 @@
 // The PCFG engine's compiled form of an ir::Grammar (grammar/): flat production and dotted-state
-// tables plus the unit and left-corner closures of Stolcke (1995). Compile once, then parse,
-// re-estimate and sample many sequences against it; attributes are ignored here.
+// tables plus the unit and left-corner closures of Stolcke (1995), computed and stored as sparse
+// rows. Compile once, then parse, re-estimate and sample many sequences against it; attributes
+// are ignored here.
 #pragma once
 
 #include <cstdint>
@@ -48,7 +49,9 @@ class CompiledGrammar {
                                            const ir::Grammar& grammar);
 
   /// Replaces every production's ln ρ (flat order, size production_count()) and recomputes the
-  /// closures; the structure is unchanged. On failure the grammar is left as it was.
+  /// closures; the structure is unchanged. On failure the grammar is left as it was. The cost is
+  /// linear in the closures' entries, plus a dense inversion per cyclic strongly connected
+  /// component of the unit and left-corner relations, at that component's size.
   Expected<void> set_log_probs(std::span<const double> log_probs);
   /// Every production's ln ρ in flat order (nats).
   [[nodiscard]] std::vector<double> log_probs() const { return log_prob_; }
