@@ -22,17 +22,13 @@
 #include "runtime/promp/connectivity.hpp"
 #include "runtime/promp/library.hpp"
 #include "tools/mpgc/driver.hpp"
+#include "tools/mpgc/json_output.hpp"
 
 namespace mpg::cli {
 namespace {
 
 using nlohmann::json;
 
-json number_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
-
-void fail(const std::string& command, const std::string& message) {
-  std::fputs(fmt::format("mpgc {}: error: {}\n", command, message).c_str(), stderr);
-}
 
 /// The prior flags shared by induce and score.
 struct PriorFlags {
@@ -75,7 +71,7 @@ std::optional<grammar::Demonstrations> read_demos(const std::string& command,
   std::string error;
   auto text = read_file(path, error);
   if (!text) {
-    fail(command, error);
+    print_command_error(command, error);
     return std::nullopt;
   }
   if (intern_words)
@@ -90,7 +86,7 @@ std::optional<grammar::Demonstrations> read_demos(const std::string& command,
     std::cerr << out.str();
   }
   if (d && d->sequences.empty()) {
-    fail(command, path + ": no demonstrations");
+    print_command_error(command, path + ": no demonstrations");
     return std::nullopt;
   }
   return d;
@@ -103,7 +99,7 @@ std::optional<grammar::ConnectivityRelation> library_relation(
     const grammar::Corpus& corpus) {
   auto lib = promp::load_library(path);
   if (!lib) {
-    fail("induce", lib.error());
+    print_command_error("induce", lib.error());
     return std::nullopt;
   }
   std::vector<int> index(alphabet.size());
@@ -122,7 +118,7 @@ std::optional<grammar::ConnectivityRelation> library_relation(
   }
   auto con = promp::compute_connectivity(*lib, demos);
   if (!con) {
-    fail("induce", con.error());
+    print_command_error("induce", con.error());
     return std::nullopt;
   }
   grammar::ConnectivityRelation rel;
@@ -209,13 +205,13 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
   } else if (o.mode == "exact") {
     opt.mode = grammar::ProposalMode::Exact;
   } else if (o.mode != "default") {
-    fail("induce", "--mode must be default, paper or exact");
+    print_command_error("induce", "--mode must be default, paper or exact");
     return kExitUsage;
   }
   if (o.mode != "paper" || explicit_flag("--prior")) {
     auto kind = grammar::parse_prior(o.prior.prior);
     if (!kind) {
-      fail("induce", "unknown prior '" + o.prior.prior + "'");
+      print_command_error("induce", "unknown prior '" + o.prior.prior + "'");
       return kExitUsage;
     }
     opt.prior = *kind;
@@ -224,7 +220,7 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
   if (!o.op_weights.empty()) {
     auto w = parse_weights(o.op_weights);
     if (!w) {
-      fail("induce", "--op-weights wants merge=X,split=X,chunk=X,insert=X with X >= 0");
+      print_command_error("induce", "--op-weights wants merge=X,split=X,chunk=X,insert=X with X >= 0");
       return kExitUsage;
     }
     opt.proposal.weights = *w;
@@ -233,7 +229,7 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
     if (o.chunk == "uniform") opt.proposal.chunk = grammar::ChunkProposal::Uniform;
     else if (o.chunk == "repeats") opt.proposal.chunk = grammar::ChunkProposal::MaximalRepeats;
     else {
-      fail("induce", "--chunk must be uniform or repeats");
+      print_command_error("induce", "--chunk must be uniform or repeats");
       return kExitUsage;
     }
   }
@@ -243,19 +239,19 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
     else if (o.schedule == "linear") opt.schedule.kind = K::Linear;
     else if (o.schedule == "constant") opt.schedule.kind = K::Constant;
     else {
-      fail("induce", "--schedule must be geometric, linear or constant");
+      print_command_error("induce", "--schedule must be geometric, linear or constant");
       return kExitUsage;
     }
   }
   if (explicit_flag("--t0")) opt.schedule.t0 = o.t0;
   if (explicit_flag("--t-end")) opt.schedule.t_end = o.t_end;
   if (opt.schedule.t0 <= 0 || opt.schedule.t_end <= 0) {
-    fail("induce", "temperatures must be positive");
+    print_command_error("induce", "temperatures must be positive");
     return kExitUsage;
   }
   if (explicit_flag("--chains")) opt.chains = o.chains;
   if (opt.chains < 1 || o.iterations < 0) {
-    fail("induce", "--chains must be >= 1 and --iterations >= 0");
+    print_command_error("induce", "--chains must be >= 1 and --iterations >= 0");
     return kExitUsage;
   }
   if (o.no_hastings) opt.hastings = false;
@@ -266,7 +262,7 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
   for (const std::string& k : o.keywords) {
     const auto eq = k.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == k.size()) {
-      fail("induce", "--keyword wants TERMINAL=KEY");
+      print_command_error("induce", "--keyword wants TERMINAL=KEY");
       return kExitUsage;
     }
     keywords[k.substr(0, eq)].push_back(k.substr(eq + 1));
@@ -285,7 +281,7 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
   const grammar::InduceResult r = grammar::induce(problem, opt);
   if (tty) std::fputs("\n", stderr);
   if (!r.best_score.valid) {
-    fail("induce", "the initial grammar does not generate the demonstrations");
+    print_command_error("induce", "the initial grammar does not generate the demonstrations");
     return kExitDiagnostics;
   }
   // The program: readable names, the re-estimated ρ, and the library's skeleton.
@@ -305,11 +301,11 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
   }
   for (const auto& [t, keys] : keywords) {
     if (std::find(problem.alphabet.begin(), problem.alphabet.end(), t) == problem.alphabet.end()) {
-      fail("induce", "--keyword: '" + t + "' is not a terminal of the demonstrations");
+      print_command_error("induce", "--keyword: '" + t + "' is not a terminal of the demonstrations");
       return kExitUsage;
     }
     if (o.library.empty()) {
-      fail("induce", "--keyword needs --library (keywords come with the sequencing scheme)");
+      print_command_error("induce", "--keyword needs --library (keywords come with the sequencing scheme)");
       return kExitUsage;
     }
   }
@@ -317,21 +313,21 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
   const std::string text = ir::print_mpg(ir::make_program(out_symbols, irg, skel));
   std::string error;
   if (!write_file_atomic(o.output, text, error)) {
-    fail("induce", error);
+    print_command_error("induce", error);
     return kExitDiagnostics;
   }
   if (!o.trace.empty()) {
     const bool as_json = o.trace.size() >= 5 && o.trace.substr(o.trace.size() - 5) == ".json";
     const std::string t = as_json ? grammar::trace_json(r, opt.prior) : grammar::trace_csv(r, opt.prior);
     if (!write_file_atomic(o.trace, t, error)) {
-      fail("induce", error);
+      print_command_error("induce", error);
       return kExitDiagnostics;
     }
   }
   if (!o.plot.empty()) {
     const std::string svg = grammar::posterior_plot_svg(r, r.best_chain, opt.prior, skel.name);
     if (!write_file_atomic(o.plot, svg, error)) {
-      fail("induce", error);
+      print_command_error("induce", error);
       return kExitDiagnostics;
     }
   }
@@ -382,7 +378,7 @@ int run_score(const ScoreFlags& o) {
   if (!demos) return kExitDiagnostics;
   auto kind = grammar::parse_prior(o.prior.prior);
   if (!kind) {
-    fail("score", "unknown prior '" + o.prior.prior + "'");
+    print_command_error("score", "unknown prior '" + o.prior.prior + "'");
     return kExitUsage;
   }
   // The alphabet: the demonstrations' terminals in first-appearance order, then the grammar's
@@ -408,14 +404,14 @@ int run_score(const ScoreFlags& o) {
   std::vector<double> log_probs;
   auto g = grammar::from_ir(program.symbols, program.grammar, problem.alphabet, &log_probs);
   if (!g) {
-    fail("score", o.grammar + ": " + g.error());
+    print_command_error("score", o.grammar + ": " + g.error());
     return kExitDiagnostics;
   }
   // Duplicate productions would be merged by the scorer; the file's ρ are kept as they are.
   grammar::Scorer scorer(problem, o.prior.params());
   const grammar::Deduplicated d = grammar::dedup(*g);
   if (!o.fit && d.grammar.production_count() != g->production_count()) {
-    fail("score", o.grammar + ": duplicate productions; use --fit");
+    print_command_error("score", o.grammar + ": duplicate productions; use --fit");
     return kExitDiagnostics;
   }
   const grammar::Score s = scorer.score(*g, o.fit, log_probs);

@@ -21,14 +21,13 @@
 #include "grammar/sampler.hpp"
 #include "ir/printer.hpp"
 #include "tools/mpgc/driver.hpp"
+#include "tools/mpgc/json_output.hpp"
 
 namespace mpg::cli {
 namespace {
 
 using nlohmann::json;
 
-// JSON has no infinities: −∞ (a sequence outside the language) is written as null.
-json number_or_null(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
 // With --json, every error also goes into the one JSON object the command prints, so stdout
 // holds a single object even when the grammar or the demonstrations cannot be read.
@@ -73,9 +72,10 @@ void print_errors(const Diagnostics& diags, const SourceManager& sources, bool t
   std::cerr.flush();
 }
 
+/// A driver-level error: on stderr, and with --json also in the command's JSON object.
 void fail(const std::string& command, const std::string& message) {
   if (json_errors().on) json_errors().list.push_back({{"message", message}});
-  std::fputs(fmt::format("mpgc {}: error: {}\n", command, message).c_str(), stderr);
+  print_command_error(command, message);
 }
 
 /// The grammar, compiled for the engine; nullopt after printing why not.

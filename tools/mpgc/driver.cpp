@@ -28,6 +28,10 @@ void CompileFlags::add_to(CLI::App& app) {
                "Rescale each rule's probabilities to sum to 1 instead of reporting an error");
 }
 
+void print_command_error(std::string_view command, std::string_view message) {
+  std::fputs(fmt::format("mpgc {}: error: {}\n", command, message).c_str(), stderr);
+}
+
 std::optional<std::string> read_file(const std::string& path, std::string& error) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {

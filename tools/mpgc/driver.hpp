@@ -52,6 +52,9 @@ Loaded load_program(const std::string& path, const CompileFlags& flags);
 /// Prints a Loaded's diagnostics to stderr (with color when stderr is a terminal).
 void print_diagnostics(const Loaded& loaded);
 
+/// Prints "mpgc COMMAND: error: MESSAGE" on stderr.
+void print_command_error(std::string_view command, std::string_view message);
+
 /// Reads a whole file; returns nullopt and sets `error` when it cannot be read.
 std::optional<std::string> read_file(const std::string& path, std::string& error);
 /// Writes `contents` to `path` through a temporary file in the same folder and a rename, so a

@@ -9,15 +9,10 @@
 using namespace mpg;
 using namespace mpg::grammar;
 using test::build;
+using test::compile_ok;
 using test::seq;
 
 namespace {
-
-CompiledGrammar compile_ok(const test::Built& b) {
-  auto g = CompiledGrammar::compile(b.symbols, b.grammar);
-  if (!g) FAIL("compile failed: " << g.error());
-  return std::move(*g);
-}
 
 // ln C_k, the k-th Catalan number.
 double log_catalan(int k) {

@@ -10,14 +10,9 @@
 using namespace mpg;
 using namespace mpg::grammar;
 using test::build;
+using test::compile_ok;
 
 namespace {
-
-CompiledGrammar compile_ok(const test::Built& b) {
-  auto g = CompiledGrammar::compile(b.symbols, b.grammar);
-  if (!g) FAIL("compile failed: " << g.error());
-  return std::move(*g);
-}
 
 // Upper 0.1% quantile of χ²(k), Wilson–Hilferty (accurate to ~1% for k ≥ 3).
 double chi2_critical_999(int k) {

@@ -10,7 +10,7 @@ using namespace mpg::promp;
 
 namespace {
 
-std::string error_of(const std::string& text, const std::string& name = "seg/pick_near_01.csv") {
+std::string segment_error_of(const std::string& text, const std::string& name = "seg/pick_near_01.csv") {
   auto r = parse_segment_csv(text, name);
   REQUIRE_FALSE(r.ok());
   return r.error();
@@ -44,38 +44,38 @@ TEST_CASE("a primitive column overrides the file name", "[promp][csv]") {
   CHECK(r->primitive == "grasp");
   CHECK(r->dof_names == std::vector<std::string>{"j1"});
   CHECK(r->demo.positions(1, 0) == 2.0);
-  CHECK_THAT(error_of("j1,time,primitive\n1,0,grasp\n2,1,open\n"),
+  CHECK_THAT(segment_error_of("j1,time,primitive\n1,0,grasp\n2,1,open\n"),
              Catch::Contains(":3:5:") && Catch::Contains("differs"));
 }
 
 TEST_CASE("malformed CSV: ragged rows", "[promp][csv][malformed]") {
-  CHECK_THAT(error_of("time,j1,j2\n0,1,2\n1,2\n"),
+  CHECK_THAT(segment_error_of("time,j1,j2\n0,1,2\n1,2\n"),
              Catch::StartsWith("seg/pick_near_01.csv:3:") && Catch::Contains("ragged row: 2 fields, the header has 3"));
-  CHECK_THAT(error_of("time,j1\n0,1\n1,2,3\n"), Catch::StartsWith("seg/pick_near_01.csv:3:5:"));
+  CHECK_THAT(segment_error_of("time,j1\n0,1\n1,2,3\n"), Catch::StartsWith("seg/pick_near_01.csv:3:5:"));
 }
 
 TEST_CASE("malformed CSV: non-numbers", "[promp][csv][malformed]") {
-  CHECK_THAT(error_of("time,j1,j2\n0,1,2\n1,abc,3\n"),
+  CHECK_THAT(segment_error_of("time,j1,j2\n0,1,2\n1,abc,3\n"),
              Catch::StartsWith("seg/pick_near_01.csv:3:3:") && Catch::Contains("'abc' is not a number"));
-  CHECK_THAT(error_of("time,j1\n0,1\n1, \n"), Catch::Contains(":3:") && Catch::Contains("is not a number"));
-  CHECK_THAT(error_of("time,j1\n0,1\n1,1.5x\n"), Catch::Contains("'1.5x' is not a number"));
-  CHECK_THAT(error_of("time,j1\n0,nan\n1,1\n"), Catch::Contains(":2:3:") && Catch::Contains("not a finite number"));
+  CHECK_THAT(segment_error_of("time,j1\n0,1\n1, \n"), Catch::Contains(":3:") && Catch::Contains("is not a number"));
+  CHECK_THAT(segment_error_of("time,j1\n0,1\n1,1.5x\n"), Catch::Contains("'1.5x' is not a number"));
+  CHECK_THAT(segment_error_of("time,j1\n0,nan\n1,1\n"), Catch::Contains(":2:3:") && Catch::Contains("not a finite number"));
 }
 
 TEST_CASE("malformed CSV: fewer than 2 samples", "[promp][csv][malformed]") {
-  CHECK_THAT(error_of("time,j1\n0,1\n"), Catch::Contains("1 sample(s); a segment needs at least 2"));
-  CHECK_THAT(error_of("time,j1\n"), Catch::Contains("0 sample(s)"));
-  CHECK_THAT(error_of(""), Catch::Contains("empty file"));
+  CHECK_THAT(segment_error_of("time,j1\n0,1\n"), Catch::Contains("1 sample(s); a segment needs at least 2"));
+  CHECK_THAT(segment_error_of("time,j1\n"), Catch::Contains("0 sample(s)"));
+  CHECK_THAT(segment_error_of(""), Catch::Contains("empty file"));
 }
 
 TEST_CASE("malformed CSV: header problems", "[promp][csv][malformed]") {
-  CHECK_THAT(error_of("j1,j2\n0,1\n1,2\n"), Catch::Contains(":1:1:") && Catch::Contains("no 'time' column"));
-  CHECK_THAT(error_of("time\n0\n1\n"), Catch::Contains("zero DOFs"));
-  CHECK_THAT(error_of("time,j1,j1\n0,1,1\n1,2,2\n"), Catch::Contains(":1:9:") && Catch::Contains("duplicate column 'j1'"));
+  CHECK_THAT(segment_error_of("j1,j2\n0,1\n1,2\n"), Catch::Contains(":1:1:") && Catch::Contains("no 'time' column"));
+  CHECK_THAT(segment_error_of("time\n0\n1\n"), Catch::Contains("zero DOFs"));
+  CHECK_THAT(segment_error_of("time,j1,j1\n0,1,1\n1,2,2\n"), Catch::Contains(":1:9:") && Catch::Contains("duplicate column 'j1'"));
 }
 
 TEST_CASE("malformed CSV: time must increase", "[promp][csv][malformed]") {
-  CHECK_THAT(error_of("time,j1\n0,1\n0.5,2\n0.5,3\n"), Catch::Contains(":4:1:") && Catch::Contains("does not increase"));
+  CHECK_THAT(segment_error_of("time,j1\n0,1\n0.5,2\n0.5,3\n"), Catch::Contains(":4:1:") && Catch::Contains("does not increase"));
 }
 
 TEST_CASE("segments round-trip through CSV and learn a library", "[promp][csv]") {
