@@ -86,11 +86,4 @@ inline Sequence repeat(ir::SymbolTable& symbols, std::string_view name, std::siz
   return Sequence(n, symbols.intern(name, ir::SymbolKind::Terminal));
 }
 
-/// Compiles a built grammar for the engine; throws (failing the test case) when it cannot.
-inline CompiledGrammar compile_ok(const Built& b) {
-  auto g = CompiledGrammar::compile(b.symbols, b.grammar);
-  if (!g) throw std::runtime_error("compile failed: " + g.error());
-  return std::move(*g);
-}
-
 }  // namespace mpg::grammar::test
