@@ -262,7 +262,7 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
     else if (o.tie_break == "actions") opt.tie = grammar::TieBreak::Actions;
     else if (o.tie_break == "first") opt.tie = grammar::TieBreak::First;
     else {
-      fail("induce", "--tie-break must be structure, actions or first");
+      print_command_error("induce", "--tie-break must be structure, actions or first");
       return kExitUsage;
     }
   }

@@ -12,15 +12,15 @@ using namespace mpg::grammar;
 using induce_test::parse;
 
 namespace {
-const std::vector<std::string> kTtt = {"pick_far", "pick_near", "close", "place_right",
+const std::vector<std::string> kTicTacToe = {"pick_far", "pick_near", "close", "place_right",
                                        "place_left", "open", "home"};
 }
 
 TEST_CASE("names are readable, unique and stable", "[names]") {
   const auto g = canonicalize(parse(
       "START -> MOVE ; MOVE -> pick_near TO | pick_far TO ; TO -> LEFT home | RIGHT home ;"
-      "LEFT -> close place_left open ; RIGHT -> close place_right open", kTtt)).grammar;
-  const auto names = nonterminal_names(g, kTtt);
+      "LEFT -> close place_left open ; RIGHT -> close place_right open", kTicTacToe)).grammar;
+  const auto names = nonterminal_names(g, kTicTacToe);
   REQUIRE(names.size() == 5);
   CHECK(names[0] == "START");
   const std::set<std::string> unique(names.begin(), names.end());
@@ -29,7 +29,7 @@ TEST_CASE("names are readable, unique and stable", "[names]") {
   CHECK(unique.count("CLOSE_PLACE_RIGHT_OPEN") == 1);
   CHECK(unique.count("CLOSE_TO_HOME") == 1);
   CHECK(unique.count("PICK_FAR_OR_PICK_NEAR") == 1);  // "…_TO_HOME" would pass 28 characters
-  CHECK(nonterminal_names(g, kTtt) == names);
+  CHECK(nonterminal_names(g, kTicTacToe) == names);
   // Same production twice under different non-terminals: suffixed, never a terminal's name.
   const auto g2 = parse("START -> A x | B y ; A -> a b ; B -> a b", {"a", "b", "x", "y"});
   const auto n2 = nonterminal_names(g2, {"a", "b", "x", "y"});
@@ -51,21 +51,21 @@ TEST_CASE("finite languages are memoised and capped", "[names]") {
 
 TEST_CASE("complete actions need a library's categories", "[tiebreak]") {
   ConnectivityRelation rel;
-  rel.alphabet_size = kTtt.size();
+  rel.alphabet_size = kTicTacToe.size();
   rel.category_names = {"arm", "hand"};
   rel.categories = {{0}, {0}, {1}, {0}, {0}, {1}, {0}};
-  rel.connectible.assign(kTtt.size(), std::vector<char>(kTtt.size(), 0));
+  rel.connectible.assign(kTicTacToe.size(), std::vector<char>(kTicTacToe.size(), 0));
   rel.connectible[5][2] = rel.connectible[2][5] = 1;        // open <-> close
   rel.connectible[6][0] = rel.connectible[6][1] = 1;        // home -> pick
   const auto turn = parse(
       "START -> N1 home | N2 home ; N1 -> pick_far L | pick_near L ; N2 -> pick_far R | "
-      "pick_near R ; L -> close place_left open ; R -> close place_right open", kTtt);
+      "pick_near R ; L -> close place_left open ; R -> close place_right open", kTicTacToe);
   const auto other = parse(
       "START -> pick_far X | pick_near X ; X -> close Y ; Y -> place_left Z | place_right Z ;"
-      "Z -> open home", kTtt);
+      "Z -> open home", kTicTacToe);
   CHECK(complete_actions(turn, rel) == 2);
   CHECK(complete_actions(other, rel) == 0);
-  CHECK(complete_actions(turn, ConnectivityRelation::everything(kTtt.size())) == 0);
+  CHECK(complete_actions(turn, ConnectivityRelation::everything(kTicTacToe.size())) == 0);
   const Rhs whole = {0, 2, 4, 5, 6};  // pick_far close place_left open home: home -> pick_far
   CHECK(is_complete_action(whole, rel));
   const Rhs twice = {2, 5, 2, 5};  // close open close open: not minimal
