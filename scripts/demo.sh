@@ -20,18 +20,13 @@ $mpgc compile --expand examples/tictactoe/tictactoe.mpg | sed -n '/^START ->/,/^
 echo "== mpgc promp learn examples/tictactoe/segments -> build/tictactoe.promp.json"
 $mpgc promp learn examples/tictactoe/segments --basis 8 \
   --categories examples/tictactoe/categories.json -o build/tictactoe.promp.json
-grammar=examples/tictactoe/tictactoe.mpg
-if $mpgc induce --help > /dev/null 2>&1; then
-  echo "== mpgc induce --demos examples/tictactoe/demos.txt -> build/tictactoe_induced.mpg"
-  $mpgc induce --demos examples/tictactoe/demos.txt --library build/tictactoe.promp.json \
-    -o build/tictactoe_induced.mpg
-  # The inducer knows the structure, not the task: tie the primitives to the targets by hand.
-  sed 's/^terminal .*/terminal pick_near, pick_far { keywords = ["stone"] }\
-terminal place_left, place_right { keywords = ["field"] }\
-terminal close, open, home/' build/tictactoe_induced.mpg > build/tictactoe_targets.mpg
-  $mpgc check build/tictactoe_targets.mpg
-  grammar=build/tictactoe_targets.mpg
-fi
+echo "== mpgc induce --demos examples/tictactoe/demos.txt -> build/tictactoe_induced.mpg"
+# The demonstrations give the structure; the keywords say which targets each primitive takes.
+$mpgc induce --demos examples/tictactoe/demos.txt --library build/tictactoe.promp.json \
+  --keyword pick_near=stone --keyword pick_far=stone \
+  --keyword place_left=field --keyword place_right=field -o build/tictactoe_induced.mpg
+cat build/tictactoe_induced.mpg
+grammar=build/tictactoe_induced.mpg
 echo "== mpgc run $grammar: a stone only pick_far reaches, the left field"
 $mpgc run "$grammar" --library build/tictactoe.promp.json --start home \
   --target stone=pick_far --target field=place_left --tree --trajectory build/trajectory_far_left.csv
