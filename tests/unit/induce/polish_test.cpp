@@ -147,7 +147,7 @@ TEST_CASE("polish from Table 3 climbs and still generates every demonstration", 
   CHECK(scorer.score(r.grammar.grammar).valid);
 }
 
-TEST_CASE("default induction finds whole turns on tic-tac-toe without a library; paper mode does not polish",
+TEST_CASE("default induction finds whole turns on tic-tac-toe without a library, paper mode does not polish",
           "[polish]") {
   const auto p = induce_test::problem(kTtt, kTttDemos);
   InduceOptions o;
