@@ -271,6 +271,7 @@ int main(int argc, char** argv) {
   // The engine's closures are dense over the non-terminals of unit/left-corner chains, and the
   // initial grammar has one unit production per distinct demonstration: few iterations here.
   o.iterations = argc >= 2 ? std::atoi(argv[1]) : 10;
+  o.polish = false;  // the polish scores every neighbour of a 588-rule grammar: iterations only
   run("assembly-like, 1000 demos, 1 chain", big, o);
   return 0;
 }

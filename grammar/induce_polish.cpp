@@ -147,7 +147,8 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
       const std::vector<double> ones(gi.production_count(), 1.0);
       const Domains di = compute_domains(gi, problem.relation, repeats, ones, &frames);
       for (std::size_t i = 0; i < di.chunk.size(); ++i)
-        if (di.chunk_prob[i] > 0.0 && di.chunk_prob.size() > 1) next.push_back(apply_chunk(gi, di.chunk[i]));
+        if (di.chunk_prob[i] > 0.0 && di.chunk_prob.size() > 1)
+          next.push_back(apply_chunk(gi, di.chunk[i]));
     }
     for (std::uint32_t k = 1; k < g.rules.size(); ++k)
       for (bool right : {false, true})
@@ -165,7 +166,8 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
       if (!fresh) continue;  // scored before: not better than a grammar already left behind
       Score s = scorer.score(c.grammar);
       if (!s.valid) continue;
-      it->second = {true, s.log_posterior(prior), tie_key(c.grammar, s, problem.relation, frames, tie)};
+      it->second = {true, s.log_posterior(prior),
+                    tie_key(c.grammar, s, problem.relation, frames, tie)};
       if (better(it->second.lp, it->second.key, best_lp, best_key, tie)) {
         best_lp = it->second.lp;
         best_key = it->second.key;
