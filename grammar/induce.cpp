@@ -263,6 +263,7 @@ ChainResult run_chain(const InductionProblem& problem, const InduceOptions& opti
   result.chain_log_posterior = best_lp;
   if (options.polish) {  // the deterministic greedy ascent from the chain's best
     PolishResult p = polish(problem, scorer, options.prior, result.best, options.tie, frames);
+    result.polish_budget_exhausted = p.budget_exhausted;
     if (p.score.valid) {
       result.polish_steps = p.steps;
       result.best = std::move(p.grammar);

@@ -137,6 +137,7 @@ struct ChainResult {
   int best_iteration = 0;  ///< 0 = the initial grammar
   double chain_log_posterior = 0.0;  ///< of the chain's best before the polish
   int polish_steps = 0;    ///< greedy moves of the polish
+  bool polish_budget_exhausted = false;  ///< the polish stopped at PolishOptions::max_parses
   int accepted = 0;
   int iterations = 0;
   std::vector<TraceRow> trace;

@@ -118,11 +118,44 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
   seen[out.grammar.hash] = {true, lp, key};
   ProposalOptions all;
   all.chunk = ChunkProposal::Uniform;
-  for (int step = 0; step < options.max_steps; ++step) {
+  // Every scored neighbour costs one EM fit over the distinct demonstrations.
+  const std::size_t cost = std::max<std::size_t>(1, problem.corpus.distinct());
+  const std::size_t max_scored = std::max<std::size_t>(1, options.max_parses / cost);
+  for (int step = 0; step < options.max_steps && !out.budget_exhausted; ++step) {
     const InductionGrammar& g = out.grammar.grammar;
     const Domains d = compute_domains(g, problem.relation, all, {});
-    std::vector<InductionGrammar> next;
-    for (const auto& [j, k] : d.merge) next.push_back(apply_merge(g, j, k));
+    std::optional<CanonicalGrammar> best;
+    Score best_score;
+    double best_lp = lp;
+    TieKey best_key = key;
+    // Scores one neighbour as soon as it is built (the neighbourhood is never held in memory:
+    // a grammar of n non-terminals has O(n²) merges). False once the budget is spent.
+    auto consider = [&](const InductionGrammar& raw) {
+      if (out.budget_exhausted) return false;
+      if (!is_valid(raw, alphabet)) return true;
+      CanonicalGrammar c = canonicalize(dedup(raw).grammar);
+      if (!is_valid(c.grammar, alphabet)) return true;
+      auto [it, fresh] = seen.try_emplace(c.hash);
+      if (!fresh) return true;  // scored before: not better than a grammar already left behind
+      if (out.scored == max_scored) {
+        out.budget_exhausted = true;
+        return false;
+      }
+      ++out.scored;
+      Score sc = scorer.score(c.grammar);
+      if (!sc.valid) return true;
+      it->second = {true, sc.log_posterior(prior),
+                    tie_key(c.grammar, sc, problem.relation, frames, tie)};
+      if (better(it->second.lp, it->second.key, best_lp, best_key, tie)) {
+        best_lp = it->second.lp;
+        best_key = it->second.key;
+        best = std::move(c);
+        best_score = std::move(sc);
+      }
+      return true;
+    };
+    for (const auto& [j, k] : d.merge)
+      if (!consider(apply_merge(g, j, k))) break;
     for (std::uint32_t a : d.split) {
       const std::size_t r = g.rules[a].size(), nocc = occurrences(g, a);
       if (r + nocc > options.max_split_bits) continue;
@@ -132,49 +165,29 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
         for (std::size_t i = 0; i < r; ++i) ps[i] = static_cast<char>((pm >> i) & 1);
         for (std::uint64_t om = 1; om + 1 < (std::uint64_t{1} << nocc); ++om) {
           for (std::size_t i = 0; i < nocc; ++i) os[i] = static_cast<char>((om >> i) & 1);
-          next.push_back(apply_split(g, a, ps, os));
+          consider(apply_split(g, a, ps, os));
         }
       }
     }
-    for (const Rhs& r : d.chunk) next.push_back(apply_chunk(g, r));
+    for (const Rhs& r : d.chunk)
+      if (!consider(apply_chunk(g, r))) break;
     ProposalOptions repeats;
     repeats.chunk_uniform_mix = 0.0;
     for (std::uint32_t a : d.insert) {
-      next.push_back(apply_insert(g, a));
+      const InductionGrammar gi = apply_insert(g, a);
+      if (!consider(gi)) break;
       // insert ∘ chunk: re-chunk the inserted material along a maximal repeat, frame instance
       // or complete action (the chunks the proposal weights), skipping the intermediate grammar.
-      const InductionGrammar gi = next.back();
       const std::vector<double> ones(gi.production_count(), 1.0);
       const Domains di = compute_domains(gi, problem.relation, repeats, ones, &frames);
       for (std::size_t i = 0; i < di.chunk.size(); ++i)
-        if (di.chunk_prob[i] > 0.0 && di.chunk_prob.size() > 1)
-          next.push_back(apply_chunk(gi, di.chunk[i]));
+        if (di.chunk_prob[i] > 0.0 && di.chunk_prob.size() > 1) consider(apply_chunk(gi, di.chunk[i]));
     }
     for (std::uint32_t k = 1; k < g.rules.size(); ++k)
       for (bool right : {false, true})
         for (bool extend : {false, true})
-          if (auto s = apply_shift(g, Shift{k, right, extend})) next.push_back(std::move(*s));
-    std::optional<CanonicalGrammar> best;
-    Score best_score;
-    double best_lp = lp;
-    TieKey best_key = key;
-    for (const InductionGrammar& raw : next) {
-      if (!is_valid(raw, alphabet)) continue;
-      CanonicalGrammar c = canonicalize(dedup(raw).grammar);
-      if (!is_valid(c.grammar, alphabet)) continue;
-      auto [it, fresh] = seen.try_emplace(c.hash);
-      if (!fresh) continue;  // scored before: not better than a grammar already left behind
-      Score s = scorer.score(c.grammar);
-      if (!s.valid) continue;
-      it->second = {true, s.log_posterior(prior),
-                    tie_key(c.grammar, s, problem.relation, frames, tie)};
-      if (better(it->second.lp, it->second.key, best_lp, best_key, tie)) {
-        best_lp = it->second.lp;
-        best_key = it->second.key;
-        best = std::move(c);
-        best_score = std::move(s);
-      }
-    }
+          if (auto sh = apply_shift(g, Shift{k, right, extend})) consider(*sh);
+    // A step cut short by the budget still takes the best neighbour it saw.
     if (!best) break;
     out.grammar = std::move(*best);
     out.score = std::move(best_score);

@@ -51,17 +51,25 @@ bool better(double lp, const TieKey& key, double best_lp, const TieKey& best_key
 struct PolishOptions {
   int max_steps = 64;                ///< greedy steps at most
   std::size_t max_split_bits = 10;   ///< splits enumerated when |R_A| + N_A ≤ this
+  /// The budget, in parses of one distinct demonstration: a neighbour's EM fit costs
+  /// corpus.distinct() of them, so at most max_parses / distinct neighbours are scored. Tic-tac-
+  /// toe and assembly (4 distinct) score a few thousand; 1,000 sampled assembly demonstrations
+  /// (~590 distinct) stop after ~1,700 instead of the O(n²) merges of every step.
+  std::size_t max_parses = 250'000;
 };
 
 struct PolishResult {
   CanonicalGrammar grammar;  ///< deduplicated and canonical
   Score score;
   int steps = 0;             ///< moves taken
+  std::size_t scored = 0;    ///< neighbours scored (each one EM fit)
+  bool budget_exhausted = false;  ///< stopped by PolishOptions::max_parses, not at a maximum
 };
 
 /// Greedy ascent from `start`: each step scores every merge, split (small ones fully
 /// enumerated), chunk, insert and boundary shift of the current (deduplicated) grammar and takes
-/// the best by `better`; it stops when none is better. Deterministic: neighbours are visited in
+/// the best by `better`; it stops when none is better or the budget is spent (then the step in
+/// progress still takes the best neighbour it scored). Deterministic: neighbours are visited in
 /// the canonical order of the current grammar and ties in the key keep the first.
 PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind prior,
                     const CanonicalGrammar& start, TieBreak tie, const Frames& frames,

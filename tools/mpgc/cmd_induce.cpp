@@ -4,6 +4,7 @@
 #include <tbb/global_control.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -360,10 +361,19 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
               {"best_chain", r.best_chain},
               {"best_iteration", r.best_iteration},
               {"polish_steps", r.chains[static_cast<std::size_t>(r.best_chain)].polish_steps},
+              {"polish_budget_exhausted",
+               r.chains[static_cast<std::size_t>(r.best_chain)].polish_budget_exhausted},
               {"rules", g.rules.size()},
               {"productions", g.production_count()}};
     std::cout << j.dump() << '\n';
   } else {
+    const auto cut = std::count_if(r.chains.begin(), r.chains.end(), [](const auto& c) {
+      return c.polish_budget_exhausted;
+    });
+    if (cut > 0)
+      std::cerr << fmt::format("mpgc induce: note: the polish stopped at its budget in {} of {} "
+                               "chains (a large corpus; --no-polish skips it)\n",
+                               cut, r.chains.size());
     std::cout << fmt::format(
         "{}: {} rules, {} productions; ln p(D|G) = {:.6f}, ln p(G) = {:.6f} ({}), ln posterior "
         "= {:.6f}; best at iteration {} of chain {}; {} of {} proposals accepted\n",

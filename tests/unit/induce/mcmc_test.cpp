@@ -119,20 +119,29 @@ ChiSquare chi_square(const std::string& demos, const OpWeights& weights, bool ha
 
 }  // namespace
 
-TEST_CASE("exact mode at T = 1 samples the posterior (chi-square, fixed seed)", "[mcmc]") {
-  // With all four operators the space is infinite (merges nest unit wrappers without bound), so
-  // each complementary pair is tested on a finite space of its own.
-  for (const auto& [demos, w] : std::vector<std::pair<std::string, OpWeights>>{
-           {"a b x3 ; c b ; a c", OpWeights{{1, 1, 0, 0}}},
-           {"a b c x2 ; c b c ; a b", OpWeights{{0, 0, 1, 1}}}}) {
-    const ChiSquare c = chi_square(demos, w, true);
-    INFO(demos << ": states " << c.states << ", cells " << c.cells << ", chi2 " << c.chi2);
-    REQUIRE(c.states >= 3);
-    REQUIRE(c.states < 3000);
-    CHECK(c.cells >= 3);
-    CHECK(c.chi2 < c.quantile);
-    WARN(demos << ": chi2 " << c.chi2 << " < " << c.quantile);
-  }
+// With all four operators the space is infinite (merges nest unit wrappers without bound), so
+// each complementary pair is tested on a finite space of its own (two test cases, so that ctest
+// runs them side by side).
+namespace {
+void check_stationary(const std::string& demos, const OpWeights& w) {
+  const ChiSquare c = chi_square(demos, w, true);
+  INFO(demos << ": states " << c.states << ", cells " << c.cells << ", chi2 " << c.chi2);
+  REQUIRE(c.states >= 3);
+  REQUIRE(c.states < 3000);
+  CHECK(c.cells >= 3);
+  CHECK(c.chi2 < c.quantile);
+  WARN(demos << ": chi2 " << c.chi2 << " < " << c.quantile);
+}
+}  // namespace
+
+TEST_CASE("exact mode at T = 1 samples the posterior: merge and split (chi-square, fixed seed)",
+          "[mcmc]") {
+  check_stationary("a b x3 ; c b ; a c", OpWeights{{1, 1, 0, 0}});
+}
+
+TEST_CASE("exact mode at T = 1 samples the posterior: chunk and insert (chi-square, fixed seed)",
+          "[mcmc]") {
+  check_stationary("a b c x2 ; c b c ; a b", OpWeights{{0, 0, 1, 1}});
 }
 
 TEST_CASE("the chi-square test detects a chain without the Hastings term", "[mcmc]") {

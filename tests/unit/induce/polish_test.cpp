@@ -147,6 +147,28 @@ TEST_CASE("polish from Table 3 climbs and still generates every demonstration", 
   CHECK(scorer.score(r.grammar.grammar).valid);
 }
 
+TEST_CASE("the polish stops at its parse budget, and keeps what it reached", "[polish]") {
+  const auto p = induce_test::problem(kTtt, kTttDemos);
+  const Frames f = frequent_frames(p.corpus, kTtt.size());
+  Scorer scorer(p, PriorParams{5, 2, 3});
+  const CanonicalGrammar start = canonicalize(initial_grammar(p.corpus));
+  const double l0 = scorer.score(start.grammar).log_posterior(PriorKind::GeometricPoisson);
+  const PolishResult full = polish(p, scorer, PriorKind::GeometricPoisson, start, TieBreak::Structure, f);
+  CHECK_FALSE(full.budget_exhausted);
+  REQUIRE(full.scored > 40);
+  // 4 distinct demonstrations: a budget of 4 x 40 parses scores 40 neighbours, then stops.
+  PolishOptions small;
+  small.max_parses = 4 * 40;
+  const PolishResult cut =
+      polish(p, scorer, PriorKind::GeometricPoisson, start, TieBreak::Structure, f, small);
+  CHECK(cut.budget_exhausted);
+  CHECK(cut.scored == 40);
+  REQUIRE(cut.score.valid);
+  CHECK(cut.steps < full.steps);
+  CHECK(cut.score.log_posterior(PriorKind::GeometricPoisson) >= l0);
+  CHECK(scorer.score(cut.grammar.grammar).valid);
+}
+
 TEST_CASE("default induction finds whole turns on tic-tac-toe without a library, paper mode does not polish",
           "[polish]") {
   const auto p = induce_test::problem(kTtt, kTttDemos);
