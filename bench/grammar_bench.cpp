@@ -18,6 +18,7 @@
 #include "grammar/corpus.hpp"
 #include "grammar/inside_outside.hpp"
 #include "grammar/sampler.hpp"
+#include "scaling_corpus.hpp"
 
 using namespace mpg;
 using namespace mpg::grammar;
@@ -151,17 +152,7 @@ int scaling() {
     t.push_back(a.symbols.intern(w, ir::SymbolKind::Terminal));
   const std::vector<ir::SymbolId> board = {t[0], t[1], t[2], t[3], t[4]},
                                   screw = {t[5], t[6], t[7], t[8], t[4]};
-  Rng rng(2024);
-  Corpus corpus;
-  for (int d = 0; d < 1000; ++d) {
-    Sequence s;
-    const int turns = 4 + static_cast<int>(rng.uniform() * 7);
-    for (int k = 0; k < turns; ++k) {
-      const auto& turn = rng.uniform() < 0.5 ? board : screw;
-      s.insert(s.end(), turn.begin(), turn.end());
-    }
-    corpus.add(s);
-  }
+  const Corpus corpus = mpg::bench::scaling_corpus(board, screw);
   ir::Rule start{a.grammar.start, {}, {}};
   for (std::size_t i = 0; i < corpus.distinct(); ++i) {
     const ir::SymbolId demo =

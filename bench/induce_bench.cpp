@@ -14,6 +14,7 @@
 #include "grammar/induce.hpp"
 #include "grammar/induce_report.hpp"
 #include "grammar/sampler.hpp"
+#include "scaling_corpus.hpp"
 #include "runtime/promp/connectivity.hpp"
 #include "runtime/promp/library.hpp"
 
@@ -253,19 +254,11 @@ int main(int argc, char** argv) {
   InductionProblem big;
   big.alphabet = assembly.alphabet;
   big.relation = assembly.relation;
-  Rng rng(2024);
   const std::vector<ir::SymbolId> board = {0, 1, 2, 3, 4}, screw = {5, 6, 7, 8, 4};
+  big.corpus = mpg::bench::scaling_corpus(board, screw);
   std::size_t terminals = 0;
-  for (int d = 0; d < 1000; ++d) {
-    Sequence s;
-    const int turns = 4 + static_cast<int>(rng.uniform() * 7);
-    for (int t = 0; t < turns; ++t) {
-      const auto& turn = rng.uniform() < 0.5 ? board : screw;
-      s.insert(s.end(), turn.begin(), turn.end());
-    }
-    terminals += s.size();
-    big.corpus.add(s);
-  }
+  for (std::size_t i = 0; i < big.corpus.distinct(); ++i)
+    terminals += big.corpus.sequences[i].size() * big.corpus.counts[i];
   std::printf("scaling corpus: 1000 demonstrations, %zu distinct, %zu terminals\n",
               big.corpus.distinct(), terminals);
   // The engine's closures are dense over the non-terminals of unit/left-corner chains, and the
