@@ -40,7 +40,7 @@ void add_compile_command(Registry& registry) {
       }
       std::string error;
       if (!write_file_atomic(opts->output, text, error)) {
-        std::cerr << "mpgc: " << error << "\n";
+        print_command_error("compile", error);
         return kExitDiagnostics;
       }
       return kExitOk;

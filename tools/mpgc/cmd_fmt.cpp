@@ -41,7 +41,7 @@ void add_fmt_command(Registry& registry) {
         } else if (opts->in_place) {
           std::string error;
           if (text != original && !write_file_atomic(f, text, error)) {
-            std::cerr << "mpgc: " << error << "\n";
+            print_command_error("fmt", error);
             status = kExitDiagnostics;
           }
         } else {

@@ -29,7 +29,7 @@ const CLI::Validator kPositive(
     "> 0");
 
 int fail(const std::string& message) {
-  std::cerr << "mpgc: " << message << "\n";
+  print_command_error("promp", message);
   return kExitDiagnostics;
 }
 
@@ -103,7 +103,7 @@ int run_learn(const std::vector<std::string>& inputs, const std::string& output,
   if (!lib) return fail(lib.error());
   if (auto bad = promp::check_library(*lib)) return fail(fmt::format("learned library is invalid: {}", *bad));
   if (!write_file_atomic(output, promp::library_to_json(*lib, digits), error)) return fail(error);
-  std::cerr << fmt::format("mpgc: learned {} primitives over {} DOFs from {} segments -> {}\n",
+  std::cerr << fmt::format("mpgc promp: learned {} primitives over {} DOFs from {} segments -> {}\n",
                            lib->primitives.size(), dofs.size(), segments.size(), output);
   return kExitOk;
 }
@@ -155,7 +155,7 @@ int run_connect(const std::string& path, const std::string& demos_path, double a
   if (!rel) return fail(fmt::format("{}: {}", path, rel.error()));
   const size_t P = rel->primitives.size();
   if (rel->epsilon <= 0.0) {
-    std::cerr << "mpgc: warning: epsilon is 0 (a demonstrated pair does not overlap at all), so every "
+    std::cerr << "mpgc promp: warning: epsilon is 0 (a demonstrated pair does not overlap at all), so every "
                  "pair that shares a category counts as connectible\n";
   }
   auto names_of = [&](const std::vector<int>& idx) {

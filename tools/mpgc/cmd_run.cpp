@@ -209,7 +209,7 @@ int run_command(const RunFlags& o) {
   if (!lib_path.empty()) {
     auto lib = promp::load_library(lib_path);
     if (!lib) {
-      std::cerr << "mpgc: " << lib.error() << "\n";
+      print_command_error("run", lib.error());
       return kExitDiagnostics;
     }
     library = std::move(lib.value());
@@ -224,11 +224,11 @@ int run_command(const RunFlags& o) {
   try {
     params = bind_params(o, *exe);
   } catch (const UsageError& e) {
-    std::cerr << "mpgc: " << e.message << "\n";
+    print_command_error("run", e.message);
     return kExitUsage;
   }
   if (o.count < 1) {
-    std::cerr << "mpgc: -n must be at least 1\n";
+    print_command_error("run", "-n must be at least 1");
     return kExitUsage;
   }
   auto n = static_cast<std::size_t>(o.count);
@@ -271,7 +271,7 @@ int run_command(const RunFlags& o) {
     if (r.error) return p;
     std::string prefix = n > 1 ? fmt::format("seed {}: ", seed) : "";
     if (!r.ok) {
-      p.err = fmt::format("mpgc: {}no sequence satisfies the targets; every alternative failed:\n",
+      p.err = fmt::format("mpgc run: {}no sequence satisfies the targets; every alternative failed:\n",
                           prefix);
       if (r.explanation) p.err += runtime::format_explanation(*exe, *r.explanation, &loaded.sources);
       p.code = kExitUnsatisfiable;
@@ -303,22 +303,22 @@ int run_command(const RunFlags& o) {
   std::cout << out << std::flush;
   std::string error;
   if (!o.log.empty() && !write_file_atomic(o.log, log, error)) {
-    std::cerr << "mpgc: " << error << "\n";
+    print_command_error("run", error);
     return kExitDiagnostics;
   }
   if (first.ok && first.tree) {
     if (!o.dot.empty() && !write_file_atomic(o.dot, tree_dot(*exe, *first.tree), error)) {
-      std::cerr << "mpgc: " << error << "\n";
+      print_command_error("run", error);
       return kExitDiagnostics;
     }
     if (!o.trajectory.empty()) {
       if (!exe->library) {
-        std::cerr << "mpgc: --trajectory needs a ProMP library\n";
+        print_command_error("run", "--trajectory needs a ProMP library");
         return kExitUsage;
       }
       auto traj = runtime::build_trajectory(*exe, *first.tree, o.dt);
       if (!write_file_atomic(o.trajectory, runtime::trajectory_csv(*exe, *first.tree, traj), error)) {
-        std::cerr << "mpgc: " << error << "\n";
+        print_command_error("run", error);
         return kExitDiagnostics;
       }
     }
