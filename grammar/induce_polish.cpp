@@ -42,8 +42,10 @@ std::optional<InductionGrammar> apply_shift(const InductionGrammar& grammar, con
         p = std::move(out);
       }
     for (Rhs& p : g.rules[k]) {
-      if (sh.right) p.push_back(*x);
-      else p.insert(p.begin(), *x);
+      if (sh.right)
+        p.push_back(*x);
+      else
+        p.insert(p.begin(), *x);
     }
     return g;
   }
@@ -56,8 +58,10 @@ std::optional<InductionGrammar> apply_shift(const InductionGrammar& grammar, con
     x = e;
   }
   for (Rhs& p : g.rules[k]) {
-    if (sh.right) p.pop_back();
-    else p.erase(p.begin());
+    if (sh.right)
+      p.pop_back();
+    else
+      p.erase(p.begin());
   }
   for (auto& rule : g.rules)
     for (Rhs& p : rule) {
@@ -157,13 +161,16 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
     for (const auto& [j, k] : d.merge)
       if (!consider(apply_merge(g, j, k))) break;
     for (std::uint32_t a : d.split) {
+      if (out.budget_exhausted) break;
       const std::size_t r = g.rules[a].size(), nocc = occurrences(g, a);
       if (r + nocc > options.max_split_bits) continue;
       std::vector<char> ps(r), os(nocc);
       // Assignments and their mirror images give the same grammar: production 0 stays on side 0.
-      for (std::uint64_t pm = 2; pm + 1 < (std::uint64_t{1} << r); pm += 2) {
+      for (std::uint64_t pm = 2; pm + 1 < (std::uint64_t{1} << r) && !out.budget_exhausted;
+           pm += 2) {
         for (std::size_t i = 0; i < r; ++i) ps[i] = static_cast<char>((pm >> i) & 1);
-        for (std::uint64_t om = 1; om + 1 < (std::uint64_t{1} << nocc); ++om) {
+        for (std::uint64_t om = 1; om + 1 < (std::uint64_t{1} << nocc) && !out.budget_exhausted;
+             ++om) {
           for (std::size_t i = 0; i < nocc; ++i) os[i] = static_cast<char>((om >> i) & 1);
           consider(apply_split(g, a, ps, os));
         }
@@ -180,10 +187,11 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
       // or complete action (the chunks the proposal weights), skipping the intermediate grammar.
       const std::vector<double> ones(gi.production_count(), 1.0);
       const Domains di = compute_domains(gi, problem.relation, repeats, ones, &frames);
-      for (std::size_t i = 0; i < di.chunk.size(); ++i)
-        if (di.chunk_prob[i] > 0.0 && di.chunk_prob.size() > 1) consider(apply_chunk(gi, di.chunk[i]));
+      for (std::size_t i = 0; i < di.chunk.size() && !out.budget_exhausted; ++i)
+        if (di.chunk_prob[i] > 0.0 && di.chunk_prob.size() > 1)
+          consider(apply_chunk(gi, di.chunk[i]));
     }
-    for (std::uint32_t k = 1; k < g.rules.size(); ++k)
+    for (std::uint32_t k = 1; k < g.rules.size() && !out.budget_exhausted; ++k)
       for (bool right : {false, true})
         for (bool extend : {false, true})
           if (auto sh = apply_shift(g, Shift{k, right, extend})) consider(*sh);

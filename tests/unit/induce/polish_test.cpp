@@ -134,7 +134,8 @@ TEST_CASE("polish walks the tie to whole turns, and leaves it with tie-break fir
   CHECK_FALSE(whole_turns(first.grammar.grammar));
 }
 
-TEST_CASE("polish from Table 3 climbs and still generates every demonstration", "[polish]") {
+TEST_CASE("polish from Table 3 climbs, generates every demonstration, and stops at its budget",
+          "[polish]") {
   const auto p = induce_test::problem(kTtt, kTttDemos);
   const Frames f = frequent_frames(p.corpus, kTtt.size());
   Scorer scorer(p, PriorParams{5, 2, 3});
@@ -145,18 +146,10 @@ TEST_CASE("polish from Table 3 climbs and still generates every demonstration", 
   CHECK(r.steps >= 3);
   CHECK(r.score.log_posterior(PriorKind::GeometricPoisson) > l0 + 0.5);
   CHECK(scorer.score(r.grammar.grammar).valid);
-}
-
-TEST_CASE("the polish stops at its parse budget, and keeps what it reached", "[polish]") {
-  const auto p = induce_test::problem(kTtt, kTttDemos);
-  const Frames f = frequent_frames(p.corpus, kTtt.size());
-  Scorer scorer(p, PriorParams{5, 2, 3});
-  const CanonicalGrammar start = canonicalize(initial_grammar(p.corpus));
-  const double l0 = scorer.score(start.grammar).log_posterior(PriorKind::GeometricPoisson);
-  const PolishResult full = polish(p, scorer, PriorKind::GeometricPoisson, start, TieBreak::Structure, f);
-  CHECK_FALSE(full.budget_exhausted);
-  REQUIRE(full.scored > 40);
-  // 4 distinct demonstrations: a budget of 4 x 40 parses scores 40 neighbours, then stops.
+  CHECK_FALSE(r.budget_exhausted);
+  REQUIRE(r.scored > 40);
+  // 4 distinct demonstrations: a budget of 4 x 40 parses scores 40 neighbours, then stops, and
+  // keeps what it reached.
   PolishOptions small;
   small.max_parses = 4 * 40;
   const PolishResult cut =
@@ -164,7 +157,7 @@ TEST_CASE("the polish stops at its parse budget, and keeps what it reached", "[p
   CHECK(cut.budget_exhausted);
   CHECK(cut.scored == 40);
   REQUIRE(cut.score.valid);
-  CHECK(cut.steps < full.steps);
+  CHECK(cut.steps < r.steps);
   CHECK(cut.score.log_posterior(PriorKind::GeometricPoisson) >= l0);
   CHECK(scorer.score(cut.grammar.grammar).valid);
 }
