@@ -420,7 +420,7 @@ InduceResult induce(const InductionProblem& problem, const InduceOptions& option
   if (!options.eta_R_grid.empty()) eta.eta_R = out.eta_R;  // the joint MAP's own η_R
   Scorer scorer(problem, eta);
   if (options.readable && problem.initial.rules.empty() && out.best_score.valid) {
-    CanonicalGrammar r = canonicalize(readable(dedup(out.best.grammar).grammar));
+    CanonicalGrammar r = canonicalize(readable(dedup(out.best.grammar).grammar, frames));
     Score s = scorer.score(r.grammar);
     if (s.valid) {
       out.best = std::move(r);

@@ -90,9 +90,13 @@ TieKey tie_key(const InductionGrammar& grammar, const Score& score,
   const auto langs = finite_languages(d.grammar, 64, 64);
   for (std::size_t k = 1; k < langs.size(); ++k) {
     if (!langs[k] || langs[k]->empty()) continue;
-    bool all = true;
-    for (const Rhs& y : *langs[k]) all = all && is_frame_instance(y, frames);
-    key.frames += all ? 1 : 0;
+    bool all_frames = true, all_episodes = true;
+    for (const Rhs& y : *langs[k]) {
+      all_frames = all_frames && is_frame_instance(y, frames);
+      all_episodes = all_episodes && frames.episode_shaped(y);
+    }
+    key.frames += all_frames ? 1 : 0;
+    key.episodes += all_episodes ? 1 : 0;
   }
   return key;
 }
@@ -102,7 +106,8 @@ bool better(double lp, const TieKey& key, double best_lp, const TieKey& best_key
   if (lp > best_lp + tol) return true;
   if (lp < best_lp - tol || tie == TieBreak::First) return false;
   if (key.actions != best_key.actions) return key.actions > best_key.actions;
-  return key.frames > best_key.frames;
+  if (key.frames != best_key.frames) return key.frames > best_key.frames;
+  return key.episodes > best_key.episodes;
 }
 
 PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind prior,

@@ -37,6 +37,10 @@ struct TieKey {
   /// of the demonstrations (operators.hpp, Frames): the variation between two fixed neighbours,
   /// with both neighbours (`close place_left open`, not `close place_left`).
   int frames = 0;
+  /// The number of non-terminals other than START whose every yield is episode-shaped
+  /// (Frames::episode_shaped): it begins as a demonstration begins and ends as one ends, so
+  /// that `b4 home | s4 home` is preferred to `(b4 | s4) home` when both tie.
+  int episodes = 0;
 };
 
 /// The key of a grammar state and its score (usage per state production, multiset order).

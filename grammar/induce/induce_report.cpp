@@ -171,7 +171,25 @@ std::vector<std::string> nonterminal_names(const InductionGrammar& grammar,
       }
       const bool all_nt = rule.size() == 1 && rule[0].size() >= 2 && rule[0].size() <= 3 &&
                           std::all_of(rule[0].begin(), rule[0].end(), is_nonterminal_sym);
+      const bool choice_of_symbols = rule.size() >= 2 && rule.size() <= 3 &&
+                                     std::all_of(rule.begin(), rule.end(), [](const Rhs& p) { return p.size() == 1; });
+      const bool repeated_symbol = rule.size() == 1 && rule[0].size() >= 2 &&
+                                   std::all_of(rule[0].begin(), rule[0].end(),
+                                               [&](Sym s) { return s == rule[0][0] && is_nonterminal_sym(s); });
       name = common_part_name(lang, alphabet);
+      if (!name.empty()) {
+      } else if (repeated_symbol) {
+        // Y Y … of a named unit: its plural (BOARD_OR_SCREWS).
+        const std::string u = part(rule[0][0]);
+        name = u.ends_with("S") ? u + "ES" : u + "S";
+        if (name.size() > kMaxName) name.clear();
+      } else if (choice_of_symbols) {
+        // A choice between named units: BOARD_OR_SCREW.
+        std::vector<std::string> parts;
+        for (const Rhs& p : rule) parts.push_back(part(p[0]));
+        name = join(parts, "_OR_");
+        if (name.size() > kMaxName) name.clear();
+      }
       if (!name.empty()) {
       } else if (lang.size() == 1 && lang.begin()->size() <= 3) {
         name = one_string_name(*lang.begin(), alphabet);

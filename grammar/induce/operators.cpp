@@ -98,10 +98,22 @@ bool Frames::has(Sym a, Sym b) const {
   return a < alphabet && b < alphabet && frequent[a * alphabet + b] != 0;
 }
 
+bool Frames::episode_shaped(std::span<const Sym> y) const {
+  return !y.empty() && y.front() < alphabet && y.back() < alphabet && begins[y.front()] != 0 &&
+         ends[y.back()] != 0;
+}
+
 Frames frequent_frames(const Corpus& corpus, std::size_t alphabet_size) {
   Frames f;
   f.alphabet = alphabet_size;
   f.frequent.assign(alphabet_size * alphabet_size, 0);
+  f.begins.assign(alphabet_size, 0);
+  f.ends.assign(alphabet_size, 0);
+  for (const Sequence& s : corpus.sequences) {
+    if (s.empty()) continue;
+    if (s.front() < alphabet_size) f.begins[s.front()] = 1;
+    if (s.back() < alphabet_size) f.ends[s.back()] = 1;
+  }
   // The first filler seen per frame (UINT32_MAX: none yet); a second distinct one makes it frequent.
   std::vector<Sym> filler(alphabet_size * alphabet_size, UINT32_MAX);
   for (const Sequence& s : corpus.sequences)

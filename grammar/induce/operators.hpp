@@ -56,7 +56,13 @@ struct ProposalOptions {
 struct Frames {
   std::size_t alphabet = 0;
   std::vector<char> frequent;  ///< frequent[a · alphabet + b]
+  /// The demonstrations' own frame: begins[t] when terminal t begins some demonstration, ends[t]
+  /// when it ends one (each of size `alphabet`).
+  std::vector<char> begins, ends;
   [[nodiscard]] bool has(Sym a, Sym b) const;
+  /// Whether y begins with a terminal that begins a demonstration and ends with one that ends a
+  /// demonstration: a unit shaped like a whole task (a turn from home to home).
+  [[nodiscard]] bool episode_shaped(std::span<const Sym> y) const;
 };
 Frames frequent_frames(const Corpus& corpus, std::size_t alphabet_size);
 /// Whether r = a y b with a, b terminals forming a frequent frame (y any symbol).

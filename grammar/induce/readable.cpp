@@ -59,13 +59,55 @@ void name_optional_runs(InductionGrammar& g, std::uint32_t k) {
     }
 }
 
+// Rewrite 3 on rule k: an instance a y b of a frequent frame inside a production of ≥ 4 symbols
+// becomes F, F → a y b, when no other instance in that production shares one of its symbols.
+void name_frame_instances(InductionGrammar& g, std::uint32_t k, const Frames& frames) {
+  for (std::size_t i = 0; i < g.rules[k].size(); ++i) {
+    const Rhs p = g.rules[k][i];
+    if (p.size() < 4) continue;
+    auto instance_at = [&](std::size_t s) {
+      return s + 3 <= p.size() && is_frame_instance(std::span<const Sym>(p).subspan(s, 3), frames);
+    };
+    Rhs out;
+    for (std::size_t s = 0; s < p.size();) {
+      const bool overlapped = (s >= 2 && instance_at(s - 2)) || (s >= 1 && instance_at(s - 1)) ||
+                              instance_at(s + 1) || instance_at(s + 2);
+      if (instance_at(s) && !overlapped) {
+        out.push_back(rule_for(g, Rhs(p.begin() + static_cast<std::ptrdiff_t>(s),
+                                      p.begin() + static_cast<std::ptrdiff_t>(s + 3))));
+        s += 3;
+      } else {
+        out.push_back(p[s++]);
+      }
+    }
+    g.rules[k][i] = std::move(out);
+  }
+}
+
+// Rewrite 4 on rule k (not START, whose alternatives are whole demonstrations): in a choice,
+// every production of ≥ 2 terminals shaped like a whole task (Frames::episode_shaped) becomes a
+// non-terminal of its own.
+void name_episode_alternatives(InductionGrammar& g, std::uint32_t k, const Frames& frames) {
+  if (g.rules[k].size() < 2) return;
+  for (std::size_t i = 0; i < g.rules[k].size(); ++i) {
+    const Rhs& p = g.rules[k][i];
+    if (p.size() < 2 || std::any_of(p.begin(), p.end(), is_nonterminal_sym) || !frames.episode_shaped(p))
+      continue;
+    const Sym t = rule_for(g, p);  // may grow g.rules
+    g.rules[k][i] = Rhs{t};
+  }
+}
+
 }  // namespace
 
-InductionGrammar readable(const InductionGrammar& grammar) {
+InductionGrammar readable(const InductionGrammar& grammar, const Frames& frames) {
   InductionGrammar g = grammar;
   const auto original = static_cast<std::uint32_t>(g.rules.size());
   for (std::uint32_t k = 1; k < original; ++k) name_repeated_unit(g, k);
   for (std::uint32_t k = 0; k < original; ++k) name_optional_runs(g, k);
+  const auto named = static_cast<std::uint32_t>(g.rules.size());
+  for (std::uint32_t k = 0; k < named; ++k) name_frame_instances(g, k, frames);
+  for (std::uint32_t k = 1; k < named; ++k) name_episode_alternatives(g, k, frames);
   return canonicalize(g).grammar;
 }
 

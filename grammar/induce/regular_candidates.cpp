@@ -162,13 +162,20 @@ std::optional<InductionGrammar> regex_grammar(RegexStore& store, std::uint32_t r
 std::vector<InductionGrammar> regular_candidates(const Corpus& corpus, std::size_t alphabet_size) {
   std::vector<InductionGrammar> out;
   std::vector<std::uint64_t> seen;
-  // Nested futures of 1, 2 and 3 symbols, then equal ones of 1 and 2.
-  constexpr std::pair<int, bool> kSettings[] = {{1, false}, {2, false}, {3, false}, {1, true}, {2, true}};
-  for (const auto& [k, equal] : kSettings) {
+  // Nested futures of 1, 2 and 3 symbols, then equal ones of 1 and 2, then nested ones of 1
+  // symbol between states of the same depth.
+  struct Setting {
+    int k;
+    bool equal, same_depth;
+  };
+  constexpr Setting kSettings[] = {{1, false, false}, {2, false, false}, {3, false, false},
+                                   {1, true, false},  {2, true, false},  {1, false, true}};
+  for (const Setting& setting : kSettings) {
     RegexStore store;
     StateMergeOptions options;
-    options.k = k;
-    options.equal_tails = equal;
+    options.k = setting.k;
+    options.equal_tails = setting.equal;
+    options.same_depth = setting.same_depth;
     const std::optional<std::uint32_t> re = merged_language(corpus, options, store);
     if (!re) continue;
     const std::optional<InductionGrammar> g = regex_grammar(store, *re);

@@ -141,6 +141,7 @@ class MergedAutomaton {
         if (it == next_[s].end()) {
           if (next_.size() >= max_states) return false;
           const std::uint32_t n = add_state();
+          depth_[n] = depth_[s] + 1;
           next_[s].emplace(t, n);
           s = n;
         } else {
@@ -199,12 +200,16 @@ class MergedAutomaton {
   [[nodiscard]] std::uint32_t rank(std::uint32_t s) const { return rank_[s]; }
   [[nodiscard]] const std::map<Sym, std::uint32_t>& next(std::uint32_t c) const { return next_[c]; }
   [[nodiscard]] bool is_final(std::uint32_t c) const { return final_[c] != 0; }
+  /// The number of symbols from the root to tree state s (the same for a whole class when only
+  /// states of equal depth merge).
+  [[nodiscard]] std::uint32_t depth(std::uint32_t s) const { return depth_[s]; }
 
  private:
   std::uint32_t add_state() {
     const auto n = static_cast<std::uint32_t>(next_.size());
     next_.emplace_back();
     final_.push_back(0);
+    depth_.push_back(0);
     parent_.push_back(n);
     return n;
   }
@@ -221,6 +226,7 @@ class MergedAutomaton {
   }
   std::vector<std::map<Sym, std::uint32_t>> next_;
   std::vector<char> final_;
+  std::vector<std::uint32_t> depth_;
   std::vector<std::uint32_t> parent_;
   std::vector<std::uint32_t> rank_;  // breadth-first order of the tree, symbols ascending
 };
@@ -269,17 +275,19 @@ bool repeated_in(const Corpus& corpus, const Tail& u) {
 // Whether merging blue into red is supported: one's k-tails hold the other's, and when red reaches blue
 // (the merge closes a loop over the path u between them) u is repeated in some demonstration,
 // so that an optional part does not become a repeatable one.
-bool mergeable(MergedAutomaton& m, const Corpus& corpus, bool equal, std::uint32_t red,
-               const Tails& red_tails, std::uint32_t blue, const Tails& blue_tails) {
-  if (equal ? red_tails != blue_tails : !nested(red_tails, blue_tails)) return false;
+bool mergeable(MergedAutomaton& m, const Corpus& corpus, const StateMergeOptions& options,
+               std::uint32_t red, const Tails& red_tails, std::uint32_t blue, const Tails& blue_tails) {
+  if (options.same_depth && m.depth(red) != m.depth(blue)) return false;
+  if (options.equal_tails ? red_tails != blue_tails : !nested(red_tails, blue_tails)) return false;
   const std::optional<Tail> loop = shortest_path(m, red, blue);
   return !loop || repeated_in(corpus, *loop);
 }
 
 // Blue-fringe merging: the blue class of lowest rank merges into the first red class that is
 // `mergeable` with it, or becomes red. False when the red set passes `max_red`.
-bool merge_blue_fringe(MergedAutomaton& m, const Corpus& corpus, int k, bool equal,
+bool merge_blue_fringe(MergedAutomaton& m, const Corpus& corpus, const StateMergeOptions& options,
                        std::size_t max_red) {
+  const int k = options.k;
   std::vector<char> red(m.size(), 0);
   std::vector<std::uint32_t> reds{0};
   red[0] = 1;
@@ -296,7 +304,7 @@ bool merge_blue_fringe(MergedAutomaton& m, const Corpus& corpus, int k, bool equ
     const Tails blue_tails = m.tails(blue, k);
     bool merged = false;
     for (std::size_t i = 0; i < reds.size() && !merged; ++i) {
-      if (!mergeable(m, corpus, equal, reds[i], red_tails[i], blue, blue_tails)) continue;
+      if (!mergeable(m, corpus, options, reds[i], red_tails[i], blue, blue_tails)) continue;
       m.merge(reds[i], blue, red);
       merged = true;
     }
@@ -370,7 +378,7 @@ std::optional<std::uint32_t> merged_language(const Corpus& corpus, const StateMe
                                              RegexStore& store) {
   MergedAutomaton m;
   if (!m.build(corpus, options.max_states)) return std::nullopt;
-  if (!merge_blue_fringe(m, corpus, options.k, options.equal_tails, /*max_red=*/500))
+  if (!merge_blue_fringe(m, corpus, options, /*max_red=*/500))
     return std::nullopt;
   // The classes reachable from the root, numbered breadth-first.
   std::vector<std::uint32_t> index(m.size(), std::numeric_limits<std::uint32_t>::max());

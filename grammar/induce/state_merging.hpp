@@ -63,6 +63,10 @@ struct StateMergeOptions {
   /// Merge only states whose futures are equal (not merely nested): fewer merges, so a state
   /// before a repetition stays apart from one inside it.
   bool equal_tails = false;
+  /// Merge only states at the same distance from the root: no loops, so the result is finite,
+  /// the demonstrations generalised position by position (the free combination of the choices
+  /// of sequences of equal length).
+  bool same_depth = false;
   /// The prefix tree is not built beyond this many states (the candidate is then skipped).
   std::size_t max_states = 20'000;
 };

@@ -201,3 +201,33 @@ TEST_CASE("geometric-poisson induction finds whole turns on tic-tac-toe, no flag
   const InduceResult q = induce(p, paper);
   for (const ChainResult& c : q.chains) CHECK(c.polish_steps == 0);
 }
+
+TEST_CASE("the tie key prefers units that begin and end as a demonstration does", "[polish]") {
+  // (a b | c d) e twice, with e inside each unit or after the choice: the same language, the
+  // same probabilities and the same description length (11 symbols, 2 non-terminals), so the
+  // posterior ties exactly.
+  const auto p = induce_test::problem(kAbcde, "a b e c d e x2 ; c d e a b e ; a b e a b e");
+  const Frames f = frequent_frames(p.corpus, kAbcde.size());
+  CHECK(f.episode_shaped(words(kAbcde, "a b e")));
+  CHECK(f.episode_shaped(words(kAbcde, "c e")));
+  CHECK_FALSE(f.episode_shaped(words(kAbcde, "a b")));
+  CHECK_FALSE(f.episode_shaped(words(kAbcde, "b e")));
+  Scorer scorer(p, PriorParams{});
+  const InductionGrammar outside = parse("START -> U e U e ; U -> a b | c d", kAbcde);
+  const InductionGrammar inside = parse("START -> T T ; T -> a b e | c d e", kAbcde);
+  const Score so = scorer.score(outside), si = scorer.score(inside);
+  REQUIRE(so.valid);
+  REQUIRE(si.valid);
+  const double lo = so.log_posterior(PriorKind::Description), li = si.log_posterior(PriorKind::Description);
+  CHECK(std::abs(lo - li) < kTieTolerance * std::abs(lo));
+  const TieKey ko = tie_key(outside, so, p.relation, f, TieBreak::Structure);
+  const TieKey ki = tie_key(inside, si, p.relation, f, TieBreak::Structure);
+  CHECK(ko.episodes == 0);
+  CHECK(ki.episodes == 1);
+  CHECK(better(li, ki, lo, ko, TieBreak::Structure));
+  // The polish walks the tie with a boundary shift (extend right of U by e).
+  const PolishResult r = polish(p, scorer, PriorKind::Description, canonicalize(outside), TieBreak::Structure, f);
+  REQUIRE(r.score.valid);
+  INFO(show(r.grammar.grammar, kAbcde));
+  CHECK(has_nonterminal_for(r.grammar.grammar, {words(kAbcde, "a b e"), words(kAbcde, "c d e")}));
+}

@@ -114,3 +114,27 @@ TEST_CASE("productions no demonstration uses are removed", "[state-merging]") {
   const InductionGrammar pruned = without_unused(g, s.usage);
   CHECK(canonicalize(pruned).hash == canonicalize(parse("START -> a P c ; P -> b P | b", al)).hash);
 }
+
+TEST_CASE("merging by position generalises to the free combination of equal-length choices",
+          "[state-merging]") {
+  // Three of the eight sequences of (a b | c d)^3; merging only states of the same depth gives
+  // all eight and nothing longer or shorter (no loop can close).
+  const InductionProblem p = problem({"a", "b", "c", "d"}, "a b a b c d ; c d a b a b ; a b c d c d");
+  RegexStore store;
+  StateMergeOptions options;
+  options.same_depth = true;
+  const auto re = merged_language(p.corpus, options, store);
+  REQUIRE(re);
+  const auto g = regex_grammar(store, *re);
+  REQUIRE(g);
+  std::set<Rhs> expected;
+  for (int m = 0; m < 8; ++m) {
+    Rhs s;
+    for (int i = 2; i >= 0; --i) {
+      const bool board = ((m >> i) & 1) != 0;
+      s.insert(s.end(), board ? std::initializer_list<Sym>{0, 1} : std::initializer_list<Sym>{2, 3});
+    }
+    expected.insert(s);
+  }
+  CHECK(language_up_to(*g, 4, 8) == expected);
+}
