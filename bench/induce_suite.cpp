@@ -92,11 +92,12 @@ void print_row(const std::string& label, const std::vector<suite::Metrics>& runs
     for (const suite::Metrics& m : runs) v.push_back(get(m));
     return pair_text(suite::summarize(std::move(v)));
   };
-  std::printf("| %s | %zu | %s | %s | %s | %s | %s |\n", label.c_str(), runs.size(),
+  std::printf("| %s | %zu | %s | %s | %s | %s | %s | %s |\n", label.c_str(), runs.size(),
               column([](const suite::Metrics& m) { return 100 * m.precision; }).c_str(),
               column([](const suite::Metrics& m) { return 100 * m.recall; }).c_str(),
               column([](const suite::Metrics& m) { return 100 * m.recall_novel; }).c_str(),
               column([](const suite::Metrics& m) { return 100 * m.structure; }).c_str(),
+              column([](const suite::Metrics& m) { return 100 * m.cuts_respected; }).c_str(),
               column([](const suite::Metrics& m) { return m.heldout_ll - m.truth_ll; }).c_str());
 }
 
@@ -130,17 +131,18 @@ void run_table(const std::vector<suite::Task>& tasks, std::size_t n, SuiteArgs& 
       overall.push_back(m);
       if (a.verbose)
         std::printf("%-12s N %zu seed %d  precision %5.1f%%  recall %5.1f%% (novel %5.1f%% of "
-                    "%zu)  structure %zu/%zu  held-out ln p %.3f (truth %.3f)\n",
+                    "%zu)  structure %zu/%zu  cuts respected %5.1f%%  held-out ln p %.3f (truth %.3f)\n",
                     task.name.c_str(), n, seed, 100 * m.precision, 100 * m.recall,
                     100 * m.recall_novel, m.novel, m.subtasks_found, task.subtasks.size(),
-                    m.heldout_ll, m.truth_ll);
+                    100 * m.cuts_respected, m.heldout_ll, m.truth_ll);
       if (a.show) std::printf("%s\n", suite::induced_source(task, g).c_str());
     }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("\nN = %zu demonstrations, %zu tasks, seeds 1..%d, %d iterations x %d chains: "
               "%.0f s\n\n", n, tasks.size(), a.seeds, a.options.iterations, a.options.chains, wall);
   std::printf("| family | runs | precision %% | recall %% | novel recall %% | structure %% | "
-              "held-out ln p - truth's (nats/seq) |\n|---|---|---|---|---|---|---|\n");
+              "cuts respected %% | held-out ln p - truth's (nats/seq) |\n"
+              "|---|---|---|---|---|---|---|---|\n");
   for (int f = 0; f < suite::kFamilyCount; ++f)
     if (!by_family[static_cast<std::size_t>(f)].empty())
       print_row(suite::family_name(static_cast<suite::Family>(f)),

@@ -269,6 +269,47 @@ bool bounded_equal(const InductionGrammar& ga, std::uint32_t a, const InductionG
   return !la.saturated && !lb.saturated && la.strings == lb.strings;
 }
 
+namespace {
+
+// The spans [begin, end) of the tree's non-terminal nodes, other than START (non-terminal 0),
+// whose non-terminal index passes `keep`.
+template <typename Keep>
+std::vector<std::pair<std::uint32_t, std::uint32_t>> spans(const grammar::ParseTree& tree,
+                                                           ir::SymbolId alphabet, Keep keep) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+  for (const auto& n : tree.nodes)
+    if (n.symbol > alphabet && n.symbol != ir::kNoSymbol && keep(n.symbol - alphabet))
+      out.emplace_back(n.begin, n.end);
+  return out;
+}
+
+void cuts(const Task& task, std::span<const Sequence> demos, const EngineGrammar& truth,
+          const EngineGrammar& ind, Metrics& m, grammar::ParseWorkspace& ws) {
+  const auto a = static_cast<ir::SymbolId>(task.alphabet.size());
+  const std::set<std::uint32_t> subtasks(task.subtasks.begin(), task.subtasks.end());
+  std::size_t total = 0, crossing = 0;
+  for (const Sequence& d : grammar::Corpus::from(demos).sequences) {
+    if (!truth.compiled || !ind.compiled) break;
+    const auto rt = grammar::parse(*truth.compiled, d, ws, {.tree = true});
+    if (!rt.ok || !rt.tree) continue;
+    const auto cuts = spans(*rt.tree, a, [&](std::uint32_t k) { return subtasks.count(k) != 0; });
+    const auto ri = grammar::parse(*ind.compiled, d, ws, {.tree = true});
+    if (!ri.ok || !ri.tree) continue;
+    for (const auto& [i, j] : spans(*ri.tree, a, [](std::uint32_t) { return true; })) {
+      ++total;
+      const bool crosses = std::any_of(cuts.begin(), cuts.end(), [&](const auto& c) {
+        const auto [k, l] = c;
+        return (i < k && k < j && j < l) || (k < i && i < l && l < j);
+      });
+      crossing += crosses ? 1 : 0;
+    }
+  }
+  m.cuts_respected = total == 0 ? std::numeric_limits<double>::quiet_NaN()
+                                : 1.0 - static_cast<double>(crossing) / static_cast<double>(total);
+}
+
+}  // namespace
+
 Metrics evaluate(const Task& task, std::span<const Sequence> demos, const Induced& induced,
                  std::uint64_t seed, const EvalOptions& options) {
   const EngineGrammar truth = EngineGrammar::make(task.alphabet, task.truth, task.log_probs);
@@ -279,6 +320,7 @@ Metrics evaluate(const Task& task, std::span<const Sequence> demos, const Induce
   precision_and_likelihood(task, truth, ind, seed, options, heldout, m, ws);
   recall(task, demos, truth, ind, seed, options, heldout, m, ws);
   structure(task, demos, induced, m);
+  cuts(task, demos, truth, ind, m, ws);
   return m;
 }
 

@@ -114,6 +114,12 @@ struct Metrics {
   /// equal on every string of at most `bound` terminals (bounded_equal below).
   double structure = 0.0;
   std::size_t subtasks_found = 0;
+  /// Fraction of the induced non-terminals' spans (other than START) in the Viterbi trees of
+  /// the distinct demonstrations that cross no sub-task's span in the truth's Viterbi tree
+  /// (the complement of PARSEVAL's crossing brackets): spans [i, j) and [k, l) cross when
+  /// i < k < j < l or k < i < l < j. A rule for the end of one sub-task and the start of the
+  /// next crosses, so its name spans a cut. NaN when the induced trees have no such span.
+  double cuts_respected = 0.0;
   /// Mean ln p(d|G) over the held-out samples of the truth (nats per sequence), under the
   /// induced grammar; a sequence it cannot parse counts −(|d| + 1) ln(|A| + 1), the uniform
   /// back-off over A and a stop symbol.

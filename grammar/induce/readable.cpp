@@ -84,17 +84,24 @@ void name_frame_instances(InductionGrammar& g, std::uint32_t k, const Frames& fr
   }
 }
 
-// Rewrite 4 on rule k (not START, whose alternatives are whole demonstrations): in a choice,
-// every production of ≥ 2 terminals shaped like a whole task (Frames::episode_shaped) becomes a
-// non-terminal of its own.
-void name_episode_alternatives(InductionGrammar& g, std::uint32_t k, const Frames& frames) {
-  if (g.rules[k].size() < 2) return;
-  for (std::size_t i = 0; i < g.rules[k].size(); ++i) {
-    const Rhs& p = g.rules[k][i];
-    if (p.size() < 2 || std::any_of(p.begin(), p.end(), is_nonterminal_sym) || !frames.episode_shaped(p))
-      continue;
-    const Sym t = rule_for(g, p);  // may grow g.rules
-    g.rules[k][i] = Rhs{t};
+// Rewrite 4 on rule k (not START, whose alternatives are whole demonstrations): in a choice, a
+// production of ≥ 2 terminals becomes a non-terminal of its own when it is shaped like a whole
+// task (Frames::episode_shaped) or shares neither its first nor its last symbol with another
+// production of the rule (a shared end reads better factored out, as `pick_x close`).
+void name_unit_alternatives(InductionGrammar& g, std::uint32_t k, const Frames& frames) {
+  const std::vector<Rhs> rule = g.rules[k];
+  if (rule.size() < 2) return;
+  auto own_ends = [&](std::size_t i) {
+    for (std::size_t j = 0; j < rule.size(); ++j)
+      if (j != i && (rule[j].front() == rule[i].front() || rule[j].back() == rule[i].back()))
+        return false;
+    return true;
+  };
+  for (std::size_t i = 0; i < rule.size(); ++i) {
+    const Rhs& p = rule[i];
+    if (p.size() < 2 || std::any_of(p.begin(), p.end(), is_nonterminal_sym)) continue;
+    if (!frames.episode_shaped(p) && !own_ends(i)) continue;
+    g.rules[k][i] = Rhs{rule_for(g, p)};
   }
 }
 
@@ -107,7 +114,7 @@ InductionGrammar readable(const InductionGrammar& grammar, const Frames& frames)
   for (std::uint32_t k = 0; k < original; ++k) name_optional_runs(g, k);
   const auto named = static_cast<std::uint32_t>(g.rules.size());
   for (std::uint32_t k = 0; k < named; ++k) name_frame_instances(g, k, frames);
-  for (std::uint32_t k = 1; k < named; ++k) name_episode_alternatives(g, k, frames);
+  for (std::uint32_t k = 1; k < named; ++k) name_unit_alternatives(g, k, frames);
   return canonicalize(g).grammar;
 }
 

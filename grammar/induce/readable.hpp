@@ -18,7 +18,8 @@ namespace mpg::grammar {
 ///      production gets its own rule F → a y b, unless it overlaps another instance there;
 ///   4. in a choice other than START, each production of ≥ 2 terminals that begins as a
 ///      demonstration begins and ends as one ends (Frames::episode_shaped: a whole turn from
-///      home to home) gets its own rule: X → t1 … tn | Y Z becomes X → T | Y Z, T → t1 … tn.
+///      home to home), or that shares neither end with another production of the rule, gets
+///      its own rule: X → t1 … tn | Y Z becomes X → T | Y Z, T → t1 … tn.
 /// An existing rule whose only production is U (or r, a y b, the run) is reused. Every
 /// derivation maps to one of the result with the same probability (the new rules have a single
 /// production).

@@ -88,9 +88,14 @@ TEST_CASE("a choice between whole turns names each turn", "[readable]") {
   CHECK(readable_hash(r) ==
         readable_hash(parse("START -> X X ; X -> A | C | d ; A -> a b e ; C -> c d e", kReadableAlphabet)));
   CHECK(language_up_to(r, 5, 6) == language_up_to(g, 5, 6));
-  // A run that is not a whole turn stays inline, and so do START's alternatives.
-  const InductionGrammar part = parse("START -> X e ; X -> a b | c d", kReadableAlphabet);
+  // A run that is not a whole turn and shares an end with another alternative stays inline
+  // (b is the last symbol of both), and so do START's alternatives.
+  const InductionGrammar part = parse("START -> X e ; X -> a b | c b", kReadableAlphabet);
   CHECK(readable_hash(readable(part, f)) == readable_hash(part));
+  // Runs with ends of their own are units: each gets a rule.
+  const InductionGrammar units = parse("START -> X e ; X -> a b | c d", kReadableAlphabet);
+  CHECK(readable_hash(readable(units, f)) ==
+        readable_hash(parse("START -> X e ; X -> A | C ; A -> a b ; C -> c d", kReadableAlphabet)));
   const InductionGrammar top = parse("START -> a b e | c d e", kReadableAlphabet);
   CHECK(readable_hash(readable(top, f)) == readable_hash(top));
 }

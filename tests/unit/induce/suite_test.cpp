@@ -133,8 +133,30 @@ TEST_CASE("suite: the truth scores perfectly against itself") {
     CHECK(m.recall == 1.0);
     CHECK(m.structure == 1.0);
     CHECK(m.subtasks_found == t.subtasks.size());
+    CHECK(m.cuts_respected == 1.0);  // the spans of one tree nest, never cross
     CHECK(m.heldout_ll == m.truth_ll);
   }
+}
+
+TEST_CASE("suite: a rule across two sub-tasks crosses a cut") {
+  // Truth START → X Y, X → a b, Y → c d, one demonstration a b c d: the cuts are [0, 2) and
+  // [2, 4). Spans are counted by hand for three induced grammars.
+  suite::Task t;
+  t.name = "two-steps";
+  t.alphabet = {"a", "b", "c", "d"};
+  t.truth = mpg::induce_test::parse("START -> X Y ; X -> a b ; Y -> c d", t.alphabet);
+  t.log_probs = {0.0, 0.0, 0.0};
+  t.subtasks = {1, 2};
+  const std::vector<suite::Sequence> demos = {{0, 1, 2, 3}};
+  auto cuts_of = [&](const char* text) {
+    const InductionGrammar g = mpg::induce_test::parse(text, t.alphabet);
+    return suite::evaluate(t, demos, {g, std::vector<double>(g.production_count(), 0.0)}, 1)
+        .cuts_respected;
+  };
+  CHECK(cuts_of("START -> a Z d ; Z -> b c") == 0.0);         // [1, 3) crosses both
+  CHECK(cuts_of("START -> X c d ; X -> a b") == 1.0);         // [0, 2) is a cut
+  CHECK(cuts_of("START -> W d ; W -> V c ; V -> a b") == 0.5);  // [0, 3) crosses, [0, 2) not
+  CHECK(std::isnan(cuts_of("START -> a b c d")));             // no span to judge
 }
 
 TEST_CASE("suite: the memorising initial grammar is precise, recalls no novel sequence and has no structure") {
@@ -228,7 +250,7 @@ TEST_CASE("suite slice: the inducer's figures on one task per family do not regr
   options.iterations = 50;
   options.chains = 2;
   options.trace = false;
-  std::vector<double> precision, recall, gap;
+  std::vector<double> precision, recall, gap, cuts;
   std::size_t found = 0, subtasks = 0;
   for (int f = 0; f < suite::kFamilyCount; ++f) {
     const suite::Task& t =
@@ -236,13 +258,16 @@ TEST_CASE("suite slice: the inducer's figures on one task per family do not regr
     const auto demos = suite::sample_demonstrations(t, 20, 1);
     options.seed = 1;
     const suite::Metrics m = suite::evaluate(t, demos, suite::induce_task(t, demos, options), 1);
-    INFO(t.name << ": precision " << m.precision << ", recall " << m.recall << ", structure "
+    INFO(t.name << ": precision " << m.precision << ", recall " << m.recall << ", cuts respected "
+                << m.cuts_respected << ", structure "
                 << m.subtasks_found << "/" << t.subtasks.size() << ", held-out ln p "
                 << m.heldout_ll << " (truth " << m.truth_ll << ")");
     CHECK(m.precision >= 0.80);  // measured: 1.0 on six tasks, 0.84 on mixed-1
     precision.push_back(m.precision);
     recall.push_back(m.recall);
     gap.push_back(m.heldout_ll - m.truth_ll);
+    if (!std::isnan(m.cuts_respected)) cuts.push_back(m.cuts_respected);
+    CHECK((std::isnan(m.cuts_respected) || m.cuts_respected >= 0.75));  // measured: ≥ 0.89
     found += m.subtasks_found;
     subtasks += t.subtasks.size();
   }
@@ -257,4 +282,8 @@ TEST_CASE("suite slice: the inducer's figures on one task per family do not regr
   CHECK(found >= 9);
   CHECK(subtasks == 15);
   CHECK(mean(gap) >= -0.5);
+  // Cuts respected, measured 15 December 2026: 1.0 on five tasks, 0.89 on mixed-1, none to
+  // judge on exclusive-1 (its grammar has START only).
+  REQUIRE(cuts.size() >= 5);
+  CHECK(mean(cuts) >= 0.95);
 }
