@@ -292,12 +292,12 @@ void cuts(const Task& task, std::span<const Sequence> demos, const EngineGrammar
     if (!truth.compiled || !ind.compiled) break;
     const auto rt = grammar::parse(*truth.compiled, d, ws, {.tree = true});
     if (!rt.ok || !rt.tree) continue;
-    const auto cuts = spans(*rt.tree, a, [&](std::uint32_t k) { return subtasks.count(k) != 0; });
+    const auto subtask_spans = spans(*rt.tree, a, [&](std::uint32_t k) { return subtasks.count(k) != 0; });
     const auto ri = grammar::parse(*ind.compiled, d, ws, {.tree = true});
     if (!ri.ok || !ri.tree) continue;
     for (const auto& [i, j] : spans(*ri.tree, a, [](std::uint32_t) { return true; })) {
       ++total;
-      const bool crosses = std::any_of(cuts.begin(), cuts.end(), [&](const auto& c) {
+      const bool crosses = std::any_of(subtask_spans.begin(), subtask_spans.end(), [&](const auto& c) {
         const auto [k, l] = c;
         return (i < k && k < j && j < l) || (k < i && i < l && l < j);
       });
