@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <map>
 #include <set>
@@ -13,6 +14,7 @@
 #include "bench/suite/suite_engine.hpp"
 #include "bench/suite/task_suite.hpp"
 #include "grammar/induce/induce_grammar.hpp"
+#include "grammar/induce/induce_report.hpp"
 #include "induce_test_util.hpp"
 
 using namespace mpg;
@@ -41,6 +43,26 @@ InductionGrammar universal(std::size_t alphabet) {
     g.rules[0].push_back({static_cast<grammar::Sym>(t)});
   }
   return g;
+}
+
+// The inducer's names for `g` over `alphabet` are unique, upper-case identifiers, never a
+// primitive's name, START for START, and the same when computed again.
+void check_names(const InductionGrammar& g, const std::vector<std::string>& alphabet) {
+  const auto names = grammar::nonterminal_names(g, alphabet);
+  REQUIRE(names.size() == g.rules.size());
+  CHECK(names[0] == "START");
+  const std::set<std::string> unique(names.begin(), names.end());
+  CHECK(unique.size() == names.size());
+  for (const std::string& n : names) {
+    INFO(n);
+    CHECK(!n.empty());
+    CHECK(std::isupper(static_cast<unsigned char>(n[0])));
+    CHECK(std::all_of(n.begin(), n.end(), [](char c) {
+      return std::isupper(static_cast<unsigned char>(c)) || std::isdigit(static_cast<unsigned char>(c)) || c == '_';
+    }));
+    CHECK(std::find(alphabet.begin(), alphabet.end(), n) == alphabet.end());
+  }
+  CHECK(grammar::nonterminal_names(g, alphabet) == names);
 }
 
 std::set<Rhs> strings_of(const suite::BoundedLanguage& l) {
@@ -135,6 +157,13 @@ TEST_CASE("suite: the truth scores perfectly against itself") {
     CHECK(m.subtasks_found == t.subtasks.size());
     CHECK(m.cuts_respected == 1.0);  // the spans of one tree nest, never cross
     CHECK(m.heldout_ll == m.truth_ll);
+  }
+}
+
+TEST_CASE("suite: names are unique, stable identifiers on every task's truth") {
+  for (const suite::Task& t : the_suite()) {
+    INFO(t.name);
+    check_names(grammar::canonicalize(t.truth).grammar, t.alphabet);
   }
 }
 
@@ -257,7 +286,9 @@ TEST_CASE("suite slice: the inducer's figures on one task per family do not regr
         task_named(std::string(suite::family_name(static_cast<suite::Family>(f))) + "-1");
     const auto demos = suite::sample_demonstrations(t, 20, 1);
     options.seed = 1;
-    const suite::Metrics m = suite::evaluate(t, demos, suite::induce_task(t, demos, options), 1);
+    const suite::Induced induced = suite::induce_task(t, demos, options);
+    check_names(induced.grammar, t.alphabet);
+    const suite::Metrics m = suite::evaluate(t, demos, induced, 1);
     INFO(t.name << ": precision " << m.precision << ", recall " << m.recall << ", cuts respected "
                 << m.cuts_respected << ", structure "
                 << m.subtasks_found << "/" << t.subtasks.size() << ", held-out ln p "
