@@ -7,6 +7,7 @@
 #include <memory>
 #include <memory_resource>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -33,20 +34,20 @@ enum class ExprKind : std::uint8_t {
   Number, Int, Bool, String, List, Map, Name, Member, Index, Call, Unary, Binary
 };
 
-/// An expression node. Nodes live in their File's pool (a monotonic arena): parsing allocates
-/// them by bumping a pointer and the whole tree goes at once, which keeps the front end fast.
+/// An expression node. Nodes and their child arrays live in their File's pool (a monotonic
+/// arena): parsing allocates them by bumping a pointer and the whole tree goes at once, which
+/// keeps the front end fast. Trivially destructible, so the pool never runs a destructor.
 struct Expr {
-  explicit Expr(std::pmr::memory_resource* pool) : args(pool) {}
   ExprKind kind = ExprKind::Int;
-  SourceRange range;
   std::uint8_t op = 0;  ///< ir::UnaryOp / ir::BinaryOp
+  SourceRange range;
+  SourceRange text_range;    ///< where `text` is written (Member: the attribute name)
   double number = 0.0;
   std::int64_t integer = 0;  ///< Int literal; Bool literal
-  std::string_view text;     ///< Name, Member, Call, String literal (in the pool or the source)
-  SourceRange text_range;    ///< where `text` is written (Member: the attribute name)
+  std::string_view text;     ///< Name, Member, Call, String literal (in the pool)
   /// Member: [object]; Index: [object, index]; Call: args; Unary: [operand];
-  /// Binary: [lhs, rhs]; List: elements; Map: key, value, key, value…
-  std::pmr::vector<Expr*> args;
+  /// Binary: [lhs, rhs]; List: elements; Map: key, value, key, value… (an array in the pool)
+  std::span<Expr* const> args;
 };
 
 enum class StmtKind : std::uint8_t { Assign, Let, Assert, For, Expr };
@@ -151,6 +152,10 @@ struct File {
   std::vector<Rule> rules;
   std::vector<Scheme> schemes;
   std::vector<ir::Comment> comments;
+  /// How many expression and statement nodes lowering makes from this file at most (an
+  /// attribute `A.x` counts once), so the checker can size the program's arenas once.
+  std::size_t expr_count = 0;
+  std::size_t stmt_count = 0;
 };
 
 }  // namespace mpg::frontend::ast

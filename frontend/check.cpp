@@ -13,6 +13,27 @@ namespace mpg::frontend {
 
 namespace {
 
+/// Expressions and statements in a statement list and everything nested in it.
+struct NodeCount {
+  std::size_t exprs = 0;
+  std::size_t stmts = 0;
+};
+
+std::size_t count_exprs(const ast::Expr* e) {
+  if (e == nullptr) return 0;
+  std::size_t n = 1;
+  for (const ast::Expr* a : e->args) n += count_exprs(a);
+  return n;
+}
+
+void count_nodes(const std::vector<ast::Stmt>& stmts, NodeCount& count) {
+  for (const ast::Stmt& s : stmts) {
+    ++count.stmts;
+    count.exprs += count_exprs(s.target) + count_exprs(s.value);
+    count_nodes(s.body, count);
+  }
+}
+
 class Checker {
  public:
   Checker(const ParsedProgram& parsed, const CompileOptions& options, Diagnostics& diagnostics)
@@ -34,6 +55,7 @@ class Checker {
   void lower_rules();
   void lower_start();
   void check_grammar();
+  void reserve_arenas();
   /// A module the program does not use that declares terminal attribute `attribute`, or "".
   std::string module_declaring(const std::string& attribute) const;
   std::vector<ir::Param> lower_params(const std::vector<ast::Param>& params, bool builtin);
@@ -349,6 +371,38 @@ void Checker::declare_start() {
   }
 }
 
+// Sizes the expression and statement arenas once, from what the parser made: each AST node
+// lowers to at most one node, each right-hand occurrence adds an Eval statement and the
+// instances of the schemes that apply to it. Tight bounds, so lowering never reallocates and
+// never reserves much memory that it leaves untouched.
+void Checker::reserve_arenas() {
+  std::size_t exprs = 0, stmts = 0;
+  each_file([&](const ast::File& f, ir::ModuleId) {
+    exprs += f.expr_count;
+    stmts += f.stmt_count;
+  });
+  NodeCount per_kind[3];  // scheme bodies by ir::SchemeKind
+  for (const ast::Scheme* scheme : schemes_)
+    count_nodes(scheme->body, per_kind[static_cast<std::size_t>(scheme->kind)]);
+  auto add_instance = [&](ir::SchemeKind kind) {
+    exprs += per_kind[static_cast<std::size_t>(kind)].exprs;
+    stmts += per_kind[static_cast<std::size_t>(kind)].stmts;
+  };
+  for (const ast::Rule* rule : rule_ast_)
+    for (const ast::Alternative& alt : rule->alternatives) {
+      stmts += alt.symbols.size();  // the Eval points
+      if (schemes_.empty()) continue;
+      for (const ast::Name& n : alt.symbols)
+        if (auto id = program_.symbols.find(n.text))
+          add_instance(program_.symbols.is_terminal(*id) ? ir::SchemeKind::Terminal
+                                                         : ir::SchemeKind::NonTerminal);
+    }
+  stmts += 1;  // the start block's Eval
+  add_instance(ir::SchemeKind::Start);
+  program_.exprs.reserve(program_.exprs.size() + exprs);
+  program_.stmts.reserve(program_.stmts.size() + stmts);
+}
+
 void Checker::lower_rules() {
   BlockBuilder builder(program_, diagnostics_, schemes_);
   // The "did you mean" candidates, gathered once at the first undefined symbol (not per error:
@@ -539,11 +593,6 @@ std::optional<ir::Program> Checker::run() {
                                         "'grammar NAME'");
     return std::nullopt;
   }
-  // Rough upper bounds from the source size keep the arenas from reallocating while lowering.
-  std::size_t bytes = 0;
-  for (const ast::Rule& r : main.rules) bytes += r.range.end - r.range.begin;
-  program_.exprs.reserve(bytes / 6);
-  program_.stmts.reserve(bytes / 24);
   program_.name = main.name.text;
   program_.name_range = main.name.range;
   for (const ast::Use& u : main.uses) program_.uses.push_back({u.module.text, u.range});
@@ -563,6 +612,7 @@ std::optional<ir::Program> Checker::run() {
   for (const ast::File& m : parsed_.modules)
     if (m.library) diagnostics_.error(m.library_range, "modules cannot name a library");
   declare_start();
+  reserve_arenas();
   lower_rules();
   lower_start();
   check_grammar();

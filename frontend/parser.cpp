@@ -93,24 +93,37 @@ struct State {
     std::copy(text.begin(), text.end(), p);
     return {p, text.size()};
   }
+  /// A copy of `children` in the file's pool.
+  std::span<ast::Expr* const> keep(std::span<ast::Expr* const> children) {
+    if (children.empty()) return {};
+    auto* p = static_cast<ast::Expr**>(
+        out.pool->allocate(children.size() * sizeof(ast::Expr*), alignof(ast::Expr*)));
+    std::copy(children.begin(), children.end(), p);
+    return {p, children.size()};
+  }
   /// Allocates a node in the file's pool and pushes it; `args` become its children.
   ast::Expr* push(ast::ExprKind kind, SourceRange r, std::initializer_list<ast::Expr*> args = {}) {
-    std::pmr::memory_resource* pool = out.pool.get();
-    auto* e = new (pool->allocate(sizeof(ast::Expr), alignof(ast::Expr))) ast::Expr(pool);
+    auto* e = new (out.pool->allocate(sizeof(ast::Expr), alignof(ast::Expr))) ast::Expr;
     e->kind = kind;
     e->range = r;
-    e->args.assign(args.begin(), args.end());
+    e->args = keep(std::span<ast::Expr* const>(args.begin(), args.size()));
     exprs.push_back(e);
+    ++out.expr_count;
     return e;
+  }
+  /// Everything pushed since the last mark, popped, as a child array in the pool.
+  std::span<ast::Expr* const> pop_marked() {
+    std::size_t m = marks.back();
+    marks.pop_back();
+    auto children = keep(std::span<ast::Expr* const>(exprs).subspan(m));
+    exprs.resize(m);
+    return children;
   }
   /// Pushes a node whose children are everything pushed since the last mark.
   ast::Expr* push_marked(ast::ExprKind kind, SourceRange r) {
-    std::size_t m = marks.back();
-    marks.pop_back();
-    std::vector<ast::Expr*> children(exprs.begin() + static_cast<std::ptrdiff_t>(m), exprs.end());
-    exprs.resize(m);
+    auto children = pop_marked();
     ast::Expr* e = push(kind, r);
-    e->args.assign(children.begin(), children.end());
+    e->args = children;
     return e;
   }
   void binary(ir::BinaryOp op) {
@@ -119,7 +132,10 @@ struct State {
     push(ast::ExprKind::Binary, {file, lhs->range.begin, rhs->range.end}, {lhs, rhs})->op =
         static_cast<std::uint8_t>(op);
   }
-  void add_stmt(ast::Stmt s) { blocks.back().push_back(std::move(s)); }
+  void add_stmt(ast::Stmt s) {
+    blocks.back().push_back(std::move(s));
+    ++out.stmt_count;
+  }
 };
 
 template <typename Rule>
@@ -247,7 +263,9 @@ struct action<name_expr> {
   template <typename In>
   static void apply(const In& in, State& st) {
     st.push(ast::ExprKind::Name, st.range(in));
-    st.exprs.back()->text = st.keep(symbol_text(in.string_view()));
+    std::string_view written = in.string_view();
+    // An identifier is its own text; only a quoted name needs unquoting first.
+    st.exprs.back()->text = written.starts_with('\'') ? st.keep(symbol_text(written)) : st.keep(written);
     st.exprs.back()->text_range = st.range(in);
   }
 };
@@ -255,12 +273,10 @@ template <>
 struct action<call_args> {
   template <typename In>
   static void apply(const In& in, State& st) {
-    std::size_t m = st.marks.back();
-    st.marks.pop_back();
-    ast::Expr& callee = *st.exprs[m - 1];
+    auto args = st.pop_marked();
+    ast::Expr& callee = *st.exprs.back();
     callee.kind = ast::ExprKind::Call;
-    callee.args.assign(st.exprs.begin() + static_cast<std::ptrdiff_t>(m), st.exprs.end());
-    st.exprs.resize(m);
+    callee.args = args;
     callee.range.end = st.range(in).end;
   }
 };
@@ -275,6 +291,7 @@ struct action<member> {
                            {object});
     e->text = st.keep(name.text);
     e->text_range = name.range;
+    if (object->kind == ast::ExprKind::Name) --st.out.expr_count;  // `A.x` lowers to one node
   }
 };
 template <>
