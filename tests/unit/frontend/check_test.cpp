@@ -140,3 +140,32 @@ TEST_CASE("a module cannot define rules and must be named as used") {
   CHECK_FALSE(frontend::compile_text(sources, "m2.mpg", "grammar g\nuse misnamed\n", options, d2));
   CHECK(d2.all()[0].message.find("must start with 'module misnamed'") != std::string::npos);
 }
+
+TEST_CASE("the expression and statement arenas are sized once, from the parser's node counts") {
+  auto c = test::compile(R"(grammar sized
+terminal a, b
+attributes nonterminal {
+  inherited budget: int = 3
+  synthesized size: int
+}
+start S
+S -> a T b (1.0) {
+  T.budget = S.budget - 1
+  S.size = T.size + 2
+}
+T -> a (1.0) {
+  T.size = len([1, 2])
+}
+)");
+  INFO(c->messages());
+  REQUIRE(c->program);
+  const ir::Program& p = *c->program;
+  // By hand: the default 3 (1); S's block: Attr, Attr, Int, Binary twice (8); T's block: Attr,
+  // Call, List, Int, Int (5).
+  CHECK(p.exprs.size() == 14);
+  // The default is lowered before the arenas are sized and counted again in the reservation.
+  CHECK(p.exprs.capacity() == 15);
+  // Written statements 2 + 1, Eval points 3 + 1 and the start block's Eval of S.
+  CHECK(p.stmts.size() == 8);
+  CHECK(p.stmts.capacity() == 8);
+}
