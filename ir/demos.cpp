@@ -4,6 +4,8 @@
 #include "ir/demos.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstring>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -13,10 +15,26 @@
 namespace mpg::ir {
 namespace {
 
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+/// What a byte is to the word splitter: part of a word, white space between words, the end of
+/// the line's words (a line break, or `#` starting a comment), or a control character (which
+/// ends nothing but makes its word an error).
+enum class ByteClass : std::uint8_t { Word, Space, Stop, Control };
 
-/// The words of `text` from `pos` to `end`: calls `word(begin, end)` for each, left to right,
-/// until it returns false. The one word splitting of the format.
+constexpr std::array<ByteClass, 256> kByteClasses = [] {
+  std::array<ByteClass, 256> table{};
+  for (int c = 0; c < 0x20; ++c) table[static_cast<std::size_t>(c)] = ByteClass::Control;
+  table[0x7f] = ByteClass::Control;
+  for (char c : {' ', '\t', '\r', '\f', '\v'})
+    table[static_cast<unsigned char>(c)] = ByteClass::Space;
+  table['\n'] = table['#'] = ByteClass::Stop;
+  return table;
+}();
+
+ByteClass byte_class(char c) { return kByteClasses[static_cast<unsigned char>(c)]; }
+bool is_space(char c) { return byte_class(c) == ByteClass::Space; }
+
+/// The words of `text` from `pos` to `end` (a line's words, without its comment): calls
+/// `word(begin, end)` for each, left to right, until it returns false.
 template <class Word>
 void for_each_word(std::string_view text, std::uint32_t pos, std::uint32_t end, Word&& word) {
   for (std::uint32_t i = pos; i < end;) {
@@ -32,15 +50,15 @@ void for_each_word(std::string_view text, std::uint32_t pos, std::uint32_t end, 
 }
 
 /// The words seen so far and their ids, in a small open-addressing table over the file's text:
-/// a file repeats a few words many times, and this lookup hashes a word once and compares it
-/// with one memcmp, where the symbol table's would hash it into a std::string map.
+/// a file repeats a few words many times, and this lookup hashes a word from two 8-byte loads
+/// and compares it with one memcmp, where the symbol table's would hash every byte into a
+/// std::string map.
 class WordCache {
  public:
   /// The id of `word` if it was stored, else nullopt; `slot` is where to store it.
   std::optional<SymbolId> find(std::string_view word, std::size_t& slot) const {
-    std::uint64_t h = 0xcbf29ce484222325ULL;  // FNV-1a
-    for (const char c : word) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ULL;
-    for (slot = h & kMask; !entries_[slot].word.empty(); slot = (slot + 1) & kMask)
+    for (slot = hash(word) >> (64 - kBits); !entries_[slot].word.empty();
+         slot = (slot + 1) & kMask)
       if (entries_[slot].word == word) return entries_[slot].id;
     return std::nullopt;
   }
@@ -52,7 +70,20 @@ class WordCache {
   }
 
  private:
-  static constexpr std::size_t kSize = 512, kMask = kSize - 1;
+  /// Mixes the first and the last 8 bytes and the length (a word's middle only costs probes).
+  static std::uint64_t hash(std::string_view w) {
+    std::uint64_t a = 0, b = w.size();
+    if (w.size() >= 8) {
+      std::memcpy(&a, w.data(), 8);
+      std::uint64_t last = 0;
+      std::memcpy(&last, w.data() + w.size() - 8, 8);
+      b ^= last;
+    } else {
+      for (const char c : w) a = (a << 8) | static_cast<unsigned char>(c);
+    }
+    return ((a * 0x9E3779B97F4A7C15ULL) ^ b) * 0xC2B2AE3D27D4EB4FULL;
+  }
+  static constexpr std::size_t kBits = 9, kSize = std::size_t{1} << kBits, kMask = kSize - 1;
   struct Entry {
     std::string_view word;
     SymbolId id = 0;
@@ -61,77 +92,113 @@ class WordCache {
   std::size_t used_ = 0;
 };
 
-/// The reader behind both entry points; `symbols` is written only when `mutable_symbols`.
+/// The reader behind both entry points, in one pass: each byte is classified once; `symbols`
+/// is written only when `mutable_symbols`.
+class LineReader {
+ public:
+  LineReader(std::string_view text, FileId file, const SymbolTable& symbols,
+             SymbolTable* mutable_symbols, Diagnostics& diagnostics)
+      : text_(text), file_(file), symbols_(symbols), mutable_symbols_(mutable_symbols),
+        diagnostics_(diagnostics) {}
+
+  std::optional<Demonstrations> run() {
+    Demonstrations out;
+    const auto lines = static_cast<std::size_t>(std::count(text_.begin(), text_.end(), '\n')) + 1;
+    out.sequences.reserve(lines);
+    out.ranges.reserve(lines);
+    out.lines.reserve(lines);
+    const auto size = static_cast<std::uint32_t>(text_.size());
+    std::uint32_t line = 1;
+    for (std::uint32_t pos = 0; pos <= size; ++line) {
+      scratch_.clear();
+      SourceRange range{file_, 0, 0};
+      std::uint32_t i = pos;
+      for (;;) {
+        while (i < size && byte_class(text_[i]) == ByteClass::Space) ++i;
+        if (i == size || byte_class(text_[i]) == ByteClass::Stop) break;
+        std::uint32_t j = i;
+        bool control = false;
+        for (; j < size; ++j) {
+          const ByteClass k = byte_class(text_[j]);
+          if (k == ByteClass::Space || k == ByteClass::Stop) break;
+          control |= k == ByteClass::Control;
+        }
+        if (range.end == 0) range.begin = i;
+        range.end = j;
+        word(i, j, control);
+        i = j;
+      }
+      if (range.end != 0) {
+        out.sequences.emplace_back(scratch_.begin(), scratch_.end());
+        out.ranges.push_back(range);
+        out.lines.push_back(line);
+      }
+      const void* newline = i < size ? std::memchr(text_.data() + i, '\n', size - i) : nullptr;
+      pos = newline ? static_cast<std::uint32_t>(static_cast<const char*>(newline) - text_.data()) + 1
+                    : size + 1;
+    }
+    if (failed_) return std::nullopt;
+    return out;
+  }
+
+ private:
+  /// The word text_[i, j) (`control`: it holds a control character): its terminal goes to
+  /// scratch_, or an error is reported at it.
+  void word(std::uint32_t i, std::uint32_t j, bool control) {
+    const std::string_view written = text_.substr(i, j - i);
+    // A word in quotes is the name inside them, as in .mpg ('pick-far', '\'a').
+    std::optional<std::string> unquoted;
+    if (written.front() == '\'') {
+      unquoted = unquote_name(written);
+      if (!unquoted) {
+        error(i, j, "malformed quoted word: expected '…' around the name, with only \\' and "
+                    "\\\\ as escapes");
+        return;
+      }
+      control = !is_quotable_name(*unquoted);
+    }
+    if (control) {  // no .mpg text could name it
+      error(i, j, "a control character in a word; terminals are printable");
+      return;
+    }
+    const std::string_view word = unquoted ? std::string_view(*unquoted) : written;
+    std::size_t slot = 0;
+    std::optional<SymbolId> id = unquoted ? std::nullopt : cache_.find(word, slot);
+    if (!id) {
+      id = symbols_.find(word);
+      if (!id && mutable_symbols_ != nullptr)
+        id = mutable_symbols_->intern(word, SymbolKind::Terminal);
+      if (id && symbols_.is_terminal(*id) && !unquoted) cache_.store(slot, word, *id);
+    }
+    if (!id || !symbols_.is_terminal(*id)) {
+      std::string message = id ? "'" : "unknown terminal '";
+      message.append(word).append(
+          id ? "' is a non-terminal; demonstrations hold terminals only" : "'");
+      error(i, j, std::move(message));
+      return;
+    }
+    scratch_.push_back(*id);
+  }
+
+  void error(std::uint32_t i, std::uint32_t j, std::string message) {
+    diagnostics_.error({file_, i, j}, std::move(message));
+    failed_ = true;
+  }
+
+  std::string_view text_;
+  FileId file_;
+  const SymbolTable& symbols_;
+  SymbolTable* mutable_symbols_;
+  Diagnostics& diagnostics_;
+  Sequence scratch_;  // the current line's terminals, copied out at their exact size
+  WordCache cache_;   // terminals only: the errors are reported at every occurrence
+  bool failed_ = false;
+};
+
 std::optional<Demonstrations> read_lines(const SourceManager& sources, FileId file,
                                          const SymbolTable& symbols, SymbolTable* mutable_symbols,
                                          Diagnostics& diagnostics) {
-  const std::string_view text = sources.file(file).text();
-  Demonstrations out;
-  const auto lines = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1;
-  out.sequences.reserve(lines);
-  out.ranges.reserve(lines);
-  out.lines.reserve(lines);
-  bool failed = false;
-  Sequence scratch;  // the current line's terminals, copied out at their exact size
-  WordCache cache;   // terminals only: the errors are reported at every occurrence
-  const auto size = static_cast<std::uint32_t>(text.size());
-  std::uint32_t line = 1;
-  for (std::uint32_t pos = 0; pos <= size; ++line) {
-    const std::size_t newline = text.find('\n', pos);
-    const auto eol = newline == std::string_view::npos ? size : static_cast<std::uint32_t>(newline);
-    const std::size_t hash = text.substr(pos, eol - pos).find('#');  // `#` starts a comment
-    const auto end = hash == std::string_view::npos ? eol : pos + static_cast<std::uint32_t>(hash);
-    scratch.clear();
-    SourceRange range{file, 0, 0};
-    for_each_word(text, pos, end, [&](std::uint32_t i, std::uint32_t j) {
-      const std::string_view written = text.substr(i, j - i);
-      if (range.end == 0) range.begin = i;
-      range.end = j;
-      // A word in quotes is the name inside them, as in .mpg ('pick-far', '\'a').
-      std::optional<std::string> unquoted;
-      if (written.front() == '\'') {
-        unquoted = unquote_name(written);
-        if (!unquoted) {
-          diagnostics.error({file, i, j}, "malformed quoted word: expected '…' around the name, "
-                                          "with only \\' and \\\\ as escapes");
-          failed = true;
-          return true;
-        }
-      }
-      const std::string_view word = unquoted ? std::string_view(*unquoted) : written;
-      if (!is_quotable_name(word)) {  // a control character: no .mpg text could name it
-        diagnostics.error({file, i, j}, "a control character in a word; terminals are printable");
-        failed = true;
-        return true;
-      }
-      std::size_t slot = 0;
-      std::optional<SymbolId> id = unquoted ? std::nullopt : cache.find(word, slot);
-      if (!id) {
-        id = symbols.find(word);
-        if (!id && mutable_symbols != nullptr)
-          id = mutable_symbols->intern(word, SymbolKind::Terminal);
-        if (id && symbols.is_terminal(*id) && !unquoted) cache.store(slot, word, *id);
-      }
-      if (!id || !symbols.is_terminal(*id)) {
-        std::string message = id ? "'" : "unknown terminal '";
-        message.append(word).append(
-            id ? "' is a non-terminal; demonstrations hold terminals only" : "'");
-        diagnostics.error({file, i, j}, std::move(message));
-        failed = true;
-      } else {
-        scratch.push_back(*id);
-      }
-      return true;
-    });
-    if (range.end != 0) {
-      out.sequences.emplace_back(scratch.begin(), scratch.end());
-      out.ranges.push_back(range);
-      out.lines.push_back(line);
-    }
-    pos = eol + 1;
-  }
-  if (failed) return std::nullopt;
-  return out;
+  return LineReader(sources.file(file).text(), file, symbols, mutable_symbols, diagnostics).run();
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <dirent.h>
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -12,6 +13,7 @@
 #include <atomic>
 #include <cerrno>
 #include <csignal>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <mutex>
@@ -22,6 +24,8 @@ namespace mpg {
 namespace {
 
 namespace fs = std::filesystem;
+
+constexpr std::size_t kHugePage = std::size_t{2} << 20;  // bytes of an x86-64 transparent huge page
 
 // ---- temporaries that a signal must remove -------------------------------------------------
 
@@ -197,7 +201,13 @@ std::optional<std::string> read_file(const std::string& path, std::string& error
     return std::nullopt;
   }
   std::string text;
-  if (S_ISREG(st.st_mode) && st.st_size > 0) text.reserve(static_cast<std::size_t>(st.st_size));
+  if (S_ISREG(st.st_mode) && st.st_size > 0) {
+    // A large file gets huge pages, and 2 MiB more room so that they cover all of it.
+    const auto size = static_cast<std::size_t>(st.st_size);
+    const bool large = size >= kHugePage;
+    text.reserve(large ? size + kHugePage : size);
+    if (large) advise_huge_pages(text.data(), text.capacity());
+  }
   char buffer[1 << 16];
   for (;;) {
     const ssize_t n = ::read(fd, buffer, sizeof buffer);
@@ -212,6 +222,19 @@ std::optional<std::string> read_file(const std::string& path, std::string& error
   }
   ::close(fd);
   return text;
+}
+
+void advise_huge_pages(void* p, std::size_t bytes) noexcept {
+#ifdef MADV_HUGEPAGE
+  const auto begin = reinterpret_cast<std::uintptr_t>(p);
+  const std::uintptr_t first = (begin + kHugePage - 1) & ~std::uintptr_t{kHugePage - 1};
+  const std::uintptr_t last = (begin + bytes) & ~std::uintptr_t{kHugePage - 1};
+  // Advice only: a kernel without transparent huge pages refuses it and nothing changes.
+  if (last > first) (void)::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+#else
+  (void)p;
+  (void)bytes;
+#endif
 }
 
 bool write_file_atomic(const std::string& path, std::string_view contents, std::string& error,

@@ -6,6 +6,7 @@
 // hard links. The driver, the Python module and the language server all write through this.
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -15,6 +16,12 @@ namespace mpg {
 /// Reads a whole file; returns nullopt and sets `error` ("PATH: cannot open: REASON") when it
 /// cannot be read (missing, a directory, unreadable).
 std::optional<std::string> read_file(const std::string& path, std::string& error);
+
+/// Asks the kernel to back the 2 MiB-aligned part of [p, p + bytes) with transparent huge pages
+/// (Linux with THP in "madvise" mode; elsewhere nothing). Call it on a large buffer before its
+/// first touch: filling 6 MB then costs a few page faults instead of about 1,500, which on a
+/// virtual machine is most of the time of reading a large file or building a large program.
+void advise_huge_pages(void* p, std::size_t bytes) noexcept;
 
 /// How write_file_atomic treats an existing `path`.
 enum class Replace {

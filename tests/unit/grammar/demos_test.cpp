@@ -2,7 +2,10 @@
 // Unit tests of the demonstrations reader (ir/demos.hpp): comments, blank lines, repeats,
 // and clang-style errors naming file:line:col.
 #include <catch2/catch.hpp>
+#include <fmt/format.h>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "grammar/corpus.hpp"
 #include "grammar_builder.hpp"
@@ -82,4 +85,50 @@ TEST_CASE("demonstrations: unknown words interned as terminals in order of first
   const FileId g = sources.add("e.txt", "pick START\n");
   CHECK_FALSE(ir::read_demonstrations(sources, g, symbols, diags, ir::UnknownWords::intern));
   CHECK(diags.error_count() == 1);
+}
+
+TEST_CASE("demonstrations: words that hash alike and more words than the cache holds",
+          "[demos]") {
+  // The reader's word cache hashes a word's first and last 8 bytes and its length: these
+  // 600 terminals share all three and differ only in the middle, and there are more of them
+  // than the cache stores, so every lookup must still compare the whole word. The expected
+  // ids come from the symbol table's own lookup.
+  ir::SymbolTable symbols;
+  symbols.intern("START", ir::SymbolKind::NonTerminal);
+  std::vector<std::string> words;
+  for (int i = 0; i < 600; ++i) {
+    words.push_back(fmt::format("abcdefgh{:03}stuvwxyz", i));
+    symbols.intern(words.back(), ir::SymbolKind::Terminal);
+  }
+  std::string text;
+  std::vector<ir::Sequence> expected;
+  for (int line = 0; line < 50; ++line) {
+    ir::Sequence s;
+    for (int k = 0; k < 40; ++k) {
+      const std::string& w = words[static_cast<std::size_t>((line * 37 + k * 101) % 600)];
+      text += w + (k + 1 < 40 ? " " : "\n");
+      s.push_back(*symbols.find(w));
+    }
+    expected.push_back(std::move(s));
+  }
+  SourceManager sources;
+  const FileId f = sources.add("d.txt", std::move(text));
+  Diagnostics diags;
+  const ir::SymbolTable& fixed = symbols;
+  auto d = ir::read_demonstrations(sources, f, fixed, diags);
+  REQUIRE(d);
+  CHECK(d->sequences == expected);
+}
+
+TEST_CASE("demonstrations: a control character in a word is an error at the word", "[demos]") {
+  ir::SymbolTable symbols;
+  symbols.intern("home", ir::SymbolKind::Terminal);
+  SourceManager sources;
+  const FileId f = sources.add("d.txt", std::string("home ho\x01me home\n"));
+  Diagnostics diags;
+  const ir::SymbolTable& fixed = symbols;
+  CHECK_FALSE(ir::read_demonstrations(sources, f, fixed, diags));
+  REQUIRE(diags.error_count() == 1);
+  CHECK(diags.all()[0].range.begin == 5);
+  CHECK(diags.all()[0].range.end == 10);
 }

@@ -121,3 +121,18 @@ TEST_CASE("files: in-place rewrite follows symlinks, keeps the mode and hard lin
     CHECK(slurp(target) == "old\n");
   }
 }
+
+TEST_CASE("files: a file of several huge pages reads back byte for byte", "[files]") {
+  ScratchDir dir;
+  const std::string path = (dir.path / "large.txt").string();
+  // 5 MiB + 3 bytes: huge pages cover the buffer's aligned middle, small pages its ends.
+  std::string contents((std::size_t{5} << 20) + 3, '\0');
+  for (std::size_t i = 0; i < contents.size(); ++i)
+    contents[i] = static_cast<char>('a' + (i * 7919) % 26);
+  std::string error;
+  REQUIRE(mpg::write_file_atomic(path, contents, error));
+  auto back = mpg::read_file(path, error);
+  REQUIRE(back);
+  CHECK(back->size() == contents.size());
+  CHECK(*back == contents);
+}
