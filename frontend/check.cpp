@@ -8,6 +8,7 @@
 
 #include "frontend/checker.hpp"
 #include "frontend/parser.hpp"
+#include "ir/files.hpp"
 
 namespace mpg::frontend {
 
@@ -401,6 +402,8 @@ void Checker::reserve_arenas() {
   add_instance(ir::SchemeKind::Start);
   program_.exprs.reserve(program_.exprs.size() + exprs);
   program_.stmts.reserve(program_.stmts.size() + stmts);
+  advise_huge_pages(program_.exprs.data(), program_.exprs.capacity() * sizeof(ir::Expr));
+  advise_huge_pages(program_.stmts.data(), program_.stmts.capacity() * sizeof(ir::Stmt));
 }
 
 void Checker::lower_rules() {
