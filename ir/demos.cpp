@@ -9,6 +9,8 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <system_error>
+#include <thread>
 
 #include "ir/names.hpp"
 
@@ -101,15 +103,18 @@ class LineReader {
       : text_(text), file_(file), symbols_(symbols), mutable_symbols_(mutable_symbols),
         diagnostics_(diagnostics) {}
 
-  std::optional<Demonstrations> run() {
+  /// Reads the lines that start in [begin, end) (end = size + 1: to the end of the text);
+  /// lines are numbered from 1 at `begin`.
+  std::optional<Demonstrations> run(std::uint32_t begin, std::uint32_t end) {
     Demonstrations out;
-    const auto lines = static_cast<std::size_t>(std::count(text_.begin(), text_.end(), '\n')) + 1;
+    const auto size = static_cast<std::uint32_t>(text_.size());
+    const auto lines = static_cast<std::size_t>(std::count(
+                           text_.begin() + begin, text_.begin() + std::min(end, size), '\n')) + 1;
     out.sequences.reserve(lines);
     out.ranges.reserve(lines);
     out.lines.reserve(lines);
-    const auto size = static_cast<std::uint32_t>(text_.size());
     std::uint32_t line = 1;
-    for (std::uint32_t pos = 0; pos <= size; ++line) {
+    for (std::uint32_t pos = begin; pos < end; ++line) {
       scratch_.clear();
       SourceRange range{file_, 0, 0};
       std::uint32_t i = pos;
@@ -198,7 +203,59 @@ class LineReader {
 std::optional<Demonstrations> read_lines(const SourceManager& sources, FileId file,
                                          const SymbolTable& symbols, SymbolTable* mutable_symbols,
                                          Diagnostics& diagnostics) {
-  return LineReader(sources.file(file).text(), file, symbols, mutable_symbols, diagnostics).run();
+  const std::string_view text = sources.file(file).text();
+  return LineReader(text, file, symbols, mutable_symbols, diagnostics)
+      .run(0, static_cast<std::uint32_t>(text.size()) + 1);
+}
+
+/// Reads the text in `parts` runs of whole lines at once, one thread each, and joins them in
+/// file order: the same demonstrations as read_lines. Nullopt when a part found an error (the
+/// caller then reads again in one thread, so that the diagnostics are those of one pass).
+std::optional<Demonstrations> read_in_parts(std::string_view text, FileId file,
+                                            const SymbolTable& symbols, unsigned parts) {
+  // Part k holds the lines that start in [starts[k], starts[k + 1]).
+  const auto size = static_cast<std::uint32_t>(text.size());
+  std::vector<std::uint32_t> starts{0};
+  for (unsigned k = 1; k < parts; ++k) {
+    const std::size_t newline = text.find('\n', std::size_t{size} * k / parts);
+    const auto start = newline == std::string_view::npos ? size + 1
+                                                         : static_cast<std::uint32_t>(newline) + 1;
+    starts.push_back(std::max(start, starts.back()));
+  }
+  starts.push_back(size + 1);
+  std::vector<std::optional<Demonstrations>> read(parts);
+  std::vector<Diagnostics> diagnostics(parts);
+  auto read_part = [&](unsigned k) noexcept {
+    try {
+      read[k] = LineReader(text, file, symbols, nullptr, diagnostics[k]).run(starts[k], starts[k + 1]);
+    } catch (...) {  // out of memory: the one-thread read reports it where it can
+      read[k].reset();
+    }
+  };
+  {
+    std::vector<std::jthread> threads;
+    threads.reserve(parts);
+    for (unsigned k = 1; k < parts; ++k) {
+      try {
+        threads.emplace_back(read_part, k);
+      } catch (const std::system_error&) {  // no thread to be had: read the part here
+        read_part(k);
+      }
+    }
+    read_part(0);
+  }
+  Demonstrations out;
+  std::uint32_t lines_before = 0;
+  for (unsigned k = 0; k < parts; ++k) {
+    if (!read[k]) return std::nullopt;
+    for (auto& s : read[k]->sequences) out.sequences.push_back(std::move(s));
+    out.ranges.insert(out.ranges.end(), read[k]->ranges.begin(), read[k]->ranges.end());
+    for (std::uint32_t line : read[k]->lines) out.lines.push_back(lines_before + line);
+    const auto end = std::min(starts[k + 1], size);
+    lines_before += static_cast<std::uint32_t>(
+        std::count(text.begin() + starts[k], text.begin() + end, '\n'));
+  }
+  return out;
 }
 
 }  // namespace
@@ -212,7 +269,14 @@ std::optional<Demonstrations> read_demonstrations(const SourceManager& sources, 
 
 std::optional<Demonstrations> read_demonstrations(const SourceManager& sources, FileId file,
                                                   const SymbolTable& symbols,
-                                                  Diagnostics& diagnostics) {
+                                                  Diagnostics& diagnostics, unsigned threads) {
+  // Below about a megabyte a thread costs more than it saves.
+  constexpr std::size_t kBytesPerThread = std::size_t{1} << 20;
+  const std::string_view text = sources.file(file).text();
+  const auto parts = static_cast<unsigned>(
+      std::min<std::size_t>(threads, std::max<std::size_t>(text.size() / kBytesPerThread, 1)));
+  if (parts > 1)
+    if (auto read = read_in_parts(text, file, symbols, parts)) return read;
   return read_lines(sources, file, symbols, nullptr, diagnostics);
 }
 

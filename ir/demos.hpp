@@ -39,10 +39,12 @@ std::optional<Demonstrations> read_demonstrations(const SourceManager& sources, 
                                                   SymbolTable& symbols, Diagnostics& diagnostics,
                                                   UnknownWords unknown = UnknownWords::error);
 
-/// The same, for a table that must not change (unknown words are errors).
+/// The same, for a table that must not change (unknown words are errors), read by up to
+/// `threads` threads at once, each taking a run of whole lines of a large file. The result and
+/// the diagnostics are the same for every thread count.
 std::optional<Demonstrations> read_demonstrations(const SourceManager& sources, FileId file,
                                                   const SymbolTable& symbols,
-                                                  Diagnostics& diagnostics);
+                                                  Diagnostics& diagnostics, unsigned threads = 1);
 
 /// The text of terminal `k` (0-based) of the demonstration whose text is `range` (an element of
 /// Demonstrations::ranges), found again by the reader's own word splitting. For k at or past

@@ -13,6 +13,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
 
 #include "grammar/compiled_grammar.hpp"
 #include "grammar/corpus.hpp"
@@ -113,7 +114,11 @@ std::optional<ir::Demonstrations> load_demos(const std::string& path, Engine& e)
     return std::nullopt;
   }
   const FileId f = e.loaded.sources.add(path, std::move(*text));
-  auto d = ir::read_demonstrations(e.loaded.sources, f, e.loaded.program->symbols, diags);
+  // As many reading threads as -j allows the parse (the result is the same for any number).
+  const auto threads = static_cast<unsigned>(
+      tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  auto d = ir::read_demonstrations(e.loaded.sources, f, std::as_const(e.loaded.program->symbols),
+                                   diags, threads);
   print_errors(diags, e.loaded.sources);
   return d;
 }

@@ -132,3 +132,58 @@ TEST_CASE("demonstrations: a control character in a word is an error at the word
   CHECK(diags.all()[0].range.begin == 5);
   CHECK(diags.all()[0].range.end == 10);
 }
+
+TEST_CASE("demonstrations: read by several threads, the same as by one", "[demos]") {
+  auto b = test::build(
+      "START -> MOVE : 1.0\n"
+      "MOVE -> pick close place open home : 1.0\n");
+  const std::vector<std::string> words{"pick", "close", "place", "open", "home"};
+  // About 3.5 MB (three parts of a megabyte and more), with comments and blank lines; the
+  // expectations are built alongside the text.
+  std::string text;
+  std::vector<ir::Sequence> expected;
+  std::vector<std::uint32_t> lines;
+  std::uint32_t line = 0;
+  for (int d = 0; d < 60000; ++d) {
+    ++line;
+    if (d % 7 == 3) {
+      text += "# a comment line\n";
+      continue;
+    }
+    if (d % 11 == 5) {
+      text += "  \n";
+      continue;
+    }
+    ir::Sequence s;
+    for (int k = 0; k < 8 + d % 9; ++k) {
+      const std::string& w = words[static_cast<std::size_t>((d + k * k) % 5)];
+      text += w + ' ';
+      s.push_back(*b.symbols.find(w));
+    }
+    text += "# trailing\n";
+    expected.push_back(std::move(s));
+    lines.push_back(line);
+  }
+  REQUIRE(text.size() > (std::size_t{3} << 20));
+  SourceManager sources;
+  const FileId f = sources.add("d.txt", text);
+  const ir::SymbolTable& symbols = b.symbols;
+  for (unsigned threads : {1U, 2U, 3U, 8U}) {
+    INFO(threads << " threads");
+    Diagnostics diags;
+    auto d = ir::read_demonstrations(sources, f, symbols, diags, threads);
+    REQUIRE(d);
+    CHECK(d->sequences == expected);
+    CHECK(d->lines == lines);
+    REQUIRE(d->ranges.size() == expected.size());
+    CHECK(sources.file(f).line_column(d->ranges.back().begin).line == lines.back());
+  }
+  // An unknown word in the last part: the same single error at its line for any thread count.
+  const FileId g = sources.add("e.txt", text + "pick bogus\n");
+  for (unsigned threads : {1U, 3U}) {
+    Diagnostics diags;
+    CHECK_FALSE(ir::read_demonstrations(sources, g, symbols, diags, threads));
+    REQUIRE(diags.error_count() == 1);
+    CHECK(sources.file(g).line_column(diags.all()[0].range.begin).line == line + 1);
+  }
+}
