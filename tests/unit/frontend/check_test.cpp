@@ -2,6 +2,8 @@
 // Unit tests of semantic analysis and lowering (frontend/): slots, schedules, schemes, checks.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <fmt/format.h>
+#include <string>
 
 #include "compile_helper.hpp"
 #include "ir/printer.hpp"
@@ -168,4 +170,34 @@ T -> a (1.0) {
   // Written statements 2 + 1, Eval points 3 + 1 and the start block's Eval of S.
   CHECK(p.stmts.size() == 8);
   CHECK(p.stmts.capacity() == 8);
+}
+
+TEST_CASE("a grammar of 6,000 rules compiles with its arenas sized exactly") {
+  // About 700 kB of source: the tree's pool starts with a block of more than 4 MiB (the
+  // huge-page path) and the arenas hold hundreds of thousands of nodes.
+  constexpr int kRules = 6000;
+  std::string text = "grammar chain\nterminal t\nattributes nonterminal {\n"
+                     "  inherited budget: int = 10\n  synthesized size: int\n}\nstart N0\n";
+  for (int i = 0; i < kRules; ++i) {
+    if (i + 1 < kRules)
+      text += fmt::format("N{0} -> t N{1} t (0.5) {{\n  N{1}.budget = N{0}.budget - 1\n"
+                          "  N{0}.size = N{1}.size + 1\n}}\n  | t (0.5) {{ N{0}.size = 1 }}\n",
+                          i, i + 1);
+    else
+      text += fmt::format("N{} -> t {{ N{}.size = 1 }}\n", i, i);
+  }
+  REQUIRE(text.size() > (std::size_t{512} << 10));
+  auto c = test::compile(std::move(text));
+  INFO(c->messages());
+  REQUIRE(c->program);
+  const ir::Program& p = *c->program;
+  CHECK(p.grammar.production_count() == 2 * kRules - 1);
+  // By hand: a chain rule's blocks make Attr, Attr, Int, Binary twice and Attr, Int once (10);
+  // the last rule's Attr, Int (2); the default 10 (1).
+  CHECK(p.exprs.size() == 10 * (kRules - 1) + 2 + 1);
+  CHECK(p.exprs.capacity() == p.exprs.size() + 1);  // the default is counted again
+  // Written statements 2 + 1 and Eval points 3 + 1 per chain rule, 1 + 1 for the last rule,
+  // and the start block's Eval.
+  CHECK(p.stmts.size() == 7 * (kRules - 1) + 2 + 1);
+  CHECK(p.stmts.capacity() == p.stmts.size());
 }
