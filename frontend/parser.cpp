@@ -22,23 +22,6 @@ namespace {
 namespace pg = tao::pegtl;
 using namespace peg;
 
-/// Where a file's pool gets its blocks: the heap, with huge pages asked for the large ones
-/// (a 10,000-rule file's tree is tens of megabytes, touched once, in order).
-class HugePageUpstream final : public std::pmr::memory_resource {
-  void* do_allocate(std::size_t bytes, std::size_t alignment) override {
-    void* p = std::pmr::new_delete_resource()->allocate(bytes, alignment);
-    if (bytes >= kLarge) advise_huge_pages(p, bytes);
-    return p;
-  }
-  void do_deallocate(void* p, std::size_t bytes, std::size_t alignment) override {
-    std::pmr::new_delete_resource()->deallocate(p, bytes, alignment);
-  }
-  bool do_is_equal(const std::pmr::memory_resource& other) const noexcept override {
-    return this == &other;
-  }
-  static constexpr std::size_t kLarge = std::size_t{4} << 20;
-};
-
 /// Everything the actions build, as stacks: expressions, open statement lists, pending items.
 struct State {
   const char* base = nullptr;
@@ -883,11 +866,10 @@ std::optional<ast::File> parse(const SourceManager& sources, FileId id, Diagnost
     return std::nullopt;
   }
   if (!check_encoding(file, id, diagnostics)) return std::nullopt;
-  static HugePageUpstream upstream;
   State st;
   // The first block is sized from the source (8 bytes per byte), the next ones grow from it.
   st.out.pool = std::make_unique<std::pmr::monotonic_buffer_resource>(
-      std::max<std::size_t>(file.text().size() * 8, 4096), &upstream);
+      std::max<std::size_t>(file.text().size() * 8, 4096), huge_page_resource());
   st.base = file.text().data();
   st.file = id;
   st.max_depth = max_nesting;

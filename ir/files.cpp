@@ -237,6 +237,27 @@ void advise_huge_pages(void* p, std::size_t bytes) noexcept {
 #endif
 }
 
+namespace {
+class HugePageResource final : public std::pmr::memory_resource {
+  void* do_allocate(std::size_t bytes, std::size_t alignment) override {
+    void* p = std::pmr::new_delete_resource()->allocate(bytes, alignment);
+    if (bytes >= 2 * kHugePage) advise_huge_pages(p, bytes);
+    return p;
+  }
+  void do_deallocate(void* p, std::size_t bytes, std::size_t alignment) override {
+    std::pmr::new_delete_resource()->deallocate(p, bytes, alignment);
+  }
+  bool do_is_equal(const std::pmr::memory_resource& other) const noexcept override {
+    return this == &other;
+  }
+};
+}  // namespace
+
+std::pmr::memory_resource* huge_page_resource() noexcept {
+  static HugePageResource resource;
+  return &resource;
+}
+
 bool write_file_atomic(const std::string& path, std::string_view contents, std::string& error,
                        Replace mode) {
   if (mode == Replace::file) return replace_by_rename(fs::path(path), contents, std::nullopt, error);

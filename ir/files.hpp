@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstddef>
+#include <memory_resource>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -22,6 +23,10 @@ std::optional<std::string> read_file(const std::string& path, std::string& error
 /// first touch: filling 6 MB then costs a few page faults instead of about 1,500, which on a
 /// virtual machine is most of the time of reading a large file or building a large program.
 void advise_huge_pages(void* p, std::size_t bytes) noexcept;
+
+/// The heap as a memory resource that gives huge pages (advise_huge_pages) to every block of
+/// 4 MiB or more: the upstream of arenas that grow large, such as the parser's tree pool.
+std::pmr::memory_resource* huge_page_resource() noexcept;
 
 /// How write_file_atomic treats an existing `path`.
 enum class Replace {

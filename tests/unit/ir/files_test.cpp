@@ -8,7 +8,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdint>
 #include <filesystem>
+#include <memory_resource>
 #include <string>
 
 #include "ir/files.hpp"
@@ -135,4 +137,21 @@ TEST_CASE("files: a file of several huge pages reads back byte for byte", "[file
   REQUIRE(back);
   CHECK(back->size() == contents.size());
   CHECK(*back == contents);
+}
+
+TEST_CASE("files: the huge-page resource gives usable, aligned blocks, large and small",
+          "[files]") {
+  std::pmr::memory_resource* r = mpg::huge_page_resource();
+  CHECK(r->is_equal(*mpg::huge_page_resource()));
+  CHECK_FALSE(r->is_equal(*std::pmr::new_delete_resource()));
+  for (std::size_t bytes : {std::size_t{64}, std::size_t{9} << 20}) {
+    auto* p = static_cast<unsigned char*>(r->allocate(bytes, 64));
+    REQUIRE(p != nullptr);
+    CHECK(reinterpret_cast<std::uintptr_t>(p) % 64 == 0);
+    for (std::size_t i = 0; i < bytes; ++i) p[i] = static_cast<unsigned char>(i % 251);
+    std::size_t wrong = 0;
+    for (std::size_t i = 0; i < bytes; ++i) wrong += p[i] != static_cast<unsigned char>(i % 251);
+    CHECK(wrong == 0);
+    r->deallocate(p, bytes, 64);
+  }
 }
