@@ -2,7 +2,6 @@
 // Unit tests of the demonstrations reader (ir/demos.hpp): comments, blank lines, repeats,
 // and clang-style errors naming file:line:col.
 #include <catch2/catch.hpp>
-#include <fmt/format.h>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -97,7 +96,7 @@ TEST_CASE("demonstrations: words that hash alike and more words than the cache h
   symbols.intern("START", ir::SymbolKind::NonTerminal);
   std::vector<std::string> words;
   for (int i = 0; i < 600; ++i) {
-    words.push_back(fmt::format("abcdefgh{:03}stuvwxyz", i));
+    words.push_back("abcdefgh" + std::to_string(1000 + i).substr(1) + "stuvwxyz");
     symbols.intern(words.back(), ir::SymbolKind::Terminal);
   }
   std::string text;
