@@ -8,7 +8,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdint>
 #include <filesystem>
+#include <memory_resource>
 #include <string>
 
 #include "ir/files.hpp"
@@ -119,5 +121,37 @@ TEST_CASE("files: in-place rewrite follows symlinks, keeps the mode and hard lin
     REQUIRE(mpg::write_file_atomic(link.string(), "new\n", error));
     CHECK_FALSE(fs::is_symlink(link));
     CHECK(slurp(target) == "old\n");
+  }
+}
+
+TEST_CASE("files: a file of several huge pages reads back byte for byte", "[files]") {
+  ScratchDir dir;
+  const std::string path = (dir.path / "large.txt").string();
+  // 5 MiB + 3 bytes: huge pages cover the buffer's aligned middle, small pages its ends.
+  std::string contents((std::size_t{5} << 20) + 3, '\0');
+  for (std::size_t i = 0; i < contents.size(); ++i)
+    contents[i] = static_cast<char>('a' + (i * 7919) % 26);
+  std::string error;
+  REQUIRE(mpg::write_file_atomic(path, contents, error));
+  auto back = mpg::read_file(path, error);
+  REQUIRE(back);
+  CHECK(back->size() == contents.size());
+  CHECK(*back == contents);
+}
+
+TEST_CASE("files: the huge-page resource gives usable, aligned blocks, large and small",
+          "[files]") {
+  std::pmr::memory_resource* r = mpg::huge_page_resource();
+  CHECK(r->is_equal(*mpg::huge_page_resource()));
+  CHECK_FALSE(r->is_equal(*std::pmr::new_delete_resource()));
+  for (std::size_t bytes : {std::size_t{64}, std::size_t{9} << 20}) {
+    auto* p = static_cast<unsigned char*>(r->allocate(bytes, 64));
+    REQUIRE(p != nullptr);
+    CHECK(reinterpret_cast<std::uintptr_t>(p) % 64 == 0);
+    for (std::size_t i = 0; i < bytes; ++i) p[i] = static_cast<unsigned char>(i % 251);
+    std::size_t wrong = 0;
+    for (std::size_t i = 0; i < bytes; ++i) wrong += p[i] != static_cast<unsigned char>(i % 251);
+    CHECK(wrong == 0);
+    r->deallocate(p, bytes, 64);
   }
 }
