@@ -1,8 +1,9 @@
 # SPDX-License-Identifier: Apache-2.0
 # tests/cli/: whole-command properties through mpgc: byte-identical outputs on 1 and 2 threads
 # and crash-safe outputs under kill -9 (issue 16); exit codes, --json fields and --from of
-# `mpgc induce` and `mpgc score` (issue 10); the HTML report in headless Chromium (issue 14);
-# induced grammars check whatever the words (induce_words).
+# `mpgc induce` and `mpgc score` (issue 10); `mpgc report` (exit codes, sections, numbers) and
+# the HTML report in headless Chromium (issue 14); induced grammars check whatever the words
+# (induce_words).
 if(TARGET mpgc)
   foreach(script determinism crash_safety induce_words)
     add_test(NAME cli_${script}
@@ -13,6 +14,9 @@ if(TARGET mpgc)
   add_test(NAME cli_induce COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/induce_cli.sh $<TARGET_FILE:mpgc>
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli_induce PROPERTIES TIMEOUT 600)
+  add_test(NAME cli_report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_cli.sh $<TARGET_FILE:mpgc>
+                                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli_report PROPERTIES TIMEOUT 300)
   add_test(NAME cli_report_browser
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.sh $<TARGET_FILE:mpgc>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_browser)

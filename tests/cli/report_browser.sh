@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
-# The HTML report as a person sees it (issue 14): `mpgc run --report` for the tic-tac-toe run,
-# opened in Debian's headless Chromium. The page must load without a console message (Chromium
-# logs every console message and uncaught error as a CONSOLE line with --enable-logging) and
-# its self-check (report/html.hpp) must count every figure of the page with a non-empty
-# bounding box. Skipped (exit 77) only when chromium is not installed; CI installs it.
+# The HTML report as a person sees it (issue 14): `mpgc report` for tic-tac-toe with every part
+# (the grammar, its library, the demonstrations, a run and an induction), opened in Debian's
+# headless Chromium. The page must load without a console message (Chromium logs every console
+# message and uncaught error as a CONSOLE line with --enable-logging), its self-check
+# (report/html.hpp) must count every figure of the page with a non-empty bounding box, and the
+# screenshot Chromium takes must be a non-blank PNG (png_check.py; docs/figures/report.png is
+# the committed one, made by scripts/figures.sh). Skipped (exit 77) only when chromium is not
+# installed; CI installs it.
 # Usage: report_browser.sh MPGC SOURCE_DIR WORK_DIR
 set -euo pipefail
 mpgc=$1 root=$2 work=$3
@@ -16,15 +19,25 @@ fi
 rm -rf "$work"
 mkdir -p "$work"
 page=$work/report.html
-"$mpgc" run "$root/examples/tictactoe/tictactoe.mpg" --start home --target stone=pick_far \
-  --target field=place_left --report "$page" >/dev/null
-# A run with a library has three figures: the parse tree, the trajectory and the library.
-expected=3
+ex=$root/examples/tictactoe
+"$mpgc" report -o "$page" --grammar "$ex/tictactoe.mpg" --library "$ex/tictactoe.promp.json" \
+  --demos "$ex/demos.txt" --start home --target stone=pick_far --target field=place_left \
+  --induce --chains 2 --iterations 200
+# The figures: the library (Fig. 5), psi_vel and the overlap (Fig. 6); the Viterbi tree of a
+# demonstration; the run's tree and trajectory; the induction's posteriors (Fig. 8).
+expected=7
 found=$(grep -o '<figure class="mpg-figure">' "$page" | wc -l)
 [[ $found -eq $expected ]] || { echo "FAIL: $found figures in $page, expected $expected"; exit 1; }
-timeout 60 "$chromium" --headless --no-sandbox --disable-gpu --no-first-run \
-  --user-data-dir="$work/profile" --enable-logging=stderr --v=0 --dump-dom "file://$page" \
-  > "$work/dom.html" 2> "$work/chromium.log"
+for section in grammar library demos run induction; do
+  grep -q "<details open id=\"$section\">" "$page" || { echo "FAIL: no $section section in $page"; exit 1; }
+done
+browse() {
+  timeout 60 "$chromium" --headless --no-sandbox --disable-gpu --hide-scrollbars --no-first-run \
+    --user-data-dir="$work/profile" --enable-logging=stderr --v=0 --window-size=1280,1500 "$@" \
+    "file://$page"
+}
+browse --dump-dom > "$work/dom.html" 2> "$work/chromium.log"
+browse --screenshot="$work/report.png" > /dev/null 2>> "$work/chromium.log"
 if grep -q ':CONSOLE' "$work/chromium.log"; then
   echo "FAIL: console messages while loading $page:"
   grep ':CONSOLE' "$work/chromium.log"
@@ -36,4 +49,6 @@ if [[ $check != *"$want"* ]]; then
   echo "FAIL: the page's self-check says '${check:-nothing (the script did not run)}', expected $want"
   exit 1
 fi
+[[ -s $work/report.png ]] || { echo "FAIL: Chromium wrote no screenshot"; exit 1; }
+/usr/bin/python3 "$root/tests/cli/png_check.py" "$work/report.png"
 echo "ok: $page loaded in $chromium without console messages; ${check##*>}"

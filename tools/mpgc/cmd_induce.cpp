@@ -30,6 +30,7 @@
 #include "runtime/library_relation.hpp"
 #include "runtime/promp/library.hpp"
 #include "tools/mpgc/driver.hpp"
+#include "tools/mpgc/induce_common.hpp"
 #include "tools/mpgc/json_output.hpp"
 
 namespace mpg::cli {
@@ -148,38 +149,8 @@ std::optional<FromGrammar> load_from(const std::string& path, const std::string&
   return f;
 }
 
-/// The library at `path` as the inducer's relation over `alphabet` (runtime/library_relation),
-/// with a warning per terminal that the library lacks.
-std::optional<grammar::ConnectivityRelation> library_relation(
-    const std::string& path, const std::vector<std::string>& alphabet,
-    const grammar::Corpus& corpus) {
-  auto lib = promp::load_library(path);
-  if (!lib) {
-    print_command_error("induce", lib.error());
-    return std::nullopt;
-  }
-  auto rel = runtime::library_relation(*lib, alphabet, corpus.sequences);
-  if (!rel) {
-    print_command_error("induce", rel.error());
-    return std::nullopt;
-  }
-  for (const std::string& t : rel->unmatched)
-    std::fputs(fmt::format("mpgc induce: warning: terminal '{}' is not in {}; it is not "
-                           "subject to connectivity\n", t, path).c_str(), stderr);
-  return std::move(rel->relation);
-}
 
 
-/// An identifier from a file name that is not a keyword: "out/tic-tac.mpg" → "tic_tac",
-/// "grammar.mpg" → "induced_grammar", "1x.mpg" → "induced_1x".
-std::string grammar_name(const std::string& path) {
-  std::string stem = std::filesystem::path(path).stem().string();
-  for (char& c : stem)
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  if (stem.empty() || std::isdigit(static_cast<unsigned char>(stem[0])) || ir::is_keyword(stem))
-    stem = "induced_" + stem;
-  return stem;
-}
 
 struct InduceFlags {
   std::string demos, from, library, output, trace, plot, mode = "default", chunk, schedule, tie_break;
@@ -235,7 +206,7 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
   if (o.library.empty()) {
     problem.relation = grammar::ConnectivityRelation::everything(problem.alphabet.size());
   } else {
-    auto rel = library_relation(o.library, problem.alphabet, problem.corpus);
+    auto rel = library_relation("induce", o.library, problem.alphabet, problem.corpus);
     if (!rel) return kExitDiagnostics;
     problem.relation = std::move(*rel);
   }
@@ -350,26 +321,13 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
     print_command_error("induce", "the initial grammar does not generate the demonstrations");
     return kExitDiagnostics;
   }
-  // The program: readable names, the re-estimated ρ, and the library's skeleton.
   const grammar::InductionGrammar& g = r.best_dedup.grammar;
-  const auto names = grammar::nonterminal_names(g, problem.alphabet);
-  ir::SymbolTable out_symbols;
-  for (const std::string& t : problem.alphabet) out_symbols.intern(t, ir::SymbolKind::Terminal);
-  std::vector<ir::SymbolId> ids;
-  for (const std::string& n : names) ids.push_back(out_symbols.intern(n, ir::SymbolKind::NonTerminal));
-  const ir::Grammar irg = grammar::to_ir(g, ids, r.best_score.log_probs);
-  ir::ProgramSkeleton skel;
-  skel.name = grammar_name(o.output);
-  if (!o.library.empty()) {
-    skel.uses = {"sequencing"};
-    const auto out_dir = std::filesystem::absolute(o.output).parent_path();
-    skel.library = std::filesystem::relative(std::filesystem::absolute(o.library), out_dir).generic_string();
-  }
-  skel.keywords = keywords;
   const std::string text =
-      from ? ir::print_mpg(grammar::rebuild_program(from->program, from->ids, from->grammar, g,
-                                                     r.best_score.log_probs, problem.alphabet, names))
-           : ir::print_mpg(ir::make_program(out_symbols, irg, skel));
+      from ? ir::print_mpg(grammar::rebuild_program(
+                 from->program, from->ids, from->grammar, g, r.best_score.log_probs,
+                 problem.alphabet, grammar::nonterminal_names(g, problem.alphabet)))
+           : induced_program(r, problem.alphabet, o.output, o.library, keywords);
+  const std::string name = grammar_name(o.output);
   std::string error;
   if (!write_file_atomic(o.output, text, error)) {
     print_command_error("induce", error);
@@ -384,7 +342,7 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
     }
   }
   if (!o.plot.empty()) {
-    if (!report::write_figure(report::posterior_figure(r, opt.prior, skel.name), o.plot, error)) {
+    if (!report::write_figure(report::posterior_figure(r, opt.prior, name), o.plot, error)) {
       print_command_error("induce", error);
       return kExitDiagnostics;
     }
@@ -497,6 +455,61 @@ int run_score(const ScoreFlags& o) {
 }
 
 }  // namespace
+
+/// The library at `path` as the inducer's relation over `alphabet` (runtime/library_relation),
+/// with a warning per terminal that the library lacks.
+std::optional<grammar::ConnectivityRelation> library_relation(
+    std::string_view command, const std::string& path, const std::vector<std::string>& alphabet,
+    const grammar::Corpus& corpus) {
+  auto lib = promp::load_library(path);
+  if (!lib) {
+    print_command_error(command, lib.error());
+    return std::nullopt;
+  }
+  auto rel = runtime::library_relation(*lib, alphabet, corpus.sequences);
+  if (!rel) {
+    print_command_error(command, rel.error());
+    return std::nullopt;
+  }
+  for (const std::string& t : rel->unmatched)
+    std::fputs(fmt::format("mpgc {}: warning: terminal '{}' is not in {}; it is not "
+                           "subject to connectivity\n", command, t, path).c_str(), stderr);
+  return std::move(rel->relation);
+}
+
+/// An identifier from a file name that is not a keyword: "out/tic-tac.mpg" → "tic_tac",
+/// "grammar.mpg" → "induced_grammar", "1x.mpg" → "induced_1x".
+std::string grammar_name(const std::string& path) {
+  std::string stem = std::filesystem::path(path).stem().string();
+  for (char& c : stem)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  if (stem.empty() || std::isdigit(static_cast<unsigned char>(stem[0])) || ir::is_keyword(stem))
+    stem = "induced_" + stem;
+  return stem;
+}
+
+std::string induced_program(const grammar::InduceResult& result,
+                            const std::vector<std::string>& alphabet, const std::string& output,
+                            const std::string& library,
+                            const std::map<std::string, std::vector<std::string>>& keywords) {
+  const grammar::InductionGrammar& g = result.best_dedup.grammar;
+  ir::SymbolTable symbols;
+  for (const std::string& t : alphabet) symbols.intern(t, ir::SymbolKind::Terminal);
+  std::vector<ir::SymbolId> ids;
+  for (const std::string& n : grammar::nonterminal_names(g, alphabet))
+    ids.push_back(symbols.intern(n, ir::SymbolKind::NonTerminal));
+  ir::ProgramSkeleton skel;
+  skel.name = grammar_name(output);
+  if (!library.empty()) {
+    skel.uses = {"sequencing"};
+    const auto out_dir = std::filesystem::absolute(output).parent_path();
+    skel.library =
+        std::filesystem::relative(std::filesystem::absolute(library), out_dir).generic_string();
+  }
+  skel.keywords = keywords;
+  return ir::print_mpg(
+      ir::make_program(symbols, grammar::to_ir(g, ids, result.best_score.log_probs), skel));
+}
 
 void add_induce_commands(Registry& registry) {
   {

@@ -284,15 +284,10 @@ struct ParseOpts {
   MemoryFlag memory;
 };
 
-/// --plot: the Viterbi tree of demonstration o.plot_demo drawn through Graphviz (Fig. 9).
-/// Returns false after reporting why it was not written.
+/// --plot: the Viterbi tree of demonstration o.plot_demo (checked to be one of them) drawn
+/// through Graphviz (Fig. 9). Returns false after reporting why it was not written.
 bool plot_viterbi_tree(const ParseOpts& o, const Engine& e, const ir::Demonstrations& demos,
                        const grammar::Corpus& corpus, const std::vector<std::uint32_t>& slot) {
-  if (o.plot_demo < 1 || o.plot_demo > slot.size()) {
-    fail("parse", fmt::format("--plot-demo {}: {} has demonstrations 1 to {}", o.plot_demo, o.demos,
-                              slot.size()));
-    return false;
-  }
   const std::size_t i = o.plot_demo - 1;
   grammar::ParseWorkspace ws;
   const grammar::ParseResult r = grammar::parse(*e.compiled, corpus.sequences[slot[i]], ws, {.tree = true});
@@ -411,6 +406,13 @@ int run_parse(const ParseOpts& o) {
   if (!e) return failed();
   auto demos = load_demos(o.demos, *e);
   if (!demos) return failed();
+  // A usage error (exit 2), checked before any parse.
+  if (!o.plot.empty() && (o.plot_demo < 1 || o.plot_demo > demos->sequences.size())) {
+    fail("parse", fmt::format("--plot-demo {}: {} has demonstrations 1 to {}", o.plot_demo,
+                              o.demos, demos->sequences.size()));
+    if (o.json) failed();  // prints the command's one JSON object
+    return kExitUsage;
+  }
   std::vector<std::uint32_t> slot;
   const grammar::Corpus corpus = grammar::Corpus::from(std::move(demos->sequences), slot);
   const grammar::CorpusScore scored =

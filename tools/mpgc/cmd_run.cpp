@@ -23,24 +23,18 @@
 #include "runtime/stack.hpp"
 #include "runtime/targets.hpp"
 #include "tools/mpgc/driver.hpp"
+#include "tools/mpgc/run_inputs.hpp"
 #include "tools/mpgc/stream_output.hpp"
 
 namespace mpg::cli {
 
 namespace {
 
-struct RunFlags {
-  std::string file, library, start, start_file, dot, trajectory, log, plot, plot_tree,
-      report;
-  std::vector<std::string> targets, viapoints, params;
-  std::uint64_t seed = 0;
+struct RunFlags : RunInputs {
+  std::string file, library, dot, trajectory, log, plot, plot_tree, report;
   int count = 1;
   int threads = 0;  // 0: all cores
-  bool json = false, tree = false, free_end = false;
-  double dt = 0.01;
-  double n_std = 2.0;
-  int max_depth = 200;
-  std::uint64_t max_steps = 5'000'000;
+  bool json = false, tree = false;
   CompileFlags flags;
 };
 
@@ -170,7 +164,7 @@ runtime::Value parse_param(const std::string& text, ir::TypeId type, const std::
   throw UsageError{fmt::format("{}: '{}' is not a {}", what, text, types.name(type))};
 }
 
-std::vector<std::optional<runtime::Value>> bind_params(const RunFlags& o,
+std::vector<std::optional<runtime::Value>> bind_params(const RunInputs& o,
                                                        const runtime::Executable& exe) {
   std::vector<std::optional<runtime::Value>> params(exe.param_names.size());
   auto need = [&](const char* name, const char* flag) {
@@ -256,29 +250,22 @@ std::vector<DiagnosticNote> trace_notes(const runtime::RunError& error) {
   return notes;
 }
 
-/// The command line of the first run as the report shows it (flags in a fixed order).
-std::string command_line(const RunFlags& o) {
-  std::string c = "mpgc run " + o.file;
-  if (!o.library.empty()) c += " --library " + o.library;
-  if (!o.start.empty()) c += " --start " + o.start;
-  if (!o.start_file.empty()) c += " --start-file " + o.start_file;
-  for (const std::string& t : o.targets) c += " --target " + t;
-  for (const std::string& v : o.viapoints) c += " --viapoint " + v;
-  for (const std::string& p : o.params) c += " --param " + p;
-  return c + fmt::format(" --seed {}", o.seed);
-}
-
 /// --report: the first run as one self-contained HTML page (report/html.hpp), written atomically.
 bool write_report(const RunFlags& o, const runtime::Executable& exe, const Loaded& loaded,
-                  const runtime::TreeNode& tree, std::string& error) {
+                  const runtime::TreeNode& tree, const std::string& library_path,
+                  std::string& error) {
+  const report::GrammarPart grammar{.path = o.file, .text = loaded.sources.file(0).text()};
+  const report::LibraryPart library{.library = exe.library, .path = library_path};
+  const report::RunPart run{.exe = &exe, .tree = &tree, .dt = o.dt};
+  std::string command = "mpgc run " + o.file;
+  if (!o.library.empty()) command += " --library " + o.library;
+  const report::ReportInput in{.title = "mpgc run: " + o.file,
+                               .command = command + o.arguments(),
+                               .grammar = &grammar,
+                               .library = exe.library ? &library : nullptr,
+                               .run = &run};
   std::string html;
-  const report::RunReportInput in{.exe = &exe,
-                                  .tree = &tree,
-                                  .grammar_path = o.file,
-                                  .grammar_text = loaded.sources.file(0).text(),
-                                  .command = command_line(o),
-                                  .dt = o.dt};
-  if (!report::run_report(in, html, error)) {
+  if (!report::report_html(in, html, error)) {
     error = o.report + ": " + error;
     return false;
   }
@@ -286,10 +273,9 @@ bool write_report(const RunFlags& o, const runtime::Executable& exe, const Loade
 }
 
 int run_command(const RunFlags& o) {
-  if (o.max_depth < 0 || o.max_depth > runtime::Limits::kMaxDepth) {
-    print_command_error("run", fmt::format("--max-depth {} is outside [0, {}], the documented "
-                                           "maximum (docs/runtime.md)",
-                                           o.max_depth, runtime::Limits::kMaxDepth));
+  std::string error;
+  if (!check_depth(o, error)) {
+    print_command_error("run", error);
     return kExitUsage;
   }
   Loaded loaded = load_program(o.file, o.flags);
@@ -303,11 +289,9 @@ int run_command(const RunFlags& o) {
     exe = runtime::lower(*loaded.program, bound.library ? &*bound.library : nullptr, diags);
   print_diagnostics(loaded);
   if (!exe) return kExitDiagnostics;
-  std::vector<std::optional<runtime::Value>> params;
-  try {
-    params = bind_params(o, *exe);
-  } catch (const UsageError& e) {
-    print_command_error("run", e.message);
+  const auto params = bind_start(o, *exe, error);
+  if (!params) {
+    print_command_error("run", error);
     return kExitUsage;
   }
   if (o.count < 1) {
@@ -317,14 +301,7 @@ int run_command(const RunFlags& o) {
   auto n = static_cast<std::size_t>(o.count);
   std::string log;
   auto options_for = [&](std::size_t k) {
-    runtime::RunOptions ro;
-    ro.seed = o.seed + k;
-    ro.params = params;
-    ro.limits.max_depth = o.max_depth;
-    ro.limits.max_steps = o.max_steps;
-    ro.promp.n_std = o.n_std;
-    ro.promp.pin_end = !o.free_end;
-    ro.sources = &loaded.sources;
+    runtime::RunOptions ro = run_options(o, *params, &loaded.sources, k);
     if (k == 0 && !o.log.empty()) ro.log = &log;
     return ro;
   };
@@ -382,7 +359,6 @@ int run_command(const RunFlags& o) {
   };
   if (!run_batch(n, o.max_depth, o.threads, evaluate, write)) return kExitDiagnostics;
   out.flush();
-  std::string error;
   if (!o.log.empty() && !write_file_atomic(o.log, log, error)) {
     print_command_error("run", error);
     return kExitDiagnostics;
@@ -398,7 +374,7 @@ int run_command(const RunFlags& o) {
       print_command_error("run", error);
       return kExitDiagnostics;
     }
-    if (!o.report.empty() && !write_report(o, *exe, loaded, *first.tree, error)) {
+    if (!o.report.empty() && !write_report(o, *exe, loaded, *first.tree, bound.path, error)) {
       print_command_error("run", error);
       return kExitDiagnostics;
     }
@@ -430,6 +406,80 @@ int run_command(const RunFlags& o) {
 
 }  // namespace
 
+void RunInputs::add_to(CLI::App& app) {
+  auto* start_option = app.add_option("--start", start,
+                                      "Initial state q1,…,qD (or PRIMITIVE[@PHASE]: a primitive's mean)");
+  app.add_option("--start-file", start_file, "File holding the initial state")
+      ->excludes(start_option);
+  app.add_option("--target", targets, "KEY=x1,…,xD: a target point (repeat for more)");
+  app.add_option("--viapoint", viapoints, "x1,…,xD: a via point, in order (repeatable)");
+  app.add_option("--param", params, "NAME=VALUE for another start parameter (repeatable)");
+  app.add_option("--seed", seed, "Seed of the first run")->capture_default_str();
+  app.add_option("--dt", dt, "Trajectory sample period, seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--n-std", n_std,
+                 "Reachability radius in standard deviations (the paper's 2 sigma)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_flag("--free-end", free_end,
+               "Let a primitive's end follow its pinned start (default: the start keeps the goal)");
+  app.add_option("--max-depth", max_depth,
+                 fmt::format("Budget: nested non-terminal evaluations (at most {})",
+                             runtime::Limits::kMaxDepth))
+      ->capture_default_str();
+  app.add_option("--max-steps", max_steps, "Budget: evaluation steps per run")
+      ->capture_default_str();
+}
+
+bool RunInputs::any_start() const {
+  return !start.empty() || !start_file.empty() || !targets.empty() || !viapoints.empty() ||
+         !params.empty();
+}
+
+std::string RunInputs::arguments() const {
+  std::string c;
+  if (!start.empty()) c += " --start " + start;
+  if (!start_file.empty()) c += " --start-file " + start_file;
+  for (const std::string& t : targets) c += " --target " + t;
+  for (const std::string& v : viapoints) c += " --viapoint " + v;
+  for (const std::string& p : params) c += " --param " + p;
+  return c + fmt::format(" --seed {}", seed);
+}
+
+std::optional<std::vector<std::optional<runtime::Value>>> bind_start(const RunInputs& in,
+                                                                     const runtime::Executable& exe,
+                                                                     std::string& error) {
+  try {
+    return bind_params(in, exe);
+  } catch (const UsageError& e) {
+    error = e.message;
+    return std::nullopt;
+  }
+}
+
+runtime::RunOptions run_options(const RunInputs& in,
+                                const std::vector<std::optional<runtime::Value>>& params,
+                                const SourceManager* sources, std::size_t k) {
+  runtime::RunOptions ro;
+  ro.seed = in.seed + k;
+  ro.params = params;
+  ro.limits.max_depth = in.max_depth;
+  ro.limits.max_steps = in.max_steps;
+  ro.promp.n_std = in.n_std;
+  ro.promp.pin_end = !in.free_end;
+  ro.sources = sources;
+  return ro;
+}
+
+bool check_depth(const RunInputs& in, std::string& error) {
+  if (in.max_depth >= 0 && in.max_depth <= runtime::Limits::kMaxDepth) return true;
+  error = fmt::format("--max-depth {} is outside [0, {}], the documented maximum "
+                      "(docs/runtime.md)",
+                      in.max_depth, runtime::Limits::kMaxDepth);
+  return false;
+}
+
 void add_run_command(Registry& registry) {
   auto* cmd = registry.root.add_subcommand(
       "run", "Produce a sequence of primitives for given targets (attribute evaluation, Sec. 8)");
@@ -437,13 +487,7 @@ void add_run_command(Registry& registry) {
   cmd->add_option("FILE", o->file, "Grammar file")->required();
   cmd->add_option("--library", o->library,
                   "ProMP library (default: the grammar's `library \"…\"`, relative to the grammar)");
-  auto* start = cmd->add_option("--start", o->start,
-                                "Initial state q1,…,qD (or PRIMITIVE[@PHASE]: a primitive's mean)");
-  cmd->add_option("--start-file", o->start_file, "File holding the initial state")->excludes(start);
-  cmd->add_option("--target", o->targets, "KEY=x1,…,xD: a target point (repeat for more)");
-  cmd->add_option("--viapoint", o->viapoints, "x1,…,xD: a via point, in order (repeatable)");
-  cmd->add_option("--param", o->params, "NAME=VALUE for another start parameter (repeatable)");
-  cmd->add_option("--seed", o->seed, "Seed of the first run")->capture_default_str();
+  o->add_to(*cmd);
   cmd->add_option("-n", o->count, "Number of runs (seeds S, S+1, …), in parallel")->capture_default_str();
   cmd->add_option("--threads", o->threads,
                   "Threads for -n (default: all cores); the output does not depend on it")
@@ -458,22 +502,7 @@ void add_run_command(Registry& registry) {
                   "trajectory, library, grammar)");
   cmd->add_option("--trajectory", o->trajectory, "Write the first run's trajectory as CSV");
   cmd->add_option("--plot", o->plot, "Figure of the first run's trajectory per DOF (.svg or .png)");
-  cmd->add_option("--dt", o->dt, "Trajectory sample period, seconds")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
   cmd->add_option("--log", o->log, "Write every evaluation step of the first run as JSON lines");
-  cmd->add_option("--n-std", o->n_std,
-                  "Reachability radius in standard deviations (the paper's 2 sigma)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  cmd->add_flag("--free-end", o->free_end,
-               "Let a primitive's end follow its pinned start (default: the start keeps the goal)");
-  cmd->add_option("--max-depth", o->max_depth,
-                  fmt::format("Budget: nested non-terminal evaluations (at most {})",
-                              runtime::Limits::kMaxDepth))
-      ->capture_default_str();
-  cmd->add_option("--max-steps", o->max_steps, "Budget: evaluation steps per run")
-      ->capture_default_str();
   o->flags.add_to(*cmd);
   cmd->callback([o, &registry] { registry.action = [o] { return run_command(*o); }; });
 }

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   add_promp_command(registry);
   add_induce_commands(registry);
   add_run_command(registry);
+  add_report_command(registry);
   add_lsp_command(registry);
   // Further subcommand families register here (one line each).
   add_max_errors_option(app);

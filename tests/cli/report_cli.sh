@@ -1,0 +1,136 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
+# CLI tests of `mpgc report` and `parse --plot-demo` (tests/cli/, issue 14): exit codes (0 ok,
+# 1 a file that does not load, 2 usage, 3 an unsatisfiable run) with nothing written on failure
+# and an existing output left as it was; one section per part given and none for a part left
+# out; the numbers against closed forms from the grammar's probabilities; failed parses listed
+# at their line and column; every grammar link lands on a node of a tree; `run --report` the
+# same page writer; the induction as `mpgc induce` finds it; the same bytes twice.
+# Usage: report_cli.sh MPGC SOURCE_DIR
+set -u
+MPGC=$1
+EX=$2/examples/tictactoe
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fails=0
+fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
+# expect_exit CODE CMD...: runs CMD (stdout to $T/out, stderr to $T/err) and checks its exit code.
+expect_exit() {
+  local want=$1; shift
+  "$@" >"$T/out" 2>"$T/err"
+  local got=$?
+  [ "$got" = "$want" ] || fail "exit $got, wanted $want: $* ($(head -c 300 "$T/err"))"
+}
+# sections FILE: the ids of its <details>, space separated.
+sections() { grep -o '<details open id="[a-z]*">' "$1" | sed 's/.*id="\([a-z]*\)".*/\1/' | tr '\n' ' '; }
+figures() { grep -o '<figure class="mpg-figure">' "$1" | wc -l; }
+# near A B TOL: |A - B| <= TOL.
+near() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= t) }'; }
+G=$EX/tictactoe.mpg
+L=$EX/tictactoe.promp.json
+D=$EX/demos.txt
+RUN=(--start home --target stone=pick_far --target field=place_left)
+
+# --- parse --plot-demo N outside 1..15: usage error, before any parse, no figure -------------
+for n in 0 16; do
+  expect_exit 2 "$MPGC" parse "$G" --demos "$D" --plot "$T/tree.svg" --plot-demo $n
+  grep -q "plot-demo $n: .* has demonstrations 1 to 15" "$T/err" || fail "--plot-demo $n: $(cat "$T/err")"
+  [ -e "$T/tree.svg" ] && fail "--plot-demo $n wrote a figure"
+done
+expect_exit 0 "$MPGC" parse "$G" --demos "$D" --summary --plot "$T/tree.svg" --plot-demo 15
+[ -s "$T/tree.svg" ] || fail "--plot-demo 15 wrote no figure"
+
+# --- report: usage errors (2), files that do not load (1), an unsatisfiable run (3) ----------
+echo "old" > "$T/keep.html"
+expect_exit 2 "$MPGC" report -o "$T/keep.html"
+expect_exit 2 "$MPGC" report -o "$T/keep.html" --library "$L" --run
+expect_exit 2 "$MPGC" report -o "$T/keep.html" --grammar "$G" --induce
+expect_exit 2 "$MPGC" report -o "$T/keep.html" --grammar "$G" --demos "$D" --demo 16
+grep -q "demo 16: .* has demonstrations 1 to 15" "$T/err" || fail "--demo 16: $(cat "$T/err")"
+expect_exit 2 "$MPGC" report -o "$T/keep.html" --demos "$D" --induce --prior none
+expect_exit 2 "$MPGC" report -o "$T/keep.html" --grammar "$G" --start 1,2
+expect_exit 1 "$MPGC" report -o "$T/keep.html" --grammar "$T/missing.mpg"
+expect_exit 1 "$MPGC" report -o "$T/keep.html" --library "$T/missing.json"
+expect_exit 1 "$MPGC" report -o "$T/keep.html" --grammar "$G" --library "$T/missing.json"
+expect_exit 1 "$MPGC" report -o "$T/keep.html" --grammar "$G" --demos "$T/missing.txt"
+printf 'pick_far close place_left open home\npick_far wave home\n' > "$T/unknown.txt"
+expect_exit 1 "$MPGC" report -o "$T/keep.html" --grammar "$G" --demos "$T/unknown.txt"
+grep -q "unknown.txt:2:10" "$T/err" || fail "an unknown word is not reported at its position: $(cat "$T/err")"
+expect_exit 3 "$MPGC" report -o "$T/keep.html" --grammar "$G" --start home --target stone=pick_far \
+  --target field=2.5,0.3,0,-1.5,0,1.8,0.8,0.8
+grep -q "no sequence satisfies the targets" "$T/err" || fail "exit 3 without the reason: $(cat "$T/err")"
+[ "$(cat "$T/keep.html")" = "old" ] || fail "a failed report changed its output"
+# An explicitly chosen demonstration outside the language has no tree: an error.
+printf 'pick_far close place_right open home\npick_far close place_left home\n' > "$T/bad.txt"
+expect_exit 1 "$MPGC" report -o "$T/keep.html" --grammar "$G" --demos "$T/bad.txt" --demo 2
+[ "$(cat "$T/keep.html")" = "old" ] || fail "a failed report changed its output"
+
+# --- one section per part given --------------------------------------------------------------
+check_parts() {  # WANT_SECTIONS WANT_FIGURES ARGS...
+  local want=$1 nfig=$2; shift 2
+  rm -f "$T/p.html"
+  expect_exit 0 "$MPGC" report -o "$T/p.html" "$@"
+  [ "$(sections "$T/p.html")" = "$want" ] || fail "$*: sections '$(sections "$T/p.html")', wanted '$want'"
+  [ "$(figures "$T/p.html")" = "$nfig" ] || fail "$*: $(figures "$T/p.html") figures, wanted $nfig"
+}
+check_parts "library " 2 --library "$L"
+check_parts "demos " 0 --demos "$D"
+check_parts "library demos " 3 --library "$L" --demos "$D"
+# The grammar names its library, so the library comes with it.
+check_parts "grammar library " 2 --grammar "$G"
+check_parts "grammar library demos " 4 --grammar "$G" --demos "$D"
+check_parts "grammar library run " 4 --grammar "$G" "${RUN[@]}"
+check_parts "demos induction " 1 --demos "$D" --induce --chains 1 --iterations 30
+# `run --report` is the same writer: grammar, library and run.
+expect_exit 0 "$MPGC" run "$G" "${RUN[@]}" --report "$T/run.html"
+[ "$(sections "$T/run.html")" = "grammar library run " ] || fail "run --report: sections '$(sections "$T/run.html")'"
+[ "$(figures "$T/run.html")" = 4 ] || fail "run --report: $(figures "$T/run.html") figures, wanted 4"
+
+# --- the numbers against closed forms --------------------------------------------------------
+# START -> MOVE (1); MOVE -> pick_near TO (0.4) | pick_far TO (0.6); TO -> LEFT home (0.47) |
+# RIGHT home (0.53): p(pick_X close place_Y open home) = p(pick_X) p(Y).
+expect_exit 0 "$MPGC" report -o "$T/full.html" --grammar "$G" --demos "$D" "${RUN[@]}"
+want_total=$(awk '/^pick/ { p = ($1 == "pick_far" ? 0.6 : 0.4) * ($3 == "place_left" ? 0.47 : 0.53);
+                             s += log(p) } END { printf "%.6f", s }' "$D")
+got_total=$(sed -n 's/.*ln p(D|G) = \(-[0-9.]*\) nats (the sum.*/\1/p' "$T/full.html")
+near "$got_total" "$want_total" 1e-5 || fail "ln p(D|G) = '$got_total', closed form $want_total"
+# Row 6 (line 8): pick_near ... place_right: ln(0.4 * 0.53).
+row6=$(grep -o '<tr><td class="n">6</td>.*' "$T/full.html" | head -1)
+want6=$(awk 'BEGIN { printf "%.4f", log(0.4 * 0.53) }')
+[[ $row6 == *"<td class=\"n\">$want6</td>"* ]] || fail "row 6 lacks ln p = $want6: $row6"
+# The run: pick_far ... place_left, ln p(tree) = ln(0.6 * 0.47).
+want_run=$(awk 'BEGIN { printf "%.6f", log(0.6 * 0.47) }')
+grep -q "ln p(tree) = $want_run nats" "$T/full.html" || fail "the run's ln p(tree) is not $want_run"
+grep -q "stone at phase 1.00" "$T/full.html" || fail "the run does not say where 'stone' was traversed"
+# Every grammar link lands on an element of the page (a node of the run's tree).
+links=$(grep -o '<a class="nt" href="#[^"]*"' "$T/full.html" | sed 's/.*href="#//; s/"$//' | sort -u)
+[ -n "$links" ] || fail "the grammar links to no tree node"
+for id in $links; do
+  grep -q "id=\"$id\"" "$T/full.html" || fail "link #$id has no element"
+done
+# Failed parses at their line and column: line 2 stops at 'home' (column 31), terminal 4.
+expect_exit 0 "$MPGC" report -o "$T/bad.html" --grammar "$G" --demos "$T/bad.txt"
+col=$(awk 'NR == 2 { print index($0, "home") }' "$T/bad.txt")
+grep -q "bad.txt:2:$col: demonstration 2 is not in the language: no derivation continues with 'home' (terminal 4)" \
+  "$T/bad.html" || fail "the failed parse of line 2 is not listed at 2:$col"
+grep -q "1 of 2 demonstrations are not in the language" "$T/bad.html" || fail "failed parses not counted"
+grep -q "ln p(D|G) = −∞" "$T/bad.html" || fail "ln p(D|G) of a corpus with a failed parse is not −∞"
+
+# --- the induction is what `mpgc induce` finds; the page is deterministic --------------------
+IND=(--chains 2 --iterations 100)
+expect_exit 0 "$MPGC" report -o "$T/ind.html" --demos "$D" --library "$L" --induce "${IND[@]}" --induce-seed 3
+expect_exit 0 "$MPGC" induce --demos "$D" --library "$L" "${IND[@]}" --seed 3 -o "$T/ind.mpg" --json
+ll=$(sed -n 's/.*"log_likelihood":\(-\{0,1\}[0-9.eE+-]*\).*/\1/p' "$T/out")
+got_ll=$(sed -n 's/.*Induced from .*ln p(D|G) = \(-[0-9.]*\) nats.*/\1/p' "$T/ind.html")
+near "$got_ll" "$ll" 1e-5 || fail "induction ln p(D|G) '$got_ll', mpgc induce says $ll"
+# The chosen grammar's productions, as `induce` writes them, are in the page's text.
+sed 's/<[^>]*>//g; s/&gt;/>/g; s/&lt;/</g; s/&quot;/"/g; s/&amp;/\&/g' "$T/ind.html" > "$T/ind.txt"
+grep -- '->' "$T/ind.mpg" | while IFS= read -r prod; do
+  grep -qF -- "$prod" "$T/ind.txt" || echo "missing: $prod"
+done > "$T/missing"
+[ -s "$T/missing" ] && fail "the page's chosen grammar differs from induce's: $(cat "$T/missing")"
+cp "$T/ind.html" "$T/ind1.html"
+expect_exit 0 "$MPGC" report -o "$T/ind.html" --demos "$D" --library "$L" --induce "${IND[@]}" --induce-seed 3
+cmp -s "$T/ind.html" "$T/ind1.html" || fail "two reports of the same inputs differ"
+
+[ $fails -eq 0 ] && echo "ok: report_cli" || { echo "$fails failure(s)"; exit 1; }

@@ -1,0 +1,290 @@
+// SPDX-License-Identifier: Apache-2.0
+// `mpgc report -o OUT.html [--grammar G] [--library L] [--demos D] [run flags] [--induce]`
+// (tools/): loads what was given, runs the grammar and the inducer when asked, and writes one
+// self-contained HTML page (report/html.hpp) atomically. Flags and loading only; the sections
+// are report/'s. Whatever was given and cannot be loaded, run or drawn is an error.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "grammar/compiled_grammar.hpp"
+#include "ir/demos.hpp"
+#include "report/html.hpp"
+#include "runtime/library_use.hpp"
+#include "runtime/output.hpp"
+#include "runtime/promp/demos.hpp"
+#include "runtime/promp/library.hpp"
+#include "tools/mpgc/driver.hpp"
+#include "tools/mpgc/induce_common.hpp"
+#include "tools/mpgc/run_inputs.hpp"
+
+namespace mpg::cli {
+namespace {
+
+struct ReportFlags : RunInputs {
+  std::string output, grammar, library, demos, prior = "description";
+  std::size_t demo = 0;  ///< 1-based; 0: the first demonstration in the language
+  bool run = false, induce = false;
+  int iterations = 400, chains = 16;
+  std::uint64_t induce_seed = 1;
+  CompileFlags flags;
+  MemoryFlag memory;
+
+  [[nodiscard]] bool wants_run() const { return run || any_start(); }
+};
+
+/// Everything loaded for the page; parts stay empty when not given.
+struct Inputs {
+  Loaded loaded;                                 ///< the grammar (sources also hold the demos)
+  std::optional<grammar::CompiledGrammar> compiled;
+  std::optional<promp::Library> library;         ///< --library or the grammar's `library`
+  std::string library_path;
+  SourceManager demo_sources;                    ///< the demos' file when there is no grammar
+  ir::SymbolTable demo_symbols;                  ///< their words when there is no grammar
+  std::optional<ir::Demonstrations> demos;       ///< against the grammar when there is one
+  std::string demos_text;
+  std::optional<std::vector<std::vector<int>>> promp_demos;  ///< as primitive indices
+};
+
+/// Prints `message` as a report error and returns `code`.
+int failure(int code, const std::string& message) {
+  print_command_error("report", message);
+  return code;
+}
+
+/// Flags that go together; an empty string when they do.
+std::string usage_problem(const ReportFlags& o) {
+  if (o.grammar.empty() && o.library.empty() && o.demos.empty())
+    return "nothing to report: give --grammar, --library or --demos";
+  if (o.wants_run() && o.grammar.empty()) return "a run (--run, --start, --target, …) needs --grammar";
+  if (o.induce && o.demos.empty()) return "--induce needs --demos";
+  if (o.demo != 0 && o.demos.empty()) return "--demo needs --demos";
+  if (o.demo != 0 && o.grammar.empty()) return "--demo (a Viterbi tree) needs --grammar";
+  if (o.iterations < 0 || o.chains < 1) return "--chains must be >= 1 and --iterations >= 0";
+  if (!grammar::parse_prior(o.prior)) return "unknown prior '" + o.prior + "'";
+  std::string error;
+  return check_depth(o, error) ? std::string() : error;
+}
+
+/// The grammar and its library (or the library alone); exit code, 0 when loaded.
+int load_grammar_and_library(const ReportFlags& o, Inputs& in) {
+  if (!o.grammar.empty()) {
+    in.loaded = load_program(o.grammar, o.flags);
+    if (!in.loaded.program) return kExitDiagnostics;
+    in.loaded.diagnostics.clear();  // printed; the settings stay
+    // A library the grammar names but nobody asked for is a warning when it is missing.
+    runtime::ProgramLibrary bound = runtime::load_program_library(
+        *in.loaded.program, o.grammar, o.library, in.loaded.diagnostics,
+        o.library.empty() && !o.wants_run());
+    print_diagnostics(in.loaded);
+    if (bound.failed) return kExitDiagnostics;
+    in.library = std::move(bound.library);
+    in.library_path = in.library ? bound.path : std::string();
+    auto c = grammar::CompiledGrammar::compile(in.loaded.program->symbols,
+                                               in.loaded.program->grammar);
+    if (!c) return failure(kExitDiagnostics, o.grammar + ": " + c.error());
+    in.compiled = std::move(*c);
+  } else if (!o.library.empty()) {
+    auto lib = promp::load_library(o.library);
+    if (!lib) return failure(kExitDiagnostics, lib.error());
+    in.library = std::move(*lib);
+    in.library_path = o.library;
+  }
+  return kExitOk;
+}
+
+/// The demonstrations: against the grammar (unknown words are errors, as in `parse`) or on
+/// their own, and as primitive indices when there is a library; exit code, 0 when read.
+int load_demos(const ReportFlags& o, Inputs& in) {
+  std::string error;
+  auto text = read_file(o.demos, error);
+  if (!text) return failure(kExitDiagnostics, error);
+  in.demos_text = *text;
+  Diagnostics diags;
+  SourceManager& sources = in.loaded.program ? in.loaded.sources : in.demo_sources;
+  const FileId f = sources.add(o.demos, std::move(*text));
+  in.demos = in.loaded.program
+                 ? ir::read_demonstrations(sources, f, in.loaded.program->symbols, diags)
+                 : ir::read_demonstrations(sources, f, in.demo_symbols, diags,
+                                           ir::UnknownWords::intern);
+  if (!diags.all().empty()) {
+    std::ostringstream out;
+    diags.print(out, sources, ::isatty(STDERR_FILENO) != 0);
+    std::cerr << out.str();
+  }
+  if (!in.demos) return kExitDiagnostics;
+  if (in.demos->sequences.empty()) return failure(kExitDiagnostics, o.demos + ": no demonstrations");
+  if (o.demo > in.demos->sequences.size())
+    return failure(kExitUsage, fmt::format("--demo {}: {} has demonstrations 1 to {}", o.demo,
+                                           o.demos, in.demos->sequences.size()));
+  if (in.library) {
+    auto d = promp::read_demos(in.demos_text, in.library->names(), o.demos);
+    if (!d)
+      return failure(kExitDiagnostics,
+                     fmt::format("{} (the connectivity of {} needs every demonstrated word to "
+                                 "be one of its primitives)",
+                                 d.error(), in.library_path));
+    in.promp_demos = std::move(*d);
+  }
+  return kExitOk;
+}
+
+/// The run: the grammar lowered with its library, one run of seed o.seed; exit code, 0 when
+/// it produced a sequence (`tree` set).
+int run_grammar(const ReportFlags& o, Inputs& in, std::optional<runtime::Executable>& exe,
+                runtime::RunResult& result) {
+  Diagnostics& diags = in.loaded.diagnostics;
+  exe = runtime::lower(*in.loaded.program, in.library ? &*in.library : nullptr, diags);
+  print_diagnostics(in.loaded);
+  if (!exe) return kExitDiagnostics;
+  std::string error;
+  const auto params = bind_start(o, *exe, error);
+  if (!params) return failure(kExitUsage, error);
+  result = runtime::run(*exe, run_options(o, *params, &in.loaded.sources, 0));
+  if (result.error)
+    return failure(kExitDiagnostics,
+                   fmt::format("the run failed (seed {}): {}", o.seed, result.error->message));
+  if (!result.ok || !result.tree) {
+    std::string why = "no sequence satisfies the targets";
+    if (result.explanation)
+      why += "; every alternative failed:\n" +
+             runtime::format_explanation(*exe, *result.explanation, &in.loaded.sources);
+    return failure(kExitUnsatisfiable, why);
+  }
+  return kExitOk;
+}
+
+/// The induction on the demonstrations (their own alphabet), with the library's connectivity
+/// when there is one; exit code, 0 when it found a grammar.
+int induce_grammar(const ReportFlags& o, grammar::InduceResult& result, std::string& text,
+                   const std::string& library_path) {
+  Diagnostics diags;
+  SourceManager sources;
+  ir::SymbolTable symbols;
+  std::string error;
+  auto demo_text = read_file(o.demos, error);
+  if (!demo_text) return failure(kExitDiagnostics, error);
+  auto demos = ir::read_demonstrations(sources, sources.add(o.demos, std::move(*demo_text)),
+                                       symbols, diags, ir::UnknownWords::intern);
+  if (!demos) return failure(kExitDiagnostics, o.demos + ": cannot be read for the induction");
+  grammar::InductionProblem problem;
+  for (std::size_t i = 0; i < symbols.size(); ++i)
+    problem.alphabet.push_back(symbols.name(static_cast<ir::SymbolId>(i)));
+  problem.corpus = grammar::Corpus::from(demos->sequences);
+  problem.relation = grammar::ConnectivityRelation::everything(problem.alphabet.size());
+  if (!library_path.empty()) {
+    auto rel = library_relation("report", library_path, problem.alphabet, problem.corpus);
+    if (!rel) return kExitDiagnostics;
+    problem.relation = std::move(*rel);
+  }
+  grammar::InduceOptions opt;
+  opt.prior = *grammar::parse_prior(o.prior);
+  opt.iterations = o.iterations;
+  opt.chains = o.chains;
+  opt.seed = o.induce_seed;
+  opt.trace = true;
+  result = grammar::induce(problem, opt);
+  if (!result.best_score.valid)
+    return failure(kExitDiagnostics, "the induction found no grammar of the demonstrations");
+  text = induced_program(result, problem.alphabet, o.output, library_path, {});
+  return kExitOk;
+}
+
+/// The command line the page shows, flags in a fixed order.
+std::string command_line(const ReportFlags& o) {
+  std::string c = "mpgc report -o " + o.output;
+  if (!o.grammar.empty()) c += " --grammar " + o.grammar;
+  if (!o.library.empty()) c += " --library " + o.library;
+  if (!o.demos.empty()) c += " --demos " + o.demos;
+  if (o.demo != 0) c += fmt::format(" --demo {}", o.demo);
+  if (o.wants_run()) c += (o.run ? " --run" : "") + o.arguments();
+  if (o.induce)
+    c += fmt::format(" --induce --prior {} --iterations {} --chains {} --induce-seed {}", o.prior,
+                     o.iterations, o.chains, o.induce_seed);
+  return c;
+}
+
+int run_report(const ReportFlags& o) {
+  if (const std::string problem = usage_problem(o); !problem.empty())
+    return failure(kExitUsage, problem);
+  o.memory.apply();
+  Inputs in;
+  if (int code = load_grammar_and_library(o, in); code != kExitOk) return code;
+  if (!o.demos.empty())
+    if (int code = load_demos(o, in); code != kExitOk) return code;
+  std::optional<runtime::Executable> exe;
+  runtime::RunResult run_result;
+  if (o.wants_run())
+    if (int code = run_grammar(o, in, exe, run_result); code != kExitOk) return code;
+  grammar::InduceResult induced;
+  std::string induced_text;
+  if (o.induce)
+    if (int code = induce_grammar(o, induced, induced_text, in.library_path); code != kExitOk)
+      return code;
+  const report::GrammarPart grammar_part{
+      .path = o.grammar, .text = o.grammar.empty() ? "" : in.loaded.sources.file(0).text()};
+  const report::LibraryPart library_part{.library = in.library ? &*in.library : nullptr,
+                                         .path = in.library_path,
+                                         .demos = in.promp_demos ? &*in.promp_demos : nullptr};
+  const bool with_grammar = in.loaded.program.has_value();
+  const report::DemosPart demos_part{
+      .demos = in.demos ? &*in.demos : nullptr,
+      .sources = with_grammar ? &in.loaded.sources : &in.demo_sources,
+      .symbols = with_grammar ? &in.loaded.program->symbols : &in.demo_symbols,
+      .grammar = in.compiled ? &*in.compiled : nullptr,
+      .path = o.demos,
+      .chosen = o.demo};
+  const report::RunPart run_part{.exe = exe ? &*exe : nullptr, .tree = run_result.tree.get(), .dt = o.dt};
+  const report::InductionPart induction_part{.result = &induced,
+                                             .prior = *grammar::parse_prior(o.prior),
+                                             .name = grammar_name(o.output),
+                                             .grammar_text = induced_text,
+                                             .demos_path = o.demos};
+  const report::ReportInput page{
+      .title = "mpgc report: " + (o.grammar.empty() ? (o.demos.empty() ? o.library : o.demos) : o.grammar),
+      .command = command_line(o),
+      .grammar = with_grammar ? &grammar_part : nullptr,
+      .library = in.library ? &library_part : nullptr,
+      .demos = in.demos ? &demos_part : nullptr,
+      .run = exe ? &run_part : nullptr,
+      .induction = o.induce ? &induction_part : nullptr};
+  std::string html, error;
+  if (!report::report_html(page, html, error)) return failure(kExitDiagnostics, o.output + ": " + error);
+  if (!write_file_atomic(o.output, html, error)) return failure(kExitDiagnostics, error);
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_report_command(Registry& registry) {
+  auto* cmd = registry.root.add_subcommand(
+      "report", "Write one self-contained HTML page for a grammar, a library, demonstrations, "
+                "a run and an induction (each section when its input is given)");
+  auto o = std::make_shared<ReportFlags>();
+  cmd->add_option("-o,--output", o->output, "Output .html file")->required();
+  cmd->add_option("--grammar", o->grammar, "Grammar file (.mpg): shown coloured; parses the "
+                                           "demonstrations; runs");
+  cmd->add_option("--library", o->library,
+                  "ProMP library (default: the grammar's `library \"…\"`, relative to the grammar)");
+  cmd->add_option("--demos", o->demos, "Demonstrations file (one per line)");
+  cmd->add_option("--demo", o->demo,
+                  "Which demonstration's Viterbi tree is drawn (1-based; default: the first in the "
+                  "language)");
+  cmd->add_flag("--run", o->run, "Run the grammar (implied by --start, --target, --viapoint, --param)");
+  o->add_to(*cmd);
+  cmd->add_flag("--induce", o->induce, "Induce a grammar from the demonstrations (mpgc induce)");
+  cmd->add_option("--prior", o->prior, "Prior of the induction (as mpgc induce --prior)")
+      ->capture_default_str();
+  cmd->add_option("--iterations", o->iterations, "MCMC iterations per chain of the induction")
+      ->capture_default_str();
+  cmd->add_option("--chains", o->chains, "Chains of the induction")->capture_default_str();
+  cmd->add_option("--induce-seed", o->induce_seed, "Seed of the induction")->capture_default_str();
+  o->memory.add_to(*cmd);
+  o->flags.add_to(*cmd);
+  cmd->callback([o, &registry] { registry.action = [o] { return run_report(*o); }; });
+}
+
+}  // namespace mpg::cli

@@ -1,0 +1,34 @@
+// SPDX-License-Identifier: Apache-2.0
+// What `mpgc induce` and `mpgc report --induce` share (tools/, defined in cmd_induce.cpp): the
+// ProMP library as the inducer's connectivity relation and the chosen grammar as a program.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "grammar/induce/induce.hpp"
+
+namespace mpg::cli {
+
+/// The library at `path` as the inducer's relation over `alphabet` (runtime/library_relation),
+/// with a warning per terminal that the library lacks; nullopt after printing why not.
+std::optional<grammar::ConnectivityRelation> library_relation(
+    std::string_view command, const std::string& path, const std::vector<std::string>& alphabet,
+    const grammar::Corpus& corpus);
+
+/// An identifier from a file name that is not a keyword: "out/tic-tac.mpg" → "tic_tac",
+/// "grammar.mpg" → "induced_grammar", "1x.mpg" → "induced_1x".
+std::string grammar_name(const std::string& path);
+
+/// The chosen grammar of `result` as a program written to `output`: readable names, the
+/// re-estimated ρ and, with a library, `use sequencing`, the library's path relative to the
+/// folder of `output`, and `keywords` (terminal -> keys).
+std::string induced_program(const grammar::InduceResult& result,
+                            const std::vector<std::string>& alphabet, const std::string& output,
+                            const std::string& library,
+                            const std::map<std::string, std::vector<std::string>>& keywords);
+
+}  // namespace mpg::cli
