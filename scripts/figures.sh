@@ -4,12 +4,13 @@
 # the library (mean ± 2σ per DOF), psi_vel against the thresholds and the overlap heat map; for
 # tic-tac-toe also a run (trajectory and parse tree), a demonstration's Viterbi tree and the
 # induction posteriors; and one reference PNG per figure kind (tictactoe_*.png, used in
-# docs/tutorial.md), the HTML report's included as headless Chromium shows it.
+# docs/tutorial.md), and report.png, the page of `mpgc report` as headless Chromium shows it.
 # Usage: scripts/figures.sh [BUILD_DIR] (default build).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-mpgc=${1:-build}/tools/mpgc
+build=${1:-build}
+mpgc=$build/tools/mpgc
 [[ -x $mpgc ]] || { echo "figures.sh: $mpgc not found; build first (scripts/build.sh)" >&2; exit 1; }
 out=docs/figures
 mkdir -p "$out"
@@ -25,8 +26,13 @@ $mpgc promp show "$lib" --plot "$out/tictactoe_library.png" --plot-psi "$out/tic
 $mpgc promp connect "$lib" --demos examples/tictactoe/demos.txt --plot "$out/tictactoe_overlap.png" >/dev/null
 run=(run examples/tictactoe/tictactoe.mpg --start home --target stone=pick_far --target field=place_left --seed 0)
 $mpgc "${run[@]}" --plot "$out/tictactoe_run.svg" --plot-tree "$out/tictactoe_run_tree.svg" >/dev/null
-$mpgc "${run[@]}" --plot "$out/tictactoe_run.png" --plot-tree "$out/tictactoe_run_tree.png" \
-  --report "$tmp/report.html" >/dev/null
+$mpgc "${run[@]}" --plot "$out/tictactoe_run.png" --plot-tree "$out/tictactoe_run_tree.png" >/dev/null
+# The report of everything (docs/report.md), as tests/cli/report_browser.sh makes it, written
+# into the build folder, from the repository's root, so that the paths it shows are relative.
+page=$(cd "$build" && pwd)/report.html
+$mpgc report -o "$build/report.html" --grammar examples/tictactoe/tictactoe.mpg --library "$lib" \
+  --demos examples/tictactoe/demos.txt --start home --target stone=pick_far \
+  --target field=place_left --induce --chains 2 --iterations 200 >/dev/null
 for ext in svg png; do
   $mpgc parse examples/tictactoe/tictactoe.mpg --demos examples/tictactoe/demos.txt --summary \
     --plot "$out/tictactoe_parse_tree.$ext" >/dev/null
@@ -36,8 +42,8 @@ done
 if [[ -x /usr/bin/chromium ]]; then
   /usr/bin/chromium --headless --no-sandbox --disable-gpu --hide-scrollbars --no-first-run \
     --user-data-dir="$tmp/profile" --window-size=1280,1500 \
-    --screenshot="$root/$out/tictactoe_report.png" "file://$tmp/report.html" >/dev/null 2>&1
+    --screenshot="$root/$out/report.png" "file://$page" >/dev/null 2>&1
 else
-  echo "figures.sh: /usr/bin/chromium not found; $out/tictactoe_report.png not remade" >&2
+  echo "figures.sh: /usr/bin/chromium not found; $out/report.png not remade" >&2
 fi
 echo "figures.sh: wrote $(ls "$out" | wc -l) figures in $out"

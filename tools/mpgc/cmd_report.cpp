@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // `mpgc report -o OUT.html [--grammar G] [--library L] [--demos D] [run flags] [--induce]`
 // (tools/): loads what was given, runs the grammar and the inducer when asked, and writes one
-// self-contained HTML page (report/html.hpp) atomically. Flags and loading only; the sections
-// are report/'s. Whatever was given and cannot be loaded, run or drawn is an error.
+// self-contained HTML page (report/html.hpp) atomically, then prints its sections. Flags and
+// loading only; the sections are report/'s. Whatever was given and cannot be loaded, run or
+// drawn is an error.
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -98,7 +99,7 @@ int load_grammar_and_library(const ReportFlags& o, Inputs& in) {
 
 /// The demonstrations: against the grammar (unknown words are errors, as in `parse`) or on
 /// their own, and as primitive indices when there is a library; exit code, 0 when read.
-int load_demos(const ReportFlags& o, Inputs& in) {
+int read_report_demos(const ReportFlags& o, Inputs& in) {
   std::string error;
   auto text = read_file(o.demos, error);
   if (!text) return failure(kExitDiagnostics, error);
@@ -214,7 +215,7 @@ int run_report(const ReportFlags& o) {
   Inputs in;
   if (int code = load_grammar_and_library(o, in); code != kExitOk) return code;
   if (!o.demos.empty())
-    if (int code = load_demos(o, in); code != kExitOk) return code;
+    if (int code = read_report_demos(o, in); code != kExitOk) return code;
   std::optional<runtime::Executable> exe;
   runtime::RunResult run_result;
   if (o.wants_run())
@@ -254,6 +255,14 @@ int run_report(const ReportFlags& o) {
   std::string html, error;
   if (!report::report_html(page, html, error)) return failure(kExitDiagnostics, o.output + ": " + error);
   if (!write_file_atomic(o.output, html, error)) return failure(kExitDiagnostics, error);
+  std::vector<std::string> parts;
+  for (auto [given, name] : {std::pair{page.grammar != nullptr, "grammar"},
+                             {page.library != nullptr, "library"},
+                             {page.demos != nullptr, "demonstrations"},
+                             {page.run != nullptr, "run"},
+                             {page.induction != nullptr, "induction"}})
+    if (given) parts.emplace_back(name);
+  std::cout << fmt::format("{}: {}\n", o.output, fmt::join(parts, ", "));
   return kExitOk;
 }
 
