@@ -10,22 +10,10 @@
 set -u
 MPGC=$1
 EX=$2/examples/tictactoe
-T=$(mktemp -d)
-trap 'rm -rf "$T"' EXIT
-fails=0
-fail() { echo "FAIL: $*"; fails=$((fails + 1)); }
-# expect_exit CODE CMD...: runs CMD (stdout to $T/out, stderr to $T/err) and checks its exit code.
-expect_exit() {
-  local want=$1; shift
-  "$@" >"$T/out" 2>"$T/err"
-  local got=$?
-  [ "$got" = "$want" ] || fail "exit $got, wanted $want: $* ($(head -c 300 "$T/err"))"
-}
-# sections FILE: the ids of its <details>, space separated.
+. "$(dirname "$0")/common.sh"
+# sections FILE: the ids of its <details>, space separated; figures FILE: how many figures.
 sections() { grep -o '<details open id="[a-z]*">' "$1" | sed 's/.*id="\([a-z]*\)".*/\1/' | tr '\n' ' '; }
 figures() { grep -o '<figure class="mpg-figure">' "$1" | wc -l; }
-# near A B TOL: |A - B| <= TOL.
-near() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d <= t) }'; }
 G=$EX/tictactoe.mpg
 L=$EX/tictactoe.promp.json
 D=$EX/demos.txt
@@ -120,7 +108,7 @@ grep -q "ln p(D|G) = −∞" "$T/bad.html" || fail "ln p(D|G) of a corpus with a
 IND=(--chains 2 --iterations 100)
 expect_exit 0 "$MPGC" report -o "$T/ind.html" --demos "$D" --library "$L" --induce "${IND[@]}" --induce-seed 3
 expect_exit 0 "$MPGC" induce --demos "$D" --library "$L" "${IND[@]}" --seed 3 -o "$T/ind.mpg" --json
-ll=$(sed -n 's/.*"log_likelihood":\(-\{0,1\}[0-9.eE+-]*\).*/\1/p' "$T/out")
+ll=$(json_num log_likelihood)
 got_ll=$(sed -n 's/.*Induced from .*ln p(D|G) = \(-[0-9.]*\) nats.*/\1/p' "$T/ind.html")
 near "$got_ll" "$ll" 1e-5 || fail "induction ln p(D|G) '$got_ll', mpgc induce says $ll"
 # The chosen grammar's productions, as `induce` writes them, are in the page's text.
