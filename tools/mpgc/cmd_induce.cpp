@@ -492,12 +492,6 @@ std::string induced_program(const grammar::InduceResult& result,
                             const std::vector<std::string>& alphabet, const std::string& output,
                             const std::string& library,
                             const std::map<std::string, std::vector<std::string>>& keywords) {
-  const grammar::InductionGrammar& g = result.best_dedup.grammar;
-  ir::SymbolTable symbols;
-  for (const std::string& t : alphabet) symbols.intern(t, ir::SymbolKind::Terminal);
-  std::vector<ir::SymbolId> ids;
-  for (const std::string& n : grammar::nonterminal_names(g, alphabet))
-    ids.push_back(symbols.intern(n, ir::SymbolKind::NonTerminal));
   ir::ProgramSkeleton skel;
   skel.name = grammar_name(output);
   if (!library.empty()) {
@@ -507,8 +501,7 @@ std::string induced_program(const grammar::InduceResult& result,
         std::filesystem::relative(std::filesystem::absolute(library), out_dir).generic_string();
   }
   skel.keywords = keywords;
-  return ir::print_mpg(
-      ir::make_program(symbols, grammar::to_ir(g, ids, result.best_score.log_probs), skel));
+  return ir::print_mpg(grammar::induced_program(alphabet, result, skel));
 }
 
 void add_induce_commands(Registry& registry) {

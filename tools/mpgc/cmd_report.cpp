@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "grammar/compiled_grammar.hpp"
+#include "grammar/induce/induce_api.hpp"
 #include "ir/demos.hpp"
 #include "report/html.hpp"
 #include "runtime/library_use.hpp"
@@ -171,11 +172,7 @@ int induce_grammar(const ReportFlags& o, grammar::InduceResult& result, std::str
   auto demos = ir::read_demonstrations(sources, sources.add(o.demos, std::move(*demo_text)),
                                        symbols, diags, ir::UnknownWords::intern);
   if (!demos) return failure(kExitDiagnostics, o.demos + ": cannot be read for the induction");
-  grammar::InductionProblem problem;
-  for (std::size_t i = 0; i < symbols.size(); ++i)
-    problem.alphabet.push_back(symbols.name(static_cast<ir::SymbolId>(i)));
-  problem.corpus = grammar::Corpus::from(demos->sequences);
-  problem.relation = grammar::ConnectivityRelation::everything(problem.alphabet.size());
+  grammar::InductionProblem problem = grammar::make_problem(symbols, demos->sequences);
   if (!library_path.empty()) {
     auto rel = library_relation("report", library_path, problem.alphabet, problem.corpus);
     if (!rel) return kExitDiagnostics;
