@@ -239,7 +239,7 @@ std::string induction_section(const InductionPart& part) {
       number(s.log_likelihood, 6), number(s.log_priors[static_cast<std::size_t>(part.prior)], 6),
       grammar::prior_name(part.prior), number(s.log_posterior(part.prior), 6), r.best_iteration,
       r.best_chain, r.accepted, r.iterations, r.eta_R, priors);
-  body += figure(svg_of(posterior_figure(r, part.prior, part.name)), "ind-",
+  body += figure(svg_of(posterior_figure(r, part.prior, "induction")), "ind-",
                  "The posterior under every prior and the likelihood over the accepted grammars of "
                  "each chain (Fig. 8, 11); the chosen grammar marked");
   body += "<p>The chosen grammar:</p>\n<pre class=\"grammar\">" +
