@@ -48,8 +48,13 @@ set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE amd64)
-# mpgc and the module link libfmt9, libtbb12, libcairo2, libgvc6 and libstdc++ (ldd); the module needs Debian's python3 and NumPy;
-# the CMake package (headers, static libraries) needs the -dev packages find_package looks for.
+# mpgc and the module link libfmt9, libtbb12, libcairo2, libgvc6 and libstdc++ (ldd); the module
+# needs the python3 it was built for and NumPy (MPG_DEB_PYTHON_DEPENDS, set by python/ when the
+# module is built); the CMake package (headers, static libraries) needs the -dev packages
+# find_package looks for.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
-    "libc6, libstdc++6, libgcc-s1, libfmt9, libtbb12, libcairo2, libgvc6, python3 (>= 3.11), python3 (<< 3.12), python3-numpy, libeigen3-dev, libfmt-dev, libtbb-dev, nlohmann-json3-dev, tao-pegtl-dev")
+    "libc6, libstdc++6, libgcc-s1, libfmt9, libtbb12, libcairo2, libgvc6, libeigen3-dev, libfmt-dev, libtbb-dev, nlohmann-json3-dev, tao-pegtl-dev")
+if(MPG_DEB_PYTHON_DEPENDS)
+  string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", ${MPG_DEB_PYTHON_DEPENDS}")
+endif()
 include(CPack)

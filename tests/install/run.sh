@@ -41,7 +41,9 @@ test "$("$prefix/consumer/consumer")" = "$expected"
 deb="$prefix/deb/mpg_${version}_amd64.deb"
 depends=$(dpkg-deb --field "$deb" Depends)
 contents=$(dpkg-deb --contents "$deb")
-for want in libfmt9 libtbb12 python3-numpy libeigen3-dev; do
+# The Python pin is the interpreter's own minor version, not a hard-coded one.
+pin=$(/usr/bin/python3 -c 'import sys; v = sys.version_info; print(f"python3 (>= {v[0]}.{v[1]}), python3 (<< {v[0]}.{v[1] + 1})")')
+for want in libfmt9 libtbb12 python3-numpy libeigen3-dev "$pin"; do
   case "$depends" in *"$want"*) ;; *) echo "$deb does not depend on $want" >&2; exit 1 ;; esac
 done
 for want in ./usr/bin/mpgc ./usr/lib/python3/dist-packages/mpg/__init__.py \
