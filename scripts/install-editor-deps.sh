@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
 # Installs what the editor tests need (run as root): Debian's python3 for the scripted LSP
-# client, node and npm, then the VS Code extension's locked npm dependencies (`npm ci`), so that
-# ctest runs the TextMate grammar tests and builds the .vsix instead of skipping them.
+# client, node and npm, then the locked npm dependencies (`npm ci`) of the VS Code extension and
+# of editors/screenshot (Monaco), so that ctest runs the TextMate grammar tests, builds the .vsix
+# and runs Monaco against `mpgc lsp` (chromium is in install-deps.sh) instead of skipping them.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 missing=()
@@ -15,7 +16,9 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get update -qq
   apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
-cd "$root/editors/vscode"
-if [ ! -d node_modules ] || [ package-lock.json -nt node_modules ]; then
-  npm ci --no-audit --no-fund --prefer-offline --loglevel=error
-fi
+for dir in editors/vscode editors/screenshot; do
+  cd "$root/$dir"
+  if [ ! -d node_modules ] || [ package-lock.json -nt node_modules ]; then
+    npm ci --no-audit --no-fund --prefer-offline --loglevel=error
+  fi
+done

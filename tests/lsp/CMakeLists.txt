@@ -16,9 +16,13 @@ add_test(NAME lsp_fuzz COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz
                                $<TARGET_FILE:mpgc> ${PROJECT_SOURCE_DIR} 40)
 set_tests_properties(lsp_fuzz PROPERTIES TIMEOUT 300)
 
-# The editors' tests need node and `npm ci` in editors/vscode (scripts/install-editor-deps.sh);
-# without them they report SKIP (exit 77) instead of failing.
+# The editors' tests need node and `npm ci` in editors/vscode and editors/screenshot
+# (scripts/install-editor-deps.sh), editor_monaco also chromium; without them they report SKIP
+# (exit 77) instead of failing. editor_monaco writes its screenshot into the build folder.
 add_test(NAME editor_tmgrammar COMMAND bash ${PROJECT_SOURCE_DIR}/editors/vscode/test/run.sh)
 add_test(NAME editor_vsix COMMAND bash ${PROJECT_SOURCE_DIR}/editors/vscode/test/package.sh
                                   ${CMAKE_CURRENT_BINARY_DIR}/vsix)
-set_tests_properties(editor_tmgrammar editor_vsix PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+add_test(NAME editor_monaco COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/editors/screenshot/monaco.py
+                                   $<TARGET_FILE:mpgc> ${CMAKE_CURRENT_BINARY_DIR}/editors_hover.png)
+set_tests_properties(editor_tmgrammar editor_vsix editor_monaco PROPERTIES SKIP_RETURN_CODE 77
+                     TIMEOUT 300)
