@@ -30,12 +30,16 @@
 (defvar mpg-mode-syntax-table
   (let ((table (make-syntax-table)))
     (modify-syntax-entry ?_ "_" table)
+    ;; Operators are punctuation, not symbol constituents as in the standard table: otherwise
+    ;; `list<string>' or `X->' would be one symbol and miss their highlighting.
+    (dolist (c '(?+ ?- ?% ?< ?> ?= ?& ?|))
+      (modify-syntax-entry c "." table))
     (modify-syntax-entry ?/ ". 124b" table)
     (modify-syntax-entry ?* ". 23" table)
     (modify-syntax-entry ?\n "> b" table)
     (modify-syntax-entry ?\" "\"" table)
     table)
-  "Syntax table of `mpg-mode': // and /* */ comments, double-quoted strings.")
+  "Syntax table of `mpg-mode': // and /* */ comments, double-quoted strings, operators.")
 
 (defun mpg-indent-line ()
   "Indent by two spaces per open brace, as `mpgc fmt' does inside blocks."

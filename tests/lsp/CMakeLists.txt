@@ -24,5 +24,8 @@ add_test(NAME editor_vsix COMMAND bash ${PROJECT_SOURCE_DIR}/editors/vscode/test
                                   ${CMAKE_CURRENT_BINARY_DIR}/vsix)
 add_test(NAME editor_monaco COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/editors/screenshot/monaco.py
                                    $<TARGET_FILE:mpgc> ${CMAKE_CURRENT_BINARY_DIR}/editors_hover.png)
-set_tests_properties(editor_tmgrammar editor_vsix editor_monaco PROPERTIES SKIP_RETURN_CODE 77
-                     TIMEOUT 300)
+# editor_emacs: emacs --batch (Debian's emacs-nox) fontifies every example with mpg-mode.el.
+add_test(NAME editor_emacs COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/editors/emacs/test/run.py
+                                  ${PROJECT_SOURCE_DIR})
+set_tests_properties(editor_tmgrammar editor_vsix editor_monaco editor_emacs PROPERTIES
+                     SKIP_RETURN_CODE 77 TIMEOUT 300)
