@@ -9,8 +9,8 @@ endif()
 set(MPG_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
     "Where the mpg package is installed, relative to the prefix (Debian's dist-packages)")
 
-if(NOT Python3_FOUND OR NOT pybind11_FOUND OR MPG_SANITIZE)
-  message(STATUS "mpg: the Python module is not built (python3-dev, pybind11-dev; not under MPG_SANITIZE)")
+if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+  message(STATUS "mpg: the Python module is not built (python3-dev, pybind11-dev)")
   if(MPG_BUILD_TESTS)
     add_subdirectory(tests)
   endif()
