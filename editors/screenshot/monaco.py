@@ -148,7 +148,7 @@ class Bridge:
             m["id"], json.dumps(r.get("result")), json.dumps(r.get("error")))})
 
 
-def wait_for(page, predicate, words, timeout=30.0):
+def wait_for(page, predicate, words, timeout=60.0):
     """What the page shows once `predicate` holds for it (polled), or the last state."""
     deadline = time.monotonic() + timeout
     while True:
@@ -243,7 +243,7 @@ def main():
     return 0
 
 
-def wait_for_load(page, timeout=30.0):
+def wait_for_load(page, timeout=60.0):
     deadline = time.monotonic() + timeout
     while page.evaluate("typeof mpgStart === 'function' && document.readyState") != "complete":
         if time.monotonic() > deadline:
