@@ -9,8 +9,8 @@ endif()
 set(MPG_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
     "Where the mpg package is installed, relative to the prefix (Debian's dist-packages)")
 
-if(NOT Python3_FOUND OR NOT pybind11_FOUND OR MPG_SANITIZE)
-  message(STATUS "mpg: the Python module is not built (python3-dev, pybind11-dev; not under MPG_SANITIZE)")
+if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+  message(STATUS "mpg: the Python module is not built (python3-dev, pybind11-dev)")
   if(MPG_BUILD_TESTS)
     add_subdirectory(tests)
   endif()
@@ -32,6 +32,12 @@ foreach(f IN LISTS MPG_PACKAGE_FILES)
   configure_file(mpg/${f} ${PROJECT_BINARY_DIR}/python/mpg/${f} COPYONLY)
   list(APPEND MPG_PACKAGE_PATHS ${CMAKE_CURRENT_SOURCE_DIR}/mpg/${f})
 endforeach()
+# The .deb's Python dependency (cmake/MpgInstall.cmake): the extension is built for this
+# interpreter's ABI (_mpg.cpython-XY-*.so), so the package needs exactly its minor version.
+math(EXPR MPG_PYTHON_NEXT_MINOR "${Python3_VERSION_MINOR} + 1")
+set(MPG_DEB_PYTHON_DEPENDS
+    "python3 (>= ${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}), python3 (<< ${Python3_VERSION_MAJOR}.${MPG_PYTHON_NEXT_MINOR}), python3-numpy"
+    PARENT_SCOPE)
 install(TARGETS mpg_python LIBRARY DESTINATION ${MPG_PYTHON_INSTALL_DIR}/mpg COMPONENT python)
 install(FILES ${MPG_PACKAGE_PATHS} DESTINATION ${MPG_PYTHON_INSTALL_DIR}/mpg COMPONENT python)
 
