@@ -7,6 +7,8 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <optional>
+#include <span>
 #include <cmath>
 #include <limits>
 #include <list>
@@ -247,17 +249,30 @@ std::pair<double, double> log_prior_eta_R_integrated(double log_prior, std::size
 namespace {
 
 // The polish from every generalised candidate (regular_candidates.hpp), its unused productions
-// removed first; the chain keeps a result that beats its own by `better`.
-void polish_generalised(const InductionProblem& problem, const InduceOptions& options,
-                        Scorer& scorer, const Frames& frames, ChainResult& result) {
-  double best_lp = result.best_score.valid ? result.best_score.log_posterior(options.prior) : kNegInf;
-  TieKey best_key = tie_key(result.best.grammar, result.best_score, problem.relation, frames, options.tie);
+// removed first, under `scorer`'s η.
+std::vector<PolishResult> polish_candidates(const InductionProblem& problem,
+                                            const InduceOptions& options, Scorer& scorer,
+                                            const Frames& frames) {
+  std::vector<PolishResult> out;
   for (const InductionGrammar& candidate : regular_candidates(problem.corpus, problem.alphabet.size())) {
     const Score fitted = scorer.score(candidate);
     if (!fitted.valid) continue;
     const CanonicalGrammar start = canonicalize(without_unused(candidate, fitted.usage));
     PolishResult p = polish(problem, scorer, options.prior, start, options.tie, frames);
-    if (!p.score.valid) continue;
+    if (p.score.valid) out.push_back(std::move(p));
+  }
+  return out;
+}
+
+// The chain keeps a polished candidate that beats its own result by `better`. A candidate
+// polished under another scorer (shared by the chains, as the prior ignores η) is scored again
+// under the chain's own η when it wins, so every chain reports what polishing it alone gives.
+void keep_better_candidates(const InductionProblem& problem, const InduceOptions& options,
+                            Scorer& scorer, const Frames& frames,
+                            std::span<const PolishResult> polished, bool shared, ChainResult& result) {
+  double best_lp = result.best_score.valid ? result.best_score.log_posterior(options.prior) : kNegInf;
+  TieKey best_key = tie_key(result.best.grammar, result.best_score, problem.relation, frames, options.tie);
+  for (const PolishResult& p : polished) {
     const double lp = p.score.log_posterior(options.prior);
     const TieKey key = tie_key(p.grammar.grammar, p.score, problem.relation, frames, options.tie);
     if (!better(lp, key, best_lp, best_key, options.tie)) continue;
@@ -265,14 +280,18 @@ void polish_generalised(const InductionProblem& problem, const InduceOptions& op
     best_key = key;
     result.polish_steps = p.steps;
     result.polish_budget_exhausted = p.budget_exhausted;
-    result.best = std::move(p.grammar);
-    result.best_score = std::move(p.score);
+    result.best = p.grammar;
+    result.best_score = shared ? scorer.score(p.grammar.grammar) : p.score;
   }
 }
 
+// Whether the prior's value depends on η (PriorParams): all but the description prior (Eq. D1).
+bool prior_uses_eta(PriorKind prior) { return prior != PriorKind::Description; }
+
 }  // namespace
 
-ChainResult run_chain(const InductionProblem& problem, const InduceOptions& options, int chain) {
+ChainResult run_chain(const InductionProblem& problem, const InduceOptions& options, int chain,
+                      const std::vector<PolishResult>* shared_candidates) {
   ChainResult result;
   Rng rng(chain_seed(options.seed, chain));
   Scorer scorer(problem, chain_eta(options, chain));
@@ -380,8 +399,14 @@ ChainResult run_chain(const InductionProblem& problem, const InduceOptions& opti
       result.best = std::move(p.grammar);
       result.best_score = std::move(p.score);
     }
-    if (options.generalise && problem.initial.rules.empty())
-      polish_generalised(problem, options, scorer, frames, result);
+    if (options.generalise && problem.initial.rules.empty()) {
+      if (shared_candidates) {
+        keep_better_candidates(problem, options, scorer, frames, *shared_candidates, true, result);
+      } else {
+        const auto own = polish_candidates(problem, options, scorer, frames);
+        keep_better_candidates(problem, options, scorer, frames, own, false, result);
+      }
+    }
   }
   return result;
 }
@@ -392,7 +417,17 @@ InduceResult induce(const InductionProblem& problem, const InduceOptions& option
   out.chains.resize(static_cast<std::size_t>(k));
   out.eta_R = options.eta.eta_R;
   const Frames frames = frequent_frames(problem.corpus, problem.alphabet.size());
-  tbb::parallel_for(0, k, [&](int c) { out.chains[static_cast<std::size_t>(c)] = run_chain(problem, options, c); });
+  // Under a prior that ignores η every chain would polish the same candidates to the same
+  // grammars: polish them once, and let each chain compare.
+  std::optional<std::vector<PolishResult>> shared;
+  if (options.polish && options.generalise && problem.initial.rules.empty() &&
+      !prior_uses_eta(options.prior)) {
+    Scorer scorer(problem, options.eta);
+    shared = polish_candidates(problem, options, scorer, frames);
+  }
+  tbb::parallel_for(0, k, [&](int c) {
+    out.chains[static_cast<std::size_t>(c)] = run_chain(problem, options, c, shared ? &*shared : nullptr);
+  });
   double best = kNegInf;
   TieKey best_key;
   for (int c = 0; c < k; ++c) {
