@@ -18,11 +18,13 @@ using mpg::induce_test::problem;
 
 namespace {
 
-// The grammar of the merged automaton with k-tails of length k.
-InductionGrammar merged_grammar(const InductionProblem& p, int k) {
+// The grammar of the merged automaton with k-tails of length k (merging only states of equal
+// depth with `same_depth`).
+InductionGrammar merged_grammar(const InductionProblem& p, int k, bool same_depth = false) {
   RegexStore store;
   StateMergeOptions options;
   options.k = k;
+  options.same_depth = same_depth;
   const auto re = merged_language(p.corpus, options, store);
   REQUIRE(re);
   const auto g = regex_grammar(store, *re);
@@ -120,13 +122,7 @@ TEST_CASE("merging by position generalises to the free combination of equal-leng
   // Three of the eight sequences of (a b | c d)^3; merging only states of the same depth gives
   // all eight and nothing longer or shorter (no loop can close).
   const InductionProblem p = problem({"a", "b", "c", "d"}, "a b a b c d ; c d a b a b ; a b c d c d");
-  RegexStore store;
-  StateMergeOptions options;
-  options.same_depth = true;
-  const auto re = merged_language(p.corpus, options, store);
-  REQUIRE(re);
-  const auto g = regex_grammar(store, *re);
-  REQUIRE(g);
+  const InductionGrammar g = merged_grammar(p, 1, true);
   std::set<Rhs> expected;
   for (int m = 0; m < 8; ++m) {
     Rhs s;
@@ -136,5 +132,5 @@ TEST_CASE("merging by position generalises to the free combination of equal-leng
     }
     expected.insert(s);
   }
-  CHECK(language_up_to(*g, 4, 8) == expected);
+  CHECK(language_up_to(g, 4, 8) == expected);
 }
