@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 // Benchmark of the front end (bench/): parse and check a generated grammar of 10,000 rules with
 // attributes and report MB/s. Run: build/bench/bench_frontend [rules] [repetitions].
+#include <fmt/format.h>
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
-#include <fmt/format.h>
 #include <string>
 #include <vector>
 
@@ -32,8 +32,11 @@ std::string generate(int rules) {
     }
     s += fmt::format("}}\n  | t{} {} t{} (0.75) {{\n", (i + 1) % 8,
                      b >= 0 ? fmt::format("N{}", b) : "t0", (i + 2) % 8);
-    if (b >= 0) s += fmt::format("  N{}.budget = N{}.budget * 2 % 7\n  N{}.size = N{}.size + 1\n", b, i, i, b);
-    else s += fmt::format("  N{}.size = len([1, 2, 3])\n", i);
+    if (b >= 0)
+      s +=
+          fmt::format("  N{}.budget = N{}.budget * 2 % 7\n  N{}.size = N{}.size + 1\n", b, i, i, b);
+    else
+      s += fmt::format("  N{}.size = len([1, 2, 3])\n", i);
     s += "}\n";
   }
   return s;
@@ -53,7 +56,8 @@ int main(int argc, char** argv) {
     mpg::frontend::CompileOptions options;
     options.resolve_module = mpg::stdlib::find_module;
     auto t0 = std::chrono::steady_clock::now();
-    auto program = mpg::frontend::compile_text(sources, "generated.mpg", text, options, diagnostics);
+    auto program =
+        mpg::frontend::compile_text(sources, "generated.mpg", text, options, diagnostics);
     auto t1 = std::chrono::steady_clock::now();
     if (!program) {
       fmt::print(stderr, "generated grammar failed to check ({} diagnostics)\n",
@@ -66,8 +70,9 @@ int main(int argc, char** argv) {
   std::sort(seconds.begin(), seconds.end());
   double median = seconds[seconds.size() / 2];
   double mb = static_cast<double>(text.size()) / 1e6;
-  fmt::print("frontend: {} rules, {} productions, {:.2f} MB; parse+check median {:.1f} ms "
-             "(best {:.1f} ms) → {:.1f} MB/s\n",
-             rules, productions, mb, median * 1e3, seconds.front() * 1e3, mb / median);
+  fmt::print(
+      "frontend: {} rules, {} productions, {:.2f} MB; parse+check median {:.1f} ms "
+      "(best {:.1f} ms) → {:.1f} MB/s\n",
+      rules, productions, mb, median * 1e3, seconds.front() * 1e3, mb / median);
   return 0;
 }

@@ -6,9 +6,9 @@
 // docs/pcfg.md.
 #include <sys/resource.h>
 #include <sys/wait.h>
-#include <unistd.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <charconv>
@@ -25,12 +25,12 @@
 
 #include "frontend/frontend.hpp"
 #include "grammar/corpus.hpp"
+#include "grammar/inside_outside.hpp"
+#include "grammar/sampler.hpp"
 #include "ir/build.hpp"
 #include "ir/demos.hpp"
 #include "ir/files.hpp"
 #include "ir/printer.hpp"
-#include "grammar/inside_outside.hpp"
-#include "grammar/sampler.hpp"
 #include "scaling_corpus.hpp"
 #include "stdlib/stdlib.hpp"
 
@@ -40,8 +40,7 @@ using namespace mpg::grammar;
 namespace {
 
 double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 double cpu_seconds() {  // user + system time of all threads of the process
@@ -98,8 +97,8 @@ Assembly assembly(bool left, double p_more) {
 }
 
 // `count` distinct sequences with lengths in [lo, hi], sampled with a fixed seed.
-Corpus distinct_samples(const CompiledGrammar& g, std::size_t count, std::size_t lo,
-                        std::size_t hi, std::uint64_t seed) {
+Corpus distinct_samples(const CompiledGrammar& g, std::size_t count, std::size_t lo, std::size_t hi,
+                        std::uint64_t seed) {
   Rng rng(seed);
   std::set<Sequence> seen;
   Corpus c;
@@ -117,8 +116,8 @@ Corpus distinct_samples(const CompiledGrammar& g, std::size_t count, std::size_t
 }
 
 // Best of `reps` timings of scoring `corpus` with `threads` threads.
-double time_score(const CompiledGrammar& g, const Corpus& corpus, int threads, int reps,
-                  double& ll, double& cpu) {
+double time_score(const CompiledGrammar& g, const Corpus& corpus, int threads, int reps, double& ll,
+                  double& cpu) {
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                             static_cast<std::size_t>(threads));
   double best = 1e300;
@@ -146,11 +145,12 @@ void throughput(const char* name, const CompiledGrammar& g, const Corpus& corpus
   const auto n = static_cast<double>(corpus.distinct());
   // CPU time per sequence in the parallel run against the serial one: 1.0 means the threads add
   // no work, so on idle cores the speed-up would be the thread count.
-  std::printf("%-34s %6zu seqs, %5.1f terminals/seq: 1 thread %9.0f seq/s (%5.2f us/seq), "
-              "%d threads %9.0f seq/s, speed-up %.2fx (CPU time parallel/serial %.2f), "
-              "totals %s\n",
-              name, corpus.distinct(), static_cast<double>(terminals) / n, n / t1, 1e6 * t1 / n,
-              cores, n / tn, t1 / tn, cpun / cpu1, ll1 == lln ? "bit-identical" : "DIFFER");
+  std::printf(
+      "%-34s %6zu seqs, %5.1f terminals/seq: 1 thread %9.0f seq/s (%5.2f us/seq), "
+      "%d threads %9.0f seq/s, speed-up %.2fx (CPU time parallel/serial %.2f), "
+      "totals %s\n",
+      name, corpus.distinct(), static_cast<double>(terminals) / n, n / t1, 1e6 * t1 / n, cores,
+      n / tn, t1 / tn, cpun / cpu1, ll1 == lln ? "bit-identical" : "DIFFER");
 }
 
 // Best of 7 of parsing every distinct sequence on this thread, with Leo items and with the
@@ -236,9 +236,9 @@ int right_recursion(std::size_t reference_max) {
       const char* name;
       bool left, leo;
     };
-    for (const Mode m : {Mode{"right, Leo items", false, true},
-                         Mode{"right, plain Earley", false, false},
-                         Mode{"left (either)", true, true}}) {
+    for (const Mode m :
+         {Mode{"right, Leo items", false, true}, Mode{"right, plain Earley", false, false},
+          Mode{"left (either)", true, true}}) {
       if (!m.left && !m.leo && n > reference_max) continue;
       const LongRun r = long_parse_in_child(m.left, m.leo, n);
       std::printf("%-10zu %-22s %10.3f %14.1f %14.1f %.6f%s\n", n, m.name, r.seconds,
@@ -302,9 +302,10 @@ int scaling() {
   const double t_em =
       best_of([&] { em = reestimate(*g, corpus, {.max_iterations = 1, .parallel = false}); });
   if (!em) return std::fprintf(stderr, "%s\n", em.error().c_str()), 1;
-  std::printf("  compile %.1f ms, set_log_probs %.1f ms, parse all (1 thread) %.1f ms, "
-              "one EM step (1 thread) %.1f ms; ln p(D|G) = %.4f\n",
-              1e3 * t_compile, 1e3 * t_set, 1e3 * t_parse, 1e3 * t_em, s.log_likelihood);
+  std::printf(
+      "  compile %.1f ms, set_log_probs %.1f ms, parse all (1 thread) %.1f ms, "
+      "one EM step (1 thread) %.1f ms; ln p(D|G) = %.4f\n",
+      1e3 * t_compile, 1e3 * t_set, 1e3 * t_parse, 1e3 * t_em, s.log_likelihood);
   return 0;
 }
 
@@ -324,18 +325,19 @@ int long_sequence(bool left) {
   const ParseResult again = parse(*g, s, ws);
   const double t2 = now();
   const char* name = left ? "left-recursive" : "right-recursive, Leo items";
-  std::printf("100,000 terminals (%s): ln p = %.6f nats, parse %.1f ms with a new workspace, "
-              "%.1f ms reusing it; peak RSS %.1f MiB (+%.1f MiB)\n",
-              name, r.log_prob, 1e3 * (t1 - t0), 1e3 * (t2 - t1), rss1 / 1024.0,
-              (rss1 - rss0) / 1024.0);
+  std::printf(
+      "100,000 terminals (%s): ln p = %.6f nats, parse %.1f ms with a new workspace, "
+      "%.1f ms reusing it; peak RSS %.1f MiB (+%.1f MiB)\n",
+      name, r.log_prob, 1e3 * (t1 - t0), 1e3 * (t2 - t1), rss1 / 1024.0, (rss1 - rss0) / 1024.0);
   if (again.log_prob != r.log_prob) std::printf("  (repeated parse differs!)\n");
   std::vector<double> counts(g->production_count());
   const double t3 = now();
   const ParseResult r2 = expected_counts(*g, s, ws, 1.0, counts);
   const double t4 = now();
-  std::printf("100,000 terminals (%s), inside-outside: ln p = %.6f nats, %.1f ms, peak RSS "
-              "%.1f MiB\n\n",
-              name, r2.log_prob, 1e3 * (t4 - t3), peak_rss_kib() / 1024.0);
+  std::printf(
+      "100,000 terminals (%s), inside-outside: ln p = %.6f nats, %.1f ms, peak RSS "
+      "%.1f MiB\n\n",
+      name, r2.log_prob, 1e3 * (t4 - t3), peak_rss_kib() / 1024.0);
   return 0;
 }
 
@@ -545,11 +547,12 @@ int main(int argc, char** argv) {
       auto em = reestimate(*g2, corpus, {.tolerance = 1e-9, .parallel = threads > 1});
       const double t1 = now();
       if (!em) return std::fprintf(stderr, "%s\n", em.error().c_str()), 1;
-      std::printf("  inside-outside, %d thread(s): %d E-steps (%s) in %.3f s (%.2f ms/E-step), "
-                  "ln p(D|G) %.3f -> %.3f; rho(more turns) = %.4f, rho(board) = %.4f\n",
-                  threads, em->iterations, em->converged ? "converged" : "max iterations",
-                  t1 - t0, 1e3 * (t1 - t0) / em->iterations, em->initial_log_likelihood,
-                  em->log_likelihood, std::exp(em->log_probs[1]), std::exp(em->log_probs[3]));
+      std::printf(
+          "  inside-outside, %d thread(s): %d E-steps (%s) in %.3f s (%.2f ms/E-step), "
+          "ln p(D|G) %.3f -> %.3f; rho(more turns) = %.4f, rho(board) = %.4f\n",
+          threads, em->iterations, em->converged ? "converged" : "max iterations", t1 - t0,
+          1e3 * (t1 - t0) / em->iterations, em->initial_log_likelihood, em->log_likelihood,
+          std::exp(em->log_probs[1]), std::exp(em->log_probs[3]));
     }
     std::printf("\n");
   }

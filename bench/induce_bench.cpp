@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <sstream>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include "grammar/compiled_grammar.hpp"
@@ -17,9 +17,9 @@
 #include "grammar/induce/induce_report.hpp"
 #include "grammar/sampler.hpp"
 #include "induce_suite.hpp"
-#include "scaling_corpus.hpp"
 #include "runtime/promp/connectivity.hpp"
 #include "runtime/promp/library.hpp"
+#include "scaling_corpus.hpp"
 
 using namespace mpg;
 using namespace mpg::grammar;
@@ -52,8 +52,9 @@ double run(const char* name, const InductionProblem& p, const InduceOptions& o) 
   const auto t0 = std::chrono::steady_clock::now();
   const ChainResult r = run_chain(p, o, 0);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("%-36s %4d iterations  %8.4f s  accepted %3d  polish %d steps  best ln posterior %.4f\n",
-              name, r.iterations, s, r.accepted, r.polish_steps, r.best_score.log_posterior(o.prior));
+  std::printf(
+      "%-36s %4d iterations  %8.4f s  accepted %3d  polish %d steps  best ln posterior %.4f\n",
+      name, r.iterations, s, r.accepted, r.polish_steps, r.best_score.log_posterior(o.prior));
   return s;
 }
 
@@ -93,7 +94,8 @@ Rhs terminals(const InductionProblem& p, const std::string& words) {
   std::istringstream in(words);
   std::string w;
   while (in >> w)
-    r.push_back(static_cast<Sym>(std::find(p.alphabet.begin(), p.alphabet.end(), w) - p.alphabet.begin()));
+    r.push_back(
+        static_cast<Sym>(std::find(p.alphabet.begin(), p.alphabet.end(), w) - p.alphabet.begin()));
   return r;
 }
 
@@ -120,11 +122,16 @@ bool whole_turns(const Task& t, const InductionGrammar& g) {
 }
 
 // --table: seeds 1..20 for each prior × proposal on both tasks (docs/induction.md).
-int table(const std::string& root, int seeds, bool library, const std::string& filter,
-          int chains, double t0, double t_end, const double* eta_override, const double* w_override) {
-  Task ttt{"tic-tac-toe", load(root + "/examples/tictactoe/demos.txt"), {5, 2, 3}, {}, {}, {}, 5, 0};
-  Task as{"assembly", load(root + "/examples/assembly/demos.txt"), {9, 2, 2}, OpWeights{{1, 1, 2, 2}}, {}, {}, 8, 0};
-  const Rhs l = terminals(ttt.problem, "close place_left open"), r = terminals(ttt.problem, "close place_right open");
+int table(const std::string& root, int seeds, bool library, const std::string& filter, int chains,
+          double t0, double t_end, const double* eta_override, const double* w_override) {
+  Task ttt{
+      "tic-tac-toe", load(root + "/examples/tictactoe/demos.txt"), {5, 2, 3}, {}, {}, {}, 5, 0};
+  Task as{"assembly", load(root + "/examples/assembly/demos.txt"),
+          {9, 2, 2},  OpWeights{{1, 1, 2, 2}},
+          {},         {},
+          8,          0};
+  const Rhs l = terminals(ttt.problem, "close place_left open"),
+            r = terminals(ttt.problem, "close place_right open");
   ttt.turns = {{l}, {r}};
   ttt.turns_alt = {l, r};
   as.turns = {{terminals(as.problem, "take_board close_board give_board open_board home")},
@@ -136,7 +143,8 @@ int table(const std::string& root, int seeds, bool library, const std::string& f
     t2.rules = {{{nonterminal_sym(1)}},
                 {{sym("pick_near"), nonterminal_sym(2)}, {sym("pick_far"), nonterminal_sym(2)}},
                 {{nonterminal_sym(3), sym("home")}, {nonterminal_sym(4), sym("home")}},
-                {l}, {r}};
+                {l},
+                {r}};
     ttt.paper_table = s.score(t2).log_posterior(PriorKind::GrammarPoisson);
   }
   as.paper_table = -9.314344347245132;  // mpgc score examples/assembly/table4.mpg --fit
@@ -183,7 +191,9 @@ int table(const std::string& root, int seeds, bool library, const std::string& f
     combos.push_back({std::string(prior_name(prior)) + " / default, tie-break first", first});
     combos.push_back({std::string(prior_name(prior)) + " / repeats only (previous default)", bare});
   }
-  std::printf("| prior / proposal | task | whole turns | no verbatim | generates D | >= table | median ln post. (paper prior) |\n");
+  std::printf(
+      "| prior / proposal | task | whole turns | no verbatim | generates D | >= table | median ln "
+      "post. (paper prior) |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   for (const Combo& c : combos)
     for (Task* t : {&ttt, &as}) {
@@ -202,7 +212,8 @@ int table(const std::string& root, int seeds, bool library, const std::string& f
           o.eta = PriorParams{eta_override[0], eta_override[1], eta_override[2]};
           if (o.eta.eta_R > 0) o.eta_R_grid.clear();
         }
-        if (w_override) o.proposal.weights.eta = {w_override[0], w_override[1], w_override[2], w_override[3]};
+        if (w_override)
+          o.proposal.weights.eta = {w_override[0], w_override[1], w_override[2], w_override[3]};
         o.trace = false;
         const InduceResult res = induce(t->problem, o);
         Scorer s(t->problem, t->eta);
@@ -215,7 +226,8 @@ int table(const std::string& root, int seeds, bool library, const std::string& f
         above += lp >= t->paper_table - 1e-9 ? 1 : 0;
       }
       std::sort(lps.begin(), lps.end());
-      const double med = lps.size() % 2 ? lps[lps.size() / 2] : 0.5 * (lps[lps.size() / 2 - 1] + lps[lps.size() / 2]);
+      const double med = lps.size() % 2 ? lps[lps.size() / 2]
+                                        : 0.5 * (lps[lps.size() / 2 - 1] + lps[lps.size() / 2]);
       std::printf("| %s | %s | %d/%d | %d/%d | %d/%d | %d/%d | %.4f |\n", c.name.c_str(),
                   t->name.c_str(), turns, seeds, plain, seeds, generates, seeds, above, seeds, med);
     }
@@ -226,7 +238,8 @@ int table(const std::string& root, int seeds, bool library, const std::string& f
 
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IONBF, 0);
-  if (argc >= 2 && std::strcmp(argv[1], "--suite") == 0) return mpg::bench::suite_main(argc - 1, argv + 1);
+  if (argc >= 2 && std::strcmp(argv[1], "--suite") == 0)
+    return mpg::bench::suite_main(argc - 1, argv + 1);
   // --table [SEEDS] [--library]: the search-quality table (docs/induction.md).
   if (argc >= 2 && std::strcmp(argv[1], "--table") == 0) {
     bool library = false;
@@ -247,14 +260,21 @@ int main(int argc, char** argv) {
         has_w = true;
         continue;
       }
-      if (std::strcmp(argv[i], "--library") == 0) library = true;
-      else if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc) filter = argv[++i];
-      else if (std::strcmp(argv[i], "--chains") == 0 && i + 1 < argc) chains = std::atoi(argv[++i]);
-      else if (std::strcmp(argv[i], "--t0") == 0 && i + 1 < argc) t0 = std::atof(argv[++i]);
-      else if (std::strcmp(argv[i], "--t-end") == 0 && i + 1 < argc) t_end = std::atof(argv[++i]);
-      else seeds = std::atoi(argv[i]);
+      if (std::strcmp(argv[i], "--library") == 0)
+        library = true;
+      else if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc)
+        filter = argv[++i];
+      else if (std::strcmp(argv[i], "--chains") == 0 && i + 1 < argc)
+        chains = std::atoi(argv[++i]);
+      else if (std::strcmp(argv[i], "--t0") == 0 && i + 1 < argc)
+        t0 = std::atof(argv[++i]);
+      else if (std::strcmp(argv[i], "--t-end") == 0 && i + 1 < argc)
+        t_end = std::atof(argv[++i]);
+      else
+        seeds = std::atoi(argv[i]);
     }
-    return table(MPG_SOURCE_DIR, seeds, library, filter, chains, t0, t_end, has_eta ? eta : nullptr, has_w ? w : nullptr);
+    return table(MPG_SOURCE_DIR, seeds, library, filter, chains, t0, t_end, has_eta ? eta : nullptr,
+                 has_w ? w : nullptr);
   }
   const std::string root = MPG_SOURCE_DIR;
   const InductionProblem ttt = load(root + "/examples/tictactoe/demos.txt");

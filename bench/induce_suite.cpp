@@ -24,9 +24,9 @@ struct SuiteArgs {
   std::size_t tasks = 0;           ///< the first K tasks (families interleaved); 0 = all
   int seeds = 3;                   ///< seeds 1..S per task
   bool verbose = false, list = false, show = false;
-  std::string demos_of;            ///< print this task's demonstrations instead
+  std::string demos_of;  ///< print this task's demonstrations instead
   std::uint64_t demo_seed = 1;
-  InduceOptions options;           ///< what `mpgc induce` uses with no flags
+  InduceOptions options;  ///< what `mpgc induce` uses with no flags
 };
 
 // "10,20,50" → {10, 20, 50}.
@@ -43,11 +43,16 @@ bool parse_args(int argc, char** argv, SuiteArgs& a) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     const bool has_value = i + 1 < argc;
-    if (arg == "--n" && has_value) a.n = parse_list(argv[++i]);
-    else if (arg == "--tasks" && has_value) a.tasks = std::strtoul(argv[++i], nullptr, 10);
-    else if (arg == "--seeds" && has_value) a.seeds = std::atoi(argv[++i]);
-    else if (arg == "--iterations" && has_value) a.options.iterations = std::atoi(argv[++i]);
-    else if (arg == "--chains" && has_value) a.options.chains = std::atoi(argv[++i]);
+    if (arg == "--n" && has_value)
+      a.n = parse_list(argv[++i]);
+    else if (arg == "--tasks" && has_value)
+      a.tasks = std::strtoul(argv[++i], nullptr, 10);
+    else if (arg == "--seeds" && has_value)
+      a.seeds = std::atoi(argv[++i]);
+    else if (arg == "--iterations" && has_value)
+      a.options.iterations = std::atoi(argv[++i]);
+    else if (arg == "--chains" && has_value)
+      a.options.chains = std::atoi(argv[++i]);
     else if (arg == "--prior" && has_value) {
       const auto kind = mpg::grammar::parse_prior(argv[++i]);
       if (!kind) {
@@ -55,21 +60,26 @@ bool parse_args(int argc, char** argv, SuiteArgs& a) {
         return false;
       }
       a.options.prior = *kind;
-    } else if (arg == "--no-generalise") a.options.generalise = false;
-    else if (arg == "--verbose") a.verbose = true;
-    else if (arg == "--list") a.list = true;
-    else if (arg == "--show") a.show = a.verbose = true;
-    else if (arg == "--demos" && has_value) a.demos_of = argv[++i];
-    else if (arg == "--seed" && has_value) a.demo_seed = std::strtoull(argv[++i], nullptr, 10);
+    } else if (arg == "--no-generalise")
+      a.options.generalise = false;
+    else if (arg == "--verbose")
+      a.verbose = true;
+    else if (arg == "--list")
+      a.list = true;
+    else if (arg == "--show")
+      a.show = a.verbose = true;
+    else if (arg == "--demos" && has_value)
+      a.demos_of = argv[++i];
+    else if (arg == "--seed" && has_value)
+      a.demo_seed = std::strtoull(argv[++i], nullptr, 10);
     else {
       std::fprintf(stderr, "bench_induce --suite: unknown or incomplete argument '%s'\n",
                    arg.c_str());
       return false;
     }
   }
-  const bool n_ok = !a.n.empty() && std::all_of(a.n.begin(), a.n.end(), [](std::size_t n) {
-    return n > 0;
-  });
+  const bool n_ok =
+      !a.n.empty() && std::all_of(a.n.begin(), a.n.end(), [](std::size_t n) { return n > 0; });
   if (!n_ok || a.seeds < 1 || a.options.iterations < 0 || a.options.chains < 1) {
     std::fprintf(stderr, "bench_induce --suite: --n, --seeds and --chains must be >= 1\n");
     return false;
@@ -130,19 +140,23 @@ void run_table(const std::vector<suite::Task>& tasks, std::size_t n, SuiteArgs& 
       by_family[static_cast<std::size_t>(task.family)].push_back(m);
       overall.push_back(m);
       if (a.verbose)
-        std::printf("%-12s N %zu seed %d  precision %5.1f%%  recall %5.1f%% (novel %5.1f%% of "
-                    "%zu)  structure %zu/%zu  cuts respected %5.1f%%  held-out ln p %.3f (truth %.3f)\n",
-                    task.name.c_str(), n, seed, 100 * m.precision, 100 * m.recall,
-                    100 * m.recall_novel, m.novel, m.subtasks_found, task.subtasks.size(),
-                    100 * m.cuts_respected, m.heldout_ll, m.truth_ll);
+        std::printf(
+            "%-12s N %zu seed %d  precision %5.1f%%  recall %5.1f%% (novel %5.1f%% of "
+            "%zu)  structure %zu/%zu  cuts respected %5.1f%%  held-out ln p %.3f (truth %.3f)\n",
+            task.name.c_str(), n, seed, 100 * m.precision, 100 * m.recall, 100 * m.recall_novel,
+            m.novel, m.subtasks_found, task.subtasks.size(), 100 * m.cuts_respected, m.heldout_ll,
+            m.truth_ll);
       if (a.show) std::printf("%s\n", suite::induced_source(task, g).c_str());
     }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("\nN = %zu demonstrations, %zu tasks, seeds 1..%d, %d iterations x %d chains: "
-              "%.0f s\n\n", n, tasks.size(), a.seeds, a.options.iterations, a.options.chains, wall);
-  std::printf("| family | runs | precision %% | recall %% | novel recall %% | structure %% | "
-              "cuts respected %% | held-out ln p - truth's (nats/seq) |\n"
-              "|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "\nN = %zu demonstrations, %zu tasks, seeds 1..%d, %d iterations x %d chains: "
+      "%.0f s\n\n",
+      n, tasks.size(), a.seeds, a.options.iterations, a.options.chains, wall);
+  std::printf(
+      "| family | runs | precision %% | recall %% | novel recall %% | structure %% | "
+      "cuts respected %% | held-out ln p - truth's (nats/seq) |\n"
+      "|---|---|---|---|---|---|---|---|\n");
   for (int f = 0; f < suite::kFamilyCount; ++f)
     if (!by_family[static_cast<std::size_t>(f)].empty())
       print_row(suite::family_name(static_cast<suite::Family>(f)),

@@ -3,14 +3,14 @@
 // 2,000-line attributed grammar (sequencing scheme, blocks in every production). Times the
 // re-analysis after a change and each query on the analysed buffer; the target is 50 ms per
 // request. Run: build/bench/bench_lsp [lines] [repetitions] [--emit FILE]
+#include <fmt/format.h>
+#include <time.h>
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
-#include <fmt/format.h>
 #include <fstream>
 #include <functional>
 #include <string>
-#include <time.h>
 #include <vector>
 
 #include "ide/ide.hpp"
@@ -25,7 +25,8 @@ std::string rule(int i, bool last) {
   std::string s = fmt::format("// Rule {}: a turn of the task.\n", i);
   s += fmt::format("R{} -> t{} {} (0.4) {{\n", i, i % 16, next);
   s += fmt::format("  assert reachable(t{}, R{}.transition)\n", i % 16, i);
-  s += fmt::format("  for key in t{}.keywords {{\n    assert key in R{}.targets\n  }}\n", i % 16, i);
+  s +=
+      fmt::format("  for key in t{}.keywords {{\n    assert key in R{}.targets\n  }}\n", i % 16, i);
   if (!last) s += fmt::format("  R{}.cost = R{}.cost + 1\n", i, i + 1);
   s += fmt::format("}}\n  | t{} t{} (0.6) {{\n", (i + 3) % 16, (i + 5) % 16);
   s += fmt::format("  let d = len(R{}.viapoints)\n  R{}.cost = d * 2\n}}\n", i, i);
@@ -37,7 +38,9 @@ std::string generate(int lines) {
   for (int t = 0; t < 16; ++t)
     s += fmt::format("terminal t{} {{ keywords = [\"k{}\"] }}\n", t, t % 4);
   s += "\nattributes nonterminal {\n  synthesized cost: number = 0\n}\n\nstart R0\n\n";
-  auto count = [](const std::string& t) { return static_cast<int>(std::count(t.begin(), t.end(), '\n')); };
+  auto count = [](const std::string& t) {
+    return static_cast<int>(std::count(t.begin(), t.end(), '\n'));
+  };
   const int per_rule = count(rule(1, false));
   const int rules = std::max(1, (lines - count(s) + per_rule - 1) / per_rule);
   for (int i = 0; i < rules; ++i) s += rule(i, i + 1 == rules);
@@ -68,7 +71,9 @@ int main(int argc, char** argv) {
     return 0;
   }
   auto n_lines = std::count(text.begin(), text.end(), '\n');
-  auto offset = [&](const std::string& needle) { return static_cast<std::uint32_t>(text.rfind(needle)); };
+  auto offset = [&](const std::string& needle) {
+    return static_cast<std::uint32_t>(text.rfind(needle));
+  };
   const std::uint32_t mid = offset(fmt::format("R{} -> ", n_lines / 30));
   const std::uint32_t attr = offset(".transition") + 1;
 
@@ -79,7 +84,8 @@ int main(int argc, char** argv) {
     double c0 = cpu_ms();
     auto t0 = std::chrono::steady_clock::now();
     a.emplace(text, mpg::ide::AnalysisOptions{});
-    build.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    build.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     build_cpu.push_back(cpu_ms() - c0);
   }
   if (!a->program()) {
@@ -119,12 +125,14 @@ int main(int argc, char** argv) {
       double c0 = cpu_ms();
       auto t0 = std::chrono::steady_clock::now();
       q.run();
-      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      ms.push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       cpu.push_back(cpu_ms() - c0);
     }
     worst = std::max(worst, median(ms));
     fmt::print("  {:<34} {:>9.3f} {:>9.3f} ms\n", q.name, median(ms), median(cpu));
   }
-  fmt::print("  worst request after a change: {:.2f} ms wall (target 50 ms)\n", median(build) + worst);
+  fmt::print("  worst request after a change: {:.2f} ms wall (target 50 ms)\n",
+             median(build) + worst);
   return 0;
 }

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 // bench_promp: timings of the ProMP hot paths (runtime/promp/): conditioning a 7-DOF x 20-basis
 // ProMP on one via point, and learning from 100 demonstrations. Median of many repetitions.
+#include <fmt/format.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fmt/format.h>
 #include <random>
 #include <vector>
 
@@ -41,7 +41,8 @@ std::vector<Demonstration> make_demos(int count, int dofs, std::mt19937_64& rng)
     const double gain = 1.0 + 0.1 * normal(rng);
     for (int t = 0; t < T; ++t) {
       const double z = static_cast<double>(t) / (T - 1);
-      for (int k = 0; k < dofs; ++k) d.positions(t, k) = gain * std::sin(2.0 * z + k) + 0.002 * normal(rng);
+      for (int k = 0; k < dofs; ++k)
+        d.positions(t, k) = gain * std::sin(2.0 * z + k) + 0.002 * normal(rng);
     }
     demos.push_back(std::move(d));
   }
@@ -58,7 +59,8 @@ int main() {
   const std::vector<Demonstration> demos = make_demos(100, D, rng);
 
   ProMP learned;
-  const double learn_us = median_us(30, [&] { learned = std::move(learn_promp("bench", demos, opt)).value(); });
+  const double learn_us =
+      median_us(30, [&] { learned = std::move(learn_promp("bench", demos, opt)).value(); });
 
   ViaPoint via;
   via.z = 0.6;
@@ -77,7 +79,8 @@ int main() {
   Gaussian g;
   const double eq5_us = median_us(20000, [&] { position_distribution(learned, 0.37, ws, g); });
 
-  fmt::print("bench_promp (D = {}, n = {} basis/DOF, {} weights; median of repetitions)\n", D, N, D * N);
+  fmt::print("bench_promp (D = {}, n = {} basis/DOF, {} weights; median of repetitions)\n", D, N,
+             D * N);
   fmt::print("  learn from 100 demonstrations (80-120 samples): {:10.1f} us\n", learn_us);
   fmt::print("  condition on one via point (workspace):        {:10.1f} us\n", cond_ws_us);
   fmt::print("  condition on one via point (allocating):       {:10.1f} us\n", cond_alloc_us);

@@ -3,14 +3,14 @@
 // evaluate), the batch throughput of 10000 tic-tac-toe runs (seeds 0..9999) on 1 and 2 threads,
 // and of the 40-primitive assembly grammar with its documented targets, in runs/s.
 // Usage: bench_runtime [TICTACTOE_RUNS=10000] [ASSEMBLY_RUNS=500]
+#include <fmt/format.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <fmt/format.h>
 #include <optional>
 #include <string>
-#include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
 #include <vector>
 
 #include "frontend/frontend.hpp"

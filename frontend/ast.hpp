@@ -31,7 +31,18 @@ struct Type {
 };
 
 enum class ExprKind : std::uint8_t {
-  Number, Int, Bool, String, List, Map, Name, Member, Index, Call, Unary, Binary
+  Number,
+  Int,
+  Bool,
+  String,
+  List,
+  Map,
+  Name,
+  Member,
+  Index,
+  Call,
+  Unary,
+  Binary
 };
 
 /// An expression node. Nodes and their child arrays live in their File's pool (a monotonic
@@ -41,7 +52,7 @@ struct Expr {
   ExprKind kind = ExprKind::Int;
   std::uint8_t op = 0;  ///< ir::UnaryOp / ir::BinaryOp
   SourceRange range;
-  SourceRange text_range;    ///< where `text` is written (Member: the attribute name)
+  SourceRange text_range;  ///< where `text` is written (Member: the attribute name)
   double number = 0.0;
   std::int64_t integer = 0;  ///< Int literal; Bool literal
   std::string_view text;     ///< Name, Member, Call, String literal (in the pool)
@@ -57,8 +68,8 @@ struct Stmt {
   SourceRange range;
   Expr* target = nullptr;  ///< Assign
   Expr* value = nullptr;   ///< Assign, Let, Assert, For (the list), Expr
-  Name name;                     ///< Let, For
-  std::vector<Stmt> body;        ///< For
+  Name name;               ///< Let, For
+  std::vector<Stmt> body;  ///< For
 };
 
 struct Param {

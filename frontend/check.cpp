@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // Stage 2 of the front end (frontend/): declarations, symbols, rules and probabilities, grammar
 // well-formedness (reachable, productive), then one block per production via BlockBuilder.
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <map>
 
 #include "frontend/checker.hpp"
@@ -38,7 +38,9 @@ void count_nodes(const std::vector<ast::Stmt>& stmts, NodeCount& count) {
 class Checker {
  public:
   Checker(const ParsedProgram& parsed, const CompileOptions& options, Diagnostics& diagnostics)
-      : parsed_(parsed), options_(options), diagnostics_(diagnostics),
+      : parsed_(parsed),
+        options_(options),
+        diagnostics_(diagnostics),
         lowering_(program_, diagnostics) {}
 
   std::optional<ir::Program> run();
@@ -119,10 +121,10 @@ void Checker::declare_rules(const ast::File& f) {
     if (auto existing = program_.symbols.find(r.lhs.text)) {
       const ir::Symbol& s = program_.symbols[*existing];
       auto& e = diagnostics_.error(
-          r.lhs.range, s.kind == ir::SymbolKind::Terminal
-                           ? fmt::format("'{}' is a terminal and cannot have a rule", r.lhs.text)
-                           : fmt::format("duplicate rule for '{}'; add alternatives with '|'",
-                                         r.lhs.text));
+          r.lhs.range,
+          s.kind == ir::SymbolKind::Terminal
+              ? fmt::format("'{}' is a terminal and cannot have a rule", r.lhs.text)
+              : fmt::format("duplicate rule for '{}'; add alternatives with '|'", r.lhs.text));
       e.notes.push_back({s.range, s.kind == ir::SymbolKind::Terminal ? "declared as a terminal here"
                                                                      : "first defined here"});
       continue;
@@ -158,9 +160,11 @@ void Checker::declare_attributes(const ast::File& f, ir::ModuleId origin) {
       decl.range = a.name.range;
       decl.origin = origin;
       if (a.host && a.kind != ir::AttrKind::Synthesized)
-        diagnostics_.error(a.range, "an extern attribute is computed by the runtime, so it must "
-                                    "be synthesized");
-      if (a.default_value) decl.default_value = lowering_.lower_constant(*a.default_value, decl.type);
+        diagnostics_.error(a.range,
+                           "an extern attribute is computed by the runtime, so it must "
+                           "be synthesized");
+      if (a.default_value)
+        decl.default_value = lowering_.lower_constant(*a.default_value, decl.type);
       program_.attributes.push_back(std::move(decl));
       group.attributes.push_back(static_cast<ir::AttrId>(program_.attributes.size() - 1));
     }
@@ -174,10 +178,10 @@ void Checker::layout_attributes() {
     auto& list = program_.symbol_attributes[s];
     for (ir::AttrId other : list) {
       if (program_.attributes[other].name != program_.attributes[a].name) continue;
-      auto& e = diagnostics_.error(program_.attributes[a].range,
-                                   fmt::format("duplicate attribute '{}' for '{}'",
-                                               program_.attributes[a].name,
-                                               program_.symbols.name(s)));
+      auto& e =
+          diagnostics_.error(program_.attributes[a].range,
+                             fmt::format("duplicate attribute '{}' for '{}'",
+                                         program_.attributes[a].name, program_.symbols.name(s)));
       e.notes.push_back({program_.attributes[other].range, "previously declared here"});
       return;
     }
@@ -212,8 +216,10 @@ void Checker::terminal_values(const ast::File& f, ir::ModuleId origin) {
         for (std::size_t k = 0; k < program_.symbol_attributes[s].size(); ++k)
           if (program_.attributes[program_.symbol_attributes[s][k]].name == name.text)
             i = static_cast<int>(k);
-        if (i < 0) all = false;
-        else found = program_.symbol_attributes[s][static_cast<std::size_t>(i)];
+        if (i < 0)
+          all = false;
+        else
+          found = program_.symbol_attributes[s][static_cast<std::size_t>(i)];
       }
       if (!found || !all) {
         auto& e = diagnostics_.error(
@@ -221,9 +227,10 @@ void Checker::terminal_values(const ast::File& f, ir::ModuleId origin) {
                                     decl.symbols.size() == 1 ? "" : "s",
                                     d.symbols.empty() ? "" : "'" + d.symbols[0].text + "'"));
         if (std::string m = module_declaring(name.text); !m.empty())
-          e.notes.push_back({{}, fmt::format("module '{}' declares '{}' for terminals: add "
-                                             "'use {}'",
-                                             m, name.text, m)});
+          e.notes.push_back({{},
+                             fmt::format("module '{}' declares '{}' for terminals: add "
+                                         "'use {}'",
+                                         m, name.text, m)});
         continue;
       }
       const ir::AttrDecl& a = program_.attributes[*found];
@@ -280,9 +287,12 @@ std::vector<ir::Param> Checker::lower_params(const std::vector<ast::Param>& para
 void Checker::declare_externs(const ast::File& f, ir::ModuleId origin) {
   for (const ast::Extern& e : f.externs) {
     if (auto existing = program_.find_function(e.name.text)) {
-      auto& d = diagnostics_.error(e.name.range, fmt::format("duplicate builtin '{}'", e.name.text));
-      if (program_.functions[*existing].intrinsic) d.notes.push_back({{}, "it is built in"});
-      else d.notes.push_back({program_.functions[*existing].range, "previously declared here"});
+      auto& d =
+          diagnostics_.error(e.name.range, fmt::format("duplicate builtin '{}'", e.name.text));
+      if (program_.functions[*existing].intrinsic)
+        d.notes.push_back({{}, "it is built in"});
+      else
+        d.notes.push_back({program_.functions[*existing].range, "previously declared here"});
       continue;
     }
     ir::Function fn;
@@ -337,17 +347,14 @@ void Checker::declare_start() {
   SourceRange where = starts.empty() ? parsed_.main.name.range : starts[0].symbol.range;
   auto id = program_.symbols.find(name);
   if (!id) {
-    auto& e = diagnostics_.error(where, starts.empty()
-                                            ? "no start symbol: declare one with 'start NAME' "
-                                              "or define a rule for START"
-                                            : fmt::format("start symbol '{}' has no rule{}", name,
-                                                          [&] {
-                                                            std::string c = closest_name(
-                                                                name, symbol_names(
-                                                                          ir::SymbolKind::NonTerminal));
-                                                            return c.empty() ? std::string()
-                                                                             : "; did you mean '" + c + "'?";
-                                                          }()));
+    auto& e = diagnostics_.error(
+        where, starts.empty() ? "no start symbol: declare one with 'start NAME' "
+                                "or define a rule for START"
+                              : fmt::format("start symbol '{}' has no rule{}", name, [&] {
+                                  std::string c =
+                                      closest_name(name, symbol_names(ir::SymbolKind::NonTerminal));
+                                  return c.empty() ? std::string() : "; did you mean '" + c + "'?";
+                                }()));
     (void)e;
     return;
   }
@@ -432,11 +439,13 @@ void Checker::lower_rules() {
             for (auto& t : symbol_names(ir::SymbolKind::Terminal)) all_names->push_back(t);
           }
           std::string c = closest_name(n.text, *all_names);
-          auto& e = diagnostics_.error(n.range, fmt::format("undefined symbol '{}'{}", n.text,
-                                                            c.empty() ? "" : "; did you mean '" + c + "'?"));
+          auto& e = diagnostics_.error(n.range,
+                                       fmt::format("undefined symbol '{}'{}", n.text,
+                                                   c.empty() ? "" : "; did you mean '" + c + "'?"));
           if (c.empty())
-            e.notes.push_back({{}, "declare terminals with 'terminal NAME'; non-terminals need a "
-                                   "rule 'NAME -> …'"});
+            e.notes.push_back({{},
+                               "declare terminals with 'terminal NAME'; non-terminals need a "
+                               "rule 'NAME -> …'"});
           bad = true;
           occurrences.push_back(ir::kNoSymbol);
           continue;
@@ -461,8 +470,8 @@ void Checker::lower_rules() {
       if (!bad) {
         auto [it, fresh] = seen.emplace(p.rhs, rule.productions.size());
         if (!fresh) {
-          auto& e = diagnostics_.error(alt.range, fmt::format("duplicate alternative for '{}'",
-                                                              src.lhs.text));
+          auto& e = diagnostics_.error(alt.range,
+                                       fmt::format("duplicate alternative for '{}'", src.lhs.text));
           e.notes.push_back({rule.productions[it->second].range, "the same alternative is here"});
         }
       }
@@ -494,13 +503,14 @@ void Checker::lower_rules() {
     if (std::abs(given - 1.0) > options_.probability_tolerance) {
       if (options_.renormalize) {
         for (ir::Production& p : rule.productions) p.log_prob -= std::log(given);
-        diagnostics_.warning(Warning::Renormalized, src.lhs.range,
-                             fmt::format("the probabilities of '{}' summed to {:.10g}; rescaled to 1",
-                                         src.lhs.text, given));
+        diagnostics_.warning(
+            Warning::Renormalized, src.lhs.range,
+            fmt::format("the probabilities of '{}' summed to {:.10g}; rescaled to 1", src.lhs.text,
+                        given));
       } else {
         auto& e = diagnostics_.error(
-            src.lhs.range, fmt::format("the probabilities of '{}' sum to {:.10g}, not 1", src.lhs.text,
-                                       given));
+            src.lhs.range,
+            fmt::format("the probabilities of '{}' sum to {:.10g}, not 1", src.lhs.text, given));
         e.notes.push_back({{}, "use --renormalize to rescale them"});
       }
     }
@@ -545,10 +555,10 @@ void Checker::check_grammar() {
   }
   for (const ir::Rule& r : g.rules)
     if (!reached[r.lhs])
-      diagnostics_.warning(Warning::Unreachable, r.range,
-                           fmt::format("'{}' is unreachable from the start symbol '{}'",
-                                       program_.symbols.name(r.lhs),
-                                       program_.symbols.name(g.start)));
+      diagnostics_.warning(
+          Warning::Unreachable, r.range,
+          fmt::format("'{}' is unreachable from the start symbol '{}'",
+                      program_.symbols.name(r.lhs), program_.symbols.name(g.start)));
   // Productivity, the least fixpoint of "some production has only productive symbols", by
   // counting each production's not-yet-productive symbols (linear, not one pass per level).
   std::vector<bool> productive(n, false);
@@ -581,10 +591,10 @@ void Checker::check_grammar() {
   }
   for (const ir::Rule& r : g.rules)
     if (!productive[r.lhs]) {
-      auto& e = diagnostics_.error(r.range,
-                                   fmt::format("'{}' is unproductive: it derives no string of "
-                                               "terminals",
-                                               program_.symbols.name(r.lhs)));
+      auto& e =
+          diagnostics_.error(r.range, fmt::format("'{}' is unproductive: it derives no string of "
+                                                  "terminals",
+                                                  program_.symbols.name(r.lhs)));
       e.notes.push_back({{}, "every alternative uses a non-terminal that never ends"});
     }
 }
@@ -592,8 +602,9 @@ void Checker::check_grammar() {
 std::optional<ir::Program> Checker::run() {
   const ast::File& main = parsed_.main;
   if (main.is_module) {
-    diagnostics_.error(main.name.range, "this is a module; compile a file that starts with "
-                                        "'grammar NAME'");
+    diagnostics_.error(main.name.range,
+                       "this is a module; compile a file that starts with "
+                       "'grammar NAME'");
     return std::nullopt;
   }
   program_.name = main.name.text;
@@ -611,7 +622,8 @@ std::optional<ir::Program> Checker::run() {
   each_file([&](const ast::File& f, ir::ModuleId o) { declare_externs(f, o); });
   each_file([&](const ast::File& f, ir::ModuleId o) { declare_schemes(f, o); });
   for (const ast::File& m : parsed_.modules)
-    if (!m.starts.empty()) diagnostics_.error(m.starts.front().range, "modules cannot declare a start symbol");
+    if (!m.starts.empty())
+      diagnostics_.error(m.starts.front().range, "modules cannot declare a start symbol");
   for (const ast::File& m : parsed_.modules)
     if (m.library) diagnostics_.error(m.library_range, "modules cannot name a library");
   declare_start();

@@ -69,8 +69,11 @@ class DefiniteAssignment {
         for (ir::StmtId b : s.body) stmt(b, inside);
         return;
       }
-      case ir::StmtKind::Eval: return;
-      default: expr(s.value, assigned); return;
+      case ir::StmtKind::Eval:
+        return;
+      default:
+        expr(s.value, assigned);
+        return;
     }
   }
 
@@ -85,13 +88,14 @@ class DefiniteAssignment {
       if (x.kind != ir::ExprKind::Attr || !tracked(x.attr)) continue;
       if (x.index >= 1) {
         reads_.push_back({layout_->occurrences[x.index], x.attr, x.range});
-      } else if (!assigned.count(x.attr) && reported_.insert({x.range.file, x.range.begin}).second) {
+      } else if (!assigned.count(x.attr) &&
+                 reported_.insert({x.range.file, x.range.begin}).second) {
         const ir::AttrDecl& decl = p_.attributes[x.attr];
         auto& diag = d_.error(x.range, fmt::format("synthesized attribute '{}' is read before "
                                                    "it is assigned on every path",
                                                    decl.name));
-        diag.notes.push_back({decl.range, fmt::format("'{}' is declared here, without a default",
-                                                      decl.name)});
+        diag.notes.push_back(
+            {decl.range, fmt::format("'{}' is declared here, without a default", decl.name)});
       }
     }
   }
@@ -113,9 +117,10 @@ class DefiniteAssignment {
                                           sym, decl.name, it->second.size(),
                                           it->second.size() == 1 ? "" : "s", sym,
                                           it->second.size() == 1 ? "es" : ""));
-      if (!terminal) diag.notes.push_back({it->second.front(), "this production leaves it unassigned"});
-      diag.notes.push_back({decl.range, fmt::format("'{}' is declared here, without a default",
-                                                    decl.name)});
+      if (!terminal)
+        diag.notes.push_back({it->second.front(), "this production leaves it unassigned"});
+      diag.notes.push_back(
+          {decl.range, fmt::format("'{}' is declared here, without a default", decl.name)});
     }
   }
 

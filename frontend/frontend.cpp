@@ -3,8 +3,8 @@
 // once, in order of first use), then check and lower everything into one ir::Program.
 #include "frontend/frontend.hpp"
 
-#include <algorithm>
 #include <fmt/format.h>
+#include <algorithm>
 
 #include "frontend/checker.hpp"
 #include "frontend/parser.hpp"
@@ -15,8 +15,7 @@ namespace {
 
 // Loads `file`'s modules depth first; modules come before the files that use them.
 void load_uses(SourceManager& sources, const ast::File& file, const CompileOptions& options,
-               Diagnostics& diagnostics, std::vector<std::string>& active,
-               ParsedProgram& parsed) {
+               Diagnostics& diagnostics, std::vector<std::string>& active, ParsedProgram& parsed) {
   for (const ast::Use& use : file.uses) {
     const std::string& name = use.module.text;
     bool loaded = std::any_of(parsed.modules.begin(), parsed.modules.end(),
@@ -36,8 +35,9 @@ void load_uses(SourceManager& sources, const ast::File& file, const CompileOptio
     auto module = parse(sources, id, diagnostics, options.max_nesting);
     if (!module) continue;
     if (!module->is_module || module->name.text != name) {
-      diagnostics.error(module->name.range,
-                        fmt::format("module file for '{}' must start with 'module {}'", name, name));
+      diagnostics.error(
+          module->name.range,
+          fmt::format("module file for '{}' must start with 'module {}'", name, name));
       continue;
     }
     active.push_back(name);
@@ -61,9 +61,8 @@ std::optional<ir::Program> compile(SourceManager& sources, FileId file,
   return check(parsed, options, diagnostics);
 }
 
-std::optional<ir::Program> compile_text(SourceManager& sources, std::string name,
-                                        std::string text, const CompileOptions& options,
-                                        Diagnostics& diagnostics) {
+std::optional<ir::Program> compile_text(SourceManager& sources, std::string name, std::string text,
+                                        const CompileOptions& options, Diagnostics& diagnostics) {
   FileId id = sources.add(std::move(name), std::move(text));
   return compile(sources, id, options, diagnostics);
 }

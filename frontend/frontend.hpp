@@ -37,8 +37,7 @@ std::optional<ir::Program> compile(SourceManager& sources, FileId file,
                                    const CompileOptions& options, Diagnostics& diagnostics);
 
 /// Convenience: adds `text` under `name` to `sources` and compiles it.
-std::optional<ir::Program> compile_text(SourceManager& sources, std::string name,
-                                        std::string text, const CompileOptions& options,
-                                        Diagnostics& diagnostics);
+std::optional<ir::Program> compile_text(SourceManager& sources, std::string name, std::string text,
+                                        const CompileOptions& options, Diagnostics& diagnostics);
 
 }  // namespace mpg::frontend

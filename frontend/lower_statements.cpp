@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // Stage 2 of the front end (frontend/): types attribute statements and expressions and lowers
 // them into ir::Program's arenas, resolving every attribute reference to a frame slot.
-#include <algorithm>
 #include <fmt/format.h>
+#include <algorithm>
 
 #include "frontend/checker.hpp"
 
@@ -19,7 +19,8 @@ std::string closest_name(std::string_view name, const std::vector<std::string>& 
   constexpr std::size_t kMaxCompared = 256;
   std::size_t compared = 0;
   for (const std::string& c : candidates) {
-    const std::size_t gap = c.size() > name.size() ? c.size() - name.size() : name.size() - c.size();
+    const std::size_t gap =
+        c.size() > name.size() ? c.size() - name.size() : name.size() - c.size();
     if (gap >= best_distance) continue;
     if (++compared > kMaxCompared) break;
     // Levenshtein distance with a single row.
@@ -82,10 +83,10 @@ ir::TypeId StatementLowering::resolve_type(const ast::Type& t, bool symbols_ok) 
     diagnostics_.error(t.range, fmt::format("'{}' is only allowed as a builtin parameter type", n));
     return ir::kErrorType;
   }
-  diagnostics_.error(t.range,
-                     fmt::format("unknown type '{}'{}", n,
-                                 did_you_mean(n, {"number", "int", "bool", "string", "point",
-                                                  "list", "map"})));
+  diagnostics_.error(
+      t.range,
+      fmt::format("unknown type '{}'{}", n,
+                  did_you_mean(n, {"number", "int", "bool", "string", "point", "list", "map"})));
   return ir::kErrorType;
 }
 
@@ -136,17 +137,18 @@ std::optional<std::uint32_t> StatementLowering::occurrence_of(const ast::Expr& e
     if (*index >= 1 && static_cast<std::size_t>(*index) <= found.size())
       return found[static_cast<std::size_t>(*index - 1)];
     if (report)
-      diagnostics_.error(e.range, fmt::format("'{}[{}]' does not exist: '{}' occurs {} time{} here",
-                                              n, *index, n, found.size(),
-                                              found.size() == 1 ? "" : "s"));
+      diagnostics_.error(
+          e.range, fmt::format("'{}[{}]' does not exist: '{}' occurs {} time{} here", n, *index, n,
+                               found.size(), found.size() == 1 ? "" : "s"));
     return found[0];
   }
   if (found.size() > 1 && report) {
     auto& d = diagnostics_.error(
         e.range, fmt::format("'{}' occurs {} times in this production; write {}[1] … {}[{}]", n,
                              found.size(), n, n, found.size()));
-    d.notes.push_back({{}, fmt::format("{}[1] is the {}", n,
-                                       found[0] == 0 ? "left-hand side" : "first occurrence")});
+    d.notes.push_back(
+        {{},
+         fmt::format("{}[1] is the {}", n, found[0] == 0 ? "left-hand side" : "first occurrence")});
   }
   return found[0];
 }
@@ -172,14 +174,15 @@ ir::ExprId StatementLowering::lower_attr(const ast::Expr& e, std::uint32_t occur
     x.text = decl.name;
     bool result = decl.kind != ir::AttrKind::Inherited;
     if (occurrence >= 1 && result && !writing_target_)
-      scope.accesses.push_back({Access::ReadResult, occurrence, scope.statement, e.range, attrs[i]});
+      scope.accesses.push_back(
+          {Access::ReadResult, occurrence, scope.statement, e.range, attrs[i]});
     return id;
   }
   std::vector<std::string> names;
   for (ir::AttrId a : attrs) names.push_back(program_.attributes[a].name);
   diagnostics_.error(e.text_range.valid() ? e.text_range : e.range,
-                     fmt::format("'{}' has no attribute '{}'{}", occurrence_name(occurrence, scope), e.text,
-                                 did_you_mean(e.text, names)));
+                     fmt::format("'{}' has no attribute '{}'{}", occurrence_name(occurrence, scope),
+                                 e.text, did_you_mean(e.text, names)));
   return error_expr(e.range);
 }
 
@@ -259,8 +262,8 @@ ir::ExprId StatementLowering::index_of(const ast::Expr& e, ir::ExprId object, ir
     else
       result = types.elem(ot);
   } else {
-    diagnostics_.error(e.range, fmt::format("a value of type '{}' cannot be indexed",
-                                            types.name(ot)));
+    diagnostics_.error(e.range,
+                       fmt::format("a value of type '{}' cannot be indexed", types.name(ot)));
   }
   ir::ExprId id = make(ir::ExprKind::Index, result, e.range);
   program_.exprs[id].args = {object, index};
@@ -314,13 +317,12 @@ ir::ExprId StatementLowering::lower_expr(const ast::Expr& e, Scope& scope, bool 
         } else {
           diagnostics_.error(e.args[i]->range,
                              fmt::format("{} elements have different types: '{}' and '{}'",
-                                         is_map ? "map" : "list", types.name(elem),
-                                         types.name(t)));
+                                         is_map ? "map" : "list", types.name(elem), types.name(t)));
         }
       }
-      ir::TypeId type = !have_elem ? (e.args.empty() ? (is_map ? ir::kEmptyMapType
-                                                               : ir::kEmptyListType)
-                                                     : ir::kErrorType)
+      ir::TypeId type = !have_elem
+                            ? (e.args.empty() ? (is_map ? ir::kEmptyMapType : ir::kEmptyListType)
+                                              : ir::kErrorType)
                         : is_map ? types.map_of(elem)
                                  : types.list_of(elem);
       ir::ExprId id = make(is_map ? ir::ExprKind::Map : ir::ExprKind::List, type, e.range);
@@ -349,17 +351,17 @@ ir::ExprId StatementLowering::lower_expr(const ast::Expr& e, Scope& scope, bool 
       if (auto occ = occurrence_of(e, scope, true)) {
         ir::SymbolId sym = scope.occurrences[*occ];
         bool terminal = sym != ir::kNoSymbol && program_.symbols.is_terminal(sym);
-        if (scope.template_mode) terminal = scope.scheme->kind == ir::SchemeKind::Terminal &&
-                                            *occ == scope.scheme_target;
+        if (scope.template_mode)
+          terminal = scope.scheme->kind == ir::SchemeKind::Terminal && *occ == scope.scheme_target;
         ir::ExprId id = make(ir::ExprKind::Symbol,
                              terminal ? ir::kTerminalType : ir::kNonTerminalType, e.range);
         program_.exprs[id].index = *occ;
         if (!as_argument && !scope.template_mode) {
           program_.exprs[id].text = occurrence_name(*occ, scope);
-          diagnostics_.error(e.range, fmt::format("'{}' is a symbol, not a value; use one of its "
-                                                  "attributes, such as '{}.NAME'",
-                                                  program_.exprs[id].text,
-                                                  program_.exprs[id].text));
+          diagnostics_.error(e.range,
+                             fmt::format("'{}' is a symbol, not a value; use one of its "
+                                         "attributes, such as '{}.NAME'",
+                                         program_.exprs[id].text, program_.exprs[id].text));
           program_.exprs[id].type = ir::kErrorType;
         }
         return id;
@@ -381,8 +383,8 @@ ir::ExprId StatementLowering::lower_expr(const ast::Expr& e, Scope& scope, bool 
         d.notes.push_back({at, fmt::format("'{}' is assigned here, later", e.text)});
         return error_expr(e.range);
       }
-      diagnostics_.error(e.range, fmt::format("unknown name '{}'{}", e.text,
-                                              did_you_mean(e.text, names)));
+      diagnostics_.error(e.range,
+                         fmt::format("unknown name '{}'{}", e.text, did_you_mean(e.text, names)));
       return error_expr(e.range);
     }
     case ast::ExprKind::Member: {
@@ -392,13 +394,13 @@ ir::ExprId StatementLowering::lower_expr(const ast::Expr& e, Scope& scope, bool 
         if (program_.exprs[object].type != ir::kErrorType)
           diagnostics_.error(e.range, fmt::format("only symbols have attributes; '.{}' is applied "
                                                   "to a value of type '{}'",
-                                                  e.text,
-                                                  types.name(program_.exprs[object].type)));
+                                                  e.text, types.name(program_.exprs[object].type)));
         return error_expr(e.range);
       }
       return lower_attr(e, *occ, scope);
     }
-    case ast::ExprKind::Call: return lower_call(e, scope);
+    case ast::ExprKind::Call:
+      return lower_call(e, scope);
     case ast::ExprKind::Unary: {
       ir::ExprId a = lower_expr(*e.args[0], scope);
       ir::TypeId t = program_.exprs[a].type;
@@ -408,9 +410,9 @@ ir::ExprId StatementLowering::lower_expr(const ast::Expr& e, Scope& scope, bool 
         bool ok = op == ir::UnaryOp::Not ? t == ir::kBoolType
                                          : (types.is_numeric(t) || t == ir::kPointType);
         if (!ok) {
-          diagnostics_.error(e.range, fmt::format("'{}' cannot be applied to a value of type '{}'",
-                                                  op == ir::UnaryOp::Not ? "not" : "-",
-                                                  types.name(t)));
+          diagnostics_.error(e.range,
+                             fmt::format("'{}' cannot be applied to a value of type '{}'",
+                                         op == ir::UnaryOp::Not ? "not" : "-", types.name(t)));
           result = ir::kErrorType;
         }
       }
@@ -419,7 +421,8 @@ ir::ExprId StatementLowering::lower_expr(const ast::Expr& e, Scope& scope, bool 
       program_.exprs[id].args = {a};
       return id;
     }
-    case ast::ExprKind::Binary: return lower_binary(e, scope);
+    case ast::ExprKind::Binary:
+      return lower_binary(e, scope);
   }
   return error_expr(e.range);
 }
@@ -433,8 +436,9 @@ ir::ExprId StatementLowering::lower_binary(const ast::Expr& e, Scope& scope) {
   using B = ir::BinaryOp;
   ir::TypeId result = ir::kErrorType;
   auto numeric = [&] { return types.is_numeric(ta) && types.is_numeric(tb); };
-  auto widened = [&] { return ta == ir::kIntType && tb == ir::kIntType ? ir::kIntType
-                                                                       : ir::kNumberType; };
+  auto widened = [&] {
+    return ta == ir::kIntType && tb == ir::kIntType ? ir::kIntType : ir::kNumberType;
+  };
   if (ta != ir::kErrorType && tb != ir::kErrorType) {
     switch (op) {
       case B::And:
@@ -458,32 +462,38 @@ ir::ExprId StatementLowering::lower_binary(const ast::Expr& e, Scope& scope) {
         if (numeric() || (ta == ir::kStringType && tb == ir::kStringType)) result = ir::kBoolType;
         break;
       case B::Add:
-        if (numeric()) result = widened();
+        if (numeric())
+          result = widened();
         else if (ta == tb && (ta == ir::kPointType || ta == ir::kStringType ||
                               types.kind(ta) == TypeKind::List))
           result = ta;
         break;
       case B::Sub:
-        if (numeric()) result = widened();
-        else if (ta == ir::kPointType && tb == ir::kPointType) result = ir::kPointType;
+        if (numeric())
+          result = widened();
+        else if (ta == ir::kPointType && tb == ir::kPointType)
+          result = ir::kPointType;
         break;
       case B::Mul:
-        if (numeric()) result = widened();
+        if (numeric())
+          result = widened();
         else if ((ta == ir::kPointType && types.is_numeric(tb)) ||
                  (types.is_numeric(ta) && tb == ir::kPointType))
           result = ir::kPointType;
         break;
       case B::Div:
-        if (numeric()) result = ir::kNumberType;
-        else if (ta == ir::kPointType && types.is_numeric(tb)) result = ir::kPointType;
+        if (numeric())
+          result = ir::kNumberType;
+        else if (ta == ir::kPointType && types.is_numeric(tb))
+          result = ir::kPointType;
         break;
       case B::Mod:
         if (numeric()) result = widened();
         break;
     }
     if (result == ir::kErrorType) {
-      static constexpr const char* kNames[] = {"+", "-", "*", "/", "%", "==", "!=",
-                                               "<", "<=", ">", ">=", "and", "or", "in"};
+      static constexpr const char* kNames[] = {
+          "+", "-", "*", "/", "%", "==", "!=", "<", "<=", ">", ">=", "and", "or", "in"};
       diagnostics_.error(e.range, fmt::format("'{}' cannot be applied to '{}' and '{}'",
                                               kNames[e.op], types.name(ta), types.name(tb)));
     }
@@ -502,8 +512,8 @@ ir::ExprId StatementLowering::lower_call(const ast::Expr& e, Scope& scope) {
     for (const auto& f : program_.functions) names.push_back(f.name);
     for (const auto& a : e.args) lower_expr(*a, scope, true);
     if (!scope.template_mode)
-      diagnostics_.error(e.text_range, fmt::format("unknown builtin '{}'{}", e.text,
-                                                   did_you_mean(e.text, names)));
+      diagnostics_.error(
+          e.text_range, fmt::format("unknown builtin '{}'{}", e.text, did_you_mean(e.text, names)));
     return error_expr(e.range);
   }
   const ir::Function& f = program_.functions[*fid];
@@ -524,8 +534,8 @@ ir::ExprId StatementLowering::lower_call(const ast::Expr& e, Scope& scope) {
     if (args.empty()) fail(e.range, "point() needs at least one coordinate");
     for (std::size_t i = 0; i < args.size(); ++i)
       if (!types.is_numeric(type_of(i)) && type_of(i) != ir::kErrorType)
-        fail(e.args[i]->range, fmt::format("point coordinates are numbers, not '{}'",
-                                           types.name(type_of(i))));
+        fail(e.args[i]->range,
+             fmt::format("point coordinates are numbers, not '{}'", types.name(type_of(i))));
   } else if (f.intrinsic) {
     if (args.size() != 1) {
       fail(e.range, fmt::format("{}() takes 1 argument, not {}", f.name, args.size()));
@@ -535,8 +545,9 @@ ir::ExprId StatementLowering::lower_call(const ast::Expr& e, Scope& scope) {
         if (a.type != ir::kErrorType)
           fail(e.args[0]->range, "producible() takes a non-terminal of the production");
       } else if (a.index == 0 && !scope.template_mode) {
-        fail(e.args[0]->range, "producible() of the left-hand side: a production cannot ask "
-                               "whether its own symbol is producible");
+        fail(e.args[0]->range,
+             "producible() of the left-hand side: a production cannot ask "
+             "whether its own symbol is producible");
       } else {
         scope.accesses.push_back({Access::Producible, a.index, scope.statement, e.range, 0});
       }
@@ -547,8 +558,8 @@ ir::ExprId StatementLowering::lower_call(const ast::Expr& e, Scope& scope) {
                 k == TypeKind::EmptyList || k == TypeKind::EmptyMap || k == TypeKind::Error ||
                 (f.name == "len" && k == TypeKind::Point);
       if (!ok)
-        fail(e.args[0]->range, fmt::format("{}() takes a list, map or string, not '{}'", f.name,
-                                           types.name(t)));
+        fail(e.args[0]->range,
+             fmt::format("{}() takes a list, map or string, not '{}'", f.name, types.name(t)));
     }
   } else {
     if (args.size() != f.params.size())
@@ -566,13 +577,13 @@ ir::ExprId StatementLowering::lower_call(const ast::Expr& e, Scope& scope) {
         continue;
       }
       if (a.kind == ir::ExprKind::Symbol) {
-        fail(e.args[i]->range, fmt::format("'{}' is a symbol, not a value", occurrence_name(a.index, scope)));
+        fail(e.args[i]->range,
+             fmt::format("'{}' is a symbol, not a value", occurrence_name(a.index, scope)));
         continue;
       }
       if (!types.assignable(a.type, p.type))
-        fail(e.args[i]->range, fmt::format("argument '{}' of '{}' has type '{}', not '{}'",
-                                           p.name, f.name, types.name(a.type),
-                                           types.name(p.type)));
+        fail(e.args[i]->range, fmt::format("argument '{}' of '{}' has type '{}', not '{}'", p.name,
+                                           f.name, types.name(a.type), types.name(p.type)));
       if (p.inout) {
         if (!is_lvalue(args[i]))
           fail(e.args[i]->range, fmt::format("argument '{}' of '{}' is inout: it must be an "
@@ -600,8 +611,9 @@ ir::StmtId StatementLowering::lower_stmt(const ast::Stmt& s, Scope& scope, int d
       out.value = lower_expr(*s.value, scope);
       out.target = lower_target(*s.target, scope);
       if (!is_lvalue(out.target)) {
-        diagnostics_.error(s.target->range, "cannot assign to this expression; the left of '=' "
-                                            "must be an attribute or a variable");
+        diagnostics_.error(s.target->range,
+                           "cannot assign to this expression; the left of '=' "
+                           "must be an attribute or a variable");
       } else {
         note_write(out.target, scope);
         ir::TypeId from = program_.exprs[out.value].type, to = program_.exprs[out.target].type;
@@ -634,8 +646,10 @@ ir::StmtId StatementLowering::lower_stmt(const ast::Stmt& s, Scope& scope, int d
       out.value = lower_expr(*s.value, scope);
       ir::TypeId t = program_.exprs[out.value].type;
       ir::TypeId var_type = ir::kErrorType;
-      if (types.kind(t) == TypeKind::List) var_type = types.elem(t);
-      else if (types.kind(t) == TypeKind::Map) var_type = ir::kStringType;
+      if (types.kind(t) == TypeKind::List)
+        var_type = types.elem(t);
+      else if (types.kind(t) == TypeKind::Map)
+        var_type = ir::kStringType;
       else if (t != ir::kErrorType && t != ir::kEmptyListType && t != ir::kEmptyMapType)
         diagnostics_.error(s.value->range,
                            fmt::format("for needs a list or a map, not '{}'", types.name(t)));
@@ -651,8 +665,9 @@ ir::StmtId StatementLowering::lower_stmt(const ast::Stmt& s, Scope& scope, int d
       out.kind = ir::StmtKind::Expr;
       out.value = lower_expr(*s.value, scope);
       if (s.value->kind != ast::ExprKind::Call)
-        diagnostics_.error(s.range, "this statement has no effect; only builtin calls can stand "
-                                    "alone (did you mean 'assert'?)");
+        diagnostics_.error(s.range,
+                           "this statement has no effect; only builtin calls can stand "
+                           "alone (did you mean 'assert'?)");
       break;
     }
   }
@@ -691,8 +706,7 @@ ir::ExprId StatementLowering::lower_constant(const ast::Expr& e, ir::TypeId expe
   ir::TypeId t = program_.exprs[id].type;
   if (!program_.types.assignable(t, expected))
     diagnostics_.error(e.range, fmt::format("a value of type '{}' where '{}' is expected",
-                                            program_.types.name(t),
-                                            program_.types.name(expected)));
+                                            program_.types.name(t), program_.types.name(expected)));
   return id;
 }
 

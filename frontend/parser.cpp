@@ -3,10 +3,10 @@
 // AST directly, so no parse tree and no PEGTL type outlives this file.
 #include "frontend/parser.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cctype>
 #include <charconv>
-#include <fmt/format.h>
 #include <map>
 #include <new>
 #include <optional>
@@ -29,7 +29,7 @@ struct State {
   int depth = 0;
   int max_depth = 256;
   ast::File out;
-  std::map<std::uint32_t, ir::Comment> comments;  // keyed by offset: matches may repeat
+  std::map<std::uint32_t, ir::Comment> comments;        // keyed by offset: matches may repeat
   std::map<std::uint32_t, std::uint32_t> comment_ends;  // end offset ↦ begin offset
 
   std::vector<ast::Expr*> exprs;
@@ -171,8 +171,10 @@ struct comment_action {
     st.comment_ends[e] = b;
   }
 };
-template <> struct action<line_comment> : comment_action<line_comment> {};
-template <> struct action<block_comment> : comment_action<block_comment> {};
+template <>
+struct action<line_comment> : comment_action<line_comment> {};
+template <>
+struct action<block_comment> : comment_action<block_comment> {};
 
 // Literals.
 template <>
@@ -241,9 +243,12 @@ struct mark_action {
     st.marks.push_back(st.exprs.size());
   }
 };
-template <> struct action<list_open> : mark_action<list_open> {};
-template <> struct action<map_open> : mark_action<map_open> {};
-template <> struct action<call_open> : mark_action<call_open> {};
+template <>
+struct action<list_open> : mark_action<list_open> {};
+template <>
+struct action<map_open> : mark_action<map_open> {};
+template <>
+struct action<call_open> : mark_action<call_open> {};
 
 template <>
 struct action<list_literal> {
@@ -266,7 +271,8 @@ struct action<name_expr> {
     st.push(ast::ExprKind::Name, st.range(in));
     std::string_view written = in.string_view();
     // An identifier is its own text; only a quoted name needs unquoting first.
-    st.exprs.back()->text = written.starts_with('\'') ? st.keep(symbol_text(written)) : st.keep(written);
+    st.exprs.back()->text =
+        written.starts_with('\'') ? st.keep(symbol_text(written)) : st.keep(written);
     st.exprs.back()->text_range = st.range(in);
   }
 };
@@ -281,15 +287,16 @@ struct action<call_args> {
     callee.range.end = st.range(in).end;
   }
 };
-template <> struct action<member_name> : name_action<member_name> {};
+template <>
+struct action<member_name> : name_action<member_name> {};
 template <>
 struct action<member> {
   template <typename In>
   static void apply(const In& in, State& st) {
     ast::Name name = st.pop_name();
     ast::Expr* object = st.pop();
-    ast::Expr* e = st.push(ast::ExprKind::Member, {st.file, object->range.begin, st.range(in).end},
-                           {object});
+    ast::Expr* e =
+        st.push(ast::ExprKind::Member, {st.file, object->range.begin, st.range(in).end}, {object});
     e->text = st.keep(name.text);
     e->text_range = name.range;
     if (object->kind == ast::ExprKind::Name) --st.out.expr_count;  // `A.x` lowers to one node
@@ -313,8 +320,10 @@ struct unary_action {
     st.push(ast::ExprKind::Unary, st.range(in), {operand})->op = static_cast<std::uint8_t>(Op);
   }
 };
-template <> struct action<neg_expr> : unary_action<neg_expr, ir::UnaryOp::Neg> {};
-template <> struct action<not_apply> : unary_action<not_apply, ir::UnaryOp::Not> {};
+template <>
+struct action<neg_expr> : unary_action<neg_expr, ir::UnaryOp::Neg> {};
+template <>
+struct action<not_apply> : unary_action<not_apply, ir::UnaryOp::Not> {};
 
 template <>
 struct action<mul_tail> {
@@ -396,7 +405,8 @@ struct action<assert_stmt> {
     st.add_stmt(std::move(s));
   }
 };
-template <> struct action<let_name> : name_action<let_name> {};
+template <>
+struct action<let_name> : name_action<let_name> {};
 template <>
 struct action<let_stmt> {
   template <typename In>
@@ -409,7 +419,8 @@ struct action<let_stmt> {
     st.add_stmt(std::move(s));
   }
 };
-template <> struct action<for_name> : name_action<for_name> {};
+template <>
+struct action<for_name> : name_action<for_name> {};
 template <>
 struct action<for_stmt> {
   template <typename In>
@@ -455,7 +466,8 @@ struct action<param_inout> {
     st.param.inout = true;
   }
 };
-template <> struct action<param_name> : name_action<param_name> {};
+template <>
+struct action<param_name> : name_action<param_name> {};
 template <>
 struct action<param_default> {
   template <typename In>
@@ -478,7 +490,8 @@ struct action<param> {
 };
 
 // Items.
-template <> struct action<header_name> : name_action<header_name> {};
+template <>
+struct action<header_name> : name_action<header_name> {};
 template <>
 struct action<grammar_header> {
   template <typename In>
@@ -494,7 +507,8 @@ struct action<module_header> {
     st.out.is_module = true;
   }
 };
-template <> struct action<use_name> : name_action<use_name> {};
+template <>
+struct action<use_name> : name_action<use_name> {};
 template <>
 struct action<use_item> {
   template <typename In>
@@ -517,7 +531,8 @@ struct action<terminal_name> {
     st.terminal.symbols.push_back({symbol_text(in.string_view()), st.range(in)});
   }
 };
-template <> struct action<terminal_value_name> : name_action<terminal_value_name> {};
+template <>
+struct action<terminal_value_name> : name_action<terminal_value_name> {};
 template <>
 struct action<terminal_value> {
   template <typename In>
@@ -573,7 +588,8 @@ struct action<attr_kind> {
                                         : ir::AttrKind::Threaded;
   }
 };
-template <> struct action<attr_name> : name_action<attr_name> {};
+template <>
+struct action<attr_name> : name_action<attr_name> {};
 template <>
 struct action<attr_default> {
   template <typename In>
@@ -603,7 +619,8 @@ struct action<attributes_item> {
     st.attrs = {};
   }
 };
-template <> struct action<extern_name> : name_action<extern_name> {};
+template <>
+struct action<extern_name> : name_action<extern_name> {};
 template <>
 struct action<extern_result> {
   template <typename In>
@@ -766,8 +783,8 @@ struct depth_control : pg::must_if<errors>::control<Rule> {
   template <typename In>
   static void start(const In& in, State& st) {
     if (++st.depth > st.max_depth)
-      throw pg::parse_error(
-          fmt::format("nesting is too deep (more than {} levels)", st.max_depth), in);
+      throw pg::parse_error(fmt::format("nesting is too deep (more than {} levels)", st.max_depth),
+                            in);
   }
   template <typename In>
   static void success(const In&, State& st) {
@@ -779,10 +796,14 @@ struct depth_control : pg::must_if<errors>::control<Rule> {
     pg::must_if<errors>::control<Rule>::failure(in, st);
   }
 };
-template <> struct control<expr> : depth_control<expr> {};
-template <> struct control<not_apply> : depth_control<not_apply> {};
-template <> struct control<neg_expr> : depth_control<neg_expr> {};
-template <> struct control<for_stmt> : depth_control<for_stmt> {};
+template <>
+struct control<expr> : depth_control<expr> {};
+template <>
+struct control<not_apply> : depth_control<not_apply> {};
+template <>
+struct control<neg_expr> : depth_control<neg_expr> {};
+template <>
+struct control<for_stmt> : depth_control<for_stmt> {};
 
 // Reports the first NUL byte or invalid UTF-8 sequence; returns false if there is one.
 bool check_encoding(const SourceFile& file, FileId id, Diagnostics& diagnostics) {
@@ -795,9 +816,14 @@ bool check_encoding(const SourceFile& file, FileId id, Diagnostics& diagnostics)
                         "file contains a NUL byte; is it a binary file?");
       return false;
     }
-    std::size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+    std::size_t len = c < 0x80           ? 1
+                      : (c >> 5) == 0x6  ? 2
+                      : (c >> 4) == 0xe  ? 3
+                      : (c >> 3) == 0x1e ? 4
+                                         : 0;
     bool ok = len > 0 && i + len <= t.size();
-    for (std::size_t k = 1; ok && k < len; ++k) ok = (static_cast<unsigned char>(t[i + k]) >> 6) == 0x2;
+    for (std::size_t k = 1; ok && k < len; ++k)
+      ok = (static_cast<unsigned char>(t[i + k]) >> 6) == 0x2;
     if (ok && len == 2) ok = c >= 0xc2;  // overlong
     if (!ok) {
       diagnostics.error({id, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i + 1)},
@@ -874,8 +900,7 @@ std::optional<ast::File> parse(const SourceManager& sources, FileId id, Diagnost
   st.file = id;
   st.max_depth = max_nesting;
   st.blocks.emplace_back();  // never used for items; keeps add_stmt safe
-  pg::memory_input<pg::tracking_mode::lazy> in(file.text().data(), file.text().size(),
-                                               file.name());
+  pg::memory_input<pg::tracking_mode::lazy> in(file.text().data(), file.text().size(), file.name());
   try {
     pg::parse<peg::file, action, control>(in, st);
   } catch (const pg::parse_error& e) {

@@ -263,10 +263,11 @@ struct item : sor<use_item, library_item, terminal_item, attributes_item, extern
 struct file : seq<ws, must<header>, star<item>, must<eof>> {};
 // clang-format on
 
-inline bool is_keyword(std::string_view word) noexcept { return ir::is_keyword(word); }
+inline bool is_keyword(std::string_view word) noexcept {
+  return ir::is_keyword(word);
+}
 
 }  // namespace mpg::frontend::peg
 
 template <typename Name>
-struct tao::pegtl::analyze_traits<Name, mpg::frontend::peg::identifier>
-    : analyze_any_traits<> {};
+struct tao::pegtl::analyze_traits<Name, mpg::frontend::peg::identifier> : analyze_any_traits<> {};

@@ -2,8 +2,8 @@
 // Stage 2 of the front end (frontend/): builds each production's executed statement list. Schemes
 // are instantiated per occurrence and every right-hand symbol gets an Eval point that respects the
 // paper's convention (Sec. 8.1): a symbol is evaluated before its results are read, left to right.
-#include <algorithm>
 #include <fmt/format.h>
+#include <algorithm>
 
 #include "frontend/checker.hpp"
 
@@ -12,9 +12,12 @@ namespace mpg::frontend {
 namespace {
 const char* scheme_title(const ast::Scheme& s) {
   switch (s.kind) {
-    case ir::SchemeKind::Terminal: return "terminal";
-    case ir::SchemeKind::NonTerminal: return "nonterminal";
-    case ir::SchemeKind::Start: return "start";
+    case ir::SchemeKind::Terminal:
+      return "terminal";
+    case ir::SchemeKind::NonTerminal:
+      return "nonterminal";
+    case ir::SchemeKind::Start:
+      return "start";
   }
   return "";
 }
@@ -56,10 +59,10 @@ BlockBuilder::Instance BlockBuilder::instantiate(const BlockInput& input, std::u
       std::string key = fmt::format("{}|{}|{}|{}", static_cast<const void*>(scheme),
                                     program_.symbols.name(sym), d.range.begin, d.message);
       if (!reported_.insert(key).second) continue;
-      auto& e = diagnostics_.error(
-          d.range, fmt::format("scheme '{} {}' does not type-check for '{}': {}",
-                               scheme_title(*scheme), scheme->symbol_var.text,
-                               program_.symbols.name(sym), d.message));
+      auto& e =
+          diagnostics_.error(d.range, fmt::format("scheme '{} {}' does not type-check for '{}': {}",
+                                                  scheme_title(*scheme), scheme->symbol_var.text,
+                                                  program_.symbols.name(sym), d.message));
       e.notes.push_back({input.occurrence_ranges[occurrence],
                          fmt::format("applied to '{}' here", program_.symbols.name(sym))});
     }
@@ -117,17 +120,17 @@ ir::Block BlockBuilder::build(const BlockInput& input) {
       auto& d = diagnostics_.error(a.range, fmt::format("inherited attribute '{}' is assigned "
                                                         "after '{}' is evaluated",
                                                         what(), name));
-      d.notes.push_back({stmt_range(point[i]),
-                         forced_by[i] == i
-                             ? fmt::format("'{}' is evaluated here", name)
-                             : fmt::format("'{}' is evaluated here, left to right before '{}'",
-                                           name,
-                                           program_.symbols.name(input.occurrences[forced_by[i]]))});
+      d.notes.push_back(
+          {stmt_range(point[i]),
+           forced_by[i] == i
+               ? fmt::format("'{}' is evaluated here", name)
+               : fmt::format("'{}' is evaluated here, left to right before '{}'", name,
+                             program_.symbols.name(input.occurrences[forced_by[i]]))});
     }
     if (a.kind == Access::ReadResult && explicit_eval[i] < user_count &&
         a.statement < explicit_eval[i]) {
-      auto& d = diagnostics_.error(a.range, fmt::format("'{}' is read before '{}' is evaluated",
-                                                        what(), name));
+      auto& d = diagnostics_.error(
+          a.range, fmt::format("'{}' is read before '{}' is evaluated", what(), name));
       d.notes.push_back({stmt_range(explicit_eval[i]),
                          fmt::format("'{}' is evaluated by producible({}) here", name, name)});
     }

@@ -30,11 +30,11 @@ inline std::uint64_t sat_mul(std::uint64_t a, std::uint64_t b) {
 /// holds it. Items with d = 0 (predictions) are never stored: the predicted non-terminals of a
 /// position are a bitset and their forward mass a vector (Stolcke 1995, Sec. 4.4).
 struct Item {
-  std::uint32_t state = 0;   ///< first_state(p) + d
-  std::uint32_t origin = 0;  ///< k
-  double inside = 0.0;       ///< γ̃: inner probability, scaled by 1/∏ c_t over (k, j]
-  double viterbi = 0.0;      ///< ln of the best partial derivation (unscaled, nats)
-  std::uint64_t count = 0;   ///< number of partial derivations, saturating
+  std::uint32_t state = 0;        ///< first_state(p) + d
+  std::uint32_t origin = 0;       ///< k
+  double inside = 0.0;            ///< γ̃: inner probability, scaled by 1/∏ c_t over (k, j]
+  double viterbi = 0.0;           ///< ln of the best partial derivation (unscaled, nats)
+  std::uint64_t count = 0;        ///< number of partial derivations, saturating
   std::uint32_t next = kNone;     ///< next item waiting for the same symbol, or next complete
                                   ///< item of the same origin (an item is one or the other)
   std::uint32_t bp_left = kNone;  ///< Viterbi: item with dot d − 1 (kNone when d = 1)
@@ -60,8 +60,8 @@ struct LeoLink {
   std::uint32_t wait = kNone;    ///< w, the one item at i that waits for A
   std::uint32_t parent = kNone;  ///< link of (origin(w), lhs(w)), kNone at the top
   std::uint32_t top = 0;         ///< the top link of the chain (this one when parent = kNone)
-  double inside = 0.0;   ///< Π over the chain of γ̃(w)·R_U[A][B], scaled over (origin(T), i]
-  double viterbi = 0.0;  ///< Σ over the chain of ln γ_max(w) + ln (best unit chain A ⇒* B)
+  double inside = 0.0;      ///< Π over the chain of γ̃(w)·R_U[A][B], scaled over (origin(T), i]
+  double viterbi = 0.0;     ///< Σ over the chain of ln γ_max(w) + ln (best unit chain A ⇒* B)
   std::uint64_t count = 0;  ///< Π over the chain of count(w)·chains(A ⇒* B), saturating
 };
 
@@ -78,11 +78,11 @@ struct LeoCompletion {
 struct Constituent {
   std::uint32_t nt = 0;
   std::uint32_t origin = 0;
-  double inside = 0.0;        ///< β̃(A), scaled like an item
-  double inside_prime = 0.0;  ///< β̃'(A): derivations whose top production is not a unit one
-  double viterbi = 0.0;       ///< ln of the best derivation of A over the span
-  std::uint64_t count = 0;    ///< derivations of A over the span, saturating
-  std::uint32_t source = kNone;     ///< Viterbi: B with A ⇒* B by units and the best β'(B)
+  double inside = 0.0;           ///< β̃(A), scaled like an item
+  double inside_prime = 0.0;     ///< β̃'(A): derivations whose top production is not a unit one
+  double viterbi = 0.0;          ///< ln of the best derivation of A over the span
+  std::uint64_t count = 0;       ///< derivations of A over the span, saturating
+  std::uint32_t source = kNone;  ///< Viterbi: B with A ⇒* B by units and the best β'(B)
   std::uint32_t best_item = kNone;  ///< Viterbi: best complete non-unit item of A, if any
 };
 
@@ -92,7 +92,7 @@ struct Group {
   std::uint32_t cons_begin = 0, cons_end = 0;
   std::uint32_t edge_begin = 0, edge_end = 0;
   std::uint32_t leo_begin = 0, leo_end = 0;  ///< its LeoCompletions
-  std::uint32_t complete_head = kNone;  ///< list of the complete items (via Item::next)
+  std::uint32_t complete_head = kNone;       ///< list of the complete items (via Item::next)
 };
 
 /// target += left × child (left = kNone: a predicted production, factor ρ; child = kNone: a
@@ -149,17 +149,17 @@ class Chart {
   std::vector<std::uint32_t> step_group_begin;  ///< groups of step j (in creation order)
   std::vector<Edge> edges;
   std::vector<std::uint32_t> scan_edge_begin, scan_edge_end;  ///< per step
-  std::vector<LeoLink> links;               ///< Leo links, created on first use
-  std::vector<LeoCompletion> completions;   ///< per group: [leo_begin, leo_end)
-  std::vector<double> inv_scale;  ///< 1/c_j per position
-  std::vector<std::uint32_t> codes;  ///< input buffer of parse()
+  std::vector<LeoLink> links;                                 ///< Leo links, created on first use
+  std::vector<LeoCompletion> completions;                     ///< per group: [leo_begin, leo_end)
+  std::vector<double> inv_scale;                              ///< 1/c_j per position
+  std::vector<std::uint32_t> codes;                           ///< input buffer of parse()
 
   // Scratch for the outside pass (inside_outside.cpp).
   std::vector<double> outside_item, outside_cons, outside_prime;
   std::vector<std::uint32_t> nt_cons, nt_stamp, prime_stamp, touched;
   std::uint32_t stamp = 0;
   std::vector<double> link_mass, leo_value;  ///< posterior mass through each link; per-nt value
-  std::vector<std::uint32_t> link_order, link_at;  ///< links by position (counting sort)
+  std::vector<std::uint32_t> link_order, link_at;     ///< links by position (counting sort)
   std::vector<std::uint32_t> leo_stamp, leo_link_of;  ///< per nt: the group's Leo lhs
 
   /// Leo's optimization on (the default) or off: the reference path of the tests, with the
@@ -219,9 +219,9 @@ class Chart {
   std::uint32_t ncode_ = 0, nnt_ = 0, words_ = 1;
   std::uint32_t generation_ = 0;
   std::uint32_t current_step_begin_ = 0;
-  std::vector<std::uint32_t> heads_;  // (n+1) × ncode: items waiting for a code at a position
-  std::vector<std::uint64_t> pred_;   // (n+1) × words
-  std::vector<double> pmass_;         // (n+1) × nnt: forward mass a_j[X] of predicted X
+  std::vector<std::uint32_t> heads_;     // (n+1) × ncode: items waiting for a code at a position
+  std::vector<std::uint64_t> pred_;      // (n+1) × words
+  std::vector<double> pmass_;            // (n+1) × nnt: forward mass a_j[X] of predicted X
   std::vector<std::uint32_t> leo_memo_;  // (n+1) × nnt: kNone unknown, kNotLeo, or a link
   std::vector<std::size_t> heads_written_, pmass_written_, leo_written_;  // slots to clear
   struct LeoStep {

@@ -174,8 +174,8 @@ Expected<Closure> close(std::uint32_t nonterminals, const std::vector<Edge>& edg
   auto inconsistent = [&](std::span<const std::uint32_t> cycle, const std::string& detail) {
     std::vector<ir::SymbolId> names;
     for (std::uint32_t v : cycle) names.push_back(g.symbol_of(members[v]));
-    std::string msg = std::string("inconsistent grammar: the ") + what + " closure (I - P)^-1 " +
-                      detail;
+    std::string msg =
+        std::string("inconsistent grammar: the ") + what + " closure (I - P)^-1 " + detail;
     if (!names.empty()) msg += " (cycle through " + join_names(g.symbols(), names) + ")";
     return Error{msg};
   };
@@ -392,7 +392,8 @@ Expected<CompiledGrammar> CompiledGrammar::compile(const ir::SymbolTable& symbol
     for (std::uint32_t k = 0; k < rule.productions.size(); ++k) {
       const ir::Production& prod = rule.productions[k];
       if (prod.rhs.empty())
-        return Error{"a production of '" + symbols.name(rule.lhs) + "' has an empty right-hand side"};
+        return Error{"a production of '" + symbols.name(rule.lhs) +
+                     "' has an empty right-hand side"};
       g.lhs_.push_back(g.code_of_symbol_[rule.lhs]);
       for (ir::SymbolId s : prod.rhs) g.rhs_codes_.push_back(g.code_of_symbol_[s]);
       g.rhs_begin_.push_back(static_cast<std::uint32_t>(g.rhs_codes_.size()));

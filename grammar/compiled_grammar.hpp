@@ -26,10 +26,10 @@ struct ProductionRef {
 
 /// One non-zero entry of a closure matrix, seen from one of its two symbols.
 struct ClosureEntry {
-  std::uint32_t other = 0;    ///< the other non-terminal code
-  double value = 0.0;         ///< R[A][B], a probability mass (sum over chains, may exceed 1)
-  double viterbi_log = 0.0;   ///< ln of the most probable chain A ⇒* B (nats)
-  std::uint64_t chains = 0;   ///< number of chains A ⇒* B, saturating at UINT64_MAX (= infinite)
+  std::uint32_t other = 0;   ///< the other non-terminal code
+  double value = 0.0;        ///< R[A][B], a probability mass (sum over chains, may exceed 1)
+  double viterbi_log = 0.0;  ///< ln of the most probable chain A ⇒* B (nats)
+  std::uint64_t chains = 0;  ///< number of chains A ⇒* B, saturating at UINT64_MAX (= infinite)
   std::uint32_t first_production = kNone;  ///< first unit production of the best chain (A ≠ B)
 };
 
@@ -105,8 +105,7 @@ class CompiledGrammar {
   // --- Earley tables ---------------------------------------------------------------------------
   /// Non-unit productions with ρ > 0 whose β starts with `code` (terminal or non-terminal).
   [[nodiscard]] std::span<const std::uint32_t> starting_with(std::uint32_t code) const {
-    return {first_prods_.data() + first_begin_[code],
-            first_begin_[code + 1] - first_begin_[code]};
+    return {first_prods_.data() + first_begin_[code], first_begin_[code + 1] - first_begin_[code]};
   }
   /// Column B of the unit closure: every A with A ⇒* B by unit productions (A = B first).
   [[nodiscard]] std::span<const ClosureEntry> unit_column(std::uint32_t b) const {

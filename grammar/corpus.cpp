@@ -29,12 +29,11 @@ void deduplicate(std::span<const Sequence> demos, Corpus& c, Store store, Slot s
   std::size_t capacity = 16;
   while (capacity < 2 * demos.size()) capacity *= 2;
   std::vector<std::uint32_t> table(capacity, kEmpty);  // indices into c.sequences
-  std::vector<std::uint64_t> hashes;                    // of c.sequences
+  std::vector<std::uint64_t> hashes;                   // of c.sequences
   for (std::size_t i = 0; i < demos.size(); ++i) {
     const std::uint64_t h = sequence_hash(demos[i]);
     std::size_t at = h & (capacity - 1);
-    while (table[at] != kEmpty &&
-           (hashes[table[at]] != h || c.sequences[table[at]] != demos[i]))
+    while (table[at] != kEmpty && (hashes[table[at]] != h || c.sequences[table[at]] != demos[i]))
       at = (at + 1) & (capacity - 1);
     if (table[at] == kEmpty) {
       table[at] = static_cast<std::uint32_t>(c.sequences.size());

@@ -458,8 +458,7 @@ std::size_t Chart::memory_bytes() const {
                         leo_written_, leo_pending_, table_key_, table_val_, table_stamp_,
                         complete_head_, complete_stamp_, heap_) +
          capacity_bytes(beta_prime_, beta_, vit_prime_, vit_, wait_mass_, count_prime_, count_,
-                        best_item_, source_, touched_prime_, touched_, leo_of_, flag_prime_,
-                        flag_);
+                        best_item_, source_, touched_prime_, touched_, leo_of_, flag_prime_, flag_);
 }
 
 void Chart::set_input(const CompiledGrammar& g, std::span<const ir::SymbolId> sequence) {
@@ -507,18 +506,22 @@ std::size_t default_memory_budget() {
   return static_cast<std::size_t>(pages) * static_cast<std::size_t>(page) / 2 / threads;
 }
 
-void set_memory_budget(std::size_t bytes) { budget_setting().store(bytes); }
+void set_memory_budget(std::size_t bytes) {
+  budget_setting().store(bytes);
+}
 
-std::size_t memory_budget() { return budget_setting().load(std::memory_order_relaxed); }
+std::size_t memory_budget() {
+  return budget_setting().load(std::memory_order_relaxed);
+}
 
 std::size_t chart_bytes_estimate(std::size_t nonterminals, std::size_t codes, std::size_t length,
                                  bool leo) {
   const std::size_t words = (nonterminals + 63) / 64;
   // heads_ (4 B per code), pmass_ (8 B per non-terminal), the prediction bitsets, Leo's memo
   // (4 B per non-terminal), and ten per-position arrays of 4-8 bytes.
-  const std::size_t per_position =
-      4 * codes + 8 * nonterminals + 8 * std::max<std::size_t>(words, 1) +
-      (leo ? 4 * nonterminals : 0) + 64;
+  const std::size_t per_position = 4 * codes + 8 * nonterminals +
+                                   8 * std::max<std::size_t>(words, 1) +
+                                   (leo ? 4 * nonterminals : 0) + 64;
   // At least one item of 48 bytes per terminal.
   return (length + 1) * per_position + length * sizeof(detail::Item);
 }
@@ -527,8 +530,12 @@ ParseWorkspace::ParseWorkspace() : chart_(std::make_unique<detail::Chart>()) {}
 ParseWorkspace::~ParseWorkspace() = default;
 ParseWorkspace::ParseWorkspace(ParseWorkspace&&) noexcept = default;
 ParseWorkspace& ParseWorkspace::operator=(ParseWorkspace&&) noexcept = default;
-void ParseWorkspace::set_leo(bool on) { chart_->leo = on; }
-std::size_t ParseWorkspace::memory_bytes() const { return chart_->memory_bytes(); }
+void ParseWorkspace::set_leo(bool on) {
+  chart_->leo = on;
+}
+std::size_t ParseWorkspace::memory_bytes() const {
+  return chart_->memory_bytes();
+}
 
 ParseWorkspace& thread_workspace() {
   thread_local ParseWorkspace workspace;

@@ -30,8 +30,8 @@ using Sequence = ir::Sequence;
 struct ParseTree {
   struct Node {
     ir::SymbolId symbol = ir::kNoSymbol;
-    std::uint32_t production = kNone;  ///< flat production index; kNone for a terminal leaf
-    std::uint32_t begin = 0, end = 0;  ///< the terminals [begin, end) it spans (0-based)
+    std::uint32_t production = kNone;     ///< flat production index; kNone for a terminal leaf
+    std::uint32_t begin = 0, end = 0;     ///< the terminals [begin, end) it spans (0-based)
     std::vector<std::uint32_t> children;  ///< node indices, left to right
   };
   std::vector<Node> nodes;

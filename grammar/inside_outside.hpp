@@ -38,7 +38,7 @@ struct EmOptions {
 };
 
 struct EmResult {
-  std::vector<double> log_probs;  ///< re-estimated ln ρ per production, flat order (nats)
+  std::vector<double> log_probs;        ///< re-estimated ln ρ per production, flat order (nats)
   double initial_log_likelihood = 0.0;  ///< ln p(D|G) with the probabilities given (nats)
   /// ln p(D|G) at the last E-step (nats). The returned log_probs are that E-step's M-step, one
   /// EM step further, so their likelihood is at least this (EM never decreases it).

@@ -202,8 +202,7 @@ ir::DotGraph tree_graph(const CompiledGrammar& grammar, const ParseTree& tree) {
     if (terminal) continue;
     char p[32];
     std::snprintf(p, sizeof p, "%.6g", grammar.prob(nd.production));
-    for (std::uint32_t child : nd.children)
-      graph.edges.push_back(ir::dot_edge(i, child, p));
+    for (std::uint32_t child : nd.children) graph.edges.push_back(ir::dot_edge(i, child, p));
   }
   std::sort(leaves.begin(), leaves.end());
   for (const auto& leaf : leaves) graph.bottom_row.push_back(leaf.second);

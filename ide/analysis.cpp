@@ -2,9 +2,9 @@
 // Building an ide::Analysis (ide/): compile the buffer as `mpgc check` does for diagnostics and
 // the IR, then parse it again with error recovery (unparsable top-level items blanked out, byte
 // offsets kept) so that a half-typed buffer still has syntax trees to answer from.
+#include <fmt/format.h>
 #include <algorithm>
 #include <filesystem>
-#include <fmt/format.h>
 
 #include "frontend/frontend.hpp"
 #include "frontend/parser.hpp"
@@ -173,15 +173,27 @@ Analysis::~Analysis() = default;
 Analysis::Analysis(Analysis&&) noexcept = default;
 Analysis& Analysis::operator=(Analysis&&) noexcept = default;
 
-const SourceManager& Analysis::sources() const { return data_->sources; }
-const std::vector<Diagnostic>& Analysis::diagnostics() const { return data_->diagnostics; }
-const SourceManager& Analysis::diagnostic_sources() const { return data_->diagnostic_sources; }
+const SourceManager& Analysis::sources() const {
+  return data_->sources;
+}
+const std::vector<Diagnostic>& Analysis::diagnostics() const {
+  return data_->diagnostics;
+}
+const SourceManager& Analysis::diagnostic_sources() const {
+  return data_->diagnostic_sources;
+}
 const ir::Program* Analysis::program() const {
   return data_->program ? &*data_->program : nullptr;
 }
-bool Analysis::complete() const { return data_->complete; }
-const std::vector<Entity>& Analysis::entities() const { return data_->entities; }
-const std::vector<Occurrence>& Analysis::occurrences() const { return data_->occurrences; }
+bool Analysis::complete() const {
+  return data_->complete;
+}
+const std::vector<Entity>& Analysis::entities() const {
+  return data_->entities;
+}
+const std::vector<Occurrence>& Analysis::occurrences() const {
+  return data_->occurrences;
+}
 
 const Occurrence* Analysis::occurrence_at(FileId file, std::uint32_t offset) const {
   const auto& occ = data_->occurrences;

@@ -4,8 +4,8 @@
 // after `terminal`, modules after `use`, and otherwise symbols, builtins with their
 // signatures and the language's keywords. The context comes from the text before the cursor, so
 // it works in a buffer that does not parse.
-#include <algorithm>
 #include <fmt/format.h>
+#include <algorithm>
 #include <regex>
 #include <set>
 
@@ -42,13 +42,15 @@ std::string object_before(std::string_view text, std::size_t dot) {
 class Completer {
  public:
   Completer(const AnalysisData& d, std::uint32_t offset)
-      : d_(d), text_(d.sources.file(kMainFile).text()),
+      : d_(d),
+        text_(d.sources.file(kMainFile).text()),
         offset_(std::min<std::size_t>(offset, text_.size())) {}
 
   std::vector<CompletionItem> run() {
     std::size_t prefix = offset_;
     while (prefix > 0 && word_char(text_[prefix - 1])) --prefix;
-    std::string_view line = text_.substr(line_start(text_, prefix), prefix - line_start(text_, prefix));
+    std::string_view line =
+        text_.substr(line_start(text_, prefix), prefix - line_start(text_, prefix));
     if (prefix > 0 && text_[prefix - 1] == '.') return attributes(object_before(text_, prefix - 1));
     static const std::regex keywords_list(R"(keywords\s*=\s*\[[^\]]*$)");
     static const std::regex terminal_list(R"(^terminal\s+[\w\s,]*$)");
@@ -68,7 +70,8 @@ class Completer {
 
   // The enclosing scheme's variables, found in the text so that a broken scheme still counts.
   std::string scheme_variable_kind(const std::string& name) const {
-    static const std::regex header(R"(scheme\s+(terminal|nonterminal|start)\s+(\w+)(\s+in\s+(\w+))?)");
+    static const std::regex header(
+        R"(scheme\s+(terminal|nonterminal|start)\s+(\w+)(\s+in\s+(\w+))?)");
     std::string before(text_.substr(0, offset_));
     std::string kind;
     for (std::sregex_iterator it(before.begin(), before.end(), header), end; it != end; ++it) {
@@ -90,19 +93,23 @@ class Completer {
                        : d_.entities[symbol].kind == EntityKind::Terminal ? "terminal"
                                                                           : "nonterminal";
     for (const AttrScopeInfo& s : d_.attr_scopes) {
-      bool applies = s.scope == ir::AttrScope::AllTerminals      ? kind == "terminal"
-                     : s.scope == ir::AttrScope::AllNonTerminals ? kind == "nonterminal"
-                     : std::find(s.symbols.begin(), s.symbols.end(), object) != s.symbols.end();
+      bool applies = s.scope == ir::AttrScope::AllTerminals ? kind == "terminal"
+                     : s.scope == ir::AttrScope::AllNonTerminals
+                         ? kind == "nonterminal"
+                         : std::find(s.symbols.begin(), s.symbols.end(), object) != s.symbols.end();
       if (!applies) continue;
       const Entity& e = d_.entities[s.entity];
-      item(e.name, CompletionKind::Attribute, fmt::format("{} {}", attr_kind_text(e), e.type), e.doc);
+      item(e.name, CompletionKind::Attribute, fmt::format("{} {}", attr_kind_text(e), e.type),
+           e.doc);
     }
     return std::move(out_);
   }
 
   std::vector<CompletionItem> keyword_strings(const std::string& line) {
-    bool quoted = std::count(line.begin() + static_cast<std::ptrdiff_t>(line.rfind('[')),
-                             line.end(), '"') % 2 == 1;
+    bool quoted =
+        std::count(line.begin() + static_cast<std::ptrdiff_t>(line.rfind('[')), line.end(), '"') %
+            2 ==
+        1;
     std::set<std::string> used;
     for (const auto& [entity, decl] : d_.terminal_decls)
       for (const auto& [name, value] : decl->values)
@@ -110,7 +117,8 @@ class Completer {
           for (const frontend::ast::Expr* e : value->args)
             if (e->kind == frontend::ast::ExprKind::String) used.insert(std::string(e->text));
     for (const std::string& k : used)
-      item(quoted ? k : fmt::format("\"{}\"", k), CompletionKind::Value, "keyword used in this grammar");
+      item(quoted ? k : fmt::format("\"{}\"", k), CompletionKind::Value,
+           "keyword used in this grammar");
     return std::move(out_);
   }
 
@@ -132,12 +140,17 @@ class Completer {
   std::vector<CompletionItem> general() {
     for (const Entity& e : d_.entities) {
       switch (e.kind) {
-        case EntityKind::Terminal: item(e.name, CompletionKind::Terminal, "terminal", e.doc); break;
+        case EntityKind::Terminal:
+          item(e.name, CompletionKind::Terminal, "terminal", e.doc);
+          break;
         case EntityKind::NonTerminal:
           item(e.name, CompletionKind::NonTerminal, "non-terminal", e.doc);
           break;
-        case EntityKind::Builtin: item(e.name, CompletionKind::Builtin, e.detail, e.doc); break;
-        default: break;
+        case EntityKind::Builtin:
+          item(e.name, CompletionKind::Builtin, e.detail, e.doc);
+          break;
+        default:
+          break;
       }
     }
     for (std::string_view k : language_keywords())

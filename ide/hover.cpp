@@ -11,7 +11,9 @@ namespace mpg::ide {
 
 namespace {
 
-std::string code(std::string_view text) { return fmt::format("```mpg\n{}\n```", text); }
+std::string code(std::string_view text) {
+  return fmt::format("```mpg\n{}\n```", text);
+}
 
 // `declared in module sequencing` or `declared on line 12`.
 std::string where(const AnalysisData& d, SourceRange r) {
@@ -53,13 +55,15 @@ std::string library_lines(const AnalysisData& d, const std::string& name) {
   if (!p) return fmt::format("\n\nno primitive `{}` in the library `{}`", name, d.library_path);
   std::string categories;
   for (int c : promp::assign_categories(promp::psi_vel(*p), lib.categories))
-    categories += (categories.empty() ? "" : ", ") + lib.categories[static_cast<std::size_t>(c)].name;
+    categories +=
+        (categories.empty() ? "" : ", ") + lib.categories[static_cast<std::size_t>(c)].name;
   std::string dofs;
   for (const std::string& n : lib.dof_names) dofs += (dofs.empty() ? "" : ", ") + n;
-  return fmt::format("\n\n**primitive** from `{}`:\n- category: {}\n- DOFs: {} ({})\n"
-                     "- duration: {:.3f} s\n- learned from {} demonstrations",
-                     d.library_path, categories.empty() ? "none (it does not move)" : categories,
-                     p->n_dofs, dofs, p->duration, p->n_demos);
+  return fmt::format(
+      "\n\n**primitive** from `{}`:\n- category: {}\n- DOFs: {} ({})\n"
+      "- duration: {:.3f} s\n- learned from {} demonstrations",
+      d.library_path, categories.empty() ? "none (it does not move)" : categories, p->n_dofs, dofs,
+      p->duration, p->n_demos);
 }
 
 std::string terminal_card(const AnalysisData& d, std::uint32_t id) {
@@ -69,30 +73,37 @@ std::string terminal_card(const AnalysisData& d, std::uint32_t id) {
   for (const auto& [entity, decl] : d.terminal_decls) {
     if (entity != id) continue;
     for (const auto& [name, value] : decl->values)
-      values += fmt::format("{}{} = {}", values.empty() ? "" : ", ", name.text, d.slice(value->range));
+      values +=
+          fmt::format("{}{} = {}", values.empty() ? "" : ", ", name.text, d.slice(value->range));
   }
   if (!values.empty()) text += " { " + values + " }";
-  return with_doc(code(text) + "\n\nterminal, " + where(d, e.declaration) +
-                      library_lines(d, e.name), e);
+  return with_doc(
+      code(text) + "\n\nterminal, " + where(d, e.declaration) + library_lines(d, e.name), e);
 }
 
 std::string attribute_card(const AnalysisData& d, const Entity& e) {
   std::string text = fmt::format("{} {}: {}", attr_kind_text(e), e.name, e.type);
-  return with_doc(code(text) + fmt::format("\n\nattribute of {}, {}", e.detail,
-                                           where(d, e.declaration)), e);
+  return with_doc(
+      code(text) + fmt::format("\n\nattribute of {}, {}", e.detail, where(d, e.declaration)), e);
 }
 
 std::string card(const AnalysisData& d, std::uint32_t id) {
   const Entity& e = d.entities[id];
   switch (e.kind) {
-    case EntityKind::NonTerminal: return nonterminal_card(d, id);
-    case EntityKind::Terminal: return terminal_card(d, id);
-    case EntityKind::Attribute: return attribute_card(d, e);
+    case EntityKind::NonTerminal:
+      return nonterminal_card(d, id);
+    case EntityKind::Terminal:
+      return terminal_card(d, id);
+    case EntityKind::Attribute:
+      return attribute_card(d, e);
     case EntityKind::Builtin:
       return with_doc(code(e.detail) + "\n\nbuiltin, " + where(d, e.declaration), e);
-    case EntityKind::Module: return with_doc(code("module " + e.name), e);
-    case EntityKind::Parameter: return code(e.detail) + "\n\nparameter";
-    case EntityKind::Local: return code(e.name) + "\n\nlocal variable";
+    case EntityKind::Module:
+      return with_doc(code("module " + e.name), e);
+    case EntityKind::Parameter:
+      return code(e.detail) + "\n\nparameter";
+    case EntityKind::Local:
+      return code(e.name) + "\n\nlocal variable";
     case EntityKind::SchemeVariable:
       return code(fmt::format("{}: {}", e.name, e.type)) + "\n\nscheme variable";
   }

@@ -57,7 +57,14 @@ struct Hover {
 };
 
 enum class CompletionKind : std::uint8_t {
-  Keyword, Terminal, NonTerminal, Attribute, Builtin, Module, Variable, Value
+  Keyword,
+  Terminal,
+  NonTerminal,
+  Attribute,
+  Builtin,
+  Module,
+  Variable,
+  Value
 };
 
 struct CompletionItem {
@@ -73,8 +80,17 @@ struct TextEdit {
   std::string text;
 };
 
-enum class SymbolCategory : std::uint8_t { Grammar, Rule, Terminal, Attributes, Attribute,
-                                           Builtin, Scheme, Start, Module };
+enum class SymbolCategory : std::uint8_t {
+  Grammar,
+  Rule,
+  Terminal,
+  Attributes,
+  Attribute,
+  Builtin,
+  Scheme,
+  Start,
+  Module
+};
 
 /// One entry of the outline (rules, terminals, attribute blocks, schemes).
 struct DocumentSymbol {
@@ -88,7 +104,14 @@ struct DocumentSymbol {
 
 /// Token types of semantic highlighting, in the order of token_type_names().
 enum class TokenType : std::uint8_t {
-  Terminal, NonTerminal, Attribute, Builtin, Module, Parameter, Variable, SchemeVariable
+  Terminal,
+  NonTerminal,
+  Attribute,
+  Builtin,
+  Module,
+  Parameter,
+  Variable,
+  SchemeVariable
 };
 /// Bit flags of semantic tokens, in the order of token_modifier_names().
 enum TokenModifier : std::uint32_t {

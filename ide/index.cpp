@@ -2,8 +2,8 @@
 // The entity index of an analysis (ide/): every declaration of the buffer and its modules
 // becomes an Entity, every name written in them an Occurrence resolved the way the checker
 // resolves it (production symbols, scheme variables, locals, parameters, `X.attr`).
-#include <algorithm>
 #include <fmt/format.h>
+#include <algorithm>
 #include <map>
 
 #include "ide/analysis_data.hpp"
@@ -139,7 +139,8 @@ class Indexer {
   }
 
   std::string param_text(const ast::Param& p) const {
-    std::string s = fmt::format("{}{}: {}", p.inout ? "inout " : "", p.name.text, type_text(p.type));
+    std::string s =
+        fmt::format("{}{}: {}", p.inout ? "inout " : "", p.name.text, type_text(p.type));
     if (p.default_value) s += fmt::format(" = {}", d_.slice(p.default_value->range));
     return s;
   }
@@ -226,16 +227,18 @@ class Indexer {
       if (d_.entities[s.entity].name != name) continue;
       if (fallback == kNone) fallback = s.entity;
       if (!known) continue;
-      bool applies = s.scope == ir::AttrScope::AllTerminals      ? terminal
-                     : s.scope == ir::AttrScope::AllNonTerminals ? !terminal
-                     : std::find(s.symbols.begin(), s.symbols.end(), symbol) != s.symbols.end();
+      bool applies = s.scope == ir::AttrScope::AllTerminals ? terminal
+                     : s.scope == ir::AttrScope::AllNonTerminals
+                         ? !terminal
+                         : std::find(s.symbols.begin(), s.symbols.end(), symbol) != s.symbols.end();
       if (applies) return s.entity;
     }
     return fallback;
   }
 
   void refer(const ast::File& f) {
-    for (const ast::Use& u : f.uses) occur(u.module.range, first(EntityKind::Module, u.module.text));
+    for (const ast::Use& u : f.uses)
+      occur(u.module.range, first(EntityKind::Module, u.module.text));
     if (f.is_module) occur(f.name.range, first(EntityKind::Module, f.name.text), true);
     for (const ast::TerminalDecl& t : f.terminals) {
       for (const ast::Name& n : t.symbols) occur(n.range, symbol(n.text), true);
@@ -387,6 +390,8 @@ class Indexer {
 
 }  // namespace
 
-void build_index(AnalysisData& data) { Indexer(data).run(); }
+void build_index(AnalysisData& data) {
+  Indexer(data).run();
+}
 
 }  // namespace mpg::ide

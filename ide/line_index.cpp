@@ -20,9 +20,12 @@ std::uint32_t sequence_length(unsigned char c) {
 // Units that one code point of `bytes` UTF-8 bytes takes in `encoding`.
 std::uint32_t units(std::uint32_t bytes, Encoding encoding) {
   switch (encoding) {
-    case Encoding::Utf8: return bytes;
-    case Encoding::Utf16: return bytes == 4 ? 2 : 1;
-    case Encoding::Utf32: return 1;
+    case Encoding::Utf8:
+      return bytes;
+    case Encoding::Utf16:
+      return bytes == 4 ? 2 : 1;
+    case Encoding::Utf32:
+      return 1;
   }
   return bytes;
 }
@@ -51,9 +54,8 @@ Position LineIndex::position(std::uint32_t offset, Encoding encoding) const {
 std::uint32_t LineIndex::offset(Position position, Encoding encoding) const {
   if (position.line >= starts_.size()) return static_cast<std::uint32_t>(text_.size());
   std::uint32_t i = starts_[position.line];
-  std::uint32_t end = position.line + 1 < starts_.size()
-                          ? starts_[position.line + 1] - 1
-                          : static_cast<std::uint32_t>(text_.size());
+  std::uint32_t end = position.line + 1 < starts_.size() ? starts_[position.line + 1] - 1
+                                                         : static_cast<std::uint32_t>(text_.size());
   if (end > i && text_[end - 1] == '\r') --end;
   std::uint32_t column = 0;
   while (i < end && column < position.character) {

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // Navigation over the entity index (ide/): go to definition, find references, rename with clash
 // checks, the document outline and semantic tokens.
-#include <algorithm>
 #include <fmt/format.h>
+#include <algorithm>
 
 #include "ide/analysis_data.hpp"
 #include "ir/names.hpp"
@@ -15,7 +15,9 @@ const std::vector<std::string_view>& language_keywords() {
   return words;
 }
 
-bool is_keyword(std::string_view name) { return ir::is_keyword(name); }
+bool is_keyword(std::string_view name) {
+  return ir::is_keyword(name);
+}
 
 std::vector<SourceRange> Analysis::definition(FileId file, std::uint32_t offset) const {
   const Occurrence* o = occurrence_at(file, offset);
@@ -49,8 +51,7 @@ Expected<SourceRange> Analysis::prepare_rename(std::uint32_t offset) const {
   if (e.declaration.file != kMainFile)
     return make_error(fmt::format("'{}' is declared in module '{}'; rename it there", e.name,
                                   data_->module_names[e.declaration.file]));
-  if (!data_->complete)
-    return make_error("the buffer has syntax errors; fix them before renaming");
+  if (!data_->complete) return make_error("the buffer has syntax errors; fix them before renaming");
   return o->range;
 }
 
@@ -60,13 +61,15 @@ Expected<std::vector<TextEdit>> Analysis::rename(std::uint32_t offset,
   if (!where) return make_error(where.error());
   const Occurrence* o = occurrence_at(kMainFile, offset);
   const Entity& e = data_->entities[o->entity];
-  if (!ir::is_plain_identifier(new_name)) return make_error(fmt::format("'{}' is not a name", new_name));
+  if (!ir::is_plain_identifier(new_name))
+    return make_error(fmt::format("'{}' is not a name", new_name));
   if (is_keyword(new_name)) return make_error(fmt::format("'{}' is a keyword", new_name));
   if (new_name == e.name) return std::vector<TextEdit>{};
   for (const Entity& other : data_->entities) {
     if (other.name != new_name) continue;
     bool symbols = e.kind == EntityKind::Terminal || e.kind == EntityKind::NonTerminal;
-    bool other_symbol = other.kind == EntityKind::Terminal || other.kind == EntityKind::NonTerminal ||
+    bool other_symbol = other.kind == EntityKind::Terminal ||
+                        other.kind == EntityKind::NonTerminal ||
                         other.kind == EntityKind::SchemeVariable;
     bool clash = symbols ? other_symbol || other.kind == EntityKind::Parameter ||
                                other.kind == EntityKind::Local
@@ -80,8 +83,8 @@ Expected<std::vector<TextEdit>> Analysis::rename(std::uint32_t offset,
   for (const Occurrence& x : data_->occurrences)
     if (x.entity == o->entity) {
       if (x.range.file != kMainFile)
-        return make_error(fmt::format("'{}' is used in module '{}'", e.name,
-                                      data_->module_names[x.range.file]));
+        return make_error(
+            fmt::format("'{}' is used in module '{}'", e.name, data_->module_names[x.range.file]));
       edits.push_back({x.range, std::string(new_name)});
     }
   return edits;
@@ -101,17 +104,19 @@ std::vector<DocumentSymbol> Analysis::document_symbols() const {
     if (block.scope == ir::AttrScope::AllTerminals) s.detail = "terminal";
     if (block.scope == ir::AttrScope::AllNonTerminals) s.detail = "nonterminal";
     for (const auto& a : block.attrs)
-      s.children.push_back({a.name.text, type_text(a.type), SymbolCategory::Attribute, a.range,
-                            a.name.range, {}});
+      s.children.push_back(
+          {a.name.text, type_text(a.type), SymbolCategory::Attribute, a.range, a.name.range, {}});
     out.push_back(std::move(s));
   }
   for (const auto& x : f.externs)
     out.push_back({x.name.text, "extern", SymbolCategory::Builtin, x.range, x.name.range, {}});
   for (const auto& s : f.starts)
-    out.push_back({"start " + s.symbol.text, "", SymbolCategory::Start, s.range, s.symbol.range, {}});
+    out.push_back(
+        {"start " + s.symbol.text, "", SymbolCategory::Start, s.range, s.symbol.range, {}});
   for (const auto& r : f.rules) {
-    DocumentSymbol s{r.lhs.text, fmt::format("{} alternatives", r.alternatives.size()),
-                     SymbolCategory::Rule, r.range, r.lhs.range, {}};
+    DocumentSymbol s{r.lhs.text,           fmt::format("{} alternatives", r.alternatives.size()),
+                     SymbolCategory::Rule, r.range,
+                     r.lhs.range,          {}};
     out.push_back(std::move(s));
   }
   for (const auto& s : f.schemes) {
@@ -129,9 +134,9 @@ std::vector<DocumentSymbol> Analysis::document_symbols() const {
 }
 
 const std::vector<std::string>& token_type_names() {
-  static const std::vector<std::string> names = {
-      "terminal", "nonterminal", "property", "function", "namespace", "parameter", "variable",
-      "typeParameter"};
+  static const std::vector<std::string> names = {"terminal", "nonterminal",  "property",
+                                                 "function", "namespace",    "parameter",
+                                                 "variable", "typeParameter"};
   return names;
 }
 
@@ -148,8 +153,12 @@ std::vector<SemanticToken> Analysis::semantic_tokens() const {
     const Entity& e = data_->entities[o.entity];
     SemanticToken t{o.range, TokenType::NonTerminal, o.declaration ? kDeclaration : 0u};
     switch (e.kind) {
-      case EntityKind::Terminal: t.type = TokenType::Terminal; break;
-      case EntityKind::NonTerminal: t.type = TokenType::NonTerminal; break;
+      case EntityKind::Terminal:
+        t.type = TokenType::Terminal;
+        break;
+      case EntityKind::NonTerminal:
+        t.type = TokenType::NonTerminal;
+        break;
       case EntityKind::Attribute:
         t.type = TokenType::Attribute;
         t.modifiers |= e.attr_kind == ir::AttrKind::Inherited     ? kInherited
@@ -157,11 +166,21 @@ std::vector<SemanticToken> Analysis::semantic_tokens() const {
                                                                   : kThreaded;
         if (e.host) t.modifiers |= kExtern;
         break;
-      case EntityKind::Builtin: t.type = TokenType::Builtin; break;
-      case EntityKind::Module: t.type = TokenType::Module; break;
-      case EntityKind::Parameter: t.type = TokenType::Parameter; break;
-      case EntityKind::Local: t.type = TokenType::Variable; break;
-      case EntityKind::SchemeVariable: t.type = TokenType::SchemeVariable; break;
+      case EntityKind::Builtin:
+        t.type = TokenType::Builtin;
+        break;
+      case EntityKind::Module:
+        t.type = TokenType::Module;
+        break;
+      case EntityKind::Parameter:
+        t.type = TokenType::Parameter;
+        break;
+      case EntityKind::Local:
+        t.type = TokenType::Variable;
+        break;
+      case EntityKind::SchemeVariable:
+        t.type = TokenType::SchemeVariable;
+        break;
     }
     if (!e.declaration.valid() || e.declaration.file != kMainFile) t.modifiers |= kDefaultLibrary;
     out.push_back(t);

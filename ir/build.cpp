@@ -29,8 +29,8 @@ Program make_program(const SymbolTable& symbols, const Grammar& grammar,
   for (SymbolId s = 0; s < symbols.size(); ++s) {
     if (!symbols.is_terminal(s)) continue;
     auto it = skeleton.keywords.find(symbols.name(s));
-    std::vector<std::string> set = it == skeleton.keywords.end() ? std::vector<std::string>{}
-                                                                 : it->second;
+    std::vector<std::string> set =
+        it == skeleton.keywords.end() ? std::vector<std::string>{} : it->second;
     std::size_t k = 0;
     while (k < sets.size() && sets[k] != set) ++k;
     if (k == sets.size()) {

@@ -15,9 +15,9 @@ namespace mpg::ir {
 
 /// What goes around the rules of an emitted program.
 struct ProgramSkeleton {
-  std::string name = "induced";            ///< `grammar NAME`
-  std::vector<std::string> uses;           ///< `use NAME` lines, e.g. {"sequencing"}
-  std::optional<std::string> library;      ///< `library "…"`
+  std::string name = "induced";        ///< `grammar NAME`
+  std::vector<std::string> uses;       ///< `use NAME` lines, e.g. {"sequencing"}
+  std::optional<std::string> library;  ///< `library "…"`
   /// Terminal ↦ its `keywords` (needs a module that declares the attribute, i.e. sequencing).
   std::map<std::string, std::vector<std::string>> keywords;
 };

@@ -32,8 +32,12 @@ constexpr std::array<ByteClass, 256> kByteClasses = [] {
   return table;
 }();
 
-ByteClass byte_class(char c) { return kByteClasses[static_cast<unsigned char>(c)]; }
-bool is_space(char c) { return byte_class(c) == ByteClass::Space; }
+ByteClass byte_class(char c) {
+  return kByteClasses[static_cast<unsigned char>(c)];
+}
+bool is_space(char c) {
+  return byte_class(c) == ByteClass::Space;
+}
 
 /// The words of `text` from `pos` to `end` (a line's words, without its comment): calls
 /// `word(begin, end)` for each, left to right, until it returns false.
@@ -59,8 +63,7 @@ class WordCache {
  public:
   /// The id of `word` if it was stored, else nullopt; `slot` is where to store it.
   std::optional<SymbolId> find(std::string_view word, std::size_t& slot) const {
-    for (slot = hash(word) >> (64 - kBits); !entries_[slot].word.empty();
-         slot = (slot + 1) & kMask)
+    for (slot = hash(word) >> (64 - kBits); !entries_[slot].word.empty(); slot = (slot + 1) & kMask)
       if (entries_[slot].word == word) return entries_[slot].id;
     return std::nullopt;
   }
@@ -100,7 +103,10 @@ class LineReader {
  public:
   LineReader(std::string_view text, FileId file, const SymbolTable& symbols,
              SymbolTable* mutable_symbols, Diagnostics& diagnostics)
-      : text_(text), file_(file), symbols_(symbols), mutable_symbols_(mutable_symbols),
+      : text_(text),
+        file_(file),
+        symbols_(symbols),
+        mutable_symbols_(mutable_symbols),
         diagnostics_(diagnostics) {}
 
   /// Reads the lines that start in [begin, end) (end = size + 1: to the end of the text);
@@ -109,7 +115,8 @@ class LineReader {
     Demonstrations out;
     const auto size = static_cast<std::uint32_t>(text_.size());
     const auto lines = static_cast<std::size_t>(std::count(
-                           text_.begin() + begin, text_.begin() + std::min(end, size), '\n')) + 1;
+                           text_.begin() + begin, text_.begin() + std::min(end, size), '\n')) +
+                       1;
     out.sequences.reserve(lines);
     out.ranges.reserve(lines);
     out.lines.reserve(lines);
@@ -139,8 +146,9 @@ class LineReader {
         out.lines.push_back(line);
       }
       const void* newline = i < size ? std::memchr(text_.data() + i, '\n', size - i) : nullptr;
-      pos = newline ? static_cast<std::uint32_t>(static_cast<const char*>(newline) - text_.data()) + 1
-                    : size + 1;
+      pos = newline
+                ? static_cast<std::uint32_t>(static_cast<const char*>(newline) - text_.data()) + 1
+                : size + 1;
     }
     if (failed_) return std::nullopt;
     return out;
@@ -156,8 +164,9 @@ class LineReader {
     if (written.front() == '\'') {
       unquoted = unquote_name(written);
       if (!unquoted) {
-        error(i, j, "malformed quoted word: expected '…' around the name, with only \\' and "
-                    "\\\\ as escapes");
+        error(i, j,
+              "malformed quoted word: expected '…' around the name, with only \\' and "
+              "\\\\ as escapes");
         return;
       }
       control = !is_quotable_name(*unquoted);
@@ -177,8 +186,8 @@ class LineReader {
     }
     if (!id || !symbols_.is_terminal(*id)) {
       std::string message = id ? "'" : "unknown terminal '";
-      message.append(word).append(
-          id ? "' is a non-terminal; demonstrations hold terminals only" : "'");
+      message.append(word).append(id ? "' is a non-terminal; demonstrations hold terminals only"
+                                     : "'");
       error(i, j, std::move(message));
       return;
     }
@@ -218,8 +227,8 @@ std::optional<Demonstrations> read_in_parts(std::string_view text, FileId file,
   std::vector<std::uint32_t> starts{0};
   for (unsigned k = 1; k < parts; ++k) {
     const std::size_t newline = text.find('\n', std::size_t{size} * k / parts);
-    const auto start = newline == std::string_view::npos ? size + 1
-                                                         : static_cast<std::uint32_t>(newline) + 1;
+    const auto start =
+        newline == std::string_view::npos ? size + 1 : static_cast<std::uint32_t>(newline) + 1;
     starts.push_back(std::max(start, starts.back()));
   }
   starts.push_back(size + 1);
@@ -227,7 +236,8 @@ std::optional<Demonstrations> read_in_parts(std::string_view text, FileId file,
   std::vector<Diagnostics> diagnostics(parts);
   auto read_part = [&](unsigned k) noexcept {
     try {
-      read[k] = LineReader(text, file, symbols, nullptr, diagnostics[k]).run(starts[k], starts[k + 1]);
+      read[k] =
+          LineReader(text, file, symbols, nullptr, diagnostics[k]).run(starts[k], starts[k + 1]);
     } catch (...) {  // out of memory: the one-thread read reports it where it can
       read[k].reset();
     }
@@ -252,8 +262,8 @@ std::optional<Demonstrations> read_in_parts(std::string_view text, FileId file,
     out.ranges.insert(out.ranges.end(), read[k]->ranges.begin(), read[k]->ranges.end());
     for (std::uint32_t line : read[k]->lines) out.lines.push_back(lines_before + line);
     const auto end = std::min(starts[k + 1], size);
-    lines_before += static_cast<std::uint32_t>(
-        std::count(text.begin() + starts[k], text.begin() + end, '\n'));
+    lines_before +=
+        static_cast<std::uint32_t>(std::count(text.begin() + starts[k], text.begin() + end, '\n'));
   }
   return out;
 }

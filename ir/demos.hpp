@@ -22,7 +22,7 @@ using Sequence = std::vector<SymbolId>;
 /// The demonstrations of one file, in file order (a repeated line is a repeated demonstration).
 struct Demonstrations {
   std::vector<Sequence> sequences;
-  std::vector<SourceRange> ranges;  ///< each demonstration's text, first to last terminal
+  std::vector<SourceRange> ranges;   ///< each demonstration's text, first to last terminal
   std::vector<std::uint32_t> lines;  ///< each demonstration's 1-based line
 };
 

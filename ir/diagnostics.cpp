@@ -2,9 +2,9 @@
 // Clang-style diagnostic printing (ir/): position, severity, message, source line, caret, notes.
 #include "ir/diagnostics.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <atomic>
-#include <fmt/format.h>
 #include <ostream>
 
 namespace mpg {
@@ -56,7 +56,9 @@ void print_one(std::ostream& out, const SourceManager& sources, SourceRange rang
 }
 }  // namespace
 
-const char* warning_name(Warning w) { return kWarningNames[static_cast<int>(w)]; }
+const char* warning_name(Warning w) {
+  return kWarningNames[static_cast<int>(w)];
+}
 
 Warning warning_from_name(std::string_view name) {
   for (int i = 0; i < static_cast<int>(Warning::Count); ++i)
@@ -68,8 +70,12 @@ namespace {
 std::atomic<std::size_t> g_default_max_errors{Diagnostics::kDefaultMaxErrors};
 }  // namespace
 
-void Diagnostics::set_default_max_errors(std::size_t n) { g_default_max_errors.store(n); }
-std::size_t Diagnostics::default_max_errors() { return g_default_max_errors.load(); }
+void Diagnostics::set_default_max_errors(std::size_t n) {
+  g_default_max_errors.store(n);
+}
+std::size_t Diagnostics::default_max_errors() {
+  return g_default_max_errors.load();
+}
 
 bool Diagnostics::drop_error() {
   if (max_errors_ == 0 || stored_errors_ < max_errors_) {
@@ -107,9 +113,13 @@ void Diagnostics::disable_all_warnings() {
   for (bool& d : disabled_) d = true;
 }
 
-bool Diagnostics::has_errors() const { return error_count() > 0; }
+bool Diagnostics::has_errors() const {
+  return error_count() > 0;
+}
 
-std::size_t Diagnostics::error_count() const { return stored_errors_ + dropped_errors_; }
+std::size_t Diagnostics::error_count() const {
+  return stored_errors_ + dropped_errors_;
+}
 
 void Diagnostics::print(std::ostream& out, const SourceManager& sources, bool color) const {
   std::vector<const Diagnostic*> sorted;
@@ -125,7 +135,8 @@ void Diagnostics::print(std::ostream& out, const SourceManager& sources, bool co
                   ? fmt::format("{} [-W{}]", d->message, warning_name(d->warning))
                   : d->message,
               color);
-    for (const DiagnosticNote& n : d->notes) print_one(out, sources, n.range, "note", n.message, color);
+    for (const DiagnosticNote& n : d->notes)
+      print_one(out, sources, n.range, "note", n.message, color);
   }
   if (dropped_errors_ > 0)
     out << fmt::format("... and {} more error{} (--max-errors 0 shows every error)\n",

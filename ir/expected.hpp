@@ -18,7 +18,9 @@ struct Error {
 };
 
 /// An Error from an already formatted message.
-inline Error make_error(std::string message) { return Error{std::move(message)}; }
+inline Error make_error(std::string message) {
+  return Error{std::move(message)};
+}
 
 /// Either a T or an Error: `if (auto r = f()) use(*r); else report(r.error());`
 template <class T>

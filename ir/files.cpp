@@ -96,7 +96,9 @@ class TempGuard {
 
 // ---- POSIX helpers -------------------------------------------------------------------------
 
-std::string reason() { return std::strerror(errno); }
+std::string reason() {
+  return std::strerror(errno);
+}
 
 bool write_all(int fd, std::string_view contents) {
   const char* p = contents.data();
@@ -260,7 +262,8 @@ std::pmr::memory_resource* huge_page_resource() noexcept {
 
 bool write_file_atomic(const std::string& path, std::string_view contents, std::string& error,
                        Replace mode) {
-  if (mode == Replace::file) return replace_by_rename(fs::path(path), contents, std::nullopt, error);
+  if (mode == Replace::file)
+    return replace_by_rename(fs::path(path), contents, std::nullopt, error);
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0)  // nothing to keep: a new file
     return replace_by_rename(fs::path(path), contents, std::nullopt, error);

@@ -3,10 +3,10 @@
 // fixed order, comments stay with the item, alternative or statement that follows them.
 #include "ir/printer.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fmt/format.h>
 
 #include "ir/names.hpp"
 #include "ir/printer_expr.hpp"
@@ -35,9 +35,12 @@ namespace {
 
 const char* kind_name(AttrKind k) {
   switch (k) {
-    case AttrKind::Inherited: return "inherited";
-    case AttrKind::Synthesized: return "synthesized";
-    case AttrKind::Threaded: return "threaded";
+    case AttrKind::Inherited:
+      return "inherited";
+    case AttrKind::Synthesized:
+      return "synthesized";
+    case AttrKind::Threaded:
+      return "threaded";
   }
   return "";
 }
@@ -60,8 +63,8 @@ class CommentPlacer {
         // Trailing: the innermost anchor that ends right before it.
         const SourceRange* best = nullptr;
         for (const SourceRange& a : anchors_)
-          if (a.end <= cm.range.begin && (!best || a.end > best->end ||
-                                          (a.end == best->end && a.begin > best->begin)))
+          if (a.end <= cm.range.begin &&
+              (!best || a.end > best->end || (a.end == best->end && a.begin > best->begin)))
             best = &a;
         if (best) {
           trailing_.emplace_back(*best, c);
@@ -70,8 +73,10 @@ class CommentPlacer {
       }
       auto it = std::find_if(anchors_.begin(), anchors_.end(),
                              [&](SourceRange a) { return a.begin >= cm.range.end; });
-      if (it == anchors_.end()) tail_.push_back(c);
-      else leading_.emplace_back(*it, c);
+      if (it == anchors_.end())
+        tail_.push_back(c);
+      else
+        leading_.emplace_back(*it, c);
     }
   }
   /// Emits the comments that precede `r`, each on its own line at `indent`.
@@ -172,16 +177,23 @@ void Printer::stmt(StmtId id, const OccurrenceNamer& name, const std::string& in
     case StmtKind::Assign:
       out_ += print_expr(p_, s.target, name) + " = " + print_expr(p_, s.value, name);
       break;
-    case StmtKind::Let: out_ += fmt::format("let {} = {}", s.name, print_expr(p_, s.value, name)); break;
-    case StmtKind::Assert: out_ += "assert " + print_expr(p_, s.value, name); break;
-    case StmtKind::Expr: out_ += print_expr(p_, s.value, name); break;
+    case StmtKind::Let:
+      out_ += fmt::format("let {} = {}", s.name, print_expr(p_, s.value, name));
+      break;
+    case StmtKind::Assert:
+      out_ += "assert " + print_expr(p_, s.value, name);
+      break;
+    case StmtKind::Expr:
+      out_ += print_expr(p_, s.value, name);
+      break;
     case StmtKind::For:
       out_ += fmt::format("for {} in {} {{{}\n", s.name, print_expr(p_, s.value, name),
                           comments_.trailing(s.range));
       stmts(s.body, name, indent + "  ");
       out_ += indent + "}\n";
       return;
-    case StmtKind::Eval: return;
+    case StmtKind::Eval:
+      return;
   }
   out_ += comments_.trailing(s.range) + "\n";
 }
@@ -254,7 +266,8 @@ std::string Printer::run() {
     first = false;
     comments_.leading(t.range, "", out_);
     std::string names;
-    for (SymbolId s : t.symbols) names += (names.empty() ? "" : ", ") + format_name(p_.symbols.name(s));
+    for (SymbolId s : t.symbols)
+      names += (names.empty() ? "" : ", ") + format_name(p_.symbols.name(s));
     out_ += "terminal " + names;
     if (!t.values.empty()) {
       out_ += " {";
@@ -272,7 +285,8 @@ std::string Printer::run() {
     std::string target = g.scope == AttrScope::AllTerminals      ? "terminal"
                          : g.scope == AttrScope::AllNonTerminals ? "nonterminal"
                                                                  : "";
-    for (SymbolId s : g.symbols) target += (target.empty() ? "" : ", ") + format_name(p_.symbols.name(s));
+    for (SymbolId s : g.symbols)
+      target += (target.empty() ? "" : ", ") + format_name(p_.symbols.name(s));
     out_ += fmt::format("attributes {} {{\n", target);
     for (AttrId a : g.attributes) {
       const AttrDecl& d = p_.attributes[a];
@@ -303,7 +317,8 @@ std::string Printer::run() {
     const auto& list = block_stmts(p_.start_block);
     if (has_visible_stmts(list)) {
       SymbolId start = p_.grammar.start;
-      block(list, [&](std::uint32_t) { return format_name(p_.symbols.name(start)); }, "  ", "");
+      block(
+          list, [&](std::uint32_t) { return format_name(p_.symbols.name(start)); }, "  ", "");
     }
     out_ += comments_.trailing(p_.start_range) + "\n";
   }
@@ -319,8 +334,8 @@ std::string Printer::run() {
         out_ += fmt::format("scheme {} {} in {}",
                             s.kind == SchemeKind::Terminal ? "terminal" : "nonterminal",
                             s.symbol_var, s.lhs_var);
-      block(s.body, [&](std::uint32_t occ) { return occ == 0 ? s.lhs_var : s.symbol_var; }, "  ",
-            "");
+      block(
+          s.body, [&](std::uint32_t occ) { return occ == 0 ? s.lhs_var : s.symbol_var; }, "  ", "");
       out_ += comments_.trailing(s.range) + "\n";
     }
   if (!p_.grammar.rules.empty()) section();
@@ -342,8 +357,8 @@ std::string Printer::run() {
       }
       out_ += " (" + format_probability(pr.log_prob) + ")";
       const auto& list = block_stmts(pr.block);
-      if (has_visible_stmts(list)) block(list, production_namer(p_.blocks[pr.block].layout),
-                                         column + "  ", column);
+      if (has_visible_stmts(list))
+        block(list, production_namer(p_.blocks[pr.block].layout), column + "  ", column);
       out_ += comments_.trailing(pr.range) + "\n";
     }
   }

@@ -2,8 +2,8 @@
 // Canonical printing of expressions (ir/): precedence-aware, shortest round-trip numbers.
 #include "ir/printer_expr.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 
 namespace mpg::ir {
 
@@ -12,23 +12,27 @@ namespace {
 // Binding strength: or < and < not < comparison < additive < multiplicative < unary < postfix.
 int precedence(const Program& p, ExprId id) {
   const Expr& e = p.exprs[id];
-  if (e.kind == ExprKind::Unary)
-    return static_cast<UnaryOp>(e.op) == UnaryOp::Not ? 3 : 7;
+  if (e.kind == ExprKind::Unary) return static_cast<UnaryOp>(e.op) == UnaryOp::Not ? 3 : 7;
   if (e.kind != ExprKind::Binary) return 8;
   switch (static_cast<BinaryOp>(e.op)) {
-    case BinaryOp::Or: return 1;
-    case BinaryOp::And: return 2;
+    case BinaryOp::Or:
+      return 1;
+    case BinaryOp::And:
+      return 2;
     case BinaryOp::Add:
-    case BinaryOp::Sub: return 5;
+    case BinaryOp::Sub:
+      return 5;
     case BinaryOp::Mul:
     case BinaryOp::Div:
-    case BinaryOp::Mod: return 6;
-    default: return 4;
+    case BinaryOp::Mod:
+      return 6;
+    default:
+      return 4;
   }
 }
 
-constexpr const char* kBinary[] = {"+", "-", "*", "/", "%", "==", "!=",
-                                   "<", "<=", ">", ">=", "and", "or", "in"};
+constexpr const char* kBinary[] = {
+    "+", "-", "*", "/", "%", "==", "!=", "<", "<=", ">", ">=", "and", "or", "in"};
 
 void print(const Program& p, ExprId id, const OccurrenceNamer& name, std::string& out);
 
@@ -51,10 +55,18 @@ void print_list(const Program& p, const std::vector<ExprId>& args, const Occurre
 void print(const Program& p, ExprId id, const OccurrenceNamer& name, std::string& out) {
   const Expr& e = p.exprs[id];
   switch (e.kind) {
-    case ExprKind::Number: out += format_number(e.number); break;
-    case ExprKind::Int: out += fmt::format("{}", e.integer); break;
-    case ExprKind::Bool: out += e.integer ? "true" : "false"; break;
-    case ExprKind::String: out += quote(e.text); break;
+    case ExprKind::Number:
+      out += format_number(e.number);
+      break;
+    case ExprKind::Int:
+      out += fmt::format("{}", e.integer);
+      break;
+    case ExprKind::Bool:
+      out += e.integer ? "true" : "false";
+      break;
+    case ExprKind::String:
+      out += quote(e.text);
+      break;
     case ExprKind::List:
       out += '[';
       print_list(p, e.args, name, out);
@@ -70,10 +82,16 @@ void print(const Program& p, ExprId id, const OccurrenceNamer& name, std::string
       }
       out += '}';
       break;
-    case ExprKind::Attr: out += name(e.index) + "." + e.text; break;
+    case ExprKind::Attr:
+      out += name(e.index) + "." + e.text;
+      break;
     case ExprKind::Var:
-    case ExprKind::Param: out += e.text; break;
-    case ExprKind::Symbol: out += name(e.index); break;
+    case ExprKind::Param:
+      out += e.text;
+      break;
+    case ExprKind::Symbol:
+      out += name(e.index);
+      break;
     case ExprKind::Call:
       out += e.text + "(";
       print_list(p, e.args, name, out);
@@ -120,9 +138,12 @@ std::string quote(std::string_view text) {
   std::string out = "\"";
   for (char c : text) {
     if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n') out += "\\n";
-    else if (c == '\t') out += "\\t";
-    else out += c;
+    if (c == '\n')
+      out += "\\n";
+    else if (c == '\t')
+      out += "\\t";
+    else
+      out += c;
   }
   return out + "\"";
 }

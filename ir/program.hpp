@@ -34,7 +34,7 @@ struct AttrDecl {
   std::string name;
   AttrKind kind = AttrKind::Inherited;
   TypeId type = kErrorType;
-  bool host = false;              ///< `extern`: computed by the runtime, read-only in statements
+  bool host = false;               ///< `extern`: computed by the runtime, read-only in statements
   ExprId default_value = kNoExpr;  ///< initial value (else the type's zero)
   SourceRange range;
   ModuleId origin = kMainModule;
@@ -80,20 +80,20 @@ struct Function {
 };
 
 enum class ExprKind : std::uint8_t {
-  Number,   ///< number literal
-  Int,      ///< int literal
-  Bool,     ///< true / false
-  String,   ///< string literal
-  List,     ///< [args…]
-  Map,      ///< {k: v, …}: args are key, value, key, value…
-  Attr,     ///< occurrence.attr
-  Var,      ///< local variable (for-loop variable or `let`)
-  Param,    ///< start parameter
-  Symbol,   ///< a symbol occurrence used as a value (builtin arguments)
-  Call,     ///< builtin call
-  Unary,    ///< op args[0]
-  Binary,   ///< args[0] op args[1]
-  Index,    ///< args[0][args[1]]
+  Number,  ///< number literal
+  Int,     ///< int literal
+  Bool,    ///< true / false
+  String,  ///< string literal
+  List,    ///< [args…]
+  Map,     ///< {k: v, …}: args are key, value, key, value…
+  Attr,    ///< occurrence.attr
+  Var,     ///< local variable (for-loop variable or `let`)
+  Param,   ///< start parameter
+  Symbol,  ///< a symbol occurrence used as a value (builtin arguments)
+  Call,    ///< builtin call
+  Unary,   ///< op args[0]
+  Binary,  ///< args[0] op args[1]
+  Index,   ///< args[0][args[1]]
 };
 
 enum class UnaryOp : std::uint8_t { Neg, Not };
@@ -139,10 +139,10 @@ struct Stmt {
 
 /// Where each occurrence's attributes live in a production's frame of attribute slots.
 struct FrameLayout {
-  std::vector<SymbolId> occurrences;          ///< [lhs, rhs₁, …, rhsₙ]
-  std::vector<std::uint32_t> attr_offset;     ///< first slot of each occurrence
-  std::uint32_t slot_count = 0;               ///< attribute slots in all
-  std::uint32_t local_count = 0;              ///< local variable slots
+  std::vector<SymbolId> occurrences;       ///< [lhs, rhs₁, …, rhsₙ]
+  std::vector<std::uint32_t> attr_offset;  ///< first slot of each occurrence
+  std::uint32_t slot_count = 0;            ///< attribute slots in all
+  std::uint32_t local_count = 0;           ///< local variable slots
 };
 
 /// The statements of one production (or of the start block).
@@ -157,8 +157,8 @@ enum class SchemeKind : std::uint8_t { Terminal, NonTerminal, Start };
 /// `scheme terminal a in A { … }`, `scheme nonterminal B in A { … }`, `scheme start S(…) { … }`.
 struct Scheme {
   SchemeKind kind = SchemeKind::Terminal;
-  std::string symbol_var;  ///< `a` / `B` / `S`
-  std::string lhs_var;     ///< `A` (empty for start schemes)
+  std::string symbol_var;     ///< `a` / `B` / `S`
+  std::string lhs_var;        ///< `A` (empty for start schemes)
   std::vector<Param> params;  ///< start schemes only
   std::vector<StmtId> body;   ///< statements as written (Attr nodes unresolved: slot = 0)
   SourceRange range;

@@ -12,7 +12,8 @@ SourceFile::SourceFile(std::string name, std::string text)
   line_starts_.push_back(0);
   const char* const begin = text_.data();
   const char* const end = begin + text_.size();
-  for (const char* p = begin; (p = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p))));)
+  for (const char* p = begin;
+       (p = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p))));)
     line_starts_.push_back(static_cast<std::uint32_t>(++p - begin));
 }
 

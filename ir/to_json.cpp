@@ -16,8 +16,8 @@ using json = nlohmann::ordered_json;
 constexpr const char* kExprKinds[] = {"number", "int",   "bool",   "string", "list",
                                       "map",    "attr",  "var",    "param",  "symbol",
                                       "call",   "unary", "binary", "index"};
-constexpr const char* kBinary[] = {"+", "-", "*", "/", "%", "==", "!=",
-                                   "<", "<=", ">", ">=", "and", "or", "in"};
+constexpr const char* kBinary[] = {
+    "+", "-", "*", "/", "%", "==", "!=", "<", "<=", ">", ">=", "and", "or", "in"};
 constexpr const char* kStmtKinds[] = {"assign", "let", "assert", "for", "eval", "expr"};
 
 class JsonWriter {
@@ -28,22 +28,45 @@ class JsonWriter {
     const Expr& e = p_.exprs[id];
     json j = {{"kind", kExprKinds[static_cast<int>(e.kind)]}, {"type", p_.types.name(e.type)}};
     switch (e.kind) {
-      case ExprKind::Number: j["value"] = e.number; break;
-      case ExprKind::Int: j["value"] = e.integer; break;
-      case ExprKind::Bool: j["value"] = e.integer != 0; break;
-      case ExprKind::String: j["value"] = e.text; break;
+      case ExprKind::Number:
+        j["value"] = e.number;
+        break;
+      case ExprKind::Int:
+        j["value"] = e.integer;
+        break;
+      case ExprKind::Bool:
+        j["value"] = e.integer != 0;
+        break;
+      case ExprKind::String:
+        j["value"] = e.text;
+        break;
       case ExprKind::Attr:
         j["occurrence"] = e.index;
         j["attribute"] = e.text;
         j["slot"] = e.slot;
         break;
-      case ExprKind::Var: j["local"] = e.index; j["name"] = e.text; break;
-      case ExprKind::Param: j["param"] = e.index; j["name"] = e.text; break;
-      case ExprKind::Symbol: j["occurrence"] = e.index; break;
-      case ExprKind::Call: j["function"] = e.text; break;
-      case ExprKind::Unary: j["op"] = static_cast<UnaryOp>(e.op) == UnaryOp::Not ? "not" : "-"; break;
-      case ExprKind::Binary: j["op"] = kBinary[e.op]; break;
-      default: break;
+      case ExprKind::Var:
+        j["local"] = e.index;
+        j["name"] = e.text;
+        break;
+      case ExprKind::Param:
+        j["param"] = e.index;
+        j["name"] = e.text;
+        break;
+      case ExprKind::Symbol:
+        j["occurrence"] = e.index;
+        break;
+      case ExprKind::Call:
+        j["function"] = e.text;
+        break;
+      case ExprKind::Unary:
+        j["op"] = static_cast<UnaryOp>(e.op) == UnaryOp::Not ? "not" : "-";
+        break;
+      case ExprKind::Binary:
+        j["op"] = kBinary[e.op];
+        break;
+      default:
+        break;
     }
     if (!e.args.empty()) {
       j["args"] = json::array();
@@ -80,8 +103,10 @@ class JsonWriter {
     }
     json stmts = json::array();
     for (StmtId s : o_.expand ? blk.executed : blk.written) stmts.push_back(stmt(s));
-    return {{"occurrences", occ}, {"slots", blk.layout.slot_count},
-            {"locals", blk.layout.local_count}, {"statements", stmts}};
+    return {{"occurrences", occ},
+            {"slots", blk.layout.slot_count},
+            {"locals", blk.layout.local_count},
+            {"statements", stmts}};
   }
 
   json params(const std::vector<Param>& ps) const {
@@ -133,21 +158,25 @@ class JsonWriter {
                                           {"value", expr(value)}});
     j["functions"] = json::array();
     for (const Function& f : p_.functions)
-      j["functions"].push_back({{"name", f.name}, {"intrinsic", f.intrinsic},
+      j["functions"].push_back({{"name", f.name},
+                                {"intrinsic", f.intrinsic},
                                 {"params", params(f.params)},
                                 {"result", p_.types.name(f.result)}});
-    j["start"] = {{"symbol", p_.grammar.start == kNoSymbol ? json(nullptr)
-                                                           : json(p_.symbols.name(p_.grammar.start))},
-                  {"params", params(p_.start_params)},
-                  {"block", block(p_.start_block)}};
+    j["start"] = {
+        {"symbol",
+         p_.grammar.start == kNoSymbol ? json(nullptr) : json(p_.symbols.name(p_.grammar.start))},
+        {"params", params(p_.start_params)},
+        {"block", block(p_.start_block)}};
     j["rules"] = json::array();
     for (const Rule& r : p_.grammar.rules) {
       json prods = json::array();
       for (const Production& pr : r.productions) {
         json rhs = json::array();
         for (SymbolId s : pr.rhs) rhs.push_back(p_.symbols.name(s));
-        prods.push_back({{"rhs", rhs}, {"probability", std::exp(pr.log_prob)},
-                         {"log_prob", pr.log_prob}, {"block", block(pr.block)}});
+        prods.push_back({{"rhs", rhs},
+                         {"probability", std::exp(pr.log_prob)},
+                         {"log_prob", pr.log_prob},
+                         {"block", block(pr.block)}});
       }
       j["rules"].push_back({{"lhs", p_.symbols.name(r.lhs)}, {"productions", prods}});
     }
@@ -156,11 +185,12 @@ class JsonWriter {
       for (const Scheme& s : p_.schemes) {
         json body = json::array();
         for (StmtId st : s.body) body.push_back(stmt(st));
-        j["schemes"].push_back(
-            {{"kind", s.kind == SchemeKind::Terminal      ? "terminal"
-                      : s.kind == SchemeKind::NonTerminal ? "nonterminal"
-                                                          : "start"},
-             {"symbol_var", s.symbol_var}, {"lhs_var", s.lhs_var}, {"body", body}});
+        j["schemes"].push_back({{"kind", s.kind == SchemeKind::Terminal      ? "terminal"
+                                         : s.kind == SchemeKind::NonTerminal ? "nonterminal"
+                                                                             : "start"},
+                                {"symbol_var", s.symbol_var},
+                                {"lhs_var", s.lhs_var},
+                                {"body", body}});
       }
     }
     return j;

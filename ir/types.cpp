@@ -18,24 +18,41 @@ TypeId TypeTable::intern(TypeKind kind, TypeId elem) {
   return static_cast<TypeId>(entries_.size() - 1);
 }
 
-TypeId TypeTable::list_of(TypeId elem) { return intern(TypeKind::List, elem); }
-TypeId TypeTable::map_of(TypeId elem) { return intern(TypeKind::Map, elem); }
+TypeId TypeTable::list_of(TypeId elem) {
+  return intern(TypeKind::List, elem);
+}
+TypeId TypeTable::map_of(TypeId elem) {
+  return intern(TypeKind::Map, elem);
+}
 
 std::string TypeTable::name(TypeId t) const {
   switch (kind(t)) {
-    case TypeKind::Error: return "<error>";
-    case TypeKind::Void: return "void";
-    case TypeKind::Number: return "number";
-    case TypeKind::Int: return "int";
-    case TypeKind::Bool: return "bool";
-    case TypeKind::String: return "string";
-    case TypeKind::Point: return "point";
-    case TypeKind::List: return "list<" + name(elem(t)) + ">";
-    case TypeKind::Map: return "map<" + name(elem(t)) + ">";
-    case TypeKind::Terminal: return "terminal";
-    case TypeKind::NonTerminal: return "nonterminal";
-    case TypeKind::EmptyList: return "list<?>";
-    case TypeKind::EmptyMap: return "map<?>";
+    case TypeKind::Error:
+      return "<error>";
+    case TypeKind::Void:
+      return "void";
+    case TypeKind::Number:
+      return "number";
+    case TypeKind::Int:
+      return "int";
+    case TypeKind::Bool:
+      return "bool";
+    case TypeKind::String:
+      return "string";
+    case TypeKind::Point:
+      return "point";
+    case TypeKind::List:
+      return "list<" + name(elem(t)) + ">";
+    case TypeKind::Map:
+      return "map<" + name(elem(t)) + ">";
+    case TypeKind::Terminal:
+      return "terminal";
+    case TypeKind::NonTerminal:
+      return "nonterminal";
+    case TypeKind::EmptyList:
+      return "list<?>";
+    case TypeKind::EmptyMap:
+      return "map<?>";
   }
   return "?";
 }
@@ -46,7 +63,8 @@ bool TypeTable::assignable(TypeId from, TypeId to) const {
   if (f == TypeKind::Int && k == TypeKind::Number) return true;
   if (f == TypeKind::EmptyList && k == TypeKind::List) return true;
   if (f == TypeKind::EmptyMap && k == TypeKind::Map) return true;
-  if (f == k && (f == TypeKind::List || f == TypeKind::Map)) return assignable(elem(from), elem(to));
+  if (f == k && (f == TypeKind::List || f == TypeKind::Map))
+    return assignable(elem(from), elem(to));
   return false;
 }
 

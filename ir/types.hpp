@@ -27,9 +27,9 @@ enum class TypeKind : std::uint8_t {
 
 /// Index into a TypeTable. The scalar types have fixed ids.
 using TypeId = std::uint32_t;
-inline constexpr TypeId kErrorType = 0, kVoidType = 1, kNumberType = 2, kIntType = 3,
-                        kBoolType = 4, kStringType = 5, kPointType = 6, kTerminalType = 7,
-                        kNonTerminalType = 8, kEmptyListType = 9, kEmptyMapType = 10;
+inline constexpr TypeId kErrorType = 0, kVoidType = 1, kNumberType = 2, kIntType = 3, kBoolType = 4,
+                        kStringType = 5, kPointType = 6, kTerminalType = 7, kNonTerminalType = 8,
+                        kEmptyListType = 9, kEmptyMapType = 10;
 
 /// Interns composite types so that equal types have equal ids.
 class TypeTable {

@@ -159,9 +159,10 @@ Figure posterior_figure(const grammar::InduceResult& result, grammar::PriorKind 
   fig.columns = 2;
   fig.panel_width = 300;
   fig.panel_height = 140;
-  const PriorKind order[] = {PriorKind::Description, PriorKind::Marginal, PriorKind::GrammarPoisson,
-                             PriorKind::GeometricPoisson, PriorKind::Mdl,
-                             PriorKind::PoissonMdl, PriorKind::AvgPoisson};
+  const PriorKind order[] = {
+      PriorKind::Description,      PriorKind::Marginal, PriorKind::GrammarPoisson,
+      PriorKind::GeometricPoisson, PriorKind::Mdl,      PriorKind::PoissonMdl,
+      PriorKind::AvgPoisson};
   const auto pi = static_cast<size_t>(prior);
   for (int panel = 0; panel <= static_cast<int>(std::size(order)); ++panel) {
     const bool lik = panel == static_cast<int>(std::size(order));

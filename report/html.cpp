@@ -78,8 +78,9 @@ bool run_section(const RunPart& run, std::map<std::string, std::string>& links, 
   std::string body = run_numbers(run) + tree_html;
   if (exe.library) {
     const runtime::Trajectory traj = runtime::build_trajectory(exe, *run.tree, run.dt);
-    body += html::figure(render(run_figure(exe, *run.tree, traj, "trajectory"), ImageFormat::svg),
-                         "traj-", "Every DOF over time, mean ± 2σ per primitive, targets as markers");
+    body +=
+        html::figure(render(run_figure(exe, *run.tree, traj, "trajectory"), ImageFormat::svg),
+                     "traj-", "Every DOF over time, mean ± 2σ per primitive, targets as markers");
   }
   out = html::section("run", "Run", body);
   return true;

@@ -60,9 +60,9 @@ struct RunPart {
 struct InductionPart {
   const grammar::InduceResult* result = nullptr;
   grammar::PriorKind prior = grammar::PriorKind::Description;  ///< the search's prior
-  std::string name;          ///< the induced grammar's name
-  std::string grammar_text;  ///< the chosen grammar, printed
-  std::string demos_path;    ///< what it was induced from
+  std::string name;                                            ///< the induced grammar's name
+  std::string grammar_text;                                    ///< the chosen grammar, printed
+  std::string demos_path;                                      ///< what it was induced from
 };
 
 struct ReportInput {

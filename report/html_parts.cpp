@@ -108,8 +108,8 @@ std::string coloured_grammar(const std::string& text, const std::string& path,
       const std::string name = text.substr(i, end - i);
       const auto link = links.find(name);
       if (t->second.type == ide::TokenType::NonTerminal && link != links.end()) {
-        out += fmt::format("<a class=\"nt\" href=\"#{}\">{}</a>", escape(link->second),
-                           escape(name));
+        out +=
+            fmt::format("<a class=\"nt\" href=\"#{}\">{}</a>", escape(link->second), escape(name));
         i = end;
       } else {
         span(kClass[static_cast<int>(t->second.type)], end);

@@ -30,7 +30,9 @@ std::string num(double x) {
   return o.str();
 }
 
-std::string json_num(double x) { return std::isfinite(x) ? num(x) : "null"; }
+std::string json_num(double x) {
+  return std::isfinite(x) ? num(x) : "null";
+}
 
 }  // namespace
 
@@ -58,10 +60,11 @@ std::string trace_json(const InduceResult& result, PriorKind prior) {
   bool first = true;
   for (const ChainResult& c : result.chains)
     for (const TraceRow& r : c.trace) {
-      o << (first ? "\n" : ",\n") << "  {\"chain\": " << r.chain << ", \"iteration\": "
-        << r.iteration << ", \"operator\": \""
-        << (r.iteration == 0 ? "initial" : op_name(r.op)) << "\", \"valid\": "
-        << (r.valid ? "true" : "false") << ", \"accepted\": " << (r.accepted ? "true" : "false")
+      o << (first ? "\n" : ",\n") << "  {\"chain\": " << r.chain
+        << ", \"iteration\": " << r.iteration << ", \"operator\": \""
+        << (r.iteration == 0 ? "initial" : op_name(r.op))
+        << "\", \"valid\": " << (r.valid ? "true" : "false")
+        << ", \"accepted\": " << (r.accepted ? "true" : "false")
         << ", \"temperature\": " << json_num(r.temperature)
         << ", \"log_likelihood\": " << json_num(r.log_likelihood) << ", \"log_prior\": {";
       for (std::size_t i = 0; i < kPriorCount; ++i)

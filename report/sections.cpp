@@ -38,9 +38,10 @@ std::string failure_text(const grammar::ParseResult& r, const ir::Sequence& seq,
   if (r.fail_position < seq.size())
     return fmt::format("no derivation continues with '{}' (terminal {})",
                        symbols.name(seq[r.fail_position]), r.fail_position + 1);
-  return fmt::format("it ends after {} terminals, before a derivation of the start symbol is "
-                     "complete",
-                     seq.size());
+  return fmt::format(
+      "it ends after {} terminals, before a derivation of the start symbol is "
+      "complete",
+      seq.size());
 }
 
 /// The categories' table and, per primitive, ψ^vel (Eq. 7) and its categories (Eq. 8).
@@ -48,7 +49,8 @@ std::string library_numbers(const promp::Library& lib) {
   std::string cats;
   for (const promp::Category& c : lib.categories) {
     std::string dofs;
-    for (int d : c.dofs) dofs += (dofs.empty() ? "" : ", ") + lib.dof_names[static_cast<std::size_t>(d)];
+    for (int d : c.dofs)
+      dofs += (dofs.empty() ? "" : ", ") + lib.dof_names[static_cast<std::size_t>(d)];
     cats += fmt::format("<tr><td>{}</td><td>{}</td><td class=\"n\">{:.4g}</td></tr>\n",
                         escape(c.name), escape(dofs), c.threshold);
   }
@@ -58,17 +60,18 @@ std::string library_numbers(const promp::Library& lib) {
     std::string in;
     for (int c : promp::assign_categories(psi, lib.categories))
       in += (in.empty() ? "" : ", ") + lib.categories[static_cast<std::size_t>(c)].name;
-    rows += fmt::format("<tr><td>{}</td><td class=\"n\">{:.3f}</td><td>{}</td><td class=\"n\">"
-                        "{:.4g}</td></tr>\n",
-                        escape(p.name), p.duration, escape(in.empty() ? "—" : in), psi.maxCoeff());
+    rows += fmt::format(
+        "<tr><td>{}</td><td class=\"n\">{:.3f}</td><td>{}</td><td class=\"n\">"
+        "{:.4g}</td></tr>\n",
+        escape(p.name), p.duration, escape(in.empty() ? "—" : in), psi.maxCoeff());
   }
   return fmt::format(
       "<p>{} primitives over {} DOFs ({}).</p>\n<table><tr><th>category</th><th>DOFs</th>"
       "<th>threshold ε (units/s, Eq. 8)</th></tr>\n{}</table>\n<table><tr><th>primitive</th>"
       "<th>duration (s)</th><th>categories (Eq. 8)</th><th>max ψ^vel (units/s, Eq. 7)</th></tr>\n"
       "{}</table>\n",
-      lib.primitives.size(), lib.dof_names.size(), escape(fmt::format("{}", fmt::join(lib.dof_names, ", "))),
-      cats, rows);
+      lib.primitives.size(), lib.dof_names.size(),
+      escape(fmt::format("{}", fmt::join(lib.dof_names, ", "))), cats, rows);
 }
 
 /// ε_overlap, the pair that defines it, and the heat map of Fig. 6.
@@ -83,8 +86,9 @@ bool connectivity_html(const LibraryPart& part, std::string& out, std::string& e
     pair = fmt::format("the least overlapping demonstrated pair is {} → {}",
                        rel->primitives[static_cast<std::size_t>(rel->min_pair_from)],
                        rel->primitives[static_cast<std::size_t>(rel->min_pair_to)]);
-  out = fmt::format("<p>ε_overlap = {:.4g} (α = {} times the smallest demonstrated overlap; {}).</p>\n",
-                    rel->epsilon, rel->alpha, escape(pair)) +
+  out = fmt::format(
+            "<p>ε_overlap = {:.4g} (α = {} times the smallest demonstrated overlap; {}).</p>\n",
+            rel->epsilon, rel->alpha, escape(pair)) +
         figure(svg_of(overlap_figure(*rel, *part.demos, "connectivity")), "ovl-",
                "The overlap of every pair per category (Fig. 6), ε marked, demonstrated pairs "
                "outlined");
@@ -103,16 +107,17 @@ std::string demo_rows(const DemosPart& part, const grammar::Corpus& corpus,
       lp = fmt::format("<td class=\"n\">{}</td><td class=\"n\">{}</td>", number(r.log_prob),
                        number(r.viterbi_log_prob));
     }
-    rows += fmt::format("<tr><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}"
-                        "</td><td>{}</td>{}</tr>\n",
-                        i + 1, part.demos->lines[i], seq.size(), escape(words(*part.symbols, seq)),
-                        lp);
+    rows += fmt::format(
+        "<tr><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}"
+        "</td><td>{}</td>{}</tr>\n",
+        i + 1, part.demos->lines[i], seq.size(), escape(words(*part.symbols, seq)), lp);
   }
   if (slot.size() > kMaxRows)
     rows += fmt::format("<tr><td colspan=\"6\">… and {} more</td></tr>\n", slot.size() - kMaxRows);
-  return fmt::format("<table><tr><th>#</th><th>line</th><th>length</th><th>demonstration</th>{}"
-                     "</tr>\n{}</table>\n",
-                     scored ? "<th>ln p(d|G) (nats)</th><th>ln p(Viterbi tree)</th>" : "", rows);
+  return fmt::format(
+      "<table><tr><th>#</th><th>line</th><th>length</th><th>demonstration</th>{}"
+      "</tr>\n{}</table>\n",
+      scored ? "<th>ln p(d|G) (nats)</th><th>ln p(Viterbi tree)</th>" : "", rows);
 }
 
 /// The failed parses, each at its position in the demonstrations file.
@@ -126,27 +131,27 @@ std::string failures_html(const DemosPart& part, const grammar::Corpus& corpus,
     if (r.ok) continue;
     if (++failed > kMaxRows) continue;
     const ir::Sequence& seq = corpus.sequences[slot[i]];
-    const SourceRange at = r.over_budget ? part.demos->ranges[i]
-                                         : ir::word_range(*part.sources, part.demos->ranges[i],
-                                                          r.fail_position);
+    const SourceRange at =
+        r.over_budget ? part.demos->ranges[i]
+                      : ir::word_range(*part.sources, part.demos->ranges[i], r.fail_position);
     const LineColumn lc = part.sources->file(at.file).line_column(at.begin);
-    items += fmt::format("<li class=\"fail\">{}:{}:{}: demonstration {} is not in the language: "
-                         "{}</li>\n",
-                         escape(part.path), lc.line, lc.column, i + 1,
-                         escape(failure_text(r, seq, *part.symbols)));
+    items += fmt::format(
+        "<li class=\"fail\">{}:{}:{}: demonstration {} is not in the language: "
+        "{}</li>\n",
+        escape(part.path), lc.line, lc.column, i + 1, escape(failure_text(r, seq, *part.symbols)));
   }
   if (failed == 0) return "<p>Every demonstration is in the language.</p>\n";
   if (failed > kMaxRows) items += fmt::format("<li>… and {} more</li>\n", failed - kMaxRows);
-  return fmt::format("<p class=\"fail\">{} of {} demonstrations are not in the language:</p>\n"
-                     "<ul>\n{}</ul>\n",
-                     failed, slot.size(), items);
+  return fmt::format(
+      "<p class=\"fail\">{} of {} demonstrations are not in the language:</p>\n"
+      "<ul>\n{}</ul>\n",
+      failed, slot.size(), items);
 }
 
 /// The Viterbi tree of the chosen demonstration (the first in the language when none is).
 bool viterbi_html(const DemosPart& part, const grammar::Corpus& corpus,
                   const std::vector<std::uint32_t>& slot, const grammar::CorpusScore& scored,
-                  std::map<std::string, std::string>& links, std::string& out,
-                  std::string& error) {
+                  std::map<std::string, std::string>& links, std::string& out, std::string& error) {
   std::size_t i = part.chosen == 0 ? 0 : part.chosen - 1;
   if (part.chosen == 0)
     while (i < slot.size() && !scored.results[slot[i]].ok) ++i;
@@ -206,7 +211,8 @@ bool demos_section(const DemosPart& part, std::map<std::string, std::string>& li
       slot.size(), corpus.distinct(), slot.empty() ? 0 : shortest, longest,
       slot.empty() ? 0.0 : static_cast<double>(total) / static_cast<double>(slot.size()));
   if (!part.grammar) {
-    out = section("demos", "Demonstrations " + part.path, body + demo_rows(part, corpus, slot, nullptr));
+    out = section("demos", "Demonstrations " + part.path,
+                  body + demo_rows(part, corpus, slot, nullptr));
     return true;
   }
   const grammar::CorpusScore scored = grammar::score(*part.grammar, corpus);
@@ -235,8 +241,8 @@ std::string induction_section(const InductionPart& part) {
       "ln posterior = {}; best at iteration {} of chain {}; {} of {} proposals accepted; η_R = "
       "{:.4g}.</p>\n<table><tr><th>prior</th><th>ln p(G) (nats)</th><th>ln p(D|G) + ln p(G)"
       "</th></tr>\n{}</table>\n",
-      escape(part.demos_path), g.rules.size(), g.production_count(),
-      number(s.log_likelihood, 6), number(s.log_priors[static_cast<std::size_t>(part.prior)], 6),
+      escape(part.demos_path), g.rules.size(), g.production_count(), number(s.log_likelihood, 6),
+      number(s.log_priors[static_cast<std::size_t>(part.prior)], 6),
       grammar::prior_name(part.prior), number(s.log_posterior(part.prior), 6), r.best_iteration,
       r.best_chain, r.accepted, r.iterations, r.eta_R, priors);
   body += figure(svg_of(posterior_figure(r, part.prior, "induction")), "ind-",

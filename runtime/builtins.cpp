@@ -5,10 +5,10 @@
 // keeps its goal (the shaped end). See docs/runtime.md for the semantics.
 #include "runtime/builtins.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
-#include <fmt/format.h>
 #include <limits>
 
 namespace mpg::runtime {
@@ -81,21 +81,25 @@ const SymbolInfo& terminal_info(CallContext& ctx, std::size_t arg, const char* b
   const SymbolInfo& info = ctx.exe.symbols[ctx.symbol(arg)];
   if (!info.primitive)
     throw EvalError{fmt::format("{}({}, …) needs a ProMP library (give --library or a `library` "
-                                "line)", builtin, info.name), {}};
+                                "line)",
+                                builtin, info.name),
+                    {}};
   return info;
 }
 
 void check_size(const CallContext& ctx, const Eigen::VectorXd& y, const char* what) {
   if (y.size() != ctx.exe.n_dofs)
     throw EvalError{fmt::format("{} has {} entries, expected {} (the library's DOFs)", what,
-                                y.size(), ctx.exe.n_dofs), {}};
+                                y.size(), ctx.exe.n_dofs),
+                    {}};
 }
 
 /// `from` conditioned at phase z_i on y_i (the DOFs the primitive drives) for each (z_i, y_i) of
 /// `points` in turn, each with sigma_y. One copy of `from`, conditioned in place.
 std::shared_ptr<const promp::ProMP> conditioned(
     const SymbolInfo& info, const promp::ProMP& from,
-    std::initializer_list<std::pair<double, const Eigen::VectorXd*>> points, const PrompSettings& s) {
+    std::initializer_list<std::pair<double, const Eigen::VectorXd*>> points,
+    const PrompSettings& s) {
   auto k = static_cast<Eigen::Index>(info.dofs.size());
   promp::ViaPoint via;
   via.dofs = info.dofs;
@@ -156,9 +160,13 @@ void hold_undriven(const SymbolInfo& info, const TerminalState& ts, Eigen::Vecto
 
 namespace {
 
-Value builtin_producible(CallContext&) { return Value::make_bool(true); }
+Value builtin_producible(CallContext&) {
+  return Value::make_bool(true);
+}
 
-Value builtin_empty(CallContext& ctx) { return Value::make_bool(ctx.values[0].size() == 0); }
+Value builtin_empty(CallContext& ctx) {
+  return Value::make_bool(ctx.values[0].size() == 0);
+}
 
 /// "(0.400, 0.100)": a point as the explanations print it.
 std::string value_point_text(const Value& p) {
@@ -173,7 +181,8 @@ std::string value_point_text(const Value& p) {
 std::string leftover_text(const Value& left, const Value* given) {
   std::size_t n_given = given ? given->list.size() : left.list.size();
   std::size_t first = n_given - std::min(n_given, left.list.size()) + 1;
-  std::string s = fmt::format("point {} of {} {}", first, n_given, value_point_text(left.list.front()));
+  std::string s =
+      fmt::format("point {} of {} {}", first, n_given, value_point_text(left.list.front()));
   if (left.list.size() > 1) s += fmt::format(" and {} more", left.list.size() - 1);
   return s;
 }
@@ -202,14 +211,16 @@ Value builtin_none_left(CallContext& ctx) {
   const Value& left = ctx.values[0];
   if (left.list.empty()) return Value::make_bool(true);
   if (ctx.detail)
-    *ctx.detail = fmt::format("{} via point{} not traversed: {}", left.list.size(),
-                              left.list.size() == 1 ? "" : "s",
-                              leftover_text(left, &ctx.values[1]));
+    *ctx.detail =
+        fmt::format("{} via point{} not traversed: {}", left.list.size(),
+                    left.list.size() == 1 ? "" : "s", leftover_text(left, &ctx.values[1]));
   if (ctx.leftover) *ctx.leftover = std::min(*ctx.leftover, left.list.size());
   return Value::make_bool(false);
 }
 
-Value builtin_len(CallContext& ctx) { return Value::make_int(ctx.values[0].size()); }
+Value builtin_len(CallContext& ctx) {
+  return Value::make_int(ctx.values[0].size());
+}
 
 Value builtin_point(CallContext& ctx) {
   Eigen::VectorXd q(static_cast<Eigen::Index>(ctx.values.size()));
@@ -229,8 +240,9 @@ Value builtin_reachable(CallContext& ctx) {
   Distance d = distance_at(pr, phi, p, info.dofs, tmp);
   if (d.sigmas > ctx.settings->n_std) {
     if (ctx.detail)
-      *ctx.detail = fmt::format("the transition point is {:.1f} σ from the start of {} (DOF {})",
-                                d.sigmas, info.name, ctx.exe.dof_names[static_cast<std::size_t>(d.dof)]);
+      *ctx.detail =
+          fmt::format("the transition point is {:.1f} σ from the start of {} (DOF {})", d.sigmas,
+                      info.name, ctx.exe.dof_names[static_cast<std::size_t>(d.dof)]);
     return Value::make_bool(false);
   }
   if (!ts.started) {

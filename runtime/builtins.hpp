@@ -29,11 +29,11 @@ class CallContext {
  public:
   const Executable& exe;
   Frame& frame;
-  std::vector<Value> values;             ///< per argument (by value; None for inout/symbolic)
-  std::vector<Value*> refs;              ///< per argument: the l-value of inout arguments
-  std::vector<std::uint32_t> occurrence; ///< per argument: the occurrence of symbolic arguments
-  std::string label;                     ///< traverse: the target key or attribute of arg 1
-  std::string* detail = nullptr;         ///< why a check failed, for explanations
+  std::vector<Value> values;              ///< per argument (by value; None for inout/symbolic)
+  std::vector<Value*> refs;               ///< per argument: the l-value of inout arguments
+  std::vector<std::uint32_t> occurrence;  ///< per argument: the occurrence of symbolic arguments
+  std::string label;                      ///< traverse: the target key or attribute of arg 1
+  std::string* detail = nullptr;          ///< why a check failed, for explanations
   /// empty_all, none_left: the fewest targets or via points left over by any attempt so far
   /// (the closest the grammar came), for explanations.
   std::size_t* leftover = nullptr;

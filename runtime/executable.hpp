@@ -23,8 +23,31 @@ using BuiltinFn = Value (*)(CallContext& ctx);
 /// Expression opcodes. Arithmetic and comparisons mirror ir::BinaryOp; Const holds a prebuilt
 /// Value, so literals (and constant lists and maps) are never rebuilt at run time.
 enum class Op : std::uint8_t {
-  Const, Attr, Var, Param, Symbol, Call, List, Map, Index,
-  Neg, Not, Add, Sub, Mul, Div, Mod, Eq, Ne, Lt, Le, Gt, Ge, And, Or, In,
+  Const,
+  Attr,
+  Var,
+  Param,
+  Symbol,
+  Call,
+  List,
+  Map,
+  Index,
+  Neg,
+  Not,
+  Add,
+  Sub,
+  Mul,
+  Div,
+  Mod,
+  Eq,
+  Ne,
+  Lt,
+  Le,
+  Gt,
+  Ge,
+  And,
+  Or,
+  In,
 };
 
 /// One expression node. `a` is the frame slot (Attr), local slot (Var), parameter index (Param),
@@ -53,10 +76,10 @@ struct Instr {
 /// One production (or the start block) ready to run: its occurrences, their first slots, and
 /// its top-level instructions (Eval points appear only at the top level).
 struct Code {
-  ir::SymbolId lhs = ir::kNoSymbol;   ///< kNoSymbol for the start block
-  int alternative = 0;                ///< index among the productions of lhs
-  double probability = 1.0;           ///< rho
-  double log_prob = 0.0;              ///< ln rho, nats
+  ir::SymbolId lhs = ir::kNoSymbol;       ///< kNoSymbol for the start block
+  int alternative = 0;                    ///< index among the productions of lhs
+  double probability = 1.0;               ///< rho
+  double log_prob = 0.0;                  ///< ln rho, nats
   std::vector<ir::SymbolId> occurrences;  ///< [lhs, rhs_1, …]; [kNoSymbol, S] for the start
   std::vector<std::uint32_t> offset;      ///< first slot of each occurrence
   std::uint32_t slot_count = 0;
@@ -78,11 +101,11 @@ struct Builtin {
 struct SymbolInfo {
   std::string name;
   bool terminal = false;
-  std::vector<std::uint32_t> productions;  ///< Code ids, in source order
-  std::vector<Value> initial;              ///< initial slot values (defaults, terminal values)
-  std::vector<ir::AttrKind> kinds;         ///< per attribute slot
-  int keywords_slot = -1;  ///< attribute index of `keywords`, for trees
-  int endpoint_slot = -1;  ///< attribute index of the extern `endpoint`
+  std::vector<std::uint32_t> productions;   ///< Code ids, in source order
+  std::vector<Value> initial;               ///< initial slot values (defaults, terminal values)
+  std::vector<ir::AttrKind> kinds;          ///< per attribute slot
+  int keywords_slot = -1;                   ///< attribute index of `keywords`, for trees
+  int endpoint_slot = -1;                   ///< attribute index of the extern `endpoint`
   const promp::ProMP* primitive = nullptr;  ///< bound library primitive (terminals)
   /// DOFs the primitive drives: the union of its categories' DOFs (all DOFs when it has none).
   std::vector<int> dofs;
@@ -94,8 +117,8 @@ struct SymbolInfo {
 struct Executable {
   const ir::Program* program = nullptr;
   const promp::Library* library = nullptr;  ///< may be null (non-ProMP grammars)
-  std::vector<SymbolInfo> symbols;           ///< by SymbolId
-  std::vector<Code> codes;                   ///< productions, then the start block (last)
+  std::vector<SymbolInfo> symbols;          ///< by SymbolId
+  std::vector<Code> codes;                  ///< productions, then the start block (last)
   std::uint32_t start_code = 0;
   ir::SymbolId start_symbol = ir::kNoSymbol;
   std::vector<Node> nodes;
@@ -104,7 +127,7 @@ struct Executable {
   std::vector<std::string> param_names;
   std::vector<ir::TypeId> param_types;
   std::vector<std::optional<Value>> param_defaults;  ///< nullopt: no default
-  int n_dofs = 0;  ///< D of the library (0 without one)
+  int n_dofs = 0;                                    ///< D of the library (0 without one)
   std::vector<std::string> dof_names;
 
   /// The index of start parameter `name`, or -1.

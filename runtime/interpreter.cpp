@@ -2,9 +2,9 @@
 // The attribute interpreter (runtime/): runs productions statement by statement with Eval points,
 // evaluates the productions of a non-terminal from the same incoming attribute set, orders the
 // result sets by seeded weighted sampling without replacement and backtracks chronologically.
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "ir/mix.hpp"
@@ -18,7 +18,9 @@ namespace mpg::runtime {
 namespace {
 
 /// splitmix64, the portable mixer shared by every stage.
-constexpr std::uint64_t mix(std::uint64_t x) { return mix64(x); }
+constexpr std::uint64_t mix(std::uint64_t x) {
+  return mix64(x);
+}
 
 /// The position of occurrence `occ` in the use of production `code` at position `pos`.
 std::uint64_t child_position(std::uint64_t pos, std::uint32_t code, std::uint32_t occ) {
@@ -38,22 +40,33 @@ std::int64_t checked_int(Op op, std::int64_t a, std::int64_t b, SourceRange at) 
   std::int64_t r = 0;
   bool overflow = false;
   switch (op) {
-    case Op::Add: overflow = __builtin_add_overflow(a, b, &r); break;
+    case Op::Add:
+      overflow = __builtin_add_overflow(a, b, &r);
+      break;
     case Op::Sub:
-    case Op::Neg: overflow = __builtin_sub_overflow(a, b, &r); break;
-    case Op::Mul: overflow = __builtin_mul_overflow(a, b, &r); break;
+    case Op::Neg:
+      overflow = __builtin_sub_overflow(a, b, &r);
+      break;
+    case Op::Mul:
+      overflow = __builtin_mul_overflow(a, b, &r);
+      break;
     case Op::Mod:
       if (b == 0) throw EvalError{"modulo by zero", at};
       // INT64_MIN % -1 is 0 mathematically, but the division behind it overflows (SIGFPE).
       r = b == -1 ? 0 : a % b;
       break;
-    default: break;
+    default:
+      break;
   }
   if (overflow && op == Op::Neg)
     throw EvalError{fmt::format("integer overflow: -({}) does not fit in 64 bits", b), at};
   if (overflow)
     throw EvalError{fmt::format("integer overflow: {} {} {} does not fit in 64 bits", a,
-                                op == Op::Add ? "+" : op == Op::Mul ? "*" : "-", b), at};
+                                op == Op::Add   ? "+"
+                                : op == Op::Mul ? "*"
+                                                : "-",
+                                b),
+                    at};
   return r;
 }
 
@@ -140,9 +153,9 @@ class Interpreter {
       if (s == ir::kNoSymbol) continue;
       const SymbolInfo& info = exe_.symbols[s];
       for (std::size_t k = 0; k < info.initial.size(); ++k)
-        f.slots[c.offset[i] + k] = (i == 0 && incoming && info.kinds[k] != ir::AttrKind::Synthesized)
-                                       ? incoming[k]
-                                       : info.initial[k];
+        f.slots[c.offset[i] + k] =
+            (i == 0 && incoming && info.kinds[k] != ir::AttrKind::Synthesized) ? incoming[k]
+                                                                               : info.initial[k];
     }
     f.locals.resize(c.local_count);
     f.terminals.resize(c.occurrences.size());
@@ -175,9 +188,9 @@ class Interpreter {
           child->symbol = sym;
         }
         trace_.emplace_back(in.range, exe_.symbols[sym].name);
-        std::vector<ResultSet> sets = evaluate(sym, f.slots.data() + c.offset[in.index],
-                                               child_position(pos, cid, in.index), depth + 1,
-                                               child.get());
+        std::vector<ResultSet> sets =
+            evaluate(sym, f.slots.data() + c.offset[in.index], child_position(pos, cid, in.index),
+                     depth + 1, child.get());
         trace_.pop_back();
         if (sets.empty()) {
           good = false;
@@ -221,7 +234,8 @@ class Interpreter {
 
   void step(SourceRange r) {
     if (++st_.steps > st_.limits.max_steps)
-      throw EvalError{fmt::format("evaluation step budget of {} exceeded", st_.limits.max_steps), r};
+      throw EvalError{fmt::format("evaluation step budget of {} exceeded", st_.limits.max_steps),
+                      r};
   }
 
   /// Executes one statement; false when an assert failed.
@@ -234,8 +248,12 @@ class Interpreter {
         *lvalue(c, in.target, f) = std::move(v);
         return true;
       }
-      case InstrOp::Let: f.locals[in.index] = eval(c, in.value, f); return true;
-      case InstrOp::Expr: eval(c, in.value, f); return true;
+      case InstrOp::Let:
+        f.locals[in.index] = eval(c, in.value, f);
+        return true;
+      case InstrOp::Expr:
+        eval(c, in.value, f);
+        return true;
       case InstrOp::Assert: {
         detail_.clear();
         bool holds = eval(c, in.value, f).truthy();
@@ -253,9 +271,8 @@ class Interpreter {
           std::string msg = text.empty() ? "assert failed" : fmt::format("`{}` failed", text);
           if (!detail_.empty()) msg += ": " + detail_;
           // Backtracking tries the same assert with other result sets; say each reason once.
-          if (std::none_of(failures->begin(), failures->end(), [&](const Failure& fl) {
-                return fl.code == cid && fl.message == msg;
-              }))
+          if (std::none_of(failures->begin(), failures->end(),
+                           [&](const Failure& fl) { return fl.code == cid && fl.message == msg; }))
             failures->push_back({cid, in.range, std::move(msg), nullptr});
         }
         return holds;
@@ -285,16 +302,18 @@ class Interpreter {
         if (info.endpoint_slot >= 0) {
           if (!info.primitive)
             throw EvalError{fmt::format("the endpoint of terminal '{}' needs a ProMP library "
-                                        "(give --library)", info.name), in.range};
+                                        "(give --library)",
+                                        info.name),
+                            in.range};
           f.slots[c.offset[in.index] + static_cast<std::uint32_t>(info.endpoint_slot)] =
               Value::make_point(terminal_endpoint(info, ts));
         }
         auto node = std::make_shared<TreeNode>();
         node->symbol = sym;
         node->terminal = ts;
-        node->attributes.assign(f.slots.begin() + c.offset[in.index],
-                                f.slots.begin() + c.offset[in.index] +
-                                    static_cast<std::ptrdiff_t>(info.kinds.size()));
+        node->attributes.assign(
+            f.slots.begin() + c.offset[in.index],
+            f.slots.begin() + c.offset[in.index] + static_cast<std::ptrdiff_t>(info.kinds.size()));
         f.children[in.index] = std::move(node);
         return true;
       }
@@ -305,8 +324,10 @@ class Interpreter {
   Value* lvalue(const Code& c, std::uint32_t id, Frame& f) {
     const Node& n = exe_.nodes[id];
     switch (n.op) {
-      case Op::Attr: return &f.slots[n.a];
-      case Op::Var: return &f.locals[n.a];
+      case Op::Attr:
+        return &f.slots[n.a];
+      case Op::Var:
+        return &f.locals[n.a];
       case Op::Index: {
         Value* base = lvalue(c, n.args[0], f);
         Value k = eval(c, n.args[1], f);
@@ -319,7 +340,8 @@ class Interpreter {
         }
         break;
       }
-      default: break;
+      default:
+        break;
     }
     throw EvalError{"not an assignable expression", n.range};
   }
@@ -328,11 +350,16 @@ class Interpreter {
     const Node& n = exe_.nodes[id];
     using K = Value::Kind;
     switch (n.op) {
-      case Op::Const: return n.constant;
-      case Op::Attr: return f.slots[n.a];
-      case Op::Var: return f.locals[n.a];
-      case Op::Param: return params_[n.a];
-      case Op::Symbol: return Value{};
+      case Op::Const:
+        return n.constant;
+      case Op::Attr:
+        return f.slots[n.a];
+      case Op::Var:
+        return f.locals[n.a];
+      case Op::Param:
+        return params_[n.a];
+      case Op::Symbol:
+        return Value{};
       case Op::List: {
         Value v = Value::make_list();
         for (std::uint32_t a : n.args) v.list.push_back(eval(c, a, f));
@@ -363,20 +390,26 @@ class Interpreter {
           return Value::make_string(base.text.substr(static_cast<std::size_t>(k.integer), 1));
         return base.list[static_cast<std::size_t>(k.integer)];
       }
-      case Op::Call: return call(c, n, f);
+      case Op::Call:
+        return call(c, n, f);
       case Op::Neg: {
         Value v = eval(c, n.args[0], f);
-        if (v.kind == K::Int) v.integer = checked_int(Op::Neg, 0, v.integer, n.range);
-        else if (v.kind == K::Point) v.point = -v.point;
-        else v.number = -v.number;
+        if (v.kind == K::Int)
+          v.integer = checked_int(Op::Neg, 0, v.integer, n.range);
+        else if (v.kind == K::Point)
+          v.point = -v.point;
+        else
+          v.number = -v.number;
         return v;
       }
-      case Op::Not: return Value::make_bool(!eval(c, n.args[0], f).truthy());
+      case Op::Not:
+        return Value::make_bool(!eval(c, n.args[0], f).truthy());
       case Op::And:
         return Value::make_bool(eval(c, n.args[0], f).truthy() && eval(c, n.args[1], f).truthy());
       case Op::Or:
         return Value::make_bool(eval(c, n.args[0], f).truthy() || eval(c, n.args[1], f).truthy());
-      default: break;
+      default:
+        break;
     }
     Value a = eval(c, n.args[0], f);
     Value b = eval(c, n.args[1], f);
@@ -407,18 +440,22 @@ class Interpreter {
       case Op::Mod:
         if (ints) return Value::make_int(checked_int(n.op, a.integer, b.integer, n.range));
         return Value::make_number(std::fmod(a.as_double(), b.as_double()));
-      case Op::Eq: return Value::make_bool(a == b);
-      case Op::Ne: return Value::make_bool(!(a == b));
+      case Op::Eq:
+        return Value::make_bool(a == b);
+      case Op::Ne:
+        return Value::make_bool(!(a == b));
       case Op::Lt:
       case Op::Le:
       case Op::Gt:
       case Op::Ge: {
         int cmp = a.kind == K::String ? a.text.compare(b.text)
                   : ints              ? (a.integer < b.integer) ? -1 : (a.integer > b.integer)
-                                      : (a.as_double() < b.as_double()) ? -1
-                                                                        : (a.as_double() > b.as_double());
-        bool r = n.op == Op::Lt ? cmp < 0 : n.op == Op::Le ? cmp <= 0 : n.op == Op::Gt ? cmp > 0
-                                                                                        : cmp >= 0;
+                  : (a.as_double() < b.as_double()) ? -1
+                                                    : (a.as_double() > b.as_double());
+        bool r = n.op == Op::Lt   ? cmp < 0
+                 : n.op == Op::Le ? cmp <= 0
+                 : n.op == Op::Gt ? cmp > 0
+                                  : cmp >= 0;
         return Value::make_bool(r);
       }
       case Op::In:
@@ -426,11 +463,13 @@ class Interpreter {
           if (b.find(a.text)) return Value::make_bool(true);
           std::string keys;  // for the explanation, should an assert fail on it
           for (const auto& e : b.map) keys += (keys.empty() ? "keys: '" : ", '") + e.first + "'";
-          detail_ = fmt::format("'{}' is not a key ({})", a.text, keys.empty() ? "the map is empty" : keys);
+          detail_ = fmt::format("'{}' is not a key ({})", a.text,
+                                keys.empty() ? "the map is empty" : keys);
           return Value::make_bool(false);
         }
         return Value::make_bool(std::find(b.list.begin(), b.list.end(), a) != b.list.end());
-      default: break;
+      default:
+        break;
     }
     throw EvalError{"internal: unknown operation", n.range};
   }
@@ -470,8 +509,8 @@ class Interpreter {
   void log_event(const char* event, const std::string& symbol, const Code& c, int depth,
                  const Frame* f) {
     if (!st_.log) return;
-    nlohmann::json j{{"event", event}, {"symbol", symbol}, {"production", c.label},
-                     {"depth", depth}};
+    nlohmann::json j{
+        {"event", event}, {"symbol", symbol}, {"production", c.label}, {"depth", depth}};
     if (f) {
       if (c.lhs != ir::kNoSymbol) {
         nlohmann::json attrs = nlohmann::json::object();
@@ -504,9 +543,10 @@ class Interpreter {
     std::string cycle;
     for (std::size_t k = n - period - 1; k < n; ++k)
       cycle += (cycle.empty() ? "" : " -> ") + trace_[k].second;
-    return fmt::format(" (the cycle {} repeats {} times; a rule that evaluates itself before "
-                       "anything can fail never terminates, see docs/runtime.md)",
-                       cycle, repeats);
+    return fmt::format(
+        " (the cycle {} repeats {} times; a rule that evaluates itself before "
+        "anything can fail never terminates, see docs/runtime.md)",
+        cycle, repeats);
   }
 
   std::vector<Value> params_;
@@ -537,11 +577,15 @@ RunResult run_once(const Executable& exe, const RunOptions& opts, bool explain,
   in.stack_budget_ = stack_budget;
   in.params_.resize(exe.param_names.size());
   for (std::size_t i = 0; i < exe.param_names.size(); ++i) {
-    if (i < opts.params.size() && opts.params[i]) in.params_[i] = *opts.params[i];
-    else if (exe.param_defaults[i]) in.params_[i] = *exe.param_defaults[i];
+    if (i < opts.params.size() && opts.params[i])
+      in.params_[i] = *opts.params[i];
+    else if (exe.param_defaults[i])
+      in.params_[i] = *exe.param_defaults[i];
     else {
-      result.error = RunError{fmt::format("start parameter '{}' has no value and no default",
-                                          exe.param_names[i]), {}, {}};
+      result.error = RunError{
+          fmt::format("start parameter '{}' has no value and no default", exe.param_names[i]),
+          {},
+          {}};
       return result;
     }
   }
@@ -559,8 +603,8 @@ RunResult run_once(const Executable& exe, const RunOptions& opts, bool explain,
       result.explanation->failures = std::move(failures);
       if (in.leftover_ != SIZE_MAX)
         result.explanation->notes.push_back(
-            fmt::format("the closest sequence left {} target{} or via point{} over",
-                        in.leftover_, in.leftover_ == 1 ? "" : "s", in.leftover_ == 1 ? "" : "s"));
+            fmt::format("the closest sequence left {} target{} or via point{} over", in.leftover_,
+                        in.leftover_ == 1 ? "" : "s", in.leftover_ == 1 ? "" : "s"));
     }
   } catch (const EvalError& e) {
     result.error = RunError{e.message, e.range, in.trace_};
@@ -569,7 +613,6 @@ RunResult run_once(const Executable& exe, const RunOptions& opts, bool explain,
   result.memo_hits = st.memo_hits;
   return result;
 }
-
 
 }  // namespace
 
@@ -583,7 +626,8 @@ RunResult run(const Executable& exe, const RunOptions& options) {
     r.error = RunError{fmt::format("the depth budget {} is outside [0, {}], the documented "
                                    "maximum",
                                    options.limits.max_depth, Limits::kMaxDepth),
-                       {}, {}};
+                       {},
+                       {}};
     return r;
   }
   // Evaluation recurses once per nested non-terminal, so it runs on a thread whose stack is
@@ -603,7 +647,8 @@ RunResult run(const Executable& exe, const RunOptions& options) {
     r.error = RunError{fmt::format("cannot start an evaluation thread with a {} MiB stack for the "
                                    "depth budget {} (lower --max-depth)",
                                    bytes >> 20, options.limits.max_depth),
-                       {}, {}};
+                       {},
+                       {}};
   return r;
 }
 

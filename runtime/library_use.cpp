@@ -3,8 +3,8 @@
 // and load errors as diagnostics at the `library` line.
 #include "runtime/library_use.hpp"
 
-#include <filesystem>
 #include <fmt/format.h>
+#include <filesystem>
 
 namespace mpg::runtime {
 
@@ -17,17 +17,17 @@ ProgramLibrary load_program_library(const ir::Program& program, const std::strin
   if (!override_path.empty()) {
     out.path = override_path;
   } else if (program.library) {
-    out.path = (fs::path(grammar_path).parent_path() / *program.library).lexically_normal().string();
+    out.path =
+        (fs::path(grammar_path).parent_path() / *program.library).lexically_normal().string();
     at = program.library_range;
   } else {
     return out;
   }
   std::error_code ec;
   if (!fs::exists(out.path, ec)) {
-    std::string message =
-        at.valid() ? fmt::format("library file '{}' not found (looked for '{}')", *program.library,
-                                 out.path)
-                   : fmt::format("library file '{}' not found", out.path);
+    std::string message = at.valid() ? fmt::format("library file '{}' not found (looked for '{}')",
+                                                   *program.library, out.path)
+                                     : fmt::format("library file '{}' not found", out.path);
     if (missing_is_warning) {
       diagnostics.warning(Warning::Library, at, message + "; checking the grammar alone");
     } else {
@@ -38,8 +38,8 @@ ProgramLibrary load_program_library(const ir::Program& program, const std::strin
   }
   auto lib = promp::load_library(out.path);
   if (!lib) {
-    diagnostics.error(at, at.valid() ? fmt::format("the library does not load: {}", lib.error())
-                                     : lib.error());
+    diagnostics.error(
+        at, at.valid() ? fmt::format("the library does not load: {}", lib.error()) : lib.error());
     out.failed = true;
     return out;
   }

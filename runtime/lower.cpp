@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 // Lowering (runtime/): ir::Program -> Executable. Resolves every expression into enum-tagged nodes
 // with slots, folds constants, binds builtins by FunctionId and terminals to library primitives.
-#include <cmath>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <cmath>
 
 #include "runtime/builtins.hpp"
-#include "runtime/recursion.hpp"
 #include "runtime/executable.hpp"
 #include "runtime/promp/categories.hpp"
+#include "runtime/recursion.hpp"
 
 namespace mpg::runtime {
 
@@ -28,10 +28,14 @@ class Lowerer {
   std::optional<Value> constant(ir::ExprId id) {
     const ir::Expr& e = p_.exprs[id];
     switch (e.kind) {
-      case ir::ExprKind::Number: return Value::make_number(e.number);
-      case ir::ExprKind::Int: return Value::make_int(e.integer);
-      case ir::ExprKind::Bool: return Value::make_bool(e.integer != 0);
-      case ir::ExprKind::String: return Value::make_string(e.text);
+      case ir::ExprKind::Number:
+        return Value::make_number(e.number);
+      case ir::ExprKind::Int:
+        return Value::make_int(e.integer);
+      case ir::ExprKind::Bool:
+        return Value::make_bool(e.integer != 0);
+      case ir::ExprKind::String:
+        return Value::make_string(e.text);
       case ir::ExprKind::List: {
         Value v = Value::make_list();
         for (ir::ExprId a : e.args) {
@@ -55,9 +59,12 @@ class Lowerer {
         if (static_cast<ir::UnaryOp>(e.op) == ir::UnaryOp::Neg) {
           auto x = constant(e.args[0]);
           if (!x) return std::nullopt;
-          if (x->kind == Value::Kind::Int) x->integer = -x->integer;
-          else if (x->kind == Value::Kind::Point) x->point = -x->point;
-          else x->number = -x->number;
+          if (x->kind == Value::Kind::Int)
+            x->integer = -x->integer;
+          else if (x->kind == Value::Kind::Point)
+            x->point = -x->point;
+          else
+            x->number = -x->number;
           return x;
         }
         break;
@@ -72,7 +79,8 @@ class Lowerer {
           return Value::make_point(std::move(q));
         }
         break;
-      default: break;
+      default:
+        break;
     }
     d_.error(e.range, "the runtime needs a constant here (a literal, list, map or point(…))");
     return std::nullopt;
@@ -81,16 +89,24 @@ class Lowerer {
   /// The zero of a type: 0, 0.0, false, "", the empty point, list or map.
   Value zero(ir::TypeId t) const {
     switch (p_.types.kind(t)) {
-      case ir::TypeKind::Number: return Value::make_number(0.0);
-      case ir::TypeKind::Int: return Value::make_int(0);
-      case ir::TypeKind::Bool: return Value::make_bool(false);
-      case ir::TypeKind::String: return Value::make_string("");
-      case ir::TypeKind::Point: return Value::make_point(Eigen::VectorXd());
+      case ir::TypeKind::Number:
+        return Value::make_number(0.0);
+      case ir::TypeKind::Int:
+        return Value::make_int(0);
+      case ir::TypeKind::Bool:
+        return Value::make_bool(false);
+      case ir::TypeKind::String:
+        return Value::make_string("");
+      case ir::TypeKind::Point:
+        return Value::make_point(Eigen::VectorXd());
       case ir::TypeKind::List:
-      case ir::TypeKind::EmptyList: return Value::make_list();
+      case ir::TypeKind::EmptyList:
+        return Value::make_list();
       case ir::TypeKind::Map:
-      case ir::TypeKind::EmptyMap: return Value::make_map();
-      default: return Value{};
+      case ir::TypeKind::EmptyMap:
+        return Value::make_map();
+      default:
+        return Value{};
     }
   }
 
@@ -106,21 +122,41 @@ class Lowerer {
         n.op = Op::Const;
         n.constant = *constant(id);
         break;
-      case ir::ExprKind::List: n.op = Op::List; break;
-      case ir::ExprKind::Map: n.op = Op::Map; break;
-      case ir::ExprKind::Attr: n.op = Op::Attr; n.a = e.slot; break;
-      case ir::ExprKind::Var: n.op = Op::Var; n.a = e.index; break;
-      case ir::ExprKind::Param: n.op = Op::Param; n.a = e.index; break;
-      case ir::ExprKind::Symbol: n.op = Op::Symbol; n.a = e.index; break;
-      case ir::ExprKind::Call: n.op = Op::Call; n.a = e.index; break;
-      case ir::ExprKind::Index: n.op = Op::Index; break;
+      case ir::ExprKind::List:
+        n.op = Op::List;
+        break;
+      case ir::ExprKind::Map:
+        n.op = Op::Map;
+        break;
+      case ir::ExprKind::Attr:
+        n.op = Op::Attr;
+        n.a = e.slot;
+        break;
+      case ir::ExprKind::Var:
+        n.op = Op::Var;
+        n.a = e.index;
+        break;
+      case ir::ExprKind::Param:
+        n.op = Op::Param;
+        n.a = e.index;
+        break;
+      case ir::ExprKind::Symbol:
+        n.op = Op::Symbol;
+        n.a = e.index;
+        break;
+      case ir::ExprKind::Call:
+        n.op = Op::Call;
+        n.a = e.index;
+        break;
+      case ir::ExprKind::Index:
+        n.op = Op::Index;
+        break;
       case ir::ExprKind::Unary:
         n.op = static_cast<ir::UnaryOp>(e.op) == ir::UnaryOp::Neg ? Op::Neg : Op::Not;
         break;
       case ir::ExprKind::Binary: {
-        static constexpr Op kOps[] = {Op::Add, Op::Sub, Op::Mul, Op::Div, Op::Mod,
-                                      Op::Eq,  Op::Ne,  Op::Lt,  Op::Le,  Op::Gt,
-                                      Op::Ge,  Op::And, Op::Or,  Op::In};
+        static constexpr Op kOps[] = {Op::Add, Op::Sub, Op::Mul, Op::Div, Op::Mod, Op::Eq, Op::Ne,
+                                      Op::Lt,  Op::Le,  Op::Gt,  Op::Ge,  Op::And, Op::Or, Op::In};
         n.op = kOps[e.op];
         break;
       }
@@ -137,15 +173,25 @@ class Lowerer {
     in.range = s.range;
     in.index = s.index;
     switch (s.kind) {
-      case ir::StmtKind::Assign: in.op = InstrOp::Assign; break;
-      case ir::StmtKind::Let: in.op = InstrOp::Let; break;
-      case ir::StmtKind::Assert: in.op = InstrOp::Assert; break;
-      case ir::StmtKind::For: in.op = InstrOp::For; break;
+      case ir::StmtKind::Assign:
+        in.op = InstrOp::Assign;
+        break;
+      case ir::StmtKind::Let:
+        in.op = InstrOp::Let;
+        break;
+      case ir::StmtKind::Assert:
+        in.op = InstrOp::Assert;
+        break;
+      case ir::StmtKind::For:
+        in.op = InstrOp::For;
+        break;
       case ir::StmtKind::Eval:
         in.op = InstrOp::Eval;
         if (!top) d_.error(s.range, "the runtime cannot evaluate a symbol inside a loop");
         break;
-      case ir::StmtKind::Expr: in.op = InstrOp::Expr; break;
+      case ir::StmtKind::Expr:
+        in.op = InstrOp::Expr;
+        break;
     }
     if (s.target != ir::kNoExpr) in.target = expr(s.target);
     if (s.value != ir::kNoExpr) in.value = expr(s.value);
@@ -196,9 +242,10 @@ class Lowerer {
       Builtin b;
       b.name = f.name;
       b.fn = find_builtin(f.name);
-      if (!b.fn) d_.error(f.range, fmt::format("unknown extern builtin '{}': the runtime implements "
-                                               "producible, empty, len, point, reachable, traverse",
-                                               f.name));
+      if (!b.fn)
+        d_.error(f.range, fmt::format("unknown extern builtin '{}': the runtime implements "
+                                      "producible, empty, len, point, reachable, traverse",
+                                      f.name));
       for (const ir::Param& prm : f.params) {
         b.inout.push_back(prm.inout);
         auto k = p_.types.kind(prm.type);
@@ -216,14 +263,18 @@ class Lowerer {
       for (std::size_t k = 0; k < attrs.size(); ++k) {
         const ir::AttrDecl& a = p_.attributes[attrs[k]];
         info.kinds.push_back(a.kind);
-        std::optional<Value> v = a.default_value != ir::kNoExpr ? constant(a.default_value)
-                                                                : std::optional<Value>(zero(a.type));
+        std::optional<Value> v = a.default_value != ir::kNoExpr
+                                     ? constant(a.default_value)
+                                     : std::optional<Value>(zero(a.type));
         info.initial.push_back(v ? std::move(*v) : Value{});
         if (a.name == "keywords") info.keywords_slot = static_cast<int>(k);
         if (a.host) {
-          if (a.name == "endpoint") info.endpoint_slot = static_cast<int>(k);
-          else d_.error(a.range, fmt::format("unknown extern attribute '{}': the runtime computes "
-                                             "only 'endpoint'", a.name));
+          if (a.name == "endpoint")
+            info.endpoint_slot = static_cast<int>(k);
+          else
+            d_.error(a.range, fmt::format("unknown extern attribute '{}': the runtime computes "
+                                          "only 'endpoint'",
+                                          a.name));
         }
       }
     }
@@ -250,7 +301,8 @@ class Lowerer {
         }
         std::vector<bool> driven(static_cast<std::size_t>(exe_.n_dofs), false);
         if (!library->categories.empty()) {
-          auto cats = promp::assign_categories(promp::psi_vel(*info.primitive), library->categories);
+          auto cats =
+              promp::assign_categories(promp::psi_vel(*info.primitive), library->categories);
           for (int c : cats) {
             info.categories.push_back(library->categories[static_cast<std::size_t>(c)].name);
             for (int d : library->categories[static_cast<std::size_t>(c)].dofs)
@@ -284,14 +336,14 @@ class Lowerer {
     Code start = code(p_.start_block, {ir::kNoSymbol, p_.grammar.start});
     start.range = p_.start_range;
     start.label = "start " + (p_.grammar.start != ir::kNoSymbol ? p_.symbols.name(p_.grammar.start)
-                                                                 : std::string("?"));
+                                                                : std::string("?"));
     exe_.start_code = static_cast<std::uint32_t>(exe_.codes.size());
     exe_.codes.push_back(std::move(start));
     for (const ir::Param& prm : p_.start_params) {
       exe_.param_names.push_back(prm.name);
       exe_.param_types.push_back(prm.type);
       exe_.param_defaults.push_back(prm.default_value != ir::kNoExpr ? constant(prm.default_value)
-                                                                       : std::nullopt);
+                                                                     : std::nullopt);
     }
   }
 

@@ -3,8 +3,8 @@
 // JSON object of `mpgc run --json` (docs/runtime.md describes both formats).
 #include "runtime/output.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "runtime/builtins.hpp"
@@ -15,7 +15,8 @@ namespace {
 
 std::string point_text(const Eigen::VectorXd& p, int digits = 3) {
   std::string s = "(";
-  for (Eigen::Index i = 0; i < p.size(); ++i) s += fmt::format("{}{:.{}f}", i ? ", " : "", p[i], digits);
+  for (Eigen::Index i = 0; i < p.size(); ++i)
+    s += fmt::format("{}{:.{}f}", i ? ", " : "", p[i], digits);
   return s + ")";
 }
 
@@ -324,7 +325,9 @@ std::string run_json(const Executable& exe, const RunResult& result, std::uint64
       nlohmann::json c{{"primitive", info.name}};
       nlohmann::json list = nlohmann::json::array();
       for (const Conditioning& cd : l->terminal.conditionings)
-        list.push_back({{"label", cd.label}, {"phase", cd.phase}, {"point", point_json(cd.point)},
+        list.push_back({{"label", cd.label},
+                        {"phase", cd.phase},
+                        {"point", point_json(cd.point)},
                         {"sigmas", cd.distance}});
       c["conditioned_on"] = list;
       if (info.primitive) {

@@ -34,13 +34,13 @@ std::string format_explanation(const Executable& exe, const Explanation& why,
 
 /// The concatenated conditioned mean trajectory of a produced sequence.
 struct Trajectory {
-  std::vector<double> t;                ///< seconds from the start of the sequence
-  std::vector<int> segment;             ///< index of the primitive in the sequence, per sample
-  Eigen::MatrixXd mean;                 ///< samples x D, joint units
-  Eigen::MatrixXd sigma;                ///< samples x D, standard deviation, joint units
-  std::vector<double> segment_start;    ///< start time of each primitive, seconds
-  std::vector<double> jumps;            ///< max-abs jump at each transition (k -> k+1)
-  double duration = 0.0;                ///< seconds
+  std::vector<double> t;              ///< seconds from the start of the sequence
+  std::vector<int> segment;           ///< index of the primitive in the sequence, per sample
+  Eigen::MatrixXd mean;               ///< samples x D, joint units
+  Eigen::MatrixXd sigma;              ///< samples x D, standard deviation, joint units
+  std::vector<double> segment_start;  ///< start time of each primitive, seconds
+  std::vector<double> jumps;          ///< max-abs jump at each transition (k -> k+1)
+  double duration = 0.0;              ///< seconds
 };
 
 /// The largest jump |end_k - start_{k+1}|_inf over the transitions of the sequence, joint units,

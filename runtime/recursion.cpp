@@ -47,7 +47,8 @@ void report_endless_recursion(const Executable& exe, Diagnostics& diagnostics, b
   for (std::uint32_t cid = 0; cid < exe.codes.size(); ++cid) {
     const Code& c = exe.codes[cid];
     if (c.lhs == ir::kNoSymbol) continue;
-    if (std::uint32_t occ = first_unconditional(exe, c)) edges[c.lhs].push_back({c.occurrences[occ], cid});
+    if (std::uint32_t occ = first_unconditional(exe, c))
+      edges[c.lhs].push_back({c.occurrences[occ], cid});
   }
   // Iterative DFS from the start over every production's symbols; a back edge closes a cycle.
   enum : std::uint8_t { kNew, kOnPath, kDone };
@@ -55,7 +56,7 @@ void report_endless_recursion(const Executable& exe, Diagnostics& diagnostics, b
   std::vector<bool> reported(n, false);
   struct Visit {
     ir::SymbolId symbol;
-    std::size_t next;  // next child: edges first, then every right-hand symbol for reachability
+    std::size_t next;   // next child: edges first, then every right-hand symbol for reachability
     std::uint32_t via;  // the production that led here (for the cycle's notes)
   };
   std::vector<Visit> path{{exe.start_symbol, 0, UINT32_MAX}};
@@ -85,7 +86,8 @@ void report_endless_recursion(const Executable& exe, Diagnostics& diagnostics, b
     if (state[child] != kOnPath || !is_edge || reported[child]) continue;
     // A cycle when every step from `child` down the path was an unconditional first edge.
     std::size_t from = path.size();
-    while (from-- > 0 && path[from].symbol != child) {}
+    while (from-- > 0 && path[from].symbol != child) {
+    }
     bool unconditional = true;
     for (std::size_t k = from + 1; k < path.size(); ++k) unconditional &= path[k].via != UINT32_MAX;
     if (!unconditional) continue;
@@ -98,22 +100,24 @@ void report_endless_recursion(const Executable& exe, Diagnostics& diagnostics, b
       reported[path[k].symbol] = true;
     }
     cycle += exe.symbols[child].name;
-    std::string message = fmt::format("endless recursion: '{}' evaluates {}'{}' again before "
-                                      "anything can fail, so `mpgc run` never terminates (the "
-                                      "cycle {})",
-                                      exe.symbols[child].name,
-                                      productions.size() > 1 ? "other symbols and then " : "",
-                                      exe.symbols[child].name, cycle);
+    std::string message = fmt::format(
+        "endless recursion: '{}' evaluates {}'{}' again before "
+        "anything can fail, so `mpgc run` never terminates (the "
+        "cycle {})",
+        exe.symbols[child].name, productions.size() > 1 ? "other symbols and then " : "",
+        exe.symbols[child].name, cycle);
     Diagnostic& d = as_error ? diagnostics.error(exe.codes[productions.front()].range, message)
                              : diagnostics.warning(Warning::LeftRecursion,
                                                    exe.codes[productions.front()].range, message);
     for (std::uint32_t cid : productions) {
       const Code& c = exe.codes[cid];
-      d.notes.push_back({c.range, fmt::format("'{}' evaluates '{}' first", c.label,
-                                              exe.symbols[c.occurrences[first_unconditional(exe, c)]].name)});
+      d.notes.push_back(
+          {c.range, fmt::format("'{}' evaluates '{}' first", c.label,
+                                exe.symbols[c.occurrences[first_unconditional(exe, c)]].name)});
     }
-    d.notes.push_back({{}, "write the recursion on the right ('A -> x A'), or assert something "
-                           "before the recursive symbol is evaluated"});
+    d.notes.push_back({{},
+                       "write the recursion on the right ('A -> x A'), or assert something "
+                       "before the recursive symbol is evaluated"});
   }
 }
 
@@ -126,8 +130,8 @@ void check_point_literals(const ir::Program& program, const Executable& exe,
     if (!seen.insert({e.range.file, e.range.begin}).second) continue;
     diagnostics.error(e.range, fmt::format("this point has {} coordinate{}, but the library's "
                                            "primitives have {} DOFs ({})",
-                                           e.args.size(), e.args.size() == 1 ? "" : "s",
-                                           exe.n_dofs, fmt::join(exe.dof_names, ", ")));
+                                           e.args.size(), e.args.size() == 1 ? "" : "s", exe.n_dofs,
+                                           fmt::join(exe.dof_names, ", ")));
   }
 }
 

@@ -43,8 +43,8 @@ struct RunError {
 
 /// The outcome of one run.
 struct RunResult {
-  bool ok = false;       ///< a sequence satisfies the targets
-  TreePtr tree;          ///< the start symbol's parse tree (ok only)
+  bool ok = false;                           ///< a sequence satisfies the targets
+  TreePtr tree;                              ///< the start symbol's parse tree (ok only)
   std::shared_ptr<Explanation> explanation;  ///< why not (!ok, no error, explain on)
   std::optional<RunError> error;
   std::uint64_t steps = 0;

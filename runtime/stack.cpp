@@ -4,9 +4,9 @@
 // explanation destructors that never recurse.
 #include "runtime/stack.hpp"
 
+#include <pthread.h>
 #include <cstdint>
 #include <exception>
-#include <pthread.h>
 
 #include "runtime/state.hpp"
 

@@ -50,7 +50,7 @@ struct TreeNode {
   ir::SymbolId symbol = ir::kNoSymbol;
   int code = -1;  ///< Code id of the chosen production (-1 for terminals)
   std::vector<TreePtr> children;
-  TerminalState terminal;  ///< terminals only
+  TerminalState terminal;         ///< terminals only
   std::vector<Value> attributes;  ///< the symbol's attribute values when it was evaluated
 };
 
@@ -85,9 +85,9 @@ struct Explanation {
   std::vector<std::string> notes;
 };
 struct Failure {
-  std::uint32_t code = 0;      ///< the production
-  SourceRange range;           ///< the failed assert (or the Eval point of an unproducible child)
-  std::string message;         ///< "assert reachable(…) failed: …"
+  std::uint32_t code = 0;  ///< the production
+  SourceRange range;       ///< the failed assert (or the Eval point of an unproducible child)
+  std::string message;     ///< "assert reachable(…) failed: …"
   std::shared_ptr<Explanation> child;  ///< why the child was unproducible, if that was the cause
 };
 

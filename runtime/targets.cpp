@@ -4,8 +4,8 @@
 // most 4" in the exit-3 explanation.
 #include "runtime/targets.hpp"
 
-#include <algorithm>
 #include <fmt/format.h>
+#include <algorithm>
 
 namespace mpg::runtime {
 
@@ -81,10 +81,10 @@ void add_target_notes(const Executable& exe, const RunOptions& options, Explanat
     auto cap = keyword_capacity(exe, key);
     auto given = static_cast<std::int64_t>(points.list.size());
     if (!cap || *cap >= given) continue;
-    notes.push_back(fmt::format("{} '{}' target{} given, but the grammar hands over at most {} "
-                                "(no sequence has more than {} terminal{} with keyword '{}')",
-                                given, key, given == 1 ? "" : "s", *cap, *cap,
-                                *cap == 1 ? "" : "s", key));
+    notes.push_back(
+        fmt::format("{} '{}' target{} given, but the grammar hands over at most {} "
+                    "(no sequence has more than {} terminal{} with keyword '{}')",
+                    given, key, given == 1 ? "" : "s", *cap, *cap, *cap == 1 ? "" : "s", key));
   }
   why.notes.insert(why.notes.begin(), notes.begin(), notes.end());
 }

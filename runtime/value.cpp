@@ -2,9 +2,9 @@
 // Runtime values (runtime/): constructors, equality, printing and the memo-key encoding.
 #include "runtime/value.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cstring>
-#include <fmt/format.h>
 
 namespace mpg::runtime {
 
@@ -65,11 +65,16 @@ Value& Value::at_key(const std::string& key) {
 
 std::int64_t Value::size() const {
   switch (kind) {
-    case Kind::List: return static_cast<std::int64_t>(list.size());
-    case Kind::Map: return static_cast<std::int64_t>(map.size());
-    case Kind::String: return static_cast<std::int64_t>(text.size());
-    case Kind::Point: return static_cast<std::int64_t>(point.size());
-    default: return 0;
+    case Kind::List:
+      return static_cast<std::int64_t>(list.size());
+    case Kind::Map:
+      return static_cast<std::int64_t>(map.size());
+    case Kind::String:
+      return static_cast<std::int64_t>(text.size());
+    case Kind::Point:
+      return static_cast<std::int64_t>(point.size());
+    default:
+      return 0;
   }
 }
 
@@ -82,24 +87,36 @@ bool operator==(const Value& a, const Value& b) {
   }
   if (a.kind != b.kind) return false;
   switch (a.kind) {
-    case K::None: return true;
-    case K::Bool: return a.integer == b.integer;
-    case K::String: return a.text == b.text;
-    case K::Point: return a.point.size() == b.point.size() && a.point == b.point;
-    case K::List: return a.list == b.list;
-    case K::Map: return a.map == b.map;
-    default: return false;
+    case K::None:
+      return true;
+    case K::Bool:
+      return a.integer == b.integer;
+    case K::String:
+      return a.text == b.text;
+    case K::Point:
+      return a.point.size() == b.point.size() && a.point == b.point;
+    case K::List:
+      return a.list == b.list;
+    case K::Map:
+      return a.map == b.map;
+    default:
+      return false;
   }
 }
 
 std::string to_string(const Value& v, int digits) {
   using K = Value::Kind;
   switch (v.kind) {
-    case K::None: return "none";
-    case K::Number: return fmt::format("{:.{}g}", v.number, digits);
-    case K::Int: return fmt::format("{}", v.integer);
-    case K::Bool: return v.integer ? "true" : "false";
-    case K::String: return fmt::format("\"{}\"", v.text);
+    case K::None:
+      return "none";
+    case K::Number:
+      return fmt::format("{:.{}g}", v.number, digits);
+    case K::Int:
+      return fmt::format("{}", v.integer);
+    case K::Bool:
+      return v.integer ? "true" : "false";
+    case K::String:
+      return fmt::format("\"{}\"", v.text);
     case K::Point: {
       std::string s = "(";
       for (Eigen::Index i = 0; i < v.point.size(); ++i)
@@ -136,10 +153,15 @@ void encode(const Value& v, std::string& out) {
   out.push_back(static_cast<char>(v.kind));
   using K = Value::Kind;
   switch (v.kind) {
-    case K::None: break;
-    case K::Number: put(out, v.number); break;
+    case K::None:
+      break;
+    case K::Number:
+      put(out, v.number);
+      break;
     case K::Int:
-    case K::Bool: put(out, v.integer); break;
+    case K::Bool:
+      put(out, v.integer);
+      break;
     case K::String:
       put(out, v.text.size());
       out += v.text;

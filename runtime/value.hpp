@@ -16,11 +16,11 @@ namespace mpg::runtime {
 struct Value {
   enum class Kind : std::uint8_t { None, Number, Int, Bool, String, Point, List, Map };
   Kind kind = Kind::None;
-  double number = 0.0;         ///< Number
-  std::int64_t integer = 0;    ///< Int; Bool (0/1)
-  std::string text;            ///< String
-  Eigen::VectorXd point;       ///< Point: one entry per DOF, in joint units
-  std::vector<Value> list;     ///< List elements
+  double number = 0.0;       ///< Number
+  std::int64_t integer = 0;  ///< Int; Bool (0/1)
+  std::string text;          ///< String
+  Eigen::VectorXd point;     ///< Point: one entry per DOF, in joint units
+  std::vector<Value> list;   ///< List elements
   /// Map entries, sorted by key (so iteration and printing are deterministic).
   std::vector<std::pair<std::string, Value>> map;
 

@@ -22,7 +22,7 @@ struct EngineGrammar {
   std::unique_ptr<ir::SymbolTable> symbols;  ///< owned here: CompiledGrammar points into it
   ir::Grammar ir;
   std::unique_ptr<grammar::CompiledGrammar> compiled;  ///< null when compilation failed
-  std::string error;                                  ///< why, when it failed
+  std::string error;                                   ///< why, when it failed
 
   /// Terminal t is `alphabet[t]` (ir id t); non-terminal k is `names[k]` or "N<k>". `grammar`
   /// must be deduplicated; `log_probs` rule-major (empty: uniform).

@@ -32,8 +32,7 @@ std::uint64_t stream_seed(std::uint64_t seed, Stream s) {
   return grammar::chain_seed(seed, static_cast<int>(s));
 }
 
-bool parses(const EngineGrammar& g, std::span<const ir::SymbolId> d,
-            grammar::ParseWorkspace& ws) {
+bool parses(const EngineGrammar& g, std::span<const ir::SymbolId> d, grammar::ParseWorkspace& ws) {
   return g.compiled && grammar::parse(*g.compiled, d, ws).ok;
 }
 
@@ -64,8 +63,8 @@ std::map<std::uint32_t, std::size_t> longest_counts(const Task& task, const Engi
 }
 
 // One draw of the truth with every choice uniform and repetition k run uniform in 1..2 L_k.
-void forced_expand(const Task& task, const std::map<std::uint32_t, std::size_t>& longest,
-                   Sym sym, Rng& rng, Sequence& out) {
+void forced_expand(const Task& task, const std::map<std::uint32_t, std::size_t>& longest, Sym sym,
+                   Rng& rng, Sequence& out) {
   if (!is_nonterminal_sym(sym)) {
     out.push_back(sym);
     return;
@@ -103,15 +102,15 @@ void precision_and_likelihood(const Task& task, const EngineGrammar& truth,
   m.precision = options.precision_samples
                     ? static_cast<double>(inside) / static_cast<double>(options.precision_samples)
                     : std::numeric_limits<double>::quiet_NaN();
-  auto h = grammar::sample(*truth.compiled, options.heldout_samples,
-                           stream_seed(seed, Stream::Heldout));
+  auto h =
+      grammar::sample(*truth.compiled, options.heldout_samples, stream_seed(seed, Stream::Heldout));
   if (!h) throw std::logic_error("suite: sampling " + task.name + ": " + h.error());
   heldout = std::move(*h);
   double ll = 0, truth_ll = 0;
   for (const Sequence& d : heldout) {
     truth_ll += grammar::parse(*truth.compiled, d, ws).log_prob;
-    const auto r = induced.compiled ? grammar::parse(*induced.compiled, d, ws)
-                                    : grammar::ParseResult{};
+    const auto r =
+        induced.compiled ? grammar::parse(*induced.compiled, d, ws) : grammar::ParseResult{};
     ll += r.ok ? r.log_prob : backoff_log_prob(d.size(), task.alphabet.size());
   }
   const auto n = static_cast<double>(std::max<std::size_t>(heldout.size(), 1));
@@ -135,8 +134,9 @@ void recall(const Task& task, std::span<const Sequence> demos, const EngineGramm
   for (const Sequence& d : heldout) heldout_in += parses(induced, d, ws) ? 1 : 0;
   for (const Sequence& d : novel) novel_in += parses(induced, d, ws) ? 1 : 0;
   m.novel = novel.size();
-  m.recall_novel = novel.empty() ? std::numeric_limits<double>::quiet_NaN()
-                                 : static_cast<double>(novel_in) / static_cast<double>(novel.size());
+  m.recall_novel = novel.empty()
+                       ? std::numeric_limits<double>::quiet_NaN()
+                       : static_cast<double>(novel_in) / static_cast<double>(novel.size());
   const std::size_t total = heldout.size() + novel.size();
   m.recall = total ? static_cast<double>(heldout_in + novel_in) / static_cast<double>(total)
                    : std::numeric_limits<double>::quiet_NaN();
@@ -218,13 +218,15 @@ EngineGrammar EngineGrammar::make(std::span<const std::string> alphabet,
   for (std::size_t k = 0; k < grammar.rules.size(); ++k) {
     std::string name = "N";  // appended, not `"N" + …`: GCC 12's -Wrestrict false positive
     name += std::to_string(k);
-    ids.push_back(e.symbols->intern(k < names.size() ? names[k] : name,
-                                    ir::SymbolKind::NonTerminal));
+    ids.push_back(
+        e.symbols->intern(k < names.size() ? names[k] : name, ir::SymbolKind::NonTerminal));
   }
   e.ir = grammar::to_ir(grammar, ids, log_probs);
   auto c = grammar::CompiledGrammar::compile(*e.symbols, e.ir);
-  if (c) e.compiled = std::make_unique<grammar::CompiledGrammar>(std::move(*c));
-  else e.error = c.error();
+  if (c)
+    e.compiled = std::make_unique<grammar::CompiledGrammar>(std::move(*c));
+  else
+    e.error = c.error();
   return e;
 }
 
@@ -292,15 +294,17 @@ void cuts(const Task& task, std::span<const Sequence> demos, const EngineGrammar
     if (!truth.compiled || !ind.compiled) break;
     const auto rt = grammar::parse(*truth.compiled, d, ws, {.tree = true});
     if (!rt.ok || !rt.tree) continue;
-    const auto subtask_spans = spans(*rt.tree, a, [&](std::uint32_t k) { return subtasks.count(k) != 0; });
+    const auto subtask_spans =
+        spans(*rt.tree, a, [&](std::uint32_t k) { return subtasks.count(k) != 0; });
     const auto ri = grammar::parse(*ind.compiled, d, ws, {.tree = true});
     if (!ri.ok || !ri.tree) continue;
     for (const auto& [i, j] : spans(*ri.tree, a, [](std::uint32_t) { return true; })) {
       ++total;
-      const bool crosses = std::any_of(subtask_spans.begin(), subtask_spans.end(), [&](const auto& c) {
-        const auto [k, l] = c;
-        return (i < k && k < j && j < l) || (k < i && i < l && l < j);
-      });
+      const bool crosses =
+          std::any_of(subtask_spans.begin(), subtask_spans.end(), [&](const auto& c) {
+            const auto [k, l] = c;
+            return (i < k && k < j && j < l) || (k < i && i < l && l < j);
+          });
       crossing += crosses ? 1 : 0;
     }
   }

@@ -96,9 +96,12 @@ class Builder {
   // A repeated unit: one primitive, a fixed run or a choice of single primitives.
   Sym unit() {
     switch (below(3)) {
-      case 0: return primitive();
-      case 1: return rule("UNIT", {primitives(2 + below(2))}, {1.0}, true);
-      default: return choice(2, 1, 2);
+      case 0:
+        return primitive();
+      case 1:
+        return rule("UNIT", {primitives(2 + below(2))}, {1.0}, true);
+      default:
+        return choice(2, 1, 2);
     }
   }
 
@@ -214,10 +217,18 @@ std::vector<Slot> mixed_slots(Builder& b) {
     const std::size_t kind = i == n - 1 && !structured ? 1 + b.below(4) : b.below(5);
     structured = structured || kind != 0;
     switch (kind) {
-      case 0: s.push_back({b.fixed(false)}); break;
-      case 1: s.push_back({b.choice(2 + b.below(2), 1, 2)}); break;
-      case 2: s.push_back({b.fixed(false), true, b.between(0.3, 0.7)}); break;
-      case 3: s.push_back({b.repeat(b.unit(), "UNITS")}); break;
+      case 0:
+        s.push_back({b.fixed(false)});
+        break;
+      case 1:
+        s.push_back({b.choice(2 + b.below(2), 1, 2)});
+        break;
+      case 2:
+        s.push_back({b.fixed(false), true, b.between(0.3, 0.7)});
+        break;
+      case 3:
+        s.push_back({b.repeat(b.unit(), "UNITS")});
+        break;
       default:
         if (!has_shared) shared = b.rule("SHARED", {b.primitives(2)}, {1.0}, false);
         has_shared = true;
@@ -239,20 +250,34 @@ Task make_task(Family family, int index, Rng& rng) {
     Builder b(t, rng);
     std::vector<Slot> slots;
     switch (family) {
-      case Family::Exclusive: slots = exclusive_slots(b); break;
-      case Family::Factorial: slots = factorial_slots(b); break;
-      case Family::Optional: slots = optional_slots(b); break;
-      case Family::Repeat: slots = repeat_slots(b); break;
-      case Family::Nested: slots = nested_slots(b); break;
-      case Family::Shared: slots = shared_slots(b); break;
-      case Family::Mixed: slots = mixed_slots(b); break;
+      case Family::Exclusive:
+        slots = exclusive_slots(b);
+        break;
+      case Family::Factorial:
+        slots = factorial_slots(b);
+        break;
+      case Family::Optional:
+        slots = optional_slots(b);
+        break;
+      case Family::Repeat:
+        slots = repeat_slots(b);
+        break;
+      case Family::Nested:
+        slots = nested_slots(b);
+        break;
+      case Family::Shared:
+        slots = shared_slots(b);
+        break;
+      case Family::Mixed:
+        slots = mixed_slots(b);
+        break;
     }
     // An optional non-terminal is a sub-task (its absence shows its edges), and so is one used
     // in two or more slots.
     for (const Slot& s : slots) {
       if (!grammar::is_nonterminal_sym(s.sym)) continue;
-      const auto uses = std::count_if(slots.begin(), slots.end(),
-                                      [&](const Slot& o) { return o.sym == s.sym; });
+      const auto uses =
+          std::count_if(slots.begin(), slots.end(), [&](const Slot& o) { return o.sym == s.sym; });
       if (s.optional || uses >= 2) t.subtasks.push_back(grammar::nonterminal_index(s.sym));
     }
     b.finish(slots);
@@ -309,8 +334,7 @@ std::string induced_source(const Task& task, const Induced& induced) {
                 grammar::nonterminal_names(induced.grammar, task.alphabet));
 }
 
-std::vector<Sequence> sample_demonstrations(const Task& task, std::size_t n,
-                                            std::uint64_t seed) {
+std::vector<Sequence> sample_demonstrations(const Task& task, std::size_t n, std::uint64_t seed) {
   const EngineGrammar e = EngineGrammar::make(task.alphabet, task.truth, task.log_probs);
   auto s = grammar::sample(*e.compiled, n, seed);
   // The truth's derivations end with probability 1 and are short: a failure is a bug here.

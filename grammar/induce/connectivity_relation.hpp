@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // The abstract connectivity relation the inducer restricts merges with (grammar/, Sec. 6 and
 // 7.2.2): per terminal its categories and Con→/Con← sets. It knows no ProMPs; the driver builds
-// it from a runtime/promp library (runtime/library_relation.hpp), and without one every pair of terminals is connectible.
+// it from a runtime/promp library (runtime/library_relation.hpp), and without one every pair of
+// terminals is connectible.
 #pragma once
 
 #include <cstdint>

@@ -34,7 +34,8 @@ bool same_rhs(const Rhs& p, const Rhs& q, std::span<const std::uint32_t> match, 
 
 /// For each production of out rule k, the first not yet taken production of from rule j equal
 /// to it (kNoOrigin where none is).
-std::vector<std::uint32_t> pair_productions(const InductionGrammar& from, const InductionGrammar& out,
+std::vector<std::uint32_t> pair_productions(const InductionGrammar& from,
+                                            const InductionGrammar& out,
                                             std::span<const std::uint32_t> match, std::uint32_t k,
                                             std::uint32_t j) {
   const auto& pr = out.rules[k];
@@ -58,7 +59,8 @@ std::size_t count_paired(const std::vector<std::uint32_t>& origin) {
 
 /// Drops the comments that lead (or trail, inside or after) a vanished rule or production of
 /// `program`: the nearest rule or production anchor decides.
-void drop_orphan_comments(ir::Program& program, const std::vector<std::pair<SourceRange, bool>>& anchors) {
+void drop_orphan_comments(ir::Program& program,
+                          const std::vector<std::pair<SourceRange, bool>>& anchors) {
   std::vector<ir::Comment> kept;
   for (const ir::Comment& c : program.comments) {
     const std::pair<SourceRange, bool>* near = nullptr;
@@ -120,9 +122,8 @@ void prune_declarations(ir::Program& p, const std::vector<ir::SymbolId>& ids,
   std::vector<ir::AttrGroup> groups;
   for (ir::AttrGroup g : p.attr_groups) {
     if (g.scope == ir::AttrScope::Symbols) {
-      std::erase_if(g.symbols, [&](ir::SymbolId s) {
-        return !p.symbols.is_terminal(s) && !present.count(s);
-      });
+      std::erase_if(g.symbols,
+                    [&](ir::SymbolId s) { return !p.symbols.is_terminal(s) && !present.count(s); });
       if (g.symbols.empty()) continue;
     }
     groups.push_back(std::move(g));
@@ -130,7 +131,8 @@ void prune_declarations(ir::Program& p, const std::vector<ir::SymbolId>& ids,
   p.attr_groups = std::move(groups);
   // Terminals of the demonstrations that `from` never declared.
   std::set<ir::SymbolId> declared;
-  for (const ir::TerminalDecl& d : p.terminal_decls) declared.insert(d.symbols.begin(), d.symbols.end());
+  for (const ir::TerminalDecl& d : p.terminal_decls)
+    declared.insert(d.symbols.begin(), d.symbols.end());
   ir::TerminalDecl fresh;
   for (ir::SymbolId t : terminal_ids)
     if (!declared.count(t)) fresh.symbols.push_back(t);
@@ -223,7 +225,7 @@ Carried carry_over(const InductionGrammar& from, const InductionGrammar& out) {
 }
 
 std::vector<PinnedProduction> written_blocks(const ir::Program& program,
-                                          std::span<const ir::SymbolId> ids) {
+                                             std::span<const ir::SymbolId> ids) {
   std::vector<PinnedProduction> out;
   for (std::uint32_t k = 0; k < ids.size(); ++k) {
     const ir::Rule* rule = program.grammar.find_rule(ids[k]);
@@ -257,7 +259,8 @@ ir::Program rebuild_program(const ir::Program& from, std::span<const ir::SymbolI
   const Carried c = carry_over(from_grammar, out);
   // The ir rule of each compact non-terminal of `from`.
   std::vector<const ir::Rule*> from_rule(from_ids.size(), nullptr);
-  for (std::size_t j = 0; j < from_ids.size(); ++j) from_rule[j] = from.grammar.find_rule(from_ids[j]);
+  for (std::size_t j = 0; j < from_ids.size(); ++j)
+    from_rule[j] = from.grammar.find_rule(from_ids[j]);
   const std::vector<ir::SymbolId> ids =
       carried_symbols(p, from_ids, from_grammar, out, c, alphabet, fresh_names);
   std::vector<ir::SymbolId> terminal_ids;
@@ -284,7 +287,8 @@ ir::Program rebuild_program(const ir::Program& from, std::span<const ir::SymbolI
     // Surviving productions in their order in the file, then the new ones.
     std::vector<std::pair<std::size_t, std::size_t>> alts;
     for (std::size_t i = 0; i < out.rules[k].size(); ++i)
-      alts.emplace_back(c.production[k][i] == kNoOrigin ? out.rules[k].size() + i : c.production[k][i], i);
+      alts.emplace_back(
+          c.production[k][i] == kNoOrigin ? out.rules[k].size() + i : c.production[k][i], i);
     std::sort(alts.begin(), alts.end());
     for (const auto& [rank, i] : alts) {
       ir::Production pr;

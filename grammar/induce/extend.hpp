@@ -52,7 +52,7 @@ using PinnedProduction = std::pair<std::uint32_t, std::uint32_t>;
 /// The productions of `program` that carry statements written by a person (not a scheme's), as
 /// references into its compact form (`ids[k]`: the ir symbol of non-terminal k, from_ir's order).
 std::vector<PinnedProduction> written_blocks(const ir::Program& program,
-                                          std::span<const ir::SymbolId> ids);
+                                             std::span<const ir::SymbolId> ids);
 
 /// Whether every production of `pinned` survives in `out` (carry_over maps some production of
 /// `out` to it): the search's admissibility constraint with `--from`, so that a hand-written

@@ -28,12 +28,14 @@ std::vector<Sym> repeat_domain(const InductionGrammar& grammar) {
   return out;
 }
 
-std::optional<InductionGrammar> apply_repeat(const InductionGrammar& grammar, Sym x, bool all_runs) {
+std::optional<InductionGrammar> apply_repeat(const InductionGrammar& grammar, Sym x,
+                                             bool all_runs) {
   InductionGrammar g = grammar;
   const Sym p_sym = nonterminal_sym(static_cast<std::uint32_t>(g.rules.size()));
   bool any = false;
   for (auto& rule : g.rules) {
-    const bool rule_has = std::any_of(rule.begin(), rule.end(), [&](const Rhs& p) { return has_double(p, x); });
+    const bool rule_has =
+        std::any_of(rule.begin(), rule.end(), [&](const Rhs& p) { return has_double(p, x); });
     if (!rule_has) continue;
     for (Rhs& p : rule) {
       Rhs out;

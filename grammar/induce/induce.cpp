@@ -7,18 +7,18 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <optional>
-#include <span>
 #include <cmath>
 #include <limits>
 #include <list>
 #include <memory>
+#include <optional>
+#include <span>
 #include <unordered_map>
 
 #include "grammar/induce/induce_polish.hpp"
+#include "grammar/induce/induce_report.hpp"
 #include "grammar/induce/readable.hpp"
 #include "grammar/induce/regular_candidates.hpp"
-#include "grammar/induce/induce_report.hpp"
 #include "grammar/inside_outside.hpp"
 
 namespace mpg::grammar {
@@ -93,7 +93,8 @@ Score Scorer::score(const InductionGrammar& grammar, bool fit, std::span<const d
     name.insert(name.begin(), 'N');
     nonterminal_ids_.push_back(symbols_.intern(name, ir::SymbolKind::NonTerminal));
   }
-  const ir::Grammar irg = to_ir(d.grammar, nonterminal_ids_, fit ? std::span<const double>{} : log_probs);
+  const ir::Grammar irg =
+      to_ir(d.grammar, nonterminal_ids_, fit ? std::span<const double>{} : log_probs);
   auto compiled = CompiledGrammar::compile(symbols_, irg);
   if (!compiled) return s;
   if (fit) {
@@ -150,8 +151,8 @@ std::uint64_t chain_seed(std::uint64_t seed, int chain) {
 }
 
 ProposalProbs proposal_probs(ProposalMode mode, const OpWeights& w, const CanonicalGrammar& cur,
-                             const Domains& cur_domains, const Move& m,
-                             const CanonicalGrammar& nxt, const Domains& nxt_domains) {
+                             const Domains& cur_domains, const Move& m, const CanonicalGrammar& nxt,
+                             const Domains& nxt_domains) {
   const Op rop = complement(m.op);
   const auto old_n = static_cast<std::uint32_t>(cur.grammar.rules.size());
   double lq_f = log_op_prob(cur_domains, w, m.op);
@@ -169,21 +170,20 @@ ProposalProbs proposal_probs(ProposalMode mode, const OpWeights& w, const Canoni
     case Op::Merge: {  // reverse: split the merged non-terminal (Eq. 17)
       const std::uint32_t mm = nxt.relabel[std::min(m.a, m.b)];
       const bool in = std::find(nd.split.begin(), nd.split.end(), mm) != nd.split.end();
-      lq_r += (in || paper) && nd.split.size() > 0
-                  ? -std::log(static_cast<double>(nd.split.size())) +
-                        log_split_assignment(nxt.grammar.rules[mm].size(),
-                                             occurrences(nxt.grammar, mm))
-                  : kNegInf;
+      lq_r +=
+          (in || paper) && nd.split.size() > 0
+              ? -std::log(static_cast<double>(nd.split.size())) +
+                    log_split_assignment(nxt.grammar.rules[mm].size(), occurrences(nxt.grammar, mm))
+              : kNegInf;
       break;
     }
     case Op::Split: {  // reverse: merge A_j and A_k (Eq. 18), if they are compatible
       std::uint32_t j = nxt.relabel[m.a], k = nxt.relabel[old_n];
       if (j > k) std::swap(j, k);
-      const bool in = std::find(nd.merge.begin(), nd.merge.end(), std::make_pair(j, k)) !=
-                      nd.merge.end();
-      lq_r += (in || paper) && nd.merge.size() > 0
-                  ? -std::log(static_cast<double>(nd.merge.size()))
-                  : kNegInf;
+      const bool in =
+          std::find(nd.merge.begin(), nd.merge.end(), std::make_pair(j, k)) != nd.merge.end();
+      lq_r += (in || paper) && nd.merge.size() > 0 ? -std::log(static_cast<double>(nd.merge.size()))
+                                                   : kNegInf;
       break;
     }
     case Op::Chunk: {  // reverse: insert the new non-terminal (Eq. 20)
@@ -204,13 +204,13 @@ ProposalProbs proposal_probs(ProposalMode mode, const OpWeights& w, const Canoni
         }
       const std::size_t idx = nd.find_chunk(r);
       if (paper) {
-        lq_r += nd.chunk.empty() ? kNegInf
-                                 : (idx == SIZE_MAX
-                                        ? -std::log(static_cast<double>(nd.chunk.size()))
-                                        : std::log(nd.chunk_prob[idx]));
+        lq_r += nd.chunk.empty()
+                    ? kNegInf
+                    : (idx == SIZE_MAX ? -std::log(static_cast<double>(nd.chunk.size()))
+                                       : std::log(nd.chunk_prob[idx]));
       } else {
-        const bool back = idx != SIZE_MAX &&
-                          canonicalize(apply_chunk(nxt.grammar, r)).hash == cur.hash;
+        const bool back =
+            idx != SIZE_MAX && canonicalize(apply_chunk(nxt.grammar, r)).hash == cur.hash;
         lq_r += back ? std::log(nd.chunk_prob[idx]) : kNegInf;
       }
       break;
@@ -226,17 +226,20 @@ PriorParams chain_eta(const InduceOptions& options, int chain) {
   return eta;
 }
 
-std::vector<double> default_eta_R_grid() { return InduceOptions{}.eta_R_grid; }
+std::vector<double> default_eta_R_grid() {
+  return InduceOptions{}.eta_R_grid;
+}
 
-std::pair<double, double> log_prior_eta_R_integrated(double log_prior, std::size_t rules, PriorKind kind,
-                                          const PriorParams& eta, std::span<const double> grid) {
+std::pair<double, double> log_prior_eta_R_integrated(double log_prior, std::size_t rules,
+                                                     PriorKind kind, const PriorParams& eta,
+                                                     std::span<const double> grid) {
   const bool uses = kind == PriorKind::GrammarPoisson || kind == PriorKind::GeometricPoisson ||
                     kind == PriorKind::Marginal;
   if (!uses || grid.empty() || !std::isfinite(log_prior)) return {log_prior, eta.eta_R};
   const double k = static_cast<double>(rules);
   const double rest = log_prior - log_poisson(k, eta.eta_R);
   std::pair<double, double> best{kNegInf, eta.eta_R};
-  double mass = kNegInf;  // ln Σ_η p(G|η)
+  double mass = kNegInf;   // ln Σ_η p(G|η)
   for (double e : grid) {  // Eq. E1: η_R integrated out under the uniform hyperprior on the grid
     const double lp = rest + log_poisson(k, e);
     mass = mass == kNegInf ? lp : std::max(mass, lp) + std::log1p(std::exp(-std::abs(mass - lp)));
@@ -254,7 +257,8 @@ std::vector<PolishResult> polish_candidates(const InductionProblem& problem,
                                             const InduceOptions& options, Scorer& scorer,
                                             const Frames& frames) {
   std::vector<PolishResult> out;
-  for (const InductionGrammar& candidate : regular_candidates(problem.corpus, problem.alphabet.size())) {
+  for (const InductionGrammar& candidate :
+       regular_candidates(problem.corpus, problem.alphabet.size())) {
     const Score fitted = scorer.score(candidate);
     if (!fitted.valid) continue;
     const CanonicalGrammar start = canonicalize(without_unused(candidate, fitted.usage));
@@ -269,9 +273,12 @@ std::vector<PolishResult> polish_candidates(const InductionProblem& problem,
 // under the chain's own η when it wins, so every chain reports what polishing it alone gives.
 void keep_better_candidates(const InductionProblem& problem, const InduceOptions& options,
                             Scorer& scorer, const Frames& frames,
-                            std::span<const PolishResult> polished, bool shared, ChainResult& result) {
-  double best_lp = result.best_score.valid ? result.best_score.log_posterior(options.prior) : kNegInf;
-  TieKey best_key = tie_key(result.best.grammar, result.best_score, problem.relation, frames, options.tie);
+                            std::span<const PolishResult> polished, bool shared,
+                            ChainResult& result) {
+  double best_lp =
+      result.best_score.valid ? result.best_score.log_posterior(options.prior) : kNegInf;
+  TieKey best_key =
+      tie_key(result.best.grammar, result.best_score, problem.relation, frames, options.tie);
   for (const PolishResult& p : polished) {
     const double lp = p.score.log_posterior(options.prior);
     const TieKey key = tie_key(p.grammar.grammar, p.score, problem.relation, frames, options.tie);
@@ -286,7 +293,9 @@ void keep_better_candidates(const InductionProblem& problem, const InduceOptions
 }
 
 // Whether the prior's value depends on η (PriorParams): all but the description prior (Eq. D1).
-bool prior_uses_eta(PriorKind prior) { return prior != PriorKind::Description; }
+bool prior_uses_eta(PriorKind prior) {
+  return prior != PriorKind::Description;
+}
 
 }  // namespace
 
@@ -311,8 +320,8 @@ ChainResult run_chain(const InductionProblem& problem, const InduceOptions& opti
     cache.insert(c.hash, entry);
     return entry;
   };
-  CanonicalGrammar cur = canonicalize(problem.initial.rules.empty() ? initial_grammar(problem.corpus)
-                                                                     : problem.initial);
+  CanonicalGrammar cur = canonicalize(
+      problem.initial.rules.empty() ? initial_grammar(problem.corpus) : problem.initial);
   std::shared_ptr<const Entry> ce = lookup(cur);
   result.best = cur;
   result.best_score = ce->score;
@@ -358,8 +367,8 @@ ChainResult run_chain(const InductionProblem& problem, const InduceOptions& opti
         row.log_priors = ne.score.log_priors;
         const double lp = ne.score.log_posterior(options.prior);
         row.log_posterior = lp;
-        const ProposalProbs q = proposal_probs(options.mode, w, cur, ce->domains, m, nxt,
-                                               ne.domains);
+        const ProposalProbs q =
+            proposal_probs(options.mode, w, cur, ce->domains, m, nxt, ne.domains);
         const double lq_f = q.log_forward, lq_r = q.log_reverse;
         double log_alpha = (lp - cur_lp) / row.temperature;
         if (options.hastings) log_alpha += lq_r - lq_f;
@@ -370,9 +379,10 @@ ChainResult run_chain(const InductionProblem& problem, const InduceOptions& opti
           ce = next_entry;
           cur_lp = lp;
           ++result.accepted;
-          const TieKey key = options.tie == TieBreak::First
-                                 ? TieKey{}
-                                 : tie_key(cur.grammar, ce->score, problem.relation, frames, options.tie);
+          const TieKey key =
+              options.tie == TieBreak::First
+                  ? TieKey{}
+                  : tie_key(cur.grammar, ce->score, problem.relation, frames, options.tie);
           if (better(lp, key, best_lp, best_key, options.tie)) {
             best_lp = lp;
             best_key = key;
@@ -426,7 +436,8 @@ InduceResult induce(const InductionProblem& problem, const InduceOptions& option
     shared = polish_candidates(problem, options, scorer, frames);
   }
   tbb::parallel_for(0, k, [&](int c) {
-    out.chains[static_cast<std::size_t>(c)] = run_chain(problem, options, c, shared ? &*shared : nullptr);
+    out.chains[static_cast<std::size_t>(c)] =
+        run_chain(problem, options, c, shared ? &*shared : nullptr);
   });
   double best = kNegInf;
   TieKey best_key;
@@ -439,8 +450,7 @@ InduceResult induce(const InductionProblem& problem, const InduceOptions& option
         r.best_score.log_priors[static_cast<std::size_t>(options.prior)],
         dedup(r.best.grammar).grammar.rules.size(), options.prior, eta, options.eta_R_grid);
     const double lp = r.best_score.valid ? r.best_score.log_likelihood + log_prior : kNegInf;
-    const TieKey key =
-        tie_key(r.best.grammar, r.best_score, problem.relation, frames, options.tie);
+    const TieKey key = tie_key(r.best.grammar, r.best_score, problem.relation, frames, options.tie);
     if (c == 0 || better(lp, key, best, best_key, options.tie)) {
       best = lp;
       best_key = key;
@@ -463,7 +473,8 @@ InduceResult induce(const InductionProblem& problem, const InduceOptions& option
     }
   }
   out.best_dedup = dedup(out.best.grammar);
-  if (!options.eta_R_grid.empty() && out.best_score.valid) out.best_score = scorer.score(out.best.grammar);
+  if (!options.eta_R_grid.empty() && out.best_score.valid)
+    out.best_score = scorer.score(out.best.grammar);
   return out;
 }
 

@@ -5,8 +5,8 @@
 #pragma once
 
 #include <array>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "grammar/compiled_grammar.hpp"
-#include "grammar/induce/connectivity_relation.hpp"
 #include "grammar/corpus.hpp"
+#include "grammar/induce/connectivity_relation.hpp"
 #include "grammar/induce/induce_grammar.hpp"
 #include "grammar/induce/operators.hpp"
 #include "grammar/induce/prior.hpp"
@@ -38,11 +38,11 @@ struct InductionProblem {
 
 /// The score of one grammar state.
 struct Score {
-  bool valid = false;  ///< structurally valid and generates every demonstration
-  double log_likelihood = -INFINITY;              ///< ln p(D|G), Eq. 10 (nats)
-  std::array<double, kPriorCount> log_priors{};   ///< ln p(G) per PriorKind (nats)
-  std::vector<double> log_probs;  ///< ln ρ of the deduplicated grammar, rule-major
-  std::vector<double> usage;      ///< expected uses in D of each state production (multiset order)
+  bool valid = false;                 ///< structurally valid and generates every demonstration
+  double log_likelihood = -INFINITY;  ///< ln p(D|G), Eq. 10 (nats)
+  std::array<double, kPriorCount> log_priors{};  ///< ln p(G) per PriorKind (nats)
+  std::vector<double> log_probs;                 ///< ln ρ of the deduplicated grammar, rule-major
+  std::vector<double> usage;  ///< expected uses in D of each state production (multiset order)
   [[nodiscard]] double log_posterior(PriorKind kind) const {
     return log_likelihood + log_priors[static_cast<std::size_t>(kind)];
   }
@@ -79,9 +79,8 @@ struct ProposalProbs {
 /// The proposal probabilities of move `m` from `cur` to `nxt` (= canonicalize(apply_move(cur, m)),
 /// whose relabel maps the raw indices of apply_move).
 ProposalProbs proposal_probs(ProposalMode mode, const OpWeights& weights,
-                             const CanonicalGrammar& cur, const Domains& cur_domains,
-                             const Move& m, const CanonicalGrammar& nxt,
-                             const Domains& nxt_domains);
+                             const CanonicalGrammar& cur, const Domains& cur_domains, const Move& m,
+                             const CanonicalGrammar& nxt, const Domains& nxt_domains);
 
 /// How grammars of equal posterior are ordered (the key is in induce_polish.hpp).
 enum class TieBreak : std::uint8_t {
@@ -93,7 +92,7 @@ enum class TieBreak : std::uint8_t {
 /// Temperature schedule T_i, i = 0 … n−1.
 struct Schedule {
   enum class Kind : std::uint8_t { Geometric, Linear, Constant } kind = Kind::Geometric;
-  double t0 = 0.3;     ///< T_0
+  double t0 = 0.3;      ///< T_0
   double t_end = 0.03;  ///< T_{n−1} (Geometric, Linear)
   [[nodiscard]] double at(int i, int n) const;
 };
@@ -103,7 +102,7 @@ struct TraceRow {
   int chain = 0;
   int iteration = 0;
   Op op = Op::Merge;
-  bool valid = false;     ///< the proposal was a valid grammar generating D
+  bool valid = false;  ///< the proposal was a valid grammar generating D
   bool accepted = false;
   double temperature = 1.0;
   /// Of the proposal (valid) or NaN: ln p(D|G'), ln p(G') per prior, ln posterior (search prior).
@@ -160,9 +159,9 @@ InduceOptions paper_options();
 struct ChainResult {
   CanonicalGrammar best;
   Score best_score;
-  int best_iteration = 0;  ///< 0 = the initial grammar
-  double chain_log_posterior = 0.0;  ///< of the chain's best before the polish
-  int polish_steps = 0;    ///< greedy moves of the polish
+  int best_iteration = 0;                ///< 0 = the initial grammar
+  double chain_log_posterior = 0.0;      ///< of the chain's best before the polish
+  int polish_steps = 0;                  ///< greedy moves of the polish
   bool polish_budget_exhausted = false;  ///< the polish stopped at PolishOptions::max_parses
   int accepted = 0;
   int iterations = 0;
@@ -170,7 +169,7 @@ struct ChainResult {
 };
 
 struct InduceResult {
-  CanonicalGrammar best;  ///< the state with the highest posterior seen over all chains
+  CanonicalGrammar best;    ///< the state with the highest posterior seen over all chains
   Deduplicated best_dedup;  ///< its printed form: duplicates merged
   Score best_score;
   int best_chain = 0, best_iteration = 0;
@@ -202,8 +201,9 @@ std::vector<double> default_eta_R_grid();
 /// ln Σ_{η_R ∈ grid} p(G|η)/|grid| (Eq. E1) from ln p(G|eta) of a grammar with |R| rules: only
 /// Pois(|R|; η_R) depends on η_R (Eq. 13 and its variants), so the sum is over that factor.
 /// Second: the η_R of the largest term. Priors without η_R (and an empty grid) pass through.
-std::pair<double, double> log_prior_eta_R_integrated(double log_prior, std::size_t rules, PriorKind kind,
-                                          const PriorParams& eta, std::span<const double> grid);
+std::pair<double, double> log_prior_eta_R_integrated(double log_prior, std::size_t rules,
+                                                     PriorKind kind, const PriorParams& eta,
+                                                     std::span<const double> grid);
 
 /// The per-chain seed: splitmix64 of (seed, chain).
 std::uint64_t chain_seed(std::uint64_t seed, int chain);

@@ -13,18 +13,29 @@ namespace {
 
 /// The search options after the mode: chunk, schedule and tie-break by name.
 Expected<void> apply_named_choices(const InduceSettings& s, InduceOptions& opt) {
-  if (s.chunk == "uniform") opt.proposal.chunk = ChunkProposal::Uniform;
-  else if (s.chunk == "repeats") opt.proposal.chunk = ChunkProposal::MaximalRepeats;
-  else if (!s.chunk.empty()) return make_error("chunk must be uniform or repeats");
+  if (s.chunk == "uniform")
+    opt.proposal.chunk = ChunkProposal::Uniform;
+  else if (s.chunk == "repeats")
+    opt.proposal.chunk = ChunkProposal::MaximalRepeats;
+  else if (!s.chunk.empty())
+    return make_error("chunk must be uniform or repeats");
   using K = Schedule::Kind;
-  if (s.schedule == "geometric") opt.schedule.kind = K::Geometric;
-  else if (s.schedule == "linear") opt.schedule.kind = K::Linear;
-  else if (s.schedule == "constant") opt.schedule.kind = K::Constant;
-  else if (!s.schedule.empty()) return make_error("schedule must be geometric, linear or constant");
-  if (s.tie_break == "structure") opt.tie = TieBreak::Structure;
-  else if (s.tie_break == "actions") opt.tie = TieBreak::Actions;
-  else if (s.tie_break == "first") opt.tie = TieBreak::First;
-  else if (!s.tie_break.empty()) return make_error("tie-break must be structure, actions or first");
+  if (s.schedule == "geometric")
+    opt.schedule.kind = K::Geometric;
+  else if (s.schedule == "linear")
+    opt.schedule.kind = K::Linear;
+  else if (s.schedule == "constant")
+    opt.schedule.kind = K::Constant;
+  else if (!s.schedule.empty())
+    return make_error("schedule must be geometric, linear or constant");
+  if (s.tie_break == "structure")
+    opt.tie = TieBreak::Structure;
+  else if (s.tie_break == "actions")
+    opt.tie = TieBreak::Actions;
+  else if (s.tie_break == "first")
+    opt.tie = TieBreak::First;
+  else if (!s.tie_break.empty())
+    return make_error("tie-break must be structure, actions or first");
   return {};
 }
 
@@ -58,9 +69,12 @@ std::optional<OpWeights> parse_op_weights(const std::string& text) {
 
 Expected<InduceOptions> make_induce_options(const InduceSettings& s) {
   InduceOptions opt;
-  if (s.mode == "paper") opt = paper_options();
-  else if (s.mode == "exact") opt.mode = ProposalMode::Exact;
-  else if (s.mode != "default") return make_error("mode must be default, paper or exact");
+  if (s.mode == "paper")
+    opt = paper_options();
+  else if (s.mode == "exact")
+    opt.mode = ProposalMode::Exact;
+  else if (s.mode != "default")
+    return make_error("mode must be default, paper or exact");
   if (s.mode != "paper" || s.prior) {
     const std::string name = s.prior.value_or(std::string(prior_name(PriorKind::Description)));
     auto kind = parse_prior(name);

@@ -24,24 +24,24 @@ std::optional<OpWeights> parse_op_weights(const std::string& text);
 /// Induction options by name, as `mpgc induce` takes them. Empty strings and nullopt keep the
 /// mode's value (the defaults, or paper_options() for mode "paper").
 struct InduceSettings {
-  std::string mode = "default";        ///< default, paper or exact
-  std::optional<std::string> prior;    ///< marginal (default), grammar-poisson, geometric-poisson, …
-  PriorParams eta;                     ///< η_R, η_{R_A}, η_r of Eq. 13-15
+  std::string mode = "default";      ///< default, paper or exact
+  std::optional<std::string> prior;  ///< marginal (default), grammar-poisson, geometric-poisson, …
+  PriorParams eta;                   ///< η_R, η_{R_A}, η_r of Eq. 13-15
   /// η_R fixed at eta.eta_R; false (the default) integrates η_R out over its grid (Eq. E1).
   bool fixed_eta_rules = false;
-  std::string op_weights;              ///< η_op of Eq. 16: "merge=1,split=1,chunk=2,insert=2"
-  std::string chunk;                   ///< repeats or uniform
-  std::string schedule;                ///< geometric, linear or constant
-  std::string tie_break;               ///< structure, actions or first
-  std::optional<double> t0, t_end;     ///< temperatures T_0, T_{n-1} (> 0)
-  std::optional<int> chains;           ///< independent chains (>= 1)
-  int iterations = 400;                ///< MCMC iterations per chain (>= 0)
+  std::string op_weights;           ///< η_op of Eq. 16: "merge=1,split=1,chunk=2,insert=2"
+  std::string chunk;                ///< repeats or uniform
+  std::string schedule;             ///< geometric, linear or constant
+  std::string tie_break;            ///< structure, actions or first
+  std::optional<double> t0, t_end;  ///< temperatures T_0, T_{n-1} (> 0)
+  std::optional<int> chains;        ///< independent chains (>= 1)
+  int iterations = 400;             ///< MCMC iterations per chain (>= 0)
   std::uint64_t seed = 1;
-  bool hastings = true;  ///< q(G|G')/q(G'|G) in Eq. 21
-  bool polish = true;    ///< greedy polish of each chain's best grammar
+  bool hastings = true;    ///< q(G|G')/q(G'|G) in Eq. 21
+  bool polish = true;      ///< greedy polish of each chain's best grammar
   bool generalise = true;  ///< also polish from the merged automata (InduceOptions::generalise)
-  bool frames = true;    ///< frame instances in the repeats chunk proposal
-  bool trace = true;     ///< keep every TraceRow
+  bool frames = true;      ///< frame instances in the repeats chunk proposal
+  bool trace = true;       ///< keep every TraceRow
 };
 
 /// The options `settings` name; the error says which setting is wrong and what it accepts.

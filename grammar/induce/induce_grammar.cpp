@@ -15,9 +15,13 @@ namespace mpg::grammar {
 namespace {
 
 /// splitmix64, the portable mixer shared by every stage.
-constexpr std::uint64_t mix(std::uint64_t x) { return mix64(x); }
+constexpr std::uint64_t mix(std::uint64_t x) {
+  return mix64(x);
+}
 
-std::uint64_t combine(std::uint64_t h, std::uint64_t v) { return mix(h ^ (v + 0x632be59bd9b4e019ull)); }
+std::uint64_t combine(std::uint64_t h, std::uint64_t v) {
+  return mix(h ^ (v + 0x632be59bd9b4e019ull));
+}
 
 // Hash of one production under the colours `colour` of the non-terminals.
 std::uint64_t production_colour(const Rhs& rhs, const std::vector<std::uint64_t>& colour) {
@@ -277,7 +281,8 @@ Expected<InductionGrammar> from_ir(const ir::SymbolTable& symbols, const ir::Gra
         if (symbols.is_terminal(s)) {
           const auto it = std::find(alphabet.begin(), alphabet.end(), symbols.name(s));
           if (it == alphabet.end())
-            return Error{"terminal '" + symbols.name(s) + "' is not in the demonstrations' alphabet"};
+            return Error{"terminal '" + symbols.name(s) +
+                         "' is not in the demonstrations' alphabet"};
           rhs.push_back(static_cast<Sym>(it - alphabet.begin()));
         } else {
           if (index[s] == UINT32_MAX)

@@ -19,9 +19,15 @@ namespace mpg::grammar {
 /// index k with the top bit set.
 using Sym = std::uint32_t;
 inline constexpr Sym kNonTerminalBit = 0x80000000u;
-[[nodiscard]] constexpr bool is_nonterminal_sym(Sym s) { return (s & kNonTerminalBit) != 0; }
-[[nodiscard]] constexpr Sym nonterminal_sym(std::uint32_t k) { return k | kNonTerminalBit; }
-[[nodiscard]] constexpr std::uint32_t nonterminal_index(Sym s) { return s & ~kNonTerminalBit; }
+[[nodiscard]] constexpr bool is_nonterminal_sym(Sym s) {
+  return (s & kNonTerminalBit) != 0;
+}
+[[nodiscard]] constexpr Sym nonterminal_sym(std::uint32_t k) {
+  return k | kNonTerminalBit;
+}
+[[nodiscard]] constexpr std::uint32_t nonterminal_index(Sym s) {
+  return s & ~kNonTerminalBit;
+}
 
 /// One right-hand side r ∈ (A ∪ V)⁺.
 using Rhs = std::vector<Sym>;

@@ -54,8 +54,8 @@ inline constexpr double kTieTolerance = 1e-9;
 bool better(double lp, const TieKey& key, double best_lp, const TieKey& best_key, TieBreak tie);
 
 struct PolishOptions {
-  int max_steps = 64;                ///< greedy steps at most
-  std::size_t max_split_bits = 10;   ///< splits enumerated when |R_A| + N_A ≤ this
+  int max_steps = 64;               ///< greedy steps at most
+  std::size_t max_split_bits = 10;  ///< splits enumerated when |R_A| + N_A ≤ this
   /// The budget, in parses of one distinct demonstration: a neighbour's EM fit costs
   /// corpus.distinct() of them, so at most max_parses / distinct neighbours are scored. Tic-tac-
   /// toe and assembly (4 distinct) score a few thousand; 1,000 sampled assembly demonstrations
@@ -66,8 +66,8 @@ struct PolishOptions {
 struct PolishResult {
   CanonicalGrammar grammar;  ///< deduplicated and canonical
   Score score;
-  int steps = 0;             ///< moves taken
-  std::size_t scored = 0;    ///< neighbours scored (each one EM fit)
+  int steps = 0;                  ///< moves taken
+  std::size_t scored = 0;         ///< neighbours scored (each one EM fit)
   bool budget_exhausted = false;  ///< stopped by PolishOptions::max_parses, not at a maximum
 };
 

@@ -77,7 +77,8 @@ std::string common_part_name(const std::set<Rhs>& lang, const std::vector<std::s
   }
   if (common.empty()) return "";
   std::vector<std::string> parts;
-  for (std::size_t i = 0; i < n; ++i) parts.push_back(upper(i == diff ? common : alphabet[first[i]]));
+  for (std::size_t i = 0; i < n; ++i)
+    parts.push_back(upper(i == diff ? common : alphabet[first[i]]));
   return join(parts, "_");
 }
 
@@ -122,7 +123,8 @@ std::string plural_name(const std::vector<Rhs>& rule, std::uint32_t k,
         step.size() != base.size() + 1)
       continue;
     const bool right = step.back() == self && std::equal(base.begin(), base.end(), step.begin());
-    const bool left = step.front() == self && std::equal(base.begin(), base.end(), step.begin() + 1);
+    const bool left =
+        step.front() == self && std::equal(base.begin(), base.end(), step.begin() + 1);
     if (!right && !left) continue;
     const std::string u = base.size() == 1 ? unit(base[0]) : string(base);
     if (u.empty()) return "";
@@ -171,11 +173,13 @@ std::vector<std::string> nonterminal_names(const InductionGrammar& grammar,
       }
       const bool all_nt = rule.size() == 1 && rule[0].size() >= 2 && rule[0].size() <= 3 &&
                           std::all_of(rule[0].begin(), rule[0].end(), is_nonterminal_sym);
-      const bool choice_of_symbols = rule.size() >= 2 && rule.size() <= 3 &&
-                                     std::all_of(rule.begin(), rule.end(), [](const Rhs& p) { return p.size() == 1; });
+      const bool choice_of_symbols =
+          rule.size() >= 2 && rule.size() <= 3 &&
+          std::all_of(rule.begin(), rule.end(), [](const Rhs& p) { return p.size() == 1; });
       const bool repeated_symbol = rule.size() == 1 && rule[0].size() >= 2 &&
-                                   std::all_of(rule[0].begin(), rule[0].end(),
-                                               [&](Sym s) { return s == rule[0][0] && is_nonterminal_sym(s); });
+                                   std::all_of(rule[0].begin(), rule[0].end(), [&](Sym s) {
+                                     return s == rule[0][0] && is_nonterminal_sym(s);
+                                   });
       name = common_part_name(lang, alphabet);
       if (!name.empty()) {
       } else if (repeated_symbol) {

@@ -13,7 +13,6 @@ namespace mpg::grammar {
 
 namespace {
 
-
 std::size_t uniform_index(Rng& rng, std::size_t n) {
   const auto i = static_cast<std::size_t>(rng.uniform() * static_cast<double>(n));
   return i < n ? i : n - 1;
@@ -25,7 +24,8 @@ void erase_rule(InductionGrammar& g, std::uint32_t a) {
   for (auto& rule : g.rules)
     for (Rhs& p : rule)
       for (Sym& s : p)
-        if (is_nonterminal_sym(s) && nonterminal_index(s) > a) s = nonterminal_sym(nonterminal_index(s) - 1);
+        if (is_nonterminal_sym(s) && nonterminal_index(s) > a)
+          s = nonterminal_sym(nonterminal_index(s) - 1);
 }
 
 // A chunk that starts and ends with primitives of one category, the last connectible to the
@@ -60,30 +60,42 @@ struct RhsHash {
 
 std::string_view op_name(Op op) {
   switch (op) {
-    case Op::Merge: return "merge";
-    case Op::Split: return "split";
-    case Op::Chunk: return "chunk";
-    case Op::Insert: return "insert";
+    case Op::Merge:
+      return "merge";
+    case Op::Split:
+      return "split";
+    case Op::Chunk:
+      return "chunk";
+    case Op::Insert:
+      return "insert";
   }
   return "?";
 }
 
 Op complement(Op op) {
   switch (op) {
-    case Op::Merge: return Op::Split;
-    case Op::Split: return Op::Merge;
-    case Op::Chunk: return Op::Insert;
-    case Op::Insert: return Op::Chunk;
+    case Op::Merge:
+      return Op::Split;
+    case Op::Split:
+      return Op::Merge;
+    case Op::Chunk:
+      return Op::Insert;
+    case Op::Insert:
+      return Op::Chunk;
   }
   return op;
 }
 
 std::size_t Domains::size(Op op) const {
   switch (op) {
-    case Op::Merge: return merge.size();
-    case Op::Split: return split.size();
-    case Op::Chunk: return chunk.size();
-    case Op::Insert: return insert.size();
+    case Op::Merge:
+      return merge.size();
+    case Op::Split:
+      return split.size();
+    case Op::Chunk:
+      return chunk.size();
+    case Op::Insert:
+      return insert.size();
   }
   return 0;
 }
@@ -114,14 +126,17 @@ Frames frequent_frames(const Corpus& corpus, std::size_t alphabet_size) {
     if (s.front() < alphabet_size) f.begins[s.front()] = 1;
     if (s.back() < alphabet_size) f.ends[s.back()] = 1;
   }
-  // The first filler seen per frame (UINT32_MAX: none yet); a second distinct one makes it frequent.
+  // The first filler seen per frame (UINT32_MAX: none yet); a second distinct one makes it
+  // frequent.
   std::vector<Sym> filler(alphabet_size * alphabet_size, UINT32_MAX);
   for (const Sequence& s : corpus.sequences)
     for (std::size_t i = 0; i + 2 < s.size(); ++i) {
       if (s[i] >= alphabet_size || s[i + 2] >= alphabet_size) continue;
       const std::size_t key = s[i] * alphabet_size + s[i + 2];
-      if (filler[key] == UINT32_MAX) filler[key] = s[i + 1];
-      else if (filler[key] != s[i + 1]) f.frequent[key] = 1;
+      if (filler[key] == UINT32_MAX)
+        filler[key] = s[i + 1];
+      else if (filler[key] != s[i + 1])
+        f.frequent[key] = 1;
     }
   return f;
 }
@@ -171,7 +186,8 @@ Domains compute_domains(const InductionGrammar& grammar, const ConnectivityRelat
       const double u = flat < usage.size() ? usage[flat] : 0.0;
       ++flat;
       for (std::size_t i = 0; i + 2 <= p.size(); ++i) {
-        key.assign(p.begin() + static_cast<std::ptrdiff_t>(i), p.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+        key.assign(p.begin() + static_cast<std::ptrdiff_t>(i),
+                   p.begin() + static_cast<std::ptrdiff_t>(i) + 1);
         for (std::size_t j = i + 1; j < p.size(); ++j) {
           key.push_back(p[j]);
           // The whole sole production of A would only hide A behind a unit production A → C.
@@ -208,8 +224,8 @@ Domains compute_domains(const InductionGrammar& grammar, const ConnectivityRelat
       const Info& e = info[i];
       // Maximal repeats, and repeated frame instances and (with a library) complete actions,
       // which a maximal repeat may hide: `close place_left open` is always followed by `home`.
-      const bool action = e.count >= 2 && !relation.category_names.empty() &&
-                          chunk_is_action(d.chunk[i], relation);
+      const bool action =
+          e.count >= 2 && !relation.category_names.empty() && chunk_is_action(d.chunk[i], relation);
       const bool frame = e.count >= 2 && frames && is_frame_instance(d.chunk[i], *frames);
       if ((e.count >= 2 && e.left_diverse && e.right_diverse) || action || frame) {
         w[i] = e.weight * static_cast<double>(d.chunk[i].size() - 1);
@@ -270,7 +286,8 @@ InductionGrammar apply_chunk(const InductionGrammar& grammar, const Rhs& r) {
       std::size_t i = 0;
       bool changed = false;
       while (i < p.size()) {
-        if (i + r.size() <= p.size() && std::equal(r.begin(), r.end(), p.begin() + static_cast<std::ptrdiff_t>(i))) {
+        if (i + r.size() <= p.size() &&
+            std::equal(r.begin(), r.end(), p.begin() + static_cast<std::ptrdiff_t>(i))) {
           out.push_back(c);
           i += r.size();
           changed = true;
@@ -295,8 +312,10 @@ InductionGrammar apply_insert(const InductionGrammar& grammar, std::uint32_t a) 
       if (std::find(p.begin(), p.end(), sa) == p.end()) continue;
       out.clear();
       for (Sym s : p) {
-        if (s == sa) out.insert(out.end(), r.begin(), r.end());
-        else out.push_back(s);
+        if (s == sa)
+          out.insert(out.end(), r.begin(), r.end());
+        else
+          out.push_back(s);
       }
       p = out;
     }
@@ -307,10 +326,14 @@ InductionGrammar apply_insert(const InductionGrammar& grammar, std::uint32_t a) 
 
 InductionGrammar apply_move(const InductionGrammar& grammar, const Move& move) {
   switch (move.op) {
-    case Op::Merge: return apply_merge(grammar, move.a, move.b);
-    case Op::Split: return apply_split(grammar, move.a, move.production_side, move.occurrence_side);
-    case Op::Chunk: return apply_chunk(grammar, move.chunk);
-    case Op::Insert: return apply_insert(grammar, move.a);
+    case Op::Merge:
+      return apply_merge(grammar, move.a, move.b);
+    case Op::Split:
+      return apply_split(grammar, move.a, move.production_side, move.occurrence_side);
+    case Op::Chunk:
+      return apply_chunk(grammar, move.chunk);
+    case Op::Insert:
+      return apply_insert(grammar, move.a);
   }
   return grammar;
 }
@@ -383,7 +406,9 @@ Move sample_move(const InductionGrammar& grammar, const Domains& domains,
       m.chunk = domains.chunk[i];
       break;
     }
-    case Op::Insert: m.a = domains.insert[uniform_index(rng, domains.insert.size())]; break;
+    case Op::Insert:
+      m.a = domains.insert[uniform_index(rng, domains.insert.size())];
+      break;
   }
   return m;
 }
@@ -392,14 +417,17 @@ double log_move_prob(const InductionGrammar& grammar, const Domains& domains, co
   const double n = static_cast<double>(domains.size(move.op));
   if (n == 0) return kNegInf;
   switch (move.op) {
-    case Op::Merge: return -std::log(n);  // Eq. 18
-    case Op::Split:                       // Eq. 17
-      return -std::log(n) + log_split_assignment(grammar.rules[move.a].size(), occurrences(grammar, move.a));
+    case Op::Merge:
+      return -std::log(n);  // Eq. 18
+    case Op::Split:         // Eq. 17
+      return -std::log(n) +
+             log_split_assignment(grammar.rules[move.a].size(), occurrences(grammar, move.a));
     case Op::Chunk: {  // Eq. 19 (uniform q_chunk) or the maximal-repeat proposal
       const std::size_t i = domains.find_chunk(move.chunk);
       return i == SIZE_MAX ? kNegInf : std::log(domains.chunk_prob[i]);
     }
-    case Op::Insert: return -std::log(n);  // Eq. 20
+    case Op::Insert:
+      return -std::log(n);  // Eq. 20
   }
   return kNegInf;
 }

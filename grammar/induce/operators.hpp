@@ -72,8 +72,8 @@ bool is_frame_instance(std::span<const Sym> r, const Frames& frames);
 struct Domains {
   std::vector<std::uint32_t> split;  ///< non-terminals (not START) with |R_A| ≥ 2 and N_A ≥ 2
   std::vector<std::pair<std::uint32_t, std::uint32_t>> merge;  ///< compatible pairs j < k
-  std::vector<Rhs> chunk;            ///< distinct subsequences (|r| ≥ 2) of all productions
-  std::vector<double> chunk_prob;    ///< q_chunk(r) per entry of `chunk`, sums to 1
+  std::vector<Rhs> chunk;             ///< distinct subsequences (|r| ≥ 2) of all productions
+  std::vector<double> chunk_prob;     ///< q_chunk(r) per entry of `chunk`, sums to 1
   std::vector<std::uint32_t> insert;  ///< non-terminals (not START) with one production, |r| ≥ 2
 
   [[nodiscard]] std::size_t size(Op op) const;

@@ -11,7 +11,9 @@ namespace mpg::grammar {
 namespace {
 
 // ln of the uniform Dirichlet density (concentration 1) over a k-dimensional ρ_A: ln (k − 1)!.
-double log_dirichlet_uniform(std::size_t k) { return std::lgamma(static_cast<double>(k)); }
+double log_dirichlet_uniform(std::size_t k) {
+  return std::lgamma(static_cast<double>(k));
+}
 
 // MDL(r) = (1 + |r|) log2(|A| + |V|) bits (Sec. 7.1.2).
 double mdl_bits(std::size_t length, std::size_t alphabet, std::size_t nonterminals) {
@@ -29,13 +31,20 @@ double log_add(double a, double b) {
 
 std::string_view prior_name(PriorKind kind) {
   switch (kind) {
-    case PriorKind::GrammarPoisson: return "grammar-poisson";
-    case PriorKind::GeometricPoisson: return "geometric-poisson";
-    case PriorKind::Mdl: return "mdl";
-    case PriorKind::PoissonMdl: return "poisson-mdl";
-    case PriorKind::AvgPoisson: return "avg-poisson";
-    case PriorKind::Marginal: return "marginal";
-    case PriorKind::Description: return "description";
+    case PriorKind::GrammarPoisson:
+      return "grammar-poisson";
+    case PriorKind::GeometricPoisson:
+      return "geometric-poisson";
+    case PriorKind::Mdl:
+      return "mdl";
+    case PriorKind::PoissonMdl:
+      return "poisson-mdl";
+    case PriorKind::AvgPoisson:
+      return "avg-poisson";
+    case PriorKind::Marginal:
+      return "marginal";
+    case PriorKind::Description:
+      return "description";
   }
   return "?";
 }
@@ -139,7 +148,8 @@ std::array<double, kPriorCount> log_priors(const InductionGrammar& grammar,
                                            std::span<const double> counts) {
   std::array<double, kPriorCount> out{};
   for (std::size_t i = 0; i < kPriorCount; ++i)
-    out[i] = log_prior(static_cast<PriorKind>(i), grammar, log_probs, alphabet_size, params, counts);
+    out[i] =
+        log_prior(static_cast<PriorKind>(i), grammar, log_probs, alphabet_size, params, counts);
   return out;
 }
 

@@ -12,7 +12,8 @@ namespace {
 // there is none.
 Sym rule_for(InductionGrammar& g, const Rhs& rhs) {
   for (std::size_t k = 1; k < g.rules.size(); ++k)
-    if (g.rules[k].size() == 1 && g.rules[k][0] == rhs) return nonterminal_sym(static_cast<std::uint32_t>(k));
+    if (g.rules[k].size() == 1 && g.rules[k][0] == rhs)
+      return nonterminal_sym(static_cast<std::uint32_t>(k));
   g.rules.push_back({rhs});
   return nonterminal_sym(static_cast<std::uint32_t>(g.rules.size() - 1));
 }
@@ -28,7 +29,8 @@ void name_repeated_unit(InductionGrammar& g, std::uint32_t k) {
         step.size() != base.size() + 1)
       continue;
     const bool right = step.back() == self && std::equal(base.begin(), base.end(), step.begin());
-    const bool left = step.front() == self && std::equal(base.begin(), base.end(), step.begin() + 1);
+    const bool left =
+        step.front() == self && std::equal(base.begin(), base.end(), step.begin() + 1);
     if (!right && !left) continue;
     const Sym w = rule_for(g, base);
     g.rules[k] = {right ? Rhs{w, self} : Rhs{self, w}, Rhs{w}};

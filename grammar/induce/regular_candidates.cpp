@@ -49,12 +49,15 @@ class RegexGrammarBuilder {
   std::vector<Rhs> sequence(std::uint32_t re) {
     const Regex r = store_.at(re);
     switch (r.kind) {
-      case Regex::Kind::Empty: return {Rhs{}};
-      case Regex::Kind::Symbol: return {Rhs{r.symbol}};
+      case Regex::Kind::Empty:
+        return {Rhs{}};
+      case Regex::Kind::Symbol:
+        return {Rhs{r.symbol}};
       case Regex::Kind::Concat: {
         std::vector<Rhs> product{Rhs{}};
         for (const auto& [p, plus] : items(r.parts)) {
-          const std::vector<Rhs> expansions = plus ? std::vector<Rhs>{Rhs{repetition(p)}} : sequence(p);
+          const std::vector<Rhs> expansions =
+              plus ? std::vector<Rhs>{Rhs{repetition(p)}} : sequence(p);
           std::vector<Rhs> next;
           for (const Rhs& head : product)
             for (const Rhs& tail : expansions) {
@@ -77,7 +80,8 @@ class RegexGrammarBuilder {
         out.push_back(Rhs{symbol_for(body)});
         return out;
       }
-      case Regex::Kind::Star: return {Rhs{}, Rhs{repetition(r.parts[0])}};
+      case Regex::Kind::Star:
+        return {Rhs{}, Rhs{repetition(r.parts[0])}};
     }
     return {Rhs{}};
   }
@@ -100,9 +104,12 @@ class RegexGrammarBuilder {
       const auto n_back = static_cast<std::ptrdiff_t>(n);
       const bool before =
           out.size() >= n && std::equal(unit.begin(), unit.end(), out.end() - n_back,
-                                        [](std::uint32_t u, const auto& item) { return !item.second && item.first == u; });
-      const bool after = i + 1 + n <= parts.size() &&
-                         std::equal(unit.begin(), unit.end(), parts.begin() + static_cast<std::ptrdiff_t>(i + 1));
+                                        [](std::uint32_t u, const auto& item) {
+                                          return !item.second && item.first == u;
+                                        });
+      const bool after =
+          i + 1 + n <= parts.size() &&
+          std::equal(unit.begin(), unit.end(), parts.begin() + static_cast<std::ptrdiff_t>(i + 1));
       if (before) {
         out.resize(out.size() - n);
         out.emplace_back(x, true);

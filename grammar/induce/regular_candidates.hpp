@@ -25,7 +25,8 @@ std::optional<InductionGrammar> regex_grammar(RegexStore& store, std::uint32_t r
                                               std::size_t max_productions = 64);
 
 /// The distinct candidates of the merged automata with nested futures of k = 1, 2, 3 symbols and
-/// equal futures of k = 1, 2 (StateMergeOptions), canonical, before fitting. The demonstrations are in the language of each.
+/// equal futures of k = 1, 2 (StateMergeOptions), canonical, before fitting. The demonstrations are
+/// in the language of each.
 std::vector<InductionGrammar> regular_candidates(const Corpus& corpus, std::size_t alphabet_size);
 
 /// `grammar` without the productions whose expected use in D is zero (`usage`, per production

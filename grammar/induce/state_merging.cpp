@@ -14,7 +14,10 @@ namespace mpg::grammar {
 // ---------------------------------------------------------------------------------------------
 // RegexStore
 
-RegexStore::RegexStore() { nodes_.push_back(Regex{}); sorted_.push_back({Regex{}, 0}); }
+RegexStore::RegexStore() {
+  nodes_.push_back(Regex{});
+  sorted_.push_back({Regex{}, 0});
+}
 
 std::uint32_t RegexStore::intern(Regex r) {
   auto it = std::lower_bound(sorted_.begin(), sorted_.end(), r,
@@ -26,7 +29,8 @@ std::uint32_t RegexStore::intern(Regex r) {
   return id;
 }
 
-void RegexStore::append_flat(Regex::Kind kind, std::uint32_t x, std::vector<std::uint32_t>& parts) const {
+void RegexStore::append_flat(Regex::Kind kind, std::uint32_t x,
+                             std::vector<std::uint32_t>& parts) const {
   if (nodes_[x].kind != kind) {
     parts.push_back(x);
     return;
@@ -34,7 +38,9 @@ void RegexStore::append_flat(Regex::Kind kind, std::uint32_t x, std::vector<std:
   parts.insert(parts.end(), nodes_[x].parts.begin(), nodes_[x].parts.end());
 }
 
-std::uint32_t RegexStore::symbol(Sym s) { return intern(Regex{Regex::Kind::Symbol, s, {}}); }
+std::uint32_t RegexStore::symbol(Sym s) {
+  return intern(Regex{Regex::Kind::Symbol, s, {}});
+}
 
 std::uint32_t RegexStore::concat(std::uint32_t a, std::uint32_t b) {
   if (a == empty()) return b;
@@ -51,15 +57,17 @@ std::uint32_t RegexStore::alternation(std::uint32_t a, std::uint32_t b) {
   append_flat(Regex::Kind::Union, b, r.parts);
   std::sort(r.parts.begin(), r.parts.end());
   r.parts.erase(std::unique(r.parts.begin(), r.parts.end()), r.parts.end());
-  const bool has_star = std::any_of(r.parts.begin(), r.parts.end(),
-                                    [&](std::uint32_t p) { return nodes_[p].kind == Regex::Kind::Star; });
+  const bool has_star = std::any_of(r.parts.begin(), r.parts.end(), [&](std::uint32_t p) {
+    return nodes_[p].kind == Regex::Kind::Star;
+  });
   if (has_star && r.parts.front() == empty()) r.parts.erase(r.parts.begin());  // ε ∪ x* = x*
   if (r.parts.size() == 1) return r.parts.front();
   if (const auto factored = factor_common_ends(r.parts)) return *factored;
   return intern(std::move(r));
 }
 
-std::optional<std::uint32_t> RegexStore::factor_common_ends(const std::vector<std::uint32_t>& parts) {
+std::optional<std::uint32_t> RegexStore::factor_common_ends(
+    const std::vector<std::uint32_t>& parts) {
   std::vector<std::vector<std::uint32_t>> seqs;
   for (std::uint32_t p : parts) {
     if (p == empty()) return std::nullopt;
@@ -70,8 +78,8 @@ std::optional<std::uint32_t> RegexStore::factor_common_ends(const std::vector<st
   std::size_t shortest = seqs[0].size();
   for (const auto& q : seqs) shortest = std::min(shortest, q.size());
   std::size_t pre = 0, suf = 0;
-  while (pre < shortest &&
-         std::all_of(seqs.begin(), seqs.end(), [&](const auto& q) { return q[pre] == seqs[0][pre]; }))
+  while (pre < shortest && std::all_of(seqs.begin(), seqs.end(),
+                                       [&](const auto& q) { return q[pre] == seqs[0][pre]; }))
     ++pre;
   while (pre + suf < shortest && std::all_of(seqs.begin(), seqs.end(), [&](const auto& q) {
            return q[q.size() - 1 - suf] == seqs[0][seqs[0].size() - 1 - suf];
@@ -102,7 +110,8 @@ std::uint32_t RegexStore::star(std::uint32_t a) {
 std::uint32_t RegexStore::without_empty(std::uint32_t a) {
   if (nodes_[a].kind != Regex::Kind::Union || nodes_[a].parts.front() != empty()) return a;
   std::uint32_t out = nodes_[a].parts[1];
-  for (std::size_t i = 2; i < nodes_[a].parts.size(); ++i) out = alternation(out, nodes_[a].parts[i]);
+  for (std::size_t i = 2; i < nodes_[a].parts.size(); ++i)
+    out = alternation(out, nodes_[a].parts[i]);
   return out;
 }
 
@@ -110,12 +119,16 @@ bool RegexStore::nullable(std::uint32_t id) const {
   const Regex& r = nodes_[id];
   switch (r.kind) {
     case Regex::Kind::Empty:
-    case Regex::Kind::Star: return true;
-    case Regex::Kind::Symbol: return false;
+    case Regex::Kind::Star:
+      return true;
+    case Regex::Kind::Symbol:
+      return false;
     case Regex::Kind::Concat:
-      return std::all_of(r.parts.begin(), r.parts.end(), [&](std::uint32_t p) { return nullable(p); });
+      return std::all_of(r.parts.begin(), r.parts.end(),
+                         [&](std::uint32_t p) { return nullable(p); });
     case Regex::Kind::Union:
-      return std::any_of(r.parts.begin(), r.parts.end(), [&](std::uint32_t p) { return nullable(p); });
+      return std::any_of(r.parts.begin(), r.parts.end(),
+                         [&](std::uint32_t p) { return nullable(p); });
   }
   return false;
 }
@@ -250,7 +263,8 @@ std::optional<Tail> shortest_path(MergedAutomaton& m, std::uint32_t from, std::u
       if (!parent.emplace(d, std::pair{c, s}).second) continue;
       if (d == to) {
         Tail path;
-        for (std::uint32_t x = to; x != from; x = parent.at(x).first) path.push_back(parent.at(x).second);
+        for (std::uint32_t x = to; x != from; x = parent.at(x).first)
+          path.push_back(parent.at(x).second);
         std::reverse(path.begin(), path.end());
         return path;
       }
@@ -272,11 +286,12 @@ bool repeated_in(const Corpus& corpus, const Tail& u) {
   return false;
 }
 
-// Whether merging blue into red is supported: one's k-tails hold the other's, and when red reaches blue
-// (the merge closes a loop over the path u between them) u is repeated in some demonstration,
+// Whether merging blue into red is supported: one's k-tails hold the other's, and when red reaches
+// blue (the merge closes a loop over the path u between them) u is repeated in some demonstration,
 // so that an optional part does not become a repeatable one.
 bool mergeable(MergedAutomaton& m, const Corpus& corpus, const StateMergeOptions& options,
-               std::uint32_t red, const Tails& red_tails, std::uint32_t blue, const Tails& blue_tails) {
+               std::uint32_t red, const Tails& red_tails, std::uint32_t blue,
+               const Tails& blue_tails) {
   if (options.same_depth && m.depth(red) != m.depth(blue)) return false;
   if (options.equal_tails ? red_tails != blue_tails : !nested(red_tails, blue_tails)) return false;
   const std::optional<Tail> loop = shortest_path(m, red, blue);
@@ -297,7 +312,8 @@ bool merge_blue_fringe(MergedAutomaton& m, const Corpus& corpus, const StateMerg
     for (std::uint32_t r : reds)
       for (const auto& [s, t] : m.next(r)) {
         const std::uint32_t c = m.find(t);
-        if (!red[c] && (blue == std::numeric_limits<std::uint32_t>::max() || m.rank(c) < m.rank(blue)))
+        if (!red[c] &&
+            (blue == std::numeric_limits<std::uint32_t>::max() || m.rank(c) < m.rank(blue)))
           blue = c;
       }
     if (blue == std::numeric_limits<std::uint32_t>::max()) return true;
@@ -310,7 +326,8 @@ bool merge_blue_fringe(MergedAutomaton& m, const Corpus& corpus, const StateMerg
     }
     if (merged) {  // folding may have changed every red class's futures
       for (std::uint32_t& r : reds) r = m.find(r);
-      std::sort(reds.begin(), reds.end(), [&](std::uint32_t a, std::uint32_t b) { return m.rank(a) < m.rank(b); });
+      std::sort(reds.begin(), reds.end(),
+                [&](std::uint32_t a, std::uint32_t b) { return m.rank(a) < m.rank(b); });
       reds.erase(std::unique(reds.begin(), reds.end()), reds.end());
       red_tails.clear();
       for (std::uint32_t r : reds) red_tails.push_back(m.tails(r, k));
@@ -341,7 +358,10 @@ class Eliminator {
       for (std::size_t s = 0; s < n; ++s) {
         if (gone[s]) continue;
         const std::size_t cost = in_[s].size() * out_[s].size();
-        if (cost < best) { best = cost; q = s; }
+        if (cost < best) {
+          best = cost;
+          q = s;
+        }
       }
       gone[q] = 1;
       eliminate(static_cast<std::uint32_t>(q));
@@ -353,7 +373,8 @@ class Eliminator {
  private:
   void eliminate(std::uint32_t q) {
     const auto loop = out_[q].find(q);
-    const std::uint32_t loop_star = loop == out_[q].end() ? store_.empty() : store_.star(loop->second);
+    const std::uint32_t loop_star =
+        loop == out_[q].end() ? store_.empty() : store_.star(loop->second);
     const auto ins = in_[q];
     const auto outs = out_[q];
     for (const auto& [p, rp] : ins) {
@@ -378,8 +399,7 @@ std::optional<std::uint32_t> merged_language(const Corpus& corpus, const StateMe
                                              RegexStore& store) {
   MergedAutomaton m;
   if (!m.build(corpus, options.max_states)) return std::nullopt;
-  if (!merge_blue_fringe(m, corpus, options, /*max_red=*/500))
-    return std::nullopt;
+  if (!merge_blue_fringe(m, corpus, options, /*max_red=*/500)) return std::nullopt;
   // The classes reachable from the root, numbered breadth-first.
   std::vector<std::uint32_t> index(m.size(), std::numeric_limits<std::uint32_t>::max());
   std::vector<std::uint32_t> states{m.find(0)};
@@ -395,7 +415,8 @@ std::optional<std::uint32_t> merged_language(const Corpus& corpus, const StateMe
   Eliminator e(n, store);
   e.add(static_cast<std::uint32_t>(n), 0, store.empty());
   for (std::size_t i = 0; i < n; ++i) {
-    if (m.is_final(states[i])) e.add(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(n + 1), store.empty());
+    if (m.is_final(states[i]))
+      e.add(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(n + 1), store.empty());
     for (const auto& [s, t] : m.next(states[i]))
       e.add(static_cast<std::uint32_t>(i), index[m.find(t)], store.symbol(s));
   }

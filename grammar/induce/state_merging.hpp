@@ -1,10 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 // Regular generalisation of the demonstrations (grammar/induce/, beyond Sec. 7): the prefix-tree
 // acceptor of the distinct demonstrations, its states merged by their k-tails in blue-fringe
-// order (as in RPNI, with a test of nested futures instead of negative examples), and the merged automaton
-// read back as a regular expression by state elimination. The inducer turns the expression into
-// a grammar (regular_candidates.hpp) and lets the posterior decide whether to keep it.
-// docs/induction.md, "Generalisation".
+// order (as in RPNI, with a test of nested futures instead of negative examples), and the merged
+// automaton read back as a regular expression by state elimination. The inducer turns the
+// expression into a grammar (regular_candidates.hpp) and lets the posterior decide whether to keep
+// it. docs/induction.md, "Generalisation".
 #pragma once
 
 #include <cstdint>
@@ -20,8 +20,8 @@ namespace mpg::grammar {
 /// have equal ids.
 struct Regex {
   enum class Kind : std::uint8_t { Empty, Symbol, Concat, Union, Star };
-  Kind kind = Kind::Empty;  ///< Empty is ε, the empty string
-  Sym symbol = 0;           ///< Symbol: the terminal index
+  Kind kind = Kind::Empty;           ///< Empty is ε, the empty string
+  Sym symbol = 0;                    ///< Symbol: the terminal index
   std::vector<std::uint32_t> parts;  ///< Concat: in order; Union: sorted, distinct; Star: one
   friend auto operator<=>(const Regex&, const Regex&) = default;
 };

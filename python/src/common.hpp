@@ -49,7 +49,8 @@ Exceptions& exceptions();
 /// Raises mpg.Error(message).
 [[noreturn]] void raise_error(const std::string& message);
 /// Raises `type(message)` with the attributes `attrs` set on the exception object.
-[[noreturn]] void raise_with(const py::handle& type, const std::string& message, const py::dict& attrs);
+[[noreturn]] void raise_with(const py::handle& type, const std::string& message,
+                             const py::dict& attrs);
 /// Raises ValueError(message) (bad arguments from Python).
 [[noreturn]] void raise_value_error(const std::string& message);
 
@@ -64,8 +65,8 @@ py::list diagnostic_tuples(const Diagnostics& diagnostics, const SourceManager& 
 std::string demonstrations_text(const py::handle& seqs, std::string& name);
 /// Reads demonstrations with ir::read_demonstrations (the reader mpgc uses) into `sources`;
 /// raises mpg.CompileError at the offending word.
-ir::Demonstrations read_demos(const py::handle& seqs, SourceManager& sources, ir::SymbolTable& symbols,
-                              ir::UnknownWords unknown);
+ir::Demonstrations read_demos(const py::handle& seqs, SourceManager& sources,
+                              ir::SymbolTable& symbols, ir::UnknownWords unknown);
 /// The same against a table that must not change.
 ir::Demonstrations read_demos(const py::handle& seqs, SourceManager& sources,
                               const ir::SymbolTable& symbols);

@@ -15,7 +15,8 @@ namespace mpg::python {
 namespace {
 
 template <class T>
-py::array_t<T> column(const std::vector<grammar::TraceRow>& rows, T (*get)(const grammar::TraceRow&)) {
+py::array_t<T> column(const std::vector<grammar::TraceRow>& rows,
+                      T (*get)(const grammar::TraceRow&)) {
   py::array_t<T> a(static_cast<py::ssize_t>(rows.size()));
   auto r = a.template mutable_unchecked<1>();
   for (std::size_t i = 0; i < rows.size(); ++i) r(static_cast<py::ssize_t>(i)) = get(rows[i]);
@@ -25,7 +26,8 @@ py::array_t<T> column(const std::vector<grammar::TraceRow>& rows, T (*get)(const
 /// The trace of every chain, chain-major, with the column names of `mpgc induce --trace`.
 py::dict trace_arrays(const grammar::InduceResult& r) {
   std::vector<grammar::TraceRow> rows;
-  for (const grammar::ChainResult& c : r.chains) rows.insert(rows.end(), c.trace.begin(), c.trace.end());
+  for (const grammar::ChainResult& c : r.chains)
+    rows.insert(rows.end(), c.trace.begin(), c.trace.end());
   py::dict d;
   d["chain"] = column<int>(rows, [](const grammar::TraceRow& t) { return t.chain; });
   d["iteration"] = column<int>(rows, [](const grammar::TraceRow& t) { return t.iteration; });
@@ -36,14 +38,18 @@ py::dict trace_arrays(const grammar::InduceResult& r) {
   d["valid"] = column<bool>(rows, [](const grammar::TraceRow& t) { return t.valid; });
   d["accepted"] = column<bool>(rows, [](const grammar::TraceRow& t) { return t.accepted; });
   d["temperature"] = column<double>(rows, [](const grammar::TraceRow& t) { return t.temperature; });
-  d["log_likelihood"] = column<double>(rows, [](const grammar::TraceRow& t) { return t.log_likelihood; });
+  d["log_likelihood"] =
+      column<double>(rows, [](const grammar::TraceRow& t) { return t.log_likelihood; });
   for (std::size_t k = 0; k < grammar::kPriorCount; ++k) {
     py::array_t<double> a(static_cast<py::ssize_t>(rows.size()));
     auto w = a.mutable_unchecked<1>();
-    for (std::size_t i = 0; i < rows.size(); ++i) w(static_cast<py::ssize_t>(i)) = rows[i].log_priors[k];
-    d[py::str("log_prior_" + std::string(grammar::prior_name(static_cast<grammar::PriorKind>(k))))] = a;
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      w(static_cast<py::ssize_t>(i)) = rows[i].log_priors[k];
+    d[py::str("log_prior_" +
+              std::string(grammar::prior_name(static_cast<grammar::PriorKind>(k))))] = a;
   }
-  d["log_posterior"] = column<double>(rows, [](const grammar::TraceRow& t) { return t.log_posterior; });
+  d["log_posterior"] =
+      column<double>(rows, [](const grammar::TraceRow& t) { return t.log_posterior; });
   d["current_log_posterior"] =
       column<double>(rows, [](const grammar::TraceRow& t) { return t.current_log_posterior; });
   d["current_hash"] =
@@ -86,7 +92,8 @@ std::shared_ptr<LibraryHandle> library_of(const py::handle& library) {
 }
 
 /// Compiles the printed induced program, as `mpgc induce` leaves it in its output file.
-std::shared_ptr<ProgramHandle> reread(const ir::Program& induced, std::shared_ptr<LibraryHandle> lib) {
+std::shared_ptr<ProgramHandle> reread(const ir::Program& induced,
+                                      std::shared_ptr<LibraryHandle> lib) {
   auto h = std::make_shared<ProgramHandle>();
   frontend::CompileOptions options;
   options.resolve_module = stdlib::find_module;
@@ -99,9 +106,9 @@ std::shared_ptr<ProgramHandle> reread(const ir::Program& induced, std::shared_pt
   return h;
 }
 
-py::tuple induce(const py::handle& seqs, const py::handle& library, const grammar::InduceSettings& s,
-                 const std::string& name, const py::dict& keywords, const py::handle& library_path,
-                 int threads) {
+py::tuple induce(const py::handle& seqs, const py::handle& library,
+                 const grammar::InduceSettings& s, const std::string& name,
+                 const py::dict& keywords, const py::handle& library_path, int threads) {
   auto opt = grammar::make_induce_options(s);
   if (!opt) raise_value_error(opt.error());
   SourceManager sources;
@@ -126,8 +133,10 @@ py::tuple induce(const py::handle& seqs, const py::handle& library, const gramma
   }
   for (const auto& [terminal, keys] : keywords) {
     const std::string t = py::str(terminal);
-    if (!symbols.find(t)) raise_value_error("keywords: '" + t + "' is not a terminal of the demonstrations");
-    if (!lib) raise_value_error("keywords need a library (keywords come with the sequencing scheme)");
+    if (!symbols.find(t))
+      raise_value_error("keywords: '" + t + "' is not a terminal of the demonstrations");
+    if (!lib)
+      raise_value_error("keywords need a library (keywords come with the sequencing scheme)");
     skel.keywords[t] = keys.cast<std::vector<std::string>>();
   }
   std::optional<grammar::InduceResult> r;
@@ -148,12 +157,11 @@ void bind_induce(py::module_& m) {
       "induce",
       [](const py::handle& seqs, const py::handle& library, int iterations, std::uint64_t seed,
          std::optional<int> chains, std::optional<std::string> prior,
-         std::optional<double> eta_rules,
-         double eta_productions, double eta_length, std::string op_weights, std::string mode,
-         std::string chunk, std::string schedule, std::optional<double> t0,
-         std::optional<double> t_end, bool hastings, bool polish, bool generalise, bool frames,
-         std::string tie_break, bool trace, std::string name, py::dict keywords,
-         py::handle library_path, int threads) {
+         std::optional<double> eta_rules, double eta_productions, double eta_length,
+         std::string op_weights, std::string mode, std::string chunk, std::string schedule,
+         std::optional<double> t0, std::optional<double> t_end, bool hastings, bool polish,
+         bool generalise, bool frames, std::string tie_break, bool trace, std::string name,
+         py::dict keywords, py::handle library_path, int threads) {
         grammar::InduceSettings s;
         s.mode = std::move(mode);
         s.prior = std::move(prior);
@@ -177,14 +185,13 @@ void bind_induce(py::module_& m) {
       },
       py::arg("seqs"), py::arg("library") = py::none(), py::kw_only(), py::arg("iterations") = 400,
       py::arg("seed") = 1, py::arg("chains") = py::none(), py::arg("prior") = py::none(),
-      py::arg("eta_rules") = py::none(), py::arg("eta_productions") = 2.0, py::arg("eta_length") = 3.0,
-      py::arg("op_weights") = "", py::arg("mode") = "default", py::arg("chunk") = "",
-      py::arg("schedule") = "", py::arg("t0") = py::none(), py::arg("t_end") = py::none(),
-      py::arg("hastings") = true, py::arg("polish") = true, py::arg("generalise") = true,
-      py::arg("frames") = true,
-      py::arg("tie_break") = "", py::arg("trace") = true, py::arg("name") = "induced",
-      py::arg("keywords") = py::dict(), py::arg("library_path") = py::none(),
-      py::arg("threads") = 0,
+      py::arg("eta_rules") = py::none(), py::arg("eta_productions") = 2.0,
+      py::arg("eta_length") = 3.0, py::arg("op_weights") = "", py::arg("mode") = "default",
+      py::arg("chunk") = "", py::arg("schedule") = "", py::arg("t0") = py::none(),
+      py::arg("t_end") = py::none(), py::arg("hastings") = true, py::arg("polish") = true,
+      py::arg("generalise") = true, py::arg("frames") = true, py::arg("tie_break") = "",
+      py::arg("trace") = true, py::arg("name") = "induced", py::arg("keywords") = py::dict(),
+      py::arg("library_path") = py::none(), py::arg("threads") = 0,
       "Induces a PCFG from demonstrations (a path or a list of sequences) by MCMC (Sec. 7), with "
       "the options of `mpgc induce` (docs/induction.md). `library` (a promp.Library or a path) "
       "restricts grammars to connectible primitives and adds `use sequencing`. Returns "

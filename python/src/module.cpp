@@ -20,9 +20,13 @@ void raise_with(const py::handle& type, const std::string& message, const py::di
   throw py::error_already_set();
 }
 
-void raise_error(const std::string& message) { raise_with(exceptions().error, message, {}); }
+void raise_error(const std::string& message) {
+  raise_with(exceptions().error, message, {});
+}
 
-void raise_value_error(const std::string& message) { throw py::value_error(message); }
+void raise_value_error(const std::string& message) {
+  throw py::value_error(message);
+}
 
 py::list diagnostic_tuples(const Diagnostics& diagnostics, const SourceManager& sources) {
   py::list out;
@@ -99,8 +103,8 @@ std::string demonstrations_text(const py::handle& seqs, std::string& name) {
   return text;
 }
 
-ir::Demonstrations read_demos(const py::handle& seqs, SourceManager& sources, ir::SymbolTable& symbols,
-                              ir::UnknownWords unknown) {
+ir::Demonstrations read_demos(const py::handle& seqs, SourceManager& sources,
+                              ir::SymbolTable& symbols, ir::UnknownWords unknown) {
   std::string name;
   std::string text = demonstrations_text(seqs, name);
   const FileId f = sources.add(name, std::move(text));
@@ -160,11 +164,13 @@ PYBIND11_MODULE(_mpg, m) {
   Exceptions& e = exceptions();
   e.error = py::exception<struct ErrorTag>(m, "Error", PyExc_RuntimeError).release();
   e.error.attr("__doc__") = "Base class of every mpg error: bad input, a file that cannot be read.";
-  e.compile_error = py::exception<struct CompileErrorTag>(m, "CompileError", e.error.ptr()).release();
+  e.compile_error =
+      py::exception<struct CompileErrorTag>(m, "CompileError", e.error.ptr()).release();
   e.compile_error.attr("__doc__") =
       "Diagnostics of a grammar or demonstrations; .diagnostics is a list of "
       "(file, line, col, severity, message).";
-  e.unsatisfiable = py::exception<struct UnsatisfiableTag>(m, "Unsatisfiable", e.error.ptr()).release();
+  e.unsatisfiable =
+      py::exception<struct UnsatisfiableTag>(m, "Unsatisfiable", e.error.ptr()).release();
   e.unsatisfiable.attr("__doc__") =
       "No sequence satisfies the targets; .explanation says why every alternative failed.";
   e.run_error = py::exception<struct RunErrorTag>(m, "RunError", e.error.ptr()).release();
@@ -175,7 +181,8 @@ PYBIND11_MODULE(_mpg, m) {
   bind_promp(promp);
   bind_run(m);
   // Show the public names where users import them from (mpg.Program, mpg.promp.Library).
-  for (const char* name : {"Error", "CompileError", "Unsatisfiable", "RunError", "Program", "Result"})
+  for (const char* name :
+       {"Error", "CompileError", "Unsatisfiable", "RunError", "Program", "Result"})
     m.attr(name).attr("__module__") = "mpg";
   for (const char* name : {"ProMP", "Library"}) promp.attr(name).attr("__module__") = "mpg.promp";
 }

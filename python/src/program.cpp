@@ -69,7 +69,7 @@ py::list symbol_names(const ir::SymbolTable& symbols, const ir::Sequence& s) {
 }
 
 py::dict parse_tree_dict(const grammar::CompiledGrammar& g, const grammar::ParseTree& tree,
-                   std::uint32_t node) {
+                         std::uint32_t node) {
   const grammar::ParseTree::Node& n = tree.nodes[node];
   py::dict d;
   d["symbol"] = g.symbols().name(n.symbol);
@@ -125,7 +125,8 @@ py::dict parse_demos(const ProgramHandle& h, const py::handle& seqs, bool trees,
   return out;
 }
 
-py::list sample_sequences(const ProgramHandle& h, std::size_t n, std::uint64_t seed, std::uint32_t max_depth) {
+py::list sample_sequences(const ProgramHandle& h, std::size_t n, std::uint64_t seed,
+                          std::uint32_t max_depth) {
   const grammar::CompiledGrammar g = engine(h);
   std::optional<Expected<std::vector<grammar::Sequence>>> samples;
   {
@@ -138,8 +139,8 @@ py::list sample_sequences(const ProgramHandle& h, std::size_t n, std::uint64_t s
   return out;
 }
 
-Handle fit_program(const ProgramHandle& h, const py::handle& seqs, double tolerance, int max_iterations,
-           double floor, int threads) {
+Handle fit_program(const ProgramHandle& h, const py::handle& seqs, double tolerance,
+                   int max_iterations, double floor, int threads) {
   if (max_iterations < 1) raise_value_error("max_iterations must be at least 1");
   if (!(floor >= 1e-300 && floor <= 0.5)) raise_value_error("floor must be in [1e-300, 0.5]");
   auto out = std::make_shared<ProgramHandle>(h);
@@ -158,8 +159,8 @@ Handle fit_program(const ProgramHandle& h, const py::handle& seqs, double tolera
   return out;
 }
 
-py::dict score_demos(const ProgramHandle& h, const py::handle& seqs, const std::string& prior, bool fit,
-               double eta_rules, double eta_productions, double eta_length) {
+py::dict score_demos(const ProgramHandle& h, const py::handle& seqs, const std::string& prior,
+                     bool fit, double eta_rules, double eta_productions, double eta_length) {
   auto kind = grammar::parse_prior(prior);
   if (!kind) raise_value_error("unknown prior '" + prior + "'");
   SourceManager sources = h.sources;
@@ -212,10 +213,12 @@ void bind_program(py::module_& m) {
   py::class_<ProgramHandle, Handle> program(
       m, "Program", "A compiled .mpg program (immutable). Made by mpg.compile or mpg.induce.");
   program
-      .def_property_readonly("name", [](const ProgramHandle& h) { return h.program.name; },
-                             "The grammar's name (`grammar NAME`).")
-      .def_property_readonly("path", [](const ProgramHandle& h) { return h.path; },
-                             "The file it was compiled from ('' for text).")
+      .def_property_readonly(
+          "name", [](const ProgramHandle& h) { return h.program.name; },
+          "The grammar's name (`grammar NAME`).")
+      .def_property_readonly(
+          "path", [](const ProgramHandle& h) { return h.path; },
+          "The file it was compiled from ('' for text).")
       .def_property_readonly(
           "library",
           [](const ProgramHandle& h) -> py::object {
@@ -223,13 +226,15 @@ void bind_program(py::module_& m) {
             return py::str(*h.program.library);
           },
           "The `library \"…\"` path as written, or None.")
-      .def_property_readonly("terminals", [](const ProgramHandle& h) { return symbols_of(h, true); },
-                             "Terminal names, in symbol order.")
-      .def_property_readonly("nonterminals",
-                             [](const ProgramHandle& h) { return symbols_of(h, false); },
-                             "Non-terminal names, in symbol order.")
-      .def_property_readonly("warnings", [](const ProgramHandle& h) { return h.warnings; },
-                             "The compile's warnings as (file, line, col, severity, message).")
+      .def_property_readonly(
+          "terminals", [](const ProgramHandle& h) { return symbols_of(h, true); },
+          "Terminal names, in symbol order.")
+      .def_property_readonly(
+          "nonterminals", [](const ProgramHandle& h) { return symbols_of(h, false); },
+          "Non-terminal names, in symbol order.")
+      .def_property_readonly(
+          "warnings", [](const ProgramHandle& h) { return h.warnings; },
+          "The compile's warnings as (file, line, col, severity, message).")
       .def(
           "format",
           [](const ProgramHandle& h, bool comments) {
@@ -237,7 +242,8 @@ void bind_program(py::module_& m) {
           },
           py::arg("comments") = true, "Canonical .mpg text (what `mpgc fmt` prints).")
       .def(
-          "expand", [](const ProgramHandle& h) { return ir::print_mpg(h.program, {.expand = true}); },
+          "expand",
+          [](const ProgramHandle& h) { return ir::print_mpg(h.program, {.expand = true}); },
           "The program with the schemes applied and the modules inlined, as .mpg text "
           "(`mpgc compile --expand --emit mpg`).")
       .def(
@@ -264,7 +270,8 @@ void bind_program(py::module_& m) {
            py::arg("fit") = false, py::arg("eta_rules") = 5.0, py::arg("eta_productions") = 2.0,
            py::arg("eta_length") = 3.0,
            "ln p(D|G), ln p(G) and the log posterior (nats) under a prior (`mpgc score --json`).")
-      .def("__repr__", [](const ProgramHandle& h) { return "<mpg.Program '" + h.program.name + "'>"; });
+      .def("__repr__",
+           [](const ProgramHandle& h) { return "<mpg.Program '" + h.program.name + "'>"; });
   m.def("compile", &compile_source, py::arg("source"), py::arg("renormalize") = false,
         py::arg("warnings_as_errors") = false,
         "Compiles .mpg text, or the file a path names, into a Program. Raises mpg.CompileError "

@@ -117,7 +117,8 @@ Eigen::VectorXd phases_of(const py::handle& phases) {
 
 py::array_t<double> covariances(const promp::ProMP& p, const py::handle& phases) {
   const Eigen::VectorXd z = phases_of(phases);
-  py::array_t<double> out({z.size(), static_cast<Eigen::Index>(p.n_dofs), static_cast<Eigen::Index>(p.n_dofs)});
+  py::array_t<double> out(
+      {z.size(), static_cast<Eigen::Index>(p.n_dofs), static_cast<Eigen::Index>(p.n_dofs)});
   auto w = out.mutable_unchecked<3>();
   for (Eigen::Index k = 0; k < z.size(); ++k) {
     const promp::Gaussian g = promp::position_distribution(p, z[k]);
@@ -127,12 +128,13 @@ py::array_t<double> covariances(const promp::ProMP& p, const py::handle& phases)
   return out;
 }
 
-py::array_t<double> sample_promp(const promp::ProMP& p, int n, std::uint64_t seed, const py::handle& phases,
-                           bool noise) {
+py::array_t<double> sample_promp(const promp::ProMP& p, int n, std::uint64_t seed,
+                                 const py::handle& phases, bool noise) {
   if (n < 1) raise_value_error("n must be at least 1");
   const Eigen::VectorXd z = phases.is_none() ? promp::linspace_phases(101) : phases_of(phases);
   std::mt19937_64 rng(seed);
-  py::array_t<double> out({static_cast<Eigen::Index>(n), z.size(), static_cast<Eigen::Index>(p.n_dofs)});
+  py::array_t<double> out(
+      {static_cast<Eigen::Index>(n), z.size(), static_cast<Eigen::Index>(p.n_dofs)});
   auto w = out.mutable_unchecked<3>();
   for (int s = 0; s < n; ++s) {
     const Eigen::MatrixXd traj = promp::sample_trajectory(p, z, rng, noise);
@@ -143,7 +145,7 @@ py::array_t<double> sample_promp(const promp::ProMP& p, int n, std::uint64_t see
 }
 
 promp::ProMP condition_promp(const promp::ProMP& p, double phase, const py::handle& point,
-                       const py::handle& sigma, const py::handle& dofs) {
+                             const py::handle& sigma, const py::handle& dofs) {
   promp::ViaPoint via;
   via.z = phase;
   via.y = to_vector(point, "point");
@@ -162,13 +164,15 @@ promp::ProMP condition_promp(const promp::ProMP& p, double phase, const py::hand
   return std::move(*c);
 }
 
-py::dict library_connectivity(const LibraryHandle& h, const py::handle& seqs, double alpha, double n_std) {
+py::dict library_connectivity(const LibraryHandle& h, const py::handle& seqs, double alpha,
+                              double n_std) {
   if (!(alpha > 0) || !(n_std > 0)) raise_value_error("alpha and n_std must be > 0");
   std::string name;
   const std::string text = demonstrations_text(seqs, name);
   auto demos = promp::read_demos(text, h.library.names(), name);
   if (!demos) raise_error(demos.error());
-  auto rel = promp::compute_connectivity(h.library, *demos, {.alpha = alpha, .n_std = n_std, .epsilon = std::nullopt});
+  auto rel = promp::compute_connectivity(h.library, *demos,
+                                         {.alpha = alpha, .n_std = n_std, .epsilon = std::nullopt});
   if (!rel) raise_error(rel.error());
   auto names_of = [&](const std::vector<int>& idx) {
     py::list out;
@@ -202,27 +206,36 @@ void bind_promp_class(py::module_& m) {
       .def_readonly("duration", &promp::ProMP::duration, "Seconds for phase 0 -> 1.")
       .def_readonly("n_dofs", &promp::ProMP::n_dofs, "D, the number of DOFs.")
       .def_readonly("n_demos", &promp::ProMP::n_demos, "Demonstrations it was learned from.")
-      .def_property_readonly("basis_kind", [](const promp::ProMP& p) { return std::string(promp::basis_kind_name(p.basis.kind)); },
-                             "rbf or von_mises.")
-      .def_property_readonly("basis_n", [](const promp::ProMP& p) { return p.basis.n; },
-                             "Basis functions per DOF.")
-      .def_property_readonly("mu_w", [](const promp::ProMP& p) { return to_numpy(p.mu_w); },
-                             "Mean weights mu_w, shape (D n,).")
-      .def_property_readonly("Sigma_w", [](const promp::ProMP& p) { return to_numpy(p.Sigma_w); },
-                             "Weight covariance Sigma_w, shape (D n, D n).")
-      .def_property_readonly("Sigma_obs", [](const promp::ProMP& p) { return to_numpy(p.Sigma_obs); },
-                             "Observation noise Sigma_obs, shape (D, D).")
-      .def("mean", [](const promp::ProMP& p, const py::handle& phases) {
-             return to_numpy(promp::mean_trajectory(p, phases_of(phases)));
-           }, py::arg("phases"), "Mean positions at each phase in [0, 1]: shape (len(phases), D) (Eq. 4).")
+      .def_property_readonly(
+          "basis_kind",
+          [](const promp::ProMP& p) { return std::string(promp::basis_kind_name(p.basis.kind)); },
+          "rbf or von_mises.")
+      .def_property_readonly(
+          "basis_n", [](const promp::ProMP& p) { return p.basis.n; }, "Basis functions per DOF.")
+      .def_property_readonly(
+          "mu_w", [](const promp::ProMP& p) { return to_numpy(p.mu_w); },
+          "Mean weights mu_w, shape (D n,).")
+      .def_property_readonly(
+          "Sigma_w", [](const promp::ProMP& p) { return to_numpy(p.Sigma_w); },
+          "Weight covariance Sigma_w, shape (D n, D n).")
+      .def_property_readonly(
+          "Sigma_obs", [](const promp::ProMP& p) { return to_numpy(p.Sigma_obs); },
+          "Observation noise Sigma_obs, shape (D, D).")
+      .def(
+          "mean",
+          [](const promp::ProMP& p, const py::handle& phases) {
+            return to_numpy(promp::mean_trajectory(p, phases_of(phases)));
+          },
+          py::arg("phases"),
+          "Mean positions at each phase in [0, 1]: shape (len(phases), D) (Eq. 4).")
       .def("cov", &covariances, py::arg("phases"),
            "Position covariance at each phase: shape (len(phases), D, D) (Eq. 4).")
-      .def("sample", &sample_promp, py::arg("n") = 1, py::arg("seed") = 0, py::arg("phases") = py::none(),
-           py::arg("noise") = false,
+      .def("sample", &sample_promp, py::arg("n") = 1, py::arg("seed") = 0,
+           py::arg("phases") = py::none(), py::arg("noise") = false,
            "n trajectories drawn from the weight distribution: shape (n, len(phases), D); "
            "phases default to 101 evenly spaced.")
-      .def("condition", &condition_promp, py::arg("phase"), py::arg("point"), py::arg("sigma") = py::none(),
-           py::arg("dofs") = py::none(),
+      .def("condition", &condition_promp, py::arg("phase"), py::arg("point"),
+           py::arg("sigma") = py::none(), py::arg("dofs") = py::none(),
            "A new ProMP conditioned to pass through `point` at `phase` (Gaussian conditioning of "
            "the weights); `dofs` selects the constrained DOFs, `sigma` their covariance.")
       .def("__repr__", [](const promp::ProMP& p) { return "<mpg.promp.ProMP '" + p.name + "'>"; });
@@ -241,34 +254,49 @@ std::shared_ptr<LibraryHandle> load_library(const py::handle& path) {
 
 void bind_promp(py::module_& m) {
   bind_promp_class(m);
-  py::class_<LibraryHandle, Lib>(m, "Library", "A ProMP library: primitives over the same DOFs, with categories.")
-      .def_static("load", &load_library, py::arg("path"), "Reads a library file (docs/promp-library.md).")
+  py::class_<LibraryHandle, Lib>(m, "Library",
+                                 "A ProMP library: primitives over the same DOFs, with categories.")
+      .def_static("load", &load_library, py::arg("path"),
+                  "Reads a library file (docs/promp-library.md).")
       .def("save", &save, py::arg("path"), py::arg("digits") = 10,
            "Writes the library atomically (`mpgc promp learn -o`).")
-      .def_property_readonly("path", [](const LibraryHandle& h) { return h.path; },
-                             "The file it was loaded from or saved to ('' when only in memory).")
-      .def_property_readonly("dofs", [](const LibraryHandle& h) { return h.library.dof_names; },
-                             "DOF names.")
-      .def_property_readonly("names", [](const LibraryHandle& h) { return h.library.names(); },
-                             "Primitive names in library order.")
-      .def_property_readonly("categories", [](const LibraryHandle& h) {
-             py::list out;
-             for (const promp::Category& c : h.library.categories)
-               out.append(py::dict(py::arg("name") = c.name, py::arg("dofs") = c.dofs, py::arg("threshold") = c.threshold));
-             return out;
-           }, "Categories as dicts {name, dofs, threshold}.")
-      .def("__len__", [](const LibraryHandle& h) { return h.library.primitives.size(); },
-           "The number of primitives.")
-      .def("__contains__", [](const LibraryHandle& h, const std::string& n) { return h.library.find(n) != nullptr; },
-           py::arg("name"), "Whether the library has a primitive called `name`.")
-      .def("__getitem__", [](const LibraryHandle& h, const std::string& n) { return primitive(h, n); },
-           py::arg("name"), "The primitive called `name` (KeyError if none).")
-      .def("connectivity", &library_connectivity, py::arg("seqs"), py::arg("alpha") = 0.95, py::arg("n_std") = 2.0,
+      .def_property_readonly(
+          "path", [](const LibraryHandle& h) { return h.path; },
+          "The file it was loaded from or saved to ('' when only in memory).")
+      .def_property_readonly(
+          "dofs", [](const LibraryHandle& h) { return h.library.dof_names; }, "DOF names.")
+      .def_property_readonly(
+          "names", [](const LibraryHandle& h) { return h.library.names(); },
+          "Primitive names in library order.")
+      .def_property_readonly(
+          "categories",
+          [](const LibraryHandle& h) {
+            py::list out;
+            for (const promp::Category& c : h.library.categories)
+              out.append(py::dict(py::arg("name") = c.name, py::arg("dofs") = c.dofs,
+                                  py::arg("threshold") = c.threshold));
+            return out;
+          },
+          "Categories as dicts {name, dofs, threshold}.")
+      .def(
+          "__len__", [](const LibraryHandle& h) { return h.library.primitives.size(); },
+          "The number of primitives.")
+      .def(
+          "__contains__",
+          [](const LibraryHandle& h, const std::string& n) { return h.library.find(n) != nullptr; },
+          py::arg("name"), "Whether the library has a primitive called `name`.")
+      .def(
+          "__getitem__",
+          [](const LibraryHandle& h, const std::string& n) { return primitive(h, n); },
+          py::arg("name"), "The primitive called `name` (KeyError if none).")
+      .def("connectivity", &library_connectivity, py::arg("seqs"), py::arg("alpha") = 0.95,
+           py::arg("n_std") = 2.0,
            "Overlap matrix, threshold epsilon and Con sets for demonstrations (Sec. 6; "
            "`mpgc promp connect --json`).")
       .def("__repr__", [](const LibraryHandle& h) {
-             return "<mpg.promp.Library of " + std::to_string(h.library.primitives.size()) + " primitives>";
-           });
+        return "<mpg.promp.Library of " + std::to_string(h.library.primitives.size()) +
+               " primitives>";
+      });
   m.def("learn", &learn, py::arg("segments"), py::arg("dofs"), py::arg("basis") = 10,
         py::arg("basis_kind") = "rbf", py::arg("categories") = py::none(),
         "Learns one ProMP per primitive from segments: {name: [array (T, 1 + D): time in "

@@ -19,7 +19,8 @@ struct Result {
   bool ok = false;
   std::uint64_t seed = 0;
   py::list sequence;
-  py::object tree = py::none(), trajectory = py::none(), explanation = py::none(), error = py::none();
+  py::object tree = py::none(), trajectory = py::none(), explanation = py::none(),
+             error = py::none();
   std::string tree_text, tree_dot, json;
 };
 
@@ -36,10 +37,14 @@ runtime::Value to_value(const py::handle& v, ir::TypeId type, const runtime::Exe
   const ir::TypeTable& types = exe.program->types;
   try {
     switch (types.kind(type)) {
-      case ir::TypeKind::Int: return runtime::Value::make_int(v.cast<std::int64_t>());
-      case ir::TypeKind::Number: return runtime::Value::make_number(v.cast<double>());
-      case ir::TypeKind::Bool: return runtime::Value::make_bool(v.cast<bool>());
-      case ir::TypeKind::String: return runtime::Value::make_string(v.cast<std::string>());
+      case ir::TypeKind::Int:
+        return runtime::Value::make_int(v.cast<std::int64_t>());
+      case ir::TypeKind::Number:
+        return runtime::Value::make_number(v.cast<double>());
+      case ir::TypeKind::Bool:
+        return runtime::Value::make_bool(v.cast<bool>());
+      case ir::TypeKind::String:
+        return runtime::Value::make_string(v.cast<std::string>());
       case ir::TypeKind::Point: {
         Eigen::VectorXd p = to_vector(v, what);
         if (exe.library && p.size() != exe.n_dofs)
@@ -51,8 +56,10 @@ runtime::Value to_value(const py::handle& v, ir::TypeId type, const runtime::Exe
         runtime::Value l = runtime::Value::make_list();
         // A single point where a list of points is expected is one element.
         const bool one = types.kind(types.elem(type)) == ir::TypeKind::Point &&
-                         py::isinstance<py::array>(v) && py::array(py::reinterpret_borrow<py::object>(v)).ndim() == 1;
-        if (one) l.list.push_back(to_value(v, types.elem(type), exe, what));
+                         py::isinstance<py::array>(v) &&
+                         py::array(py::reinterpret_borrow<py::object>(v)).ndim() == 1;
+        if (one)
+          l.list.push_back(to_value(v, types.elem(type), exe, what));
         else
           for (const py::handle e : v) l.list.push_back(to_value(e, types.elem(type), exe, what));
         return l;
@@ -65,7 +72,8 @@ runtime::Value to_value(const py::handle& v, ir::TypeId type, const runtime::Exe
         }
         return m;
       }
-      default: break;
+      default:
+        break;
     }
   } catch (const py::cast_error&) {
     raise_value_error(what + ": not a " + types.name(type));
@@ -73,7 +81,8 @@ runtime::Value to_value(const py::handle& v, ir::TypeId type, const runtime::Exe
   raise_value_error(what + ": parameters of type " + types.name(type) + " cannot be given");
 }
 
-std::vector<std::optional<runtime::Value>> bind_params(const runtime::Executable& exe, const py::dict& given) {
+std::vector<std::optional<runtime::Value>> bind_params(const runtime::Executable& exe,
+                                                       const py::dict& given) {
   std::vector<std::optional<runtime::Value>> params(exe.param_names.size());
   for (const auto& [key, v] : given) {
     if (v.is_none()) continue;
@@ -84,7 +93,8 @@ std::vector<std::optional<runtime::Value>> bind_params(const runtime::Executable
       for (const std::string& n : exe.param_names) all += (all.empty() ? "" : ", ") + n;
       raise_value_error("the start symbol has no parameter '" + name + "' (it has: " + all + ")");
     }
-    params[static_cast<std::size_t>(i)] = to_value(v, exe.param_types[static_cast<std::size_t>(i)], exe, name);
+    params[static_cast<std::size_t>(i)] =
+        to_value(v, exe.param_types[static_cast<std::size_t>(i)], exe, name);
   }
   for (std::size_t i = 0; i < params.size(); ++i)
     if (!params[i] && !exe.param_defaults[i])
@@ -98,8 +108,9 @@ std::shared_ptr<LibraryHandle> resolve_library(const ProgramHandle& h, const py:
   if (h.library) return h.library;
   if (!h.program.library) return nullptr;
   // Relative to the grammar's folder, as `mpgc run` reads it.
-  return load_library(py::str(
-      (std::filesystem::path(h.path).parent_path() / *h.program.library).lexically_normal().string()));
+  return load_library(py::str((std::filesystem::path(h.path).parent_path() / *h.program.library)
+                                  .lexically_normal()
+                                  .string()));
 }
 
 py::dict run_tree_dict(const runtime::Executable& exe, const runtime::TreeNode& n) {
@@ -126,7 +137,8 @@ py::dict trajectory_dict(const runtime::Executable& exe, const runtime::TreeNode
   }
   const auto seq = runtime::leaves(tree);
   py::list primitive;
-  for (int s : tr.segment) primitive.append(exe.symbols[seq[static_cast<std::size_t>(s)]->symbol].name);
+  for (int s : tr.segment)
+    primitive.append(exe.symbols[seq[static_cast<std::size_t>(s)]->symbol].name);
   py::dict d;
   d["t"] = py::array_t<double>(static_cast<py::ssize_t>(tr.t.size()), tr.t.data());
   d["segment"] = py::array_t<int>(static_cast<py::ssize_t>(tr.segment.size()), tr.segment.data());
@@ -135,7 +147,8 @@ py::dict trajectory_dict(const runtime::Executable& exe, const runtime::TreeNode
   d["sigma"] = to_numpy(tr.sigma);
   d["q_lo"] = to_numpy(Eigen::MatrixXd(tr.mean - 2.0 * tr.sigma));
   d["q_hi"] = to_numpy(Eigen::MatrixXd(tr.mean + 2.0 * tr.sigma));
-  d["segment_start"] = py::array_t<double>(static_cast<py::ssize_t>(tr.segment_start.size()), tr.segment_start.data());
+  d["segment_start"] = py::array_t<double>(static_cast<py::ssize_t>(tr.segment_start.size()),
+                                           tr.segment_start.data());
   d["jumps"] = py::array_t<double>(static_cast<py::ssize_t>(tr.jumps.size()), tr.jumps.data());
   d["duration"] = tr.duration;
   d["dofs"] = exe.dof_names;
@@ -150,7 +163,8 @@ Result to_result(const runtime::Executable& exe, const runtime::RunResult& r, st
   out.json = runtime::run_json(exe, r, seed, &sources);
   if (r.error) {
     Diagnostics d;
-    auto& diag = d.error(r.error->range, "run failed (seed " + std::to_string(seed) + "): " + r.error->message);
+    auto& diag = d.error(r.error->range,
+                         "run failed (seed " + std::to_string(seed) + "): " + r.error->message);
     for (auto it = r.error->trace.rbegin(); it != r.error->trace.rend(); ++it)
       diag.notes.push_back({it->first, "while evaluating '" + it->second + "' here"});
     std::ostringstream text;
@@ -159,10 +173,12 @@ Result to_result(const runtime::Executable& exe, const runtime::RunResult& r, st
     return out;
   }
   if (!r.ok) {
-    out.explanation = py::str(r.explanation ? runtime::format_explanation(exe, *r.explanation, &sources) : "");
+    out.explanation =
+        py::str(r.explanation ? runtime::format_explanation(exe, *r.explanation, &sources) : "");
     return out;
   }
-  for (const runtime::TreeNode* leaf : runtime::leaves(*r.tree)) out.sequence.append(exe.symbols[leaf->symbol].name);
+  for (const runtime::TreeNode* leaf : runtime::leaves(*r.tree))
+    out.sequence.append(exe.symbols[leaf->symbol].name);
   out.tree = run_tree_dict(exe, *r.tree);
   out.tree_text = runtime::format_tree(exe, *r.tree);
   out.tree_dot = ir::print_dot(runtime::tree_graph(exe, *r.tree));
@@ -195,7 +211,8 @@ std::vector<Result> run_seeds(const ProgramHandle& h, const py::handle& library,
     });
   }
   std::vector<Result> out;
-  for (std::size_t k = 0; k < seeds.size(); ++k) out.push_back(to_result(*exe, runs[k], seeds[k], h.sources, s.dt));
+  for (std::size_t k = 0; k < seeds.size(); ++k)
+    out.push_back(to_result(*exe, runs[k], seeds[k], h.sources, s.dt));
   return out;
 }
 
@@ -217,19 +234,26 @@ void bind_run(py::module_& m) {
       .def_readonly("ok", &Result::ok, "A sequence satisfies the targets.")
       .def_readonly("seed", &Result::seed, "The run's seed.")
       .def_readonly("sequence", &Result::sequence, "The produced primitives, in order.")
-      .def_readonly("tree", &Result::tree, "The parse tree as nested dicts (symbol, production, probability, children).")
-      .def_readonly("tree_text", &Result::tree_text, "The parse tree as `mpgc run --tree` prints it.")
+      .def_readonly("tree", &Result::tree,
+                    "The parse tree as nested dicts (symbol, production, probability, children).")
+      .def_readonly("tree_text", &Result::tree_text,
+                    "The parse tree as `mpgc run --tree` prints it.")
       .def_readonly("tree_dot", &Result::tree_dot,
                     "The parse tree as Graphviz dot text, as `mpgc run --dot` writes it.")
-      .def_readonly("trajectory", &Result::trajectory,
-                    "Dict of arrays: t (s), segment, primitive, q, sigma, q_lo, q_hi (mean -/+ 2 sigma, "
-                    "samples x D), segment_start, jumps, duration, dofs; None without a library.")
-      .def_readonly("explanation", &Result::explanation, "Why no sequence satisfies the targets (ok False).")
+      .def_readonly(
+          "trajectory", &Result::trajectory,
+          "Dict of arrays: t (s), segment, primitive, q, sigma, q_lo, q_hi (mean -/+ 2 sigma, "
+          "samples x D), segment_start, jumps, duration, dofs; None without a library.")
+      .def_readonly("explanation", &Result::explanation,
+                    "Why no sequence satisfies the targets (ok False).")
       .def_readonly("error", &Result::error, "The error that stopped the run, or None.")
       .def_readonly("json", &Result::json, "The run as `mpgc run --json` prints it.")
-      .def("__repr__", [](const Result& r) { return std::string("<mpg.Result ok=") + (r.ok ? "True" : "False") + ">"; });
+      .def("__repr__", [](const Result& r) {
+        return std::string("<mpg.Result ok=") + (r.ok ? "True" : "False") + ">";
+      });
 
-  auto program = py::reinterpret_borrow<py::class_<ProgramHandle, std::shared_ptr<ProgramHandle>>>(py::object(m.attr("Program")));
+  auto program = py::reinterpret_borrow<py::class_<ProgramHandle, std::shared_ptr<ProgramHandle>>>(
+      py::object(m.attr("Program")));
   program.def(
       "run",
       [](const ProgramHandle& h, const py::handle& library, const py::handle& start,
@@ -250,10 +274,11 @@ void bind_run(py::module_& m) {
         }
         return r;
       },
-      py::arg("library") = py::none(), py::arg("start") = py::none(), py::arg("targets") = py::none(),
-      py::arg("viapoints") = py::none(), py::arg("params") = py::none(), py::arg("seed") = 0,
-      py::arg("dt") = 0.01, py::arg("n_std") = 2.0, py::arg("free_end") = false,
-      py::arg("max_depth") = 200, py::arg("max_steps") = 5'000'000,
+      py::arg("library") = py::none(), py::arg("start") = py::none(),
+      py::arg("targets") = py::none(), py::arg("viapoints") = py::none(),
+      py::arg("params") = py::none(), py::arg("seed") = 0, py::arg("dt") = 0.01,
+      py::arg("n_std") = 2.0, py::arg("free_end") = false, py::arg("max_depth") = 200,
+      py::arg("max_steps") = 5'000'000,
       "Runs the program once for targets (Sec. 8): `start` is the initial state (D values), "
       "`targets` maps each keyword to a list of points, `viapoints` is a list of points, `params` "
       "sets other start parameters by name. `library` is a promp.Library or a path (default: the "

@@ -3,9 +3,9 @@
 // features phi(z) and their phase derivatives, used by Eq. 1-7.
 #include "runtime/promp/basis.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <numbers>
 
 namespace mpg::promp {

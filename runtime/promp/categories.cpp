@@ -2,8 +2,8 @@
 // Primitive categories (runtime/promp/, Sec. 5): psi_vel (Eq. 7) and the assignment (Eq. 8).
 #include "runtime/promp/categories.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 #include <set>
 
 namespace mpg::promp {
@@ -53,8 +53,8 @@ std::optional<std::string> check_categories(const std::vector<Category>& categor
       }
     }
     if (!std::isfinite(c.threshold) || c.threshold < 0.0) {
-      return fmt::format("category '{}': field 'threshold' must be finite and >= 0, got {}",
-                         c.name, c.threshold);
+      return fmt::format("category '{}': field 'threshold' must be finite and >= 0, got {}", c.name,
+                         c.threshold);
     }
   }
   return std::nullopt;

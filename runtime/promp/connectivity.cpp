@@ -3,9 +3,9 @@
 // the ellipsoid overlap, the demonstrated threshold and the Con sets.
 #include "runtime/promp/connectivity.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <limits>
 #include <set>
 
@@ -22,8 +22,8 @@ double interval_overlap(double c_a, double s_a, double c_b, double s_b, double n
 
 double transition_overlap(const ProMP& from, const ProMP& to, const std::vector<int>& dofs,
                           double n_std) {
-  const Gaussian end = position_distribution(from, 1.0);   // E_T(theta_i)
-  const Gaussian start = position_distribution(to, 0.0);   // E_1(theta_j)
+  const Gaussian end = position_distribution(from, 1.0);  // E_T(theta_i)
+  const Gaussian start = position_distribution(to, 0.0);  // E_1(theta_j)
   double overlap = 1.0;
   for (int d : dofs) {
     const double s_a = std::sqrt(std::max(0.0, end.cov(d, d)));
@@ -62,8 +62,8 @@ bool ConnectivityRelation::sequence_connectible(const std::vector<int>& seq, siz
   return true;
 }
 
-std::vector<std::pair<int, int>> demonstrated_pairs(const std::vector<std::vector<int>>& demos,
-                                                    const std::vector<std::vector<int>>& categories) {
+std::vector<std::pair<int, int>> demonstrated_pairs(
+    const std::vector<std::vector<int>>& demos, const std::vector<std::vector<int>>& categories) {
   std::vector<std::pair<int, int>> out;
   std::set<std::pair<int, int>> seen;
   int n_categories = 0;
@@ -87,7 +87,8 @@ Expected<ConnectivityRelation> compute_connectivity(const Library& library,
                                                     const std::vector<std::vector<int>>& demos,
                                                     const ConnectivityOptions& options) {
   if (library.categories.empty()) {
-    return make_error("the library defines no categories, so no primitive is subject to connectivity");
+    return make_error(
+        "the library defines no categories, so no primitive is subject to connectivity");
   }
   if (!std::isfinite(options.alpha) || options.alpha <= 0.0) {
     return make_error(fmt::format("alpha must be finite and > 0, got {}", options.alpha));
@@ -98,7 +99,8 @@ Expected<ConnectivityRelation> compute_connectivity(const Library& library,
   const int P = static_cast<int>(library.primitives.size());
   for (const auto& demo : demos)
     for (int p : demo)
-      if (p < 0 || p >= P) return make_error(fmt::format("demonstration refers to primitive #{}", p));
+      if (p < 0 || p >= P)
+        return make_error(fmt::format("demonstration refers to primitive #{}", p));
 
   ConnectivityRelation rel;
   rel.primitives = library.names();
@@ -106,7 +108,7 @@ Expected<ConnectivityRelation> compute_connectivity(const Library& library,
   rel.n_std = options.n_std;
   for (const Category& c : library.categories) rel.category_names.push_back(c.name);
   for (const ProMP& p : library.primitives) {
-    rel.psi_vel.push_back(psi_vel(p));                                        // Eq. 7
+    rel.psi_vel.push_back(psi_vel(p));                                                    // Eq. 7
     rel.categories.push_back(assign_categories(rel.psi_vel.back(), library.categories));  // Eq. 8
   }
   rel.overlap = Eigen::MatrixXd::Constant(P, P, std::numeric_limits<double>::quiet_NaN());
@@ -120,10 +122,9 @@ Expected<ConnectivityRelation> compute_connectivity(const Library& library,
         const auto& cd = library.categories[static_cast<size_t>(c)].dofs;
         dofs.insert(cd.begin(), cd.end());
       }
-      rel.overlap(i, j) = transition_overlap(library.primitives[static_cast<size_t>(i)],
-                                             library.primitives[static_cast<size_t>(j)],
-                                             std::vector<int>(dofs.begin(), dofs.end()),
-                                             options.n_std);
+      rel.overlap(i, j) = transition_overlap(
+          library.primitives[static_cast<size_t>(i)], library.primitives[static_cast<size_t>(j)],
+          std::vector<int>(dofs.begin(), dofs.end()), options.n_std);
     }
   }
   if (options.epsilon) {
@@ -131,8 +132,9 @@ Expected<ConnectivityRelation> compute_connectivity(const Library& library,
   } else {
     const auto pairs = demonstrated_pairs(demos, rel.categories);
     if (pairs.empty()) {
-      return make_error("the demonstrations contain no consecutive pair of the same category, "
-                        "so epsilon cannot be derived (give it explicitly)");
+      return make_error(
+          "the demonstrations contain no consecutive pair of the same category, "
+          "so epsilon cannot be derived (give it explicitly)");
     }
     double min_overlap = std::numeric_limits<double>::infinity();
     for (const auto& [i, j] : pairs) {

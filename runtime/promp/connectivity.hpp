@@ -34,10 +34,10 @@ struct ConnectivityOptions {
 
 /// The connectivity relation of a library, by primitive index (library order).
 struct ConnectivityRelation {
-  std::vector<std::string> primitives;        ///< names
-  std::vector<std::string> category_names;    ///< library categories
-  std::vector<std::vector<int>> categories;   ///< per primitive: category indices (Eq. 8)
-  std::vector<Eigen::VectorXd> psi_vel;       ///< per primitive: Eq. 7, size D, units/s
+  std::vector<std::string> primitives;       ///< names
+  std::vector<std::string> category_names;   ///< library categories
+  std::vector<std::vector<int>> categories;  ///< per primitive: category indices (Eq. 8)
+  std::vector<Eigen::VectorXd> psi_vel;      ///< per primitive: Eq. 7, size D, units/s
   /// overlap(i, j) for i -> j over the DOFs of their shared categories; NaN when they share
   /// none (disjoint categories are not subject to connectivity).
   Eigen::MatrixXd overlap;
@@ -62,8 +62,8 @@ struct ConnectivityRelation {
 
 /// The consecutive same-category pairs of the demonstrations (Sec. 6, pairs(D)): for every
 /// category, the subsequence of its members, pair by pair. Each pair once, first-seen order.
-std::vector<std::pair<int, int>> demonstrated_pairs(const std::vector<std::vector<int>>& demos,
-                                                    const std::vector<std::vector<int>>& categories);
+std::vector<std::pair<int, int>> demonstrated_pairs(
+    const std::vector<std::vector<int>>& demos, const std::vector<std::vector<int>>& categories);
 
 /// Computes categories (Eq. 7-8), the overlap matrix, epsilon and the Con sets. Errors: no
 /// categories in the library, no demonstrated pairs and no explicit epsilon, indices out of range.

@@ -28,8 +28,7 @@ Expected<std::vector<std::vector<int>>> read_demos(std::string_view text,
     return make_error(std::move(message));
   }
   std::vector<std::vector<int>> out;
-  for (const auto& sequence : demos->sequences)
-    out.emplace_back(sequence.begin(), sequence.end());
+  for (const auto& sequence : demos->sequences) out.emplace_back(sequence.begin(), sequence.end());
   return out;
 }
 

@@ -3,8 +3,8 @@
 // regularised covariance, and Sigma_obs from the fit residuals.
 #include "runtime/promp/learn.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 
 namespace mpg::promp {
 
@@ -39,20 +39,23 @@ Expected<ProMP> learn_promp(const std::string& name, const std::vector<Demonstra
                                     name, m + 1, demo.positions.cols(), D));
     }
     if (demo.time.size() != T) {
-      return make_error(fmt::format("primitive '{}': demonstration {} has {} timestamps for {} samples",
-                                    name, m + 1, demo.time.size(), T));
+      return make_error(
+          fmt::format("primitive '{}': demonstration {} has {} timestamps for {} samples", name,
+                      m + 1, demo.time.size(), T));
     }
     if (T < 2) {
-      return make_error(fmt::format("primitive '{}': demonstration {} has {} sample(s), needs at least 2",
-                                    name, m + 1, T));
+      return make_error(fmt::format(
+          "primitive '{}': demonstration {} has {} sample(s), needs at least 2", name, m + 1, T));
     }
     if (!demo.positions.allFinite() || !demo.time.allFinite()) {
-      return make_error(fmt::format("primitive '{}': demonstration {} has non-finite values", name, m + 1));
+      return make_error(
+          fmt::format("primitive '{}': demonstration {} has non-finite values", name, m + 1));
     }
     for (Eigen::Index t = 1; t < T; ++t) {
       if (!(demo.time(t) > demo.time(t - 1))) {
-        return make_error(fmt::format("primitive '{}': demonstration {}: time is not strictly increasing at sample {}",
-                                      name, m + 1, t + 1));
+        return make_error(fmt::format(
+            "primitive '{}': demonstration {}: time is not strictly increasing at sample {}", name,
+            m + 1, t + 1));
       }
     }
     duration_sum += demo.time(T - 1) - demo.time(0);
@@ -73,8 +76,8 @@ Expected<ProMP> learn_promp(const std::string& name, const std::vector<Demonstra
   const Eigen::MatrixXd centred = W.colwise() - p.mu_w;
   Eigen::MatrixXd S = Eigen::MatrixXd::Zero(D * n, D * n);
   if (M > 1) S.noalias() = centred * centred.transpose() / static_cast<double>(M - 1);
-  const double kappa =
-      std::max(options.sigma_w_shrinkage * S.trace() / static_cast<double>(D * n), options.sigma_w_floor);
+  const double kappa = std::max(options.sigma_w_shrinkage * S.trace() / static_cast<double>(D * n),
+                                options.sigma_w_floor);
   p.Sigma_w = S;
   p.Sigma_w.diagonal().array() += kappa;
   p.Sigma_obs = Eigen::MatrixXd::Zero(D, D);

@@ -3,11 +3,11 @@
 // nlohmann::json stays inside this file; its exceptions never cross the library boundary.
 #include "runtime/promp/library.hpp"
 
+#include <fmt/format.h>
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -57,8 +57,8 @@ std::optional<std::string> check_promp(const ProMP& p, int n_dofs) {
   }
   const Eigen::Index K = p.n_weights();
   if (p.mu_w.size() != K) {
-    return fmt::format("{}: field 'mu_w': expected {} values (D={} x n={}), got {}", who, K,
-                       n_dofs, p.basis.n, p.mu_w.size());
+    return fmt::format("{}: field 'mu_w': expected {} values (D={} x n={}), got {}", who, K, n_dofs,
+                       p.basis.n, p.mu_w.size());
   }
   if (!p.mu_w.allFinite()) return fmt::format("{}: field 'mu_w': value is not finite", who);
   if (p.Sigma_w.rows() != K || p.Sigma_w.cols() != K) {
@@ -98,7 +98,8 @@ std::optional<std::string> check_library(const Library& lib) {
     if (!dof_seen.insert(d).second) return fmt::format("field 'dofs': duplicate DOF '{}'", d);
   }
   const int D = static_cast<int>(lib.dof_names.size());
-  if (auto bad = check_categories(lib.categories, D)) return fmt::format("field 'categories': {}", *bad);
+  if (auto bad = check_categories(lib.categories, D))
+    return fmt::format("field 'categories': {}", *bad);
   std::set<std::string> names;
   for (const ProMP& p : lib.primitives) {
     if (auto bad = check_promp(p, D)) return bad;
@@ -134,7 +135,9 @@ struct Ctx {
   }
 };
 
-const char* type_name(const json& j) { return j.type_name(); }
+const char* type_name(const json& j) {
+  return j.type_name();
+}
 
 const json* get(Ctx& ctx, const json& obj, const char* key) {
   auto it = obj.find(key);
@@ -146,7 +149,8 @@ const json* get(Ctx& ctx, const json& obj, const char* key) {
 }
 
 bool read_number(Ctx& ctx, const json& j, const char* field, double& out) {
-  if (!j.is_number()) return ctx.fail(field, fmt::format("expected a number, got {}", type_name(j)));
+  if (!j.is_number())
+    return ctx.fail(field, fmt::format("expected a number, got {}", type_name(j)));
   out = j.get<double>();
   if (!std::isfinite(out)) return ctx.fail(field, "value is not finite");
   return true;
@@ -157,18 +161,21 @@ bool read_int(Ctx& ctx, const json& j, const char* field, long long lo, long lon
     return ctx.fail(field, fmt::format("expected an integer, got {}", type_name(j)));
   }
   const long long v = j.get<long long>();
-  if (v < lo || v > hi) return ctx.fail(field, fmt::format("{} is out of range [{}, {}]", v, lo, hi));
+  if (v < lo || v > hi)
+    return ctx.fail(field, fmt::format("{} is out of range [{}, {}]", v, lo, hi));
   out = static_cast<int>(v);
   return true;
 }
 
 bool read_string(Ctx& ctx, const json& j, const char* field, std::string& out) {
-  if (!j.is_string()) return ctx.fail(field, fmt::format("expected a string, got {}", type_name(j)));
+  if (!j.is_string())
+    return ctx.fail(field, fmt::format("expected a string, got {}", type_name(j)));
   out = j.get<std::string>();
   return true;
 }
 
-bool read_vector(Ctx& ctx, const json& j, const char* field, Eigen::Index size, Eigen::VectorXd& out) {
+bool read_vector(Ctx& ctx, const json& j, const char* field, Eigen::Index size,
+                 Eigen::VectorXd& out) {
   if (!j.is_array()) return ctx.fail(field, fmt::format("expected an array, got {}", type_name(j)));
   if (static_cast<Eigen::Index>(j.size()) != size) {
     return ctx.fail(field, fmt::format("expected {} values, got {}", size, j.size()));
@@ -200,12 +207,14 @@ bool read_matrix(Ctx& ctx, const json& j, const char* field, Eigen::Index rows, 
       return ctx.fail(field, fmt::format("row {} is {}, expected an array", r, type_name(row)));
     }
     if (static_cast<Eigen::Index>(row.size()) != cols) {
-      return ctx.fail(field, fmt::format("expected {}x{}, row {} has {} values", rows, cols, r, row.size()));
+      return ctx.fail(
+          field, fmt::format("expected {}x{}, row {} has {} values", rows, cols, r, row.size()));
     }
     for (Eigen::Index c = 0; c < cols; ++c) {
       const json& v = row[static_cast<size_t>(c)];
       if (!v.is_number()) {
-        return ctx.fail(field, fmt::format("element ({}, {}) is {}, expected a number", r, c, type_name(v)));
+        return ctx.fail(
+            field, fmt::format("element ({}, {}) is {}, expected a number", r, c, type_name(v)));
       }
       out(r, c) = v.get<double>();
       if (!std::isfinite(out(r, c))) {
@@ -218,19 +227,22 @@ bool read_matrix(Ctx& ctx, const json& j, const char* field, Eigen::Index rows, 
 
 bool read_categories(Ctx& ctx, const json& j, const std::vector<std::string>& dof_names,
                      std::vector<Category>& out) {
-  if (!j.is_array()) return ctx.fail("categories", fmt::format("expected an array, got {}", type_name(j)));
+  if (!j.is_array())
+    return ctx.fail("categories", fmt::format("expected an array, got {}", type_name(j)));
   const std::string outer = ctx.where;
   for (size_t i = 0; i < j.size(); ++i) {
     const json& c = j[i];
     ctx.where = fmt::format("{}: category #{}", outer, i + 1);
-    if (!c.is_object()) return ctx.fail("categories", fmt::format("expected an object, got {}", type_name(c)));
+    if (!c.is_object())
+      return ctx.fail("categories", fmt::format("expected an object, got {}", type_name(c)));
     Category cat;
     const json* name = get(ctx, c, "name");
     if (!name || !read_string(ctx, *name, "name", cat.name)) return false;
     ctx.where = fmt::format("{}: category '{}'", outer, cat.name);
     const json* dofs = get(ctx, c, "dofs");
     if (!dofs) return false;
-    if (!dofs->is_array()) return ctx.fail("dofs", fmt::format("expected an array, got {}", type_name(*dofs)));
+    if (!dofs->is_array())
+      return ctx.fail("dofs", fmt::format("expected an array, got {}", type_name(*dofs)));
     for (const json& d : *dofs) {
       if (d.is_string()) {
         const auto s = d.get<std::string>();
@@ -239,7 +251,8 @@ bool read_categories(Ctx& ctx, const json& j, const std::vector<std::string>& do
         cat.dofs.push_back(static_cast<int>(it - dof_names.begin()));
       } else {
         int v = 0;
-        if (!read_int(ctx, d, "dofs", 0, static_cast<long long>(dof_names.size()) - 1, v)) return false;
+        if (!read_int(ctx, d, "dofs", 0, static_cast<long long>(dof_names.size()) - 1, v))
+          return false;
         cat.dofs.push_back(v);
       }
     }
@@ -258,7 +271,8 @@ bool read_categories(Ctx& ctx, const json& j, const std::vector<std::string>& do
 bool read_primitive(Ctx& ctx, const json& j, size_t index, int D, ProMP& p) {
   const std::string outer = ctx.where;
   ctx.where = fmt::format("{}: primitive #{}", outer, index + 1);
-  if (!j.is_object()) return ctx.fail("primitives", fmt::format("expected an object, got {}", type_name(j)));
+  if (!j.is_object())
+    return ctx.fail("primitives", fmt::format("expected an object, got {}", type_name(j)));
   const json* name = get(ctx, j, "name");
   if (!name || !read_string(ctx, *name, "name", p.name)) return false;
   if (p.name.empty()) return ctx.fail("name", "empty");
@@ -266,13 +280,16 @@ bool read_primitive(Ctx& ctx, const json& j, size_t index, int D, ProMP& p) {
   p.n_dofs = D;
   const json* basis = get(ctx, j, "basis");
   if (!basis) return false;
-  if (!basis->is_object()) return ctx.fail("basis", fmt::format("expected an object, got {}", type_name(*basis)));
+  if (!basis->is_object())
+    return ctx.fail("basis", fmt::format("expected an object, got {}", type_name(*basis)));
   {
     const json* kind = get(ctx, *basis, "kind");
     std::string kind_name;
     if (!kind || !read_string(ctx, *kind, "basis.kind", kind_name)) return false;
     auto k = basis_kind_from_name(kind_name);
-    if (!k) return ctx.fail("basis.kind", fmt::format("unknown kind '{}' (expected rbf or von_mises)", kind_name));
+    if (!k)
+      return ctx.fail("basis.kind",
+                      fmt::format("unknown kind '{}' (expected rbf or von_mises)", kind_name));
     p.basis.kind = *k;
     const json* n = get(ctx, *basis, "n");
     if (!n || !read_int(ctx, *n, "basis.n", 1, 10000, p.basis.n)) return false;
@@ -308,12 +325,15 @@ Expected<Library> parse_library(std::string_view text, std::string_view filename
     root = json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {
     const size_t at = e.byte > 0 ? e.byte - 1 : 0;
-    return make_error(fmt::format("{}:{}: invalid JSON: {}", filename, line_col(text, at), e.what()));
+    return make_error(
+        fmt::format("{}:{}: invalid JSON: {}", filename, line_col(text, at), e.what()));
   } catch (const json::exception& e) {  // e.g. out_of_range.406: number overflow
     return make_error(fmt::format("{}: invalid JSON: {}", filename, e.what()));
   }
   Ctx ctx{std::string(filename), std::nullopt};
-  auto failed = [&]() { return make_error(ctx.error.value_or(std::string(filename) + ": invalid library")); };
+  auto failed = [&]() {
+    return make_error(ctx.error.value_or(std::string(filename) + ": invalid library"));
+  };
   if (!root.is_object()) {
     ctx.fail("(root)", fmt::format("expected an object, got {}", type_name(root)));
     return failed();
@@ -326,7 +346,8 @@ Expected<Library> parse_library(std::string_view text, std::string_view filename
     std::string format;
     if (!read_string(ctx, *it, "format", format)) return failed();
     if (format != kLibraryFormat) {
-      ctx.fail("format", fmt::format("'{}' is not a ProMP library (expected '{}')", format, kLibraryFormat));
+      ctx.fail("format",
+               fmt::format("'{}' is not a ProMP library (expected '{}')", format, kLibraryFormat));
       return failed();
     }
   }
@@ -418,7 +439,9 @@ void append_matrix(std::string& out, const Eigen::MatrixXd& A, int digits, const
   out += ']';
 }
 
-std::string quoted(const std::string& s) { return json(s).dump(); }
+std::string quoted(const std::string& s) {
+  return json(s).dump();
+}
 
 }  // namespace
 
@@ -469,7 +492,8 @@ Expected<std::vector<Category>> parse_categories(std::string_view text, std::str
     root = json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {
     const size_t at = e.byte > 0 ? e.byte - 1 : 0;
-    return make_error(fmt::format("{}:{}: invalid JSON: {}", filename, line_col(text, at), e.what()));
+    return make_error(
+        fmt::format("{}:{}: invalid JSON: {}", filename, line_col(text, at), e.what()));
   } catch (const json::exception& e) {  // e.g. out_of_range.406: number overflow
     return make_error(fmt::format("{}: invalid JSON: {}", filename, e.what()));
   }

@@ -3,10 +3,10 @@
 // Psi = I_D (x) phi^T is never formed; its blocks are applied directly to mu_w and Sigma_w.
 #include "runtime/promp/promp.hpp"
 
+#include <fmt/format.h>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <numeric>
 
 namespace mpg::promp {
@@ -58,7 +58,7 @@ Gaussian position_distribution(const ProMP& promp, double z) {
 
 void velocity_distribution(const ProMP& promp, double z, Workspace& ws, Gaussian& out) {
   basis_values_and_derivatives(promp.basis, z, ws.phi, ws.dphi);
-  ws.dphi /= promp.duration;  // d/dt = (d/dz) (dz/dt), z = t / duration
+  ws.dphi /= promp.duration;         // d/dt = (d/dz) (dz/dt), z = t / duration
   project(promp, ws.dphi, ws, out);  // Eq. 6
 }
 
@@ -88,14 +88,14 @@ bool condition_into(const ProMP& promp, const ViaPoint& via, Workspace& ws, ProM
   const int k = via.dofs.empty() ? D : static_cast<int>(via.dofs.size());
   for (int dof : via.dofs) {
     if (dof < 0 || dof >= D) {
-      error = fmt::format("via point for '{}': DOF index {} out of range [0, {})", promp.name,
-                          dof, D);
+      error =
+          fmt::format("via point for '{}': DOF index {} out of range [0, {})", promp.name, dof, D);
       return false;
     }
   }
   if (via.y.size() != k) {
-    error = fmt::format("via point for '{}': y has size {}, expected {}", promp.name,
-                        via.y.size(), k);
+    error =
+        fmt::format("via point for '{}': y has size {}, expected {}", promp.name, via.y.size(), k);
     return false;
   }
   if (!via.y.allFinite()) {
@@ -145,7 +145,8 @@ bool condition_into(const ProMP& promp, const ViaPoint& via, Workspace& ws, ProM
   ws.C = promp.Sigma_w;
   ws.C.noalias() -= ws.K * ws.Sigma_PsiT.transpose();
   ws.CPsiT.resize(promp.n_weights(), k);
-  for (int i = 0; i < k; ++i) ws.CPsiT.col(i).noalias() = ws.C.middleCols(dof_at(i) * n, n) * ws.phi;
+  for (int i = 0; i < k; ++i)
+    ws.CPsiT.col(i).noalias() = ws.C.middleCols(dof_at(i) * n, n) * ws.phi;
   if (&out != &promp) out = promp;
   out.mu_w.noalias() += ws.K * ws.innovation;
   out.Sigma_w = ws.C;

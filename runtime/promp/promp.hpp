@@ -29,7 +29,9 @@ struct ProMP {
   int n_demos = 0;            ///< demonstrations it was learned from (informational)
 
   /// D n, the length of mu_w.
-  [[nodiscard]] Eigen::Index n_weights() const { return static_cast<Eigen::Index>(n_dofs) * basis.n; }
+  [[nodiscard]] Eigen::Index n_weights() const {
+    return static_cast<Eigen::Index>(n_dofs) * basis.n;
+  }
 };
 
 /// A Gaussian over the D-dimensional state (positions or velocities) at one phase.
@@ -48,9 +50,9 @@ struct Workspace {
   Eigen::MatrixXd S;           ///< D_sel x D_sel innovation covariance
   Eigen::VectorXd innovation;  ///< D_sel
   Eigen::LLT<Eigen::MatrixXd> llt;
-  Eigen::MatrixXd K;           ///< D n x D_sel gain
-  Eigen::MatrixXd C;           ///< D n x D n: (I - K Psi) Sigma_w
-  Eigen::MatrixXd CPsiT;       ///< D n x D_sel: C Psi^T
+  Eigen::MatrixXd K;      ///< D n x D_sel gain
+  Eigen::MatrixXd C;      ///< D n x D n: (I - K Psi) Sigma_w
+  Eigen::MatrixXd CPsiT;  ///< D n x D_sel: C Psi^T
 };
 
 /// Eq. 5: the state distribution at phase z in [0, 1],
@@ -71,10 +73,10 @@ Eigen::MatrixXd mean_trajectory(const ProMP& promp, const Eigen::VectorXd& phase
 
 /// A via point: the state of some DOFs at phase z, with an optional covariance Sigma_y.
 struct ViaPoint {
-  double z = 0.0;            ///< phase in [0, 1]
-  std::vector<int> dofs;     ///< which DOFs y constrains (empty: all D, in order)
-  Eigen::VectorXd y;         ///< desired positions, size |dofs| (or D)
-  Eigen::MatrixXd Sigma_y;   ///< |dofs| x |dofs| covariance; empty means exactly zero
+  double z = 0.0;           ///< phase in [0, 1]
+  std::vector<int> dofs;    ///< which DOFs y constrains (empty: all D, in order)
+  Eigen::VectorXd y;        ///< desired positions, size |dofs| (or D)
+  Eigen::MatrixXd Sigma_y;  ///< |dofs| x |dofs| covariance; empty means exactly zero
 };
 
 /// Conditions a ProMP on a via point (Gaussian conditioning of the weights):

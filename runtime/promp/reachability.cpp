@@ -19,7 +19,8 @@ double standardised_distance(const ProMP& p, double z, const Eigen::VectorXd& y,
     const Eigen::Index d = dofs.empty() ? i : dofs[static_cast<size_t>(i)];
     const double diff = std::abs(y(i) - g.mean(d));
     const double sd = std::sqrt(std::max(0.0, g.cov(d, d)));
-    const double dist = sd > 0.0 ? diff / sd : (diff == 0.0 ? 0.0 : std::numeric_limits<double>::infinity());
+    const double dist =
+        sd > 0.0 ? diff / sd : (diff == 0.0 ? 0.0 : std::numeric_limits<double>::infinity());
     worst = std::max(worst, dist);
   }
   return worst;

@@ -3,11 +3,11 @@
 // a library from a set of segments.
 #include "runtime/promp/segments.hpp"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fmt/format.h>
-#include <fmt/ranges.h>
 #include <map>
 #include <set>
 
@@ -17,10 +17,12 @@ std::string primitive_name_from_path(std::string_view path) {
   if (auto slash = path.find_last_of("/\\"); slash != std::string_view::npos) {
     path = path.substr(slash + 1);
   }
-  if (auto dot = path.rfind('.'); dot != std::string_view::npos && dot > 0) path = path.substr(0, dot);
+  if (auto dot = path.rfind('.'); dot != std::string_view::npos && dot > 0)
+    path = path.substr(0, dot);
   size_t k = path.size();
   while (k > 0 && path[k - 1] >= '0' && path[k - 1] <= '9') --k;
-  if (k < path.size() && k > 1 && (path[k - 1] == '_' || path[k - 1] == '-')) path = path.substr(0, k - 1);
+  if (k < path.size() && k > 1 && (path[k - 1] == '_' || path[k - 1] == '-'))
+    path = path.substr(0, k - 1);
   return std::string(path);
 }
 
@@ -84,10 +86,12 @@ Expected<Segment> parse_segment_csv(std::string_view text, std::string_view file
       for (size_t i = 0; i < fields.size(); ++i) {
         const Field& f = fields[i];
         if (f.text.empty()) {
-          return make_error(fmt::format("{}:{}:{}: empty column name in the header", filename, line_no, f.column));
+          return make_error(fmt::format("{}:{}:{}: empty column name in the header", filename,
+                                        line_no, f.column));
         }
         if (!seen.insert(f.text).second) {
-          return make_error(fmt::format("{}:{}:{}: duplicate column '{}'", filename, line_no, f.column, f.text));
+          return make_error(
+              fmt::format("{}:{}:{}: duplicate column '{}'", filename, line_no, f.column, f.text));
         }
         if (f.text == "time" || f.text == "t") {
           time_col = static_cast<int>(i);
@@ -99,15 +103,18 @@ Expected<Segment> parse_segment_csv(std::string_view text, std::string_view file
         }
       }
       if (time_col < 0) {
-        return make_error(fmt::format("{}:{}:1: the header has no 'time' column", filename, line_no));
+        return make_error(
+            fmt::format("{}:{}:1: the header has no 'time' column", filename, line_no));
       }
       if (dof_cols.empty()) {
-        return make_error(fmt::format("{}:{}:1: the header has no DOF columns (zero DOFs)", filename, line_no));
+        return make_error(
+            fmt::format("{}:{}:1: the header has no DOF columns (zero DOFs)", filename, line_no));
       }
       continue;
     }
     if (fields.size() != n_fields) {
-      const int col = fields.size() > n_fields ? fields[n_fields].column : static_cast<int>(line.size()) + 1;
+      const int col =
+          fields.size() > n_fields ? fields[n_fields].column : static_cast<int>(line.size()) + 1;
       return make_error(fmt::format("{}:{}:{}: ragged row: {} fields, the header has {}", filename,
                                     line_no, col, fields.size(), n_fields));
     }
@@ -118,11 +125,14 @@ Expected<Segment> parse_segment_csv(std::string_view text, std::string_view file
         if (primitive.empty()) {
           primitive = std::string(f.text);
           if (primitive.empty()) {
-            return make_error(fmt::format("{}:{}:{}: empty primitive name", filename, line_no, f.column));
+            return make_error(
+                fmt::format("{}:{}:{}: empty primitive name", filename, line_no, f.column));
           }
         } else if (f.text != primitive) {
-          return make_error(fmt::format("{}:{}:{}: primitive '{}' differs from '{}' in earlier rows "
-                                        "(one segment per file)", filename, line_no, f.column, f.text, primitive));
+          return make_error(
+              fmt::format("{}:{}:{}: primitive '{}' differs from '{}' in earlier rows "
+                          "(one segment per file)",
+                          filename, line_no, f.column, f.text, primitive));
         }
         continue;
       }
@@ -132,15 +142,17 @@ Expected<Segment> parse_segment_csv(std::string_view text, std::string_view file
       if (!f.text.empty() && *first == '+') ++first;
       auto [ptr, ec] = std::from_chars(first, last, v);
       if (f.text.empty() || ec != std::errc() || ptr != last) {
-        return make_error(fmt::format("{}:{}:{}: '{}' is not a number", filename, line_no, f.column, f.text));
+        return make_error(
+            fmt::format("{}:{}:{}: '{}' is not a number", filename, line_no, f.column, f.text));
       }
       if (!std::isfinite(v)) {
-        return make_error(fmt::format("{}:{}:{}: '{}' is not a finite number", filename, line_no, f.column, f.text));
+        return make_error(fmt::format("{}:{}:{}: '{}' is not a finite number", filename, line_no,
+                                      f.column, f.text));
       }
       if (static_cast<int>(i) == time_col) {
         if (!times.empty() && !(v > times.back())) {
-          return make_error(fmt::format("{}:{}:{}: time {} does not increase (previous {})", filename,
-                                        line_no, f.column, v, times.back()));
+          return make_error(fmt::format("{}:{}:{}: time {} does not increase (previous {})",
+                                        filename, line_no, f.column, v, times.back()));
         }
         times.push_back(v);
       }
@@ -163,9 +175,11 @@ Expected<Segment> parse_segment_csv(std::string_view text, std::string_view file
   const auto D = static_cast<Eigen::Index>(dof_cols.size());
   seg.demo.time = Eigen::Map<const Eigen::VectorXd>(times.data(), T);
   seg.demo.positions =
-      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(values.data(), T, D);
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          values.data(), T, D);
   seg.primitive = primitive.empty() ? primitive_name_from_path(filename) : primitive;
-  if (seg.primitive.empty()) return make_error(fmt::format("{}: cannot tell the primitive from the file name", filename));
+  if (seg.primitive.empty())
+    return make_error(fmt::format("{}: cannot tell the primitive from the file name", filename));
   return seg;
 }
 

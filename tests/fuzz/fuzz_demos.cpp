@@ -14,7 +14,8 @@ namespace {
 
 void check_ranges(const mpg::SourceManager& sources, const mpg::ir::Demonstrations& d,
                   const mpg::ir::SymbolTable& symbols, const std::string& text) {
-  if (d.ranges.size() != d.sequences.size()) mpg::fuzz::violated("one range per demonstration", text);
+  if (d.ranges.size() != d.sequences.size())
+    mpg::fuzz::violated("one range per demonstration", text);
   for (std::size_t i = 0; i < d.sequences.size(); ++i)
     for (std::size_t k = 0; k < d.sequences[i].size(); ++k) {
       const mpg::SourceRange r = mpg::ir::word_range(sources, d.ranges[i], k);

@@ -4,11 +4,11 @@
 // learns the library with mpg::promp and checks the designed categories and connectivity
 // (docs/figures/ is drawn by mpgc: scripts/figures.sh).
 // Usage: gen_promp_data [REPO_ROOT] [--seed N]
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fmt/format.h>
 #include <fstream>
 #include <map>
 #include <numbers>
@@ -34,10 +34,12 @@ constexpr double kNoise = 0.002;        // observation noise sd, rad / closure
 constexpr int kBasis = 8;               // RBFs per DOF in the example libraries
 constexpr int kDigits = 5;              // significant digits in the CSVs
 
-const std::vector<std::string> kDofNames = {"arm_1", "arm_2", "arm_3", "arm_4", "arm_5",
-                                            "arm_6", "arm_7", "hand"};
+const std::vector<std::string> kDofNames = {"arm_1", "arm_2", "arm_3", "arm_4",
+                                            "arm_5", "arm_6", "arm_7", "hand"};
 
-double min_jerk(double s) { return s * s * s * (10.0 - 15.0 * s + 6.0 * s * s); }
+double min_jerk(double s) {
+  return s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
+}
 
 bool write_text(const fs::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
@@ -46,8 +48,8 @@ bool write_text(const fs::path& path, const std::string& text) {
 }
 
 // Simulates one primitive from `state`; returns the segment and advances state and clock.
-promp::Segment simulate(const std::string& name, const gen::PrimitiveSpec& spec, Eigen::VectorXd& state,
-                        double& clock, std::mt19937_64& rng) {
+promp::Segment simulate(const std::string& name, const gen::PrimitiveSpec& spec,
+                        Eigen::VectorXd& state, double& clock, std::mt19937_64& rng) {
   auto normal = [](std::mt19937_64& g) { return promp::standard_normal(g); };
   Eigen::VectorXd goal = state;
   if (spec.arm) {
@@ -195,31 +197,35 @@ int run_task(const gen::Task& task, const fs::path& root, std::uint64_t seed) {
     return 1;
   }
   std::printf("  %zu segments, %zu primitives, epsilon = %.3f (min pair %s -> %s)\n", files.size(),
-              loaded->primitives.size(), rel->epsilon, rel->primitives[static_cast<size_t>(rel->min_pair_from)].c_str(),
+              loaded->primitives.size(), rel->epsilon,
+              rel->primitives[static_cast<size_t>(rel->min_pair_from)].c_str(),
               rel->primitives[static_cast<size_t>(rel->min_pair_to)].c_str());
   Report report;
   const int arm = 0, hand = 1;
   for (size_t i = 0; i < rel->primitives.size(); ++i) {
     const bool is_arm = task.primitives.at(rel->primitives[i]).arm;
     const auto& psi = rel->psi_vel[i];
-    report.check(rel->categories[i] == std::vector<int>{is_arm ? arm : hand},
-                 fmt::format("{} is exactly {} (psi arm max {:.3f}, hand {:.3f})", rel->primitives[i],
-                             is_arm ? "arm" : "hand", psi.head(7).maxCoeff(), psi(7)));
+    report.check(
+        rel->categories[i] == std::vector<int>{is_arm ? arm : hand},
+        fmt::format("{} is exactly {} (psi arm max {:.3f}, hand {:.3f})", rel->primitives[i],
+                    is_arm ? "arm" : "hand", psi.head(7).maxCoeff(), psi(7)));
   }
   auto idx = [&](const std::string& n) { return loaded->index_of(n); };
   for (const auto& [a, b] : promp::demonstrated_pairs(*resolved, rel->categories)) {
-    report.check(rel->connectible(a, b), fmt::format("demonstrated {} -> {} connects (overlap {:.3f})",
-                                                     rel->primitives[static_cast<size_t>(a)],
-                                                     rel->primitives[static_cast<size_t>(b)], rel->overlap(a, b)));
+    report.check(rel->connectible(a, b),
+                 fmt::format("demonstrated {} -> {} connects (overlap {:.3f})",
+                             rel->primitives[static_cast<size_t>(a)],
+                             rel->primitives[static_cast<size_t>(b)], rel->overlap(a, b)));
   }
   for (const auto& [a, b] : task.incompatible) {
     report.check(!rel->connectible(idx(a), idx(b)),
-                 fmt::format("designed-incompatible {} -> {} does not connect (overlap {:.3f})", a, b,
-                             rel->overlap(idx(a), idx(b))));
+                 fmt::format("designed-incompatible {} -> {} does not connect (overlap {:.3f})", a,
+                             b, rel->overlap(idx(a), idx(b))));
   }
   for (const auto& [a, b] : task.compatible_unseen) {
     report.check(rel->connectible(idx(a), idx(b)),
-                 fmt::format("undemonstrated {} -> {} connects (overlap {:.3f})", a, b, rel->overlap(idx(a), idx(b))));
+                 fmt::format("undemonstrated {} -> {} connects (overlap {:.3f})", a, b,
+                             rel->overlap(idx(a), idx(b))));
   }
 
   return report.failures == 0 ? 0 : 1;

@@ -48,12 +48,18 @@ Task tictactoe_task() {
   t.primitives["place_right"] = arm(pose({-0.8, 0.3, 0.0, -1.5, 0.0, 1.8, 0.8}), 0.04, 2.0);
   t.primitives["close"] = hand(0.8, 1.0);
   t.primitives["open"] = hand(0.0, 1.0);
-  t.incompatible = {{"place_left", "pick_far"},  {"place_left", "pick_near"},
-                    {"place_right", "pick_far"}, {"place_right", "pick_near"},
-                    {"pick_far", "home"},        {"pick_near", "home"},
-                    {"pick_far", "pick_near"},   {"home", "place_left"},
-                    {"home", "place_right"},     {"place_left", "place_right"},
-                    {"home", "home"},            {"close", "close"},
+  t.incompatible = {{"place_left", "pick_far"},
+                    {"place_left", "pick_near"},
+                    {"place_right", "pick_far"},
+                    {"place_right", "pick_near"},
+                    {"pick_far", "home"},
+                    {"pick_near", "home"},
+                    {"pick_far", "pick_near"},
+                    {"home", "place_left"},
+                    {"home", "place_right"},
+                    {"place_left", "place_right"},
+                    {"home", "home"},
+                    {"close", "close"},
                     {"open", "open"}};
   t.compatible_unseen = {{"home", "pick_far"}, {"home", "pick_near"}, {"open", "close"}};
   return t;
@@ -71,14 +77,22 @@ Task assembly_task() {
   t.primitives["open_board"] = hand(0.0, 1.0);
   t.primitives["close_screw"] = hand(0.9, 0.8);
   t.primitives["open_screw"] = hand(0.0, 0.8);
-  t.incompatible = {{"take_board", "give_screw"}, {"take_screw", "give_board"},
-                    {"give_board", "take_board"}, {"give_board", "take_screw"},
-                    {"give_screw", "take_screw"}, {"give_screw", "take_board"},
-                    {"home", "give_board"},       {"home", "give_screw"},
-                    {"take_board", "home"},       {"take_screw", "home"},
-                    {"home", "home"},             {"close_board", "open_screw"},
-                    {"close_screw", "open_board"}, {"close_board", "close_screw"},
-                    {"close_screw", "close_board"}, {"open_board", "open_screw"},
+  t.incompatible = {{"take_board", "give_screw"},
+                    {"take_screw", "give_board"},
+                    {"give_board", "take_board"},
+                    {"give_board", "take_screw"},
+                    {"give_screw", "take_screw"},
+                    {"give_screw", "take_board"},
+                    {"home", "give_board"},
+                    {"home", "give_screw"},
+                    {"take_board", "home"},
+                    {"take_screw", "home"},
+                    {"home", "home"},
+                    {"close_board", "open_screw"},
+                    {"close_screw", "open_board"},
+                    {"close_board", "close_screw"},
+                    {"close_screw", "close_board"},
+                    {"open_board", "open_screw"},
                     {"open_screw", "open_screw"}};
   t.compatible_unseen = {};  // every same-category pair the robot could chain is demonstrated
   return t;

@@ -28,8 +28,9 @@ bool check_file(const std::string& file, const std::string& library, const Compi
 }  // namespace
 
 void add_check_command(Registry& registry) {
-  auto* cmd = registry.root.add_subcommand("check", "Parse and check .mpg files; report every "
-                                                    "error and warning");
+  auto* cmd = registry.root.add_subcommand("check",
+                                           "Parse and check .mpg files; report every "
+                                           "error and warning");
   struct Options {
     std::vector<std::string> files;
     std::string library;

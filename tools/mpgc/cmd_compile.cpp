@@ -32,7 +32,7 @@ void add_compile_command(Registry& registry) {
       if (!loaded.program) return kExitDiagnostics;
       ir::PrintOptions print;
       print.expand = opts->expand;
-      std::string text = opts->emit == "json" ? ir::print_json(*loaded.program, print)
+      std::string text = opts->emit == "json"  ? ir::print_json(*loaded.program, print)
                          : opts->emit == "dot" ? ir::print_dot(*loaded.program)
                                                : ir::print_mpg(*loaded.program, print);
       if (opts->output.empty()) {

@@ -5,11 +5,11 @@
 #include <tbb/global_control.h>
 #include <unistd.h>
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fmt/format.h>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -21,9 +21,9 @@
 #include "grammar/induce/induce.hpp"
 #include "grammar/induce/induce_api.hpp"
 #include "grammar/induce/induce_report.hpp"
+#include "ir/build.hpp"
 #include "ir/demos.hpp"
 #include "ir/names.hpp"
-#include "ir/build.hpp"
 #include "ir/printer.hpp"
 #include "report/figures.hpp"
 #include "report/induce_trace.hpp"
@@ -38,17 +38,17 @@ namespace {
 
 using nlohmann::json;
 
-
 /// The prior flags shared by induce and score.
 struct PriorFlags {
   std::string prior = "description";
   double eta_rules = 5.0, eta_productions = 2.0, eta_length = 3.0;
   void add_to(CLI::App& app) {
-    app.add_option("--prior", prior,
-                   "Prior: description (default: rho integrated out and the structure's code length, "
-                   "no eta), marginal (rho and eta_R integrated out, Poisson structure prior), "
-                   "grammar-poisson (Eq. 13, the paper's), geometric-poisson, mdl, poisson-mdl, "
-                   "avg-poisson");
+    app.add_option(
+        "--prior", prior,
+        "Prior: description (default: rho integrated out and the structure's code length, "
+        "no eta), marginal (rho and eta_R integrated out, Poisson structure prior), "
+        "grammar-poisson (Eq. 13, the paper's), geometric-poisson, mdl, poisson-mdl, "
+        "avg-poisson");
     app.add_option("--eta-rules", eta_rules,
                    "eta_R: expected number of rules (Eq. 13); induce: from the data unless given");
     app.add_option("--eta-productions", eta_productions,
@@ -62,9 +62,8 @@ struct PriorFlags {
 
 /// Demonstrations read against `symbols` (unknown words interned as terminals when
 /// `intern_words`, in order of first appearance).
-std::optional<ir::Demonstrations> read_demos(const std::string& command,
-                                                  const std::string& path,
-                                                  ir::SymbolTable& symbols, bool intern_words) {
+std::optional<ir::Demonstrations> read_demos(const std::string& command, const std::string& path,
+                                             ir::SymbolTable& symbols, bool intern_words) {
   std::string error;
   auto text = read_file(path, error);
   if (!text) {
@@ -74,8 +73,9 @@ std::optional<ir::Demonstrations> read_demos(const std::string& command,
   SourceManager sources;
   const FileId f = sources.add(path, std::move(*text));
   Diagnostics diags;
-  auto d = ir::read_demonstrations(
-      sources, f, symbols, diags, intern_words ? ir::UnknownWords::intern : ir::UnknownWords::error);
+  auto d =
+      ir::read_demonstrations(sources, f, symbols, diags,
+                              intern_words ? ir::UnknownWords::intern : ir::UnknownWords::error);
   if (!diags.all().empty()) {
     std::ostringstream out;
     diags.print(out, sources, ::isatty(STDERR_FILENO) != 0);
@@ -142,24 +142,23 @@ std::optional<FromGrammar> load_from(const std::string& path, const std::string&
   problem.initial = grammar::extend_grammar(f.grammar, problem.corpus, problem.alphabet.size());
   auto pinned = grammar::written_blocks(f.program, f.ids);
   if (!pinned.empty())
-    problem.admissible = [from = f.grammar, pinned = std::move(pinned)](
-                             const grammar::InductionGrammar& candidate) {
+    problem.admissible = [from = f.grammar,
+                          pinned = std::move(pinned)](const grammar::InductionGrammar& candidate) {
       return grammar::keeps_productions(from, pinned, candidate);
     };
   return f;
 }
 
-
-
-
 struct InduceFlags {
-  std::string demos, from, library, output, trace, plot, mode = "default", chunk, schedule, tie_break;
+  std::string demos, from, library, output, trace, plot, mode = "default", chunk, schedule,
+                                                         tie_break;
   std::string op_weights;
   std::vector<std::string> keywords;
   int iterations = 400, chains = 16, threads = 0;
   std::uint64_t seed = 1;
   double t0 = 0.3, t_end = 0.03;
-  bool json = false, no_hastings = false, no_polish = false, no_generalise = false, no_frames = false;
+  bool json = false, no_hastings = false, no_polish = false, no_generalise = false,
+       no_frames = false;
   PriorFlags prior;
   MemoryFlag memory;
 };
@@ -167,8 +166,7 @@ struct InduceFlags {
 /// Refuses, before any parse, a demonstration whose chart under a grammar of `nonterminals`
 /// and `codes` symbols would pass the memory budget even at its lower bound.
 bool within_budget(std::string_view command, const std::string& path,
-                   const ir::Demonstrations& demos, std::size_t nonterminals,
-                   std::size_t codes) {
+                   const ir::Demonstrations& demos, std::size_t nonterminals, std::size_t codes) {
   const std::size_t budget = grammar::memory_budget();
   for (std::size_t i = 0; i < demos.sequences.size(); ++i) {
     const std::size_t n = demos.sequences[i].size();
@@ -187,7 +185,8 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
   std::optional<FromGrammar> from;
   if (!o.from.empty()) {
     if (!o.keywords.empty()) {
-      print_command_error("induce", "--keyword does not go with --from (the grammar declares its keywords)");
+      print_command_error("induce",
+                          "--keyword does not go with --from (the grammar declares its keywords)");
       return kExitUsage;
     }
     from = load_from(o.from, o.demos, problem);
@@ -196,7 +195,8 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
     ir::SymbolTable symbols;
     auto demos = read_demos("induce", o.demos, symbols, true);
     if (!demos) return kExitDiagnostics;
-    for (std::size_t i = 0; i < symbols.size(); ++i) problem.alphabet.push_back(symbols.name(static_cast<ir::SymbolId>(i)));
+    for (std::size_t i = 0; i < symbols.size(); ++i)
+      problem.alphabet.push_back(symbols.name(static_cast<ir::SymbolId>(i)));
     problem.corpus = grammar::Corpus::from(demos->sequences);
     // The initial grammar: START and one non-terminal per distinct demonstration.
     if (!within_budget("induce", o.demos, *demos, problem.corpus.distinct() + 1,
@@ -234,14 +234,17 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
   if (!o.op_weights.empty()) {
     auto w = grammar::parse_op_weights(o.op_weights);
     if (!w) {
-      print_command_error("induce", "--op-weights wants merge=X,split=X,chunk=X,insert=X with X >= 0");
+      print_command_error("induce",
+                          "--op-weights wants merge=X,split=X,chunk=X,insert=X with X >= 0");
       return kExitUsage;
     }
     opt.proposal.weights = *w;
   }
   if (!o.chunk.empty()) {
-    if (o.chunk == "uniform") opt.proposal.chunk = grammar::ChunkProposal::Uniform;
-    else if (o.chunk == "repeats") opt.proposal.chunk = grammar::ChunkProposal::MaximalRepeats;
+    if (o.chunk == "uniform")
+      opt.proposal.chunk = grammar::ChunkProposal::Uniform;
+    else if (o.chunk == "repeats")
+      opt.proposal.chunk = grammar::ChunkProposal::MaximalRepeats;
     else {
       print_command_error("induce", "--chunk must be uniform or repeats");
       return kExitUsage;
@@ -249,9 +252,12 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
   }
   if (!o.schedule.empty()) {
     using K = grammar::Schedule::Kind;
-    if (o.schedule == "geometric") opt.schedule.kind = K::Geometric;
-    else if (o.schedule == "linear") opt.schedule.kind = K::Linear;
-    else if (o.schedule == "constant") opt.schedule.kind = K::Constant;
+    if (o.schedule == "geometric")
+      opt.schedule.kind = K::Geometric;
+    else if (o.schedule == "linear")
+      opt.schedule.kind = K::Linear;
+    else if (o.schedule == "constant")
+      opt.schedule.kind = K::Constant;
     else {
       print_command_error("induce", "--schedule must be geometric, linear or constant");
       return kExitUsage;
@@ -273,9 +279,12 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
   if (o.no_generalise) opt.generalise = false;
   if (o.no_frames) opt.proposal.frames = false;
   if (!o.tie_break.empty()) {
-    if (o.tie_break == "structure") opt.tie = grammar::TieBreak::Structure;
-    else if (o.tie_break == "actions") opt.tie = grammar::TieBreak::Actions;
-    else if (o.tie_break == "first") opt.tie = grammar::TieBreak::First;
+    if (o.tie_break == "structure")
+      opt.tie = grammar::TieBreak::Structure;
+    else if (o.tie_break == "actions")
+      opt.tie = grammar::TieBreak::Actions;
+    else if (o.tie_break == "first")
+      opt.tie = grammar::TieBreak::First;
     else {
       print_command_error("induce", "--tie-break must be structure, actions or first");
       return kExitUsage;
@@ -296,11 +305,13 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
   // Checked before the search, so that a typo costs nothing.
   for (const auto& [t, keys] : keywords) {
     if (std::find(problem.alphabet.begin(), problem.alphabet.end(), t) == problem.alphabet.end()) {
-      print_command_error("induce", "--keyword: '" + t + "' is not a terminal of the demonstrations");
+      print_command_error("induce",
+                          "--keyword: '" + t + "' is not a terminal of the demonstrations");
       return kExitUsage;
     }
     if (o.library.empty()) {
-      print_command_error("induce", "--keyword needs --library (keywords come with the sequencing scheme)");
+      print_command_error("induce",
+                          "--keyword needs --library (keywords come with the sequencing scheme)");
       return kExitUsage;
     }
   }
@@ -308,8 +319,10 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
   if (tty)
     opt.progress = [&](int it, int acc, double best) {
       std::fputs(fmt::format("\rinduce: iteration {}/{}  acceptance {:.0f}%  best log posterior "
-                             "{:.4f}   ", it, opt.iterations, it ? 100.0 * acc / it : 0.0, best)
-                     .c_str(), stderr);
+                             "{:.4f}   ",
+                             it, opt.iterations, it ? 100.0 * acc / it : 0.0, best)
+                     .c_str(),
+                 stderr);
     };
   std::unique_ptr<tbb::global_control> limit;
   if (o.threads > 0)
@@ -335,7 +348,8 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
   }
   if (!o.trace.empty()) {
     const bool as_json = o.trace.size() >= 5 && o.trace.substr(o.trace.size() - 5) == ".json";
-    const std::string t = as_json ? report::trace_json(r, opt.prior) : report::trace_csv(r, opt.prior);
+    const std::string t =
+        as_json ? report::trace_json(r, opt.prior) : report::trace_csv(r, opt.prior);
     if (!write_file_atomic(o.trace, t, error)) {
       print_command_error("induce", error);
       return kExitDiagnostics;
@@ -372,13 +386,13 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
               {"productions", g.production_count()}};
     std::cout << j.dump() << '\n';
   } else {
-    const auto cut = std::count_if(r.chains.begin(), r.chains.end(), [](const auto& c) {
-      return c.polish_budget_exhausted;
-    });
+    const auto cut = std::count_if(r.chains.begin(), r.chains.end(),
+                                   [](const auto& c) { return c.polish_budget_exhausted; });
     if (cut > 0)
-      std::cerr << fmt::format("mpgc induce: note: the polish stopped at its budget in {} of {} "
-                               "chains (a large corpus; --no-polish skips it)\n",
-                               cut, r.chains.size());
+      std::cerr << fmt::format(
+          "mpgc induce: note: the polish stopped at its budget in {} of {} "
+          "chains (a large corpus; --no-polish skips it)\n",
+          cut, r.chains.size());
     std::cout << fmt::format(
         "{}: {} rules, {} productions; ln p(D|G) = {:.6f}, ln p(G) = {:.6f} ({}), ln posterior "
         "= {:.6f}; best at iteration {} of chain {}; {} of {} proposals accepted\n",
@@ -473,7 +487,10 @@ std::optional<grammar::ConnectivityRelation> library_relation(
   }
   for (const std::string& t : rel->unmatched)
     std::fputs(fmt::format("mpgc {}: warning: terminal '{}' is not in {}; it is not "
-                           "subject to connectivity\n", command, t, path).c_str(), stderr);
+                           "subject to connectivity\n",
+                           command, t, path)
+                   .c_str(),
+               stderr);
   return std::move(rel->relation);
 }
 
@@ -527,7 +544,8 @@ void add_induce_commands(Registry& registry) {
                     "default, paper (Eq. 16-21 as printed, uniform chunks, one chain, T0 = 1) "
                     "or exact (enumerated proposal probabilities)");
     cmd->add_option("--chunk", o->chunk, "Chunk proposal: repeats (default) or uniform (paper)");
-    cmd->add_option("--schedule", o->schedule, "Temperature: geometric (default), linear, constant");
+    cmd->add_option("--schedule", o->schedule,
+                    "Temperature: geometric (default), linear, constant");
     cmd->add_option("--t0", o->t0, "Initial temperature (0.3; paper mode 1)");
     cmd->add_option("--t-end", o->t_end, "Final temperature (0.03; paper mode 0.1)");
     cmd->add_flag("--no-hastings", o->no_hastings, "Drop q(G|G')/q(G'|G) from Eq. 21");
@@ -544,7 +562,8 @@ void add_induce_commands(Registry& registry) {
     cmd->add_option("--trace", o->trace, "Trace file, CSV (or JSON for *.json)");
     cmd->add_option("--plot", o->plot, "Posterior plot like Fig. 8/11 (.svg or .png)");
     cmd->add_flag("--json", o->json, "Print one JSON object");
-    cmd->callback([o, cmd, &registry] { registry.action = [o, cmd] { return run_induce(*o, *cmd); }; });
+    cmd->callback(
+        [o, cmd, &registry] { registry.action = [o, cmd] { return run_induce(*o, *cmd); }; });
   }
   {
     auto* cmd = registry.root.add_subcommand(

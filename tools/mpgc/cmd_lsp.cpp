@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // `mpgc lsp`: a Language Server Protocol server on stdin/stdout (tools/). The analysis lives in
 // ide/; this subcommand only starts the transport (lsp_transport.cpp) and the server loop.
-#include <csignal>
 #include <unistd.h>
+#include <csignal>
 
 #include "tools/mpgc/driver.hpp"
 #include "tools/mpgc/lsp_server.hpp"

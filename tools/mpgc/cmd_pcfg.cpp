@@ -6,9 +6,9 @@
 #include <tbb/global_control.h>
 #include <unistd.h>
 
+#include <fmt/format.h>
 #include <cmath>
 #include <cstdio>
-#include <fmt/format.h>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -17,10 +17,10 @@
 
 #include "grammar/compiled_grammar.hpp"
 #include "grammar/corpus.hpp"
-#include "ir/demos.hpp"
 #include "grammar/earley.hpp"
 #include "grammar/inside_outside.hpp"
 #include "grammar/sampler.hpp"
+#include "ir/demos.hpp"
 #include "ir/printer.hpp"
 #include "report/graph.hpp"
 #include "tools/mpgc/driver.hpp"
@@ -31,7 +31,6 @@ namespace mpg::cli {
 namespace {
 
 using nlohmann::json;
-
 
 // With --json, every error also goes into the one JSON object the command prints, so stdout
 // holds a single object even when the grammar or the demonstrations cannot be read.
@@ -94,8 +93,8 @@ std::unique_ptr<Engine> load_engine(const std::string& command, const std::strin
   e->loaded = load_program(path, flags);
   record(e->loaded.diagnostics, e->loaded.sources);
   if (!e->loaded.program) return nullptr;
-  auto c = grammar::CompiledGrammar::compile(e->loaded.program->symbols,
-                                             e->loaded.program->grammar);
+  auto c =
+      grammar::CompiledGrammar::compile(e->loaded.program->symbols, e->loaded.program->grammar);
   if (!c) {
     fail(command, fmt::format("{}: {}", path, c.error()));
     return nullptr;
@@ -224,8 +223,7 @@ void put_tree_json(StdoutWriter& out, const grammar::CompiledGrammar& g, const J
       continue;
     }
     out.format("], \"end\": {}, \"probability\": {}, \"rule\": {}, \"symbol\": {}}}", n.end,
-               text.probabilities[n.production], g.ref(n.production).rule,
-               text.names[n.symbol]);
+               text.probabilities[n.production], g.ref(n.production).rule, text.names[n.symbol]);
     stack.pop_back();
   }
 }
@@ -242,9 +240,9 @@ bool report_failures(const ir::Demonstrations& demos, const std::vector<std::uin
     if (r.ok) continue;
     const grammar::Sequence& seq = corpus.sequences[slot[i]];
     std::string message;
-    const SourceRange at =
-        r.over_budget ? demos.ranges[i]
-                      : ir::word_range(e.loaded.sources, demos.ranges[i], r.fail_position);
+    const SourceRange at = r.over_budget
+                               ? demos.ranges[i]
+                               : ir::word_range(e.loaded.sources, demos.ranges[i], r.fail_position);
     if (r.over_budget) {
       message = MemoryFlag::over_budget(seq.size());
     } else if (r.fail_position < seq.size()) {
@@ -295,7 +293,8 @@ bool plot_viterbi_tree(const ParseOpts& o, const Engine& e, const ir::Demonstrat
                        const grammar::Corpus& corpus, const std::vector<std::uint32_t>& slot) {
   const std::size_t i = o.plot_demo - 1;
   grammar::ParseWorkspace ws;
-  const grammar::ParseResult r = grammar::parse(*e.compiled, corpus.sequences[slot[i]], ws, {.tree = true});
+  const grammar::ParseResult r =
+      grammar::parse(*e.compiled, corpus.sequences[slot[i]], ws, {.tree = true});
   if (!r.ok || !r.tree) {
     fail("parse", fmt::format("{}:{}: --plot: demonstration {} is not in the language, so it has "
                               "no parse tree",
@@ -362,8 +361,8 @@ void put_parse_json(const Parsed& p, const json& errors) {
   out.format("{{\n  \"demonstrations\": {},\n  \"distinct\": {},\n  \"errors\": {},\n",
              p.slot.size(), p.corpus.distinct(), errors_text);
   out.format("  \"grammar\": {},\n  \"log_likelihood\": {},\n  \"ok\": {}",
-             json(p.e.loaded.program->name).dump(),
-             number_or_null(p.scored.log_likelihood).dump(), p.all_ok);
+             json(p.e.loaded.program->name).dump(), number_or_null(p.scored.log_likelihood).dump(),
+             p.all_ok);
   if (!p.o.summary) {
     out.put(",\n  \"sequences\": [");
     for (std::size_t i = 0; i < p.slot.size(); ++i) {
@@ -413,8 +412,8 @@ int run_parse(const ParseOpts& o) {
   if (!demos) return failed();
   // A usage error (exit 2), checked before any parse.
   if (!o.plot.empty() && (o.plot_demo < 1 || o.plot_demo > demos->sequences.size())) {
-    fail("parse", fmt::format("--plot-demo {}: {} has demonstrations 1 to {}", o.plot_demo,
-                              o.demos, demos->sequences.size()));
+    fail("parse", fmt::format("--plot-demo {}: {} has demonstrations 1 to {}", o.plot_demo, o.demos,
+                              demos->sequences.size()));
     if (o.json) failed();  // prints the command's one JSON object
     return kExitUsage;
   }
@@ -566,15 +565,17 @@ int run_fit(const FitOpts& o) {
 void add_pcfg_commands(Registry& registry) {
   {
     auto* cmd = registry.root.add_subcommand(
-        "parse", "Parse demonstrations with a grammar's PCFG: log-likelihood per demonstration "
-                 "(nats), Viterbi tree, total");
+        "parse",
+        "Parse demonstrations with a grammar's PCFG: log-likelihood per demonstration "
+        "(nats), Viterbi tree, total");
     auto o = std::make_shared<ParseOpts>();
     cmd->add_option("GRAMMAR", o->grammar, "Grammar file (.mpg)")->required();
     cmd->add_option("--demos", o->demos, "Demonstrations file (one per line)")->required();
     cmd->add_flag("--tree", o->tree, "Print each demonstration's Viterbi parse tree");
     cmd->add_flag("--json", o->json, "Print one JSON object on stdout (docs/pcfg.md)");
-    cmd->add_option("--plot", o->plot,
-                    "Figure of a demonstration's Viterbi tree, laid out by Graphviz (.svg or .png)");
+    cmd->add_option(
+        "--plot", o->plot,
+        "Figure of a demonstration's Viterbi tree, laid out by Graphviz (.svg or .png)");
     cmd->add_option("--plot-demo", o->plot_demo,
                     "Which demonstration --plot draws (1-based, in file order)")
         ->capture_default_str();
@@ -591,8 +592,7 @@ void add_pcfg_commands(Registry& registry) {
     auto o = std::make_shared<SampleOpts>();
     cmd->add_option("GRAMMAR", o->grammar, "Grammar file (.mpg)")->required();
     cmd->add_option("-n", o->n, "Number of sequences")->capture_default_str();
-    cmd->add_option("--seed", o->seed, "Seed of the xoshiro256** generator")
-        ->capture_default_str();
+    cmd->add_option("--seed", o->seed, "Seed of the xoshiro256** generator")->capture_default_str();
     cmd->add_option("--max-depth", o->max_depth,
                     "Depth limit of derivations (deeper ones are an error)")
         ->capture_default_str();
@@ -602,8 +602,9 @@ void add_pcfg_commands(Registry& registry) {
   }
   {
     auto* cmd = registry.root.add_subcommand(
-        "fit", "Re-estimate a grammar's production probabilities from demonstrations "
-               "(inside-outside EM); structure and names are kept");
+        "fit",
+        "Re-estimate a grammar's production probabilities from demonstrations "
+        "(inside-outside EM); structure and names are kept");
     auto o = std::make_shared<FitOpts>();
     cmd->add_option("GRAMMAR", o->grammar, "Grammar file (.mpg)")->required();
     cmd->add_option("--demos", o->demos, "Demonstrations file (one per line)")->required();

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // `mpgc promp learn|show|connect`: learn a ProMP library from CSV segments, print it, and print
 // its connectivity (Sec. 5-6) for a demonstrations file (tools/). Thin layer over mpg::promp.
+#include <fmt/format.h>
 #include <algorithm>
 #include <filesystem>
-#include <fmt/format.h>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -70,7 +70,8 @@ std::string dof_list(const std::vector<int>& dofs) {
 
 std::string category_list(const promp::ConnectivityRelation& rel, size_t i) {
   std::string s;
-  for (int c : rel.categories[i]) s += (s.empty() ? "" : ",") + rel.category_names[static_cast<size_t>(c)];
+  for (int c : rel.categories[i])
+    s += (s.empty() ? "" : ",") + rel.category_names[static_cast<size_t>(c)];
   return s.empty() ? "-" : s;
 }
 
@@ -103,10 +104,12 @@ int run_learn(const std::vector<std::string>& inputs, const std::string& output,
   options.basis = promp::make_basis(*promp::basis_kind_from_name(kind), basis_n);
   auto lib = promp::learn_library(segments, options, std::move(categories));
   if (!lib) return fail(lib.error());
-  if (auto bad = promp::check_library(*lib)) return fail(fmt::format("learned library is invalid: {}", *bad));
+  if (auto bad = promp::check_library(*lib))
+    return fail(fmt::format("learned library is invalid: {}", *bad));
   if (!write_file_atomic(output, promp::library_to_json(*lib, digits), error)) return fail(error);
-  std::cerr << fmt::format("mpgc promp: learned {} primitives over {} DOFs from {} segments -> {}\n",
-                           lib->primitives.size(), dofs.size(), segments.size(), output);
+  std::cerr << fmt::format(
+      "mpgc promp: learned {} primitives over {} DOFs from {} segments -> {}\n",
+      lib->primitives.size(), dofs.size(), segments.size(), output);
   return kExitOk;
 }
 
@@ -114,23 +117,28 @@ int run_show(const std::string& path, const std::string& plot, const std::string
   auto lib = promp::load_library(path);
   if (!lib) return fail(lib.error());
   std::string error;
-  if (!plot.empty() && !report::write_figure(report::library_figure(*lib, path), plot, error)) return fail(error);
+  if (!plot.empty() && !report::write_figure(report::library_figure(*lib, path), plot, error))
+    return fail(error);
   if (!psi_plot.empty() &&
-      !report::write_figure(report::psi_vel_figure(*lib, path + ": psi_vel per DOF (Eq. 7-8)"), psi_plot, error))
+      !report::write_figure(report::psi_vel_figure(*lib, path + ": psi_vel per DOF (Eq. 7-8)"),
+                            psi_plot, error))
     return fail(error);
   std::cout << fmt::format("{}: schema version {}, {} DOFs, {} primitives, {} categories\n", path,
-                           promp::kLibrarySchemaVersion, lib->dof_names.size(), lib->primitives.size(),
-                           lib->categories.size());
+                           promp::kLibrarySchemaVersion, lib->dof_names.size(),
+                           lib->primitives.size(), lib->categories.size());
   std::cout << "\ncategories:\n";
   for (const auto& c : lib->categories) {
     std::string names;
-    for (int d : c.dofs) names += (names.empty() ? "" : ",") + lib->dof_names[static_cast<size_t>(d)];
-    std::cout << fmt::format("  {:<10} threshold {:<6g} DOFs {} ({})\n", c.name, c.threshold, dof_list(c.dofs), names);
+    for (int d : c.dofs)
+      names += (names.empty() ? "" : ",") + lib->dof_names[static_cast<size_t>(d)];
+    std::cout << fmt::format("  {:<10} threshold {:<6g} DOFs {} ({})\n", c.name, c.threshold,
+                             dof_list(c.dofs), names);
   }
   size_t width = 9;
   for (const auto& p : lib->primitives) width = std::max(width, p.name.size());
   std::cout << "\nprimitives (psi_vel per DOF, Eq. 7, units/s):\n";
-  std::string header = fmt::format("  {:<{}} {:>9} {:>7} {:>5}  {:<12}", "name", width, "basis", "dur[s]", "demos", "categories");
+  std::string header = fmt::format("  {:<{}} {:>9} {:>7} {:>5}  {:<12}", "name", width, "basis",
+                                   "dur[s]", "demos", "categories");
   for (const auto& d : lib->dof_names) header += fmt::format(" {:>7}", d.substr(0, 7));
   std::cout << header << "\n";
   for (const auto& p : lib->primitives) {
@@ -138,9 +146,10 @@ int run_show(const std::string& path, const std::string& plot, const std::string
     std::string cats;
     for (int c : promp::assign_categories(psi, lib->categories))
       cats += (cats.empty() ? "" : ",") + lib->categories[static_cast<size_t>(c)].name;
-    std::string row = fmt::format("  {:<{}} {:>9} {:>7.3f} {:>5}  {:<12}", p.name, width,
-                                  fmt::format("{}/{}", promp::basis_kind_name(p.basis.kind), p.basis.n),
-                                  p.duration, p.n_demos, cats.empty() ? "-" : cats);
+    std::string row =
+        fmt::format("  {:<{}} {:>9} {:>7.3f} {:>5}  {:<12}", p.name, width,
+                    fmt::format("{}/{}", promp::basis_kind_name(p.basis.kind), p.basis.n),
+                    p.duration, p.n_demos, cats.empty() ? "-" : cats);
     for (Eigen::Index d = 0; d < psi.size(); ++d) row += fmt::format(" {:>7.3f}", psi(d));
     std::cout << row << "\n";
   }
@@ -162,11 +171,14 @@ int run_connect(const std::string& path, const std::string& demos_path, double a
   if (!rel) return fail(fmt::format("{}: {}", path, rel.error()));
   std::string error;
   if (!plot.empty() &&
-      !report::write_figure(report::overlap_figure(*rel, *demos, path + ": transition overlap (Fig. 6)"), plot, error))
+      !report::write_figure(
+          report::overlap_figure(*rel, *demos, path + ": transition overlap (Fig. 6)"), plot,
+          error))
     return fail(error);
   const size_t P = rel->primitives.size();
   if (rel->epsilon <= 0.0) {
-    std::cerr << "mpgc promp: warning: epsilon is 0 (a demonstrated pair does not overlap at all), so every "
+    std::cerr << "mpgc promp: warning: epsilon is 0 (a demonstrated pair does not overlap at all), "
+                 "so every "
                  "pair that shares a category counts as connectible\n";
   }
   auto names_of = [&](const std::vector<int>& idx) {
@@ -209,10 +221,13 @@ int run_connect(const std::string& path, const std::string& demos_path, double a
   }
   size_t width = 4;
   for (const auto& n : rel->primitives) width = std::max(width, n.size());
-  std::cout << fmt::format("transition overlap, row -> column (n = {} std; '-' no shared category, "
-                           "'*' connectible):\n", rel->n_std);
+  std::cout << fmt::format(
+      "transition overlap, row -> column (n = {} std; '-' no shared category, "
+      "'*' connectible):\n",
+      rel->n_std);
   std::string header = fmt::format("  {:<{}}", "", width);
-  for (const auto& n : rel->primitives) header += fmt::format(" {:>{}}", n, std::max<size_t>(6, n.size()));
+  for (const auto& n : rel->primitives)
+    header += fmt::format(" {:>{}}", n, std::max<size_t>(6, n.size()));
   std::cout << header << "\n";
   for (size_t i = 0; i < P; ++i) {
     std::string row = fmt::format("  {:<{}}", rel->primitives[i], width);
@@ -227,17 +242,20 @@ int run_connect(const std::string& path, const std::string& demos_path, double a
   }
   if (rel->min_pair_from >= 0) {
     const double m = rel->overlap(rel->min_pair_from, rel->min_pair_to);
-    std::cout << fmt::format("\nepsilon = alpha * min demonstrated overlap = {} * {:.4f} ({} -> {}) = {:.4f}\n",
-                             rel->alpha, m, rel->primitives[static_cast<size_t>(rel->min_pair_from)],
-                             rel->primitives[static_cast<size_t>(rel->min_pair_to)], rel->epsilon);
+    std::cout << fmt::format(
+        "\nepsilon = alpha * min demonstrated overlap = {} * {:.4f} ({} -> {}) = {:.4f}\n",
+        rel->alpha, m, rel->primitives[static_cast<size_t>(rel->min_pair_from)],
+        rel->primitives[static_cast<size_t>(rel->min_pair_to)], rel->epsilon);
   } else {
     std::cout << fmt::format("\nepsilon = {:.4f}\n", rel->epsilon);
   }
   std::cout << "\ncategories and Con sets:\n";
   for (size_t i = 0; i < P; ++i) {
     std::cout << fmt::format("  {:<{}} [{}]\n", rel->primitives[i], width, category_list(*rel, i));
-    std::cout << fmt::format("  {:<{}}   Con-> {{{}}}\n", "", width, fmt::join(names_of(rel->con_forward[i]), ", "));
-    std::cout << fmt::format("  {:<{}}   Con<- {{{}}}\n", "", width, fmt::join(names_of(rel->con_backward[i]), ", "));
+    std::cout << fmt::format("  {:<{}}   Con-> {{{}}}\n", "", width,
+                             fmt::join(names_of(rel->con_forward[i]), ", "));
+    std::cout << fmt::format("  {:<{}}   Con<- {{{}}}\n", "", width,
+                             fmt::join(names_of(rel->con_backward[i]), ", "));
   }
   return kExitOk;
 }
@@ -245,7 +263,8 @@ int run_connect(const std::string& path, const std::string& demos_path, double a
 }  // namespace
 
 void add_promp_command(Registry& registry) {
-  auto* promp_cmd = registry.root.add_subcommand("promp", "Learn, inspect and connect ProMP libraries");
+  auto* promp_cmd =
+      registry.root.add_subcommand("promp", "Learn, inspect and connect ProMP libraries");
   promp_cmd->require_subcommand(1);
 
   struct LearnOptions {
@@ -257,8 +276,10 @@ void add_promp_command(Registry& registry) {
     int digits = 10;
   };
   auto learn = std::make_shared<LearnOptions>();
-  auto* learn_cmd = promp_cmd->add_subcommand("learn", "Learn a library from CSV segments (files or folders)");
-  learn_cmd->add_option("SEGMENTS", learn->segments, "CSV segment files or folders of them")->required();
+  auto* learn_cmd =
+      promp_cmd->add_subcommand("learn", "Learn a library from CSV segments (files or folders)");
+  learn_cmd->add_option("SEGMENTS", learn->segments, "CSV segment files or folders of them")
+      ->required();
   learn_cmd->add_option("-o,--output", learn->output, "Library file to write")->required();
   learn_cmd->add_option("--basis", learn->basis, "Basis functions per DOF")
       ->check(CLI::Range(1, 10000))
@@ -282,10 +303,13 @@ void add_promp_command(Registry& registry) {
     std::string library, plot, psi_plot;
   };
   auto show = std::make_shared<ShowOptions>();
-  auto* show_cmd = promp_cmd->add_subcommand("show", "Print the primitives, categories and psi_vel per DOF");
+  auto* show_cmd =
+      promp_cmd->add_subcommand("show", "Print the primitives, categories and psi_vel per DOF");
   show_cmd->add_option("LIBRARY", show->library, "Library file")->required();
-  show_cmd->add_option("--plot", show->plot, "Figure of every primitive's mean +- 2 sigma per DOF (.svg or .png)");
-  show_cmd->add_option("--plot-psi", show->psi_plot, "Figure of psi_vel per DOF against the thresholds (.svg or .png)");
+  show_cmd->add_option("--plot", show->plot,
+                       "Figure of every primitive's mean +- 2 sigma per DOF (.svg or .png)");
+  show_cmd->add_option("--plot-psi", show->psi_plot,
+                       "Figure of psi_vel per DOF against the thresholds (.svg or .png)");
   show_cmd->callback([show, &registry] {
     registry.action = [show] { return run_show(show->library, show->plot, show->psi_plot); };
   });
@@ -302,7 +326,8 @@ void add_promp_command(Registry& registry) {
   auto* connect_cmd = promp_cmd->add_subcommand(
       "connect", "Print the overlap matrix, the threshold and the Con sets (Sec. 6)");
   connect_cmd->add_option("LIBRARY", connect->library, "Library file")->required();
-  connect_cmd->add_option("--demos", connect->demos, "Demonstrations: one per line, '#' comments")->required();
+  connect_cmd->add_option("--demos", connect->demos, "Demonstrations: one per line, '#' comments")
+      ->required();
   connect_cmd->add_option("--alpha", connect->alpha, "epsilon = alpha * min demonstrated overlap")
       ->check(kPositive)
       ->capture_default_str();
@@ -310,11 +335,12 @@ void add_promp_command(Registry& registry) {
       ->check(kPositive)
       ->capture_default_str();
   connect_cmd->add_flag("--json", connect->json, "Print JSON instead of tables");
-  connect_cmd->add_option("--plot", connect->plot, "Heat map of the overlap per category (.svg or .png)");
+  connect_cmd->add_option("--plot", connect->plot,
+                          "Heat map of the overlap per category (.svg or .png)");
   connect_cmd->callback([connect, &registry] {
     registry.action = [connect] {
-      return run_connect(connect->library, connect->demos, connect->alpha, connect->n_std, connect->json,
-                         connect->plot);
+      return run_connect(connect->library, connect->demos, connect->alpha, connect->n_std,
+                         connect->json, connect->plot);
     };
   });
 }

@@ -40,13 +40,13 @@ struct ReportFlags : RunInputs {
 
 /// Everything loaded for the page; parts stay empty when not given.
 struct Inputs {
-  Loaded loaded;                                 ///< the grammar (sources also hold the demos)
+  Loaded loaded;  ///< the grammar (sources also hold the demos)
   std::optional<grammar::CompiledGrammar> compiled;
-  std::optional<promp::Library> library;         ///< --library or the grammar's `library`
+  std::optional<promp::Library> library;  ///< --library or the grammar's `library`
   std::string library_path;
-  SourceManager demo_sources;                    ///< the demos' file when there is no grammar
-  ir::SymbolTable demo_symbols;                  ///< their words when there is no grammar
-  std::optional<ir::Demonstrations> demos;       ///< against the grammar when there is one
+  SourceManager demo_sources;               ///< the demos' file when there is no grammar
+  ir::SymbolTable demo_symbols;             ///< their words when there is no grammar
+  std::optional<ir::Demonstrations> demos;  ///< against the grammar when there is one
   std::string demos_text;
   std::optional<std::vector<std::vector<int>>> promp_demos;  ///< as primitive indices
 };
@@ -61,7 +61,8 @@ int failure(int code, const std::string& message) {
 std::string usage_problem(const ReportFlags& o) {
   if (o.grammar.empty() && o.library.empty() && o.demos.empty())
     return "nothing to report: give --grammar, --library or --demos";
-  if (o.wants_run() && o.grammar.empty()) return "a run (--run, --start, --target, …) needs --grammar";
+  if (o.wants_run() && o.grammar.empty())
+    return "a run (--run, --start, --target, …) needs --grammar";
   if (o.induce && o.demos.empty()) return "--induce needs --demos";
   if (o.demo != 0 && o.demos.empty()) return "--demo needs --demos";
   if (o.demo != 0 && o.grammar.empty()) return "--demo (a Viterbi tree) needs --grammar";
@@ -78,15 +79,15 @@ int load_grammar_and_library(const ReportFlags& o, Inputs& in) {
     if (!in.loaded.program) return kExitDiagnostics;
     in.loaded.diagnostics.clear();  // printed; the settings stay
     // A library the grammar names but nobody asked for is a warning when it is missing.
-    runtime::ProgramLibrary bound = runtime::load_program_library(
-        *in.loaded.program, o.grammar, o.library, in.loaded.diagnostics,
-        o.library.empty() && !o.wants_run());
+    runtime::ProgramLibrary bound =
+        runtime::load_program_library(*in.loaded.program, o.grammar, o.library,
+                                      in.loaded.diagnostics, o.library.empty() && !o.wants_run());
     print_diagnostics(in.loaded);
     if (bound.failed) return kExitDiagnostics;
     in.library = std::move(bound.library);
     in.library_path = in.library ? bound.path : std::string();
-    auto c = grammar::CompiledGrammar::compile(in.loaded.program->symbols,
-                                               in.loaded.program->grammar);
+    auto c =
+        grammar::CompiledGrammar::compile(in.loaded.program->symbols, in.loaded.program->grammar);
     if (!c) return failure(kExitDiagnostics, o.grammar + ": " + c.error());
     in.compiled = std::move(*c);
   } else if (!o.library.empty()) {
@@ -108,17 +109,18 @@ int read_report_demos(const ReportFlags& o, Inputs& in) {
   Diagnostics diags;
   SourceManager& sources = in.loaded.program ? in.loaded.sources : in.demo_sources;
   const FileId f = sources.add(o.demos, std::move(*text));
-  in.demos = in.loaded.program
-                 ? ir::read_demonstrations(sources, f, in.loaded.program->symbols, diags)
-                 : ir::read_demonstrations(sources, f, in.demo_symbols, diags,
-                                           ir::UnknownWords::intern);
+  in.demos =
+      in.loaded.program
+          ? ir::read_demonstrations(sources, f, in.loaded.program->symbols, diags)
+          : ir::read_demonstrations(sources, f, in.demo_symbols, diags, ir::UnknownWords::intern);
   if (!diags.all().empty()) {
     std::ostringstream out;
     diags.print(out, sources, ::isatty(STDERR_FILENO) != 0);
     std::cerr << out.str();
   }
   if (!in.demos) return kExitDiagnostics;
-  if (in.demos->sequences.empty()) return failure(kExitDiagnostics, o.demos + ": no demonstrations");
+  if (in.demos->sequences.empty())
+    return failure(kExitDiagnostics, o.demos + ": no demonstrations");
   if (o.demo > in.demos->sequences.size())
     return failure(kExitUsage, fmt::format("--demo {}: {} has demonstrations 1 to {}", o.demo,
                                            o.demos, in.demos->sequences.size()));
@@ -235,14 +237,16 @@ int run_report(const ReportFlags& o) {
       .grammar = in.compiled ? &*in.compiled : nullptr,
       .path = o.demos,
       .chosen = o.demo};
-  const report::RunPart run_part{.exe = exe ? &*exe : nullptr, .tree = run_result.tree.get(), .dt = o.dt};
+  const report::RunPart run_part{
+      .exe = exe ? &*exe : nullptr, .tree = run_result.tree.get(), .dt = o.dt};
   const report::InductionPart induction_part{.result = &induced,
                                              .prior = *grammar::parse_prior(o.prior),
                                              .name = grammar_name(o.output),
                                              .grammar_text = induced_text,
                                              .demos_path = o.demos};
   const report::ReportInput page{
-      .title = "mpgc report: " + (o.grammar.empty() ? (o.demos.empty() ? o.library : o.demos) : o.grammar),
+      .title = "mpgc report: " +
+               (o.grammar.empty() ? (o.demos.empty() ? o.library : o.demos) : o.grammar),
       .command = command_line(o),
       .grammar = with_grammar ? &grammar_part : nullptr,
       .library = in.library ? &library_part : nullptr,
@@ -250,7 +254,8 @@ int run_report(const ReportFlags& o) {
       .run = exe ? &run_part : nullptr,
       .induction = o.induce ? &induction_part : nullptr};
   std::string html, error;
-  if (!report::report_html(page, html, error)) return failure(kExitDiagnostics, o.output + ": " + error);
+  if (!report::report_html(page, html, error))
+    return failure(kExitDiagnostics, o.output + ": " + error);
   if (!write_file_atomic(o.output, html, error)) return failure(kExitDiagnostics, error);
   std::vector<std::string> parts;
   for (auto [given, name] : {std::pair{page.grammar != nullptr, "grammar"},
@@ -267,19 +272,23 @@ int run_report(const ReportFlags& o) {
 
 void add_report_command(Registry& registry) {
   auto* cmd = registry.root.add_subcommand(
-      "report", "Write one self-contained HTML page for a grammar, a library, demonstrations, "
-                "a run and an induction (each section when its input is given)");
+      "report",
+      "Write one self-contained HTML page for a grammar, a library, demonstrations, "
+      "a run and an induction (each section when its input is given)");
   auto o = std::make_shared<ReportFlags>();
   cmd->add_option("-o,--output", o->output, "Output .html file")->required();
-  cmd->add_option("--grammar", o->grammar, "Grammar file (.mpg): shown coloured; parses the "
-                                           "demonstrations; runs");
-  cmd->add_option("--library", o->library,
-                  "ProMP library (default: the grammar's `library \"…\"`, relative to the grammar)");
+  cmd->add_option("--grammar", o->grammar,
+                  "Grammar file (.mpg): shown coloured; parses the "
+                  "demonstrations; runs");
+  cmd->add_option(
+      "--library", o->library,
+      "ProMP library (default: the grammar's `library \"…\"`, relative to the grammar)");
   cmd->add_option("--demos", o->demos, "Demonstrations file (one per line)");
   cmd->add_option("--demo", o->demo,
                   "Which demonstration's Viterbi tree is drawn (1-based; default: the first in the "
                   "language)");
-  cmd->add_flag("--run", o->run, "Run the grammar (implied by --start, --target, --viapoint, --param)");
+  cmd->add_flag("--run", o->run,
+                "Run the grammar (implied by --start, --target, --viapoint, --param)");
   o->add_to(*cmd);
   cmd->add_flag("--induce", o->induce, "Induce a grammar from the demonstrations (mpgc induce)");
   cmd->add_option("--prior", o->prior, "Prior of the induction (as mpgc induce --prior)")

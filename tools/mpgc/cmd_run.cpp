@@ -1,23 +1,23 @@
 // SPDX-License-Identifier: Apache-2.0
 // `mpgc run G.mpg [--library L] [--start …] [--target KEY=…] [--viapoint …] [--param N=V] …`:
 // binds the start parameters, runs the attribute interpreter for one or more seeds (tools/).
+#include <fmt/format.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_pipeline.h>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
-#include <fmt/format.h>
 #include <iostream>
-#include <sstream>
 #include <optional>
 #include <set>
-#include <tbb/global_control.h>
-#include <tbb/parallel_pipeline.h>
+#include <sstream>
 
 #include "report/figures.hpp"
 #include "report/graph.hpp"
 #include "report/html.hpp"
-#include "runtime/output.hpp"
 #include "runtime/library_use.hpp"
+#include "runtime/output.hpp"
 #include "runtime/promp/library.hpp"
 #include "runtime/runtime.hpp"
 #include "runtime/stack.hpp"
@@ -92,14 +92,17 @@ Eigen::VectorXd parse_point(const std::string& text, const std::string& what,
       phase = t.substr(at + 1);
     }
     const promp::ProMP* p = exe.library ? exe.library->find(name) : nullptr;
-    if (!p) throw UsageError{fmt::format("{}: '{}' is neither numbers nor a library primitive", what, name)};
+    if (!p)
+      throw UsageError{
+          fmt::format("{}: '{}' is neither numbers nor a library primitive", what, name)};
     double z = 0;
     try {
       z = std::stod(phase);
     } catch (...) {
       throw UsageError{fmt::format("{}: bad phase '{}'", what, phase)};
     }
-    if (!(z >= 0 && z <= 1)) throw UsageError{fmt::format("{}: phase {} outside [0, 1]", what, phase)};
+    if (!(z >= 0 && z <= 1))
+      throw UsageError{fmt::format("{}: phase {} outside [0, 1]", what, phase)};
     return promp::position_distribution(*p, z).mean;
   }
   std::vector<double> xs;
@@ -153,11 +156,14 @@ runtime::Value parse_param(const std::string& text, ir::TypeId type, const std::
       case ir::TypeKind::Bool:
         if (text == "true" || text == "false") return runtime::Value::make_bool(text == "true");
         break;
-      case ir::TypeKind::String: return runtime::Value::make_string(text);
-      case ir::TypeKind::Point: return runtime::Value::make_point(parse_point(text, what, exe));
+      case ir::TypeKind::String:
+        return runtime::Value::make_string(text);
+      case ir::TypeKind::Point:
+        return runtime::Value::make_point(parse_point(text, what, exe));
       default:
-        throw UsageError{fmt::format("{}: parameters of type {} cannot be given on the command line",
-                                     what, types.name(type))};
+        throw UsageError{
+            fmt::format("{}: parameters of type {} cannot be given on the command line", what,
+                        types.name(type))};
     }
   } catch (const std::logic_error&) {
   }
@@ -169,7 +175,8 @@ std::vector<std::optional<runtime::Value>> bind_params(const RunInputs& o,
   std::vector<std::optional<runtime::Value>> params(exe.param_names.size());
   auto need = [&](const char* name, const char* flag) {
     int i = exe.param_index(name);
-    if (i < 0) throw UsageError{fmt::format("{} needs a start parameter '{}' (use sequencing)", flag, name)};
+    if (i < 0)
+      throw UsageError{fmt::format("{} needs a start parameter '{}' (use sequencing)", flag, name)};
     return static_cast<std::size_t>(i);
   };
   if (!o.start.empty() || !o.start_file.empty()) {
@@ -214,22 +221,25 @@ std::vector<std::optional<runtime::Value>> bind_params(const RunInputs& o,
   }
   for (const std::string& p : o.params) {
     auto eq = p.find('=');
-    if (eq == std::string::npos) throw UsageError{fmt::format("--param {}: expected NAME=VALUE", p)};
+    if (eq == std::string::npos)
+      throw UsageError{fmt::format("--param {}: expected NAME=VALUE", p)};
     std::string name = p.substr(0, eq);
     int i = exe.param_index(name);
     if (i < 0)
-      throw UsageError{fmt::format("--param {}: the start symbol has no parameter '{}' (it has: {})",
-                                   p, name, fmt::join(exe.param_names, ", "))};
+      throw UsageError{
+          fmt::format("--param {}: the start symbol has no parameter '{}' (it has: {})", p, name,
+                      fmt::join(exe.param_names, ", "))};
     params[static_cast<std::size_t>(i)] =
         parse_param(p.substr(eq + 1), exe.param_types[static_cast<std::size_t>(i)], name, exe);
   }
   for (std::size_t i = 0; i < params.size(); ++i)
     if (!params[i] && !exe.param_defaults[i])
-      throw UsageError{exe.param_names[i] == "initial"
-                           ? std::string("the start parameter 'initial' has no default: give --start "
-                                         "q1,…,qD or --start-file FILE")
-                           : fmt::format("the start parameter '{}' has no default: give --param {}=…",
-                                         exe.param_names[i], exe.param_names[i])};
+      throw UsageError{
+          exe.param_names[i] == "initial"
+              ? std::string("the start parameter 'initial' has no default: give --start "
+                            "q1,…,qD or --start-file FILE")
+              : fmt::format("the start parameter '{}' has no default: give --param {}=…",
+                            exe.param_names[i], exe.param_names[i])};
   return params;
 }
 
@@ -316,7 +326,8 @@ int run_command(const RunFlags& o) {
     Printed p;
     if (r.error) {
       Diagnostics d;
-      auto& diag = d.error(r.error->range, fmt::format("run failed (seed {}): {}", seed, r.error->message));
+      auto& diag =
+          d.error(r.error->range, fmt::format("run failed (seed {}): {}", seed, r.error->message));
       diag.notes = trace_notes(*r.error);
       std::ostringstream err;
       d.print(err, loaded.sources, false);
@@ -331,9 +342,10 @@ int run_command(const RunFlags& o) {
     if (r.error) return p;
     std::string prefix = n > 1 ? fmt::format("seed {}: ", seed) : "";
     if (!r.ok) {
-      p.err = fmt::format("mpgc run: {}no sequence satisfies the targets; every alternative failed:\n",
-                          prefix);
-      if (r.explanation) p.err += runtime::format_explanation(*exe, *r.explanation, &loaded.sources);
+      p.err = fmt::format(
+          "mpgc run: {}no sequence satisfies the targets; every alternative failed:\n", prefix);
+      if (r.explanation)
+        p.err += runtime::format_explanation(*exe, *r.explanation, &loaded.sources);
       p.code = kExitUnsatisfiable;
       return p;
     }
@@ -384,7 +396,8 @@ int run_command(const RunFlags& o) {
         return kExitUsage;
       }
       auto traj = runtime::build_trajectory(*exe, *first.tree, o.dt);
-      if (!report::write_figure(report::run_figure(*exe, *first.tree, traj, o.file), o.plot, error)) {
+      if (!report::write_figure(report::run_figure(*exe, *first.tree, traj, o.file), o.plot,
+                                error)) {
         print_command_error("run", error);
         return kExitDiagnostics;
       }
@@ -395,7 +408,8 @@ int run_command(const RunFlags& o) {
         return kExitUsage;
       }
       auto traj = runtime::build_trajectory(*exe, *first.tree, o.dt);
-      if (!write_file_atomic(o.trajectory, runtime::trajectory_csv(*exe, *first.tree, traj), error)) {
+      if (!write_file_atomic(o.trajectory, runtime::trajectory_csv(*exe, *first.tree, traj),
+                             error)) {
         print_command_error("run", error);
         return kExitDiagnostics;
       }
@@ -407,8 +421,8 @@ int run_command(const RunFlags& o) {
 }  // namespace
 
 void RunInputs::add_to(CLI::App& app) {
-  auto* start_option = app.add_option("--start", start,
-                                      "Initial state q1,…,qD (or PRIMITIVE[@PHASE]: a primitive's mean)");
+  auto* start_option = app.add_option(
+      "--start", start, "Initial state q1,…,qD (or PRIMITIVE[@PHASE]: a primitive's mean)");
   app.add_option("--start-file", start_file, "File holding the initial state")
       ->excludes(start_option);
   app.add_option("--target", targets, "KEY=x1,…,xD: a target point (repeat for more)");
@@ -474,9 +488,10 @@ runtime::RunOptions run_options(const RunInputs& in,
 
 bool check_depth(const RunInputs& in, std::string& error) {
   if (in.max_depth >= 0 && in.max_depth <= runtime::Limits::kMaxDepth) return true;
-  error = fmt::format("--max-depth {} is outside [0, {}], the documented maximum "
-                      "(docs/runtime.md)",
-                      in.max_depth, runtime::Limits::kMaxDepth);
+  error = fmt::format(
+      "--max-depth {} is outside [0, {}], the documented maximum "
+      "(docs/runtime.md)",
+      in.max_depth, runtime::Limits::kMaxDepth);
   return false;
 }
 
@@ -485,10 +500,12 @@ void add_run_command(Registry& registry) {
       "run", "Produce a sequence of primitives for given targets (attribute evaluation, Sec. 8)");
   auto o = std::make_shared<RunFlags>();
   cmd->add_option("FILE", o->file, "Grammar file")->required();
-  cmd->add_option("--library", o->library,
-                  "ProMP library (default: the grammar's `library \"…\"`, relative to the grammar)");
+  cmd->add_option(
+      "--library", o->library,
+      "ProMP library (default: the grammar's `library \"…\"`, relative to the grammar)");
   o->add_to(*cmd);
-  cmd->add_option("-n", o->count, "Number of runs (seeds S, S+1, …), in parallel")->capture_default_str();
+  cmd->add_option("-n", o->count, "Number of runs (seeds S, S+1, …), in parallel")
+      ->capture_default_str();
   cmd->add_option("--threads", o->threads,
                   "Threads for -n (default: all cores); the output does not depend on it")
       ->check(CLI::Range(1, 1024));

@@ -3,16 +3,16 @@
 // writing files, the warning flags every grammar-reading subcommand accepts.
 #include "tools/mpgc/driver.hpp"
 
+#include <fmt/format.h>
+#include <unistd.h>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fmt/format.h>
 #include <fstream>
 #include <iostream>
 #include <random>
 #include <sstream>
-#include <unistd.h>
 
 #include "grammar/earley.hpp"
 #include "stdlib/stdlib.hpp"
@@ -39,7 +39,8 @@ void add_max_errors_option(CLI::App& app) {
     sub->add_option_function<std::size_t>(
            "--max-errors", [](std::size_t n) { Diagnostics::set_default_max_errors(n); },
            fmt::format("Print at most N errors, then a count of the rest; 0 prints all "
-                       "(default {})", Diagnostics::kDefaultMaxErrors))
+                       "(default {})",
+                       Diagnostics::kDefaultMaxErrors))
         ->type_name("N");
   }
 }
@@ -54,12 +55,15 @@ void MemoryFlag::add_to(CLI::App& app) {
       ->capture_default_str();
 }
 
-void MemoryFlag::apply() const { grammar::set_memory_budget(bytes); }
+void MemoryFlag::apply() const {
+  grammar::set_memory_budget(bytes);
+}
 
 std::string MemoryFlag::over_budget(std::size_t terminals) {
-  return fmt::format("demonstration of {} terminals needs more chart memory than the budget of "
-                     "{} MiB (--max-memory)",
-                     terminals, grammar::memory_budget() >> 20);
+  return fmt::format(
+      "demonstration of {} terminals needs more chart memory than the budget of "
+      "{} MiB (--max-memory)",
+      terminals, grammar::memory_budget() >> 20);
 }
 
 void print_command_error(std::string_view command, std::string_view message) {

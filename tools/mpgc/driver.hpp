@@ -82,8 +82,8 @@ void add_compile_command(Registry& registry);
 void add_pcfg_commands(Registry& registry);  ///< parse, sample, fit (cmd_pcfg.cpp)
 void add_promp_command(Registry& registry);
 void add_induce_commands(Registry& registry);  ///< induce, score (cmd_induce.cpp)
-void add_run_command(Registry& registry);  ///< run (cmd_run.cpp)
-void add_report_command(Registry& registry);  ///< report (cmd_report.cpp)
-void add_lsp_command(Registry& registry);  ///< lsp (cmd_lsp.cpp)
+void add_run_command(Registry& registry);      ///< run (cmd_run.cpp)
+void add_report_command(Registry& registry);   ///< report (cmd_report.cpp)
+void add_lsp_command(Registry& registry);      ///< lsp (cmd_lsp.cpp)
 
 }  // namespace mpg::cli

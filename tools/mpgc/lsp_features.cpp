@@ -13,29 +13,46 @@ namespace {
 
 int completion_kind(ide::CompletionKind k) {
   switch (k) {
-    case ide::CompletionKind::Keyword: return 14;
-    case ide::CompletionKind::Terminal: return 20;     // EnumMember
-    case ide::CompletionKind::NonTerminal: return 7;   // Class
-    case ide::CompletionKind::Attribute: return 10;    // Property
-    case ide::CompletionKind::Builtin: return 3;       // Function
-    case ide::CompletionKind::Module: return 9;
-    case ide::CompletionKind::Variable: return 6;
-    case ide::CompletionKind::Value: return 12;
+    case ide::CompletionKind::Keyword:
+      return 14;
+    case ide::CompletionKind::Terminal:
+      return 20;  // EnumMember
+    case ide::CompletionKind::NonTerminal:
+      return 7;  // Class
+    case ide::CompletionKind::Attribute:
+      return 10;  // Property
+    case ide::CompletionKind::Builtin:
+      return 3;  // Function
+    case ide::CompletionKind::Module:
+      return 9;
+    case ide::CompletionKind::Variable:
+      return 6;
+    case ide::CompletionKind::Value:
+      return 12;
   }
   return 1;
 }
 
 int symbol_kind(ide::SymbolCategory c) {
   switch (c) {
-    case ide::SymbolCategory::Grammar: return 2;     // Module
-    case ide::SymbolCategory::Rule: return 5;        // Class
-    case ide::SymbolCategory::Terminal: return 22;   // EnumMember
-    case ide::SymbolCategory::Attributes: return 23; // Struct
-    case ide::SymbolCategory::Attribute: return 7;   // Property
-    case ide::SymbolCategory::Builtin: return 12;    // Function
-    case ide::SymbolCategory::Scheme: return 11;     // Interface
-    case ide::SymbolCategory::Start: return 9;       // Constructor
-    case ide::SymbolCategory::Module: return 2;
+    case ide::SymbolCategory::Grammar:
+      return 2;  // Module
+    case ide::SymbolCategory::Rule:
+      return 5;  // Class
+    case ide::SymbolCategory::Terminal:
+      return 22;  // EnumMember
+    case ide::SymbolCategory::Attributes:
+      return 23;  // Struct
+    case ide::SymbolCategory::Attribute:
+      return 7;  // Property
+    case ide::SymbolCategory::Builtin:
+      return 12;  // Function
+    case ide::SymbolCategory::Scheme:
+      return 11;  // Interface
+    case ide::SymbolCategory::Start:
+      return 9;  // Constructor
+    case ide::SymbolCategory::Module:
+      return 2;
   }
   return 1;
 }
@@ -104,7 +121,8 @@ json Server::rename(const json& params) {
   auto edits = a.rename(at, params["newName"].get<std::string>());
   if (!edits) throw RequestError(kRequestFailed, edits.error());
   json list = json::array();
-  for (const ide::TextEdit& e : *edits) list.push_back({{"range", range(a, doc, e.range)}, {"newText", e.text}});
+  for (const ide::TextEdit& e : *edits)
+    list.push_back({{"range", range(a, doc, e.range)}, {"newText", e.text}});
   return {{"changes", {{doc.uri, list}}}};
 }
 
@@ -124,8 +142,10 @@ json Server::document_symbols(const json& params) {
   auto convert = [&](auto&& self, const ide::DocumentSymbol& s) -> json {
     json children = json::array();
     for (const ide::DocumentSymbol& c : s.children) children.push_back(self(self, c));
-    json j = {{"name", s.name}, {"kind", symbol_kind(s.category)},
-              {"range", range(a, doc, s.range)}, {"selectionRange", range(a, doc, s.selection)},
+    json j = {{"name", s.name},
+              {"kind", symbol_kind(s.category)},
+              {"range", range(a, doc, s.range)},
+              {"selectionRange", range(a, doc, s.selection)},
               {"children", children}};
     if (!s.detail.empty()) j["detail"] = s.detail;
     return j;

@@ -95,7 +95,8 @@ int Server::run() {
   for (;;) {
     Incoming in = inbox_->pop();
     switch (in.status) {
-      case Incoming::Status::End: return 1;  // input closed without `exit`
+      case Incoming::Status::End:
+        return 1;  // input closed without `exit`
       case Incoming::Status::BadFrame:
         write_message(error_response(nullptr, kParseError, in.error));
         break;
@@ -121,7 +122,8 @@ std::optional<int> Server::handle(const json& message) {
     json id = message.is_object() && message.contains("id") ? message["id"] : json(nullptr);
     if (message.is_object() && message.contains("id") && !message.contains("method"))
       return std::nullopt;  // a response to a request we never sent: ignore
-    write_message(error_response(id, kInvalidRequest, "expected a JSON-RPC request or notification"));
+    write_message(
+        error_response(id, kInvalidRequest, "expected a JSON-RPC request or notification"));
     return std::nullopt;
   }
   const std::string method = message["method"];
@@ -137,7 +139,8 @@ std::optional<int> Server::handle(const json& message) {
   }
   const json& id = message["id"];
   if (!id.is_string() && !id.is_number_integer()) {
-    write_message(error_response(nullptr, kInvalidRequest, "the id must be a string or an integer"));
+    write_message(
+        error_response(nullptr, kInvalidRequest, "the id must be a string or an integer"));
     return std::nullopt;
   }
   if (inbox_->take_cancelled(id.dump())) {
@@ -162,7 +165,8 @@ json Server::initialize(const json& params) {
   if (initialized_) throw RequestError(kInvalidRequest, "already initialized");
   initialized_ = true;
   if (params.is_object() && params.contains("capabilities")) {
-    json encodings = params["capabilities"].value("general", json::object())
+    json encodings = params["capabilities"]
+                         .value("general", json::object())
                          .value("positionEncodings", json::array());
     if (encodings.is_array())
       for (const json& e : encodings)
@@ -295,7 +299,9 @@ std::string Server::uri_of(const ide::Analysis& a, Document& doc, FileId file) c
 }
 
 json Server::range(const ide::Analysis& a, Document& doc, SourceRange r) {
-  auto pos = [&](const ide::Position& p) { return json{{"line", p.line}, {"character", p.character}}; };
+  auto pos = [&](const ide::Position& p) {
+    return json{{"line", p.line}, {"character", p.character}};
+  };
   if (r.file == ide::kMainFile) {
     return {{"start", pos(doc.lines->position(r.begin, encoding_))},
             {"end", pos(doc.lines->position(r.end, encoding_))}};
@@ -329,7 +335,8 @@ json Server::diagnostics_json(Document& doc) {
     if (file == ide::kMainFile) return doc.uri;
     std::string name = sources.file(file).name();
     constexpr std::string_view kPrefix = "<stdlib>/";
-    if (name.starts_with(kPrefix)) return fmt::format("{}:///{}", kStdlibScheme, name.substr(kPrefix.size()));
+    if (name.starts_with(kPrefix))
+      return fmt::format("{}:///{}", kStdlibScheme, name.substr(kPrefix.size()));
     return path_to_uri(name);
   };
   json out = json::array();
@@ -343,14 +350,17 @@ json Server::diagnostics_json(Document& doc) {
       else
         message += "\nnote: " + n.message;
     }
-    std::optional<json> r = d.range.valid() && d.range.file == ide::kMainFile ? diag_range(d.range)
-                                                                               : std::nullopt;
+    std::optional<json> r =
+        d.range.valid() && d.range.file == ide::kMainFile ? diag_range(d.range) : std::nullopt;
     if (!r) {
       if (d.range.valid()) message = format_position(sources, d.range) + ": " + message;
-      r = json{{"start", {{"line", 0}, {"character", 0}}}, {"end", {{"line", 0}, {"character", 0}}}};
+      r = json{{"start", {{"line", 0}, {"character", 0}}},
+               {"end", {{"line", 0}, {"character", 0}}}};
     }
     json item = {{"range", *r},
-                 {"severity", d.severity == Severity::Error ? 1 : d.severity == Severity::Warning ? 2 : 3},
+                 {"severity", d.severity == Severity::Error     ? 1
+                              : d.severity == Severity::Warning ? 2
+                                                                : 3},
                  {"source", "mpgc"},
                  {"message", message}};
     if (d.severity == Severity::Warning && d.warning != Warning::Count)
@@ -363,9 +373,11 @@ json Server::diagnostics_json(Document& doc) {
 
 void Server::publish_diagnostics(Document& doc) {
   doc.diagnostics_due = false;
-  write_message({{"jsonrpc", "2.0"},
-                 {"method", "textDocument/publishDiagnostics"},
-                 {"params", {{"uri", doc.uri}, {"version", doc.version}, {"diagnostics", diagnostics_json(doc)}}}});
+  write_message(
+      {{"jsonrpc", "2.0"},
+       {"method", "textDocument/publishDiagnostics"},
+       {"params",
+        {{"uri", doc.uri}, {"version", doc.version}, {"diagnostics", diagnostics_json(doc)}}}});
 }
 
 }  // namespace mpg::cli::lsp

@@ -3,17 +3,17 @@
 // and oversized frames become BadFrame or BadJson items, which the server answers with errors.
 #include "tools/mpgc/lsp_transport.hpp"
 
+#include <unistd.h>
 #include <cerrno>
 #include <cstdio>
 #include <memory>
 #include <thread>
-#include <unistd.h>
 
 namespace mpg::cli::lsp {
 
 namespace {
 
-constexpr std::size_t kMaxBody = 256u << 20;   // bytes: no editor sends a bigger buffer
+constexpr std::size_t kMaxBody = 256u << 20;  // bytes: no editor sends a bigger buffer
 constexpr std::size_t kMaxHeaderLine = 1u << 16;
 
 }  // namespace
@@ -69,7 +69,8 @@ Incoming FrameReader::next() {
     any = true;
     constexpr std::string_view kKey = "content-length:";
     std::string lower;
-    for (char c : l->substr(0, kKey.size())) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    for (char c : l->substr(0, kKey.size()))
+      lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     if (lower != kKey) {
       if (l->find(':') == std::string::npos) bad = true;
       continue;
@@ -78,20 +79,24 @@ Incoming FrameReader::next() {
     std::size_t used = 0;
     try {
       unsigned long long n = std::stoull(value, &used);
-      if (value.find_first_not_of(" \t", used) != std::string::npos || value.find('-') != std::string::npos) throw std::invalid_argument("");
+      if (value.find_first_not_of(" \t", used) != std::string::npos ||
+          value.find('-') != std::string::npos)
+        throw std::invalid_argument("");
       length = static_cast<std::size_t>(n);
     } catch (const std::exception&) {
       bad = true;
     }
   }
-  if (bad || !length) return {Incoming::Status::BadFrame, nullptr, "malformed header: expected 'Content-Length: N'"};
+  if (bad || !length)
+    return {Incoming::Status::BadFrame, nullptr, "malformed header: expected 'Content-Length: N'"};
   if (*length > kMaxBody) return {Incoming::Status::BadFrame, nullptr, "message too large"};
   while (buffer_.size() - pos_ < *length)
     if (!fill()) return {};
   std::string body = buffer_.substr(pos_, *length);
   pos_ += *length;
   nlohmann::json j = nlohmann::json::parse(body, nullptr, false);
-  if (j.is_discarded()) return {Incoming::Status::BadJson, nullptr, "the message is not valid JSON"};
+  if (j.is_discarded())
+    return {Incoming::Status::BadJson, nullptr, "the message is not valid JSON"};
   return {Incoming::Status::Message, std::move(j), {}};
 }
 
@@ -144,7 +149,8 @@ bool Inbox::take_cancelled(const std::string& id) {
 void write_message(const nlohmann::json& message) {
   std::string body = message.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   std::string frame = "Content-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body;
-  if (std::fwrite(frame.data(), 1, frame.size(), stdout) != frame.size() || std::fflush(stdout) != 0)
+  if (std::fwrite(frame.data(), 1, frame.size(), stdout) != frame.size() ||
+      std::fflush(stdout) != 0)
     throw OutputClosed{};
 }
 

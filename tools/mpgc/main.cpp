@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // mpgc: the command-line driver. Registers every subcommand, parses flags, runs one action.
+#include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
-#include <fmt/format.h>
 
 #include "tools/mpgc/driver.hpp"
 

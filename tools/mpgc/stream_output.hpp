@@ -4,8 +4,8 @@
 // produced. No stream per line, and no whole document in memory.
 #pragma once
 
-#include <cstdio>
 #include <fmt/format.h>
+#include <cstdio>
 #include <iterator>
 #include <string_view>
 #include <utility>

@@ -12,7 +12,9 @@ int main() {
   mpg::SourceManager sources;
   mpg::Diagnostics diags;
   mpg::frontend::CompileOptions options{.resolve_module = mpg::stdlib::find_module};
-  auto program = mpg::frontend::compile_text(sources, "g.mpg", "grammar g\nterminal a, b\nstart S\nS -> a S (0.3)\n  | b (0.7)\n", options, diags);
+  auto program = mpg::frontend::compile_text(
+      sources, "g.mpg", "grammar g\nterminal a, b\nstart S\nS -> a S (0.3)\n  | b (0.7)\n", options,
+      diags);
   if (!program) {
     diags.print(std::cerr, sources);
     return 1;

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // Unit tests of semantic analysis and lowering (frontend/): slots, schedules, schemes, checks.
+#include <fmt/format.h>
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <fmt/format.h>
 #include <string>
 
 #include "compile_helper.hpp"
@@ -28,8 +28,8 @@ TEST_CASE("anbn: A[2] is evaluated where its depth is first read, left to right"
   const ir::Program& p = *c->program;
   const ir::Block& b = block_of(p, 1, 1);  // A -> a A b
   using K = ir::StmtKind;
-  CHECK(kinds(p, b.executed) == std::vector<K>{K::Assert, K::Assign, K::Eval, K::Eval, K::Assign,
-                                               K::Eval});
+  CHECK(kinds(p, b.executed) ==
+        std::vector<K>{K::Assert, K::Assign, K::Eval, K::Eval, K::Assign, K::Eval});
   CHECK(p.stmts[b.executed[2]].index == 1);
   CHECK(p.stmts[b.executed[3]].index == 2);
   CHECK(p.stmts[b.executed[5]].index == 3);
@@ -40,13 +40,14 @@ TEST_CASE("anbn: A[2] is evaluated where its depth is first read, left to right"
   const ir::Expr& target = p.exprs[p.stmts[b.written[1]].target];
   CHECK(target.kind == ir::ExprKind::Attr);
   CHECK(target.index == 2);
-  CHECK(target.slot == 2 + static_cast<std::uint32_t>(p.attribute_index(p.grammar.rules[1].lhs,
-                                                                        target.attr)));
+  CHECK(target.slot ==
+        2 + static_cast<std::uint32_t>(p.attribute_index(p.grammar.rules[1].lhs, target.attr)));
 }
 
 TEST_CASE("tictactoe: the simplified grammar expands to the written-out one") {
   auto simple = test::compile(test::read(test::source_dir() / "examples/tictactoe/tictactoe.mpg"));
-  auto full = test::compile(test::read(test::source_dir() / "examples/tictactoe/tictactoe_full.mpg"));
+  auto full =
+      test::compile(test::read(test::source_dir() / "examples/tictactoe/tictactoe_full.mpg"));
   INFO(simple->messages() << full->messages());
   REQUIRE(simple->program);
   REQUIRE(full->program);
@@ -57,8 +58,9 @@ TEST_CASE("tictactoe: the simplified grammar expands to the written-out one") {
 }
 
 TEST_CASE("sequencing: the terminal scheme runs at its terminal, the Eval before endpoint") {
-  auto c = test::compile("grammar t\nuse sequencing\nterminal a { keywords = [\"k\"] }\nstart S\n"
-                   "S -> a (1.0)\n");
+  auto c = test::compile(
+      "grammar t\nuse sequencing\nterminal a { keywords = [\"k\"] }\nstart S\n"
+      "S -> a (1.0)\n");
   INFO(c->messages());
   REQUIRE(c->program);
   const ir::Program& p = *c->program;
@@ -83,8 +85,10 @@ TEST_CASE("omitted probabilities share the remaining mass; renormalize rescales"
   Diagnostics d;
   frontend::CompileOptions options;
   options.renormalize = true;
-  auto p = frontend::compile_text(sources, "r.mpg", "grammar g\nterminal a, b\nstart S\n"
-                                  "S -> a (0.2) | b (0.2)\n", options, d);
+  auto p = frontend::compile_text(sources, "r.mpg",
+                                  "grammar g\nterminal a, b\nstart S\n"
+                                  "S -> a (0.2) | b (0.2)\n",
+                                  options, d);
   REQUIRE(p);
   CHECK(std::exp(p->grammar.rules[0].productions[0].log_prob) == Approx(0.5));
   REQUIRE(d.all().size() == 1);
@@ -92,8 +96,9 @@ TEST_CASE("omitted probabilities share the remaining mass; renormalize rescales"
 }
 
 TEST_CASE("every semantic error of a file is reported in one run, in source order") {
-  auto c = test::compile("grammar g\nterminal a\nattributes S { synthesized n: int }\nstart S\n"
-                   "S -> a b (0.5) | a (0.6)\nT -> T (1.0)\n");
+  auto c = test::compile(
+      "grammar g\nterminal a\nattributes S { synthesized n: int }\nstart S\n"
+      "S -> a b (0.5) | a (0.6)\nT -> T (1.0)\n");
   CHECK_FALSE(c->program);
   std::string m = c->messages();
   INFO(m);
@@ -104,22 +109,25 @@ TEST_CASE("every semantic error of a file is reported in one run, in source orde
 }
 
 TEST_CASE("start parameters are typed, defaulted and read-only") {
-  auto ok = test::compile("grammar g\nterminal a\nattributes S { inherited k: int }\n"
-                    "start S(k: int = 4) { S.k = k + 1 }\nS -> a (1.0)\n");
+  auto ok = test::compile(
+      "grammar g\nterminal a\nattributes S { inherited k: int }\n"
+      "start S(k: int = 4) { S.k = k + 1 }\nS -> a (1.0)\n");
   INFO(ok->messages());
   REQUIRE(ok->program);
   CHECK(ok->program->start_params.size() == 1);
-  auto bad = test::compile("grammar g\nterminal a\nattributes S { inherited k: int }\n"
-                     "start S(k: int = \"x\") { k = 2 }\nS -> a (1.0)\n");
+  auto bad = test::compile(
+      "grammar g\nterminal a\nattributes S { inherited k: int }\n"
+      "start S(k: int = \"x\") { k = 2 }\nS -> a (1.0)\n");
   CHECK_FALSE(bad->program);
   CHECK(bad->messages().find("read-only") != std::string::npos);
   CHECK(bad->messages().find("'string' where 'int' is expected") != std::string::npos);
 }
 
 TEST_CASE("threaded attributes may be written on both sides and read after evaluation") {
-  auto c = test::compile("grammar g\nterminal a\nattributes S, B { threaded n: int = 0 }\nstart S\n"
-                   "S -> B (1.0) { B.n = S.n + 1; assert producible(B); S.n = B.n; B.n = 0 }\n"
-                   "B -> a (1.0) { B.n = B.n * 2 }\n");
+  auto c = test::compile(
+      "grammar g\nterminal a\nattributes S, B { threaded n: int = 0 }\nstart S\n"
+      "S -> B (1.0) { B.n = S.n + 1; assert producible(B); S.n = B.n; B.n = 0 }\n"
+      "B -> a (1.0) { B.n = B.n * 2 }\n");
   INFO(c->messages());
   CHECK(c->program);
 }
@@ -133,8 +141,10 @@ TEST_CASE("a module cannot define rules and must be named as used") {
     if (n == "misnamed") return std::string("module other\n");
     return std::nullopt;
   };
-  CHECK_FALSE(frontend::compile_text(sources, "m.mpg", "grammar g\nuse bad\nterminal a\n"
-                                     "start S\nS -> a (1.0)\n", options, d));
+  CHECK_FALSE(frontend::compile_text(sources, "m.mpg",
+                                     "grammar g\nuse bad\nterminal a\n"
+                                     "start S\nS -> a (1.0)\n",
+                                     options, d));
   std::ostringstream out;
   d.print(out, sources);
   CHECK(out.str().find("modules cannot define rules") != std::string::npos);
@@ -176,13 +186,15 @@ TEST_CASE("a grammar of 6,000 rules compiles with its arenas sized exactly") {
   // About 700 kB of source: the tree's pool starts with a block of more than 4 MiB (the
   // huge-page path) and the arenas hold hundreds of thousands of nodes.
   constexpr int kRules = 6000;
-  std::string text = "grammar chain\nterminal t\nattributes nonterminal {\n"
-                     "  inherited budget: int = 10\n  synthesized size: int\n}\nstart N0\n";
+  std::string text =
+      "grammar chain\nterminal t\nattributes nonterminal {\n"
+      "  inherited budget: int = 10\n  synthesized size: int\n}\nstart N0\n";
   for (int i = 0; i < kRules; ++i) {
     if (i + 1 < kRules)
-      text += fmt::format("N{0} -> t N{1} t (0.5) {{\n  N{1}.budget = N{0}.budget - 1\n"
-                          "  N{0}.size = N{1}.size + 1\n}}\n  | t (0.5) {{ N{0}.size = 1 }}\n",
-                          i, i + 1);
+      text += fmt::format(
+          "N{0} -> t N{1} t (0.5) {{\n  N{1}.budget = N{0}.budget - 1\n"
+          "  N{0}.size = N{1}.size + 1\n}}\n  | t (0.5) {{ N{0}.size = 1 }}\n",
+          i, i + 1);
     else
       text += fmt::format("N{} -> t {{ N{}.size = 1 }}\n", i, i);
   }

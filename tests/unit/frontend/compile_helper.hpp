@@ -29,8 +29,8 @@ inline std::unique_ptr<Compiled> compile(std::string text, std::string name = "t
   frontend::CompileOptions options;
   options.resolve_module = stdlib::find_module;
   options.module_names = stdlib::module_names();
-  c->program = frontend::compile_text(c->sources, std::move(name), std::move(text), options,
-                                      c->diagnostics);
+  c->program =
+      frontend::compile_text(c->sources, std::move(name), std::move(text), options, c->diagnostics);
   return c;
 }
 
@@ -41,6 +41,8 @@ inline std::string read(const std::filesystem::path& p) {
   return ss.str();
 }
 
-inline std::filesystem::path source_dir() { return MPG_SOURCE_DIR; }
+inline std::filesystem::path source_dir() {
+  return MPG_SOURCE_DIR;
+}
 
 }  // namespace mpg::test

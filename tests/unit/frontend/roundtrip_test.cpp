@@ -12,7 +12,8 @@ using namespace mpg;
 namespace {
 std::vector<std::filesystem::path> example_grammars() {
   std::vector<std::filesystem::path> out;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(test::source_dir() / "examples"))
+  for (const auto& e :
+       std::filesystem::recursive_directory_iterator(test::source_dir() / "examples"))
     if (e.path().extension() == ".mpg") out.push_back(e.path());
   std::sort(out.begin(), out.end());
   return out;

@@ -22,7 +22,6 @@ namespace {
 
 using Matrix = std::vector<std::vector<double>>;
 
-
 std::string fmt(double x) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.17g", x);
@@ -145,8 +144,7 @@ void check_row(std::uint32_t a, std::span<const ClosureEntry> row, const Dense& 
 
 }  // namespace
 
-TEST_CASE("sparse closures equal the dense formula on random grammars with cycles",
-          "[closure]") {
+TEST_CASE("sparse closures equal the dense formula on random grammars with cycles", "[closure]") {
   Rng rng(1995);
   int cyclic_trials = 0;  // trials whose unit relation has a cycle
   for (int trial = 0; trial < 40; ++trial) {

@@ -25,7 +25,9 @@ constexpr const char* kAssembly =
     "BOARD -> take_board close_board give_board open_board home : 1.0\n"
     "SCREW -> take_screw close_screw give_screw open_screw home : 1.0\n";
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
 
 }  // namespace
 
@@ -40,8 +42,7 @@ TEST_CASE("corpus deduplication keeps first-appearance order", "[corpus]") {
   CHECK(d.counts == c.counts);
 }
 
-TEST_CASE("corpus deduplication by hashing agrees with a sorted map, slots included",
-          "[corpus]") {
+TEST_CASE("corpus deduplication by hashing agrees with a sorted map, slots included", "[corpus]") {
   // Many short sequences over 3 symbols, so that repeats and hash-table probes are common.
   std::vector<Sequence> demos;
   std::uint64_t x = 12345;

@@ -86,8 +86,7 @@ TEST_CASE("demonstrations: unknown words interned as terminals in order of first
   CHECK(diags.error_count() == 1);
 }
 
-TEST_CASE("demonstrations: words that hash alike and more words than the cache holds",
-          "[demos]") {
+TEST_CASE("demonstrations: words that hash alike and more words than the cache holds", "[demos]") {
   // The reader's word cache hashes a word's first and last 8 bytes and its length: these
   // 600 terminals share all three and differ only in the middle, and there are more of them
   // than the cache stores, so every lookup must still compare the whole word. The expected

@@ -92,8 +92,7 @@ TEST_CASE("S -> S S | a: parse counts are the Catalan numbers", "[earley]") {
     CHECK(r.parse_count == catalan(n - 1));
     const double expected = log_catalan(n - 1) + (n - 1) * std::log(0.4) + n * std::log(0.6);
     CHECK(r.log_prob == Approx(expected).epsilon(1e-11));
-    CHECK(r.viterbi_log_prob ==
-          Approx((n - 1) * std::log(0.4) + n * std::log(0.6)).epsilon(1e-12));
+    CHECK(r.viterbi_log_prob == Approx((n - 1) * std::log(0.4) + n * std::log(0.6)).epsilon(1e-12));
   }
   // C_37 > 2^64: saturates.
   CHECK(parse(g, test::repeat(b.symbols, "a", 38), ws).parse_count == UINT64_MAX);
@@ -280,8 +279,7 @@ TEST_CASE("a chart that would outgrow the memory budget stops cleanly", "[earley
   const std::size_t saved = memory_budget();
   REQUIRE(parse(g, s, ws).ok);
   // The estimate is a lower bound of what a parse holds.
-  CHECK(ws.memory_bytes() >=
-        chart_bytes_estimate(g.nonterminal_count(), g.code_count(), s.size()));
+  CHECK(ws.memory_bytes() >= chart_bytes_estimate(g.nonterminal_count(), g.code_count(), s.size()));
   set_memory_budget(std::size_t{32} << 20);
   const ParseResult over = parse(g, s, plain);
   CHECK(over.over_budget);

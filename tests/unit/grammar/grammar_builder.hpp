@@ -26,7 +26,7 @@ struct Built {
 
 inline ir::SymbolKind kind_of(const std::string& name) {
   return std::islower(static_cast<unsigned char>(name[0])) ? ir::SymbolKind::Terminal
-                                                            : ir::SymbolKind::NonTerminal;
+                                                           : ir::SymbolKind::NonTerminal;
 }
 
 /// The first rule's left-hand side is the start symbol.

@@ -80,11 +80,21 @@ std::string random_leo_grammar(Rng& rng, int k) {
     const int forms = 1 + static_cast<int>(rng.next() % 4);
     for (int f = 0; f < forms; ++f) {
       switch (rng.next() % 5) {
-        case 0: rhs.push_back(cat(t(), " ", nt())); break;
-        case 1: rhs.push_back(cat(t(), " ", t(), " ", nt())); break;
-        case 2: rhs.push_back(nt()); break;
-        case 3: rhs.push_back(cat(nt(), " ", t())); break;
-        default: rhs.push_back(cat(t(), " ", nt())); break;
+        case 0:
+          rhs.push_back(cat(t(), " ", nt()));
+          break;
+        case 1:
+          rhs.push_back(cat(t(), " ", t(), " ", nt()));
+          break;
+        case 2:
+          rhs.push_back(nt());
+          break;
+        case 3:
+          rhs.push_back(cat(nt(), " ", t()));
+          break;
+        default:
+          rhs.push_back(cat(t(), " ", nt()));
+          break;
       }
       w.push_back(0.05 + rng.uniform());
     }
@@ -178,8 +188,8 @@ TEST_CASE("right-recursive turns with unit productions, 100,000 terminals", "[le
     REQUIRE(expected_counts(g, s, ws, 2.0, c).ok);
     // Flat order: START → TURNS, TURNS → TURN TURNS, TURNS → TURN, TURN → BOARD, TURN → SCREW,
     // BOARD → …, SCREW → …; weight 2.
-    const double expected[] = {1, turns - 1.0, 1, turns - 1.0 * screws, 1.0 * screws,
-                               turns - 1.0 * screws, 1.0 * screws};
+    const double expected[] = {
+        1, turns - 1.0, 1, turns - 1.0 * screws, 1.0 * screws, turns - 1.0 * screws, 1.0 * screws};
     for (std::size_t p = 0; p < 7; ++p) {
       CAPTURE(p);
       CHECK(close_to(c[p], 2.0 * expected[p], 1e-10));

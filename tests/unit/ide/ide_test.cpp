@@ -2,9 +2,9 @@
 // Feature tests of the analysis library behind `mpgc lsp` (ide/), called directly as clangd's
 // tests call ClangdServer: hover, definition, references, rename, completion, formatting,
 // outline, semantic tokens, half-typed buffers, and every offset of every example.
+#include <fmt/format.h>
 #include <catch2/catch.hpp>
 #include <filesystem>
-#include <fmt/format.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -67,8 +67,8 @@ TEST_CASE("line index: offsets and UTF-16 / UTF-8 positions", "[ide]") {
   // "ρ" is 2 bytes and 1 UTF-16 unit; "😀" is 4 bytes and 2 UTF-16 units (a surrogate pair).
   mpg::ide::LineIndex lines("ab\nρx😀y\n");
   using mpg::ide::Encoding;
-  CHECK(lines.position(4, Encoding::Utf8) == mpg::ide::Position{1, 1});  // inside ρ: clamps
-  CHECK(lines.position(5, Encoding::Utf16) == mpg::ide::Position{1, 1});  // after ρ
+  CHECK(lines.position(4, Encoding::Utf8) == mpg::ide::Position{1, 1});    // inside ρ: clamps
+  CHECK(lines.position(5, Encoding::Utf16) == mpg::ide::Position{1, 1});   // after ρ
   CHECK(lines.position(10, Encoding::Utf16) == mpg::ide::Position{1, 4});  // after 😀
   CHECK(lines.position(10, Encoding::Utf8) == mpg::ide::Position{1, 7});
   CHECK(lines.position(10, Encoding::Utf32) == mpg::ide::Position{1, 3});
@@ -98,8 +98,9 @@ TEST_CASE("hover: productions, attribute kinds and types, builtins from the stdl
   std::string signature = stdlib.substr(decl, stdlib.find('\n', decl) - decl);
   std::size_t comment = stdlib.rfind("\n// If", decl) + 4;
   std::string first_doc_line = stdlib.substr(comment, stdlib.find('\n', comment) - comment);
-  std::string g = "grammar g\nuse sequencing\nterminal t\nstart S\nS -> t (1.0) {\n"
-                  "  traverse(t, S.viapoints)\n}\n";
+  std::string g =
+      "grammar g\nuse sequencing\nterminal t\nstart S\nS -> t (1.0) {\n"
+      "  traverse(t, S.viapoints)\n}\n";
   Analysis b(g, {});
   auto t = b.hover(kMainFile, at(g, "traverse"));
   REQUIRE(t);
@@ -124,8 +125,9 @@ TEST_CASE("definition and references: symbols, attributes, modules", "[ide]") {
   CHECK(refs.size() == 6);
   CHECK(a.references(kMainFile, at(kAnbn, "synthesized depth") + 12, false).size() == 5);
 
-  std::string g = "grammar g\nuse sequencing\nterminal t\nstart S\nS -> t (1.0) {\n"
-                  "  S.transition = t.endpoint\n}\n";
+  std::string g =
+      "grammar g\nuse sequencing\nterminal t\nstart S\nS -> t (1.0) {\n"
+      "  S.transition = t.endpoint\n}\n";
   Analysis b(g, {});
   auto m = b.definition(kMainFile, at(g, "sequencing"));
   REQUIRE(m.size() == 1);
@@ -147,16 +149,20 @@ TEST_CASE("rename: every occurrence, clashes and keywords refused", "[ide]") {
   // A second method: rename the whole words in the text by hand.
   std::string expected;
   for (std::size_t i = 0; i < kAnbn.size(); ++i) {
-    auto word = [&](std::size_t k) { return k < kAnbn.size() && (std::isalnum(kAnbn[k]) || kAnbn[k] == '_'); };
-    if (kAnbn[i] == 'A' && !word(i + 1) && (i == 0 || !word(i - 1))) expected += "AA";
-    else expected += kAnbn[i];
+    auto word = [&](std::size_t k) {
+      return k < kAnbn.size() && (std::isalnum(kAnbn[k]) || kAnbn[k] == '_');
+    };
+    if (kAnbn[i] == 'A' && !word(i + 1) && (i == 0 || !word(i - 1)))
+      expected += "AA";
+    else
+      expected += kAnbn[i];
   }
   CHECK(renamed == expected);
   CHECK(Analysis(renamed, {}).program() != nullptr);
-  CHECK_FALSE(a.rename(at(kAnbn, "A -> a b"), "b"));        // a terminal's name
-  CHECK_FALSE(a.rename(at(kAnbn, "A -> a b"), "START"));    // another non-terminal
-  CHECK_FALSE(a.rename(at(kAnbn, "A -> a b"), "assert"));   // a keyword
-  CHECK_FALSE(a.rename(at(kAnbn, "A -> a b"), "9lives"));   // not a name
+  CHECK_FALSE(a.rename(at(kAnbn, "A -> a b"), "b"));       // a terminal's name
+  CHECK_FALSE(a.rename(at(kAnbn, "A -> a b"), "START"));   // another non-terminal
+  CHECK_FALSE(a.rename(at(kAnbn, "A -> a b"), "assert"));  // a keyword
+  CHECK_FALSE(a.rename(at(kAnbn, "A -> a b"), "9lives"));  // not a name
   CHECK_FALSE(a.rename(at(kAnbn, "synthesized depth") + 12, "max_depth"));
   auto attr = a.rename(at(kAnbn, "synthesized depth") + 12, "count");
   REQUIRE(attr);
@@ -174,8 +180,9 @@ TEST_CASE("completion: attributes after X., keywords, modules, symbols and built
   for (const auto& c : a.complete(static_cast<std::uint32_t>(g.size()))) labels.insert(c.label);
   CHECK(labels == std::set<std::string>{"max_depth", "depth"});
 
-  std::string k = "grammar g\nuse sequencing\nterminal t { keywords = [\"stone\"] }\n"
-                  "terminal u { keywords = [";
+  std::string k =
+      "grammar g\nuse sequencing\nterminal t { keywords = [\"stone\"] }\n"
+      "terminal u { keywords = [";
   Analysis b(k, {});
   auto items = b.complete(static_cast<std::uint32_t>(k.size()));
   REQUIRE(items.size() == 1);
@@ -201,8 +208,9 @@ TEST_CASE("completion: attributes after X., keywords, modules, symbols and built
 }
 
 TEST_CASE("a half-typed buffer still answers for what parsed", "[ide]") {
-  std::string g = "grammar g\nterminal a, b\nstart S\nS -> T (1.0)\nBROKEN -> a (\n"
-                  "T -> a b (1.0)\n";
+  std::string g =
+      "grammar g\nterminal a, b\nstart S\nS -> T (1.0)\nBROKEN -> a (\n"
+      "T -> a b (1.0)\n";
   Analysis a(g, {});
   CHECK_FALSE(a.complete());
   CHECK(a.program() == nullptr);
@@ -235,8 +243,8 @@ TEST_CASE("outline and semantic tokens", "[ide]") {
 }
 
 TEST_CASE("every example: canonical format, and every offset and prefix answers", "[ide]") {
-  for (const auto& entry :
-       std::filesystem::recursive_directory_iterator(std::filesystem::path(MPG_SOURCE_DIR) / "examples")) {
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(
+           std::filesystem::path(MPG_SOURCE_DIR) / "examples")) {
     if (entry.path().extension() != ".mpg") continue;
     std::string text = read(entry.path());
     mpg::ide::AnalysisOptions options;
@@ -247,8 +255,7 @@ TEST_CASE("every example: canonical format, and every offset and prefix answers"
     auto formatted = a.format();
     REQUIRE(formatted);
     CHECK(*formatted == text);  // the examples are kept canonical (mpgc fmt --check)
-    for (const auto& o : a.occurrences())
-      CHECK(text_of(a, o.range) == a.entities()[o.entity].name);
+    for (const auto& o : a.occurrences()) CHECK(text_of(a, o.range) == a.entities()[o.entity].name);
     for (std::uint32_t i = 0; i <= text.size(); i += 3) {
       (void)a.hover(kMainFile, i);
       (void)a.definition(kMainFile, i);
@@ -266,7 +273,8 @@ TEST_CASE("every example: canonical format, and every offset and prefix answers"
   }
 }
 
-TEST_CASE("the grammar's ProMP library: terminal completion, hover, a warning when missing", "[ide]") {
+TEST_CASE("the grammar's ProMP library: terminal completion, hover, a warning when missing",
+          "[ide]") {
   auto dir = std::filesystem::path(MPG_SOURCE_DIR) / "examples/tictactoe";
   nlohmann::json lib = nlohmann::json::parse(read(dir / "tictactoe.promp.json"));
   std::set<std::string> primitives;
@@ -288,7 +296,8 @@ TEST_CASE("the grammar's ProMP library: terminal completion, hover, a warning wh
   CHECK(h->markdown.find(fmt::format("duration: {:.3f} s", close_duration)) != std::string::npos);
   CHECK(h->markdown.find(fmt::format("DOFs: {}", lib["dofs"].size())) != std::string::npos);
 
-  std::string m = "grammar g\nlibrary \"no_such_library.json\"\nterminal a\nstart S\nS -> a (1.0)\n";
+  std::string m =
+      "grammar g\nlibrary \"no_such_library.json\"\nterminal a\nstart S\nS -> a (1.0)\n";
   options.path = (dir / "unsaved.mpg").string();
   Analysis b(m, options);
   REQUIRE(b.diagnostics().size() == 1);

@@ -24,12 +24,13 @@ double closed_log_pois(int k, double lambda) {
 
 TEST_CASE("Table 2's posterior under the paper's prior, eta = 5, 2, 3, in closed form",
           "[prior][closed-form]") {
-  const std::vector<std::string> ab = {"pick_far", "pick_near", "close", "place_right",
-                                       "place_left", "open", "home"};
+  const std::vector<std::string> ab = {"pick_far",   "pick_near", "close", "place_right",
+                                       "place_left", "open",      "home"};
   const auto problem = induce_test::tictactoe_problem();
   const auto t2 = parse(
       "START -> MOVE ; MOVE -> pick_near TO | pick_far TO ; TO -> LEFT home | RIGHT home ;"
-      "LEFT -> close place_left open ; RIGHT -> close place_right open", ab);
+      "LEFT -> close place_left open ; RIGHT -> close place_right open",
+      ab);
   Scorer scorer(problem, PriorParams{5, 2, 3});
   const Score s = scorer.score(t2);
   REQUIRE(s.valid);
@@ -42,8 +43,8 @@ TEST_CASE("Table 2's posterior under the paper's prior, eta = 5, 2, 3, in closed
   // Pois(3;3) = 4.5e^-3, so Σγ = 2e^-5 (3 + 2·4.5 + 2·4.5) = 42 e^-5.
   const double sum_gamma = 42.0 * std::exp(-5.0);
   // Eq. 13: Pois(5;5) / 5 · Σγ, Pois(5;5) = 5^5 e^-5 / 120.
-  const double lp = std::log(std::pow(5.0, 5) * std::exp(-5.0) / 120.0) - std::log(5.0) +
-                    std::log(sum_gamma);
+  const double lp =
+      std::log(std::pow(5.0, 5) * std::exp(-5.0) / 120.0) - std::log(5.0) + std::log(sum_gamma);
   CHECK(s.log_likelihood == Approx(ll).epsilon(1e-7));
   CHECK(s.log_priors[static_cast<std::size_t>(PriorKind::GrammarPoisson)] ==
         Approx(lp).epsilon(1e-9));

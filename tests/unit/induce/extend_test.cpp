@@ -31,19 +31,18 @@ TEST_CASE("extend_grammar: the uncovered demonstrations become new START alterna
         canonicalize(g).grammar);
 }
 
-TEST_CASE("carry_over: languages first, then shared productions, recursion included",
-          "[extend]") {
+TEST_CASE("carry_over: languages first, then shared productions, recursion included", "[extend]") {
   const std::vector<std::string> ab = {"a", "b", "c", "d"};
   const auto from = parse("START -> X Y | Y ; X -> a b ; Y -> c Y | c", ab);
   // X is now Q (same language, other productions), Y is P (recursive: matched by its shared
   // productions), Z is new.
-  const auto out = parse("START -> Q P | Z P | P ; P -> c P | c | d ; Q -> a B ; B -> b ; Z -> d",
-                         ab);
+  const auto out =
+      parse("START -> Q P | Z P | P ; P -> c P | c | d ; Q -> a B ; B -> b ; Z -> d", ab);
   const Carried c = carry_over(from, out);
   REQUIRE(c.nonterminal.size() == 5);  // START, P, Q, B, Z
   CHECK(c.nonterminal[0] == 0);
-  CHECK(c.nonterminal[1] == 2);  // P ↔ Y
-  CHECK(c.nonterminal[2] == 1);  // Q ↔ X
+  CHECK(c.nonterminal[1] == 2);          // P ↔ Y
+  CHECK(c.nonterminal[2] == 1);          // Q ↔ X
   CHECK(c.nonterminal[3] == kNoOrigin);  // B → b: no counterpart
   CHECK(c.nonterminal[4] == kNoOrigin);  // Z → d: new
   // START: Q P ↔ X Y, P ↔ Y; Z P is new. P: c P ↔ c Y, c ↔ c, d new. Q: a B has no counterpart.
@@ -57,10 +56,12 @@ TEST_CASE("carry_over: languages first, then shared productions, recursion inclu
 }
 
 TEST_CASE("extend: half + half reaches the posterior of both halves at once", "[extend]") {
-  const std::vector<std::string> ab = {"pick_far", "pick_near", "close", "place_right",
-                                       "place_left", "open", "home"};
-  const std::string far = "pick_far close place_right open home x5 ; pick_far close place_left open home x4";
-  const std::string near = "pick_near close place_right open home x3 ; pick_near close place_left open home x3";
+  const std::vector<std::string> ab = {"pick_far",   "pick_near", "close", "place_right",
+                                       "place_left", "open",      "home"};
+  const std::string far =
+      "pick_far close place_right open home x5 ; pick_far close place_left open home x4";
+  const std::string near =
+      "pick_near close place_right open home x3 ; pick_near close place_left open home x3";
   // 16 chains (4 stop at −25.06 with this seed), geometric-poisson at η = 5, 2, 3 with η_R fixed.
   // Under the default marginal prior with η_R integrated out the extended search ends 0.67 nats
   // below the direct one on this seed (measured, −28.05 against −27.38).

@@ -19,7 +19,9 @@ using mpg::induce_test::show;
 
 namespace {
 
-std::uint64_t canon(const InductionGrammar& g) { return canonicalize(dedup(g).grammar).hash; }
+std::uint64_t canon(const InductionGrammar& g) {
+  return canonicalize(dedup(g).grammar).hash;
+}
 
 // Whether the grammar (fitted by EM on p) generates every sequence of `extra` (space-separated).
 bool generates(const InductionProblem& p, const InductionGrammar& g, const std::string& extra) {
@@ -58,8 +60,8 @@ TEST_CASE("the polish reaches recursion when the counts are geometric", "[genera
   // Counts 16, 8, 4, 2 of (a b c)^k (52 units in 30 demonstrations): the recursive grammar's
   // Dirichlet marginal beats the enumeration's (computed below by hand).
   const std::vector<std::string> al = {"a", "b", "c"};
-  const InductionProblem p = problem(
-      al, "a b c x16 ; a b c a b c x8 ; a b c a b c a b c x4 ; a b c a b c a b c a b c x2");
+  const InductionProblem p =
+      problem(al, "a b c x16 ; a b c a b c x8 ; a b c a b c a b c x4 ; a b c a b c a b c a b c x2");
   const InductionGrammar flat = parse("START -> U | U U | U U U | U U U U ; U -> a b c", al);
   Scorer scorer(p, PriorParams{});
   // Closed forms, α = 1: the enumeration ln[3! Π c_i! / (30 + 3)!], the recursion

@@ -90,9 +90,10 @@ inline grammar::InductionProblem problem(const std::vector<std::string>& alphabe
 /// examples/tictactoe/demos.txt as a problem: far-right x5, near-right x3, far-left x4,
 /// near-left x3 over the alphabet pick_far, pick_near, close, place_right, place_left, open, home.
 inline grammar::InductionProblem tictactoe_problem() {
-  return problem({"pick_far", "pick_near", "close", "place_right", "place_left", "open", "home"},
-                 "pick_far close place_right open home x5 ; pick_near close place_right open home x3 ;"
-                 "pick_far close place_left open home x4 ; pick_near close place_left open home x3");
+  return problem(
+      {"pick_far", "pick_near", "close", "place_right", "place_left", "open", "home"},
+      "pick_far close place_right open home x5 ; pick_near close place_right open home x3 ;"
+      "pick_far close place_left open home x4 ; pick_near close place_left open home x3");
 }
 
 }  // namespace mpg::induce_test
@@ -100,7 +101,8 @@ inline grammar::InductionProblem tictactoe_problem() {
 namespace mpg::induce_test {
 
 /// "START -> N1 | N2 ; N1 -> a b" for messages.
-inline std::string show(const grammar::InductionGrammar& g, const std::vector<std::string>& alphabet) {
+inline std::string show(const grammar::InductionGrammar& g,
+                        const std::vector<std::string>& alphabet) {
   using namespace mpg::grammar;
   std::ostringstream out;
   for (std::size_t k = 0; k < g.rules.size(); ++k) {
@@ -109,8 +111,10 @@ inline std::string show(const grammar::InductionGrammar& g, const std::vector<st
     for (std::size_t i = 0; i < g.rules[k].size(); ++i) {
       if (i) out << " |";
       for (Sym s : g.rules[k][i]) {
-        if (is_nonterminal_sym(s)) out << " N" << nonterminal_index(s);
-        else out << ' ' << alphabet[s];
+        if (is_nonterminal_sym(s))
+          out << " N" << nonterminal_index(s);
+        else
+          out << ' ' << alphabet[s];
       }
     }
   }
@@ -119,8 +123,8 @@ inline std::string show(const grammar::InductionGrammar& g, const std::vector<st
 
 // Every string over `alphabet_size` terminals of 1..max_length symbols that `grammar` generates,
 // found by parsing each of them.
-inline std::set<grammar::Rhs> language_up_to(const grammar::InductionGrammar& grammar, std::size_t alphabet_size,
-                             std::size_t max_length) {
+inline std::set<grammar::Rhs> language_up_to(const grammar::InductionGrammar& grammar,
+                                             std::size_t alphabet_size, std::size_t max_length) {
   using namespace mpg::grammar;
   mpg::ir::SymbolTable symbols;
   for (std::size_t t = 0; t < alphabet_size; ++t)
@@ -147,7 +151,8 @@ inline std::set<grammar::Rhs> language_up_to(const grammar::InductionGrammar& gr
   const CorpusScore scored = score(*compiled, corpus, ScoreOptions{false, false});
   std::set<Rhs> out;
   for (std::size_t i = 0; i < corpus.sequences.size(); ++i)
-    if (scored.results[i].ok) out.insert(Rhs(corpus.sequences[i].begin(), corpus.sequences[i].end()));
+    if (scored.results[i].ok)
+      out.insert(Rhs(corpus.sequences[i].begin(), corpus.sequences[i].end()));
   return out;
 }
 

@@ -36,16 +36,16 @@ std::map<std::uint64_t, double> reachable(const InductionProblem& problem, const
     if (w[Op::Chunk] > 0)
       for (const Rhs& r : d.chunk) next.push_back(apply_chunk(cur.grammar, r));
     if (w[Op::Split] > 0)
-    for (std::uint32_t a : d.split) {
-      const std::size_t r = cur.grammar.rules[a].size(), n = occurrences(cur.grammar, a);
-      for (std::uint64_t pm = 1; pm + 1 < (1ull << r); ++pm)
-        for (std::uint64_t om = 1; om + 1 < (1ull << n); ++om) {
-          std::vector<char> ps(r), os(n);
-          for (std::size_t i = 0; i < r; ++i) ps[i] = static_cast<char>((pm >> i) & 1);
-          for (std::size_t i = 0; i < n; ++i) os[i] = static_cast<char>((om >> i) & 1);
-          next.push_back(apply_split(cur.grammar, a, ps, os));
-        }
-    }
+      for (std::uint32_t a : d.split) {
+        const std::size_t r = cur.grammar.rules[a].size(), n = occurrences(cur.grammar, a);
+        for (std::uint64_t pm = 1; pm + 1 < (1ull << r); ++pm)
+          for (std::uint64_t om = 1; om + 1 < (1ull << n); ++om) {
+            std::vector<char> ps(r), os(n);
+            for (std::size_t i = 0; i < r; ++i) ps[i] = static_cast<char>((pm >> i) & 1);
+            for (std::size_t i = 0; i < n; ++i) os[i] = static_cast<char>((om >> i) & 1);
+            next.push_back(apply_split(cur.grammar, a, ps, os));
+          }
+      }
     for (const InductionGrammar& g : next) {
       if (!is_valid(g, problem.alphabet.size())) continue;
       CanonicalGrammar c = canonicalize(g);

@@ -15,8 +15,8 @@ using induce_test::parse;
 
 namespace {
 
-const std::vector<std::string> kAb = {"pick_far", "pick_near", "close", "place_left",
-                                      "place_right", "open", "home", "take_board",
+const std::vector<std::string> kAb = {"pick_far",    "pick_near",  "close",     "place_left",
+                                      "place_right", "open",       "home",      "take_board",
                                       "close_board", "give_board", "open_board"};
 
 /// The name of the non-terminal called `rule` in `text` (parse order = index).
@@ -28,9 +28,11 @@ std::string name_in(const std::string& text, std::size_t rule) {
 
 TEST_CASE("a choice is named by its common part", "[names]") {
   CHECK(name_in("START -> P close X open home ; P -> pick_far | pick_near ;"
-                "X -> place_left | place_right", 1) == "PICK");
+                "X -> place_left | place_right",
+                1) == "PICK");
   CHECK(name_in("START -> P close X open home ; P -> pick_far | pick_near ;"
-                "X -> place_left | place_right", 2) == "PLACE");
+                "X -> place_left | place_right",
+                2) == "PLACE");
   // The choice inside a frame: the common word at the differing position.
   CHECK(name_in("START -> pick_far T home ; T -> close place_left open | close place_right open",
                 1) == "CLOSE_PLACE_OPEN");
@@ -49,7 +51,8 @@ TEST_CASE("a repeated unit gets a plural, a sub-task its defining primitive", "[
   CHECK(name_in("START -> HS pick_far ; HS -> HS home | home", 1) == "HOMES");
   // A unit of several symbols written inline: the plural of the name of its string.
   CHECK(name_in("START -> R home ; R -> take_board close_board give_board open_board R |"
-                " take_board close_board give_board open_board", 1) == "BOARDS");
+                " take_board close_board give_board open_board",
+                1) == "BOARDS");
   CHECK(name_in("START -> R home ; R -> close open R | close open", 1) == "CLOSE_OPENS");
   CHECK(name_in("START -> R home ; R -> R close open | close open", 1) == "CLOSE_OPENS");
   // Not a repetition (two different units): no plural.

@@ -15,7 +15,9 @@ namespace {
 
 const std::vector<std::string> kAbc = {"a", "b", "c", "d", "x", "y"};
 
-std::uint64_t h(const InductionGrammar& g) { return canonicalize(g).hash; }
+std::uint64_t h(const InductionGrammar& g) {
+  return canonicalize(g).hash;
+}
 
 Domains domains_of(const InductionGrammar& g) {
   return compute_domains(g, ConnectivityRelation::everything(kAbc.size()),
@@ -89,15 +91,16 @@ TEST_CASE("merge domain follows the first/last Con sets of Sec. 7.2.2", "[domain
   CHECK(b.transparent[3][0] == 0);
   CHECK(b.transparent[3][1] == 0);
   CHECK(b.transparent[1][1] == 1);
-  CHECK(b.first[3][0][0] == 1u);       // first_arm(E) = {a}
-  CHECK(b.last[3][0][0] == 1u);        // last_arm(E) = {a}, x skipped
+  CHECK(b.first[3][0][0] == 1u);        // first_arm(E) = {a}
+  CHECK(b.last[3][0][0] == 1u);         // last_arm(E) = {a}, x skipped
   CHECK(b.last[3][1][0] == (1u << 4));  // last_hand(E) = {x}
 }
 
 TEST_CASE("merge unites productions and keeps duplicates; split undoes it", "[apply]") {
   const auto g = parse("START -> A | B ; A -> a ; B -> a | b", kAbc);
   const auto m = apply_merge(g, 1, 2);
-  CHECK(canonicalize(m).grammar == canonicalize(parse("START -> M | M ; M -> a | a | b", kAbc)).grammar);
+  CHECK(canonicalize(m).grammar ==
+        canonicalize(parse("START -> M | M ; M -> a | a | b", kAbc)).grammar);
   CHECK(dedup(m).grammar.production_count() == 3);  // START -> M ; M -> a | b
   const std::vector<char> ps = {0, 1, 1}, os = {0, 1};
   CHECK(h(apply_split(m, 1, ps, os)) == h(g));
@@ -187,8 +190,8 @@ TEST_CASE("exact move probabilities match enumeration, forward and reverse, on a
     for (const auto& [key, p] : table) {
       if (key.second == 0) continue;
       const Op op = static_cast<Op>(key.first);
-      const double exact = log_op_prob(d, opts.weights, op) +
-                           exact_log_move_prob(cur.grammar, d, op, key.second);
+      const double exact =
+          log_op_prob(d, opts.weights, op) + exact_log_move_prob(cur.grammar, d, op, key.second);
       CHECK(std::exp(exact) == Approx(p));
       ++moves_checked;
       // The reverse move from G' by enumeration there.
@@ -201,13 +204,18 @@ TEST_CASE("exact move probabilities match enumeration, forward and reverse, on a
           found = true;
         }
       };
-      for (const auto& [j, k] : d.merge) if (op == Op::Merge) try_one(apply_merge(cur.grammar, j, k));
-      for (std::uint32_t a : d.insert) if (op == Op::Insert) try_one(apply_insert(cur.grammar, a));
-      for (const Rhs& r : d.chunk) if (op == Op::Chunk) try_one(apply_chunk(cur.grammar, r));
+      for (const auto& [j, k] : d.merge)
+        if (op == Op::Merge) try_one(apply_merge(cur.grammar, j, k));
+      for (std::uint32_t a : d.insert)
+        if (op == Op::Insert) try_one(apply_insert(cur.grammar, a));
+      for (const Rhs& r : d.chunk)
+        if (op == Op::Chunk) try_one(apply_chunk(cur.grammar, r));
       if (op == Op::Split) {
         Rng rng(7);
         for (int t = 0; t < 2000 && !found; ++t) {
-          const Move m = sample_move(cur.grammar, d, ProposalOptions{OpWeights{{0, 1, 0, 0}}, ChunkProposal::Uniform, 0.1}, rng);
+          const Move m = sample_move(
+              cur.grammar, d, ProposalOptions{OpWeights{{0, 1, 0, 0}}, ChunkProposal::Uniform, 0.1},
+              rng);
           try_one(apply_move(cur.grammar, m));
         }
       }

@@ -17,8 +17,8 @@ using induce_test::show;
 namespace {
 
 const std::vector<std::string> kAbcde = {"a", "b", "c", "d", "e"};
-const std::vector<std::string> kTtt = {"pick_far",   "close", "place_right", "open",
-                                       "home",       "pick_near", "place_left"};
+const std::vector<std::string> kTtt = {"pick_far", "close",     "place_right", "open",
+                                       "home",     "pick_near", "place_left"};
 const std::string kTttDemos =
     "pick_far close place_right open home x5 ; pick_near close place_right open home x3 ;"
     "pick_far close place_left open home x4 ; pick_near close place_left open home x3";
@@ -29,7 +29,8 @@ Rhs words(const std::vector<std::string>& alphabet, const std::string& text) {
 
 bool whole_turns(const InductionGrammar& g) {
   const Rhs l = words(kTtt, "close place_left open"), r = words(kTtt, "close place_right open");
-  return has_nonterminal_for(g, {l, r}) || (has_nonterminal_for(g, {l}) && has_nonterminal_for(g, {r}));
+  return has_nonterminal_for(g, {l, r}) ||
+         (has_nonterminal_for(g, {l}) && has_nonterminal_for(g, {r}));
 }
 
 // The optimum of the issue (Table 2's structure with the pick under each place): START → N1
@@ -126,13 +127,15 @@ TEST_CASE("polish walks the tie to whole turns, and leaves it with tie-break fir
   Scorer scorer(p, PriorParams{5, 2, 3});
   const CanonicalGrammar start = canonicalize(parse(kSplitTurns, kTtt));
   const double l0 = scorer.score(start.grammar).log_posterior(PriorKind::GeometricPoisson);
-  const PolishResult r = polish(p, scorer, PriorKind::GeometricPoisson, start, TieBreak::Structure, f);
+  const PolishResult r =
+      polish(p, scorer, PriorKind::GeometricPoisson, start, TieBreak::Structure, f);
   REQUIRE(r.score.valid);
   INFO(show(r.grammar.grammar, kTtt));
   CHECK(r.steps >= 1);
   CHECK(r.score.log_posterior(PriorKind::GeometricPoisson) >= l0 - 1e-9);
   CHECK(whole_turns(r.grammar.grammar));
-  const PolishResult first = polish(p, scorer, PriorKind::GeometricPoisson, start, TieBreak::First, f);
+  const PolishResult first =
+      polish(p, scorer, PriorKind::GeometricPoisson, start, TieBreak::First, f);
   CHECK(first.steps == 0);
   CHECK_FALSE(whole_turns(first.grammar.grammar));
 }
@@ -144,7 +147,8 @@ TEST_CASE("polish from Table 3 climbs, generates every demonstration, and stops 
   Scorer scorer(p, PriorParams{5, 2, 3});
   const CanonicalGrammar start = canonicalize(initial_grammar(p.corpus));
   const double l0 = scorer.score(start.grammar).log_posterior(PriorKind::GeometricPoisson);
-  const PolishResult r = polish(p, scorer, PriorKind::GeometricPoisson, start, TieBreak::Structure, f);
+  const PolishResult r =
+      polish(p, scorer, PriorKind::GeometricPoisson, start, TieBreak::Structure, f);
   REQUIRE(r.score.valid);
   CHECK(r.steps >= 3);
   CHECK(r.score.log_posterior(PriorKind::GeometricPoisson) > l0 + 0.5);
@@ -165,8 +169,10 @@ TEST_CASE("polish from Table 3 climbs, generates every demonstration, and stops 
   CHECK(scorer.score(cut.grammar.grammar).valid);
 }
 
-TEST_CASE("geometric-poisson induction finds whole turns on tic-tac-toe, no flags factors the choices, paper mode does not polish",
-          "[polish]") {
+TEST_CASE(
+    "geometric-poisson induction finds whole turns on tic-tac-toe, no flags factors the choices, "
+    "paper mode does not polish",
+    "[polish]") {
   const auto p = induce_test::problem(kTtt, kTttDemos);
   InduceOptions o;  // the Sec. 9 setting: geometric-poisson at the paper's fixed η
   o.prior = PriorKind::GeometricPoisson;
@@ -183,8 +189,10 @@ TEST_CASE("geometric-poisson induction finds whole turns on tic-tac-toe, no flag
   INFO(show(n.best_dedup.grammar, kTtt));
   // The two choices each in their own non-terminal, and the language their product: the four
   // demonstrated sequences (all four combinations were demonstrated).
-  CHECK(has_nonterminal_for(n.best_dedup.grammar, {words(kTtt, "pick_far"), words(kTtt, "pick_near")}));
-  CHECK(has_nonterminal_for(n.best_dedup.grammar, {words(kTtt, "place_left"), words(kTtt, "place_right")}));
+  CHECK(has_nonterminal_for(n.best_dedup.grammar,
+                            {words(kTtt, "pick_far"), words(kTtt, "pick_near")}));
+  CHECK(has_nonterminal_for(n.best_dedup.grammar,
+                            {words(kTtt, "place_left"), words(kTtt, "place_right")}));
   const auto languages = finite_languages(n.best_dedup.grammar);
   REQUIRE(languages[0]);
   std::set<Rhs> product;
@@ -193,8 +201,7 @@ TEST_CASE("geometric-poisson induction finds whole turns on tic-tac-toe, no flag
       product.insert(words(kTtt, std::string(pick) + " close " + place + " open home"));
   CHECK(*languages[0] == product);
   Scorer scorer(p, o.eta);
-  CHECK(scorer.score(r.best_dedup.grammar).log_posterior(PriorKind::GrammarPoisson) >=
-        -25.0711);
+  CHECK(scorer.score(r.best_dedup.grammar).log_posterior(PriorKind::GrammarPoisson) >= -25.0711);
   InduceOptions paper = paper_options();
   paper.eta = o.eta;
   paper.trace = false;
@@ -218,7 +225,8 @@ TEST_CASE("the tie key prefers units that begin and end as a demonstration does"
   const Score so = scorer.score(outside), si = scorer.score(inside);
   REQUIRE(so.valid);
   REQUIRE(si.valid);
-  const double lo = so.log_posterior(PriorKind::Description), li = si.log_posterior(PriorKind::Description);
+  const double lo = so.log_posterior(PriorKind::Description),
+               li = si.log_posterior(PriorKind::Description);
   CHECK(std::abs(lo - li) < kTieTolerance * std::abs(lo));
   const TieKey ko = tie_key(outside, so, p.relation, f, TieBreak::Structure);
   const TieKey ki = tie_key(inside, si, p.relation, f, TieBreak::Structure);
@@ -226,7 +234,8 @@ TEST_CASE("the tie key prefers units that begin and end as a demonstration does"
   CHECK(ki.episodes == 1);
   CHECK(better(li, ki, lo, ko, TieBreak::Structure));
   // The polish walks the tie with a boundary shift (extend right of U by e).
-  const PolishResult r = polish(p, scorer, PriorKind::Description, canonicalize(outside), TieBreak::Structure, f);
+  const PolishResult r =
+      polish(p, scorer, PriorKind::Description, canonicalize(outside), TieBreak::Structure, f);
   REQUIRE(r.score.valid);
   INFO(show(r.grammar.grammar, kAbcde));
   CHECK(has_nonterminal_for(r.grammar.grammar, {words(kAbcde, "a b e"), words(kAbcde, "c d e")}));

@@ -12,7 +12,9 @@ using induce_test::parse;
 
 namespace {
 
-double pois(int k, double l) { return std::pow(l, k) * std::exp(-l) / std::tgamma(k + 1.0); }
+double pois(int k, double l) {
+  return std::pow(l, k) * std::exp(-l) / std::tgamma(k + 1.0);
+}
 
 }  // namespace
 
@@ -25,7 +27,8 @@ TEST_CASE("Grammar Poisson prior: Eq. 13-15 by hand", "[prior]") {
   const double g_b = pois(1, 2.0) * pois(1, 3.0);
   const double expected = pois(3, 5.0) / 3.0 * (g_start + g_a + g_b);
   CHECK(log_prior(PriorKind::GrammarPoisson, g, lp, 3, eta) == Approx(std::log(expected)));
-  const double geo = std::log(pois(3, 5.0)) + (std::log(g_start) + std::log(g_a) + std::log(g_b)) / 3;
+  const double geo =
+      std::log(pois(3, 5.0)) + (std::log(g_start) + std::log(g_a) + std::log(g_b)) / 3;
   CHECK(log_prior(PriorKind::GeometricPoisson, g, lp, 3, eta) == Approx(geo));
   // Baselines: Dirichlet(1) density ln (|R_A| − 1)! and MDL(r) = (1 + |r|) log2(|A| + |V|).
   const double bits = std::log2(6.0);
@@ -46,8 +49,8 @@ TEST_CASE("a prior is a probability: Grammar Poisson never exceeds 0", "[prior]"
 }
 
 TEST_CASE("scorer: the likelihood of Table 3 and Table 2 under EM", "[score]") {
-  const std::vector<std::string> ab = {"pick_far", "pick_near", "close", "place_right",
-                                       "place_left", "open", "home"};
+  const std::vector<std::string> ab = {"pick_far",   "pick_near", "close", "place_right",
+                                       "place_left", "open",      "home"};
   const auto problem = induce_test::tictactoe_problem();
   Scorer scorer(problem, PriorParams{5, 2, 3});
   const Score s0 = scorer.score(initial_grammar(problem.corpus));
@@ -56,15 +59,17 @@ TEST_CASE("scorer: the likelihood of Table 3 and Table 2 under EM", "[score]") {
   CHECK(s0.log_likelihood == Approx(ll0));
   const auto t2 = parse(
       "START -> MOVE ; MOVE -> pick_near TO | pick_far TO ; TO -> LEFT home | RIGHT home ;"
-      "LEFT -> close place_left open ; RIGHT -> close place_right open", ab);
+      "LEFT -> close place_left open ; RIGHT -> close place_right open",
+      ab);
   const Score s2 = scorer.score(t2);
   REQUIRE(s2.valid);
-  const double ll2 = 6 * std::log(0.4) + 9 * std::log(0.6) + 7 * std::log(7.0 / 15) +
-                     8 * std::log(8.0 / 15);
+  const double ll2 =
+      6 * std::log(0.4) + 9 * std::log(0.6) + 7 * std::log(7.0 / 15) + 8 * std::log(8.0 / 15);
   CHECK(s2.log_likelihood == Approx(ll2).epsilon(1e-6));
   // A grammar that misses a demonstration is invalid.
   const auto bad = parse("START -> pick_far close place_right open home", ab);
   CHECK_FALSE(scorer.score(bad).valid);
   WARN("Table 2 log posterior (grammar-poisson) = " << s2.log_posterior(PriorKind::GrammarPoisson)
-       << ", initial = " << s0.log_posterior(PriorKind::GrammarPoisson));
+                                                    << ", initial = "
+                                                    << s0.log_posterior(PriorKind::GrammarPoisson));
 }

@@ -19,14 +19,17 @@ namespace {
 
 const std::vector<std::string> kReadableAlphabet = {"a", "b", "c", "d", "e"};
 
-std::uint64_t readable_hash(const InductionGrammar& g) { return canonicalize(g).hash; }
+std::uint64_t readable_hash(const InductionGrammar& g) {
+  return canonicalize(g).hash;
+}
 
 }  // namespace
 
 TEST_CASE("a repeated unit written inline gets its own rule", "[readable]") {
   const InductionGrammar g = parse("START -> a R e ; R -> b c R | b c", kReadableAlphabet);
   const InductionGrammar r = readable(g, Frames{});
-  CHECK(readable_hash(r) == readable_hash(parse("START -> a R e ; R -> U R | U ; U -> b c", kReadableAlphabet)));
+  CHECK(readable_hash(r) ==
+        readable_hash(parse("START -> a R e ; R -> U R | U ; U -> b c", kReadableAlphabet)));
   CHECK(language_up_to(r, 5, 7) == language_up_to(g, 5, 7));
   // Left recursion, and a unit that already has a rule (reused, not copied).
   const InductionGrammar left = parse("START -> R e ; R -> R U | U ; U -> b c", kReadableAlphabet);
@@ -39,7 +42,8 @@ TEST_CASE("a repeated unit written inline gets its own rule", "[readable]") {
 TEST_CASE("an optional run gets its own rule", "[readable]") {
   const InductionGrammar g = parse("START -> a b c d e | a b e", kReadableAlphabet);
   const InductionGrammar r = readable(g, Frames{});
-  CHECK(readable_hash(r) == readable_hash(parse("START -> a b O e | a b e ; O -> c d", kReadableAlphabet)));
+  CHECK(readable_hash(r) ==
+        readable_hash(parse("START -> a b O e | a b e ; O -> c d", kReadableAlphabet)));
   CHECK(has_nonterminal_for(r, {Rhs{2, 3}}));
   CHECK(language_up_to(r, 5, 6) == language_up_to(g, 5, 6));
   // A run of one symbol is not a sub-task of its own.
@@ -48,7 +52,8 @@ TEST_CASE("an optional run gets its own rule", "[readable]") {
 }
 
 TEST_CASE("the rewrite keeps the likelihood of the demonstrations", "[readable]") {
-  const InductionGrammar g = parse("START -> a R e | a e ; R -> b c d R | b c d", kReadableAlphabet);
+  const InductionGrammar g =
+      parse("START -> a R e | a e ; R -> b c d R | b c d", kReadableAlphabet);
   const InductionProblem p = problem(kReadableAlphabet, "a b c d e x3 ; a b c d b c d e x2 ; a e");
   Scorer scorer(p, PriorParams{});
   const Score before = scorer.score(g), after = scorer.score(readable(g, Frames{}));
@@ -63,7 +68,8 @@ TEST_CASE("a frame instance written inline gets its own rule", "[readable]") {
   const Frames f = frequent_frames(p.corpus, kReadableAlphabet.size());
   const InductionGrammar g = parse("START -> a P c e ; P -> b | d", kReadableAlphabet);
   const InductionGrammar r = readable(g, f);
-  CHECK(readable_hash(r) == readable_hash(parse("START -> F e ; F -> a P c ; P -> b | d", kReadableAlphabet)));
+  CHECK(readable_hash(r) ==
+        readable_hash(parse("START -> F e ; F -> a P c ; P -> b | d", kReadableAlphabet)));
   CHECK(language_up_to(r, 5, 6) == language_up_to(g, 5, 6));
   // Without the frame, or when the production is the instance itself, nothing changes.
   CHECK(readable_hash(readable(g, Frames{})) == readable_hash(g));
@@ -86,7 +92,8 @@ TEST_CASE("a choice between whole turns names each turn", "[readable]") {
   const InductionGrammar r = readable(g, f);
   INFO(mpg::induce_test::show(r, kReadableAlphabet));
   CHECK(readable_hash(r) ==
-        readable_hash(parse("START -> X X ; X -> A | C | d ; A -> a b e ; C -> c d e", kReadableAlphabet)));
+        readable_hash(
+            parse("START -> X X ; X -> A | C | d ; A -> a b e ; C -> c d e", kReadableAlphabet)));
   CHECK(language_up_to(r, 5, 6) == language_up_to(g, 5, 6));
   // A run that is not a whole turn and shares an end with another alternative stays inline
   // (b is the last symbol of both), and so do START's alternatives.

@@ -13,14 +13,18 @@ using namespace mpg::grammar;
 using induce_test::parse;
 
 namespace {
-const std::vector<std::string> kTicTacToe = {"pick_far", "pick_near", "close", "place_right",
-                                       "place_left", "open", "home"};
+const std::vector<std::string> kTicTacToe = {"pick_far",   "pick_near", "close", "place_right",
+                                             "place_left", "open",      "home"};
 }
 
 TEST_CASE("names are readable, unique and stable", "[names]") {
-  const auto g = canonicalize(parse(
-      "START -> MOVE ; MOVE -> pick_near TO | pick_far TO ; TO -> LEFT home | RIGHT home ;"
-      "LEFT -> close place_left open ; RIGHT -> close place_right open", kTicTacToe)).grammar;
+  const auto g =
+      canonicalize(
+          parse(
+              "START -> MOVE ; MOVE -> pick_near TO | pick_far TO ; TO -> LEFT home | RIGHT home ;"
+              "LEFT -> close place_left open ; RIGHT -> close place_right open",
+              kTicTacToe))
+          .grammar;
   const auto names = nonterminal_names(g, kTicTacToe);
   REQUIRE(names.size() == 5);
   CHECK(names[0] == "START");
@@ -44,7 +48,7 @@ TEST_CASE("finite languages are memoised and capped", "[names]") {
   REQUIRE(langs[2]);
   CHECK(langs[2]->size() == 2);
   REQUIRE(langs[1]);
-  CHECK(langs[1]->size() == 5);  // aa ab ba bb b
+  CHECK(langs[1]->size() == 5);                   // aa ab ba bb b
   CHECK_FALSE(finite_languages(g, 100, 100)[0]);  // 5^6 strings exceed the cap
   const auto rec = parse("START -> A ; A -> a A | a", {"a"});
   CHECK_FALSE(finite_languages(rec)[1]);
@@ -56,14 +60,16 @@ TEST_CASE("complete actions need a library's categories", "[tiebreak]") {
   rel.category_names = {"arm", "hand"};
   rel.categories = {{0}, {0}, {1}, {0}, {0}, {1}, {0}};
   rel.connectible.assign(kTicTacToe.size(), std::vector<char>(kTicTacToe.size(), 0));
-  rel.connectible[5][2] = rel.connectible[2][5] = 1;        // open <-> close
-  rel.connectible[6][0] = rel.connectible[6][1] = 1;        // home -> pick
+  rel.connectible[5][2] = rel.connectible[2][5] = 1;  // open <-> close
+  rel.connectible[6][0] = rel.connectible[6][1] = 1;  // home -> pick
   const auto turn = parse(
       "START -> N1 home | N2 home ; N1 -> pick_far L | pick_near L ; N2 -> pick_far R | "
-      "pick_near R ; L -> close place_left open ; R -> close place_right open", kTicTacToe);
+      "pick_near R ; L -> close place_left open ; R -> close place_right open",
+      kTicTacToe);
   const auto other = parse(
       "START -> pick_far X | pick_near X ; X -> close Y ; Y -> place_left Z | place_right Z ;"
-      "Z -> open home", kTicTacToe);
+      "Z -> open home",
+      kTicTacToe);
   CHECK(complete_actions(turn, rel) == 2);
   CHECK(complete_actions(other, rel) == 0);
   CHECK(complete_actions(turn, ConnectivityRelation::everything(kTicTacToe.size())) == 0);
@@ -86,7 +92,8 @@ TEST_CASE("paper mode takes Eq. 21's reverse as printed; the default checks it",
   const CanonicalGrammar next = canonicalize(apply_move(g.grammar, m));
   const Domains dn = compute_domains(next.grammar, rel, opts, {});
   const ProposalProbs paper = proposal_probs(ProposalMode::Paper, opts.weights, g, d, m, next, dn);
-  const ProposalProbs checked = proposal_probs(ProposalMode::Formula, opts.weights, g, d, m, next, dn);
+  const ProposalProbs checked =
+      proposal_probs(ProposalMode::Formula, opts.weights, g, d, m, next, dn);
   const ProposalProbs exact = proposal_probs(ProposalMode::Exact, opts.weights, g, d, m, next, dn);
   CHECK(std::isfinite(paper.log_reverse));
   CHECK(checked.log_reverse == -INFINITY);

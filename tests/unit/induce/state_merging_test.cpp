@@ -12,8 +12,8 @@
 #include "induce_test_util.hpp"
 
 using namespace mpg::grammar;
-using mpg::induce_test::parse;
 using mpg::induce_test::language_up_to;
+using mpg::induce_test::parse;
 using mpg::induce_test::problem;
 
 namespace {
@@ -34,9 +34,11 @@ InductionGrammar merged_grammar(const InductionProblem& p, int k, bool same_dept
 }
 
 // The closed form { prefix unit^k suffix : k ≥ 0 } up to max_length symbols.
-std::set<Rhs> repetitions(const Rhs& prefix, const Rhs& unit, const Rhs& suffix, std::size_t max_length) {
+std::set<Rhs> repetitions(const Rhs& prefix, const Rhs& unit, const Rhs& suffix,
+                          std::size_t max_length) {
   std::set<Rhs> out;
-  for (Rhs s = prefix; s.size() + suffix.size() <= max_length; s.insert(s.end(), unit.begin(), unit.end())) {
+  for (Rhs s = prefix; s.size() + suffix.size() <= max_length;
+       s.insert(s.end(), unit.begin(), unit.end())) {
     Rhs full = s;
     full.insert(full.end(), suffix.begin(), suffix.end());
     out.insert(full);
@@ -65,7 +67,8 @@ TEST_CASE("the expression store simplifies as it interns", "[state-merging]") {
 
 TEST_CASE("a repeated unit merges into a loop: c (a b)* d", "[state-merging]") {
   // Alphabet a, b, c, d = 0..3; the unit a b demonstrated 1, 2 and 3 times.
-  const InductionProblem p = problem({"a", "b", "c", "d"}, "c a b d ; c a b a b d ; c a b a b a b d");
+  const InductionProblem p =
+      problem({"a", "b", "c", "d"}, "c a b d ; c a b a b d ; c a b a b a b d");
   const InductionGrammar g = merged_grammar(p, 1);
   const std::set<Rhs> expected = repetitions({2}, {0, 1}, {3}, 9);  // closed form: c (a b)^k d
   CHECK(language_up_to(g, 4, 9) == expected);
@@ -91,12 +94,13 @@ TEST_CASE("a loop closes only over a part that is repeated in a demonstration", 
   CHECK(language_up_to(merged_grammar(twice, 1), 4, 9) == loop);
   // An optional part stays optional: a (d e)? b c, not a (d e)* b c.
   const InductionProblem optional = problem({"a", "b", "c", "d", "e"}, "a b c ; a d e b c");
-  CHECK(language_up_to(merged_grammar(optional, 1), 5, 9) == std::set<Rhs>{{0, 1, 2}, {0, 3, 4, 1, 2}});
+  CHECK(language_up_to(merged_grammar(optional, 1), 5, 9) ==
+        std::set<Rhs>{{0, 1, 2}, {0, 3, 4, 1, 2}});
 }
 
 TEST_CASE("every demonstration is in every candidate's language", "[state-merging]") {
-  const InductionProblem p = problem({"a", "b", "c", "d", "e"},
-                                     "a b c ; a d c ; e a b c e ; a b b b c ; d d");
+  const InductionProblem p =
+      problem({"a", "b", "c", "d", "e"}, "a b c ; a d c ; e a b c e ; a b b b c ; d d");
   const std::vector<InductionGrammar> candidates = regular_candidates(p.corpus, p.alphabet.size());
   REQUIRE_FALSE(candidates.empty());
   for (const InductionGrammar& g : candidates) {
@@ -121,14 +125,16 @@ TEST_CASE("merging by position generalises to the free combination of equal-leng
           "[state-merging]") {
   // Three of the eight sequences of (a b | c d)^3; merging only states of the same depth gives
   // all eight and nothing longer or shorter (no loop can close).
-  const InductionProblem p = problem({"a", "b", "c", "d"}, "a b a b c d ; c d a b a b ; a b c d c d");
+  const InductionProblem p =
+      problem({"a", "b", "c", "d"}, "a b a b c d ; c d a b a b ; a b c d c d");
   const InductionGrammar g = merged_grammar(p, 1, true);
   std::set<Rhs> expected;
   for (int m = 0; m < 8; ++m) {
     Rhs s;
     for (int i = 2; i >= 0; --i) {
       const bool board = ((m >> i) & 1) != 0;
-      s.insert(s.end(), board ? std::initializer_list<Sym>{0, 1} : std::initializer_list<Sym>{2, 3});
+      s.insert(s.end(),
+               board ? std::initializer_list<Sym>{0, 1} : std::initializer_list<Sym>{2, 3});
     }
     expected.insert(s);
   }

@@ -58,7 +58,8 @@ void check_names(const InductionGrammar& g, const std::vector<std::string>& alph
     CHECK(!n.empty());
     CHECK(std::isupper(static_cast<unsigned char>(n[0])));
     CHECK(std::all_of(n.begin(), n.end(), [](char c) {
-      return std::isupper(static_cast<unsigned char>(c)) || std::isdigit(static_cast<unsigned char>(c)) || c == '_';
+      return std::isupper(static_cast<unsigned char>(c)) ||
+             std::isdigit(static_cast<unsigned char>(c)) || c == '_';
     }));
     CHECK(std::find(alphabet.begin(), alphabet.end(), n) == alphabet.end());
   }
@@ -182,13 +183,15 @@ TEST_CASE("suite: a rule across two sub-tasks crosses a cut") {
     return suite::evaluate(t, demos, {g, std::vector<double>(g.production_count(), 0.0)}, 1)
         .cuts_respected;
   };
-  CHECK(cuts_of("START -> a Z d ; Z -> b c") == 0.0);         // [1, 3) crosses both
-  CHECK(cuts_of("START -> X c d ; X -> a b") == 1.0);         // [0, 2) is a cut
+  CHECK(cuts_of("START -> a Z d ; Z -> b c") == 0.0);           // [1, 3) crosses both
+  CHECK(cuts_of("START -> X c d ; X -> a b") == 1.0);           // [0, 2) is a cut
   CHECK(cuts_of("START -> W d ; W -> V c ; V -> a b") == 0.5);  // [0, 3) crosses, [0, 2) not
-  CHECK(std::isnan(cuts_of("START -> a b c d")));             // no span to judge
+  CHECK(std::isnan(cuts_of("START -> a b c d")));               // no span to judge
 }
 
-TEST_CASE("suite: the memorising initial grammar is precise, recalls no novel sequence and has no structure") {
+TEST_CASE(
+    "suite: the memorising initial grammar is precise, recalls no novel sequence and has no "
+    "structure") {
   const suite::Task& t = task_named("repeat-1");
   const auto demos = suite::sample_demonstrations(t, 20, 2);
   const grammar::Corpus corpus = grammar::Corpus::from(demos);
@@ -202,9 +205,9 @@ TEST_CASE("suite: the memorising initial grammar is precise, recalls no novel se
   // Held-out ln p by hand: the ML ρ of the initial grammar is the demonstrations' frequency; a
   // sequence never demonstrated gets the back-off −(|d| + 1) ln(|A| + 1).
   suite::EvalOptions o;
-  auto heldout = grammar::sample(*suite::EngineGrammar::make(t.alphabet, t.truth, t.log_probs)
-                                      .compiled,
-                                 o.heldout_samples, grammar::chain_seed(9, 2));
+  auto heldout =
+      grammar::sample(*suite::EngineGrammar::make(t.alphabet, t.truth, t.log_probs).compiled,
+                      o.heldout_samples, grammar::chain_seed(9, 2));
   REQUIRE(heldout);
   double expected = 0;
   for (const auto& d : *heldout) {
@@ -228,7 +231,8 @@ TEST_CASE("suite: the universal grammar recalls everything and is imprecise") {
   CHECK(m.heldout_ll < m.truth_ll);
 }
 
-TEST_CASE("suite: novel sequences are true, not demonstrated, and repeat beyond the demonstrations") {
+TEST_CASE(
+    "suite: novel sequences are true, not demonstrated, and repeat beyond the demonstrations") {
   const suite::Task& t = task_named("repeat-1");
   const auto demos = suite::sample_demonstrations(t, 10, 4);
   // A grammar that parses only the novel sequences would need them; the truth parses them all,
@@ -290,9 +294,9 @@ TEST_CASE("suite slice: the inducer's figures on one task per family do not regr
     check_names(induced.grammar, t.alphabet);
     const suite::Metrics m = suite::evaluate(t, demos, induced, 1);
     INFO(t.name << ": precision " << m.precision << ", recall " << m.recall << ", cuts respected "
-                << m.cuts_respected << ", structure "
-                << m.subtasks_found << "/" << t.subtasks.size() << ", held-out ln p "
-                << m.heldout_ll << " (truth " << m.truth_ll << ")");
+                << m.cuts_respected << ", structure " << m.subtasks_found << "/"
+                << t.subtasks.size() << ", held-out ln p " << m.heldout_ll << " (truth "
+                << m.truth_ll << ")");
     CHECK(m.precision >= 0.80);  // measured: 1.0 on six tasks, 0.84 on mixed-1
     precision.push_back(m.precision);
     recall.push_back(m.recall);

@@ -25,7 +25,8 @@ TEST_CASE("symbols are interned once, with dense ids") {
 
 TEST_CASE("grammar structure compares without ranges and blocks") {
   ir::Grammar g1, g2;
-  ir::Rule r{0, {{{1, 2}, std::log(0.5), {0, 1, 2}, 3}, {{1}, std::log(0.5), {}, ir::kNoBlock}}, {}};
+  ir::Rule r{
+      0, {{{1, 2}, std::log(0.5), {0, 1, 2}, 3}, {{1}, std::log(0.5), {}, ir::kNoBlock}}, {}};
   g1.rules.push_back(r);
   r.productions[0].range = {};
   r.productions[0].block = ir::kNoBlock;

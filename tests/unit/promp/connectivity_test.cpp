@@ -39,11 +39,11 @@ Library two_chain_library() {
   lib.dof_names = {"arm", "hand"};
   lib.categories = {Category{"arm", {0}, 0.1}, Category{"hand", {1}, 0.1}};
   lib.primitives = {
-      line_promp("reach", 0, 0.0, 1.0, 0.0, 0.01),   // arm 0 -> 1
-      line_promp("close", 1, 0.0, 1.0, 1.0, 0.01),   // hand 0 -> 1 (arm parked at 1)
-      line_promp("back", 0, 1.0, 0.0, 1.0, 0.01),    // arm 1 -> 0
-      line_promp("open", 1, 1.0, 0.0, 0.0, 0.01),    // hand 1 -> 0
-      line_promp("far", 0, 0.0, 3.0, 0.0, 0.1),      // arm 0 -> 3, wide start
+      line_promp("reach", 0, 0.0, 1.0, 0.0, 0.01),  // arm 0 -> 1
+      line_promp("close", 1, 0.0, 1.0, 1.0, 0.01),  // hand 0 -> 1 (arm parked at 1)
+      line_promp("back", 0, 1.0, 0.0, 1.0, 0.01),   // arm 1 -> 0
+      line_promp("open", 1, 1.0, 0.0, 0.0, 0.01),   // hand 1 -> 0
+      line_promp("far", 0, 0.0, 3.0, 0.0, 0.1),     // arm 0 -> 3, wide start
   };
   return lib;
 }
@@ -52,12 +52,12 @@ Library two_chain_library() {
 
 TEST_CASE("interval overlap closed forms", "[promp][connectivity]") {
   CHECK(interval_overlap(0.0, 1.0, 0.0, 1.0, 2.0) == Approx(1.0));
-  CHECK(interval_overlap(0.0, 1.0, 2.0, 1.0, 2.0) == Approx(0.5));    // [-2,2] vs [0,4]
+  CHECK(interval_overlap(0.0, 1.0, 2.0, 1.0, 2.0) == Approx(0.5));  // [-2,2] vs [0,4]
   CHECK(interval_overlap(0.0, 1.0, 10.0, 1.0, 2.0) == 0.0);
-  CHECK(interval_overlap(0.0, 1.0, 0.0, 10.0, 2.0) == Approx(1.0));   // covered by a wide b
-  CHECK(interval_overlap(0.0, 10.0, 0.0, 1.0, 2.0) == Approx(0.1));   // normalised by a
+  CHECK(interval_overlap(0.0, 1.0, 0.0, 10.0, 2.0) == Approx(1.0));  // covered by a wide b
+  CHECK(interval_overlap(0.0, 10.0, 0.0, 1.0, 2.0) == Approx(0.1));  // normalised by a
   CHECK(interval_overlap(0.0, 1.0, 1.0, 1.0, 1.0) == Approx(0.5));
-  CHECK(interval_overlap(0.5, 0.0, 0.0, 1.0, 2.0) == 1.0);            // zero width inside
+  CHECK(interval_overlap(0.5, 0.0, 0.0, 1.0, 2.0) == 1.0);  // zero width inside
   CHECK(interval_overlap(5.0, 0.0, 0.0, 1.0, 2.0) == 0.0);
 }
 
@@ -106,7 +106,7 @@ TEST_CASE("connectivity on a two-chain library", "[promp][connectivity]") {
   CHECK(rel->epsilon == Approx(0.95 * rel->overlap(rel->min_pair_from, rel->min_pair_to)));
   CHECK(rel->connectible(0, 2));
   CHECK(rel->connectible(2, 0));
-  CHECK(rel->connectible(2, 4));   // back ends at 0 where far starts: connectible, never seen
+  CHECK(rel->connectible(2, 4));  // back ends at 0 where far starts: connectible, never seen
   CHECK_FALSE(rel->connectible(0, 4));
   CHECK_FALSE(rel->connectible(0, 0));
   CHECK(rel->connectible(1, 3));

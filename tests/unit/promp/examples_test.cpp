@@ -59,7 +59,8 @@ void check_demonstrated_pairs_connect(const Example& ex) {
   CHECK(ex.rel.epsilon > 0.2);  // a degenerate epsilon would let everything connect
 }
 
-void check_incompatible(const Example& ex, const std::vector<std::pair<std::string, std::string>>& pairs) {
+void check_incompatible(const Example& ex,
+                        const std::vector<std::pair<std::string, std::string>>& pairs) {
   for (const auto& [from, to] : pairs) {
     INFO(from << " -> " << to);
     const int i = ex.library.index_of(from), j = ex.library.index_of(to);
@@ -74,13 +75,21 @@ void check_incompatible(const Example& ex, const std::vector<std::pair<std::stri
 
 TEST_CASE("tic-tac-toe example: categories and connectivity", "[promp][examples]") {
   const Example ex = load_example("tictactoe");
-  check_categories(ex, {"pick_near", "pick_far", "place_left", "place_right", "home"}, {"close", "open"});
+  check_categories(ex, {"pick_near", "pick_far", "place_left", "place_right", "home"},
+                   {"close", "open"});
   check_demonstrated_pairs_connect(ex);
-  check_incompatible(ex, {{"place_left", "pick_far"}, {"place_left", "pick_near"},
-                          {"place_right", "pick_far"}, {"place_right", "pick_near"},
-                          {"pick_far", "home"}, {"pick_near", "home"}, {"home", "place_left"},
-                          {"home", "place_right"}, {"pick_far", "pick_near"}, {"home", "home"},
-                          {"close", "close"}, {"open", "open"}});
+  check_incompatible(ex, {{"place_left", "pick_far"},
+                          {"place_left", "pick_near"},
+                          {"place_right", "pick_far"},
+                          {"place_right", "pick_near"},
+                          {"pick_far", "home"},
+                          {"pick_near", "home"},
+                          {"home", "place_left"},
+                          {"home", "place_right"},
+                          {"pick_far", "pick_near"},
+                          {"home", "home"},
+                          {"close", "close"},
+                          {"open", "open"}});
   // Never demonstrated (turns are separate demonstrations) but connectible by design.
   const auto& lib = ex.library;
   CHECK(ex.rel.connectible(lib.index_of("home"), lib.index_of("pick_far")));
@@ -92,9 +101,10 @@ TEST_CASE("tic-tac-toe example: categories and connectivity", "[promp][examples]
     for (const char* n : names) out.push_back(lib.index_of(n));
     return out;
   };
-  CHECK(ex.rel.sequence_connectible(seq({"pick_far", "close", "place_left", "open", "home", "pick_near",
-                                         "close", "place_right", "open", "home"})));
-  CHECK_FALSE(ex.rel.sequence_connectible(seq({"pick_far", "close", "place_left", "open", "pick_far"})));
+  CHECK(ex.rel.sequence_connectible(seq({"pick_far", "close", "place_left", "open", "home",
+                                         "pick_near", "close", "place_right", "open", "home"})));
+  CHECK_FALSE(
+      ex.rel.sequence_connectible(seq({"pick_far", "close", "place_left", "open", "pick_far"})));
 }
 
 TEST_CASE("assembly example: categories and connectivity", "[promp][examples]") {
@@ -102,11 +112,17 @@ TEST_CASE("assembly example: categories and connectivity", "[promp][examples]") 
   check_categories(ex, {"take_board", "take_screw", "give_board", "give_screw", "home"},
                    {"close_board", "open_board", "close_screw", "open_screw"});
   check_demonstrated_pairs_connect(ex);
-  check_incompatible(ex, {{"take_board", "give_screw"}, {"take_screw", "give_board"},
-                          {"give_board", "take_board"}, {"give_screw", "take_screw"},
-                          {"give_board", "take_screw"}, {"home", "give_board"}, {"home", "give_screw"},
-                          {"take_board", "home"}, {"close_board", "open_screw"},
-                          {"close_screw", "open_board"}, {"close_board", "close_screw"},
+  check_incompatible(ex, {{"take_board", "give_screw"},
+                          {"take_screw", "give_board"},
+                          {"give_board", "take_board"},
+                          {"give_screw", "take_screw"},
+                          {"give_board", "take_screw"},
+                          {"home", "give_board"},
+                          {"home", "give_screw"},
+                          {"take_board", "home"},
+                          {"close_board", "open_screw"},
+                          {"close_screw", "open_board"},
+                          {"close_board", "close_screw"},
                           {"open_board", "open_screw"}});
 }
 
@@ -136,7 +152,8 @@ TEST_CASE("example libraries are what the shipped segments learn", "[promp][exam
       const auto& a = learned->primitives[i];
       const auto& b = shipped->primitives[i];
       CHECK((a.mu_w - b.mu_w).cwiseAbs().maxCoeff() < 1e-5);
-      CHECK((a.Sigma_w - b.Sigma_w).cwiseAbs().maxCoeff() < 1e-6 * std::max(1.0, b.Sigma_w.cwiseAbs().maxCoeff()));
+      CHECK((a.Sigma_w - b.Sigma_w).cwiseAbs().maxCoeff() <
+            1e-6 * std::max(1.0, b.Sigma_w.cwiseAbs().maxCoeff()));
     }
   }
 }

@@ -23,7 +23,9 @@ Library small_library() {
   return lib;
 }
 
-json valid_json() { return json::parse(library_to_json(small_library())); }
+json valid_json() {
+  return json::parse(library_to_json(small_library()));
+}
 
 // Parses a mutated library and returns the error (failing the test if it parsed).
 std::string error_of(const json& j) {
@@ -62,7 +64,9 @@ TEST_CASE("library round-trips through JSON", "[promp][library]") {
 TEST_CASE("library with 10 significant digits stays valid", "[promp][library]") {
   auto back = parse_library(library_to_json(small_library(), 10), "lib.json");
   REQUIRE(back.ok());
-  CHECK((back->primitives[0].Sigma_w - small_library().primitives[0].Sigma_w).cwiseAbs().maxCoeff() < 1e-10);
+  CHECK(
+      (back->primitives[0].Sigma_w - small_library().primitives[0].Sigma_w).cwiseAbs().maxCoeff() <
+      1e-10);
 }
 
 TEST_CASE("malformed library: invalid JSON syntax has a position", "[promp][library][malformed]") {
@@ -75,7 +79,8 @@ TEST_CASE("malformed library: NaN", "[promp][library][malformed]") {
   std::string text = library_to_json(small_library());
   const auto at = text.find("\"mu_w\": [") + 9;
   text.replace(at, 0, "NaN, ");
-  CHECK_THAT(error_of_text(text), Catch::StartsWith("lib.json:") && Catch::Contains("invalid JSON"));
+  CHECK_THAT(error_of_text(text),
+             Catch::StartsWith("lib.json:") && Catch::Contains("invalid JSON"));
   // A NaN in memory (as from a bad computation) is caught by check_promp, naming the field.
   Library lib = small_library();
   lib.primitives[0].Sigma_w(1, 1) = std::numeric_limits<double>::quiet_NaN();
@@ -104,7 +109,8 @@ TEST_CASE("malformed library: wrong size of mu_w", "[promp][library][malformed]"
 TEST_CASE("malformed library: wrong size of Sigma_w", "[promp][library][malformed]") {
   json j = valid_json();
   j["primitives"][0]["Sigma_w"][3].erase(2);
-  CHECK_THAT(error_of(j), Catch::Contains("primitive 'reach'") && Catch::Contains("field 'Sigma_w'") &&
+  CHECK_THAT(error_of(j), Catch::Contains("primitive 'reach'") &&
+                              Catch::Contains("field 'Sigma_w'") &&
                               Catch::Contains("row 3 has 11 values"));
   j = valid_json();
   j["primitives"][0]["Sigma_w"].erase(0);
@@ -113,8 +119,10 @@ TEST_CASE("malformed library: wrong size of Sigma_w", "[promp][library][malforme
 
 TEST_CASE("malformed library: wrong size of Sigma_obs", "[promp][library][malformed]") {
   json j = valid_json();
-  j["primitives"][1]["Sigma_obs"] = json::array({json::array({1e-4, 0.0}), json::array({0.0, 1e-4})});
-  CHECK_THAT(error_of(j), Catch::Contains("primitive 'grasp'") && Catch::Contains("field 'Sigma_obs'") &&
+  j["primitives"][1]["Sigma_obs"] =
+      json::array({json::array({1e-4, 0.0}), json::array({0.0, 1e-4})});
+  CHECK_THAT(error_of(j), Catch::Contains("primitive 'grasp'") &&
+                              Catch::Contains("field 'Sigma_obs'") &&
                               Catch::Contains("expected 3x3"));
 }
 
@@ -126,7 +134,8 @@ TEST_CASE("malformed library: non-positive-definite Sigma_w", "[promp][library][
   S(0, 0) = -1.0;
   for (Eigen::Index r = 0; r < S.rows(); ++r)
     for (Eigen::Index c = 0; c < S.cols(); ++c) j["primitives"][0]["Sigma_w"][r][c] = S(r, c);
-  CHECK_THAT(error_of(j), Catch::Contains("primitive 'reach'") && Catch::Contains("field 'Sigma_w'") &&
+  CHECK_THAT(error_of(j), Catch::Contains("primitive 'reach'") &&
+                              Catch::Contains("field 'Sigma_w'") &&
                               Catch::Contains("not positive definite"));
 }
 
@@ -162,7 +171,8 @@ TEST_CASE("malformed library: missing fields", "[promp][library][malformed]") {
   CHECK_THAT(error_of(j), Catch::Contains("primitive 'reach'") && Catch::Contains("'n': missing"));
   j = valid_json();
   j["categories"][0].erase("threshold");
-  CHECK_THAT(error_of(j), Catch::Contains("category 'arm'") && Catch::Contains("'threshold': missing"));
+  CHECK_THAT(error_of(j),
+             Catch::Contains("category 'arm'") && Catch::Contains("'threshold': missing"));
 }
 
 TEST_CASE("malformed library: wrong types", "[promp][library][malformed]") {
@@ -187,8 +197,8 @@ TEST_CASE("malformed library: zero DOFs", "[promp][library][malformed]") {
 TEST_CASE("malformed library: unknown schema version", "[promp][library][malformed]") {
   json j = valid_json();
   j["version"] = 2;
-  CHECK_THAT(error_of(j), Catch::Contains("unknown schema version 2") &&
-                              Catch::Contains("reads version 1"));
+  CHECK_THAT(error_of(j),
+             Catch::Contains("unknown schema version 2") && Catch::Contains("reads version 1"));
   j["version"] = "1";
   CHECK_THAT(error_of(j), Catch::Contains("'version'") && Catch::Contains("expected an integer"));
   j = valid_json();
@@ -231,8 +241,8 @@ TEST_CASE("categories file accepts DOF names and indices", "[promp][library]") {
   REQUIRE(c.ok());
   CHECK(c->at(0).dofs == std::vector<int>{0, 1});
   CHECK(c->at(1).dofs == std::vector<int>{2});
-  auto bad = parse_categories(R"({"categories": [{"name": "arm", "dofs": ["z"], "threshold": 0.1}]})",
-                              "cats.json", dofs);
+  auto bad = parse_categories(
+      R"({"categories": [{"name": "arm", "dofs": ["z"], "threshold": 0.1}]})", "cats.json", dofs);
   REQUIRE_FALSE(bad.ok());
   CHECK_THAT(bad.error(), Catch::Contains("cats.json") && Catch::Contains("unknown DOF 'z'"));
 }

@@ -31,7 +31,9 @@ Eigen::VectorXd phi_at(const Basis& b, double z) {
   return phi;
 }
 
-double max_abs(const Eigen::MatrixXd& A) { return A.cwiseAbs().maxCoeff(); }
+double max_abs(const Eigen::MatrixXd& A) {
+  return A.cwiseAbs().maxCoeff();
+}
 
 }  // namespace
 
@@ -49,7 +51,8 @@ TEST_CASE("ridge weights solve the normal equations", "[promp][learn]") {
     const Eigen::MatrixXd expected = A.inverse() * Phi.transpose() * tau;
     CHECK(max_abs(W - expected) < 1e-6 * std::max(1.0, max_abs(expected)));
     // The gradient of ||Phi w - tau||^2 + lambda ||w||^2 vanishes at the optimum.
-    CHECK(max_abs(Phi.transpose() * (Phi * W - tau) + lambda * W) < 1e-8 * std::max(1.0, max_abs(W)));
+    CHECK(max_abs(Phi.transpose() * (Phi * W - tau) + lambda * W) <
+          1e-8 * std::max(1.0, max_abs(W)));
   }
 }
 
@@ -65,7 +68,8 @@ TEST_CASE("learned mu_w is the mean of the per-demonstration ridge weights", "[p
   Eigen::VectorXd mean = Eigen::VectorXd::Zero(12);
   for (const Demonstration& d : demos) {
     const Eigen::MatrixXd Phi = basis_matrix(opt.basis, phases_of(d.time));
-    const Eigen::MatrixXd A = Phi.transpose() * Phi + opt.ridge_lambda * Eigen::MatrixXd::Identity(6, 6);
+    const Eigen::MatrixXd A =
+        Phi.transpose() * Phi + opt.ridge_lambda * Eigen::MatrixXd::Identity(6, 6);
     const Eigen::MatrixXd W = A.inverse() * Phi.transpose() * d.positions;
     mean.head(6) += W.col(0) / 6.0;
     mean.tail(6) += W.col(1) / 6.0;
@@ -97,7 +101,8 @@ TEST_CASE("learning normalises time and keeps Sigma_w positive definite", "[prom
 TEST_CASE("learning rejects bad demonstrations", "[promp][learn]") {
   std::mt19937_64 rng(5);
   CHECK_FALSE(learn_promp("x", {}).ok());
-  std::vector<Demonstration> demos{sine_demo(2, 20, 1.0, 0.0, rng), sine_demo(3, 20, 1.0, 0.0, rng)};
+  std::vector<Demonstration> demos{sine_demo(2, 20, 1.0, 0.0, rng),
+                                   sine_demo(3, 20, 1.0, 0.0, rng)};
   auto r = learn_promp("x", demos);
   REQUIRE_FALSE(r.ok());
   CHECK_THAT(r.error(), Catch::Contains("primitive 'x'") && Catch::Contains("demonstration 2"));

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // Unit tests of CSV segments and demonstration files (runtime/promp/segments.hpp, demos.hpp):
 // the format, positioned errors for each malformed case, and learning a library from segments.
-#include <catch2/catch.hpp>
 #include <fmt/format.h>
+#include <catch2/catch.hpp>
 
 #include "runtime/promp/demos.hpp"
 #include "runtime/promp/segments.hpp"
@@ -11,7 +11,8 @@ using namespace mpg::promp;
 
 namespace {
 
-std::string segment_error_of(const std::string& text, const std::string& name = "seg/pick_near_01.csv") {
+std::string segment_error_of(const std::string& text,
+                             const std::string& name = "seg/pick_near_01.csv") {
   auto r = parse_segment_csv(text, name);
   REQUIRE_FALSE(r.ok());
   return r.error();
@@ -51,32 +52,41 @@ TEST_CASE("a primitive column overrides the file name", "[promp][csv]") {
 
 TEST_CASE("malformed CSV: ragged rows", "[promp][csv][malformed]") {
   CHECK_THAT(segment_error_of("time,j1,j2\n0,1,2\n1,2\n"),
-             Catch::StartsWith("seg/pick_near_01.csv:3:") && Catch::Contains("ragged row: 2 fields, the header has 3"));
-  CHECK_THAT(segment_error_of("time,j1\n0,1\n1,2,3\n"), Catch::StartsWith("seg/pick_near_01.csv:3:5:"));
+             Catch::StartsWith("seg/pick_near_01.csv:3:") &&
+                 Catch::Contains("ragged row: 2 fields, the header has 3"));
+  CHECK_THAT(segment_error_of("time,j1\n0,1\n1,2,3\n"),
+             Catch::StartsWith("seg/pick_near_01.csv:3:5:"));
 }
 
 TEST_CASE("malformed CSV: non-numbers", "[promp][csv][malformed]") {
-  CHECK_THAT(segment_error_of("time,j1,j2\n0,1,2\n1,abc,3\n"),
-             Catch::StartsWith("seg/pick_near_01.csv:3:3:") && Catch::Contains("'abc' is not a number"));
-  CHECK_THAT(segment_error_of("time,j1\n0,1\n1, \n"), Catch::Contains(":3:") && Catch::Contains("is not a number"));
+  CHECK_THAT(
+      segment_error_of("time,j1,j2\n0,1,2\n1,abc,3\n"),
+      Catch::StartsWith("seg/pick_near_01.csv:3:3:") && Catch::Contains("'abc' is not a number"));
+  CHECK_THAT(segment_error_of("time,j1\n0,1\n1, \n"),
+             Catch::Contains(":3:") && Catch::Contains("is not a number"));
   CHECK_THAT(segment_error_of("time,j1\n0,1\n1,1.5x\n"), Catch::Contains("'1.5x' is not a number"));
-  CHECK_THAT(segment_error_of("time,j1\n0,nan\n1,1\n"), Catch::Contains(":2:3:") && Catch::Contains("not a finite number"));
+  CHECK_THAT(segment_error_of("time,j1\n0,nan\n1,1\n"),
+             Catch::Contains(":2:3:") && Catch::Contains("not a finite number"));
 }
 
 TEST_CASE("malformed CSV: fewer than 2 samples", "[promp][csv][malformed]") {
-  CHECK_THAT(segment_error_of("time,j1\n0,1\n"), Catch::Contains("1 sample(s); a segment needs at least 2"));
+  CHECK_THAT(segment_error_of("time,j1\n0,1\n"),
+             Catch::Contains("1 sample(s); a segment needs at least 2"));
   CHECK_THAT(segment_error_of("time,j1\n"), Catch::Contains("0 sample(s)"));
   CHECK_THAT(segment_error_of(""), Catch::Contains("empty file"));
 }
 
 TEST_CASE("malformed CSV: header problems", "[promp][csv][malformed]") {
-  CHECK_THAT(segment_error_of("j1,j2\n0,1\n1,2\n"), Catch::Contains(":1:1:") && Catch::Contains("no 'time' column"));
+  CHECK_THAT(segment_error_of("j1,j2\n0,1\n1,2\n"),
+             Catch::Contains(":1:1:") && Catch::Contains("no 'time' column"));
   CHECK_THAT(segment_error_of("time\n0\n1\n"), Catch::Contains("zero DOFs"));
-  CHECK_THAT(segment_error_of("time,j1,j1\n0,1,1\n1,2,2\n"), Catch::Contains(":1:9:") && Catch::Contains("duplicate column 'j1'"));
+  CHECK_THAT(segment_error_of("time,j1,j1\n0,1,1\n1,2,2\n"),
+             Catch::Contains(":1:9:") && Catch::Contains("duplicate column 'j1'"));
 }
 
 TEST_CASE("malformed CSV: time must increase", "[promp][csv][malformed]") {
-  CHECK_THAT(segment_error_of("time,j1\n0,1\n0.5,2\n0.5,3\n"), Catch::Contains(":4:1:") && Catch::Contains("does not increase"));
+  CHECK_THAT(segment_error_of("time,j1\n0,1\n0.5,2\n0.5,3\n"),
+             Catch::Contains(":4:1:") && Catch::Contains("does not increase"));
 }
 
 TEST_CASE("segments round-trip through CSV and learn a library", "[promp][csv]") {

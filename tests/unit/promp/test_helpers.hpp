@@ -27,8 +27,8 @@ inline ProMP random_promp(int n_dofs, int n_basis, unsigned seed, std::string na
   Eigen::MatrixXd A(K, K);
   for (Eigen::Index i = 0; i < K; ++i)
     for (Eigen::Index j = 0; j < K; ++j) A(i, j) = normal(rng);
-  p.Sigma_w = 0.01 * A * A.transpose() / static_cast<double>(K) +
-              0.01 * Eigen::MatrixXd::Identity(K, K);
+  p.Sigma_w =
+      0.01 * A * A.transpose() / static_cast<double>(K) + 0.01 * Eigen::MatrixXd::Identity(K, K);
   p.Sigma_obs = 1e-4 * Eigen::MatrixXd::Identity(n_dofs, n_dofs);
   p.n_demos = 10;
   return p;

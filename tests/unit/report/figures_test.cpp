@@ -224,11 +224,13 @@ TEST_CASE("posterior figure: a line per chain in every panel, in nats, the best 
       ++markers;
   }
   CHECK(markers == static_cast<int>(fig.axes.size()));
-  const grammar::PriorKind order[] = {
-      grammar::PriorKind::Description, grammar::PriorKind::Marginal,
-      grammar::PriorKind::GrammarPoisson,
-      grammar::PriorKind::GeometricPoisson, grammar::PriorKind::Mdl,
-      grammar::PriorKind::PoissonMdl, grammar::PriorKind::AvgPoisson};
+  const grammar::PriorKind order[] = {grammar::PriorKind::Description,
+                                      grammar::PriorKind::Marginal,
+                                      grammar::PriorKind::GrammarPoisson,
+                                      grammar::PriorKind::GeometricPoisson,
+                                      grammar::PriorKind::Mdl,
+                                      grammar::PriorKind::PoissonMdl,
+                                      grammar::PriorKind::AvgPoisson};
   constexpr size_t kPriors = std::size(order);
   for (size_t k = 0; k < fig.axes.size(); ++k) {
     REQUIRE(lines[k].size() == 2);

@@ -5,9 +5,9 @@
 // its inlined SVGs unique (so that each figure's glyphs and clip paths stay its own), and every
 // in-page link (the grammar's non-terminals) reaches an element of the page; parts left out
 // leave their sections out.
+#include <fmt/format.h>
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <fmt/format.h>
 #include <map>
 #include <regex>
 #include <set>
@@ -39,8 +39,8 @@ TEST_CASE("html report: figures, unique ids, links that land", "[report][html]")
       "pick_far close place_right open home\npick_near close place_left home\n";
   SourceManager sources;
   Diagnostics diags;
-  const auto demos = ir::read_demonstrations(sources, sources.add("d.txt", demo_text),
-                                             c->program->symbols, diags);
+  const auto demos =
+      ir::read_demonstrations(sources, sources.add("d.txt", demo_text), c->program->symbols, diags);
   REQUIRE(demos);
   auto compiled = grammar::CompiledGrammar::compile(c->program->symbols, c->program->grammar);
   REQUIRE(compiled);
@@ -55,8 +55,12 @@ TEST_CASE("html report: figures, unique ids, links that land", "[report][html]")
                             .path = "d.txt"};
   const report::RunPart run{.exe = &*c->exe, .tree = &*r.tree, .dt = 0.02};
   std::string html, error;
-  REQUIRE(report::report_html({.title = "test", .command = "mpgc report <test>", .grammar = &g,
-                               .library = &l, .demos = &d, .run = &run},
+  REQUIRE(report::report_html({.title = "test",
+                               .command = "mpgc report <test>",
+                               .grammar = &g,
+                               .library = &l,
+                               .demos = &d,
+                               .run = &run},
                               html, error));
   auto occurrences = [&](const std::string& what) {
     std::size_t n = 0;

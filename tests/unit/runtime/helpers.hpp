@@ -39,8 +39,7 @@ inline std::unique_ptr<Compiled> compile(const std::string& text,
     if (!lib) throw std::runtime_error(lib.error());
     c->library = std::move(lib.value());
   }
-  if (c->program)
-    c->exe = runtime::lower(*c->program, c->library ? &*c->library : nullptr, d);
+  if (c->program) c->exe = runtime::lower(*c->program, c->library ? &*c->library : nullptr, d);
   std::ostringstream out;
   d.print(out, c->sources);
   c->errors = out.str();

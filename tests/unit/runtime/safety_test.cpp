@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // Unit tests of the runtime's defences (runtime/): checked integer arithmetic, the depth budget
 // and its stack, iterative trees and printers on deep results, and targets as a contract.
+#include <fmt/format.h>
 #include <catch2/catch.hpp>
 #include <cstdint>
-#include <fmt/format.h>
 #include <stdexcept>
 #include <thread>
 
@@ -174,8 +174,9 @@ S -> take S (0.5) | take (0.5)
 
 TEST_CASE("recursion that cannot terminate is one error at lowering, with the cycle") {
   Diagnostics d;
-  auto c = test::compile("grammar p\nterminal close, open\nstart S\nS -> P (1.0)\n"
-                         "P -> P close (0.5) | Q (0.5)\nQ -> P open (0.5) | open (0.5)\n");
+  auto c = test::compile(
+      "grammar p\nterminal close, open\nstart S\nS -> P (1.0)\n"
+      "P -> P close (0.5) | Q (0.5)\nQ -> P open (0.5) | open (0.5)\n");
   REQUIRE_FALSE(c->exe);
   CHECK_THAT(c->errors, Catch::Contains("endless recursion: 'P' evaluates 'P' again"));
   // One diagnostic for the cycle P -> P (and Q's, found from the same walk, at most once).
@@ -208,8 +209,8 @@ TEST_CASE("run_on_stack runs on the calling thread when its stack has the room",
   std::thread([&] {
     const std::thread::id caller = std::this_thread::get_id();
     // 64 KiB: any thread's stack has that much room below this frame.
-    small_ran = runtime::run_on_stack(
-        64 * 1024, [&] { small_inline = std::this_thread::get_id() == caller; });
+    small_ran = runtime::run_on_stack(64 * 1024,
+                                      [&] { small_inline = std::this_thread::get_id() == caller; });
     // 1 GiB is more than that stack: a thread of its own, which rethrows what it throws.
     const std::size_t big = std::size_t{1} << 30;
     big_ran =

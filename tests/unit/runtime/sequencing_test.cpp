@@ -3,13 +3,13 @@
 // decide the primitives, unsatisfiable targets are explained, trajectories are continuous and
 // pass their targets, runs are reproducible; the assembly grammar hands over four boards and
 // four screws for the documented targets.
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <map>
 #include <set>
-#include <fmt/format.h>
-#include <tbb/parallel_for.h>
 
 #include "helpers.hpp"
 #include "runtime/builtins.hpp"
@@ -49,7 +49,8 @@ runtime::RunResult run(const test::Compiled& c, std::uint64_t seed, const runtim
   o.seed = seed;
   o.sources = &c.sources;
   o.params.resize(c.exe->param_names.size());
-  o.params[static_cast<std::size_t>(c.exe->param_index("initial"))] = runtime::Value::make_point(start);
+  o.params[static_cast<std::size_t>(c.exe->param_index("initial"))] =
+      runtime::Value::make_point(start);
   o.params[static_cast<std::size_t>(c.exe->param_index("targets"))] = tg;
   return runtime::run(*c.exe, o);
 }
@@ -132,13 +133,13 @@ TEST_CASE("tic-tac-toe: a field outside both place primitives is explained") {
   CHECK_THAT(why, Catch::Contains("σ outside place_left"));
   CHECK_THAT(why, Catch::Contains("σ outside place_right"));
   CHECK_THAT(why, Catch::Contains("target 'stone' is"));  // pick_near cannot reach the stone
-  CHECK_THAT(why, Catch::Contains("sequencing.mpg:"));  // the position of the scheme's assert
+  CHECK_THAT(why, Catch::Contains("sequencing.mpg:"));    // the position of the scheme's assert
 }
 
 TEST_CASE("tic-tac-toe: the trajectory is continuous and sampled as documented") {
   auto c = tictactoe();
-  auto tg = targets({{"stone", mean_at(*c, "pick_near", 1.0)},
-                     {"field", mean_at(*c, "place_right", 1.0)}});
+  auto tg = targets(
+      {{"stone", mean_at(*c, "pick_near", 1.0)}, {"field", mean_at(*c, "place_right", 1.0)}});
   auto r = run(*c, 3, tg, mean_at(*c, "home", 1.0));
   REQUIRE(r.ok);
   auto traj = runtime::build_trajectory(*c->exe, *r.tree, 0.01);
@@ -169,8 +170,10 @@ runtime::Value assembly_targets() {
     l.kind = runtime::Value::Kind::List;
     l.list.push_back(runtime::Value::make_point(Eigen::Map<Eigen::VectorXd>(q.data(), 8)));
   };
-  for (double a1 : {0.57, 0.59, 0.61, 0.63}) add("board", {a1, 0.31, -0.21, -1.60, 0.11, 1.92, 0.49, 0});
-  for (double a1 : {0.98, 0.995, 1.01, 1.025}) add("screw", {a1, 0.50, 0.19, -1.30, -0.11, 1.71, 1.20, 0});
+  for (double a1 : {0.57, 0.59, 0.61, 0.63})
+    add("board", {a1, 0.31, -0.21, -1.60, 0.11, 1.92, 0.49, 0});
+  for (double a1 : {0.98, 0.995, 1.01, 1.025})
+    add("screw", {a1, 0.50, 0.19, -1.30, -0.11, 1.71, 1.20, 0});
   return m;
 }
 
@@ -225,7 +228,9 @@ TEST_CASE("assembly: four board and four screw turns, continuous, through every 
     for (const runtime::TreeNode* leaf : seq)
       if (c->exe->symbols[leaf->symbol].name == "home")
         REQUIRE((runtime::terminal_endpoint(c->exe->symbols[leaf->symbol], leaf->terminal) - home)
-                    .head(7).cwiseAbs().maxCoeff() < 1e-6);
+                    .head(7)
+                    .cwiseAbs()
+                    .maxCoeff() < 1e-6);
     if (seed < 3) {  // same seed, same output
       auto again = run(*c, seed, tg, home);
       REQUIRE(runtime::run_json(*c->exe, again, seed, &c->sources) ==
@@ -238,12 +243,14 @@ TEST_CASE("assembly: four board and four screw turns, continuous, through every 
 
 TEST_CASE("tic-tac-toe: a via point at a primitive's start does not pull the start away") {
   auto c = tictactoe();
-  auto tg = targets({{"stone", mean_at(*c, "pick_far", 1.0)}, {"field", mean_at(*c, "place_left", 1.0)}});
+  auto tg =
+      targets({{"stone", mean_at(*c, "pick_far", 1.0)}, {"field", mean_at(*c, "place_left", 1.0)}});
   Eigen::VectorXd home = mean_at(*c, "home", 1.0);
   runtime::RunOptions o;
   o.sources = &c->sources;
   o.params.resize(c->exe->param_names.size());
-  o.params[static_cast<std::size_t>(c->exe->param_index("initial"))] = runtime::Value::make_point(home);
+  o.params[static_cast<std::size_t>(c->exe->param_index("initial"))] =
+      runtime::Value::make_point(home);
   o.params[static_cast<std::size_t>(c->exe->param_index("targets"))] = tg;
   // pick_far's start mean: within 2 sigma of pick_far at phase 0, but not the transition point.
   o.params[static_cast<std::size_t>(c->exe->param_index("viapoints"))] =
@@ -294,13 +301,15 @@ TEST_CASE("assembly: missing screw targets are explained") {
   auto none = run(*c, 0, boards_only, mean_at(*c, "home", 1.0));
   REQUIRE_FALSE(none.ok);
   REQUIRE(none.explanation);
-  CHECK_THAT(runtime::format_explanation(*c->exe, *none.explanation, &c->sources),
-             Catch::Contains("`assert key in A.targets` failed: 'screw' is not a key (keys: 'board')"));
+  CHECK_THAT(
+      runtime::format_explanation(*c->exe, *none.explanation, &c->sources),
+      Catch::Contains("`assert key in A.targets` failed: 'screw' is not a key (keys: 'board')"));
 }
 
 TEST_CASE("tic-tac-toe: runs in parallel give what sequential runs give") {
   auto c = tictactoe();
-  auto tg = targets({{"stone", mean_at(*c, "pick_far", 1.0)}, {"field", mean_at(*c, "place_left", 1.0)}});
+  auto tg =
+      targets({{"stone", mean_at(*c, "pick_far", 1.0)}, {"field", mean_at(*c, "place_left", 1.0)}});
   Eigen::VectorXd home = mean_at(*c, "home", 1.0);
   std::vector<std::string> seq(64), par(64);
   for (std::size_t i = 0; i < seq.size(); ++i)
@@ -330,4 +339,3 @@ TEST_CASE("the evaluation log records asserts with positions and outcomes") {
   CHECK_THAT(log, Catch::Contains(R"("at":"<stdlib>/sequencing.mpg:42:5")"));
   CHECK_THAT(log, Catch::Contains(R"("event":"producible")"));
 }
-
