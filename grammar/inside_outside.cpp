@@ -223,31 +223,36 @@ Expected<EmResult> reestimate(CompiledGrammar& grammar, const Corpus& corpus,
                               const EmOptions& options) {
   const std::size_t d = corpus.distinct();
   const std::size_t np = grammar.production_count();
-  std::vector<double> rows(d * np);
+  const bool parallel = options.parallel && d > 1;
+  // One row of expected counts per distinct sequence when parallel, so the sum below has a
+  // fixed order whatever the threads did; serially one row serves, with the same arithmetic.
+  std::vector<double> rows(parallel ? d * np : np);
   std::vector<ParseResult> results(d);
   EmResult out;
   out.log_probs = grammar.log_probs();
   double previous = -std::numeric_limits<double>::infinity();
   std::vector<double> total(np);
+  auto count_one = [&](std::size_t i, std::span<double> row) {
+    std::fill(row.begin(), row.end(), 0.0);
+    results[i] = expected_counts(grammar, corpus.sequences[i], thread_workspace(), 1.0, row);
+  };
+  auto add_row = [&](std::size_t i, std::span<const double> row) {
+    const auto w = static_cast<double>(corpus.counts[i]);
+    for (std::size_t p = 0; p < np; ++p) total[p] += w * row[p];
+  };
   for (int it = 0; it < options.max_iterations; ++it) {
-    // E-step: one row of expected counts per distinct sequence, so the sum below has a fixed
-    // order whatever the threads did.
-    auto one = [&](std::size_t i) {
-      std::span<double> row(rows.data() + i * np, np);
-      std::fill(row.begin(), row.end(), 0.0);
-      results[i] = expected_counts(grammar, corpus.sequences[i], thread_workspace(), 1.0, row);
-    };
-    if (options.parallel && d > 1) {
+    std::fill(total.begin(), total.end(), 0.0);
+    if (parallel) {  // E-step
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, d, 8),
                         [&](const tbb::blocked_range<std::size_t>& r) {
-                          for (std::size_t i = r.begin(); i < r.end(); ++i) one(i);
+                          for (std::size_t i = r.begin(); i < r.end(); ++i)
+                            count_one(i, std::span<double>(rows.data() + i * np, np));
                         });
-    } else {
-      for (std::size_t i = 0; i < d; ++i) one(i);
     }
     double ll = 0.0;
-    std::fill(total.begin(), total.end(), 0.0);
+    bool unambiguous = true;
     for (std::size_t i = 0; i < d; ++i) {
+      if (!parallel) count_one(i, rows);
       if (results[i].over_budget)
         return Error{"demonstration " + std::to_string(i + 1) + " (" +
                      std::to_string(corpus.sequences[i].size()) +
@@ -257,17 +262,29 @@ Expected<EmResult> reestimate(CompiledGrammar& grammar, const Corpus& corpus,
         return Error{"demonstration " + std::to_string(i + 1) +
                      " is not in the language (parsing fails at terminal " +
                      std::to_string(results[i].fail_position + 1) + ")"};
-      const auto w = static_cast<double>(corpus.counts[i]);
-      ll += w * results[i].log_prob;
-      for (std::size_t p = 0; p < np; ++p) total[p] += w * rows[i * np + p];
+      ll += static_cast<double>(corpus.counts[i]) * results[i].log_prob;
+      unambiguous = unambiguous && results[i].parse_count == 1;
+      add_row(i, parallel ? std::span<const double>(rows.data() + i * np, np) : rows);
     }
     if (it == 0) out.initial_log_likelihood = ll;
     out.log_likelihood = ll;
     out.iterations = it + 1;
+    // One tree per sequence: each count is an integer whatever ρ, and rounding removes the
+    // outside pass's rounding error.
+    if (unambiguous)
+      for (double& c : total) c = std::nearbyint(c);
     // M-step (Baker 1979): ρ_p = E[c_p] / Σ_{q ∈ R_A} E[c_q].
     std::vector<double> next = maximize(grammar, total, out.log_probs, options);
     if (auto ok = grammar.set_log_probs(next); !ok) return Error{ok.error()};
     out.log_probs = std::move(next);
+    if (unambiguous) {  // the maximum-likelihood estimate: ln p(D|G) = Σ_p c_p ln ρ_p (Eq. 10)
+      out.log_likelihood = 0.0;
+      for (std::size_t p = 0; p < np; ++p)
+        if (total[p] > 0.0) out.log_likelihood += total[p] * out.log_probs[p];
+      out.unambiguous = out.converged = true;
+      out.counts = std::move(total);
+      break;
+    }
     const double improvement = ll - previous;
     if (improvement <= options.tolerance * std::max(1.0, std::abs(ll))) {
       out.converged = true;

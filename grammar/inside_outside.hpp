@@ -41,10 +41,17 @@ struct EmResult {
   std::vector<double> log_probs;        ///< re-estimated ln ρ per production, flat order (nats)
   double initial_log_likelihood = 0.0;  ///< ln p(D|G) with the probabilities given (nats)
   /// ln p(D|G) at the last E-step (nats). The returned log_probs are that E-step's M-step, one
-  /// EM step further, so their likelihood is at least this (EM never decreases it).
+  /// EM step further, so their likelihood is at least this (EM never decreases it). When
+  /// `unambiguous`, it is the likelihood at the returned log_probs, Σ_p c_p ln ρ_p, exactly.
   double log_likelihood = 0.0;
   int iterations = 0;      ///< E-steps run
   bool converged = false;  ///< stopped by the tolerance rather than max_iterations
+  /// Every sequence had exactly one parse tree. Then the counts c_p do not depend on ρ, the
+  /// first M-step is the maximum-likelihood estimate (a fixed point of EM) and EM stops after
+  /// one E-step, with `counts` the exact production counts (flat order, weighted by the
+  /// sequences' multiplicities; integers).
+  bool unambiguous = false;
+  std::vector<double> counts;  ///< the exact counts when `unambiguous`; empty otherwise
 };
 
 /// Runs EM from `grammar`'s current probabilities and leaves `grammar` set to the result.

@@ -36,10 +36,8 @@ std::size_t entry_bytes(const Entry& e) {
   constexpr std::size_t kHeader = 16;
   auto vec = [](const auto& v) { return v.capacity() * sizeof(v[0]) + kHeader; };
   const Domains& d = e.domains;
-  std::size_t n = sizeof(Entry) + vec(e.score.log_probs) + vec(e.score.usage) + vec(d.split) +
-                  vec(d.merge) + vec(d.chunk) + vec(d.chunk_prob) + vec(d.insert);
-  for (const Rhs& r : d.chunk) n += vec(r);
-  return n;
+  return sizeof(Entry) + vec(e.score.log_probs) + vec(e.score.usage) + vec(d.split) + vec(d.merge) +
+         d.chunk.bytes() + vec(d.chunk_prob) + vec(d.insert);
 }
 
 /// The posterior cache of one chain: (score, Ω_op) by canonical hash, bounded by bytes, least
@@ -97,20 +95,28 @@ Score Scorer::score(const InductionGrammar& grammar, bool fit, std::span<const d
       to_ir(d.grammar, nonterminal_ids_, fit ? std::span<const double>{} : log_probs);
   auto compiled = CompiledGrammar::compile(symbols_, irg);
   if (!compiled) return s;
+  std::vector<double> counts;
+  double ll = 0.0;
   if (fit) {
     EmOptions em_options;
     em_options.parallel = false;
-    if (!reestimate(*compiled, problem_->corpus, em_options)) return s;
+    auto em = reestimate(*compiled, problem_->corpus, em_options);
+    if (!em) return s;
+    if (em->unambiguous) {  // the counts and ln p(D|G) at the estimate, exactly, without a parse
+      counts = std::move(em->counts);
+      ll = em->log_likelihood;
+    }
   }
-  std::vector<double> counts(compiled->production_count(), 0.0);
-  ParseWorkspace& ws = thread_workspace();
-  double ll = 0.0;
-  const Corpus& corpus = problem_->corpus;
-  for (std::size_t i = 0; i < corpus.sequences.size(); ++i) {
-    const ParseResult r = expected_counts(*compiled, corpus.sequences[i], ws,
-                                          static_cast<double>(corpus.counts[i]), counts);
-    if (!r.ok) return s;
-    ll += static_cast<double>(corpus.counts[i]) * r.log_prob;
+  if (counts.empty()) {
+    counts.assign(compiled->production_count(), 0.0);
+    ParseWorkspace& ws = thread_workspace();
+    const Corpus& corpus = problem_->corpus;
+    for (std::size_t i = 0; i < corpus.sequences.size(); ++i) {
+      const ParseResult r = expected_counts(*compiled, corpus.sequences[i], ws,
+                                            static_cast<double>(corpus.counts[i]), counts);
+      if (!r.ok) return s;
+      ll += static_cast<double>(corpus.counts[i]) * r.log_prob;
+    }
   }
   s.valid = true;
   s.log_likelihood = ll;
@@ -251,20 +257,29 @@ std::pair<double, double> log_prior_eta_R_integrated(double log_prior, std::size
 
 namespace {
 
-// The polish from every generalised candidate (regular_candidates.hpp), its unused productions
-// removed first, under `scorer`'s η.
+// The polish from one generalised candidate (regular_candidates.hpp), its unused productions
+// removed first, under `scorer`'s η; nothing when the candidate or its polish is invalid.
+std::optional<PolishResult> polish_candidate(const InductionProblem& problem,
+                                             const InduceOptions& options, Scorer& scorer,
+                                             const Frames& frames,
+                                             const InductionGrammar& candidate) {
+  const Score fitted = scorer.score(candidate);
+  if (!fitted.valid) return std::nullopt;
+  const CanonicalGrammar start = canonicalize(without_unused(candidate, fitted.usage));
+  PolishResult p = polish(problem, scorer, options.prior, start, options.tie, frames);
+  if (!p.score.valid) return std::nullopt;
+  return p;
+}
+
+// The polish from every generalised candidate, in order.
 std::vector<PolishResult> polish_candidates(const InductionProblem& problem,
                                             const InduceOptions& options, Scorer& scorer,
                                             const Frames& frames) {
   std::vector<PolishResult> out;
   for (const InductionGrammar& candidate :
-       regular_candidates(problem.corpus, problem.alphabet.size())) {
-    const Score fitted = scorer.score(candidate);
-    if (!fitted.valid) continue;
-    const CanonicalGrammar start = canonicalize(without_unused(candidate, fitted.usage));
-    PolishResult p = polish(problem, scorer, options.prior, start, options.tie, frames);
-    if (p.score.valid) out.push_back(std::move(p));
-  }
+       regular_candidates(problem.corpus, problem.alphabet.size()))
+    if (auto p = polish_candidate(problem, options, scorer, frames, candidate))
+      out.push_back(std::move(*p));
   return out;
 }
 
@@ -299,8 +314,7 @@ bool prior_uses_eta(PriorKind prior) {
 
 }  // namespace
 
-ChainResult run_chain(const InductionProblem& problem, const InduceOptions& options, int chain,
-                      const std::vector<PolishResult>* shared_candidates) {
+ChainResult run_chain(const InductionProblem& problem, const InduceOptions& options, int chain) {
   ChainResult result;
   Rng rng(chain_seed(options.seed, chain));
   Scorer scorer(problem, chain_eta(options, chain));
@@ -410,12 +424,8 @@ ChainResult run_chain(const InductionProblem& problem, const InduceOptions& opti
       result.best_score = std::move(p.score);
     }
     if (options.generalise && problem.initial.rules.empty()) {
-      if (shared_candidates) {
-        keep_better_candidates(problem, options, scorer, frames, *shared_candidates, true, result);
-      } else {
-        const auto own = polish_candidates(problem, options, scorer, frames);
-        keep_better_candidates(problem, options, scorer, frames, own, false, result);
-      }
+      const auto own = polish_candidates(problem, options, scorer, frames);
+      keep_better_candidates(problem, options, scorer, frames, own, false, result);
     }
   }
   return result;
@@ -428,17 +438,37 @@ InduceResult induce(const InductionProblem& problem, const InduceOptions& option
   out.eta_R = options.eta.eta_R;
   const Frames frames = frequent_frames(problem.corpus, problem.alphabet.size());
   // Under a prior that ignores η every chain would polish the same candidates to the same
-  // grammars: polish them once, and let each chain compare.
-  std::optional<std::vector<PolishResult>> shared;
+  // grammars: polish them once, as tasks beside the chains, and let each chain compare after.
   if (options.polish && options.generalise && problem.initial.rules.empty() &&
       !prior_uses_eta(options.prior)) {
-    Scorer scorer(problem, options.eta);
-    shared = polish_candidates(problem, options, scorer, frames);
+    const std::vector<InductionGrammar> candidates =
+        regular_candidates(problem.corpus, problem.alphabet.size());
+    const int nc = static_cast<int>(candidates.size());
+    std::vector<std::optional<PolishResult>> polished(candidates.size());
+    InduceOptions chain_options = options;
+    chain_options.generalise = false;
+    tbb::parallel_for(0, nc + k, [&](int t) {
+      if (t < nc) {
+        Scorer scorer(problem, options.eta);  // its results depend on the grammar alone
+        polished[static_cast<std::size_t>(t)] =
+            polish_candidate(problem, options, scorer, frames, candidates[t]);
+      } else {
+        out.chains[static_cast<std::size_t>(t - nc)] = run_chain(problem, chain_options, t - nc);
+      }
+    });
+    std::vector<PolishResult> shared;
+    for (auto& p : polished)
+      if (p) shared.push_back(std::move(*p));
+    tbb::parallel_for(0, k, [&](int c) {
+      Scorer scorer(problem, chain_eta(options, c));
+      keep_better_candidates(problem, options, scorer, frames, shared, true,
+                             out.chains[static_cast<std::size_t>(c)]);
+    });
+  } else {
+    tbb::parallel_for(0, k, [&](int c) {
+      out.chains[static_cast<std::size_t>(c)] = run_chain(problem, options, c);
+    });
   }
-  tbb::parallel_for(0, k, [&](int c) {
-    out.chains[static_cast<std::size_t>(c)] =
-        run_chain(problem, options, c, shared ? &*shared : nullptr);
-  });
   double best = kNegInf;
   TieKey best_key;
   for (int c = 0; c < k; ++c) {

@@ -180,13 +180,9 @@ struct InduceResult {
   std::vector<ChainResult> chains;
 };
 
-struct PolishResult;  // induce_polish.hpp
-
-/// One chain from the initial grammar, seeded by (options.seed, chain).
-/// `shared_candidates`: the merged-automaton candidates already polished (by induce(), once for
-/// all chains when the prior ignores η); null to polish them in the chain.
-ChainResult run_chain(const InductionProblem& problem, const InduceOptions& options, int chain,
-                      const std::vector<PolishResult>* shared_candidates = nullptr);
+/// One chain from the initial grammar, seeded by (options.seed, chain). With options.polish and
+/// options.generalise it also polishes the merged-automaton candidates and keeps the better.
+ChainResult run_chain(const InductionProblem& problem, const InduceOptions& options, int chain);
 
 /// options.chains chains in parallel (TBB); the result depends only on the seed and the chain
 /// count. Ties on the posterior go to the lower chain index.

@@ -183,8 +183,8 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
         }
       }
     }
-    for (const Rhs& r : d.chunk)
-      if (!consider(apply_chunk(g, r))) break;
+    for (std::size_t i = 0; i < d.chunk.size(); ++i)
+      if (!consider(apply_chunk(g, d.chunk[i]))) break;
     ProposalOptions repeats;
     repeats.chunk_uniform_mix = 0.0;
     for (std::uint32_t a : d.insert) {

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <unordered_map>
 
 namespace mpg::grammar {
 
@@ -32,7 +31,7 @@ void erase_rule(InductionGrammar& g, std::uint32_t a) {
 // first (see is_complete_action in induce_report.hpp).
 // Minimal: no interior primitive of that category already returns to the first one, so `B B`
 // is not an action of its own when `B` is one.
-bool chunk_is_action(const Rhs& r, const ConnectivityRelation& relation) {
+bool chunk_is_action(std::span<const Sym> r, const ConnectivityRelation& relation) {
   const Sym first = r.front(), last = r.back();
   if (is_nonterminal_sym(first) || is_nonterminal_sym(last) || !relation.connectible[last][first])
     return false;
@@ -47,14 +46,6 @@ bool chunk_is_action(const Rhs& r, const ConnectivityRelation& relation) {
   }
   return false;
 }
-
-struct RhsHash {
-  std::size_t operator()(const Rhs& r) const {
-    std::uint64_t h = 1469598103934665603ull;
-    for (Sym s : r) h = (h ^ s) * 1099511628211ull;
-    return static_cast<std::size_t>(h);
-  }
-};
 
 }  // namespace
 
@@ -98,12 +89,6 @@ std::size_t Domains::size(Op op) const {
       return insert.size();
   }
   return 0;
-}
-
-std::size_t Domains::find_chunk(const Rhs& r) const {
-  for (std::size_t i = 0; i < chunk.size(); ++i)
-    if (chunk[i] == r) return i;
-  return SIZE_MAX;
 }
 
 bool Frames::has(Sym a, Sym b) const {
@@ -175,29 +160,21 @@ Domains compute_domains(const InductionGrammar& grammar, const ConnectivityRelat
     bool left_diverse = false, right_diverse = false;
     Sym left = 0, right = 0;
   };
-  std::unordered_map<Rhs, std::uint32_t, RhsHash> index;
   std::vector<Info> info;
   constexpr Sym kBoundary = UINT32_MAX;
   std::size_t flat = 0;
-  Rhs key;
   for (const auto& rule : grammar.rules)
     for (const Rhs& p : rule) {
       const bool sole = rule.size() == 1;
       const double u = flat < usage.size() ? usage[flat] : 0.0;
       ++flat;
       for (std::size_t i = 0; i + 2 <= p.size(); ++i) {
-        key.assign(p.begin() + static_cast<std::ptrdiff_t>(i),
-                   p.begin() + static_cast<std::ptrdiff_t>(i) + 1);
         for (std::size_t j = i + 1; j < p.size(); ++j) {
-          key.push_back(p[j]);
           // The whole sole production of A would only hide A behind a unit production A → C.
           if (sole && i == 0 && j + 1 == p.size()) continue;
-          auto [it, fresh] = index.try_emplace(key, static_cast<std::uint32_t>(info.size()));
-          if (fresh) {
-            d.chunk.push_back(key);
-            info.emplace_back();
-          }
-          Info& e = info[it->second];
+          const auto [at, fresh] = d.chunk.insert(std::span<const Sym>(p).subspan(i, j - i + 1));
+          if (fresh) info.emplace_back();
+          Info& e = info[at];
           const Sym left = i == 0 ? kBoundary : p[i - 1];
           const Sym right = j + 1 == p.size() ? kBoundary : p[j + 1];
           if (e.count == 0) {
@@ -275,7 +252,7 @@ InductionGrammar apply_split(const InductionGrammar& grammar, std::uint32_t a,
   return g;
 }
 
-InductionGrammar apply_chunk(const InductionGrammar& grammar, const Rhs& r) {
+InductionGrammar apply_chunk(const InductionGrammar& grammar, std::span<const Sym> r) {
   InductionGrammar g = grammar;
   const Sym c = nonterminal_sym(static_cast<std::uint32_t>(g.rules.size()));
   Rhs out;
@@ -297,7 +274,7 @@ InductionGrammar apply_chunk(const InductionGrammar& grammar, const Rhs& r) {
       }
       if (changed) p = out;
     }
-  g.rules.push_back({r});
+  g.rules.push_back({Rhs(r.begin(), r.end())});
   return g;
 }
 
@@ -403,7 +380,7 @@ Move sample_move(const InductionGrammar& grammar, const Domains& domains,
         if (v < domains.chunk_prob[i]) break;
         v -= domains.chunk_prob[i];
       }
-      m.chunk = domains.chunk[i];
+      m.chunk.assign(domains.chunk[i].begin(), domains.chunk[i].end());
       break;
     }
     case Op::Insert:

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "grammar/induce/chunk_table.hpp"
 #include "grammar/induce/connectivity_relation.hpp"
 #include "grammar/induce/induce_grammar.hpp"
 #include "grammar/sampler.hpp"
@@ -72,13 +73,13 @@ bool is_frame_instance(std::span<const Sym> r, const Frames& frames);
 struct Domains {
   std::vector<std::uint32_t> split;  ///< non-terminals (not START) with |R_A| ≥ 2 and N_A ≥ 2
   std::vector<std::pair<std::uint32_t, std::uint32_t>> merge;  ///< compatible pairs j < k
-  std::vector<Rhs> chunk;             ///< distinct subsequences (|r| ≥ 2) of all productions
+  ChunkTable chunk;                   ///< distinct subsequences (|r| ≥ 2) of all productions
   std::vector<double> chunk_prob;     ///< q_chunk(r) per entry of `chunk`, sums to 1
   std::vector<std::uint32_t> insert;  ///< non-terminals (not START) with one production, |r| ≥ 2
 
   [[nodiscard]] std::size_t size(Op op) const;
   /// Index of r in `chunk`, or SIZE_MAX.
-  [[nodiscard]] std::size_t find_chunk(const Rhs& r) const;
+  [[nodiscard]] std::size_t find_chunk(std::span<const Sym> r) const { return chunk.find(r); }
 };
 
 /// Computes every Ω_op of `grammar`. `usage` holds the expected number of uses of each production
@@ -107,7 +108,7 @@ InductionGrammar apply_merge(const InductionGrammar& grammar, std::uint32_t a, s
 InductionGrammar apply_split(const InductionGrammar& grammar, std::uint32_t a,
                              std::span<const char> production_side,
                              std::span<const char> occurrence_side);
-InductionGrammar apply_chunk(const InductionGrammar& grammar, const Rhs& r);
+InductionGrammar apply_chunk(const InductionGrammar& grammar, std::span<const Sym> r);
 InductionGrammar apply_insert(const InductionGrammar& grammar, std::uint32_t a);
 
 /// ln p(op | G, η) of Eq. 16 (−∞ when Ω_op is empty or all weights vanish).

@@ -539,16 +539,20 @@ int run_fit(const FitOpts& o) {
                 {"distinct", corpus.distinct()},
                 {"iterations", em->iterations},
                 {"converged", em->converged},
+                {"unambiguous", em->unambiguous},
                 {"initial_log_likelihood", em->initial_log_likelihood},
                 {"log_likelihood", em->log_likelihood},
                 {"productions", std::move(prods)}};
     std::cout << out.dump(2) << '\n';
     return kExitOk;
   }
+  const char* why = em->unambiguous ? "converged: one parse tree per demonstration, exact counts"
+                    : em->converged ? "converged"
+                                    : "stopped at --max-iterations";
   std::string text = fmt::format(
-      "fit: {} E-steps ({}); log-likelihood {:.9g} -> {:.9g} nats over {} demonstrations\n",
-      em->iterations, em->converged ? "converged" : "stopped at --max-iterations",
-      em->initial_log_likelihood, em->log_likelihood, corpus.total());
+      "fit: {} E-step{} ({}); log-likelihood {:.9g} -> {:.9g} nats over {} demonstrations\n",
+      em->iterations, em->iterations == 1 ? "" : "s", why, em->initial_log_likelihood,
+      em->log_likelihood, corpus.total());
   for (std::uint32_t p = 0; p < g.production_count(); ++p) {
     std::string rhs;
     for (std::uint32_t c : g.rhs(p)) rhs += " " + symbols.name(g.symbol_of(c));

@@ -84,6 +84,10 @@ TEST_CASE("EM on Table 2 gives the closed-form MLE 0.40/0.60 and 7/15, 8/15", "[
     auto r = reestimate(g, corpus, {.parallel = parallel});
     REQUIRE(r);
     CHECK(r->converged);
+    // One parse tree per demonstration: one E-step, and the counts by hand (flat order).
+    CHECK(r->unambiguous);
+    CHECK(r->iterations == 1);
+    CHECK(r->counts == std::vector<double>{15, 6, 9, 7, 8, 7, 8});
     CHECK(prob_of(g, r->log_probs, 1, 0) == Approx(6.0 / 15).epsilon(1e-12));  // pick_near
     CHECK(prob_of(g, r->log_probs, 1, 1) == Approx(9.0 / 15).epsilon(1e-12));  // pick_far
     CHECK(prob_of(g, r->log_probs, 2, 0) == Approx(7.0 / 15).epsilon(1e-12));  // LEFT
@@ -113,6 +117,11 @@ TEST_CASE("EM on a recursive unambiguous grammar: relative frequencies", "[insid
   // A → a b is used 6 times, A → a A b 0·3 + 1·2 + 2·1 = 4 times.
   CHECK(prob_of(g, r->log_probs, 1, 0) == Approx(0.6).epsilon(1e-12));
   CHECK(prob_of(g, r->log_probs, 1, 1) == Approx(0.4).epsilon(1e-12));
+  CHECK(r->unambiguous);
+  CHECK(r->counts == std::vector<double>{6, 6, 4});
+  // ln p(D|G) at the estimate, by parsing again: 6 ln 0.6 + 4 ln 0.4.
+  CHECK(r->log_likelihood == Approx(6 * std::log(0.6) + 4 * std::log(0.4)).epsilon(1e-12));
+  CHECK(score(g, Corpus::from(demos)).log_likelihood == Approx(r->log_likelihood).epsilon(1e-12));
 }
 
 TEST_CASE("EM increases the likelihood on an ambiguous grammar", "[inside-outside]") {
@@ -143,6 +152,8 @@ TEST_CASE("EM increases the likelihood on an ambiguous grammar", "[inside-outsid
   auto r = reestimate(g, corpus, {.tolerance = 1e-12, .max_iterations = 5000});
   REQUIRE(r);
   CHECK(r->converged);
+  CHECK(!r->unambiguous);
+  CHECK(r->counts.empty());
 }
 
 TEST_CASE("zero expected counts get the floor, or zero without one", "[inside-outside]") {

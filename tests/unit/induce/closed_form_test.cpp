@@ -45,12 +45,38 @@ TEST_CASE("Table 2's posterior under the paper's prior, eta = 5, 2, 3, in closed
   // Eq. 13: Pois(5;5) / 5 · Σγ, Pois(5;5) = 5^5 e^-5 / 120.
   const double lp =
       std::log(std::pow(5.0, 5) * std::exp(-5.0) / 120.0) - std::log(5.0) + std::log(sum_gamma);
-  CHECK(s.log_likelihood == Approx(ll).epsilon(1e-7));
+  CHECK(s.log_likelihood == Approx(ll).epsilon(1e-12));
+  // One parse tree per demonstration: the usage is the counts by hand, exactly.
+  CHECK(s.usage == std::vector<double>{15, 6, 9, 7, 8, 7, 8});
   CHECK(s.log_priors[static_cast<std::size_t>(PriorKind::GrammarPoisson)] ==
         Approx(lp).epsilon(1e-9));
   CHECK(s.log_posterior(PriorKind::GrammarPoisson) == Approx(ll + lp).epsilon(1e-7));
   // The figure quoted in docs/induction.md, to four decimals.
   CHECK(ll + lp == Approx(-25.0711).margin(5e-5));
+}
+
+TEST_CASE("the scorer's fitted likelihood equals a parse at the fitted probabilities", "[prior]") {
+  const std::vector<std::string> ab = {"pick_far",   "pick_near", "close", "place_right",
+                                       "place_left", "open",      "home"};
+  const auto problem = induce_test::tictactoe_problem();
+  Scorer scorer(problem, PriorParams{5, 2, 3});
+  // Unambiguous (the counts are exact after one E-step), then ambiguous: PLACE derives each
+  // placement twice, directly and through SIDE, so EM iterates.
+  for (const char* text :
+       {"START -> pick_near TO | pick_far TO ; TO -> close place_left open home | close "
+        "place_right open home",
+        "START -> PICK close PLACE open home ; PICK -> pick_near | pick_far ;"
+        "PLACE -> place_left | place_right | SIDE ; SIDE -> place_left | place_right"}) {
+    const InductionGrammar g = parse(text, ab);
+    const Score fitted = scorer.score(g);
+    REQUIRE(fitted.valid);
+    const Score parsed = scorer.score(g, false, fitted.log_probs);
+    REQUIRE(parsed.valid);
+    CHECK(fitted.log_likelihood == Approx(parsed.log_likelihood).epsilon(1e-12));
+    REQUIRE(fitted.usage.size() == parsed.usage.size());
+    for (std::size_t i = 0; i < fitted.usage.size(); ++i)
+      CHECK(fitted.usage[i] == Approx(parsed.usage[i]).epsilon(1e-9));
+  }
 }
 
 TEST_CASE("γ(A) in log space: productions of 220 and more symbols keep a finite prior",

@@ -34,7 +34,8 @@ std::map<std::uint64_t, double> reachable(const InductionProblem& problem, const
     if (w[Op::Insert] > 0)
       for (std::uint32_t a : d.insert) next.push_back(apply_insert(cur.grammar, a));
     if (w[Op::Chunk] > 0)
-      for (const Rhs& r : d.chunk) next.push_back(apply_chunk(cur.grammar, r));
+      for (std::size_t i = 0; i < d.chunk.size(); ++i)
+        next.push_back(apply_chunk(cur.grammar, d.chunk[i]));
     if (w[Op::Split] > 0)
       for (std::uint32_t a : d.split) {
         const std::size_t r = cur.grammar.rules[a].size(), n = occurrences(cur.grammar, a);

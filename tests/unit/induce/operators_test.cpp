@@ -208,8 +208,8 @@ TEST_CASE("exact move probabilities match enumeration, forward and reverse, on a
         if (op == Op::Merge) try_one(apply_merge(cur.grammar, j, k));
       for (std::uint32_t a : d.insert)
         if (op == Op::Insert) try_one(apply_insert(cur.grammar, a));
-      for (const Rhs& r : d.chunk)
-        if (op == Op::Chunk) try_one(apply_chunk(cur.grammar, r));
+      for (std::size_t i = 0; i < d.chunk.size(); ++i)
+        if (op == Op::Chunk) try_one(apply_chunk(cur.grammar, d.chunk[i]));
       if (op == Op::Split) {
         Rng rng(7);
         for (int t = 0; t < 2000 && !found; ++t) {
