@@ -219,6 +219,17 @@ std::vector<double> maximize(const CompiledGrammar& grammar, std::span<const dou
   return out;
 }
 
+namespace {
+
+// Whether an M-step changed no ln ρ by more than 1e-12 (nats): rounding, not progress.
+bool at_fixed_point(std::span<const double> next, std::span<const double> current) {
+  for (std::size_t p = 0; p < next.size(); ++p)
+    if (next[p] != current[p] && !(std::abs(next[p] - current[p]) <= 1e-12)) return false;
+  return true;
+}
+
+}  // namespace
+
 Expected<EmResult> reestimate(CompiledGrammar& grammar, const Corpus& corpus,
                               const EmOptions& options) {
   const std::size_t d = corpus.distinct();
@@ -275,6 +286,13 @@ Expected<EmResult> reestimate(CompiledGrammar& grammar, const Corpus& corpus,
       for (double& c : total) c = std::nearbyint(c);
     // M-step (Baker 1979): ρ_p = E[c_p] / Σ_{q ∈ R_A} E[c_q].
     std::vector<double> next = maximize(grammar, total, out.log_probs, options);
+    if (!unambiguous && at_fixed_point(next, out.log_probs)) {
+      // The M-step gives back the probabilities of this E-step: EM is at a fixed point, and
+      // this E-step's likelihood and counts are those of the result.
+      out.converged = true;
+      out.counts = std::move(total);
+      break;
+    }
     if (auto ok = grammar.set_log_probs(next); !ok) return Error{ok.error()};
     out.log_probs = std::move(next);
     if (unambiguous) {  // the maximum-likelihood estimate: ln p(D|G) = Σ_p c_p ln ρ_p (Eq. 10)

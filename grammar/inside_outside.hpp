@@ -51,7 +51,10 @@ struct EmResult {
   /// one E-step, with `counts` the exact production counts (flat order, weighted by the
   /// sequences' multiplicities; integers).
   bool unambiguous = false;
-  std::vector<double> counts;  ///< the exact counts when `unambiguous`; empty otherwise
+  /// When EM stopped at a fixed point (an M-step that gave back its E-step's ln ρ to 1e-12
+  /// nats, or `unambiguous`): the expected counts at the returned log_probs, whose likelihood
+  /// `log_likelihood` then is. Empty otherwise.
+  std::vector<double> counts;
 };
 
 /// Runs EM from `grammar`'s current probabilities and leaves `grammar` set to the result.

@@ -102,7 +102,7 @@ Score Scorer::score(const InductionGrammar& grammar, bool fit, std::span<const d
     em_options.parallel = false;
     auto em = reestimate(*compiled, problem_->corpus, em_options);
     if (!em) return s;
-    if (em->unambiguous) {  // the counts and ln p(D|G) at the estimate, exactly, without a parse
+    if (!em->counts.empty()) {  // the counts and ln p(D|G) at the estimate, without a parse
       counts = std::move(em->counts);
       ll = em->log_likelihood;
     }
