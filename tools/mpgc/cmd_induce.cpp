@@ -211,88 +211,32 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
     problem.relation = std::move(*rel);
   }
   // Options: the defaults, or the paper's method, then every explicit flag on top.
-  grammar::InduceOptions opt;
-  if (o.mode == "paper") {
-    opt = grammar::paper_options();
-  } else if (o.mode == "exact") {
-    opt.mode = grammar::ProposalMode::Exact;
-  } else if (o.mode != "default") {
-    print_command_error("induce", "--mode must be default, paper or exact");
-    return kExitUsage;
-  }
-  if (o.mode != "paper" || explicit_flag("--prior")) {
-    auto kind = grammar::parse_prior(o.prior.prior);
-    if (!kind) {
-      print_command_error("induce", "unknown prior '" + o.prior.prior + "'");
-      return kExitUsage;
-    }
-    opt.prior = *kind;
-  }
-  opt.eta = o.prior.params();
+  grammar::InduceSettings settings;
+  settings.mode = o.mode;
+  if (explicit_flag("--prior")) settings.prior = o.prior.prior;
+  settings.eta = o.prior.params();
   // η_R from the data (docs/induction.md) unless given; --mode paper keeps the paper's fixed η.
-  if (explicit_flag("--eta-rules")) opt.eta_R_grid.clear();
-  if (!o.op_weights.empty()) {
-    auto w = grammar::parse_op_weights(o.op_weights);
-    if (!w) {
-      print_command_error("induce",
-                          "--op-weights wants merge=X,split=X,chunk=X,insert=X with X >= 0");
-      return kExitUsage;
-    }
-    opt.proposal.weights = *w;
-  }
-  if (!o.chunk.empty()) {
-    if (o.chunk == "uniform")
-      opt.proposal.chunk = grammar::ChunkProposal::Uniform;
-    else if (o.chunk == "repeats")
-      opt.proposal.chunk = grammar::ChunkProposal::MaximalRepeats;
-    else {
-      print_command_error("induce", "--chunk must be uniform or repeats");
-      return kExitUsage;
-    }
-  }
-  if (!o.schedule.empty()) {
-    using K = grammar::Schedule::Kind;
-    if (o.schedule == "geometric")
-      opt.schedule.kind = K::Geometric;
-    else if (o.schedule == "linear")
-      opt.schedule.kind = K::Linear;
-    else if (o.schedule == "constant")
-      opt.schedule.kind = K::Constant;
-    else {
-      print_command_error("induce", "--schedule must be geometric, linear or constant");
-      return kExitUsage;
-    }
-  }
-  if (explicit_flag("--t0")) opt.schedule.t0 = o.t0;
-  if (explicit_flag("--t-end")) opt.schedule.t_end = o.t_end;
-  if (opt.schedule.t0 <= 0 || opt.schedule.t_end <= 0) {
-    print_command_error("induce", "temperatures must be positive");
+  settings.fixed_eta_rules = explicit_flag("--eta-rules");
+  settings.op_weights = o.op_weights;
+  settings.chunk = o.chunk;
+  settings.schedule = o.schedule;
+  settings.tie_break = o.tie_break;
+  if (explicit_flag("--t0")) settings.t0 = o.t0;
+  if (explicit_flag("--t-end")) settings.t_end = o.t_end;
+  if (explicit_flag("--chains")) settings.chains = o.chains;
+  settings.iterations = o.iterations;
+  settings.seed = o.seed;
+  settings.hastings = !o.no_hastings;
+  settings.polish = !o.no_polish;
+  settings.generalise = !o.no_generalise;
+  settings.frames = !o.no_frames;
+  settings.trace = !o.trace.empty() || !o.plot.empty();
+  auto made = grammar::make_induce_options(settings);
+  if (!made) {
+    print_command_error("induce", made.error());
     return kExitUsage;
   }
-  if (explicit_flag("--chains")) opt.chains = o.chains;
-  if (opt.chains < 1 || o.iterations < 0) {
-    print_command_error("induce", "--chains must be >= 1 and --iterations >= 0");
-    return kExitUsage;
-  }
-  if (o.no_hastings) opt.hastings = false;
-  if (o.no_polish) opt.polish = false;
-  if (o.no_generalise) opt.generalise = false;
-  if (o.no_frames) opt.proposal.frames = false;
-  if (!o.tie_break.empty()) {
-    if (o.tie_break == "structure")
-      opt.tie = grammar::TieBreak::Structure;
-    else if (o.tie_break == "actions")
-      opt.tie = grammar::TieBreak::Actions;
-    else if (o.tie_break == "first")
-      opt.tie = grammar::TieBreak::First;
-    else {
-      print_command_error("induce", "--tie-break must be structure, actions or first");
-      return kExitUsage;
-    }
-  }
-  opt.iterations = o.iterations;
-  opt.seed = o.seed;
-  opt.trace = !o.trace.empty() || !o.plot.empty();
+  grammar::InduceOptions opt = std::move(*made);
   std::map<std::string, std::vector<std::string>> keywords;
   for (const std::string& k : o.keywords) {
     const auto eq = k.find('=');
