@@ -48,7 +48,8 @@ set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE amd64)
-# mpgc and the module link libfmt9, libtbb12, libcairo2, libgvc6 and libstdc++ (ldd); the module
+# mpgc and the module link libfmt9, libtbb12 and libstdc++ (ldd); mpgc opens libcairo2 and libgvc6
+# with dlopen at its first figure (report/shared_library.hpp), so they stay dependencies; the module
 # needs the python3 it was built for and NumPy (MPG_DEB_PYTHON_DEPENDS, set by python/ when the
 # module is built); the CMake package (headers, static libraries) needs the -dev packages
 # find_package looks for.

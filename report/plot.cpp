@@ -2,6 +2,7 @@
 // The plotting layer (report/): lays a Figure out in pt and draws it through cairo onto an SVG
 // or PNG surface. Text is cairo's toy API in DejaVu Sans; the drawing order inside a panel is
 // grid, bands, bars, heat map, lines, markers, reference lines, frame, so that data stays on top.
+// cairo is opened at the first figure (report/shared_library.hpp) and called through cairo().
 #include "report/plot.hpp"
 
 #include <cairo-svg.h>
@@ -12,10 +13,46 @@
 #include <map>
 
 #include "ir/files.hpp"
+#include "report/shared_library.hpp"
 
 namespace mpg::report {
 
 namespace {
+
+// The cairo functions plot.cpp calls, without their cairo_ prefix.
+// clang-format off
+#define MPG_CAIRO_FUNCTIONS(X)                                                              \
+  X(arc) X(clip) X(close_path) X(create) X(destroy) X(fill) X(fill_preserve)                \
+  X(image_surface_create) X(line_to) X(move_to) X(new_path) X(new_sub_path) X(paint)        \
+  X(rectangle) X(restore) X(rotate) X(save) X(scale) X(select_font_face) X(set_dash)        \
+  X(set_font_size) X(set_line_width) X(set_source_rgb) X(set_source_rgba) X(show_text)      \
+  X(stroke) X(surface_destroy) X(surface_finish) X(surface_write_to_png_stream)             \
+  X(svg_surface_create_for_stream) X(text_extents) X(translate)
+// clang-format on
+
+/// cairo's functions, as pointers of the types cairo.h declares: cairo().stroke is
+/// cairo_stroke.
+struct Cairo {
+#define MPG_CAIRO_MEMBER(name) decltype(&::cairo_##name) name = nullptr;
+  MPG_CAIRO_FUNCTIONS(MPG_CAIRO_MEMBER)
+#undef MPG_CAIRO_MEMBER
+};
+
+/// cairo, opened at the first call (MPG_CAIRO_SONAME, found by CMake); throws MissingLibrary
+/// if it cannot be, and a later call tries again.
+const Cairo& cairo() {
+  static const Cairo api = [] {
+    void* library = open_shared_library(MPG_CAIRO_SONAME, "drawing a figure");
+    Cairo c;
+#define MPG_CAIRO_LOAD(name) \
+  c.name = shared_library_function<decltype(c.name)>(library, MPG_CAIRO_SONAME, "cairo_" #name);
+    MPG_CAIRO_FUNCTIONS(MPG_CAIRO_LOAD)
+#undef MPG_CAIRO_LOAD
+    return c;
+  }();
+  return api;
+}
+#undef MPG_CAIRO_FUNCTIONS
 
 constexpr double kTitle = 30, kPanelTitle = 20, kTick = 4, kFont = 10, kLegendRow = 16;
 
@@ -35,24 +72,24 @@ struct Layout {
 };
 
 void set_colour(cairo_t* cr, Rgb c, double alpha = 1.0) {
-  cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
+  cairo().set_source_rgba(cr, c.r, c.g, c.b, alpha);
 }
 
 double text_width(cairo_t* cr, const std::string& s) {
   cairo_text_extents_t e;
-  cairo_text_extents(cr, s.c_str(), &e);
+  cairo().text_extents(cr, s.c_str(), &e);
   return e.x_advance;
 }
 
 // Text at (x, y) with horizontal anchor 0 (left), 0.5 (centre) or 1 (right), vertically centred.
 void text(cairo_t* cr, double x, double y, const std::string& s, double anchor,
           double angle = 0.0) {
-  cairo_save(cr);
-  cairo_translate(cr, x, y);
-  cairo_rotate(cr, angle);
-  cairo_move_to(cr, -anchor * text_width(cr, s), kFont * 0.35);
-  cairo_show_text(cr, s.c_str());
-  cairo_restore(cr);
+  cairo().save(cr);
+  cairo().translate(cr, x, y);
+  cairo().rotate(cr, angle);
+  cairo().move_to(cr, -anchor * text_width(cr, s), kFont * 0.35);
+  cairo().show_text(cr, s.c_str());
+  cairo().restore(cr);
 }
 
 // A tick step of 1, 2 or 5 times a power of ten giving about `target` intervals over `span`.
@@ -93,10 +130,10 @@ Layout make_layout(cairo_t* cr, const Figure& fig) {
   }
   l.cell_w = l.left + fig.panel_width + l.right;
   l.cell_h = kPanelTitle + fig.panel_height + l.bottom;
-  cairo_set_font_size(cr, 13);
+  cairo().set_font_size(cr, 13);
   l.width = std::ceil(
       std::max(l.columns * l.cell_w + l.legend_w + 8, text_width(cr, fig.title) * 1.1 + 20));
-  cairo_set_font_size(cr, kFont);
+  cairo().set_font_size(cr, kFont);
   l.height = std::ceil(std::max(kTitle + l.rows * l.cell_h,
                                 kTitle + kPanelTitle + l.legend.size() * kLegendRow + 8));
   return l;
@@ -115,14 +152,14 @@ struct Frame {
 };
 
 void draw_ticks(cairo_t* cr, const Frame& f, const Axes& a) {
-  cairo_set_line_width(cr, 0.5);
+  cairo().set_line_width(cr, 0.5);
   const bool heat = a.heatmap.has_value();
   auto grid = [&](double x0, double y0, double x1, double y1) {
     if (heat) return;
     set_colour(cr, {0.88, 0.88, 0.88});
-    cairo_move_to(cr, x0, y0);
-    cairo_line_to(cr, x1, y1);
-    cairo_stroke(cr);
+    cairo().move_to(cr, x0, y0);
+    cairo().line_to(cr, x1, y1);
+    cairo().stroke(cr);
   };
   set_colour(cr, {0, 0, 0});
   const std::vector<std::string>* xcat = heat ? &a.heatmap->col_labels : &a.x_categories;
@@ -167,8 +204,8 @@ void draw_heatmap(cairo_t* cr, const Frame& f, const Heatmap& m) {
                    h = f.py(r + 0.5) - y;
       const double t = (v - m.v_min) / span;
       set_colour(cr, std::isnan(v) ? Rgb{0.85, 0.85, 0.85} : heat_colour(t));
-      cairo_rectangle(cr, x, y, w, h);
-      cairo_fill(cr);
+      cairo().rectangle(cr, x, y, w, h);
+      cairo().fill(cr);
       if (m.annotate) {
         set_colour(cr, !std::isnan(v) && t > 0.6 ? Rgb{1, 1, 1} : Rgb{0, 0, 0});
         text(cr, x + w / 2, y + h / 2, std::isnan(v) ? "-" : fmt::format("{:.2f}", v), 0.5);
@@ -176,35 +213,35 @@ void draw_heatmap(cairo_t* cr, const Frame& f, const Heatmap& m) {
     }
   }
   set_colour(cr, {0, 0, 0});
-  cairo_set_line_width(cr, 2.5);
+  cairo().set_line_width(cr, 2.5);
   for (int r = 0; r < m.rows; ++r)
     for (int c = 0; c < m.cols; ++c)
       if (!m.outlined.empty() && m.outlined[static_cast<size_t>(r * m.cols + c)]) {
         const double x = f.px(c - 0.5), y = f.py(r - 0.5);
-        cairo_rectangle(cr, x + 2, y + 2, f.px(c + 0.5) - x - 4, f.py(r + 0.5) - y - 4);
+        cairo().rectangle(cr, x + 2, y + 2, f.px(c + 0.5) - x - 4, f.py(r + 0.5) - y - 4);
       }
-  cairo_stroke(cr);
+  cairo().stroke(cr);
   // The colour bar, with the marked value as a line across it.
   const double bx = f.x0 + f.w + 14, bw = 12;
   for (int i = 0; i < 64; ++i) {
     set_colour(cr, heat_colour((i + 0.5) / 64.0));
-    cairo_rectangle(cr, bx, f.y0 + f.h * (1.0 - (i + 1) / 64.0), bw, f.h / 64.0 + 0.3);
+    cairo().rectangle(cr, bx, f.y0 + f.h * (1.0 - (i + 1) / 64.0), bw, f.h / 64.0 + 0.3);
   }
-  cairo_fill(cr);
+  cairo().fill(cr);
   set_colour(cr, {0, 0, 0});
-  cairo_set_line_width(cr, 0.8);
-  cairo_rectangle(cr, bx, f.y0, bw, f.h);
-  cairo_stroke(cr);
+  cairo().set_line_width(cr, 0.8);
+  cairo().rectangle(cr, bx, f.y0, bw, f.h);
+  cairo().stroke(cr);
   text(cr, bx + bw + 3, f.y0, tick_label(m.v_max, 0.01), 0.0);
   text(cr, bx + bw + 3, f.y0 + f.h, tick_label(m.v_min, 0.01), 0.0);
   text(cr, bx + bw + 80, f.y0 + f.h / 2, m.value_label, 0.5, -M_PI / 2);
   if (m.mark) {
     const double y = f.y0 + f.h * (1.0 - (*m.mark - m.v_min) / span);
     set_colour(cr, palette(5));
-    cairo_set_line_width(cr, 2.0);
-    cairo_move_to(cr, bx - 3, y);
-    cairo_line_to(cr, bx + bw + 3, y);
-    cairo_stroke(cr);
+    cairo().set_line_width(cr, 2.0);
+    cairo().move_to(cr, bx - 3, y);
+    cairo().line_to(cr, bx + bw + 3, y);
+    cairo().stroke(cr);
     text(cr, bx + bw + 3, y, m.mark_label, 0.0);
   }
 }
@@ -212,61 +249,61 @@ void draw_heatmap(cairo_t* cr, const Frame& f, const Heatmap& m) {
 void draw_series(cairo_t* cr, const Frame& f, const Series& s) {
   const Rgb c = palette(s.colour);
   const size_t n = std::min(s.x.size(), s.y.size());
-  cairo_new_path(cr);
+  cairo().new_path(cr);
   if (s.dashed) {
     const double dash[] = {5.0, 3.0};
-    cairo_set_dash(cr, dash, 2, 0.0);
+    cairo().set_dash(cr, dash, 2, 0.0);
   }
-  cairo_set_line_width(cr,
-                       s.kind == SeriesKind::markers || s.kind == SeriesKind::bars ? 1.0 : s.width);
+  cairo().set_line_width(
+      cr, s.kind == SeriesKind::markers || s.kind == SeriesKind::bars ? 1.0 : s.width);
   switch (s.kind) {
     case SeriesKind::line:
-      for (size_t i = 0; i < n; ++i) cairo_line_to(cr, f.px(s.x[i]), f.py(s.y[i]));
+      for (size_t i = 0; i < n; ++i) cairo().line_to(cr, f.px(s.x[i]), f.py(s.y[i]));
       set_colour(cr, c);
-      cairo_stroke(cr);
+      cairo().stroke(cr);
       break;
     case SeriesKind::band:
-      for (size_t i = 0; i < n; ++i) cairo_line_to(cr, f.px(s.x[i]), f.py(s.y[i]));
+      for (size_t i = 0; i < n; ++i) cairo().line_to(cr, f.px(s.x[i]), f.py(s.y[i]));
       for (size_t i = std::min(n, s.y_low.size()); i-- > 0;)
-        cairo_line_to(cr, f.px(s.x[i]), f.py(s.y_low[i]));
-      cairo_close_path(cr);
+        cairo().line_to(cr, f.px(s.x[i]), f.py(s.y_low[i]));
+      cairo().close_path(cr);
       set_colour(cr, c, 0.22);
-      cairo_fill(cr);
+      cairo().fill(cr);
       break;
     case SeriesKind::markers:
       for (size_t i = 0; i < n; ++i) {
-        cairo_new_sub_path(cr);
-        cairo_arc(cr, f.px(s.x[i]), f.py(s.y[i]), s.width, 0.0, 2 * M_PI);
+        cairo().new_sub_path(cr);
+        cairo().arc(cr, f.px(s.x[i]), f.py(s.y[i]), s.width, 0.0, 2 * M_PI);
       }
       set_colour(cr, c);
-      cairo_fill_preserve(cr);
+      cairo().fill_preserve(cr);
       set_colour(cr, {0, 0, 0});
-      cairo_stroke(cr);
+      cairo().stroke(cr);
       break;
     case SeriesKind::bars:
       for (size_t i = 0; i < n; ++i) {
         const double x0 = f.px(s.x[i] - s.width / 2), x1 = f.px(s.x[i] + s.width / 2);
-        cairo_rectangle(cr, x0, f.py(s.y[i]), x1 - x0, f.py(0.0) - f.py(s.y[i]));
+        cairo().rectangle(cr, x0, f.py(s.y[i]), x1 - x0, f.py(0.0) - f.py(s.y[i]));
       }
       set_colour(cr, c);
-      cairo_fill(cr);
+      cairo().fill(cr);
       break;
     case SeriesKind::hline:
     case SeriesKind::vline:
       for (double v : s.kind == SeriesKind::hline ? s.y : s.x) {
         if (s.kind == SeriesKind::hline) {
-          cairo_move_to(cr, f.x0, f.py(v));
-          cairo_line_to(cr, f.x0 + f.w, f.py(v));
+          cairo().move_to(cr, f.x0, f.py(v));
+          cairo().line_to(cr, f.x0 + f.w, f.py(v));
         } else {
-          cairo_move_to(cr, f.px(v), f.y0);
-          cairo_line_to(cr, f.px(v), f.y0 + f.h);
+          cairo().move_to(cr, f.px(v), f.y0);
+          cairo().line_to(cr, f.px(v), f.y0 + f.h);
         }
       }
       set_colour(cr, c);
-      cairo_stroke(cr);
+      cairo().stroke(cr);
       break;
   }
-  cairo_set_dash(cr, nullptr, 0, 0.0);
+  cairo().set_dash(cr, nullptr, 0, 0.0);
 }
 
 int draw_rank(SeriesKind k) {
@@ -287,20 +324,20 @@ int draw_rank(SeriesKind k) {
 void draw_panel(cairo_t* cr, const Frame& f, const Axes& a, const Layout& l) {
   draw_ticks(cr, f, a);
   if (a.heatmap) draw_heatmap(cr, f, *a.heatmap);
-  cairo_save(cr);
-  cairo_rectangle(cr, f.x0, f.y0, f.w, f.h);
-  cairo_clip(cr);
+  cairo().save(cr);
+  cairo().rectangle(cr, f.x0, f.y0, f.w, f.h);
+  cairo().clip(cr);
   for (int rank = 0; rank <= 4; ++rank)
     for (const Series& s : a.series)
       if (draw_rank(s.kind) == rank) draw_series(cr, f, s);
-  cairo_restore(cr);
+  cairo().restore(cr);
   set_colour(cr, {0, 0, 0});
-  cairo_set_line_width(cr, 0.8);
-  cairo_rectangle(cr, f.x0, f.y0, f.w, f.h);
-  cairo_stroke(cr);
-  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
+  cairo().set_line_width(cr, 0.8);
+  cairo().rectangle(cr, f.x0, f.y0, f.w, f.h);
+  cairo().stroke(cr);
+  cairo().select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
   text(cr, f.x0 + f.w / 2, f.y0 - kPanelTitle / 2, a.title, 0.5);
-  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo().select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   const bool categorical = a.heatmap || !a.x_categories.empty();
   text(cr, f.x0 + f.w / 2, f.y0 + f.h + (categorical ? l.bottom - 10 : 28.0), a.x_label, 0.5);
   text(cr, f.x0 - l.left + 12, f.y0 + f.h / 2, a.y_label, 0.5, -M_PI / 2);
@@ -336,14 +373,14 @@ void draw_legend(cairo_t* cr, const Layout& l, double x0) {
 }
 
 void draw_figure(cairo_t* cr, const Figure& fig, const Layout& l) {
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
-  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
-  cairo_set_font_size(cr, 13);
+  cairo().set_source_rgb(cr, 1, 1, 1);
+  cairo().paint(cr);
+  cairo().select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
+  cairo().set_font_size(cr, 13);
   set_colour(cr, {0, 0, 0});
   text(cr, l.width / 2, kTitle / 2, fig.title, 0.5);
-  cairo_set_font_size(cr, kFont);
-  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo().set_font_size(cr, kFont);
+  cairo().select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   for (size_t i = 0; i < fig.axes.size(); ++i) {
     const int col = static_cast<int>(i) % l.columns, row = static_cast<int>(i) / l.columns;
     const Axes& a = fig.axes[i];
@@ -404,32 +441,32 @@ std::pair<double, double> axis_range(const Axes& a, bool x_axis) {
 }
 
 std::string render(const Figure& figure, ImageFormat format) {
-  cairo_surface_t* probe = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 1, 1);
-  cairo_t* pcr = cairo_create(probe);
-  cairo_select_font_face(pcr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
-  cairo_set_font_size(pcr, kFont);
+  cairo_surface_t* probe = cairo().image_surface_create(CAIRO_FORMAT_ARGB32, 1, 1);
+  cairo_t* pcr = cairo().create(probe);
+  cairo().select_font_face(pcr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo().set_font_size(pcr, kFont);
   const Layout l = make_layout(pcr, figure);
-  cairo_destroy(pcr);
-  cairo_surface_destroy(probe);
+  cairo().destroy(pcr);
+  cairo().surface_destroy(probe);
   std::string out;
   if (format == ImageFormat::svg) {
-    cairo_surface_t* s = cairo_svg_surface_create_for_stream(append, &out, l.width, l.height);
-    cairo_t* cr = cairo_create(s);
-    cairo_set_font_size(cr, kFont);
+    cairo_surface_t* s = cairo().svg_surface_create_for_stream(append, &out, l.width, l.height);
+    cairo_t* cr = cairo().create(s);
+    cairo().set_font_size(cr, kFont);
     draw_figure(cr, figure, l);
-    cairo_destroy(cr);
-    cairo_surface_finish(s);
-    cairo_surface_destroy(s);
+    cairo().destroy(cr);
+    cairo().surface_finish(s);
+    cairo().surface_destroy(s);
   } else {
-    cairo_surface_t* s = cairo_image_surface_create(
+    cairo_surface_t* s = cairo().image_surface_create(
         CAIRO_FORMAT_RGB24, static_cast<int>(2 * l.width), static_cast<int>(2 * l.height));
-    cairo_t* cr = cairo_create(s);
-    cairo_scale(cr, 2.0, 2.0);
-    cairo_set_font_size(cr, kFont);
+    cairo_t* cr = cairo().create(s);
+    cairo().scale(cr, 2.0, 2.0);
+    cairo().set_font_size(cr, kFont);
     draw_figure(cr, figure, l);
-    cairo_destroy(cr);
-    cairo_surface_write_to_png_stream(s, append, &out);
-    cairo_surface_destroy(s);
+    cairo().destroy(cr);
+    cairo().surface_write_to_png_stream(s, append, &out);
+    cairo().surface_destroy(s);
   }
   return out;
 }
@@ -440,7 +477,14 @@ bool write_figure(const Figure& figure, const std::string& path, std::string& er
     error = path + ": unknown figure format, use .svg or .png";
     return false;
   }
-  return write_file_atomic(path, render(figure, *format), error);
+  std::string bytes;
+  try {
+    bytes = render(figure, *format);
+  } catch (const MissingLibrary& e) {
+    error = path + ": " + e.what();
+    return false;
+  }
+  return write_file_atomic(path, bytes, error);
 }
 
 }  // namespace mpg::report

@@ -82,12 +82,14 @@ std::optional<ImageFormat> format_for_path(const std::string& path);
 /// 4 % on each side. `x_axis` false: the y axis. For a heat map: [-0.5, n - 0.5].
 std::pair<double, double> axis_range(const Axes& axes, bool x_axis);
 
-/// The figure's bytes as an SVG document or a PNG image (twice the pt size in pixels).
+/// The figure's bytes as an SVG document or a PNG image (twice the pt size in pixels). Opens
+/// cairo at the first figure; throws MissingLibrary (report/shared_library.hpp) if it cannot.
 std::string render(const Figure& figure, ImageFormat format);
 
 /// Renders in the format of the path's extension and writes it atomically. Returns false and
-/// sets `error` for an unknown extension ("PATH: unknown figure format, use .svg or .png") or a
-/// failed write.
+/// sets `error` for an unknown extension ("PATH: unknown figure format, use .svg or .png"), a
+/// cairo that cannot be loaded ("PATH: drawing a figure needs libcairo.so.2, …") or a failed
+/// write.
 bool write_figure(const Figure& figure, const std::string& path, std::string& error);
 
 }  // namespace mpg::report

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "report/shared_library.hpp"
 #include "tools/mpgc/driver.hpp"
 
 int main(int argc, char** argv) {
@@ -40,6 +41,9 @@ int main(int argc, char** argv) {
   if (!action) return kExitUsage;
   try {
     return action();
+  } catch (const mpg::report::MissingLibrary& e) {  // a figure without cairo or Graphviz
+    std::fputs(fmt::format("mpgc: {}\n", e.what()).c_str(), stderr);
+    return kExitDiagnostics;
   } catch (const std::exception& e) {
     std::fputs(fmt::format("mpgc: internal error: {}\n", e.what()).c_str(), stderr);
     return 70;
