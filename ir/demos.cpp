@@ -255,9 +255,16 @@ std::optional<Demonstrations> read_in_parts(std::string_view text, FileId file,
     read_part(0);
   }
   Demonstrations out;
-  std::uint32_t lines_before = 0;
+  std::size_t total = 0;
   for (unsigned k = 0; k < parts; ++k) {
     if (!read[k]) return std::nullopt;
+    total += read[k]->sequences.size();
+  }
+  out.sequences.reserve(total);
+  out.ranges.reserve(total);
+  out.lines.reserve(total);
+  std::uint32_t lines_before = 0;
+  for (unsigned k = 0; k < parts; ++k) {
     for (auto& s : read[k]->sequences) out.sequences.push_back(std::move(s));
     out.ranges.insert(out.ranges.end(), read[k]->ranges.begin(), read[k]->ranges.end());
     for (std::uint32_t line : read[k]->lines) out.lines.push_back(lines_before + line);

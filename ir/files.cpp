@@ -5,15 +5,19 @@
 
 #include <dirent.h>
 #include <fcntl.h>
+#include <malloc.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cerrno>
+#include <climits>
 #include <csignal>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <mutex>
@@ -235,6 +239,32 @@ void advise_huge_pages(void* p, std::size_t bytes) noexcept {
   if (last > first) (void)::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
 #else
   (void)p;
+  (void)bytes;
+#endif
+}
+
+void advise_huge_heap(std::size_t bytes) noexcept {
+#if defined(__GLIBC__) && defined(M_TOP_PAD) && defined(MADV_HUGEPAGE)
+  bytes = std::min<std::size_t>(bytes, INT_MAX / 2);  // mallopt takes an int
+  if (bytes < kHugePage) return;
+  // One arena: threads started later (readers, TBB's workers) allocate from this heap too.
+  if (mallopt(M_TOP_PAD, static_cast<int>(bytes)) != 1 ||
+      mallopt(M_TRIM_THRESHOLD, static_cast<int>(2 * bytes)) != 1 || mallopt(M_ARENA_MAX, 1) != 1)
+    return;
+  // Blocks of 64 KiB (below the mmap threshold) come from the top of the heap until it has to
+  // grow, which it now does by `bytes`; they are freed again at once and nothing is touched.
+  constexpr std::size_t kBlock = std::size_t{64} << 10, kMaxBlocks = 64;
+  void* const old_end = ::sbrk(0);
+  std::array<void*, kMaxBlocks> blocks{};
+  std::size_t n = 0;
+  while (n < kMaxBlocks && ::sbrk(0) == old_end) blocks[n++] = std::malloc(kBlock);
+  void* const new_end = ::sbrk(0);
+  for (std::size_t i = 0; i < n; ++i) std::free(blocks[i]);
+  if (new_end == old_end || new_end == reinterpret_cast<void*>(-1)) return;  // not glibc's heap
+  // The grown part, [old_end, new_end), is the heap's new top.
+  advise_huge_pages(
+      old_end, static_cast<std::size_t>(static_cast<char*>(new_end) - static_cast<char*>(old_end)));
+#else
   (void)bytes;
 #endif
 }

@@ -24,6 +24,16 @@ std::optional<std::string> read_file(const std::string& path, std::string& error
 /// virtual machine is most of the time of reading a large file or building a large program.
 void advise_huge_pages(void* p, std::size_t bytes) noexcept;
 
+/// Asks that the next `bytes` of small allocations (malloc below its mmap threshold: vectors of a
+/// few hundred bytes, one per demonstration) land on transparent huge pages too. glibc's malloc
+/// is told to grow its heap by `bytes` at a time, keep its top and serve threads started later
+/// from it too (mallopt M_TOP_PAD, M_TRIM_THRESHOLD, M_ARENA_MAX), the heap is grown once, and
+/// the grown part is advised as by
+/// advise_huge_pages. Pages never touched cost no memory. Advice only: with another allocator
+/// (the sanitizers'), another C library or without THP nothing changes. Call it once, early, in a
+/// process that is about to fill many megabytes with small blocks.
+void advise_huge_heap(std::size_t bytes) noexcept;
+
 /// The heap as a memory resource that gives huge pages (advise_huge_pages) to every block of
 /// 4 MiB or more: the upstream of arenas that grow large, such as the parser's tree pool.
 std::pmr::memory_resource* huge_page_resource() noexcept;

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
 # Determinism (issue 16): the same seed gives byte-identical outputs on 1 and 2 threads, for
-# induce, run, sample, fit and parse on the bundled examples.
+# induce, run, sample, fit and parse on the bundled examples; and parse of a 3.7 MB file of
+# 100,000 sampled demonstrations (read in parts, on huge pages), also with an unknown word in it.
 # Usage: determinism.sh MPGC SOURCE_DIR SCRATCH_DIR
 set -euo pipefail
 mpgc=$1; src=$2; tmp=$3
@@ -25,6 +26,15 @@ for t in 1 2; do
   sed 's/^grammar .*//' "fit$t.mpg" > "fit.$t"
   "$mpgc" parse "$ttt/table2.mpg" --demos "$ttt/demos.txt" --tree --json -j "$t" > "parse.$t"
 done
-for n in induce run sample fit parse; do same "$n"; done
+"$mpgc" sample "$ttt/table2.mpg" -n 100000 --seed 11 > big.txt
+sed '61234s/$/ no_such_turn/' big.txt > bad.txt
+for t in 1 2; do
+  "$mpgc" parse "$ttt/table2.mpg" --demos big.txt -j "$t" > "big.$t"
+  "$mpgc" parse "$ttt/table2.mpg" --demos big.txt --summary --json -j "$t" > "bigsum.$t"
+  { "$mpgc" parse "$ttt/table2.mpg" --demos bad.txt -j "$t" 2>&1 || echo "exit $?"; } > "bad.$t"
+done
+grep -q '^total log-likelihood .* (100000 demonstrations, ' big.1 || { echo "FAIL: big.1"; fail=1; }
+grep -q "bad.txt:61234:.*unknown terminal 'no_such_turn'" bad.1 || { echo "FAIL: bad.1"; fail=1; }
+for n in induce run sample fit parse big bigsum bad; do same "$n"; done
 echo "determinism: $pass passed, $fail failed"
 [ "$fail" = 0 ]

@@ -103,6 +103,9 @@ std::unique_ptr<Engine> load_engine(const std::string& command, const std::strin
   return e;
 }
 
+/// Demonstrations files from this size on (bytes) get the heap on huge pages (advise_huge_heap).
+constexpr std::size_t kLargeDemonstrations = std::size_t{2} << 20;
+
 std::optional<ir::Demonstrations> load_demos(const std::string& path, Engine& e) {
   std::string error;
   auto text = read_file(path, error);
@@ -112,6 +115,8 @@ std::optional<ir::Demonstrations> load_demos(const std::string& path, Engine& e)
     print_errors(diags, e.loaded.sources);
     return std::nullopt;
   }
+  // A large file becomes as many small vectors, one per demonstration: on huge pages too.
+  if (text->size() >= kLargeDemonstrations) advise_huge_heap(4 * text->size());
   const FileId f = e.loaded.sources.add(path, std::move(*text));
   // As many reading threads as -j allows the parse (the result is the same for any number).
   const auto threads = static_cast<unsigned>(
