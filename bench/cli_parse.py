@@ -3,8 +3,9 @@
 # Benchmark of `mpgc parse` end to end against the library (bench/, issue 12 item 3): writes
 # bench_grammar's throughput corpus (10,000 distinct assembly sequences of 20-80 terminals) as
 # files, then times two mpgc binaries side by side in interleaved rounds (best wall time and
-# peak RSS of each), checks that they print the same bytes (6 modes), and prints the library's own
-# single-thread throughput on the same files (bench_grammar --grammar --demos).
+# peak RSS of each), checks that they print the same bytes (7 modes), and prints the library's own
+# single-thread throughput on the same files (bench_grammar --grammar --demos, best of a run in
+# every round).
 # Usage: cli_parse.py --before OLD_MPGC --after NEW_MPGC --bench BENCH_GRAMMAR [--rounds N]
 import argparse
 import hashlib
@@ -26,6 +27,13 @@ def run(cmd, stdout):
     return wall, usage.ru_utime + usage.ru_stime, usage.ru_maxrss / 1024.0, proc.returncode
 
 
+def library_throughput(bench, grammar, demos):
+    """The library's single-thread seq/s on the files (bench_grammar --grammar --demos)."""
+    lib = subprocess.run([bench, "--grammar", grammar, "--demos", demos], capture_output=True,
+                         text=True, check=True).stdout
+    return float(re.search(r"1 thread\s+([0-9.]+) seq/s", lib).group(1))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--before", required=True)
@@ -41,9 +49,13 @@ def main():
     print("load before:", os.getloadavg())
     modes = {"--summary -j1": ["--summary", "-j1"], "text -j1": ["-j1"],
              "--json -j1": ["--json", "-j1"], "--summary -j2": ["--summary", "-j2"],
+             "--summary (no -j)": ["--summary"],
              "--tree -j1": ["--tree", "-j1"], "--tree --json -j1": ["--tree", "--json", "-j1"]}
     best = {}
+    library = 0.0
     for _ in range(a.rounds):
+        # The library's single-thread throughput in every round too: its best under the same load.
+        library = max(library, library_throughput(a.bench, grammar, demos))
         for name, flags in modes.items():
             for label, binary in (("before", a.before), ("after", a.after)):
                 with open(os.devnull, "wb") as null:
@@ -63,12 +75,9 @@ def main():
             del out
         same = "identical" if digests[0] == digests[1] else "DIFFER"
         print(f"{name}: {digests[1][0]} bytes, before and after {same}")
-    lib = subprocess.run([a.bench, "--grammar", grammar, "--demos", demos], capture_output=True,
-                         text=True, check=True).stdout
-    m = re.search(r"1 thread\s+([0-9.]+) seq/s", lib)
-    library = float(m.group(1))
     print("load after:", os.getloadavg())
-    print(f"library (bench_grammar, same files, 1 thread): {library:,.0f} seq/s")
+    print(f"library (bench_grammar, same files, 1 thread, best of {a.rounds} rounds): "
+          f"{library:,.0f} seq/s")
     print("seq/s from the best wall time of each; in brackets the best wall and CPU times "
           "(user + system) and the peak RSS")
     print("| mpgc parse | before | after | after / library |")
