@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 # The install test: `cmake --install` into a temporary prefix, then (1) `import mpg` from the
 # installed module with Debian's python, (2) mpgc and its man pages, (3) a consumer project built
-# with find_package(mpg) that compiles and parses a grammar (ln(0.3^2 * 0.7) is printed), and
+# with find_package(mpg) that compiles and parses a grammar (ln(0.3^2 * 0.7) is printed) and
+# draws a figure through mpg::report, which opens cairo then, and
 # (4) the .deb that `cpack -G DEB` builds, with its declared dependencies.
 # Usage: run.sh BUILD_DIR SOURCE_DIR FLAVOUR (release: all; sanitize: (1), (3) and (4) are
 # skipped: the libraries need the sanitizer runtime and the module is not built).
@@ -35,7 +36,10 @@ cmake -S "$src/tests/install/consumer" -B "$prefix/consumer" -G Ninja \
   -DCMAKE_PREFIX_PATH="$prefix/usr" -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build "$prefix/consumer" > /dev/null
 expected=$(/usr/bin/python3 -c "import math; print(f'{2 * math.log(0.3) + math.log(0.7):.12f}')")
+# Then the first line of an SVG figure: mpg::report links no cairo and opens it at the figure.
+expected=$(printf '%s\n%s' "$expected" '<?xml version="1.0" encoding="UTF-8"?>')
 test "$("$prefix/consumer/consumer")" = "$expected"
+readelf -d "$prefix/consumer/consumer" | grep -q 'NEEDED.*libcairo' && { echo "consumer links cairo" >&2; exit 1; }
 
 (cd "$build" && cpack -G DEB -B "$prefix/deb" > /dev/null)
 deb="$prefix/deb/mpg_${version}_amd64.deb"

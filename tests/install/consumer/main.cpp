@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
-// Compiles a grammar with the installed mpg and prints ln p("a a b") under it.
+// Compiles a grammar with the installed mpg and prints ln p("a a b") under it; then draws a
+// figure with mpg::report (cairo, opened at that figure) and prints the start of its SVG.
 #include <cstdio>
 #include <iostream>
 
 #include "frontend/frontend.hpp"
 #include "grammar/compiled_grammar.hpp"
 #include "grammar/earley.hpp"
+#include "report/plot.hpp"
 #include "stdlib/stdlib.hpp"
 
 int main() {
@@ -25,5 +27,8 @@ int main() {
   mpg::grammar::ParseWorkspace ws;
   const std::vector<mpg::ir::SymbolId> seq{a, a, b};
   std::printf("%.12f\n", mpg::grammar::parse(*g, seq, ws).log_prob);
+  mpg::report::Figure figure{.title = "ln p", .axes = {{.series = {{.x = {1, 2}, .y = {0, 1}}}}}};
+  const std::string svg = mpg::report::render(figure, mpg::report::ImageFormat::svg);
+  std::printf("%s\n", svg.substr(0, svg.find('\n')).c_str());
   return 0;
 }
