@@ -192,10 +192,6 @@ bool replace_by_rename(const fs::path& target, std::string_view contents,
   return true;
 }
 
-}  // namespace
-
-namespace {
-
 #ifndef MADV_COLLAPSE
 #define MADV_COLLAPSE 25  // Linux 6.1 (asm-generic/mman-common.h); glibc 2.36 lacks the name
 #endif

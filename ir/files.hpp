@@ -28,10 +28,10 @@ void advise_huge_pages(void* p, std::size_t bytes) noexcept;
 /// few hundred bytes, one per demonstration) land on transparent huge pages too. glibc's malloc
 /// is told to grow its heap by `bytes` at a time, keep its top and serve threads started later
 /// from it too (mallopt M_TOP_PAD, M_TRIM_THRESHOLD, M_ARENA_MAX), the heap is grown once, and
-/// the grown part is advised as by
-/// advise_huge_pages. Pages never touched cost no memory. Advice only: with another allocator
-/// (the sanitizers'), another C library or without THP nothing changes. Call it once, early, in a
-/// process that is about to fill many megabytes with small blocks.
+/// the grown part is advised as by advise_huge_pages. Pages never touched cost no memory.
+/// Advice only: with another allocator (the sanitizers'), another C library or without THP
+/// nothing changes. Call it once, early, in a process that is about to fill many megabytes
+/// with small blocks.
 void advise_huge_heap(std::size_t bytes) noexcept;
 
 /// The heap as a memory resource that gives huge pages (advise_huge_pages) to every block of
