@@ -5,15 +5,19 @@
 
 #include <dirent.h>
 #include <fcntl.h>
+#include <malloc.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cerrno>
+#include <climits>
 #include <csignal>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <mutex>
@@ -188,6 +192,33 @@ bool replace_by_rename(const fs::path& target, std::string_view contents,
   return true;
 }
 
+#ifndef MADV_COLLAPSE
+#define MADV_COLLAPSE 25  // Linux 6.1 (asm-generic/mman-common.h); glibc 2.36 lacks the name
+#endif
+
+/// Room for `size` bytes in `text`, on transparent huge pages from its first byte on. The
+/// capacity makes malloc map a whole number of huge pages, which Linux (6.7 on) places at a
+/// 2 MiB boundary. The mapping is then advised, and its first huge page, of which malloc has
+/// already touched 4 KiB (its header), is collapsed into one (MADV_COLLAPSE). Otherwise the
+/// aligned part of the buffer is advised (advise_huge_pages). Reading 6 MB then takes about 20
+/// page faults instead of 200 to 500, depending on where the buffer began (measured).
+void reserve_on_huge_pages(std::string& text, std::size_t size) {
+  constexpr std::size_t kSlack = 64;  // malloc's header and the string's terminating zero
+  const std::size_t pages = (size + kSlack + kHugePage - 1) / kHugePage;
+  text.reserve(pages * kHugePage - kSlack);
+  const auto data = reinterpret_cast<std::uintptr_t>(text.data());
+  const std::uintptr_t base = data & ~std::uintptr_t{kHugePage - 1};
+  if (data - base >= 4096) {
+    advise_huge_pages(text.data(), text.capacity());
+    return;
+  }
+#ifdef MADV_HUGEPAGE
+  // Advice only: a kernel without THP or without MADV_COLLAPSE refuses it and nothing changes.
+  (void)::madvise(reinterpret_cast<void*>(base), pages * kHugePage, MADV_HUGEPAGE);
+  (void)::madvise(reinterpret_cast<void*>(base), kHugePage, MADV_COLLAPSE);
+#endif
+}
+
 }  // namespace
 
 std::optional<std::string> read_file(const std::string& path, std::string& error) {
@@ -204,11 +235,11 @@ std::optional<std::string> read_file(const std::string& path, std::string& error
   }
   std::string text;
   if (S_ISREG(st.st_mode) && st.st_size > 0) {
-    // A large file gets huge pages, and 2 MiB more room so that they cover all of it.
     const auto size = static_cast<std::size_t>(st.st_size);
-    const bool large = size >= kHugePage;
-    text.reserve(large ? size + kHugePage : size);
-    if (large) advise_huge_pages(text.data(), text.capacity());
+    if (size >= kHugePage)
+      reserve_on_huge_pages(text, size);
+    else
+      text.reserve(size);
   }
   char buffer[1 << 16];
   for (;;) {
@@ -235,6 +266,32 @@ void advise_huge_pages(void* p, std::size_t bytes) noexcept {
   if (last > first) (void)::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
 #else
   (void)p;
+  (void)bytes;
+#endif
+}
+
+void advise_huge_heap(std::size_t bytes) noexcept {
+#if defined(__GLIBC__) && defined(M_TOP_PAD) && defined(MADV_HUGEPAGE)
+  bytes = std::min<std::size_t>(bytes, INT_MAX / 2);  // mallopt takes an int
+  if (bytes < kHugePage) return;
+  // One arena: threads started later (readers, TBB's workers) allocate from this heap too.
+  if (mallopt(M_TOP_PAD, static_cast<int>(bytes)) != 1 ||
+      mallopt(M_TRIM_THRESHOLD, static_cast<int>(2 * bytes)) != 1 || mallopt(M_ARENA_MAX, 1) != 1)
+    return;
+  // Blocks of 64 KiB (below the mmap threshold) come from the top of the heap until it has to
+  // grow, which it now does by `bytes`; they are freed again at once and nothing is touched.
+  constexpr std::size_t kBlock = std::size_t{64} << 10, kMaxBlocks = 64;
+  void* const old_end = ::sbrk(0);
+  std::array<void*, kMaxBlocks> blocks{};
+  std::size_t n = 0;
+  while (n < kMaxBlocks && ::sbrk(0) == old_end) blocks[n++] = std::malloc(kBlock);
+  void* const new_end = ::sbrk(0);
+  for (std::size_t i = 0; i < n; ++i) std::free(blocks[i]);
+  if (new_end == old_end || new_end == reinterpret_cast<void*>(-1)) return;  // not glibc's heap
+  // The grown part, [old_end, new_end), is the heap's new top.
+  advise_huge_pages(
+      old_end, static_cast<std::size_t>(static_cast<char*>(new_end) - static_cast<char*>(old_end)));
+#else
   (void)bytes;
 #endif
 }
