@@ -183,6 +183,7 @@ int run_connect(const std::string& path, const std::string& demos_path, double a
   }
   auto names_of = [&](const std::vector<int>& idx) {
     std::vector<std::string> out;
+    out.reserve(idx.size());
     for (int i : idx) out.push_back(rel->primitives[static_cast<size_t>(i)]);
     return out;
   };

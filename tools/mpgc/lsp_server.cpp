@@ -98,8 +98,6 @@ int Server::run() {
       case Incoming::Status::End:
         return 1;  // input closed without `exit`
       case Incoming::Status::BadFrame:
-        write_message(error_response(nullptr, kParseError, in.error));
-        break;
       case Incoming::Status::BadJson:
         write_message(error_response(nullptr, kParseError, in.error));
         break;
@@ -353,7 +351,7 @@ json Server::diagnostics_json(Document& doc) {
     std::optional<json> r =
         d.range.valid() && d.range.file == ide::kMainFile ? diag_range(d.range) : std::nullopt;
     if (!r) {
-      if (d.range.valid()) message = format_position(sources, d.range) + ": " + message;
+      if (d.range.valid()) message.insert(0, format_position(sources, d.range) + ": ");
       r = json{{"start", {{"line", 0}, {"character", 0}}},
                {"end", {{"line", 0}, {"character", 0}}}};
     }

@@ -101,7 +101,7 @@ Incoming FrameReader::next() {
 }
 
 void start_reader(std::shared_ptr<Inbox> inbox, int fd) {
-  std::thread([inbox, fd] {
+  std::thread([inbox = std::move(inbox), fd] {
     FrameReader reader(fd);
     for (;;) {
       Incoming in = reader.next();
