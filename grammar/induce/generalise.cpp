@@ -85,6 +85,7 @@ std::optional<InductionGrammar> apply_factor(const InductionGrammar& grammar, st
     const auto y = static_cast<std::uint32_t>(g.rules.size());
     product.push_back(nonterminal_sym(y));
     std::vector<Rhs> rule;
+    rule.reserve(choices.size());
     for (Sym s : choices) rule.push_back(Rhs{s});
     g.rules.push_back(std::move(rule));
   }

@@ -122,6 +122,7 @@ ir::Program induced_program(const std::vector<std::string>& alphabet, const Indu
   ir::SymbolTable symbols;
   for (const std::string& t : alphabet) symbols.intern(t, ir::SymbolKind::Terminal);
   std::vector<ir::SymbolId> ids;
+  ids.reserve(names.size());
   for (const std::string& n : names) ids.push_back(symbols.intern(n, ir::SymbolKind::NonTerminal));
   return ir::make_program(symbols, to_ir(g, ids, result.best_score.log_probs), skeleton);
 }

@@ -195,6 +195,7 @@ std::vector<std::string> nonterminal_names(const InductionGrammar& grammar,
         if (name.size() > kMaxName) name.clear();
       }
       if (!name.empty()) {
+        // NOLINTNEXTLINE(bugprone-branch-clone): a short single string before parts, a long after
       } else if (lang.size() == 1 && lang.begin()->size() <= 3) {
         name = one_string_name(*lang.begin(), alphabet);
       } else if (all_nt) {

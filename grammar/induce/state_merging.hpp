@@ -23,6 +23,7 @@ struct Regex {
   Kind kind = Kind::Empty;           ///< Empty is ε, the empty string
   Sym symbol = 0;                    ///< Symbol: the terminal index
   std::vector<std::uint32_t> parts;  ///< Concat: in order; Union: sorted, distinct; Star: one
+  // NOLINTNEXTLINE(modernize-use-nullptr): clang-tidy 14 sees a 0 in the defaulted comparison
   friend auto operator<=>(const Regex&, const Regex&) = default;
 };
 

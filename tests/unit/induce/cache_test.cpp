@@ -3,8 +3,9 @@
 // cache_bytes): the cache memoises a pure function, so a chain whose cache keeps nothing but the
 // newest entry, one with the default budget and one with an unbounded cache walk the same
 // states with bit-identical scores.
+#include <bit>
 #include <catch2/catch.hpp>
-#include <cstring>
+#include <cstdint>
 #include <limits>
 
 #include "induce_test_util.hpp"
@@ -15,7 +16,7 @@ using namespace mpg::grammar;
 namespace {
 
 bool same_bits(double a, double b) {
-  return std::memcmp(&a, &b, sizeof a) == 0;
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
 }
 
 ChainResult chain_with_cache(std::size_t bytes) {

@@ -198,8 +198,9 @@ TEST_CASE("exact move probabilities match enumeration, forward and reverse, on a
       InductionGrammar target;
       // Recover G' itself: apply the first choice that gives it.
       bool found = false;
+      const auto target_hash = key.second;  // a structured binding: clang 14 cannot capture it
       auto try_one = [&](const InductionGrammar& r) {
-        if (!found && is_valid(r, SIZE_MAX) && canonicalize(r).hash == key.second) {
+        if (!found && is_valid(r, SIZE_MAX) && canonicalize(r).hash == target_hash) {
           target = canonicalize(r).grammar;
           found = true;
         }

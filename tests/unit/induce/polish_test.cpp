@@ -35,12 +35,12 @@ bool whole_turns(const InductionGrammar& g) {
 
 // The optimum of the issue (Table 2's structure with the pick under each place): START → N1
 // home | N2 home, N1 → pick L, N2 → pick R, L and R whole turns. ln posterior −24.9798.
-const char* kTurns =
+const char* const kTurns =
     "START -> N1 home | N2 home ; N1 -> pick_far L | pick_near L ; N2 -> pick_far R | pick_near R ;"
     "L -> close place_left open ; R -> close place_right open";
 // A grammar of exactly the same posterior that a chain found (seed 1 before the polish): the
 // turn split as `close place_right` + `open home`.
-const char* kSplitTurns =
+const char* const kSplitTurns =
     "START -> pick_far C2 | pick_near C1 ; C1 -> close place_left OH | CR OH ;"
     "C2 -> close place_left OH | CR OH ; CR -> close place_right ; OH -> open home";
 
@@ -158,7 +158,7 @@ TEST_CASE("polish from Table 3 climbs, generates every demonstration, and stops 
   // 4 distinct demonstrations: a budget of 4 x 40 parses scores 40 neighbours, then stops, and
   // keeps what it reached.
   PolishOptions small;
-  small.max_parses = 4 * 40;
+  small.max_parses = std::size_t{4} * 40;
   const PolishResult cut =
       polish(p, scorer, PriorKind::GeometricPoisson, start, TieBreak::Structure, f, small);
   CHECK(cut.budget_exhausted);

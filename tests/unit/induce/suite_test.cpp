@@ -24,8 +24,8 @@ using grammar::Rhs;
 namespace {
 
 const std::vector<suite::Task>& the_suite() {
-  static const std::vector<suite::Task> tasks = suite::make_suite(1);
-  return tasks;
+  static const std::vector<suite::Task> kTasks = suite::make_suite(1);
+  return kTasks;
 }
 
 const suite::Task& task_named(const std::string& name) {
