@@ -99,6 +99,7 @@ std::string pair_text(const suite::Summary& s) {
 void print_row(const std::string& label, const std::vector<suite::Metrics>& runs) {
   auto column = [&](auto get) {
     std::vector<double> v;
+    v.reserve(runs.size());
     for (const suite::Metrics& m : runs) v.push_back(get(m));
     return pair_text(suite::summarize(std::move(v)));
   };

@@ -140,6 +140,7 @@ struct State {
 };
 
 template <typename Rule>
+// NOLINTNEXTLINE(readability-identifier-naming): PEGTL actions are snake_case
 struct action : pg::nothing<Rule> {};
 
 /// A symbol name as written: an identifier, or a quoted name without its quotes (the grammar
@@ -150,6 +151,7 @@ std::string symbol_text(std::string_view written) {
 }
 
 template <typename Rule>
+// NOLINTNEXTLINE(readability-identifier-naming): PEGTL actions are snake_case
 struct name_action {
   template <typename In>
   static void apply(const In& in, State& st) {
@@ -159,6 +161,7 @@ struct name_action {
 
 // Comments are kept for the printer.
 template <typename Rule>
+// NOLINTNEXTLINE(readability-identifier-naming): PEGTL actions are snake_case
 struct comment_action {
   template <typename In>
   static void apply(const In& in, State& st) {
@@ -237,6 +240,7 @@ struct action<kw_false> {
 
 // Marks for variadic constructs.
 template <typename Rule>
+// NOLINTNEXTLINE(readability-identifier-naming): PEGTL actions are snake_case
 struct mark_action {
   template <typename In>
   static void apply(const In&, State& st) {
@@ -313,6 +317,7 @@ struct action<index> {
 };
 
 template <typename Rule, ir::UnaryOp Op>
+// NOLINTNEXTLINE(readability-identifier-naming): PEGTL actions are snake_case
 struct unary_action {
   template <typename In>
   static void apply(const In& in, State& st) {
@@ -776,9 +781,11 @@ struct action<rule_item> {
 // Control: error messages from the table, and a depth limit on the recursive rules so that
 // deeply nested input is a diagnostic, not a stack overflow.
 template <typename Rule>
+// NOLINTNEXTLINE(readability-identifier-naming): PEGTL actions are snake_case
 struct control : pg::must_if<errors>::control<Rule> {};
 
 template <typename Rule>
+// NOLINTNEXTLINE(readability-identifier-naming): PEGTL actions are snake_case
 struct depth_control : pg::must_if<errors>::control<Rule> {
   template <typename In>
   static void start(const In& in, State& st) {

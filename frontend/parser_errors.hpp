@@ -7,6 +7,7 @@
 
 namespace mpg::frontend::peg {
 
+// NOLINTBEGIN(readability-identifier-naming): PEGTL reads errors::message, raise_on_failure
 struct errors {
   template <typename Rule>
   static constexpr const char* message = nullptr;
@@ -77,5 +78,6 @@ template<> inline constexpr auto errors::message<alternative> = "expected the sy
 template<> inline constexpr auto errors::message<tok<probability_value>> = "expected a probability such as (0.5)";
 template<> inline constexpr auto errors::message<eof> = "expected a declaration (use, library, terminal, attributes, extern, start, scheme) or a rule 'NAME -> …'";
 // clang-format on
+// NOLINTEND(readability-identifier-naming)
 
 }  // namespace mpg::frontend::peg

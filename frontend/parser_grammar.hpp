@@ -13,6 +13,7 @@ namespace mpg::frontend::peg {
 
 using namespace tao::pegtl;
 
+// NOLINTBEGIN(readability-identifier-naming): PEGTL rules, actions and controls are snake_case
 // clang-format off
 struct line_comment : seq<two<'/'>, star<not_one<'\n'>>> {};
 struct block_comment_end : until<string<'*', '/'>> {};
@@ -262,6 +263,7 @@ struct item : sor<use_item, library_item, terminal_item, attributes_item, extern
                   start_item, scheme_item, rule_item> {};
 struct file : seq<ws, must<header>, star<item>, must<eof>> {};
 // clang-format on
+// NOLINTEND(readability-identifier-naming)
 
 inline bool is_keyword(std::string_view word) noexcept {
   return ir::is_keyword(word);

@@ -52,7 +52,7 @@ BlockBuilder::Instance BlockBuilder::instantiate(const BlockInput& input, std::u
     for (ir::StmtId s : lowering.lower_block(scheme->body, scope)) out.stmts.push_back(s);
     for (Access a : scope.accesses) {
       a.statement += offset;
-      out.accesses.push_back(std::move(a));
+      out.accesses.push_back(a);
     }
     base.local_count = scope.local_count;
     for (const Diagnostic& d : scratch.all()) {

@@ -151,7 +151,7 @@ std::uint32_t Chart::push_item(const CompiledGrammar& g, std::uint32_t state,
 
 std::uint32_t Chart::find_or_add(const CompiledGrammar& g, std::uint32_t state,
                                  std::uint32_t origin, bool& added) {
-  if (2 * (table_used_ + 1) > table_key_.size()) grow_table(g);
+  if (2 * (std::size_t{table_used_} + 1) > table_key_.size()) grow_table(g);
   const std::uint64_t key = (std::uint64_t{state} << 32) | origin;
   std::uint32_t slot = hash_slot(key, table_mask_);
   while (table_stamp_[slot] == generation_) {

@@ -41,7 +41,7 @@ bool blank_item(std::string& text, std::uint32_t error) {
   auto n = static_cast<std::uint32_t>(text.size());
   error = std::min(error, n);
   auto it = std::upper_bound(starts.begin(), starts.end(), error);
-  std::uint32_t begin = 0, end = n;
+  std::uint32_t begin = 0, end = 0;
   if (it == starts.begin()) {
     end = starts.empty() ? n : starts.front();
   } else {
@@ -141,7 +141,7 @@ void load_library(AnalysisData& d) {
 
 }  // namespace
 
-Analysis::Analysis(std::string text, const AnalysisOptions& options)
+Analysis::Analysis(const std::string& text, const AnalysisOptions& options)
     : data_(std::make_unique<AnalysisData>()) {
   AnalysisData& d = *data_;
   d.options = options;

@@ -52,13 +52,13 @@ class Completer {
     std::string_view line =
         text_.substr(line_start(text_, prefix), prefix - line_start(text_, prefix));
     if (prefix > 0 && text_[prefix - 1] == '.') return attributes(object_before(text_, prefix - 1));
-    static const std::regex keywords_list(R"(keywords\s*=\s*\[[^\]]*$)");
-    static const std::regex terminal_list(R"(^terminal\s+[\w\s,]*$)");
-    static const std::regex use_line(R"(^use\s+$)");
+    static const std::regex kKeywordsList(R"(keywords\s*=\s*\[[^\]]*$)");
+    static const std::regex kTerminalList(R"(^terminal\s+[\w\s,]*$)");
+    static const std::regex kUseLine(R"(^use\s+$)");
     std::string l(line);
-    if (std::regex_search(l, keywords_list)) return keyword_strings(l);
-    if (std::regex_search(l, terminal_list)) return primitives();
-    if (std::regex_search(l, use_line)) return modules();
+    if (std::regex_search(l, kKeywordsList)) return keyword_strings(l);
+    if (std::regex_search(l, kTerminalList)) return primitives();
+    if (std::regex_search(l, kUseLine)) return modules();
     return general();
   }
 
@@ -70,11 +70,11 @@ class Completer {
 
   // The enclosing scheme's variables, found in the text so that a broken scheme still counts.
   std::string scheme_variable_kind(const std::string& name) const {
-    static const std::regex header(
+    static const std::regex kHeader(
         R"(scheme\s+(terminal|nonterminal|start)\s+(\w+)(\s+in\s+(\w+))?)");
     std::string before(text_.substr(0, offset_));
     std::string kind;
-    for (std::sregex_iterator it(before.begin(), before.end(), header), end; it != end; ++it) {
+    for (std::sregex_iterator it(before.begin(), before.end(), kHeader), end; it != end; ++it) {
       const std::smatch& m = *it;
       kind.clear();
       if (m[2] == name) kind = m[1] == "terminal" ? "terminal" : "nonterminal";

@@ -150,7 +150,7 @@ struct AnalysisData;
 /// item that parses, and semantic errors only cost the IR (formatting).
 class Analysis {
  public:
-  Analysis(std::string text, const AnalysisOptions& options);
+  Analysis(const std::string& text, const AnalysisOptions& options);
   ~Analysis();
   Analysis(Analysis&&) noexcept;
   Analysis& operator=(Analysis&&) noexcept;

@@ -10,9 +10,9 @@
 namespace mpg::ide {
 
 const std::vector<std::string_view>& language_keywords() {
-  static const std::vector<std::string_view> words(ir::language_keywords().begin(),
-                                                   ir::language_keywords().end());
-  return words;
+  static const std::vector<std::string_view> kWords(ir::language_keywords().begin(),
+                                                    ir::language_keywords().end());
+  return kWords;
 }
 
 bool is_keyword(std::string_view name) {
@@ -134,16 +134,16 @@ std::vector<DocumentSymbol> Analysis::document_symbols() const {
 }
 
 const std::vector<std::string>& token_type_names() {
-  static const std::vector<std::string> names = {"terminal", "nonterminal",  "property",
-                                                 "function", "namespace",    "parameter",
-                                                 "variable", "typeParameter"};
-  return names;
+  static const std::vector<std::string> kNames = {"terminal", "nonterminal",  "property",
+                                                  "function", "namespace",    "parameter",
+                                                  "variable", "typeParameter"};
+  return kNames;
 }
 
 const std::vector<std::string>& token_modifier_names() {
-  static const std::vector<std::string> names = {"declaration", "inherited", "synthesized",
-                                                 "threaded",    "extern",    "defaultLibrary"};
-  return names;
+  static const std::vector<std::string> kNames = {"declaration", "inherited", "synthesized",
+                                                  "threaded",    "extern",    "defaultLibrary"};
+  return kNames;
 }
 
 std::vector<SemanticToken> Analysis::semantic_tokens() const {

@@ -232,7 +232,8 @@ void advise_huge_pages(void* p, std::size_t bytes) noexcept {
   const std::uintptr_t first = (begin + kHugePage - 1) & ~std::uintptr_t{kHugePage - 1};
   const std::uintptr_t last = (begin + bytes) & ~std::uintptr_t{kHugePage - 1};
   // Advice only: a kernel without transparent huge pages refuses it and nothing changes.
-  if (last > first) (void)::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+  if (last > first)
+    (void)::madvise(static_cast<char*>(p) + (first - begin), last - first, MADV_HUGEPAGE);
 #else
   (void)p;
   (void)bytes;

@@ -130,9 +130,11 @@ void draw_ticks(cairo_t* cr, const Frame& f, const Axes& a) {
     for (size_t i = 0; i < xcat->size(); ++i)
       text(cr, f.px(static_cast<double>(i)) + 3, f.y0 + f.h + 10, (*xcat)[i], 1.0, -0.7);
   } else {
+    // Ticks by an integer count: a sum of steps would drift (and a float loop counter with it).
     const double step = nice_step(f.xr.second - f.xr.first, 6);
-    for (double v = std::ceil(f.xr.first / step) * step; v <= f.xr.second + step * 1e-9;
-         v += step) {
+    const double first = std::ceil(f.xr.first / step) * step;
+    for (int k = 0; first + k * step <= f.xr.second + step * 1e-9; ++k) {
+      const double v = first + k * step;
       grid(f.px(v), f.y0, f.px(v), f.y0 + f.h);
       set_colour(cr, {0, 0, 0});
       text(cr, f.px(v), f.y0 + f.h + kTick + 8, tick_label(v, step), 0.5);
@@ -143,8 +145,9 @@ void draw_ticks(cairo_t* cr, const Frame& f, const Axes& a) {
       text(cr, f.x0 - 6, f.py(static_cast<double>(i)), a.heatmap->row_labels[i], 1.0);
   } else {
     const double step = nice_step(f.yr.second - f.yr.first, 5);
-    for (double v = std::ceil(f.yr.first / step) * step; v <= f.yr.second + step * 1e-9;
-         v += step) {
+    const double first = std::ceil(f.yr.first / step) * step;
+    for (int k = 0; first + k * step <= f.yr.second + step * 1e-9; ++k) {
+      const double v = first + k * step;
       grid(f.x0, f.py(v), f.x0 + f.w, f.py(v));
       set_colour(cr, {0, 0, 0});
       text(cr, f.x0 - kTick - 2, f.py(v), tick_label(v, step), 1.0);
@@ -162,7 +165,8 @@ void draw_heatmap(cairo_t* cr, const Frame& f, const Heatmap& m) {
   const double span = m.v_max > m.v_min ? m.v_max - m.v_min : 1.0;
   for (int r = 0; r < m.rows; ++r) {
     for (int c = 0; c < m.cols; ++c) {
-      const double v = m.values[static_cast<size_t>(r * m.cols + c)];
+      const double v =
+          m.values[static_cast<size_t>(r) * static_cast<size_t>(m.cols) + static_cast<size_t>(c)];
       const double x = f.px(c - 0.5), y = f.py(r - 0.5), w = f.px(c + 0.5) - x,
                    h = f.py(r + 0.5) - y;
       const double t = (v - m.v_min) / span;
@@ -179,7 +183,8 @@ void draw_heatmap(cairo_t* cr, const Frame& f, const Heatmap& m) {
   cairo_set_line_width(cr, 2.5);
   for (int r = 0; r < m.rows; ++r)
     for (int c = 0; c < m.cols; ++c)
-      if (!m.outlined.empty() && m.outlined[static_cast<size_t>(r * m.cols + c)]) {
+      if (!m.outlined.empty() && m.outlined[static_cast<size_t>(r) * static_cast<size_t>(m.cols) +
+                                            static_cast<size_t>(c)]) {
         const double x = f.px(c - 0.5), y = f.py(r - 0.5);
         cairo_rectangle(cr, x + 2, y + 2, f.px(c + 0.5) - x - 4, f.py(r + 0.5) - y - 4);
       }

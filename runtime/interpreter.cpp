@@ -176,7 +176,6 @@ class Interpreter {
     step(c.range);
     std::size_t i = 0;
     while (true) {
-      bool good = true;
       if (i == c.top.size()) return true;
       const Instr& in = exe_.instrs[c.top[i]];
       if (in.op == InstrOp::Eval && !exe_.symbols[c.occurrences[in.index]].terminal) {
@@ -193,7 +192,6 @@ class Interpreter {
                      depth + 1, child.get());
         trace_.pop_back();
         if (sets.empty()) {
-          good = false;
           if (failures && failures->size() < 4)
             failures->push_back({cid, in.range,
                                  fmt::format("{} is not producible", exe_.symbols[sym].name),
@@ -206,8 +204,7 @@ class Interpreter {
           continue;
         }
       } else {
-        good = exec(c, cid, in, f, failures);
-        if (good) {
+        if (exec(c, cid, in, f, failures)) {
           ++i;
           continue;
         }

@@ -31,7 +31,7 @@ void* run_job(void* arg) {
 
 /// The lowest address of the calling thread's stack (0 when unknown), looked up once per thread.
 std::uintptr_t stack_low() {
-  thread_local const std::uintptr_t low = [] {
+  thread_local const std::uintptr_t kLow = [] {
     pthread_attr_t attr;
     if (pthread_getattr_np(pthread_self(), &attr) != 0) return std::uintptr_t{0};
     void* addr = nullptr;
@@ -40,7 +40,7 @@ std::uintptr_t stack_low() {
     pthread_attr_destroy(&attr);
     return known ? reinterpret_cast<std::uintptr_t>(addr) : std::uintptr_t{0};
   }();
-  return low;
+  return kLow;
 }
 
 /// Bytes of the calling thread's stack below the current frame.

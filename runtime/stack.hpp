@@ -11,9 +11,9 @@ namespace mpg::runtime {
 /// Stack bytes reserved per level of the depth budget (evaluate -> run_code -> evaluate, with
 /// the frames of exec and the builtins it calls). Sanitizers make frames several times larger.
 #if defined(__SANITIZE_ADDRESS__)
-inline constexpr std::size_t kStackPerLevel = 64 * 1024;
+inline constexpr std::size_t kStackPerLevel = std::size_t{64} * 1024;
 #else
-inline constexpr std::size_t kStackPerLevel = 8 * 1024;
+inline constexpr std::size_t kStackPerLevel = std::size_t{8} * 1024;
 #endif
 /// Stack bytes beyond the levels: the run's setup, expression evaluation and ProMP algebra.
 inline constexpr std::size_t kStackReserve = 4 * 1024 * 1024;

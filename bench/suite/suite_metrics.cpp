@@ -298,7 +298,8 @@ void cuts(const Task& task, std::span<const Sequence> demos, const EngineGrammar
         spans(*rt.tree, a, [&](std::uint32_t k) { return subtasks.count(k) != 0; });
     const auto ri = grammar::parse(*ind.compiled, d, ws, {.tree = true});
     if (!ri.ok || !ri.tree) continue;
-    for (const auto& [i, j] : spans(*ri.tree, a, [](std::uint32_t) { return true; })) {
+    for (const auto& span : spans(*ri.tree, a, [](std::uint32_t) { return true; })) {
+      const std::uint32_t i = span.first, j = span.second;
       ++total;
       const bool crosses =
           std::any_of(subtask_spans.begin(), subtask_spans.end(), [&](const auto& c) {

@@ -160,8 +160,8 @@ void bind_induce(py::module_& m) {
          std::optional<double> eta_rules, double eta_productions, double eta_length,
          std::string op_weights, std::string mode, std::string chunk, std::string schedule,
          std::optional<double> t0, std::optional<double> t_end, bool hastings, bool polish,
-         bool generalise, bool frames, std::string tie_break, bool trace, std::string name,
-         py::dict keywords, py::handle library_path, int threads) {
+         bool generalise, bool frames, std::string tie_break, bool trace, const std::string& name,
+         const py::dict& keywords, py::handle library_path, int threads) {
         grammar::InduceSettings s;
         s.mode = std::move(mode);
         s.prior = std::move(prior);

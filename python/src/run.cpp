@@ -68,7 +68,9 @@ runtime::Value to_value(const py::handle& v, ir::TypeId type, const runtime::Exe
         runtime::Value m = runtime::Value::make_map();
         for (const auto& [key, e] : v.cast<py::dict>()) {
           const std::string k = py::str(key);
-          m.at_key(k) = to_value(e, types.elem(type), exe, what + "[" + k + "]");
+          std::string at = what + "[";
+          at.append(k).append("]");
+          m.at_key(k) = to_value(e, types.elem(type), exe, at);
         }
         return m;
       }
@@ -90,7 +92,7 @@ std::vector<std::optional<runtime::Value>> bind_params(const runtime::Executable
     const int i = exe.param_index(name);
     if (i < 0) {
       std::string all;
-      for (const std::string& n : exe.param_names) all += (all.empty() ? "" : ", ") + n;
+      for (const std::string& n : exe.param_names) all.append(all.empty() ? "" : ", ").append(n);
       raise_value_error("the start symbol has no parameter '" + name + "' (it has: " + all + ")");
     }
     params[static_cast<std::size_t>(i)] =
@@ -187,8 +189,9 @@ Result to_result(const runtime::Executable& exe, const runtime::RunResult& r, st
 }
 
 /// Lowers the program against its library and runs it for every seed, in parallel.
-std::vector<Result> run_seeds(const ProgramHandle& h, const py::handle& library, py::dict params,
-                              const std::vector<std::uint64_t>& seeds, const RunSettings& s) {
+std::vector<Result> run_seeds(const ProgramHandle& h, const py::handle& library,
+                              const py::dict& params, const std::vector<std::uint64_t>& seeds,
+                              const RunSettings& s) {
   if (!(s.dt > 0) || !(s.n_std > 0)) raise_value_error("dt and n_std must be > 0");
   const auto lib = resolve_library(h, library);
   Diagnostics diags;

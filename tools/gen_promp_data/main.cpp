@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -234,21 +235,27 @@ int run_task(const gen::Task& task, const fs::path& root, std::uint64_t seed) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  fs::path root = ".";
-  std::uint64_t seed = 20260514;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--seed" && i + 1 < argc) {
-      seed = std::stoull(argv[++i]);
-    } else if (arg == "-h" || arg == "--help") {
-      std::printf("usage: gen_promp_data [REPO_ROOT] [--seed N]\n");
-      return 0;
-    } else {
-      root = arg;
+  // A --seed that is not a number (std::stoull) or a file system error ends with a message.
+  try {
+    fs::path root = ".";
+    std::uint64_t seed = 20260514;
+    for (int i = 1; i < argc; ++i) {
+      const std::string arg = argv[i];
+      if (arg == "--seed" && i + 1 < argc) {
+        seed = std::stoull(argv[++i]);
+      } else if (arg == "-h" || arg == "--help") {
+        std::printf("usage: gen_promp_data [REPO_ROOT] [--seed N]\n");
+        return 0;
+      } else {
+        root = arg;
+      }
     }
+    int rc = 0;
+    rc |= run_task(gen::tictactoe_task(), root, seed);
+    rc |= run_task(gen::assembly_task(), root, seed + 1);
+    return rc;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "gen_promp_data: %s\n", e.what());
+    return 1;
   }
-  int rc = 0;
-  rc |= run_task(gen::tictactoe_task(), root, seed);
-  rc |= run_task(gen::assembly_task(), root, seed + 1);
-  return rc;
 }

@@ -13,6 +13,7 @@ using namespace mpg;
 namespace {
 std::vector<ir::StmtKind> kinds(const ir::Program& p, const std::vector<ir::StmtId>& list) {
   std::vector<ir::StmtKind> out;
+  out.reserve(list.size());
   for (ir::StmtId s : list) out.push_back(p.stmts[s].kind);
   return out;
 }

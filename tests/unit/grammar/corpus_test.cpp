@@ -4,9 +4,10 @@
 #include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
+#include <bit>
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <cstring>
+#include <cstdint>
 #include <map>
 
 #include "grammar/inside_outside.hpp"
@@ -26,7 +27,7 @@ constexpr const char* kAssembly =
     "SCREW -> take_screw close_screw give_screw open_screw home : 1.0\n";
 
 bool same_bits(double a, double b) {
-  return std::memcmp(&a, &b, sizeof a) == 0;
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
 }
 
 }  // namespace

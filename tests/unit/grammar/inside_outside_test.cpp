@@ -104,6 +104,7 @@ TEST_CASE("EM on a recursive unambiguous grammar: relative frequencies", "[insid
       "START -> A : 1.0\n"
       "A -> a b : 0.5 | a A b : 0.5\n");
   std::vector<Sequence> demos;
+  demos.reserve(6);
   for (int i = 0; i < 3; ++i) demos.push_back(seq(b.symbols, "a b"));
   for (int i = 0; i < 2; ++i) demos.push_back(seq(b.symbols, "a a b b"));
   demos.push_back(seq(b.symbols, "a a a b b b"));

@@ -29,7 +29,9 @@ ProMP line_promp(std::string name, int moving, double from, double to, double re
   p.mu_w.resize(12);
   p.mu_w << W.col(0), W.col(1);
   p.Sigma_w = 1e-4 * Eigen::MatrixXd::Identity(12, 12);  // the resting DOF: sd 0.01
-  p.Sigma_w.block(moving * 6, moving * 6, 6, 6).diagonal().setConstant(sd * sd);
+  p.Sigma_w.block(Eigen::Index{moving} * 6, Eigen::Index{moving} * 6, 6, 6)
+      .diagonal()
+      .setConstant(sd * sd);
   p.Sigma_obs = 1e-6 * Eigen::MatrixXd::Identity(2, 2);
   return p;
 }

@@ -59,6 +59,7 @@ TEST_CASE("ridge weights solve the normal equations", "[promp][learn]") {
 TEST_CASE("learned mu_w is the mean of the per-demonstration ridge weights", "[promp][learn]") {
   std::mt19937_64 rng(11);
   std::vector<Demonstration> demos;
+  demos.reserve(6);
   for (int m = 0; m < 6; ++m) demos.push_back(sine_demo(2, 30 + 7 * m, 1.0 + 0.1 * m, 0.01, rng));
   LearnOptions opt;
   opt.basis = make_basis(BasisKind::Rbf, 6);
@@ -83,6 +84,7 @@ TEST_CASE("learning normalises time and keeps Sigma_w positive definite", "[prom
   std::mt19937_64 rng(3);
   std::vector<Demonstration> demos;
   // 3 demonstrations, 10 basis x 2 DOFs = 20 weights: the sample covariance is rank 2.
+  demos.reserve(3);
   for (int m = 0; m < 3; ++m) demos.push_back(sine_demo(2, 25 + 20 * m, 0.8 + 0.6 * m, 0.002, rng));
   auto p = learn_promp("s", demos);
   REQUIRE(p.ok());

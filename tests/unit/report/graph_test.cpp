@@ -73,6 +73,7 @@ std::vector<std::string> leaves_left_to_right(const SvgGraph& g) {
     if (n.ellipse) leaves.push_back(&n);
   std::sort(leaves.begin(), leaves.end(), [](auto* a, auto* b) { return a->x < b->x; });
   std::vector<std::string> out;
+  out.reserve(leaves.size());
   for (const SvgNode* n : leaves) out.push_back(n->lines.at(0));
   return out;
 }

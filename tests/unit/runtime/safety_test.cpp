@@ -209,7 +209,7 @@ TEST_CASE("run_on_stack runs on the calling thread when its stack has the room",
   std::thread([&] {
     const std::thread::id caller = std::this_thread::get_id();
     // 64 KiB: any thread's stack has that much room below this frame.
-    small_ran = runtime::run_on_stack(64 * 1024,
+    small_ran = runtime::run_on_stack(std::size_t{64} * 1024,
                                       [&] { small_inline = std::this_thread::get_id() == caller; });
     // 1 GiB is more than that stack: a thread of its own, which rethrows what it throws.
     const std::size_t big = std::size_t{1} << 30;

@@ -33,9 +33,9 @@ Eigen::VectorXd mean_at(const test::Compiled& c, const char* primitive, double z
   return promp::position_distribution(*c.library->find(primitive), z).mean;
 }
 
-runtime::Value targets(std::vector<std::pair<std::string, Eigen::VectorXd>> kv) {
+runtime::Value targets(const std::vector<std::pair<std::string, Eigen::VectorXd>>& kv) {
   runtime::Value m = runtime::Value::make_map();
-  for (auto& [k, p] : kv) {
+  for (const auto& [k, p] : kv) {
     runtime::Value& l = m.at_key(k);
     l.kind = runtime::Value::Kind::List;
     l.list.push_back(runtime::Value::make_point(p));
