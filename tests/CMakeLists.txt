@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
-# tests/: Catch2 unit tests (unit/), golden tests (golden/). Each area registers its own binaries.
+# tests/: Catch2 unit tests (unit/), golden tests (golden/), the lint self-test (lint/). Each area
+# registers its own binaries.
 add_library(mpg_catch_main STATIC catch_main.cpp)
 target_link_libraries(mpg_catch_main PUBLIC Catch2::Catch2)
 add_subdirectory(unit)
@@ -7,6 +8,7 @@ add_subdirectory(golden)
 add_subdirectory(cli)
 add_subdirectory(lsp)
 add_subdirectory(docs)
+add_subdirectory(lint)
 # The install test (tests/install/run.sh): install, import mpg, find_package consumer, .deb.
 if(TARGET mpgc)
   add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh
