@@ -7,8 +7,9 @@
 
 #include "tools/mpgc/driver.hpp"
 
-// NOLINTNEXTLINE(bugprone-exception-escape): what the registration throws (CLI11's
-// ConstructionError, bad_alloc) is a programming error, for which std::terminate is the end.
+// What the registration throws (CLI11's ConstructionError, bad_alloc) is a programming error,
+// for which std::terminate is the right end.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 int main(int argc, char** argv) {
   using namespace mpg::cli;
   CLI::App app{"mpgc: compile, analyse, learn and run movement primitive grammars (.mpg)", "mpgc"};
