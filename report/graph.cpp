@@ -37,8 +37,8 @@ int collect_message(char* text) {
 /// plugin caches the last font name it measured, which points into the context's font table,
 /// so a second context after gvFreeContext reads freed memory (found by ASan, Graphviz 2.42).
 GVC_t* graphviz_context() {
-  static GVC_t* const gvc = gvContext();
-  return gvc;
+  static GVC_t* const kContext = gvContext();
+  return kContext;
 }
 
 /// One graph of one call: laid out and closed again when it ends.

@@ -16,7 +16,7 @@ inline constexpr std::size_t kStackPerLevel = std::size_t{64} * 1024;
 inline constexpr std::size_t kStackPerLevel = std::size_t{8} * 1024;
 #endif
 /// Stack bytes beyond the levels: the run's setup, expression evaluation and ProMP algebra.
-inline constexpr std::size_t kStackReserve = 4 * 1024 * 1024;
+inline constexpr std::size_t kStackReserve = std::size_t{4} * 1024 * 1024;
 
 /// The stack size runtime::run gives a run with depth budget `max_depth`, bytes.
 std::size_t evaluation_stack_bytes(int max_depth);

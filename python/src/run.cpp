@@ -93,7 +93,9 @@ std::vector<std::optional<runtime::Value>> bind_params(const runtime::Executable
     if (i < 0) {
       std::string all;
       for (const std::string& n : exe.param_names) all.append(all.empty() ? "" : ", ").append(n);
-      raise_value_error("the start symbol has no parameter '" + name + "' (it has: " + all + ")");
+      std::string message = "the start symbol has no parameter '";
+      message.append(name).append("' (it has: ").append(all).append(")");
+      raise_value_error(message);
     }
     params[static_cast<std::size_t>(i)] =
         to_value(v, exe.param_types[static_cast<std::size_t>(i)], exe, name);
