@@ -64,8 +64,10 @@ for e in json.load(open(sys.argv[1])): print(e["file"])' "$db" > "$out/units"
   # Each unit writes its findings to a numbered file and a status line; xargs keeps going.
   awk '{print NR " " $0}' "$out/units" |
     xargs -P "${MPG_LINT_JOBS:-$(nproc)}" -L 1 bash -c '
+      start=$EPOCHREALTIME
       if "$0" -p "$1" --config-file="$2" --header-filter="$3" --quiet "$6" \
            > "$4/$5.log" 2>&1; then :; else echo "$5 $6" >> "$4/failed"; fi
+      echo "$(( (${EPOCHREALTIME/./} - ${start/./}) / 1000000 )) $6" >> "$4/times"
     ' "$clang_tidy" "$build" "$root/.clang-tidy" "$filter" "$out"
   if [ -f "$out/failed" ]; then
     # A header's finding is seen by every unit that includes it: each is printed once.
@@ -80,7 +82,9 @@ for e in json.load(open(sys.argv[1])): print(e["file"])' "$db" > "$out/units"
     echo "lint: clang-tidy: $(wc -l < "$out/failed") of $n translation units have findings" >&2
     return 1
   fi
-  echo "lint: clang-tidy: $n translation units clean in $((SECONDS - start)) s"
+  echo "lint: clang-tidy: $n translation units clean in $((SECONDS - start)) s (the slowest:" \
+    "$(sort -rn "$out/times" | head -3 | sed "s|$build/||; s|/CMakeFiles/.*/Unity/|/|" |
+       awk '{printf "%s%s %d s", (NR > 1 ? ", " : ""), $2, $1}'))"
 }
 
 case "${1:-}" in
