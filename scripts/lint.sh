@@ -5,7 +5,7 @@
 # compile_commands.json. Any finding fails (exit 1).
 #   lint.sh [BUILD_DIR]        both (BUILD_DIR defaults to build)
 #   lint.sh format [FILE...]   clang-format only: the tracked files, or the FILEs
-#   lint.sh tidy [BUILD_DIR]   clang-tidy only
+#   lint.sh tidy [BUILD_DIR [REGEX]]  clang-tidy only, on the units whose path matches REGEX
 # In a unity build (CI's release build) the translation units are the unity batches, so each
 # batch parses Eigen, fmt and PEGTL once for up to 8 sources; the header filter then reports the
 # included sources of the repository (never the build folder or system headers).
@@ -44,7 +44,7 @@ check_format() {
 # Runs clang-tidy on each translation unit of BUILD_DIR/compile_commands.json, MPG_LINT_JOBS at a
 # time; prints the findings of each failing unit and fails if any unit has one.
 check_tidy() {
-  local build=$1
+  local build=$1 only=${2:-.}
   local db="$build/compile_commands.json"
   if [ ! -f "$db" ]; then
     echo "lint: $db not found (configure with CMAKE_EXPORT_COMPILE_COMMANDS, and build)" >&2
@@ -53,10 +53,16 @@ check_tidy() {
   local out
   out=$(mktemp -d)
   trap 'rm -rf "$out"' RETURN
+  # Every unit but Catch2's main (one #define and Catch2: 29 s of clang-tidy for no code of ours).
   /usr/bin/python3 -c 'import json, sys
-for e in json.load(open(sys.argv[1])): print(e["file"])' "$db" > "$out/units"
+for e in json.load(open(sys.argv[1])): print(e["file"])' "$db" | { grep -E "$only" || true; } |
+    { grep -v "/mpg_catch_main.dir/" || true; } > "$out/units"
   local n
   n=$(wc -l < "$out/units")
+  if [ "$n" -eq 0 ]; then
+    echo "lint: no translation units in $db match '$only'" >&2
+    return 1
+  fi
   # Only the repository's own folders, anchored at the root: not build/ (generated sources) and
   # not /usr/include.
   local filter="^$root/(ir|frontend|grammar|runtime|report|stdlib|ide|tools|python|bench|tests)/"
@@ -67,7 +73,7 @@ for e in json.load(open(sys.argv[1])): print(e["file"])' "$db" > "$out/units"
       start=$EPOCHREALTIME
       if "$0" -p "$1" --config-file="$2" --header-filter="$3" --quiet "$6" \
            > "$4/$5.log" 2>&1; then :; else echo "$5 $6" >> "$4/failed"; fi
-      echo "$(( (${EPOCHREALTIME/./} - ${start/./}) / 1000000 )) $6" >> "$4/times"
+      echo "$(( (${EPOCHREALTIME//[.,]/} - ${start//[.,]/}) / 1000000 )) $6" >> "$4/times"
     ' "$clang_tidy" "$build" "$root/.clang-tidy" "$filter" "$out"
   if [ -f "$out/failed" ]; then
     # A header's finding is seen by every unit that includes it: each is printed once.
@@ -89,7 +95,7 @@ for e in json.load(open(sys.argv[1])): print(e["file"])' "$db" > "$out/units"
 
 case "${1:-}" in
   format) shift; check_format "$@" ;;
-  tidy) check_tidy "$(cd "${2:-build}" && pwd)" ;;
+  tidy) check_tidy "$(cd "${2:-build}" && pwd)" "${3:-.}" ;;
   *)
     build=$(cd "${1:-build}" && pwd)
     status=0
