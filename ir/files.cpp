@@ -214,8 +214,9 @@ void reserve_on_huge_pages(std::string& text, std::size_t size) {
   }
 #ifdef MADV_HUGEPAGE
   // Advice only: a kernel without THP or without MADV_COLLAPSE refuses it and nothing changes.
-  (void)::madvise(reinterpret_cast<void*>(base), pages * kHugePage, MADV_HUGEPAGE);
-  (void)::madvise(reinterpret_cast<void*>(base), kHugePage, MADV_COLLAPSE);
+  char* const start = text.data() - (data - base);  // the huge page that holds text.data()
+  (void)::madvise(start, pages * kHugePage, MADV_HUGEPAGE);
+  (void)::madvise(start, kHugePage, MADV_COLLAPSE);
 #endif
 }
 
@@ -288,7 +289,10 @@ void advise_huge_heap(std::size_t bytes) noexcept {
   while (n < kMaxBlocks && ::sbrk(0) == old_end) blocks[n++] = std::malloc(kBlock);
   void* const new_end = ::sbrk(0);
   for (std::size_t i = 0; i < n; ++i) std::free(blocks[i]);
-  if (new_end == old_end || new_end == reinterpret_cast<void*>(-1)) return;  // not glibc's heap
+  // sbrk's failure value is (void*) -1 by definition.
+  if (new_end == old_end ||
+      new_end == reinterpret_cast<void*>(-1))  // NOLINT(performance-no-int-to-ptr)
+    return;                                    // not glibc's heap
   // The grown part, [old_end, new_end), is the heap's new top.
   advise_huge_pages(
       old_end, static_cast<std::size_t>(static_cast<char*>(new_end) - static_cast<char*>(old_end)));

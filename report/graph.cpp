@@ -26,7 +26,9 @@ namespace {
 
 /// Graphviz's functions, as pointers of the types its headers declare.
 struct Graphviz {
-#define MPG_GRAPHVIZ_MEMBER(name) decltype(&::name) name = nullptr;
+// The argument is a name, which parentheses would not leave one.
+#define MPG_GRAPHVIZ_MEMBER(name) \
+  decltype(&::name) name = nullptr;  // NOLINT(bugprone-macro-parentheses)
   MPG_CGRAPH_FUNCTIONS(MPG_GRAPHVIZ_MEMBER)
   MPG_GVC_FUNCTIONS(MPG_GRAPHVIZ_MEMBER)
 #undef MPG_GRAPHVIZ_MEMBER
@@ -35,7 +37,7 @@ struct Graphviz {
 /// libcgraph and libgvc (MPG_CGRAPH_SONAME, MPG_GVC_SONAME, found by CMake), opened at the
 /// first call; throws MissingLibrary if they cannot be, and a later call tries again.
 const Graphviz& graphviz() {
-  static const Graphviz api = [] {
+  static const Graphviz kApi = [] {
     Graphviz g;
     void* library = open_shared_library(MPG_CGRAPH_SONAME, "drawing a graph");
 #define MPG_GRAPHVIZ_LOAD(name) \
@@ -48,7 +50,7 @@ const Graphviz& graphviz() {
 #undef MPG_GRAPHVIZ_LOAD
     return g;
   }();
-  return api;
+  return kApi;
 }
 #undef MPG_CGRAPH_FUNCTIONS
 #undef MPG_GVC_FUNCTIONS

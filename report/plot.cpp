@@ -33,7 +33,9 @@ namespace {
 /// cairo's functions, as pointers of the types cairo.h declares: cairo().stroke is
 /// cairo_stroke.
 struct Cairo {
-#define MPG_CAIRO_MEMBER(name) decltype(&::cairo_##name) name = nullptr;
+// The argument is a name, which parentheses would not leave one.
+#define MPG_CAIRO_MEMBER(name) \
+  decltype(&::cairo_##name) name = nullptr;  // NOLINT(bugprone-macro-parentheses)
   MPG_CAIRO_FUNCTIONS(MPG_CAIRO_MEMBER)
 #undef MPG_CAIRO_MEMBER
 };
@@ -41,7 +43,7 @@ struct Cairo {
 /// cairo, opened at the first call (MPG_CAIRO_SONAME, found by CMake); throws MissingLibrary
 /// if it cannot be, and a later call tries again.
 const Cairo& cairo() {
-  static const Cairo api = [] {
+  static const Cairo kApi = [] {
     void* library = open_shared_library(MPG_CAIRO_SONAME, "drawing a figure");
     Cairo c;
 #define MPG_CAIRO_LOAD(name) \
@@ -50,7 +52,7 @@ const Cairo& cairo() {
 #undef MPG_CAIRO_LOAD
     return c;
   }();
-  return api;
+  return kApi;
 }
 #undef MPG_CAIRO_FUNCTIONS
 
