@@ -228,6 +228,18 @@ bool at_fixed_point(std::span<const double> next, std::span<const double> curren
   return true;
 }
 
+// Why sequence i of `corpus` has no counts: over the memory budget, or not in the language.
+std::string parse_failure(const ParseResult& r, std::size_t i, const Corpus& corpus) {
+  if (r.over_budget)
+    return "demonstration " + std::to_string(i + 1) + " (" +
+           std::to_string(corpus.sequences[i].size()) +
+           " terminals) needs more chart memory than the budget of " +
+           std::to_string(memory_budget() >> 20) + " MiB";
+  return "demonstration " + std::to_string(i + 1) +
+         " is not in the language (parsing fails at terminal " +
+         std::to_string(r.fail_position + 1) + ")";
+}
+
 }  // namespace
 
 Expected<EmResult> reestimate(CompiledGrammar& grammar, const Corpus& corpus,
@@ -264,15 +276,7 @@ Expected<EmResult> reestimate(CompiledGrammar& grammar, const Corpus& corpus,
     bool unambiguous = true;
     for (std::size_t i = 0; i < d; ++i) {
       if (!parallel) count_one(i, rows);
-      if (results[i].over_budget)
-        return Error{"demonstration " + std::to_string(i + 1) + " (" +
-                     std::to_string(corpus.sequences[i].size()) +
-                     " terminals) needs more chart memory than the budget of " +
-                     std::to_string(memory_budget() >> 20) + " MiB"};
-      if (!results[i].ok)
-        return Error{"demonstration " + std::to_string(i + 1) +
-                     " is not in the language (parsing fails at terminal " +
-                     std::to_string(results[i].fail_position + 1) + ")"};
+      if (!results[i].ok) return Error{parse_failure(results[i], i, corpus)};
       ll += static_cast<double>(corpus.counts[i]) * results[i].log_prob;
       unambiguous = unambiguous && results[i].parse_count == 1;
       add_row(i, parallel ? std::span<const double>(rows.data() + i * np, np) : rows);

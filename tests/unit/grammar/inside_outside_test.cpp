@@ -125,6 +125,30 @@ TEST_CASE("EM on a recursive unambiguous grammar: relative frequencies", "[insid
   CHECK(score(g, Corpus::from(demos)).log_likelihood == Approx(r->log_likelihood).epsilon(1e-12));
 }
 
+TEST_CASE("EM stops at a fixed point when every tree of a sequence uses the same productions",
+          "[inside-outside]") {
+  // S → S S | a on "a a a": two trees, each with S → S S twice and S → a three times, so the
+  // counts are 2 and 3 at any ρ, and the second E-step gives back the first M-step.
+  auto b = build("S -> S S : 0.5 | a : 0.5\n");
+  const std::vector<Sequence> demos = {seq(b.symbols, "a a a")};
+  const Corpus corpus = Corpus::from(demos);
+  CompiledGrammar g = compile_ok(b);
+  auto r = reestimate(g, corpus);
+  REQUIRE(r);
+  CHECK(r->converged);
+  CHECK(!r->unambiguous);
+  CHECK(r->iterations == 2);
+  REQUIRE(r->counts.size() == 2);
+  CHECK(r->counts[0] == Approx(2.0).epsilon(1e-12));
+  CHECK(r->counts[1] == Approx(3.0).epsilon(1e-12));
+  CHECK(prob_of(g, r->log_probs, 0, 0) == Approx(0.4).epsilon(1e-12));
+  CHECK(prob_of(g, r->log_probs, 0, 1) == Approx(0.6).epsilon(1e-12));
+  // Two trees of probability 0.4² · 0.6³ each.
+  const double ll = std::log(2.0) + 2 * std::log(0.4) + 3 * std::log(0.6);
+  CHECK(r->log_likelihood == Approx(ll).epsilon(1e-12));
+  CHECK(score(g, corpus).log_likelihood == Approx(ll).epsilon(1e-12));
+}
+
 TEST_CASE("EM increases the likelihood on an ambiguous grammar", "[inside-outside]") {
   auto b = build(
       "S -> S S : 0.3 | A : 0.5 | S b : 0.2\n"
