@@ -5,6 +5,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <new>
 #include <span>
@@ -25,6 +26,31 @@ inline std::uint64_t sat_mul(std::uint64_t a, std::uint64_t b) {
   std::uint64_t r = 0;
   return __builtin_mul_overflow(a, b, &r) ? UINT64_MAX : r;
 }
+
+/// The allocator of the chart's arrays: whole cache lines (64 bytes), so that no line of a
+/// chart, which one thread writes, holds data another thread reads or writes (false sharing made
+/// two threads parse at the speed of one).
+template <class T>
+struct CacheLineAllocator {
+  using value_type = T;
+  static constexpr std::size_t kLine = 64;
+  CacheLineAllocator() = default;
+  template <class U>
+  explicit CacheLineAllocator(const CacheLineAllocator<U>& /*other*/) noexcept {}
+  /// Room for `count` elements, from a line boundary to a line boundary.
+  T* allocate(std::size_t count) {
+    if (count > (SIZE_MAX - kLine) / sizeof(T)) throw std::bad_array_new_length();
+    const std::size_t bytes = (count * sizeof(T) + kLine - 1) / kLine * kLine;
+    return static_cast<T*>(::operator new (bytes, std::align_val_t{kLine}));
+  }
+  void deallocate(T* p, std::size_t /*count*/) noexcept {
+    ::operator delete (p, std::align_val_t{kLine});
+  }
+  friend bool operator==(CacheLineAllocator /*a*/, CacheLineAllocator /*b*/) { return true; }
+};
+/// An array of the chart (see CacheLineAllocator).
+template <class T>
+using ChartArray = std::vector<T, CacheLineAllocator<T>>;
 
 /// An Earley item (production p, dot d ≥ 1, origin k) ending at the position whose item range
 /// holds it. Items with d = 0 (predictions) are never stored: the predicted non-terminals of a
@@ -103,7 +129,7 @@ struct Edge {
 
 /// The chart and every scratch array, reused from sequence to sequence: after the first few
 /// sequences the hot path allocates nothing.
-class Chart {
+class alignas(64) Chart {
  public:
   /// What parse() and expected_counts() share: maps `sequence` to terminal codes, fills the
   /// chart (recording the hypergraph for the outside pass when `edges`) and returns ok, the
@@ -141,26 +167,26 @@ class Chart {
   double log_scale = 0.0;      ///< Σ ln c_t
 
   std::uint32_t n = 0;
-  std::vector<Item> items;
-  std::vector<std::uint32_t> pos_begin;  ///< items of position j: [pos_begin[j], pos_begin[j+1])
-  std::vector<Constituent> cons;
-  std::vector<std::uint32_t> step_cons_begin;  ///< constituents ending at j
-  std::vector<Group> groups;
-  std::vector<std::uint32_t> step_group_begin;  ///< groups of step j (in creation order)
-  std::vector<Edge> edges;
-  std::vector<std::uint32_t> scan_edge_begin, scan_edge_end;  ///< per step
-  std::vector<LeoLink> links;                                 ///< Leo links, created on first use
-  std::vector<LeoCompletion> completions;                     ///< per group: [leo_begin, leo_end)
-  std::vector<double> inv_scale;                              ///< 1/c_j per position
-  std::vector<std::uint32_t> codes;                           ///< input buffer of parse()
+  ChartArray<Item> items;
+  ChartArray<std::uint32_t> pos_begin;  ///< items of position j: [pos_begin[j], pos_begin[j+1])
+  ChartArray<Constituent> cons;
+  ChartArray<std::uint32_t> step_cons_begin;  ///< constituents ending at j
+  ChartArray<Group> groups;
+  ChartArray<std::uint32_t> step_group_begin;  ///< groups of step j (in creation order)
+  ChartArray<Edge> edges;
+  ChartArray<std::uint32_t> scan_edge_begin, scan_edge_end;  ///< per step
+  ChartArray<LeoLink> links;                                 ///< Leo links, created on first use
+  ChartArray<LeoCompletion> completions;                     ///< per group: [leo_begin, leo_end)
+  ChartArray<double> inv_scale;                              ///< 1/c_j per position
+  ChartArray<std::uint32_t> codes;                           ///< input buffer of parse()
 
   // Scratch for the outside pass (inside_outside.cpp).
-  std::vector<double> outside_item, outside_cons, outside_prime;
-  std::vector<std::uint32_t> nt_cons, nt_stamp, prime_stamp, touched;
+  ChartArray<double> outside_item, outside_cons, outside_prime;
+  ChartArray<std::uint32_t> nt_cons, nt_stamp, prime_stamp, touched;
   std::uint32_t stamp = 0;
-  std::vector<double> link_mass, leo_value;  ///< posterior mass through each link; per-nt value
-  std::vector<std::uint32_t> link_order, link_at;     ///< links by position (counting sort)
-  std::vector<std::uint32_t> leo_stamp, leo_link_of;  ///< per nt: the group's Leo lhs
+  ChartArray<double> link_mass, leo_value;  ///< posterior mass through each link; per-nt value
+  ChartArray<std::uint32_t> link_order, link_at;     ///< links by position (counting sort)
+  ChartArray<std::uint32_t> leo_stamp, leo_link_of;  ///< per nt: the group's Leo lhs
 
   /// Leo's optimization on (the default) or off: the reference path of the tests, with the
   /// quadratic right recursion of the plain Earley parser.
@@ -219,28 +245,28 @@ class Chart {
   std::uint32_t ncode_ = 0, nnt_ = 0, words_ = 1;
   std::uint32_t generation_ = 0;
   std::uint32_t current_step_begin_ = 0;
-  std::vector<std::uint32_t> heads_;     // (n+1) × ncode: items waiting for a code at a position
-  std::vector<std::uint64_t> pred_;      // (n+1) × words
-  std::vector<double> pmass_;            // (n+1) × nnt: forward mass a_j[X] of predicted X
-  std::vector<std::uint32_t> leo_memo_;  // (n+1) × nnt: kNone unknown, kNotLeo, or a link
-  std::vector<std::size_t> heads_written_, pmass_written_, leo_written_;  // slots to clear
+  ChartArray<std::uint32_t> heads_;     // (n+1) × ncode: items waiting for a code at a position
+  ChartArray<std::uint64_t> pred_;      // (n+1) × words
+  ChartArray<double> pmass_;            // (n+1) × nnt: forward mass a_j[X] of predicted X
+  ChartArray<std::uint32_t> leo_memo_;  // (n+1) × nnt: kNone unknown, kNotLeo, or a link
+  ChartArray<std::size_t> heads_written_, pmass_written_, leo_written_;  // slots to clear
   struct LeoStep {
     std::uint32_t position, lhs, wait;
     const ClosureEntry* entry;
   };
-  std::vector<LeoStep> leo_pending_;
+  ChartArray<LeoStep> leo_pending_;
   // Dedup of (state, origin) for items of the current step (dot ≥ 2 only).
-  std::vector<std::uint64_t> table_key_;
-  std::vector<std::uint32_t> table_val_, table_stamp_;
+  ChartArray<std::uint64_t> table_key_;
+  ChartArray<std::uint32_t> table_val_, table_stamp_;
   std::uint32_t table_mask_ = 0, table_used_ = 0;
   // Complete items per origin in the current step.
-  std::vector<std::uint32_t> complete_head_, complete_stamp_;
-  std::vector<std::uint32_t> heap_;
+  ChartArray<std::uint32_t> complete_head_, complete_stamp_;
+  ChartArray<std::uint32_t> heap_;
   // Per-non-terminal scratch of finalize_group / end_step.
-  std::vector<double> beta_prime_, beta_, vit_prime_, vit_, wait_mass_;
-  std::vector<std::uint64_t> count_prime_, count_;
-  std::vector<std::uint32_t> best_item_, source_, touched_prime_, touched_, leo_of_;
-  std::vector<std::uint8_t> flag_prime_, flag_;
+  ChartArray<double> beta_prime_, beta_, vit_prime_, vit_, wait_mass_;
+  ChartArray<std::uint64_t> count_prime_, count_;
+  ChartArray<std::uint32_t> best_item_, source_, touched_prime_, touched_, leo_of_;
+  ChartArray<std::uint8_t> flag_prime_, flag_;
 };
 
 /// The Viterbi tree of a successful parse: START over [0, n), following the back-pointers of

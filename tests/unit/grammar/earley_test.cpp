@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "grammar/chart.hpp"
 #include "grammar/earley.hpp"
 #include "grammar/inside_outside.hpp"
 #include "grammar_builder.hpp"
@@ -296,4 +297,22 @@ TEST_CASE("a chart that would outgrow the memory budget stops cleanly", "[earley
   CHECK(parse(g, s, ws).over_budget);
   set_memory_budget(saved);
   CHECK(parse(g, s, ws).ok);
+}
+
+TEST_CASE("the chart's arrays own whole cache lines", "[earley][threads]") {
+  // Two threads' charts must share no 64-byte line: each array starts at a line boundary and
+  // its allocation is a whole number of lines, so the next allocation starts on a new line.
+  for (std::size_t count : {1U, 3U, 15U, 16U, 17U, 1000U}) {
+    grammar::detail::ChartArray<std::uint32_t> a(count), b(count);
+    CHECK(reinterpret_cast<std::uintptr_t>(a.data()) % 64 == 0);
+    CHECK(reinterpret_cast<std::uintptr_t>(b.data()) % 64 == 0);
+    const auto lo = std::min(reinterpret_cast<std::uintptr_t>(a.data()),
+                             reinterpret_cast<std::uintptr_t>(b.data()));
+    const auto hi = std::max(reinterpret_cast<std::uintptr_t>(a.data()),
+                             reinterpret_cast<std::uintptr_t>(b.data()));
+    CHECK(hi - lo >= (count * sizeof(std::uint32_t) + 63) / 64 * 64);
+  }
+  grammar::detail::CacheLineAllocator<double> allocator;
+  CHECK_THROWS_AS(allocator.allocate(SIZE_MAX / 4), std::bad_array_new_length);
+  CHECK(alignof(grammar::detail::Chart) == 64);
 }
