@@ -3,15 +3,17 @@
 // demonstration's range for diagnostics (its words are found again only when one is reported).
 #include "ir/demos.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <array>
 #include <cstring>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
-#include <system_error>
-#include <thread>
 
+#include "ir/files.hpp"
 #include "ir/names.hpp"
 
 namespace mpg::ir {
@@ -113,6 +115,16 @@ class WordCache {
   std::size_t used_ = 0;
 };
 
+/// The demonstrations of a part of the threaded read, their terminals end to end: one
+/// allocation per part where one per demonstration would make the threads contend for
+/// malloc's heap and share its cache lines (two threads read at the speed of one).
+struct Part {
+  Sequence terminals;
+  std::vector<std::size_t> ends;  ///< demonstration i is terminals[ends[i - 1], ends[i])
+  std::vector<SourceRange> ranges;
+  std::vector<std::uint32_t> lines;
+};
+
 /// The reader behind both entry points, in one pass: each byte is classified once; `symbols`
 /// is written only when `mutable_symbols`.
 class LineReader {
@@ -125,15 +137,14 @@ class LineReader {
         mutable_symbols_(mutable_symbols),
         diagnostics_(diagnostics) {}
 
-  /// Reads the lines that start in [begin, end) (end = size + 1: to the end of the text);
-  /// lines are numbered from 1 at `begin`.
-  std::optional<Demonstrations> run(std::uint32_t begin, std::uint32_t end) {
-    Demonstrations out;
+  /// Reads the lines that start in [begin, end) (end = size + 1: to the end of the text) into
+  /// `out` (Demonstrations or Part); lines are numbered from 1 at `begin`. False when an
+  /// error was reported.
+  template <class Out>
+  bool run(std::uint32_t begin, std::uint32_t end, Out& out) {
     const auto size = static_cast<std::uint32_t>(text_.size());
     const std::size_t lines = count_newlines(text_, begin, std::min(end, size)) + 1;
-    out.sequences.reserve(lines);
-    out.ranges.reserve(lines);
-    out.lines.reserve(lines);
+    reserve(out, lines, std::min(end, size) - std::min(begin, size));
     std::uint32_t line = 1;
     for (std::uint32_t pos = begin; pos < end; ++line) {
       scratch_.clear();
@@ -154,21 +165,40 @@ class LineReader {
         word(i, j, control);
         i = j;
       }
-      if (range.end != 0) {
-        out.sequences.emplace_back(scratch_.begin(), scratch_.end());
-        out.ranges.push_back(range);
-        out.lines.push_back(line);
-      }
+      if (range.end != 0) add(out, range, line);
       const void* newline = i < size ? std::memchr(text_.data() + i, '\n', size - i) : nullptr;
       pos = newline
                 ? static_cast<std::uint32_t>(static_cast<const char*>(newline) - text_.data()) + 1
                 : size + 1;
     }
-    if (failed_) return std::nullopt;
-    return out;
+    return !failed_;
   }
 
  private:
+  void reserve(Demonstrations& out, std::size_t lines, std::size_t /*bytes*/) {
+    out.sequences.reserve(lines);
+    out.ranges.reserve(lines);
+    out.lines.reserve(lines);
+  }
+  void reserve(Part& out, std::size_t lines, std::size_t bytes) {
+    // A word and its separator take at least 2 bytes.
+    reserve_on_huge_pages(out.terminals, bytes / 2 + 1);
+    out.ends.reserve(lines);
+    out.ranges.reserve(lines);
+    out.lines.reserve(lines);
+  }
+  void add(Demonstrations& out, SourceRange range, std::uint32_t line) {
+    out.sequences.emplace_back(scratch_.begin(), scratch_.end());
+    out.ranges.push_back(range);
+    out.lines.push_back(line);
+  }
+  void add(Part& out, SourceRange range, std::uint32_t line) {
+    out.terminals.insert(out.terminals.end(), scratch_.begin(), scratch_.end());
+    out.ends.push_back(out.terminals.size());
+    out.ranges.push_back(range);
+    out.lines.push_back(line);
+  }
+
   /// The word text_[i, j) (`control`: it holds a control character): its terminal goes to
   /// scratch_, or an error is reported at it.
   void word(std::uint32_t i, std::uint32_t j, bool control) {
@@ -227,11 +257,44 @@ std::optional<Demonstrations> read_lines(const SourceManager& sources, FileId fi
                                          const SymbolTable& symbols, SymbolTable* mutable_symbols,
                                          Diagnostics& diagnostics) {
   const std::string_view text = sources.file(file).text();
-  return LineReader(text, file, symbols, mutable_symbols, diagnostics)
-      .run(0, static_cast<std::uint32_t>(text.size()) + 1);
+  Demonstrations out;
+  if (!LineReader(text, file, symbols, mutable_symbols, diagnostics)
+           .run(0, static_cast<std::uint32_t>(text.size()) + 1, out))
+    return std::nullopt;
+  return out;
 }
 
-/// Reads the text in `parts` runs of whole lines at once, one thread each, and joins them in
+/// Moves the demonstrations of `parts` (in file order) into one Demonstrations: each part's
+/// terminals become one vector per demonstration, and its lines are renumbered from the file's
+/// first line (part k starts at text offset starts[k]).
+Demonstrations join_parts(std::string_view text, std::vector<Part>& parts,
+                          std::span<const std::uint32_t> starts) {
+  Demonstrations out;
+  std::size_t total = 0;
+  for (const Part& part : parts) total += part.ends.size();
+  out.sequences.reserve(total);
+  out.ranges.reserve(total);
+  out.lines.reserve(total);
+  const auto size = static_cast<std::uint32_t>(text.size());
+  std::uint32_t lines_before = 0;
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    Part& part = parts[k];
+    std::size_t begin = 0;
+    for (const std::size_t end : part.ends) {
+      out.sequences.emplace_back(part.terminals.begin() + static_cast<std::ptrdiff_t>(begin),
+                                 part.terminals.begin() + static_cast<std::ptrdiff_t>(end));
+      begin = end;
+    }
+    part.terminals = Sequence();  // freed once copied
+    out.ranges.insert(out.ranges.end(), part.ranges.begin(), part.ranges.end());
+    for (const std::uint32_t line : part.lines) out.lines.push_back(lines_before + line);
+    lines_before +=
+        static_cast<std::uint32_t>(count_newlines(text, starts[k], std::min(starts[k + 1], size)));
+  }
+  return out;
+}
+
+/// Reads the text in `parts` runs of whole lines at once, on TBB's threads, and joins them in
 /// file order: the same demonstrations as read_lines. Nullopt when a part found an error (the
 /// caller then reads again in one thread, so that the diagnostics are those of one pass).
 std::optional<Demonstrations> read_in_parts(std::string_view text, FileId file,
@@ -246,46 +309,19 @@ std::optional<Demonstrations> read_in_parts(std::string_view text, FileId file,
     starts.push_back(std::max(start, starts.back()));
   }
   starts.push_back(size + 1);
-  std::vector<std::optional<Demonstrations>> read(parts);
-  std::vector<Diagnostics> diagnostics(parts);
-  auto read_part = [&](unsigned k) noexcept {
+  std::vector<Part> read(parts);
+  std::vector<char> ok(parts, 0);
+  tbb::parallel_for(0U, parts, [&](unsigned k) {
+    Diagnostics diagnostics;
     try {
-      read[k] =
-          LineReader(text, file, symbols, nullptr, diagnostics[k]).run(starts[k], starts[k + 1]);
+      ok[k] = LineReader(text, file, symbols, nullptr, diagnostics)
+                  .run(starts[k], starts[k + 1], read[k]);
     } catch (...) {  // out of memory: the one-thread read reports it where it can
-      read[k].reset();
+      ok[k] = 0;
     }
-  };
-  {
-    std::vector<std::jthread> threads;
-    threads.reserve(parts);
-    for (unsigned k = 1; k < parts; ++k) {
-      try {
-        threads.emplace_back(read_part, k);
-      } catch (const std::system_error&) {  // no thread to be had: read the part here
-        read_part(k);
-      }
-    }
-    read_part(0);
-  }
-  Demonstrations out;
-  std::size_t total = 0;
-  for (unsigned k = 0; k < parts; ++k) {
-    if (!read[k]) return std::nullopt;
-    total += read[k]->sequences.size();
-  }
-  out.sequences.reserve(total);
-  out.ranges.reserve(total);
-  out.lines.reserve(total);
-  std::uint32_t lines_before = 0;
-  for (unsigned k = 0; k < parts; ++k) {
-    for (auto& s : read[k]->sequences) out.sequences.push_back(std::move(s));
-    out.ranges.insert(out.ranges.end(), read[k]->ranges.begin(), read[k]->ranges.end());
-    for (std::uint32_t line : read[k]->lines) out.lines.push_back(lines_before + line);
-    const auto end = std::min(starts[k + 1], size);
-    lines_before += static_cast<std::uint32_t>(count_newlines(text, starts[k], end));
-  }
-  return out;
+  });
+  if (std::find(ok.begin(), ok.end(), 0) != ok.end()) return std::nullopt;
+  return join_parts(text, read, starts);
 }
 
 }  // namespace

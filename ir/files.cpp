@@ -29,7 +29,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr std::size_t kHugePage = std::size_t{2} << 20;  // bytes of an x86-64 transparent huge page
+constexpr std::size_t kHugePage = kHugePageBytes;
 
 // ---- temporaries that a signal must remove -------------------------------------------------
 
@@ -196,30 +196,6 @@ bool replace_by_rename(const fs::path& target, std::string_view contents,
 #define MADV_COLLAPSE 25  // Linux 6.1 (asm-generic/mman-common.h); glibc 2.36 lacks the name
 #endif
 
-/// Room for `size` bytes in `text`, on transparent huge pages from its first byte on. The
-/// capacity makes malloc map a whole number of huge pages, which Linux (6.7 on) places at a
-/// 2 MiB boundary. The mapping is then advised, and its first huge page, of which malloc has
-/// already touched 4 KiB (its header), is collapsed into one (MADV_COLLAPSE). Otherwise the
-/// aligned part of the buffer is advised (advise_huge_pages). Reading 6 MB then takes about 20
-/// page faults instead of 200 to 500, depending on where the buffer began (measured).
-void reserve_on_huge_pages(std::string& text, std::size_t size) {
-  constexpr std::size_t kSlack = 64;  // malloc's header and the string's terminating zero
-  const std::size_t pages = (size + kSlack + kHugePage - 1) / kHugePage;
-  text.reserve(pages * kHugePage - kSlack);
-  const auto data = reinterpret_cast<std::uintptr_t>(text.data());
-  const std::uintptr_t base = data & ~std::uintptr_t{kHugePage - 1};
-  if (data - base >= 4096) {
-    advise_huge_pages(text.data(), text.capacity());
-    return;
-  }
-#ifdef MADV_HUGEPAGE
-  // Advice only: a kernel without THP or without MADV_COLLAPSE refuses it and nothing changes.
-  char* const start = text.data() - (data - base);  // the huge page that holds text.data()
-  (void)::madvise(start, pages * kHugePage, MADV_HUGEPAGE);
-  (void)::madvise(start, kHugePage, MADV_COLLAPSE);
-#endif
-}
-
 }  // namespace
 
 std::optional<std::string> read_file(const std::string& path, std::string& error) {
@@ -237,10 +213,7 @@ std::optional<std::string> read_file(const std::string& path, std::string& error
   std::string text;
   if (S_ISREG(st.st_mode) && st.st_size > 0) {
     const auto size = static_cast<std::size_t>(st.st_size);
-    if (size >= kHugePage)
-      reserve_on_huge_pages(text, size);
-    else
-      text.reserve(size);
+    reserve_on_huge_pages(text, size);
   }
   char buffer[1 << 16];
   for (;;) {
@@ -269,6 +242,27 @@ void advise_huge_pages(void* p, std::size_t bytes) noexcept {
 #else
   (void)p;
   (void)bytes;
+#endif
+}
+
+std::size_t huge_page_capacity(std::size_t bytes) noexcept {
+  constexpr std::size_t kSlack = 64;  // malloc's header and a string's terminating zero
+  return (bytes + kSlack + kHugePage - 1) / kHugePage * kHugePage - kSlack;
+}
+
+void advise_reserved_huge_pages(void* data, std::size_t capacity) noexcept {
+  const auto begin = reinterpret_cast<std::uintptr_t>(data);
+  const std::uintptr_t base = begin & ~std::uintptr_t{kHugePage - 1};
+  if (begin - base >= 4096) {
+    advise_huge_pages(data, capacity);
+    return;
+  }
+#ifdef MADV_HUGEPAGE
+  // Advice only: a kernel without THP or without MADV_COLLAPSE refuses it and nothing changes.
+  char* const start = static_cast<char*>(data) - (begin - base);  // the huge page holding data
+  const std::size_t pages = (begin - base + capacity + kHugePage - 1) / kHugePage;
+  (void)::madvise(start, pages * kHugePage, MADV_HUGEPAGE);
+  (void)::madvise(start, kHugePage, MADV_COLLAPSE);
 #endif
 }
 

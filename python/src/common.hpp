@@ -7,7 +7,6 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
-#include <tbb/global_control.h>
 
 #include <memory>
 #include <optional>
@@ -70,9 +69,6 @@ ir::Demonstrations read_demos(const py::handle& seqs, SourceManager& sources,
 /// The same against a table that must not change.
 ir::Demonstrations read_demos(const py::handle& seqs, SourceManager& sources,
                               const ir::SymbolTable& symbols);
-
-/// A TBB thread limit for the call (threads <= 0: all cores).
-std::unique_ptr<tbb::global_control> thread_limit(int threads);
 
 /// Loads the library file `path` (str or os.PathLike); raises mpg.Error naming what is wrong.
 std::shared_ptr<LibraryHandle> load_library(const py::handle& path);

@@ -7,6 +7,7 @@
 #include "frontend/frontend.hpp"
 #include "grammar/induce/induce_api.hpp"
 #include "ir/printer.hpp"
+#include "ir/threads.hpp"
 #include "python/src/common.hpp"
 #include "runtime/library_relation.hpp"
 #include "stdlib/stdlib.hpp"
@@ -142,7 +143,7 @@ py::tuple induce(const py::handle& seqs, const py::handle& library,
   std::optional<grammar::InduceResult> r;
   {
     py::gil_scoped_release release;
-    auto limit = thread_limit(threads);
+    const WorkerThreads workers(threads);
     r.emplace(grammar::induce(problem, *opt));
   }
   if (!r->best_score.valid) raise_error("the initial grammar does not generate the demonstrations");

@@ -125,12 +125,6 @@ ir::Demonstrations read_demos(const py::handle& seqs, SourceManager& sources,
   return std::move(*d);
 }
 
-std::unique_ptr<tbb::global_control> thread_limit(int threads) {
-  if (threads <= 0) return nullptr;
-  return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                               static_cast<std::size_t>(threads));
-}
-
 Eigen::VectorXd to_vector(const py::handle& values, const std::string& what) {
   auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(values);
   if (!a || a.ndim() != 1) raise_value_error(what + ": expected a 1-D array of numbers");

@@ -14,6 +14,7 @@
 #include "grammar/sampler.hpp"
 #include "ir/files.hpp"
 #include "ir/printer.hpp"
+#include "ir/threads.hpp"
 #include "python/src/common.hpp"
 #include "stdlib/stdlib.hpp"
 
@@ -94,7 +95,7 @@ py::dict parse_demos(const ProgramHandle& h, const py::handle& seqs, bool trees,
   grammar::CorpusScore scored;
   {
     py::gil_scoped_release release;
-    auto limit = thread_limit(threads);
+    const WorkerThreads workers(threads);
     scored = grammar::score(g, corpus, {.trees = trees});
   }
   std::map<grammar::Sequence, std::size_t> slot;
@@ -150,7 +151,7 @@ Handle fit_program(const ProgramHandle& h, const py::handle& seqs, double tolera
   std::optional<Expected<grammar::EmResult>> em;
   {
     py::gil_scoped_release release;
-    auto limit = thread_limit(threads);
+    const WorkerThreads workers(threads);
     em.emplace(grammar::reestimate(
         g, corpus, {.tolerance = tolerance, .max_iterations = max_iterations, .floor = floor}));
   }

@@ -2,7 +2,6 @@
 // `mpgc induce` and `mpgc score` (tools/): grammar induction by MCMC (grammar/induce.hpp) and the
 // likelihood, prior and posterior of any grammar. The ProMP library, when given, becomes the
 // inducer's abstract connectivity relation here, so grammar/ never sees runtime/.
-#include <tbb/global_control.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -25,6 +24,7 @@
 #include "ir/demos.hpp"
 #include "ir/names.hpp"
 #include "ir/printer.hpp"
+#include "ir/threads.hpp"
 #include "report/figures.hpp"
 #include "report/induce_trace.hpp"
 #include "runtime/library_relation.hpp"
@@ -268,10 +268,7 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
                      .c_str(),
                  stderr);
     };
-  std::unique_ptr<tbb::global_control> limit;
-  if (o.threads > 0)
-    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                  static_cast<std::size_t>(o.threads));
+  const WorkerThreads workers(o.threads);
   const grammar::InduceResult r = grammar::induce(problem, opt);
   if (tty) std::fputs("\n", stderr);
   if (!r.best_score.valid) {

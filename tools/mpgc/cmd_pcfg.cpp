@@ -22,6 +22,7 @@
 #include "grammar/sampler.hpp"
 #include "ir/demos.hpp"
 #include "ir/printer.hpp"
+#include "ir/threads.hpp"
 #include "report/graph.hpp"
 #include "tools/mpgc/driver.hpp"
 #include "tools/mpgc/json_output.hpp"
@@ -275,12 +276,6 @@ bool report_failures(const ir::Demonstrations& demos, const std::vector<std::uin
   return diags.error_count() == 0;
 }
 
-std::unique_ptr<tbb::global_control> thread_limit(int threads) {
-  if (threads <= 0) return nullptr;
-  return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                               static_cast<std::size_t>(threads));
-}
-
 // --- mpgc parse -------------------------------------------------------------------------------
 
 struct ParseOpts {
@@ -410,7 +405,7 @@ void put_parse_text(const Parsed& p) {
 int run_parse(const ParseOpts& o) {
   json_errors().on = o.json;
   o.memory.apply();
-  auto limit = thread_limit(o.threads);
+  const WorkerThreads workers(o.threads);
   auto e = load_engine("parse", o.grammar, o.flags);
   if (!e) return failed();
   auto demos = load_demos(o.demos, *e);
@@ -501,7 +496,7 @@ struct FitOpts {
 int run_fit(const FitOpts& o) {
   json_errors().on = o.json;
   o.memory.apply();
-  auto limit = thread_limit(o.threads);
+  const WorkerThreads workers(o.threads);
   auto e = load_engine("fit", o.grammar, o.flags);
   if (!e) return failed();
   auto demos = load_demos(o.demos, *e);

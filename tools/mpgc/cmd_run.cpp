@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "ir/threads.hpp"
 #include "report/figures.hpp"
 #include "report/graph.hpp"
 #include "report/html.hpp"
@@ -57,9 +58,7 @@ bool run_batch(std::size_t n, int max_depth, int threads, Evaluate& evaluate, Wr
   using Result = decltype(evaluate(std::size_t{0}));
   const std::size_t stack = runtime::evaluation_stack_bytes(max_depth) + kWorkerStackBytes;
   tbb::global_control worker_stack(tbb::global_control::thread_stack_size, stack);
-  std::optional<tbb::global_control> limit;
-  if (threads > 0)
-    limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+  const WorkerThreads workers(threads);  // after the stack size, which they start with
   std::size_t next = 0;
   auto seeds = [&](tbb::flow_control& fc) {
     if (next == n) fc.stop();
