@@ -6,12 +6,12 @@
 
 namespace mpg {
 
-WorkerThreads::WorkerThreads(int threads) {
+WorkerThreads::WorkerThreads(int threads, bool start) {
   if (threads > 0)
     limit_.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
   // An empty task: TBB starts its workers to take it. Whoever runs it, the workers are then
   // up, and they wait for the first parallel loop.
-  started_.run([] {});
+  if (start) started_.run([] {});
 }
 
 WorkerThreads::~WorkerThreads() {

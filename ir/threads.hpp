@@ -10,14 +10,15 @@
 
 namespace mpg {
 
-/// While it lives, TBB uses at most `threads` threads (0 or less: one per core), and its
-/// workers are started at once in the background. A command that parallelises only after some
-/// serial work (loading a grammar, reading a file) then finds them started and placed: some
-/// kernels start a new thread on its parent's core and move it only milliseconds later, which
-/// made a 20 ms parallel parse take up to 33 ms on two cores (measured, docs/pcfg.md).
+/// While it lives, TBB uses at most `threads` threads (0 or less: one per core), and with
+/// `start` its workers are started at once in the background. A command that parallelises
+/// only after some serial work (loading a grammar, reading a file) then finds them started and
+/// placed: some kernels start a new thread on its parent's core and move it only milliseconds
+/// later, which made a 20 ms parallel parse take up to 33 ms on two cores (measured,
+/// docs/pcfg.md). Starting them costs about 0.4 ms, which a small input does not win back.
 class WorkerThreads {
  public:
-  explicit WorkerThreads(int threads);
+  explicit WorkerThreads(int threads, bool start = true);
   ~WorkerThreads();
   WorkerThreads(const WorkerThreads&) = delete;
   WorkerThreads& operator=(const WorkerThreads&) = delete;

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -106,6 +107,14 @@ std::unique_ptr<Engine> load_engine(const std::string& command, const std::strin
 
 /// Demonstrations files from this size on (bytes) get the heap on huge pages (advise_huge_heap).
 constexpr std::size_t kLargeDemonstrations = std::size_t{2} << 20;
+
+/// Whether `path` is a demonstrations file large enough for its command to start the worker
+/// threads at once (WorkerThreads): the size from which load_demos puts the heap on huge pages.
+bool large_demonstrations(const std::string& path) {
+  std::error_code error;
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  return !error && size >= kLargeDemonstrations;
+}
 
 std::optional<ir::Demonstrations> load_demos(const std::string& path, Engine& e) {
   std::string error;
@@ -405,7 +414,7 @@ void put_parse_text(const Parsed& p) {
 int run_parse(const ParseOpts& o) {
   json_errors().on = o.json;
   o.memory.apply();
-  const WorkerThreads workers(o.threads);
+  const WorkerThreads workers(o.threads, large_demonstrations(o.demos));
   auto e = load_engine("parse", o.grammar, o.flags);
   if (!e) return failed();
   auto demos = load_demos(o.demos, *e);
@@ -496,7 +505,7 @@ struct FitOpts {
 int run_fit(const FitOpts& o) {
   json_errors().on = o.json;
   o.memory.apply();
-  const WorkerThreads workers(o.threads);
+  const WorkerThreads workers(o.threads, large_demonstrations(o.demos));
   auto e = load_engine("fit", o.grammar, o.flags);
   if (!e) return failed();
   auto demos = load_demos(o.demos, *e);
