@@ -33,6 +33,31 @@ struct RunOptions {
   const SourceManager* sources = nullptr;  ///< for source text and positions in logs
 };
 
+/// The settings of runs that `mpgc run` (its flags) and the Python module (`Program.run`'s
+/// arguments) share, with the same defaults; options() makes the RunOptions of one run.
+struct RunSettings {
+  double dt = 0.01;                              ///< trajectory sample period, s
+  double n_std = PrompSettings{}.n_std;          ///< reachability radius in standard deviations
+  bool free_end = false;                         ///< the end follows the start (pin_end off)
+  int max_depth = Limits{}.max_depth;            ///< nested non-terminal evaluations
+  std::uint64_t max_steps = Limits{}.max_steps;  ///< statements and production starts
+
+  /// The options of a run with `seed` and the bound start parameters (one per
+  /// Executable::param_names; nullopt takes the default).
+  [[nodiscard]] RunOptions options(std::uint64_t seed, std::vector<std::optional<Value>> params,
+                                   const SourceManager* sources) const {
+    RunOptions ro;
+    ro.seed = seed;
+    ro.params = std::move(params);
+    ro.limits.max_depth = max_depth;
+    ro.limits.max_steps = max_steps;
+    ro.promp.n_std = n_std;
+    ro.promp.pin_end = !free_end;
+    ro.sources = sources;
+    return ro;
+  }
+};
+
 /// An error that stopped the run (not unsatisfiability): message and the stack of evaluation
 /// points (innermost last) that led there.
 struct RunError {

@@ -25,12 +25,9 @@ struct Result {
 };
 
 /// Settings of a run besides its parameters (the flags of `mpgc run`).
-struct RunSettings {
-  double dt = 0.01, n_std = 2.0;
-  bool free_end = false;
-  int max_depth = 200;
-  std::uint64_t max_steps = 5'000'000;
-};
+using runtime::RunSettings;
+/// The keyword arguments' defaults, the command line's.
+const RunSettings kRunDefaults;
 
 runtime::Value to_value(const py::handle& v, ir::TypeId type, const runtime::Executable& exe,
                         const std::string& what) {
@@ -204,15 +201,7 @@ std::vector<Result> run_seeds(const ProgramHandle& h, const py::handle& library,
   {
     py::gil_scoped_release release;
     tbb::parallel_for(std::size_t{0}, seeds.size(), [&](std::size_t k) {
-      runtime::RunOptions ro;
-      ro.seed = seeds[k];
-      ro.params = bound;
-      ro.limits.max_depth = s.max_depth;
-      ro.limits.max_steps = s.max_steps;
-      ro.promp.n_std = s.n_std;
-      ro.promp.pin_end = !s.free_end;
-      ro.sources = &h.sources;
-      runs[k] = runtime::run(*exe, ro);
+      runs[k] = runtime::run(*exe, s.options(seeds[k], bound, &h.sources));
     });
   }
   std::vector<Result> out;
@@ -281,9 +270,9 @@ void bind_run(py::module_& m) {
       },
       py::arg("library") = py::none(), py::arg("start") = py::none(),
       py::arg("targets") = py::none(), py::arg("viapoints") = py::none(),
-      py::arg("params") = py::none(), py::arg("seed") = 0, py::arg("dt") = 0.01,
-      py::arg("n_std") = 2.0, py::arg("free_end") = false, py::arg("max_depth") = 200,
-      py::arg("max_steps") = 5'000'000,
+      py::arg("params") = py::none(), py::arg("seed") = 0, py::arg("dt") = kRunDefaults.dt,
+      py::arg("n_std") = kRunDefaults.n_std, py::arg("free_end") = kRunDefaults.free_end,
+      py::arg("max_depth") = kRunDefaults.max_depth, py::arg("max_steps") = kRunDefaults.max_steps,
       "Runs the program once for targets (Sec. 8): `start` is the initial state (D values), "
       "`targets` maps each keyword to a list of points, `viapoints` is a list of points, `params` "
       "sets other start parameters by name. `library` is a promp.Library or a path (default: the "
@@ -301,8 +290,9 @@ void bind_run(py::module_& m) {
       },
       py::arg("seeds"), py::arg("library") = py::none(), py::arg("start") = py::none(),
       py::arg("targets") = py::none(), py::arg("viapoints") = py::none(),
-      py::arg("params") = py::none(), py::arg("dt") = 0.01, py::arg("n_std") = 2.0,
-      py::arg("free_end") = false, py::arg("max_depth") = 200, py::arg("max_steps") = 5'000'000,
+      py::arg("params") = py::none(), py::arg("dt") = kRunDefaults.dt,
+      py::arg("n_std") = kRunDefaults.n_std, py::arg("free_end") = kRunDefaults.free_end,
+      py::arg("max_depth") = kRunDefaults.max_depth, py::arg("max_steps") = kRunDefaults.max_steps,
       "Runs once per seed, in parallel without the GIL (`mpgc run -n`). Returns one Result per "
       "seed; unsatisfiable runs have ok False and an explanation, failed runs an error.");
 }

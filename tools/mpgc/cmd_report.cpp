@@ -147,7 +147,7 @@ int run_grammar(const ReportFlags& o, Inputs& in, std::optional<runtime::Executa
   std::string error;
   const auto params = bind_start(o, *exe, error);
   if (!params) return failure(kExitUsage, error);
-  result = runtime::run(*exe, run_options(o, *params, &in.loaded.sources, 0));
+  result = runtime::run(*exe, o.options(o.seed, *params, &in.loaded.sources));
   if (result.error)
     return failure(kExitDiagnostics,
                    fmt::format("the run failed (seed {}): {}", o.seed, result.error->message));

@@ -310,7 +310,7 @@ int run_command(const RunFlags& o) {
   auto n = static_cast<std::size_t>(o.count);
   std::string log;
   auto options_for = [&](std::size_t k) {
-    runtime::RunOptions ro = run_options(o, *params, &loaded.sources, k);
+    runtime::RunOptions ro = o.options(o.seed + k, *params, &loaded.sources);
     if (k == 0 && !o.log.empty()) ro.log = &log;
     return ro;
   };
@@ -469,20 +469,6 @@ std::optional<std::vector<std::optional<runtime::Value>>> bind_start(const RunIn
     error = e.message;
     return std::nullopt;
   }
-}
-
-runtime::RunOptions run_options(const RunInputs& in,
-                                const std::vector<std::optional<runtime::Value>>& params,
-                                const SourceManager* sources, std::size_t k) {
-  runtime::RunOptions ro;
-  ro.seed = in.seed + k;
-  ro.params = params;
-  ro.limits.max_depth = in.max_depth;
-  ro.limits.max_steps = in.max_steps;
-  ro.promp.n_std = in.n_std;
-  ro.promp.pin_end = !in.free_end;
-  ro.sources = sources;
-  return ro;
 }
 
 bool check_depth(const RunInputs& in, std::string& error) {

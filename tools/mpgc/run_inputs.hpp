@@ -14,15 +14,10 @@
 
 namespace mpg::cli {
 
-struct RunInputs {
+struct RunInputs : runtime::RunSettings {
   std::string start, start_file;
   std::vector<std::string> targets, viapoints, params;
   std::uint64_t seed = 0;
-  double dt = 0.01;    ///< trajectory sample period, s
-  double n_std = 2.0;  ///< reachability radius in standard deviations
-  bool free_end = false;
-  int max_depth = 200;
-  std::uint64_t max_steps = 5'000'000;
 
   /// Adds the flags above to `app`.
   void add_to(CLI::App& app);
@@ -38,11 +33,6 @@ struct RunInputs {
 std::optional<std::vector<std::optional<runtime::Value>>> bind_start(const RunInputs& in,
                                                                      const runtime::Executable& exe,
                                                                      std::string& error);
-
-/// The options of run k (seed in.seed + k) with the bound parameters.
-runtime::RunOptions run_options(const RunInputs& in,
-                                const std::vector<std::optional<runtime::Value>>& params,
-                                const SourceManager* sources, std::size_t k);
 
 /// Checks --max-depth against the documented maximum; false and `error` set when outside.
 bool check_depth(const RunInputs& in, std::string& error);
