@@ -172,29 +172,38 @@ struct JsonText {
 /// line costs O(kTreeIndentCap + its symbols) and a tree O(output) however deep it is.
 constexpr std::uint32_t kTreeIndentCap = 32;
 
+/// What every text tree line of a production ends with, formatted once per grammar:
+/// " -> a B c  (0.7)".
+std::vector<std::string> production_suffixes(const grammar::CompiledGrammar& g) {
+  const ir::SymbolTable& symbols = g.symbols();
+  std::vector<std::string> suffixes(g.production_count());
+  for (std::uint32_t p = 0; p < g.production_count(); ++p) {
+    std::string& s = suffixes[p];
+    s = " ->";
+    for (std::uint32_t code : g.rhs(p)) s.append(" ").append(symbols.name(g.symbol_of(code)));
+    s += fmt::format("  ({:.6g})", g.prob(p));
+  }
+  return suffixes;
+}
+
 /// Appends the Viterbi tree as text, one node per line, two spaces per level (capped),
-/// iteratively.
+/// iteratively; `suffixes` from production_suffixes.
 void put_tree_text(StdoutWriter& out, const grammar::CompiledGrammar& g,
-                   const grammar::ParseTree& tree, std::string_view margin) {
+                   const std::vector<std::string>& suffixes, const grammar::ParseTree& tree,
+                   std::string_view margin) {
   if (tree.nodes.empty()) return;
   const ir::SymbolTable& symbols = g.symbols();
+  static const std::string kIndent(2 * kTreeIndentCap, ' ');
   std::vector<std::pair<std::uint32_t, std::uint32_t>> stack{{0, 0}};  // node, depth
   while (!stack.empty()) {
     auto [node, depth] = stack.back();
     stack.pop_back();
     const grammar::ParseTree::Node& nd = tree.nodes[node];
     out.put(margin);
-    out.format("{:{}}", "", 2 * std::min(depth, kTreeIndentCap));
+    out.put(std::string_view(kIndent).substr(0, 2 * std::min(depth, kTreeIndentCap)));
     if (depth > kTreeIndentCap) out.format("[depth {}] ", depth);
     out.put(symbols.name(nd.symbol));
-    if (nd.production != grammar::kNone) {
-      out.put(" ->");
-      for (std::uint32_t code : g.rhs(nd.production)) {
-        out.put(' ');
-        out.put(symbols.name(g.symbol_of(code)));
-      }
-      out.format("  ({:.6g})", g.prob(nd.production));
-    }
+    if (nd.production != grammar::kNone) out.put(suffixes[nd.production]);
     out.put('\n');
     for (auto it = nd.children.rbegin(); it != nd.children.rend(); ++it)
       stack.push_back({*it, depth + 1});
@@ -388,6 +397,8 @@ void put_parse_json(const Parsed& p, const json& errors) {
 void put_parse_text(const Parsed& p) {
   StdoutWriter out;
   const ir::SymbolTable& symbols = p.e.loaded.program->symbols;
+  const std::vector<std::string> suffixes =
+      p.o.tree ? production_suffixes(*p.e.compiled) : std::vector<std::string>();
   for (std::size_t i = 0; i < p.slot.size() && !p.o.summary; ++i) {
     const grammar::ParseResult& r = p.scored.results[p.slot[i]];
     out.format("{}:{}: ", p.o.demos, p.demos.lines[i]);
@@ -403,7 +414,7 @@ void put_parse_text(const Parsed& p) {
         out.put(">= 18446744073709551615 parses\n");
       else
         out.format("{} parse{}\n", r.parse_count, r.parse_count == 1 ? "" : "s");
-      if (r.tree) put_tree_text(out, *p.e.compiled, *r.tree, "    ");
+      if (r.tree) put_tree_text(out, *p.e.compiled, suffixes, *r.tree, "    ");
     }
     out.maybe_flush();
   }

@@ -6,7 +6,6 @@
 
 #include <fmt/format.h>
 #include <cstdio>
-#include <iterator>
 #include <string_view>
 #include <utility>
 
@@ -29,7 +28,7 @@ class StdoutWriter {
   void put(char c) { buffer_.push_back(c); }
   template <class... Args>
   void format(fmt::format_string<Args...> format, Args&&... args) {
-    fmt::format_to(std::back_inserter(buffer_), format, std::forward<Args>(args)...);
+    fmt::format_to(fmt::appender(buffer_), format, std::forward<Args>(args)...);
   }
   void maybe_flush() {
     if (buffer_.size() >= kBlock) flush();
