@@ -30,11 +30,20 @@ using Sequence = ir::Sequence;
 struct ParseTree {
   struct Node {
     ir::SymbolId symbol = ir::kNoSymbol;
-    std::uint32_t production = kNone;     ///< flat production index; kNone for a terminal leaf
-    std::uint32_t begin = 0, end = 0;     ///< the terminals [begin, end) it spans (0-based)
-    std::vector<std::uint32_t> children;  ///< node indices, left to right
+    std::uint32_t production = kNone;  ///< flat production index; kNone for a terminal leaf
+    std::uint32_t begin = 0, end = 0;  ///< the terminals [begin, end) it spans (0-based)
+    /// Its children are child_ids[first_child, first_child + child_count).
+    std::uint32_t first_child = 0, child_count = 0;
   };
   std::vector<Node> nodes;
+  /// The children of every node end to end: two arrays per tree, not one per node.
+  std::vector<std::uint32_t> child_ids;
+
+  /// The children of node `i`: node indices, left to right.
+  [[nodiscard]] std::span<const std::uint32_t> children(std::uint32_t i) const {
+    const Node& n = nodes[i];
+    return std::span<const std::uint32_t>(child_ids).subspan(n.first_child, n.child_count);
+  }
 };
 
 /// What parse() computes for one sequence.

@@ -41,7 +41,7 @@ class TreeBuilder {
   };
 
   std::uint32_t node_for(std::uint32_t code, std::uint32_t begin, std::uint32_t end) {
-    tree_.nodes.push_back({g_.symbol_of(code), kNone, begin, end, {}});
+    tree_.nodes.push_back({g_.symbol_of(code), kNone, begin, end, 0, 0});
     return static_cast<std::uint32_t>(tree_.nodes.size() - 1);
   }
 
@@ -55,7 +55,7 @@ class TreeBuilder {
       const std::uint32_t next = g_.rhs(prod)[0];
       tree_.nodes[node].production = prod;
       const std::uint32_t child = node_for(next, begin, end);
-      tree_.nodes[node].children.push_back(child);
+      set_children(node, std::span<const std::uint32_t>(&child, 1));
       node = child;
       a = next;
     }
@@ -128,7 +128,15 @@ class TreeBuilder {
       item = it.bp_left;
     }
     std::reverse(kids_.begin(), kids_.end());
-    tree_.nodes[node].children = kids_;
+    set_children(node, kids_);
+  }
+
+  // Each node gets its children once, appended to the tree's one array.
+  void set_children(std::uint32_t node, std::span<const std::uint32_t> kids) {
+    ParseTree::Node& n = tree_.nodes[node];
+    n.first_child = static_cast<std::uint32_t>(tree_.child_ids.size());
+    n.child_count = static_cast<std::uint32_t>(kids.size());
+    tree_.child_ids.insert(tree_.child_ids.end(), kids.begin(), kids.end());
   }
 
   // Appends the links of completion `e`'s path, bottom to top; returns the top's index in path_
@@ -182,8 +190,8 @@ std::string format_tree(const CompiledGrammar& grammar, const ParseTree& tree) {
       out += buf;
     }
     out += '\n';
-    for (auto it = nd.children.rbegin(); it != nd.children.rend(); ++it)
-      stack.push_back({*it, depth + 1});
+    const auto kids = tree.children(node);
+    for (auto it = kids.rbegin(); it != kids.rend(); ++it) stack.push_back({*it, depth + 1});
   }
   return out;
 }
@@ -202,7 +210,8 @@ ir::DotGraph tree_graph(const CompiledGrammar& grammar, const ParseTree& tree) {
     if (terminal) continue;
     char p[32];
     std::snprintf(p, sizeof p, "%.6g", grammar.prob(nd.production));
-    for (std::uint32_t child : nd.children) graph.edges.push_back(ir::dot_edge(i, child, p));
+    for (std::uint32_t child : tree.children(static_cast<std::uint32_t>(i)))
+      graph.edges.push_back(ir::dot_edge(i, child, p));
   }
   std::sort(leaves.begin(), leaves.end());
   for (const auto& leaf : leaves) graph.bottom_row.push_back(leaf.second);

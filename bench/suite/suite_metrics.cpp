@@ -53,7 +53,7 @@ std::map<std::uint32_t, std::size_t> longest_counts(const Task& task, const Engi
       const ir::SymbolId s = nodes[i].symbol;
       if (s < a || !longest.count(s - a)) continue;
       std::size_t below = 0;
-      for (std::uint32_t c : nodes[i].children)
+      for (std::uint32_t c : r.tree->children(static_cast<std::uint32_t>(i)))
         if (nodes[c].symbol == s) below = std::max(below, run[c]);
       run[i] = below + 1;
       longest[s - a] = std::max(longest[s - a], run[i]);

@@ -81,7 +81,7 @@ py::dict parse_tree_dict(const grammar::CompiledGrammar& g, const grammar::Parse
     d["alternative"] = g.ref(n.production).alternative;
     d["probability"] = g.prob(n.production);
     py::list kids;
-    for (std::uint32_t c : n.children) kids.append(parse_tree_dict(g, tree, c));
+    for (std::uint32_t c : tree.children(node)) kids.append(parse_tree_dict(g, tree, c));
     d["children"] = kids;
   }
   return d;

@@ -205,8 +205,8 @@ void put_tree_text(StdoutWriter& out, const grammar::CompiledGrammar& g,
     out.put(symbols.name(nd.symbol));
     if (nd.production != grammar::kNone) out.put(suffixes[nd.production]);
     out.put('\n');
-    for (auto it = nd.children.rbegin(); it != nd.children.rend(); ++it)
-      stack.push_back({*it, depth + 1});
+    const auto kids = tree.children(node);
+    for (auto it = kids.rbegin(); it != kids.rend(); ++it) stack.push_back({*it, depth + 1});
   }
 }
 
@@ -223,12 +223,20 @@ void put_tree_json(StdoutWriter& out, const grammar::CompiledGrammar& g, const J
   auto open = [&](std::uint32_t id) {
     const grammar::ParseTree::Node& n = tree.nodes[id];
     if (n.production == grammar::kNone) {
-      out.format("{{\"begin\": {}, \"end\": {}, \"symbol\": {}}}", n.begin, n.end,
-                 text.names[n.symbol]);
+      out.put("{\"begin\": ");
+      out.put_uint(n.begin);
+      out.put(", \"end\": ");
+      out.put_uint(n.end);
+      out.put(", \"symbol\": ");
+      out.put(text.names[n.symbol]);
+      out.put('}');
       return false;
     }
-    out.format("{{\"alternative\": {}, \"begin\": {}, \"children\": [",
-               g.ref(n.production).alternative, n.begin);
+    out.put("{\"alternative\": ");
+    out.put_uint(g.ref(n.production).alternative);
+    out.put(", \"begin\": ");
+    out.put_uint(n.begin);
+    out.put(", \"children\": [");
     return true;
   };
   if (tree.nodes.empty()) {
@@ -240,14 +248,21 @@ void put_tree_json(StdoutWriter& out, const grammar::CompiledGrammar& g, const J
   while (!stack.empty()) {
     Open& top = stack.back();
     const grammar::ParseTree::Node& n = tree.nodes[top.node];
-    if (top.next < n.children.size()) {
+    if (top.next < n.child_count) {
       if (top.next != 0) out.put(", ");
-      const std::uint32_t child = n.children[top.next++];
+      const std::uint32_t child = tree.child_ids[n.first_child + top.next++];
       if (open(child)) stack.push_back({child, 0});
       continue;
     }
-    out.format("], \"end\": {}, \"probability\": {}, \"rule\": {}, \"symbol\": {}}}", n.end,
-               text.probabilities[n.production], g.ref(n.production).rule, text.names[n.symbol]);
+    out.put("], \"end\": ");
+    out.put_uint(n.end);
+    out.put(", \"probability\": ");
+    out.put(text.probabilities[n.production]);
+    out.put(", \"rule\": ");
+    out.put_uint(g.ref(n.production).rule);
+    out.put(", \"symbol\": ");
+    out.put(text.names[n.symbol]);
+    out.put('}');
     stack.pop_back();
   }
 }

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <fmt/format.h>
+#include <cstdint>
 #include <cstdio>
 #include <string_view>
 #include <utility>
@@ -26,6 +27,11 @@ class StdoutWriter {
 
   void put(std::string_view text) { buffer_.append(text.data(), text.data() + text.size()); }
   void put(char c) { buffer_.push_back(c); }
+  /// An unsigned integer in decimal, as fmt's "{}" writes it.
+  void put_uint(std::uint64_t n) {
+    const fmt::format_int digits(n);
+    buffer_.append(digits.data(), digits.data() + digits.size());
+  }
   template <class... Args>
   void format(fmt::format_string<Args...> format, Args&&... args) {
     fmt::format_to(fmt::appender(buffer_), format, std::forward<Args>(args)...);

@@ -35,24 +35,25 @@ void check_tree(const CompiledGrammar& g, const Sequence& s, const ParseTree& t,
   bool shape_ok = t.nodes[0].begin == 0 && t.nodes[0].end == s.size();
   while (!stack.empty()) {
     const ParseTree::Node& nd = t.nodes[stack.back()];
+    const auto kids = t.children(stack.back());
     stack.pop_back();
     if (nd.production == kNone) {
       leaves.push_back(nd.symbol);
-      shape_ok = shape_ok && nd.children.empty() && nd.end == nd.begin + 1;
+      shape_ok = shape_ok && kids.empty() && nd.end == nd.begin + 1;
       continue;
     }
     log_prob += g.log_prob(nd.production);
     const auto rhs = g.rhs(nd.production);
-    shape_ok = shape_ok && g.symbol_of(g.lhs(nd.production)) == nd.symbol &&
-               rhs.size() == nd.children.size();
+    shape_ok =
+        shape_ok && g.symbol_of(g.lhs(nd.production)) == nd.symbol && rhs.size() == kids.size();
     std::uint32_t pos = nd.begin;
     for (std::size_t k = 0; shape_ok && k < rhs.size(); ++k) {
-      const ParseTree::Node& kid = t.nodes[nd.children[k]];
+      const ParseTree::Node& kid = t.nodes[kids[k]];
       shape_ok = kid.symbol == g.symbol_of(rhs[k]) && kid.begin == pos;
       pos = kid.end;
     }
     shape_ok = shape_ok && pos == nd.end;
-    for (auto it = nd.children.rbegin(); it != nd.children.rend(); ++it) stack.push_back(*it);
+    for (auto it = kids.rbegin(); it != kids.rend(); ++it) stack.push_back(*it);
   }
   CHECK(shape_ok);
   CHECK(leaves == s);
