@@ -193,14 +193,14 @@ void put_tree_text(StdoutWriter& out, const grammar::CompiledGrammar& g,
                    std::string_view margin) {
   if (tree.nodes.empty()) return;
   const ir::SymbolTable& symbols = g.symbols();
-  static const std::string kIndent(2 * kTreeIndentCap, ' ');
+  static const std::string kIndent(std::size_t{2} * kTreeIndentCap, ' ');
   std::vector<std::pair<std::uint32_t, std::uint32_t>> stack{{0, 0}};  // node, depth
   while (!stack.empty()) {
     auto [node, depth] = stack.back();
     stack.pop_back();
     const grammar::ParseTree::Node& nd = tree.nodes[node];
     out.put(margin);
-    out.put(std::string_view(kIndent).substr(0, 2 * std::min(depth, kTreeIndentCap)));
+    out.put(std::string_view(kIndent).substr(0, std::size_t{2} * std::min(depth, kTreeIndentCap)));
     if (depth > kTreeIndentCap) out.format("[depth {}] ", depth);
     out.put(symbols.name(nd.symbol));
     if (nd.production != grammar::kNone) out.put(suffixes[nd.production]);
