@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace mpg::grammar {
@@ -176,6 +177,10 @@ std::vector<std::string> nonterminal_names(const InductionGrammar& grammar,
       const bool choice_of_symbols =
           rule.size() >= 2 && rule.size() <= 3 &&
           std::all_of(rule.begin(), rule.end(), [](const Rhs& p) { return p.size() == 1; });
+      const bool choice_of_units = rule.size() >= 2 && rule.size() <= 3 &&
+                                   std::all_of(rule.begin(), rule.end(), [](const Rhs& p) {
+                                     return !p.empty() && is_nonterminal_sym(p[0]);
+                                   });
       const bool repeated_symbol = rule.size() == 1 && rule[0].size() >= 2 &&
                                    std::all_of(rule[0].begin(), rule[0].end(), [&](Sym s) {
                                      return s == rule[0][0] && is_nonterminal_sym(s);
@@ -187,12 +192,15 @@ std::vector<std::string> nonterminal_names(const InductionGrammar& grammar,
         const std::string u = part(rule[0][0]);
         name = u.ends_with("S") ? u + "ES" : u + "S";
         if (name.size() > kMaxName) name.clear();
-      } else if (choice_of_symbols) {
-        // A choice between named units: BOARD_OR_SCREW.
+      } else if (choice_of_symbols || choice_of_units) {
+        // A choice between named units (BOARD_OR_SCREW), or between sequences that start with
+        // one (BOARD_OR_PICK_OR_SCREW for BOARD | PICK CLOSE_PLACE_OPEN | SCREW).
         std::vector<std::string> parts;
         for (const Rhs& p : rule) parts.push_back(part(p[0]));
         name = join(parts, "_OR_");
-        if (name.size() > kMaxName) name.clear();
+        const bool distinct =
+            std::set<std::string>(parts.begin(), parts.end()).size() == parts.size();
+        if (name.size() > kMaxName || !distinct) name.clear();
       }
       if (!name.empty()) {
         // NOLINTNEXTLINE(bugprone-branch-clone): a short single string before parts, a long after

@@ -89,3 +89,20 @@ TEST_CASE("names are identifiers whatever the words, and START gives way to a wo
     CHECK(std::find(words.begin(), words.end(), n) == words.end());
   }
 }
+
+TEST_CASE("a choice of sequences that start with named units is named by those units", "[names]") {
+  const std::string units =
+      "START -> US home ; US -> U US | U ; U -> B | P C ;"
+      "B -> take_board close_board give_board open_board ; P -> pick_far | pick_near ;"
+      "C -> close place_left open | close place_right open";
+  const auto names = nonterminal_names(parse(units, kAb), kAb);
+  CHECK(names[2] == "BOARD_OR_PICK");
+  CHECK(names[1] == "BOARD_OR_PICKS");
+  // Two alternatives that start with the same unit are not "PICK_OR_PICK".
+  const auto same =
+      nonterminal_names(parse("START -> U home ; U -> P C | P open ; P -> pick_far | pick_near ;"
+                              "C -> close place_left open | close place_right open",
+                              kAb),
+                        kAb);
+  CHECK(same[1].find("PICK_OR_PICK") == std::string::npos);
+}
