@@ -109,6 +109,31 @@ std::string one_string_name(const Rhs& y, const std::vector<std::string>& alphab
   return 2 * best <= static_cast<int>(y.size()) ? "" : name;
 }
 
+/// The forms of a rule with a finite language that its name tells apart.
+struct RuleShape {
+  bool sequence_of_units = false;  ///< one production of 2-3 non-terminals (BOARD_SCREW)
+  /// 2-3 productions, each one symbol or starting with a non-terminal (BOARD_OR_SCREW)
+  bool choice = false;
+  bool repeated_unit = false;  ///< one production repeating one non-terminal (BOARD_OR_SCREWS)
+};
+
+RuleShape rule_shape(const std::vector<Rhs>& rule) {
+  RuleShape shape;
+  if (rule.size() == 1) {
+    const Rhs& p = rule[0];
+    shape.sequence_of_units =
+        p.size() >= 2 && p.size() <= 3 && std::all_of(p.begin(), p.end(), is_nonterminal_sym);
+    shape.repeated_unit = p.size() >= 2 && std::all_of(p.begin(), p.end(), [&](Sym s) {
+                            return s == p[0] && is_nonterminal_sym(s);
+                          });
+  }
+  shape.choice = rule.size() >= 2 && rule.size() <= 3 &&
+                 std::all_of(rule.begin(), rule.end(), [](const Rhs& p) {
+                   return p.size() == 1 || (!p.empty() && is_nonterminal_sym(p[0]));
+                 });
+  return shape;
+}
+
 /// A repeated unit named as a plural: `X → U X | U` or `X → X U | U` (U one symbol or a string
 /// of them, named by `unit` or `string`) gives its name + "S" (BLOCK → BLOCKS, d e f → D_E_FS).
 /// "" when the rule is not of that form or the unit has no name.
@@ -172,27 +197,15 @@ std::vector<std::string> nonterminal_names(const InductionGrammar& grammar,
         if (std::find(firsts.begin(), firsts.end(), f) == firsts.end()) firsts.push_back(f);
         if (std::find(lasts.begin(), lasts.end(), l) == lasts.end()) lasts.push_back(l);
       }
-      const bool all_nt = rule.size() == 1 && rule[0].size() >= 2 && rule[0].size() <= 3 &&
-                          std::all_of(rule[0].begin(), rule[0].end(), is_nonterminal_sym);
-      const bool choice_of_symbols =
-          rule.size() >= 2 && rule.size() <= 3 &&
-          std::all_of(rule.begin(), rule.end(), [](const Rhs& p) { return p.size() == 1; });
-      const bool choice_of_units = rule.size() >= 2 && rule.size() <= 3 &&
-                                   std::all_of(rule.begin(), rule.end(), [](const Rhs& p) {
-                                     return !p.empty() && is_nonterminal_sym(p[0]);
-                                   });
-      const bool repeated_symbol = rule.size() == 1 && rule[0].size() >= 2 &&
-                                   std::all_of(rule[0].begin(), rule[0].end(), [&](Sym s) {
-                                     return s == rule[0][0] && is_nonterminal_sym(s);
-                                   });
+      const RuleShape shape = rule_shape(rule);
       name = common_part_name(lang, alphabet);
       if (!name.empty()) {
-      } else if (repeated_symbol) {
+      } else if (shape.repeated_unit) {
         // Y Y … of a named unit: its plural (BOARD_OR_SCREWS).
         const std::string u = part(rule[0][0]);
         name = u.ends_with("S") ? u + "ES" : u + "S";
         if (name.size() > kMaxName) name.clear();
-      } else if (choice_of_symbols || choice_of_units) {
+      } else if (shape.choice) {
         // A choice between named units (BOARD_OR_SCREW), or between sequences that start with
         // one (BOARD_OR_PICK_OR_SCREW for BOARD | PICK CLOSE_PLACE_OPEN | SCREW).
         std::vector<std::string> parts;
@@ -206,7 +219,7 @@ std::vector<std::string> nonterminal_names(const InductionGrammar& grammar,
         // NOLINTNEXTLINE(bugprone-branch-clone): a short single string before parts, a long after
       } else if (lang.size() == 1 && lang.begin()->size() <= 3) {
         name = one_string_name(*lang.begin(), alphabet);
-      } else if (all_nt) {
+      } else if (shape.sequence_of_units) {
         // A sequence of named parts: BOARD_SCREW.
         std::vector<std::string> parts;
         for (Sym s : rule[0]) parts.push_back(part(s));
