@@ -37,11 +37,14 @@ struct CacheLineAllocator {
   CacheLineAllocator() = default;
   template <class U>
   explicit CacheLineAllocator(const CacheLineAllocator<U>& /*other*/) noexcept {}
+  /// The bytes allocated for `count` elements: whole lines.
+  static constexpr std::size_t bytes_for(std::size_t count) {
+    return (count * sizeof(T) + kLine - 1) / kLine * kLine;
+  }
   /// Room for `count` elements, from a line boundary to a line boundary.
   T* allocate(std::size_t count) {
     if (count > (SIZE_MAX - kLine) / sizeof(T)) throw std::bad_array_new_length();
-    const std::size_t bytes = (count * sizeof(T) + kLine - 1) / kLine * kLine;
-    return static_cast<T*>(::operator new (bytes, std::align_val_t{kLine}));
+    return static_cast<T*>(::operator new (bytes_for(count), std::align_val_t{kLine}));
   }
   void deallocate(T* p, std::size_t /*count*/) noexcept {
     ::operator delete (p, std::align_val_t{kLine});

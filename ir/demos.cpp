@@ -123,6 +123,7 @@ struct Part {
   std::vector<std::size_t> ends;  ///< demonstration i is terminals[ends[i - 1], ends[i])
   std::vector<SourceRange> ranges;
   std::vector<std::uint32_t> lines;
+  std::size_t newlines = 0;  ///< line breaks in the part's text (its reader counts them)
 };
 
 /// The reader behind both entry points, in one pass: each byte is classified once; `symbols`
@@ -143,8 +144,8 @@ class LineReader {
   template <class Out>
   bool run(std::uint32_t begin, std::uint32_t end, Out& out) {
     const auto size = static_cast<std::uint32_t>(text_.size());
-    const std::size_t lines = count_newlines(text_, begin, std::min(end, size)) + 1;
-    reserve(out, lines, std::min(end, size) - std::min(begin, size));
+    const std::size_t newlines = count_newlines(text_, begin, std::min(end, size));
+    reserve(out, newlines, std::min(end, size) - std::min(begin, size));
     std::uint32_t line = 1;
     for (std::uint32_t pos = begin; pos < end; ++line) {
       scratch_.clear();
@@ -175,17 +176,19 @@ class LineReader {
   }
 
  private:
-  void reserve(Demonstrations& out, std::size_t lines, std::size_t /*bytes*/) {
-    out.sequences.reserve(lines);
-    out.ranges.reserve(lines);
-    out.lines.reserve(lines);
+  /// Room for the demonstrations of `newlines` + 1 lines over `bytes` of text.
+  void reserve(Demonstrations& out, std::size_t newlines, std::size_t /*bytes*/) {
+    out.sequences.reserve(newlines + 1);
+    out.ranges.reserve(newlines + 1);
+    out.lines.reserve(newlines + 1);
   }
-  void reserve(Part& out, std::size_t lines, std::size_t bytes) {
+  void reserve(Part& out, std::size_t newlines, std::size_t bytes) {
+    out.newlines = newlines;
     // A word and its separator take at least 2 bytes.
     reserve_on_huge_pages(out.terminals, bytes / 2 + 1);
-    out.ends.reserve(lines);
-    out.ranges.reserve(lines);
-    out.lines.reserve(lines);
+    out.ends.reserve(newlines + 1);
+    out.ranges.reserve(newlines + 1);
+    out.lines.reserve(newlines + 1);
   }
   void add(Demonstrations& out, SourceRange range, std::uint32_t line) {
     out.sequences.emplace_back(scratch_.begin(), scratch_.end());
@@ -266,19 +269,16 @@ std::optional<Demonstrations> read_lines(const SourceManager& sources, FileId fi
 
 /// Moves the demonstrations of `parts` (in file order) into one Demonstrations: each part's
 /// terminals become one vector per demonstration, and its lines are renumbered from the file's
-/// first line (part k starts at text offset starts[k]).
-Demonstrations join_parts(std::string_view text, std::vector<Part>& parts,
-                          std::span<const std::uint32_t> starts) {
+/// first line.
+Demonstrations join_parts(std::vector<Part>& parts) {
   Demonstrations out;
   std::size_t total = 0;
   for (const Part& part : parts) total += part.ends.size();
   out.sequences.reserve(total);
   out.ranges.reserve(total);
   out.lines.reserve(total);
-  const auto size = static_cast<std::uint32_t>(text.size());
   std::uint32_t lines_before = 0;
-  for (std::size_t k = 0; k < parts.size(); ++k) {
-    Part& part = parts[k];
+  for (Part& part : parts) {
     std::size_t begin = 0;
     for (const std::size_t end : part.ends) {
       out.sequences.emplace_back(part.terminals.begin() + static_cast<std::ptrdiff_t>(begin),
@@ -288,8 +288,7 @@ Demonstrations join_parts(std::string_view text, std::vector<Part>& parts,
     part.terminals = Sequence();  // freed once copied
     out.ranges.insert(out.ranges.end(), part.ranges.begin(), part.ranges.end());
     for (const std::uint32_t line : part.lines) out.lines.push_back(lines_before + line);
-    lines_before +=
-        static_cast<std::uint32_t>(count_newlines(text, starts[k], std::min(starts[k + 1], size)));
+    lines_before += static_cast<std::uint32_t>(part.newlines);
   }
   return out;
 }
@@ -321,7 +320,7 @@ std::optional<Demonstrations> read_in_parts(std::string_view text, FileId file,
     }
   });
   if (std::find(ok.begin(), ok.end(), 0) != ok.end()) return std::nullopt;
-  return join_parts(text, read, starts);
+  return join_parts(read);
 }
 
 }  // namespace

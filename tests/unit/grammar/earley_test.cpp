@@ -312,6 +312,13 @@ TEST_CASE("the chart's arrays own whole cache lines", "[earley][threads]") {
                              reinterpret_cast<std::uintptr_t>(b.data()));
     CHECK(hi - lo >= (count * sizeof(std::uint32_t) + 63) / 64 * 64);
   }
+  // The rounding itself: whole lines, and no more than one line past the elements.
+  using Words = grammar::detail::CacheLineAllocator<std::uint32_t>;
+  CHECK(Words::bytes_for(1) == 64);
+  CHECK(Words::bytes_for(16) == 64);
+  CHECK(Words::bytes_for(17) == 128);
+  CHECK(grammar::detail::CacheLineAllocator<double>::bytes_for(1000) == 8000);  // 125 lines
+  CHECK(grammar::detail::CacheLineAllocator<double>::bytes_for(1001) == 8064);
   grammar::detail::CacheLineAllocator<double> allocator;
   CHECK_THROWS_AS(allocator.allocate(SIZE_MAX / 4), std::bad_array_new_length);
   CHECK(alignof(grammar::detail::Chart) == 64);
