@@ -87,6 +87,10 @@ struct Code {
   std::vector<std::uint32_t> top;  ///< instruction ids in order
   SourceRange range;
   std::string label;  ///< "MOVE -> pick_far TO", for trees and explanations
+  /// Search bounds (runtime/bounds.hpp): entry i is the sum over the non-terminal Eval points
+  /// at top index >= i of ln Z (inside mass) or ln V (Viterbi probability) of their symbol,
+  /// nats; size top.size() + 1.
+  std::vector<double> rest_inside, rest_viterbi;
 };
 
 /// A bound builtin.
@@ -101,15 +105,31 @@ struct Builtin {
 struct SymbolInfo {
   std::string name;
   bool terminal = false;
-  std::vector<std::uint32_t> productions;   ///< Code ids, in source order
-  std::vector<Value> initial;               ///< initial slot values (defaults, terminal values)
-  std::vector<ir::AttrKind> kinds;          ///< per attribute slot
-  int keywords_slot = -1;                   ///< attribute index of `keywords`, for trees
-  int endpoint_slot = -1;                   ///< attribute index of the extern `endpoint`
+  std::vector<std::uint32_t> productions;  ///< Code ids, in source order
+  std::vector<Value> initial;              ///< initial slot values (defaults, terminal values)
+  std::vector<ir::AttrKind> kinds;         ///< per attribute slot
+  int keywords_slot = -1;                  ///< attribute index of `keywords`, for trees
+  int targets_slot = -1;   ///< attribute index of the threaded `targets` (non-terminals)
+  int endpoint_slot = -1;  ///< attribute index of the extern `endpoint`
   const promp::ProMP* primitive = nullptr;  ///< bound library primitive (terminals)
   /// DOFs the primitive drives: the union of its categories' DOFs (all DOFs when it has none).
   std::vector<int> dofs;
   std::vector<std::string> categories;  ///< names of its categories
+};
+
+/// How many terminals with each target key one derivation can contain, for the search's
+/// pruning of partial derivations that can no longer hand over exactly the targets left
+/// (docs/runtime.md, "Search"). Empty `keys` when the program does not make targets a contract
+/// (it uses no `sequencing`, or its start block asserts no `empty_all`).
+struct TargetBounds {
+  static constexpr std::int64_t kUnbounded = INT64_MAX / 4;
+  std::vector<std::string> keys;  ///< sorted
+  /// [key][symbol]: the fewest and the most terminals with that keyword in one derivation of
+  /// the symbol (kUnbounded: a recursion repeats them). One entry more than `keys`: the last
+  /// counts the keywords of all terminals (the targets of all keys together).
+  std::vector<std::vector<std::int64_t>> min, max;
+  /// [key][code][i]: the same, summed over the occurrences Eval'd at top index >= i.
+  std::vector<std::vector<std::vector<std::int64_t>>> rest_min, rest_max;
 };
 
 /// The immutable program of the runtime. Holds pointers to the ir::Program and the library it
@@ -128,6 +148,11 @@ struct Executable {
   std::vector<ir::TypeId> param_types;
   std::vector<std::optional<Value>> param_defaults;  ///< nullopt: no default
   int n_dofs = 0;                                    ///< D of the library (0 without one)
+  /// Per symbol: ln Z, the total probability of its finite derivations (the least fixed point
+  /// of Z_A = sum_p rho_p prod_B Z_B), and ln V, the probability of its most probable derivation;
+  /// 0 for terminals, -inf for a symbol with no finite derivation. Nats.
+  std::vector<double> log_inside, log_viterbi;
+  TargetBounds target_bounds;
   std::vector<std::string> dof_names;
 
   /// The index of start parameter `name`, or -1.

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
-// The attribute interpreter (runtime/): runs productions statement by statement with Eval points,
-// evaluates the productions of a non-terminal from the same incoming attribute set, orders the
-// result sets by seeded weighted sampling without replacement and backtracks chronologically.
+// The statement machine (runtime/interpreter.hpp): statements, expressions and builtin calls of
+// one production in its frame; and the explanation of an unsatisfiable run, which evaluates the
+// productions of a non-terminal from the same incoming attribute set, orders the result sets by
+// seeded weighted sampling without replacement and backtracks chronologically.
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
@@ -9,7 +10,7 @@
 
 #include "ir/mix.hpp"
 #include "runtime/builtins.hpp"
-#include "runtime/runtime.hpp"
+#include "runtime/interpreter.hpp"
 #include "runtime/stack.hpp"
 #include "runtime/targets.hpp"
 
@@ -20,11 +21,6 @@ namespace {
 /// splitmix64, the portable mixer shared by every stage.
 constexpr std::uint64_t mix(std::uint64_t x) {
   return mix64(x);
-}
-
-/// The position of occurrence `occ` in the use of production `code` at position `pos`.
-std::uint64_t child_position(std::uint64_t pos, std::uint32_t code, std::uint32_t occ) {
-  return mix(mix(pos ^ (0x5851f42d4c957f2dULL * (code + 1))) ^ (occ + 1));
 }
 
 std::string source_text(const SourceManager* sources, SourceRange r) {
@@ -70,599 +66,494 @@ std::int64_t checked_int(Op op, std::int64_t a, std::int64_t b, SourceRange at) 
   return r;
 }
 
-class Interpreter {
- public:
-  Interpreter(const Executable& exe, State& st, const RunOptions& opts)
-      : exe_(exe), st_(st), opts_(opts) {}
-
-  /// Every producible production of `sym` from `incoming`, in the seeded weighted order.
-  std::vector<ResultSet> evaluate(ir::SymbolId sym, const Value* incoming, std::uint64_t pos,
-                                  int depth, Explanation* why) {
-    const SymbolInfo& info = exe_.symbols[sym];
-    if (depth > st_.limits.max_depth)
-      throw EvalError{fmt::format("recursion depth budget of {} exceeded while evaluating '{}'{}",
-                                  st_.limits.max_depth, info.name, cycle_text()),
-                      {}};
-    char probe = 0;
-    if (stack_base_ - reinterpret_cast<std::uintptr_t>(&probe) > stack_budget_)
-      throw EvalError{fmt::format("the evaluation stack of {} KiB is exhausted at depth {} while "
-                                  "evaluating '{}' (lower --max-depth)",
-                                  stack_budget_ / 1024, depth, info.name),
-                      {}};
-    std::string key;
-    bool memo = st_.memoise && !why && !st_.log;
-    if (memo) {
-      key.append(reinterpret_cast<const char*>(&pos), sizeof pos);
-      key.append(reinterpret_cast<const char*>(&sym), sizeof sym);
-      for (std::size_t k = 0; k < info.kinds.size(); ++k)
-        if (info.kinds[k] != ir::AttrKind::Synthesized) encode(incoming[k], key);
-      auto it = st_.memo.find(key);
-      if (it != st_.memo.end()) {
-        ++st_.memo_hits;
-        return it->second;
-      }
-    }
-    struct Candidate {
-      double key;
-      std::size_t index;
-      ResultSet set;
-    };
-    std::vector<Candidate> ok;
-    std::uint64_t rng = mix(st_.seed ^ mix(pos));
-    for (std::size_t i = 0; i < info.productions.size(); ++i) {
-      std::uint32_t cid = info.productions[i];
-      const Code& c = exe_.codes[cid];
-      rng += 0x9e3779b97f4a7c15ULL;
-      double u = (static_cast<double>(mix(rng) >> 11) + 0.5) * 0x1.0p-53;  // in (0, 1)
-      Frame f = make_frame(c, incoming);
-      std::vector<Failure> failures;
-      log_event("enter", info.name, c, depth, nullptr);
-      bool success = run_code(c, cid, f, pos, depth, why ? &failures : nullptr);
-      log_event(success ? "producible" : "unproducible", info.name, c, depth,
-                success ? &f : nullptr);
-      if (success) {
-        ResultSet rs;
-        std::uint32_t n = static_cast<std::uint32_t>(info.kinds.size());
-        rs.lhs.assign(f.slots.begin(), f.slots.begin() + n);
-        auto node = std::make_shared<TreeNode>();
-        node->symbol = sym;
-        node->code = static_cast<int>(cid);
-        node->attributes = rs.lhs;
-        node->children.assign(f.children.begin() + 1, f.children.end());
-        rs.tree = std::move(node);
-        // Efraimidis-Spirakis: key u^(1/p), compared in logs; larger comes first.
-        ok.push_back({std::log(u) / c.probability, i, std::move(rs)});
-      } else if (why) {
-        for (Failure& fl : failures) why->failures.push_back(std::move(fl));
-      }
-    }
-    std::stable_sort(ok.begin(), ok.end(),
-                     [](const Candidate& a, const Candidate& b) { return a.key > b.key; });
-    std::vector<ResultSet> out;
-    out.reserve(ok.size());
-    for (Candidate& c : ok) out.push_back(std::move(c.set));
-    if (memo) st_.memo.emplace(std::move(key), out);
-    return out;
-  }
-
-  Frame make_frame(const Code& c, const Value* incoming) const {
-    Frame f;
-    f.slots.resize(c.slot_count);
-    for (std::size_t i = 0; i < c.occurrences.size(); ++i) {
-      ir::SymbolId s = c.occurrences[i];
-      if (s == ir::kNoSymbol) continue;
-      const SymbolInfo& info = exe_.symbols[s];
-      for (std::size_t k = 0; k < info.initial.size(); ++k)
-        f.slots[c.offset[i] + k] =
-            (i == 0 && incoming && info.kinds[k] != ir::AttrKind::Synthesized) ? incoming[k]
-                                                                               : info.initial[k];
-    }
-    f.locals.resize(c.local_count);
-    f.terminals.resize(c.occurrences.size());
-    f.children.resize(c.occurrences.size());
-    return f;
-  }
-
-  /// Runs one production in `f` with chronological backtracking over its Eval points.
-  bool run_code(const Code& c, std::uint32_t cid, Frame& f, std::uint64_t pos, int depth,
-                std::vector<Failure>* failures) {
-    struct Choice {
-      std::size_t at;
-      Frame before;
-      std::vector<ResultSet> sets;
-      std::size_t next;
-    };
-    std::vector<Choice> choices;
-    step(c.range);
-    std::size_t i = 0;
-    while (true) {
-      if (i == c.top.size()) return true;
-      const Instr& in = exe_.instrs[c.top[i]];
-      if (in.op == InstrOp::Eval && !exe_.symbols[c.occurrences[in.index]].terminal) {
-        step(in.range);
-        ir::SymbolId sym = c.occurrences[in.index];
-        std::shared_ptr<Explanation> child;
-        if (failures) {
-          child = std::make_shared<Explanation>();
-          child->symbol = sym;
-        }
-        trace_.emplace_back(in.range, exe_.symbols[sym].name);
-        std::vector<ResultSet> sets =
-            evaluate(sym, f.slots.data() + c.offset[in.index], child_position(pos, cid, in.index),
-                     depth + 1, child.get());
-        trace_.pop_back();
-        if (sets.empty()) {
-          if (failures && failures->size() < 4)
-            failures->push_back({cid, in.range,
-                                 fmt::format("{} is not producible", exe_.symbols[sym].name),
-                                 child});
-        } else {
-          if (sets.size() > 1) choices.push_back({i, f, {}, 1});
-          apply(c, f, in.index, sets[0]);
-          if (sets.size() > 1) choices.back().sets = std::move(sets);
-          ++i;
-          continue;
-        }
-      } else {
-        if (exec(c, cid, in, f, failures)) {
-          ++i;
-          continue;
-        }
-      }
-      // Backtrack to the most recent Eval point with a result set left.
-      while (!choices.empty() && choices.back().next == choices.back().sets.size())
-        choices.pop_back();
-      if (choices.empty()) return false;
-      Choice& ch = choices.back();
-      f = ch.before;
-      const Instr& at = exe_.instrs[c.top[ch.at]];
-      log_event("backtrack", exe_.symbols[c.occurrences[at.index]].name, c, depth, nullptr);
-      apply(c, f, at.index, ch.sets[ch.next++]);
-      i = ch.at + 1;
-    }
-  }
-
-  void apply(const Code& c, Frame& f, std::uint32_t occ, const ResultSet& rs) const {
-    const SymbolInfo& info = exe_.symbols[c.occurrences[occ]];
-    for (std::size_t k = 0; k < info.kinds.size(); ++k)
-      if (info.kinds[k] != ir::AttrKind::Inherited) f.slots[c.offset[occ] + k] = rs.lhs[k];
-    f.children[occ] = rs.tree;
-  }
-
-  void step(SourceRange r) {
-    if (++st_.steps > st_.limits.max_steps)
-      throw EvalError{fmt::format("evaluation step budget of {} exceeded", st_.limits.max_steps),
-                      r};
-  }
-
-  /// Executes one statement; false when an assert failed.
-  bool exec(const Code& c, std::uint32_t cid, const Instr& in, Frame& f,
-            std::vector<Failure>* failures) {
-    step(in.range);
-    switch (in.op) {
-      case InstrOp::Assign: {
-        Value v = eval(c, in.value, f);
-        *lvalue(c, in.target, f) = std::move(v);
-        return true;
-      }
-      case InstrOp::Let:
-        f.locals[in.index] = eval(c, in.value, f);
-        return true;
-      case InstrOp::Expr:
-        eval(c, in.value, f);
-        return true;
-      case InstrOp::Assert: {
-        detail_.clear();
-        bool holds = eval(c, in.value, f).truthy();
-        if (st_.log) {
-          nlohmann::json j{{"event", "assert"},
-                           {"production", c.label},
-                           {"assert", source_text(opts_.sources, in.range)},
-                           {"at", position(in.range)},
-                           {"outcome", holds}};
-          if (!holds && !detail_.empty()) j["detail"] = detail_;
-          *st_.log += j.dump() + "\n";
-        }
-        if (!holds && failures && failures->size() < 4) {
-          std::string text = source_text(opts_.sources, in.range);
-          std::string msg = text.empty() ? "assert failed" : fmt::format("`{}` failed", text);
-          if (!detail_.empty()) msg += ": " + detail_;
-          // Backtracking tries the same assert with other result sets; say each reason once.
-          if (std::none_of(failures->begin(), failures->end(),
-                           [&](const Failure& fl) { return fl.code == cid && fl.message == msg; }))
-            failures->push_back({cid, in.range, std::move(msg), nullptr});
-        }
-        return holds;
-      }
-      case InstrOp::For: {
-        Value seq = eval(c, in.value, f);
-        auto body = [&](Value x) {
-          f.locals[in.index] = std::move(x);
-          for (std::uint32_t b : in.body)
-            if (!exec(c, cid, exe_.instrs[b], f, failures)) return false;
-          return true;
-        };
-        if (seq.kind == Value::Kind::Map) {
-          for (const auto& e : seq.map)
-            if (!body(Value::make_string(e.first))) return false;
-        } else {
-          for (Value& e : seq.list)
-            if (!body(std::move(e))) return false;
-        }
-        return true;
-      }
-      case InstrOp::Eval: {  // terminals: fix the primitive, compute its endpoint
-        ir::SymbolId sym = c.occurrences[in.index];
-        const SymbolInfo& info = exe_.symbols[sym];
-        TerminalState& ts = f.terminals[in.index];
-        finish_terminal(info, ts, opts_.promp);
-        if (info.endpoint_slot >= 0) {
-          if (!info.primitive)
-            throw EvalError{fmt::format("the endpoint of terminal '{}' needs a ProMP library "
-                                        "(give --library)",
-                                        info.name),
-                            in.range};
-          f.slots[c.offset[in.index] + static_cast<std::uint32_t>(info.endpoint_slot)] =
-              Value::make_point(terminal_endpoint(info, ts));
-        }
-        auto node = std::make_shared<TreeNode>();
-        node->symbol = sym;
-        node->terminal = ts;
-        node->attributes.assign(
-            f.slots.begin() + c.offset[in.index],
-            f.slots.begin() + c.offset[in.index] + static_cast<std::ptrdiff_t>(info.kinds.size()));
-        f.children[in.index] = std::move(node);
-        return true;
-      }
-    }
-    return true;
-  }
-
-  Value* lvalue(const Code& c, std::uint32_t id, Frame& f) {
-    const Node& n = exe_.nodes[id];
-    switch (n.op) {
-      case Op::Attr:
-        return &f.slots[n.a];
-      case Op::Var:
-        return &f.locals[n.a];
-      case Op::Index: {
-        Value* base = lvalue(c, n.args[0], f);
-        Value k = eval(c, n.args[1], f);
-        if (base->kind == Value::Kind::Map) return &base->at_key(k.text);
-        if (base->kind == Value::Kind::List) {
-          if (k.integer < 0 || k.integer >= base->size())
-            throw EvalError{fmt::format("index {} out of range (size {})", k.integer, base->size()),
-                            n.range};
-          return &base->list[static_cast<std::size_t>(k.integer)];
-        }
-        break;
-      }
-      default:
-        break;
-    }
-    throw EvalError{"not an assignable expression", n.range};
-  }
-
-  Value eval(const Code& c, std::uint32_t id, Frame& f) {
-    const Node& n = exe_.nodes[id];
-    using K = Value::Kind;
-    switch (n.op) {
-      case Op::Const:
-        return n.constant;
-      case Op::Attr:
-        return f.slots[n.a];
-      case Op::Var:
-        return f.locals[n.a];
-      case Op::Param:
-        return params_[n.a];
-      case Op::Symbol:
-        return Value{};
-      case Op::List: {
-        Value v = Value::make_list();
-        for (std::uint32_t a : n.args) v.list.push_back(eval(c, a, f));
-        return v;
-      }
-      case Op::Map: {
-        Value v = Value::make_map();
-        for (std::size_t i = 0; i + 1 < n.args.size(); i += 2) {
-          Value k = eval(c, n.args[i], f);
-          v.at_key(k.text) = eval(c, n.args[i + 1], f);
-        }
-        return v;
-      }
-      case Op::Index: {
-        Value base = eval(c, n.args[0], f);
-        Value k = eval(c, n.args[1], f);
-        if (base.kind == K::Map) {
-          const Value* e = base.find(k.text);
-          if (!e) throw EvalError{fmt::format("no key \"{}\" in the map", k.text), n.range};
-          return *e;
-        }
-        if (k.integer < 0 || k.integer >= base.size())
-          throw EvalError{fmt::format("index {} out of range (size {})", k.integer, base.size()),
-                          n.range};
-        if (base.kind == K::Point)
-          return Value::make_number(base.point[static_cast<Eigen::Index>(k.integer)]);
-        if (base.kind == K::String)
-          return Value::make_string(base.text.substr(static_cast<std::size_t>(k.integer), 1));
-        return base.list[static_cast<std::size_t>(k.integer)];
-      }
-      case Op::Call:
-        return call(c, n, f);
-      case Op::Neg: {
-        Value v = eval(c, n.args[0], f);
-        if (v.kind == K::Int)
-          v.integer = checked_int(Op::Neg, 0, v.integer, n.range);
-        else if (v.kind == K::Point)
-          v.point = -v.point;
-        else
-          v.number = -v.number;
-        return v;
-      }
-      case Op::Not:
-        return Value::make_bool(!eval(c, n.args[0], f).truthy());
-      case Op::And:
-        return Value::make_bool(eval(c, n.args[0], f).truthy() && eval(c, n.args[1], f).truthy());
-      case Op::Or:
-        return Value::make_bool(eval(c, n.args[0], f).truthy() || eval(c, n.args[1], f).truthy());
-      default:
-        break;
-    }
-    Value a = eval(c, n.args[0], f);
-    Value b = eval(c, n.args[1], f);
-    bool ints = a.kind == K::Int && b.kind == K::Int;
-    switch (n.op) {
-      case Op::Add:
-        if (ints) return Value::make_int(checked_int(n.op, a.integer, b.integer, n.range));
-        if (a.kind == K::Point) return Value::make_point(a.point + b.point);
-        if (a.kind == K::String) return Value::make_string(a.text + b.text);
-        if (a.kind == K::List) {
-          for (Value& e : b.list) a.list.push_back(std::move(e));
-          return a;
-        }
-        return Value::make_number(a.as_double() + b.as_double());
-      case Op::Sub:
-        if (ints) return Value::make_int(checked_int(n.op, a.integer, b.integer, n.range));
-        if (a.kind == K::Point) return Value::make_point(a.point - b.point);
-        return Value::make_number(a.as_double() - b.as_double());
-      case Op::Mul:
-        if (ints) return Value::make_int(checked_int(n.op, a.integer, b.integer, n.range));
-        if (a.kind == K::Point) return Value::make_point(a.point * b.as_double());
-        if (b.kind == K::Point) return Value::make_point(b.point * a.as_double());
-        return Value::make_number(a.as_double() * b.as_double());
-      case Op::Div:
-        if (ints && b.integer == 0) throw EvalError{"division by zero", n.range};
-        if (a.kind == K::Point) return Value::make_point(a.point / b.as_double());
-        return Value::make_number(a.as_double() / b.as_double());
-      case Op::Mod:
-        if (ints) return Value::make_int(checked_int(n.op, a.integer, b.integer, n.range));
-        return Value::make_number(std::fmod(a.as_double(), b.as_double()));
-      case Op::Eq:
-        return Value::make_bool(a == b);
-      case Op::Ne:
-        return Value::make_bool(!(a == b));
-      case Op::Lt:
-      case Op::Le:
-      case Op::Gt:
-      case Op::Ge: {
-        int cmp = a.kind == K::String ? a.text.compare(b.text)
-                  : ints              ? (a.integer < b.integer) ? -1 : (a.integer > b.integer)
-                  : (a.as_double() < b.as_double()) ? -1
-                                                    : (a.as_double() > b.as_double());
-        bool r = n.op == Op::Lt   ? cmp < 0
-                 : n.op == Op::Le ? cmp <= 0
-                 : n.op == Op::Gt ? cmp > 0
-                                  : cmp >= 0;
-        return Value::make_bool(r);
-      }
-      case Op::In:
-        if (b.kind == K::Map) {
-          if (b.find(a.text)) return Value::make_bool(true);
-          std::string keys;  // for the explanation, should an assert fail on it
-          for (const auto& e : b.map) keys += (keys.empty() ? "keys: '" : ", '") + e.first + "'";
-          detail_ = fmt::format("'{}' is not a key ({})", a.text,
-                                keys.empty() ? "the map is empty" : keys);
-          return Value::make_bool(false);
-        }
-        return Value::make_bool(std::find(b.list.begin(), b.list.end(), a) != b.list.end());
-      default:
-        break;
-    }
-    throw EvalError{"internal: unknown operation", n.range};
-  }
-
-  Value call(const Code& c, const Node& n, Frame& f) {
-    const Builtin& b = exe_.builtins[n.a];
-    CallContext ctx{exe_, f, {}, {}, {}, {}, &detail_, &leftover_};
-    ctx.code = &c;
-    ctx.settings = &opts_.promp;
-    std::size_t k = n.args.size();
-    ctx.values.resize(k);
-    ctx.refs.assign(k, nullptr);
-    ctx.occurrence.assign(k, 0);
-    for (std::size_t i = 0; i < k; ++i) {
-      const Node& a = exe_.nodes[n.args[i]];
-      if (i < b.symbolic.size() && b.symbolic[i]) {
-        ctx.occurrence[i] = a.a;
-      } else if (i < b.inout.size() && b.inout[i]) {
-        ctx.refs[i] = lvalue(c, n.args[i], f);
-        if (a.op == Op::Index) ctx.label = eval(c, a.args[1], f).text;
-      } else {
-        ctx.values[i] = eval(c, n.args[i], f);
-      }
-    }
-    try {
-      return b.fn(ctx);
-    } catch (EvalError& e) {
-      if (!e.range.valid()) e.range = n.range;
-      throw;
-    }
-  }
-
-  std::string position(SourceRange r) const {
-    return opts_.sources && r.valid() ? format_position(*opts_.sources, r) : std::string();
-  }
-
-  void log_event(const char* event, const std::string& symbol, const Code& c, int depth,
-                 const Frame* f) {
-    if (!st_.log) return;
-    nlohmann::json j{
-        {"event", event}, {"symbol", symbol}, {"production", c.label}, {"depth", depth}};
-    if (f) {
-      if (c.lhs != ir::kNoSymbol) {
-        nlohmann::json attrs = nlohmann::json::object();
-        const auto& ids = exe_.program->symbol_attributes[c.lhs];
-        for (std::size_t k = 0; k < ids.size(); ++k)
-          attrs[exe_.program->attributes[ids[k]].name] = to_string(f->slots[k], 6);
-        j["attributes"] = attrs;
-      }
-    }
-    *st_.log += j.dump() + "\n";
-  }
-
-  /// The repeating cycle at the innermost end of the trace, for the depth-budget error:
-  /// " (the cycle POURS -> POURS repeats 199 times)", or "" when the trace does not repeat.
-  std::string cycle_text() const {
-    std::size_t n = trace_.size();
-    if (n < 2) return {};
-    std::size_t period = 0;
-    for (std::size_t p = 1; p < n && !period; ++p)
-      if (trace_[n - 1 - p].first == trace_[n - 1].first) period = p;
-    if (!period) return {};
-    std::size_t repeats = 1;
-    while ((repeats + 1) * period <= n) {
-      bool same = true;
-      for (std::size_t k = 0; k < period && same; ++k)
-        same = trace_[n - 1 - k].first == trace_[n - 1 - k - repeats * period].first;
-      if (!same) break;
-      ++repeats;
-    }
-    std::string cycle;
-    for (std::size_t k = n - period - 1; k < n; ++k)
-      cycle += (cycle.empty() ? "" : " -> ") + trace_[k].second;
-    return fmt::format(
-        " (the cycle {} repeats {} times; a rule that evaluates itself before "
-        "anything can fail never terminates, see docs/runtime.md)",
-        cycle, repeats);
-  }
-
-  std::vector<Value> params_;
-  std::vector<std::pair<SourceRange, std::string>> trace_;
-  std::uintptr_t stack_base_ = 0;
-  std::size_t stack_budget_ = 0;
-  std::size_t leftover_ = SIZE_MAX;  ///< fewest targets left by an empty_all/none_left attempt
-
- private:
-  const Executable& exe_;
-  State& st_;
-  const RunOptions& opts_;
-  std::string detail_;
-};
-
-RunResult run_once(const Executable& exe, const RunOptions& opts, bool explain,
-                   std::size_t stack_budget) {
-  RunResult result;
-  char base = 0;
-  State st;
-  st.seed = opts.seed;
-  st.limits = opts.limits;
-  st.memoise = opts.memoise;
-  st.explain = explain;
-  st.log = explain ? nullptr : opts.log;
-  Interpreter in(exe, st, opts);
-  in.stack_base_ = reinterpret_cast<std::uintptr_t>(&base);
-  in.stack_budget_ = stack_budget;
-  in.params_.resize(exe.param_names.size());
-  for (std::size_t i = 0; i < exe.param_names.size(); ++i) {
-    if (i < opts.params.size() && opts.params[i])
-      in.params_[i] = *opts.params[i];
-    else if (exe.param_defaults[i])
-      in.params_[i] = *exe.param_defaults[i];
-    else {
-      result.error = RunError{
-          fmt::format("start parameter '{}' has no value and no default", exe.param_names[i]),
-          {},
-          {}};
-      return result;
-    }
-  }
-  const Code& start = exe.codes[exe.start_code];
-  try {
-    Frame f = in.make_frame(start, nullptr);
-    std::vector<Failure> failures;
-    bool ok = in.run_code(start, exe.start_code, f, 0x243f6a8885a308d3ULL, 0,
-                          explain ? &failures : nullptr);
-    result.ok = ok;
-    if (ok) {
-      result.tree = f.children[1];
-    } else if (explain) {
-      result.explanation = std::make_shared<Explanation>();
-      result.explanation->failures = std::move(failures);
-      if (in.leftover_ != SIZE_MAX)
-        result.explanation->notes.push_back(
-            fmt::format("the closest sequence left {} target{} or via point{} over", in.leftover_,
-                        in.leftover_ == 1 ? "" : "s", in.leftover_ == 1 ? "" : "s"));
-    }
-  } catch (const EvalError& e) {
-    result.error = RunError{e.message, e.range, in.trace_};
-  }
-  result.steps = st.steps;
-  result.memo_hits = st.memo_hits;
-  return result;
-}
-
 }  // namespace
 
-std::size_t evaluation_stack_bytes(int max_depth) {
-  return kStackReserve + static_cast<std::size_t>(std::max(max_depth, 0)) * kStackPerLevel;
+std::uint64_t child_position(std::uint64_t pos, std::uint32_t code, std::uint32_t occ) {
+  return mix(mix(pos ^ (0x5851f42d4c957f2dULL * (code + 1))) ^ (occ + 1));
 }
 
-RunResult run(const Executable& exe, const RunOptions& options) {
-  RunResult r;
-  if (options.limits.max_depth < 0 || options.limits.max_depth > Limits::kMaxDepth) {
-    r.error = RunError{fmt::format("the depth budget {} is outside [0, {}], the documented "
-                                   "maximum",
-                                   options.limits.max_depth, Limits::kMaxDepth),
-                       {},
-                       {}};
-    return r;
-  }
-  // Evaluation recurses once per nested non-terminal, so it runs on a thread whose stack is
-  // sized for the depth budget; the interpreter also stops cleanly before that stack runs out.
-  std::size_t bytes = evaluation_stack_bytes(options.limits.max_depth);
-  std::size_t budget = bytes - kStackReserve / 2;
-  bool started = run_on_stack(bytes, [&] {
-    r = run_once(exe, options, false, budget);
-    if (!r.ok && !r.error && options.explain) {
-      RunResult why = run_once(exe, options, true, budget);
-      r.explanation = std::move(why.explanation);
-      if (r.explanation) add_target_notes(exe, options, *r.explanation);
-      if (why.error) r.error = why.error;
+std::vector<ResultSet> Interpreter::evaluate(ir::SymbolId sym, const Value* incoming,
+                                             std::uint64_t pos, int depth, Explanation* why) {
+  const SymbolInfo& info = exe_.symbols[sym];
+  if (depth > st_.limits.max_depth)
+    throw EvalError{fmt::format("recursion depth budget of {} exceeded while evaluating '{}'{}",
+                                st_.limits.max_depth, info.name, cycle_text(trace_)),
+                    {}};
+  char probe = 0;
+  if (stack_base_ - reinterpret_cast<std::uintptr_t>(&probe) > stack_budget_)
+    throw EvalError{fmt::format("the evaluation stack of {} KiB is exhausted at depth {} while "
+                                "evaluating '{}' (lower --max-depth)",
+                                stack_budget_ / 1024, depth, info.name),
+                    {}};
+  std::string key;
+  bool memo = st_.memoise && !why && !st_.log;
+  if (memo) {
+    key.append(reinterpret_cast<const char*>(&pos), sizeof pos);
+    key.append(reinterpret_cast<const char*>(&sym), sizeof sym);
+    for (std::size_t k = 0; k < info.kinds.size(); ++k)
+      if (info.kinds[k] != ir::AttrKind::Synthesized) encode(incoming[k], key);
+    auto it = st_.memo.find(key);
+    if (it != st_.memo.end()) {
+      ++st_.memo_hits;
+      return it->second;
     }
-  });
-  if (!started)
-    r.error = RunError{fmt::format("cannot start an evaluation thread with a {} MiB stack for the "
-                                   "depth budget {} (lower --max-depth)",
-                                   bytes >> 20, options.limits.max_depth),
-                       {},
-                       {}};
-  return r;
-}
-
-std::vector<const TreeNode*> leaves(const TreeNode& tree) {
-  std::vector<const TreeNode*> out;
-  std::vector<const TreeNode*> stack{&tree};
-  while (!stack.empty()) {
-    const TreeNode* n = stack.back();
-    stack.pop_back();
-    if (n->code < 0) {
-      out.push_back(n);
-      continue;
-    }
-    for (auto it = n->children.rbegin(); it != n->children.rend(); ++it)
-      if (*it) stack.push_back(it->get());
   }
+  struct Candidate {
+    double key;
+    std::size_t index;
+    ResultSet set;
+  };
+  std::vector<Candidate> ok;
+  std::uint64_t rng = mix(st_.seed ^ mix(pos));
+  for (std::size_t i = 0; i < info.productions.size(); ++i) {
+    std::uint32_t cid = info.productions[i];
+    const Code& c = exe_.codes[cid];
+    rng += 0x9e3779b97f4a7c15ULL;
+    double u = (static_cast<double>(mix(rng) >> 11) + 0.5) * 0x1.0p-53;  // in (0, 1)
+    Frame f = make_frame(c, incoming);
+    std::vector<Failure> failures;
+    log_event("enter", info.name, c, depth, nullptr);
+    bool success = run_code(c, cid, f, pos, depth, why ? &failures : nullptr);
+    log_event(success ? "producible" : "unproducible", info.name, c, depth, success ? &f : nullptr);
+    if (success) {
+      // Efraimidis-Spirakis: key u^(1/p), compared in logs; larger comes first.
+      ok.push_back({std::log(u) / c.probability, i, result_of(cid, f)});
+    } else if (why) {
+      for (Failure& fl : failures) why->failures.push_back(std::move(fl));
+    }
+  }
+  std::stable_sort(ok.begin(), ok.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.key > b.key; });
+  std::vector<ResultSet> out;
+  out.reserve(ok.size());
+  for (Candidate& c : ok) out.push_back(std::move(c.set));
+  if (memo) st_.memo.emplace(std::move(key), out);
   return out;
+}
+
+bool Interpreter::bind_params(std::string& error) {
+  params_.resize(exe_.param_names.size());
+  for (std::size_t i = 0; i < exe_.param_names.size(); ++i) {
+    if (i < opts_.params.size() && opts_.params[i]) {
+      params_[i] = *opts_.params[i];
+    } else if (exe_.param_defaults[i]) {
+      params_[i] = *exe_.param_defaults[i];
+    } else {
+      error = fmt::format("start parameter '{}' has no value and no default", exe_.param_names[i]);
+      return false;
+    }
+  }
+  return true;
+}
+
+ResultSet Interpreter::result_of(std::uint32_t cid, const Frame& f) const {
+  const Code& c = exe_.codes[cid];
+  ResultSet rs;
+  const auto n = static_cast<std::ptrdiff_t>(exe_.symbols[c.lhs].kinds.size());
+  rs.lhs.assign(f.slots.begin(), f.slots.begin() + n);
+  auto node = std::make_shared<TreeNode>();
+  node->symbol = c.lhs;
+  node->code = static_cast<int>(cid);
+  node->attributes = rs.lhs;
+  node->children.assign(f.children.begin() + 1, f.children.end());
+  rs.tree = std::move(node);
+  return rs;
+}
+
+Frame Interpreter::make_frame(const Code& c, const Value* incoming) const {
+  Frame f;
+  f.slots.resize(c.slot_count);
+  for (std::size_t i = 0; i < c.occurrences.size(); ++i) {
+    ir::SymbolId s = c.occurrences[i];
+    if (s == ir::kNoSymbol) continue;
+    const SymbolInfo& info = exe_.symbols[s];
+    for (std::size_t k = 0; k < info.initial.size(); ++k)
+      f.slots[c.offset[i] + k] = (i == 0 && incoming && info.kinds[k] != ir::AttrKind::Synthesized)
+                                     ? incoming[k]
+                                     : info.initial[k];
+  }
+  f.locals.resize(c.local_count);
+  f.terminals.resize(c.occurrences.size());
+  f.children.resize(c.occurrences.size());
+  return f;
+}
+
+bool Interpreter::run_code(const Code& c, std::uint32_t cid, Frame& f, std::uint64_t pos, int depth,
+                           std::vector<Failure>* failures) {
+  struct Choice {
+    std::size_t at;
+    Frame before;
+    std::vector<ResultSet> sets;
+    std::size_t next;
+  };
+  std::vector<Choice> choices;
+  step(c.range);
+  std::size_t i = 0;
+  while (true) {
+    if (i == c.top.size()) return true;
+    const Instr& in = exe_.instrs[c.top[i]];
+    if (in.op == InstrOp::Eval && !exe_.symbols[c.occurrences[in.index]].terminal) {
+      step(in.range);
+      ir::SymbolId sym = c.occurrences[in.index];
+      std::shared_ptr<Explanation> child;
+      if (failures) {
+        child = std::make_shared<Explanation>();
+        child->symbol = sym;
+      }
+      trace_.emplace_back(in.range, exe_.symbols[sym].name);
+      std::vector<ResultSet> sets =
+          evaluate(sym, f.slots.data() + c.offset[in.index], child_position(pos, cid, in.index),
+                   depth + 1, child.get());
+      trace_.pop_back();
+      if (sets.empty()) {
+        if (failures && failures->size() < 4)
+          failures->push_back(
+              {cid, in.range, fmt::format("{} is not producible", exe_.symbols[sym].name), child});
+      } else {
+        if (sets.size() > 1) choices.push_back({i, f, {}, 1});
+        apply(c, f, in.index, sets[0]);
+        if (sets.size() > 1) choices.back().sets = std::move(sets);
+        ++i;
+        continue;
+      }
+    } else {
+      if (exec(c, cid, in, f, failures)) {
+        ++i;
+        continue;
+      }
+    }
+    // Backtrack to the most recent Eval point with a result set left.
+    while (!choices.empty() && choices.back().next == choices.back().sets.size())
+      choices.pop_back();
+    if (choices.empty()) return false;
+    Choice& ch = choices.back();
+    f = ch.before;
+    const Instr& at = exe_.instrs[c.top[ch.at]];
+    log_event("backtrack", exe_.symbols[c.occurrences[at.index]].name, c, depth, nullptr);
+    apply(c, f, at.index, ch.sets[ch.next++]);
+    i = ch.at + 1;
+  }
+}
+
+void Interpreter::apply(const Code& c, Frame& f, std::uint32_t occ, const ResultSet& rs) const {
+  const SymbolInfo& info = exe_.symbols[c.occurrences[occ]];
+  for (std::size_t k = 0; k < info.kinds.size(); ++k)
+    if (info.kinds[k] != ir::AttrKind::Inherited) f.slots[c.offset[occ] + k] = rs.lhs[k];
+  f.children[occ] = rs.tree;
+}
+
+void Interpreter::step(SourceRange r) {
+  if (++st_.steps > st_.limits.max_steps)
+    throw EvalError{fmt::format("evaluation step budget of {} exceeded", st_.limits.max_steps), r};
+}
+
+bool Interpreter::exec(const Code& c, std::uint32_t cid, const Instr& in, Frame& f,
+                       std::vector<Failure>* failures) {
+  step(in.range);
+  switch (in.op) {
+    case InstrOp::Assign: {
+      Value v = eval(c, in.value, f);
+      *lvalue(c, in.target, f) = std::move(v);
+      return true;
+    }
+    case InstrOp::Let:
+      f.locals[in.index] = eval(c, in.value, f);
+      return true;
+    case InstrOp::Expr:
+      eval(c, in.value, f);
+      return true;
+    case InstrOp::Assert: {
+      detail_.clear();
+      bool holds = eval(c, in.value, f).truthy();
+      if (st_.log) {
+        nlohmann::json j{{"event", "assert"},
+                         {"production", c.label},
+                         {"assert", source_text(opts_.sources, in.range)},
+                         {"at", position(in.range)},
+                         {"outcome", holds}};
+        if (!holds && !detail_.empty()) j["detail"] = detail_;
+        *st_.log += j.dump() + "\n";
+      }
+      if (!holds && failures && failures->size() < 4) {
+        std::string text = source_text(opts_.sources, in.range);
+        std::string msg = text.empty() ? "assert failed" : fmt::format("`{}` failed", text);
+        if (!detail_.empty()) msg += ": " + detail_;
+        // Backtracking tries the same assert with other result sets; say each reason once.
+        if (std::none_of(failures->begin(), failures->end(),
+                         [&](const Failure& fl) { return fl.code == cid && fl.message == msg; }))
+          failures->push_back({cid, in.range, std::move(msg), nullptr});
+      }
+      return holds;
+    }
+    case InstrOp::For: {
+      Value seq = eval(c, in.value, f);
+      auto body = [&](Value x) {
+        f.locals[in.index] = std::move(x);
+        for (std::uint32_t b : in.body)
+          if (!exec(c, cid, exe_.instrs[b], f, failures)) return false;
+        return true;
+      };
+      if (seq.kind == Value::Kind::Map) {
+        for (const auto& e : seq.map)
+          if (!body(Value::make_string(e.first))) return false;
+      } else {
+        for (Value& e : seq.list)
+          if (!body(std::move(e))) return false;
+      }
+      return true;
+    }
+    case InstrOp::Eval: {  // terminals: fix the primitive, compute its endpoint
+      ir::SymbolId sym = c.occurrences[in.index];
+      const SymbolInfo& info = exe_.symbols[sym];
+      TerminalState& ts = f.terminals[in.index];
+      finish_terminal(info, ts, opts_.promp);
+      if (info.endpoint_slot >= 0) {
+        if (!info.primitive)
+          throw EvalError{fmt::format("the endpoint of terminal '{}' needs a ProMP library "
+                                      "(give --library)",
+                                      info.name),
+                          in.range};
+        f.slots[c.offset[in.index] + static_cast<std::uint32_t>(info.endpoint_slot)] =
+            Value::make_point(terminal_endpoint(info, ts));
+      }
+      auto node = std::make_shared<TreeNode>();
+      node->symbol = sym;
+      node->terminal = ts;
+      node->attributes.assign(
+          f.slots.begin() + c.offset[in.index],
+          f.slots.begin() + c.offset[in.index] + static_cast<std::ptrdiff_t>(info.kinds.size()));
+      f.children[in.index] = std::move(node);
+      return true;
+    }
+  }
+  return true;
+}
+
+Value* Interpreter::lvalue(const Code& c, std::uint32_t id, Frame& f) {
+  const Node& n = exe_.nodes[id];
+  switch (n.op) {
+    case Op::Attr:
+      return &f.slots[n.a];
+    case Op::Var:
+      return &f.locals[n.a];
+    case Op::Index: {
+      Value* base = lvalue(c, n.args[0], f);
+      Value k = eval(c, n.args[1], f);
+      if (base->kind == Value::Kind::Map) return &base->at_key(k.text);
+      if (base->kind == Value::Kind::List) {
+        if (k.integer < 0 || k.integer >= base->size())
+          throw EvalError{fmt::format("index {} out of range (size {})", k.integer, base->size()),
+                          n.range};
+        return &base->list[static_cast<std::size_t>(k.integer)];
+      }
+      break;
+    }
+    default:
+      break;
+  }
+  throw EvalError{"not an assignable expression", n.range};
+}
+
+Value Interpreter::eval(const Code& c, std::uint32_t id, Frame& f) {
+  const Node& n = exe_.nodes[id];
+  using K = Value::Kind;
+  switch (n.op) {
+    case Op::Const:
+      return n.constant;
+    case Op::Attr:
+      return f.slots[n.a];
+    case Op::Var:
+      return f.locals[n.a];
+    case Op::Param:
+      return params_[n.a];
+    case Op::Symbol:
+      return Value{};
+    case Op::List: {
+      Value v = Value::make_list();
+      for (std::uint32_t a : n.args) v.list.push_back(eval(c, a, f));
+      return v;
+    }
+    case Op::Map: {
+      Value v = Value::make_map();
+      for (std::size_t i = 0; i + 1 < n.args.size(); i += 2) {
+        Value k = eval(c, n.args[i], f);
+        v.at_key(k.text) = eval(c, n.args[i + 1], f);
+      }
+      return v;
+    }
+    case Op::Index: {
+      Value base = eval(c, n.args[0], f);
+      Value k = eval(c, n.args[1], f);
+      if (base.kind == K::Map) {
+        const Value* e = base.find(k.text);
+        if (!e) throw EvalError{fmt::format("no key \"{}\" in the map", k.text), n.range};
+        return *e;
+      }
+      if (k.integer < 0 || k.integer >= base.size())
+        throw EvalError{fmt::format("index {} out of range (size {})", k.integer, base.size()),
+                        n.range};
+      if (base.kind == K::Point)
+        return Value::make_number(base.point[static_cast<Eigen::Index>(k.integer)]);
+      if (base.kind == K::String)
+        return Value::make_string(base.text.substr(static_cast<std::size_t>(k.integer), 1));
+      return base.list[static_cast<std::size_t>(k.integer)];
+    }
+    case Op::Call:
+      return call(c, n, f);
+    case Op::Neg: {
+      Value v = eval(c, n.args[0], f);
+      if (v.kind == K::Int)
+        v.integer = checked_int(Op::Neg, 0, v.integer, n.range);
+      else if (v.kind == K::Point)
+        v.point = -v.point;
+      else
+        v.number = -v.number;
+      return v;
+    }
+    case Op::Not:
+      return Value::make_bool(!eval(c, n.args[0], f).truthy());
+    case Op::And:
+      return Value::make_bool(eval(c, n.args[0], f).truthy() && eval(c, n.args[1], f).truthy());
+    case Op::Or:
+      return Value::make_bool(eval(c, n.args[0], f).truthy() || eval(c, n.args[1], f).truthy());
+    default:
+      break;
+  }
+  Value a = eval(c, n.args[0], f);
+  Value b = eval(c, n.args[1], f);
+  return eval_binary(n, std::move(a), std::move(b));
+}
+
+Value Interpreter::eval_binary(const Node& n, Value a, Value b) {
+  using K = Value::Kind;
+  bool ints = a.kind == K::Int && b.kind == K::Int;
+  switch (n.op) {
+    case Op::Add:
+      if (ints) return Value::make_int(checked_int(n.op, a.integer, b.integer, n.range));
+      if (a.kind == K::Point) return Value::make_point(a.point + b.point);
+      if (a.kind == K::String) return Value::make_string(a.text + b.text);
+      if (a.kind == K::List) {
+        for (Value& e : b.list) a.list.push_back(std::move(e));
+        return a;
+      }
+      return Value::make_number(a.as_double() + b.as_double());
+    case Op::Sub:
+      if (ints) return Value::make_int(checked_int(n.op, a.integer, b.integer, n.range));
+      if (a.kind == K::Point) return Value::make_point(a.point - b.point);
+      return Value::make_number(a.as_double() - b.as_double());
+    case Op::Mul:
+      if (ints) return Value::make_int(checked_int(n.op, a.integer, b.integer, n.range));
+      if (a.kind == K::Point) return Value::make_point(a.point * b.as_double());
+      if (b.kind == K::Point) return Value::make_point(b.point * a.as_double());
+      return Value::make_number(a.as_double() * b.as_double());
+    case Op::Div:
+      if (ints && b.integer == 0) throw EvalError{"division by zero", n.range};
+      if (a.kind == K::Point) return Value::make_point(a.point / b.as_double());
+      return Value::make_number(a.as_double() / b.as_double());
+    case Op::Mod:
+      if (ints) return Value::make_int(checked_int(n.op, a.integer, b.integer, n.range));
+      return Value::make_number(std::fmod(a.as_double(), b.as_double()));
+    case Op::Eq:
+      return Value::make_bool(a == b);
+    case Op::Ne:
+      return Value::make_bool(!(a == b));
+    case Op::Lt:
+    case Op::Le:
+    case Op::Gt:
+    case Op::Ge: {
+      int cmp = a.kind == K::String ? a.text.compare(b.text)
+                : ints              ? (a.integer < b.integer) ? -1 : (a.integer > b.integer)
+                : (a.as_double() < b.as_double()) ? -1
+                                                  : (a.as_double() > b.as_double());
+      bool r = n.op == Op::Lt   ? cmp < 0
+               : n.op == Op::Le ? cmp <= 0
+               : n.op == Op::Gt ? cmp > 0
+                                : cmp >= 0;
+      return Value::make_bool(r);
+    }
+    case Op::In:
+      if (b.kind == K::Map) {
+        if (b.find(a.text)) return Value::make_bool(true);
+        std::string keys;  // for the explanation, should an assert fail on it
+        for (const auto& e : b.map) keys += (keys.empty() ? "keys: '" : ", '") + e.first + "'";
+        detail_ =
+            fmt::format("'{}' is not a key ({})", a.text, keys.empty() ? "the map is empty" : keys);
+        return Value::make_bool(false);
+      }
+      return Value::make_bool(std::find(b.list.begin(), b.list.end(), a) != b.list.end());
+    default:
+      break;
+  }
+  throw EvalError{"internal: unknown operation", n.range};
+}
+
+Value Interpreter::call(const Code& c, const Node& n, Frame& f) {
+  const Builtin& b = exe_.builtins[n.a];
+  CallContext ctx{exe_, f, {}, {}, {}, {}, &detail_, &leftover_};
+  ctx.code = &c;
+  ctx.settings = &opts_.promp;
+  std::size_t k = n.args.size();
+  ctx.values.resize(k);
+  ctx.refs.assign(k, nullptr);
+  ctx.occurrence.assign(k, 0);
+  for (std::size_t i = 0; i < k; ++i) {
+    const Node& a = exe_.nodes[n.args[i]];
+    if (i < b.symbolic.size() && b.symbolic[i]) {
+      ctx.occurrence[i] = a.a;
+    } else if (i < b.inout.size() && b.inout[i]) {
+      ctx.refs[i] = lvalue(c, n.args[i], f);
+      if (a.op == Op::Index) ctx.label = eval(c, a.args[1], f).text;
+    } else {
+      ctx.values[i] = eval(c, n.args[i], f);
+    }
+  }
+  try {
+    return b.fn(ctx);
+  } catch (EvalError& e) {
+    if (!e.range.valid()) e.range = n.range;
+    throw;
+  }
+}
+
+std::string Interpreter::position(SourceRange r) const {
+  return opts_.sources && r.valid() ? format_position(*opts_.sources, r) : std::string();
+}
+
+void Interpreter::log_event(const char* event, const std::string& symbol, const Code& c, int depth,
+                            const Frame* f) {
+  if (!st_.log) return;
+  nlohmann::json j{{"event", event}, {"symbol", symbol}, {"production", c.label}, {"depth", depth}};
+  if (f) {
+    if (c.lhs != ir::kNoSymbol) {
+      nlohmann::json attrs = nlohmann::json::object();
+      const auto& ids = exe_.program->symbol_attributes[c.lhs];
+      for (std::size_t k = 0; k < ids.size(); ++k)
+        attrs[exe_.program->attributes[ids[k]].name] = to_string(f->slots[k], 6);
+      j["attributes"] = attrs;
+    }
+  }
+  *st_.log += j.dump() + "\n";
+}
+
+std::string cycle_text(const std::vector<std::pair<SourceRange, std::string>>& trace) {
+  std::size_t n = trace.size();
+  if (n < 2) return {};
+  std::size_t period = 0;
+  for (std::size_t p = 1; p < n && !period; ++p)
+    if (trace[n - 1 - p].first == trace[n - 1].first) period = p;
+  if (!period) return {};
+  std::size_t repeats = 1;
+  while ((repeats + 1) * period <= n) {
+    bool same = true;
+    for (std::size_t k = 0; k < period && same; ++k)
+      same = trace[n - 1 - k].first == trace[n - 1 - k - repeats * period].first;
+    if (!same) break;
+    ++repeats;
+  }
+  std::string cycle;
+  for (std::size_t k = n - period - 1; k < n; ++k)
+    cycle += (cycle.empty() ? "" : " -> ") + trace[k].second;
+  return fmt::format(" (the cycle {} repeats {} times)", cycle, repeats);
 }
 
 }  // namespace mpg::runtime

@@ -9,6 +9,7 @@
 #include "runtime/executable.hpp"
 #include "runtime/promp/categories.hpp"
 #include "runtime/recursion.hpp"
+#include "runtime/targets.hpp"
 
 namespace mpg::runtime {
 
@@ -268,6 +269,8 @@ class Lowerer {
                                      : std::optional<Value>(zero(a.type));
         info.initial.push_back(v ? std::move(*v) : Value{});
         if (a.name == "keywords") info.keywords_slot = static_cast<int>(k);
+        if (a.name == "targets" && a.kind == ir::AttrKind::Threaded && !info.terminal)
+          info.targets_slot = static_cast<int>(k);
         if (a.host) {
           if (a.name == "endpoint")
             info.endpoint_slot = static_cast<int>(k);
@@ -361,6 +364,8 @@ std::optional<Executable> lower(const ir::Program& program, const promp::Library
   std::size_t before = diagnostics.error_count();
   Lowerer(program, exe, diagnostics).run(library);
   if (library) check_point_literals(program, exe, diagnostics);
+  compute_search_bounds(exe);
+  compute_target_bounds(exe);
   report_endless_recursion(exe, diagnostics, endless_is_error);
   if (diagnostics.error_count() > before) return std::nullopt;
   return exe;

@@ -1,123 +1,160 @@
 // SPDX-License-Identifier: Apache-2.0
-// Static checks of a lowered program (runtime/): the first non-terminal each production
-// evaluates unconditionally, cycles of those from the start (left recursion the interpreter can
-// never leave), and point literals of the wrong size.
+// The search bounds of a lowered program (runtime/): inside mass and Viterbi probability per
+// symbol by fixed-point iteration; and its static checks: cycles from which no derivation can
+// finish, and point literals of the wrong size.
 #include "runtime/recursion.hpp"
 
 #include <fmt/format.h>
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <set>
 
 namespace mpg::runtime {
 
 namespace {
 
-/// True when instruction `id` (or its body) holds an assert: it may stop the production.
-bool may_fail(const Executable& exe, std::uint32_t id) {
-  std::vector<std::uint32_t> work{id};
-  while (!work.empty()) {
-    const Instr& in = exe.instrs[work.back()];
-    work.pop_back();
-    if (in.op == InstrOp::Assert) return true;
-    work.insert(work.end(), in.body.begin(), in.body.end());
-  }
-  return false;
-}
+constexpr double kNoDerivation = -std::numeric_limits<double>::infinity();
 
-/// The non-terminal occurrence production `c` evaluates before any statement that can fail,
-/// or 0 when there is none.
-std::uint32_t first_unconditional(const Executable& exe, const Code& c) {
+/// The non-terminal symbols that production `c` evaluates, in its order of Eval points.
+std::vector<ir::SymbolId> evaluated_nonterminals(const Executable& exe, const Code& c) {
+  std::vector<ir::SymbolId> out;
   for (std::uint32_t id : c.top) {
     const Instr& in = exe.instrs[id];
-    if (in.op == InstrOp::Eval) {
-      if (!exe.symbols[c.occurrences[in.index]].terminal) return in.index;
-      continue;
-    }
-    if (may_fail(exe, id)) return 0;
+    if (in.op == InstrOp::Eval && !exe.symbols[c.occurrences[in.index]].terminal)
+      out.push_back(c.occurrences[in.index]);
   }
-  return 0;
+  return out;
+}
+
+/// One sweep of the fixed-point iteration of `value` (a probability per symbol, in [0, 1]):
+/// value_A = combine over the productions p of A of rho_p * prod_B value_B. Returns the
+/// largest change.
+template <class Combine>
+double sweep(const Executable& exe, const std::vector<std::vector<ir::SymbolId>>& rhs,
+             std::vector<double>& value, Combine combine) {
+  double change = 0.0;
+  for (ir::SymbolId a = 0; a < exe.symbols.size(); ++a) {
+    const SymbolInfo& info = exe.symbols[a];
+    if (info.terminal || info.productions.empty()) continue;
+    double total = 0.0;
+    for (std::uint32_t cid : info.productions) {
+      double x = exe.codes[cid].probability;
+      for (ir::SymbolId b : rhs[cid]) x *= value[b];
+      total = combine(total, x);
+    }
+    change = std::max(change, std::abs(total - value[a]));
+    value[a] = total;
+  }
+  return change;
 }
 
 }  // namespace
 
+void compute_search_bounds(Executable& exe) {
+  const std::size_t n = exe.symbols.size();
+  std::vector<std::vector<ir::SymbolId>> rhs(exe.codes.size());
+  std::size_t size = 1;
+  for (std::uint32_t cid = 0; cid < exe.codes.size(); ++cid) {
+    rhs[cid] = evaluated_nonterminals(exe, exe.codes[cid]);
+    size += rhs[cid].size() + 1;
+  }
+  std::vector<double> inside(n, 0.0), viterbi(n, 0.0);
+  for (ir::SymbolId s = 0; s < n; ++s)
+    if (exe.symbols[s].terminal) inside[s] = viterbi[s] = 1.0;
+  // Kleene iteration from 0 converges to the least fixed point: geometrically for a grammar
+  // whose derivations end with probability 1 at a rate below 1 (the usual case), as 1/t for a
+  // critical one; the sweeps are capped at kBoundWork symbol visits in all.
+  constexpr std::size_t kBoundWork = 20'000'000;
+  const std::size_t max_sweeps = std::max<std::size_t>(200, kBoundWork / size);
+  auto add = [](double t, double x) { return t + x; };
+  auto max = [](double t, double x) { return std::max(t, x); };
+  for (std::size_t t = 0; t < max_sweeps; ++t)
+    if (sweep(exe, rhs, inside, add) <= 1e-15) break;
+  // Max-product: no cycle raises a probability, so n + 1 sweeps reach the fixed point.
+  for (std::size_t t = 0; t <= n; ++t)
+    if (sweep(exe, rhs, viterbi, max) == 0.0) break;
+  exe.log_inside.resize(n);
+  exe.log_viterbi.resize(n);
+  for (ir::SymbolId s = 0; s < n; ++s) {
+    exe.log_inside[s] = inside[s] > 0.0 ? std::log(std::min(inside[s], 1.0)) : kNoDerivation;
+    exe.log_viterbi[s] = viterbi[s] > 0.0 ? std::log(viterbi[s]) : kNoDerivation;
+  }
+  for (Code& c : exe.codes) {
+    const std::size_t k = c.top.size();
+    c.rest_inside.assign(k + 1, 0.0);
+    c.rest_viterbi.assign(k + 1, 0.0);
+    for (std::size_t i = k; i-- > 0;) {
+      c.rest_inside[i] = c.rest_inside[i + 1];
+      c.rest_viterbi[i] = c.rest_viterbi[i + 1];
+      const Instr& in = exe.instrs[c.top[i]];
+      if (in.op != InstrOp::Eval || exe.symbols[c.occurrences[in.index]].terminal) continue;
+      c.rest_inside[i] += exe.log_inside[c.occurrences[in.index]];
+      c.rest_viterbi[i] += exe.log_viterbi[c.occurrences[in.index]];
+    }
+  }
+}
+
 void report_endless_recursion(const Executable& exe, Diagnostics& diagnostics, bool as_error) {
   if (exe.start_symbol == ir::kNoSymbol) return;
-  std::size_t n = exe.symbols.size();
-  // Edges A -> B labelled with the production of A that evaluates B first.
-  std::vector<std::vector<std::pair<ir::SymbolId, std::uint32_t>>> edges(n);
-  for (std::uint32_t cid = 0; cid < exe.codes.size(); ++cid) {
-    const Code& c = exe.codes[cid];
-    if (c.lhs == ir::kNoSymbol) continue;
-    if (std::uint32_t occ = first_unconditional(exe, c))
-      edges[c.lhs].push_back({c.occurrences[occ], cid});
-  }
-  // Iterative DFS from the start over every production's symbols; a back edge closes a cycle.
-  enum : std::uint8_t { kNew, kOnPath, kDone };
-  std::vector<std::uint8_t> state(n, kNew);
-  std::vector<bool> reported(n, false);
-  struct Visit {
-    ir::SymbolId symbol;
-    std::size_t next;   // next child: edges first, then every right-hand symbol for reachability
-    std::uint32_t via;  // the production that led here (for the cycle's notes)
-  };
-  std::vector<Visit> path{{exe.start_symbol, 0, UINT32_MAX}};
-  state[exe.start_symbol] = kOnPath;
-  // Children of each symbol: its first unconditional edges, then every right-hand symbol.
-  std::vector<std::vector<std::pair<ir::SymbolId, std::uint32_t>>> kids = edges;
-  for (ir::SymbolId s = 0; s < n; ++s)
+  const std::size_t n = exe.symbols.size();
+  // Reachable non-terminals without a finite derivation (ln Z = -inf). From each, the first
+  // such symbol that its first production evaluates leads, by finiteness, into a cycle.
+  std::vector<bool> reachable(n, false), reported(n, false);
+  std::vector<ir::SymbolId> work{exe.start_symbol};
+  reachable[exe.start_symbol] = true;
+  while (!work.empty()) {
+    ir::SymbolId s = work.back();
+    work.pop_back();
     for (std::uint32_t cid : exe.symbols[s].productions)
-      for (std::size_t i = 1; i < exe.codes[cid].occurrences.size(); ++i)
-        kids[s].push_back({exe.codes[cid].occurrences[i], UINT32_MAX});
-  while (!path.empty()) {
-    Visit& v = path.back();
-    if (v.next == kids[v.symbol].size()) {
-      state[v.symbol] = kDone;
-      path.pop_back();
+      for (ir::SymbolId b : evaluated_nonterminals(exe, exe.codes[cid]))
+        if (!reachable[b]) reachable[b] = true, work.push_back(b);
+  }
+  auto stuck_child = [&](std::uint32_t cid) {
+    for (ir::SymbolId b : evaluated_nonterminals(exe, exe.codes[cid]))
+      if (exe.log_inside[b] == kNoDerivation) return b;
+    return ir::kNoSymbol;
+  };
+  for (ir::SymbolId a = 0; a < n; ++a) {
+    const SymbolInfo& info = exe.symbols[a];
+    if (!reachable[a] || info.terminal || info.productions.empty() || reported[a] ||
+        exe.log_inside[a] != kNoDerivation)
       continue;
+    std::vector<ir::SymbolId> path{a};
+    std::vector<std::uint32_t> via;
+    while (true) {
+      std::uint32_t cid = exe.symbols[path.back()].productions.front();
+      ir::SymbolId next = stuck_child(cid);
+      if (next == ir::kNoSymbol) break;
+      via.push_back(cid);
+      auto seen = std::find(path.begin(), path.end(), next);
+      if (seen != path.end()) {
+        const auto first = seen - path.begin();
+        path.erase(path.begin(), path.begin() + first);
+        via.erase(via.begin(), via.begin() + first);
+        path.push_back(next);
+        break;
+      }
+      path.push_back(next);
     }
-    std::size_t n_edges = edges[v.symbol].size();
-    auto [child, via] = kids[v.symbol][v.next];
-    bool is_edge = v.next++ < n_edges;
-    if (exe.symbols[child].terminal) continue;
-    if (state[child] == kNew) {
-      state[child] = kOnPath;
-      path.push_back({child, 0, is_edge ? via : UINT32_MAX});
-      continue;
-    }
-    if (state[child] != kOnPath || !is_edge || reported[child]) continue;
-    // A cycle when every step from `child` down the path was an unconditional first edge.
-    std::size_t from = path.size();
-    while (from-- > 0 && path[from].symbol != child) {
-    }
-    bool unconditional = true;
-    for (std::size_t k = from + 1; k < path.size(); ++k) unconditional &= path[k].via != UINT32_MAX;
-    if (!unconditional) continue;
+    if (path.size() < 2 || path.front() != path.back() || reported[path.front()]) continue;
     std::string cycle;
-    std::vector<std::uint32_t> productions;
-    for (std::size_t k = from + 1; k < path.size(); ++k) productions.push_back(path[k].via);
-    productions.push_back(via);
-    for (std::size_t k = from; k < path.size(); ++k) {
-      cycle += exe.symbols[path[k].symbol].name + " -> ";
-      reported[path[k].symbol] = true;
+    for (ir::SymbolId s : path) {
+      cycle += (cycle.empty() ? "" : " -> ") + exe.symbols[s].name;
+      reported[s] = true;
     }
-    cycle += exe.symbols[child].name;
     std::string message = fmt::format(
-        "endless recursion: '{}' evaluates {}'{}' again before "
-        "anything can fail, so `mpgc run` never terminates (the "
-        "cycle {})",
-        exe.symbols[child].name, productions.size() > 1 ? "other symbols and then " : "",
-        exe.symbols[child].name, cycle);
-    Diagnostic& d = as_error ? diagnostics.error(exe.codes[productions.front()].range, message)
-                             : diagnostics.warning(Warning::LeftRecursion,
-                                                   exe.codes[productions.front()].range, message);
-    for (std::uint32_t cid : productions) {
-      const Code& c = exe.codes[cid];
-      d.notes.push_back(
-          {c.range, fmt::format("'{}' evaluates '{}' first", c.label,
-                                exe.symbols[c.occurrences[first_unconditional(exe, c)]].name)});
-    }
-    d.notes.push_back({{},
-                       "write the recursion on the right ('A -> x A'), or assert something "
-                       "before the recursive symbol is evaluated"});
+        "endless recursion: no derivation of '{}' can ever finish, since every production in the "
+        "cycle {} evaluates a symbol of the cycle again",
+        exe.symbols[path.front()].name, cycle);
+    const SourceRange at = exe.codes[via.front()].range;
+    Diagnostic& d = as_error ? diagnostics.error(at, message)
+                             : diagnostics.warning(Warning::LeftRecursion, at, message);
+    for (std::uint32_t cid : via)
+      d.notes.push_back({exe.codes[cid].range,
+                         fmt::format("'{}' evaluates '{}', which has no finite derivation",
+                                     exe.codes[cid].label, exe.symbols[stuck_child(cid)].name)});
+    d.notes.push_back({{}, "give one of them a production that ends (a base case)"});
   }
 }
 

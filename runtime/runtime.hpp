@@ -26,7 +26,10 @@ struct RunOptions {
   std::vector<std::optional<Value>> params;
   Limits limits;
   PrompSettings promp;  ///< reachability radius, conditioning sigma_y, phases scanned
-  bool memoise = true;
+  /// The most probable satisfying derivation (A* with Viterbi bounds; the seed plays no part),
+  /// instead of a sample from the satisfying derivations (docs/runtime.md).
+  bool best = false;
+  bool memoise = true;  ///< the explanation's memo of (position, symbol, incoming values)
   /// When the start is unproducible, run again recording why every alternative failed.
   bool explain = true;
   std::string* log = nullptr;              ///< JSON lines of every evaluation step (--log)
@@ -41,6 +44,8 @@ struct RunSettings {
   bool free_end = false;                         ///< the end follows the start (pin_end off)
   int max_depth = Limits{}.max_depth;            ///< nested non-terminal evaluations
   std::uint64_t max_steps = Limits{}.max_steps;  ///< statements and production starts
+  std::uint64_t max_open = Limits{}.max_open;    ///< open partial derivations of the search
+  bool best = false;                             ///< the most probable satisfying derivation
 
   /// The options of a run with `seed` and the bound start parameters (one per
   /// Executable::param_names; nullopt takes the default).
@@ -51,6 +56,8 @@ struct RunSettings {
     ro.params = std::move(params);
     ro.limits.max_depth = max_depth;
     ro.limits.max_steps = max_steps;
+    ro.limits.max_open = max_open;
+    ro.best = best;
     ro.promp.n_std = n_std;
     ro.promp.pin_end = !free_end;
     ro.sources = sources;
@@ -74,6 +81,8 @@ struct RunResult {
   std::optional<RunError> error;
   std::uint64_t steps = 0;
   std::uint64_t memo_hits = 0;
+  double log_probability = 0.0;  ///< ln of the found derivation's probability (ok only), nats
+  std::uint64_t expanded = 0;    ///< partial derivations the search took from its queue
 };
 
 /// Runs the program once. Never throws for bad input; errors come back in RunResult::error.

@@ -98,6 +98,9 @@ struct Limits {
   static constexpr int kMaxDepth = 20000;
   int max_depth = 200;                  ///< nested non-terminal evaluations, at most kMaxDepth
   std::uint64_t max_steps = 5'000'000;  ///< statements and production starts
+  /// Partial derivations waiting in the search's queue at once (each holds a frame or shares
+  /// one: about 1 KiB apiece for the examples).
+  std::uint64_t max_open = 1'000'000;
 };
 
 /// The mutable state of one run: RNG seed, memo table, counters, log sink, explain switch.

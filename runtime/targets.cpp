@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 #include <algorithm>
+#include <string_view>
 
 namespace mpg::runtime {
 
@@ -15,6 +16,12 @@ bool has_keyword(const SymbolInfo& info, const std::string& key) {
   if (!info.terminal || info.keywords_slot < 0) return false;
   const Value& kw = info.initial[static_cast<std::size_t>(info.keywords_slot)];
   return std::any_of(kw.list.begin(), kw.list.end(), [&](const Value& k) { return k.text == key; });
+}
+
+/// The number of keywords of a terminal.
+std::int64_t keyword_count(const SymbolInfo& info) {
+  if (!info.terminal || info.keywords_slot < 0) return 0;
+  return info.initial[static_cast<std::size_t>(info.keywords_slot)].size();
 }
 
 }  // namespace
@@ -39,38 +46,108 @@ std::vector<std::string> unknown_target_keys(const Executable& exe, const Value&
   return out;
 }
 
-std::optional<std::int64_t> keyword_capacity(const Executable& exe, const std::string& key) {
-  // Longest-path fixpoint: cap(terminal) = 1 if it has the keyword, cap(A) = max over A's
-  // productions of the sum over their right-hand sides (-1: not yet productive). A value still
-  // growing after one round per symbol lies on a repeating cycle: unbounded.
-  constexpr std::int64_t kUnbounded = INT64_MAX / 4;
+namespace {
+
+/// Per symbol, the fewest (`most` false) or the most terminals with keyword `key` in one
+/// derivation (an empty `key`: the keywords of all its terminals, counted with repetition):
+/// cap(terminal) = 1 if it has the keyword (its number of keywords), cap(A) = min or max over A's
+/// productions of the sum over their right-hand sides (-1: not yet productive). For the most, a
+/// value still growing after one round per symbol lies on a repeating cycle: kUnbounded.
+std::vector<std::int64_t> keyword_counts(const Executable& exe, const std::string& key, bool most) {
+  constexpr std::int64_t kUnbounded = TargetBounds::kUnbounded;
   std::size_t n = exe.symbols.size();
   std::vector<std::int64_t> cap(n, -1);
   for (std::size_t s = 0; s < n; ++s)
-    if (exe.symbols[s].terminal) cap[s] = has_keyword(exe.symbols[s], key) ? 1 : 0;
+    if (exe.symbols[s].terminal)
+      cap[s] = key.empty()                        ? keyword_count(exe.symbols[s])
+               : has_keyword(exe.symbols[s], key) ? 1
+                                                  : 0;
   for (std::size_t round = 0; round <= n + 1; ++round) {
     bool changed = false;
     for (std::size_t s = 0; s < n; ++s) {
       if (exe.symbols[s].terminal) continue;
-      std::int64_t best = cap[s];
+      std::int64_t best = most ? cap[s] : -1;
       for (std::uint32_t cid : exe.symbols[s].productions) {
         const Code& c = exe.codes[cid];
         std::int64_t sum = 0;
         for (std::size_t i = 1; i < c.occurrences.size() && sum >= 0; ++i)
           sum = cap[c.occurrences[i]] < 0 ? -1 : std::min(kUnbounded, sum + cap[c.occurrences[i]]);
-        best = std::max(best, sum);
+        if (sum >= 0) best = most || best < 0 ? std::max(best, sum) : std::min(best, sum);
       }
       if (best != cap[s]) {
-        cap[s] = round > n ? kUnbounded : best;
+        cap[s] = most && round > n ? kUnbounded : best;
         changed = true;
       }
     }
     if (!changed) break;
   }
+  return cap;
+}
+
+}  // namespace
+
+std::optional<std::int64_t> keyword_capacity(const Executable& exe, const std::string& key) {
   if (exe.start_symbol == ir::kNoSymbol) return std::nullopt;
-  std::int64_t c = cap[exe.start_symbol];
-  if (c >= kUnbounded) return std::nullopt;
+  std::int64_t c = keyword_counts(exe, key, true)[exe.start_symbol];
+  if (c >= TargetBounds::kUnbounded) return std::nullopt;
   return std::max<std::int64_t>(c, 0);
+}
+
+namespace {
+
+/// True when expression node `id` calls the builtin `name` somewhere.
+bool calls(const Executable& exe, std::uint32_t id, std::string_view name) {
+  std::vector<std::uint32_t> work{id};
+  while (!work.empty()) {
+    const Node& n = exe.nodes[work.back()];
+    work.pop_back();
+    if (n.op == Op::Call && exe.builtins[n.a].name == name) return true;
+    work.insert(work.end(), n.args.begin(), n.args.end());
+  }
+  return false;
+}
+
+/// True when the start block asserts `empty_all(…)`: every target must be traversed.
+bool start_requires_all_targets(const Executable& exe) {
+  const Code& start = exe.codes[exe.start_code];
+  return std::any_of(start.top.begin(), start.top.end(), [&](std::uint32_t i) {
+    const Instr& in = exe.instrs[i];
+    return in.op == InstrOp::Assert && calls(exe, in.value, "empty_all");
+  });
+}
+
+}  // namespace
+
+void compute_target_bounds(Executable& exe) {
+  TargetBounds& tb = exe.target_bounds;
+  const auto& modules = exe.program->modules;
+  if (exe.start_symbol == ir::kNoSymbol ||
+      std::find(modules.begin(), modules.end(), "sequencing") == modules.end() ||
+      !start_requires_all_targets(exe))
+    return;
+  tb.keys = all_keywords(exe);
+  std::vector<std::string> counted = tb.keys;
+  counted.emplace_back();  // the total over all keys
+  for (const std::string& key : counted) {
+    tb.min.push_back(keyword_counts(exe, key, false));
+    tb.max.push_back(keyword_counts(exe, key, true));
+    auto& rmin = tb.rest_min.emplace_back(exe.codes.size());
+    auto& rmax = tb.rest_max.emplace_back(exe.codes.size());
+    for (std::size_t cid = 0; cid < exe.codes.size(); ++cid) {
+      const Code& c = exe.codes[cid];
+      rmin[cid].assign(c.top.size() + 1, 0);
+      rmax[cid].assign(c.top.size() + 1, 0);
+      for (std::size_t i = c.top.size(); i-- > 0;) {
+        rmin[cid][i] = rmin[cid][i + 1];
+        rmax[cid][i] = rmax[cid][i + 1];
+        const Instr& in = exe.instrs[c.top[i]];
+        if (in.op != InstrOp::Eval) continue;
+        ir::SymbolId s = c.occurrences[in.index];
+        rmin[cid][i] += std::max<std::int64_t>(tb.min.back()[s], 0);
+        rmax[cid][i] = std::min(TargetBounds::kUnbounded, rmax[cid][i] + tb.max.back()[s]);
+      }
+    }
+  }
 }
 
 void add_target_notes(const Executable& exe, const RunOptions& options, Explanation& why) {

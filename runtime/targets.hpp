@@ -23,6 +23,11 @@ std::vector<std::string> all_keywords(const Executable& exe);
 /// is unbounded (a recursive rule repeats them).
 std::optional<std::int64_t> keyword_capacity(const Executable& exe, const std::string& key);
 
+/// Fills exe.target_bounds when the program makes targets a contract: it uses `sequencing`
+/// (every terminal with a keyword traverses one target of that key, or fails) and its start
+/// block asserts `empty_all` (every target is traversed).
+void compute_target_bounds(Executable& exe);
+
 /// Adds to `why` a note per target key given more often than any sequence hands over.
 void add_target_notes(const Executable& exe, const RunOptions& options, Explanation& why);
 

@@ -157,8 +157,8 @@ B -> x (1.0) {
   CHECK_THAT(why, Catch::Contains("S -> B: test.mpg:6:8: `assert B.v == 3` failed"));
 }
 
-TEST_CASE("the recursion budget stops runaway grammars with a trace") {
-  // The assert could fail, so lowering cannot prove the recursion endless; the budget stops it.
+TEST_CASE("the budgets stop a search that needs more than they allow, with a trace") {
+  // Only S^100 x… satisfies the base case's assert: 100 recursive levels, then x.
   auto c = test::compile(R"(grammar deep
 terminal x
 attributes nonterminal {
@@ -168,20 +168,29 @@ start S
 S -> x S (0.5) {
   assert S[1].n >= 0
   S[2].n = S[1].n + 1
-} | x (0.5)
+} | x (0.5) {
+  assert S.n >= 100
+}
 )");
   REQUIRE(c->exe);
   runtime::RunOptions o;
   o.limits.max_depth = 50;
   auto r = runtime::run(*c->exe, o);
   REQUIRE(r.error);
-  CHECK_THAT(r.error->message, Catch::Contains("recursion depth budget of 50 exceeded"));
-  CHECK(r.error->trace.size() >= 50);
+  CHECK_THAT(r.error->message, Catch::Contains("within the depth budget of 50") &&
+                                   Catch::Contains("the cycle S -> S repeats"));
   o.limits.max_depth = 1000;
   o.limits.max_steps = 300;
   r = runtime::run(*c->exe, o);
   REQUIRE(r.error);
   CHECK_THAT(r.error->message, Catch::Contains("step budget of 300 exceeded"));
+  // Each level takes at most 7 steps (two production starts, two asserts, an assignment, the
+  // Eval of S and the terminal's), so the trace is at least 300 / 7 levels deep.
+  CHECK(r.error->trace.size() >= 300 / 7);
+  o.limits.max_steps = 100'000;
+  r = runtime::run(*c->exe, o);
+  REQUIRE(r.ok);
+  CHECK(runtime::leaves(*r.tree).size() == 101);
 }
 
 TEST_CASE("ProMP builtins without a library are a clear error") {

@@ -92,10 +92,6 @@ TEST_CASE("a depth budget beyond the documented maximum is refused") {
   CHECK(runtime::run(*c->exe, o).ok);
 }
 
-// Release builds only: under ASan, unwinding the exception from thousands of instrumented
-// levels on the run's large stack trips ASan's own __asan_handle_no_return (a false
-// stack-buffer-overflow in its sigaltstack interceptor, google/sanitizers#189).
-#if !defined(__SANITIZE_ADDRESS__)
 TEST_CASE("10^6 nested productions end in a clean error at the maximum depth") {
   // A -> A nests once per level until n reaches 10^6; the budget stops it at 20,000.
   auto c = test::compile(nested_chain(1000000));
@@ -105,10 +101,9 @@ TEST_CASE("10^6 nested productions end in a clean error at the maximum depth") {
   o.limits.max_steps = 100'000'000;
   auto r = runtime::run(*c->exe, o);
   REQUIRE(r.error);
-  CHECK_THAT(r.error->message, Catch::Contains("recursion depth budget of 20000 exceeded") &&
+  CHECK_THAT(r.error->message, Catch::Contains("within the depth budget of 20000") &&
                                    Catch::Contains("the cycle A -> A repeats"));
 }
-#endif
 
 TEST_CASE("a result 9,990 levels deep prints, walks and frees without recursion") {
   auto c = test::compile(nested_chain(9990));
@@ -172,33 +167,26 @@ S -> take S (0.5) | take (0.5)
   CHECK_FALSE(runtime::keyword_capacity(*rec->exe, "screw"));  // unbounded
 }
 
-TEST_CASE("recursion that cannot terminate is one error at lowering, with the cycle") {
-  Diagnostics d;
+TEST_CASE("left and mutual recursion with a way out lower and run, and are not reported") {
+  // P -> P close | Q, Q -> P open | open: the language is `open` followed by any word over
+  // {close, open}; P evaluates P first, before anything can fail.
   auto c = test::compile(
       "grammar p\nterminal close, open\nstart S\nS -> P (1.0)\n"
       "P -> P close (0.5) | Q (0.5)\nQ -> P open (0.5) | open (0.5)\n");
-  REQUIRE_FALSE(c->exe);
-  CHECK_THAT(c->errors, Catch::Contains("endless recursion: 'P' evaluates 'P' again"));
-  // One diagnostic for the cycle P -> P (and Q's, found from the same walk, at most once).
-  std::size_t count = 0;
-  for (std::size_t at = c->errors.find("endless recursion"); at != std::string::npos;
-       at = c->errors.find("endless recursion", at + 1))
-    ++count;
-  CHECK(count == 1);
-  // An assert before the recursive symbol makes termination possible: no error.
-  auto guarded = test::compile(R"(grammar g
-terminal x
-attributes nonterminal {
-  inherited n: int = 0
-}
-start S
-S -> A (1.0)
-A -> A x (0.5) {
-  assert A[1].n < 3
-  A[2].n = A[1].n + 1
-} | x (0.5)
-)");
-  CHECK(guarded->exe);
+  REQUIRE(c->exe);
+  CHECK(c->errors.find("endless recursion") == std::string::npos);
+  std::size_t longest = 0;
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    runtime::RunOptions o;
+    o.seed = seed;
+    auto r = runtime::run(*c->exe, o);
+    REQUIRE(r.ok);
+    auto word = runtime::leaves(*r.tree);
+    REQUIRE(c->exe->symbols[word.front()->symbol].name == "open");
+    longest = std::max(longest, word.size());
+  }
+  // P(length 1) = 1/4 (P -> Q -> open), P(length 2) = 1/8 + 1/16: P(length >= 3) = 9/16 per run.
+  CHECK(longest >= 3);
 }
 
 TEST_CASE("run_on_stack runs on the calling thread when its stack has the room", "[runtime]") {

@@ -323,11 +323,12 @@ TEST_CASE("tic-tac-toe: runs in parallel give what sequential runs give") {
 TEST_CASE("the evaluation log records asserts with positions and outcomes") {
   auto c = tictactoe();
   Eigen::VectorXd field = mean_at(*c, "place_left", 1.0);
-  auto tg = targets({{"stone", mean_at(*c, "pick_far", 1.0)}, {"field", field}});
+  auto tg = targets({{"stone", mean_at(*c, "pick_near", 1.0)}, {"field", field}});
   std::string log;
   runtime::RunOptions o;
   o.sources = &c->sources;
   o.log = &log;
+  o.best = true;  // pick_far (0.6) is tried before pick_near (0.4)
   o.params.resize(c->exe->param_names.size());
   o.params[static_cast<std::size_t>(c->exe->param_index("initial"))] =
       runtime::Value::make_point(mean_at(*c, "home", 1.0));
@@ -335,7 +336,7 @@ TEST_CASE("the evaluation log records asserts with positions and outcomes") {
   auto r = runtime::run(*c->exe, o);
   REQUIRE(r.ok);
   CHECK_THAT(log, Catch::Contains(R"("event":"assert")"));
-  CHECK_THAT(log, Catch::Contains(R"("outcome":false)"));  // pick_near cannot reach the stone
+  CHECK_THAT(log, Catch::Contains(R"("outcome":false)"));  // pick_far cannot reach the stone
   CHECK_THAT(log, Catch::Contains(R"("at":"<stdlib>/sequencing.mpg:42:5")"));
   CHECK_THAT(log, Catch::Contains(R"("event":"producible")"));
 }
