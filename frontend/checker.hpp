@@ -127,6 +127,20 @@ struct BlockInput {
   const std::vector<ir::Param>* params = nullptr;
 };
 
+/// The implied copy rules of a production's threaded attributes (frontend/threading.cpp), per
+/// occurrence: the copies into it, placed right before its Eval, and the copy of its result
+/// back into the left-hand side, placed right after its Eval.
+struct ImpliedCopies {
+  std::vector<std::vector<ir::StmtId>> before_eval;
+  std::vector<std::vector<ir::StmtId>> after_eval;
+};
+
+/// Builds the implied copies of one production whose written and scheme statements are
+/// `explicit_stmts`: an assignment `X.t = …` among them replaces the implied copy into X.t.
+ImpliedCopies implied_copies(ir::Program& program, const BlockInput& input,
+                             const ir::FrameLayout& layout,
+                             const std::vector<const std::vector<ir::StmtId>*>& explicit_stmts);
+
 /// Applies schemes and orders evaluation for whole blocks, reporting each scheme error once.
 class BlockBuilder {
  public:
@@ -144,6 +158,10 @@ class BlockBuilder {
     std::vector<Access> accesses;
   };
   Instance instantiate(const BlockInput& input, std::uint32_t occurrence, Scope& base);
+  /// Places each occurrence's scheme instance, implied copies and Eval at its point `point[i]`
+  /// (an index into the written statements) into `block.executed`.
+  void assemble(const BlockInput& input, Scope& scope, const std::vector<std::uint32_t>& point,
+                ir::Block& block);
 
   ir::Program& program_;
   Diagnostics& diagnostics_;

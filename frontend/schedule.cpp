@@ -145,9 +145,26 @@ ir::Block BlockBuilder::build(const BlockInput& input) {
     }
   }
 
-  // Assemble: the scheme instance (with its Eval) of each occurrence right before its point.
+  assemble(input, scope, point, block);
+  layout.local_count = scope.local_count;
+  return block;
+}
+
+void BlockBuilder::assemble(const BlockInput& input, Scope& scope,
+                            const std::vector<std::uint32_t>& point, ir::Block& block) {
+  const auto n = static_cast<std::uint32_t>(input.occurrences.size());
+  const auto user_count = static_cast<std::uint32_t>(block.written.size());
+  std::vector<Instance> instances(n);
+  std::vector<const std::vector<ir::StmtId>*> explicit_stmts{&block.written};
+  for (std::uint32_t i = 1; i < n; ++i) {
+    instances[i] = instantiate(input, i, scope);
+    explicit_stmts.push_back(&instances[i].stmts);
+  }
+  ImpliedCopies copies = implied_copies(program_, input, block.layout, explicit_stmts);
+  // The scheme instance of each occurrence right before its point, with the occurrence's Eval
+  // at the instance's own point, wrapped in the implied copies of its threaded attributes.
   auto emit_occurrence = [&](std::uint32_t i) {
-    Instance inst = instantiate(input, i, scope);
+    const Instance& inst = instances[i];
     std::uint32_t q = static_cast<std::uint32_t>(inst.stmts.size());
     for (const Access& a : inst.accesses)
       if (triggers_eval(a, i)) q = std::min(q, a.statement);
@@ -160,19 +177,22 @@ ir::Block BlockBuilder::build(const BlockInput& input) {
     eval.kind = ir::StmtKind::Eval;
     eval.index = i;
     eval.range = input.occurrence_ranges[i];
+    auto emit_eval = [&] {
+      for (ir::StmtId c : copies.before_eval[i]) block.executed.push_back(c);
+      block.executed.push_back(program_.add(eval));
+      for (ir::StmtId c : copies.after_eval[i]) block.executed.push_back(c);
+    };
     for (std::uint32_t k = 0; k < inst.stmts.size(); ++k) {
-      if (k == q) block.executed.push_back(program_.add(eval));
+      if (k == q) emit_eval();
       block.executed.push_back(inst.stmts[k]);
     }
-    if (q == inst.stmts.size()) block.executed.push_back(program_.add(eval));
+    if (q == inst.stmts.size()) emit_eval();
   };
   for (std::uint32_t s = 0; s <= user_count; ++s) {
     for (std::uint32_t i = 1; i < n; ++i)
       if (point[i] == s) emit_occurrence(i);
     if (s < user_count) block.executed.push_back(block.written[s]);
   }
-  layout.local_count = scope.local_count;
-  return block;
 }
 
 }  // namespace mpg::frontend
