@@ -19,7 +19,11 @@ namespace mpg::frontend {
 using ModuleResolver = std::function<std::optional<std::string>(std::string_view name)>;
 
 struct CompileOptions {
-  ModuleResolver resolve_module;  ///< usually mpg::stdlib::find_module
+  ModuleResolver resolve_module;  ///< the built-in modules: usually mpg::stdlib::find_module
+  /// Folders searched for `use NAME` as the file NAME.mpg, in order, before the built-in
+  /// modules; a file there with a built-in module's name is an error. Usually the grammar's
+  /// folder, --module-path and MPG_MODULE_PATH (module_search_path).
+  std::vector<std::string> module_path;
   /// Modules resolve_module can load, for hints such as "add `use sequencing`" when a name that
   /// one of them declares is used without it (usually mpg::stdlib::module_names()).
   std::vector<std::string> module_names;
@@ -30,6 +34,24 @@ struct CompileOptions {
   /// Depth limit of nested expressions and blocks (deeper input is reported, never a crash).
   int max_nesting = 256;
 };
+
+/// The module search path of the grammar file `grammar_path` (docs/language.md, "Modules of
+/// your own"): the grammar's folder, then `extra` in order (--module-path), then the folders of
+/// the environment variable MPG_MODULE_PATH (colon-separated; empty entries are skipped).
+std::vector<std::string> module_search_path(const std::string& grammar_path,
+                                            const std::vector<std::string>& extra);
+
+/// The file a module comes from: its name for diagnostics (a path, or `<stdlib>/NAME.mpg` for a
+/// built-in module) and its text.
+struct ModuleSource {
+  std::string path;
+  std::string text;
+};
+
+/// Finds module `name` as `use NAME` does: the first NAME.mpg in options.module_path, else
+/// options.resolve_module; nullopt when neither has it or the file cannot be read.
+std::optional<ModuleSource> find_module_source(std::string_view name,
+                                               const CompileOptions& options);
 
 /// Parses, checks and lowers the file `file` of `sources`. Every diagnostic goes to
 /// `diagnostics`; returns the program when there were no errors.

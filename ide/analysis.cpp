@@ -101,6 +101,17 @@ std::vector<std::uint32_t> AnalysisData::find(EntityKind kind, std::string_view 
 
 namespace {
 
+// The compile options of the buffer: its modules resolve as `mpgc check` resolves them.
+frontend::CompileOptions compile_options_of(const AnalysisOptions& options) {
+  frontend::CompileOptions o;
+  o.resolve_module = stdlib::find_module;
+  o.module_names = stdlib::module_names();
+  o.module_path =
+      frontend::module_search_path(options.path.empty() ? "." : options.path, options.module_path);
+  if (options.path.empty()) o.module_path.erase(o.module_path.begin());  // no folder of its own
+  return o;
+}
+
 // Adds the modules `file` uses, depth first, each once.
 void load_modules(AnalysisData& d, const frontend::ast::File& file, int depth) {
   if (depth > 16) return;
@@ -108,9 +119,10 @@ void load_modules(AnalysisData& d, const frontend::ast::File& file, int depth) {
     const std::string& name = use.module.text;
     if (std::find(d.module_names.begin(), d.module_names.end(), name) != d.module_names.end())
       continue;
-    std::optional<std::string> text = stdlib::find_module(name);
-    if (!text) continue;
-    FileId id = d.sources.add(fmt::format("<stdlib>/{}.mpg", name), std::move(*text));
+    std::optional<frontend::ModuleSource> found =
+        frontend::find_module_source(name, compile_options_of(d.options));
+    if (!found) continue;
+    FileId id = d.sources.add(std::move(found->path), std::move(found->text));
     Diagnostics ignored;
     d.files.push_back(frontend::parse(d.sources, id, ignored));
     d.module_names.push_back(name);
@@ -147,8 +159,7 @@ Analysis::Analysis(const std::string& text, const AnalysisOptions& options)
   d.options = options;
   d.sources.add(options.path.empty() ? "<buffer>" : options.path, text);
   {
-    frontend::CompileOptions compile_options;
-    compile_options.resolve_module = stdlib::find_module;
+    frontend::CompileOptions compile_options = compile_options_of(options);
     Diagnostics diagnostics;
     d.diagnostic_sources.add(options.path.empty() ? "<buffer>" : options.path, text);
     d.program = frontend::compile(d.diagnostic_sources, kMainFile, compile_options, diagnostics);

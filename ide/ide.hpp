@@ -138,6 +138,9 @@ struct AnalysisOptions {
   std::string path;
   /// Load the grammar's ProMP library for hover and completion.
   bool load_library = true;
+  /// Folders searched for `use NAME` after the buffer's own folder and before MPG_MODULE_PATH
+  /// and the built-in modules, as `mpgc check --module-path` (frontend::module_search_path).
+  std::vector<std::string> module_path = {};
 };
 
 /// The file id of the analysed buffer in Analysis::sources(); module files follow it.

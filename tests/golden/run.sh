@@ -6,6 +6,7 @@
 # ARGS hold --json is compared at 6 significant digits (every decimal number is rewritten with
 # %.6g, in the golden file too; magnitudes below 1e-9 read 0), so the JSON goldens do not pin 17-digit doubles that differ
 # in the last bits between compilers and architectures.
+# A .mpg file that is a module (a line `module NAME`) is not a test: grammars beside it use it.
 # Usage: run.sh MPGC [--update] [FILTER]
 set -u
 mpgc=$(realpath "$1"); shift
@@ -23,6 +24,7 @@ round() {
 while IFS= read -r input; do
   dir=$(dirname "$input"); base=$(basename "$input"); name=${base%.*}
   case "$input" in *"$filter"*) ;; *) continue ;; esac
+  grep -q '^module ' "$input" && continue
   expect="$dir/$name"
   args="check"; [ -f "$expect.args" ] && args=$(cat "$expect.args")
   workdir="$dir"

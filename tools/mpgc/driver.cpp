@@ -26,6 +26,10 @@ void CompileFlags::add_to(CLI::App& app) {
       ->type_name("FLAG")
       ->allow_extra_args(false);
   app.add_flag("-w", no_warnings_at_all, "Disable all warnings");
+  app.add_option("--module-path", module_path,
+                 "A folder searched for `use NAME` (NAME.mpg) after the grammar's own folder and "
+                 "before MPG_MODULE_PATH and the built-in modules (repeatable)")
+      ->type_name("DIR");
   app.add_flag("--renormalize", renormalize,
                "Rescale each rule's probabilities to sum to 1 instead of reporting an error");
 }
@@ -98,6 +102,7 @@ Loaded load_program(const std::string& path, const CompileFlags& flags) {
   frontend::CompileOptions options;
   options.resolve_module = stdlib::find_module;
   options.module_names = stdlib::module_names();
+  options.module_path = frontend::module_search_path(path, flags.module_path);
   options.renormalize = flags.renormalize;
   loaded.program =
       frontend::compile_text(loaded.sources, path, std::move(*text), options, loaded.diagnostics);

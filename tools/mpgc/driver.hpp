@@ -38,6 +38,7 @@ struct CompileFlags {
   bool no_warnings_at_all = false;       ///< -w
   bool warnings_as_errors = false;       ///< -Werror
   bool renormalize = false;              ///< --renormalize
+  std::vector<std::string> module_path;  ///< --module-path DIR (repeatable)
   void add_to(CLI::App& app);
 };
 
@@ -49,7 +50,8 @@ struct Loaded {
 };
 
 /// Reads and compiles one .mpg file; prints its diagnostics on stderr. `program` is empty on
-/// errors. Stdlib modules resolve through mpg::stdlib.
+/// errors. `use NAME` searches frontend::module_search_path (the grammar's folder,
+/// --module-path, MPG_MODULE_PATH), then mpg::stdlib.
 Loaded load_program(const std::string& path, const CompileFlags& flags);
 /// Prints a Loaded's diagnostics to stderr (with color when stderr is a terminal).
 void print_diagnostics(const Loaded& loaded);

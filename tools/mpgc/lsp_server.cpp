@@ -293,6 +293,8 @@ std::uint32_t Server::offset(Document& doc, const json& params) {
 
 std::string Server::uri_of(const ide::Analysis& a, Document& doc, FileId file) const {
   if (file == ide::kMainFile) return doc.uri;
+  const std::string& name = a.sources().file(file).name();
+  if (!name.starts_with("<stdlib>/")) return path_to_uri(name);  // a module of the user's
   return fmt::format("{}:///{}.mpg", kStdlibScheme, a.module_name(file));
 }
 
