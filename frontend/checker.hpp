@@ -97,6 +97,8 @@ class StatementLowering {
   /// The occurrence an expression names (`A`, `A[2]`, a scheme variable), or nullopt.
   std::optional<std::uint32_t> occurrence_of(const ast::Expr& e, Scope& scope, bool report);
   bool is_lvalue(ir::ExprId e) const;
+  /// Reports `e`, a name unknown here, when it is a start parameter read outside the start block.
+  bool report_start_param(const ast::Expr& e, const Scope& scope);
   void note_write(ir::ExprId target, Scope& scope);
   ir::ExprId error_expr(SourceRange r);
   ir::ExprId make(ir::ExprKind kind, ir::TypeId type, SourceRange r);

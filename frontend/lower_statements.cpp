@@ -270,6 +270,21 @@ ir::ExprId StatementLowering::index_of(const ast::Expr& e, ir::ExprId object, ir
   return id;
 }
 
+bool StatementLowering::report_start_param(const ast::Expr& e, const Scope& scope) {
+  if (scope.start_block) return false;
+  for (const ir::Param& p : program_.start_params) {
+    if (p.name != e.text) continue;
+    auto& d = diagnostics_.error(
+        e.range,
+        fmt::format("start parameter '{}' is visible only in the start block; pass it "
+                    "down in an attribute (e.g. '{}.{} = {}' there)",
+                    e.text, program_.symbols.name(program_.grammar.start), e.text, e.text));
+    d.notes.push_back({p.range, fmt::format("'{}' is declared here", e.text)});
+    return true;
+  }
+  return false;
+}
+
 ir::ExprId StatementLowering::lower_expr(const ast::Expr& e, Scope& scope, bool as_argument) {
   auto& types = program_.types;
   switch (e.kind) {
@@ -383,6 +398,7 @@ ir::ExprId StatementLowering::lower_expr(const ast::Expr& e, Scope& scope, bool 
         d.notes.push_back({at, fmt::format("'{}' is assigned here, later", e.text)});
         return error_expr(e.range);
       }
+      if (report_start_param(e, scope)) return error_expr(e.range);
       diagnostics_.error(e.range,
                          fmt::format("unknown name '{}'{}", e.text, did_you_mean(e.text, names)));
       return error_expr(e.range);

@@ -9,6 +9,7 @@
 
 #include "python/src/common.hpp"
 #include "runtime/output.hpp"
+#include "runtime/params.hpp"
 #include "runtime/runtime.hpp"
 
 namespace mpg::python {
@@ -29,55 +30,57 @@ using runtime::RunSettings;
 /// The keyword arguments' defaults, the command line's.
 const RunSettings kRunDefaults;
 
+/// A Python value as runtime::param_value reads it: bool, int (or anything with __index__),
+/// float, str, a dict, a list, tuple or NumPy array (as nested lists).
+runtime::ParamInput to_input(const py::handle& v) {
+  using K = runtime::ParamInput::Kind;
+  runtime::ParamInput in;
+  // First: an array has __index__ too (for its single element).
+  if (py::isinstance<py::array>(v)) return to_input(v.attr("tolist")());
+  if (py::isinstance<py::bool_>(v)) {
+    in.kind = K::Bool;
+    in.boolean = v.cast<bool>();
+  } else if (py::isinstance<py::float_>(v)) {
+    in.kind = K::Number;
+    in.number = v.cast<double>();
+  } else if (PyIndex_Check(v.ptr()) != 0) {
+    in.kind = K::Int;
+    try {
+      in.integer = v.cast<std::int64_t>();
+    } catch (const py::cast_error&) {  // beyond 64 bits: not an int the grammar can hold
+      in.kind = K::Null;
+    }
+  } else if (py::isinstance<py::str>(v)) {
+    in.kind = K::String;
+    in.text = v.cast<std::string>();
+  } else if (py::isinstance<py::dict>(v)) {
+    in.kind = K::Map;
+    for (const auto& [key, e] : v.cast<py::dict>()) in.map.emplace_back(py::str(key), to_input(e));
+  } else if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
+    in.kind = K::List;
+    for (const py::handle e : v) in.list.push_back(to_input(e));
+  }
+  return in;
+}
+
 runtime::Value to_value(const py::handle& v, ir::TypeId type, const runtime::Executable& exe,
                         const std::string& what) {
   const ir::TypeTable& types = exe.program->types;
-  try {
-    switch (types.kind(type)) {
-      case ir::TypeKind::Int:
-        return runtime::Value::make_int(v.cast<std::int64_t>());
-      case ir::TypeKind::Number:
-        return runtime::Value::make_number(v.cast<double>());
-      case ir::TypeKind::Bool:
-        return runtime::Value::make_bool(v.cast<bool>());
-      case ir::TypeKind::String:
-        return runtime::Value::make_string(v.cast<std::string>());
-      case ir::TypeKind::Point: {
-        Eigen::VectorXd p = to_vector(v, what);
-        if (exe.library && p.size() != exe.n_dofs)
-          raise_value_error(what + ": expected " + std::to_string(exe.n_dofs) +
-                            " values (the library's DOFs), got " + std::to_string(p.size()));
-        return runtime::Value::make_point(std::move(p));
-      }
-      case ir::TypeKind::List: {
-        runtime::Value l = runtime::Value::make_list();
-        // A single point where a list of points is expected is one element.
-        const bool one = types.kind(types.elem(type)) == ir::TypeKind::Point &&
-                         py::isinstance<py::array>(v) &&
-                         py::array(py::reinterpret_borrow<py::object>(v)).ndim() == 1;
-        if (one)
-          l.list.push_back(to_value(v, types.elem(type), exe, what));
-        else
-          for (const py::handle e : v) l.list.push_back(to_value(e, types.elem(type), exe, what));
-        return l;
-      }
-      case ir::TypeKind::Map: {
-        runtime::Value m = runtime::Value::make_map();
-        for (const auto& [key, e] : v.cast<py::dict>()) {
-          const std::string k = py::str(key);
-          std::string at = what + "[";
-          at.append(k).append("]");
-          m.at_key(k) = to_value(e, types.elem(type), exe, at);
-        }
-        return m;
-      }
-      default:
-        break;
-    }
-  } catch (const py::cast_error&) {
-    raise_value_error(what + ": not a " + types.name(type));
+  runtime::ParamInput in = to_input(v);
+  // A single point where a list of points is expected is one element.
+  if (types.kind(type) == ir::TypeKind::List &&
+      types.kind(types.elem(type)) == ir::TypeKind::Point && py::isinstance<py::array>(v) &&
+      py::array(py::reinterpret_borrow<py::object>(v)).ndim() == 1) {
+    runtime::ParamInput one;
+    one.kind = runtime::ParamInput::Kind::List;
+    one.list.push_back(std::move(in));
+    in = std::move(one);
   }
-  raise_value_error(what + ": parameters of type " + types.name(type) + " cannot be given");
+  try {
+    return runtime::param_value(in, type, exe, what);
+  } catch (const runtime::ParamError& e) {
+    raise_value_error(e.message);
+  }
 }
 
 std::vector<std::optional<runtime::Value>> bind_params(const runtime::Executable& exe,
@@ -86,20 +89,16 @@ std::vector<std::optional<runtime::Value>> bind_params(const runtime::Executable
   for (const auto& [key, v] : given) {
     if (v.is_none()) continue;
     const std::string name = py::str(key);
-    const int i = exe.param_index(name);
-    if (i < 0) {
-      std::string all;
-      for (const std::string& n : exe.param_names) all.append(all.empty() ? "" : ", ").append(n);
-      std::string message = "the start symbol has no parameter '";
-      message.append(name).append("' (it has: ").append(all).append(")");
-      raise_value_error(message);
+    std::size_t i = 0;
+    try {
+      i = runtime::param_slot(exe, name);
+    } catch (const runtime::ParamError& e) {
+      raise_value_error(e.message);
     }
-    params[static_cast<std::size_t>(i)] =
-        to_value(v, exe.param_types[static_cast<std::size_t>(i)], exe, name);
+    params[i] = to_value(v, exe.param_types[i], exe, name);
   }
-  for (std::size_t i = 0; i < params.size(); ++i)
-    if (!params[i] && !exe.param_defaults[i])
-      raise_value_error("the start parameter '" + exe.param_names[i] + "' has no default: give it");
+  if (auto i = runtime::missing_param(exe, params))
+    raise_value_error("the start parameter '" + exe.param_names[*i] + "' has no default: give it");
   return params;
 }
 

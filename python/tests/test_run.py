@@ -106,3 +106,41 @@ def test_run_errors_raise(setup, tmp_path):
         program.run(lib, start=end["home"], targets=targets, dt=0)
     with pytest.raises(mpg.RunError):
         program.run(lib, start=end["home"], targets=targets, max_steps=3)
+
+
+HOLES = """grammar holes
+
+terminal hole1, hole2, hole3
+
+attributes START {
+  inherited holes: list<int>
+}
+
+start START(holes: list<int>) {
+  START.holes = holes
+}
+
+START -> hole1 (0.34) {
+           assert 1 in START.holes
+         }
+       | hole2 (0.33) {
+           assert 2 in START.holes
+         }
+       | hole3 (0.33) {
+           assert 3 in START.holes
+         }
+"""
+
+
+def test_list_params_are_python_values(tmp_path):
+    path = tmp_path / "holes.mpg"
+    path.write_text(HOLES)
+    program = mpg.compile(path)
+    # Only the hole in the list given can be chosen, however the list is written.
+    for holes, only in (([3], "hole3"), ((2,), "hole2"), (np.array([1]), "hole1")):
+        for seed in range(5):
+            assert program.run(None, params={"holes": holes}, seed=seed).sequence == [only]
+    with pytest.raises(ValueError, match=r"holes\[1\]: not a int"):
+        program.run(None, params={"holes": [1, "two"]})
+    with pytest.raises(ValueError, match="holes: not a list<int>"):
+        program.run(None, params={"holes": {"a": 1}})

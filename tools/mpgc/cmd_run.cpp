@@ -19,6 +19,7 @@
 #include "report/html.hpp"
 #include "runtime/library_use.hpp"
 #include "runtime/output.hpp"
+#include "runtime/params.hpp"
 #include "runtime/promp/library.hpp"
 #include "runtime/runtime.hpp"
 #include "runtime/stack.hpp"
@@ -78,95 +79,14 @@ bool run_batch(std::size_t n, int max_depth, int threads, Evaluate& evaluate, Wr
   return started;
 }
 
-/// A point: `x1,…,xD` (commas or white space), or `PRIMITIVE[@PHASE]`, the mean of a library
-/// primitive at PHASE (default 1, its end).
-Eigen::VectorXd parse_point(const std::string& text, const std::string& what,
-                            const runtime::Executable& exe) {
-  std::string t = text;
-  while (!t.empty() && std::isspace(static_cast<unsigned char>(t.back()))) t.pop_back();
-  if (!t.empty() && (std::isalpha(static_cast<unsigned char>(t[0])) || t[0] == '_')) {
-    std::string name = t, phase = "1";
-    if (auto at = t.find('@'); at != std::string::npos) {
-      name = t.substr(0, at);
-      phase = t.substr(at + 1);
-    }
-    const promp::ProMP* p = exe.library ? exe.library->find(name) : nullptr;
-    if (!p)
-      throw UsageError{
-          fmt::format("{}: '{}' is neither numbers nor a library primitive", what, name)};
-    double z = 0;
-    try {
-      z = std::stod(phase);
-    } catch (...) {
-      throw UsageError{fmt::format("{}: bad phase '{}'", what, phase)};
-    }
-    if (!(z >= 0 && z <= 1))
-      throw UsageError{fmt::format("{}: phase {} outside [0, 1]", what, phase)};
-    return promp::position_distribution(*p, z).mean;
-  }
-  std::vector<double> xs;
-  std::size_t i = 0;
-  while (i < t.size()) {
-    while (i < t.size() && (t[i] == ',' || std::isspace(static_cast<unsigned char>(t[i])))) ++i;
-    if (i >= t.size()) break;
-    std::size_t end = i;
-    while (end < t.size() && t[end] != ',' && !std::isspace(static_cast<unsigned char>(t[end])))
-      ++end;
-    std::string element = t.substr(i, end - i);
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(element, &used);
-    } catch (...) {
-      used = 0;
-    }
-    if (used != element.size() || !std::isfinite(x))
-      throw UsageError{fmt::format("{}: element {} '{}' is not a number (in '{}')", what,
-                                   xs.size() + 1, element, text)};
-    xs.push_back(x);
-    i = end;
-  }
-  if (exe.library && static_cast<int>(xs.size()) != exe.n_dofs)
-    throw UsageError{fmt::format("{}: expected {} values (the library's DOFs: {}), got {}", what,
-                                 exe.n_dofs, fmt::join(exe.dof_names, ", "), xs.size())};
-  Eigen::VectorXd p(static_cast<Eigen::Index>(xs.size()));
-  for (std::size_t k = 0; k < xs.size(); ++k) p[static_cast<Eigen::Index>(k)] = xs[k];
-  return p;
-}
-
-runtime::Value parse_param(const std::string& text, ir::TypeId type, const std::string& name,
-                           const runtime::Executable& exe) {
-  const ir::TypeTable& types = exe.program->types;
-  std::string what = "--param " + name;
+/// A point as runtime::parse_point reads it; a bad one is a usage error.
+Eigen::VectorXd point_arg(const std::string& text, const std::string& what,
+                          const runtime::Executable& exe) {
   try {
-    switch (types.kind(type)) {
-      case ir::TypeKind::Int: {
-        std::size_t used = 0;
-        long long v = std::stoll(text, &used);
-        if (used != text.size()) break;
-        return runtime::Value::make_int(v);
-      }
-      case ir::TypeKind::Number: {
-        std::size_t used = 0;
-        double v = std::stod(text, &used);
-        if (used != text.size()) break;
-        return runtime::Value::make_number(v);
-      }
-      case ir::TypeKind::Bool:
-        if (text == "true" || text == "false") return runtime::Value::make_bool(text == "true");
-        break;
-      case ir::TypeKind::String:
-        return runtime::Value::make_string(text);
-      case ir::TypeKind::Point:
-        return runtime::Value::make_point(parse_point(text, what, exe));
-      default:
-        throw UsageError{
-            fmt::format("{}: parameters of type {} cannot be given on the command line", what,
-                        types.name(type))};
-    }
-  } catch (const std::logic_error&) {
+    return runtime::parse_point(text, what, exe);
+  } catch (const runtime::ParamError& e) {
+    throw UsageError{e.message};
   }
-  throw UsageError{fmt::format("{}: '{}' is not a {}", what, text, types.name(type))};
 }
 
 std::vector<std::optional<runtime::Value>> bind_params(const RunInputs& o,
@@ -187,7 +107,7 @@ std::vector<std::optional<runtime::Value>> bind_params(const RunInputs& o,
       if (!t) throw UsageError{error};
       text = *t;
     }
-    params[i] = runtime::Value::make_point(parse_point(text, "--start", exe));
+    params[i] = runtime::Value::make_point(point_arg(text, "--start", exe));
   }
   if (!o.targets.empty()) {
     std::size_t i = need("targets", "--target");
@@ -199,7 +119,7 @@ std::vector<std::optional<runtime::Value>> bind_params(const RunInputs& o,
       runtime::Value& list = m.at_key(t.substr(0, eq));
       list.kind = runtime::Value::Kind::List;
       list.list.push_back(runtime::Value::make_point(
-          parse_point(t.substr(eq + 1), "--target " + t.substr(0, eq), exe)));
+          point_arg(t.substr(eq + 1), "--target " + t.substr(0, eq), exe)));
     }
     if (auto unknown = runtime::unknown_target_keys(exe, m); !unknown.empty()) {
       std::vector<std::string> known = runtime::all_keywords(exe);
@@ -215,7 +135,7 @@ std::vector<std::optional<runtime::Value>> bind_params(const RunInputs& o,
     std::size_t i = need("viapoints", "--viapoint");
     runtime::Value l = runtime::Value::make_list();
     for (const std::string& v : o.viapoints)
-      l.list.push_back(runtime::Value::make_point(parse_point(v, "--viapoint", exe)));
+      l.list.push_back(runtime::Value::make_point(point_arg(v, "--viapoint", exe)));
     params[i] = std::move(l);
   }
   for (const std::string& p : o.params) {
@@ -223,22 +143,24 @@ std::vector<std::optional<runtime::Value>> bind_params(const RunInputs& o,
     if (eq == std::string::npos)
       throw UsageError{fmt::format("--param {}: expected NAME=VALUE", p)};
     std::string name = p.substr(0, eq);
-    int i = exe.param_index(name);
-    if (i < 0)
-      throw UsageError{
-          fmt::format("--param {}: the start symbol has no parameter '{}' (it has: {})", p, name,
-                      fmt::join(exe.param_names, ", "))};
-    params[static_cast<std::size_t>(i)] =
-        parse_param(p.substr(eq + 1), exe.param_types[static_cast<std::size_t>(i)], name, exe);
+    std::size_t i = 0;
+    try {
+      i = runtime::param_slot(exe, name);
+    } catch (const runtime::ParamError& e) {
+      throw UsageError{fmt::format("--param {}: {}", p, e.message)};
+    }
+    try {
+      params[i] = runtime::parse_param(p.substr(eq + 1), exe.param_types[i], name, exe);
+    } catch (const runtime::ParamError& e) {
+      throw UsageError{e.message};
+    }
   }
-  for (std::size_t i = 0; i < params.size(); ++i)
-    if (!params[i] && !exe.param_defaults[i])
-      throw UsageError{
-          exe.param_names[i] == "initial"
-              ? std::string("the start parameter 'initial' has no default: give --start "
-                            "q1,…,qD or --start-file FILE")
-              : fmt::format("the start parameter '{}' has no default: give --param {}=…",
-                            exe.param_names[i], exe.param_names[i])};
+  if (auto i = runtime::missing_param(exe, params))
+    throw UsageError{exe.param_names[*i] == "initial"
+                         ? std::string("the start parameter 'initial' has no default: give --start "
+                                       "q1,…,qD or --start-file FILE")
+                         : fmt::format("the start parameter '{}' has no default: give --param {}=…",
+                                       exe.param_names[*i], exe.param_names[*i])};
   return params;
 }
 

@@ -3,6 +3,7 @@
 // tests call ClangdServer: hover, definition, references, rename, completion, formatting,
 // outline, semantic tokens, half-typed buffers, and every offset of every example.
 #include <fmt/format.h>
+#include <unistd.h>
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -303,4 +304,30 @@ TEST_CASE("the grammar's ProMP library: terminal completion, hover, a warning wh
   REQUIRE(b.diagnostics().size() == 1);
   CHECK(b.diagnostics()[0].severity == mpg::Severity::Warning);
   CHECK(text_of(b, b.diagnostics()[0].range) == "\"no_such_library.json\"");
+}
+
+TEST_CASE("a module of the user's beside the buffer: checked and navigated like mpgc check",
+          "[ide]") {
+  namespace fs = std::filesystem;
+  fs::path dir = fs::temp_directory_path() / fmt::format("mpg_ide_modules_{}", ::getpid());
+  fs::create_directories(dir / "lib");
+  std::ofstream(dir / "lib" / "budget.mpg") << "module budget\n\nattributes nonterminal {\n"
+                                               "  inherited budget: int = 3\n}\n";
+  std::string g =
+      "grammar g\n\nuse budget\n\nterminal t\n\nSTART -> t (1.0) {\n"
+      "           assert START.budget > 0\n         }\n";
+  mpg::ide::AnalysisOptions options;
+  options.path = (dir / "g.mpg").string();
+  // Not beside the buffer: unknown, and the program does not check.
+  CHECK(Analysis(g, options).program() == nullptr);
+  // On the module path: the buffer checks and `budget` leads into the module's file.
+  options.module_path = {(dir / "lib").string()};
+  Analysis a(g, options);
+  CHECK(a.diagnostics().empty());
+  CHECK(a.program() != nullptr);
+  auto d = a.definition(kMainFile, at(g, "budget >"));
+  REQUIRE(d.size() == 1);
+  CHECK(a.sources().file(d[0].file).name() == (dir / "lib" / "budget.mpg").string());
+  CHECK(text_of(a, d[0]) == "budget");
+  fs::remove_all(dir);
 }

@@ -1,0 +1,241 @@
+// SPDX-License-Identifier: Apache-2.0
+// Start parameters from outside (runtime/): points and scalars as the command line writes them,
+// lists and maps as JSON, every value checked against its parameter's declared type. Shared by
+// `mpgc run` (tools/mpgc/cmd_run.cpp) and Python's Program.run (python/src/run.cpp).
+#include "runtime/params.hpp"
+
+#include <fmt/format.h>
+#include <cctype>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "runtime/promp/library.hpp"
+#include "runtime/promp/promp.hpp"
+
+namespace mpg::runtime {
+
+namespace {
+
+using Json = nlohmann::json;
+
+ParamInput from_json(const Json& j) {
+  ParamInput in;
+  using K = ParamInput::Kind;
+  if (j.is_boolean()) {
+    in.kind = K::Bool;
+    in.boolean = j.get<bool>();
+  } else if (j.is_number_unsigned() && j.get<std::uint64_t>() > INT64_MAX) {
+    in.kind = K::Number;  // beyond an int: "not a int" where one is expected
+    in.number = j.get<double>();
+  } else if (j.is_number_integer()) {
+    in.kind = K::Int;
+    in.integer = j.get<std::int64_t>();
+  } else if (j.is_number()) {
+    in.kind = K::Number;
+    in.number = j.get<double>();
+  } else if (j.is_string()) {
+    in.kind = K::String;
+    in.text = j.get<std::string>();
+  } else if (j.is_array()) {
+    in.kind = K::List;
+    for (const Json& e : j) in.list.push_back(from_json(e));
+  } else if (j.is_object()) {
+    in.kind = K::Map;
+    for (const auto& [k, v] : j.items()) in.map.emplace_back(k, from_json(v));
+  }
+  return in;
+}
+
+/// The 1-based column of byte `offset` of a one-line text, counting UTF-8 characters.
+std::size_t column_of(std::string_view text, std::size_t offset) {
+  std::size_t column = 1;
+  for (std::size_t i = 0; i < offset && i < text.size(); ++i)
+    if ((static_cast<unsigned char>(text[i]) & 0xC0) != 0x80) ++column;
+  return column;
+}
+
+Value point_value(const ParamInput& in, const Executable& exe, const std::string& what) {
+  if (in.kind != ParamInput::Kind::List)
+    throw ParamError{what + ": expected a 1-D array of numbers"};
+  Eigen::VectorXd p(static_cast<Eigen::Index>(in.list.size()));
+  for (std::size_t k = 0; k < in.list.size(); ++k) {
+    const ParamInput& e = in.list[k];
+    if (e.kind != ParamInput::Kind::Int && e.kind != ParamInput::Kind::Number)
+      throw ParamError{what + ": expected a 1-D array of numbers"};
+    p[static_cast<Eigen::Index>(k)] =
+        e.kind == ParamInput::Kind::Int ? static_cast<double>(e.integer) : e.number;
+  }
+  if (exe.library && p.size() != exe.n_dofs)
+    throw ParamError{what + ": expected " + std::to_string(exe.n_dofs) +
+                     " values (the library's DOFs), got " + std::to_string(p.size())};
+  return Value::make_point(std::move(p));
+}
+
+}  // namespace
+
+Eigen::VectorXd parse_point(const std::string& text, const std::string& what,
+                            const Executable& exe) {
+  std::string t = text;
+  while (!t.empty() && std::isspace(static_cast<unsigned char>(t.back()))) t.pop_back();
+  if (!t.empty() && (std::isalpha(static_cast<unsigned char>(t[0])) || t[0] == '_')) {
+    std::string name = t, phase = "1";
+    if (auto at = t.find('@'); at != std::string::npos) {
+      name = t.substr(0, at);
+      phase = t.substr(at + 1);
+    }
+    const promp::ProMP* p = exe.library ? exe.library->find(name) : nullptr;
+    if (!p)
+      throw ParamError{
+          fmt::format("{}: '{}' is neither numbers nor a library primitive", what, name)};
+    double z = 0;
+    try {
+      z = std::stod(phase);
+    } catch (...) {
+      throw ParamError{fmt::format("{}: bad phase '{}'", what, phase)};
+    }
+    if (!(z >= 0 && z <= 1))
+      throw ParamError{fmt::format("{}: phase {} outside [0, 1]", what, phase)};
+    return promp::position_distribution(*p, z).mean;
+  }
+  std::vector<double> xs;
+  std::size_t i = 0;
+  while (i < t.size()) {
+    while (i < t.size() && (t[i] == ',' || std::isspace(static_cast<unsigned char>(t[i])))) ++i;
+    if (i >= t.size()) break;
+    std::size_t end = i;
+    while (end < t.size() && t[end] != ',' && !std::isspace(static_cast<unsigned char>(t[end])))
+      ++end;
+    std::string element = t.substr(i, end - i);
+    std::size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(element, &used);
+    } catch (...) {
+      used = 0;
+    }
+    if (used != element.size() || !std::isfinite(x))
+      throw ParamError{fmt::format("{}: element {} '{}' is not a number (in '{}')", what,
+                                   xs.size() + 1, element, text)};
+    xs.push_back(x);
+    i = end;
+  }
+  if (exe.library && static_cast<int>(xs.size()) != exe.n_dofs)
+    throw ParamError{fmt::format("{}: expected {} values (the library's DOFs: {}), got {}", what,
+                                 exe.n_dofs, fmt::join(exe.dof_names, ", "), xs.size())};
+  Eigen::VectorXd p(static_cast<Eigen::Index>(xs.size()));
+  for (std::size_t k = 0; k < xs.size(); ++k) p[static_cast<Eigen::Index>(k)] = xs[k];
+  return p;
+}
+
+ParamInput parse_json(std::string_view text, const std::string& what) {
+  try {
+    return from_json(Json::parse(text));
+  } catch (const Json::parse_error& e) {
+    // "[json.exception.parse_error.101] parse error at line 1, column 4: REASON; last read: …"
+    std::string reason = e.what();
+    if (auto column = reason.find("column "); column != std::string::npos)
+      if (auto colon = reason.find(": ", column); colon != std::string::npos)
+        reason = reason.substr(colon + 2);
+    if (auto last = reason.find("; last read"); last != std::string::npos) reason.resize(last);
+    std::size_t at = e.byte == 0 ? 0 : e.byte - 1;
+    throw ParamError{fmt::format("{}: invalid JSON at column {} of '{}': {}", what,
+                                 column_of(text, at), text, reason)};
+  }
+}
+
+Value param_value(const ParamInput& in, ir::TypeId type, const Executable& exe,
+                  const std::string& what) {
+  const ir::TypeTable& types = exe.program->types;
+  using K = ParamInput::Kind;
+  auto mismatch = [&] { return ParamError{what + ": not a " + types.name(type)}; };
+  switch (types.kind(type)) {
+    case ir::TypeKind::Int:
+      if (in.kind != K::Int) throw mismatch();
+      return Value::make_int(in.integer);
+    case ir::TypeKind::Number:
+      if (in.kind != K::Int && in.kind != K::Number) throw mismatch();
+      return Value::make_number(in.kind == K::Int ? static_cast<double>(in.integer) : in.number);
+    case ir::TypeKind::Bool:
+      if (in.kind != K::Bool) throw mismatch();
+      return Value::make_bool(in.boolean);
+    case ir::TypeKind::String:
+      if (in.kind != K::String) throw mismatch();
+      return Value::make_string(in.text);
+    case ir::TypeKind::Point:
+      return point_value(in, exe, what);
+    case ir::TypeKind::List: {
+      if (in.kind != K::List) throw mismatch();
+      Value l = Value::make_list();
+      for (std::size_t k = 0; k < in.list.size(); ++k)
+        l.list.push_back(
+            param_value(in.list[k], types.elem(type), exe, fmt::format("{}[{}]", what, k)));
+      return l;
+    }
+    case ir::TypeKind::Map: {
+      if (in.kind != K::Map) throw mismatch();
+      Value m = Value::make_map();
+      for (const auto& [k, e] : in.map)
+        m.at_key(k) = param_value(e, types.elem(type), exe, what + "[" + k + "]");
+      return m;
+    }
+    default:
+      break;
+  }
+  throw ParamError{what + ": parameters of type " + types.name(type) + " cannot be given"};
+}
+
+Value parse_param(const std::string& text, ir::TypeId type, const std::string& name,
+                  const Executable& exe) {
+  const ir::TypeTable& types = exe.program->types;
+  std::string what = "--param " + name;
+  try {
+    switch (types.kind(type)) {
+      case ir::TypeKind::Int: {
+        std::size_t used = 0;
+        long long v = std::stoll(text, &used);
+        if (used != text.size()) break;
+        return Value::make_int(v);
+      }
+      case ir::TypeKind::Number: {
+        std::size_t used = 0;
+        double v = std::stod(text, &used);
+        if (used != text.size()) break;
+        return Value::make_number(v);
+      }
+      case ir::TypeKind::Bool:
+        if (text == "true" || text == "false") return Value::make_bool(text == "true");
+        break;
+      case ir::TypeKind::String:
+        return Value::make_string(text);
+      case ir::TypeKind::Point:
+        return Value::make_point(parse_point(text, what, exe));
+      case ir::TypeKind::List:
+      case ir::TypeKind::Map:
+        return param_value(parse_json(text, what), type, exe, what);
+      default:
+        throw ParamError{
+            fmt::format("{}: parameters of type {} cannot be given on the command line", what,
+                        types.name(type))};
+    }
+  } catch (const std::logic_error&) {
+  }
+  throw ParamError{fmt::format("{}: '{}' is not a {}", what, text, types.name(type))};
+}
+
+std::size_t param_slot(const Executable& exe, std::string_view name) {
+  int i = exe.param_index(name);
+  if (i < 0)
+    throw ParamError{fmt::format("the start symbol has no parameter '{}' (it has: {})", name,
+                                 fmt::join(exe.param_names, ", "))};
+  return static_cast<std::size_t>(i);
+}
+
+std::optional<std::size_t> missing_param(const Executable& exe,
+                                         const std::vector<std::optional<Value>>& params) {
+  for (std::size_t i = 0; i < params.size(); ++i)
+    if (!params[i] && !exe.param_defaults[i]) return i;
+  return std::nullopt;
+}
+
+}  // namespace mpg::runtime
