@@ -97,6 +97,8 @@ class StatementLowering {
   /// The occurrence an expression names (`A`, `A[2]`, a scheme variable), or nullopt.
   std::optional<std::uint32_t> occurrence_of(const ast::Expr& e, Scope& scope, bool report);
   bool is_lvalue(ir::ExprId e) const;
+  /// Reports `e`, a name unknown here, when it is a start parameter read outside the start block.
+  bool report_start_param(const ast::Expr& e, const Scope& scope);
   void note_write(ir::ExprId target, Scope& scope);
   ir::ExprId error_expr(SourceRange r);
   ir::ExprId make(ir::ExprKind kind, ir::TypeId type, SourceRange r);
@@ -127,6 +129,20 @@ struct BlockInput {
   const std::vector<ir::Param>* params = nullptr;
 };
 
+/// The implied copy rules of a production's threaded attributes (frontend/threading.cpp), per
+/// occurrence: the copies into it, placed right before its Eval, and the copy of its result
+/// back into the left-hand side, placed right after its Eval.
+struct ImpliedCopies {
+  std::vector<std::vector<ir::StmtId>> before_eval;
+  std::vector<std::vector<ir::StmtId>> after_eval;
+};
+
+/// Builds the implied copies of one production whose written and scheme statements are
+/// `explicit_stmts`: an assignment `X.t = …` among them replaces the implied copy into X.t.
+ImpliedCopies implied_copies(ir::Program& program, const BlockInput& input,
+                             const ir::FrameLayout& layout,
+                             const std::vector<const std::vector<ir::StmtId>*>& explicit_stmts);
+
 /// Applies schemes and orders evaluation for whole blocks, reporting each scheme error once.
 class BlockBuilder {
  public:
@@ -144,6 +160,10 @@ class BlockBuilder {
     std::vector<Access> accesses;
   };
   Instance instantiate(const BlockInput& input, std::uint32_t occurrence, Scope& base);
+  /// Places each occurrence's scheme instance, implied copies and Eval at its point `point[i]`
+  /// (an index into the written statements) into `block.executed`.
+  void assemble(const BlockInput& input, Scope& scope, const std::vector<std::uint32_t>& point,
+                ir::Block& block);
 
   ir::Program& program_;
   Diagnostics& diagnostics_;
