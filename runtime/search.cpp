@@ -274,7 +274,8 @@ class Search {
     std::int64_t total = 0;
     for (std::size_t q = 0; q < tb.min.size(); ++q) {
       const Value* points = q < tb.keys.size() ? left.find(tb.keys[q]) : nullptr;
-      const std::int64_t n = q < tb.keys.size() ? (points ? points->size() : 0) : total;
+      const auto listed = static_cast<std::int64_t>(points ? points->list.size() : 0);
+      const std::int64_t n = q < tb.keys.size() ? listed : total;
       known += points ? 1 : 0;
       total += n;
       const std::int64_t lo =

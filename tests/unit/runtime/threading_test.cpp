@@ -75,9 +75,9 @@ TEST_CASE("threaded: screws never reuse a hole in 1,000 runs without hand-writte
     REQUIRE(w[1] == "drive");
     orders.insert(holes);
   }
-  // Three holes for three screws: every sequence is a permutation, and the least likely one
-  // (hole3 hole2 hole1: 0.2 · 0.3/0.8 · 1 = 0.075) is missing from 1,000 runs with
-  // probability 0.925^1000 < 1e-33, so all 3! = 6 occur.
+  // Three holes for three screws: every sequence is a permutation. Each has the grammar's
+  // probability 0.5 · 0.3 · 0.2, so a run draws each with probability 1/6 (docs/runtime.md), and
+  // one is missing from 1,000 runs with probability below 6 · (5/6)^1000 < 1e-78: all 3! occur.
   CHECK(orders.size() == 6);
 }
 
