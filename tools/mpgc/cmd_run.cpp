@@ -365,6 +365,12 @@ void RunInputs::add_to(CLI::App& app) {
       ->capture_default_str();
   app.add_option("--max-steps", max_steps, "Budget: evaluation steps per run")
       ->capture_default_str();
+  app.add_option("--max-open", max_open,
+                 "Budget: partial derivations waiting in the search at once (memory)")
+      ->capture_default_str();
+  app.add_flag("--best", best,
+               "The most probable derivation that satisfies every assert (seed-independent), "
+               "instead of one drawn in proportion to its probability");
 }
 
 bool RunInputs::any_start() const {
@@ -379,6 +385,7 @@ std::string RunInputs::arguments() const {
   for (const std::string& t : targets) c += " --target " + t;
   for (const std::string& v : viapoints) c += " --viapoint " + v;
   for (const std::string& p : params) c += " --param " + p;
+  if (best) c += " --best";
   return c + fmt::format(" --seed {}", seed);
 }
 
