@@ -7,13 +7,14 @@
 #include <time.h>
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "ide/ide.hpp"
+#include "ir/files.hpp"
 
 namespace {
 
@@ -67,8 +68,10 @@ int main(int argc, char** argv) {
   int reps = argc > 2 ? std::atoi(argv[2]) : 20;
   std::string text = generate(lines);
   if (argc > 4 && std::string(argv[3]) == "--emit") {
-    std::ofstream(argv[4]) << text;
-    return 0;
+    std::string error;
+    if (mpg::write_file_atomic(argv[4], text, error)) return 0;
+    std::fprintf(stderr, "lsp_bench: %s\n", error.c_str());
+    return 1;
   }
   auto n_lines = std::count(text.begin(), text.end(), '\n');
   auto offset = [&](const std::string& needle) {

@@ -12,6 +12,7 @@
 #include "frontend/ast.hpp"
 #include "frontend/frontend.hpp"
 #include "ir/diagnostics.hpp"
+#include "ir/names.hpp"
 #include "ir/program.hpp"
 
 namespace mpg::frontend {
@@ -111,8 +112,8 @@ class StatementLowering {
   bool writing_target_ = false;
 };
 
-/// The suggestion for a misspelt name among `candidates` (edit distance ≤ 2), or "".
-std::string closest_name(std::string_view name, const std::vector<std::string>& candidates);
+/// The suggestion for a misspelt name (ir/names.hpp, shared with the demonstrations reader).
+using ir::closest_name;
 
 }  // namespace mpg::frontend
 

@@ -5,50 +5,13 @@
 #include <algorithm>
 
 #include "frontend/checker.hpp"
+#include "ir/names.hpp"
 
 namespace mpg::frontend {
 
 using ir::TypeKind;
 
-std::string closest_name(std::string_view name, const std::vector<std::string>& candidates) {
-  std::string best;
-  std::size_t best_distance = 3;
-  // Bounded: the distance is at least the length difference, so only names within 2 characters
-  // of the length are compared, and at most kMaxCompared of them (the first in declaration
-  // order), so a file of thousands of unknown names costs O(names), not O(names²).
-  constexpr std::size_t kMaxCompared = 256;
-  std::size_t compared = 0;
-  for (const std::string& c : candidates) {
-    const std::size_t gap =
-        c.size() > name.size() ? c.size() - name.size() : name.size() - c.size();
-    if (gap >= best_distance) continue;
-    if (++compared > kMaxCompared) break;
-    // Levenshtein distance with a single row.
-    std::vector<std::size_t> row(c.size() + 1);
-    for (std::size_t j = 0; j <= c.size(); ++j) row[j] = j;
-    for (std::size_t i = 1; i <= name.size(); ++i) {
-      std::size_t diag = row[0];
-      row[0] = i;
-      for (std::size_t j = 1; j <= c.size(); ++j) {
-        std::size_t up = row[j];
-        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (name[i - 1] != c[j - 1] ? 1 : 0)});
-        diag = up;
-      }
-    }
-    if (row[c.size()] < best_distance && row[c.size()] < std::max<std::size_t>(name.size(), 2)) {
-      best_distance = row[c.size()];
-      best = c;
-    }
-  }
-  return best;
-}
-
-namespace {
-std::string did_you_mean(std::string_view name, const std::vector<std::string>& candidates) {
-  std::string c = closest_name(name, candidates);
-  return c.empty() ? std::string() : fmt::format("; did you mean '{}'?", c);
-}
-}  // namespace
+using ir::did_you_mean;
 
 ir::ExprId StatementLowering::make(ir::ExprKind kind, ir::TypeId type, SourceRange r) {
   ir::Expr e;

@@ -234,11 +234,22 @@ class LineReader {
     if (!id || !symbols_.is_terminal(*id)) {
       std::string message = id ? "'" : "unknown terminal '";
       message.append(word).append(id ? "' is a non-terminal; demonstrations hold terminals only"
-                                     : "'");
+                                     : "'" + did_you_mean(word, terminal_names()));
       error(i, j, std::move(message));
       return;
     }
     scratch_.push_back(*id);
+  }
+
+  /// The table's terminals, the did-you-mean candidates, gathered at the first unknown word.
+  const std::vector<std::string>& terminal_names() {
+    if (!terminal_names_) {
+      terminal_names_.emplace();
+      for (std::size_t k = 0; k < symbols_.size(); ++k)
+        if (symbols_.is_terminal(static_cast<SymbolId>(k)))
+          terminal_names_->push_back(symbols_.name(static_cast<SymbolId>(k)));
+    }
+    return *terminal_names_;
   }
 
   void error(std::uint32_t i, std::uint32_t j, std::string message) {
@@ -253,6 +264,7 @@ class LineReader {
   Diagnostics& diagnostics_;
   Sequence scratch_;  // the current line's terminals, copied out at their exact size
   WordCache cache_;   // terminals only: the errors are reported at every occurrence
+  std::optional<std::vector<std::string>> terminal_names_;
   bool failed_ = false;
 };
 

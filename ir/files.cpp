@@ -17,6 +17,7 @@
 #include <climits>
 #include <csignal>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -144,23 +145,31 @@ void remove_stale_temps(const fs::path& dir, const std::string& name) {
   ::closedir(d);
 }
 
+/// `path` as errors name it: with the target it leads to when a link was followed.
+std::string shown(const std::string& path, const fs::path& target) {
+  if (path == "-") return "- (stdout)";
+  return target.empty() || target == fs::path(path)
+             ? path
+             : fmt::format("{} (-> {})", path, target.string());
+}
+
 /// In-place rewrite of an existing file (hard links kept): truncate, write, fsync.
 bool rewrite_in_place(const fs::path& target, std::string_view contents, std::string& error) {
   const int fd = ::open(target.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
   if (fd < 0) {
-    error = fmt::format("{}: cannot write: {}", target.string(), reason());
+    error = fmt::format("cannot write: {}", reason());
     return false;
   }
   const bool ok = write_all(fd, contents) && ::fsync(fd) == 0;
-  if (!ok) error = fmt::format("{}: write failed: {}", target.string(), reason());
+  if (!ok) error = fmt::format("write failed: {}", reason());
   ::close(fd);
   return ok;
 }
 
-/// Writes a temporary beside `target` and renames it over `target`; `mode` (if set) is applied
-/// to the temporary before the rename.
-bool replace_by_rename(const fs::path& target, std::string_view contents,
-                       std::optional<mode_t> mode, std::string& error) {
+/// Writes a temporary beside `target` and renames it over `target`; `kept` (if set: an existing
+/// file's stat) gives the temporary the file's owner, where the process may, and its mode.
+bool replace_by_rename(const fs::path& target, std::string_view contents, const struct stat* kept,
+                       std::string& error) {
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   const std::string name = target.filename().string();
   remove_stale_temps(dir, name);
@@ -169,19 +178,22 @@ bool replace_by_rename(const fs::path& target, std::string_view contents,
   ::unlink(tmp.c_str());  // our own leftover from an earlier write in this process
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
   if (fd < 0) {
-    error = fmt::format("{}: cannot write: {}", target.string(), reason());
+    error = fmt::format("cannot write: {}", reason());
     return false;
   }
   bool ok = write_all(fd, contents);
-  if (ok && mode) ok = ::fchmod(fd, *mode) == 0;
+  if (ok && kept != nullptr) {
+    (void)::fchown(fd, kept->st_uid, kept->st_gid);  // best effort: only root may give files away
+    ok = ::fchmod(fd, kept->st_mode & 07777) == 0;
+  }
   if (ok) ok = ::fsync(fd) == 0;
-  if (!ok) error = fmt::format("{}: write failed: {}", target.string(), reason());
+  if (!ok) error = fmt::format("write failed: {}", reason());
   if (::close(fd) != 0 && ok) {
-    error = fmt::format("{}: write failed: {}", target.string(), reason());
+    error = fmt::format("write failed: {}", reason());
     ok = false;
   }
   if (ok && ::rename(tmp.c_str(), target.c_str()) != 0) {
-    error = fmt::format("{}: cannot replace: {}", target.string(), reason());
+    error = fmt::format("cannot replace: {}", reason());
     ok = false;
   }
   if (!ok) {
@@ -190,6 +202,94 @@ bool replace_by_rename(const fs::path& target, std::string_view contents,
   }
   fsync_folder(dir);
   return true;
+}
+
+std::atomic<int> g_standard_output{STDOUT_FILENO};
+
+/// The descriptor a path names without opening anything: `-`, /dev/stdout, /dev/stderr,
+/// /dev/fd/N, /proc/self/fd/N and /proc/PID/fd/N of this process (descriptor 1 is the
+/// standard output of set_standard_output). Nullopt for any other path.
+std::optional<int> descriptor_of(const std::string& path) {
+  if (path == "-" || path == "/dev/stdout") return g_standard_output.load();
+  if (path == "/dev/stderr") return STDERR_FILENO;
+  const std::string own = fmt::format("/proc/{}/fd/", ::getpid());
+  std::string_view digits;
+  for (const std::string_view folder :
+       {std::string_view("/dev/fd/"), std::string_view("/proc/self/fd/"), std::string_view(own)})
+    if (path.starts_with(folder)) digits = std::string_view(path).substr(folder.size());
+  if (digits.empty() || digits.size() > 6 ||
+      digits.find_first_not_of("0123456789") != std::string_view::npos)
+    return std::nullopt;
+  const int fd = std::stoi(std::string(digits));
+  return fd == STDOUT_FILENO ? g_standard_output.load() : fd;
+}
+
+/// Where an output path finally leads: an open descriptor, or the path at the end of its chain
+/// of symlinks (which may not exist yet) with its lstat.
+struct Destination {
+  std::optional<int> fd;
+  fs::path target;
+  bool exists = false;
+  struct stat st {};
+};
+
+/// Follows `path` link by link (a relative link is relative to its own folder). False with
+/// `error` set on a loop, or on a path that cannot be examined (a component not a folder, no
+/// permission).
+bool resolve(const std::string& path, Destination& out, std::string& error) {
+  constexpr int kMaxLinks = 40;  // Linux's own limit on a path's symlinks
+  fs::path p = path;
+  for (int hop = 0; hop <= kMaxLinks; ++hop) {
+    out.target = p;
+    if ((out.fd = descriptor_of(p.string()))) return true;
+    if (::lstat(p.c_str(), &out.st) != 0) {
+      if (errno == ENOENT) return true;  // a new file (its folder is checked by the write)
+      error = fmt::format("cannot write: {}", reason());
+      return false;
+    }
+    out.exists = true;
+    if (!S_ISLNK(out.st.st_mode)) return true;
+    std::error_code ec;
+    const fs::path link = fs::read_symlink(p, ec);
+    if (ec) {
+      error = fmt::format("cannot follow the link: {}", ec.message());
+      return false;
+    }
+    p = link.is_absolute() ? link : p.parent_path() / link;
+    out.exists = false;
+  }
+  error = fmt::format("cannot write: {}", std::strerror(ELOOP));
+  return false;
+}
+
+/// Writes `contents` to an open descriptor (after the C library's buffered output, so that a
+/// command's own printout and the file keep their order on a shared stream).
+bool write_descriptor(int fd, std::string_view contents, std::string& error) {
+  std::fflush(nullptr);
+  if (!write_all(fd, contents)) {
+    error = fmt::format("write failed: {}", reason());
+    return false;
+  }
+  return true;
+}
+
+/// Opens a FIFO or character device and writes `contents` to it (a FIFO waits for its reader).
+bool write_stream(const fs::path& target, std::string_view contents, std::string& error) {
+  int fd = -1;
+  do {
+    fd = ::open(target.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
+  } while (fd < 0 && errno == EINTR);
+  if (fd < 0) {
+    error = fmt::format("cannot write: {}", reason());
+    return false;
+  }
+  bool ok = write_all(fd, contents);
+  if (!ok) error = fmt::format("write failed: {}", reason());
+  if (::close(fd) != 0 && ok) {
+    error = fmt::format("write failed: {}", reason());
+    ok = false;
+  }
+  return ok;
 }
 
 #ifndef MADV_COLLAPSE
@@ -318,19 +418,34 @@ std::pmr::memory_resource* huge_page_resource() noexcept {
 
 bool write_file_atomic(const std::string& path, std::string_view contents, std::string& error,
                        Replace mode) {
-  if (mode == Replace::file)
-    return replace_by_rename(fs::path(path), contents, std::nullopt, error);
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0)  // nothing to keep: a new file
-    return replace_by_rename(fs::path(path), contents, std::nullopt, error);
-  std::error_code ec;
-  const fs::path target = fs::canonical(path, ec);
-  if (ec) {
-    error = fmt::format("{}: cannot resolve: {}", path, ec.message());
-    return false;
+  Destination d;
+  bool ok = false;
+  if (!resolve(path, d, error)) {
+    ok = false;
+  } else if (d.fd) {
+    ok = write_descriptor(*d.fd, contents, error);
+  } else if (!d.exists) {
+    ok = replace_by_rename(d.target, contents, nullptr, error);
+  } else if (S_ISREG(d.st.st_mode)) {
+    ok = mode == Replace::existing && d.st.st_nlink > 1
+             ? rewrite_in_place(d.target, contents, error)
+             : replace_by_rename(d.target, contents, &d.st, error);
+  } else if (S_ISFIFO(d.st.st_mode) || S_ISCHR(d.st.st_mode)) {
+    ok = write_stream(d.target, contents, error);
+  } else {
+    error = S_ISDIR(d.st.st_mode) ? "cannot write: is a directory"
+                                  : "cannot write: not a file, FIFO or character device";
   }
-  if (st.st_nlink > 1) return rewrite_in_place(target, contents, error);
-  return replace_by_rename(target, contents, st.st_mode & 07777, error);
+  if (!ok) error = fmt::format("{}: {}", shown(path, d.target), error);
+  return ok;
+}
+
+bool is_standard_output(std::string_view path) noexcept {
+  return path == "-" || path == "/dev/stdout" || path == "/dev/fd/1" || path == "/proc/self/fd/1";
+}
+
+void set_standard_output(int fd) noexcept {
+  g_standard_output.store(fd);
 }
 
 }  // namespace mpg

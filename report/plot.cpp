@@ -415,6 +415,7 @@ Rgb palette(int index) {
 }
 
 std::optional<ImageFormat> format_for_path(const std::string& path) {
+  if (is_standard_output(path)) return ImageFormat::svg;  // text down a pipe
   auto ends = [&](const char* ext) {
     const std::string e(ext);
     return path.size() > e.size() && path.compare(path.size() - e.size(), e.size(), e) == 0;

@@ -75,7 +75,8 @@ struct Figure {
 
 enum class ImageFormat { svg, png };
 
-/// The format named by the file's extension (.svg, .png); nullopt for any other.
+/// The format named by the file's extension (.svg, .png), SVG for the standard output (`-`,
+/// /dev/stdout); nullopt for any other.
 std::optional<ImageFormat> format_for_path(const std::string& path);
 
 /// The axis range a panel is drawn with: the given one, or the data (and 0 for bars) padded by

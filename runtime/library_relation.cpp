@@ -2,6 +2,11 @@
 // The ProMP library as the inducer's connectivity relation (runtime/).
 #include "runtime/library_relation.hpp"
 
+#include <fmt/format.h>
+
+#include <unordered_map>
+
+#include "ir/names.hpp"
 #include "runtime/promp/connectivity.hpp"
 
 namespace mpg::runtime {
@@ -37,6 +42,46 @@ Expected<LibraryRelation> library_relation(const promp::Library& library,
       if (index[u] >= 0) rel.connectible[t][u] = con->connectible(index[t], index[u]) ? 1 : 0;
   }
   return out;
+}
+
+bool check_demonstration_words(const promp::Library& library, std::string_view library_name,
+                               const SourceManager& sources, const ir::Demonstrations& demos,
+                               const ir::SymbolTable& symbols, Diagnostics& diagnostics) {
+  struct Unknown {
+    SourceRange first;
+    std::size_t count = 0;
+  };
+  std::unordered_map<ir::SymbolId, Unknown> unknown;
+  std::vector<ir::SymbolId> order;  // first appearance
+  for (std::size_t i = 0; i < demos.sequences.size(); ++i)
+    for (std::size_t k = 0; k < demos.sequences[i].size(); ++k) {
+      const ir::SymbolId t = demos.sequences[i][k];
+      auto found = unknown.find(t);
+      if (found == unknown.end()) {
+        if (library.index_of(symbols.name(t)) >= 0) {
+          unknown.emplace(t, Unknown{{}, 0});  // known: counted as zero
+          continue;
+        }
+        found = unknown.emplace(t, Unknown{ir::word_range(sources, demos.ranges[i], k), 0}).first;
+        order.push_back(t);
+      }
+      if (found->second.first.valid()) ++found->second.count;
+    }
+  const std::vector<std::string> primitives = library.names();
+  for (const ir::SymbolId t : order) {
+    const Unknown& u = unknown.at(t);
+    const std::string& word = symbols.name(t);
+    std::string more = u.count > 1 ? fmt::format(" ({} occurrences)", u.count) : "";
+    Diagnostic& d = diagnostics.error(
+        u.first, fmt::format("unknown primitive '{}'{}: {} has no such primitive{}", word, more,
+                             library_name, ir::did_you_mean(word, primitives)));
+    if (t == order.front())
+      d.notes.push_back({{},
+                         "a grammar induced with a library names its primitives; to keep other "
+                         "words as terminals outside connectivity, allow unknown words "
+                         "(mpgc induce --allow-unknown, allow_unknown=True in Python)"});
+  }
+  return order.empty();
 }
 
 }  // namespace mpg::runtime

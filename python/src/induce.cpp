@@ -109,7 +109,8 @@ std::shared_ptr<ProgramHandle> reread(const ir::Program& induced,
 
 py::tuple induce(const py::handle& seqs, const py::handle& library,
                  const grammar::InduceSettings& s, const std::string& name,
-                 const py::dict& keywords, const py::handle& library_path, int threads) {
+                 const py::dict& keywords, const py::handle& library_path, bool allow_unknown,
+                 int threads) {
   auto opt = grammar::make_induce_options(s);
   if (!opt) raise_value_error(opt.error());
   SourceManager sources;
@@ -118,6 +119,12 @@ py::tuple induce(const py::handle& seqs, const py::handle& library,
   if (demos.sequences.empty()) raise_value_error("no demonstrations");
   grammar::InductionProblem problem = grammar::make_problem(symbols, demos.sequences);
   const std::shared_ptr<LibraryHandle> lib = library_of(library);
+  if (lib && !allow_unknown) {  // the check of `mpgc induce --library`, with its message
+    Diagnostics diags;
+    const std::string lib_name = lib->path.empty() ? "the library" : lib->path;
+    if (!runtime::check_demonstration_words(lib->library, lib_name, sources, demos, symbols, diags))
+      raise_compile_error(diags, sources);
+  }
   std::vector<std::string> unmatched;
   if (lib) {
     auto rel = runtime::library_relation(lib->library, problem.alphabet, problem.corpus.sequences);
@@ -162,7 +169,7 @@ void bind_induce(py::module_& m) {
          std::string op_weights, std::string mode, std::string chunk, std::string schedule,
          std::optional<double> t0, std::optional<double> t_end, bool hastings, bool polish,
          bool generalise, bool frames, std::string tie_break, bool trace, const std::string& name,
-         const py::dict& keywords, py::handle library_path, int threads) {
+         const py::dict& keywords, py::handle library_path, bool allow_unknown, int threads) {
         grammar::InduceSettings s;
         s.mode = std::move(mode);
         s.prior = std::move(prior);
@@ -182,7 +189,7 @@ void bind_induce(py::module_& m) {
         s.generalise = generalise;
         s.frames = frames;
         s.trace = trace;
-        return induce(seqs, library, s, name, keywords, library_path, threads);
+        return induce(seqs, library, s, name, keywords, library_path, allow_unknown, threads);
       },
       py::arg("seqs"), py::arg("library") = py::none(), py::kw_only(), py::arg("iterations") = 400,
       py::arg("seed") = 1, py::arg("chains") = py::none(), py::arg("prior") = py::none(),
@@ -192,10 +199,14 @@ void bind_induce(py::module_& m) {
       py::arg("t_end") = py::none(), py::arg("hastings") = true, py::arg("polish") = true,
       py::arg("generalise") = true, py::arg("frames") = true, py::arg("tie_break") = "",
       py::arg("trace") = true, py::arg("name") = "induced", py::arg("keywords") = py::dict(),
-      py::arg("library_path") = py::none(), py::arg("threads") = 0,
+      py::arg("library_path") = py::none(), py::arg("allow_unknown") = false,
+      py::arg("threads") = 0,
       "Induces a PCFG from demonstrations (a path or a list of sequences) by MCMC (Sec. 7), with "
       "the options of `mpgc induce` (docs/induction.md). `library` (a promp.Library or a path) "
-      "restricts grammars to connectible primitives and adds `use sequencing`. Returns "
+      "restricts grammars to connectible primitives and adds `use sequencing`; a demonstration "
+      "word "
+      "that is not one of its primitives raises mpg.CompileError at the word unless "
+      "`allow_unknown`. Returns "
       "(Program, report); report['trace'] is a dict of NumPy arrays, one entry per iteration "
       "and chain, with the columns of `mpgc induce --trace`.");
 }

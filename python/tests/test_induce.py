@@ -67,6 +67,27 @@ def test_induce_errors_raise(tictactoe):
         mpg.induce(demos, tictactoe / "missing.promp.json")
 
 
+def test_induce_refuses_words_the_library_lacks_as_the_cli_does(tictactoe, tmp_path):
+    lib = tictactoe / "tictactoe.promp.json"
+    lines = (tictactoe / "demos.txt").read_text().splitlines(keepends=True)
+    first = next(i for i, line in enumerate(lines) if "place_right" in line)
+    lines[first] = lines[first].replace("place_right", "place_rihgt", 1)
+    typo = tmp_path / "typo.txt"
+    typo.write_text("".join(lines))
+    theirs = cli("induce", "--demos", typo, "--library", lib, "-o", tmp_path / "g.mpg",
+                 *SMALL_ARGS, check=False)
+    assert theirs.returncode == 1
+    with pytest.raises(mpg.CompileError) as caught:
+        mpg.induce(typo, lib, **SMALL)
+    assert str(caught.value) == theirs.stderr.rstrip("\n")
+    col = lines[first].index("place_rihgt") + 1
+    assert caught.value.diagnostics[0][:4] == (str(typo), first + 1, col, "error")
+    assert "did you mean 'place_right'?" in caught.value.diagnostics[0][4]
+    program, report = mpg.induce(typo, lib, allow_unknown=True, **SMALL)
+    assert report["unmatched"] == ["place_rihgt"]
+    assert "place_rihgt" in program.format()
+
+
 def test_induce_releases_the_gil(tictactoe):
     # While induce runs in a thread, this thread keeps running: the longest pause between two
     # of its steps is a small part of the call (with the GIL held it would be all of it).

@@ -3,7 +3,9 @@
 # and crash-safe outputs under kill -9 (issue 16); exit codes, --json fields and --from of
 # `mpgc induce` and `mpgc score` (issue 10); `mpgc report` (exit codes, sections, numbers) and
 # the HTML report in headless Chromium (issue 14); induced grammars check whatever the words
-# (induce_words); cairo and Graphviz loaded only for a figure (plot_libraries, issue 12).
+# (induce_words); cairo and Graphviz loaded only for a figure (plot_libraries, issue 12); output
+# files through links, FIFOs, devices and `-`, and misspelt demonstration words (output_files,
+# issue 27).
 if(TARGET mpgc)
   foreach(script determinism crash_safety induce_words)
     add_test(NAME cli_${script}
@@ -21,6 +23,10 @@ if(TARGET mpgc)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_libraries.sh $<TARGET_FILE:mpgc>
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli_plot_libraries PROPERTIES TIMEOUT 120)
+  add_test(NAME cli_output_files
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/output_files.sh $<TARGET_FILE:mpgc>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli_output_files PROPERTIES TIMEOUT 120)
   add_test(NAME cli_report_browser
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.sh $<TARGET_FILE:mpgc>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_browser)

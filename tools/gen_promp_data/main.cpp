@@ -10,13 +10,13 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <numbers>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "ir/files.hpp"
 #include "runtime/promp/connectivity.hpp"
 #include "runtime/promp/demos.hpp"
 #include "runtime/promp/library.hpp"
@@ -42,10 +42,12 @@ double min_jerk(double s) {
   return s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
 }
 
+/// Writes through the project's one writer (ir/files.hpp); prints its error.
 bool write_text(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  return static_cast<bool>(out);
+  std::string error;
+  if (write_file_atomic(path.string(), text, error)) return true;
+  std::fprintf(stderr, "gen_promp_data: %s\n", error.c_str());
+  return false;
 }
 
 // Simulates one primitive from `state`; returns the segment and advances state and clock.
@@ -141,10 +143,7 @@ int run_task(const gen::Task& task, const fs::path& root, std::uint64_t seed) {
   for (const auto& [name, list] : segments) {
     for (size_t k = 0; k < list.size(); ++k) {
       const fs::path file = seg_dir / fmt::format("{}_{:02}.csv", name, k + 1);
-      if (!write_text(file, promp::segment_to_csv(list[k], kDigits))) {
-        std::fprintf(stderr, "%s: cannot write\n", file.c_str());
-        return 1;
-      }
+      if (!write_text(file, promp::segment_to_csv(list[k], kDigits))) return 1;
     }
   }
 
@@ -246,6 +245,9 @@ int main(int argc, char** argv) {
       } else if (arg == "-h" || arg == "--help") {
         std::printf("usage: gen_promp_data [REPO_ROOT] [--seed N]\n");
         return 0;
+      } else if (arg == "-") {  // the output is a folder of files, not one stream
+        std::fprintf(stderr, "gen_promp_data: REPO_ROOT is a folder; '-' (stdout) cannot be one\n");
+        return 2;
       } else {
         root = arg;
       }

@@ -60,32 +60,53 @@ struct PriorFlags {
   }
 };
 
-/// Demonstrations read against `symbols` (unknown words interned as terminals when
-/// `intern_words`, in order of first appearance).
+/// Prints `diags` on stderr, clang-style (with color on a terminal).
+void print_to_stderr(const Diagnostics& diags, const SourceManager& sources) {
+  if (diags.all().empty()) return;
+  std::ostringstream out;
+  diags.print(out, sources, ::isatty(STDERR_FILENO) != 0);
+  std::cerr << out.str();
+}
+
+/// Demonstrations read into `sources` against `symbols` (unknown words interned as terminals
+/// when `intern_words`, in order of first appearance).
 std::optional<ir::Demonstrations> read_demos(const std::string& command, const std::string& path,
-                                             ir::SymbolTable& symbols, bool intern_words) {
+                                             SourceManager& sources, ir::SymbolTable& symbols,
+                                             bool intern_words) {
   std::string error;
   auto text = read_file(path, error);
   if (!text) {
     print_command_error(command, error);
     return std::nullopt;
   }
-  SourceManager sources;
   const FileId f = sources.add(path, std::move(*text));
   Diagnostics diags;
   auto d =
       ir::read_demonstrations(sources, f, symbols, diags,
                               intern_words ? ir::UnknownWords::intern : ir::UnknownWords::error);
-  if (!diags.all().empty()) {
-    std::ostringstream out;
-    diags.print(out, sources, ::isatty(STDERR_FILENO) != 0);
-    std::cerr << out.str();
-  }
+  print_to_stderr(diags, sources);
   if (d && d->sequences.empty()) {
     print_command_error(command, path + ": no demonstrations");
     return std::nullopt;
   }
   return d;
+}
+
+/// With --library (and without --allow-unknown): every demonstration word must be one of the
+/// library's primitives (runtime::check_demonstration_words), or the induced grammar would be
+/// one `mpgc check` rejects. False after printing the errors at their words.
+bool demonstrations_name_primitives(const std::string& library, const SourceManager& sources,
+                                    const ir::Demonstrations& demos,
+                                    const ir::SymbolTable& symbols) {
+  auto lib = promp::load_library(library);
+  if (!lib) {
+    print_command_error("induce", lib.error());
+    return false;
+  }
+  Diagnostics diags;
+  const bool ok = runtime::check_demonstration_words(*lib, library, sources, demos, symbols, diags);
+  print_to_stderr(diags, sources);
+  return ok;
 }
 
 /// The alphabet of a grammar scored or extended on demonstrations: the demonstrations' terminals
@@ -119,16 +140,22 @@ struct FromGrammar {
   std::vector<ir::SymbolId> ids;
 };
 
-/// Loads `--from` and the demonstrations against it (new words become terminals), fills
+/// Loads `--from` and the demonstrations against it (new words become terminals; with
+/// `library`, each word must be one of its primitives), fills
 /// `problem`'s alphabet and corpus, and starts the search from the grammar extended to the
 /// demonstrations it does not generate.
 std::optional<FromGrammar> load_from(const std::string& path, const std::string& demos_path,
+                                     const std::string& library,
                                      grammar::InductionProblem& problem) {
   Loaded loaded = load_program(path, CompileFlags{});
   if (!loaded.program) return std::nullopt;
   FromGrammar f{std::move(*loaded.program), {}, {}};
-  auto demos = read_demos("induce", demos_path, f.program.symbols, true);
+  SourceManager sources;
+  auto demos = read_demos("induce", demos_path, sources, f.program.symbols, true);
   if (!demos) return std::nullopt;
+  if (!library.empty() &&
+      !demonstrations_name_primitives(library, sources, *demos, f.program.symbols))
+    return std::nullopt;
   alphabet_of(f.program, *demos, problem);
   auto g = grammar::from_ir(f.program.symbols, f.program.grammar, problem.alphabet);
   if (!g) {
@@ -158,7 +185,7 @@ struct InduceFlags {
   std::uint64_t seed = 1;
   double t0 = 0.3, t_end = 0.03;
   bool json = false, no_hastings = false, no_polish = false, no_generalise = false,
-       no_frames = false;
+       no_frames = false, allow_unknown = false;
   PriorFlags prior;
   MemoryFlag memory;
 };
@@ -189,12 +216,16 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
                           "--keyword does not go with --from (the grammar declares its keywords)");
       return kExitUsage;
     }
-    from = load_from(o.from, o.demos, problem);
+    from = load_from(o.from, o.demos, o.allow_unknown ? "" : o.library, problem);
     if (!from) return kExitDiagnostics;
   } else {
     ir::SymbolTable symbols;
-    auto demos = read_demos("induce", o.demos, symbols, true);
+    SourceManager sources;
+    auto demos = read_demos("induce", o.demos, sources, symbols, true);
     if (!demos) return kExitDiagnostics;
+    if (!o.library.empty() && !o.allow_unknown &&
+        !demonstrations_name_primitives(o.library, sources, *demos, symbols))
+      return kExitDiagnostics;
     for (std::size_t i = 0; i < symbols.size(); ++i)
       problem.alphabet.push_back(symbols.name(static_cast<ir::SymbolId>(i)));
     problem.corpus = grammar::Corpus::from(demos->sequences);
@@ -357,7 +388,8 @@ int run_score(const ScoreFlags& o) {
   Loaded loaded = load_program(o.grammar, o.flags);
   if (!loaded.program) return kExitDiagnostics;
   ir::Program& program = *loaded.program;
-  auto demos = read_demos("score", o.demos, program.symbols, false);
+  SourceManager sources;
+  auto demos = read_demos("score", o.demos, sources, program.symbols, false);
   if (!demos) return kExitDiagnostics;
   o.memory.apply();
   if (!within_budget("score", o.demos, *demos, program.grammar.rules.size(),
@@ -438,6 +470,7 @@ std::optional<grammar::ConnectivityRelation> library_relation(
 /// An identifier from a file name that is not a keyword: "out/tic-tac.mpg" → "tic_tac",
 /// "grammar.mpg" → "induced_grammar", "1x.mpg" → "induced_1x".
 std::string grammar_name(const std::string& path) {
+  if (is_standard_output(path)) return "induced";
   std::string stem = std::filesystem::path(path).stem().string();
   for (char& c : stem)
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
@@ -454,7 +487,10 @@ std::string induced_program(const grammar::InduceResult& result,
   skel.name = grammar_name(output);
   if (!library.empty()) {
     skel.uses = {"sequencing"};
-    const auto out_dir = std::filesystem::absolute(output).parent_path();
+    // A grammar on the standard output names its library relative to the working folder.
+    const auto out_dir = is_standard_output(output)
+                             ? std::filesystem::current_path()
+                             : std::filesystem::absolute(output).parent_path();
     skel.library =
         std::filesystem::relative(std::filesystem::absolute(library), out_dir).generic_string();
   }
@@ -471,7 +507,13 @@ void add_induce_commands(Registry& registry) {
     cmd->add_option("--from", o->from,
                     "Start from this grammar and extend it to the demonstrations (its names and "
                     "attribute blocks stay where a production survives)");
-    cmd->add_option("--library", o->library, "ProMP library (connectivity, Sec. 6)");
+    cmd->add_option("--library", o->library,
+                    "ProMP library (connectivity, Sec. 6); every demonstration word must be one "
+                    "of its primitives");
+    cmd->add_flag("--allow-unknown", o->allow_unknown,
+                  "With --library: keep demonstration words the library lacks as terminals "
+                  "outside connectivity (a warning each) instead of refusing them; the grammar "
+                  "then does not run with that library");
     cmd->add_option("-o,--output", o->output, "Output .mpg file")->required();
     cmd->add_option("--iterations", o->iterations, "MCMC iterations per chain (400)");
     cmd->add_option("--seed", o->seed, "Seed (1)");

@@ -3,8 +3,10 @@
 // writing files, the warning flags every grammar-reading subcommand accepts.
 #include "tools/mpgc/driver.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <unistd.h>
+#include <array>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -28,6 +30,39 @@ void CompileFlags::add_to(CLI::App& app) {
   app.add_flag("-w", no_warnings_at_all, "Disable all warnings");
   app.add_flag("--renormalize", renormalize,
                "Rescale each rule's probabilities to sum to 1 instead of reporting an error");
+}
+
+int route_standard_output(CLI::App& root) {
+  // Every flag of a subcommand that names a file it writes.
+  constexpr std::array kOutputFlags = {"--output",    "--trace",    "--plot",
+                                       "--plot-tree", "--plot-psi", "--dot",
+                                       "--log",       "--report",   "--trajectory"};
+  CLI::App* app = &root;
+  while (!app->get_subcommands().empty()) app = app->get_subcommands().front();
+  std::vector<std::string> to_stdout;
+  for (const char* name : kOutputFlags) {
+    const CLI::Option* option = app->get_option_no_throw(name);
+    if (option == nullptr || option->count() == 0) continue;
+    if (is_standard_output(option->as<std::string>())) to_stdout.emplace_back(name);
+  }
+  if (to_stdout.empty()) return kExitOk;
+  std::string command = app->get_name();
+  if (app->get_parent() != nullptr && app->get_parent() != &root)
+    command = app->get_parent()->get_name() + " " + command;
+  if (to_stdout.size() > 1) {
+    print_command_error(command, fmt::format("{} write to the standard output; only one output can",
+                                             fmt::join(to_stdout, " and ")));
+    return kExitUsage;
+  }
+  std::fflush(stdout);
+  const int original = ::fcntl(STDOUT_FILENO, F_DUPFD_CLOEXEC, 3);
+  if (original < 0 || ::dup2(STDERR_FILENO, STDOUT_FILENO) < 0) {
+    print_command_error(command,
+                        fmt::format("cannot move the standard output: {}", std::strerror(errno)));
+    return kExitDiagnostics;
+  }
+  set_standard_output(original);
+  return kExitOk;
 }
 
 void add_max_errors_option(CLI::App& app) {

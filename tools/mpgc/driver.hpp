@@ -68,8 +68,14 @@ struct MemoryFlag {
 /// Prints "mpgc COMMAND: error: MESSAGE" on stderr.
 void print_command_error(std::string_view command, std::string_view message);
 
-// read_file and write_file_atomic (crash-safe outputs) are ir/files.hpp's, shared with the
-// Python module and the language server.
+// read_file and write_file_atomic (the one writer of outputs) are ir/files.hpp's, shared with
+// the Python module and the tools.
+
+/// After parsing: when an output flag of the chosen subcommand (-o, --trace, --plot, --dot, …)
+/// names the standard output (`-`, /dev/stdout), the command's own printout goes to stderr and
+/// that output alone to the original standard output, so that it can be piped. Two such flags
+/// are a usage error. Returns the exit code to stop with, or kExitOk to go on.
+int route_standard_output(CLI::App& root);
 
 /// Adds `--max-errors N` to every subcommand: at most N errors are printed (0: all), then
 /// "... and M more errors" (Diagnostics::set_default_max_errors).

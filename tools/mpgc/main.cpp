@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   if (!action) return kExitUsage;
+  if (const int code = route_standard_output(app); code != kExitOk) return code;
   try {
     return action();
   } catch (const mpg::report::MissingLibrary& e) {  // a figure without cairo or Graphviz

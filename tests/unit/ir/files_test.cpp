@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Unit tests of ir/files.hpp: atomic replacement leaves no temporary, stale temporaries of dead
-// processes are removed (those of live ones kept), and in-place rewrites follow symlinks and keep
-// the mode and hard links.
+// processes are removed (those of live ones kept), in-place rewrites keep hard links, and the
+// writer handles every kind of path (files_kinds_test.cpp).
 #include <catch2/catch.hpp>
 
 #include <sys/stat.h>
@@ -115,12 +115,13 @@ TEST_CASE("files: in-place rewrite follows symlinks, keeps the mode and hard lin
     CHECK(fs::hard_link_count(target) == 2);
     CHECK(slurp(second) == "new\n");
   }
-  SECTION("plain replacement replaces a symlink by a file") {
-    const fs::path link = d.path / "link.mpg";
-    fs::create_symlink(target, link);
-    REQUIRE(mpg::write_file_atomic(link.string(), "new\n", error));
-    CHECK_FALSE(fs::is_symlink(link));
-    CHECK(slurp(target) == "old\n");
+  SECTION("plain replacement gives a file with hard links new contents under its name only") {
+    const fs::path second = d.path / "second.mpg";
+    fs::create_hard_link(target, second);
+    REQUIRE(mpg::write_file_atomic(target.string(), "new\n", error));
+    CHECK(fs::hard_link_count(target) == 1);
+    CHECK(slurp(target) == "new\n");
+    CHECK(slurp(second) == "old\n");
   }
 }
 
