@@ -24,7 +24,8 @@ void add_compile_command(Registry& registry) {
       ->capture_default_str();
   cmd->add_flag("--expand", opts->expand,
                 "Apply the attribute schemes and inline the modules: a standalone program");
-  cmd->add_option("-o,--output", opts->output, "Write to this file instead of stdout");
+  cmd->add_option("-o,--output", opts->output,
+                  "Write to this file instead of stdout (a symlink is followed to its target)");
   opts->flags.add_to(*cmd);
   cmd->callback([opts, &registry] {
     registry.action = [opts] {

@@ -514,7 +514,7 @@ void add_induce_commands(Registry& registry) {
                   "With --library: keep demonstration words the library lacks as terminals "
                   "outside connectivity (a warning each) instead of refusing them; the grammar "
                   "then does not run with that library");
-    cmd->add_option("-o,--output", o->output, "Output .mpg file")->required();
+    cmd->add_option("-o,--output", o->output, "Output .mpg file (- for stdout)")->required();
     cmd->add_option("--iterations", o->iterations, "MCMC iterations per chain (400)");
     cmd->add_option("--seed", o->seed, "Seed (1)");
     cmd->add_option("--chains", o->chains, "Independent chains, run in parallel (16; paper: 1)");

@@ -647,7 +647,7 @@ void add_pcfg_commands(Registry& registry) {
     auto o = std::make_shared<FitOpts>();
     cmd->add_option("GRAMMAR", o->grammar, "Grammar file (.mpg)")->required();
     cmd->add_option("--demos", o->demos, "Demonstrations file (one per line)")->required();
-    cmd->add_option("-o,--output", o->output, "Output grammar file")->required();
+    cmd->add_option("-o,--output", o->output, "Output grammar file (- for stdout)")->required();
     cmd->add_option("--tolerance", o->tolerance,
                     "Stop when ln p(D|G) improves by less than this, relative to |ln p(D|G)|")
         ->capture_default_str();

@@ -281,7 +281,8 @@ void add_promp_command(Registry& registry) {
       promp_cmd->add_subcommand("learn", "Learn a library from CSV segments (files or folders)");
   learn_cmd->add_option("SEGMENTS", learn->segments, "CSV segment files or folders of them")
       ->required();
-  learn_cmd->add_option("-o,--output", learn->output, "Library file to write")->required();
+  learn_cmd->add_option("-o,--output", learn->output, "Library file to write (- for stdout)")
+      ->required();
   learn_cmd->add_option("--basis", learn->basis, "Basis functions per DOF")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();

@@ -276,7 +276,7 @@ void add_report_command(Registry& registry) {
       "Write one self-contained HTML page for a grammar, a library, demonstrations, "
       "a run and an induction (each section when its input is given)");
   auto o = std::make_shared<ReportFlags>();
-  cmd->add_option("-o,--output", o->output, "Output .html file")->required();
+  cmd->add_option("-o,--output", o->output, "Output .html file (- for stdout)")->required();
   cmd->add_option("--grammar", o->grammar,
                   "Grammar file (.mpg): shown coloured; parses the "
                   "demonstrations; runs");
