@@ -41,6 +41,24 @@ def test_learn_matches_cli(learned, tictactoe, tmp_path):
     assert again.names == learned.names and again.dofs == learned.dofs
 
 
+def test_save_writes_through_a_link_like_the_cli(learned, tictactoe, tmp_path):
+    out = tmp_path / "cli.json"
+    cli("promp", "learn", tictactoe / "segments", "--basis", 8, "--categories",
+        tictactoe / "categories.json", "-o", out)
+    (tmp_path / "real").mkdir()
+    target = tmp_path / "real" / "lib.json"
+    target.write_text("old")
+    target.chmod(0o640)
+    link = tmp_path / "link.json"
+    link.symlink_to(target)
+    learned.save(link)
+    assert link.is_symlink()
+    assert target.read_text() == out.read_text()
+    assert target.stat().st_mode & 0o7777 == 0o640
+    with pytest.raises(mpg.Error, match="is a directory"):
+        learned.save(tmp_path / "real")
+
+
 def test_categories_as_dicts(learned, tictactoe):
     cats = json.loads((tictactoe / "categories.json").read_text())["categories"]
     segments, dofs = load_segments(tictactoe / "segments")

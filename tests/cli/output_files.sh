@@ -83,6 +83,46 @@ mkdir -p folder
 expect_exit 1 "$MPGC" fit "$G" --demos "$D" -o folder
 grep -q "folder: cannot write: is a directory" "$T/err" || fail "folder: $(cat "$T/err")"
 
+# Every output flag of every command: through a link (the link stays, its target gets the
+# output and keeps its mode 0640) and to `-` (the output on stdout, no file named `-`).
+RUN=(run "$G" --start home --target stone=pick_near --target field=place_right)
+cases=(
+  "mpg|compile $G -o @"
+  "mpg|fit $G --demos $D -o @"
+  "mpg|induce --demos $D -o @ ${SMALL[*]}"
+  "csv|induce --demos $D -o trace_run.mpg --trace @ ${SMALL[*]}"
+  "svg|induce --demos $D -o plot_run.mpg --plot @ ${SMALL[*]}"
+  "json|promp learn $TTT/segments --categories $TTT/categories.json -o @"
+  "svg|promp show lib.json --plot @"
+  "svg|promp show lib.json --plot-psi @"
+  "svg|promp connect lib.json --demos $D --plot @"
+  "svg|parse $G --demos $D --plot @"
+  "dot|${RUN[*]} --dot @"
+  "svg|${RUN[*]} --plot-tree @"
+  "html|${RUN[*]} --report @"
+  "csv|${RUN[*]} --trajectory @"
+  "svg|${RUN[*]} --plot @"
+  "jsonl|${RUN[*]} --log @"
+  "html|report --grammar $G -o @"
+)
+k=0
+for c in "${cases[@]}"; do
+  k=$((k + 1)); ext=${c%%|*}; args=${c#*|}
+  echo old >"real/$k.$ext"
+  chmod 0640 "real/$k.$ext"
+  ln -s "real/$k.$ext" "out_$k.$ext"
+  # shellcheck disable=SC2086  # the case's words are split on purpose
+  "$MPGC" ${args//@/out_$k.$ext} >/dev/null 2>"err_$k" || fail "$args (link): $(head -c 300 "err_$k")"
+  [ -L "out_$k.$ext" ] || fail "$args: the link was replaced"
+  [ "$(cat "real/$k.$ext")" != old ] && [ -s "real/$k.$ext" ] || fail "$args: target not written"
+  [ "$(stat -c %a "real/$k.$ext")" = 640 ] || fail "$args: mode $(stat -c %a "real/$k.$ext")"
+  # shellcheck disable=SC2086
+  "$MPGC" ${args//@/-} >"stdout_$k" 2>"err_$k" || fail "$args (-): $(head -c 300 "err_$k")"
+  [ -s "stdout_$k" ] || fail "$args: nothing on stdout for -"
+  [ "$ext" != svg ] || grep -q '<svg' "stdout_$k" || fail "$args: - is not SVG"
+  [ -e ./- ] && { fail "$args: wrote a file named -"; rm -f ./-; }
+done
+
 # A misspelt demonstration word: an error at its file:line:col (the column found here from the
 # text), a did-you-mean, exit 1 and no output file; --allow-unknown keeps the old behaviour.
 sed '0,/place_right/s//place_rihgt/' "$D" >typo.txt
