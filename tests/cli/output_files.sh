@@ -133,6 +133,11 @@ grep -q "^typo.txt:$line:$col: error: unknown primitive 'place_rihgt'" "$T/err" 
   fail "induce typo: no error at typo.txt:$line:$col: $(head -c 400 "$T/err")"
 grep -q "did you mean 'place_right'?" "$T/err" || fail "induce typo: no did-you-mean"
 [ -e typo.mpg ] && fail "induce typo: the grammar was written"
+expect_exit 1 "$MPGC" induce --from "$G" --demos typo.txt --library lib.json -o typo.mpg \
+  "${SMALL[@]}"
+grep -q "^typo.txt:$line:$col: error: unknown primitive 'place_rihgt'" "$T/err" ||
+  fail "induce --from with a typo: $(head -c 400 "$T/err")"
+[ -e typo.mpg ] && fail "induce --from with a typo: the grammar was written"
 expect_exit 0 "$MPGC" induce --demos typo.txt --library lib.json -o typo.mpg "${SMALL[@]}" \
   --allow-unknown
 grep -q "warning: terminal 'place_rihgt' is not in lib.json" "$T/err" ||
