@@ -4,8 +4,6 @@
 
 #include <fmt/format.h>
 
-#include <unordered_map>
-
 #include "ir/names.hpp"
 #include "runtime/promp/connectivity.hpp"
 
@@ -47,29 +45,32 @@ Expected<LibraryRelation> library_relation(const promp::Library& library,
 bool check_demonstration_words(const promp::Library& library, std::string_view library_name,
                                const SourceManager& sources, const ir::Demonstrations& demos,
                                const ir::SymbolTable& symbols, Diagnostics& diagnostics) {
-  struct Unknown {
+  // Per symbol: whether it was looked up, whether the library has it, where it first occurs
+  // and how often (unknown words only).
+  struct Word {
+    bool seen = false, known = false;
     SourceRange first;
     std::size_t count = 0;
   };
-  std::unordered_map<ir::SymbolId, Unknown> unknown;
-  std::vector<ir::SymbolId> order;  // first appearance
+  std::vector<Word> words(symbols.size());
+  std::vector<ir::SymbolId> order;  // the unknown words, in order of first appearance
   for (std::size_t i = 0; i < demos.sequences.size(); ++i)
     for (std::size_t k = 0; k < demos.sequences[i].size(); ++k) {
       const ir::SymbolId t = demos.sequences[i][k];
-      auto found = unknown.find(t);
-      if (found == unknown.end()) {
-        if (library.index_of(symbols.name(t)) >= 0) {
-          unknown.emplace(t, Unknown{{}, 0});  // known: counted as zero
-          continue;
+      Word& w = words[t];
+      if (!w.seen) {
+        w.seen = true;
+        w.known = library.index_of(symbols.name(t)) >= 0;
+        if (!w.known) {
+          w.first = ir::word_range(sources, demos.ranges[i], k);
+          order.push_back(t);
         }
-        found = unknown.emplace(t, Unknown{ir::word_range(sources, demos.ranges[i], k), 0}).first;
-        order.push_back(t);
       }
-      if (found->second.first.valid()) ++found->second.count;
+      if (!w.known) ++w.count;
     }
   const std::vector<std::string> primitives = library.names();
   for (const ir::SymbolId t : order) {
-    const Unknown& u = unknown.at(t);
+    const Word& u = words[t];
     const std::string& word = symbols.name(t);
     std::string more = u.count > 1 ? fmt::format(" ({} occurrences)", u.count) : "";
     Diagnostic& d = diagnostics.error(

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // Unit tests of the demonstrations reader (ir/demos.hpp): comments, blank lines, repeats,
-// and clang-style errors naming file:line:col.
+// and clang-style errors naming file:line:col, with a did-you-mean among the terminals.
 #include <catch2/catch.hpp>
 #include <sstream>
 #include <string>
@@ -63,6 +63,20 @@ TEST_CASE("demonstrations: unknown terminals are errors at file:line:col", "[dem
   CHECK_THAT(text, Catch::Contains("d.txt:2:6: error: unknown terminal 'bogus'"));
   CHECK_THAT(text, Catch::Contains("d.txt:3:1: error: 'START' is a non-terminal"));
   CHECK(format_position(sources, diags.all()[0].range) == "d.txt:2:6");
+}
+
+TEST_CASE("demonstrations: an unknown word near a terminal gets a did-you-mean", "[demos]") {
+  auto b = test::build("START -> pick_far place_right : 1.0\n");
+  SourceManager sources;
+  // One edit, two edits, a non-terminal's near-spelling (never suggested) and a far word.
+  const FileId f = sources.add("d.txt", "pick_fra place_rihgt\nSTAR xyzzy\n");
+  Diagnostics diags;
+  CHECK_FALSE(ir::read_demonstrations(sources, f, b.symbols, diags));
+  REQUIRE(diags.all().size() == 4);
+  CHECK(diags.all()[0].message == "unknown terminal 'pick_fra'; did you mean 'pick_far'?");
+  CHECK(diags.all()[1].message == "unknown terminal 'place_rihgt'; did you mean 'place_right'?");
+  CHECK(diags.all()[2].message == "unknown terminal 'STAR'");
+  CHECK(diags.all()[3].message == "unknown terminal 'xyzzy'");
 }
 
 TEST_CASE("demonstrations: unknown words interned as terminals in order of first appearance",

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // Unit tests of the library-to-inducer adapter (runtime/library_relation.hpp) on the tic-tac-toe
 // example: every demonstrated pair is connectible (ε is at most the smallest demonstrated
-// overlap), the relation follows the alphabet's order, and missing terminals are reported.
+// overlap), the relation follows the alphabet's order, missing terminals are reported, and
+// demonstration words the library lacks are errors at their words with a did-you-mean.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -97,4 +98,53 @@ TEST_CASE("library relation: follows the alphabet order and reports missing term
       CHECK(rel->relation.connectible[ot][to_other(static_cast<ir::SymbolId>(u))] ==
             base->relation.connectible[t][u]);
   }
+}
+
+TEST_CASE("library relation: demonstration words the library lacks are errors at their words",
+          "[library_relation]") {
+  const std::string dir = std::string(MPG_SOURCE_DIR) + "/examples/tictactoe";
+  auto lib = promp::load_library(dir + "/tictactoe.promp.json");
+  REQUIRE(lib.ok());
+  SourceManager sources;
+  // Line 2 holds two misspellings, line 3 the second one again and a word far from any name.
+  const std::string text =
+      "pick_far close place_left open home\n"
+      "pick_far clse place_rihgt open home\n"
+      "# a comment\n"
+      "place_rihgt zzzzzz\n";
+  const FileId f = sources.add("typo.txt", text);
+  ir::SymbolTable symbols;
+  Diagnostics read;
+  auto demos = ir::read_demonstrations(sources, f, symbols, read, ir::UnknownWords::intern);
+  REQUIRE(demos);
+  Diagnostics diags;
+  CHECK_FALSE(
+      runtime::check_demonstration_words(*lib, "lib.json", sources, *demos, symbols, diags));
+  const auto& all = diags.all();
+  REQUIRE(all.size() == 3);
+  // Positions from the text: line 2 starts at byte 36, "clse" 9 bytes in, "place_rihgt" 14.
+  const std::size_t line2 = text.find('\n') + 1;
+  CHECK(all[0].range.begin == line2 + 9);
+  CHECK(all[0].range.end == line2 + 13);
+  CHECK(all[0].message ==
+        "unknown primitive 'clse': lib.json has no such primitive; did you mean 'close'?");
+  CHECK(all[0].notes.size() == 1);
+  CHECK(all[1].range.begin == line2 + 14);
+  CHECK(all[1].message ==
+        "unknown primitive 'place_rihgt' (2 occurrences): lib.json has no such "
+        "primitive; did you mean 'place_right'?");
+  CHECK(all[1].notes.empty());
+  CHECK(all[2].range.begin == text.find("zzzzzz"));
+  CHECK(all[2].message == "unknown primitive 'zzzzzz': lib.json has no such primitive");
+
+  Diagnostics clean;
+  SourceManager good_sources;
+  const FileId g = good_sources.add("good.txt", "pick_far close place_left open home\n");
+  ir::SymbolTable good_symbols;
+  auto good =
+      ir::read_demonstrations(good_sources, g, good_symbols, clean, ir::UnknownWords::intern);
+  REQUIRE(good);
+  CHECK(runtime::check_demonstration_words(*lib, "lib.json", good_sources, *good, good_symbols,
+                                           clean));
+  CHECK(clean.all().empty());
 }
