@@ -131,7 +131,8 @@ TEST_CASE("demonstration files resolve to primitive indices", "[promp][demos]") 
   CHECK(ok->at(1) == std::vector<int>{1, 0});
   auto bad = read_demos(text, {"a", "b"}, "d.txt");
   REQUIRE_FALSE(bad.ok());
-  CHECK(bad.error() == "d.txt:2:8: unknown terminal 'c'");
+  // 'c' is one edit from both primitives: the first of the closest is suggested.
+  CHECK(bad.error() == "d.txt:2:8: unknown terminal 'c'; did you mean 'a'?");
 }
 
 TEST_CASE("truncated CSV segments fail cleanly or parse", "[promp][csv][malformed]") {
