@@ -183,7 +183,8 @@ bool replace_by_rename(const fs::path& target, std::string_view contents, const 
   }
   bool ok = write_all(fd, contents);
   if (ok && kept != nullptr) {
-    (void)::fchown(fd, kept->st_uid, kept->st_gid);  // best effort: only root may give files away
+    // Best effort: only root may give a file away, so another owner's file becomes ours.
+    [[maybe_unused]] const int owned = ::fchown(fd, kept->st_uid, kept->st_gid);
     ok = ::fchmod(fd, kept->st_mode & 07777) == 0;
   }
   if (ok) ok = ::fsync(fd) == 0;

@@ -88,7 +88,7 @@ TEST_CASE("writer: a new regular file gets 0666 & ~umask", "[files]") {
   CHECK(entries_in(d.path) == 1);
 }
 
-TEST_CASE("writer: an existing file keeps its mode 0640", "[files]") {
+TEST_CASE("writer: an existing file keeps its mode 0640 (and, as root, its owner)", "[files]") {
   Scratch d;
   const fs::path out = d.path / "kept.mpg";
   std::string error;
@@ -98,6 +98,15 @@ TEST_CASE("writer: an existing file keeps its mode 0640", "[files]") {
   CHECK(contents_of(out) == "new\n");
   CHECK(mode_of(out) == 0640);
   CHECK(entries_in(d.path) == 1);
+  if (::geteuid() == 0) {  // only root may keep another user's file theirs
+    REQUIRE(::chown(out.c_str(), 65534, 65534) == 0);
+    REQUIRE(mpg::write_file_atomic(out.string(), "theirs\n", error));
+    struct stat st {};
+    REQUIRE(::stat(out.c_str(), &st) == 0);
+    CHECK(st.st_uid == 65534);
+    CHECK(st.st_gid == 65534);
+    CHECK(mode_of(out) == 0640);
+  }
 }
 
 TEST_CASE("writer: symlinks are followed to their final target", "[files]") {
