@@ -168,6 +168,10 @@ TEST_CASE("writer: a FIFO is written as a stream to its reader", "[files]") {
   });
   std::string error;
   const bool ok = mpg::write_file_atomic(fifo.string(), text, error);
+  if (!ok) {  // release a reader still waiting in open() for a writer, so the test fails, not hangs
+    const int fd = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd >= 0) ::close(fd);
+  }
   reader.join();
   REQUIRE(ok);
   CHECK(read == text);
