@@ -2,6 +2,9 @@
 // The ProMP library as the inducer's connectivity relation (runtime/).
 #include "runtime/library_relation.hpp"
 
+#include <fmt/format.h>
+
+#include "ir/names.hpp"
 #include "runtime/promp/connectivity.hpp"
 
 namespace mpg::runtime {
@@ -37,6 +40,49 @@ Expected<LibraryRelation> library_relation(const promp::Library& library,
       if (index[u] >= 0) rel.connectible[t][u] = con->connectible(index[t], index[u]) ? 1 : 0;
   }
   return out;
+}
+
+bool check_demonstration_words(const promp::Library& library, std::string_view library_name,
+                               const SourceManager& sources, const ir::Demonstrations& demos,
+                               const ir::SymbolTable& symbols, Diagnostics& diagnostics) {
+  // Per symbol: whether it was looked up, whether the library has it, where it first occurs
+  // and how often (unknown words only).
+  struct Word {
+    bool seen = false, known = false;
+    SourceRange first;
+    std::size_t count = 0;
+  };
+  std::vector<Word> words(symbols.size());
+  std::vector<ir::SymbolId> order;  // the unknown words, in order of first appearance
+  for (std::size_t i = 0; i < demos.sequences.size(); ++i)
+    for (std::size_t k = 0; k < demos.sequences[i].size(); ++k) {
+      const ir::SymbolId t = demos.sequences[i][k];
+      Word& w = words[t];
+      if (!w.seen) {
+        w.seen = true;
+        w.known = library.index_of(symbols.name(t)) >= 0;
+        if (!w.known) {
+          w.first = ir::word_range(sources, demos.ranges[i], k);
+          order.push_back(t);
+        }
+      }
+      if (!w.known) ++w.count;
+    }
+  const std::vector<std::string> primitives = library.names();
+  for (const ir::SymbolId t : order) {
+    const Word& u = words[t];
+    const std::string& word = symbols.name(t);
+    std::string more = u.count > 1 ? fmt::format(" ({} occurrences)", u.count) : "";
+    Diagnostic& d = diagnostics.error(
+        u.first, fmt::format("unknown primitive '{}'{}: {} has no such primitive{}", word, more,
+                             library_name, ir::did_you_mean(word, primitives)));
+    if (t == order.front())
+      d.notes.push_back({{},
+                         "a grammar induced with a library names its primitives; to keep other "
+                         "words as terminals outside connectivity, allow unknown words "
+                         "(mpgc induce --allow-unknown, allow_unknown=True in Python)"});
+  }
+  return order.empty();
 }
 
 }  // namespace mpg::runtime
