@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // bench_runtime (bench/): a tic-tac-toe run end to end (load the library, compile, lower,
 // evaluate), the batch throughput of 10000 tic-tac-toe runs (seeds 0..9999) on 1 and 2 threads,
-// and of the 40-primitive assembly grammar with its documented targets, in runs/s.
-// Usage: bench_runtime [TICTACTOE_RUNS=10000] [ASSEMBLY_RUNS=500]
+// of the 40-primitive assembly grammar with its documented targets, and of the same turns
+// written as a right recursion (TURNS -> TURN TURNS | TURN) for 8 and for 64 targets, in runs/s.
+// Usage: bench_runtime [TICTACTOE_RUNS=10000] [ASSEMBLY_RUNS=500] [RECURSIVE_RUNS=100]
 #include <fmt/format.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -32,15 +33,39 @@ struct Task {
   runtime::RunOptions ro;
 };
 
-bool load(Task& t, const std::string& dir, const std::string& name) {
-  auto text = promp::read_text_file(dir + name + ".mpg");
-  auto lib = promp::load_library(dir + name + ".promp.json");
-  if (!text || !lib) return false;
+/// The assembly's turns as a right recursion: any number of board and screw turns.
+constexpr const char* kRecursiveTurns = R"(grammar turns
+use sequencing
+terminal take_board { keywords = ["board"] }
+terminal take_screw { keywords = ["screw"] }
+terminal give_board, close_board, open_board
+terminal give_screw, close_screw, open_screw
+terminal home
+start START
+START -> TURNS (1.0)
+TURNS -> TURN TURNS (0.8) | TURN (0.2)
+TURN -> take_board close_board give_board open_board home (0.5)
+      | take_screw close_screw give_screw open_screw home (0.5)
+)";
+
+/// Compiles `name`.mpg of `dir` (or `text`, when given) against `dir`/`library`.promp.json.
+bool load(Task& t, const std::string& dir, const std::string& name,
+          const char* text_or_null = nullptr, const std::string& library = {}) {
+  std::string text;
+  if (text_or_null) {
+    text = text_or_null;
+  } else {
+    auto read = promp::read_text_file(dir + name + ".mpg");
+    if (!read) return false;
+    text = read.value();
+  }
+  auto lib = promp::load_library(dir + (library.empty() ? name : library) + ".promp.json");
+  if (!lib) return false;
   t.lib = std::move(lib.value());
   Diagnostics diags;
   frontend::CompileOptions opts;
   opts.resolve_module = stdlib::find_module;
-  t.program = frontend::compile_text(t.sources, name + ".mpg", *text, opts, diags);
+  t.program = frontend::compile_text(t.sources, name + ".mpg", text, opts, diags);
   if (!t.program) return false;
   t.exe = runtime::lower(*t.program, &t.lib, diags);
   if (!t.exe) return false;
@@ -76,13 +101,36 @@ void batch(const Task& t, const char* what, int runs) {
   }
 }
 
+/// Targets for `k` turns, boards and screws alternating: the documented points, repeated.
+runtime::Value turn_targets(int k) {
+  runtime::Value at = runtime::Value::make_map();
+  std::vector<runtime::Value> boards, screws;
+  const double board_a1[] = {0.57, 0.59, 0.61, 0.63}, screw_a1[] = {0.98, 0.995, 1.01, 1.025};
+  for (int i = 0; i < k; ++i) {
+    Eigen::VectorXd q(8);
+    if (i % 2 == 0) {
+      q << board_a1[i / 2 % 4], 0.31, -0.21, -1.60, 0.11, 1.92, 0.49, 0;
+      boards.push_back(runtime::Value::make_point(q));
+    } else {
+      q << screw_a1[i / 2 % 4], 0.50, 0.19, -1.30, -0.11, 1.71, 1.20, 0;
+      screws.push_back(runtime::Value::make_point(q));
+    }
+  }
+  at.at_key("board") = runtime::Value::make_list(std::move(boards));
+  at.at_key("screw") = runtime::Value::make_list(std::move(screws));
+  return at;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int runs = argc > 1 ? std::atoi(argv[1]) : 10000;
   int assembly_runs = argc > 2 ? std::atoi(argv[2]) : 500;
-  if (runs < 1 || assembly_runs < 0) {
-    std::fprintf(stderr, "usage: bench_runtime [TICTACTOE_RUNS>=1] [ASSEMBLY_RUNS>=0]\n");
+  int recursive_runs = argc > 3 ? std::atoi(argv[3]) : 100;
+  if (runs < 1 || assembly_runs < 0 || recursive_runs < 0) {
+    std::fprintf(stderr,
+                 "usage: bench_runtime [TICTACTOE_RUNS>=1] [ASSEMBLY_RUNS>=0] "
+                 "[RECURSIVE_RUNS>=0]\n");
     return 2;
   }
   const std::string examples = std::string(MPG_SOURCE_DIR) + "/examples/";
@@ -122,4 +170,14 @@ int main(int argc, char** argv) {
   at.at_key("screw") = runtime::Value::make_list(std::move(screws));
   set(as, "targets", at);
   batch(as, "assembly", assembly_runs);
+  if (recursive_runs == 0) return 0;
+
+  Task rec;
+  if (!load(rec, examples + "assembly/", "turns", kRecursiveTurns, "assembly")) return 1;
+  set(rec, "initial", end_of(rec, "home"));
+  for (int k : {8, 64}) {
+    set(rec, "targets", turn_targets(k));
+    batch(rec, k == 8 ? "recursive turns, 8 targets" : "recursive turns, 64 targets",
+          k == 8 ? recursive_runs : std::max(1, recursive_runs / 10));
+  }
 }
