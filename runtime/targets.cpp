@@ -152,17 +152,35 @@ void compute_target_bounds(Executable& exe) {
 
 void add_target_notes(const Executable& exe, const RunOptions& options, Explanation& why) {
   int i = exe.param_index("targets");
-  if (i < 0 || static_cast<std::size_t>(i) >= options.params.size() || !options.params[i]) return;
+  if (i < 0 || static_cast<std::size_t>(i) >= options.params.size() || !options.params[i] ||
+      exe.start_symbol == ir::kNoSymbol)
+    return;
   std::vector<std::string> notes;
+  std::int64_t total = 0;
   for (const auto& [key, points] : options.params[static_cast<std::size_t>(i)]->map) {
     auto cap = keyword_capacity(exe, key);
     auto given = static_cast<std::int64_t>(points.list.size());
+    total += given;
+    const std::int64_t least = keyword_counts(exe, key, false)[exe.start_symbol];
+    if (least > given)
+      notes.push_back(
+          fmt::format("{} '{}' target{} given, but every sequence of the grammar hands "
+                      "over at least {} (it has at least {} terminal{} with keyword "
+                      "'{}')",
+                      given, key, given == 1 ? "" : "s", least, least, least == 1 ? "" : "s", key));
     if (!cap || *cap >= given) continue;
     notes.push_back(
         fmt::format("{} '{}' target{} given, but the grammar hands over at most {} "
                     "(no sequence has more than {} terminal{} with keyword '{}')",
                     given, key, given == 1 ? "" : "s", *cap, *cap, *cap == 1 ? "" : "s", key));
   }
+  // Each terminal with keywords takes one target of each of its keys.
+  const std::int64_t least = keyword_counts(exe, "", false)[exe.start_symbol];
+  if (notes.empty() && least > total)
+    notes.push_back(
+        fmt::format("{} target{} given, but every sequence of the grammar has at least "
+                    "{} terminals with keywords, each of which takes one",
+                    total, total == 1 ? "" : "s", least));
   why.notes.insert(why.notes.begin(), notes.begin(), notes.end());
 }
 

@@ -144,3 +144,21 @@ def test_list_params_are_python_values(tmp_path):
         program.run(None, params={"holes": [1, "two"]})
     with pytest.raises(ValueError, match="holes: not a list<int>"):
         program.run(None, params={"holes": {"a": 1}})
+
+
+def test_best_is_the_cli_best_and_independent_of_the_seed(setup):
+    # Only the stone decides: pick_near (0.4) reaches it, pick_far (0.6) does not, and of the
+    # fields TO -> RIGHT home has 0.53 against 0.47, so the most probable satisfying derivation
+    # picks near and places right for every seed, as `mpgc run --best` does.
+    program, lib, end = setup
+    targets = {"stone": [end["pick_near"]], "field": [end["place_right"]]}
+    runs = program.run_many([0, 1, 2, 3], lib, start=end["home"], targets=targets, best=True)
+    assert all(r.ok for r in runs)
+    assert {tuple(r.sequence) for r in runs} == {("pick_near", "close", "place_right", "open",
+                                                 "home")}
+    c = cli_run(program, end, end["pick_near"], end["place_right"], "--best", "--seed", 7)
+    assert c.returncode == 0
+    assert c.stdout.split("sequence: ")[1].split() == runs[0].sequence
+    # MOVE's two productions: one runs on, the other waits, which a budget of 0 forbids.
+    with pytest.raises(mpg.RunError, match="budget of 0 open partial derivations"):
+        program.run(lib, start=end["home"], targets=targets, max_open=0)

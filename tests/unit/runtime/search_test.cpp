@@ -126,6 +126,22 @@ TEST_CASE("recursion bound by targets: right, left, nested and mutual, 1 to 8 ta
   }
 }
 
+TEST_CASE("too few targets for the shortest sequence: unsatisfiable, with the count as a note") {
+  // START -> TURN TURNS: every sequence has at least two turns, each taking one target.
+  std::string text = turns_grammar("TURNS -> TURN TURNS (0.5) | TURN (0.5)\n");
+  text.replace(text.find("START -> TURNS"), 14, "START -> TURN TURNS");
+  auto c = test::compile(text, assembly_library());
+  REQUIRE(c->exe);
+  auto r = run_turns(*c, 1, 0, false);
+  REQUIRE_FALSE(r.ok);
+  REQUIRE_FALSE(r.error);
+  REQUIRE(r.explanation);
+  const std::string why = runtime::format_explanation(*c->exe, *r.explanation, &c->sources);
+  CHECK_THAT(why, Catch::Contains("1 target given, but every sequence of the grammar has at "
+                                  "least 2 terminals with keywords"));
+  CHECK(run_turns(*c, 2, 0, false).ok);
+}
+
 TEST_CASE("an unbounded repetition samples its geometric law, and an assert conditions it") {
   // SUGARS -> add_sugar SUGARS (0.6) | add_sugar (0.4): n sugars with probability 0.6^(n-1) 0.4.
   // With `assert SUGARS.n <= 3` the law is conditioned on n <= 3: weights 0.4, 0.24, 0.144.
