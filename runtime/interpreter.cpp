@@ -47,7 +47,7 @@ std::int64_t checked_int(Op op, std::int64_t a, std::int64_t b, SourceRange at) 
       overflow = __builtin_mul_overflow(a, b, &r);
       break;
     case Op::Mod:
-      if (b == 0) throw EvalError{"modulo by zero", at};
+      if (b == 0) throw EvalError{"modulo by zero", at, true};
       // INT64_MIN % -1 is 0 mathematically, but the division behind it overflows (SIGFPE).
       r = b == -1 ? 0 : a % b;
       break;
@@ -55,14 +55,14 @@ std::int64_t checked_int(Op op, std::int64_t a, std::int64_t b, SourceRange at) 
       break;
   }
   if (overflow && op == Op::Neg)
-    throw EvalError{fmt::format("integer overflow: -({}) does not fit in 64 bits", b), at};
+    throw EvalError{fmt::format("integer overflow: -({}) does not fit in 64 bits", b), at, true};
   if (overflow)
     throw EvalError{fmt::format("integer overflow: {} {} {} does not fit in 64 bits", a,
                                 op == Op::Add   ? "+"
                                 : op == Op::Mul ? "*"
                                                 : "-",
                                 b),
-                    at};
+                    at, true};
   return r;
 }
 
@@ -217,7 +217,7 @@ bool Interpreter::run_code(const Code& c, std::uint32_t cid, Frame& f, std::uint
         continue;
       }
     } else {
-      if (exec(c, cid, in, f, failures)) {
+      if (exec_or_fail(c, cid, in, f, failures)) {
         ++i;
         continue;
       }
@@ -329,6 +329,20 @@ bool Interpreter::exec(const Code& c, std::uint32_t cid, const Instr& in, Frame&
   return true;
 }
 
+bool Interpreter::exec_or_fail(const Code& c, std::uint32_t cid, const Instr& in, Frame& f,
+                               std::vector<Failure>* failures) {
+  try {
+    return exec(c, cid, in, f, failures);
+  } catch (const EvalError& e) {
+    if (!e.fails_alternative || opts_.strict) throw;
+    if (failures && failures->size() < 4)
+      failures->push_back({cid, e.range.valid() ? e.range : in.range,
+                           e.message + " (the alternative fails; --strict makes it an error)",
+                           nullptr});
+    return false;
+  }
+}
+
 Value* Interpreter::lvalue(const Code& c, std::uint32_t id, Frame& f) {
   const Node& n = exe_.nodes[id];
   switch (n.op) {
@@ -343,7 +357,7 @@ Value* Interpreter::lvalue(const Code& c, std::uint32_t id, Frame& f) {
       if (base->kind == Value::Kind::List) {
         if (k.integer < 0 || k.integer >= base->size())
           throw EvalError{fmt::format("index {} out of range (size {})", k.integer, base->size()),
-                          n.range};
+                          n.range, true};
         return &base->list[static_cast<std::size_t>(k.integer)];
       }
       break;
@@ -386,12 +400,12 @@ Value Interpreter::eval(const Code& c, std::uint32_t id, Frame& f) {
       Value k = eval(c, n.args[1], f);
       if (base.kind == K::Map) {
         const Value* e = base.find(k.text);
-        if (!e) throw EvalError{fmt::format("no key \"{}\" in the map", k.text), n.range};
+        if (!e) throw EvalError{fmt::format("no key \"{}\" in the map", k.text), n.range, true};
         return *e;
       }
       if (k.integer < 0 || k.integer >= base.size())
         throw EvalError{fmt::format("index {} out of range (size {})", k.integer, base.size()),
-                        n.range};
+                        n.range, true};
       if (base.kind == K::Point)
         return Value::make_number(base.point[static_cast<Eigen::Index>(k.integer)]);
       if (base.kind == K::String)
@@ -447,7 +461,7 @@ Value Interpreter::eval_binary(const Node& n, Value a, Value b) {
       if (b.kind == K::Point) return Value::make_point(b.point * a.as_double());
       return Value::make_number(a.as_double() * b.as_double());
     case Op::Div:
-      if (ints && b.integer == 0) throw EvalError{"division by zero", n.range};
+      if (ints && b.integer == 0) throw EvalError{"division by zero", n.range, true};
       if (a.kind == K::Point) return Value::make_point(a.point / b.as_double());
       return Value::make_number(a.as_double() / b.as_double());
     case Op::Mod:

@@ -46,6 +46,10 @@ class Interpreter {
   /// failed (recorded in `failures` when given).
   bool exec(const Code& c, std::uint32_t cid, const Instr& in, Frame& f,
             std::vector<Failure>* failures);
+  /// exec, where a value error of the alternative (EvalError::fails_alternative) fails the
+  /// statement like a false assert, recorded in `failures` (unless the run is strict).
+  bool exec_or_fail(const Code& c, std::uint32_t cid, const Instr& in, Frame& f,
+                    std::vector<Failure>* failures);
   /// Counts one step against the step budget; throws EvalError past it.
   void step(SourceRange r);
   /// Appends one JSON line to the --log sink (when set).

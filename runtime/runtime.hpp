@@ -30,6 +30,9 @@ struct RunOptions {
   /// instead of a sample from the satisfying derivations (docs/runtime.md).
   bool best = false;
   bool memoise = true;  ///< the explanation's memo of (position, symbol, incoming values)
+  /// A value error in an alternative (index out of range, missing key, division by zero,
+  /// integer overflow) stops the run instead of failing that alternative.
+  bool strict = false;
   /// When the start is unproducible, run again recording why every alternative failed.
   bool explain = true;
   std::string* log = nullptr;              ///< JSON lines of every evaluation step (--log)
@@ -46,6 +49,7 @@ struct RunSettings {
   std::uint64_t max_steps = Limits{}.max_steps;  ///< statements and production starts
   std::uint64_t max_open = Limits{}.max_open;    ///< open partial derivations of the search
   bool best = false;                             ///< the most probable satisfying derivation
+  bool strict = false;                           ///< value errors stop the run
 
   /// The options of a run with `seed` and the bound start parameters (one per
   /// Executable::param_names; nullopt takes the default).
@@ -58,6 +62,7 @@ struct RunSettings {
     ro.limits.max_steps = max_steps;
     ro.limits.max_open = max_open;
     ro.best = best;
+    ro.strict = strict;
     ro.promp.n_std = n_std;
     ro.promp.pin_end = !free_end;
     ro.sources = sources;

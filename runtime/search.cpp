@@ -202,7 +202,7 @@ class Search {
         if (expand(in)) continue;
         return false;
       }
-      if (!in_.exec(c, a.code, in, a.frame, nullptr)) {
+      if (!in_.exec_or_fail(c, a.code, in, a.frame, nullptr)) {
         if (c.lhs != ir::kNoSymbol)
           in_.log_event("unproducible", exe_.symbols[c.lhs].name, c, a.depth, nullptr);
         return false;

@@ -124,6 +124,10 @@ namespace mpg::runtime {
 struct EvalError {
   std::string message;
   SourceRange range;
+  /// A value error of one alternative (an index out of range, a missing key, a division or
+  /// modulo by zero, an integer overflow): it fails that alternative as a false assert would,
+  /// unless the run is strict (RunOptions::strict). Other errors stop the run.
+  bool fails_alternative = false;
 };
 
 }  // namespace mpg::runtime

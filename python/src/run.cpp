@@ -252,9 +252,9 @@ void bind_run(py::module_& m) {
       [](const ProgramHandle& h, const py::handle& library, const py::handle& start,
          const py::handle& targets, const py::handle& viapoints, const py::handle& params,
          std::uint64_t seed, double dt, double n_std, bool free_end, int max_depth,
-         std::uint64_t max_steps, std::uint64_t max_open, bool best) {
+         std::uint64_t max_steps, std::uint64_t max_open, bool best, bool strict) {
         Result r = run_seeds(h, library, params_of(start, targets, viapoints, params), {seed},
-                             {dt, n_std, free_end, max_depth, max_steps, max_open, best})
+                             {dt, n_std, free_end, max_depth, max_steps, max_open, best, strict})
                        .front();
         if (!r.error.is_none()) raise_with(exceptions().run_error, py::str(r.error), {});
         if (!r.ok) {
@@ -273,6 +273,7 @@ void bind_run(py::module_& m) {
       py::arg("n_std") = kRunDefaults.n_std, py::arg("free_end") = kRunDefaults.free_end,
       py::arg("max_depth") = kRunDefaults.max_depth, py::arg("max_steps") = kRunDefaults.max_steps,
       py::arg("max_open") = kRunDefaults.max_open, py::arg("best") = kRunDefaults.best,
+      py::arg("strict") = kRunDefaults.strict,
       "Runs the program once for targets (Sec. 8): `start` is the initial state (D values), "
       "`targets` maps each keyword to a list of points, `viapoints` is a list of points, `params` "
       "sets other start parameters by name. `library` is a promp.Library or a path (default: the "
@@ -286,9 +287,9 @@ void bind_run(py::module_& m) {
       [](const ProgramHandle& h, const std::vector<std::uint64_t>& seeds, const py::handle& library,
          const py::handle& start, const py::handle& targets, const py::handle& viapoints,
          const py::handle& params, double dt, double n_std, bool free_end, int max_depth,
-         std::uint64_t max_steps, std::uint64_t max_open, bool best) {
+         std::uint64_t max_steps, std::uint64_t max_open, bool best, bool strict) {
         return run_seeds(h, library, params_of(start, targets, viapoints, params), seeds,
-                         {dt, n_std, free_end, max_depth, max_steps, max_open, best});
+                         {dt, n_std, free_end, max_depth, max_steps, max_open, best, strict});
       },
       py::arg("seeds"), py::arg("library") = py::none(), py::arg("start") = py::none(),
       py::arg("targets") = py::none(), py::arg("viapoints") = py::none(),
@@ -296,6 +297,7 @@ void bind_run(py::module_& m) {
       py::arg("n_std") = kRunDefaults.n_std, py::arg("free_end") = kRunDefaults.free_end,
       py::arg("max_depth") = kRunDefaults.max_depth, py::arg("max_steps") = kRunDefaults.max_steps,
       py::arg("max_open") = kRunDefaults.max_open, py::arg("best") = kRunDefaults.best,
+      py::arg("strict") = kRunDefaults.strict,
       "Runs once per seed, in parallel without the GIL (`mpgc run -n`). Returns one Result per "
       "seed; unsatisfiable runs have ok False and an explanation, failed runs an error.");
 }

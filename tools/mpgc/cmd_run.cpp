@@ -368,6 +368,9 @@ void RunInputs::add_to(CLI::App& app) {
   app.add_option("--max-open", max_open,
                  "Budget: partial derivations waiting in the search at once (memory)")
       ->capture_default_str();
+  app.add_flag("--strict", strict,
+               "A value error in an alternative (index out of range, missing key, division by "
+               "zero, integer overflow) stops the run instead of failing that alternative");
   app.add_flag("--best", best,
                "The most probable derivation that satisfies every assert (seed-independent), "
                "instead of one drawn in proportion to its probability");
@@ -386,6 +389,7 @@ std::string RunInputs::arguments() const {
   for (const std::string& v : viapoints) c += " --viapoint " + v;
   for (const std::string& p : params) c += " --param " + p;
   if (best) c += " --best";
+  if (strict) c += " --strict";
   return c + fmt::format(" --seed {}", seed);
 }
 

@@ -17,13 +17,15 @@ using namespace mpg;
 namespace {
 
 /// Runs a grammar whose start block asserts `condition` on start parameters a and b (ints).
-runtime::RunResult run_ints(const std::string& condition, std::int64_t a, std::int64_t b) {
+runtime::RunResult run_ints(const std::string& condition, std::int64_t a, std::int64_t b,
+                            bool strict) {
   auto c = test::compile("grammar arith\nterminal x\nstart S(a: int, b: int) {\n  assert " +
                          condition + "\n}\nS -> x (1.0)\n");
   REQUIRE(c->exe);
   runtime::RunOptions o;
   o.params = {runtime::Value::make_int(a), runtime::Value::make_int(b)};
   o.sources = &c->sources;
+  o.strict = strict;
   return runtime::run(*c->exe, o);
 }
 
@@ -68,11 +70,16 @@ TEST_CASE("integer overflow, division by zero and INT64_MIN % -1 are errors, not
   };
   for (const Case& k : cases) {
     CAPTURE(k.condition, k.a, k.b);
-    auto r = run_ints(k.condition, k.a, k.b);
+    auto r = run_ints(k.condition, k.a, k.b, true);
     if (k.error) {
       REQUIRE(r.error);
       CHECK_THAT(r.error->message, Catch::Contains(k.error));
       CHECK(r.error->range.valid());  // at the operator
+      // Not strict: the error fails the start block's assert, and the explanation says why.
+      r = run_ints(k.condition, k.a, k.b, false);
+      CHECK_FALSE(r.error);
+      REQUIRE(r.explanation);
+      CHECK(r.explanation->failures.at(0).message.find(k.error) != std::string::npos);
     } else {
       CHECK_FALSE(r.error);
       CHECK(r.ok);

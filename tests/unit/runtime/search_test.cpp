@@ -491,3 +491,60 @@ S -> S S (0.4) {
   REQUIRE(r.error);
   CHECK_THAT(r.error->message, Catch::Contains("budget of 1000 open partial derivations"));
 }
+
+TEST_CASE("a value error fails its alternative, unless the run is strict") {
+  auto c = test::compile(R"(grammar e
+terminal x, y
+attributes S {
+  inherited xs: list<int> = [1, 2, 3]
+  synthesized v: int
+}
+start START
+START -> S (1.0)
+S -> x (0.9) {
+  S.v = S.xs[7]
+} | y (0.1) {
+  S.v = S.xs[0] % (S.xs[0] - 1)
+}
+)");
+  REQUIRE(c->exe);
+  runtime::RunOptions o;
+  o.sources = &c->sources;
+  // x: index 7 of 3 elements; y: 1 % 0. Both fail as alternatives: no derivation, and the
+  // explanation names both errors.
+  auto r = runtime::run(*c->exe, o);
+  REQUIRE_FALSE(r.ok);
+  REQUIRE_FALSE(r.error);
+  REQUIRE(r.explanation);
+  const std::string why = runtime::format_explanation(*c->exe, *r.explanation, &c->sources);
+  CHECK_THAT(why, Catch::Contains("index 7 out of range (size 3)"));
+  CHECK_THAT(why, Catch::Contains("modulo by zero"));
+  o.strict = true;
+  r = runtime::run(*c->exe, o);
+  REQUIRE(r.error);
+  CHECK_THAT(r.error->message,
+             Catch::Contains("out of range") || Catch::Contains("modulo by zero"));
+  // With y well defined, x's error only drops x: every seed gives y.
+  auto ok = test::compile(R"(grammar e
+terminal x, y
+attributes S {
+  inherited xs: list<int> = [1, 2, 3]
+  synthesized v: int
+}
+start START
+START -> S (1.0)
+S -> x (0.9) {
+  S.v = S.xs[7]
+} | y (0.1) {
+  S.v = S.xs[2] % S.xs[1]
+}
+)");
+  REQUIRE(ok->exe);
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    runtime::RunOptions so;
+    so.seed = seed;
+    auto s = runtime::run(*ok->exe, so);
+    REQUIRE(s.ok);
+    CHECK(runtime::format_sequence(*ok->exe, *s.tree) == "y");
+  }
+}
