@@ -109,8 +109,39 @@ struct Extern {
   SourceRange range;
 };
 
-struct Alternative {
+/// The postfix operator of a right-hand item (docs/language.md, "Repetition, options and
+/// groups").
+enum class Repeat : std::uint8_t { None, Optional, Plus, Star };
+
+struct Alternative;
+
+/// One item of a right-hand side as written: a symbol or a parenthesised group, with an optional
+/// postfix `?`, `+` or `*` and its probability `[p]`.
+struct Item {
+  Name symbol;                     ///< the symbol (empty text for a group)
+  std::vector<Alternative> group;  ///< a group's alternatives; empty for a symbol
+  Repeat repeat = Repeat::None;
+  std::optional<double> repeat_probability;  ///< `[p]`: `?` present, `+`/`*` continue
+  SourceRange repeat_probability_range;
+  SourceRange range;  ///< the whole item; a group's `symbol.range` is its parentheses
+  /// Filled by desugar(): the group's generated rule, and the repetition's (X_PLUS).
+  std::string group_rule;
+  std::string repeat_rule;
+};
+
+/// One plain right-hand side that an alternative stands for after desugaring
+/// (frontend/desugar.cpp): only symbols, and the log of the `?`/`*` choices it takes.
+struct Expansion {
   std::vector<Name> symbols;
+  double log_factor = 0.0;   ///< ln of the product of p (taken) and 1 - p (left out), nats
+  std::uint32_t absent = 0;  ///< bit i: the alternative's i-th `?`/`*` item is left out
+};
+
+struct Alternative {
+  /// Every symbol the alternative names, groups included, in source order (for the editors).
+  std::vector<Name> symbols;
+  std::vector<Item> items;            ///< the right-hand side as written
+  std::vector<Expansion> expansions;  ///< filled by desugar(): what the checker lowers
   std::optional<double> probability;
   SourceRange probability_range;
   bool has_block = false;
@@ -118,10 +149,14 @@ struct Alternative {
   SourceRange range;
 };
 
+/// Whether a rule was written or made by desugar() for a group or a repetition.
+enum class RuleOrigin : std::uint8_t { Written, Group, Repeat };
+
 struct Rule {
   Name lhs;
   std::vector<Alternative> alternatives;
   SourceRange range;
+  RuleOrigin origin = RuleOrigin::Written;
 };
 
 struct Start {

@@ -56,6 +56,11 @@ class Checker {
   void declare_schemes(const ast::File& f, ir::ModuleId origin);
   void declare_start();
   void lower_rules();
+  void lower_rule(std::size_t r, BlockBuilder& builder);
+  bool resolve_expansion(const ast::Expansion& x, ir::Production& p, BlockInput& input);
+  void resolve_probabilities(ir::Rule& rule, const ast::Rule& src, double given, int missing,
+                             const std::vector<double>& factor, std::vector<double>& log_rho);
+  void record_sugar();
   void lower_start();
   void check_grammar();
   void reserve_arenas();
@@ -81,7 +86,9 @@ class Checker {
   ir::Program program_;
   StatementLowering lowering_;
   std::vector<const ast::Scheme*> schemes_;
-  std::vector<const ast::Rule*> rule_ast_;  // parallel to program_.grammar.rules
+  std::vector<const ast::Rule*> rule_ast_;             // parallel to program_.grammar.rules
+  std::optional<std::vector<std::string>> all_names_;  // "did you mean" candidates
+  std::vector<std::vector<double>> log_rho_;  // per rule, ln ρ of each written alternative
 };
 
 void Checker::add_intrinsics() {
@@ -398,12 +405,20 @@ void Checker::reserve_arenas() {
   };
   for (const ast::Rule* rule : rule_ast_)
     for (const ast::Alternative& alt : rule->alternatives) {
-      stmts += alt.symbols.size();  // the Eval points
-      if (schemes_.empty()) continue;
-      for (const ast::Name& n : alt.symbols)
-        if (auto id = program_.symbols.find(n.text))
-          add_instance(program_.symbols.is_terminal(*id) ? ir::SchemeKind::Terminal
-                                                         : ir::SchemeKind::NonTerminal);
+      if (alt.expansions.size() > 1) {  // its statements are lowered once per expansion
+        NodeCount block;
+        count_nodes(alt.block, block);
+        exprs += block.exprs * (alt.expansions.size() - 1);
+        stmts += block.stmts * (alt.expansions.size() - 1);
+      }
+      for (const ast::Expansion& x : alt.expansions) {
+        stmts += x.symbols.size();  // the Eval points
+        if (schemes_.empty()) continue;
+        for (const ast::Name& n : x.symbols)
+          if (auto id = program_.symbols.find(n.text))
+            add_instance(program_.symbols.is_terminal(*id) ? ir::SchemeKind::Terminal
+                                                           : ir::SchemeKind::NonTerminal);
+      }
     }
   stmts += 1;  // the start block's Eval
   add_instance(ir::SchemeKind::Start);
@@ -415,105 +430,161 @@ void Checker::reserve_arenas() {
 
 void Checker::lower_rules() {
   BlockBuilder builder(program_, diagnostics_, schemes_);
-  // The "did you mean" candidates, gathered once at the first undefined symbol (not per error:
-  // 20,000 undefined symbols in a 20,000-rule file would copy 4e8 names).
-  std::optional<std::vector<std::string>> all_names;
+  log_rho_.resize(program_.grammar.rules.size());
+  for (std::size_t r = 0; r < program_.grammar.rules.size(); ++r) lower_rule(r, builder);
+  if (parsed_.sugar) record_sugar();
+}
+
+// What the printer needs to write the rules back as written (ir::SugarRule).
+void Checker::record_sugar() {
+  auto id_of = [&](const std::string& name) {
+    return program_.symbols.find(name).value_or(ir::kNoSymbol);
+  };
   for (std::size_t r = 0; r < program_.grammar.rules.size(); ++r) {
-    ir::Rule& rule = program_.grammar.rules[r];
     const ast::Rule& src = *rule_ast_[r];
-    double given = 0.0;
-    int missing = 0;
-    bool bad = false;
-    std::map<std::vector<ir::SymbolId>, std::size_t> seen;  // right-hand side ↦ alternative
-    for (const ast::Alternative& alt : src.alternatives) {
+    ir::SugarRule out;
+    out.lhs = program_.grammar.rules[r].lhs;
+    out.generated = src.origin != ast::RuleOrigin::Written;
+    std::uint32_t first = 0;
+    for (std::size_t a = 0; a < src.alternatives.size(); ++a) {
+      const ast::Alternative& alt = src.alternatives[a];
+      ir::SugarAlternative written;
+      written.first = first;
+      written.count = static_cast<std::uint32_t>(alt.expansions.size());
+      written.log_probability = log_rho_[r][a];
+      first += written.count;
+      for (const ast::Item& item : alt.items) {
+        ir::SugarItem i;
+        i.group = !item.group_rule.empty();
+        i.symbol = id_of(i.group ? item.group_rule : item.symbol.text);
+        i.op = static_cast<ir::RepeatOp>(item.repeat);
+        if (!item.repeat_rule.empty()) i.repeat = id_of(item.repeat_rule);
+        i.probability = item.repeat_probability.value_or(i.probability);
+        written.items.push_back(i);
+      }
+      out.alternatives.push_back(std::move(written));
+    }
+    program_.sugar.push_back(std::move(out));
+  }
+}
+
+bool Checker::resolve_expansion(const ast::Expansion& x, ir::Production& p, BlockInput& input) {
+  bool ok = true;
+  for (const ast::Name& n : x.symbols) {
+    auto id = program_.symbols.find(n.text);
+    input.occurrence_ranges.push_back(n.range);
+    if (!id) {
+      // The "did you mean" candidates, gathered once at the first undefined symbol (not per
+      // error: 20,000 undefined symbols in a 20,000-rule file would copy 4e8 names).
+      if (!all_names_) {
+        all_names_ = symbol_names(ir::SymbolKind::NonTerminal);
+        for (auto& t : symbol_names(ir::SymbolKind::Terminal)) all_names_->push_back(t);
+      }
+      std::string c = closest_name(n.text, *all_names_);
+      auto& e =
+          diagnostics_.error(n.range, fmt::format("undefined symbol '{}'{}", n.text,
+                                                  c.empty() ? "" : "; did you mean '" + c + "'?"));
+      if (c.empty())
+        e.notes.push_back({{},
+                           "declare terminals with 'terminal NAME'; non-terminals need a "
+                           "rule 'NAME -> …'"});
+      ok = false;
+      input.occurrences.push_back(ir::kNoSymbol);
+      continue;
+    }
+    p.rhs.push_back(*id);
+    input.occurrences.push_back(*id);
+  }
+  return ok;
+}
+
+// One production per expansion of each alternative (docs/language.md, "Repetition, options and
+// groups"): ln ρ of the alternative plus the expansion's factor.
+void Checker::lower_rule(std::size_t r, BlockBuilder& builder) {
+  ir::Rule& rule = program_.grammar.rules[r];
+  const ast::Rule& src = *rule_ast_[r];
+  double given = 0.0;
+  int missing = 0;
+  bool bad = false;
+  std::map<std::vector<ir::SymbolId>, std::size_t> seen;  // right-hand side ↦ production
+  std::vector<double> factor;                             // per production
+  for (const ast::Alternative& alt : src.alternatives) {
+    std::optional<double> log_rho;
+    log_rho_[r].push_back(std::nan(""));
+    if (alt.probability) {
+      double rho = *alt.probability;
+      if (!(rho > 0.0 && rho <= 1.0)) {
+        diagnostics_.error(alt.probability_range,
+                           fmt::format("probability {:.10g} is outside (0, 1]", rho));
+        bad = true;
+      } else {
+        given += rho;
+        log_rho = std::log(rho);
+        log_rho_[r].back() = *log_rho;
+      }
+    } else {
+      ++missing;
+    }
+    for (const ast::Expansion& x : alt.expansions) {
       ir::Production p;
       p.range = alt.range;
-      std::vector<SourceRange> ranges{src.lhs.range};
-      std::vector<ir::SymbolId> occurrences{rule.lhs};
-      for (const ast::Name& n : alt.symbols) {
-        auto id = program_.symbols.find(n.text);
-        ranges.push_back(n.range);
-        if (!id) {
-          if (!all_names) {
-            all_names = symbol_names(ir::SymbolKind::NonTerminal);
-            for (auto& t : symbol_names(ir::SymbolKind::Terminal)) all_names->push_back(t);
-          }
-          std::string c = closest_name(n.text, *all_names);
-          auto& e = diagnostics_.error(n.range,
-                                       fmt::format("undefined symbol '{}'{}", n.text,
-                                                   c.empty() ? "" : "; did you mean '" + c + "'?"));
-          if (c.empty())
-            e.notes.push_back({{},
-                               "declare terminals with 'terminal NAME'; non-terminals need a "
-                               "rule 'NAME -> …'"});
-          bad = true;
-          occurrences.push_back(ir::kNoSymbol);
-          continue;
-        }
-        p.rhs.push_back(*id);
-        occurrences.push_back(*id);
-      }
-      if (alt.probability) {
-        double rho = *alt.probability;
-        if (!(rho > 0.0 && rho <= 1.0)) {
-          diagnostics_.error(alt.probability_range,
-                             fmt::format("probability {:.10g} is outside (0, 1]", rho));
-          bad = true;
-        } else {
-          given += rho;
-          p.log_prob = std::log(rho);
-        }
-      } else {
-        ++missing;
-        p.log_prob = std::nan("");
-      }
-      if (!bad) {
+      BlockInput input;
+      input.occurrences = {rule.lhs};
+      input.occurrence_ranges = {src.lhs.range};
+      bool ok = resolve_expansion(x, p, input);
+      bad = bad || !ok;
+      p.log_prob = log_rho ? *log_rho + x.log_factor : std::nan("");
+      factor.push_back(x.log_factor);
+      if (ok) {
         auto [it, fresh] = seen.emplace(p.rhs, rule.productions.size());
         if (!fresh) {
           auto& e = diagnostics_.error(alt.range,
                                        fmt::format("duplicate alternative for '{}'", src.lhs.text));
           e.notes.push_back({rule.productions[it->second].range, "the same alternative is here"});
         }
-      }
-      if (!bad) {
-        BlockInput input;
-        input.occurrences = occurrences;
-        input.occurrence_ranges = ranges;
         input.written = &alt.block;
         program_.blocks.push_back(builder.build(input));
         p.block = static_cast<ir::BlockId>(program_.blocks.size() - 1);
       }
       rule.productions.push_back(std::move(p));
     }
-    if (bad) continue;
-    // Productions without a probability share what the others leave.
-    if (missing > 0) {
-      double rest = 1.0 - given;
-      if (rest <= options_.probability_tolerance) {
-        diagnostics_.error(src.lhs.range,
-                           fmt::format("the probabilities of '{}' already sum to {}, leaving "
-                                       "nothing for its {} alternative{} without one",
-                                       src.lhs.text, given, missing, missing == 1 ? "" : "s"));
-        continue;
-      }
-      for (ir::Production& p : rule.productions)
-        if (std::isnan(p.log_prob)) p.log_prob = std::log(rest / missing);
-      given = 1.0;
+  }
+  if (!bad) resolve_probabilities(rule, src, given, missing, factor, log_rho_[r]);
+}
+
+void Checker::resolve_probabilities(ir::Rule& rule, const ast::Rule& src, double given, int missing,
+                                    const std::vector<double>& factor,
+                                    std::vector<double>& log_rho) {
+  // Alternatives without a probability share what the others leave.
+  if (missing > 0) {
+    double rest = 1.0 - given;
+    if (rest <= options_.probability_tolerance) {
+      diagnostics_.error(src.lhs.range,
+                         fmt::format("the probabilities of '{}' already sum to {}, leaving "
+                                     "nothing for its {} alternative{} without one",
+                                     src.lhs.text, given, missing, missing == 1 ? "" : "s"));
+      return;
     }
-    if (std::abs(given - 1.0) > options_.probability_tolerance) {
-      if (options_.renormalize) {
-        for (ir::Production& p : rule.productions) p.log_prob -= std::log(given);
-        diagnostics_.warning(
-            Warning::Renormalized, src.lhs.range,
-            fmt::format("the probabilities of '{}' summed to {:.10g}; rescaled to 1", src.lhs.text,
-                        given));
-      } else {
-        auto& e = diagnostics_.error(
-            src.lhs.range,
-            fmt::format("the probabilities of '{}' sum to {:.10g}, not 1", src.lhs.text, given));
-        e.notes.push_back({{}, "use --renormalize to rescale them"});
-      }
-    }
+    const double share = std::log(rest / missing);
+    for (std::size_t k = 0; k < rule.productions.size(); ++k)
+      if (std::isnan(rule.productions[k].log_prob))
+        rule.productions[k].log_prob = share + factor[k];
+    for (double& l : log_rho)
+      if (std::isnan(l)) l = share;
+    given = 1.0;
+  }
+  if (std::abs(given - 1.0) <= options_.probability_tolerance) return;
+  if (options_.renormalize) {
+    for (ir::Production& p : rule.productions) p.log_prob -= std::log(given);
+    for (double& l : log_rho) l -= std::log(given);
+    diagnostics_.warning(Warning::Renormalized, src.lhs.range,
+                         fmt::format("the probabilities of '{}' summed to {:.10g}; rescaled to 1",
+                                     src.lhs.text, given));
+  } else {
+    auto& e = diagnostics_.error(
+        src.lhs.range,
+        fmt::format("the probabilities of '{}' sum to {:.10g}, not 1", src.lhs.text, given));
+    e.notes.push_back({{}, "use --renormalize to rescale them"});
   }
 }
 
@@ -553,8 +624,14 @@ void Checker::check_grammar() {
             work.push_back(x);
           }
   }
+  // A generated rule (a group, a repetition) is unreachable or unproductive only when the rule
+  // it was written in is, which is reported.
+  auto written = [&](const ir::Rule& r) {
+    auto i = static_cast<std::size_t>(&r - g.rules.data());
+    return rule_ast_[i]->origin == ast::RuleOrigin::Written;
+  };
   for (const ir::Rule& r : g.rules)
-    if (!reached[r.lhs])
+    if (!reached[r.lhs] && written(r))
       diagnostics_.warning(
           Warning::Unreachable, r.range,
           fmt::format("'{}' is unreachable from the start symbol '{}'",
@@ -590,7 +667,7 @@ void Checker::check_grammar() {
     }
   }
   for (const ir::Rule& r : g.rules)
-    if (!productive[r.lhs]) {
+    if (!productive[r.lhs] && written(r)) {
       auto& e =
           diagnostics_.error(r.range, fmt::format("'{}' is unproductive: it derives no string of "
                                                   "terminals",

@@ -20,6 +20,7 @@ namespace mpg::frontend {
 struct ParsedProgram {
   ast::File main;
   std::vector<ast::File> modules;  ///< module k is ModuleId k + 1
+  bool sugar = false;              ///< desugar() found repetitions, options or groups
 };
 
 /// Checks everything and lowers it. Reports every semantic error of the run; returns the program

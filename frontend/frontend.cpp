@@ -7,6 +7,7 @@
 #include <algorithm>
 
 #include "frontend/checker.hpp"
+#include "frontend/desugar.hpp"
 #include "frontend/parser.hpp"
 
 namespace mpg::frontend {
@@ -58,6 +59,7 @@ std::optional<ir::Program> compile(SourceManager& sources, FileId file,
   load_uses(sources, *main, options, diagnostics, active, parsed);
   if (diagnostics.has_errors()) return std::nullopt;
   parsed.main = std::move(*main);
+  parsed.sugar = desugar(parsed, diagnostics);
   return check(parsed, options, diagnostics);
 }
 

@@ -40,7 +40,8 @@ struct State {
   bool pending_assign = false;
 
   ast::Rule rule;
-  ast::Alternative alt;
+  std::vector<ast::Alternative> alts;                 // the alternative being parsed, groups inside
+  std::vector<std::vector<ast::Alternative>> groups;  // the open groups' finished alternatives
   ast::TerminalDecl terminal;
   ast::Attributes attrs;
   ast::AttrDecl attr;
@@ -733,39 +734,111 @@ struct action<lhs_name> {
   static void apply(const In& in, State& st) {
     st.rule = {};
     st.rule.lhs = {symbol_text(in.string_view()), st.range(in)};
-    st.alt = {};
+    st.alts.clear();
+    st.groups.clear();
   }
 };
+template <typename Rule>
+// NOLINTNEXTLINE(readability-identifier-naming): PEGTL actions are snake_case
+struct open_alt_action {
+  template <typename In>
+  static void apply(const In&, State& st) {
+    st.alts.emplace_back();
+  }
+};
+template <>
+struct action<alt_open> : open_alt_action<alt_open> {};
+template <>
+struct action<group_alt_open> : open_alt_action<group_alt_open> {};
 template <>
 struct action<rhs_symbol> {
   template <typename In>
   static void apply(const In& in, State& st) {
-    st.alt.symbols.push_back({symbol_text(in.string_view()), st.range(in)});
+    ast::Item item;
+    item.symbol = {symbol_text(in.string_view()), st.range(in)};
+    st.alts.back().symbols.push_back(item.symbol);
+    st.alts.back().items.push_back(std::move(item));
+  }
+};
+template <>
+struct action<group_open> {
+  template <typename In>
+  static void apply(const In&, State& st) {
+    st.groups.emplace_back();
+  }
+};
+template <>
+struct action<group_alternative> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.alts.back().range = st.range(in);
+    st.groups.back().push_back(std::move(st.alts.back()));
+    st.alts.pop_back();
+  }
+};
+template <>
+struct action<group> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    ast::Item item;
+    item.symbol.range = st.range(in);
+    item.group = std::move(st.groups.back());
+    st.groups.pop_back();
+    ast::Alternative& parent = st.alts.back();
+    for (const ast::Alternative& a : item.group)
+      parent.symbols.insert(parent.symbols.end(), a.symbols.begin(), a.symbols.end());
+    parent.items.push_back(std::move(item));
+  }
+};
+template <>
+struct action<repeat_op> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    char c = *in.begin();
+    st.alts.back().items.back().repeat = c == '?'   ? ast::Repeat::Optional
+                                         : c == '+' ? ast::Repeat::Plus
+                                                    : ast::Repeat::Star;
+  }
+};
+template <>
+struct action<repeat_probability_value> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    ast::Item& item = st.alts.back().items.back();
+    item.repeat_probability = std::strtod(in.string().c_str(), nullptr);
+    item.repeat_probability_range = st.range(in);
+  }
+};
+template <>
+struct action<rhs_item> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    st.alts.back().items.back().range = st.range(in);
   }
 };
 template <>
 struct action<probability_value> {
   template <typename In>
   static void apply(const In& in, State& st) {
-    st.alt.probability = std::strtod(in.string().c_str(), nullptr);
-    st.alt.probability_range = st.range(in);
+    st.alts.back().probability = std::strtod(in.string().c_str(), nullptr);
+    st.alts.back().probability_range = st.range(in);
   }
 };
 template <>
 struct action<alt_block> {
   template <typename In>
   static void apply(const In&, State& st) {
-    st.alt.block = st.pop_block();
-    st.alt.has_block = true;
+    st.alts.back().block = st.pop_block();
+    st.alts.back().has_block = true;
   }
 };
 template <>
 struct action<alternative> {
   template <typename In>
   static void apply(const In& in, State& st) {
-    st.alt.range = st.range(in);
-    st.rule.alternatives.push_back(std::move(st.alt));
-    st.alt = {};
+    st.alts.back().range = st.range(in);
+    st.rule.alternatives.push_back(std::move(st.alts.back()));
+    st.alts.pop_back();
   }
 };
 template <>
@@ -811,6 +884,8 @@ template <>
 struct control<neg_expr> : depth_control<neg_expr> {};
 template <>
 struct control<for_stmt> : depth_control<for_stmt> {};
+template <>
+struct control<group> : depth_control<group> {};
 
 // Reports the first NUL byte or invalid UTF-8 sequence; returns false if there is one.
 bool check_encoding(const SourceFile& file, FileId id, Diagnostics& diagnostics) {
@@ -918,8 +993,9 @@ std::optional<ast::File> parse(const SourceManager& sources, FileId id, Diagnost
       // Point at the comment's opening, not at the end of the file.
       std::size_t open = text.rfind("/*", at);
       if (open != std::string::npos) at = static_cast<std::uint32_t>(open);
-    } else if (message.size() == 12 && message.starts_with("expected '") &&
-               std::string_view(")]}>").find(message[10]) != std::string_view::npos) {
+    } else if ((message.size() == 12 && message.starts_with("expected '") &&
+                std::string_view(")]}>").find(message[10]) != std::string_view::npos) ||
+               message == errors::message<group_close>) {
       // A missing closer belongs right after the last token, as clang reports it, even when
       // the next token is on a later line.
       std::uint32_t back = at;

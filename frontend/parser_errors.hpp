@@ -76,6 +76,9 @@ template<> inline constexpr auto errors::message<tok<scheme_lhs_var>> = "expecte
 template<> inline constexpr auto errors::message<scheme_body> = "expected '{' to start the scheme body";
 template<> inline constexpr auto errors::message<alternative> = "expected the symbols of a production";
 template<> inline constexpr auto errors::message<tok<probability_value>> = "expected a probability such as (0.5)";
+template<> inline constexpr auto errors::message<tok<repeat_probability_value>> = "expected a probability such as [0.5] after the repetition operator";
+template<> inline constexpr auto errors::message<group_alternative> = "expected the symbols of an alternative of the group";
+template<> inline constexpr auto errors::message<group_close> = "expected '|' or ')' to close the group";
 template<> inline constexpr auto errors::message<eof> = "expected a declaration (use, library, terminal, attributes, extern, start, scheme) or a rule 'NAME -> …'";
 // clang-format on
 // NOLINTEND(readability-identifier-naming)

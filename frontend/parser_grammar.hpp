@@ -250,11 +250,28 @@ struct scheme_body : block {};
 struct scheme_item : seq<tok<kw_scheme>, must<sor<scheme_symbol_head, scheme_start_head>>,
                          must<scheme_body>> {};
 
+// Right-hand sides: items (symbols and parenthesised groups) with an optional postfix `?`, `+`
+// or `*` and its probability `[p]`. A `(` that a name or another `(` follows opens a group;
+// any other `(` is the alternative's probability `(p)`, so the two never compete.
 struct rhs_symbol : seq<symbol_name, not_at<ws, string<'-', '>'>>> {};
 struct probability_value : number_literal {};
 struct probability : seq<lparen, must<tok<probability_value>>, must<rparen>> {};
+struct repeat_op : one<'?', '+', '*'> {};
+struct repeat_probability_value : number_literal {};
+struct repeat_probability : seq<lbracket, must<tok<repeat_probability_value>>, must<rbracket>> {};
+struct repeat_suffix : seq<tok<repeat_op>, opt<repeat_probability>> {};
+struct rhs_item;
+struct group_open : seq<lparen, at<sor<one<'\'', '('>, ident_first>>> {};
+struct group_alt_open : success {};
+struct group_alternative : seq<group_alt_open, plus<rhs_item>, opt<probability>> {};
+struct group_close : rparen {};
+struct group : seq<group_open, must<group_alternative>, star<bar, must<group_alternative>>,
+                   must<group_close>> {};
+struct item_primary : sor<group, tok<rhs_symbol>> {};
+struct rhs_item : seq<item_primary, opt<repeat_suffix>> {};
 struct alt_block : block {};
-struct alternative : seq<plus<tok<rhs_symbol>>, opt<probability>, opt<alt_block>> {};
+struct alt_open : success {};
+struct alternative : seq<alt_open, plus<rhs_item>, opt<probability>, opt<alt_block>> {};
 struct alt_start : bar {};
 struct lhs_name : symbol_name {};
 struct rule_item : seq<tok<lhs_name>, arrow, must<alternative>, star<alt_start, must<alternative>>> {};

@@ -10,6 +10,7 @@
 
 #include "ir/names.hpp"
 #include "ir/printer_expr.hpp"
+#include "ir/printer_sugar.hpp"
 
 namespace mpg::ir {
 
@@ -106,7 +107,7 @@ class CommentPlacer {
 class Printer {
  public:
   Printer(const Program& p, const PrintOptions& o)
-      : p_(p), o_(o), comments_(p, o.comments && !o.expand) {}
+      : p_(p), o_(o), comments_(p, o.comments && !o.expand), sugar_(p) {}
 
   std::string run();
 
@@ -134,10 +135,14 @@ class Printer {
       out_ += "\n";
   }
   void anchors();
+  void rules();
+  /// Whether rules are printed as written with repetition, options and groups.
+  bool sugared() const { return !o_.expand && sugar_.active(); }
 
   const Program& p_;
   const PrintOptions& o_;
   CommentPlacer comments_;
+  SugarView sugar_;
   std::string out_;
 };
 
@@ -232,7 +237,9 @@ void Printer::anchors() {
     comments_.add_anchor(s.range);
     add_stmts(add_stmts, s.body);
   }
-  for (const Rule& r : p_.grammar.rules) {
+  for (std::size_t i = 0; i < p_.grammar.rules.size(); ++i) {
+    const Rule& r = p_.grammar.rules[i];
+    if (sugared() && sugar_.hidden(i)) continue;
     comments_.add_anchor(r.range);
     for (const Production& pr : r.productions) {
       comments_.add_anchor(pr.range);
@@ -240,6 +247,47 @@ void Printer::anchors() {
     }
   }
   comments_.place();
+}
+
+// Each rule's alternatives, continuation lines aligned under the first; as written (sugared)
+// unless expanding, so a file with `X+` prints `X+` and not the rules it stands for.
+void Printer::rules() {
+  if (!p_.grammar.rules.empty()) section();
+  for (std::size_t i = 0; i < p_.grammar.rules.size(); ++i) {
+    const Rule& r = p_.grammar.rules[i];
+    if (sugared() && sugar_.hidden(i)) continue;
+    std::vector<SugarView::Line> lines;
+    if (sugared()) {
+      lines = sugar_.lines(i);
+    } else {
+      for (std::uint32_t k = 0; k < r.productions.size(); ++k) {
+        const Production& pr = r.productions[k];
+        std::string text;
+        for (SymbolId s : pr.rhs) {
+          if (!text.empty()) text += ' ';
+          text += format_name(p_.symbols.name(s));
+        }
+        lines.push_back({k, fmt::format("{} ({})", text, format_probability(pr.log_prob))});
+      }
+    }
+    comments_.leading(r.range, "", out_);
+    const std::string lhs = format_name(p_.symbols.name(r.lhs));
+    std::string column(lhs.size() + 4, ' ');
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      const Production& pr = r.productions[lines[k].production];
+      if (k > 0) {
+        comments_.leading(pr.range, column, out_);
+        out_ += std::string(lhs.size() + 2, ' ') + "| ";
+      } else {
+        out_ += lhs + " -> ";
+      }
+      out_ += lines[k].text;
+      const auto& list = block_stmts(pr.block);
+      if (has_visible_stmts(list))
+        block(list, production_namer(p_.blocks[pr.block].layout), column + "  ", column);
+      out_ += comments_.trailing(pr.range) + "\n";
+    }
+  }
 }
 
 std::string Printer::run() {
@@ -338,30 +386,7 @@ std::string Printer::run() {
           s.body, [&](std::uint32_t occ) { return occ == 0 ? s.lhs_var : s.symbol_var; }, "  ", "");
       out_ += comments_.trailing(s.range) + "\n";
     }
-  if (!p_.grammar.rules.empty()) section();
-  for (const Rule& r : p_.grammar.rules) {
-    comments_.leading(r.range, "", out_);
-    const std::string lhs = format_name(p_.symbols.name(r.lhs));
-    std::string column(lhs.size() + 4, ' ');
-    for (std::size_t i = 0; i < r.productions.size(); ++i) {
-      const Production& pr = r.productions[i];
-      if (i > 0) {
-        comments_.leading(pr.range, column, out_);
-        out_ += std::string(lhs.size() + 2, ' ') + "| ";
-      } else {
-        out_ += lhs + " -> ";
-      }
-      for (std::size_t k = 0; k < pr.rhs.size(); ++k) {
-        if (k) out_ += ' ';
-        out_ += format_name(p_.symbols.name(pr.rhs[k]));
-      }
-      out_ += " (" + format_probability(pr.log_prob) + ")";
-      const auto& list = block_stmts(pr.block);
-      if (has_visible_stmts(list))
-        block(list, production_namer(p_.blocks[pr.block].layout), column + "  ", column);
-      out_ += comments_.trailing(pr.range) + "\n";
-    }
-  }
+  rules();
   if (o_.comments && !o_.expand) {
     std::string tail;
     comments_.tail(tail);

@@ -178,6 +178,36 @@ struct Comment {
   bool own_line = true;  ///< nothing but white space before it on its line
 };
 
+/// The postfix operator of a right-hand item as written.
+enum class RepeatOp : std::uint8_t { None, Optional, Plus, Star };
+
+/// One item of a right-hand side as written (docs/language.md, "Repetition, options and
+/// groups"), for the printer.
+struct SugarItem {
+  SymbolId symbol = kNoSymbol;  ///< the symbol; for a group, its generated non-terminal
+  bool group = false;
+  RepeatOp op = RepeatOp::None;
+  SymbolId repeat = kNoSymbol;  ///< `+` and `*`: the generated repetition (X_PLUS)
+  double probability = 0.5;     ///< `?` and `*`: of the item being there, as compiled
+};
+
+/// A written alternative: productions first … first + count - 1 of its rule are its expansions;
+/// expansion k leaves out the `?` and `*` items whose bit (in item order) is set in k.
+struct SugarAlternative {
+  std::vector<SugarItem> items;
+  std::uint32_t first = 0;
+  std::uint32_t count = 1;
+  double log_probability = 0.0;  ///< ln ρ as compiled (nats)
+};
+
+/// How one rule was written. A generated rule (a group's or a repetition's) is printed inside the
+/// alternatives that use it; ir/printer_sugar.cpp checks that the rules still match.
+struct SugarRule {
+  SymbolId lhs = kNoSymbol;
+  bool generated = false;
+  std::vector<SugarAlternative> alternatives;
+};
+
 /// The whole checked program.
 struct Program {
   std::string name;  ///< `grammar NAME`
@@ -210,6 +240,8 @@ struct Program {
   std::vector<Expr> exprs;
   std::vector<Stmt> stmts;
   std::vector<Comment> comments;
+  /// The rules as written, when the file uses repetition, options or groups; else empty.
+  std::vector<SugarRule> sugar;
 
   /// The position of `attr` among `symbol`'s attributes, or -1.
   [[nodiscard]] int attribute_index(SymbolId symbol, AttrId attr) const;

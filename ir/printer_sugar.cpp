@@ -1,0 +1,204 @@
+// SPDX-License-Identifier: Apache-2.0
+// Printing rules as written with repetition, options and groups (ir/). The front end desugars
+// `X?`, `X+`, `X*` and groups into plain rules (frontend/desugar.cpp) and records how they were
+// written (Program::sugar); this checks that the record still matches the rules and writes each
+// written alternative back with the probabilities the rules now hold.
+#include "ir/printer_sugar.hpp"
+
+#include <fmt/format.h>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+
+#include "ir/names.hpp"
+#include "ir/printer.hpp"
+
+namespace mpg::ir {
+
+namespace {
+
+/// Probabilities recovered from a fit may differ from the sugar's by rounding, no more.
+constexpr double kTolerance = 1e-6;
+
+bool is_optional(const SugarItem& item) {
+  return item.op == RepeatOp::Optional || item.op == RepeatOp::Star;
+}
+
+/// ln of the product of p (there) and 1 - p (left out) of expansion `absent`, summed in item
+/// order as the front end does, so that a compiled program matches exactly.
+double log_factor(const std::vector<double>& present, std::uint32_t absent) {
+  double f = 0.0;
+  for (std::size_t i = 0; i < present.size(); ++i)
+    f += std::log(((absent >> i) & 1U) != 0 ? complement_probability(present[i]) : present[i]);
+  return f;
+}
+
+/// The right-hand side of expansion `absent` of a written alternative.
+std::vector<SymbolId> expansion(const SugarAlternative& a, std::uint32_t absent) {
+  std::vector<SymbolId> rhs;
+  std::size_t k = 0;
+  for (const SugarItem& item : a.items) {
+    if (is_optional(item) && ((absent >> k++) & 1U) != 0) continue;
+    rhs.push_back(item.op == RepeatOp::Plus || item.op == RepeatOp::Star ? item.repeat
+                                                                         : item.symbol);
+  }
+  return rhs;
+}
+
+const char* op_text(RepeatOp op) {
+  switch (op) {
+    case RepeatOp::Optional:
+      return "?";
+    case RepeatOp::Plus:
+      return "+";
+    case RepeatOp::Star:
+      return "*";
+    case RepeatOp::None:
+      break;
+  }
+  return "";
+}
+
+}  // namespace
+
+double complement_probability(double p) {
+  return std::strtod(fmt::format("{:.15g}", 1.0 - p).c_str(), nullptr);
+}
+
+SugarView::SugarView(const Program& program) : p_(program) {
+  const std::vector<Rule>& rules = p_.grammar.rules;
+  if (p_.sugar.empty() || p_.sugar.size() != rules.size()) return;
+  rule_of_.assign(p_.symbols.size(), SIZE_MAX);
+  for (std::size_t r = 0; r < rules.size(); ++r)
+    if (rules[r].lhs < rule_of_.size()) rule_of_[rules[r].lhs] = r;
+  sugar_.assign(rules.size(), nullptr);
+  for (const SugarRule& s : p_.sugar) {
+    if (s.lhs >= rule_of_.size() || rule_of_[s.lhs] == SIZE_MAX) return;
+    if (sugar_[rule_of_[s.lhs]] != nullptr) return;
+    sugar_[rule_of_[s.lhs]] = &s;
+  }
+  resolved_.resize(rules.size());
+  std::vector<bool> used(rules.size(), false);  // generated rules some item refers to
+  for (std::size_t r = 0; r < rules.size(); ++r) {
+    if (!match(r)) return;
+    for (const SugarAlternative& a : sugar_[r]->alternatives)
+      for (const SugarItem& item : a.items) {
+        for (SymbolId s : {item.group ? item.symbol : kNoSymbol, item.repeat}) {
+          if (s == kNoSymbol) continue;
+          if (s >= rule_of_.size() || rule_of_[s] == SIZE_MAX) return;
+          if (!sugar_[rule_of_[s]]->generated || rule_of_[s] == r) return;
+          used[rule_of_[s]] = true;
+        }
+      }
+  }
+  for (std::size_t r = 0; r < rules.size(); ++r)
+    if (sugar_[r]->generated && !used[r]) return;
+  active_ = true;
+}
+
+bool SugarView::hidden(std::size_t r) const {
+  return active_ && sugar_[r]->generated;
+}
+
+bool SugarView::match(std::size_t r) {
+  const Rule& rule = p_.grammar.rules[r];
+  std::uint32_t next = 0;
+  for (const SugarAlternative& a : sugar_[r]->alternatives) {
+    if (a.first != next) return false;
+    next += a.count;
+    if (next > rule.productions.size()) return false;
+    Resolved out;
+    if (!match_alternative(rule, a, out)) return false;
+    resolved_[r].push_back(std::move(out));
+  }
+  return next == rule.productions.size();
+}
+
+bool SugarView::match_alternative(const Rule& rule, const SugarAlternative& a,
+                                  Resolved& out) const {
+  std::vector<double> stored;
+  for (const SugarItem& item : a.items)
+    if (is_optional(item)) stored.push_back(item.probability);
+  if (stored.size() >= 31 || a.count != (1U << stored.size())) return false;
+  bool as_compiled = true;
+  double rho = 0.0;
+  for (std::uint32_t k = 0; k < a.count; ++k) {
+    const Production& pr = rule.productions[a.first + k];
+    if (pr.rhs != expansion(a, k)) return false;
+    as_compiled =
+        as_compiled && std::abs(pr.log_prob - (a.log_probability + log_factor(stored, k))) <= 1e-12;
+    rho += std::exp(pr.log_prob);
+  }
+  if (as_compiled) {
+    out = {a.log_probability, stored};
+  } else {
+    // Re-estimated: ρ is the expansions' sum, each item's p the share of those that keep it.
+    out.log_rho = std::log(rho);
+    out.present.assign(stored.size(), 0.0);
+    for (std::uint32_t k = 0; k < a.count; ++k)
+      for (std::size_t i = 0; i < stored.size(); ++i)
+        if (((k >> i) & 1U) == 0)
+          out.present[i] += std::exp(rule.productions[a.first + k].log_prob) / rho;
+    for (double p : out.present)
+      if (!(p > 0.0 && p < 1.0)) return false;
+    for (std::uint32_t k = 0; k < a.count; ++k)
+      if (std::abs(rule.productions[a.first + k].log_prob - out.log_rho -
+                   log_factor(out.present, k)) > kTolerance)
+        return false;
+  }
+  std::size_t i = 0;
+  for (const SugarItem& item : a.items) {
+    double present = is_optional(item) ? out.present[i++] : 1.0;
+    if (item.repeat != kNoSymbol && !match_repeat(item, present)) return false;
+  }
+  return true;
+}
+
+// X_PLUS -> X X_PLUS (p) | X (1 - p); for `X*` the item's p must be that p too.
+bool SugarView::match_repeat(const SugarItem& item, double present) const {
+  if (item.repeat >= rule_of_.size() || rule_of_[item.repeat] == SIZE_MAX) return false;
+  const Rule& rule = p_.grammar.rules[rule_of_[item.repeat]];
+  if (rule.productions.size() != 2) return false;
+  if (rule.productions[0].rhs != std::vector<SymbolId>{item.symbol, item.repeat}) return false;
+  if (rule.productions[1].rhs != std::vector<SymbolId>{item.symbol}) return false;
+  const double more = std::exp(rule.productions[0].log_prob);
+  if (std::abs(more + std::exp(rule.productions[1].log_prob) - 1.0) > kTolerance) return false;
+  return item.op != RepeatOp::Star || std::abs(more - present) <= kTolerance;
+}
+
+std::string SugarView::items(std::size_t r, std::size_t a) const {
+  const SugarAlternative& alt = sugar_[r]->alternatives[a];
+  std::string s;
+  std::size_t optional = 0;
+  for (const SugarItem& item : alt.items) {
+    if (!s.empty()) s += ' ';
+    if (item.group) {
+      std::size_t g = rule_of_[item.symbol];
+      s += '(';
+      for (std::size_t k = 0; k < sugar_[g]->alternatives.size(); ++k)
+        s += fmt::format("{}{} ({})", k ? " | " : "", items(g, k),
+                         format_probability(resolved_[g][k].log_rho));
+      s += ')';
+    } else {
+      s += format_name(p_.symbols.name(item.symbol));
+    }
+    if (item.op == RepeatOp::None) continue;
+    double log_p = item.op == RepeatOp::Plus
+                       ? p_.grammar.rules[rule_of_[item.repeat]].productions[0].log_prob
+                       : std::log(resolved_[r][a].present[optional]);
+    if (is_optional(item)) ++optional;
+    s += fmt::format("{}[{}]", op_text(item.op), format_probability(log_p));
+  }
+  return s;
+}
+
+std::vector<SugarView::Line> SugarView::lines(std::size_t r) const {
+  std::vector<Line> out;
+  for (std::size_t a = 0; a < sugar_[r]->alternatives.size(); ++a)
+    out.push_back(
+        {sugar_[r]->alternatives[a].first,
+         fmt::format("{} ({})", items(r, a), format_probability(resolved_[r][a].log_rho))});
+  return out;
+}
+
+}  // namespace mpg::ir
