@@ -428,6 +428,11 @@ void Checker::reserve_arenas() {
   advise_huge_pages(program_.stmts.data(), program_.stmts.capacity() * sizeof(ir::Stmt));
 }
 
+/// How messages name a rule: `'S'`, or "the group" for one desugar() made of `( … )`.
+std::string rule_title(const ast::Rule& r) {
+  return r.origin == ast::RuleOrigin::Group ? std::string("the group") : "'" + r.lhs.text + "'";
+}
+
 void Checker::lower_rules() {
   BlockBuilder builder(program_, diagnostics_, schemes_);
   log_rho_.resize(program_.grammar.rules.size());
@@ -538,8 +543,8 @@ void Checker::lower_rule(std::size_t r, BlockBuilder& builder) {
       if (ok) {
         auto [it, fresh] = seen.emplace(p.rhs, rule.productions.size());
         if (!fresh) {
-          auto& e = diagnostics_.error(alt.range,
-                                       fmt::format("duplicate alternative for '{}'", src.lhs.text));
+          auto& e = diagnostics_.error(
+              alt.range, fmt::format("duplicate alternative for {}", rule_title(src)));
           e.notes.push_back({rule.productions[it->second].range, "the same alternative is here"});
         }
         input.written = &alt.block;
@@ -560,9 +565,9 @@ void Checker::resolve_probabilities(ir::Rule& rule, const ast::Rule& src, double
     double rest = 1.0 - given;
     if (rest <= options_.probability_tolerance) {
       diagnostics_.error(src.lhs.range,
-                         fmt::format("the probabilities of '{}' already sum to {}, leaving "
+                         fmt::format("the probabilities of {} already sum to {}, leaving "
                                      "nothing for its {} alternative{} without one",
-                                     src.lhs.text, given, missing, missing == 1 ? "" : "s"));
+                                     rule_title(src), given, missing, missing == 1 ? "" : "s"));
       return;
     }
     const double share = std::log(rest / missing);
@@ -578,12 +583,12 @@ void Checker::resolve_probabilities(ir::Rule& rule, const ast::Rule& src, double
     for (ir::Production& p : rule.productions) p.log_prob -= std::log(given);
     for (double& l : log_rho) l -= std::log(given);
     diagnostics_.warning(Warning::Renormalized, src.lhs.range,
-                         fmt::format("the probabilities of '{}' summed to {:.10g}; rescaled to 1",
-                                     src.lhs.text, given));
+                         fmt::format("the probabilities of {} summed to {:.10g}; rescaled to 1",
+                                     rule_title(src), given));
   } else {
     auto& e = diagnostics_.error(
         src.lhs.range,
-        fmt::format("the probabilities of '{}' sum to {:.10g}, not 1", src.lhs.text, given));
+        fmt::format("the probabilities of {} sum to {:.10g}, not 1", rule_title(src), given));
     e.notes.push_back({{}, "use --renormalize to rescale them"});
   }
 }

@@ -58,10 +58,10 @@ std::vector<std::string> extra_tokens() {
   std::vector<std::string> out;
   for (std::string_view k : mpg::ir::language_keywords()) out.emplace_back(k);
   for (const char* t :
-       {"START", "->",     "|",    "(0.5)", "(1.0)",     "{",          "}",     "[",
-        "]",     "(",      ")",    ",",     ":",         ";",          "=",     ".",
-        "0",     "1",      "2.5",  "-1",    "1e3",       "'pick-far'", "'for'", "\"s\"",
-        "int",   "number", "bool", "point", "list<int>", "\n"})
+       {"START", "->",        "|",   "(0.5)",      "(1.0)", "{",     "}",    "[",      "]",
+        "(",     ")",         ",",   ":",          ";",     "=",     ".",    "0",      "1",
+        "2.5",   "-1",        "1e3", "'pick-far'", "'for'", "\"s\"", "int",  "number", "bool",
+        "point", "list<int>", "\n",  "?",          "+",     "*",     "[0.5]"})
     out.emplace_back(t);
   return out;
 }
