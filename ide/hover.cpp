@@ -27,6 +27,21 @@ std::string with_doc(std::string card, const Entity& e) {
   return card;
 }
 
+/// A right-hand side as written, repetitions and groups included, on one line.
+std::string rhs_text(const AnalysisData& d, const frontend::ast::Alternative& alt) {
+  if (alt.items.empty()) return {};
+  const SourceRange first = alt.items.front().range;
+  std::string out;
+  for (char c : d.slice({first.file, first.begin, alt.items.back().range.end})) {
+    const bool space = c == ' ' || c == '\n' || c == '\t' || c == '\r';
+    if (!space)
+      out += c;
+    else if (!out.empty() && out.back() != ' ')
+      out += ' ';
+  }
+  return out;
+}
+
 std::string nonterminal_card(const AnalysisData& d, std::uint32_t id) {
   const Entity& e = d.entities[id];
   std::string text;
@@ -36,7 +51,7 @@ std::string nonterminal_card(const AnalysisData& d, std::uint32_t id) {
     for (std::size_t i = 0; i < rule->alternatives.size(); ++i) {
       const frontend::ast::Alternative& alt = rule->alternatives[i];
       std::string line = i == 0 ? e.name + " ->" : indent + "|";
-      for (const frontend::ast::Name& n : alt.symbols) line += " " + n.text;
+      line += " " + rhs_text(d, alt);
       if (alt.probability) line += fmt::format(" ({})", d.slice(alt.probability_range));
       text += (text.empty() ? "" : "\n") + line;
     }

@@ -304,3 +304,30 @@ TEST_CASE("the grammar's ProMP library: terminal completion, hover, a warning wh
   CHECK(b.diagnostics()[0].severity == mpg::Severity::Warning);
   CHECK(text_of(b, b.diagnostics()[0].range) == "\"no_such_library.json\"");
 }
+
+TEST_CASE("repetition, options and groups: hover as written, names, every offset", "[ide]") {
+  const std::string g =
+      "grammar g\n\nterminal a, b, c\n\nstart S\n\n"
+      "S -> a+[0.7] (b (0.5) | T (0.5))?[0.4] (1.0)\n"
+      "T -> (a c (0.5) | c (0.5))*[0.2] b (1.0)\n";
+  Analysis a(g, {});
+  REQUIRE(a.program() != nullptr);
+  auto h = a.hover(kMainFile, at(g, "S -> a"));
+  REQUIRE(h);
+  CHECK(h->markdown.find("S -> a+[0.7] (b (0.5) | T (0.5))?[0.4] (1.0)") != std::string::npos);
+  // The symbols inside groups are occurrences like any other; the generated rules are not.
+  auto refs = a.references(kMainFile, at(g, "T -> "), true);
+  CHECK(refs.size() == 2);
+  for (const auto& o : a.occurrences()) CHECK(text_of(a, o.range) == a.entities()[o.entity].name);
+  for (const auto& e : a.entities()) CHECK(e.name.find("_PLUS") == std::string::npos);
+  auto formatted = a.format();
+  REQUIRE(formatted);
+  CHECK(*formatted == g);
+  for (std::uint32_t i = 0; i <= g.size(); ++i) {
+    (void)a.hover(kMainFile, i);
+    (void)a.definition(kMainFile, i);
+    (void)a.complete(i);
+    Analysis p(g.substr(0, i), {});
+    (void)p.semantic_tokens();
+  }
+}
