@@ -56,6 +56,57 @@ class Desugarer {
   std::deque<ast::Rule> generated_;  // stable: groups are filled in after their slot is taken
 };
 
+/// Calls `f` on every expression of `stmts`, nested ones included.
+template <typename F>
+void each_expr(const std::vector<ast::Stmt>& stmts, F&& f) {
+  auto walk = [&](auto&& self, const ast::Expr* e) -> void {
+    if (e == nullptr) return;
+    f(*e);
+    for (const ast::Expr* a : e->args) self(self, a);
+  };
+  for (const ast::Stmt& st : stmts) {
+    walk(walk, st.target);
+    walk(walk, st.value);
+    each_expr(st.body, f);
+  }
+}
+
+/// The statements of an alternative may name only the symbols that every expansion has as an
+/// occurrence: not an optional `B?`, not a symbol inside a repetition or a group. Reports each
+/// such name and drops the statements, so the checker reports nothing more about them.
+void check_statement_names(ast::Alternative& alt, const std::string& lhs,
+                           Diagnostics& diagnostics) {
+  if (alt.block.empty()) return;
+  std::set<std::string> direct{lhs}, optional;
+  for (const ast::Item& item : alt.items) {
+    if (!item.group_rule.empty()) continue;
+    if (item.repeat == ast::Repeat::None) direct.insert(item.symbol.text);
+    if (item.repeat == ast::Repeat::Optional) optional.insert(item.symbol.text);
+  }
+  bool bad = false;
+  each_expr(alt.block, [&](const ast::Expr& e) {
+    if (e.kind != ast::ExprKind::Name) return;
+    const std::string name(e.text);
+    if (direct.count(name) > 0) return;
+    const bool is_optional = optional.count(name) > 0;
+    bool inside = false;
+    for (const ast::Name& n : alt.symbols) inside = inside || n.text == name;
+    if (!is_optional && !inside) return;
+    bad = true;
+    auto& d = diagnostics.error(
+        e.text_range, is_optional ? fmt::format("'{}' may be left out here ('{}?'), so the "
+                                                "statements cannot name it",
+                                                name, name)
+                                  : fmt::format("'{}' is inside a repetition or a group here, so "
+                                                "the statements cannot name it",
+                                                name));
+    d.notes.push_back({{},
+                       "statements name the symbols that every expansion of the alternative has "
+                       "(docs/language.md, \"Repetition, options and groups\")"});
+  });
+  if (bad) alt.block.clear();
+}
+
 bool uses_sugar(const ast::Alternative& alt) {
   for (const ast::Item& item : alt.items)
     if (!item.group.empty() || item.repeat != ast::Repeat::None) return true;
@@ -153,6 +204,7 @@ Unit Desugarer::unit_of(ast::Item& item, const std::string& top, int& groups) {
 void Desugarer::expand(ast::Alternative& alt, const std::string& top, int& groups) {
   std::vector<Unit> units;
   for (ast::Item& item : alt.items) units.push_back(unit_of(item, top, groups));
+  check_statement_names(alt, top, diagnostics_);
   std::vector<std::size_t> optional;
   for (std::size_t i = 0; i < units.size(); ++i)
     if (units[i].optional) optional.push_back(i);
