@@ -87,3 +87,51 @@ TEST_CASE("syntax errors carry a position; nesting is bounded") {
   CHECK_FALSE(parse_text(std::string("grammar g\n\0", 11), nul));
   CHECK(nul.all()[0].message.find("NUL") != std::string::npos);
 }
+
+TEST_CASE("repetitions, options and groups become items; (p) after them is the alternative's") {
+  Diagnostics d;
+  auto f = parse_text(
+      "grammar g\nS -> a+ (0.4) | (b c (0.3) | 'q-x')*[0.2] d?[0.9] (0.6) { assert true }\n", d);
+  REQUIRE(f);
+  REQUIRE(f->rules.size() == 1);
+  const auto& alts = f->rules[0].alternatives;
+  REQUIRE(alts.size() == 2);
+  REQUIRE(alts[0].items.size() == 1);
+  CHECK(alts[0].items[0].repeat == frontend::ast::Repeat::Plus);
+  CHECK(!alts[0].items[0].repeat_probability);
+  CHECK(*alts[0].probability == Approx(0.4));  // `a+ (0.4)`: the alternative's probability
+  const auto& items = alts[1].items;
+  REQUIRE(items.size() == 2);
+  REQUIRE(items[0].group.size() == 2);
+  CHECK(items[0].group[0].items.size() == 2);
+  CHECK(*items[0].group[0].probability == Approx(0.3));
+  CHECK(!items[0].group[1].probability);
+  CHECK(items[0].group[1].items[0].symbol.text == "q-x");
+  CHECK(items[0].repeat == frontend::ast::Repeat::Star);
+  CHECK(*items[0].repeat_probability == Approx(0.2));
+  CHECK(items[1].repeat == frontend::ast::Repeat::Optional);
+  CHECK(*items[1].repeat_probability == Approx(0.9));
+  CHECK(*alts[1].probability == Approx(0.6));
+  CHECK(alts[1].has_block);
+  // Every symbol named, groups included, in source order (what the editors index).
+  std::vector<std::string> names;
+  for (const auto& n : alts[1].symbols) names.push_back(n.text);
+  CHECK(names == std::vector<std::string>{"b", "c", "q-x", "d"});
+}
+
+TEST_CASE("bad repetitions and groups are positioned syntax errors") {
+  const std::pair<const char*, const char*> cases[] = {
+      {"grammar g\nS -> a+[x]\n", "expected a probability such as [0.5]"},
+      {"grammar g\nS -> (a | b\n", "expected '|' or ')' to close the group"},
+      {"grammar g\nS -> (a | )\n", "expected the symbols of an alternative of the group"},
+      {"grammar g\nS -> a++\n", "expected a declaration"},
+      {"grammar g\nS -> a+[0.5\n", "expected ']'"},
+  };
+  for (const auto& [text, message] : cases) {
+    Diagnostics d;
+    INFO(text);
+    CHECK(!parse_text(text, d));
+    REQUIRE(d.all().size() == 1);
+    CHECK(d.all()[0].message.find(message) != std::string::npos);
+  }
+}
