@@ -14,6 +14,8 @@
 
 #include "frontend/parser_errors.hpp"
 #include "frontend/parser_grammar.hpp"
+#include "frontend/parser_state.hpp"
+#include "frontend/parser_text.hpp"
 #include "ir/files.hpp"
 
 namespace mpg::frontend {
@@ -22,123 +24,10 @@ namespace {
 namespace pg = tao::pegtl;
 using namespace peg;
 
-/// Everything the actions build, as stacks: expressions, open statement lists, pending items.
-struct State {
-  const char* base = nullptr;
-  FileId file = kNoFile;
-  int depth = 0;
-  int max_depth = 256;
-  ast::File out;
-  std::map<std::uint32_t, ir::Comment> comments;        // keyed by offset: matches may repeat
-  std::map<std::uint32_t, std::uint32_t> comment_ends;  // end offset ↦ begin offset
-
-  std::vector<ast::Expr*> exprs;
-  std::vector<std::size_t> marks;
-  std::vector<std::vector<ast::Stmt>> blocks;
-  std::vector<ast::Name> names;  // pending names (let, for, member, terminal values)
-  std::vector<ast::Type> types;
-  bool pending_assign = false;
-
-  ast::Rule rule;
-  std::vector<ast::Alternative> alts;                 // the alternative being parsed, groups inside
-  std::vector<std::vector<ast::Alternative>> groups;  // the open groups' finished alternatives
-  ast::TerminalDecl terminal;
-  ast::Attributes attrs;
-  ast::AttrDecl attr;
-  ast::Param param;
-  std::vector<ast::Param> params;
-  bool has_default = false;
-  bool has_result = false;
-  ast::Extern ext;
-  ast::Start start;
-  ast::Scheme scheme;
-
-  template <typename In>
-  SourceRange range(const In& in) const {
-    auto b = static_cast<std::uint32_t>(in.begin() - base);
-    auto e = static_cast<std::uint32_t>(in.end() - base);
-    // Drop the trailing padding that tokens carry: white space and the comments in it (each
-    // comment has been recorded by the time the enclosing rule's action runs).
-    for (;;) {
-      while (e > b && (base[e - 1] == ' ' || base[e - 1] == '\n' || base[e - 1] == '\t' ||
-                       base[e - 1] == '\r'))
-        --e;
-      auto c = comment_ends.find(e);
-      if (c == comment_ends.end() || c->second < b) break;
-      e = c->second;
-    }
-    return {file, b, e};
-  }
-  ast::Expr* pop() {
-    ast::Expr* e = exprs.back();
-    exprs.pop_back();
-    return e;
-  }
-  ast::Type pop_type() {
-    ast::Type t = std::move(types.back());
-    types.pop_back();
-    return t;
-  }
-  ast::Name pop_name() {
-    ast::Name n = std::move(names.back());
-    names.pop_back();
-    return n;
-  }
-  std::vector<ast::Stmt> pop_block() {
-    auto b = std::move(blocks.back());
-    blocks.pop_back();
-    return b;
-  }
-  /// A copy of `text` in the file's pool, alive as long as the AST.
-  std::string_view keep(std::string_view text) {
-    auto* p = static_cast<char*>(out.pool->allocate(text.size() + 1, 1));
-    std::copy(text.begin(), text.end(), p);
-    return {p, text.size()};
-  }
-  /// A copy of `children` in the file's pool.
-  std::span<ast::Expr* const> keep(std::span<ast::Expr* const> children) {
-    if (children.empty()) return {};
-    auto* p = static_cast<ast::Expr**>(
-        out.pool->allocate(children.size() * sizeof(ast::Expr*), alignof(ast::Expr*)));
-    std::copy(children.begin(), children.end(), p);
-    return {p, children.size()};
-  }
-  /// Allocates a node in the file's pool and pushes it; `args` become its children.
-  ast::Expr* push(ast::ExprKind kind, SourceRange r, std::initializer_list<ast::Expr*> args = {}) {
-    auto* e = new (out.pool->allocate(sizeof(ast::Expr), alignof(ast::Expr))) ast::Expr;
-    e->kind = kind;
-    e->range = r;
-    e->args = keep(std::span<ast::Expr* const>(args.begin(), args.size()));
-    exprs.push_back(e);
-    ++out.expr_count;
-    return e;
-  }
-  /// Everything pushed since the last mark, popped, as a child array in the pool.
-  std::span<ast::Expr* const> pop_marked() {
-    std::size_t m = marks.back();
-    marks.pop_back();
-    auto children = keep(std::span<ast::Expr* const>(exprs).subspan(m));
-    exprs.resize(m);
-    return children;
-  }
-  /// Pushes a node whose children are everything pushed since the last mark.
-  ast::Expr* push_marked(ast::ExprKind kind, SourceRange r) {
-    auto children = pop_marked();
-    ast::Expr* e = push(kind, r);
-    e->args = children;
-    return e;
-  }
-  void binary(ir::BinaryOp op) {
-    ast::Expr* rhs = pop();
-    ast::Expr* lhs = pop();
-    push(ast::ExprKind::Binary, {file, lhs->range.begin, rhs->range.end}, {lhs, rhs})->op =
-        static_cast<std::uint8_t>(op);
-  }
-  void add_stmt(ast::Stmt s) {
-    blocks.back().push_back(std::move(s));
-    ++out.stmt_count;
-  }
-};
+using detail::at_end_of_text;
+using detail::check_encoding;
+using detail::State;
+using detail::unclosed_brace;
 
 template <typename Rule>
 // NOLINTNEXTLINE(readability-identifier-naming): PEGTL actions are snake_case
@@ -886,83 +775,6 @@ template <>
 struct control<for_stmt> : depth_control<for_stmt> {};
 template <>
 struct control<group> : depth_control<group> {};
-
-// Reports the first NUL byte or invalid UTF-8 sequence; returns false if there is one.
-bool check_encoding(const SourceFile& file, FileId id, Diagnostics& diagnostics) {
-  const std::string& t = file.text();
-  std::size_t i = 0;
-  while (i < t.size()) {
-    auto c = static_cast<unsigned char>(t[i]);
-    if (c == 0) {
-      diagnostics.error({id, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i + 1)},
-                        "file contains a NUL byte; is it a binary file?");
-      return false;
-    }
-    std::size_t len = c < 0x80           ? 1
-                      : (c >> 5) == 0x6  ? 2
-                      : (c >> 4) == 0xe  ? 3
-                      : (c >> 3) == 0x1e ? 4
-                                         : 0;
-    bool ok = len > 0 && i + len <= t.size();
-    for (std::size_t k = 1; ok && k < len; ++k)
-      ok = (static_cast<unsigned char>(t[i + k]) >> 6) == 0x2;
-    if (ok && len == 2) ok = c >= 0xc2;  // overlong
-    if (!ok) {
-      diagnostics.error({id, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i + 1)},
-                        fmt::format("invalid UTF-8 byte 0x{:02x}", c));
-      return false;
-    }
-    i += len;
-  }
-  return true;
-}
-
-/// True when nothing but white space and comments follows offset `at`.
-bool at_end_of_text(const std::string& text, std::size_t at) {
-  std::size_t i = at;
-  while (i < text.size()) {
-    if (std::isspace(static_cast<unsigned char>(text[i]))) {
-      ++i;
-    } else if (text.compare(i, 2, "//") == 0) {
-      i = std::min(text.size(), text.find('\n', i));
-    } else if (text.compare(i, 2, "/*") == 0) {
-      std::size_t e = text.find("*/", i + 2);
-      i = e == std::string::npos ? text.size() : e + 2;
-    } else {
-      return false;
-    }
-  }
-  return true;
-}
-
-/// The offset of the innermost '{' before `at` that no '}' closes, skipping strings and comments.
-std::optional<std::uint32_t> unclosed_brace(const std::string& text, std::size_t at) {
-  std::vector<std::uint32_t> open;
-  std::size_t i = 0;
-  while (i < at && i < text.size()) {
-    char c = text[i];
-    if (text.compare(i, 2, "//") == 0) {
-      i = std::min(text.size(), text.find('\n', i));
-      continue;
-    }
-    if (text.compare(i, 2, "/*") == 0) {
-      std::size_t e = text.find("*/", i + 2);
-      i = e == std::string::npos ? text.size() : e + 2;
-      continue;
-    }
-    if (c == '"') {
-      ++i;
-      while (i < text.size() && text[i] != '"' && text[i] != '\n') i += text[i] == '\\' ? 2 : 1;
-    } else if (c == '{') {
-      open.push_back(static_cast<std::uint32_t>(i));
-    } else if (c == '}' && !open.empty()) {
-      open.pop_back();
-    }
-    ++i;
-  }
-  if (open.empty()) return std::nullopt;
-  return open.back();
-}
 
 }  // namespace
 
