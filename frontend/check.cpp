@@ -513,6 +513,7 @@ void Checker::lower_rule(std::size_t r, BlockBuilder& builder) {
   bool bad = false;
   std::map<std::vector<ir::SymbolId>, std::size_t> seen;  // right-hand side ↦ production
   std::vector<double> factor;                             // per production
+  std::vector<bool> optional;  // per production: its alternative has `?` or `*` items
   for (const ast::Alternative& alt : src.alternatives) {
     std::optional<double> log_rho;
     log_rho_[r].push_back(std::nan(""));
@@ -540,12 +541,17 @@ void Checker::lower_rule(std::size_t r, BlockBuilder& builder) {
       bad = bad || !ok;
       p.log_prob = log_rho ? *log_rho + x.log_factor : std::nan("");
       factor.push_back(x.log_factor);
+      optional.push_back(alt.expansions.size() > 1);
       if (ok) {
         auto [it, fresh] = seen.emplace(p.rhs, rule.productions.size());
         if (!fresh) {
           auto& e = diagnostics_.error(
               alt.range, fmt::format("duplicate alternative for {}", rule_title(src)));
           e.notes.push_back({rule.productions[it->second].range, "the same alternative is here"});
+          if (alt.expansions.size() > 1 || optional[it->second])
+            e.notes.push_back({{},
+                               "an alternative with '?' or '*' stands for every choice of its "
+                               "optional items, with and without each"});
         }
         input.written = &alt.block;
         program_.blocks.push_back(builder.build(input));
