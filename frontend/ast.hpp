@@ -110,8 +110,8 @@ struct Extern {
 };
 
 /// The postfix operator of a right-hand item (docs/language.md, "Repetition, options and
-/// groups").
-enum class Repeat : std::uint8_t { None, Optional, Plus, Star };
+/// groups"); the IR keeps it for the printer.
+using Repeat = ir::RepeatOp;
 
 struct Alternative;
 
@@ -150,7 +150,7 @@ struct Alternative {
 };
 
 /// Whether a rule was written or made by desugar() for a group or a repetition.
-enum class RuleOrigin : std::uint8_t { Written, Group, Repeat };
+enum class RuleOrigin : std::uint8_t { Written, Group, Repetition };
 
 struct Rule {
   Name lhs;

@@ -462,7 +462,7 @@ void Checker::record_sugar() {
         ir::SugarItem i;
         i.group = !item.group_rule.empty();
         i.symbol = id_of(i.group ? item.group_rule : item.symbol.text);
-        i.op = static_cast<ir::RepeatOp>(item.repeat);
+        i.op = item.repeat;
         if (!item.repeat_rule.empty()) i.repeat = id_of(item.repeat_rule);
         i.probability = item.repeat_probability.value_or(i.probability);
         written.items.push_back(i);

@@ -166,7 +166,7 @@ std::string Desugarer::repeat_rule(const ast::Name& base, double p, SourceRange 
   if (!fresh_key) return it->second;
   it->second = fresh(base.text + "_PLUS");
   ast::Rule& rule = generated_.emplace_back();
-  rule.origin = ast::RuleOrigin::Repeat;
+  rule.origin = ast::RuleOrigin::Repetition;
   rule.lhs = {it->second, where};
   rule.range = where;
   const ast::Name self{it->second, where};
