@@ -13,6 +13,7 @@
 #include <system_error>
 
 #include "frontend/checker.hpp"
+#include "frontend/desugar.hpp"
 #include "frontend/parser.hpp"
 #include "ir/files.hpp"
 
@@ -198,6 +199,7 @@ std::optional<ir::Program> compile(SourceManager& sources, FileId file,
   load_uses(sources, *main, options, diagnostics, active, parsed);
   if (diagnostics.has_errors()) return std::nullopt;
   parsed.main = std::move(*main);
+  parsed.sugar = desugar(parsed, diagnostics);
   return check(parsed, options, diagnostics);
 }
 
