@@ -201,4 +201,60 @@ std::vector<SugarView::Line> SugarView::lines(std::size_t r) const {
   return out;
 }
 
+namespace {
+
+/// The symbol X when rule `r` is a repetition X_PLUS -> X X_PLUS | X without written statements
+/// (in either order; the recursive production is moved first), else kNoSymbol.
+SymbolId repeated_symbol(const Program& program, Rule& r) {
+  if (r.lhs == program.grammar.start || r.productions.size() != 2) return kNoSymbol;
+  auto plain = [&](const Production& p) {
+    return p.block == kNoBlock || program.blocks[p.block].written.empty();
+  };
+  auto is_repetition = [&](const Production& more, const Production& last) {
+    return more.rhs.size() == 2 && more.rhs[1] == r.lhs && more.rhs[0] != r.lhs &&
+           last.rhs == std::vector<SymbolId>{more.rhs[0]} && plain(more) && plain(last);
+  };
+  if (is_repetition(r.productions[1], r.productions[0]))
+    std::swap(r.productions[0], r.productions[1]);
+  return is_repetition(r.productions[0], r.productions[1]) ? r.productions[0].rhs[0] : kNoSymbol;
+}
+
+}  // namespace
+
+void sugar_repetitions(Program& program) {
+  std::vector<Rule>& rules = program.grammar.rules;
+  std::vector<SymbolId> repeated(program.symbols.size(), kNoSymbol);
+  bool any = false;
+  for (Rule& r : rules) {
+    if (r.lhs >= repeated.size()) return;
+    repeated[r.lhs] = repeated_symbol(program, r);
+    any = any || repeated[r.lhs] != kNoSymbol;
+  }
+  if (!any || !program.sugar.empty()) return;
+  for (const Rule& r : rules) {
+    SugarRule out;
+    out.lhs = r.lhs;
+    out.generated = repeated[r.lhs] != kNoSymbol;
+    for (std::uint32_t k = 0; k < r.productions.size(); ++k) {
+      SugarAlternative a;
+      a.first = k;
+      a.log_probability = r.productions[k].log_prob;
+      for (SymbolId s : r.productions[k].rhs) {
+        SugarItem item;
+        item.symbol = s;
+        if (!out.generated && s < repeated.size() && repeated[s] != kNoSymbol) {
+          item.symbol = repeated[s];
+          item.op = RepeatOp::Plus;
+          item.repeat = s;
+        }
+        a.items.push_back(item);
+      }
+      out.alternatives.push_back(std::move(a));
+    }
+    program.sugar.push_back(std::move(out));
+  }
+  // A repetition that only other repetitions use (or none) cannot be written as `X+`.
+  if (!SugarView(program).active()) program.sugar.clear();
+}
+
 }  // namespace mpg::ir

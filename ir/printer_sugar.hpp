@@ -15,6 +15,12 @@ namespace mpg::ir {
 /// 0.30000000000000004; the front end and this printer compute the left-out factor with it.
 double complement_probability(double p);
 
+/// Records as `X+` every rule of the shape X_PLUS -> X X_PLUS (p) | X (1 - p) (no blocks, not
+/// the start) where other rules use it, so the printer writes `X+[p]` there and leaves the rule
+/// out (the inducer's repetitions). Puts the recursive production first. Leaves Program::sugar
+/// empty when there is no such rule or the program already has sugar.
+void sugar_repetitions(Program& program);
+
 /// Program::sugar, when it still describes every rule of the grammar: the rules as the compiler
 /// made them from the text, or re-estimated by `mpgc fit` as long as the sugar can express the
 /// new probabilities. Otherwise (the inducer rebuilt the rules, or a fit gave two `?` of one

@@ -3,6 +3,8 @@
 // (grammar/induce/induce_api.hpp).
 #include "grammar/induce/induce_api.hpp"
 
+#include "ir/printer_sugar.hpp"
+
 #include <cmath>
 #include <sstream>
 
@@ -124,7 +126,10 @@ ir::Program induced_program(const std::vector<std::string>& alphabet, const Indu
   std::vector<ir::SymbolId> ids;
   ids.reserve(names.size());
   for (const std::string& n : names) ids.push_back(symbols.intern(n, ir::SymbolKind::NonTerminal));
-  return ir::make_program(symbols, to_ir(g, ids, result.best_score.log_probs), skeleton);
+  ir::Program program =
+      ir::make_program(symbols, to_ir(g, ids, result.best_score.log_probs), skeleton);
+  ir::sugar_repetitions(program);  // UNITS -> UNIT UNITS | UNIT prints as UNIT+
+  return program;
 }
 
 Expected<Score> score_program(const ir::SymbolTable& symbols, const ir::Grammar& grammar,

@@ -12,6 +12,7 @@
 #include "grammar/earley.hpp"
 #include "grammar/sampler.hpp"
 #include "ir/printer.hpp"
+#include "ir/printer_sugar.hpp"
 
 using namespace mpg;
 
@@ -148,4 +149,29 @@ TEST_CASE("re-estimated probabilities print through the sugar, or as plain rules
   const std::string plain = ir::print_mpg(p);
   CHECK(plain.find("a_PLUS -> a a_PLUS (0.8)\n") != std::string::npos);
   CHECK(plain.find("S -> a_PLUS b (0.25)\n") != std::string::npos);
+}
+
+TEST_CASE("a plain repetition rule prints as X+ once recorded, as the inducer's do", "[sugar]") {
+  // ITEMS -> item ITEMS (0.6) | item (0.4), written in the other order and used by S: printed as
+  // item+[0.6] inside S, and the rule itself left out. Not the start, nor `T`'s two-item rule.
+  auto plain = compile_ok(
+      "grammar g\nterminal open, item, close\nstart S\n"
+      "S -> open ITEMS close (1.0)\nITEMS -> item (0.4) | item ITEMS (0.6)\n");
+  ir::Program p = *plain->program;
+  ir::sugar_repetitions(p);
+  const std::string printed = ir::print_mpg(p);
+  CHECK(printed ==
+        "grammar g\n\nterminal open, item, close\n\nstart S\n\n"
+        "S -> open item+[0.6] close (1.0)\n");
+  // Read back, the string probabilities are those of the plain grammar: p(open item^n close)
+  // = 0.6^(n-1) 0.4.
+  auto back = compile_ok(printed);
+  for (int n = 1; n <= 6; ++n)
+    CHECK(probability(*back, join(join({"open"}, repeat("item", n)), {"close"})) ==
+          Approx(std::pow(0.6, n - 1) * 0.4));
+  // A start rule of that shape stays as it is: nothing to record.
+  auto start = compile_ok("grammar g\nterminal a\nstart S\nS -> a S (0.5) | a (0.5)\n");
+  ir::Program q = *start->program;
+  ir::sugar_repetitions(q);
+  CHECK(q.sugar.empty());
 }
