@@ -493,25 +493,29 @@ S -> S S (0.4) {
 }
 
 TEST_CASE("a value error fails its alternative, unless the run is strict") {
-  auto c = test::compile(R"(grammar e
+  // x indexes 7 of 3 elements; y computes `y_value`.
+  auto grammar = [](const char* y_value) {
+    return test::compile(fmt::format(R"(grammar e
 terminal x, y
-attributes S {
+attributes S {{
   inherited xs: list<int> = [1, 2, 3]
   synthesized v: int
-}
+}}
 start START
 START -> S (1.0)
-S -> x (0.9) {
+S -> x (0.9) {{
   S.v = S.xs[7]
-} | y (0.1) {
-  S.v = S.xs[0] % (S.xs[0] - 1)
-}
-)");
+}} | y (0.1) {{
+  S.v = {}
+}}
+)",
+                                     y_value));
+  };
+  auto c = grammar("S.xs[0] % (S.xs[0] - 1)");
   REQUIRE(c->exe);
   runtime::RunOptions o;
   o.sources = &c->sources;
-  // x: index 7 of 3 elements; y: 1 % 0. Both fail as alternatives: no derivation, and the
-  // explanation names both errors.
+  // y: 1 % 0. Both fail as alternatives: no derivation, and the explanation names both errors.
   auto r = runtime::run(*c->exe, o);
   REQUIRE_FALSE(r.ok);
   REQUIRE_FALSE(r.error);
@@ -524,21 +528,8 @@ S -> x (0.9) {
   REQUIRE(r.error);
   CHECK_THAT(r.error->message,
              Catch::Contains("out of range") || Catch::Contains("modulo by zero"));
-  // With y well defined, x's error only drops x: every seed gives y.
-  auto ok = test::compile(R"(grammar e
-terminal x, y
-attributes S {
-  inherited xs: list<int> = [1, 2, 3]
-  synthesized v: int
-}
-start START
-START -> S (1.0)
-S -> x (0.9) {
-  S.v = S.xs[7]
-} | y (0.1) {
-  S.v = S.xs[2] % S.xs[1]
-}
-)");
+  // With y well defined (3 % 2), x's error only drops x: every seed gives y.
+  auto ok = grammar("S.xs[2] % S.xs[1]");
   REQUIRE(ok->exe);
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
     runtime::RunOptions so;
