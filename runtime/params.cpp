@@ -25,13 +25,11 @@ ParamInput from_json(const Json& j) {
   if (j.is_boolean()) {
     in.kind = K::Bool;
     in.boolean = j.get<bool>();
-  } else if (j.is_number_unsigned() && j.get<std::uint64_t>() > INT64_MAX) {
-    in.kind = K::Number;  // beyond an int: "not a int" where one is expected
-    in.number = j.get<double>();
-  } else if (j.is_number_integer()) {
+  } else if (j.is_number_integer() &&
+             !(j.is_number_unsigned() && j.get<std::uint64_t>() > INT64_MAX)) {
     in.kind = K::Int;
     in.integer = j.get<std::int64_t>();
-  } else if (j.is_number()) {
+  } else if (j.is_number()) {  // a fraction, or beyond an int: "not a int" where one is expected
     in.kind = K::Number;
     in.number = j.get<double>();
   } else if (j.is_string()) {
@@ -42,7 +40,10 @@ ParamInput from_json(const Json& j) {
     for (const Json& e : j) in.list.push_back(from_json(e));
   } else if (j.is_object()) {
     in.kind = K::Map;
-    for (const auto& [k, v] : j.items()) in.map.emplace_back(k, from_json(v));
+    for (const auto& [k, v] : j.items()) {
+      in.keys.push_back(k);
+      in.list.push_back(from_json(v));
+    }
   }
   return in;
 }
@@ -175,8 +176,9 @@ Value param_value(const ParamInput& in, ir::TypeId type, const Executable& exe,
     case ir::TypeKind::Map: {
       if (in.kind != K::Map) throw mismatch();
       Value m = Value::make_map();
-      for (const auto& [k, e] : in.map)
-        m.at_key(k) = param_value(e, types.elem(type), exe, what + "[" + k + "]");
+      for (std::size_t k = 0; k < in.keys.size(); ++k)
+        m.at_key(in.keys[k]) =
+            param_value(in.list[k], types.elem(type), exe, fmt::format("{}[{}]", what, in.keys[k]));
       return m;
     }
     default:

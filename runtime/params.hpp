@@ -31,8 +31,8 @@ struct ParamInput {
   std::int64_t integer = 0;
   double number = 0.0;
   std::string text;
-  std::vector<ParamInput> list;
-  std::vector<std::pair<std::string, ParamInput>> map;  ///< in the order given
+  std::vector<ParamInput> list;   ///< List: the elements; Map: the values, in the order given
+  std::vector<std::string> keys;  ///< Map: the key of each value of `list`
 };
 
 /// A point: `x1,…,xD` (commas or white space), or `PRIMITIVE[@PHASE]`, the mean of a library

@@ -420,9 +420,13 @@ RunResult run(const Executable& exe, const RunOptions& options) {
   std::size_t budget = bytes - kStackReserve / 2;
   bool started = run_on_stack(bytes, [&] {
     RunResult why = explain_once(exe, options, budget);
-    r.explanation = std::move(why.explanation);
-    if (r.explanation) add_target_notes(exe, options, *r.explanation);
-    if (why.error) r.error = why.error;
+    // The search has proved that no derivation exists; an explanation that stops at a budget
+    // (it evaluates every production, without the search's pruning) says so in a note.
+    r.explanation = why.explanation ? std::move(why.explanation) : std::make_shared<Explanation>();
+    if (why.error)
+      r.explanation->notes.push_back("the explanation of every alternative stopped early: " +
+                                     why.error->message);
+    add_target_notes(exe, options, *r.explanation);
   });
   if (!started)
     r.error = RunError{fmt::format("cannot start an evaluation thread with a {} MiB stack for the "

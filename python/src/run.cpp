@@ -55,7 +55,10 @@ runtime::ParamInput to_input(const py::handle& v) {
     in.text = v.cast<std::string>();
   } else if (py::isinstance<py::dict>(v)) {
     in.kind = K::Map;
-    for (const auto& [key, e] : v.cast<py::dict>()) in.map.emplace_back(py::str(key), to_input(e));
+    for (const auto& [key, e] : v.cast<py::dict>()) {
+      in.keys.push_back(py::str(key));
+      in.list.push_back(to_input(e));
+    }
   } else if (py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v)) {
     in.kind = K::List;
     for (const py::handle e : v) in.list.push_back(to_input(e));

@@ -327,8 +327,8 @@ RandomGrammar random_grammar(std::mt19937_64& rng) {
   g.rules.resize(3);
   for (int nt = 0; nt < 3; ++nt) {
     const int n = 1 + pick(3);
-    std::vector<double> w;
-    for (int p = 0; p < n; ++p) w.push_back(1.0 + pick(9));
+    std::vector<double> w(static_cast<std::size_t>(n));
+    for (double& x : w) x = 1.0 + pick(9);
     double total = 0;
     for (double x : w) total += x;
     std::string alts;
