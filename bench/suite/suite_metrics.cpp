@@ -62,22 +62,24 @@ std::map<std::uint32_t, std::size_t> longest_counts(const Task& task, const Engi
   return longest;
 }
 
-// One draw of the truth with every choice uniform and repetition k run uniform in 1..2 L_k.
-void forced_expand(const Task& task, const std::map<std::uint32_t, std::size_t>& longest, Sym sym,
-                   Rng& rng, Sequence& out) {
+// One draw of the truth with every choice uniform and each run of repetition k a count uniform
+// in counts[k] (inclusive).
+void forced_expand(const Task& task, const RepetitionCounts& counts, Sym sym, Rng& rng,
+                   Sequence& out) {
   if (!is_nonterminal_sym(sym)) {
     out.push_back(sym);
     return;
   }
   const std::uint32_t k = nonterminal_index(sym);
   const auto& rule = task.truth.rules[k];
-  if (const auto it = longest.find(k); it != longest.end()) {
-    const std::size_t count = 1 + uniform_index(rng, 2 * it->second);
+  if (const auto it = counts.find(k); it != counts.end()) {
+    const auto [lo, hi] = it->second;
+    const std::size_t count = lo + uniform_index(rng, hi - lo + 1);
     for (std::size_t i = 0; i < count; ++i)
-      for (Sym s : rule[1]) forced_expand(task, longest, s, rng, out);
+      for (Sym s : rule[1]) forced_expand(task, counts, s, rng, out);
     return;
   }
-  for (Sym s : rule[uniform_index(rng, rule.size())]) forced_expand(task, longest, s, rng, out);
+  for (Sym s : rule[uniform_index(rng, rule.size())]) forced_expand(task, counts, s, rng, out);
 }
 
 // ln p of the uniform back-off: each of |d| terminals and the stop among |A| + 1 outcomes.
@@ -121,13 +123,14 @@ void precision_and_likelihood(const Task& task, const EngineGrammar& truth,
 void recall(const Task& task, std::span<const Sequence> demos, const EngineGrammar& truth,
             const EngineGrammar& induced, std::uint64_t seed, const EvalOptions& options,
             const std::vector<Sequence>& heldout, Metrics& m, grammar::ParseWorkspace& ws) {
-  const auto longest = longest_counts(task, truth, demos, ws);
+  RepetitionCounts counts;
+  for (const auto& [k, l] : longest_counts(task, truth, demos, ws)) counts[k] = {1, 2 * l};
   const std::set<Sequence> seen(demos.begin(), demos.end());
   std::set<Sequence> novel;
   Rng rng(stream_seed(seed, Stream::Novel));
   for (std::size_t i = 0; i < options.novel_attempts; ++i) {
     Sequence d;
-    forced_expand(task, longest, grammar::nonterminal_sym(0), rng, d);
+    forced_expand(task, counts, grammar::nonterminal_sym(0), rng, d);
     if (!seen.count(d)) novel.insert(std::move(d));
   }
   std::size_t heldout_in = 0, novel_in = 0;
@@ -314,6 +317,19 @@ void cuts(const Task& task, std::span<const Sequence> demos, const EngineGrammar
 }
 
 }  // namespace
+
+std::map<std::uint32_t, std::size_t> longest_repetitions(const Task& task,
+                                                         std::span<const Sequence> demos) {
+  const EngineGrammar truth = EngineGrammar::make(task.alphabet, task.truth, task.log_probs);
+  grammar::ParseWorkspace ws;
+  return longest_counts(task, truth, demos, ws);
+}
+
+Sequence sample_forced(const Task& task, const RepetitionCounts& counts, Rng& rng) {
+  Sequence d;
+  forced_expand(task, counts, grammar::nonterminal_sym(0), rng, d);
+  return d;
+}
 
 Metrics evaluate(const Task& task, std::span<const Sequence> demos, const Induced& induced,
                  std::uint64_t seed, const EvalOptions& options) {

@@ -315,9 +315,9 @@ std::vector<Task> make_suite(std::uint64_t seed) {
 
 namespace {
 std::string source(const Task& task, const grammar::InductionGrammar& g,
-                   std::span<const double> log_probs, std::span<const std::string> names) {
+                   std::span<const double> log_probs, std::span<const std::string> names,
+                   ir::ProgramSkeleton skel = {}) {
   const EngineGrammar e = EngineGrammar::make(task.alphabet, g, log_probs, names);
-  ir::ProgramSkeleton skel;
   skel.name = task.name;
   for (char& c : skel.name)
     if (c == '-') c = '_';
@@ -329,9 +329,10 @@ std::string truth_source(const Task& task) {
   return source(task, task.truth, task.log_probs, task.names);
 }
 
-std::string induced_source(const Task& task, const Induced& induced) {
+std::string induced_source(const Task& task, const Induced& induced,
+                           const ir::ProgramSkeleton& skeleton) {
   return source(task, induced.grammar, induced.log_probs,
-                grammar::nonterminal_names(induced.grammar, task.alphabet));
+                grammar::nonterminal_names(induced.grammar, task.alphabet), skeleton);
 }
 
 std::vector<Sequence> sample_demonstrations(const Task& task, std::size_t n, std::uint64_t seed) {

@@ -19,11 +19,15 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "grammar/induce/induce.hpp"
+#include "grammar/sampler.hpp"
+#include "ir/build.hpp"
 
 namespace mpg::suite {
 
@@ -74,8 +78,10 @@ struct Induced {
   std::vector<double> log_probs;
 };
 
-/// An induced grammar as mpg source, with the inducer's names (grammar::nonterminal_names).
-std::string induced_source(const Task& task, const Induced& induced);
+/// An induced grammar as mpg source, with the inducer's names (grammar::nonterminal_names) and
+/// the `use` lines, library and keywords of `skeleton` (its name is the task's).
+std::string induced_source(const Task& task, const Induced& induced,
+                           const ir::ProgramSkeleton& skeleton = {});
 
 /// Runs the inducer as `mpgc induce` does with no library: the alphabet is the demonstrated
 /// terminals in order of first appearance, then the result is mapped back to task.alphabet.
@@ -86,6 +92,19 @@ Induced induce_task(const Task& task, std::span<const Sequence> demos,
 /// inducer's Scorer does; the grammar must generate every demonstration.
 Induced fit(const Task& task, std::span<const Sequence> demos,
             const grammar::InductionGrammar& grammar);
+
+/// L_k: the longest run of every repetition rule k (UNITS → UNIT UNITS | UNIT) in the truth's
+/// trees of `demos`; 1 for a repetition they never run.
+std::map<std::uint32_t, std::size_t> longest_repetitions(const Task& task,
+                                                         std::span<const Sequence> demos);
+
+/// Repetition rule ↦ the inclusive range [lo, hi] of its run counts (1 ≤ lo ≤ hi).
+using RepetitionCounts = std::map<std::uint32_t, std::pair<std::size_t, std::size_t>>;
+
+/// One draw of the truth with every choice uniform and every run of a repetition rule in
+/// `counts` a count uniform in its range (rules not in `counts` choose uniformly, as any rule).
+/// The recall metric's novel sequences are these draws with counts 1..2 L_k.
+Sequence sample_forced(const Task& task, const RepetitionCounts& counts, grammar::Rng& rng);
 
 /// How many sequences each metric draws.
 struct EvalOptions {

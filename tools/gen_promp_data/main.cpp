@@ -11,7 +11,6 @@
 #include <exception>
 #include <filesystem>
 #include <map>
-#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -22,6 +21,7 @@
 #include "runtime/promp/library.hpp"
 #include "runtime/promp/promp.hpp"
 #include "runtime/promp/segments.hpp"
+#include "tools/gen_promp_data/simulate.hpp"
 #include "tools/gen_promp_data/tasks.hpp"
 
 namespace fs = std::filesystem;
@@ -30,17 +30,7 @@ using namespace mpg;
 namespace {
 
 constexpr int kDemosPerPrimitive = 10;  // segments shipped per primitive
-constexpr double kRate = 25.0;          // Hz
-constexpr double kNoise = 0.002;        // observation noise sd, rad / closure
-constexpr int kBasis = 8;               // RBFs per DOF in the example libraries
 constexpr int kDigits = 5;              // significant digits in the CSVs
-
-const std::vector<std::string> kDofNames = {"arm_1", "arm_2", "arm_3", "arm_4",
-                                            "arm_5", "arm_6", "arm_7", "hand"};
-
-double min_jerk(double s) {
-  return s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
-}
 
 /// Writes through the project's one writer (ir/files.hpp); prints its error.
 bool write_text(const fs::path& path, const std::string& text) {
@@ -48,40 +38,6 @@ bool write_text(const fs::path& path, const std::string& text) {
   if (write_file_atomic(path.string(), text, error)) return true;
   std::fprintf(stderr, "gen_promp_data: %s\n", error.c_str());
   return false;
-}
-
-// Simulates one primitive from `state`; returns the segment and advances state and clock.
-promp::Segment simulate(const std::string& name, const gen::PrimitiveSpec& spec,
-                        Eigen::VectorXd& state, double& clock, std::mt19937_64& rng) {
-  auto normal = [](std::mt19937_64& g) { return promp::standard_normal(g); };
-  Eigen::VectorXd goal = state;
-  if (spec.arm) {
-    for (int j = 0; j < 7; ++j) goal(j) = spec.goal(j) + spec.goal_sd * normal(rng);
-  } else {
-    goal(7) = spec.goal(0) + spec.goal_sd * normal(rng);
-  }
-  const double duration = spec.duration * std::clamp(1.0 + 0.08 * normal(rng), 0.8, 1.2);
-  const int T = static_cast<int>(std::lround(duration * kRate)) + 1;
-  const double bump_gain = 1.0 + 0.2 * normal(rng);
-  promp::Segment seg;
-  seg.primitive = name;
-  seg.dof_names = kDofNames;
-  seg.demo.time.resize(T);
-  seg.demo.positions.resize(T, 8);
-  for (int k = 0; k < T; ++k) {
-    const double tau = static_cast<double>(k) / (T - 1);
-    Eigen::VectorXd q = state + (goal - state) * min_jerk(tau);
-    if (spec.arm) {
-      const double sn = std::sin(std::numbers::pi * tau);
-      q.head(7) += bump_gain * sn * sn * spec.bump;
-    }
-    for (int d = 0; d < 8; ++d) q(d) += kNoise * normal(rng);
-    seg.demo.time(k) = clock + tau * duration;
-    seg.demo.positions.row(k) = q.transpose();
-  }
-  clock += duration;
-  state = goal;
-  return seg;
 }
 
 struct Report {
@@ -129,7 +85,7 @@ int run_task(const gen::Task& task, const fs::path& root, std::uint64_t seed) {
       double clock = 0.0;
       for (int index : demo) {
         const std::string& name = primitive_names[static_cast<std::size_t>(index)];
-        promp::Segment seg = simulate(name, task.primitives.at(name), state, clock, rng);
+        promp::Segment seg = gen::simulate(name, task.primitives.at(name), state, clock, rng);
         auto& list = segments[name];
         if (list.size() < static_cast<size_t>(kDemosPerPrimitive)) list.push_back(std::move(seg));
       }
@@ -166,13 +122,13 @@ int run_task(const gen::Task& task, const fs::path& root, std::uint64_t seed) {
     std::fprintf(stderr, "%s\n", cats_text.error().c_str());
     return 1;
   }
-  auto cats = promp::parse_categories(*cats_text, (dir / "categories.json").string(), kDofNames);
+  auto cats =
+      promp::parse_categories(*cats_text, (dir / "categories.json").string(), gen::dof_names());
   if (!cats) {
     std::fprintf(stderr, "%s\n", cats.error().c_str());
     return 1;
   }
-  promp::LearnOptions options;
-  options.basis = promp::make_basis(promp::BasisKind::Rbf, kBasis);
+  const promp::LearnOptions options = gen::learn_options();
   auto lib = promp::learn_library(read_back, options, *cats);
   if (!lib) {
     std::fprintf(stderr, "%s\n", lib.error().c_str());

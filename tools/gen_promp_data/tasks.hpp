@@ -3,22 +3,14 @@
 // arm with a 1-DOF hand for the paper's tic-tac-toe and toolbox assembly primitives.
 #pragma once
 
-#include <Eigen/Core>
 #include <map>
 #include <string>
 #include <utility>
 #include <vector>
 
-namespace mpg::gen {
+#include "tools/gen_promp_data/simulate.hpp"
 
-/// How one primitive moves the simulated robot: the arm (DOFs 0..6) or the hand (DOF 7).
-struct PrimitiveSpec {
-  bool arm = true;        ///< moves the arm (else the hand)
-  Eigen::VectorXd goal;   ///< arm: 7 joint angles (rad); hand: 1 closure in [0, 1]
-  double goal_sd = 0.0;   ///< per-demonstration spread of the goal (rad or closure)
-  double duration = 2.0;  ///< mean duration, s
-  Eigen::VectorXd bump;   ///< arm only: mid-course offset amplitude per joint (rad)
-};
+namespace mpg::gen {
 
 /// A task: its primitives and the designed facts the example library must reproduce.
 struct Task {

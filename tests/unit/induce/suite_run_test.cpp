@@ -1,0 +1,98 @@
+// SPDX-License-Identifier: Apache-2.0
+// Tests of the induced grammars run on the suite (bench/suite/suite_run.hpp, issue 23 item 5):
+// the synthetic library's promises (designed goals, distinct ends, every transition within the
+// reachability radius), the held-out sequences, and the ctest slice of bench_suite_run: on a
+// few tasks with repetitions, every held-out sequence (longer ones included) runs and lands in
+// the true language.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "bench/suite/suite_engine.hpp"
+#include "bench/suite/suite_run.hpp"
+#include "runtime/promp/promp.hpp"
+
+using namespace mpg;
+
+namespace {
+
+const std::vector<suite::Task>& the_suite() {
+  static const std::vector<suite::Task> kTasks = suite::make_suite(1);
+  return kTasks;
+}
+
+const suite::Task& task_named(const std::string& name) {
+  for (const suite::Task& t : the_suite())
+    if (t.name == name) return t;
+  throw std::logic_error("no task " + name);
+}
+
+}  // namespace
+
+TEST_CASE("suite run: every joint's goals are a permutation of evenly spaced angles") {
+  const suite::Task& task = task_named("mixed-1");
+  const suite::LibraryOptions options;
+  const Eigen::MatrixXd goals = suite::task_goals(task, options);
+  const auto n = static_cast<Eigen::Index>(task.alphabet.size());
+  REQUIRE(goals.rows() == n);
+  REQUIRE(goals.cols() == 7);
+  for (Eigen::Index j = 0; j < 7; ++j) {
+    std::vector<double> column(goals.col(j).data(), goals.col(j).data() + n);
+    std::sort(column.begin(), column.end());
+    for (Eigen::Index i = 0; i < n; ++i)
+      CHECK(column[static_cast<std::size_t>(i)] ==
+            Approx(-1.0 + 2.0 * static_cast<double>(i) / static_cast<double>(n - 1)).margin(1e-12));
+  }
+}
+
+TEST_CASE("suite run: the library ends at the designed goals and connects everything") {
+  const suite::Task& task = task_named("repeat-1");
+  const Eigen::MatrixXd goals = suite::task_goals(task);
+  const promp::Library lib = suite::task_library(task);
+  REQUIRE(lib.primitives.size() == task.alphabet.size());
+  for (std::size_t p = 0; p < task.alphabet.size(); ++p) {
+    INFO(task.alphabet[p]);
+    const Eigen::VectorXd end = promp::position_distribution(*lib.find(task.alphabet[p]), 1.0).mean;
+    // n + 1 goals drawn with sd 0.005 rad: their mean is within 0.01 rad of the design.
+    for (int j = 0; j < 7; ++j)
+      CHECK(std::abs(end(j) - goals(static_cast<Eigen::Index>(p), j)) < 0.01);
+    CHECK(std::abs(end(7)) < 0.01);  // the hand stays open
+  }
+  CHECK(suite::worst_transition_sigmas(lib) <= 2.0);
+}
+
+TEST_CASE("suite run: held-out sequences are true, the longer ones beyond the demonstrations") {
+  const suite::Task& task = task_named("repeat-1");
+  const auto demos = suite::sample_demonstrations(task, 20, 1);
+  const auto held = suite::heldout_sequences(task, demos, 3, 3, 1000);
+  REQUIRE(held.size() == 6);
+  std::size_t longest_demo = 0;
+  for (const suite::Sequence& d : demos) longest_demo = std::max(longest_demo, d.size());
+  const auto truth = suite::EngineGrammar::make(task.alphabet, task.truth, task.log_probs);
+  grammar::ParseWorkspace ws;
+  for (const suite::HeldOut& h : held) {
+    CHECK(grammar::parse(*truth.compiled, h.sequence, ws).ok);
+    // repeat-1 is one repetition inside a fixed sequence: more units, more terminals.
+    if (h.longer) CHECK(h.sequence.size() > longest_demo);
+  }
+}
+
+TEST_CASE("suite run slice: induced grammars run every held-out sequence in the true language") {
+  for (const char* name : {"repeat-1", "nested-1", "optional-1"}) {
+    const suite::Task& task = task_named(name);
+    const auto demos = suite::sample_demonstrations(task, 20, 1);
+    grammar::InduceOptions options;
+    options.trace = false;
+    const suite::TaskRun runner(task, suite::induce_task(task, demos, options),
+                                suite::task_library(task));
+    INFO(task.name << "\n" << runner.source());
+    REQUIRE(runner.error().empty());
+    for (const suite::HeldOut& h : suite::heldout_sequences(task, demos, 2, 2, 1000)) {
+      const suite::RunCase c = runner.run(h.sequence);
+      INFO((h.longer ? "longer" : "plain")
+           << ": " << suite::outcome_name(c.outcome) << " " << c.message);
+      CHECK(c.outcome == suite::Outcome::InLanguage);
+    }
+  }
+}
