@@ -5,7 +5,8 @@
 // held-out true sequences (seed 1000: plain draws, then draws with every repetition longer than
 // any demonstration), and the produced sequence is parsed by the truth. Prints the share per
 // family (the table of docs/runtime.md) and every failure.
-// Usage: bench_suite_run [--tasks K] [--plain N=10] [--longer N=10] [--verbose] [--show]
+// Usage: bench_suite_run [--tasks K] [--task NAME] [--plain N=10] [--longer N=10] [--verbose]
+// [--show]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -21,6 +22,7 @@ namespace {
 
 struct Args {
   std::size_t tasks = 0;  ///< the first K tasks (families interleaved); 0 = all
+  std::string only;       ///< run this task alone
   std::size_t plain = 10, longer = 10;
   std::size_t demos = 20;
   std::uint64_t demo_seed = 1, heldout_seed = 1000;
@@ -33,6 +35,8 @@ bool parse_args(int argc, char** argv, Args& a) {
     const bool has_value = i + 1 < argc;
     if (arg == "--tasks" && has_value)
       a.tasks = std::strtoul(argv[++i], nullptr, 10);
+    else if (arg == "--task" && has_value)
+      a.only = argv[++i];
     else if (arg == "--plain" && has_value)
       a.plain = std::strtoul(argv[++i], nullptr, 10);
     else if (arg == "--longer" && has_value)
@@ -110,7 +114,9 @@ Row run_task(const suite::Task& task, const Args& a) {
   row.worst_sigmas = suite::worst_transition_sigmas(lib);
   const suite::TaskRun runner(task, induced, std::move(lib));
   row.warnings = runner.warnings();
-  if (a.show) std::printf("%s\n", runner.source().c_str());
+  if (a.show)
+    std::printf("// truth\n%s\n// induced\n%s\n", suite::truth_source(task).c_str(),
+                runner.source().c_str());
   if (!runner.error().empty())
     std::printf("%s: does not compile:\n%s\n", task.name.c_str(), runner.error().c_str());
   for (const suite::HeldOut& h :
@@ -118,10 +124,13 @@ Row run_task(const suite::Task& task, const Args& a) {
     const suite::RunCase c = runner.run(h.sequence);
     row.add(c, h.longer);
     if (c.outcome != suite::Outcome::InLanguage || a.verbose)
-      std::printf("%-12s %-13s %s%7.1f ms  %s%s%s%s\n", task.name.c_str(),
+      std::printf("%-12s %-13s %s%7.1f ms  %s%s%s%s%s\n", task.name.c_str(),
                   suite::outcome_name(c.outcome), h.longer ? "longer " : "plain  ", 1e3 * c.seconds,
                   text_of(task, h.sequence).c_str(), c.produced.empty() ? "" : "  ->  ",
                   text_of(task, c.produced).c_str(),
+                  c.outcome == suite::Outcome::Outside && c.truth_generated
+                      ? "  (the induced grammar generates the true sequence too)"
+                      : "",
                   c.message.empty() ? "" : ("  " + c.message).c_str());
   }
   return row;
@@ -138,6 +147,7 @@ int main(int argc, char** argv) {
     return x.name.substr(x.name.rfind('-')) < y.name.substr(y.name.rfind('-'));
   });
   if (a.tasks > 0 && a.tasks < tasks.size()) tasks.resize(a.tasks);
+  if (!a.only.empty()) std::erase_if(tasks, [&](const suite::Task& t) { return t.name != a.only; });
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<Row> by_family(suite::kFamilyCount);
   for (const suite::Task& task : tasks)

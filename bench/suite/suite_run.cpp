@@ -198,15 +198,15 @@ RunCase TaskRun::run(const Sequence& truth_sequence) const {
   c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   c.expanded = r.expanded;
   grammar::ParseWorkspace ws;
+  c.truth_generated =
+      m.induced.compiled && grammar::parse(*m.induced.compiled, truth_sequence, ws).ok;
   if (r.error) {
     c.message = r.error->message;
     c.outcome = c.message.find("--max-") != std::string::npos ? Outcome::Budget : Outcome::Error;
     return c;
   }
   if (!r.ok) {
-    const bool generated =
-        m.induced.compiled && grammar::parse(*m.induced.compiled, truth_sequence, ws).ok;
-    c.outcome = generated ? Outcome::Unsatisfiable : Outcome::NotGenerated;
+    c.outcome = c.truth_generated ? Outcome::Unsatisfiable : Outcome::NotGenerated;
     return c;
   }
   for (const runtime::TreeNode* leaf : runtime::leaves(*r.tree))

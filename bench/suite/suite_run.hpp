@@ -88,7 +88,9 @@ const char* outcome_name(Outcome outcome);
 /// One run of an induced program for one held-out sequence.
 struct RunCase {
   Outcome outcome = Outcome::Error;
-  Sequence produced;           ///< the run's terminals (ok only)
+  Sequence produced;  ///< the run's terminals (ok only)
+  /// The induced grammar parses the true sequence (so a run for its targets has a derivation).
+  bool truth_generated = false;
   std::string message;         ///< the run error's message (Budget, Error)
   double seconds = 0.0;        ///< wall time of runtime::run
   std::uint64_t expanded = 0;  ///< partial derivations the search took from its queue

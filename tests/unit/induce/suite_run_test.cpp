@@ -78,8 +78,37 @@ TEST_CASE("suite run: held-out sequences are true, the longer ones beyond the de
   }
 }
 
+TEST_CASE(
+    "suite run: a grammar of the wrong order runs outside, one that lacks it is unsatisfiable") {
+  const suite::Task& task = task_named("exclusive-1");
+  const auto demos = suite::sample_demonstrations(task, 20, 1);
+  const suite::Sequence truth = suite::heldout_sequences(task, demos, 1, 0, 1000).front().sequence;
+  REQUIRE(truth.size() >= 2);
+  const auto engine = suite::EngineGrammar::make(task.alphabet, task.truth, task.log_probs);
+  grammar::ParseWorkspace ws;
+  // One production, the true sequence reversed: the only derivation, and not a true sequence.
+  suite::Induced reversed;
+  reversed.grammar.rules = {{grammar::Rhs(truth.rbegin(), truth.rend())}};
+  reversed.log_probs = {0.0};
+  REQUIRE_FALSE(grammar::parse(*engine.compiled, reversed.grammar.rules[0][0], ws).ok);
+  const suite::TaskRun backwards(task, reversed, suite::task_library(task));
+  REQUIRE(backwards.error().empty());
+  const suite::RunCase outside = backwards.run(truth);
+  CHECK(outside.outcome == suite::Outcome::Outside);
+  CHECK(outside.produced == reversed.grammar.rules[0][0]);
+  CHECK_FALSE(outside.truth_generated);
+  // One production, the first primitive alone: the other targets cannot be traversed.
+  suite::Induced first;
+  first.grammar.rules = {{grammar::Rhs{truth.front()}}};
+  first.log_probs = {0.0};
+  const suite::TaskRun short_run(task, first, suite::task_library(task));
+  CHECK(short_run.run(truth).outcome == suite::Outcome::NotGenerated);
+}
+
 TEST_CASE("suite run slice: induced grammars run every held-out sequence in the true language") {
-  for (const char* name : {"repeat-1", "nested-1", "optional-1"}) {
+  // One task per family (mixed-1 over-generalises: docs/runtime.md).
+  for (const char* name : {"exclusive-1", "factorial-1", "optional-1", "repeat-1", "nested-1",
+                           "shared-1", "mixed-2"}) {
     const suite::Task& task = task_named(name);
     const auto demos = suite::sample_demonstrations(task, 20, 1);
     grammar::InduceOptions options;
@@ -88,7 +117,7 @@ TEST_CASE("suite run slice: induced grammars run every held-out sequence in the 
                                 suite::task_library(task));
     INFO(task.name << "\n" << runner.source());
     REQUIRE(runner.error().empty());
-    for (const suite::HeldOut& h : suite::heldout_sequences(task, demos, 2, 2, 1000)) {
+    for (const suite::HeldOut& h : suite::heldout_sequences(task, demos, 3, 3, 1000)) {
       const suite::RunCase c = runner.run(h.sequence);
       INFO((h.longer ? "longer" : "plain")
            << ": " << suite::outcome_name(c.outcome) << " " << c.message);
