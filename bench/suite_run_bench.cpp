@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 // bench_suite_run (bench/): the induced grammars run on the suite (issue 23 item 5). Every task
 // of suite::make_suite(1) gets its synthetic library (bench/suite/suite_run.hpp); the grammar
-// induced with no flags from 20 demonstrations (seed 1) runs, seed 0, for the targets of
-// held-out true sequences (seed 1000: plain draws, then draws with every repetition longer than
-// any demonstration), and the produced sequence is parsed by the truth. Prints the share per
+// induced with no flags from 20 demonstrations (seed s = 1..S) runs, seed 0, for the targets
+// of held-out true sequences (seed 1000 + s: plain draws, then draws with every repetition longer
+// than any demonstration), and the produced sequence is parsed by the truth. Prints the share per
 // family (the table of docs/runtime.md) and every failure.
-// Usage: bench_suite_run [--tasks K] [--task NAME] [--plain N=10] [--longer N=10] [--verbose]
-// [--show]
+// Usage: bench_suite_run [--tasks K] [--task NAME] [--seeds S=1] [--plain N=10] [--longer N=10]
+//                        [--verbose] [--show]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -25,7 +25,7 @@ struct Args {
   std::string only;       ///< run this task alone
   std::size_t plain = 10, longer = 10;
   std::size_t demos = 20;
-  std::uint64_t demo_seed = 1, heldout_seed = 1000;
+  int seeds = 1;  ///< demonstration seeds 1..S per task (held-out seed 1000 + s)
   bool verbose = false, show = false;
 };
 
@@ -41,6 +41,8 @@ bool parse_args(int argc, char** argv, Args& a) {
       a.plain = std::strtoul(argv[++i], nullptr, 10);
     else if (arg == "--longer" && has_value)
       a.longer = std::strtoul(argv[++i], nullptr, 10);
+    else if (arg == "--seeds" && has_value)
+      a.seeds = std::atoi(argv[++i]);
     else if (arg == "--verbose")
       a.verbose = true;
     else if (arg == "--show")
@@ -49,6 +51,10 @@ bool parse_args(int argc, char** argv, Args& a) {
       std::fprintf(stderr, "bench_suite_run: unknown or incomplete argument '%s'\n", arg.c_str());
       return false;
     }
+  }
+  if (a.seeds < 1) {
+    std::fprintf(stderr, "bench_suite_run: --seeds must be >= 1\n");
+    return false;
   }
   return true;
 }
@@ -102,12 +108,12 @@ std::string text_of(const suite::Task& task, const suite::Sequence& s) {
   return out;
 }
 
-// Runs one task's held-out sequences; prints its failures.
-Row run_task(const suite::Task& task, const Args& a) {
+// Runs one task's held-out sequences for demonstration seed `seed`; prints its failures.
+Row run_task(const suite::Task& task, const Args& a, std::uint64_t seed) {
   Row row;
   row.tasks = 1;
-  const auto demos = suite::sample_demonstrations(task, a.demos, a.demo_seed);
-  grammar::InduceOptions options;
+  const auto demos = suite::sample_demonstrations(task, a.demos, seed);
+  grammar::InduceOptions options;  // `mpgc induce` with no flags (the trace is not kept)
   options.trace = false;
   const suite::Induced induced = suite::induce_task(task, demos, options);
   promp::Library lib = suite::task_library(task);
@@ -120,12 +126,13 @@ Row run_task(const suite::Task& task, const Args& a) {
   if (!runner.error().empty())
     std::printf("%s: does not compile:\n%s\n", task.name.c_str(), runner.error().c_str());
   for (const suite::HeldOut& h :
-       suite::heldout_sequences(task, demos, a.plain, a.longer, a.heldout_seed)) {
+       suite::heldout_sequences(task, demos, a.plain, a.longer, 1000 + seed)) {
     const suite::RunCase c = runner.run(h.sequence);
     row.add(c, h.longer);
     if (c.outcome != suite::Outcome::InLanguage || a.verbose)
-      std::printf("%-12s %-13s %s%7.1f ms  %s%s%s%s%s\n", task.name.c_str(),
-                  suite::outcome_name(c.outcome), h.longer ? "longer " : "plain  ", 1e3 * c.seconds,
+      std::printf("%-12s s%llu %-13s %s%7.1f ms  %s%s%s%s%s\n", task.name.c_str(),
+                  static_cast<unsigned long long>(seed), suite::outcome_name(c.outcome),
+                  h.longer ? "longer " : "plain  ", 1e3 * c.seconds,
                   text_of(task, h.sequence).c_str(), c.produced.empty() ? "" : "  ->  ",
                   text_of(task, c.produced).c_str(),
                   c.outcome == suite::Outcome::Outside && c.truth_generated
@@ -151,18 +158,20 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<Row> by_family(suite::kFamilyCount);
   for (const suite::Task& task : tasks)
-    by_family[static_cast<std::size_t>(task.family)].merge(run_task(task, a));
+    for (int seed = 1; seed <= a.seeds; ++seed)
+      by_family[static_cast<std::size_t>(task.family)].merge(
+          run_task(task, a, static_cast<std::uint64_t>(seed)));
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Row overall;
   for (const Row& r : by_family) overall.merge(r);
   std::printf(
-      "\n%zu tasks, %zu demonstrations (seed %llu), %zu plain + %zu longer held-out sequences "
-      "(seed %llu): %.0f s; worst transition %.2f sigma; %zu front-end warnings\n\n",
-      tasks.size(), a.demos, static_cast<unsigned long long>(a.demo_seed), a.plain, a.longer,
-      static_cast<unsigned long long>(a.heldout_seed), wall, overall.worst_sigmas,
+      "\n%zu tasks x seeds 1..%d, %zu demonstrations, %zu plain + %zu longer held-out sequences "
+      "(seed 1000 + s): %.0f s; worst transition %.2f sigma; %zu front-end warnings\n\n",
+      tasks.size(), a.seeds, a.demos, a.plain, a.longer, wall, overall.worst_sigmas,
       overall.warnings);
   std::printf(
-      "| family | tasks | runs | in language %% | longer runs | longer in language %% | outside | "
+      "| family | grammars | runs | in language %% | longer runs | longer in language %% | outside "
+      "| "
       "not generated | unsatisfiable | budget/error | median ms | max ms |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (int f = 0; f < suite::kFamilyCount; ++f)
