@@ -6,7 +6,8 @@
 // than any demonstration), and the produced sequence is parsed by the truth. Prints the share per
 // family (the table of docs/runtime.md) and every failure.
 // Usage: bench_suite_run [--tasks K] [--task NAME] [--seeds S=1] [--plain N=10] [--longer N=10]
-//                        [--verbose] [--show]
+//                        [--verbose] [--show] [--write DIR]
+// --write DIR writes DIR/<task>.promp.json and DIR/<task>_s<seed>.mpg, for `mpgc run`.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "bench/suite/suite_run.hpp"
+#include "ir/files.hpp"
 
 using namespace mpg;
 
@@ -23,6 +25,7 @@ namespace {
 struct Args {
   std::size_t tasks = 0;  ///< the first K tasks (families interleaved); 0 = all
   std::string only;       ///< run this task alone
+  std::string write_dir;  ///< write each program and library here (reproducers for mpgc run)
   std::size_t plain = 10, longer = 10;
   std::size_t demos = 20;
   int seeds = 1;  ///< demonstration seeds 1..S per task (held-out seed 1000 + s)
@@ -41,6 +44,8 @@ bool parse_args(int argc, char** argv, Args& a) {
       a.plain = std::strtoul(argv[++i], nullptr, 10);
     else if (arg == "--longer" && has_value)
       a.longer = std::strtoul(argv[++i], nullptr, 10);
+    else if (arg == "--write" && has_value)
+      a.write_dir = argv[++i];
     else if (arg == "--seeds" && has_value)
       a.seeds = std::atoi(argv[++i]);
     else if (arg == "--verbose")
@@ -61,7 +66,7 @@ bool parse_args(int argc, char** argv, Args& a) {
 
 /// Counts of one row of the table.
 struct Row {
-  std::size_t tasks = 0, runs = 0, longer = 0, longer_ok = 0;
+  std::size_t tasks = 0, runs = 0, longer = 0, longer_ok = 0, explain_errors = 0;
   std::size_t by_outcome[suite::kOutcomeCount] = {};
   std::vector<double> ms;
   double worst_sigmas = 0.0;
@@ -69,6 +74,7 @@ struct Row {
   void add(const suite::RunCase& c, bool is_longer) {
     ++runs;
     ++by_outcome[static_cast<std::size_t>(c.outcome)];
+    explain_errors += c.explain_error.empty() ? 0 : 1;
     const bool ok = c.outcome == suite::Outcome::InLanguage;
     longer += is_longer ? 1 : 0;
     longer_ok += is_longer && ok ? 1 : 0;
@@ -79,6 +85,7 @@ struct Row {
     runs += r.runs;
     longer += r.longer;
     longer_ok += r.longer_ok;
+    explain_errors += r.explain_errors;
     for (int o = 0; o < suite::kOutcomeCount; ++o) by_outcome[o] += r.by_outcome[o];
     ms.insert(ms.end(), r.ms.begin(), r.ms.end());
     worst_sigmas = std::max(worst_sigmas, r.worst_sigmas);
@@ -95,11 +102,12 @@ void print_row(const std::string& label, Row r) {
   const double median = r.ms.empty() ? 0.0 : r.ms[r.ms.size() / 2];
   const double worst = r.ms.empty() ? 0.0 : r.ms.back();
   const auto n = [&](suite::Outcome o) { return r.by_outcome[static_cast<std::size_t>(o)]; };
-  std::printf("| %s | %zu | %zu | %.1f | %zu | %.1f | %zu | %zu | %zu | %zu | %.1f | %.1f |\n",
-              label.c_str(), r.tasks, r.runs, percent(n(suite::Outcome::InLanguage), r.runs),
-              r.longer, percent(r.longer_ok, r.longer), n(suite::Outcome::Outside),
-              n(suite::Outcome::NotGenerated), n(suite::Outcome::Unsatisfiable),
-              n(suite::Outcome::Budget) + n(suite::Outcome::Error), median, worst);
+  std::printf(
+      "| %s | %zu | %zu | %.1f | %zu | %.1f | %zu | %zu | %zu | %zu | %zu | %.1f | %.1f |\n",
+      label.c_str(), r.tasks, r.runs, percent(n(suite::Outcome::InLanguage), r.runs), r.longer,
+      percent(r.longer_ok, r.longer), n(suite::Outcome::Outside), n(suite::Outcome::NotGenerated),
+      n(suite::Outcome::Unsatisfiable), n(suite::Outcome::Budget) + n(suite::Outcome::Error),
+      r.explain_errors, median, worst);
 }
 
 std::string text_of(const suite::Task& task, const suite::Sequence& s) {
@@ -118,8 +126,16 @@ Row run_task(const suite::Task& task, const Args& a, std::uint64_t seed) {
   const suite::Induced induced = suite::induce_task(task, demos, options);
   promp::Library lib = suite::task_library(task);
   row.worst_sigmas = suite::worst_transition_sigmas(lib);
+  std::string error;
+  const std::string stem = a.write_dir + "/" + task.name;
+  if (!a.write_dir.empty() &&
+      !write_file_atomic(stem + ".promp.json", promp::library_to_json(lib), error))
+    std::fprintf(stderr, "bench_suite_run: %s\n", error.c_str());
   const suite::TaskRun runner(task, induced, std::move(lib));
   row.warnings = runner.warnings();
+  if (!a.write_dir.empty() &&
+      !write_file_atomic(stem + "_s" + std::to_string(seed) + ".mpg", runner.source(), error))
+    std::fprintf(stderr, "bench_suite_run: %s\n", error.c_str());
   if (a.show)
     std::printf("// truth\n%s\n// induced\n%s\n", suite::truth_source(task).c_str(),
                 runner.source().c_str());
@@ -130,7 +146,7 @@ Row run_task(const suite::Task& task, const Args& a, std::uint64_t seed) {
     const suite::RunCase c = runner.run(h.sequence);
     row.add(c, h.longer);
     if (c.outcome != suite::Outcome::InLanguage || a.verbose)
-      std::printf("%-12s s%llu %-13s %s%7.1f ms  %s%s%s%s%s\n", task.name.c_str(),
+      std::printf("%-12s s%llu %-13s %s%7.1f ms  %s%s%s%s%s%s\n", task.name.c_str(),
                   static_cast<unsigned long long>(seed), suite::outcome_name(c.outcome),
                   h.longer ? "longer " : "plain  ", 1e3 * c.seconds,
                   text_of(task, h.sequence).c_str(), c.produced.empty() ? "" : "  ->  ",
@@ -138,7 +154,8 @@ Row run_task(const suite::Task& task, const Args& a, std::uint64_t seed) {
                   c.outcome == suite::Outcome::Outside && c.truth_generated
                       ? "  (the induced grammar generates the true sequence too)"
                       : "",
-                  c.message.empty() ? "" : ("  " + c.message).c_str());
+                  c.message.empty() ? "" : ("  " + c.message).c_str(),
+                  c.explain_error.empty() ? "" : ("  explanation: " + c.explain_error).c_str());
   }
   return row;
 }
@@ -172,8 +189,8 @@ int main(int argc, char** argv) {
   std::printf(
       "| family | grammars | runs | in language %% | longer runs | longer in language %% | outside "
       "| "
-      "not generated | unsatisfiable | budget/error | median ms | max ms |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "not generated | unsatisfiable | budget/error | explanation error | median ms | max ms |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (int f = 0; f < suite::kFamilyCount; ++f)
     if (by_family[static_cast<std::size_t>(f)].tasks)
       print_row(suite::family_name(static_cast<suite::Family>(f)),

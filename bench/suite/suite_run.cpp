@@ -194,15 +194,25 @@ RunCase TaskRun::run(const Sequence& truth_sequence) const {
   ro.params[static_cast<std::size_t>(m.exe->param_index("targets"))] =
       sequence_targets(*m.task, m.library, truth_sequence);
   const auto t0 = std::chrono::steady_clock::now();
-  const runtime::RunResult r = runtime::run(*m.exe, ro);
+  runtime::RunResult r = runtime::run(*m.exe, ro);
   c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   c.expanded = r.expanded;
   grammar::ParseWorkspace ws;
   c.truth_generated =
       m.induced.compiled && grammar::parse(*m.induced.compiled, truth_sequence, ws).ok;
   if (r.error) {
+    ro.explain = false;
+    runtime::RunResult quiet = runtime::run(*m.exe, ro);
+    if (!quiet.ok && !quiet.error) {
+      c.explain_error = r.error->message;
+      r = std::move(quiet);
+    }
+  }
+  if (r.error) {
     c.message = r.error->message;
-    c.outcome = c.message.find("--max-") != std::string::npos ? Outcome::Budget : Outcome::Error;
+    const bool budget = c.message.find("budget") != std::string::npos ||
+                        c.message.find("--max-") != std::string::npos;
+    c.outcome = budget ? Outcome::Budget : Outcome::Error;
     return c;
   }
   if (!r.ok) {

@@ -91,7 +91,11 @@ struct RunCase {
   Sequence produced;  ///< the run's terminals (ok only)
   /// The induced grammar parses the true sequence (so a run for its targets has a derivation).
   bool truth_generated = false;
-  std::string message;         ///< the run error's message (Budget, Error)
+  std::string message;  ///< the run error's message (Budget, Error)
+  /// The search proved the targets unsatisfiable (NotGenerated, Unsatisfiable) but its
+  /// explanation pass stopped with this error, so runtime::run returned the error instead:
+  /// measured by running again without the explanation (RunOptions::explain off).
+  std::string explain_error;
   double seconds = 0.0;        ///< wall time of runtime::run
   std::uint64_t expanded = 0;  ///< partial derivations the search took from its queue
 };
@@ -112,7 +116,8 @@ class TaskRun {
   /// Warnings of the front end (what `mpgc check` would print).
   [[nodiscard]] std::size_t warnings() const;
   /// Runs the program (runtime::run, seed 0, default options) from the neutral pose for the
-  /// targets of `truth_sequence` and classifies the outcome. Needs error() empty.
+  /// targets of `truth_sequence` and classifies the outcome; a run error is classified by a
+  /// second run without the explanation (RunCase::explain_error). Needs error() empty.
   [[nodiscard]] RunCase run(const Sequence& truth_sequence) const;
 
  private:
