@@ -67,6 +67,8 @@ bool parse_args(int argc, char** argv, Args& a) {
 /// Counts of one row of the table.
 struct Row {
   std::size_t tasks = 0, runs = 0, longer = 0, longer_ok = 0, explain_errors = 0;
+  std::size_t generated = 0, generated_ok = 0;  ///< runs whose true sequence the induced grammar
+                                                ///< generates, and those of them that ran ok
   std::size_t by_outcome[suite::kOutcomeCount] = {};
   std::vector<double> ms;
   double worst_sigmas = 0.0;
@@ -75,6 +77,10 @@ struct Row {
     ++runs;
     ++by_outcome[static_cast<std::size_t>(c.outcome)];
     explain_errors += c.explain_error.empty() ? 0 : 1;
+    generated += c.truth_generated ? 1 : 0;
+    const bool ran =
+        c.outcome == suite::Outcome::InLanguage || c.outcome == suite::Outcome::Outside;
+    generated_ok += c.truth_generated && ran ? 1 : 0;
     const bool ok = c.outcome == suite::Outcome::InLanguage;
     longer += is_longer ? 1 : 0;
     longer_ok += is_longer && ok ? 1 : 0;
@@ -86,6 +92,8 @@ struct Row {
     longer += r.longer;
     longer_ok += r.longer_ok;
     explain_errors += r.explain_errors;
+    generated += r.generated;
+    generated_ok += r.generated_ok;
     for (int o = 0; o < suite::kOutcomeCount; ++o) by_outcome[o] += r.by_outcome[o];
     ms.insert(ms.end(), r.ms.begin(), r.ms.end());
     worst_sigmas = std::max(worst_sigmas, r.worst_sigmas);
@@ -103,11 +111,11 @@ void print_row(const std::string& label, Row r) {
   const double worst = r.ms.empty() ? 0.0 : r.ms.back();
   const auto n = [&](suite::Outcome o) { return r.by_outcome[static_cast<std::size_t>(o)]; };
   std::printf(
-      "| %s | %zu | %zu | %.1f | %zu | %.1f | %zu | %zu | %zu | %zu | %zu | %.1f | %.1f |\n",
-      label.c_str(), r.tasks, r.runs, percent(n(suite::Outcome::InLanguage), r.runs), r.longer,
-      percent(r.longer_ok, r.longer), n(suite::Outcome::Outside), n(suite::Outcome::NotGenerated),
-      n(suite::Outcome::Unsatisfiable), n(suite::Outcome::Budget) + n(suite::Outcome::Error),
-      r.explain_errors, median, worst);
+      "| %s | %zu | %zu | %.1f | %.1f | %zu | %.1f | %zu | %zu | %zu | %zu | %zu | %.1f | %.1f |\n",
+      label.c_str(), r.tasks, r.runs, percent(n(suite::Outcome::InLanguage), r.runs),
+      percent(r.generated_ok, r.generated), r.longer, percent(r.longer_ok, r.longer),
+      n(suite::Outcome::Outside), n(suite::Outcome::NotGenerated), n(suite::Outcome::Unsatisfiable),
+      n(suite::Outcome::Budget) + n(suite::Outcome::Error), r.explain_errors, median, worst);
 }
 
 std::string text_of(const suite::Task& task, const suite::Sequence& s) {
@@ -187,10 +195,11 @@ int main(int argc, char** argv) {
       tasks.size(), a.seeds, a.demos, a.plain, a.longer, wall, overall.worst_sigmas,
       overall.warnings);
   std::printf(
-      "| family | grammars | runs | in language %% | longer runs | longer in language %% | outside "
+      "| family | grammars | runs | in language %% | ran ok, of generated %% | longer runs | "
+      "longer in language %% | outside "
       "| "
       "not generated | unsatisfiable | budget/error | explanation error | median ms | max ms |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (int f = 0; f < suite::kFamilyCount; ++f)
     if (by_family[static_cast<std::size_t>(f)].tasks)
       print_row(suite::family_name(static_cast<suite::Family>(f)),
