@@ -539,3 +539,35 @@ S -> x (0.9) {{
     CHECK(runtime::format_sequence(*ok->exe, *s.tree) == "y");
   }
 }
+
+TEST_CASE("a proven unsatisfiable left recursion stays exit 3 when its explanation hits a budget") {
+  // `home` would need an 'h' target: none is given, so every derivation fails, which the target
+  // bounds prove at once; the explanation evaluates R -> R close without them and hits the depth
+  // budget, which becomes a note, not the run's error.
+  auto c = test::compile(R"(grammar left
+use sequencing
+terminal close { keywords = ["c"] }
+terminal home { keywords = ["h"] }
+start START
+START -> R (1.0)
+R -> R close (0.5) | home (0.5)
+)",
+                         std::string(MPG_SOURCE_DIR) + "/examples/tictactoe/tictactoe.promp.json");
+  REQUIRE(c->exe);
+  runtime::RunOptions o;
+  o.sources = &c->sources;
+  o.params.resize(c->exe->param_names.size());
+  const auto end_of = [&](const char* p) {
+    return runtime::Value::make_point(promp::position_distribution(*c->library->find(p), 1.0).mean);
+  };
+  o.params[static_cast<std::size_t>(c->exe->param_index("initial"))] = end_of("home");
+  runtime::Value tg = runtime::Value::make_map();
+  tg.at_key("c") = runtime::Value::make_list({end_of("close")});
+  o.params[static_cast<std::size_t>(c->exe->param_index("targets"))] = tg;
+  auto r = runtime::run(*c->exe, o);
+  CHECK_FALSE(r.ok);
+  CHECK_FALSE(r.error);
+  REQUIRE(r.explanation);
+  CHECK_THAT(runtime::format_explanation(*c->exe, *r.explanation, &c->sources),
+             Catch::Contains("stopped early: recursion depth budget of 200 exceeded"));
+}
