@@ -42,7 +42,8 @@ enum class ExprKind : std::uint8_t {
   Index,
   Call,
   Unary,
-  Binary
+  Binary,
+  Cond
 };
 
 /// An expression node. Nodes and their child arrays live in their File's pool (a monotonic
@@ -57,7 +58,8 @@ struct Expr {
   std::int64_t integer = 0;  ///< Int literal; Bool literal
   std::string_view text;     ///< Name, Member, Call, String literal (in the pool)
   /// Member: [object]; Index: [object, index]; Call: args; Unary: [operand];
-  /// Binary: [lhs, rhs]; List: elements; Map: key, value, key, value… (an array in the pool)
+  /// Binary: [lhs, rhs]; Cond: [condition, then, else]; List: elements; Map: key, value, key,
+  /// value… (an array in the pool)
   std::span<Expr* const> args;
 };
 

@@ -92,13 +92,20 @@ class Checker {
 };
 
 void Checker::add_intrinsics() {
-  for (const char* name : {"producible", "empty", "len", "point"}) {
+  for (const char* name :
+       {"producible", "empty", "len", "point", "min", "max", "range", "append", "remove"}) {
     ir::Function f;
     f.name = name;
     f.intrinsic = true;
-    f.result = std::string_view(name) == "len"     ? ir::kIntType
-               : std::string_view(name) == "point" ? ir::kPointType
-                                                   : ir::kBoolType;
+    // The pure builtins' results follow from their arguments (lower_builtins.cpp); what is
+    // recorded here is their most general form.
+    std::string_view n = name;
+    f.result = n == "len"                       ? ir::kIntType
+               : n == "point"                   ? ir::kPointType
+               : n == "min" || n == "max"       ? ir::kNumberType
+               : n == "range"                   ? program_.types.list_of(ir::kIntType)
+               : n == "append" || n == "remove" ? ir::kEmptyListType
+                                                : ir::kBoolType;
     program_.functions.push_back(std::move(f));
   }
 }

@@ -92,6 +92,12 @@ class StatementLowering {
   ir::ExprId lower_expr(const ast::Expr& e, Scope& scope, bool as_argument = false);
   ir::ExprId lower_call(const ast::Expr& e, Scope& scope);
   ir::ExprId lower_binary(const ast::Expr& e, Scope& scope);
+  /// `if C then A else B` (frontend/lower_forms.cpp).
+  ir::ExprId lower_cond(const ast::Expr& e, Scope& scope);
+  /// The result type of a call of min, max, range, append or remove (frontend/lower_forms.cpp),
+  /// or kErrorType after reporting why the arguments do not fit.
+  ir::TypeId pure_builtin_type(const ast::Expr& e, const std::vector<ir::ExprId>& args,
+                               const Scope& scope);
   ir::ExprId lower_attr(const ast::Expr& e, std::uint32_t occurrence, Scope& scope);
   /// Lowers the left of `=` or an inout argument: its root attribute is written, not read.
   ir::ExprId lower_target(const ast::Expr& e, Scope& scope);
@@ -114,6 +120,9 @@ class StatementLowering {
   Diagnostics& diagnostics_;
   bool writing_target_ = false;
 };
+
+/// Whether `name` is one of the pure builtins min, max, range, append and remove.
+bool is_pure_builtin(std::string_view name);
 
 /// The suggestion for a misspelt name (ir/names.hpp, shared with the demonstrations reader).
 using ir::closest_name;

@@ -402,6 +402,8 @@ ir::ExprId StatementLowering::lower_expr(const ast::Expr& e, Scope& scope, bool 
     }
     case ast::ExprKind::Binary:
       return lower_binary(e, scope);
+    case ast::ExprKind::Cond:
+      return lower_cond(e, scope);
   }
   return error_expr(e.range);
 }
@@ -425,6 +427,7 @@ ir::ExprId StatementLowering::lower_binary(const ast::Expr& e, Scope& scope) {
         if (ta == ir::kBoolType && tb == ir::kBoolType) result = ir::kBoolType;
         break;
       case B::In:
+      case B::NotIn:
         if ((types.kind(tb) == TypeKind::List && types.assignable(ta, types.elem(tb))) ||
             (types.kind(tb) == TypeKind::Map && ta == ir::kStringType) ||
             tb == ir::kEmptyListType || tb == ir::kEmptyMapType)
@@ -471,8 +474,8 @@ ir::ExprId StatementLowering::lower_binary(const ast::Expr& e, Scope& scope) {
         break;
     }
     if (result == ir::kErrorType) {
-      static constexpr const char* kNames[] = {
-          "+", "-", "*", "/", "%", "==", "!=", "<", "<=", ">", ">=", "and", "or", "in"};
+      static constexpr const char* kNames[] = {"+",  "-", "*",  "/",   "%",  "==", "!=",    "<",
+                                               "<=", ">", ">=", "and", "or", "in", "not in"};
       diagnostics_.error(e.range, fmt::format("'{}' cannot be applied to '{}' and '{}'",
                                               kNames[e.op], types.name(ta), types.name(tb)));
     }
@@ -515,6 +518,8 @@ ir::ExprId StatementLowering::lower_call(const ast::Expr& e, Scope& scope) {
       if (!types.is_numeric(type_of(i)) && type_of(i) != ir::kErrorType)
         fail(e.args[i]->range,
              fmt::format("point coordinates are numbers, not '{}'", types.name(type_of(i))));
+  } else if (f.intrinsic && is_pure_builtin(f.name)) {
+    result = pure_builtin_type(e, args, scope);
   } else if (f.intrinsic) {
     if (args.size() != 1) {
       fail(e.range, fmt::format("{}() takes 1 argument, not {}", f.name, args.size()));

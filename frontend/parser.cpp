@@ -5,7 +5,6 @@
 
 #include <fmt/format.h>
 #include <algorithm>
-#include <cctype>
 #include <charconv>
 #include <map>
 #include <new>
@@ -24,21 +23,15 @@ namespace {
 namespace pg = tao::pegtl;
 using namespace peg;
 
-using detail::at_end_of_text;
 using detail::check_encoding;
+using detail::report_syntax_error;
 using detail::State;
-using detail::unclosed_brace;
+using detail::symbol_text;
+using detail::unescape;
 
 template <typename Rule>
 // NOLINTNEXTLINE(readability-identifier-naming): PEGTL actions are snake_case
 struct action : pg::nothing<Rule> {};
-
-/// A symbol name as written: an identifier, or a quoted name without its quotes (the grammar
-/// has checked the quoted form, so unquoting cannot fail).
-std::string symbol_text(std::string_view written) {
-  if (written.empty() || written.front() != '\'') return std::string(written);
-  return ir::unquote_name(written).value_or(std::string(written));
-}
 
 template <typename Rule>
 // NOLINTNEXTLINE(readability-identifier-naming): PEGTL actions are snake_case
@@ -89,20 +82,6 @@ struct action<number_literal> {
     }
   }
 };
-
-std::string unescape(std::string_view quoted) {
-  std::string out;
-  for (std::size_t i = 1; i + 1 < quoted.size(); ++i) {
-    char c = quoted[i];
-    if (c == '\\' && i + 2 < quoted.size()) {
-      char n = quoted[++i];
-      out.push_back(n == 'n' ? '\n' : n == 't' ? '\t' : n);
-    } else {
-      out.push_back(c);
-    }
-  }
-  return out;
-}
 
 template <>
 struct action<string_literal> {
@@ -247,7 +226,8 @@ struct action<cmp_tail> {
            : s.starts_with(">=") ? B::Ge
            : s.starts_with("<")  ? B::Lt
            : s.starts_with(">")  ? B::Gt
-                                 : B::In;
+           : s.starts_with("in") ? B::In
+                                 : B::NotIn;
     st.binary(op);
   }
 };
@@ -263,6 +243,17 @@ struct action<or_tail> {
   template <typename In>
   static void apply(const In&, State& st) {
     st.binary(ir::BinaryOp::Or);
+  }
+};
+
+template <>
+struct action<cond_expr> {
+  template <typename In>
+  static void apply(const In& in, State& st) {
+    ast::Expr* otherwise = st.pop();
+    ast::Expr* then = st.pop();
+    ast::Expr* test = st.pop();
+    st.push(ast::ExprKind::Cond, st.range(in), {test, then, otherwise});
   }
 };
 
@@ -800,30 +791,8 @@ std::optional<ast::File> parse(const SourceManager& sources, FileId id, Diagnost
   } catch (const pg::parse_error& e) {
     auto at = static_cast<std::uint32_t>(e.positions().empty() ? 0 : e.positions().front().byte);
     std::string message(e.message());
-    const std::string& text = file.text();
-    if (message == "unterminated block comment") {
-      // Point at the comment's opening, not at the end of the file.
-      std::size_t open = text.rfind("/*", at);
-      if (open != std::string::npos) at = static_cast<std::uint32_t>(open);
-    } else if ((message.size() == 12 && message.starts_with("expected '") &&
-                std::string_view(")]}>").find(message[10]) != std::string_view::npos) ||
-               message == errors::message<group_close>) {
-      // A missing closer belongs right after the last token, as clang reports it, even when
-      // the next token is on a later line.
-      std::uint32_t back = at;
-      while (back > 0 && std::isspace(static_cast<unsigned char>(text[back - 1]))) --back;
-      if (text.find('\n', back) < at) at = back;
-    }
-    if (message.find("'}'") != std::string::npos && at_end_of_text(text, at)) {
-      if (auto open = unclosed_brace(text, at)) {
-        // The file ended inside a block: the '{' that is never closed is what to fix.
-        auto& d = diagnostics.error({id, *open, *open + 1}, "unclosed '{'");
-        auto end = static_cast<std::uint32_t>(text.size());
-        d.notes.push_back({{id, end, end}, "the file ends here, without its '}'"});
-        return std::nullopt;
-      }
-    }
-    diagnostics.error({id, at, at + 1}, std::move(message));
+    bool closer = message == errors::message<group_close>;
+    report_syntax_error(file.text(), id, at, std::move(message), closer, diagnostics);
     return std::nullopt;
   }
   for (auto& [offset, c] : st.comments) st.out.comments.push_back(std::move(c));

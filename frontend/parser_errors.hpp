@@ -43,6 +43,11 @@ template<> inline constexpr auto errors::message<mul_expr> = "expected an operan
 template<> inline constexpr auto errors::message<add_expr> = "expected an operand";
 template<> inline constexpr auto errors::message<not_expr> = "expected an operand";
 template<> inline constexpr auto errors::message<and_expr> = "expected an operand";
+template<> inline constexpr auto errors::message<cond_test> = "expected a condition after 'if'";
+template<> inline constexpr auto errors::message<tok<kw_then>> = "expected 'then' after the condition of 'if'";
+template<> inline constexpr auto errors::message<cond_then> = "expected a value after 'then'";
+template<> inline constexpr auto errors::message<tok<kw_else>> = "expected 'else': a conditional expression has both branches";
+template<> inline constexpr auto errors::message<cond_else> = "expected a value after 'else'";
 template<> inline constexpr auto errors::message<assign_value> = "expected an expression after '='";
 template<> inline constexpr auto errors::message<assert_value> = "expected a condition after 'assert'";
 template<> inline constexpr auto errors::message<tok<let_name>> = "expected a variable name after 'let'";

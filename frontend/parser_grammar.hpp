@@ -50,6 +50,9 @@ struct kw_false : key<TAO_PEGTL_STRING("false")> {};
 struct kw_and : key<TAO_PEGTL_STRING("and")> {};
 struct kw_or : key<TAO_PEGTL_STRING("or")> {};
 struct kw_not : key<TAO_PEGTL_STRING("not")> {};
+struct kw_if : key<TAO_PEGTL_STRING("if")> {};
+struct kw_then : key<TAO_PEGTL_STRING("then")> {};
+struct kw_else : key<TAO_PEGTL_STRING("else")> {};
 
 // An identifier that is not a keyword. Written as a custom rule: scanning the word once and then
 // looking it up is several times faster than trying every keyword at every identifier.
@@ -152,7 +155,7 @@ struct add_op : tok<sor<one<'+'>, seq<one<'-'>, not_at<one<'>'>>>>> {};
 struct add_tail : seq<add_op, must<mul_expr>> {};
 struct add_expr : seq<mul_expr, star<add_tail>> {};
 struct cmp_op : tok<sor<string<'=', '='>, string<'!', '='>, string<'<', '='>, string<'>', '='>,
-                        one<'<'>, one<'>'>, kw_in>> {};
+                        one<'<'>, one<'>'>, kw_in, seq<kw_not, ws, kw_in>>> {};
 struct cmp_tail : seq<cmp_op, must<add_expr>> {};
 struct cmp_expr : seq<add_expr, opt<cmp_tail>> {};
 struct not_expr;
@@ -162,7 +165,14 @@ struct not_expr : sor<not_apply, cmp_expr> {};
 struct and_tail : seq<tok<kw_and>, must<not_expr>> {};
 struct and_expr : seq<not_expr, star<and_tail>> {};
 struct or_tail : seq<tok<kw_or>, must<and_expr>> {};
-struct expr : seq<and_expr, star<or_tail>> {};
+struct or_expr : seq<and_expr, star<or_tail>> {};
+// `if C then A else B`, the loosest: each part is a whole `expr` (counted for the depth limit).
+struct cond_test : seq<expr> {};
+struct cond_then : seq<expr> {};
+struct cond_else : seq<expr> {};
+struct cond_expr : seq<tok<kw_if>, must<cond_test>, must<tok<kw_then>>, must<cond_then>,
+                       must<tok<kw_else>>, must<cond_else>> {};
+struct expr : sor<cond_expr, or_expr> {};
 
 // Statements.
 struct block_body;

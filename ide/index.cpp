@@ -127,6 +127,12 @@ class Indexer {
         {"len", "len(x) -> int",
          "Number of elements of a list, map or string; the DOFs of a point."},
         {"point", "point(x1, ...) -> point", "A point from its coordinates (numbers)."},
+        {"min", "min(a, b) -> int or number", "The smaller of two numbers (an int for two ints)."},
+        {"max", "max(a, b) -> int or number", "The larger of two numbers (an int for two ints)."},
+        {"range", "range(n: int) -> list<int>", "The list [0, 1, ..., n - 1]; [] when n <= 0."},
+        {"append", "append(l: list<T>, x: T) -> list<T>", "A new list: `l` with `x` at its end."},
+        {"remove", "remove(l: list<T>, x: T) -> list<T>",
+         "A new list: `l` without its first `x` (`l` itself when `x` is not in it)."},
     };
     for (const Intrinsic& i : kIntrinsics) {
       Entity e;

@@ -10,11 +10,11 @@ namespace mpg::ir {
 
 namespace {
 
-constexpr std::array<std::string_view, 23> kKeywords = {
-    "grammar",    "module",    "use",         "library",  "terminal", "nonterminal",
-    "attributes", "inherited", "synthesized", "threaded", "extern",   "inout",
-    "start",      "scheme",    "assert",      "for",      "in",       "let",
-    "true",       "false",     "and",         "or",       "not"};
+constexpr std::array<std::string_view, 26> kKeywords = {
+    "grammar",   "module",      "use",      "library", "terminal", "nonterminal", "attributes",
+    "inherited", "synthesized", "threaded", "extern",  "inout",    "start",       "scheme",
+    "assert",    "for",         "in",       "let",     "true",     "false",       "and",
+    "or",        "not",         "if",       "then",    "else"};
 
 constexpr bool identifier_first(char c) noexcept {
   return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';

@@ -9,9 +9,12 @@ namespace mpg::ir {
 
 namespace {
 
-// Binding strength: or < and < not < comparison < additive < multiplicative < unary < postfix.
+// Binding strength: if < or < and < not < comparison < additive < multiplicative < unary < postfix.
+// Each operand is printed at the least strength its position parses (see min_left, min_right),
+// in parentheses when it binds more loosely.
 int precedence(const Program& p, ExprId id) {
   const Expr& e = p.exprs[id];
+  if (e.kind == ExprKind::Cond) return 0;
   if (e.kind == ExprKind::Unary) return static_cast<UnaryOp>(e.op) == UnaryOp::Not ? 3 : 7;
   if (e.kind != ExprKind::Binary) return 8;
   switch (static_cast<BinaryOp>(e.op)) {
@@ -31,8 +34,8 @@ int precedence(const Program& p, ExprId id) {
   }
 }
 
-constexpr const char* kBinary[] = {
-    "+", "-", "*", "/", "%", "==", "!=", "<", "<=", ">", ">=", "and", "or", "in"};
+constexpr const char* kBinary[] = {"+",  "-", "*",  "/",   "%",  "==", "!=",    "<",
+                                   "<=", ">", ">=", "and", "or", "in", "not in"};
 
 void print(const Program& p, ExprId id, const OccurrenceNamer& name, std::string& out);
 
@@ -98,8 +101,10 @@ void print(const Program& p, ExprId id, const OccurrenceNamer& name, std::string
       out += ')';
       break;
     case ExprKind::Unary:
+      // `not` parses a comparison as its operand (`not x in l` is `not (x in l)`), but the
+      // parentheses are kept so that it reads that way too; `-` takes a unary or postfix operand.
       out += static_cast<UnaryOp>(e.op) == UnaryOp::Not ? "not " : "-";
-      print_at(p, e.args[0], static_cast<UnaryOp>(e.op) == UnaryOp::Not ? 3 : 7, name, out);
+      print_at(p, e.args[0], static_cast<UnaryOp>(e.op) == UnaryOp::Not ? 5 : 7, name, out);
       break;
     case ExprKind::Binary: {
       int prec = precedence(p, id);
@@ -109,6 +114,16 @@ void print(const Program& p, ExprId id, const OccurrenceNamer& name, std::string
       print_at(p, e.args[1], prec + 1, name, out);
       break;
     }
+    case ExprKind::Cond:
+      // Any expression fits between the keywords; a conditional in the condition or after
+      // `then` is parenthesised all the same, so that only `else if` chains read without them.
+      out += "if ";
+      print_at(p, e.args[0], 1, name, out);
+      out += " then ";
+      print_at(p, e.args[1], 1, name, out);
+      out += " else ";
+      print(p, e.args[2], name, out);
+      break;
     case ExprKind::Index:
       print_at(p, e.args[0], 8, name, out);
       out += '[';

@@ -69,7 +69,8 @@ struct Param {
   SourceRange range;
 };
 
-/// A builtin function: intrinsic (producible, empty, len, point) or `extern` from a module.
+/// A builtin function: intrinsic (producible, empty, len, point, min, max, range, append,
+/// remove) or `extern` from a module.
 struct Function {
   std::string name;
   std::vector<Param> params;
@@ -94,10 +95,27 @@ enum class ExprKind : std::uint8_t {
   Unary,   ///< op args[0]
   Binary,  ///< args[0] op args[1]
   Index,   ///< args[0][args[1]]
+  Cond,    ///< if args[0] then args[1] else args[2]
 };
 
 enum class UnaryOp : std::uint8_t { Neg, Not };
-enum class BinaryOp : std::uint8_t { Add, Sub, Mul, Div, Mod, Eq, Ne, Lt, Le, Gt, Ge, And, Or, In };
+enum class BinaryOp : std::uint8_t {
+  Add,
+  Sub,
+  Mul,
+  Div,
+  Mod,
+  Eq,
+  Ne,
+  Lt,
+  Le,
+  Gt,
+  Ge,
+  And,
+  Or,
+  In,
+  NotIn
+};
 
 /// An expression node. Attribute references carry their frame slot, so evaluation never looks a
 /// name up.

@@ -15,9 +15,9 @@ using json = nlohmann::ordered_json;
 
 constexpr const char* kExprKinds[] = {"number", "int",   "bool",   "string", "list",
                                       "map",    "attr",  "var",    "param",  "symbol",
-                                      "call",   "unary", "binary", "index"};
-constexpr const char* kBinary[] = {
-    "+", "-", "*", "/", "%", "==", "!=", "<", "<=", ">", ">=", "and", "or", "in"};
+                                      "call",   "unary", "binary", "index",  "cond"};
+constexpr const char* kBinary[] = {"+",  "-", "*",  "/",   "%",  "==", "!=",    "<",
+                                   "<=", ">", ">=", "and", "or", "in", "not in"};
 constexpr const char* kStmtKinds[] = {"assign", "let", "assert", "for", "eval", "expr"};
 
 class JsonWriter {

@@ -229,6 +229,45 @@ Value builtin_point(CallContext& ctx) {
   return Value::make_point(std::move(q));
 }
 
+/// min(a, b) and max(a, b): an int for two ints, else a number.
+template <bool Max>
+Value builtin_extreme(CallContext& ctx) {
+  const Value& a = ctx.values[0];
+  const Value& b = ctx.values[1];
+  if (a.kind == Value::Kind::Int && b.kind == Value::Kind::Int)
+    return Value::make_int(Max ? std::max(a.integer, b.integer) : std::min(a.integer, b.integer));
+  double x = a.as_double(), y = b.as_double();
+  return Value::make_number(Max ? std::max(x, y) : std::min(x, y));
+}
+
+/// range(n): [0, 1, …, n - 1]; [] for n <= 0. Bounded, so a mistake cannot exhaust memory.
+constexpr std::int64_t kMaxRange = 10'000'000;
+Value builtin_range(CallContext& ctx) {
+  std::int64_t n = ctx.values[0].integer;
+  if (n > kMaxRange)
+    throw EvalError{
+        fmt::format("range({}) is longer than the {} elements a list may have", n, kMaxRange), {}};
+  Value v = Value::make_list();
+  v.list.reserve(static_cast<std::size_t>(std::max<std::int64_t>(n, 0)));
+  for (std::int64_t i = 0; i < n; ++i) v.list.push_back(Value::make_int(i));
+  return v;
+}
+
+/// append(l, x): a new list, l with x at its end.
+Value builtin_append(CallContext& ctx) {
+  Value v = std::move(ctx.values[0]);
+  v.list.push_back(std::move(ctx.values[1]));
+  return v;
+}
+
+/// remove(l, x): a new list, l without its first element equal to x (l itself if none is).
+Value builtin_remove(CallContext& ctx) {
+  Value v = std::move(ctx.values[0]);
+  auto at = std::find(v.list.begin(), v.list.end(), ctx.values[1]);
+  if (at != v.list.end()) v.list.erase(at);
+  return v;
+}
+
 Value builtin_reachable(CallContext& ctx) {
   const SymbolInfo& info = terminal_info(ctx, 0, "reachable");
   TerminalState& ts = ctx.terminal(0);
@@ -315,6 +354,11 @@ BuiltinFn find_builtin(std::string_view name) {
   if (name == "empty") return builtin_empty;
   if (name == "len") return builtin_len;
   if (name == "point") return builtin_point;
+  if (name == "min") return builtin_extreme<false>;
+  if (name == "max") return builtin_extreme<true>;
+  if (name == "range") return builtin_range;
+  if (name == "append") return builtin_append;
+  if (name == "remove") return builtin_remove;
   if (name == "reachable") return builtin_reachable;
   if (name == "traverse") return builtin_traverse;
   if (name == "empty_all") return builtin_empty_all;

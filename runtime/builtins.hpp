@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
-// Builtins of the runtime (runtime/): the intrinsics (producible, empty, len, point) and the
-// ProMP builtins of `use sequencing` (reachable, traverse, the endpoint of a terminal), bound by
-// name at lowering. Semantics and tolerances: docs/runtime.md.
+// Builtins of the runtime (runtime/): the intrinsics (producible, empty, len, point, min, max,
+// range, append, remove) and the ProMP builtins of `use sequencing` (reachable, traverse, the
+// endpoint of a terminal), bound by name at lowering. Semantics and tolerances: docs/runtime.md.
 #pragma once
 
 #include <string>

@@ -48,6 +48,8 @@ enum class Op : std::uint8_t {
   And,
   Or,
   In,
+  NotIn,
+  Cond,
 };
 
 /// One expression node. `a` is the frame slot (Attr), local slot (Var), parameter index (Param),

@@ -430,6 +430,8 @@ Value Interpreter::eval(const Code& c, std::uint32_t id, Frame& f) {
       return Value::make_bool(eval(c, n.args[0], f).truthy() && eval(c, n.args[1], f).truthy());
     case Op::Or:
       return Value::make_bool(eval(c, n.args[0], f).truthy() || eval(c, n.args[1], f).truthy());
+    case Op::Cond:  // only the branch taken is evaluated
+      return eval(c, n.args[eval(c, n.args[0], f).truthy() ? 1 : 2], f);
     default:
       break;
   }
@@ -495,6 +497,13 @@ Value Interpreter::eval_binary(const Node& n, Value a, Value b) {
         return Value::make_bool(false);
       }
       return Value::make_bool(std::find(b.list.begin(), b.list.end(), a) != b.list.end());
+    case Op::NotIn:
+      if (b.kind == K::Map) {
+        if (!b.find(a.text)) return Value::make_bool(true);
+        detail_ = fmt::format("'{}' is a key of the map", a.text);
+        return Value::make_bool(false);
+      }
+      return Value::make_bool(std::find(b.list.begin(), b.list.end(), a) == b.list.end());
     default:
       break;
   }

@@ -155,9 +155,13 @@ class Lowerer {
       case ir::ExprKind::Unary:
         n.op = static_cast<ir::UnaryOp>(e.op) == ir::UnaryOp::Neg ? Op::Neg : Op::Not;
         break;
+      case ir::ExprKind::Cond:
+        n.op = Op::Cond;
+        break;
       case ir::ExprKind::Binary: {
-        static constexpr Op kOps[] = {Op::Add, Op::Sub, Op::Mul, Op::Div, Op::Mod, Op::Eq, Op::Ne,
-                                      Op::Lt,  Op::Le,  Op::Gt,  Op::Ge,  Op::And, Op::Or, Op::In};
+        static constexpr Op kOps[] = {Op::Add, Op::Sub, Op::Mul, Op::Div, Op::Mod,
+                                      Op::Eq,  Op::Ne,  Op::Lt,  Op::Le,  Op::Gt,
+                                      Op::Ge,  Op::And, Op::Or,  Op::In,  Op::NotIn};
         n.op = kOps[e.op];
         break;
       }
@@ -245,7 +249,8 @@ class Lowerer {
       b.fn = find_builtin(f.name);
       if (!b.fn)
         d_.error(f.range, fmt::format("unknown extern builtin '{}': the runtime implements "
-                                      "producible, empty, len, point, reachable, traverse",
+                                      "producible, empty, len, point, min, max, range, append, "
+                                      "remove, reachable, traverse",
                                       f.name));
       for (const ir::Param& prm : f.params) {
         b.inout.push_back(prm.inout);

@@ -17,7 +17,8 @@
     (,(regexp-opt '("terminal" "nonterminal" "attributes" "extern" "start" "scheme"
                     "inherited" "synthesized" "threaded" "inout") 'symbols)
      . font-lock-keyword-face)
-    (,(regexp-opt '("assert" "for" "in" "let" "and" "or" "not") 'symbols)
+    (,(regexp-opt '("assert" "for" "in" "let" "if" "then" "else" "and" "or" "not")
+                 'symbols)
      . font-lock-keyword-face)
     (,(regexp-opt '("true" "false") 'symbols) . font-lock-constant-face)
     (,(regexp-opt '("number" "int" "bool" "string" "point" "list" "map") 'symbols)

@@ -7,11 +7,11 @@ endif
 syn keyword mpgHeader grammar module use library
 syn keyword mpgStorage terminal nonterminal attributes extern start scheme
 syn keyword mpgModifier inherited synthesized threaded inout
-syn keyword mpgControl assert for in let
+syn keyword mpgControl assert for in let if then else
 syn keyword mpgOperator and or not
 syn keyword mpgBoolean true false
 syn keyword mpgType number int bool string point list map
-syn keyword mpgBuiltin producible empty len
+syn keyword mpgBuiltin producible empty len min max range append remove
 syn match mpgNumber "\<\d\+\(\.\d\+\)\=\([eE][+-]\=\d\+\)\=\>"
 syn match mpgArrow "->"
 syn match mpgAlternative "|"

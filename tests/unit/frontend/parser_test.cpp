@@ -135,3 +135,21 @@ TEST_CASE("bad repetitions and groups are positioned syntax errors") {
     CHECK(d.all()[0].message.find(message) != std::string::npos);
   }
 }
+
+TEST_CASE("x not in l is one comparison, and not x in l negates the comparison") {
+  Diagnostics d;
+  auto f = parse_text("grammar g\nS -> a (1.0) { x = y not in l; z = not y in l }\n", d);
+  REQUIRE(f);
+  const auto& block = f->rules[0].alternatives[0].block;
+  REQUIRE(block.size() == 2);
+  const auto& negated = *block[0].value;
+  REQUIRE(negated.kind == frontend::ast::ExprKind::Binary);
+  CHECK(static_cast<ir::BinaryOp>(negated.op) == ir::BinaryOp::NotIn);
+  CHECK(negated.args[0]->text == "y");
+  const auto& outer = *block[1].value;  // not (y in l)
+  REQUIRE(outer.kind == frontend::ast::ExprKind::Unary);
+  CHECK(static_cast<ir::UnaryOp>(outer.op) == ir::UnaryOp::Not);
+  CHECK(static_cast<ir::BinaryOp>(outer.args[0]->op) == ir::BinaryOp::In);
+  Diagnostics bad;
+  CHECK_FALSE(parse_text("grammar g\nS -> a (1.0) { x = (y not l) }\n", bad));
+}
