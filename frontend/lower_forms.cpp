@@ -26,6 +26,7 @@ ir::TypeId StatementLowering::pure_builtin_type(const ast::Expr& e,
     return fail(e.range, fmt::format("{}() takes {} argument{}, not {}", name, arity,
                                      arity == 1 ? "" : "s", args.size()));
   std::vector<ir::TypeId> t;
+  t.reserve(args.size());
   for (ir::ExprId a : args) t.push_back(program_.exprs[a].type);
   for (ir::TypeId x : t)
     if (x == ir::kErrorType) return ir::kErrorType;
