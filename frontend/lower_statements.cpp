@@ -370,7 +370,11 @@ ir::ExprId StatementLowering::lower_expr(const ast::Expr& e, Scope& scope, bool 
       auto occ = occurrence_of(*e.args[0], scope, true);
       if (!occ) {
         ir::ExprId object = lower_expr(*e.args[0], scope);
-        if (program_.exprs[object].type != ir::kErrorType)
+        if (program_.exprs[object].type != ir::kErrorType && program_.find_function(e.text))
+          diagnostics_.error(e.range, fmt::format("'.{0}' is not a method: call the builtin "
+                                                  "{0}(…) with the value as its first argument",
+                                                  e.text));
+        else if (program_.exprs[object].type != ir::kErrorType)
           diagnostics_.error(e.range, fmt::format("only symbols have attributes; '.{}' is applied "
                                                   "to a value of type '{}'",
                                                   e.text, types.name(program_.exprs[object].type)));
@@ -648,7 +652,8 @@ ir::StmtId StatementLowering::lower_stmt(const ast::Stmt& s, Scope& scope, int d
     case ast::StmtKind::Expr: {
       out.kind = ir::StmtKind::Expr;
       out.value = lower_expr(*s.value, scope);
-      if (s.value->kind != ast::ExprKind::Call)
+      // An expression already reported (such as `S.l.append`) needs no second error.
+      if (s.value->kind != ast::ExprKind::Call && program_.exprs[out.value].type != ir::kErrorType)
         diagnostics_.error(s.range,
                            "this statement has no effect; only builtin calls can stand "
                            "alone (did you mean 'assert'?)");
