@@ -370,7 +370,11 @@ ir::ExprId StatementLowering::lower_expr(const ast::Expr& e, Scope& scope, bool 
       auto occ = occurrence_of(*e.args[0], scope, true);
       if (!occ) {
         ir::ExprId object = lower_expr(*e.args[0], scope);
-        if (program_.exprs[object].type != ir::kErrorType)
+        if (program_.exprs[object].type != ir::kErrorType && program_.find_function(e.text))
+          diagnostics_.error(e.range, fmt::format("'.{0}' is not a method: call the builtin "
+                                                  "{0}(…) with the value as its first argument",
+                                                  e.text));
+        else if (program_.exprs[object].type != ir::kErrorType)
           diagnostics_.error(e.range, fmt::format("only symbols have attributes; '.{}' is applied "
                                                   "to a value of type '{}'",
                                                   e.text, types.name(program_.exprs[object].type)));
@@ -402,6 +406,8 @@ ir::ExprId StatementLowering::lower_expr(const ast::Expr& e, Scope& scope, bool 
     }
     case ast::ExprKind::Binary:
       return lower_binary(e, scope);
+    case ast::ExprKind::Cond:
+      return lower_cond(e, scope);
   }
   return error_expr(e.range);
 }
@@ -425,6 +431,7 @@ ir::ExprId StatementLowering::lower_binary(const ast::Expr& e, Scope& scope) {
         if (ta == ir::kBoolType && tb == ir::kBoolType) result = ir::kBoolType;
         break;
       case B::In:
+      case B::NotIn:
         if ((types.kind(tb) == TypeKind::List && types.assignable(ta, types.elem(tb))) ||
             (types.kind(tb) == TypeKind::Map && ta == ir::kStringType) ||
             tb == ir::kEmptyListType || tb == ir::kEmptyMapType)
@@ -471,8 +478,8 @@ ir::ExprId StatementLowering::lower_binary(const ast::Expr& e, Scope& scope) {
         break;
     }
     if (result == ir::kErrorType) {
-      static constexpr const char* kNames[] = {
-          "+", "-", "*", "/", "%", "==", "!=", "<", "<=", ">", ">=", "and", "or", "in"};
+      static constexpr const char* kNames[] = {"+",  "-", "*",  "/",   "%",  "==", "!=",    "<",
+                                               "<=", ">", ">=", "and", "or", "in", "not in"};
       diagnostics_.error(e.range, fmt::format("'{}' cannot be applied to '{}' and '{}'",
                                               kNames[e.op], types.name(ta), types.name(tb)));
     }
@@ -515,6 +522,8 @@ ir::ExprId StatementLowering::lower_call(const ast::Expr& e, Scope& scope) {
       if (!types.is_numeric(type_of(i)) && type_of(i) != ir::kErrorType)
         fail(e.args[i]->range,
              fmt::format("point coordinates are numbers, not '{}'", types.name(type_of(i))));
+  } else if (f.intrinsic && is_pure_builtin(f.name)) {
+    result = pure_builtin_type(e, args, scope);
   } else if (f.intrinsic) {
     if (args.size() != 1) {
       fail(e.range, fmt::format("{}() takes 1 argument, not {}", f.name, args.size()));
@@ -643,7 +652,8 @@ ir::StmtId StatementLowering::lower_stmt(const ast::Stmt& s, Scope& scope, int d
     case ast::StmtKind::Expr: {
       out.kind = ir::StmtKind::Expr;
       out.value = lower_expr(*s.value, scope);
-      if (s.value->kind != ast::ExprKind::Call)
+      // An expression already reported (such as `S.l.append`) needs no second error.
+      if (s.value->kind != ast::ExprKind::Call && program_.exprs[out.value].type != ir::kErrorType)
         diagnostics_.error(s.range,
                            "this statement has no effect; only builtin calls can stand "
                            "alone (did you mean 'assert'?)");
