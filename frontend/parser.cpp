@@ -52,8 +52,12 @@ struct comment_action {
     bool own_line = true;
     for (std::uint32_t i = b; i > 0 && st.base[i - 1] != '\n'; --i)
       if (st.base[i - 1] != ' ' && st.base[i - 1] != '\t') own_line = false;
+    // A line comment ends before its trailing white space, which is padding like any other
+    // (State::range strips it, and the canonical form does not keep it).
     auto e = static_cast<std::uint32_t>(in.end() - st.base);
-    st.comments[b] = ir::Comment{{st.file, b, e}, in.string(), own_line};
+    while (e > b && (st.base[e - 1] == ' ' || st.base[e - 1] == '\t' || st.base[e - 1] == '\r'))
+      --e;
+    st.comments[b] = ir::Comment{{st.file, b, e}, std::string(st.base + b, st.base + e), own_line};
     st.comment_ends[e] = b;
   }
 };
