@@ -13,23 +13,11 @@
 #include "bench/suite/suite_engine.hpp"
 #include "bench/suite/suite_run.hpp"
 #include "runtime/promp/promp.hpp"
+#include "suite_fixture.hpp"
 
 using namespace mpg;
 
-namespace {
-
-const std::vector<suite::Task>& the_suite() {
-  static const std::vector<suite::Task> kTasks = suite::make_suite(1);
-  return kTasks;
-}
-
-const suite::Task& task_named(const std::string& name) {
-  for (const suite::Task& t : the_suite())
-    if (t.name == name) return t;
-  throw std::logic_error("no task " + name);
-}
-
-}  // namespace
+using test::task_named;
 
 TEST_CASE("suite run: every joint's goals are a permutation of evenly spaced angles") {
   const suite::Task& task = task_named("mixed-1");

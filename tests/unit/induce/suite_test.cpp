@@ -16,23 +16,15 @@
 #include "grammar/induce/induce_grammar.hpp"
 #include "grammar/induce/induce_report.hpp"
 #include "induce_test_util.hpp"
+#include "suite_fixture.hpp"
 
 using namespace mpg;
 using grammar::InductionGrammar;
 using grammar::Rhs;
+using test::task_named;
+using test::the_suite;
 
 namespace {
-
-const std::vector<suite::Task>& the_suite() {
-  static const std::vector<suite::Task> kTasks = suite::make_suite(1);
-  return kTasks;
-}
-
-const suite::Task& task_named(const std::string& name) {
-  for (const suite::Task& t : the_suite())
-    if (t.name == name) return t;
-  throw std::logic_error("no task " + name);
-}
 
 // START → t START | t for every terminal t: every non-empty string, ρ uniform.
 InductionGrammar universal(std::size_t alphabet) {
