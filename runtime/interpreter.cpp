@@ -94,7 +94,6 @@ std::vector<ResultSet> Interpreter::evaluate(ir::SymbolId sym, const Value* inco
       if (info.kinds[k] != ir::AttrKind::Synthesized) encode(incoming[k], key);
     auto it = st_.memo.find(key);
     if (it != st_.memo.end()) {
-      ++st_.memo_hits;
       return it->second;
     }
   }

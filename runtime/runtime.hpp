@@ -85,7 +85,6 @@ struct RunResult {
   std::shared_ptr<Explanation> explanation;  ///< why not (!ok, no error, explain on)
   std::optional<RunError> error;
   std::uint64_t steps = 0;
-  std::uint64_t memo_hits = 0;
   double log_probability = 0.0;  ///< ln of the found derivation's probability (ok only), nats
   std::uint64_t expanded = 0;    ///< partial derivations the search took from its queue
 };

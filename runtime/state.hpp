@@ -112,7 +112,6 @@ struct State {
   bool explain = false;
   std::string* log = nullptr;  ///< JSON lines are appended when set
   std::unordered_map<std::string, std::vector<ResultSet>> memo;
-  std::uint64_t memo_hits = 0;
 };
 
 }  // namespace mpg::runtime
