@@ -32,6 +32,7 @@ pkg_check_modules(GVC REQUIRED IMPORTED_TARGET libgvc)  # Graphviz, for the grap
 
 include(cmake/MpgHelpers.cmake)
 
+add_subdirectory(util)
 add_subdirectory(ir)
 add_subdirectory(frontend)
 add_subdirectory(stdlib)

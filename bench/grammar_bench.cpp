@@ -29,10 +29,10 @@
 #include "grammar/sampler.hpp"
 #include "ir/build.hpp"
 #include "ir/demos.hpp"
-#include "ir/files.hpp"
 #include "ir/printer.hpp"
 #include "scaling_corpus.hpp"
 #include "stdlib/stdlib.hpp"
+#include "util/files.hpp"
 
 using namespace mpg;
 using namespace mpg::grammar;

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "ide/ide.hpp"
-#include "ir/files.hpp"
+#include "util/files.hpp"
 
 namespace {
 

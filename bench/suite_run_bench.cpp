@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "bench/suite/suite_run.hpp"
-#include "ir/files.hpp"
+#include "util/files.hpp"
 
 using namespace mpg;
 

@@ -4,7 +4,7 @@
 # module (python/CMakeLists.txt). The version is project(mpg VERSION …), defined once.
 include(CMakePackageConfigHelpers)
 
-install(DIRECTORY ir frontend grammar runtime report stdlib
+install(DIRECTORY util ir frontend grammar runtime report stdlib
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mpg COMPONENT dev
         FILES_MATCHING PATTERN "*.hpp")
 set(MPG_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/mpg)

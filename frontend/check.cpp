@@ -8,7 +8,8 @@
 
 #include "frontend/checker.hpp"
 #include "frontend/parser.hpp"
-#include "ir/files.hpp"
+#include "util/files.hpp"
+#include "util/memory.hpp"
 
 namespace mpg::frontend {
 

@@ -15,7 +15,7 @@
 #include "frontend/checker.hpp"
 #include "frontend/desugar.hpp"
 #include "frontend/parser.hpp"
-#include "ir/files.hpp"
+#include "util/files.hpp"
 
 namespace mpg::frontend {
 

@@ -15,7 +15,8 @@
 #include "frontend/parser_grammar.hpp"
 #include "frontend/parser_state.hpp"
 #include "frontend/parser_text.hpp"
-#include "ir/files.hpp"
+#include "util/files.hpp"
+#include "util/memory.hpp"
 
 namespace mpg::frontend {
 namespace {

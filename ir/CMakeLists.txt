@@ -3,5 +3,5 @@
 file(GLOB MPG_IR_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 mpg_add_library(ir
   SOURCES ${MPG_IR_SOURCES}
-  DEPS fmt::fmt TBB::tbb
+  DEPS mpg::util fmt::fmt
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -3,8 +3,6 @@
 // demonstration's range for diagnostics (its words are found again only when one is reported).
 #include "ir/demos.hpp"
 
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <array>
 #include <cstring>
@@ -13,8 +11,10 @@
 #include <string>
 #include <string_view>
 
-#include "ir/files.hpp"
 #include "ir/names.hpp"
+#include "util/files.hpp"
+#include "util/memory.hpp"
+#include "util/threads.hpp"
 
 namespace mpg::ir {
 namespace {
@@ -322,7 +322,7 @@ std::optional<Demonstrations> read_in_parts(std::string_view text, FileId file,
   starts.push_back(size + 1);
   std::vector<Part> read(parts);
   std::vector<char> ok(parts, 0);
-  tbb::parallel_for(0U, parts, [&](unsigned k) {
+  parallel_for(parts, [&](unsigned k) {
     Diagnostics diagnostics;
     try {
       ok[k] = LineReader(text, file, symbols, nullptr, diagnostics)

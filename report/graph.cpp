@@ -12,8 +12,8 @@
 #include <memory>
 #include <mutex>
 
-#include "ir/files.hpp"
 #include "report/shared_library.hpp"
+#include "util/files.hpp"
 
 namespace mpg::report {
 

@@ -12,8 +12,8 @@
 #include <cmath>
 #include <map>
 
-#include "ir/files.hpp"
 #include "report/shared_library.hpp"
+#include "util/files.hpp"
 
 namespace mpg::report {
 

@@ -8,11 +8,11 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "ir/mix.hpp"
 #include "runtime/builtins.hpp"
 #include "runtime/interpreter.hpp"
 #include "runtime/stack.hpp"
 #include "runtime/targets.hpp"
+#include "util/mix.hpp"
 
 namespace mpg::runtime {
 

@@ -11,10 +11,10 @@
 #include <limits>
 #include <memory>
 
-#include "ir/mix.hpp"
 #include "runtime/interpreter.hpp"
 #include "runtime/stack.hpp"
 #include "runtime/targets.hpp"
+#include "util/mix.hpp"
 
 namespace mpg::runtime {
 

@@ -8,7 +8,7 @@
 #include <numeric>
 #include <unordered_set>
 
-#include "ir/mix.hpp"
+#include "util/mix.hpp"
 
 namespace mpg::grammar {
 

@@ -7,10 +7,10 @@
 #include "frontend/frontend.hpp"
 #include "grammar/induce/induce_api.hpp"
 #include "ir/printer.hpp"
-#include "ir/threads.hpp"
 #include "python/src/common.hpp"
 #include "runtime/library_relation.hpp"
 #include "stdlib/stdlib.hpp"
+#include "util/threads.hpp"
 
 namespace mpg::python {
 namespace {

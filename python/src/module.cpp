@@ -3,8 +3,8 @@
 // bindings (common.hpp). The surface is documented in docs/python.md and mpg/__init__.pyi.
 #include <sstream>
 
-#include "ir/files.hpp"
 #include "python/src/common.hpp"
+#include "util/files.hpp"
 
 namespace mpg::python {
 

@@ -12,11 +12,11 @@
 #include "grammar/induce/induce_api.hpp"
 #include "grammar/inside_outside.hpp"
 #include "grammar/sampler.hpp"
-#include "ir/files.hpp"
 #include "ir/printer.hpp"
-#include "ir/threads.hpp"
 #include "python/src/common.hpp"
 #include "stdlib/stdlib.hpp"
+#include "util/files.hpp"
+#include "util/threads.hpp"
 
 namespace mpg::python {
 namespace {

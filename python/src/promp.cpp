@@ -3,12 +3,12 @@
 // arrays, load, save, the per-primitive distributions, conditioning and connectivity (Sec. 3-6).
 #include <random>
 
-#include "ir/files.hpp"
 #include "python/src/common.hpp"
 #include "runtime/promp/categories.hpp"
 #include "runtime/promp/connectivity.hpp"
 #include "runtime/promp/demos.hpp"
 #include "runtime/promp/segments.hpp"
+#include "util/files.hpp"
 
 namespace mpg::python {
 namespace {

@@ -15,7 +15,6 @@
 #include <string>
 #include <vector>
 
-#include "ir/files.hpp"
 #include "runtime/promp/connectivity.hpp"
 #include "runtime/promp/demos.hpp"
 #include "runtime/promp/library.hpp"
@@ -23,6 +22,7 @@
 #include "runtime/promp/segments.hpp"
 #include "tools/gen_promp_data/simulate.hpp"
 #include "tools/gen_promp_data/tasks.hpp"
+#include "util/files.hpp"
 
 namespace fs = std::filesystem;
 using namespace mpg;
@@ -32,7 +32,7 @@ namespace {
 constexpr int kDemosPerPrimitive = 10;  // segments shipped per primitive
 constexpr int kDigits = 5;              // significant digits in the CSVs
 
-/// Writes through the project's one writer (ir/files.hpp); prints its error.
+/// Writes through the project's one writer (util/files.hpp); prints its error.
 bool write_text(const fs::path& path, const std::string& text) {
   std::string error;
   if (write_file_atomic(path.string(), text, error)) return true;

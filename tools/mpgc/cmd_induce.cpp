@@ -24,7 +24,6 @@
 #include "ir/demos.hpp"
 #include "ir/names.hpp"
 #include "ir/printer.hpp"
-#include "ir/threads.hpp"
 #include "report/figures.hpp"
 #include "report/induce_trace.hpp"
 #include "runtime/library_relation.hpp"
@@ -32,6 +31,7 @@
 #include "tools/mpgc/driver.hpp"
 #include "tools/mpgc/induce_common.hpp"
 #include "tools/mpgc/json_output.hpp"
+#include "util/threads.hpp"
 
 namespace mpg::cli {
 namespace {

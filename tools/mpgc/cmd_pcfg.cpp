@@ -23,11 +23,12 @@
 #include "grammar/sampler.hpp"
 #include "ir/demos.hpp"
 #include "ir/printer.hpp"
-#include "ir/threads.hpp"
 #include "report/graph.hpp"
 #include "tools/mpgc/driver.hpp"
 #include "tools/mpgc/json_output.hpp"
 #include "tools/mpgc/stream_output.hpp"
+#include "util/memory.hpp"
+#include "util/threads.hpp"
 
 namespace mpg::cli {
 namespace {

@@ -13,7 +13,6 @@
 #include <set>
 #include <sstream>
 
-#include "ir/threads.hpp"
 #include "report/figures.hpp"
 #include "report/graph.hpp"
 #include "report/html.hpp"
@@ -27,6 +26,7 @@
 #include "tools/mpgc/driver.hpp"
 #include "tools/mpgc/run_inputs.hpp"
 #include "tools/mpgc/stream_output.hpp"
+#include "util/threads.hpp"
 
 namespace mpg::cli {
 

@@ -12,8 +12,8 @@
 
 #include "frontend/frontend.hpp"
 #include "ir/diagnostics.hpp"
-#include "ir/files.hpp"
 #include "ir/program.hpp"
+#include "util/files.hpp"
 
 namespace mpg::cli {
 
@@ -70,7 +70,7 @@ struct MemoryFlag {
 /// Prints "mpgc COMMAND: error: MESSAGE" on stderr.
 void print_command_error(std::string_view command, std::string_view message);
 
-// read_file and write_file_atomic (the one writer of outputs) are ir/files.hpp's, shared with
+// read_file and write_file_atomic (the one writer of outputs) are util/files.hpp's, shared with
 // the Python module and the tools.
 
 /// After parsing: when an output flag of the chosen subcommand (-o, --trace, --plot, --dot, …)

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// Unit tests of the one output writer (ir/files.hpp, write_file_atomic) for each kind of path: a
+// Unit tests of the one output writer (util/files.hpp, write_file_atomic) for each kind of path: a
 // new and an existing regular file (mode kept), a symlink, a dangling one, a chain of them, a
 // FIFO with a reader, /dev/null, `-` and /dev/stdout on a captured standard output, a folder, an
 // unwritable folder and a loop of links (errors that name the path, nothing left behind).
@@ -16,7 +16,7 @@
 #include <string>
 #include <thread>
 
-#include "ir/files.hpp"
+#include "util/files.hpp"
 
 namespace fs = std::filesystem;
 

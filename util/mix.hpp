@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The portable 64-bit mixer (ir/): splitmix64's output function (Steele, Lea & Flood 2014).
+// The portable 64-bit mixer (util/): splitmix64's output function (Steele, Lea & Flood 2014).
 // Used wherever a stage hashes structure or derives seeds, so results never depend on the
 // standard library.
 #pragma once

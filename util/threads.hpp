@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
-// The worker threads of a command or a Python call (ir/, below every stage that runs on TBB's
-// threads: the demonstrations reader, the parser, the inducer, the runtime's batches).
+// The worker threads of a command or a Python call (util/, below every stage that runs on TBB's
+// threads: the demonstrations reader, the parser, the inducer, the runtime's batches). TBB stays
+// behind this header: a stage that only needs a parallel loop over indices calls parallel_for.
 #pragma once
 
-#include <tbb/global_control.h>
-#include <tbb/task_group.h>
-
-#include <optional>
+#include <functional>
+#include <memory>
 
 namespace mpg {
 
@@ -26,8 +25,12 @@ class WorkerThreads {
   WorkerThreads& operator=(WorkerThreads&&) = delete;
 
  private:
-  std::optional<tbb::global_control> limit_;
-  tbb::task_group started_;
+  struct State;
+  std::unique_ptr<State> state_;
 };
+
+/// Calls `body(k)` for every k in [0, count), on TBB's threads in any order; returns when all
+/// have returned. `body` must not throw.
+void parallel_for(unsigned count, const std::function<void(unsigned)>& body);
 
 }  // namespace mpg

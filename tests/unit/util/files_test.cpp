@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// Unit tests of ir/files.hpp: atomic replacement leaves no temporary, stale temporaries of dead
+// Unit tests of util/files.hpp: atomic replacement leaves no temporary, stale temporaries of dead
 // processes are removed (those of live ones kept), in-place rewrites keep hard links, and the
 // writer handles every kind of path (files_kinds_test.cpp).
 #include <catch2/catch.hpp>
@@ -13,7 +13,8 @@
 #include <memory_resource>
 #include <string>
 
-#include "ir/files.hpp"
+#include "util/files.hpp"
+#include "util/memory.hpp"
 
 namespace fs = std::filesystem;
 
