@@ -4,3 +4,4 @@
 mpg_add_library(ide
   SOURCES analysis.cpp index.cpp hover.cpp navigation.cpp completion.cpp line_index.cpp
   DEPS mpg::frontend mpg::ir mpg::stdlib mpg::promp PRIVATE_DEPS fmt::fmt)
+add_subdirectory(lsp)

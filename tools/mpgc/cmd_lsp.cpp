@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
-// `mpgc lsp`: a Language Server Protocol server on stdin/stdout (tools/). The analysis lives in
-// ide/; this subcommand only starts the transport (lsp_transport.cpp) and the server loop.
+// `mpgc lsp`: the language server (mpg::lsp, ide/lsp/) on stdin and stdout.
 #include <unistd.h>
 #include <csignal>
 
+#include "ide/lsp/server.hpp"
 #include "tools/mpgc/driver.hpp"
-#include "tools/mpgc/lsp_server.hpp"
 
 namespace mpg::cli {
 
@@ -16,13 +15,7 @@ void add_lsp_command(Registry& registry) {
     registry.action = [] {
       // A client that goes away closes the pipe: writes then fail instead of killing the server.
       std::signal(SIGPIPE, SIG_IGN);
-      auto inbox = std::make_shared<lsp::Inbox>();
-      lsp::start_reader(inbox, STDIN_FILENO);
-      try {
-        return lsp::Server(inbox).run();
-      } catch (const lsp::OutputClosed&) {
-        return 1;
-      }
+      return lsp::serve(STDIN_FILENO, STDOUT_FILENO);
     };
   });
 }

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
-// `mpgc lsp`'s feature requests (tools/): each turns LSP parameters into a call on ide::Analysis
-// and its answer into LSP JSON (positions in the negotiated encoding).
+// The language server's feature requests (mpg::lsp): each turns LSP parameters into a call on
+// ide::Analysis and its answer into LSP JSON (positions in the negotiated encoding).
 #include <fmt/format.h>
 
-#include "tools/mpgc/lsp_server.hpp"
+#include "ide/lsp/server.hpp"
 
-namespace mpg::cli::lsp {
+namespace mpg::lsp {
 
 using nlohmann::json;
 
@@ -173,4 +173,4 @@ json Server::semantic_tokens(const json& params) {
   return {{"data", data}};
 }
 
-}  // namespace mpg::cli::lsp
+}  // namespace mpg::lsp

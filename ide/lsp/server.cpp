@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
-// `mpgc lsp`'s server loop (tools/): lifecycle per the LSP specification, open documents with
+// The language server's loop (mpg::lsp): lifecycle per the LSP specification, open documents with
 // full or incremental sync, diagnostics published once the inbox is drained, and every error a
 // JSON-RPC error response rather than a crash.
-#include "tools/mpgc/lsp_server.hpp"
+#include "ide/lsp/server.hpp"
 
 #include <fmt/format.h>
 
 #include "stdlib/stdlib.hpp"
 
-namespace mpg::cli::lsp {
+namespace mpg::lsp {
 
 using nlohmann::json;
 
@@ -91,6 +91,16 @@ std::string path_to_uri(std::string_view path) {
   return out;
 }
 
+int serve(int in, int out) {
+  auto inbox = std::make_shared<Inbox>();
+  start_reader(inbox, in);
+  try {
+    return Server(inbox, out).run();
+  } catch (const OutputClosed&) {
+    return 1;
+  }
+}
+
 int Server::run() {
   for (;;) {
     Incoming in = inbox_->pop();
@@ -99,13 +109,13 @@ int Server::run() {
         return 1;  // input closed without `exit`
       case Incoming::Status::BadFrame:
       case Incoming::Status::BadJson:
-        write_message(error_response(nullptr, kParseError, in.error));
+        write_message(out_, error_response(nullptr, kParseError, in.error));
         break;
       case Incoming::Status::Message:
         try {
           if (std::optional<int> code = handle(in.message)) return *code;
         } catch (const std::exception& e) {
-          write_message(error_response(nullptr, kInternalError, e.what()));
+          write_message(out_, error_response(nullptr, kInternalError, e.what()));
         }
         break;
     }
@@ -121,7 +131,7 @@ std::optional<int> Server::handle(const json& message) {
     if (message.is_object() && message.contains("id") && !message.contains("method"))
       return std::nullopt;  // a response to a request we never sent: ignore
     write_message(
-        error_response(id, kInvalidRequest, "expected a JSON-RPC request or notification"));
+        out_, error_response(id, kInvalidRequest, "expected a JSON-RPC request or notification"));
     return std::nullopt;
   }
   const std::string method = message["method"];
@@ -138,11 +148,11 @@ std::optional<int> Server::handle(const json& message) {
   const json& id = message["id"];
   if (!id.is_string() && !id.is_number_integer()) {
     write_message(
-        error_response(nullptr, kInvalidRequest, "the id must be a string or an integer"));
+        out_, error_response(nullptr, kInvalidRequest, "the id must be a string or an integer"));
     return std::nullopt;
   }
   if (inbox_->take_cancelled(id.dump())) {
-    write_message(error_response(id, kRequestCancelled, "cancelled"));
+    write_message(out_, error_response(id, kRequestCancelled, "cancelled"));
     return std::nullopt;
   }
   try {
@@ -150,11 +160,11 @@ std::optional<int> Server::handle(const json& message) {
       throw RequestError(kServerNotInitialized, "the first request must be 'initialize'");
     if (shutdown_) throw RequestError(kInvalidRequest, "the server is shut down; send 'exit'");
     json result = request(method, params);
-    write_message({{"jsonrpc", "2.0"}, {"id", id}, {"result", result}});
+    write_message(out_, {{"jsonrpc", "2.0"}, {"id", id}, {"result", result}});
   } catch (const RequestError& e) {
-    write_message(error_response(id, e.code, e.what()));
+    write_message(out_, error_response(id, e.code, e.what()));
   } catch (const std::exception& e) {
-    write_message(error_response(id, kInternalError, e.what()));
+    write_message(out_, error_response(id, kInternalError, e.what()));
   }
   return std::nullopt;
 }
@@ -229,9 +239,9 @@ void Server::notification(const std::string& method, const json& params) {
   } else if (method == "textDocument/didClose") {
     std::string uri = string_member(member(params, "textDocument"), "uri");
     if (documents_.erase(uri))
-      write_message({{"jsonrpc", "2.0"},
-                     {"method", "textDocument/publishDiagnostics"},
-                     {"params", {{"uri", uri}, {"diagnostics", json::array()}}}});
+      write_message(out_, {{"jsonrpc", "2.0"},
+                           {"method", "textDocument/publishDiagnostics"},
+                           {"params", {{"uri", uri}, {"diagnostics", json::array()}}}});
   }
 }
 
@@ -374,10 +384,11 @@ json Server::diagnostics_json(Document& doc) {
 void Server::publish_diagnostics(Document& doc) {
   doc.diagnostics_due = false;
   write_message(
+      out_,
       {{"jsonrpc", "2.0"},
        {"method", "textDocument/publishDiagnostics"},
        {"params",
         {{"uri", doc.uri}, {"version", doc.version}, {"diagnostics", diagnostics_json(doc)}}}});
 }
 
-}  // namespace mpg::cli::lsp
+}  // namespace mpg::lsp

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
-// The JSON-RPC side of `mpgc lsp` (tools/): open documents, lifecycle (initialize, shutdown,
-// exit, cancellation) and the translation of LSP requests into calls on ide::Analysis.
+// The language server behind `mpgc lsp` (mpg::lsp, a library over ide/): open documents,
+// lifecycle (initialize, shutdown, exit, cancellation) and the translation of LSP requests into
+// calls on ide::Analysis. serve() is the whole server on a pair of file descriptors.
 #pragma once
 
 #include <map>
@@ -12,9 +13,9 @@
 
 #include "ide/ide.hpp"
 #include "ide/line_index.hpp"
-#include "tools/mpgc/lsp_transport.hpp"
+#include "ide/lsp/transport.hpp"
 
-namespace mpg::cli::lsp {
+namespace mpg::lsp {
 
 /// JSON-RPC and LSP error codes.
 enum ErrorCode : int {
@@ -50,7 +51,8 @@ inline constexpr std::string_view kStdlibScheme = "mpg-stdlib";
 
 class Server {
  public:
-  explicit Server(std::shared_ptr<Inbox> inbox) : inbox_(std::move(inbox)) {}
+  /// A server reading `inbox` and writing its responses and notifications to descriptor `out`.
+  Server(std::shared_ptr<Inbox> inbox, int out) : inbox_(std::move(inbox)), out_(out) {}
   /// Serves until `exit` (0 after shutdown, else 1) or end of input (1).
   int run();
 
@@ -83,15 +85,21 @@ class Server {
   nlohmann::json diagnostics_json(Document& doc);
 
   std::shared_ptr<Inbox> inbox_;
+  int out_;
   std::map<std::string, Document> documents_;
   ide::Encoding encoding_ = ide::Encoding::Utf16;
   bool initialized_ = false;
   bool shutdown_ = false;
 };
 
+/// Serves LSP messages read from descriptor `in` (on a reader thread) with responses to `out`
+/// until `exit`. Returns 0 after shutdown and exit, 1 on exit without shutdown, at end of
+/// input, or when `out` no longer takes writes (the caller ignores SIGPIPE to see that).
+int serve(int in, int out);
+
 /// The file system path of a `file://` URI (percent-decoded), or "" for other schemes.
 std::string uri_to_path(std::string_view uri);
 /// A `file://` URI for an absolute path.
 std::string path_to_uri(std::string_view path);
 
-}  // namespace mpg::cli::lsp
+}  // namespace mpg::lsp

@@ -1,15 +1,15 @@
 // SPDX-License-Identifier: Apache-2.0
-// The LSP base protocol (tools/): framing, the reader thread and the writer. Garbage, truncated
+// The LSP base protocol (mpg::lsp): framing, the reader thread and the writer. Garbage, truncated
 // and oversized frames become BadFrame or BadJson items, which the server answers with errors.
-#include "tools/mpgc/lsp_transport.hpp"
+#include "ide/lsp/transport.hpp"
 
 #include <unistd.h>
 #include <cerrno>
-#include <cstdio>
 #include <memory>
+#include <string_view>
 #include <thread>
 
-namespace mpg::cli::lsp {
+namespace mpg::lsp {
 
 namespace {
 
@@ -146,12 +146,16 @@ bool Inbox::take_cancelled(const std::string& id) {
   return cancelled_.erase(id) > 0;
 }
 
-void write_message(const nlohmann::json& message) {
+void write_message(int fd, const nlohmann::json& message) {
   std::string body = message.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   std::string frame = "Content-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body;
-  if (std::fwrite(frame.data(), 1, frame.size(), stdout) != frame.size() ||
-      std::fflush(stdout) != 0)
-    throw OutputClosed{};
+  std::string_view rest = frame;
+  while (!rest.empty()) {
+    const ssize_t n = ::write(fd, rest.data(), rest.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw OutputClosed{};
+    rest.remove_prefix(static_cast<std::size_t>(n));
+  }
 }
 
-}  // namespace mpg::cli::lsp
+}  // namespace mpg::lsp

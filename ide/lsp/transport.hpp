@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
-// The LSP base protocol for `mpgc lsp` (tools/): `Content-Length` framed JSON-RPC messages read
-// from a file descriptor on a reader thread, so that `$/cancelRequest` is seen while a request
-// waits, and written to stdout.
+// The LSP base protocol (mpg::lsp): `Content-Length` framed JSON-RPC messages read from a file
+// descriptor on a reader thread, so that `$/cancelRequest` is seen while a request waits, and
+// written to another descriptor.
 #pragma once
 
 #include <condition_variable>
@@ -14,7 +14,7 @@
 #include <set>
 #include <string>
 
-namespace mpg::cli::lsp {
+namespace mpg::lsp {
 
 /// One incoming message: a parsed JSON value, or the reason it could not be read.
 struct Incoming {
@@ -63,11 +63,11 @@ class Inbox {
 /// the inbox, so it may outlive the server loop.
 void start_reader(std::shared_ptr<Inbox> inbox, int fd);
 
-/// Thrown by write_message when the client no longer reads (stdout closed).
+/// Thrown by write_message when the client no longer reads (its end of the output closed).
 struct OutputClosed {};
 
-/// Writes one message with its Content-Length header to stdout and flushes; throws OutputClosed
-/// when that fails.
-void write_message(const nlohmann::json& message);
+/// Writes one message with its Content-Length header to the descriptor `fd`; throws
+/// OutputClosed when that fails.
+void write_message(int fd, const nlohmann::json& message);
 
-}  // namespace mpg::cli::lsp
+}  // namespace mpg::lsp
