@@ -22,7 +22,8 @@ pybind11_add_module(mpg_python MODULE NO_EXTRAS src/module.cpp src/program.cpp s
 set_target_properties(mpg_python PROPERTIES OUTPUT_NAME _mpg
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/mpg)
 target_link_libraries(mpg_python PRIVATE mpg::frontend mpg::stdlib mpg::runtime mpg::induce
-                                         mpg::grammar mpg::promp mpg::ir TBB::tbb)
+                                         mpg::library_relation mpg::grammar mpg::promp mpg::ir
+                                         TBB::tbb)
 target_compile_definitions(mpg_python PRIVATE MPG_VERSION="${PROJECT_VERSION}")
 mpg_target_options(mpg_python)
 

@@ -7,7 +7,7 @@ file(GLOB MPGC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpgc/*.cpp)
 add_executable(mpgc ${MPGC_SOURCES})
 target_link_libraries(mpgc PRIVATE mpg::frontend mpg::stdlib mpg::ir CLI11::CLI11 fmt::fmt
                                    nlohmann_json::nlohmann_json)
-foreach(layer grammar induce promp runtime report ide lsp)
+foreach(layer grammar induce promp runtime library_relation report ide lsp)
   if(TARGET mpg::${layer})
     target_link_libraries(mpgc PRIVATE mpg::${layer})
   endif()

@@ -23,3 +23,9 @@ elseif(TARGET mpgc)
   message(WARNING "${MPG_DOC_PYTHON} not found: the doc tests cannot run (apt-get install python3)")
   add_test(NAME docs:python3-missing COMMAND ${CMAKE_COMMAND} -E false)
 endif()
+if(EXISTS ${MPG_DOC_PYTHON})
+  add_test(NAME architecture:links
+           COMMAND ${MPG_DOC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_link_graph.py
+                   ${PROJECT_BINARY_DIR}/link_graph.txt ${PROJECT_SOURCE_DIR}/docs/architecture.md)
+  set_tests_properties(architecture:links PROPERTIES LABELS docs)
+endif()
