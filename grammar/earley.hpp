@@ -122,7 +122,7 @@ void set_memory_budget(std::size_t bytes);
 ParseResult parse(const CompiledGrammar& grammar, std::span<const ir::SymbolId> sequence,
                   ParseWorkspace& workspace, const ParseOptions& options = {});
 
-/// The tree as an indented text block, one node per line: `A -> b C  (p = 0.7)` for inner nodes
+/// The tree as an indented text block, one node per line: `A -> b C  (0.7)` for inner nodes
 /// and terminal names for leaves.
 std::string format_tree(const CompiledGrammar& grammar, const ParseTree& tree);
 
