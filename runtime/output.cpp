@@ -222,6 +222,18 @@ std::string format_explanation(const Executable& exe, const Explanation& why,
   return out;
 }
 
+std::string unsatisfiable_message(const Executable& exe, const Explanation* why,
+                                  const SourceManager* sources) {
+  if (why && why->before_search && !why->notes.empty()) {
+    std::string out = "no sequence satisfies the targets: " + why->notes.front() + "\n";
+    for (std::size_t i = 1; i < why->notes.size(); ++i) out += "  " + why->notes[i] + "\n";
+    return out;
+  }
+  std::string out = "no sequence satisfies the targets; every alternative failed:\n";
+  if (why) out += format_explanation(exe, *why, sources);
+  return out;
+}
+
 std::vector<double> transition_jumps(const Executable& exe, const TreeNode& tree) {
   std::vector<double> jumps;
   auto seq = leaves(tree);

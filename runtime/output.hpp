@@ -32,6 +32,13 @@ ir::DotGraph tree_graph(const Executable& exe, const TreeNode& tree);
 std::string format_explanation(const Executable& exe, const Explanation& why,
                                const SourceManager* sources);
 
+/// What an unsatisfiable run says after the command's name: "no sequence satisfies the targets:
+/// REASON" on one line when the targets' counts alone decide it before any search (further
+/// reasons on the lines below), else "no sequence satisfies the targets; every alternative
+/// failed:" and the explanation's lines. `why` may be null (explanations off).
+std::string unsatisfiable_message(const Executable& exe, const Explanation* why,
+                                  const SourceManager* sources);
+
 /// The concatenated conditioned mean trajectory of a produced sequence.
 struct Trajectory {
   std::vector<double> t;              ///< seconds from the start of the sequence

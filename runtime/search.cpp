@@ -412,6 +412,18 @@ RunResult run(const Executable& exe, const RunOptions& options) {
                        {}};
     return r;
   }
+  // Under the targets contract, counts that no sequence can meet need no search.
+  if (!exe.target_bounds.keys.empty()) {
+    if (std::vector<std::string> conflicts = target_count_conflicts(exe, options);
+        !conflicts.empty()) {
+      if (options.explain) {
+        r.explanation = std::make_shared<Explanation>();
+        r.explanation->notes = std::move(conflicts);
+        r.explanation->before_search = true;
+      }
+      return r;
+    }
+  }
   r = search_once(exe, options);
   if (r.ok || r.error || !options.explain) return r;
   // The explanation evaluates recursively, once per nested non-terminal, so it runs on a

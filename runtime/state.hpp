@@ -83,6 +83,9 @@ struct Explanation {
   /// Whole-run findings printed before the failures (targets the grammar cannot hand over,
   /// the closest attempt).
   std::vector<std::string> notes;
+  /// The notes are a proof found before any search (the targets' counts cannot be met under
+  /// the targets contract, docs/runtime.md), and there are no failures.
+  bool before_search = false;
 };
 struct Failure {
   std::uint32_t code = 0;  ///< the production

@@ -150,24 +150,38 @@ void compute_target_bounds(Executable& exe) {
   }
 }
 
-void add_target_notes(const Executable& exe, const RunOptions& options, Explanation& why) {
-  int i = exe.param_index("targets");
-  if (i < 0 || static_cast<std::size_t>(i) >= options.params.size() || !options.params[i] ||
-      exe.start_symbol == ir::kNoSymbol)
-    return;
+std::vector<std::string> target_count_conflicts(const Executable& exe, const RunOptions& options) {
+  const int i = exe.param_index("targets");
+  if (i < 0 || exe.start_symbol == ir::kNoSymbol) return {};
+  const auto at = static_cast<std::size_t>(i);
+  // The targets given, else the parameter's default.
+  const std::optional<Value>& given_targets = at < options.params.size() && options.params[at]
+                                                  ? options.params[at]
+                                                  : exe.param_defaults[at];
+  if (!given_targets || given_targets->kind != Value::Kind::Map) return {};
+  const Value& targets = *given_targets;
   std::vector<std::string> notes;
   std::int64_t total = 0;
-  for (const auto& [key, points] : options.params[static_cast<std::size_t>(i)]->map) {
-    auto cap = keyword_capacity(exe, key);
-    auto given = static_cast<std::int64_t>(points.list.size());
+  // Every keyword of the terminals, given or not (a key not given has 0 targets).
+  for (const std::string& key : all_keywords(exe)) {
+    auto it = std::find_if(targets.map.begin(), targets.map.end(),
+                           [&](const auto& entry) { return entry.first == key; });
+    const auto given = it == targets.map.end() ? std::int64_t{0}
+                                               : static_cast<std::int64_t>(it->second.list.size());
     total += given;
     const std::int64_t least = keyword_counts(exe, key, false)[exe.start_symbol];
-    if (least > given)
+    if (given == 0 && least > 0)
+      notes.push_back(
+          fmt::format("no '{}' target given, but every sequence of the grammar has at "
+                      "least {} terminal{} with keyword '{}', each of which takes one",
+                      key, least, least == 1 ? "" : "s", key));
+    else if (least > given)
       notes.push_back(
           fmt::format("{} '{}' target{} given, but every sequence of the grammar hands "
                       "over at least {} (it has at least {} terminal{} with keyword "
                       "'{}')",
                       given, key, given == 1 ? "" : "s", least, least, least == 1 ? "" : "s", key));
+    auto cap = keyword_capacity(exe, key);
     if (!cap || *cap >= given) continue;
     notes.push_back(
         fmt::format("{} '{}' target{} given, but the grammar hands over at most {} "
@@ -181,6 +195,11 @@ void add_target_notes(const Executable& exe, const RunOptions& options, Explanat
         fmt::format("{} target{} given, but every sequence of the grammar has at least "
                     "{} terminals with keywords, each of which takes one",
                     total, total == 1 ? "" : "s", least));
+  return notes;
+}
+
+void add_target_notes(const Executable& exe, const RunOptions& options, Explanation& why) {
+  std::vector<std::string> notes = target_count_conflicts(exe, options);
   why.notes.insert(why.notes.begin(), notes.begin(), notes.end());
 }
 

@@ -28,7 +28,13 @@ std::optional<std::int64_t> keyword_capacity(const Executable& exe, const std::s
 /// block asserts `empty_all` (every target is traversed).
 void compute_target_bounds(Executable& exe);
 
-/// Adds to `why` a note per target key given more often than any sequence hands over.
+/// One line per way the targets of `options` cannot be met by their counts alone: a keyword
+/// whose targets are fewer than every sequence's terminals with it (none given included), or
+/// more than any sequence has; else, all targets together fewer than every sequence's keyword
+/// terminals. Empty when the counts leave the search something to try.
+std::vector<std::string> target_count_conflicts(const Executable& exe, const RunOptions& options);
+
+/// Adds to `why` the target_count_conflicts lines, first.
 void add_target_notes(const Executable& exe, const RunOptions& options, Explanation& why);
 
 }  // namespace mpg::runtime

@@ -22,6 +22,7 @@ struct Result {
   py::list sequence;
   py::object tree = py::none(), trajectory = py::none(), explanation = py::none(),
              error = py::none();
+  py::object message = py::none();  ///< the Unsatisfiable exception's text (not ok, no error)
   std::string tree_text, tree_dot, json;
 };
 
@@ -178,6 +179,7 @@ Result to_result(const runtime::Executable& exe, const runtime::RunResult& r, st
   if (!r.ok) {
     out.explanation =
         py::str(r.explanation ? runtime::format_explanation(exe, *r.explanation, &sources) : "");
+    out.message = py::str(runtime::unsatisfiable_message(exe, r.explanation.get(), &sources));
     return out;
   }
   for (const runtime::TreeNode* leaf : runtime::leaves(*r.tree))
@@ -263,10 +265,7 @@ void bind_run(py::module_& m) {
         if (!r.ok) {
           py::dict attrs;
           attrs["explanation"] = r.explanation;
-          raise_with(exceptions().unsatisfiable,
-                     "no sequence satisfies the targets; every alternative failed:\n" +
-                         r.explanation.cast<std::string>(),
-                     attrs);
+          raise_with(exceptions().unsatisfiable, r.message.cast<std::string>(), attrs);
         }
         return r;
       },

@@ -80,6 +80,19 @@ def test_unsatisfiable_matches_cli(setup):
     assert isinstance(e.value, mpg.Error)
 
 
+def test_counts_decide_before_search_in_one_line(setup):
+    # Tic-tac-toe's every sequence has a terminal with keyword 'field'; no field target is given.
+    program, lib, end = setup
+    with pytest.raises(mpg.Unsatisfiable) as e:
+        program.run(lib, start=end["home"], targets={"stone": [end["pick_near"]]})
+    c = cli("run", program.path, "--start", point(end["home"]), "--target",
+            f"stone={point(end['pick_near'])}", check=False)
+    assert c.returncode == 3
+    assert str(e.value).strip() == c.stderr.strip().removeprefix("mpgc run: ")
+    assert str(e.value).strip().count("\n") == 0
+    assert "no 'field' target given" in str(e.value)
+
+
 def test_run_many_matches_cli(setup):
     program, lib, end = setup
     targets = {"stone": [end["pick_far"]], "field": [end["place_left"]]}

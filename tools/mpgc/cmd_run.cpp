@@ -263,10 +263,9 @@ int run_command(const RunFlags& o) {
     if (r.error) return p;
     std::string prefix = n > 1 ? fmt::format("seed {}: ", seed) : "";
     if (!r.ok) {
-      p.err = fmt::format(
-          "mpgc run: {}no sequence satisfies the targets; every alternative failed:\n", prefix);
-      if (r.explanation)
-        p.err += runtime::format_explanation(*exe, *r.explanation, &loaded.sources);
+      p.err =
+          fmt::format("mpgc run: {}{}", prefix,
+                      runtime::unsatisfiable_message(*exe, r.explanation.get(), &loaded.sources));
       p.code = kExitUnsatisfiable;
       return p;
     }

@@ -563,6 +563,8 @@ R -> R close (0.5) | home (0.5)
   o.params[static_cast<std::size_t>(c->exe->param_index("initial"))] = end_of("home");
   runtime::Value tg = runtime::Value::make_map();
   tg.at_key("c") = runtime::Value::make_list({end_of("close")});
+  // An 'h' target where home never ends: the counts leave the search something to try.
+  tg.at_key("h") = runtime::Value::make_list({end_of("close")});
   o.params[static_cast<std::size_t>(c->exe->param_index("targets"))] = tg;
   auto r = runtime::run(*c->exe, o);
   CHECK_FALSE(r.ok);

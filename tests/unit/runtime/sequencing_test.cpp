@@ -286,24 +286,31 @@ TEST_CASE("assembly: without the goal kept, starts drift out of reach, and it sa
              Catch::Contains("σ from the start of"));
 }
 
-TEST_CASE("assembly: missing screw targets are explained") {
+TEST_CASE("assembly: missing screw targets are explained before any search") {
+  // The assembly grammar has exactly four screw turns (take_screw has keyword 'screw'), and
+  // it makes targets a contract (use sequencing, empty_all in the start block).
   auto c = assembly();
+  REQUIRE_FALSE(c->exe->target_bounds.keys.empty());
   auto tg = assembly_targets();
   tg.at_key("screw").list.pop_back();  // only three screws for four screw turns
   auto r = run(*c, 0, tg, mean_at(*c, "home", 1.0));
   REQUIRE_FALSE(r.error);
   REQUIRE_FALSE(r.ok);
   REQUIRE(r.explanation);
-  CHECK_THAT(runtime::format_explanation(*c->exe, *r.explanation, &c->sources),
-             Catch::Contains("no target 'screw' left for take_screw"));
+  CHECK(r.explanation->before_search);
+  CHECK(r.expanded == 0);
+  CHECK(runtime::unsatisfiable_message(*c->exe, r.explanation.get(), &c->sources) ==
+        "no sequence satisfies the targets: 3 'screw' targets given, but every sequence of the "
+        "grammar hands over at least 4 (it has at least 4 terminals with keyword 'screw')\n");
   runtime::Value boards_only = runtime::Value::make_map();
   boards_only.at_key("board") = *assembly_targets().find("board");
   auto none = run(*c, 0, boards_only, mean_at(*c, "home", 1.0));
   REQUIRE_FALSE(none.ok);
   REQUIRE(none.explanation);
-  CHECK_THAT(
-      runtime::format_explanation(*c->exe, *none.explanation, &c->sources),
-      Catch::Contains("`assert key in A.targets` failed: 'screw' is not a key (keys: 'board')"));
+  CHECK(none.explanation->before_search);
+  CHECK(runtime::unsatisfiable_message(*c->exe, none.explanation.get(), &c->sources) ==
+        "no sequence satisfies the targets: no 'screw' target given, but every sequence of the "
+        "grammar has at least 4 terminals with keyword 'screw', each of which takes one\n");
 }
 
 TEST_CASE("tic-tac-toe: runs in parallel give what sequential runs give") {
