@@ -58,7 +58,10 @@ class Checker {
   void declare_start();
   void lower_rules();
   void lower_rule(std::size_t r, BlockBuilder& builder);
-  bool resolve_expansion(const ast::Expansion& x, ir::Production& p, BlockInput& input);
+  /// Resolves the symbols of `x` into `p`; an undefined one is reported, left out of `p`, and
+  /// its did-you-mean candidate, if it has one, added to `guesses`.
+  bool resolve_expansion(const ast::Expansion& x, ir::Production& p, BlockInput& input,
+                         std::vector<ir::SymbolId>& guesses);
   void resolve_probabilities(ir::Rule& rule, const ast::Rule& src, double given, int missing,
                              const std::vector<double>& factor, std::vector<double>& log_rho);
   void record_sugar();
@@ -90,6 +93,7 @@ class Checker {
   std::vector<const ast::Rule*> rule_ast_;             // parallel to program_.grammar.rules
   std::optional<std::vector<std::string>> all_names_;  // "did you mean" candidates
   std::vector<std::vector<double>> log_rho_;  // per rule, ln ρ of each written alternative
+  std::vector<BrokenProduction> broken_;      // productions dropped for an undefined symbol
 };
 
 void Checker::add_intrinsics() {
@@ -481,7 +485,8 @@ void Checker::record_sugar() {
   }
 }
 
-bool Checker::resolve_expansion(const ast::Expansion& x, ir::Production& p, BlockInput& input) {
+bool Checker::resolve_expansion(const ast::Expansion& x, ir::Production& p, BlockInput& input,
+                                std::vector<ir::SymbolId>& guesses) {
   bool ok = true;
   for (const ast::Name& n : x.symbols) {
     auto id = program_.symbols.find(n.text);
@@ -497,6 +502,7 @@ bool Checker::resolve_expansion(const ast::Expansion& x, ir::Production& p, Bloc
       auto& e =
           diagnostics_.error(n.range, fmt::format("undefined symbol '{}'{}", n.text,
                                                   c.empty() ? "" : "; did you mean '" + c + "'?"));
+      if (auto guess = program_.symbols.find(c)) guesses.push_back(*guess);
       if (c.empty())
         e.notes.push_back({{},
                            "declare terminals with 'terminal NAME'; non-terminals need a "
@@ -545,8 +551,14 @@ void Checker::lower_rule(std::size_t r, BlockBuilder& builder) {
       BlockInput input;
       input.occurrences = {rule.lhs};
       input.occurrence_ranges = {src.lhs.range};
-      bool ok = resolve_expansion(x, p, input);
+      const std::size_t first_error = diagnostics_.all().size();
+      std::vector<ir::SymbolId> guesses;
+      bool ok = resolve_expansion(x, p, input, guesses);
       bad = bad || !ok;
+      if (!ok)
+        broken_.push_back(
+            {r, rule.productions.size(), std::move(guesses),
+             first_error < diagnostics_.all().size() ? first_error : std::string::npos});
       p.log_prob = log_rho ? *log_rho + x.log_factor : std::nan("");
       factor.push_back(x.log_factor);
       optional.push_back(alt.expansions.size() > 1);
@@ -622,77 +634,10 @@ void Checker::lower_start() {
 }
 
 void Checker::check_grammar() {
-  const ir::Grammar& g = program_.grammar;
-  if (g.start == ir::kNoSymbol) return;
-  std::size_t n = program_.symbols.size();
-  // Rules by left-hand side, so that both passes below are linear in the grammar's size.
-  std::vector<const ir::Rule*> rule_of(n, nullptr);
-  for (const ir::Rule& r : g.rules) rule_of[r.lhs] = &r;
-  // Reachability from the start symbol.
-  std::vector<bool> reached(n, false);
-  std::vector<ir::SymbolId> work{g.start};
-  reached[g.start] = true;
-  while (!work.empty()) {
-    ir::SymbolId s = work.back();
-    work.pop_back();
-    if (const ir::Rule* r = rule_of[s])
-      for (const ir::Production& p : r->productions)
-        for (ir::SymbolId x : p.rhs)
-          if (!reached[x]) {
-            reached[x] = true;
-            work.push_back(x);
-          }
-  }
-  // A generated rule (a group, a repetition) is unreachable or unproductive only when the rule
-  // it was written in is, which is reported.
-  auto written = [&](const ir::Rule& r) {
-    auto i = static_cast<std::size_t>(&r - g.rules.data());
-    return rule_ast_[i]->origin == ast::RuleOrigin::Written;
-  };
-  for (const ir::Rule& r : g.rules)
-    if (!reached[r.lhs] && written(r))
-      diagnostics_.warning(
-          Warning::Unreachable, r.range,
-          fmt::format("'{}' is unreachable from the start symbol '{}'",
-                      program_.symbols.name(r.lhs), program_.symbols.name(g.start)));
-  // Productivity, the least fixpoint of "some production has only productive symbols", by
-  // counting each production's not-yet-productive symbols (linear, not one pass per level).
-  std::vector<bool> productive(n, false);
-  std::vector<std::vector<std::pair<const ir::Rule*, std::size_t>>> uses(n);
-  std::vector<std::vector<std::size_t>> pending(g.rules.size());
-  std::vector<ir::SymbolId> ready;
-  for (ir::SymbolId s = 0; s < n; ++s)
-    if (program_.symbols.is_terminal(s)) {
-      productive[s] = true;
-      ready.push_back(s);
-    }
-  for (std::size_t ri = 0; ri < g.rules.size(); ++ri) {
-    const ir::Rule& r = g.rules[ri];
-    pending[ri].resize(r.productions.size());
-    for (std::size_t k = 0; k < r.productions.size(); ++k) {
-      pending[ri][k] = r.productions[k].rhs.size();
-      for (ir::SymbolId x : r.productions[k].rhs) uses[x].emplace_back(&r, k);
-    }
-  }
-  while (!ready.empty()) {
-    ir::SymbolId s = ready.back();
-    ready.pop_back();
-    for (auto [r, k] : uses[s]) {
-      auto ri = static_cast<std::size_t>(r - g.rules.data());
-      if (--pending[ri][k] == 0 && !productive[r->lhs]) {
-        productive[r->lhs] = true;
-        ready.push_back(r->lhs);
-      }
-    }
-  }
-  for (const ir::Rule& r : g.rules)
-    if (!productive[r.lhs] && written(r)) {
-      auto& e =
-          diagnostics_.error(r.range, fmt::format("'{}' is unproductive: it derives no string of "
-                                                  "terminals",
-                                                  program_.symbols.name(r.lhs)));
-      e.notes.push_back({{}, "every alternative uses a non-terminal that never ends"});
-    }
+  std::vector<bool> written(program_.grammar.rules.size());
+  for (std::size_t i = 0; i < written.size(); ++i)
+    written[i] = rule_ast_[i]->origin == ast::RuleOrigin::Written;
+  check_reachable_productive(program_, written, broken_, diagnostics_);
 }
 
 std::optional<ir::Program> Checker::run() {

@@ -35,6 +35,25 @@ std::optional<ir::Program> check(const ParsedProgram& parsed, const CompileOptio
 /// declaration and at a production that leaves it unassigned.
 void check_definite_assignment(const ir::Program& program, Diagnostics& diagnostics);
 
+/// A production that names an undefined symbol (kept with its defined symbols only): its rule
+/// and index there, the did-you-mean candidates of its undefined symbols, and the index of the
+/// first undefined symbol's error among the stored diagnostics (or npos).
+struct BrokenProduction {
+  std::size_t rule;
+  std::size_t production;
+  std::vector<ir::SymbolId> guesses;
+  std::size_t diagnostic;
+};
+
+/// Warns about rules unreachable from the start symbol and reports unproductive rules
+/// (`written`: per rule, written by the user rather than generated from sugar). The undefined
+/// symbols are the root cause: a rule that is unreachable only because an undefined symbol is
+/// not its did-you-mean candidate, or unproductive only because a `broken` production does not
+/// count, is not reported; the first stored undefined-symbol error gets a note naming them.
+void check_reachable_productive(const ir::Program& program, const std::vector<bool>& written,
+                                const std::vector<BrokenProduction>& broken,
+                                Diagnostics& diagnostics);
+
 /// One access of a statement to an attribute or symbol of an occurrence, for scheduling.
 struct Access {
   enum Kind : std::uint8_t { ReadResult, WriteInput, Producible } kind;

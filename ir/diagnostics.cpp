@@ -86,6 +86,15 @@ bool Diagnostics::drop_error() {
   return true;
 }
 
+bool Diagnostics::drop_warning() {
+  if (max_errors_ == 0 || stored_warnings_ < max_errors_) {
+    ++stored_warnings_;
+    return false;
+  }
+  ++dropped_warnings_;
+  return true;
+}
+
 Diagnostic& Diagnostics::error(SourceRange range, std::string message) {
   if (drop_error()) {
     scratch_ = {};
@@ -101,7 +110,7 @@ Diagnostic& Diagnostics::warning(Warning kind, SourceRange range, std::string me
     return scratch_;
   }
   Severity severity = warnings_as_errors_ ? Severity::Error : Severity::Warning;
-  if (severity == Severity::Error && drop_error()) {
+  if (severity == Severity::Error ? drop_error() : drop_warning()) {
     scratch_ = {};
     return scratch_;
   }
@@ -129,7 +138,19 @@ void Diagnostics::print(std::ostream& out, const SourceManager& sources, bool co
     if (a->range.file != b->range.file) return a->range.file < b->range.file;
     return a->range.begin < b->range.begin;
   });
+  // Every kept error, and warnings while the total stays within the limit.
+  std::size_t warnings_left = max_errors_ == 0               ? items_.size()
+                              : stored_errors_ < max_errors_ ? max_errors_ - stored_errors_
+                                                             : 0;
+  std::size_t hidden_warnings = dropped_warnings_;
   for (const Diagnostic* d : sorted) {
+    if (d->severity == Severity::Warning) {
+      if (warnings_left == 0) {
+        ++hidden_warnings;
+        continue;
+      }
+      --warnings_left;
+    }
     print_one(out, sources, d->range, d->severity == Severity::Error ? "error" : "warning",
               d->severity == Severity::Warning
                   ? fmt::format("{} [-W{}]", d->message, warning_name(d->warning))
@@ -138,9 +159,16 @@ void Diagnostics::print(std::ostream& out, const SourceManager& sources, bool co
     for (const DiagnosticNote& n : d->notes)
       print_one(out, sources, n.range, "note", n.message, color);
   }
-  if (dropped_errors_ > 0)
-    out << fmt::format("... and {} more error{} (--max-errors 0 shows every error)\n",
-                       with_thousands(dropped_errors_), dropped_errors_ == 1 ? "" : "s");
+  if (dropped_errors_ == 0 && hidden_warnings == 0) return;
+  auto count = [](std::size_t n, const char* what) {
+    return fmt::format("{} more {}{}", with_thousands(n), what, n == 1 ? "" : "s");
+  };
+  std::string hidden =
+      dropped_errors_ > 0 && hidden_warnings > 0
+          ? count(dropped_errors_, "error") + " and " + count(hidden_warnings, "warning")
+      : dropped_errors_ > 0 ? count(dropped_errors_, "error")
+                            : count(hidden_warnings, "warning");
+  out << fmt::format("... and {} (--max-errors 0 shows every diagnostic)\n", hidden);
 }
 
 std::string with_thousands(std::size_t n) {

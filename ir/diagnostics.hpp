@@ -52,22 +52,27 @@ class Diagnostics {
   void disable(Warning w) { disabled_[static_cast<int>(w)] = true; }
   void disable_all_warnings();
   void set_warnings_as_errors(bool on) { warnings_as_errors_ = on; }
-  /// Keeps at most `n` errors (0: no limit; default kDefaultMaxErrors); later errors are only
-  /// counted, and print closes the list with "... and N more errors". Bounds the memory and
-  /// the output of a run on a file full of errors.
+  /// Keeps at most `n` errors and `n` warnings (0: no limit; default kDefaultMaxErrors); later
+  /// ones are only counted. print shows every kept error and warnings up to `n` diagnostics in
+  /// all, and closes the list with what it hid ("... and N more errors and M more warnings").
+  /// Bounds the memory and the output of a run on a file full of errors.
   void set_max_errors(std::size_t n) { max_errors_ = n; }
   static constexpr std::size_t kDefaultMaxErrors = 50;
   /// The limit every Diagnostics created afterwards starts with (the driver's --max-errors).
   static void set_default_max_errors(std::size_t n);
   /// Errors counted but not kept because of the limit.
   [[nodiscard]] std::size_t dropped_errors() const { return dropped_errors_; }
+  /// Warnings counted but not kept because of the limit.
+  [[nodiscard]] std::size_t dropped_warnings() const { return dropped_warnings_; }
 
   [[nodiscard]] bool has_errors() const;
   [[nodiscard]] std::size_t error_count() const;
   [[nodiscard]] const std::vector<Diagnostic>& all() const { return items_; }
+  /// The stored diagnostic at `index` of all(), to add notes to; null when there is none.
+  Diagnostic* stored(std::size_t index) { return index < items_.size() ? &items_[index] : nullptr; }
   void clear() {
     items_.clear();
-    stored_errors_ = dropped_errors_ = 0;
+    stored_errors_ = dropped_errors_ = stored_warnings_ = dropped_warnings_ = 0;
   }
 
   /// Prints `file:line:col: error: message`, the source line and a caret, then the notes.
@@ -82,8 +87,12 @@ class Diagnostics {
   std::size_t max_errors_ = default_max_errors();
   std::size_t stored_errors_ = 0;
   std::size_t dropped_errors_ = 0;
+  std::size_t stored_warnings_ = 0;
+  std::size_t dropped_warnings_ = 0;
   /// True (and counted) when one more error would exceed the limit.
   bool drop_error();
+  /// True (and counted) when one more warning would exceed the limit.
+  bool drop_warning();
   static std::size_t default_max_errors();
 };
 

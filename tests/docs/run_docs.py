@@ -282,15 +282,16 @@ def quote(path):
 
 
 def mpg_unit(block, repo, blocks_dir):
-    """Writes the block to a file and checks it with `mpgc check -Wno-library` (no diagnostics,
-    exit 0): the `library` a shown grammar names lives beside the original, not in .doc-test/."""
+    """Writes the block to a file and checks it with `mpgc check` (no diagnostics, exit 0). In
+    .doc-test/ it is checked with --no-library: the `library` a shown grammar names lives beside
+    the original; a block with a `file` marker is checked where it says, with its library."""
     stem = re.sub(r"\W", "_", block.page) + f"_{block.lineno}.mpg"
     with open(os.path.join(blocks_dir, stem), "w", encoding="utf-8") as f:
         f.write("\n".join(block.lines) + "\n")
     target = block.markers.get("file") or os.path.join(".doc-test", stem)
     text = (f"(cd {quote(repo)} && mkdir -p {quote(os.path.dirname(target) or '.')} && "
             f"cp {quote(os.path.join(blocks_dir, stem))} {quote(target)} && "
-            f"mpgc check -Wno-library {quote(target)})")
+            f"mpgc check {'' if block.markers.get('file') else '--no-library '}{quote(target)})")
     return Unit(block, text, block.lineno, label=f"mpgc check {target}")
 
 

@@ -108,10 +108,10 @@ class Parse(unittest.TestCase):
 
 
 FAKE_MPGC = """#!/bin/sh
-# A stand-in for mpgc: `check [-W…] F` passes unless F holds 'bad'; `say` prints its arguments and
-# `fail N` exits N; `--help` lists two flags.
+# A stand-in for mpgc: `check [-W…|--no-library] F` passes unless F holds 'bad'; `say` prints
+# its arguments and `fail N` exits N; `--help` lists two flags.
 case "$1" in
-  check) shift; case "$1" in -W*) shift ;; esac
+  check) shift; case "$1" in -W*|--no-library) shift ;; esac
          if grep -q bad "$1"; then echo "$1:1:1: error: bad" >&2; exit 1; fi ;;
   say) shift; echo "$@" ;;
   fail) echo "failing" >&2; exit "$2" ;;

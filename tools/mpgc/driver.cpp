@@ -77,8 +77,8 @@ void add_max_errors_option(CLI::App& app) {
     }
     sub->add_option_function<std::size_t>(
            "--max-errors", [](std::size_t n) { Diagnostics::set_default_max_errors(n); },
-           fmt::format("Print at most N errors, then a count of the rest; 0 prints all "
-                       "(default {})",
+           fmt::format("Print at most N diagnostics, errors first, then what was hidden; 0 prints "
+                       "all (default {})",
                        Diagnostics::kDefaultMaxErrors))
         ->type_name("N");
   }
