@@ -46,6 +46,18 @@ std::vector<std::string> unknown_target_keys(const Executable& exe, const Value&
   return out;
 }
 
+std::optional<UnknownTargetKey> first_unknown_target_key(const Executable& exe,
+                                                         const Value& targets) {
+  std::vector<std::string> unknown = unknown_target_keys(exe, targets);
+  if (unknown.empty()) return std::nullopt;
+  std::vector<std::string> known = all_keywords(exe);
+  return UnknownTargetKey{
+      unknown[0],
+      fmt::format("no terminal has keyword '{}', so no sequence can traverse it ({})", unknown[0],
+                  known.empty() ? std::string("no terminal has keywords")
+                                : fmt::format("keywords: '{}'", fmt::join(known, "', '")))};
+}
+
 namespace {
 
 /// Per symbol, the fewest (`most` false) or the most terminals with keyword `key` in one

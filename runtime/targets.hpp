@@ -16,6 +16,16 @@ namespace mpg::runtime {
 /// can traverse them, whatever the seed.
 std::vector<std::string> unknown_target_keys(const Executable& exe, const Value& targets);
 
+/// The first key of `targets` that no terminal has as a keyword, with why that is an error in
+/// one line ("no terminal has keyword 'K', so no sequence can traverse it (keywords: …)"), for
+/// `mpgc run --target` (exit 2) and Python's run (ValueError); nullopt when every key is known.
+struct UnknownTargetKey {
+  std::string key;
+  std::string reason;
+};
+std::optional<UnknownTargetKey> first_unknown_target_key(const Executable& exe,
+                                                         const Value& targets);
+
 /// Every keyword of the terminals, sorted and without duplicates.
 std::vector<std::string> all_keywords(const Executable& exe);
 

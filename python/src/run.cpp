@@ -11,6 +11,7 @@
 #include "runtime/output.hpp"
 #include "runtime/params.hpp"
 #include "runtime/runtime.hpp"
+#include "runtime/targets.hpp"
 
 namespace mpg::python {
 namespace {
@@ -100,6 +101,9 @@ std::vector<std::optional<runtime::Value>> bind_params(const runtime::Executable
       raise_value_error(e.message);
     }
     params[i] = to_value(v, exe.param_types[i], exe, name);
+    if (name == "targets")
+      if (auto unknown = runtime::first_unknown_target_key(exe, *params[i]))
+        raise_value_error("targets['" + unknown->key + "']: " + unknown->reason);
   }
   if (auto i = runtime::missing_param(exe, params))
     raise_value_error("the start parameter '" + exe.param_names[*i] + "' has no default: give it");

@@ -93,6 +93,18 @@ def test_counts_decide_before_search_in_one_line(setup):
     assert "no 'field' target given" in str(e.value)
 
 
+def test_unknown_target_key_is_a_value_error_in_one_line(setup):
+    program, lib, end = setup
+    with pytest.raises(ValueError) as e:
+        program.run(lib, start=end["home"], targets={"stoen": [end["pick_near"]]})
+    c = cli("run", program.path, "--start", point(end["home"]), "--target",
+            f"stoen={point(end['pick_near'])}", check=False)
+    assert c.returncode == 2
+    reason = c.stderr.strip().split("--target stoen=…: ", 1)[1]
+    assert str(e.value) == "targets['stoen']: " + reason
+    assert "no terminal has keyword 'stoen'" in reason
+
+
 def test_run_many_matches_cli(setup):
     program, lib, end = setup
     targets = {"stone": [end["pick_far"]], "field": [end["place_left"]]}

@@ -121,14 +121,8 @@ std::vector<std::optional<runtime::Value>> bind_params(const RunInputs& o,
       list.list.push_back(runtime::Value::make_point(
           point_arg(t.substr(eq + 1), "--target " + t.substr(0, eq), exe)));
     }
-    if (auto unknown = runtime::unknown_target_keys(exe, m); !unknown.empty()) {
-      std::vector<std::string> known = runtime::all_keywords(exe);
-      throw UsageError{fmt::format(
-          "--target {}=…: no terminal has keyword '{}', so no sequence can traverse it ({})",
-          unknown[0], unknown[0],
-          known.empty() ? std::string("no terminal has keywords")
-                        : fmt::format("keywords: '{}'", fmt::join(known, "', '")))};
-    }
+    if (auto unknown = runtime::first_unknown_target_key(exe, m))
+      throw UsageError{fmt::format("--target {}=…: {}", unknown->key, unknown->reason)};
     params[i] = std::move(m);
   }
   if (!o.viapoints.empty()) {
