@@ -28,12 +28,20 @@ std::uint32_t sanitized_line(std::string_view line, std::uint32_t caret, std::st
   return caret - static_cast<std::uint32_t>(from);
 }
 
+/// What an error without a position starts with (the command), or "".
+std::string& origin() {
+  static std::string name;
+  return name;
+}
+
 void print_one(std::ostream& out, const SourceManager& sources, SourceRange range,
                const char* label, const std::string& message, bool color) {
   const char* tint = "";
   const char* reset = color ? "\033[0m" : "";
   if (color) tint = label[0] == 'e' ? "\033[1;31m" : label[0] == 'w' ? "\033[1;35m" : "\033[1;36m";
   if (!range.valid()) {
+    // A note belongs to the diagnostic above it; anything else says which command it is from.
+    if (label[0] != 'n' && !origin().empty()) out << origin() << ": ";
     out << tint << label << ":" << reset << " " << message << "\n";
     return;
   }
@@ -70,6 +78,10 @@ namespace {
 std::atomic<std::size_t> g_default_max_errors{Diagnostics::kDefaultMaxErrors};
 }  // namespace
 
+void Diagnostics::set_origin(std::string name) {
+  origin() = std::move(name);
+}
+
 void Diagnostics::set_default_max_errors(std::size_t n) {
   g_default_max_errors.store(n);
 }
@@ -77,22 +89,24 @@ std::size_t Diagnostics::default_max_errors() {
   return g_default_max_errors.load();
 }
 
-bool Diagnostics::drop_error() {
-  if (max_errors_ == 0 || stored_errors_ < max_errors_) {
-    ++stored_errors_;
+namespace {
+/// Counts one more diagnostic of a kind as stored, or (beyond `limit`, 0: none) as dropped.
+bool over_limit(std::size_t limit, std::size_t& stored, std::size_t& dropped) {
+  if (limit == 0 || stored < limit) {
+    ++stored;
     return false;
   }
-  ++dropped_errors_;
+  ++dropped;
   return true;
+}
+}  // namespace
+
+bool Diagnostics::drop_error() {
+  return over_limit(max_errors_, stored_errors_, dropped_errors_);
 }
 
 bool Diagnostics::drop_warning() {
-  if (max_errors_ == 0 || stored_warnings_ < max_errors_) {
-    ++stored_warnings_;
-    return false;
-  }
-  ++dropped_warnings_;
-  return true;
+  return over_limit(max_errors_, stored_warnings_, dropped_warnings_);
 }
 
 Diagnostic& Diagnostics::error(SourceRange range, std::string message) {

@@ -58,6 +58,9 @@ class Diagnostics {
   /// Bounds the memory and the output of a run on a file full of errors.
   void set_max_errors(std::size_t n) { max_errors_ = n; }
   static constexpr std::size_t kDefaultMaxErrors = 50;
+  /// What print writes before a diagnostic without a position ("mpgc run: error: …"): the
+  /// driver sets its command once, before any output; "" (the default) writes nothing.
+  static void set_origin(std::string name);
   /// The limit every Diagnostics created afterwards starts with (the driver's --max-errors).
   static void set_default_max_errors(std::size_t n);
   /// Errors counted but not kept because of the limit.

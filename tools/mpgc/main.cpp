@@ -8,6 +8,21 @@
 #include "report/shared_library.hpp"
 #include "tools/mpgc/driver.hpp"
 
+namespace {
+
+/// "mpgc promp learn": the root and the subcommands parsed below it.
+std::string command_path(const CLI::App& root) {
+  std::string command = root.get_name();
+  for (const CLI::App* at = &root; at;) {
+    const std::vector<CLI::App*> parsed = at->get_subcommands();
+    at = parsed.empty() ? nullptr : parsed.front();
+    if (at) command += " " + at->get_name();
+  }
+  return command;
+}
+
+}  // namespace
+
 // What the registration throws (CLI11's ConstructionError, bad_alloc) is a programming error,
 // for which std::terminate is the right end.
 // NOLINTNEXTLINE(bugprone-exception-escape)
@@ -29,6 +44,12 @@ int main(int argc, char** argv) {
   add_lsp_command(registry);
   // Further subcommand families register here (one line each).
   add_max_errors_option(app);
+  // A usage error names the subcommand it belongs to: "mpgc induce: --demos is required".
+  app.failure_message([](const CLI::App* root, const CLI::Error& e) {
+    const std::string command = command_path(*root);
+    return fmt::format("{}: {}\nRun '{} --help' for more information.\n", command, e.what(),
+                       command);
+  });
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -42,6 +63,7 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   if (!action) return kExitUsage;
+  mpg::Diagnostics::set_origin(command_path(app));
   if (const int code = route_standard_output(app); code != kExitOk) return code;
   try {
     return action();
