@@ -282,7 +282,8 @@ def quote(path):
 
 
 def mpg_unit(block, repo, blocks_dir):
-    """Writes the block to a file and checks it with `mpgc check` (no diagnostics, exit 0). In
+    """Writes the block to a file, checks it with `mpgc check` (no diagnostics, exit 0) and
+    requires it in canonical form (`mpgc fmt --check`: what a page shows, a reader copies). In
     .doc-test/ it is checked with --no-library: the `library` a shown grammar names lives beside
     the original; a block with a `file` marker is checked where it says, with its library."""
     stem = re.sub(r"\W", "_", block.page) + f"_{block.lineno}.mpg"
@@ -291,7 +292,8 @@ def mpg_unit(block, repo, blocks_dir):
     target = block.markers.get("file") or os.path.join(".doc-test", stem)
     text = (f"(cd {quote(repo)} && mkdir -p {quote(os.path.dirname(target) or '.')} && "
             f"cp {quote(os.path.join(blocks_dir, stem))} {quote(target)} && "
-            f"mpgc check {'' if block.markers.get('file') else '--no-library '}{quote(target)})")
+            f"mpgc check {'' if block.markers.get('file') else '--no-library '}{quote(target)} && "
+            f"mpgc fmt --check {quote(target)})")
     return Unit(block, text, block.lineno, label=f"mpgc check {target}")
 
 
