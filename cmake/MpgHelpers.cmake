@@ -24,19 +24,36 @@ function(mpg_target_options target)
   endif()
 endfunction()
 
-# mpg_add_library(NAME SOURCES... [DEPS targets...]) defines mpg_NAME with the alias mpg::NAME.
+# Header-only packages: a library that uses one privately needs it to compile, not to link, so
+# it stays out of the installed CMake package (find_package(mpg) does not look for PEGTL or
+# nlohmann_json, and libmpg-dev does not depend on them).
+set(MPG_HEADER_ONLY_DEPS taocpp::pegtl nlohmann_json::nlohmann_json Eigen3::Eigen)
+
+# mpg_add_library(NAME SOURCES... [DEPS targets...] [PRIVATE_DEPS targets...] [INTERNAL]) defines
+# mpg_NAME with the alias mpg::NAME. INTERNAL: a test or benchmark fixture, not installed.
 function(mpg_add_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "INTERNAL" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(mpg_${name} STATIC ${ARG_SOURCES})
   add_library(mpg::${name} ALIAS mpg_${name})
   set_property(GLOBAL APPEND PROPERTY MPG_LIBRARIES ${name})
   target_include_directories(mpg_${name} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
-  target_link_libraries(mpg_${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  set(private "")
+  foreach(dep IN LISTS ARG_PRIVATE_DEPS)
+    if(dep IN_LIST MPG_HEADER_ONLY_DEPS)
+      list(APPEND private $<BUILD_INTERFACE:${dep}>)
+    else()
+      list(APPEND private ${dep})
+    endif()
+  endforeach()
+  target_link_libraries(mpg_${name} PUBLIC ${ARG_DEPS} PRIVATE ${private})
   mpg_target_options(mpg_${name})
-  # Position-independent, so that the Python module (a shared object) can link it; installed
-  # as mpg::NAME with the headers under include/mpg (cmake/MpgInstall.cmake).
+  # Position-independent, so that the Python module (a shared object) can link it.
   set_target_properties(mpg_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${name})
+  if(ARG_INTERNAL)
+    return()
+  endif()
+  # Installed as mpg::NAME (libmpg-dev); its public headers are the list of cmake/MpgInstall.cmake.
   target_include_directories(mpg_${name} PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/mpg>)
   install(TARGETS mpg_${name} EXPORT mpgTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           COMPONENT dev)

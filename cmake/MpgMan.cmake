@@ -1,6 +1,9 @@
 # SPDX-License-Identifier: Apache-2.0
-# cmake -DMPGC=… -DHELP2MAN=… -DOUT=… -DVERSION=… -P MpgMan.cmake: mpgc.1, and one page per
-# subcommand listed under "Subcommands:" in `mpgc [SUB] --help` (two levels: mpgc-promp-learn.1).
+# cmake -DMPGC=… -DHELP2MAN=… -DGZIP=… -DOUT=… -DVERSION=… -P MpgMan.cmake: mpgc.1.gz, and one
+# page per subcommand listed under "Subcommands:" in `mpgc [SUB] --help` (two levels:
+# mpgc-promp-learn.1.gz). Compressed as Debian wants them: gzip -9n (no name or time stamp, so
+# the same help text gives the same bytes).
+file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
 
 # The subcommand names of the "Subcommands:" block of `PROG --help` (PROG may be "mpgc promp").
@@ -22,7 +25,7 @@ function(mpg_subcommands out)
   set(${out} ${names} PARENT_SCOPE)
 endfunction()
 
-# One page: help2man on "MPGC WORDS…" written as OUT/NAME.1, `summary` its NAME line.
+# One page: help2man on "MPGC WORDS…" written as OUT/NAME.1.gz, `summary` its NAME line.
 function(mpg_man name summary)
   string(REPLACE ";" " " command "${ARGN}")
   execute_process(
@@ -31,6 +34,17 @@ function(mpg_man name summary)
     RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "help2man failed for '${command}'")
+  endif()
+  # help2man names the page after the command line ("mpgc run \- …"); whatis (man -k, lexgrog)
+  # wants the page's own name: "mpgc-run \- …", and the title MPGC-RUN.
+  file(READ ${OUT}/${name}.1 page)
+  string(TOUPPER ${name} title)
+  string(REGEX REPLACE "\n\\.TH [^ ]+ " "\n.TH ${title} " page "${page}")
+  string(REGEX REPLACE "\n\\.SH NAME\n[^\n]*\\\\- " "\n.SH NAME\n${name} \\\\- " page "${page}")
+  file(WRITE ${OUT}/${name}.1 "${page}")
+  execute_process(COMMAND ${GZIP} -9nf ${OUT}/${name}.1 RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "gzip failed for ${OUT}/${name}.1")
   endif()
 endfunction()
 

@@ -13,17 +13,6 @@
 
 namespace mpg::runtime {
 
-/// Numeric settings of the ProMP builtins.
-struct PrompSettings {
-  double n_std = 2.0;     ///< reachability radius in standard deviations (paper: 2 sigma)
-  double sigma_y = 1e-6;  ///< std. dev. of every conditioning observation, joint units
-  int n_phases = 101;     ///< phases scanned by traverse for the best phase (0, 0.01, …, 1)
-  /// Pinning the start keeps the goal: a started primitive is also conditioned at phase 1 on
-  /// the end of its target-shaped mean, so where it started does not move where it ends.
-  /// false: the end follows the start through Sigma_w's start/end covariance (--free-end).
-  bool pin_end = true;
-};
-
 /// Everything a builtin sees of its call: its arguments and the frame's terminal states.
 class CallContext {
  public:

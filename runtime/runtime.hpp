@@ -12,7 +12,6 @@
 #include <vector>
 
 #include "ir/source.hpp"
-#include "runtime/builtins.hpp"
 #include "runtime/executable.hpp"
 #include "runtime/state.hpp"
 #include "runtime/value.hpp"

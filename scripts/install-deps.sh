@@ -6,7 +6,7 @@ packages=(cmake ninja-build g++ make tao-pegtl-dev libeigen3-dev libfmt-dev catc
           nlohmann-json3-dev libtbb-dev strace python3
           pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib help2man
           libcairo2-dev pkg-config libgraphviz-dev chromium clang libclang-rt-14-dev
-          clang-format clang-tidy)
+          clang-format clang-tidy dpkg-dev lintian)
 missing=()
 for p in "${packages[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
