@@ -8,8 +8,9 @@ include(CMakePackageConfigHelpers)
 
 # The installed API, listed by hand: the entry point of each stage and what its declarations
 # name, closed under #include (the consumer of the install test compiles each one on its own).
-# Everything else (the parser's PEGTL rules, ir/threads.hpp's TBB, the inducer's internals, the
-# interpreter's machine, ide/, the report's pages) stays in the tree. At most 30.
+# Everything else (the parser's PEGTL rules, util/ with TBB's threads, the inducer's internals, the
+# interpreter's machine, ide/ and the language server, the report's pages) stays in the tree.
+# At most 30.
 set(MPG_PUBLIC_HEADERS
     ir/source.hpp ir/diagnostics.hpp ir/expected.hpp ir/types.hpp ir/grammar.hpp ir/program.hpp
     ir/demos.hpp ir/dot.hpp ir/printer.hpp

@@ -33,7 +33,7 @@ foreach(f IN LISTS MPG_PACKAGE_FILES)
   configure_file(mpg/${f} ${PROJECT_BINARY_DIR}/python/mpg/${f} COPYONLY)
   list(APPEND MPG_PACKAGE_PATHS ${CMAKE_CURRENT_SOURCE_DIR}/mpg/${f})
 endforeach()
-# The .deb's Python dependency (cmake/MpgInstall.cmake): the extension is built for this
+# python3-mpg's Python dependency (cmake/MpgDeb.cmake): the extension is built for this
 # interpreter's ABI (_mpg.cpython-XY-*.so), so the package needs exactly its minor version.
 math(EXPR MPG_PYTHON_NEXT_MINOR "${Python3_VERSION_MINOR} + 1")
 set(MPG_DEB_PYTHON_DEPENDS

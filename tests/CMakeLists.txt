@@ -9,9 +9,12 @@ add_subdirectory(cli)
 add_subdirectory(lsp)
 add_subdirectory(docs)
 add_subdirectory(lint)
-# The install test (tests/install/run.sh): install, import mpg, find_package consumer, .deb.
+# The install test (tests/install/run.sh): install, the three .deb packages installed and run,
+# find_package consumer, import mpg, lintian.
 if(TARGET mpgc)
   add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh
            ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} $<IF:$<BOOL:${MPG_SANITIZE}>,sanitize,release>)
-  set_tests_properties(install PROPERTIES TIMEOUT 300)
+  # About 50 s of CPU (the consumer compiles each public header on its own, cpack, lintian), run
+  # on both cores: 130 s alone on the shared machine at load 13, more beside other tests.
+  set_tests_properties(install PROPERTIES TIMEOUT 600 PROCESSORS 2)
 endif()
