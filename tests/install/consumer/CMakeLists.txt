@@ -22,6 +22,8 @@ foreach(header IN LISTS headers)
   list(APPEND units ${PROJECT_BINARY_DIR}/headers/${unit}.cpp)
 endforeach()
 add_library(each_header OBJECT ${units})
+# Warnings as errors in the installed headers too: they are included as -I, not -isystem.
+set_target_properties(each_header PROPERTIES NO_SYSTEM_FROM_IMPORTED ON)
 target_compile_options(each_header PRIVATE -Wall -Wextra -Werror)
 target_link_libraries(each_header PRIVATE mpg::frontend mpg::stdlib mpg::grammar mpg::runtime
                                           mpg::report)
