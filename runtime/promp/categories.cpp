@@ -60,4 +60,10 @@ std::optional<std::string> check_categories(const std::vector<Category>& categor
   return std::nullopt;
 }
 
+std::vector<Category> all_dofs_category(int n_dofs) {
+  Category all{"all", {}, 0.0};
+  for (int d = 0; d < n_dofs; ++d) all.dofs.push_back(d);
+  return {std::move(all)};
+}
+
 }  // namespace mpg::promp

@@ -27,6 +27,10 @@ Eigen::VectorXd psi_vel(const ProMP& promp, int n_phases = 200);
 std::vector<int> assign_categories(const Eigen::VectorXd& psi_vel,
                                    const std::vector<Category>& categories);
 
+/// The default when no categories are given: one category "all" with every one of n_dofs DOFs
+/// and threshold 0, so every moving primitive is compared (`mpgc promp learn`, `mpgc segment`).
+std::vector<Category> all_dofs_category(int n_dofs);
+
 /// Describes what is wrong with a category list for D DOFs (empty or duplicate names, DOF out
 /// of range or repeated, no DOFs, bad threshold); nullopt when valid.
 std::optional<std::string> check_categories(const std::vector<Category>& categories, int n_dofs);

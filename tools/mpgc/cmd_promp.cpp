@@ -89,10 +89,7 @@ int run_learn(const std::vector<std::string>& inputs, const std::string& output,
   const std::vector<std::string>& dofs = segments.front().dof_names;
   std::vector<promp::Category> categories;
   if (categories_path.empty()) {
-    // No chains given: one category with every DOF, so every moving primitive is compared.
-    promp::Category all{"all", {}, 0.0};
-    for (size_t d = 0; d < dofs.size(); ++d) all.dofs.push_back(static_cast<int>(d));
-    categories.push_back(std::move(all));
+    categories = promp::all_dofs_category(static_cast<int>(dofs.size()));
   } else {
     auto text = promp::read_text_file(categories_path);
     if (!text) return fail(text.error());

@@ -1,0 +1,383 @@
+// SPDX-License-Identifier: Apache-2.0
+// Probabilistic segmentation (runtime/promp/): speed-minimum candidates, hard EM over boundaries
+// and labels with ProMP likelihoods (Eq. 5) per K, K by BIC, local boundary refinement.
+#include "runtime/promp/segmentation.hpp"
+
+#include <fmt/format.h>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+
+#include "runtime/promp/segmentation_model.hpp"
+
+namespace mpg::promp {
+
+namespace seg = segmentation_detail;
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kKmeansStarts = 10;  // k-means++ runs per EM start, the lowest inertia kept
+
+// One segmentation of every recording: boundaries (sample indices) and labels.
+struct Solution {
+  std::vector<std::vector<Eigen::Index>> bounds;
+  std::vector<std::vector<int>> labels;
+  double log_likelihood = -kInf;
+  int segments = 0;
+  friend bool operator==(const Solution& a, const Solution& b) {
+    return a.bounds == b.bounds && a.labels == b.labels;
+  }
+};
+
+// Uniform in [0, 1) from 53 bits of one output: the same on every standard library.
+double uniform01(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
+
+// k-means++ seeding and Lloyd iterations on the rows of X; labels in 0..K-1.
+std::vector<int> kmeans(const Eigen::MatrixXd& X, int K, std::mt19937_64& rng, double& inertia) {
+  const Eigen::Index N = X.rows();
+  Eigen::MatrixXd C(K, X.cols());
+  C.row(0) = X.row(static_cast<Eigen::Index>(uniform01(rng) * static_cast<double>(N)));
+  Eigen::VectorXd d2 = (X.rowwise() - C.row(0)).rowwise().squaredNorm();
+  for (int k = 1; k < K; ++k) {
+    const double total = d2.sum();
+    Eigen::Index pick = N - 1;
+    if (total > 0.0) {
+      double u = uniform01(rng) * total;
+      for (Eigen::Index i = 0; i < N; ++i) {
+        u -= d2(i);
+        if (u < 0.0) {
+          pick = i;
+          break;
+        }
+      }
+    } else {
+      pick = static_cast<Eigen::Index>(uniform01(rng) * static_cast<double>(N));
+    }
+    C.row(k) = X.row(pick);
+    d2 = d2.cwiseMin((X.rowwise() - C.row(k)).rowwise().squaredNorm());
+  }
+  std::vector<int> label(static_cast<size_t>(N), 0);
+  for (int iter = 0; iter < 50; ++iter) {
+    bool changed = false;
+    inertia = 0.0;
+    for (Eigen::Index i = 0; i < N; ++i) {
+      Eigen::Index best = 0;
+      const double d = (C.rowwise() - X.row(i)).rowwise().squaredNorm().minCoeff(&best);
+      inertia += d;
+      if (label[static_cast<size_t>(i)] != static_cast<int>(best)) changed = true;
+      label[static_cast<size_t>(i)] = static_cast<int>(best);
+    }
+    if (!changed && iter > 0) break;
+    Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(K, X.cols());
+    Eigen::VectorXd count = Eigen::VectorXd::Zero(K);
+    for (Eigen::Index i = 0; i < N; ++i) {
+      sum.row(label[static_cast<size_t>(i)]) += X.row(i);
+      count(label[static_cast<size_t>(i)]) += 1.0;
+    }
+    for (int k = 0; k < K; ++k)
+      if (count(k) > 0) C.row(k) = sum.row(k) / count(k);
+  }
+  return label;
+}
+
+// Clustering features of a segment, each DOF divided by its scale: the positions at phases
+// 0.85, 0.925 and 1 (where a primitive is going, not where the previous one left it) and the
+// displacement from its start (what it moves: close and open differ only there).
+Eigen::RowVectorXd features(const seg::Prepared& rec, Eigen::Index a, Eigen::Index b,
+                            const Eigen::VectorXd& scale) {
+  const Eigen::Index D = rec.demo->positions.cols();
+  Eigen::RowVectorXd f(4 * D);
+  const double zs[3] = {0.85, 0.925, 1.0};
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::RowVectorXd q = seg::interpolate(*rec.demo, a, b, zs[i]);
+    f.segment(i * D, D) = q.array() / scale.transpose().array();
+  }
+  const Eigen::RowVectorXd move = rec.demo->positions.row(b) - rec.demo->positions.row(a);
+  f.segment(3 * D, D) = move.array() / scale.transpose().array();
+  return f;
+}
+
+// The initial segmentation (deep minima) labelled by k-means on the features.
+Solution initial_solution(const seg::Context& ctx, int K, std::mt19937_64& rng) {
+  Solution s;
+  std::vector<Eigen::RowVectorXd> rows;
+  for (const seg::Prepared& rec : ctx.recs) {
+    std::vector<Eigen::Index> b;
+    for (size_t c = 0; c < rec.cand.size(); ++c)
+      if (rec.deep[c]) b.push_back(rec.cand[c]);
+    for (size_t i = 0; i + 1 < b.size(); ++i)
+      rows.push_back(features(rec, b[i], b[i + 1], ctx.scale));
+    s.bounds.push_back(std::move(b));
+  }
+  Eigen::MatrixXd X(static_cast<Eigen::Index>(rows.size()), rows.front().size());
+  for (size_t i = 0; i < rows.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = rows[i];
+  // The best of kKmeansStarts k-means++ runs by inertia.
+  std::vector<int> lab;
+  double best_inertia = kInf;
+  for (int run = 0; run < kKmeansStarts; ++run) {
+    double inertia = 0.0;
+    std::vector<int> l = kmeans(X, K, rng, inertia);
+    if (inertia < best_inertia) {
+      best_inertia = inertia;
+      lab = std::move(l);
+    }
+  }
+  size_t at = 0;
+  for (const auto& b : s.bounds) {
+    std::vector<int> l;
+    for (size_t i = 0; i + 1 < b.size(); ++i) l.push_back(lab[at++]);
+    s.labels.push_back(std::move(l));
+  }
+  s.segments = static_cast<int>(at);
+  return s;
+}
+
+// A start for K labels from the solution for K - 1: label `victim` split in two by 2-means on
+// the clustering features of its segments.
+Solution split_solution(const seg::Context& ctx, const Solution& prev, int victim, int K,
+                        std::mt19937_64& rng) {
+  Solution s = prev;
+  std::vector<std::pair<size_t, size_t>> mem;
+  std::vector<Eigen::RowVectorXd> rows;
+  for (size_t r = 0; r < s.labels.size(); ++r)
+    for (size_t i = 0; i < s.labels[r].size(); ++i)
+      if (s.labels[r][i] == victim) {
+        mem.emplace_back(r, i);
+        rows.push_back(features(ctx.recs[r], s.bounds[r][i], s.bounds[r][i + 1], ctx.scale));
+      }
+  Eigen::MatrixXd X(static_cast<Eigen::Index>(rows.size()), rows.front().size());
+  for (size_t i = 0; i < rows.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = rows[i];
+  double inertia = 0.0;
+  const std::vector<int> lab = kmeans(X, 2, rng, inertia);
+  for (size_t j = 0; j < mem.size(); ++j)
+    if (lab[j] == 1) s.labels[mem[j].first][mem[j].second] = K - 1;
+  return s;
+}
+
+// The labels of `s` with at least two segments, worst explained first (mean score per sample
+// under their own model).
+std::vector<int> split_victims(const seg::Context& ctx, const Solution& s,
+                               const std::vector<seg::Model>& models) {
+  const size_t K = models.size();
+  std::vector<double> score(K, 0.0), samples(K, 0.0);
+  std::vector<int> count(K, 0);
+  for (size_t r = 0; r < s.labels.size(); ++r)
+    for (size_t i = 0; i < s.labels[r].size(); ++i) {
+      const auto k = static_cast<size_t>(s.labels[r][i]);
+      score[k] += seg::segment_score(ctx, models[k], r, s.bounds[r][i], s.bounds[r][i + 1], false);
+      samples[k] += static_cast<double>(s.bounds[r][i + 1] - s.bounds[r][i]);
+      ++count[k];
+    }
+  std::vector<int> order;
+  for (size_t k = 0; k < K; ++k)
+    if (count[k] >= 2) order.push_back(static_cast<int>(k));
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return score[static_cast<size_t>(a)] / samples[static_cast<size_t>(a)] <
+           score[static_cast<size_t>(b)] / samples[static_cast<size_t>(b)];
+  });
+  return order;
+}
+
+// The M-step: one model per label from the segments of `s`. An empty label takes the segment
+// that its current model explains worst (deterministic). False when learning fails.
+bool m_step(const seg::Context& ctx, Solution& s, int K, std::vector<seg::Model>& models,
+            std::string& error) {
+  std::vector<std::vector<std::pair<size_t, size_t>>> members(static_cast<size_t>(K));
+  for (size_t r = 0; r < s.labels.size(); ++r)
+    for (size_t i = 0; i < s.labels[r].size(); ++i)
+      members[static_cast<size_t>(s.labels[r][i])].emplace_back(r, i);
+  for (int k = 0; k < K; ++k) {
+    if (!members[static_cast<size_t>(k)].empty()) continue;
+    // Steal the worst-explained segment from a label with more than one member.
+    double worst = kInf;
+    std::pair<size_t, size_t> pick{0, 0};
+    bool found = false;
+    for (size_t r = 0; r < s.labels.size(); ++r) {
+      for (size_t i = 0; i < s.labels[r].size(); ++i) {
+        const int l = s.labels[r][i];
+        if (members[static_cast<size_t>(l)].size() < 2) continue;
+        const double v = models.empty()
+                             ? 0.0
+                             : seg::segment_score(ctx, models[static_cast<size_t>(l)], r,
+                                                  s.bounds[r][i], s.bounds[r][i + 1], false);
+        if (v < worst) {
+          worst = v;
+          pick = {r, i};
+          found = true;
+        }
+      }
+    }
+    if (!found) return false;
+    auto& from = members[static_cast<size_t>(s.labels[pick.first][pick.second])];
+    from.erase(std::find(from.begin(), from.end(), pick));
+    s.labels[pick.first][pick.second] = k;
+    members[static_cast<size_t>(k)].push_back(pick);
+  }
+  models.assign(static_cast<size_t>(K), {});
+  for (int k = 0; k < K; ++k) {
+    std::vector<Demonstration> demos;
+    for (auto [r, i] : members[static_cast<size_t>(k)])
+      demos.push_back(seg::slice(*ctx.recs[r].demo, s.bounds[r][i], s.bounds[r][i + 1]));
+    if (!seg::fit_model(ctx, demos, static_cast<double>(demos.size()) / s.segments,
+                        models[static_cast<size_t>(k)], error))
+      return false;
+  }
+  return true;
+}
+
+// The E-step: the best segmentation of every recording over its candidates (dynamic programming,
+// Viterbi over boundaries and labels) given the models.
+Solution e_step(const seg::Context& ctx, const std::vector<seg::Model>& models) {
+  Solution s;
+  s.log_likelihood = 0.0;
+  const int S = ctx.options->max_span;
+  for (size_t r = 0; r < ctx.recs.size(); ++r) {
+    const seg::Prepared& rec = ctx.recs[r];
+    const size_t C = rec.cand.size();
+    std::vector<double> best(C, -kInf);
+    std::vector<size_t> from(C, 0);
+    std::vector<int> lab(C, 0);
+    best[0] = 0.0;
+    for (size_t j = 1; j < C; ++j) {
+      for (size_t i = j - 1, span = 1; span <= static_cast<size_t>(S); --i, ++span) {
+        const double dur = rec.demo->time(rec.cand[j]) - rec.demo->time(rec.cand[i]);
+        if (span > 1 && dur > ctx.options->max_duration) break;
+        if (best[i] > -kInf) {
+          for (size_t k = 0; k < models.size(); ++k) {
+            const double v = best[i] + seg::table_score(ctx, r, i, span, k);
+            if (v > best[j]) {
+              best[j] = v;
+              from[j] = i;
+              lab[j] = static_cast<int>(k);
+            }
+          }
+        }
+        if (i == 0) break;
+      }
+    }
+    std::vector<Eigen::Index> b{rec.cand[C - 1]};
+    std::vector<int> l;
+    for (size_t j = C - 1; j > 0; j = from[j]) {
+      b.push_back(rec.cand[from[j]]);
+      l.push_back(lab[j]);
+    }
+    std::reverse(b.begin(), b.end());
+    std::reverse(l.begin(), l.end());
+    s.log_likelihood += best[C - 1];
+    s.segments += static_cast<int>(l.size());
+    s.bounds.push_back(std::move(b));
+    s.labels.push_back(std::move(l));
+  }
+  return s;
+}
+
+// Hard EM from `s` until the segmentation repeats; returns the last E-step's solution.
+Solution hard_em(const seg::Context& ctx, Solution s, int K, std::vector<seg::Model>& models,
+                 std::string& error) {
+  models.clear();
+  for (int it = 0; it < ctx.options->iterations; ++it) {
+    if (!m_step(ctx, s, K, models, error)) return Solution{};
+    seg::fill_table(ctx, models);
+    Solution next = e_step(ctx, models);
+    const bool same = next == s;
+    s = std::move(next);
+    if (same) break;
+  }
+  return s;
+}
+
+// Moves every interior boundary within +-radius samples to where its two segments, with their
+// labels, score best (two sweeps).
+void refine(const seg::Context& ctx, Solution& s, const std::vector<seg::Model>& models) {
+  for (int sweep = 0; sweep < 2; ++sweep) {
+    for (size_t r = 0; r < s.bounds.size(); ++r) {
+      auto& b = s.bounds[r];
+      const Eigen::Index R = ctx.recs[r].radius;
+      for (size_t i = 1; i + 1 < b.size(); ++i) {
+        const seg::Model& left = models[static_cast<size_t>(s.labels[r][i - 1])];
+        const seg::Model& right = models[static_cast<size_t>(s.labels[r][i])];
+        Eigen::Index best_at = b[i];
+        double best = -kInf;
+        for (Eigen::Index x = std::max(b[i - 1] + 2, b[i] - R);
+             x <= std::min(b[i + 1] - 2, b[i] + R); ++x) {
+          const double v = seg::segment_score(ctx, left, r, b[i - 1], x, true) +
+                           seg::segment_score(ctx, right, r, x, b[i + 1], true);
+          if (v > best) {
+            best = v;
+            best_at = x;
+          }
+        }
+        b[i] = best_at;
+      }
+    }
+  }
+}
+
+// BIC = -2 ln L + p K ln N_seg with p = D n + D n (D n + 1) / 2 + 3: the ProMP's mu_w and
+// Sigma_w, the duration's mean and spread and the mixing weight; N_seg segments.
+double bic(const seg::Context& ctx, const Solution& s, int K) {
+  const double dn = static_cast<double>(ctx.D) * ctx.options->learn.basis.n;
+  const double p = dn + dn * (dn + 1.0) / 2.0 + 3.0;
+  return -2.0 * s.log_likelihood + p * K * std::log(static_cast<double>(std::max(s.segments, 2)));
+}
+
+}  // namespace
+
+Expected<Segmentation> segment_recordings(const std::vector<Segment>& recordings,
+                                          const SegmentationOptions& options) {
+  auto ctx = seg::prepare(recordings, options);
+  if (!ctx) return make_error(ctx.error());
+  std::mt19937_64 rng(options.seed);
+  Solution best;
+  std::vector<seg::Model> best_models;
+  double best_bic = kInf;
+  std::vector<KScore> scores;
+  int worse = 0;
+  std::string error;
+  const int k_hi = std::min(options.k_max, ctx->initial_segments);
+  Solution prev;
+  std::vector<seg::Model> prev_models;
+  for (int K = std::max(1, options.k_min); K <= k_hi && worse < 3; ++K) {
+    Solution k_best;
+    std::vector<seg::Model> k_models;
+    auto consider = [&](Solution start) {
+      std::vector<seg::Model> models;
+      Solution s = hard_em(*ctx, std::move(start), K, models, error);
+      if (error.empty() && s.log_likelihood > k_best.log_likelihood) {
+        k_best = std::move(s);
+        k_models = std::move(models);
+      }
+    };
+    for (int start = 0; start < (K == 1 ? 1 : std::max(1, options.restarts)); ++start)
+      consider(initial_solution(*ctx, K, rng));
+    if (!prev_models.empty() && static_cast<int>(prev_models.size()) == K - 1) {
+      const std::vector<int> victims = split_victims(*ctx, prev, prev_models);
+      for (size_t v = 0; v < victims.size() && v < 3; ++v)
+        consider(split_solution(*ctx, prev, victims[v], K, rng));
+    }
+    if (!error.empty()) return make_error(error);
+    if (k_models.empty()) break;
+    const double b = bic(*ctx, k_best, K);
+    scores.push_back(KScore{K, k_best.log_likelihood, b, k_best.segments});
+    prev = k_best;
+    prev_models = k_models;
+    if (b < best_bic) {
+      best_bic = b;
+      best = std::move(k_best);
+      best_models = std::move(k_models);
+      worse = 0;
+    } else {
+      ++worse;
+    }
+  }
+  if (best_models.empty()) return make_error("segmentation: no K in the range could be fitted");
+  refine(*ctx, best, best_models);
+  return seg::finish(*ctx, recordings, best.bounds, best.labels, std::move(scores));
+}
+
+}  // namespace mpg::promp

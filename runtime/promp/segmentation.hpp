@@ -1,0 +1,104 @@
+// SPDX-License-Identifier: Apache-2.0
+// Probabilistic segmentation (runtime/promp/, after Lioutikov et al. 2017): continuous recordings
+// -> boundaries, primitive labels and a learned library. One entry point, segment_recordings.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "runtime/promp/expected.hpp"
+#include "runtime/promp/learn.hpp"
+#include "runtime/promp/library.hpp"
+#include "runtime/promp/segments.hpp"
+
+namespace mpg::promp {
+
+/// A user's name for a primitive: the primitive whose segment overlaps [t0, t1] the most in
+/// recording `recording` gets `name` (`mpgc segment --names`).
+struct NamedExample {
+  std::string name;
+  std::size_t recording = 0;  ///< index into the recordings
+  double t0 = 0.0;            ///< s, on the recording's own clock
+  double t1 = 0.0;            ///< s, > t0
+};
+
+/// Knobs of segment_recordings; docs/segmentation.md gives the defaults and the equations.
+struct SegmentationOptions {
+  LearnOptions learn;                ///< how primitives are learned (as `mpgc promp learn`)
+  std::vector<Category> categories;  ///< of the output library; empty: one category "all"
+  std::vector<NamedExample> names;   ///< user names; unnamed primitives are p1..pK
+  int k_min = 1;                     ///< smallest number of primitives K tried
+  int k_max = 30;                    ///< largest K tried
+  double min_duration = 0.3;         ///< s, the shortest primitive: candidates lie >= half apart
+  double max_duration = 10.0;        ///< s, the longest segment considered
+  int max_span = 6;                  ///< a segment may skip at most max_span - 1 candidates
+  int iterations = 25;               ///< hard-EM iterations per K and start
+  int restarts = 4;                  ///< k-means++ starts per K
+  int phases = 25;                   ///< M, phases at which a segment's likelihood is evaluated
+  std::uint64_t seed = 1;            ///< the only source of randomness (std::mt19937_64)
+};
+
+/// One recording's segmentation. Segment i covers the samples b_i .. b_{i+1} (inclusive: the
+/// boundary sample belongs to both neighbours, so the segments join continuously).
+struct RecordingSegmentation {
+  std::vector<Eigen::Index> boundaries;  ///< sample indices; first 0, last T - 1
+  std::vector<int> labels;               ///< library index per segment
+  /// Per segment: sum over its samples and DOFs of ln N(tau_{t,d}; Eq. 5 marginal), nats.
+  std::vector<double> log_likelihood;
+};
+
+/// The criterion of one K: the complete-data log-likelihood of the best start and its BIC.
+struct KScore {
+  int K = 0;
+  double log_likelihood = 0.0;  ///< tempered (docs/segmentation.md), nats
+  double bic = 0.0;             ///< -2 ln L + p K ln N_seg
+  int segments = 0;             ///< segments of that solution
+};
+
+/// Everything segment_recordings finds.
+struct Segmentation {
+  Library library;                                ///< learned by learn_library from `segments`
+  std::vector<RecordingSegmentation> recordings;  ///< in input order
+  std::vector<Segment> segments;  ///< primitive = name, source = "segments/NAME_NN.csv"
+  std::vector<KScore> scores;     ///< every K tried, ascending
+  int K = 0;                      ///< the chosen number of primitives (min BIC)
+};
+
+/// Segments continuous recordings (each a Segment as read by read_segment_csv: time and DOFs,
+/// the primitive field ignored) into primitives: candidate boundaries at minima of the speed,
+/// hard EM over boundaries and labels with ProMP likelihoods for every K, K by BIC, boundaries
+/// refined locally, then the library learned by learn_library. Deterministic for
+/// options.seed. Errors name the recording ("FILE: ...").
+Expected<Segmentation> segment_recordings(const std::vector<Segment>& recordings,
+                                          const SegmentationOptions& options = {});
+
+/// Parses a names file {"NAME": {"recording": FILE-or-index, "t0": s, "t1": s}, ...}. FILE is
+/// matched against `recording_sources` as given or by file name. Errors "FILE:LINE:COL: ..." for
+/// JSON syntax, "FILE: 'NAME': ..." otherwise.
+Expected<std::vector<NamedExample>> parse_segment_names(
+    std::string_view json_text, std::string_view filename,
+    const std::vector<std::string>& recording_sources);
+
+/// The demonstrations file: one line per recording, its labels' names, in input order.
+std::string segmentation_demos_text(const Segmentation& segmentation);
+/// segmentation.json: per recording its source, boundaries (samples and seconds), labels and
+/// per-segment log-likelihood, plus K and the scores of every K tried.
+std::string segmentation_to_json(const Segmentation& segmentation,
+                                 const std::vector<Segment>& recordings);
+
+/// The four outputs as (path relative to the output folder, contents): segments/NAME_NN.csv,
+/// library.promp.json, demos.txt, segmentation.json.
+std::vector<std::pair<std::string, std::string>> segmentation_files(
+    const Segmentation& segmentation, const std::vector<Segment>& recordings, int digits = 10);
+
+/// Writes segmentation_files into `dir` (created with segments/), each file through
+/// write_file_atomic. Call it only after segment_recordings succeeded. Returns false and sets
+/// `error` on the first failure.
+bool write_segmentation(const std::string& dir, const Segmentation& segmentation,
+                        const std::vector<Segment>& recordings, std::string& error,
+                        int digits = 10);
+
+}  // namespace mpg::promp

@@ -1,0 +1,283 @@
+// SPDX-License-Identifier: Apache-2.0
+// The segmentation's data and likelihood (runtime/promp/): input checks, the speed profile and
+// its minima (candidate boundaries), resampled candidate segments and the ProMP scores (Eq. 5).
+#include "runtime/promp/segmentation_model.hpp"
+
+#include <fmt/format.h>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include <Eigen/Cholesky>
+
+namespace mpg::promp::segmentation_detail {
+
+namespace {
+
+// The speed profile: central differences over +-h samples, each DOF divided by its velocity
+// scale, the Euclidean norm, smoothed by a moving average of 2h + 1 samples.
+Eigen::VectorXd speed_profile(const Demonstration& demo, Eigen::Index h,
+                              const Eigen::VectorXd& vscale) {
+  const Eigen::Index T = demo.time.size();
+  Eigen::VectorXd s(T);
+  for (Eigen::Index t = 0; t < T; ++t) {
+    const Eigen::Index a = std::max<Eigen::Index>(0, t - h), b = std::min(T - 1, t + h);
+    const Eigen::RowVectorXd v =
+        (demo.positions.row(b) - demo.positions.row(a)) / (demo.time(b) - demo.time(a));
+    s(t) = (v.array() / vscale.transpose().array()).matrix().norm();
+  }
+  Eigen::VectorXd out(T);
+  for (Eigen::Index t = 0; t < T; ++t) {
+    const Eigen::Index a = std::max<Eigen::Index>(0, t - h), b = std::min(T - 1, t + h);
+    out(t) = s.segment(a, b - a + 1).mean();
+  }
+  return out;
+}
+
+// Raw per-DOF velocities of every recording, for the velocity scales (95th percentile of |v|).
+Eigen::VectorXd velocity_scales(const std::vector<Segment>& recs, Eigen::Index D) {
+  Eigen::VectorXd scale(D);
+  for (Eigen::Index d = 0; d < D; ++d) {
+    std::vector<double> v;
+    for (const Segment& r : recs) {
+      const Demonstration& x = r.demo;
+      for (Eigen::Index t = 1; t < x.time.size(); ++t)
+        v.push_back(std::abs(x.positions(t, d) - x.positions(t - 1, d)) /
+                    (x.time(t) - x.time(t - 1)));
+    }
+    const auto k = static_cast<std::ptrdiff_t>(0.95 * static_cast<double>(v.size() - 1));
+    std::nth_element(v.begin(), v.begin() + k, v.end());
+    scale(d) = v[static_cast<size_t>(k)];
+  }
+  const double floor = std::max(0.1 * scale.maxCoeff(), 1e-12);
+  return scale.cwiseMax(floor);
+}
+
+// Candidates: 0, T - 1 and every sample that is the smallest speed within +-radius (the first
+// of ties), at least radius from the ends. Deep: below 0.35 of the lower neighbouring peak.
+void find_candidates(const Eigen::VectorXd& s, Prepared& rec) {
+  const Eigen::Index T = s.size(), R = rec.radius;
+  rec.cand = {0};
+  for (Eigen::Index t = R; t + R <= T - 1; ++t) {
+    const Eigen::Index a = t - R, b = t + R;
+    Eigen::Index where = 0;
+    s.segment(a, b - a + 1).minCoeff(&where);
+    if (a + where == t) rec.cand.push_back(t);
+  }
+  rec.cand.push_back(T - 1);
+  const size_t C = rec.cand.size();
+  rec.deep.assign(C, 1);
+  for (size_t c = 1; c + 1 < C; ++c) {
+    const Eigen::Index p = rec.cand[c - 1], t = rec.cand[c], n = rec.cand[c + 1];
+    const double left = s.segment(p, t - p + 1).maxCoeff();
+    const double right = s.segment(t, n - t + 1).maxCoeff();
+    rec.deep[c] = s(t) < 0.35 * std::min(left, right) ? 1 : 0;  // the ends stay 1
+  }
+}
+
+// The resampled segment a..b at the M phases, M x D.
+Eigen::MatrixXd resample(const Demonstration& demo, Eigen::Index a, Eigen::Index b,
+                         const Eigen::VectorXd& phases) {
+  Eigen::MatrixXd Y(phases.size(), demo.positions.cols());
+  for (Eigen::Index m = 0; m < phases.size(); ++m) Y.row(m) = interpolate(demo, a, b, phases(m));
+  return Y;
+}
+
+double raw_score(const Context& ctx, const Model& model, const Eigen::MatrixXd& Y, double samples,
+                 double duration) {
+  const Eigen::Index M = ctx.phases.size();
+  const Eigen::VectorXd start = (Y.row(0) - model.mean.row(0)).transpose();
+  double quad = 0.0;
+  for (Eigen::Index m = 1; m < M; ++m) {
+    const Eigen::VectorXd r = Y.row(m).transpose() - model.mean.row(m).transpose() -
+                              model.G[static_cast<size_t>(m)].cwiseProduct(start);
+    quad += (r.array().square() * model.inv_var.row(m).transpose().array()).sum();
+  }
+  const double fit = model.log_norm - 0.5 * quad;
+  const double z = (duration - model.dur_mean) / model.dur_sd;
+  const double dur = -0.5 * z * z - std::log(model.dur_sd * std::sqrt(2.0 * std::numbers::pi));
+  return samples / static_cast<double>(M - 1) * fit + dur + model.log_pi;
+}
+
+std::string check_options(const SegmentationOptions& o) {
+  if (o.k_min < 1 || o.k_max < o.k_min)
+    return fmt::format("need 1 <= k_min <= k_max, got {} and {}", o.k_min, o.k_max);
+  if (!(o.min_duration > 0.0) || !(o.max_duration > o.min_duration))
+    return fmt::format("need 0 < min_duration < max_duration, got {} s and {} s", o.min_duration,
+                       o.max_duration);
+  if (o.max_span < 1) return fmt::format("max_span must be >= 1, got {}", o.max_span);
+  if (o.phases < 2) return fmt::format("phases must be >= 2, got {}", o.phases);
+  if (o.iterations < 1) return fmt::format("iterations must be >= 1, got {}", o.iterations);
+  if (auto bad = check_basis(o.learn.basis)) return *bad;
+  return {};
+}
+
+}  // namespace
+
+Eigen::RowVectorXd interpolate(const Demonstration& demo, Eigen::Index a, Eigen::Index b,
+                               double z) {
+  const double t = demo.time(a) + z * (demo.time(b) - demo.time(a));
+  const auto* begin = demo.time.data() + a;
+  const auto* end = demo.time.data() + b + 1;
+  Eigen::Index j = static_cast<Eigen::Index>(std::upper_bound(begin, end, t) - demo.time.data());
+  j = std::clamp<Eigen::Index>(j, a + 1, b);
+  const double u = (t - demo.time(j - 1)) / (demo.time(j) - demo.time(j - 1));
+  return (1.0 - u) * demo.positions.row(j - 1) + u * demo.positions.row(j);
+}
+
+Demonstration slice(const Demonstration& demo, Eigen::Index a, Eigen::Index b) {
+  return Demonstration{demo.time.segment(a, b - a + 1), demo.positions.middleRows(a, b - a + 1)};
+}
+
+Expected<Context> prepare(const std::vector<Segment>& recordings,
+                          const SegmentationOptions& options) {
+  if (recordings.empty()) return make_error("segmentation: no recordings");
+  if (std::string bad = check_options(options); !bad.empty())
+    return make_error("segmentation: " + bad);
+  Context ctx;
+  ctx.options = &options;
+  ctx.D = recordings.front().demo.positions.cols();
+  for (const Segment& r : recordings) {
+    if (r.dof_names != recordings.front().dof_names)
+      return make_error(fmt::format(
+          "{}: DOF columns [{}] differ from [{}] in {}", r.source, fmt::join(r.dof_names, ","),
+          fmt::join(recordings.front().dof_names, ","), recordings.front().source));
+    const Demonstration& d = r.demo;
+    if (d.time.size() < 2 || d.positions.rows() != d.time.size() || !d.positions.allFinite() ||
+        !d.time.allFinite())
+      return make_error(fmt::format("{}: needs at least 2 finite samples", r.source));
+    for (Eigen::Index t = 1; t < d.time.size(); ++t)
+      if (!(d.time(t) > d.time(t - 1)))
+        return make_error(fmt::format("{}: time does not increase at sample {}", r.source, t + 1));
+    const double len = d.time(d.time.size() - 1) - d.time(0);
+    if (len < options.min_duration)
+      return make_error(fmt::format(
+          "{}: the recording lasts {:g} s ({} samples), shorter than the shortest primitive "
+          "(min duration {:g} s)",
+          r.source, len, d.time.size(), options.min_duration));
+  }
+  ctx.phases = linspace_phases(options.phases);
+  const Eigen::VectorXd vscale = velocity_scales(recordings, ctx.D);
+  ctx.scale = Eigen::VectorXd::Zero(ctx.D);
+  Eigen::Index total = 0;
+  for (const Segment& r : recordings) {
+    const Eigen::RowVectorXd mu = r.demo.positions.colwise().mean();
+    ctx.scale += (r.demo.positions.rowwise() - mu).colwise().squaredNorm().transpose();
+    total += r.demo.time.size();
+  }
+  ctx.scale = (ctx.scale / static_cast<double>(total)).cwiseSqrt();
+  ctx.scale = ctx.scale.cwiseMax(std::max(0.1 * ctx.scale.maxCoeff(), 1e-12));
+  const auto S = static_cast<size_t>(options.max_span);
+  for (const Segment& r : recordings) {
+    Prepared rec;
+    rec.demo = &r.demo;
+    const Eigen::Index T = r.demo.time.size();
+    const double dt = (r.demo.time(T - 1) - r.demo.time(0)) / static_cast<double>(T - 1);
+    rec.radius = std::max<Eigen::Index>(1, std::lround(0.5 * options.min_duration / dt));
+    const Eigen::Index h = std::max<Eigen::Index>(1, rec.radius / 2);
+    find_candidates(speed_profile(r.demo, h, vscale), rec);
+    rec.resampled.resize(rec.cand.size() * S);
+    for (size_t i = 0; i + 1 < rec.cand.size(); ++i) {
+      for (size_t s = 1; s <= S && i + s < rec.cand.size(); ++s) {
+        const Eigen::Index a = rec.cand[i], b = rec.cand[i + s];
+        if (s > 1 && r.demo.time(b) - r.demo.time(a) > options.max_duration) break;
+        rec.resampled[i * S + s - 1] = resample(r.demo, a, b, ctx.phases);
+      }
+    }
+    for (size_t c = 1; c < rec.cand.size(); ++c) ctx.initial_segments += rec.deep[c];
+    ctx.recs.push_back(std::move(rec));
+  }
+  return ctx;
+}
+
+bool fit_model(const Context& ctx, const std::vector<Demonstration>& demos, double share,
+               Model& model, std::string& error) {
+  auto p = learn_promp("segment", demos, ctx.options->learn);
+  if (!p) {
+    error = p.error();
+    return false;
+  }
+  const Eigen::Index M = ctx.phases.size(), D = ctx.D, n = p->basis.n;
+  // Psi_z = I_D (x) phi(z)^T for every phase, then the blocks of the joint Gaussian.
+  std::vector<Eigen::MatrixXd> Psi(static_cast<size_t>(M), Eigen::MatrixXd::Zero(D, D * n));
+  Eigen::VectorXd phi(n);
+  for (Eigen::Index m = 0; m < M; ++m) {
+    basis_values(p->basis, ctx.phases(m), phi);
+    for (Eigen::Index d = 0; d < D; ++d)
+      Psi[static_cast<size_t>(m)].block(d, d * n, 1, n) = phi.transpose();
+  }
+  const Eigen::MatrixXd SigmaPsi0T = p->Sigma_w * Psi[0].transpose();  // Dn x D
+  Eigen::MatrixXd S00 = Psi[0] * SigmaPsi0T;
+  S00 += p->Sigma_obs;
+  model.mean.resize(M, D);
+  model.inv_var = Eigen::MatrixXd::Ones(M, D);
+  model.G.assign(static_cast<size_t>(M), Eigen::VectorXd::Zero(D));
+  model.log_norm = 0.0;
+  for (Eigen::Index m = 0; m < M; ++m) {
+    const Eigen::MatrixXd& Pm = Psi[static_cast<size_t>(m)];
+    model.mean.row(m) = (Pm * p->mu_w).transpose();  // Eq. 5
+    if (m == 0) continue;
+    // Each DOF conditioned on its own start only (a diagonal gain).
+    const Eigen::VectorXd Sz0 = (Pm * SigmaPsi0T).diagonal();
+    const Eigen::VectorXd Szz = (Pm * p->Sigma_w * Pm.transpose()).diagonal();
+    // The gain is clamped to [0, 1]: a start offset persists or fades, it never flips, so
+    // one primitive cannot explain two opposite movements (close and open) by its start.
+    const Eigen::VectorXd G = Sz0.cwiseQuotient(S00.diagonal()).cwiseMax(0.0).cwiseMin(1.0);
+    const Eigen::VectorXd var =
+        (Szz - 2.0 * G.cwiseProduct(Sz0) + G.cwiseProduct(G).cwiseProduct(S00.diagonal()) +
+         p->Sigma_obs.diagonal())
+            .cwiseMax(1e-12);
+    model.G[static_cast<size_t>(m)] = G;
+    model.inv_var.row(m) = var.cwiseInverse().transpose();
+    model.log_norm += -0.5 * (2.0 * std::numbers::pi * var.array()).log().sum();
+  }
+  double sum = 0.0, sq = 0.0;
+  for (const Demonstration& d : demos) {
+    const double len = d.time(d.time.size() - 1) - d.time(0);
+    sum += len;
+    sq += len * len;
+  }
+  const auto count = static_cast<double>(demos.size());
+  model.dur_mean = sum / count;
+  const double var = count > 1 ? std::max(0.0, (sq - sum * sum / count) / (count - 1)) : 0.0;
+  model.dur_sd = std::max({std::sqrt(var), 0.05 * model.dur_mean, 1e-3});
+  model.log_pi = std::log(share);
+  return true;
+}
+
+double segment_score(const Context& ctx, const Model& model, std::size_t r, Eigen::Index a,
+                     Eigen::Index b, bool with_prior) {
+  const Demonstration& d = *ctx.recs[r].demo;
+  const Eigen::MatrixXd Y = resample(d, a, b, ctx.phases);
+  const double v = raw_score(ctx, model, Y, static_cast<double>(b - a), d.time(b) - d.time(a));
+  return with_prior ? v : v - model.log_pi;
+}
+
+void fill_table(const Context& ctx, const std::vector<Model>& models) {
+  const auto S = static_cast<size_t>(ctx.options->max_span);
+  const size_t K = models.size();
+  ctx.n_models = K;
+  for (const Prepared& rec : ctx.recs) {
+    rec.scores.assign(rec.resampled.size() * K, -std::numeric_limits<double>::infinity());
+    for (size_t i = 0; i + 1 < rec.cand.size(); ++i) {
+      for (size_t s = 1; s <= S && i + s < rec.cand.size(); ++s) {
+        const Eigen::MatrixXd& Y = rec.resampled[i * S + s - 1];
+        if (Y.size() == 0) break;
+        const Eigen::Index a = rec.cand[i], b = rec.cand[i + s];
+        const double dur = rec.demo->time(b) - rec.demo->time(a);
+        for (size_t k = 0; k < K; ++k)
+          rec.scores[(i * S + s - 1) * K + k] =
+              raw_score(ctx, models[k], Y, static_cast<double>(b - a), dur);
+      }
+    }
+  }
+}
+
+double table_score(const Context& ctx, std::size_t r, std::size_t i, std::size_t span,
+                   std::size_t k) {
+  const auto S = static_cast<size_t>(ctx.options->max_span);
+  return ctx.recs[r].scores[(i * S + span - 1) * ctx.n_models + k];
+}
+
+}  // namespace mpg::promp::segmentation_detail

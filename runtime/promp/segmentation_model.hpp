@@ -1,0 +1,84 @@
+// SPDX-License-Identifier: Apache-2.0
+// Internals of the probabilistic segmentation (runtime/promp/): prepared recordings, candidate
+// boundaries, the per-primitive likelihood model and the outputs. Not installed API.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "runtime/promp/segmentation.hpp"
+
+namespace mpg::promp::segmentation_detail {
+
+/// A recording with its candidate boundaries and the resampled candidate segments.
+struct Prepared {
+  const Demonstration* demo = nullptr;
+  std::vector<Eigen::Index> cand;  ///< candidate sample indices, first 0, last T - 1
+  std::vector<char> deep;          ///< per candidate: a deep minimum (initial boundary)
+  Eigen::Index radius = 1;         ///< samples: half the shortest primitive
+  /// Per (candidate i, span s): the segment cand[i]..cand[i+s] at the M phases, M x D
+  /// (empty when longer than max_duration); index i * max_span + s - 1.
+  std::vector<Eigen::MatrixXd> resampled;
+  /// Per (candidate, span, primitive): the score of table_score, filled by fill_table.
+  mutable std::vector<double> scores;
+};
+
+/// Everything the EM reads: the prepared recordings and the constants of the likelihood.
+struct Context {
+  const SegmentationOptions* options = nullptr;
+  std::vector<Prepared> recs;
+  Eigen::Index D = 0;
+  Eigen::VectorXd scale;     ///< per DOF: the spread of its positions (for features), units
+  Eigen::VectorXd phases;    ///< the M evaluation phases z_m = m / (M - 1)
+  int initial_segments = 0;  ///< segments of the initial (deep-minimum) segmentation
+  mutable std::size_t n_models = 0;
+};
+
+/// One primitive of the EM: its ProMP (Eq. 2-3) at the M phases, each DOF conditioned on its
+/// own value at the segment's first sample, its duration model and weight. Per DOF d,
+///   E[tau_zd | tau_0d] = mu_zd + g_zd (tau_0d - mu_0d),  g_zd = Sigma_z0,dd / Sigma_00,dd,
+///   Var[tau_zd | tau_0d] = Sigma_zz,dd - g_zd Sigma_z0,dd + Sigma_obs,dd,
+/// where mu_z = Phi_z mu_w, Sigma_zz' = Phi_z Sigma_w Phi_z'^T and Sigma_00 adds Sigma_obs.
+struct Model {
+  Eigen::MatrixXd mean;            ///< M x D, mu_z = Phi_z mu_w (Eq. 5)
+  std::vector<Eigen::VectorXd> G;  ///< M gains g_z, size D
+  Eigen::MatrixXd inv_var;         ///< M x D, 1 / Var[tau_z | tau_0] (row 0 unused)
+  double log_norm = 0.0;           ///< sum over m >= 1, d of -ln(2 pi var) / 2
+  double dur_mean = 1.0;           ///< s
+  double dur_sd = 0.1;             ///< s
+  double log_pi = 0.0;             ///< ln of the share of segments
+};
+
+/// Validates the recordings and options, finds the candidates and resamples the segments.
+Expected<Context> prepare(const std::vector<Segment>& recordings,
+                          const SegmentationOptions& options);
+
+/// The positions of demo at phase z of the segment a..b, linearly interpolated in time (1 x D).
+Eigen::RowVectorXd interpolate(const Demonstration& demo, Eigen::Index a, Eigen::Index b, double z);
+/// The samples a..b (inclusive) as a demonstration.
+Demonstration slice(const Demonstration& demo, Eigen::Index a, Eigen::Index b);
+
+/// Learns a model from its segments (learn_promp with options.learn); `share` is its pi.
+bool fit_model(const Context& ctx, const std::vector<Demonstration>& demos, double share,
+               Model& model, std::string& error);
+
+/// ln p of the segment a..b of recording r under `model`: (T / (M - 1)) sum_{m>=1} sum_d
+/// ln N(tau_zm,d; conditional mean, variance) for its T = b - a sample steps,
+/// plus the duration term and ln pi (with_prior). Resamples on the fly.
+double segment_score(const Context& ctx, const Model& model, std::size_t r, Eigen::Index a,
+                     Eigen::Index b, bool with_prior);
+/// Fills every recording's score table for `models`.
+void fill_table(const Context& ctx, const std::vector<Model>& models);
+/// The tabled score of the segment from candidate i over `span` candidates under model k.
+double table_score(const Context& ctx, std::size_t r, std::size_t i, std::size_t span,
+                   std::size_t k);
+
+/// Names the labels, cuts the segments, learns the library with learn_library and computes the
+/// per-segment log-likelihoods.
+Expected<Segmentation> finish(const Context& ctx, const std::vector<Segment>& recordings,
+                              const std::vector<std::vector<Eigen::Index>>& bounds,
+                              const std::vector<std::vector<int>>& labels,
+                              std::vector<KScore> scores);
+
+}  // namespace mpg::promp::segmentation_detail
