@@ -5,7 +5,7 @@
 # the HTML report in headless Chromium (issue 14); induced grammars check whatever the words
 # (induce_words); cairo and Graphviz loaded only for a figure (plot_libraries, issue 12); output
 # files through links, FIFOs, devices and `-`, and misspelt demonstration words (output_files,
-# issue 27).
+# issue 27); `mpgc segment` bad recordings and its outputs through induce, check, run (issue 28).
 if(TARGET mpgc)
   foreach(script determinism crash_safety induce_words)
     add_test(NAME cli_${script}
@@ -27,6 +27,10 @@ if(TARGET mpgc)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/output_files.sh $<TARGET_FILE:mpgc>
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli_output_files PROPERTIES TIMEOUT 120)
+  add_test(NAME cli_segment
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/segment_cli.sh $<TARGET_FILE:mpgc>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli_segment PROPERTIES TIMEOUT 120)
   add_test(NAME cli_report_browser
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.sh $<TARGET_FILE:mpgc>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_browser)

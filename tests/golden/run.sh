@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Golden tests: for every tests/golden/**/NAME.mpg (or NAME.gen, a script whose stdout is the
-# input), run `mpgc ARGS NAME.mpg` from the file's folder, where ARGS come from NAME.args
+# input, or NAME.csv with a NAME.args, a recording for `mpgc segment`), run `mpgc ARGS NAME.mpg` from the file's folder, where ARGS come from NAME.args
 # (default: check), and compare stdout, stderr and the exit code with NAME.stdout, NAME.stderr
 # and NAME.exit. Names starting with `error.` must exit non-zero. The stdout of a test whose
 # ARGS hold --json is compared at 6 significant digits (every decimal number is rewritten with
@@ -26,13 +26,16 @@ while IFS= read -r input; do
   case "$input" in *"$filter"*) ;; *) continue ;; esac
   grep -q '^module ' "$input" && continue
   expect="$dir/$name"
+  # A .csv input (a recording for `mpgc segment`) is a test only with its .args.
+  case "$input" in *.csv) [ -f "$expect.args" ] || continue ;; esac
   args="check"; [ -f "$expect.args" ] && args=$(cat "$expect.args")
-  workdir="$dir"
+  workdir="$dir"; file="$base"
   if [ "${base##*.}" = "gen" ]; then
+    file="$name.mpg"
     workdir="$tmp/gen"; mkdir -p "$workdir"
     bash "$input" > "$workdir/$name.mpg"
   fi
-  (cd "$workdir" && timeout 20 "$mpgc" $args "$name.mpg" > "$tmp/out" 2> "$tmp/err"; echo $? > "$tmp/code")
+  (cd "$workdir" && timeout 20 "$mpgc" $args "$file" > "$tmp/out" 2> "$tmp/err"; echo $? > "$tmp/code")
   code=$(cat "$tmp/code")
   expected_out="$expect.stdout"
   case " $args " in
@@ -50,7 +53,7 @@ while IFS= read -r input; do
   [ "$code" = "$(cat "$expect.exit")" ] || { echo "FAIL $expect: exit $code, expected $(cat "$expect.exit")"; ok=0; }
   case "$name" in error.*) [ "$code" != 0 ] || { echo "FAIL $expect: an error. test exited 0"; ok=0; } ;; esac
   if [ $ok = 1 ]; then pass=$((pass+1)); else fail=$((fail+1)); fi
-done < <(find "$root" -type f \( -name '*.mpg' -o -name '*.gen' \) | sort)
+done < <(find "$root" -type f \( -name '*.mpg' -o -name '*.gen' -o -name '*.csv' \) | sort)
 [ $update = 1 ] && { echo "golden files refreshed"; exit 0; }
 echo "golden: $pass passed, $fail failed"
 [ $fail = 0 ]

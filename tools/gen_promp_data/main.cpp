@@ -3,7 +3,8 @@
 // hand performing the demonstrations of examples/<task>/demos.txt, writes the CSV segments,
 // learns the library with mpg::promp and checks the designed categories and connectivity
 // (docs/figures/ is drawn by mpgc: scripts/figures.sh).
-// Usage: gen_promp_data [REPO_ROOT] [--seed N]
+// Usage: gen_promp_data [REPO_ROOT] [--seed N] [--recordings] (--recordings: only the
+// continuous recordings of examples/tictactoe/recordings/ for `mpgc segment`)
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
@@ -187,6 +188,64 @@ int run_task(const gen::Task& task, const fs::path& root, std::uint64_t seed) {
   return report.failures == 0 ? 0 : 1;
 }
 
+// Continuous recordings for `mpgc segment` (docs/tutorial.md): every distinct demonstration
+// of demos.txt four times, each one simulated run from home, the primitives joined where the last
+// ended, in recordings/turn_NN.csv.
+int run_recordings(const gen::Task& task, const fs::path& root, std::uint64_t seed) {
+  const fs::path dir = root / "examples" / task.name;
+  auto demo_text = promp::read_text_file((dir / "demos.txt").string());
+  if (!demo_text) {
+    std::fprintf(stderr, "%s\n", demo_text.error().c_str());
+    return 1;
+  }
+  std::vector<std::string> names;
+  for (const auto& entry : task.primitives) names.push_back(entry.first);
+  auto demos = promp::read_demos(*demo_text, names, (dir / "demos.txt").string());
+  if (!demos) {
+    std::fprintf(stderr, "%s\n", demos.error().c_str());
+    return 1;
+  }
+  std::vector<std::vector<int>> order;
+  for (const auto& d : *demos)
+    if (std::find(order.begin(), order.end(), d) == order.end()) order.push_back(d);
+  std::mt19937_64 rng(seed);
+  const fs::path out = dir / "recordings";
+  fs::create_directories(out);
+  int n = 0;
+  for (int copy = 0; copy < 4; ++copy) {
+    for (const auto& demo : order) {
+      auto normal = [](std::mt19937_64& g) { return promp::standard_normal(g); };
+      Eigen::VectorXd state(8);
+      const gen::PrimitiveSpec& home = task.primitives.at("home");
+      for (int j = 0; j < 7; ++j) state(j) = home.goal(j) + 0.02 * normal(rng);
+      state(7) = 0.02 * normal(rng);
+      double clock = 0.0;
+      promp::Segment rec;
+      rec.dof_names = gen::dof_names();
+      std::vector<double> time;
+      std::vector<Eigen::RowVectorXd> rows;
+      for (int index : demo) {
+        const std::string& name = names[static_cast<std::size_t>(index)];
+        const promp::Segment seg = gen::simulate(name, task.primitives.at(name), state, clock, rng);
+        for (Eigen::Index t = time.empty() ? 0 : 1; t < seg.demo.time.size(); ++t) {
+          time.push_back(seg.demo.time(t));
+          rows.push_back(seg.demo.positions.row(t));
+        }
+      }
+      rec.demo.time =
+          Eigen::Map<const Eigen::VectorXd>(time.data(), static_cast<Eigen::Index>(time.size()));
+      rec.demo.positions.resize(static_cast<Eigen::Index>(rows.size()), 8);
+      for (size_t t = 0; t < rows.size(); ++t)
+        rec.demo.positions.row(static_cast<Eigen::Index>(t)) = rows[t];
+      if (!write_text(out / fmt::format("turn_{:02}.csv", ++n),
+                      promp::segment_to_csv(rec, kDigits)))
+        return 1;
+    }
+  }
+  std::printf("== %s: %d recordings in %s\n", task.name.c_str(), n, out.string().c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -194,12 +253,15 @@ int main(int argc, char** argv) {
   try {
     fs::path root = ".";
     std::uint64_t seed = 20260514;
+    bool recordings = false;
     for (int i = 1; i < argc; ++i) {
       const std::string arg = argv[i];
       if (arg == "--seed" && i + 1 < argc) {
         seed = std::stoull(argv[++i]);
+      } else if (arg == "--recordings") {
+        recordings = true;
       } else if (arg == "-h" || arg == "--help") {
-        std::printf("usage: gen_promp_data [REPO_ROOT] [--seed N]\n");
+        std::printf("usage: gen_promp_data [REPO_ROOT] [--seed N] [--recordings]\n");
         return 0;
       } else if (arg == "-") {  // the output is a folder of files, not one stream
         std::fprintf(stderr, "gen_promp_data: REPO_ROOT is a folder; '-' (stdout) cannot be one\n");
@@ -208,6 +270,7 @@ int main(int argc, char** argv) {
         root = arg;
       }
     }
+    if (recordings) return run_recordings(gen::tictactoe_task(), root, seed + 2);
     int rc = 0;
     rc |= run_task(gen::tictactoe_task(), root, seed);
     rc |= run_task(gen::assembly_task(), root, seed + 1);

@@ -93,5 +93,6 @@ void add_induce_commands(Registry& registry);  ///< induce, score (cmd_induce.cp
 void add_run_command(Registry& registry);      ///< run (cmd_run.cpp)
 void add_report_command(Registry& registry);   ///< report (cmd_report.cpp)
 void add_lsp_command(Registry& registry);      ///< lsp (cmd_lsp.cpp)
+void add_segment_command(Registry& registry);  ///< segment (cmd_segment.cpp)
 
 }  // namespace mpg::cli

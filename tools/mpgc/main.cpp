@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   add_compile_command(registry);
   add_pcfg_commands(registry);
   add_promp_command(registry);
+  add_segment_command(registry);
   add_induce_commands(registry);
   add_run_command(registry);
   add_report_command(registry);
