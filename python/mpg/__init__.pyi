@@ -87,6 +87,11 @@ class Program:
 
 def compile(source: Path, renormalize: bool = False, warnings_as_errors: bool = False) -> Program: ...
 def read_demonstrations(path: Path) -> list[list[str]]: ...
+def segment(recordings: Sequence[Path | npt.ArrayLike], dofs: Sequence[str] | None = None,
+            output: Path | None = None,
+            categories: Union[Path, Sequence[Mapping[str, Any]], None] = None,
+            names: Path | None = None, seed: int = 1, basis: int = 10, basis_kind: str = "rbf",
+            k_min: int = 1, k_max: int = 30) -> dict[str, Any]: ...
 def induce(seqs: Demonstrations, library: promp.Library | Path | None = None, *,
            iterations: int = 400, seed: int = 1, chains: int | None = None,
            prior: str | None = None, eta_rules: float | None = None, eta_productions: float = 2.0,

@@ -86,6 +86,7 @@ py::array_t<double> to_numpy(const Eigen::VectorXd& v);
 void bind_program(py::module_& m);
 void bind_induce(py::module_& m);
 void bind_promp(py::module_& m);
+void bind_segment(py::module_& m);  ///< mpg.segment (promp.cpp)
 void bind_run(py::module_& m);
 
 }  // namespace mpg::python

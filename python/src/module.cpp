@@ -173,6 +173,7 @@ PYBIND11_MODULE(_mpg, m) {
   bind_induce(m);
   auto promp = m.def_submodule("promp", "ProMP libraries: learn, load, save, condition, connect.");
   bind_promp(promp);
+  bind_segment(m);
   bind_run(m);
   // Show the public names where users import them from (mpg.Program, mpg.promp.Library).
   for (const char* name :

@@ -7,6 +7,7 @@
 #include "runtime/promp/categories.hpp"
 #include "runtime/promp/connectivity.hpp"
 #include "runtime/promp/demos.hpp"
+#include "runtime/promp/segmentation.hpp"
 #include "runtime/promp/segments.hpp"
 #include "util/files.hpp"
 
@@ -43,11 +44,7 @@ promp::Segment segment_of(const std::string& name, const py::handle& values,
 /// both read by promp::parse_categories; None gives one category with every DOF.
 std::vector<promp::Category> categories_of(const py::handle& categories,
                                            const std::vector<std::string>& dofs) {
-  if (categories.is_none()) {
-    promp::Category all{"all", {}, 0.0};
-    for (std::size_t d = 0; d < dofs.size(); ++d) all.dofs.push_back(static_cast<int>(d));
-    return {all};
-  }
+  if (categories.is_none()) return promp::all_dofs_category(static_cast<int>(dofs.size()));
   std::string text, name;
   if (py::isinstance<py::str>(categories) || py::hasattr(categories, "__fspath__")) {
     name = path_string(categories);
@@ -92,6 +89,80 @@ Lib learn(const py::dict& segments, const std::vector<std::string>& dofs, int ba
   auto h = std::make_shared<LibraryHandle>();
   h->library = std::move(**lib);
   return h;
+}
+
+/// Recordings: paths of CSV files (read_segment_csv), or (T, 1 + D) arrays with `dofs`.
+std::vector<promp::Segment> recordings_of(const py::sequence& recordings, const py::handle& dofs) {
+  std::vector<promp::Segment> out;
+  std::size_t i = 0;
+  for (const py::handle r : recordings) {
+    if (py::isinstance<py::str>(r) || py::hasattr(r, "__fspath__")) {
+      auto s = promp::read_segment_csv(path_string(r));
+      if (!s) raise_error(s.error());
+      out.push_back(std::move(*s));
+    } else {
+      if (dofs.is_none()) raise_value_error("dofs: needed when recordings are arrays");
+      out.push_back(segment_of("recording", r, dofs.cast<std::vector<std::string>>(), i));
+      out.back().source = "recording " + std::to_string(i);
+    }
+    ++i;
+  }
+  if (out.empty()) raise_value_error("recordings: no recordings");
+  return out;
+}
+
+py::dict segment(const py::sequence& recordings, const py::handle& dofs, const py::handle& output,
+                 const py::handle& categories, const py::handle& names, std::uint64_t seed,
+                 int basis, const std::string& basis_kind, int k_min, int k_max) {
+  const std::vector<promp::Segment> recs = recordings_of(recordings, dofs);
+  auto kind = promp::basis_kind_from_name(basis_kind);
+  if (!kind) raise_value_error("basis_kind must be rbf or von_mises");
+  if (basis < 1 || basis > 10000) raise_value_error("basis must be in [1, 10000]");
+  promp::SegmentationOptions options;
+  options.learn.basis = promp::make_basis(*kind, basis);
+  options.seed = seed;
+  options.k_min = k_min;
+  options.k_max = k_max;
+  if (!categories.is_none()) options.categories = categories_of(categories, recs.front().dof_names);
+  if (!names.is_none()) {
+    const std::string path = path_string(names);
+    std::string error;
+    auto text = read_file(path, error);
+    if (!text) raise_error(error);
+    std::vector<std::string> sources;
+    for (const auto& r : recs) sources.push_back(r.source);
+    auto parsed = promp::parse_segment_names(*text, path, sources);
+    if (!parsed) raise_error(parsed.error());
+    options.names = std::move(*parsed);
+  }
+  std::optional<Expected<promp::Segmentation>> seg;
+  {
+    py::gil_scoped_release release;
+    seg.emplace(promp::segment_recordings(recs, options));
+  }
+  if (!*seg) raise_error((*seg).error());
+  const promp::Segmentation& result = **seg;
+  if (!output.is_none()) {
+    std::string error;
+    if (!promp::write_segmentation(path_string(output), result, recs, error)) raise_error(error);
+  }
+  py::list per_recording, demos;
+  for (std::size_t r = 0; r < recs.size(); ++r) {
+    const promp::RecordingSegmentation& rs = result.recordings[r];
+    py::list labels, times;
+    for (int l : rs.labels) labels.append(result.library.primitives[static_cast<size_t>(l)].name);
+    for (Eigen::Index b : rs.boundaries) times.append(recs[r].demo.time(b));
+    demos.append(labels);
+    per_recording.append(py::dict(py::arg("source") = recs[r].source,
+                                  py::arg("boundaries") = rs.boundaries,
+                                  py::arg("boundary_times") = times, py::arg("labels") = labels,
+                                  py::arg("log_likelihood") = rs.log_likelihood));
+  }
+  auto h = std::make_shared<LibraryHandle>();
+  h->library = result.library;
+  if (!output.is_none()) h->path = path_string(output) + "/library.promp.json";
+  return py::dict(py::arg("K") = result.K, py::arg("library") = h, py::arg("demos") = demos,
+                  py::arg("recordings") = per_recording);
 }
 
 void save(LibraryHandle& h, const py::handle& path, int digits) {
@@ -250,6 +321,16 @@ std::shared_ptr<LibraryHandle> load_library(const py::handle& path) {
   if (!lib) raise_error(lib.error());
   h->library = std::move(*lib);
   return h;
+}
+
+void bind_segment(py::module_& m) {
+  m.def("segment", &segment, py::arg("recordings"), py::arg("dofs") = py::none(),
+        py::arg("output") = py::none(), py::arg("categories") = py::none(),
+        py::arg("names") = py::none(), py::arg("seed") = 1, py::arg("basis") = 10,
+        py::arg("basis_kind") = "rbf", py::arg("k_min") = 1, py::arg("k_max") = 30,
+        "Segments continuous recordings (CSV paths, or (T, 1 + D) arrays with `dofs`) into "
+        "primitives (`mpgc segment`): a dict {K, library, demos, recordings}; with `output` it "
+        "writes the folder mpgc segment -o writes.");
 }
 
 void bind_promp(py::module_& m) {
