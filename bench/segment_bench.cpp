@@ -1,0 +1,252 @@
+// SPDX-License-Identifier: Apache-2.0
+// bench_segment (issue 28 item 3): continuous recordings synthesised from the induction suite's
+// tasks with their synthetic libraries (and the tic-tac-toe example), segmented by
+// promp::segment_recordings at several noise levels: boundary F1 (a boundary counts within
+// +-5 % of its segment's duration), the adjusted Rand index of the per-sample labels, K exact,
+// and end to end (segment then induce against induce from the true labels: equal languages up
+// to renaming). Usage: bench_segment [--tasks N] [--noise a,b,...] [--demos N] [--min-f1 X]
+// [--no-induce] [--speed]
+#include <fmt/format.h>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bench/suite/suite_run.hpp"
+#include "bench/suite/task_suite.hpp"
+#include "runtime/promp/segmentation.hpp"
+#include "runtime/promp/synthesize.hpp"
+
+using namespace mpg;
+
+namespace {
+
+struct Args {
+  std::size_t tasks = 0;  // 0: every task of the suite
+  std::vector<double> noise{0.001, 0.002, 0.005, 0.01};
+  std::size_t demos = 20;
+  double min_f1 = -1.0;  // with --min-f1: exit 1 when the mean F1 at the first level is lower
+  bool speed = false;    // --speed: 10 recordings of 60 s at 100 Hz with 8 DOFs, timed
+  bool induce = true;    // --no-induce: skip the end-to-end column (the ctest slice)
+};
+
+struct Score {
+  double f1 = 0, ari = 0, seconds = 0;
+  bool k_exact = false, end_to_end = false;
+};
+
+// Boundary F1: a found interior boundary matches an unmatched true one within 5 % of the
+// duration (samples) of the true segment it ends; greedy in order.
+double boundary_f1(const std::vector<Eigen::Index>& truth, const std::vector<Eigen::Index>& found) {
+  std::vector<char> used(truth.size(), 0);
+  int tp = 0;
+  for (size_t j = 1; j + 1 < found.size(); ++j) {
+    for (size_t i = 1; i + 1 < truth.size(); ++i) {
+      const double tol = 0.05 * static_cast<double>(truth[i] - truth[i - 1]);
+      if (!used[i] && std::abs(static_cast<double>(found[j] - truth[i])) <= tol) {
+        used[i] = 1;
+        ++tp;
+        break;
+      }
+    }
+  }
+  const double nt = static_cast<double>(truth.size()) - 2,
+               nf = static_cast<double>(found.size()) - 2;
+  if (nt + nf == 0) return 1.0;
+  return 2.0 * tp / (nt + nf);
+}
+
+// Adjusted Rand index (Hubert and Arabie 1985) of two labelings.
+double adjusted_rand(const std::vector<int>& a, const std::vector<int>& b) {
+  std::map<std::pair<int, int>, double> nij;
+  std::map<int, double> ai, bj;
+  for (size_t i = 0; i < a.size(); ++i) {
+    nij[{a[i], b[i]}] += 1;
+    ai[a[i]] += 1;
+    bj[b[i]] += 1;
+  }
+  auto c2 = [](double n) { return n * (n - 1) / 2; };
+  double index = 0, sa = 0, sb = 0;
+  for (auto& [k, v] : nij) index += c2(v);
+  for (auto& [k, v] : ai) sa += c2(v);
+  for (auto& [k, v] : bj) sb += c2(v);
+  const double expected = sa * sb / c2(static_cast<double>(a.size()));
+  const double max = (sa + sb) / 2;
+  return max == expected ? 1.0 : (index - expected) / (max - expected);
+}
+
+// Per-sample labels of a segmentation (the boundary sample goes to the later segment).
+void sample_labels(const std::vector<Eigen::Index>& b, const std::vector<int>& l,
+                   std::vector<int>& out) {
+  for (size_t i = 0; i + 1 < b.size(); ++i)
+    for (Eigen::Index t = b[i]; t < b[i + 1] + (i + 2 == b.size() ? 1 : 0); ++t)
+      out.push_back(l[i]);
+}
+
+Score run_task(const suite::Task* task, const promp::Library& lib,
+               const std::vector<std::vector<int>>& sequences, double noise, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  promp::SynthesisOptions so;
+  so.noise = noise;
+  std::vector<promp::SyntheticRecording> recs;
+  std::vector<promp::Segment> in;
+  for (const auto& s : sequences) {
+    recs.push_back(promp::synthesize_recording(lib, s, so, rng));
+    recs.back().recording.source = fmt::format("rec{}.csv", recs.size());
+    in.push_back(recs.back().recording);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  auto seg = promp::segment_recordings(in);
+  Score sc;
+  sc.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!seg) {
+    std::fprintf(stderr, "segment: %s\n", seg.error().c_str());
+    return sc;
+  }
+  std::vector<int> truth, found;
+  std::set<int> used;
+  double f1 = 0;
+  for (size_t r = 0; r < recs.size(); ++r) {
+    f1 += boundary_f1(recs[r].boundaries, seg->recordings[r].boundaries);
+    sample_labels(recs[r].boundaries, recs[r].labels, truth);
+    sample_labels(seg->recordings[r].boundaries, seg->recordings[r].labels, found);
+    used.insert(recs[r].labels.begin(), recs[r].labels.end());
+  }
+  sc.f1 = f1 / static_cast<double>(recs.size());
+  sc.ari = adjusted_rand(truth, found);
+  sc.k_exact = seg->K == static_cast<int>(used.size());
+  if (task == nullptr) return sc;
+  // End to end: every found label renamed to the true primitive it overlaps most.
+  std::map<int, std::map<int, int>> overlap;
+  for (size_t i = 0; i < truth.size(); ++i) ++overlap[found[i]][truth[i]];
+  std::map<int, int> rename;
+  for (auto& [f, m] : overlap)
+    rename[f] = std::max_element(m.begin(), m.end(), [](auto& a, auto& b) {
+                  return a.second < b.second;
+                })->first;
+  std::vector<suite::Sequence> true_demos, seg_demos;
+  for (size_t r = 0; r < recs.size(); ++r) {
+    suite::Sequence t, s;
+    for (int l : recs[r].labels)
+      t.push_back(
+          static_cast<std::uint32_t>(lib.index_of(lib.primitives[static_cast<size_t>(l)].name)));
+    for (int l : seg->recordings[r].labels) s.push_back(static_cast<std::uint32_t>(rename[l]));
+    true_demos.push_back(std::move(t));
+    seg_demos.push_back(std::move(s));
+  }
+  const grammar::InduceOptions options;
+  const suite::Induced a = suite::induce_task(*task, true_demos, options);
+  const suite::Induced b = suite::induce_task(*task, seg_demos, options);
+  sc.end_to_end = suite::bounded_equal(a.grammar, 0, b.grammar, 0, 12, 20000);
+  return sc;
+}
+
+// The speed figure of issue 28: 10 recordings of 60 s at 100 Hz over the 8 DOFs of the first
+// mixed task's library, primitives drawn uniformly (grammar-free), segmented once.
+int speed(const std::vector<suite::Task>& tasks) {
+  const suite::Task& task = tasks[6 * 6];
+  const promp::Library lib = suite::task_library(task);
+  std::mt19937_64 rng(5);
+  std::vector<promp::Segment> in;
+  for (int r = 0; r < 10; ++r) {
+    std::vector<int> seq;
+    for (int i = 0; i < 60; ++i) seq.push_back(static_cast<int>(rng() % lib.primitives.size()));
+    in.push_back(promp::synthesize_recording(lib, seq, {}, rng).recording);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  auto seg = promp::segment_recordings(in);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!seg) return 1;
+  std::printf(
+      "speed: 10 recordings of %.1f s (%ld samples) x %zu DOFs: %.2f s, K = %d (true %zu)\n",
+      in[0].demo.time(in[0].demo.time.size() - 1), static_cast<long>(in[0].demo.time.size()),
+      lib.dof_names.size(), s, seg->K, lib.primitives.size());
+  return 0;
+}
+
+bool parse(int argc, char** argv, Args& a) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (i + 1 >= argc && arg != "--speed" && arg != "--no-induce") return false;
+    if (arg == "--speed" || arg == "--no-induce") {
+      (arg == "--speed" ? a.speed : a.induce) = arg == "--speed";
+      continue;
+    }
+    if (arg == "--tasks") {
+      a.tasks = std::strtoul(argv[++i], nullptr, 10);
+    } else if (arg == "--demos") {
+      a.demos = std::strtoul(argv[++i], nullptr, 10);
+    } else if (arg == "--min-f1") {
+      a.min_f1 = std::atof(argv[++i]);
+    } else if (arg == "--noise") {
+      a.noise.clear();
+      std::istringstream in(argv[++i]);
+      std::string item;
+      while (std::getline(in, item, ',')) a.noise.push_back(std::atof(item.c_str()));
+    } else {
+      return false;
+    }
+  }
+  return !a.noise.empty();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  if (!parse(argc, argv, args)) {
+    std::fprintf(stderr,
+                 "usage: bench_segment [--tasks N] [--noise a,b,...] [--demos N] [--min-f1 X] "
+                 "[--no-induce] [--speed]\n");
+    return 2;
+  }
+  std::vector<suite::Task> tasks = suite::make_suite(1);
+  if (args.speed) return speed(tasks);
+  if (args.tasks > 0 && args.tasks < tasks.size()) {
+    // Interleave the families: task k of family f is at 6 f + k.
+    std::vector<suite::Task> pick;
+    for (std::size_t i = 0; pick.size() < args.tasks; ++i)
+      pick.push_back(tasks[(i % 7) * 6 + (i / 7) % 6]);
+    tasks = std::move(pick);
+  }
+  std::vector<promp::Library> libs;
+  for (const auto& t : tasks) libs.push_back(suite::task_library(t));
+  std::printf(
+      "| noise (sd) | tasks | boundary F1 | ARI | K exact | end-to-end equal | s per task |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
+  double first_f1 = 0;
+  for (size_t level = 0; level < args.noise.size(); ++level) {
+    const double noise = args.noise[level];
+    double f1 = 0, ari = 0, secs = 0;
+    int k = 0, e2e = 0;
+    for (size_t t = 0; t < tasks.size(); ++t) {
+      std::vector<std::vector<int>> seqs;
+      for (const auto& d : suite::sample_demonstrations(tasks[t], args.demos, 1)) {
+        std::vector<int> s;
+        for (auto x : d) s.push_back(libs[t].index_of(tasks[t].alphabet[x]));
+        seqs.push_back(std::move(s));
+      }
+      const Score sc = run_task(args.induce ? &tasks[t] : nullptr, libs[t], seqs, noise, 7 + t);
+      f1 += sc.f1;
+      ari += sc.ari;
+      secs += sc.seconds;
+      k += sc.k_exact;
+      e2e += sc.end_to_end;
+      if (std::getenv("BENCH_SEGMENT_VERBOSE"))
+        std::fprintf(stderr, "  %s noise %g: F1 %.3f ARI %.3f K %s e2e %s\n", tasks[t].name.c_str(),
+                     noise, sc.f1, sc.ari, sc.k_exact ? "exact" : "off",
+                     sc.end_to_end ? "equal" : "differs");
+    }
+    const double n = static_cast<double>(tasks.size());
+    if (level == 0) first_f1 = f1 / n;
+    std::printf("| %g | %zu | %.3f | %.3f | %.0f %% | %.0f %% | %.2f |\n", noise, tasks.size(),
+                f1 / n, ari / n, 100.0 * k / n, 100.0 * e2e / n, secs / n);
+  }
+  return args.min_f1 >= 0 && first_f1 < args.min_f1 ? 1 : 0;
+}
