@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
-#include "ir/files.hpp"
+#include "util/files.hpp"
 #include "runtime/promp/segmentation_model.hpp"
 
 namespace mpg::promp {
