@@ -207,25 +207,25 @@ bool fit_model(const Context& ctx, const std::vector<Demonstration>& demos, doub
     for (Eigen::Index d = 0; d < D; ++d)
       Psi[static_cast<size_t>(m)].block(d, d * n, 1, n) = phi.transpose();
   }
-  const Eigen::MatrixXd SigmaPsi0T = p->Sigma_w * Psi[0].transpose();  // Dn x D
-  Eigen::MatrixXd S00 = Psi[0] * SigmaPsi0T;
-  S00 += p->Sigma_obs;
+  const Eigen::MatrixXd Sigma_Psi0T = p->Sigma_w * Psi[0].transpose();  // Dn x D
+  Eigen::MatrixXd S_00 = Psi[0] * Sigma_Psi0T;
+  S_00 += p->Sigma_obs;
   model.mean.resize(M, D);
   model.inv_var = Eigen::MatrixXd::Ones(M, D);
   model.G.assign(static_cast<size_t>(M), Eigen::VectorXd::Zero(D));
   model.log_norm = 0.0;
   for (Eigen::Index m = 0; m < M; ++m) {
-    const Eigen::MatrixXd& Pm = Psi[static_cast<size_t>(m)];
-    model.mean.row(m) = (Pm * p->mu_w).transpose();  // Eq. 5
+    const Eigen::MatrixXd& Psi_m = Psi[static_cast<size_t>(m)];
+    model.mean.row(m) = (Psi_m * p->mu_w).transpose();  // Eq. 5
     if (m == 0) continue;
     // Each DOF conditioned on its own start only (a diagonal gain).
-    const Eigen::VectorXd Sz0 = (Pm * SigmaPsi0T).diagonal();
-    const Eigen::VectorXd Szz = (Pm * p->Sigma_w * Pm.transpose()).diagonal();
+    const Eigen::VectorXd S_z0 = (Psi_m * Sigma_Psi0T).diagonal();
+    const Eigen::VectorXd S_zz = (Psi_m * p->Sigma_w * Psi_m.transpose()).diagonal();
     // The gain is clamped to [0, 1]: a start offset persists or fades, it never flips, so
     // one primitive cannot explain two opposite movements (close and open) by its start.
-    const Eigen::VectorXd G = Sz0.cwiseQuotient(S00.diagonal()).cwiseMax(0.0).cwiseMin(1.0);
+    const Eigen::VectorXd G = S_z0.cwiseQuotient(S_00.diagonal()).cwiseMax(0.0).cwiseMin(1.0);
     const Eigen::VectorXd var =
-        (Szz - 2.0 * G.cwiseProduct(Sz0) + G.cwiseProduct(G).cwiseProduct(S00.diagonal()) +
+        (S_zz - 2.0 * G.cwiseProduct(S_z0) + G.cwiseProduct(G).cwiseProduct(S_00.diagonal()) +
          p->Sigma_obs.diagonal())
             .cwiseMax(1e-12);
     model.G[static_cast<size_t>(m)] = G;
