@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
-#include "util/files.hpp"
 #include "runtime/promp/segmentation_model.hpp"
+#include "util/files.hpp"
 
 namespace mpg::promp {
 
