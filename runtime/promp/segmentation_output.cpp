@@ -151,8 +151,8 @@ Expected<std::vector<NamedExample>> parse_segment_names(
         fmt::format("{}: expected an object {{\"NAME\": {{recording, t0, t1}}}}", filename));
   std::vector<NamedExample> out;
   for (const auto& item : j.items()) {
-    // Copies, not a structured binding: clang's lambdas cannot capture one.
-    const std::string name = item.key();
+    // Named references, not a structured binding: clang's lambdas cannot capture one.
+    const std::string& name = item.key();
     const nlohmann::json& v = item.value();
     auto bad = [&](const std::string& what) {
       return make_error(fmt::format("{}: '{}': {}", filename, name, what));
