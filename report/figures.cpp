@@ -249,7 +249,8 @@ Figure run_figure(const runtime::Executable& exe, const runtime::TreeNode& tree,
       if (!driven.empty() && std::find(driven.begin(), driven.end(), d) == driven.end()) continue;
       const double duration = ts.promp ? ts.promp->duration : 0.0;
       for (const runtime::Conditioning& c : ts.conditionings) {
-        if (c.label == "transition" || c.point.size() <= d) continue;
+        if (c.label == "transition" || c.label == "transition_velocity" || c.point.size() <= d)
+          continue;
         marks.x.push_back(traj.segment_start[k] + c.phase * duration);
         marks.y.push_back(c.point(d));
       }

@@ -44,7 +44,7 @@ std::string run_numbers(const RunPart& run) {
   for (std::size_t k = 0; k < seq.size(); ++k) {
     std::string traversed;
     for (const runtime::Conditioning& c : seq[k]->terminal.conditionings)
-      if (c.label != "transition" && c.label != "goal")
+      if (c.is_traversed())
         traversed += fmt::format("{}{} at phase {:.2f}: {} ({:.2f} σ before)",
                                  traversed.empty() ? "" : "<br>", escape(c.label), c.phase,
                                  point_text(c.point), c.distance);

@@ -4,8 +4,10 @@
 // endpoint of a terminal), bound by name at lowering. Semantics and tolerances: docs/runtime.md.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "runtime/executable.hpp"

@@ -39,7 +39,7 @@ std::vector<std::string> terminal_lines(const Executable& exe, const TreeNode& n
   std::string kw = keywords_text(info, n);
   if (!kw.empty()) lines.push_back(fmt::format("keywords: {}", kw));
   for (const Conditioning& cd : n.terminal.conditionings)
-    if (cd.label != "transition" && cd.label != "goal")  // the tree shows targets
+    if (cd.is_traversed())  // the tree shows targets
       lines.push_back(
           fmt::format("{} = {} at phase {:.2f}", cd.label, point_text(cd.point, 2), cd.phase));
   return lines;
@@ -248,51 +248,14 @@ std::vector<double> transition_jumps(const Executable& exe, const TreeNode& tree
   return jumps;
 }
 
-Trajectory build_trajectory(const Executable& exe, const TreeNode& tree, double dt) {
-  Trajectory tr;
-  auto seq = leaves(tree);
-  int D = exe.n_dofs;
-  std::vector<Eigen::VectorXd> means, sigmas;
-  Eigen::VectorXd m, s;
-  double t0 = 0.0;
-  for (std::size_t k = 0; k < seq.size(); ++k) {
-    const SymbolInfo& info = exe.symbols[seq[k]->symbol];
-    if (!info.primitive) continue;
-    double T = current_promp(info, seq[k]->terminal).duration;
-    tr.segment_start.push_back(t0);
-    bool last = k + 1 == seq.size();
-    for (int i = 0;; ++i) {
-      double t = i * dt;
-      if (t >= T - 1e-12) {
-        if (!last) break;
-        t = T;
-      }
-      state_at(exe, *seq[k], t / T, m, s);
-      tr.t.push_back(t0 + t);
-      tr.segment.push_back(static_cast<int>(k));
-      means.push_back(m);
-      sigmas.push_back(s);
-      if (t == T) break;
-    }
-    t0 += T;
-  }
-  tr.duration = t0;
-  tr.mean.resize(static_cast<Eigen::Index>(means.size()), D);
-  tr.sigma.resize(static_cast<Eigen::Index>(means.size()), D);
-  for (std::size_t i = 0; i < means.size(); ++i) {
-    tr.mean.row(static_cast<Eigen::Index>(i)) = means[i].transpose();
-    tr.sigma.row(static_cast<Eigen::Index>(i)) = sigmas[i].transpose();
-  }
-  tr.jumps = transition_jumps(exe, tree);
-  return tr;
-}
-
 std::string trajectory_csv(const Executable& exe, const TreeNode& tree, const Trajectory& tr) {
   auto seq = leaves(tree);
   std::string out = "t,segment,primitive";
   for (const std::string& d : exe.dof_names) out += "," + d;
   for (const std::string& d : exe.dof_names) out += "," + d + "_lo";
   for (const std::string& d : exe.dof_names) out += "," + d + "_hi";
+  for (const std::string& d : exe.dof_names) out += "," + d + "_vel";
+  for (const std::string& d : exe.dof_names) out += "," + d + "_acc";
   out += "\n";
   for (std::size_t i = 0; i < tr.t.size(); ++i) {
     auto r = static_cast<Eigen::Index>(i);
@@ -303,6 +266,9 @@ std::string trajectory_csv(const Executable& exe, const TreeNode& tree, const Tr
       out += fmt::format(",{:.9g}", tr.mean(r, d) - 2.0 * tr.sigma(r, d));
     for (Eigen::Index d = 0; d < tr.mean.cols(); ++d)
       out += fmt::format(",{:.9g}", tr.mean(r, d) + 2.0 * tr.sigma(r, d));
+    for (Eigen::Index d = 0; d < tr.mean.cols(); ++d) out += fmt::format(",{:.9g}", tr.velocity(r, d));
+    for (Eigen::Index d = 0; d < tr.mean.cols(); ++d)
+      out += fmt::format(",{:.9g}", tr.acceleration(r, d));
     out += "\n";
   }
   return out;

@@ -11,6 +11,7 @@
 #include "ir/dot.hpp"
 #include "ir/source.hpp"
 #include "runtime/runtime.hpp"
+#include "runtime/trajectory.hpp"
 
 namespace mpg::runtime {
 
@@ -39,26 +40,12 @@ std::string format_explanation(const Executable& exe, const Explanation& why,
 std::string unsatisfiable_message(const Executable& exe, const Explanation* why,
                                   const SourceManager* sources);
 
-/// The concatenated conditioned mean trajectory of a produced sequence.
-struct Trajectory {
-  std::vector<double> t;              ///< seconds from the start of the sequence
-  std::vector<int> segment;           ///< index of the primitive in the sequence, per sample
-  Eigen::MatrixXd mean;               ///< samples x D, joint units
-  Eigen::MatrixXd sigma;              ///< samples x D, standard deviation, joint units
-  std::vector<double> segment_start;  ///< start time of each primitive, seconds
-  std::vector<double> jumps;          ///< max-abs jump at each transition (k -> k+1)
-  double duration = 0.0;              ///< seconds
-};
-
 /// The largest jump |end_k - start_{k+1}|_inf over the transitions of the sequence, joint units,
 /// one entry per transition (empty for one primitive or without a library).
 std::vector<double> transition_jumps(const Executable& exe, const TreeNode& tree);
 
-/// Samples every primitive of the sequence every `dt` seconds (phase t / duration) from its
-/// start up to, not including, its end; the last primitive also gets its end.
-Trajectory build_trajectory(const Executable& exe, const TreeNode& tree, double dt);
-
-/// CSV: `t,segment,primitive,<dof>…,<dof>_lo…,<dof>_hi…` with lo/hi = mean -/+ 2 sigma.
+/// CSV: `t,segment,primitive,<dof>…,<dof>_lo…,<dof>_hi…,<dof>_vel…,<dof>_acc…` with
+/// lo/hi = mean -/+ 2 sigma, velocities in units/s and accelerations in units/s^2.
 std::string trajectory_csv(const Executable& exe, const TreeNode& tree, const Trajectory& traj);
 
 /// One JSON object (no newline): ok, seed, sequence, tree, conditioning, trajectory summary;

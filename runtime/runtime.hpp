@@ -49,6 +49,10 @@ struct RunSettings {
   std::uint64_t max_open = Limits{}.max_open;    ///< open partial derivations of the search
   bool best = false;                             ///< the most probable satisfying derivation
   bool strict = false;                           ///< value errors stop the run
+  /// Phase-rate factor of every primitive (--speed F) and per primitive (--speed NAME=F).
+  double speed = 1.0;
+  std::vector<std::pair<std::string, double>> speeds;
+  Eigen::VectorXd start_velocity;  ///< the robot's velocity at the start, units/s (empty: 0)
 
   /// The options of a run with `seed` and the bound start parameters (one per
   /// Executable::param_names; nullopt takes the default).
@@ -64,6 +68,9 @@ struct RunSettings {
     ro.strict = strict;
     ro.promp.n_std = n_std;
     ro.promp.pin_end = !free_end;
+    ro.promp.speed = speed;
+    ro.promp.speeds = speeds;
+    ro.promp.start_velocity = start_velocity;
     ro.sources = sources;
     return ro;
   }

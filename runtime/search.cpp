@@ -14,6 +14,7 @@
 #include "runtime/interpreter.hpp"
 #include "runtime/stack.hpp"
 #include "runtime/targets.hpp"
+#include "runtime/transitions.hpp"
 #include "util/mix.hpp"
 
 namespace mpg::runtime {
@@ -354,6 +355,12 @@ RunResult search_once(const Executable& exe, const RunOptions& opts) {
     if (result.ok) {
       result.tree = found.start->frame.children[1];
       result.log_probability = found.log_p;
+      std::string plan_error;
+      if (!execute_plan(exe, result.tree, opts.promp, plan_error)) {
+        result.ok = false;
+        result.tree = nullptr;
+        result.error = RunError{std::move(plan_error), {}, {}};
+      }
     } else if (search.cut > 0) {
       result.error = RunError{depth_cut_message(search, st.limits.max_depth), {}, {}};
     }

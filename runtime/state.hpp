@@ -5,9 +5,11 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "runtime/executable.hpp"
@@ -21,6 +23,12 @@ struct Conditioning {
   double phase = 0.0;     ///< z in [0, 1]
   Eigen::VectorXd point;  ///< the full D-dimensional point (only `dofs` of it were used)
   double distance = 0.0;  ///< max over the DOFs of |y - mean| / sigma before conditioning
+
+  /// A target or via point it traversed: not its transition point, its kept goal or the
+  /// velocity it starts with ("transition_velocity", units/s).
+  [[nodiscard]] bool is_traversed() const {
+    return label != "transition" && label != "goal" && label != "transition_velocity";
+  }
 };
 
 /// The primitive of one terminal occurrence as conditioned so far. Copy-on-write: conditioning
@@ -115,6 +123,17 @@ struct PrompSettings {
   /// the end of its target-shaped mean, so where it started does not move where it ends.
   /// false: the end follows the start through Sigma_w's start/end covariance (--free-end).
   bool pin_end = true;
+  /// Velocity- and acceleration-continuous transitions (runtime/transitions.hpp). false: the
+  /// primitives as the search conditioned them, joined in position only.
+  bool smooth = true;
+  /// A transition velocity farther than this from the primitive's start velocity distribution
+  /// (Eq. 6, in standard deviations) stops the run; infinity: it is only reported.
+  double velocity_n_std = std::numeric_limits<double>::infinity();
+  double speed = 1.0;  ///< phase-rate factor of every primitive: duration / speed (> 0)
+  /// Per-primitive phase-rate factors by primitive name, applied on top of `speed`.
+  std::vector<std::pair<std::string, double>> speeds;
+  Eigen::VectorXd start_velocity;      ///< the robot's velocity at the start, units/s; empty: 0
+  Eigen::VectorXd start_acceleration;  ///< its acceleration, units/s^2; empty: 0
 };
 
 /// The mutable state of one run: RNG seed, memo table, counters, log sink, explain switch.

@@ -4,6 +4,7 @@
 // dict of arrays and, when no sequence satisfies the targets, the explanation.
 #include <tbb/parallel_for.h>
 
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
@@ -152,6 +153,8 @@ py::dict trajectory_dict(const runtime::Executable& exe, const runtime::TreeNode
   d["segment"] = py::array_t<int>(static_cast<py::ssize_t>(tr.segment.size()), tr.segment.data());
   d["primitive"] = py::module_::import("numpy").attr("array")(primitive, "str");
   d["q"] = to_numpy(tr.mean);
+  d["qd"] = to_numpy(tr.velocity);
+  d["qdd"] = to_numpy(tr.acceleration);
   d["sigma"] = to_numpy(tr.sigma);
   d["q_lo"] = to_numpy(Eigen::MatrixXd(tr.mean - 2.0 * tr.sigma));
   d["q_hi"] = to_numpy(Eigen::MatrixXd(tr.mean + 2.0 * tr.sigma));
@@ -199,7 +202,8 @@ Result to_result(const runtime::Executable& exe, const runtime::RunResult& r, st
 std::vector<Result> run_seeds(const ProgramHandle& h, const py::handle& library,
                               const py::dict& params, const std::vector<std::uint64_t>& seeds,
                               const RunSettings& s) {
-  if (!(s.dt > 0) || !(s.n_std > 0)) raise_value_error("dt and n_std must be > 0");
+  if (!(s.dt > 0) || !(s.n_std > 0) || !(s.speed > 0) || !std::isfinite(s.speed))
+    raise_value_error("dt, n_std and speed must be > 0");
   const auto lib = resolve_library(h, library);
   Diagnostics diags;
   auto exe = runtime::lower(h.program, lib ? &lib->library : nullptr, diags);
@@ -244,8 +248,9 @@ void bind_run(py::module_& m) {
                     "The parse tree as Graphviz dot text, as `mpgc run --dot` writes it.")
       .def_readonly(
           "trajectory", &Result::trajectory,
-          "Dict of arrays: t (s), segment, primitive, q, sigma, q_lo, q_hi (mean -/+ 2 sigma, "
-          "samples x D), segment_start, jumps, duration, dofs; None without a library.")
+          "Dict of arrays on the global time grid: t (s), segment, primitive, q, qd (units/s), qdd "
+          "(units/s^2), sigma (0 on held DOFs), q_lo, q_hi (mean -/+ 2 sigma, samples x D), "
+          "segment_start, jumps, duration, dofs; None without a library.")
       .def_readonly("explanation", &Result::explanation,
                     "Why no sequence satisfies the targets (ok False).")
       .def_readonly("error", &Result::error, "The error that stopped the run, or None.")
@@ -261,9 +266,10 @@ void bind_run(py::module_& m) {
       [](const ProgramHandle& h, const py::handle& library, const py::handle& start,
          const py::handle& targets, const py::handle& viapoints, const py::handle& params,
          std::uint64_t seed, double dt, double n_std, bool free_end, int max_depth,
-         std::uint64_t max_steps, std::uint64_t max_open, bool best, bool strict) {
+         std::uint64_t max_steps, std::uint64_t max_open, bool best, bool strict, double speed) {
         Result r = run_seeds(h, library, params_of(start, targets, viapoints, params), {seed},
-                             {dt, n_std, free_end, max_depth, max_steps, max_open, best, strict})
+                             {dt, n_std, free_end, max_depth, max_steps, max_open, best, strict,
+                              speed, {}, {}})
                        .front();
         if (!r.error.is_none()) raise_with(exceptions().run_error, py::str(r.error), {});
         if (!r.ok) {
@@ -279,7 +285,7 @@ void bind_run(py::module_& m) {
       py::arg("n_std") = kRunDefaults.n_std, py::arg("free_end") = kRunDefaults.free_end,
       py::arg("max_depth") = kRunDefaults.max_depth, py::arg("max_steps") = kRunDefaults.max_steps,
       py::arg("max_open") = kRunDefaults.max_open, py::arg("best") = kRunDefaults.best,
-      py::arg("strict") = kRunDefaults.strict,
+      py::arg("strict") = kRunDefaults.strict, py::arg("speed") = kRunDefaults.speed,
       "Runs the program once for targets (Sec. 8): `start` is the initial state (D values), "
       "`targets` maps each keyword to a list of points, `viapoints` is a list of points, `params` "
       "sets other start parameters by name. `library` is a promp.Library or a path (default: the "
@@ -293,9 +299,10 @@ void bind_run(py::module_& m) {
       [](const ProgramHandle& h, const std::vector<std::uint64_t>& seeds, const py::handle& library,
          const py::handle& start, const py::handle& targets, const py::handle& viapoints,
          const py::handle& params, double dt, double n_std, bool free_end, int max_depth,
-         std::uint64_t max_steps, std::uint64_t max_open, bool best, bool strict) {
+         std::uint64_t max_steps, std::uint64_t max_open, bool best, bool strict, double speed) {
         return run_seeds(h, library, params_of(start, targets, viapoints, params), seeds,
-                         {dt, n_std, free_end, max_depth, max_steps, max_open, best, strict});
+                         {dt, n_std, free_end, max_depth, max_steps, max_open, best, strict, speed,
+                          {}, {}});
       },
       py::arg("seeds"), py::arg("library") = py::none(), py::arg("start") = py::none(),
       py::arg("targets") = py::none(), py::arg("viapoints") = py::none(),
@@ -303,7 +310,7 @@ void bind_run(py::module_& m) {
       py::arg("n_std") = kRunDefaults.n_std, py::arg("free_end") = kRunDefaults.free_end,
       py::arg("max_depth") = kRunDefaults.max_depth, py::arg("max_steps") = kRunDefaults.max_steps,
       py::arg("max_open") = kRunDefaults.max_open, py::arg("best") = kRunDefaults.best,
-      py::arg("strict") = kRunDefaults.strict,
+      py::arg("strict") = kRunDefaults.strict, py::arg("speed") = kRunDefaults.speed,
       "Runs once per seed, in parallel without the GIL (`mpgc run -n`). Returns one Result per "
       "seed; unsatisfiable runs have ok False and an explanation, failed runs an error.");
 }

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace mpg::promp {
@@ -93,6 +94,54 @@ void basis_values_and_derivatives(const Basis& basis, double z, Eigen::Ref<Eigen
   const double ds = dphi.sum();
   phi /= s;
   dphi = (dphi - phi * ds) / s;
+}
+
+void basis_derivatives(const Basis& basis, double z, int order, Eigen::Ref<Eigen::MatrixXd> out) {
+  // With b_i = exp(e_i), S = sum_i b_i and phi_i = b_i / S, the derivatives of b_i follow from
+  // g_i = de_i/dz and its derivatives: b' = g b, b'' = (g' + g^2) b, b''' = (g'' + 3 g g' + g^3) b;
+  // those of phi from differentiating phi S = b (Leibniz):
+  // phi^(r) S = b^(r) - sum_{j<r} C(r, j) phi^(j) S^(r-j).
+  const double w2 = basis.width * basis.width;
+  const double two_pi = 2.0 * std::numbers::pi;
+  const double kappa = 1.0 / (two_pi * two_pi * w2);
+  double m = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < basis.n; ++i) {
+    const double c = basis_center(basis, i);
+    double e = 0.0, g = 0.0, g1 = 0.0, g2 = 0.0;
+    if (basis.kind == BasisKind::Rbf) {
+      const double d = z - c;
+      e = -d * d / (2.0 * w2);
+      g = -d / w2;
+      g1 = -1.0 / w2;
+    } else {
+      const double a = two_pi * (z - c);
+      e = kappa * (std::cos(a) - 1.0);
+      g = -kappa * two_pi * std::sin(a);
+      g1 = -kappa * two_pi * two_pi * std::cos(a);
+      g2 = kappa * two_pi * two_pi * two_pi * std::sin(a);
+    }
+    out(i, 0) = e;
+    if (order >= 1) out(i, 1) = g;
+    if (order >= 2) out(i, 2) = g1 + g * g;
+    if (order >= 3) out(i, 3) = g2 + 3.0 * g * g1 + g * g * g;
+    m = std::max(m, e);
+  }
+  // b_i, shifted by the largest exponent (the normalisation cancels the shift), then b^(r).
+  double S[4] = {0.0, 0.0, 0.0, 0.0};
+  for (int i = 0; i < basis.n; ++i) {
+    const double b = std::exp(out(i, 0) - m);
+    out(i, 0) = b;
+    for (int r = 1; r <= order; ++r) out(i, r) *= b;
+    for (int r = 0; r <= order; ++r) S[r] += out(i, r);
+  }
+  constexpr double kBinomial[4][4] = {{1, 0, 0, 0}, {1, 1, 0, 0}, {1, 2, 1, 0}, {1, 3, 3, 1}};
+  for (int i = 0; i < basis.n; ++i) {
+    for (int r = 0; r <= order; ++r) {
+      double v = out(i, r);
+      for (int j = 0; j < r; ++j) v -= kBinomial[r][j] * out(i, j) * S[r - j];
+      out(i, r) = v / S[0];
+    }
+  }
 }
 
 }  // namespace mpg::promp

@@ -49,6 +49,11 @@ void basis_values(const Basis& basis, double z, Eigen::Ref<Eigen::VectorXd> phi)
 void basis_values_and_derivatives(const Basis& basis, double z, Eigen::Ref<Eigen::VectorXd> phi,
                                   Eigen::Ref<Eigen::VectorXd> dphi);
 
+/// phi(z) and its phase derivatives up to `order` (0 to 3): column r of `out` (n x (order + 1))
+/// is d^r phi / d z^r, per unit phase^r (divide by duration^r for d^r/dt^r). The paper's
+/// Psi-dot is column 1 over the duration.
+void basis_derivatives(const Basis& basis, double z, int order, Eigen::Ref<Eigen::MatrixXd> out);
+
 /// The per-DOF design matrix: row k is phi(phases[k])^T, size phases.size() x n.
 template <class Phases>
 Eigen::MatrixXd basis_matrix(const Basis& basis, const Eigen::MatrixBase<Phases>& phases) {

@@ -17,7 +17,8 @@ Workspace::Workspace(const Basis& basis, int n_dofs)
       Sigma_PsiT(static_cast<Eigen::Index>(n_dofs) * basis.n, n_dofs),
       S(n_dofs, n_dofs),
       innovation(n_dofs),
-      llt(n_dofs) {}
+      llt(n_dofs),
+      phi_r(basis.n, 4) {}
 
 namespace {
 
@@ -69,6 +70,16 @@ Gaussian velocity_distribution(const ProMP& promp, double z) {
   return g;
 }
 
+Gaussian derivative_distribution(const ProMP& promp, double z, int r) {
+  Workspace ws(promp.basis, promp.n_dofs);
+  Gaussian g;
+  basis_derivatives(promp.basis, z, r, ws.phi_r);
+  ws.phi = ws.phi_r.col(r) / std::pow(promp.duration, r);
+  project(promp, ws.phi, ws, g);
+  if (r > 1) g.cov -= promp.Sigma_obs;
+  return g;
+}
+
 Eigen::MatrixXd mean_trajectory(const ProMP& promp, const Eigen::VectorXd& phases) {
   const Eigen::MatrixXd Phi = basis_matrix(promp.basis, phases);
   const Eigen::Index n = promp.basis.n;
@@ -112,9 +123,20 @@ bool condition_into(const ProMP& promp, const ViaPoint& via, Workspace& ws, ProM
     error = fmt::format("via point for '{}': Sigma_y is not finite", promp.name);
     return false;
   }
+  if (via.derivative < 0 || via.derivative > 3) {
+    error = fmt::format("via point for '{}': derivative order {} is not in [0, 3]", promp.name,
+                        via.derivative);
+    return false;
+  }
   auto dof_at = [&](int i) { return via.dofs.empty() ? i : via.dofs[static_cast<size_t>(i)]; };
 
-  basis_values(promp.basis, via.z, ws.phi);
+  if (via.derivative == 0) {
+    basis_values(promp.basis, via.z, ws.phi);
+  } else {
+    ws.phi_r.resize(n, 4);
+    basis_derivatives(promp.basis, via.z, via.derivative, ws.phi_r);
+    ws.phi = ws.phi_r.col(via.derivative);
+  }
   ws.Sigma_PsiT.resize(promp.n_weights(), k);
   ws.S.resize(k, k);
   ws.innovation.resize(k);
@@ -155,6 +177,47 @@ bool condition_into(const ProMP& promp, const ViaPoint& via, Workspace& ws, ProM
   // Symmetric by construction up to rounding; keep it exactly symmetric.
   ws.C = out.Sigma_w.transpose();
   out.Sigma_w = 0.5 * (out.Sigma_w + ws.C);
+  return true;
+}
+
+bool condition_on_rows(const ProMP& promp, const std::vector<Observation>& rows, double sigma_y,
+                       ProMP& out, std::string& error) {
+  const Eigen::Index n = promp.basis.n;
+  const auto m = static_cast<Eigen::Index>(rows.size());
+  if (&out != &promp) out = promp;
+  if (m == 0) return true;
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m, promp.n_weights());
+  Eigen::VectorXd y(m), R(m);
+  Eigen::MatrixXd phi(n, 4);
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const Observation& o = rows[static_cast<std::size_t>(i)];
+    if (o.dof < 0 || o.dof >= promp.n_dofs || !(o.z >= 0.0 && o.z <= 1.0) || o.derivative < 0 ||
+        o.derivative > 3 || !std::isfinite(o.y)) {
+      error = fmt::format("observation {} of '{}' is invalid (DOF {}, phase {}, derivative {})",
+                          i + 1, promp.name, o.dof, o.z, o.derivative);
+      return false;
+    }
+    basis_derivatives(promp.basis, o.z, o.derivative, phi);
+    H.row(i).segment(static_cast<Eigen::Index>(o.dof) * n, n) = phi.col(o.derivative).transpose();
+    y[i] = o.y;
+    R[i] = o.sigma > 0 ? o.sigma * o.sigma : sigma_y * sigma_y;
+  }
+  const Eigen::MatrixXd SigmaHt = promp.Sigma_w * H.transpose();  // D n x m
+  Eigen::MatrixXd S = H * SigmaHt;
+  S.diagonal() += R;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
+  if (ldlt.info() != Eigen::Success) {
+    error = fmt::format("the observations of '{}' have a singular innovation covariance",
+                        promp.name);
+    return false;
+  }
+  const Eigen::MatrixXd K = ldlt.solve(SigmaHt.transpose()).transpose();  // D n x m
+  out.mu_w = promp.mu_w + K * (y - H * promp.mu_w);
+  Eigen::MatrixXd IKH = -K * H;
+  IKH.diagonal().array() += 1.0;
+  Eigen::MatrixXd Sigma = IKH * promp.Sigma_w * IKH.transpose();
+  Sigma.noalias() += K * R.asDiagonal() * K.transpose();
+  out.Sigma_w = 0.5 * (Sigma + Sigma.transpose());
   return true;
 }
 

@@ -53,6 +53,7 @@ struct Workspace {
   Eigen::MatrixXd K;      ///< D n x D_sel gain
   Eigen::MatrixXd C;      ///< D n x D n: (I - K Psi) Sigma_w
   Eigen::MatrixXd CPsiT;  ///< D n x D_sel: C Psi^T
+  Eigen::MatrixXd phi_r;  ///< n x 4: phi and its phase derivatives (basis_derivatives)
 };
 
 /// Eq. 5: the state distribution at phase z in [0, 1],
@@ -72,8 +73,11 @@ Gaussian velocity_distribution(const ProMP& promp, double z);
 Eigen::MatrixXd mean_trajectory(const ProMP& promp, const Eigen::VectorXd& phases);
 
 /// A via point: the state of some DOFs at phase z, with an optional covariance Sigma_y.
+/// With `derivative` r > 0 it constrains d^r y / d z^r instead (phase units: a velocity v in
+/// units/s is v * duration), through the derivative basis (the paper's Psi-dot for r = 1).
 struct ViaPoint {
   double z = 0.0;           ///< phase in [0, 1]
+  int derivative = 0;       ///< 0 position, 1 velocity, 2 acceleration (per unit phase^r)
   std::vector<int> dofs;    ///< which DOFs y constrains (empty: all D, in order)
   Eigen::VectorXd y;        ///< desired positions, size |dofs| (or D)
   Eigen::MatrixXd Sigma_y;  ///< |dofs| x |dofs| covariance; empty means exactly zero
@@ -87,6 +91,28 @@ struct ViaPoint {
 /// stays symmetric positive semi-definite for any gain K; the result is symmetrised exactly.
 /// Returns a new ProMP; an Error names the problem (sizes, phase, non-PD innovation).
 Expected<ProMP> condition(const ProMP& promp, const ViaPoint& via);
+
+/// One scalar observation of a ProMP: derivative r (0 position, 1 velocity, 2 acceleration,
+/// per unit phase^r) of DOF `dof` at phase z equals y.
+struct Observation {
+  int dof = 0;
+  double z = 0.0;
+  int derivative = 0;
+  double y = 0.0;
+  double sigma = 0.0;  ///< its std. dev. (units / phase^r); 0: the call's sigma_y
+};
+
+/// Conditions `promp` on all `rows` at once, row i with variance s_i^2 (its sigma, else
+/// sigma_y): with H the m x D n matrix of the rows' basis (derivative) vectors and
+/// R = diag(s_i^2), S = H Sigma_w H^T + R, K = Sigma_w H^T S^-1, mu_w' = mu_w + K (y - H mu_w),
+/// Sigma_w' = (I - K H) Sigma_w (I - K H)^T + K R K^T. One joint update is accurate where a chain of sequential ones at nearly
+/// pinned phases loses the earlier rows to rounding. False and `error` on bad input.
+bool condition_on_rows(const ProMP& promp, const std::vector<Observation>& rows, double sigma_y,
+                       ProMP& out, std::string& error);
+
+/// The distribution of d^r y / d t^r at phase z, r = 0 (Eq. 5), 1 (Eq. 6), 2 or 3 (units/s^r):
+/// the basis derivative over duration^r. Sigma_obs is added for r <= 1 as in Eq. 5 and 6.
+Gaussian derivative_distribution(const ProMP& promp, double z, int r);
 
 /// In-place variant for hot loops: `out` must already have the shape of `promp` (it may alias
 /// it). Returns false and sets `error` on failure, leaving `out` unspecified.

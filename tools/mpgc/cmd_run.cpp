@@ -16,6 +16,7 @@
 #include "report/figures.hpp"
 #include "report/graph.hpp"
 #include "report/html.hpp"
+#include "runtime/controller.hpp"
 #include "runtime/library_use.hpp"
 #include "runtime/output.hpp"
 #include "runtime/params.hpp"
@@ -34,6 +35,10 @@ namespace {
 
 struct RunFlags : RunInputs {
   std::string file, library, dot, trajectory, log, plot, plot_tree, report;
+  std::string joint_trajectory, joints, limits;
+  std::vector<std::string> speed;
+  double rate = 0.0;  // Hz; 0: --dt
+  bool fit_limits = false;
   int count = 1;
   int threads = 0;  // 0: all cores
   bool json = false, tree = false;
@@ -181,7 +186,7 @@ bool write_report(const RunFlags& o, const runtime::Executable& exe, const Loade
                   std::string& error) {
   const report::GrammarPart grammar{.path = o.file, .text = loaded.sources.file(0).text()};
   const report::LibraryPart library{.library = exe.library, .path = library_path};
-  const report::RunPart run{.exe = &exe, .tree = &tree, .dt = o.dt};
+  const report::RunPart run{.exe = &exe, .tree = &tree, .dt = o.rate > 0 ? 1.0 / o.rate : o.dt};
   std::string command = "mpgc run " + o.file;
   if (!o.library.empty()) command += " --library " + o.library;
   const report::ReportInput in{.title = "mpgc run: " + o.file,
@@ -224,9 +229,18 @@ int run_command(const RunFlags& o) {
     return kExitUsage;
   }
   auto n = static_cast<std::size_t>(o.count);
+  runtime::RunSettings settings = o;
+  if (o.rate > 0) settings.dt = 1.0 / o.rate;
+  for (const std::string& s : o.speed) {
+    if (auto r = runtime::parse_speed(s, *exe, settings.speed, settings.speeds); !r) {
+      print_command_error("run", r.error());
+      return kExitUsage;
+    }
+  }
+  const double dt = settings.dt;
   std::string log;
   auto options_for = [&](std::size_t k) {
-    runtime::RunOptions ro = o.options(o.seed + k, *params, &loaded.sources);
+    runtime::RunOptions ro = settings.options(o.seed + k, *params, &loaded.sources);
     if (k == 0 && !o.log.empty()) ro.log = &log;
     return ro;
   };
@@ -289,6 +303,28 @@ int run_command(const RunFlags& o) {
     print_command_error("run", error);
     return kExitDiagnostics;
   }
+  if (first.ok && first.tree && (!o.joint_trajectory.empty() || !o.limits.empty() ||
+                                 !o.joints.empty() || o.fit_limits)) {
+    const runtime::ControllerRequest request{.joints = o.joints,
+                                             .limits = o.limits,
+                                             .fit_limits = o.fit_limits,
+                                             .dt = dt,
+                                             .joint_trajectory = !o.joint_trajectory.empty()};
+    auto plan = runtime::controller_plan(*exe, first.tree, request);
+    if (!plan) {
+      print_command_error("run", plan.error());
+      return kExitDiagnostics;
+    }
+    first.tree = plan->tree;
+    if (o.fit_limits)
+      out.put(fmt::format("speed factor: {:.4f} (--fit-limits: every duration x {:.4f})\n",
+                          plan->factor, 1.0 / plan->factor));
+    out.flush();
+    if (!o.joint_trajectory.empty() && !write_file_atomic(o.joint_trajectory, plan->json, error)) {
+      print_command_error("run", error);
+      return kExitDiagnostics;
+    }
+  }
   if (first.ok && first.tree) {
     if (!o.dot.empty() &&
         !write_file_atomic(o.dot, ir::print_dot(runtime::tree_graph(*exe, *first.tree)), error)) {
@@ -309,7 +345,7 @@ int run_command(const RunFlags& o) {
         print_command_error("run", "--plot needs a ProMP library");
         return kExitUsage;
       }
-      auto traj = runtime::build_trajectory(*exe, *first.tree, o.dt);
+      auto traj = runtime::build_trajectory(*exe, *first.tree, dt);
       if (!report::write_figure(report::run_figure(*exe, *first.tree, traj, o.file), o.plot,
                                 error)) {
         print_command_error("run", error);
@@ -321,7 +357,7 @@ int run_command(const RunFlags& o) {
         print_command_error("run", "--trajectory needs a ProMP library");
         return kExitUsage;
       }
-      auto traj = runtime::build_trajectory(*exe, *first.tree, o.dt);
+      auto traj = runtime::build_trajectory(*exe, *first.tree, dt);
       if (!write_file_atomic(o.trajectory, runtime::trajectory_csv(*exe, *first.tree, traj),
                              error)) {
         print_command_error("run", error);
@@ -343,7 +379,7 @@ void RunInputs::add_to(CLI::App& app) {
   app.add_option("--viapoint", viapoints, "x1,…,xD: a via point, in order (repeatable)");
   app.add_option("--param", params, "NAME=VALUE for another start parameter (repeatable)");
   app.add_option("--seed", seed, "Seed of the first run")->capture_default_str();
-  app.add_option("--dt", dt, "Trajectory sample period, seconds")
+  app.add_option("--dt", dt, "Period of the trajectory's global time grid, seconds")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--n-std", n_std,
@@ -431,6 +467,23 @@ void add_run_command(Registry& registry) {
   cmd->add_option("--trajectory", o->trajectory, "Write the first run's trajectory as CSV");
   cmd->add_option("--plot", o->plot, "Figure of the first run's trajectory per DOF (.svg or .png)");
   cmd->add_option("--log", o->log, "Write every evaluation step of the first run as JSON lines");
+  cmd->add_option("--rate", o->rate, "Sample rate of the global time grid, Hz (instead of --dt)")
+      ->check(CLI::PositiveNumber)
+      ->excludes("--dt");
+  cmd->add_option("--speed", o->speed,
+                  "F: every primitive's phase rate times F; PRIMITIVE=F: one primitive's "
+                  "(repeatable; the path stays)");
+  cmd->add_option("--joint-trajectory", o->joint_trajectory,
+                  "Write the first run as a JointTrajectory-shaped JSON (positions, velocities, "
+                  "accelerations on the global grid)");
+  cmd->add_option("--joints", o->joints,
+                  "File of `DOF JOINT` lines: the controller's joints and their names");
+  cmd->add_option("--limits", o->limits,
+                  "File of joint limits (position, velocity, acceleration, jerk): the first run "
+                  "is checked against them");
+  cmd->add_flag("--fit-limits", o->fit_limits,
+                "Slow the first run down (phase time scaling, the same path) until it respects "
+                "--limits, and print the factor");
   o->flags.add_to(*cmd);
   cmd->callback([o, &registry] { registry.action = [o] { return run_command(*o); }; });
 }

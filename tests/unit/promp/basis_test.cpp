@@ -63,3 +63,28 @@ TEST_CASE("check_basis rejects bad bases", "[promp][basis]") {
   b.width = std::numeric_limits<double>::quiet_NaN();
   CHECK(check_basis(b).has_value());
 }
+
+TEST_CASE("basis derivatives up to jerk match finite differences of the order below",
+          "[promp][basis]") {
+  for (BasisKind kind : {BasisKind::Rbf, BasisKind::VonMises}) {
+    Basis b = make_basis(kind, 8);
+    Eigen::MatrixXd d(b.n, 4), up(b.n, 4), down(b.n, 4);
+    Eigen::VectorXd phi(b.n), dphi(b.n);
+    const double h = 1e-5;
+    for (double z : {0.0, 0.07, 0.31, 0.5, 0.93, 1.0}) {
+      basis_derivatives(b, z, 3, d);
+      basis_values_and_derivatives(b, z, phi, dphi);  // the older, independent path
+      CHECK((d.col(0) - phi).cwiseAbs().maxCoeff() < 1e-14);
+      CHECK((d.col(1) - dphi).cwiseAbs().maxCoeff() < 1e-10 * std::max(1.0, dphi.norm()));
+      basis_derivatives(b, z + h, 3, up);
+      basis_derivatives(b, z - h, 3, down);
+      for (int r = 1; r <= 3; ++r) {
+        const Eigen::VectorXd fd = (up.col(r - 1) - down.col(r - 1)) / (2 * h);
+        const double scale = std::max(1.0, d.col(r).cwiseAbs().maxCoeff());
+        INFO("kind " << basis_kind_name(kind) << " z " << z << " order " << r);
+        CHECK((fd - d.col(r)).cwiseAbs().maxCoeff() < 1e-5 * scale);
+        CHECK(d.col(r).sum() == Approx(0.0).margin(1e-9 * scale));  // a partition of unity
+      }
+    }
+  }
+}

@@ -348,3 +348,70 @@ TEST_CASE("standard_normal is the polar method on the raw 64-bit outputs", "[pro
   CHECK(std::abs(sum2 / n - 1.0) < 5.0 * std::sqrt(2.0 / n));
   CHECK(std::abs(sum4 / n - 3.0) < 5.0 * std::sqrt(96.0 / n));  // Var(x^4) = 105 - 9
 }
+
+TEST_CASE("conditioning a 1-DOF ProMP on a velocity: closed form and Eq. 6 after it",
+          "[promp][condition]") {
+  // One DOF, three weights: Sigma_w = diag(s), the row h = dphi/dz(z) is a vector of three, so
+  // the posterior mean is mu + s .* h (y - h mu) / (sum s h^2 + sigma^2), written out here.
+  ProMP p;
+  p.name = "one";
+  p.basis = make_basis(BasisKind::Rbf, 3);
+  p.n_dofs = 1;
+  p.duration = 2.0;
+  p.mu_w = Eigen::Vector3d(0.1, 0.4, -0.2);
+  p.Sigma_w = Eigen::Vector3d(0.3, 0.2, 0.5).asDiagonal();
+  p.Sigma_obs = Eigen::MatrixXd::Constant(1, 1, 1e-8);
+  const double z = 0.25, y = 0.7, sigma = 1e-3;  // y: dq/dz, i.e. 0.35 units/s at T = 2 s
+  Eigen::MatrixXd d(3, 4);
+  basis_derivatives(p.basis, z, 1, d);
+  const Eigen::Vector3d h = d.col(1);
+  const Eigen::Vector3d s(0.3, 0.2, 0.5);
+  const double innovation = y - h.dot(p.mu_w);
+  const double S = (s.array() * h.array() * h.array()).sum() + sigma * sigma;
+  const Eigen::Vector3d expected = p.mu_w + (s.array() * h.array()).matrix() * (innovation / S);
+  ProMP joint;
+  std::string error;
+  REQUIRE(condition_on_rows(p, {{0, z, 1, y}}, sigma, joint, error));
+  CHECK(max_abs(joint.mu_w - expected) < 1e-12);
+  // The same through the single via point path with derivative = 1.
+  ViaPoint via;
+  via.z = z;
+  via.derivative = 1;
+  via.y = Eigen::VectorXd::Constant(1, y);
+  via.Sigma_y = Eigen::MatrixXd::Constant(1, 1, sigma * sigma);
+  auto single = condition(p, via);
+  REQUIRE(single.ok());
+  CHECK(max_abs(single->mu_w - expected) < 1e-12);
+  CHECK(max_abs(single->Sigma_w - joint.Sigma_w) < 1e-12);
+  // Eq. 6 of the result: the velocity at z is y / T with a variance near sigma^2 / T^2.
+  const Gaussian v = derivative_distribution(joint, z, 1);
+  CHECK(v.mean[0] == Approx(y / p.duration).margin(1e-5));
+  CHECK(v.cov(0, 0) - p.Sigma_obs(0, 0) < 2 * sigma * sigma / (p.duration * p.duration));
+}
+
+TEST_CASE("joint conditioning on several rows equals conditioning on them one by one",
+          "[promp][condition]") {
+  const ProMP p = random_promp(2, 8, 21);
+  const std::vector<Observation> rows = {
+      {0, 0.0, 0, 0.3}, {0, 0.0, 1, -0.2}, {1, 0.0, 2, 0.5}, {1, 1.0, 0, -0.4}, {0, 1.0, 1, 0.0}};
+  const double sigma = 1e-2;
+  ProMP joint;
+  std::string error;
+  REQUIRE(condition_on_rows(p, rows, sigma, joint, error));
+  ProMP chain = p;
+  Workspace ws(p.basis, p.n_dofs);
+  for (const Observation& o : rows) {
+    ViaPoint via;
+    via.z = o.z;
+    via.derivative = o.derivative;
+    via.dofs = {o.dof};
+    via.y = Eigen::VectorXd::Constant(1, o.y);
+    via.Sigma_y = Eigen::MatrixXd::Constant(1, 1, sigma * sigma);
+    REQUIRE(condition_into(chain, via, ws, chain, error));
+  }
+  CHECK(max_abs(joint.mu_w - chain.mu_w) < 1e-8);
+  CHECK(max_abs(joint.Sigma_w - chain.Sigma_w) < 1e-10);
+  CHECK_FALSE(condition_on_rows(p, {{2, 0.5, 0, 0.0}}, sigma, joint, error));  // DOF 2 of 2
+  CHECK(error.find("invalid") != std::string::npos);
+  CHECK_FALSE(condition_on_rows(p, {{0, 1.5, 0, 0.0}}, sigma, joint, error));  // phase > 1
+}
