@@ -71,10 +71,10 @@ runtime::Value point_list(const std::vector<Eigen::VectorXd>& ps) {
 
 /// The figures of one run, maxima over DOFs and samples.
 struct Figures {
-  double velocity_step = 0;                  ///< at transitions, units/s (basis derivatives)
-  double acc_boundary = 0, acc_inside = 0;   ///< finite differences at 500 Hz, units/s^2
-  double jerk_boundary = 0, jerk_inside = 0; ///< units/s^3
-  double jump = 0;                           ///< position jump at transitions, units
+  double velocity_step = 0;                   ///< at transitions, units/s (basis derivatives)
+  double acc_boundary = 0, acc_inside = 0;    ///< finite differences at 500 Hz, units/s^2
+  double jerk_boundary = 0, jerk_inside = 0;  ///< units/s^3
+  double jump = 0;                            ///< position jump at transitions, units
   std::size_t boundaries = 0;
   void merge(const Figures& f) {
     velocity_step = std::max(velocity_step, f.velocity_step);
@@ -217,8 +217,9 @@ int main(int argc, char** argv) {
   }
   print(fmt::format("{} random runs ({} failed)", random_runs, failed).c_str(), all_before,
         all_after);
-  std::printf("largest position jump at a transition over the random runs: before %.2e, after %.2e\n",
-              all_before.jump, all_after.jump);
+  std::printf(
+      "largest position jump at a transition over the random runs: before %.2e, after %.2e\n",
+      all_before.jump, all_after.jump);
 
   // 500 Hz sampling of the assembly plan: positions, velocities and accelerations per point.
   runtime::TreePtr tree;
@@ -232,10 +233,11 @@ int main(int argc, char** argv) {
     sink += tr.velocity(static_cast<Eigen::Index>(r % tr.t.size()), 0);
   }
   const double s = std::chrono::duration<double>(Clock::now() - t0).count();
-  std::printf("500 Hz sampling (assembly, %zu points x %d): %.3f us per point (build_trajectory, "
-              "no bands)%s\n",
-              points / static_cast<std::size_t>(repeats), repeats, s / static_cast<double>(points) * 1e6,
-              sink == 12345.678 ? "!" : "");
+  std::printf(
+      "500 Hz sampling (assembly, %zu points x %d): %.3f us per point (build_trajectory, "
+      "no bands)%s\n",
+      points / static_cast<std::size_t>(repeats), repeats, s / static_cast<double>(points) * 1e6,
+      sink == 12345.678 ? "!" : "");
   runtime::PlanSampler plan(*asm_.exe, *tree);
   Eigen::MatrixXd state(asm_.exe->n_dofs, 3);
   const auto grid = runtime::time_grid(plan.duration(), kDt);

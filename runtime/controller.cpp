@@ -100,8 +100,10 @@ Expected<JointMap> parse_joint_map(std::string_view text, const std::string& pat
     if (d < 0)
       return at(path, line, w[0],
                 fmt::format("unknown DOF '{}' (the library's DOFs: {})", w[0].text, dof_list(exe)));
-    if (w.size() < 2) return at(path, line, w[0], "expected `DOF JOINT`: the joint name is missing");
-    if (w.size() > 2) return at(path, line, w[2], fmt::format("unexpected '{}' after the joint name", w[2].text));
+    if (w.size() < 2)
+      return at(path, line, w[0], "expected `DOF JOINT`: the joint name is missing");
+    if (w.size() > 2)
+      return at(path, line, w[2], fmt::format("unexpected '{}' after the joint name", w[2].text));
     if (std::find(m.dofs.begin(), m.dofs.end(), d) != m.dofs.end())
       return at(path, line, w[0], fmt::format("DOF '{}' is mapped twice", w[0].text));
     if (std::find(m.names.begin(), m.names.end(), w[1].text) != m.names.end())
@@ -124,9 +126,9 @@ Expected<JointLimits> parse_limits(std::string_view text, const std::string& pat
     for (std::size_t j = 0; d < 0 && j < map.names.size(); ++j)
       if (map.names[j] == w[0].text) d = map.dofs[j];
     if (d < 0)
-      return at(path, line, w[0],
-                fmt::format("unknown joint '{}' (neither a library DOF nor a mapped joint)",
-                            w[0].text));
+      return at(
+          path, line, w[0],
+          fmt::format("unknown joint '{}' (neither a library DOF nor a mapped joint)", w[0].text));
     auto& slot = lim.dofs[static_cast<std::size_t>(d)];
     if (slot) return at(path, line, w[0], fmt::format("joint '{}' has limits twice", w[0].text));
     JointLimit l;
@@ -137,15 +139,18 @@ Expected<JointLimits> parse_limits(std::string_view text, const std::string& pat
       auto x = number(w[i].text);
       if (!x) return at(path, line, w[i], fmt::format("'{}' is not a finite number", w[i].text));
       if (positive && !(*x > 0))
-        return at(path, line, w[i], fmt::format("the {} limit must be > 0, got {}", w[i - 1].text, *x));
+        return at(path, line, w[i],
+                  fmt::format("the {} limit must be > 0, got {}", w[i - 1].text, *x));
       out = *x;
       return {};
     };
     for (std::size_t i = 1; i < w.size();) {
       const std::string_view key = w[i].text;
-      bool* seen = key == "position" ? &pos : key == "velocity" ? &vel
-                                          : key == "acceleration" ? &acc
-                                          : key == "jerk" ? &jerk : nullptr;
+      bool* seen = key == "position"       ? &pos
+                   : key == "velocity"     ? &vel
+                   : key == "acceleration" ? &acc
+                   : key == "jerk"         ? &jerk
+                                           : nullptr;
       if (!seen)
         return at(path, line, w[i],
                   fmt::format("unknown limit '{}' (position, velocity, acceleration, jerk)", key));
@@ -160,13 +165,16 @@ Expected<JointLimits> parse_limits(std::string_view text, const std::string& pat
         i += 3;
         continue;
       }
-      double& out = key == "velocity" ? l.velocity : key == "acceleration" ? l.acceleration : l.jerk;
+      double& out = key == "velocity"       ? l.velocity
+                    : key == "acceleration" ? l.acceleration
+                                            : l.jerk;
       if (e = value(i + 1, true, out); !e) return e;
       i += 2;
     }
     if (!pos || !vel || !acc)
-      return at(path, line, w[0],
-                fmt::format("joint '{}' needs position, velocity and acceleration limits", w[0].text));
+      return at(
+          path, line, w[0],
+          fmt::format("joint '{}' needs position, velocity and acceleration limits", w[0].text));
     slot = l;
     return {};
   });
@@ -222,21 +230,32 @@ std::optional<LimitViolation> check_limits(const Executable& exe, const TreeNode
       const JointLimit& l = *limits.dofs[d];
       const auto r = static_cast<Eigen::Index>(d);
       auto hit = [&](const char* what, double value, double bound) {
-        found = LimitViolation{static_cast<int>(d), joint_name(exe, map, static_cast<int>(d)),
-                               what, t, k, exe.symbols[seq[k]->symbol].name, value, bound};
+        found = LimitViolation{static_cast<int>(d),
+                               joint_name(exe, map, static_cast<int>(d)),
+                               what,
+                               t,
+                               k,
+                               exe.symbols[seq[k]->symbol].name,
+                               value,
+                               bound};
       };
-      if (s(r, 0) < l.position_lo) hit("position", s(r, 0), l.position_lo);
-      else if (s(r, 0) > l.position_hi) hit("position", s(r, 0), l.position_hi);
-      else if (std::abs(s(r, 1)) > l.velocity) hit("velocity", s(r, 1), l.velocity);
-      else if (std::abs(s(r, 2)) > l.acceleration) hit("acceleration", s(r, 2), l.acceleration);
-      else if (std::abs(s(r, 3)) > l.jerk) hit("jerk", s(r, 3), l.jerk);
+      if (s(r, 0) < l.position_lo)
+        hit("position", s(r, 0), l.position_lo);
+      else if (s(r, 0) > l.position_hi)
+        hit("position", s(r, 0), l.position_hi);
+      else if (std::abs(s(r, 1)) > l.velocity)
+        hit("velocity", s(r, 1), l.velocity);
+      else if (std::abs(s(r, 2)) > l.acceleration)
+        hit("acceleration", s(r, 2), l.acceleration);
+      else if (std::abs(s(r, 3)) > l.jerk)
+        hit("jerk", s(r, 3), l.jerk);
     }
   });
   return found;
 }
 
-Expected<LimitFit> fit_limits(const Executable& exe, const TreePtr& tree,
-                              const JointLimits& limits, const JointMap& map, double dt) {
+Expected<LimitFit> fit_limits(const Executable& exe, const TreePtr& tree, const JointLimits& limits,
+                              const JointMap& map, double dt) {
   const auto D = static_cast<Eigen::Index>(exe.n_dofs);
   Eigen::MatrixXd peak = Eigen::MatrixXd::Zero(D, 4);  // max |d^r q / dt^r| per DOF
   walk_plan(exe, *tree, dt, [&](double, std::size_t, const Eigen::MatrixXd& s) {
@@ -313,7 +332,8 @@ Expected<void> parse_speed(std::string_view text, const Executable& exe, double&
   for (const SymbolInfo& info : exe.symbols)
     if (info.primitive && info.name == name) known = true;
   if (!known)
-    return make_error(fmt::format("--speed {}: '{}' is not a primitive of the grammar", text, name));
+    return make_error(
+        fmt::format("--speed {}: '{}' is not a primitive of the grammar", text, name));
   speeds.emplace_back(name, *f);
   return {};
 }
@@ -348,8 +368,8 @@ Expected<ControllerPlan> controller_plan(const Executable& exe, const TreePtr& t
     return make_error("--fit-limits needs --limits");
   }
   if (request.joint_trajectory)
-    plan.json = joint_trajectory_json(build_trajectory(exe, *plan.tree, request.dt, false),
-                                      plan.joints);
+    plan.json =
+        joint_trajectory_json(build_trajectory(exe, *plan.tree, request.dt, false), plan.joints);
   return plan;
 }
 

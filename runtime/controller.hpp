@@ -92,8 +92,8 @@ struct LimitFit {
 /// 1, V / |v|max, sqrt(A / |a|max) and cbrt(J / |j|max) over the joints (then checked, and
 /// lowered by 0.1% steps while a sample still exceeds a bound). A position outside its range
 /// cannot be fixed by time: an error names it.
-Expected<LimitFit> fit_limits(const Executable& exe, const TreePtr& tree,
-                              const JointLimits& limits, const JointMap& map, double dt);
+Expected<LimitFit> fit_limits(const Executable& exe, const TreePtr& tree, const JointLimits& limits,
+                              const JointMap& map, double dt);
 
 /// JointTrajectory-shaped JSON (ROS 2 trajectory_msgs/JointTrajectory): `joint_names` and
 /// `points`, each with `positions`, `velocities`, `accelerations` (the map's joints, units,
@@ -109,19 +109,19 @@ Expected<void> parse_speed(std::string_view text, const Executable& exe, double&
 /// What a controller asks of a run's plan (`mpgc run --joints --limits --fit-limits
 /// --joint-trajectory`, Program.run's `joints`, `limits`, `fit_limits`).
 struct ControllerRequest {
-  std::string joints;       ///< joint-name file (empty: every DOF under its own name)
-  std::string limits;       ///< limits file (empty: none)
-  bool fit_limits = false;  ///< slow the plan down until it respects the limits
-  double dt = 0.01;         ///< the global grid, s
+  std::string joints;             ///< joint-name file (empty: every DOF under its own name)
+  std::string limits;             ///< limits file (empty: none)
+  bool fit_limits = false;        ///< slow the plan down until it respects the limits
+  double dt = 0.01;               ///< the global grid, s
   bool joint_trajectory = false;  ///< make the JointTrajectory JSON
 };
 
 /// The plan as the controller gets it.
 struct ControllerPlan {
-  TreePtr tree;              ///< the executed plan, slowed by `factor`
-  double factor = 1.0;       ///< the speed factor --fit-limits applied (1: none)
-  JointMap joints;           ///< the joints of the output
-  std::string json;          ///< the JointTrajectory JSON (when asked for)
+  TreePtr tree;         ///< the executed plan, slowed by `factor`
+  double factor = 1.0;  ///< the speed factor --fit-limits applied (1: none)
+  JointMap joints;      ///< the joints of the output
+  std::string json;     ///< the JointTrajectory JSON (when asked for)
 };
 
 /// Reads the files of `request`, checks the plan of `tree` against the limits (an error names

@@ -266,7 +266,8 @@ std::string trajectory_csv(const Executable& exe, const TreeNode& tree, const Tr
       out += fmt::format(",{:.9g}", tr.mean(r, d) - 2.0 * tr.sigma(r, d));
     for (Eigen::Index d = 0; d < tr.mean.cols(); ++d)
       out += fmt::format(",{:.9g}", tr.mean(r, d) + 2.0 * tr.sigma(r, d));
-    for (Eigen::Index d = 0; d < tr.mean.cols(); ++d) out += fmt::format(",{:.9g}", tr.velocity(r, d));
+    for (Eigen::Index d = 0; d < tr.mean.cols(); ++d)
+      out += fmt::format(",{:.9g}", tr.velocity(r, d));
     for (Eigen::Index d = 0; d < tr.mean.cols(); ++d)
       out += fmt::format(",{:.9g}", tr.acceleration(r, d));
     out += "\n";

@@ -92,7 +92,8 @@ Trajectory build_trajectory(const Executable& exe, const TreeNode& tree, double 
   PlanSampler plan(exe, tree);
   const int D = exe.n_dofs;
   tr.duration = plan.duration();
-  for (std::size_t k = 0; k < plan.segments(); ++k) tr.segment_start.push_back(plan.segment_start(k));
+  for (std::size_t k = 0; k < plan.segments(); ++k)
+    tr.segment_start.push_back(plan.segment_start(k));
   if (plan.segments() > 0) tr.t = time_grid(plan.duration(), dt);
   const auto rows = static_cast<Eigen::Index>(tr.t.size());
   tr.mean.resize(rows, D);

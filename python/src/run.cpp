@@ -267,10 +267,11 @@ void bind_run(py::module_& m) {
          const py::handle& targets, const py::handle& viapoints, const py::handle& params,
          std::uint64_t seed, double dt, double n_std, bool free_end, int max_depth,
          std::uint64_t max_steps, std::uint64_t max_open, bool best, bool strict, double speed) {
-        Result r = run_seeds(h, library, params_of(start, targets, viapoints, params), {seed},
-                             {dt, n_std, free_end, max_depth, max_steps, max_open, best, strict,
-                              speed, {}, {}})
-                       .front();
+        Result r =
+            run_seeds(
+                h, library, params_of(start, targets, viapoints, params), {seed},
+                {dt, n_std, free_end, max_depth, max_steps, max_open, best, strict, speed, {}, {}})
+                .front();
         if (!r.error.is_none()) raise_with(exceptions().run_error, py::str(r.error), {});
         if (!r.ok) {
           py::dict attrs;
@@ -300,9 +301,9 @@ void bind_run(py::module_& m) {
          const py::handle& start, const py::handle& targets, const py::handle& viapoints,
          const py::handle& params, double dt, double n_std, bool free_end, int max_depth,
          std::uint64_t max_steps, std::uint64_t max_open, bool best, bool strict, double speed) {
-        return run_seeds(h, library, params_of(start, targets, viapoints, params), seeds,
-                         {dt, n_std, free_end, max_depth, max_steps, max_open, best, strict, speed,
-                          {}, {}});
+        return run_seeds(
+            h, library, params_of(start, targets, viapoints, params), seeds,
+            {dt, n_std, free_end, max_depth, max_steps, max_open, best, strict, speed, {}, {}});
       },
       py::arg("seeds"), py::arg("library") = py::none(), py::arg("start") = py::none(),
       py::arg("targets") = py::none(), py::arg("viapoints") = py::none(),

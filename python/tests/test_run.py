@@ -52,7 +52,29 @@ def test_run_matches_cli(setup, tmp_path):
         np.testing.assert_allclose(tr["q"][:, k], data[d], rtol=1e-8, atol=1e-12)
         np.testing.assert_allclose(tr["q_lo"][:, k], data[d + "_lo"], rtol=1e-8, atol=1e-12)
         np.testing.assert_allclose(tr["q_hi"][:, k], data[d + "_hi"], rtol=1e-8, atol=1e-12)
+        np.testing.assert_allclose(tr["qd"][:, k], data[d + "_vel"], rtol=1e-8, atol=1e-12)
+        np.testing.assert_allclose(tr["qdd"][:, k], data[d + "_acc"], rtol=1e-8, atol=1e-12)
     assert tree_symbols(r.tree)[0] == "START"
+
+
+def test_velocities_are_the_derivative_of_the_positions(setup):
+    # Central differences of the sampled positions against the reported velocities, inside
+    # primitives, on one global grid; held DOFs at rest with a zero band.
+    program, lib, end = setup
+    targets = {"stone": [end["pick_far"]], "field": [end["place_left"]]}
+    dt = 0.002
+    tr = program.run(lib, start=end["home"], targets=targets, dt=dt).trajectory
+    t, q, qd, seg = tr["t"], tr["q"], tr["qd"], tr["segment"]
+    np.testing.assert_allclose(np.diff(t[:-1]), dt, atol=1e-12)
+    inside = (seg[:-2] == seg[2:]) & (np.arange(len(t) - 2) < len(t) - 3)
+    fd = (q[2:] - q[:-2]) / (2 * dt)
+    assert np.abs(fd - qd[1:-1])[inside].max() < 1e-3
+    held = tr["sigma"] == 0
+    assert held.any() and np.all(qd[held] == 0)
+    slow = program.run(lib, start=end["home"], targets=targets, dt=dt, speed=0.5).trajectory
+    assert slow["duration"] == pytest.approx(2 * tr["duration"], rel=1e-12)
+    with pytest.raises(ValueError):
+        program.run(lib, start=end["home"], targets=targets, speed=0)
 
 
 def tree_symbols(node):

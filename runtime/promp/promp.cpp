@@ -207,8 +207,8 @@ bool condition_on_rows(const ProMP& promp, const std::vector<Observation>& rows,
   S.diagonal() += R;
   Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
   if (ldlt.info() != Eigen::Success) {
-    error = fmt::format("the observations of '{}' have a singular innovation covariance",
-                        promp.name);
+    error =
+        fmt::format("the observations of '{}' have a singular innovation covariance", promp.name);
     return false;
   }
   const Eigen::MatrixXd K = ldlt.solve(SigmaHt.transpose()).transpose();  // D n x m

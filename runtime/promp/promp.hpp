@@ -105,8 +105,9 @@ struct Observation {
 /// Conditions `promp` on all `rows` at once, row i with variance s_i^2 (its sigma, else
 /// sigma_y): with H the m x D n matrix of the rows' basis (derivative) vectors and
 /// R = diag(s_i^2), S = H Sigma_w H^T + R, K = Sigma_w H^T S^-1, mu_w' = mu_w + K (y - H mu_w),
-/// Sigma_w' = (I - K H) Sigma_w (I - K H)^T + K R K^T. One joint update is accurate where a chain of sequential ones at nearly
-/// pinned phases loses the earlier rows to rounding. False and `error` on bad input.
+/// Sigma_w' = (I - K H) Sigma_w (I - K H)^T + K R K^T. One joint update is accurate where a chain
+/// of sequential ones at nearly pinned phases loses the earlier rows to rounding. False and `error`
+/// on bad input.
 bool condition_on_rows(const ProMP& promp, const std::vector<Observation>& rows, double sigma_y,
                        ProMP& out, std::string& error);
 

@@ -303,8 +303,8 @@ int run_command(const RunFlags& o) {
     print_command_error("run", error);
     return kExitDiagnostics;
   }
-  if (first.ok && first.tree && (!o.joint_trajectory.empty() || !o.limits.empty() ||
-                                 !o.joints.empty() || o.fit_limits)) {
+  if (first.ok && first.tree &&
+      (!o.joint_trajectory.empty() || !o.limits.empty() || !o.joints.empty() || o.fit_limits)) {
     const runtime::ControllerRequest request{.joints = o.joints,
                                              .limits = o.limits,
                                              .fit_limits = o.fit_limits,

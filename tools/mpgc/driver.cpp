@@ -38,10 +38,9 @@ void CompileFlags::add_to(CLI::App& app) {
 
 int route_standard_output(CLI::App& root) {
   // Every flag of a subcommand that names a file it writes.
-  constexpr std::array kOutputFlags = {"--output",    "--trace",    "--plot",
-                                       "--plot-tree", "--plot-psi", "--dot",
-                                       "--log",       "--report",   "--trajectory",
-                                       "--joint-trajectory"};
+  constexpr std::array kOutputFlags = {
+      "--output", "--trace", "--plot",   "--plot-tree",  "--plot-psi",
+      "--dot",    "--log",   "--report", "--trajectory", "--joint-trajectory"};
   CLI::App* app = &root;
   while (!app->get_subcommands().empty()) app = app->get_subcommands().front();
   std::vector<std::string> to_stdout;

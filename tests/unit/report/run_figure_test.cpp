@@ -54,7 +54,8 @@ TEST_CASE("run figure: every primitive on every DOF, transitions and targets", "
     }
     INFO(c->exe->symbols[leaf->symbol].name);
     CHECK(lines == static_cast<int>(D));
-    CHECK(bands == static_cast<int>(D));
+    // A band only where the primitive drives the DOF: a held DOF's band has zero width.
+    CHECK(bands == static_cast<int>(c->exe->symbols[leaf->symbol].dofs.size()));
   }
   // Transitions: one dashed grey path per panel with a vertical segment per transition.
   int vline_panels = 0;
@@ -65,11 +66,13 @@ TEST_CASE("run figure: every primitive on every DOF, transitions and targets", "
     if (same(p.fill, grey) && inside(p)) markers += static_cast<size_t>(p.subpaths);
   }
   CHECK(vline_panels == static_cast<int>(D));
-  // Markers: every non-transition conditioning, once per DOF its primitive drives.
+  // Markers: every target, via point and kept goal (not the transition point or velocity),
+  // once per DOF its primitive drives.
   size_t expected = 0;
   for (const runtime::TreeNode* leaf : seq)
     for (const runtime::Conditioning& k : leaf->terminal.conditionings)
-      if (k.label != "transition") expected += c->exe->symbols[leaf->symbol].dofs.size();
+      if (k.is_traversed() || k.label == "goal")
+        expected += c->exe->symbols[leaf->symbol].dofs.size();
   CHECK(expected > 0);
   CHECK(markers == expected);
 }

@@ -33,7 +33,7 @@ struct PlanExample {
 
 PlanExample load_example(const char* name) {
   PlanExample e{test::compile(test::read_example(fmt::format("examples/{0}/{0}.mpg", name)),
-                          kExamples + fmt::format("{0}/{0}.promp.json", name))};
+                              kExamples + fmt::format("{0}/{0}.promp.json", name))};
   REQUIRE(e.c->exe);
   return e;
 }
@@ -55,13 +55,15 @@ runtime::Value plan_assembly_targets() {
     l.kind = runtime::Value::Kind::List;
     l.list.push_back(runtime::Value::make_point(Eigen::Map<Eigen::VectorXd>(q.data(), 8)));
   };
-  for (double a1 : {0.57, 0.59, 0.61, 0.63}) add("board", {a1, 0.31, -0.21, -1.60, 0.11, 1.92, 0.49, 0});
+  for (double a1 : {0.57, 0.59, 0.61, 0.63})
+    add("board", {a1, 0.31, -0.21, -1.60, 0.11, 1.92, 0.49, 0});
   for (double a1 : {0.98, 0.995, 1.01, 1.025})
     add("screw", {a1, 0.50, 0.19, -1.30, -0.11, 1.71, 1.20, 0});
   return m;
 }
 
-runtime::RunOptions plan_options(const PlanExample& e, const runtime::Value& targets, std::uint64_t seed) {
+runtime::RunOptions plan_options(const PlanExample& e, const runtime::Value& targets,
+                                 std::uint64_t seed) {
   runtime::RunOptions o;
   o.seed = seed;
   o.sources = &e.c->sources;
@@ -88,22 +90,27 @@ PlanSmoothness plan_smoothness(const runtime::Trajectory& tr) {
   auto seg = [&](Eigen::Index i) { return tr.segment[static_cast<std::size_t>(i)]; };
   for (Eigen::Index i = 1; i + 1 < n; ++i) {
     const bool spans = seg(i - 1) != seg(i + 1);
-    const double acc = ((q.row(i + 1) - 2 * q.row(i) + q.row(i - 1)) / (kDt * kDt)).cwiseAbs().maxCoeff();
+    const double acc =
+        ((q.row(i + 1) - 2 * q.row(i) + q.row(i - 1)) / (kDt * kDt)).cwiseAbs().maxCoeff();
     double& a = spans ? s.acc_boundary : s.acc_inside;
     a = std::max(a, acc);
     if (!spans) {
       const Eigen::RowVectorXd fd = (q.row(i + 1) - q.row(i - 1)) / (2 * kDt);
-      s.velocity_error = std::max(s.velocity_error, (fd - tr.velocity.row(i)).cwiseAbs().maxCoeff());
+      s.velocity_error =
+          std::max(s.velocity_error, (fd - tr.velocity.row(i)).cwiseAbs().maxCoeff());
     }
     if (seg(i) != seg(i + 1) && i >= 2 && i + 3 < n) {
       // One-sided second-order differences on each side of the transition at sample i + 1.
       const Eigen::RowVectorXd left = (3 * q.row(i + 1) - 4 * q.row(i) + q.row(i - 1)) / (2 * kDt);
-      const Eigen::RowVectorXd right = (-3 * q.row(i + 1) + 4 * q.row(i + 2) - q.row(i + 3)) / (2 * kDt);
+      const Eigen::RowVectorXd right =
+          (-3 * q.row(i + 1) + 4 * q.row(i + 2) - q.row(i + 3)) / (2 * kDt);
       s.velocity_step = std::max(s.velocity_step, (left - right).cwiseAbs().maxCoeff());
     }
     if (i + 2 >= n) continue;
-    const double jerk = ((q.row(i + 2) - 3 * q.row(i + 1) + 3 * q.row(i) - q.row(i - 1)) /
-                         (kDt * kDt * kDt)).cwiseAbs().maxCoeff();
+    const double jerk =
+        ((q.row(i + 2) - 3 * q.row(i + 1) + 3 * q.row(i) - q.row(i - 1)) / (kDt * kDt * kDt))
+            .cwiseAbs()
+            .maxCoeff();
     double& j = seg(i - 1) != seg(i + 2) ? s.jerk_boundary : s.jerk_inside;
     j = std::max(j, jerk);
   }
@@ -127,7 +134,8 @@ void check_executed_plan(const PlanExample& e, const runtime::RunResult& r) {
   }
   const PlanSmoothness s = plan_smoothness(tr);
   INFO(fmt::format("acc {} / {}, jerk {} / {}, velocity error {}, step {}", s.acc_boundary,
-                   s.acc_inside, s.jerk_boundary, s.jerk_inside, s.velocity_error, s.velocity_step));
+                   s.acc_inside, s.jerk_boundary, s.jerk_inside, s.velocity_error,
+                   s.velocity_step));
   CHECK(s.velocity_step <= 1e-3 + 2 * kDt * s.acc_inside);  // the differences' own error
   CHECK(s.velocity_error <= 1e-3);
   CHECK(s.acc_boundary <= 2 * s.acc_inside);
@@ -147,7 +155,10 @@ void check_executed_plan(const PlanExample& e, const runtime::RunResult& r) {
     const auto& info = exe.symbols[seq[k]->symbol];
     for (const runtime::Conditioning& cd : seq[k]->terminal.conditionings) {
       if (!cd.is_traversed()) continue;
-      plan.sample(k, plan.segment_start(k) + cd.phase * runtime::current_promp(info, seq[k]->terminal).duration, 0, a.leftCols(1));
+      plan.sample(k,
+                  plan.segment_start(k) +
+                      cd.phase * runtime::current_promp(info, seq[k]->terminal).duration,
+                  0, a.leftCols(1));
       for (int d : info.dofs) REQUIRE(std::abs(a(d, 0) - cd.point[d]) <= 1e-3);
     }
   }
@@ -162,7 +173,8 @@ TEST_CASE("tic-tac-toe and assembly: transitions continuous in velocity and acce
     auto tg = plan_targets({{"stone", ttt.end_of(stone)}, {"field", ttt.end_of(field)}});
     check_executed_plan(ttt, runtime::run(*ttt.c->exe, plan_options(ttt, tg, 0)));
   }
-  check_executed_plan(asm_, runtime::run(*asm_.c->exe, plan_options(asm_, plan_assembly_targets(), 0)));
+  check_executed_plan(asm_,
+                      runtime::run(*asm_.c->exe, plan_options(asm_, plan_assembly_targets(), 0)));
 }
 
 TEST_CASE("100 random runs: every transition continuous in velocity and acceleration") {
@@ -179,11 +191,12 @@ TEST_CASE("100 random runs: every transition continuous in velocity and accelera
     const std::uint64_t seed = rng() % 100000;
     INFO("run " << i << " seed " << seed);
     if (i % 2 == 0) {
-      auto tg = plan_targets({{"stone", ttt.end_of(stones[rng() % 2])},
-                             {"field", ttt.end_of(fields[rng() % 2])}});
+      auto tg = plan_targets(
+          {{"stone", ttt.end_of(stones[rng() % 2])}, {"field", ttt.end_of(fields[rng() % 2])}});
       check_executed_plan(ttt, runtime::run(*ttt.c->exe, plan_options(ttt, tg, seed)));
     } else {
-      check_executed_plan(asm_, runtime::run(*asm_.c->exe, plan_options(asm_, plan_assembly_targets(), seed)));
+      check_executed_plan(
+          asm_, runtime::run(*asm_.c->exe, plan_options(asm_, plan_assembly_targets(), seed)));
     }
   }
 }
@@ -210,8 +223,10 @@ TEST_CASE("time scaling keeps the path: 0.5x, 1x and 2x within 1e-6") {
     REQUIRE(runs.back().ok);
   }
   const runtime::Executable& exe = *asm_.c->exe;
-  REQUIRE(runtime::format_sequence(exe, *runs[0].tree) == runtime::format_sequence(exe, *runs[1].tree));
-  REQUIRE(runtime::format_sequence(exe, *runs[2].tree) == runtime::format_sequence(exe, *runs[1].tree));
+  REQUIRE(runtime::format_sequence(exe, *runs[0].tree) ==
+          runtime::format_sequence(exe, *runs[1].tree));
+  REQUIRE(runtime::format_sequence(exe, *runs[2].tree) ==
+          runtime::format_sequence(exe, *runs[1].tree));
   runtime::PlanSampler p1(exe, *runs[1].tree);
   Eigen::MatrixXd x1(exe.n_dofs, 3), xs(exe.n_dofs, 3);
   for (std::size_t i : {0u, 2u}) {
@@ -228,4 +243,118 @@ TEST_CASE("time scaling keeps the path: 0.5x, 1x and 2x within 1e-6") {
       REQUIRE((xs.col(2) - speed * speed * x1.col(2)).cwiseAbs().maxCoeff() <= 1e-5);
     }
   }
+}
+
+namespace {
+
+std::string example_file(const char* name) {
+  return std::string(MPG_SOURCE_DIR) + "/examples/" + name;
+}
+
+}  // namespace
+
+TEST_CASE("Panda limits: checked on the plan, a violation names joint, time and primitive") {
+  PlanExample asm_ = load_example("assembly");
+  const runtime::Executable& exe = *asm_.c->exe;
+  runtime::RunOptions o = plan_options(asm_, plan_assembly_targets(), 0);
+  o.promp.speed = 4.0;
+  auto r = runtime::run(exe, o);
+  REQUIRE(r.ok);
+  runtime::ControllerRequest req;
+  req.limits = example_file("panda.limits");
+  req.joints = example_file("panda.joints");
+  req.dt = kDt;
+  auto checked = runtime::controller_plan(exe, r.tree, req);
+  REQUIRE_FALSE(checked);
+  CHECK(checked.error().find("joint panda_joint") == 0);
+  CHECK(checked.error().find(" s in ") != std::string::npos);
+  CHECK(checked.error().find("(primitive ") != std::string::npos);
+  req.fit_limits = true;
+  req.joint_trajectory = true;
+  auto fit = runtime::controller_plan(exe, r.tree, req);
+  REQUIRE(fit);
+  INFO("factor " << fit->factor);
+  CHECK(fit->factor < 1.0);
+  CHECK(fit->factor > 0.1);
+  // The fitted plan passes; 1% faster than it does not (the factor is as large as it can be,
+  // within the 0.1% steps).
+  auto text = promp::read_text_file(req.limits);
+  REQUIRE(text);
+  auto limits = runtime::parse_limits(text.value(), req.limits, exe, fit->joints);
+  REQUIRE(limits);
+  CHECK_FALSE(runtime::check_limits(exe, *fit->tree, *limits, fit->joints, kDt));
+  CHECK(runtime::check_limits(exe, *runtime::scale_plan(*fit->tree, 1.01), *limits, fit->joints,
+                              kDt));
+  // The independent maxima of the fitted plan: finite differences of the 500 Hz positions stay
+  // within the acceleration limits (a little slack for the differences' own error).
+  const runtime::Trajectory tr = runtime::build_trajectory(exe, *fit->tree, kDt, false);
+  for (std::size_t j = 0; j < fit->joints.dofs.size(); ++j) {
+    const int d = fit->joints.dofs[j];
+    for (Eigen::Index i = 1; i + 2 < tr.mean.rows(); ++i) {
+      const double acc = (tr.mean(i + 1, d) - 2 * tr.mean(i, d) + tr.mean(i - 1, d)) / (kDt * kDt);
+      REQUIRE(std::abs(acc) <= limits->dofs[static_cast<std::size_t>(d)]->acceleration * 1.01);
+    }
+  }
+  // The JointTrajectory: the mapped joints, one point per grid time, the plan's arrays.
+  const auto j = nlohmann::json::parse(fit->json);
+  REQUIRE(j["joint_names"].size() == 7);
+  CHECK(j["joint_names"][3] == "panda_joint4");
+  REQUIRE(j["points"].size() == tr.t.size());
+  for (std::size_t i : {std::size_t{0}, tr.t.size() / 2, tr.t.size() - 1}) {
+    const auto& p = j["points"][i];
+    const double t = p["time_from_start"]["sec"].get<double>() +
+                     1e-9 * p["time_from_start"]["nanosec"].get<double>();
+    CHECK(t == Approx(tr.t[i]).margin(1e-9));
+    for (int k = 0; k < 7; ++k) {
+      CHECK(p["positions"][static_cast<std::size_t>(k)].get<double>() ==
+            tr.mean(static_cast<Eigen::Index>(i), k));
+      CHECK(p["velocities"][static_cast<std::size_t>(k)].get<double>() ==
+            tr.velocity(static_cast<Eigen::Index>(i), k));
+      CHECK(p["accelerations"][static_cast<std::size_t>(k)].get<double>() ==
+            tr.acceleration(static_cast<Eigen::Index>(i), k));
+    }
+  }
+  // At 1x the velocity-continuous assembly respects the whole Panda set.
+  auto plain = runtime::run(exe, plan_options(asm_, plan_assembly_targets(), 0));
+  REQUIRE(plain.ok);
+  req.fit_limits = false;
+  CHECK(runtime::controller_plan(exe, plain.tree, req));
+}
+
+TEST_CASE("joint and limits files: errors name file, line and column") {
+  PlanExample ttt = load_example("tictactoe");
+  const runtime::Executable& exe = *ttt.c->exe;
+  auto bad_map = runtime::parse_joint_map("arm_1 j1\n# c\narm_9 j9\n", "j.txt", exe);
+  REQUIRE_FALSE(bad_map);
+  CHECK(bad_map.error().rfind("j.txt:3:1: unknown DOF 'arm_9'", 0) == 0);
+  CHECK_FALSE(runtime::parse_joint_map("arm_1 j1\narm_1 j2\n", "j.txt", exe));
+  CHECK(runtime::parse_joint_map("arm_1 j1 extra\n", "j.txt", exe).error() ==
+        "j.txt:1:10: unexpected 'extra' after the joint name");
+  auto map = runtime::parse_joint_map("arm_2 b  # second\narm_1 a\n", "j.txt", exe);
+  REQUIRE(map);
+  CHECK(map->dofs == std::vector<int>{1, 0});
+  auto lim = runtime::parse_limits("a position -1 1 velocity 2 acceleration 3 jerk 4\n", "l.txt",
+                                   exe, *map);
+  REQUIRE(lim);
+  REQUIRE(lim->dofs[0]);
+  CHECK(lim->dofs[0]->jerk == 4.0);
+  CHECK_FALSE(lim->dofs[1]);
+  CHECK(runtime::parse_limits("arm_1 position -1 1 velocity x acceleration 3\n", "l.txt", exe, *map)
+            .error() == "l.txt:1:30: 'x' is not a finite number");
+  CHECK(
+      runtime::parse_limits("arm_1 position -1 1 velocity -2 acceleration 3\n", "l.txt", exe, *map)
+          .error() == "l.txt:1:30: the velocity limit must be > 0, got -2");
+  CHECK(runtime::parse_limits("arm_1 position -1 1 speed 2\n", "l.txt", exe, *map).error() ==
+        "l.txt:1:21: unknown limit 'speed' (position, velocity, acceleration, jerk)");
+  CHECK(runtime::parse_limits("arm_1 velocity 2 acceleration 3\n", "l.txt", exe, *map).error() ==
+        "l.txt:1:1: joint 'arm_1' needs position, velocity and acceleration limits");
+  double speed = 1.0;
+  std::vector<std::pair<std::string, double>> speeds;
+  CHECK(runtime::parse_speed("2", exe, speed, speeds));
+  CHECK(runtime::parse_speed("close=0.5", exe, speed, speeds));
+  CHECK(speed == 2.0);
+  REQUIRE(speeds.size() == 1);
+  CHECK_FALSE(runtime::parse_speed("0", exe, speed, speeds));
+  CHECK_FALSE(runtime::parse_speed("nan", exe, speed, speeds));
+  CHECK_FALSE(runtime::parse_speed("nope=2", exe, speed, speeds));
 }
