@@ -10,9 +10,9 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "util/files.hpp"
 #include "runtime/runtime.hpp"
 #include "runtime/transitions.hpp"
+#include "util/files.hpp"
 
 namespace mpg::runtime {
 
