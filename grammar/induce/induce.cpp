@@ -101,7 +101,7 @@ Score Scorer::score(const InductionGrammar& grammar, bool fit, std::span<const d
     EmOptions em_options;
     em_options.parallel = false;
     auto em = reestimate(*compiled, problem_->corpus, em_options);
-    if (!em) return s;
+    if (!em || (problem_->unambiguous && !em->unambiguous)) return s;
     if (!em->counts.empty()) {  // the counts and ln p(D|G) at the estimate, without a parse
       counts = std::move(em->counts);
       ll = em->log_likelihood;
@@ -114,7 +114,7 @@ Score Scorer::score(const InductionGrammar& grammar, bool fit, std::span<const d
     for (std::size_t i = 0; i < corpus.sequences.size(); ++i) {
       const ParseResult r = expected_counts(*compiled, corpus.sequences[i], ws,
                                             static_cast<double>(corpus.counts[i]), counts);
-      if (!r.ok) return s;
+      if (!r.ok || (problem_->unambiguous && r.parse_count != 1)) return s;
       ll += static_cast<double>(corpus.counts[i]) * r.log_prob;
     }
   }
@@ -146,6 +146,7 @@ InduceOptions paper_options() {
   o.generalise = false;
   o.readable = false;
   o.tie = TieBreak::First;
+  o.unambiguous = false;
   o.eta_R_grid.clear();  // the paper's fixed η
   return o;
 }
@@ -431,7 +432,12 @@ ChainResult run_chain(const InductionProblem& problem, const InduceOptions& opti
   return result;
 }
 
-InduceResult induce(const InductionProblem& problem, const InduceOptions& options) {
+InduceResult induce(const InductionProblem& given, const InduceOptions& options) {
+  // One parse per demonstration, unless the grammar a --from run starts from has more already.
+  InductionProblem problem = given;
+  problem.unambiguous = options.unambiguous;
+  if (problem.unambiguous && !problem.initial.rules.empty())
+    problem.unambiguous = Scorer(problem, options.eta).score(problem.initial).valid;
   InduceResult out;
   const int k = std::max(1, options.chains);
   out.chains.resize(static_cast<std::size_t>(k));

@@ -34,6 +34,9 @@ struct InductionProblem {
   /// When set, a grammar it rejects scores as invalid (`--from`: the productions that carry
   /// hand-written attribute blocks must survive; extend.hpp keeps_productions).
   std::function<bool(const InductionGrammar&)> admissible;
+  /// When set, a grammar under which some demonstration has more than one parse tree scores as
+  /// invalid (rules a person keeps; InduceOptions::unambiguous sets it in induce()).
+  bool unambiguous = false;
 };
 
 /// The score of one grammar state.
@@ -145,6 +148,10 @@ struct InduceOptions {
   /// rules of their own; language and parse probabilities unchanged, the prior a few nats lower).
   /// Not used with InductionProblem::initial (`--from`).
   bool readable = true;
+  /// Only grammars under which every demonstration has exactly one parse tree are candidates
+  /// (docs/induction.md, "One parse per demonstration"); off in paper_options(). Ignored with
+  /// `--from` when the extended grammar is itself ambiguous on the demonstrations.
+  bool unambiguous = true;
   /// How grammars of equal posterior are ordered (induce_polish.hpp); the paper: First.
   TieBreak tie = TieBreak::Structure;
   bool trace = true;  ///< keep every TraceRow

@@ -5,7 +5,9 @@
 
 #include "ir/printer_sugar.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 
 #include "grammar/induce/induce_report.hpp"
@@ -117,8 +119,45 @@ InductionProblem make_problem(const ir::SymbolTable& symbols, std::span<const ir
   return problem;
 }
 
+std::vector<double> rounded_log_probs(const InductionGrammar& grammar,
+                                      std::span<const double> log_probs, int digits) {
+  std::vector<double> out(log_probs.begin(), log_probs.end());
+  std::size_t flat = 0;
+  for (const auto& rule : grammar.rules) {
+    const std::size_t n = rule.size();
+    int d = digits;
+    while (d < 15 && static_cast<double>(n) > std::pow(10.0, d)) ++d;
+    const auto units = static_cast<std::int64_t>(std::llround(std::pow(10.0, d)));
+    // Floors, at least one unit each; then the missing units to the largest remainders (or the
+    // surplus of the one-unit minimums from the largest shares).
+    std::vector<std::int64_t> a(n);
+    std::vector<double> rest(n);
+    std::int64_t total = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double x = std::exp(log_probs[flat + i]) * static_cast<double>(units);
+      a[i] = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::floor(x)));
+      rest[i] = x - static_cast<double>(a[i]);
+      total += a[i];
+    }
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t x, std::size_t y) { return rest[x] > rest[y]; });
+    for (std::size_t j = 0; total < units; j = (j + 1) % n, ++total) ++a[order[j]];
+    while (total > units) {
+      const auto big = std::max_element(a.begin(), a.end());
+      --*big;
+      --total;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      out[flat + i] = std::log(static_cast<double>(a[i]) / static_cast<double>(units));
+    flat += n;
+  }
+  return out;
+}
+
 ir::Program induced_program(const std::vector<std::string>& alphabet, const InduceResult& result,
-                            const ir::ProgramSkeleton& skeleton) {
+                            const ir::ProgramSkeleton& skeleton, int digits) {
   const InductionGrammar& g = result.best_dedup.grammar;
   const auto names = nonterminal_names(g, alphabet);
   ir::SymbolTable symbols;
@@ -126,8 +165,8 @@ ir::Program induced_program(const std::vector<std::string>& alphabet, const Indu
   std::vector<ir::SymbolId> ids;
   ids.reserve(names.size());
   for (const std::string& n : names) ids.push_back(symbols.intern(n, ir::SymbolKind::NonTerminal));
-  ir::Program program =
-      ir::make_program(symbols, to_ir(g, ids, result.best_score.log_probs), skeleton);
+  ir::Program program = ir::make_program(
+      symbols, to_ir(g, ids, rounded_log_probs(g, result.best_score.log_probs, digits)), skeleton);
   ir::sugar_repetitions(program);  // UNITS -> UNIT UNITS | UNIT prints as UNIT+
   return program;
 }

@@ -51,10 +51,21 @@ Expected<InduceOptions> make_induce_options(const InduceSettings& settings);
 /// every symbol of the table, in id order), with the relation that connects everything.
 InductionProblem make_problem(const ir::SymbolTable& symbols, std::span<const ir::Sequence> demos);
 
+/// The default of `digits` below: what `mpgc induce` prints without `--digits`.
+constexpr int kDefaultDigits = 4;
+
+/// ln ρ of `grammar` (deduplicated, rule-major) rounded for people: every ρ of a rule becomes a
+/// multiple of 10^-d that is ≥ 10^-d, and the multiples of one rule sum to exactly 10^d (largest
+/// remainders), so each prints with at most d significant digits and the rule sums to 1 within
+/// the rounding of one division. d = `digits`, raised only when a rule has more than 10^d
+/// productions. `digits` is in 1..15.
+std::vector<double> rounded_log_probs(const InductionGrammar& grammar,
+                                      std::span<const double> log_probs, int digits);
+
 /// The best grammar of `result` as a program: terminals of `alphabet`, readable non-terminal
-/// names, the re-estimated ρ and the skeleton around it.
+/// names, the re-estimated ρ rounded to `digits` (rounded_log_probs) and the skeleton around it.
 ir::Program induced_program(const std::vector<std::string>& alphabet, const InduceResult& result,
-                            const ir::ProgramSkeleton& skeleton);
+                            const ir::ProgramSkeleton& skeleton, int digits = kDefaultDigits);
 
 /// ln p(D|G), ln p(G) and the posterior of a written grammar on demonstrations read against
 /// its symbols (`mpgc score`). The alphabet is the demonstrations' terminals in first-appearance

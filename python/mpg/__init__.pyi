@@ -96,4 +96,5 @@ def induce(seqs: Demonstrations, library: promp.Library | Path | None = None, *,
            generalise: bool = True,
            frames: bool = True, tie_break: str = "", trace: bool = True, name: str = "induced",
            keywords: Mapping[str, Sequence[str]] = ..., library_path: Path | None = None,
-           allow_unknown: bool = False, threads: int = 0) -> tuple[Program, dict[str, Any]]: ...
+           allow_unknown: bool = False, threads: int = 0,
+           digits: int = 4, drop_outliers: bool = False) -> tuple[Program, dict[str, Any]]: ...

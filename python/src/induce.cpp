@@ -6,6 +6,7 @@
 
 #include "frontend/frontend.hpp"
 #include "grammar/induce/induce_api.hpp"
+#include "grammar/induce/outliers.hpp"
 #include "ir/printer.hpp"
 #include "python/src/common.hpp"
 #include "runtime/library_relation.hpp"
@@ -56,6 +57,29 @@ py::dict trace_arrays(const grammar::InduceResult& r) {
   d["current_hash"] =
       column<std::uint64_t>(rows, [](const grammar::TraceRow& t) { return t.current_hash; });
   return d;
+}
+
+/// The outliers as dicts: the index and line of the demonstration's first copy, its words and
+/// the nats of grammar::Outlier.
+py::list outlier_list(const std::vector<grammar::Outlier>& outliers,
+                      const ir::Demonstrations& demos, const ir::SymbolTable& symbols) {
+  const std::vector<std::size_t> first = grammar::first_copies(demos.sequences);
+  py::list out;
+  for (const grammar::Outlier& x : outliers) {
+    const std::size_t i = first[x.sequence];
+    py::list words;
+    for (ir::SymbolId t : demos.sequences[i]) words.append(symbols.name(t));
+    py::dict d;
+    d["demonstration"] = i;
+    d["line"] = demos.lines[i];
+    d["sequence"] = words;
+    d["nats"] = x.nats;
+    d["log_p"] = x.log_p;
+    d["log_p_without"] = x.log_p_without;
+    d["log_chance"] = x.log_chance;
+    out.append(d);
+  }
+  return out;
 }
 
 py::dict report(const grammar::InduceResult& r, const grammar::InduceOptions& opt,
@@ -110,7 +134,7 @@ std::shared_ptr<ProgramHandle> reread(const ir::Program& induced,
 py::tuple induce(const py::handle& seqs, const py::handle& library,
                  const grammar::InduceSettings& s, const std::string& name,
                  const py::dict& keywords, const py::handle& library_path, bool allow_unknown,
-                 int threads) {
+                 int threads, int digits, bool drop_outliers) {
   auto opt = grammar::make_induce_options(s);
   if (!opt) raise_value_error(opt.error());
   SourceManager sources;
@@ -154,8 +178,18 @@ py::tuple induce(const py::handle& seqs, const py::handle& library,
     r.emplace(grammar::induce(problem, *opt));
   }
   if (!r->best_score.valid) raise_error("the initial grammar does not generate the demonstrations");
-  auto program = reread(grammar::induced_program(problem.alphabet, *r, skel), lib);
-  return py::make_tuple(program, report(*r, *opt, unmatched));
+  const std::vector<grammar::Outlier> outliers =
+      grammar::leave_one_out(problem, r->best_dedup.grammar, r->best_score.log_probs);
+  if (drop_outliers && !outliers.empty()) {
+    py::gil_scoped_release release;
+    const WorkerThreads workers(threads);
+    r.emplace(grammar::induce_without(problem, outliers, *opt));
+  }
+  auto program = reread(grammar::induced_program(problem.alphabet, *r, skel, digits), lib);
+  py::dict rep = report(*r, *opt, unmatched);
+  rep["outliers"] = outlier_list(outliers, demos, symbols);
+  rep["outliers_dropped"] = drop_outliers && !outliers.empty();
+  return py::make_tuple(program, rep);
 }
 
 }  // namespace
@@ -169,7 +203,8 @@ void bind_induce(py::module_& m) {
          std::string op_weights, std::string mode, std::string chunk, std::string schedule,
          std::optional<double> t0, std::optional<double> t_end, bool hastings, bool polish,
          bool generalise, bool frames, std::string tie_break, bool trace, const std::string& name,
-         const py::dict& keywords, py::handle library_path, bool allow_unknown, int threads) {
+         const py::dict& keywords, py::handle library_path, bool allow_unknown, int threads,
+         int digits, bool drop_outliers) {
         grammar::InduceSettings s;
         s.mode = std::move(mode);
         s.prior = std::move(prior);
@@ -189,7 +224,10 @@ void bind_induce(py::module_& m) {
         s.generalise = generalise;
         s.frames = frames;
         s.trace = trace;
-        return induce(seqs, library, s, name, keywords, library_path, allow_unknown, threads);
+        if (digits < 1 || digits > 15)
+          raise_value_error("digits must be in 1..15, got " + std::to_string(digits));
+        return induce(seqs, library, s, name, keywords, library_path, allow_unknown, threads,
+                      digits, drop_outliers);
       },
       py::arg("seqs"), py::arg("library") = py::none(), py::kw_only(), py::arg("iterations") = 400,
       py::arg("seed") = 1, py::arg("chains") = py::none(), py::arg("prior") = py::none(),
@@ -200,7 +238,8 @@ void bind_induce(py::module_& m) {
       py::arg("generalise") = true, py::arg("frames") = true, py::arg("tie_break") = "",
       py::arg("trace") = true, py::arg("name") = "induced", py::arg("keywords") = py::dict(),
       py::arg("library_path") = py::none(), py::arg("allow_unknown") = false,
-      py::arg("threads") = 0,
+      py::arg("threads") = 0, py::arg("digits") = grammar::kDefaultDigits,
+      py::arg("drop_outliers") = false,
       "Induces a PCFG from demonstrations (a path or a list of sequences) by MCMC (Sec. 7), with "
       "the options of `mpgc induce` (docs/induction.md). `library` (a promp.Library or a path) "
       "restricts grammars to connectible primitives and adds `use sequencing`; a demonstration "
@@ -208,7 +247,10 @@ void bind_induce(py::module_& m) {
       "that is not one of its primitives raises mpg.CompileError at the word unless "
       "`allow_unknown`. Returns "
       "(Program, report); report['trace'] is a dict of NumPy arrays, one entry per iteration "
-      "and chain, with the columns of `mpgc induce --trace`.");
+      "and chain, with the columns of `mpgc induce --trace`. Probabilities keep `digits` "
+      "significant digits (4, as `mpgc induce --digits`). report['outliers'] lists the "
+      "demonstrations found by leave-one-out (docs/induction.md, \"Outliers\"); with "
+      "`drop_outliers` the grammar is induced again without them.");
 }
 
 }  // namespace mpg::python

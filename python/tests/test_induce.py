@@ -33,10 +33,33 @@ def test_induce_matches_cli(tictactoe, tmp_path):
 
 def test_induced_grammar_generates_the_demonstrations(tictactoe):
     demos = mpg.read_demonstrations(tictactoe / "demos.txt")
-    program, report = mpg.induce(demos, **SMALL)
+    # With 15 significant digits the printed probabilities are the estimate's.
+    program, report = mpg.induce(demos, digits=15, **SMALL)
     parsed = program.parse(demos)
     assert parsed["ok"]
     assert parsed["log_likelihood"] == pytest.approx(report["log_likelihood"], rel=1e-9)
+    # With the default 4 they are rounded: each rule's multiples of 1e-4 sum to 1, and the
+    # rounded grammar refits to the estimate's likelihood.
+    rounded, _ = mpg.induce(demos, **SMALL)
+    assert rounded.parse(demos)["ok"]
+    assert rounded.fit(demos).parse(demos)["log_likelihood"] == pytest.approx(
+        report["log_likelihood"], abs=1e-3)
+    with pytest.raises(ValueError, match="digits"):
+        mpg.induce(demos, digits=0)
+
+
+def test_outliers_are_reported_and_dropped(tmp_path):
+    clean = ["pick close place open home".split()] * 6 + ["pick close put open home".split()] * 5
+    bad = "pick close place home open home".split()
+    _, report = mpg.induce(clean + [bad], **SMALL)
+    assert [o["sequence"] for o in report["outliers"]] == [bad]
+    assert report["outliers"][0]["demonstration"] == len(clean)
+    assert report["outliers"][0]["log_p_without"] < report["outliers"][0]["log_chance"]
+    assert not report["outliers_dropped"]
+    dropped, again = mpg.induce(clean + [bad], drop_outliers=True, **SMALL)
+    alone, _ = mpg.induce(clean, **SMALL)
+    assert again["outliers_dropped"]
+    assert dropped.format() == alone.format()
 
 
 def test_induce_with_library_matches_cli(tictactoe, tmp_path):

@@ -20,6 +20,7 @@
 #include "grammar/induce/induce.hpp"
 #include "grammar/induce/induce_api.hpp"
 #include "grammar/induce/induce_report.hpp"
+#include "grammar/induce/outliers.hpp"
 #include "ir/build.hpp"
 #include "ir/demos.hpp"
 #include "ir/names.hpp"
@@ -138,7 +139,15 @@ struct FromGrammar {
   ir::Program program;
   grammar::InductionGrammar grammar;
   std::vector<ir::SymbolId> ids;
+  std::vector<std::uint32_t> lines;  ///< the line of each distinct demonstration
 };
+
+/// The 1-based line of each distinct demonstration (its first copy), in the corpus's order.
+std::vector<std::uint32_t> distinct_lines(const ir::Demonstrations& demos) {
+  std::vector<std::uint32_t> out;
+  for (std::size_t i : grammar::first_copies(demos.sequences)) out.push_back(demos.lines[i]);
+  return out;
+}
 
 /// Loads `--from` and the demonstrations against it (new words become terminals; with
 /// `library`, each word must be one of its primitives), fills
@@ -149,7 +158,7 @@ std::optional<FromGrammar> load_from(const std::string& path, const std::string&
                                      grammar::InductionProblem& problem) {
   Loaded loaded = load_program(path, CompileFlags{});
   if (!loaded.program) return std::nullopt;
-  FromGrammar f{std::move(*loaded.program), {}, {}};
+  FromGrammar f{std::move(*loaded.program), {}, {}, {}};
   SourceManager sources;
   auto demos = read_demos("induce", demos_path, sources, f.program.symbols, true);
   if (!demos) return std::nullopt;
@@ -157,6 +166,7 @@ std::optional<FromGrammar> load_from(const std::string& path, const std::string&
       !demonstrations_name_primitives(library, sources, *demos, f.program.symbols))
     return std::nullopt;
   alphabet_of(f.program, *demos, problem);
+  f.lines = distinct_lines(*demos);
   auto g = grammar::from_ir(f.program.symbols, f.program.grammar, problem.alphabet);
   if (!g) {
     print_command_error("induce", path + ": " + g.error());
@@ -181,11 +191,11 @@ struct InduceFlags {
                                                          tie_break;
   std::string op_weights;
   std::vector<std::string> keywords;
-  int iterations = 400, chains = 16, threads = 0;
+  int iterations = 400, chains = 16, threads = 0, digits = grammar::kDefaultDigits;
   std::uint64_t seed = 1;
   double t0 = 0.3, t_end = 0.03;
   bool json = false, no_hastings = false, no_polish = false, no_generalise = false,
-       no_frames = false, allow_unknown = false;
+       no_frames = false, allow_unknown = false, drop_outliers = false;
   PriorFlags prior;
   MemoryFlag memory;
 };
@@ -205,11 +215,38 @@ bool within_budget(std::string_view command, const std::string& path,
   return true;
 }
 
+json outliers_json(const std::vector<grammar::Outlier>& outliers,
+                   const std::vector<std::uint32_t>& lines) {
+  json out = json::array();
+  for (const grammar::Outlier& x : outliers)
+    out.push_back({{"line", lines[x.sequence]},
+                   {"nats", x.nats},
+                   {"log_p", x.log_p},
+                   {"log_p_without", number_or_null(x.log_p_without)},
+                   {"log_chance", x.log_chance}});
+  return out;
+}
+
+/// One line per outlier after the summary: where it is and by how much it stands out.
+void print_outliers(const std::vector<grammar::Outlier>& outliers,
+                    const std::vector<std::uint32_t>& lines, const std::string& path,
+                    bool dropped) {
+  for (const grammar::Outlier& x : outliers)
+    std::cout << fmt::format(
+        "{}:{}: outlier: {:.2f} nats (ln p(d|G) = {:.4f}; without it: {}; by chance: "
+        "{:.4f}){}\n",
+        path, lines[x.sequence], x.nats, x.log_p,
+        std::isinf(x.log_p_without) ? std::string("not derivable")
+                                    : fmt::format("{:.4f}", x.log_p_without),
+        x.log_chance, dropped ? "; dropped, induced again without it" : "");
+}
+
 int run_induce(const InduceFlags& o, const CLI::App& cmd) {
   auto explicit_flag = [&](const char* name) { return cmd.get_option(name)->count() > 0; };
   o.memory.apply();
   grammar::InductionProblem problem;
   std::optional<FromGrammar> from;
+  std::vector<std::uint32_t> lines;
   if (!o.from.empty()) {
     if (!o.keywords.empty()) {
       print_command_error("induce",
@@ -218,6 +255,7 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
     }
     from = load_from(o.from, o.demos, o.allow_unknown ? "" : o.library, problem);
     if (!from) return kExitDiagnostics;
+    lines = from->lines;
   } else {
     ir::SymbolTable symbols;
     SourceManager sources;
@@ -229,6 +267,7 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
     for (std::size_t i = 0; i < symbols.size(); ++i)
       problem.alphabet.push_back(symbols.name(static_cast<ir::SymbolId>(i)));
     problem.corpus = grammar::Corpus::from(demos->sequences);
+    lines = distinct_lines(*demos);
     // The initial grammar: START and one non-terminal per distinct demonstration.
     if (!within_budget("induce", o.demos, *demos, problem.corpus.distinct() + 1,
                        problem.corpus.distinct() + 1 + problem.alphabet.size()))
@@ -267,6 +306,10 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
     print_command_error("induce", made.error());
     return kExitUsage;
   }
+  if (o.digits < 1 || o.digits > 15) {
+    print_command_error("induce", fmt::format("--digits must be in 1..15, got {}", o.digits));
+    return kExitUsage;
+  }
   grammar::InduceOptions opt = std::move(*made);
   std::map<std::string, std::vector<std::string>> keywords;
   for (const std::string& k : o.keywords) {
@@ -300,18 +343,25 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
                  stderr);
     };
   const WorkerThreads workers(o.threads);
-  const grammar::InduceResult r = grammar::induce(problem, opt);
+  grammar::InduceResult r = grammar::induce(problem, opt);
   if (tty) std::fputs("\n", stderr);
   if (!r.best_score.valid) {
     print_command_error("induce", "the initial grammar does not generate the demonstrations");
     return kExitDiagnostics;
   }
+  const std::vector<grammar::Outlier> outliers =
+      grammar::leave_one_out(problem, r.best_dedup.grammar, r.best_score.log_probs);
+  if (o.drop_outliers && !outliers.empty()) {
+    r = grammar::induce_without(problem, outliers, opt, from ? &from->grammar : nullptr);
+    if (tty) std::fputs("\n", stderr);
+  }
   const grammar::InductionGrammar& g = r.best_dedup.grammar;
   const std::string text =
       from ? ir::print_mpg(grammar::rebuild_program(
-                 from->program, from->ids, from->grammar, g, r.best_score.log_probs,
-                 problem.alphabet, grammar::nonterminal_names(g, problem.alphabet)))
-           : induced_program(r, problem.alphabet, o.output, o.library, keywords);
+                 from->program, from->ids, from->grammar, g,
+                 grammar::rounded_log_probs(g, r.best_score.log_probs, o.digits), problem.alphabet,
+                 grammar::nonterminal_names(g, problem.alphabet)))
+           : induced_program(r, problem.alphabet, o.output, o.library, keywords, o.digits);
   const std::string name = grammar_name(o.output);
   std::string error;
   if (!write_file_atomic(o.output, text, error)) {
@@ -355,7 +405,9 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
               {"polish_budget_exhausted",
                r.chains[static_cast<std::size_t>(r.best_chain)].polish_budget_exhausted},
               {"rules", g.rules.size()},
-              {"productions", g.production_count()}};
+              {"productions", g.production_count()},
+              {"outliers", outliers_json(outliers, lines)},
+              {"outliers_dropped", o.drop_outliers && !outliers.empty()}};
     std::cout << j.dump() << '\n';
   } else {
     const auto cut = std::count_if(r.chains.begin(), r.chains.end(),
@@ -372,6 +424,7 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
         r.best_score.log_priors[pi], grammar::prior_name(opt.prior),
         r.best_score.log_posterior(opt.prior), r.best_iteration, r.best_chain, r.accepted,
         r.iterations);
+    print_outliers(outliers, lines, o.demos, o.drop_outliers);
   }
   return kExitOk;
 }
@@ -482,7 +535,8 @@ std::string grammar_name(const std::string& path) {
 std::string induced_program(const grammar::InduceResult& result,
                             const std::vector<std::string>& alphabet, const std::string& output,
                             const std::string& library,
-                            const std::map<std::string, std::vector<std::string>>& keywords) {
+                            const std::map<std::string, std::vector<std::string>>& keywords,
+                            int digits) {
   ir::ProgramSkeleton skel;
   skel.name = grammar_name(output);
   if (!library.empty()) {
@@ -495,7 +549,7 @@ std::string induced_program(const grammar::InduceResult& result,
         std::filesystem::relative(std::filesystem::absolute(library), out_dir).generic_string();
   }
   skel.keywords = keywords;
-  return ir::print_mpg(grammar::induced_program(alphabet, result, skel));
+  return ir::print_mpg(grammar::induced_program(alphabet, result, skel, digits));
 }
 
 void add_induce_commands(Registry& registry) {
@@ -517,6 +571,8 @@ void add_induce_commands(Registry& registry) {
     cmd->add_option("-o,--output", o->output, "Output .mpg file (- for stdout)")->required();
     cmd->add_option("--iterations", o->iterations, "MCMC iterations per chain (400)");
     cmd->add_option("--seed", o->seed, "Seed (1)");
+    cmd->add_option("--digits", o->digits,
+                    "Significant digits of the printed probabilities (4; 1..15)");
     cmd->add_option("--chains", o->chains, "Independent chains, run in parallel (16; paper: 1)");
     cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)");
     o->memory.add_to(*cmd);
@@ -544,6 +600,8 @@ void add_induce_commands(Registry& registry) {
     cmd->add_option("--keyword", o->keywords, "TERMINAL=KEY: a keyword of a terminal (repeatable)");
     cmd->add_option("--trace", o->trace, "Trace file, CSV (or JSON for *.json)");
     cmd->add_option("--plot", o->plot, "Posterior plot like Fig. 8/11 (.svg or .png)");
+    cmd->add_flag("--drop-outliers", o->drop_outliers,
+                  "Induce again without the demonstrations found to be outliers (leave-one-out)");
     cmd->add_flag("--json", o->json, "Print one JSON object");
     cmd->callback(
         [o, cmd, &registry] { registry.action = [o, cmd] { return run_induce(*o, *cmd); }; });

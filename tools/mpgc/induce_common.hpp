@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "grammar/induce/induce.hpp"
+#include "grammar/induce/induce_api.hpp"
 
 namespace mpg::cli {
 
@@ -25,10 +26,12 @@ std::string grammar_name(const std::string& path);
 
 /// The chosen grammar of `result` as a program written to `output`: readable names, the
 /// re-estimated ρ and, with a library, `use sequencing`, the library's path relative to the
-/// folder of `output`, and `keywords` (terminal -> keys).
+/// folder of `output`, and `keywords` (terminal -> keys); ρ printed with at most `digits`
+/// significant digits (grammar::rounded_log_probs).
 std::string induced_program(const grammar::InduceResult& result,
                             const std::vector<std::string>& alphabet, const std::string& output,
                             const std::string& library,
-                            const std::map<std::string, std::vector<std::string>>& keywords);
+                            const std::map<std::string, std::vector<std::string>>& keywords,
+                            int digits = grammar::kDefaultDigits);
 
 }  // namespace mpg::cli

@@ -30,16 +30,18 @@ TEST_CASE("names are readable, unique and stable", "[names]") {
   CHECK(names[0] == "START");
   const std::set<std::string> unique(names.begin(), names.end());
   CHECK(unique.size() == names.size());
-  CHECK(unique.count("CLOSE_PLACE_LEFT_OPEN") == 1);
-  CHECK(unique.count("CLOSE_PLACE_RIGHT_OPEN") == 1);
-  CHECK(unique.count("CLOSE_TO_HOME") == 1);
-  CHECK(unique.count("PICK_FAR_OR_PICK_NEAR") == 1);  // "…_TO_HOME" would pass 28 characters
+  // `close` and `open` are in both turns, so each turn is named for its place.
+  CHECK(unique.count("PLACE_LEFT") == 1);
+  CHECK(unique.count("PLACE_RIGHT") == 1);
+  CHECK(unique.count("PLACE") == 1);  // LEFT home | RIGHT home: the word the places share
+  CHECK(unique.count("PICK") == 1);
   CHECK(nonterminal_names(g, kTicTacToe) == names);
-  // Same production twice under different non-terminals: suffixed, never a terminal's name.
+  // Same production twice under different non-terminals: told apart by more of the content
+  // (no numeric suffix), never a terminal's name.
   const auto g2 = parse("START -> A x | B y ; A -> a b ; B -> a b", {"a", "b", "x", "y"});
   const auto n2 = nonterminal_names(g2, {"a", "b", "x", "y"});
-  CHECK(n2[1] == "A_B");
-  CHECK(n2[2] == "A_B_2");
+  CHECK(n2[1] == "A");
+  CHECK(n2[2] == "A_B");
 }
 
 TEST_CASE("finite languages are memoised and capped", "[names]") {

@@ -13,6 +13,7 @@
 
 #include "bench/suite/suite_engine.hpp"
 #include "bench/suite/task_suite.hpp"
+#include "grammar/earley.hpp"
 #include "grammar/induce/induce_grammar.hpp"
 #include "grammar/induce/induce_report.hpp"
 #include "induce_test_util.hpp"
@@ -284,6 +285,12 @@ TEST_CASE("suite slice: the inducer's figures on one task per family do not regr
     options.seed = 1;
     const suite::Induced induced = suite::induce_task(t, demos, options);
     check_names(induced.grammar, t.alphabet);
+    // One parse tree per demonstration (rules a person keeps).
+    const auto engine = suite::EngineGrammar::make(t.alphabet, induced.grammar, induced.log_probs);
+    REQUIRE(engine.compiled);
+    grammar::ParseWorkspace ws;
+    for (const suite::Sequence& d : demos)
+      CHECK(grammar::parse(*engine.compiled, d, ws).parse_count == 1);
     const suite::Metrics m = suite::evaluate(t, demos, induced, 1);
     INFO(t.name << ": precision " << m.precision << ", recall " << m.recall << ", cuts respected "
                 << m.cuts_respected << ", structure " << m.subtasks_found << "/"
