@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/suite/alergia.hpp"
 #include "bench/suite/task_suite.hpp"
 
 namespace mpg::bench {
@@ -24,6 +25,7 @@ struct SuiteArgs {
   std::size_t tasks = 0;           ///< the first K tasks (families interleaved); 0 = all
   int seeds = 3;                   ///< seeds 1..S per task
   bool verbose = false, list = false, show = false;
+  bool peer = true;      ///< the ALERGIA columns (--no-alergia skips them)
   std::string demos_of;  ///< print this task's demonstrations instead
   std::uint64_t demo_seed = 1;
   InduceOptions options;  ///< what `mpgc induce` uses with no flags
@@ -62,6 +64,8 @@ bool parse_args(int argc, char** argv, SuiteArgs& a) {
       a.options.prior = *kind;
     } else if (arg == "--no-generalise")
       a.options.generalise = false;
+    else if (arg == "--no-alergia")
+      a.peer = false;
     else if (arg == "--verbose")
       a.verbose = true;
     else if (arg == "--list")
@@ -103,13 +107,83 @@ void print_row(const std::string& label, const std::vector<suite::Metrics>& runs
     for (const suite::Metrics& m : runs) v.push_back(get(m));
     return pair_text(suite::summarize(std::move(v)));
   };
-  std::printf("| %s | %zu | %s | %s | %s | %s | %s | %s |\n", label.c_str(), runs.size(),
+  // Runs whose induced posterior reaches the truth's (to the EM fixpoint's rounding), and the
+  // worst gap below it.
+  std::size_t reached = 0;
+  double worst = 0.0;
+  for (const suite::Metrics& m : runs) {
+    const double gap = m.log_posterior - m.truth_log_posterior;
+    reached += gap >= -1e-6;
+    worst = std::min(worst, gap);
+  }
+  std::printf("| %s | %zu | %s | %s | %s | %s | %s | %s | %zu/%zu (worst %.2f) | %s |\n",
+              label.c_str(), runs.size(),
               column([](const suite::Metrics& m) { return 100 * m.precision; }).c_str(),
               column([](const suite::Metrics& m) { return 100 * m.recall; }).c_str(),
               column([](const suite::Metrics& m) { return 100 * m.recall_novel; }).c_str(),
               column([](const suite::Metrics& m) { return 100 * m.structure; }).c_str(),
               column([](const suite::Metrics& m) { return 100 * m.cuts_respected; }).c_str(),
-              column([](const suite::Metrics& m) { return m.heldout_ll - m.truth_ll; }).c_str());
+              column([](const suite::Metrics& m) { return m.heldout_ll - m.truth_ll; }).c_str(),
+              reached, runs.size(), worst + 0.0, column([](const suite::Metrics& m) {
+                                                   return m.log_posterior - m.truth_log_posterior;
+                                                 }).c_str());
+}
+
+/// One run of the peer beside mpg's: ALERGIA's metrics, its α and both inducers' times.
+struct PeerRun {
+  suite::Metrics mpg, alergia;
+  double alpha = 0.0;
+  double mpg_seconds = 0.0, alergia_seconds = 0.0;
+};
+
+// One row of the peer table: held-out ln p of both against the truth's, mpg − ALERGIA, the runs
+// where mpg is within 0.05 nats/seq of ALERGIA or better, ALERGIA's precision and recall, and
+// the times (median (max) seconds per run).
+void print_peer_row(const std::string& label, const std::vector<PeerRun>& runs) {
+  auto column = [&](auto get) {
+    std::vector<double> v;
+    for (const PeerRun& r : runs) v.push_back(get(r));
+    return pair_text(suite::summarize(std::move(v)));
+  };
+  std::size_t within = 0;
+  double worst = 0.0, max_mpg = 0.0, max_alergia = 0.0;
+  for (const PeerRun& r : runs) {
+    const double d = r.mpg.heldout_ll - r.alergia.heldout_ll;
+    within += d >= -0.05;
+    worst = std::min(worst, d);
+    max_mpg = std::max(max_mpg, r.mpg_seconds);
+    max_alergia = std::max(max_alergia, r.alergia_seconds);
+  }
+  std::vector<double> tm, ta;
+  for (const PeerRun& r : runs) {
+    tm.push_back(r.mpg_seconds);
+    ta.push_back(r.alergia_seconds);
+  }
+  const auto sm = suite::summarize(tm), sa = suite::summarize(ta);
+  std::printf(
+      "| %s | %zu | %s | %s | %s | %zu/%zu (worst %.2f) | %s | %s | %.2f (%.2f) | %.3f (%.3f) "
+      "|\n",
+      label.c_str(), runs.size(),
+      column([](const PeerRun& r) { return r.mpg.heldout_ll - r.mpg.truth_ll; }).c_str(),
+      column([](const PeerRun& r) { return r.alergia.heldout_ll - r.alergia.truth_ll; }).c_str(),
+      column([](const PeerRun& r) { return r.mpg.heldout_ll - r.alergia.heldout_ll; }).c_str(),
+      within, runs.size(), worst + 0.0,
+      column([](const PeerRun& r) { return 100 * r.alergia.precision; }).c_str(),
+      column([](const PeerRun& r) { return 100 * r.alergia.recall; }).c_str(), sm.median, max_mpg,
+      sa.median, max_alergia);
+}
+
+void print_peer_table(const std::vector<std::vector<PeerRun>>& by_family,
+                      const std::vector<PeerRun>& overall) {
+  std::printf(
+      "\n| family | runs | mpg held-out - truth's | ALERGIA held-out - truth's | mpg - ALERGIA "
+      "(nats/seq) | mpg >= ALERGIA - 0.05 | ALERGIA precision %% | ALERGIA recall %% | mpg s "
+      "| ALERGIA s |\n|---|---|---|---|---|---|---|---|---|---|\n");
+  for (int f = 0; f < suite::kFamilyCount; ++f)
+    if (!by_family[static_cast<std::size_t>(f)].empty())
+      print_peer_row(suite::family_name(static_cast<suite::Family>(f)),
+                     by_family[static_cast<std::size_t>(f)]);
+  print_peer_row("**overall**", overall);
 }
 
 int print_demos(const std::vector<suite::Task>& tasks, const SuiteArgs& a) {
@@ -131,22 +205,50 @@ void run_table(const std::vector<suite::Task>& tasks, std::size_t n, SuiteArgs& 
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<std::vector<suite::Metrics>> by_family(suite::kFamilyCount);
   std::vector<suite::Metrics> overall;
+  std::vector<std::vector<PeerRun>> peer_by_family(suite::kFamilyCount);
+  std::vector<PeerRun> peer;
   for (const suite::Task& task : tasks)
     for (int seed = 1; seed <= a.seeds; ++seed) {
       const auto s = static_cast<std::uint64_t>(seed);
       const auto demos = suite::sample_demonstrations(task, n, s);
       a.options.seed = s;
+      const auto t_mpg = std::chrono::steady_clock::now();
       const suite::Induced g = suite::induce_task(task, demos, a.options);
-      const suite::Metrics m = suite::evaluate(task, demos, g, s);
+      PeerRun run;
+      run.mpg_seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t_mpg).count();
+      suite::Metrics m = suite::evaluate(task, demos, g, s);
+      m.log_posterior = suite::fitted_log_posterior(task, demos, g.grammar, a.options.prior);
+      m.truth_log_posterior = suite::fitted_log_posterior(task, demos, task.truth, a.options.prior);
       by_family[static_cast<std::size_t>(task.family)].push_back(m);
       overall.push_back(m);
+      if (a.peer) {
+        const auto t_peer = std::chrono::steady_clock::now();
+        run.alpha = suite::choose_alpha(demos, task.alphabet.size());
+        const suite::Induced pg = suite::pfa_grammar(
+            suite::alergia(demos, task.alphabet.size(), run.alpha), task.alphabet.size());
+        run.alergia_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t_peer).count();
+        run.mpg = m;
+        run.alergia = suite::evaluate(task, demos, pg, s);
+        peer_by_family[static_cast<std::size_t>(task.family)].push_back(run);
+        peer.push_back(run);
+        if (a.verbose)
+          std::printf(
+              "%-12s N %zu seed %d  ALERGIA alpha %g, %zu states: precision %5.1f%%  "
+              "recall %5.1f%%  held-out ln p %.3f (mpg %.3f)\n",
+              task.name.c_str(), n, seed, run.alpha, pg.grammar.rules.size(),
+              100 * run.alergia.precision, 100 * run.alergia.recall, run.alergia.heldout_ll,
+              m.heldout_ll);
+      }
       if (a.verbose)
         std::printf(
             "%-12s N %zu seed %d  precision %5.1f%%  recall %5.1f%% (novel %5.1f%% of "
-            "%zu)  structure %zu/%zu  cuts respected %5.1f%%  held-out ln p %.3f (truth %.3f)\n",
+            "%zu)  structure %zu/%zu  cuts respected %5.1f%%  held-out ln p %.3f (truth %.3f)  "
+            "ln post. %.2f (truth %.2f)\n",
             task.name.c_str(), n, seed, 100 * m.precision, 100 * m.recall, 100 * m.recall_novel,
             m.novel, m.subtasks_found, task.subtasks.size(), 100 * m.cuts_respected, m.heldout_ll,
-            m.truth_ll);
+            m.truth_ll, m.log_posterior, m.truth_log_posterior);
       if (a.show) std::printf("%s\n", suite::induced_source(task, g).c_str());
     }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -156,13 +258,15 @@ void run_table(const std::vector<suite::Task>& tasks, std::size_t n, SuiteArgs& 
       n, tasks.size(), a.seeds, a.options.iterations, a.options.chains, wall);
   std::printf(
       "| family | runs | precision %% | recall %% | novel recall %% | structure %% | "
-      "cuts respected %% | held-out ln p - truth's (nats/seq) |\n"
-      "|---|---|---|---|---|---|---|---|\n");
+      "cuts respected %% | held-out ln p - truth's (nats/seq) | ln post. >= truth's | "
+      "ln post. - truth's (nats) |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n");
   for (int f = 0; f < suite::kFamilyCount; ++f)
     if (!by_family[static_cast<std::size_t>(f)].empty())
       print_row(suite::family_name(static_cast<suite::Family>(f)),
                 by_family[static_cast<std::size_t>(f)]);
   print_row("**overall**", overall);
+  if (a.peer) print_peer_table(peer_by_family, peer);
 }
 
 }  // namespace

@@ -5,8 +5,8 @@
 # the example generator's robot (mpg::promp_sim); used by bench_suite_run and suite_run_test.
 # Test fixtures: not installed (INTERNAL).
 if(TARGET mpg::induce)
-  mpg_add_library(task_suite SOURCES task_suite.cpp suite_metrics.cpp DEPS mpg::induce mpg::ir
-                  INTERNAL)
+  mpg_add_library(task_suite SOURCES task_suite.cpp suite_metrics.cpp alergia.cpp
+                  DEPS mpg::induce mpg::ir INTERNAL)
   if(TARGET mpg::runtime AND TARGET mpg::frontend)
     if(NOT TARGET gen_promp_data)
       add_subdirectory(${PROJECT_SOURCE_DIR}/tools/gen_promp_data

@@ -385,4 +385,15 @@ Induced fit(const Task& task, std::span<const Sequence> demos,
   return {grammar::dedup(grammar).grammar, s.log_probs};
 }
 
+double fitted_log_posterior(const Task& task, std::span<const Sequence> demos,
+                            const grammar::InductionGrammar& grammar, grammar::PriorKind prior) {
+  grammar::InductionProblem problem;
+  problem.alphabet = task.alphabet;
+  problem.corpus = grammar::Corpus::from(demos);
+  problem.relation = grammar::ConnectivityRelation::everything(problem.alphabet.size());
+  grammar::Scorer scorer(problem, grammar::PriorParams{});
+  const grammar::Score s = scorer.score(grammar);
+  return s.valid ? s.log_posterior(prior) : -std::numeric_limits<double>::infinity();
+}
+
 }  // namespace mpg::suite

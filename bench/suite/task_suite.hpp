@@ -19,6 +19,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <span>
 #include <string>
@@ -93,6 +94,13 @@ Induced induce_task(const Task& task, std::span<const Sequence> demos,
 Induced fit(const Task& task, std::span<const Sequence> demos,
             const grammar::InductionGrammar& grammar);
 
+/// ln p(D|G) + ln p(G) of `grammar` (over task.alphabet) on `demos` under `prior`, ρ fitted by
+/// EM as the inducer's Scorer does (nats); −∞ when it does not generate every demonstration.
+/// The induced grammar and the truth are compared with it ("posterior ≥ truth's").
+double fitted_log_posterior(const Task& task, std::span<const Sequence> demos,
+                            const grammar::InductionGrammar& grammar,
+                            grammar::PriorKind prior = grammar::PriorKind::Description);
+
 /// L_k: the longest run of every repetition rule k (UNITS → UNIT UNITS | UNIT) in the truth's
 /// trees of `demos`; 1 for a repetition they never run.
 std::map<std::uint32_t, std::size_t> longest_repetitions(const Task& task,
@@ -144,6 +152,9 @@ struct Metrics {
   /// back-off over A and a stop symbol.
   double heldout_ll = 0.0;
   double truth_ll = 0.0;  ///< the same mean under the truth (the entropy estimate)
+  /// fitted_log_posterior of the induced grammar and of the truth (nats); NaN when not measured.
+  double log_posterior = std::numeric_limits<double>::quiet_NaN();
+  double truth_log_posterior = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Measures `induced` against `task`'s truth; `demos` are the demonstrations it was induced
