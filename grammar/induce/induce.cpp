@@ -101,7 +101,8 @@ Score Scorer::score(const InductionGrammar& grammar, bool fit, std::span<const d
     EmOptions em_options;
     em_options.parallel = false;
     auto em = reestimate(*compiled, problem_->corpus, em_options);
-    if (!em || (problem_->unambiguous && !em->unambiguous)) return s;
+    if (!em) return s;
+    s.ambiguous = !em->unambiguous;
     if (!em->counts.empty()) {  // the counts and ln p(D|G) at the estimate, without a parse
       counts = std::move(em->counts);
       ll = em->log_likelihood;
@@ -114,7 +115,8 @@ Score Scorer::score(const InductionGrammar& grammar, bool fit, std::span<const d
     for (std::size_t i = 0; i < corpus.sequences.size(); ++i) {
       const ParseResult r = expected_counts(*compiled, corpus.sequences[i], ws,
                                             static_cast<double>(corpus.counts[i]), counts);
-      if (!r.ok || (problem_->unambiguous && r.parse_count != 1)) return s;
+      if (!r.ok) return s;
+      s.ambiguous = s.ambiguous || r.parse_count != 1;
       ll += static_cast<double>(corpus.counts[i]) * r.log_prob;
     }
   }
@@ -398,7 +400,8 @@ ChainResult run_chain(const InductionProblem& problem, const InduceOptions& opti
               options.tie == TieBreak::First
                   ? TieKey{}
                   : tie_key(cur.grammar, ce->score, problem.relation, frames, options.tie);
-          if (better(lp, key, best_lp, best_key, options.tie)) {
+          const bool may_win = !(problem.unambiguous && ce->score.ambiguous);
+          if (may_win && better(lp, key, best_lp, best_key, options.tie)) {
             best_lp = lp;
             best_key = key;
             result.best = cur;
@@ -437,7 +440,7 @@ InduceResult induce(const InductionProblem& given, const InduceOptions& options)
   InductionProblem problem = given;
   problem.unambiguous = options.unambiguous;
   if (problem.unambiguous && !problem.initial.rules.empty())
-    problem.unambiguous = Scorer(problem, options.eta).score(problem.initial).valid;
+    problem.unambiguous = !Scorer(problem, options.eta).score(problem.initial).ambiguous;
   InduceResult out;
   const int k = std::max(1, options.chains);
   out.chains.resize(static_cast<std::size_t>(k));
@@ -503,7 +506,7 @@ InduceResult induce(const InductionProblem& given, const InduceOptions& options)
   if (options.readable && problem.initial.rules.empty() && out.best_score.valid) {
     CanonicalGrammar r = canonicalize(readable(dedup(out.best.grammar).grammar, frames));
     Score s = scorer.score(r.grammar);
-    if (s.valid) {
+    if (s.valid && !(problem.unambiguous && s.ambiguous)) {
       out.best = std::move(r);
       out.best_score = std::move(s);
     }

@@ -34,8 +34,9 @@ struct InductionProblem {
   /// When set, a grammar it rejects scores as invalid (`--from`: the productions that carry
   /// hand-written attribute blocks must survive; extend.hpp keeps_productions).
   std::function<bool(const InductionGrammar&)> admissible;
-  /// When set, a grammar under which some demonstration has more than one parse tree scores as
-  /// invalid (rules a person keeps; InduceOptions::unambiguous sets it in induce()).
+  /// When set, a grammar under which some demonstration has more than one parse tree is never a
+  /// result: the chains may pass through it, but it is no chain's best, no polish step and no
+  /// output (rules a person keeps; InduceOptions::unambiguous sets it in induce()).
   bool unambiguous = false;
 };
 
@@ -46,6 +47,7 @@ struct Score {
   std::array<double, kPriorCount> log_priors{};  ///< ln p(G) per PriorKind (nats)
   std::vector<double> log_probs;                 ///< ln ρ of the deduplicated grammar, rule-major
   std::vector<double> usage;  ///< expected uses in D of each state production (multiset order)
+  bool ambiguous = false;     ///< some demonstration has more than one parse tree
   [[nodiscard]] double log_posterior(PriorKind kind) const {
     return log_likelihood + log_priors[static_cast<std::size_t>(kind)];
   }

@@ -124,7 +124,11 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
   out.grammar = canonicalize(dedup(start.grammar).grammar);
   out.score = scorer.score(out.grammar.grammar);
   if (!out.score.valid) return out;
-  double lp = out.score.log_posterior(prior);
+  // An ambiguous start (a merged-automaton candidate) is left for its best unambiguous
+  // neighbour, whatever its posterior; with no such neighbour the polish has no result.
+  const bool ambiguous_start = problem.unambiguous && out.score.ambiguous;
+  double lp = ambiguous_start ? -std::numeric_limits<double>::infinity()
+                              : out.score.log_posterior(prior);
   TieKey key = tie_key(out.grammar.grammar, out.score, problem.relation, frames, tie);
   seen[out.grammar.hash] = {true, lp, key};
   ProposalOptions all;
@@ -154,7 +158,7 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
       }
       ++out.scored;
       Score sc = scorer.score(c.grammar);
-      if (!sc.valid) return true;
+      if (!sc.valid || (problem.unambiguous && sc.ambiguous)) return true;
       it->second = {true, sc.log_posterior(prior),
                     tie_key(c.grammar, sc, problem.relation, frames, tie)};
       if (better(it->second.lp, it->second.key, best_lp, best_key, tie)) {
@@ -216,6 +220,7 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
     key = best_key;
     ++out.steps;
   }
+  if (ambiguous_start && out.steps == 0) out.score.valid = false;
   return out;
 }
 
