@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
@@ -28,7 +29,9 @@ struct SuiteArgs {
   bool peer = true;      ///< the ALERGIA columns (--no-alergia skips them)
   std::string demos_of;  ///< print this task's demonstrations instead
   std::uint64_t demo_seed = 1;
-  InduceOptions options;  ///< what `mpgc induce` uses with no flags
+  double alergia_alpha = 0.0;      ///< --alergia A with --demos: learn at α = A and score
+  std::uint64_t heldout_seed = 0;  ///< … the demonstrations of this seed (the AALpy check)
+  InduceOptions options;           ///< what `mpgc induce` uses with no flags
 };
 
 // "10,20,50" → {10, 20, 50}.
@@ -64,6 +67,12 @@ bool parse_args(int argc, char** argv, SuiteArgs& a) {
       a.options.prior = *kind;
     } else if (arg == "--no-generalise")
       a.options.generalise = false;
+    else if (arg == "--alergia" && has_value)
+      a.alergia_alpha = std::strtod(argv[++i], nullptr);
+    else if (arg == "--heldout-seed" && has_value)
+      a.heldout_seed = std::strtoull(argv[++i], nullptr, 10);
+    else if (arg == "--ambiguous")
+      a.options.unambiguous = false;  // the search before issue 26 (ambiguous grammars allowed)
     else if (arg == "--no-alergia")
       a.peer = false;
     else if (arg == "--verbose")
@@ -189,6 +198,24 @@ void print_peer_table(const std::vector<std::vector<PeerRun>>& by_family,
 int print_demos(const std::vector<suite::Task>& tasks, const SuiteArgs& a) {
   for (const suite::Task& task : tasks) {
     if (task.name != a.demos_of) continue;
+    if (a.alergia_alpha > 0) {  // ALERGIA at a given α, scored on another seed's demonstrations
+      const auto demos = suite::sample_demonstrations(task, a.n.front(), a.demo_seed);
+      const auto test = suite::sample_demonstrations(task, a.n.front(), a.heldout_seed);
+      const suite::Pfa pfa = suite::alergia(demos, task.alphabet.size(), a.alergia_alpha);
+      double total = 0.0;
+      std::size_t missed = 0;
+      for (const suite::Sequence& d : test) {
+        const double lp = pfa.log_prob(d);
+        missed += std::isinf(lp);
+        total += std::max(lp, -static_cast<double>(d.size() + 1) *
+                                  std::log(static_cast<double>(task.alphabet.size() + 1)));
+      }
+      std::printf(
+          "%s alpha %g: %zu states, held-out ln p %.4f nats/seq, %zu of %zu not derivable\n",
+          task.name.c_str(), a.alergia_alpha, pfa.states.size(),
+          total / static_cast<double>(test.size()), missed, test.size());
+      return 0;
+    }
     for (const suite::Sequence& d : suite::sample_demonstrations(task, a.n.front(), a.demo_seed)) {
       for (std::size_t i = 0; i < d.size(); ++i)
         std::printf("%s%s", i ? " " : "", task.alphabet[d[i]].c_str());

@@ -44,21 +44,26 @@ bool similar(double f1, double n1, double f2, double n2, double alpha) {
   if (n1 == 0 || n2 == 0) return true;
   const double bound =
       std::sqrt(0.5 * std::log(2.0 / alpha)) * (1.0 / std::sqrt(n1) + 1.0 / std::sqrt(n2));
-  return std::abs(f1 / n1 - f2 / n2) < bound;
+  return std::abs(f1 / n1 - f2 / n2) <= bound;
 }
 
-/// Whether states x and y of `t` are compatible, recursively through their common successors.
-bool compatible(const Pfa& t, std::uint32_t x, std::uint32_t y, double alpha,
-                std::size_t alphabet) {
-  const State& a = t.states[x];
-  const State& b = t.states[y];
+/// Whether states x and y of the prefix tree `pta` are compatible: entered by the same symbol
+/// (the output of AALpy's Markov-chain states) and with similar end and transition frequencies,
+/// recursively through their common successors (the end is AALpy's '$' successor, a leaf that
+/// always merges). As in AALpy, the test reads the prefix tree's own frequencies, not those the
+/// folds have added.
+bool compatible(const Pfa& pta, const std::vector<std::uint32_t>& label, std::uint32_t x,
+                std::uint32_t y, double alpha, std::size_t alphabet) {
+  if (label[x] != label[y]) return false;
+  const State& a = pta.states[x];
+  const State& b = pta.states[y];
   if (!similar(a.ends, a.passes, b.ends, b.passes, alpha)) return false;
-  for (std::size_t s = 0; s < alphabet; ++s) {
+  for (std::size_t s = 0; s < alphabet; ++s)
     if (!similar(a.count[s], a.passes, b.count[s], b.passes, alpha)) return false;
+  for (std::size_t s = 0; s < alphabet; ++s)
     if (a.next[s] != Pfa::kNoState && b.next[s] != Pfa::kNoState &&
-        !compatible(t, a.next[s], b.next[s], alpha, alphabet))
+        !compatible(pta, label, a.next[s], b.next[s], alpha, alphabet))
       return false;
-  }
   return true;
 }
 
@@ -124,36 +129,48 @@ double Pfa::log_prob(std::span<const ir::SymbolId> d) const {
 
 Pfa alergia(std::span<const Sequence> demos, std::size_t alphabet, double alpha) {
   Pfa t = prefix_tree(demos, alphabet);
-  // parent[q] = (p, a) with δ(p, a) = q in the current automaton, for the blue states.
+  const Pfa pta = t;  // the frequencies the tests read
+  // Each state's prefix (its order: shorter first, then lexicographic) and entering symbol.
+  std::vector<Sequence> prefix(t.states.size());
+  std::vector<std::uint32_t> label(t.states.size(), Pfa::kNoState);
+  for (std::size_t q = 0; q < t.states.size(); ++q)
+    for (std::size_t s = 0; s < alphabet; ++s)
+      if (const std::uint32_t n = t.states[q].next[s]; n != Pfa::kNoState) {
+        prefix[n] = prefix[q];
+        prefix[n].push_back(static_cast<ir::SymbolId>(s));
+        label[n] = static_cast<std::uint32_t>(s);
+      }
+  auto before = [&](std::uint32_t x, std::uint32_t y) {
+    return prefix[x].size() != prefix[y].size() ? prefix[x].size() < prefix[y].size()
+                                                : prefix[x] < prefix[y];
+  };
   std::vector<std::uint32_t> red{0};
   std::vector<bool> is_red(t.states.size(), false);
   is_red[0] = true;
   for (;;) {
-    // The blue states: successors of red states that are not red, in red order then symbol.
+    // The blue state: the first, by prefix, successor of a red state that is not red.
     std::uint32_t blue = Pfa::kNoState, from = 0;
     std::size_t via = 0;
-    for (std::uint32_t r : red) {
-      for (std::size_t s = 0; s < alphabet && blue == Pfa::kNoState; ++s) {
+    for (std::uint32_t r : red)
+      for (std::size_t s = 0; s < alphabet; ++s) {
         const std::uint32_t n = t.states[r].next[s];
-        if (n != Pfa::kNoState && !is_red[n]) {
+        if (n != Pfa::kNoState && !is_red[n] && (blue == Pfa::kNoState || before(n, blue))) {
           blue = n;
           from = r;
           via = s;
         }
       }
-      if (blue != Pfa::kNoState) break;
-    }
     if (blue == Pfa::kNoState) break;
     bool merged = false;
     for (std::uint32_t r : red)
-      if (compatible(t, r, blue, alpha, alphabet)) {
+      if (compatible(pta, label, r, blue, alpha, alphabet)) {
         t.states[from].next[via] = r;
         fold(t, r, blue, alphabet);
         merged = true;
         break;
       }
     if (!merged) {
-      red.push_back(blue);
+      red.insert(std::upper_bound(red.begin(), red.end(), blue, before), blue);
       is_red[blue] = true;
     }
   }

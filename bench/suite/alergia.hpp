@@ -30,9 +30,11 @@ struct Pfa {
 };
 
 /// ALERGIA on `demos` over `alphabet` terminals with confidence `alpha` (0 < α ≤ 1; larger
-/// merges less): blue states in breadth-first order of the prefix tree merge into the first
-/// compatible red state, where compatible means every end and transition frequency passes
-/// |f1/n1 − f2/n2| < √(½ ln(2/α)) (1/√n1 + 1/√n2), recursively through common successors.
+/// merges less), in the Markov-chain form of AALpy's run_Alergia: the blue state of the shortest,
+/// then lexicographically first prefix merges into the first compatible red state (reds in that
+/// order), where compatible means entered by the same symbol and every end and transition
+/// frequency of the prefix tree passing
+/// |f1/n1 − f2/n2| ≤ √(½ ln(2/α)) (1/√n1 + 1/√n2), recursively through common successors.
 Pfa alergia(std::span<const Sequence> demos, std::size_t alphabet, double alpha);
 
 /// The automaton as a right-linear grammar over the task's alphabet (Q → a Q' and Q → a, ρ from
