@@ -127,8 +127,8 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
   // An ambiguous start (a merged-automaton candidate) is left for its best unambiguous
   // neighbour, whatever its posterior; with no such neighbour the polish has no result.
   const bool ambiguous_start = problem.unambiguous && out.score.ambiguous;
-  double lp = ambiguous_start ? -std::numeric_limits<double>::infinity()
-                              : out.score.log_posterior(prior);
+  double lp =
+      ambiguous_start ? -std::numeric_limits<double>::infinity() : out.score.log_posterior(prior);
   TieKey key = tie_key(out.grammar.grammar, out.score, problem.relation, frames, tie);
   seen[out.grammar.hash] = {true, lp, key};
   ProposalOptions all;
