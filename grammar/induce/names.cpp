@@ -249,7 +249,9 @@ std::optional<std::string> shared_word(const NameFacts& f, const std::vector<Rhs
     per.push_back(std::move(ws));
   }
   std::optional<std::string> any;
-  for (const auto& [w, t0] : per[0]) {
+  for (const auto& first : per[0]) {
+    const std::string& w = first.first;
+    const Sym t0 = first.second;
     bool everywhere = true, varies = false;
     for (std::size_t a = 1; a < per.size() && everywhere; ++a) {
       const auto hit =

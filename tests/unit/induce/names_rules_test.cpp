@@ -96,7 +96,12 @@ void read_names(const InductionGrammar& g, const std::vector<std::string>& alpha
   auto words_of_terminal = [&](grammar::Sym t) { return split(upper(alphabet[t])); };
   for (std::uint32_t k = 1; k < g.rules.size(); ++k) {
     const std::string& name = names[k];
-    auto fail = [&](const std::string& why) { out.violations.push_back(name + ": " + why); };
+    auto fail = [&](const std::string& why) {
+      std::string v = name;
+      v += ": ";
+      v += why;
+      out.violations.push_back(std::move(v));
+    };
     std::vector<std::string> w = split(name);
     if (w.size() > 3) fail("more than three words");
     if (name.size() > 24 && w.size() > 1) fail("more than 24 characters");
