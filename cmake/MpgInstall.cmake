@@ -20,7 +20,7 @@ set(MPG_PUBLIC_HEADERS
     runtime/promp/expected.hpp runtime/promp/basis.hpp runtime/promp/promp.hpp
     runtime/promp/categories.hpp runtime/promp/library.hpp runtime/promp/learn.hpp
     runtime/value.hpp runtime/executable.hpp runtime/state.hpp runtime/runtime.hpp
-    runtime/output.hpp
+    runtime/output.hpp runtime/trajectory.hpp
     report/plot.hpp)
 list(LENGTH MPG_PUBLIC_HEADERS MPG_PUBLIC_HEADER_COUNT)
 if(MPG_PUBLIC_HEADER_COUNT GREATER 30)
