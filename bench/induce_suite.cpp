@@ -151,6 +151,7 @@ struct PeerRun {
 void print_peer_row(const std::string& label, const std::vector<PeerRun>& runs) {
   auto column = [&](auto get) {
     std::vector<double> v;
+    v.reserve(runs.size());
     for (const PeerRun& r : runs) v.push_back(get(r));
     return pair_text(suite::summarize(std::move(v)));
   };

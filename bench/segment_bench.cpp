@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <map>
 #include <set>
 #include <sstream>
@@ -150,12 +151,13 @@ Score run_task(const suite::Task* task, const promp::Library& lib,
 // The speed figure of issue 28: 10 recordings of 60 s at 100 Hz over the 8 DOFs of the first
 // mixed task's library, primitives drawn uniformly (grammar-free), segmented once.
 int speed(const std::vector<suite::Task>& tasks) {
-  const suite::Task& task = tasks[6 * 6];
+  const suite::Task& task = tasks[std::size_t{6} * 6];
   const promp::Library lib = suite::task_library(task);
   std::mt19937_64 rng(5);
   std::vector<promp::Segment> in;
   for (int r = 0; r < 10; ++r) {
     std::vector<int> seq;
+    seq.reserve(60);
     for (int i = 0; i < 60; ++i) seq.push_back(static_cast<int>(rng() % lib.primitives.size()));
     in.push_back(promp::synthesize_recording(lib, seq, {}, rng).recording);
   }
@@ -196,9 +198,7 @@ bool parse(int argc, char** argv, Args& a) {
   return !a.noise.empty();
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run_bench(int argc, char** argv) {
   Args args;
   if (!parse(argc, argv, args)) {
     std::fprintf(stderr,
@@ -216,6 +216,7 @@ int main(int argc, char** argv) {
     tasks = std::move(pick);
   }
   std::vector<promp::Library> libs;
+  libs.reserve(tasks.size());
   for (const auto& t : tasks) libs.push_back(suite::task_library(t));
   std::printf(
       "| noise (sd) | tasks | boundary F1 | ARI | K exact | end-to-end equal | s per task |\n");
@@ -229,6 +230,7 @@ int main(int argc, char** argv) {
       std::vector<std::vector<int>> seqs;
       for (const auto& d : suite::sample_demonstrations(tasks[t], args.demos, 1)) {
         std::vector<int> s;
+        s.reserve(d.size());
         for (auto x : d) s.push_back(libs[t].index_of(tasks[t].alphabet[x]));
         seqs.push_back(std::move(s));
       }
@@ -249,4 +251,15 @@ int main(int argc, char** argv) {
                 f1 / n, ari / n, 100.0 * k / n, 100.0 * e2e / n, secs / n);
   }
   return args.min_f1 >= 0 && first_f1 < args.min_f1 ? 1 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run_bench(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_segment: %s\n", e.what());
+    return 1;
+  }
 }

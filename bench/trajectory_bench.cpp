@@ -65,6 +65,7 @@ void set(Task& t, const char* param, runtime::Value v) {
 
 runtime::Value point_list(const std::vector<Eigen::VectorXd>& ps) {
   std::vector<runtime::Value> l;
+  l.reserve(ps.size());
   for (const auto& p : ps) l.push_back(runtime::Value::make_point(p));
   return runtime::Value::make_list(std::move(l));
 }
@@ -155,12 +156,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string examples = std::string(MPG_SOURCE_DIR) + "/examples/";
-  Task ttt, asm_;
+  Task ttt, assembly;
   if (!load(ttt, examples + "tictactoe/", "tictactoe") ||
-      !load(asm_, examples + "assembly/", "assembly"))
+      !load(assembly, examples + "assembly/", "assembly"))
     return 1;
   set(ttt, "initial", runtime::Value::make_point(end_of(ttt, "home")));
-  set(asm_, "initial", runtime::Value::make_point(end_of(asm_, "home")));
+  set(assembly, "initial", runtime::Value::make_point(end_of(assembly, "home")));
   {
     runtime::Value m = runtime::Value::make_map();
     std::vector<Eigen::VectorXd> boards, screws;
@@ -176,7 +177,7 @@ int main(int argc, char** argv) {
     }
     m.at_key("board") = point_list(boards);
     m.at_key("screw") = point_list(screws);
-    set(asm_, "targets", m);
+    set(assembly, "targets", m);
   }
   auto ttt_targets = [&](const char* stone, const char* field) {
     runtime::Value m = runtime::Value::make_map();
@@ -197,7 +198,7 @@ int main(int argc, char** argv) {
     if (!b || !a) return 1;
     print(fmt::format("tic-tac-toe {}/{}", stone, field).c_str(), *b, *a);
   }
-  auto b = figures(asm_, false, 0), a = figures(asm_, true, 0);
+  auto b = figures(assembly, false, 0), a = figures(assembly, true, 0);
   if (!b || !a) return 1;
   print("assembly (8 targets, seed 0)", *b, *a);
   std::mt19937_64 rng(7);
@@ -205,7 +206,7 @@ int main(int argc, char** argv) {
   const char* fields[] = {"place_left", "place_right"};
   for (int i = 0; i < random_runs; ++i) {
     const std::uint64_t seed = rng() % 100000;
-    Task& t = i % 2 == 0 ? ttt : asm_;
+    Task& t = i % 2 == 0 ? ttt : assembly;
     if (i % 2 == 0) set(ttt, "targets", ttt_targets(stones[rng() % 2], fields[rng() % 2]));
     auto rb = figures(t, false, seed), ra = figures(t, true, seed);
     if (!rb || !ra) {
@@ -223,12 +224,12 @@ int main(int argc, char** argv) {
 
   // 500 Hz sampling of the assembly plan: positions, velocities and accelerations per point.
   runtime::TreePtr tree;
-  if (!figures(asm_, true, 0, &tree)) return 1;
+  if (!figures(assembly, true, 0, &tree)) return 1;
   std::size_t points = 0;
   double sink = 0;
   auto t0 = Clock::now();
   for (int r = 0; r < repeats; ++r) {
-    const runtime::Trajectory tr = runtime::build_trajectory(*asm_.exe, *tree, kDt, false);
+    const runtime::Trajectory tr = runtime::build_trajectory(*assembly.exe, *tree, kDt, false);
     points += tr.t.size();
     sink += tr.velocity(static_cast<Eigen::Index>(r % tr.t.size()), 0);
   }
@@ -238,8 +239,8 @@ int main(int argc, char** argv) {
       "no bands)%s\n",
       points / static_cast<std::size_t>(repeats), repeats, s / static_cast<double>(points) * 1e6,
       sink == 12345.678 ? "!" : "");
-  runtime::PlanSampler plan(*asm_.exe, *tree);
-  Eigen::MatrixXd state(asm_.exe->n_dofs, 3);
+  runtime::PlanSampler plan(*assembly.exe, *tree);
+  Eigen::MatrixXd state(assembly.exe->n_dofs, 3);
   const auto grid = runtime::time_grid(plan.duration(), kDt);
   t0 = Clock::now();
   for (int r = 0; r < repeats; ++r) {

@@ -143,6 +143,7 @@ void check_reachable_productive(const ir::Program& program, const std::vector<bo
                                     symbols.name(r.lhs), symbols.name(g.start)));
   }
   std::vector<std::pair<std::size_t, std::size_t>> skipped;
+  skipped.reserve(broken.size());
   for (const BrokenProduction& b : broken) skipped.emplace_back(b.rule, b.production);
   std::sort(skipped.begin(), skipped.end());
   const std::vector<bool> as_written = productive(program, n, {});

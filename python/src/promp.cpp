@@ -130,6 +130,7 @@ py::dict segment(const py::sequence& recordings, const py::handle& dofs, const p
     auto text = read_file(path, error);
     if (!text) raise_error(error);
     std::vector<std::string> sources;
+    sources.reserve(recs.size());
     for (const auto& r : recs) sources.push_back(r.source);
     auto parsed = promp::parse_segment_names(*text, path, sources);
     if (!parsed) raise_error(parsed.error());

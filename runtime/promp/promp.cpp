@@ -202,8 +202,8 @@ bool condition_on_rows(const ProMP& promp, const std::vector<Observation>& rows,
     y[i] = o.y;
     R[i] = o.sigma > 0 ? o.sigma * o.sigma : sigma_y * sigma_y;
   }
-  const Eigen::MatrixXd SigmaHt = promp.Sigma_w * H.transpose();  // D n x m
-  Eigen::MatrixXd S = H * SigmaHt;
+  const Eigen::MatrixXd Sigma_Ht = promp.Sigma_w * H.transpose();  // D n x m
+  Eigen::MatrixXd S = H * Sigma_Ht;
   S.diagonal() += R;
   Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
   if (ldlt.info() != Eigen::Success) {
@@ -211,11 +211,11 @@ bool condition_on_rows(const ProMP& promp, const std::vector<Observation>& rows,
         fmt::format("the observations of '{}' have a singular innovation covariance", promp.name);
     return false;
   }
-  const Eigen::MatrixXd K = ldlt.solve(SigmaHt.transpose()).transpose();  // D n x m
+  const Eigen::MatrixXd K = ldlt.solve(Sigma_Ht.transpose()).transpose();  // D n x m
   out.mu_w = promp.mu_w + K * (y - H * promp.mu_w);
-  Eigen::MatrixXd IKH = -K * H;
-  IKH.diagonal().array() += 1.0;
-  Eigen::MatrixXd Sigma = IKH * promp.Sigma_w * IKH.transpose();
+  Eigen::MatrixXd I_KH = -K * H;
+  I_KH.diagonal().array() += 1.0;
+  Eigen::MatrixXd Sigma = I_KH * promp.Sigma_w * I_KH.transpose();
   Sigma.noalias() += K * R.asDiagonal() * K.transpose();
   out.Sigma_w = 0.5 * (Sigma + Sigma.transpose());
   return true;

@@ -15,12 +15,12 @@ using namespace mpg::promp;
 namespace {
 
 const Library& tictactoe() {
-  static const Library lib = [] {
+  static const Library kLibrary = [] {
     auto l = load_library(std::string(MPG_SOURCE_DIR) + "/examples/tictactoe/tictactoe.promp.json");
     REQUIRE(l.ok());
     return std::move(l).value();
   }();
-  return lib;
+  return kLibrary;
 }
 
 // The four turns of examples/tictactoe/demos.txt, three recordings each.
@@ -35,9 +35,11 @@ std::vector<SyntheticRecording> recordings(double noise, std::uint64_t seed, int
   SynthesisOptions options;
   options.noise = noise;
   std::vector<SyntheticRecording> out;
+  out.reserve(static_cast<std::size_t>(copies) * turns.size());
   for (int c = 0; c < copies; ++c) {
     for (const auto& turn : turns) {
       std::vector<int> seq;
+      seq.reserve(turn.size());
       for (const auto& n : turn) seq.push_back(lib.index_of(n));
       out.push_back(synthesize_recording(lib, seq, options, rng));
       out.back().recording.source = fmt::format("rec{}.csv", out.size());
@@ -48,6 +50,7 @@ std::vector<SyntheticRecording> recordings(double noise, std::uint64_t seed, int
 
 std::vector<Segment> inputs_of(const std::vector<SyntheticRecording>& recs) {
   std::vector<Segment> out;
+  out.reserve(recs.size());
   for (const auto& r : recs) out.push_back(r.recording);
   return out;
 }

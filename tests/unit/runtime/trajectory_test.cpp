@@ -167,18 +167,18 @@ void check_executed_plan(const PlanExample& e, const runtime::RunResult& r) {
 }  // namespace
 
 TEST_CASE("tic-tac-toe and assembly: transitions continuous in velocity and acceleration") {
-  PlanExample ttt = load_example("tictactoe"), asm_ = load_example("assembly");
+  PlanExample ttt = load_example("tictactoe"), assembly = load_example("assembly");
   for (auto [stone, field] : {std::pair{"pick_far", "place_left"}, {"pick_near", "place_right"}}) {
     INFO(stone << " " << field);
     auto tg = plan_targets({{"stone", ttt.end_of(stone)}, {"field", ttt.end_of(field)}});
     check_executed_plan(ttt, runtime::run(*ttt.c->exe, plan_options(ttt, tg, 0)));
   }
-  check_executed_plan(asm_,
-                      runtime::run(*asm_.c->exe, plan_options(asm_, plan_assembly_targets(), 0)));
+  check_executed_plan(
+      assembly, runtime::run(*assembly.c->exe, plan_options(assembly, plan_assembly_targets(), 0)));
 }
 
 TEST_CASE("100 random runs: every transition continuous in velocity and acceleration") {
-  PlanExample ttt = load_example("tictactoe"), asm_ = load_example("assembly");
+  PlanExample ttt = load_example("tictactoe"), assembly = load_example("assembly");
   std::mt19937_64 rng(29);
   const char* stones[] = {"pick_far", "pick_near"};
   const char* fields[] = {"place_left", "place_right"};
@@ -196,7 +196,8 @@ TEST_CASE("100 random runs: every transition continuous in velocity and accelera
       check_executed_plan(ttt, runtime::run(*ttt.c->exe, plan_options(ttt, tg, seed)));
     } else {
       check_executed_plan(
-          asm_, runtime::run(*asm_.c->exe, plan_options(asm_, plan_assembly_targets(), seed)));
+          assembly,
+          runtime::run(*assembly.c->exe, plan_options(assembly, plan_assembly_targets(), seed)));
     }
   }
 }
@@ -214,15 +215,15 @@ TEST_CASE("positions only, as before: the velocity steps that the plan removes")
 }
 
 TEST_CASE("time scaling keeps the path: 0.5x, 1x and 2x within 1e-6") {
-  PlanExample asm_ = load_example("assembly");
+  PlanExample assembly = load_example("assembly");
   std::vector<runtime::RunResult> runs;
   for (double speed : {0.5, 1.0, 2.0}) {
-    runtime::RunOptions o = plan_options(asm_, plan_assembly_targets(), 3);
+    runtime::RunOptions o = plan_options(assembly, plan_assembly_targets(), 3);
     o.promp.speed = speed;
-    runs.push_back(runtime::run(*asm_.c->exe, o));
+    runs.push_back(runtime::run(*assembly.c->exe, o));
     REQUIRE(runs.back().ok);
   }
-  const runtime::Executable& exe = *asm_.c->exe;
+  const runtime::Executable& exe = *assembly.c->exe;
   REQUIRE(runtime::format_sequence(exe, *runs[0].tree) ==
           runtime::format_sequence(exe, *runs[1].tree));
   REQUIRE(runtime::format_sequence(exe, *runs[2].tree) ==
@@ -254,9 +255,9 @@ std::string example_file(const char* name) {
 }  // namespace
 
 TEST_CASE("Panda limits: checked on the plan, a violation names joint, time and primitive") {
-  PlanExample asm_ = load_example("assembly");
-  const runtime::Executable& exe = *asm_.c->exe;
-  runtime::RunOptions o = plan_options(asm_, plan_assembly_targets(), 0);
+  PlanExample assembly = load_example("assembly");
+  const runtime::Executable& exe = *assembly.c->exe;
+  runtime::RunOptions o = plan_options(assembly, plan_assembly_targets(), 0);
   o.promp.speed = 4.0;
   auto r = runtime::run(exe, o);
   REQUIRE(r.ok);
@@ -315,7 +316,7 @@ TEST_CASE("Panda limits: checked on the plan, a violation names joint, time and 
     }
   }
   // At 1x the velocity-continuous assembly respects the whole Panda set.
-  auto plain = runtime::run(exe, plan_options(asm_, plan_assembly_targets(), 0));
+  auto plain = runtime::run(exe, plan_options(assembly, plan_assembly_targets(), 0));
   REQUIRE(plain.ok);
   req.fit_limits = false;
   CHECK(runtime::controller_plan(exe, plain.tree, req));
