@@ -25,7 +25,7 @@ std::optional<OpWeights> parse_op_weights(const std::string& text);
 /// mode's value (the defaults, or paper_options() for mode "paper").
 struct InduceSettings {
   std::string mode = "default";      ///< default, paper or exact
-  std::optional<std::string> prior;  ///< marginal (default), grammar-poisson, geometric-poisson, …
+  std::optional<std::string> prior;  ///< description (default), marginal, grammar-poisson, …
   PriorParams eta;                   ///< η_R, η_{R_A}, η_r of Eq. 13-15
   /// η_R fixed at eta.eta_R; false (the default) integrates η_R out over its grid (Eq. E1).
   bool fixed_eta_rules = false;
