@@ -63,25 +63,6 @@ double boundary_f1(const std::vector<Eigen::Index>& truth, const std::vector<Eig
   return 2.0 * tp / (nt + nf);
 }
 
-// Adjusted Rand index (Hubert and Arabie 1985) of two labelings.
-double adjusted_rand(const std::vector<int>& a, const std::vector<int>& b) {
-  std::map<std::pair<int, int>, double> nij;
-  std::map<int, double> ai, bj;
-  for (size_t i = 0; i < a.size(); ++i) {
-    nij[{a[i], b[i]}] += 1;
-    ai[a[i]] += 1;
-    bj[b[i]] += 1;
-  }
-  auto c2 = [](double n) { return n * (n - 1) / 2; };
-  double index = 0, sa = 0, sb = 0;
-  for (auto& [k, v] : nij) index += c2(v);
-  for (auto& [k, v] : ai) sa += c2(v);
-  for (auto& [k, v] : bj) sb += c2(v);
-  const double expected = sa * sb / c2(static_cast<double>(a.size()));
-  const double max = (sa + sb) / 2;
-  return max == expected ? 1.0 : (index - expected) / (max - expected);
-}
-
 // Per-sample labels of a segmentation (the boundary sample goes to the later segment).
 void sample_labels(const std::vector<Eigen::Index>& b, const std::vector<int>& l,
                    std::vector<int>& out) {
@@ -120,7 +101,7 @@ Score run_task(const suite::Task* task, const promp::Library& lib,
     used.insert(recs[r].labels.begin(), recs[r].labels.end());
   }
   sc.f1 = f1 / static_cast<double>(recs.size());
-  sc.ari = adjusted_rand(truth, found);
+  sc.ari = promp::adjusted_rand_index(truth, found);
   sc.k_exact = seg->K == static_cast<int>(used.size());
   if (task == nullptr) return sc;
   // End to end: every found label renamed to the true primitive it overlaps most.

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <stdexcept>
+#include <utility>
 
 namespace mpg::promp {
 
@@ -57,6 +59,25 @@ SyntheticRecording synthesize_recording(const Library& library, const std::vecto
     for (Eigen::Index d = 0; d < D; ++d)
       rec.demo.positions(t, d) += options.noise * standard_normal(rng);
   return out;
+}
+
+double adjusted_rand_index(const std::vector<int>& a, const std::vector<int>& b) {
+  // The contingency table n_ij and its margins; C(n, 2) pairs of each.
+  std::map<std::pair<int, int>, double> nij;
+  std::map<int, double> ai, bj;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    nij[{a[i], b[i]}] += 1;
+    ai[a[i]] += 1;
+    bj[b[i]] += 1;
+  }
+  auto c2 = [](double n) { return n * (n - 1) / 2; };
+  double index = 0, sa = 0, sb = 0;
+  for (const auto& [k, v] : nij) index += c2(v);
+  for (const auto& [k, v] : ai) sa += c2(v);
+  for (const auto& [k, v] : bj) sb += c2(v);
+  const double expected = sa * sb / c2(static_cast<double>(a.size()));
+  const double max = (sa + sb) / 2;
+  return max == expected ? 1.0 : (index - expected) / (max - expected);
 }
 
 }  // namespace mpg::promp

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // Synthetic continuous recordings (runtime/promp/): a primitive sequence sampled from a library's
 // ProMPs, each conditioned to start where the last ended, with duration jitter and sensor noise.
-// The known truth of the segmentation's tests and benchmark.
+// The known truth of the segmentation's tests and benchmark, and the label agreement they
+// measure against it.
 #pragma once
 
 #include <Eigen/Core>
@@ -34,5 +35,9 @@ struct SyntheticRecording {
 /// std::invalid_argument on an empty sequence or an index out of range.
 SyntheticRecording synthesize_recording(const Library& library, const std::vector<int>& sequence,
                                         const SynthesisOptions& options, std::mt19937_64& rng);
+
+/// The adjusted Rand index (Hubert and Arabie 1985) of two labelings of the same samples (equal
+/// sizes): 1 for the same partition up to renaming, about 0 for chance agreement.
+double adjusted_rand_index(const std::vector<int>& a, const std::vector<int>& b);
 
 }  // namespace mpg::promp

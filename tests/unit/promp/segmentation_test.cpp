@@ -4,7 +4,6 @@
 #include <fmt/format.h>
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <map>
 #include <set>
 
 #include "runtime/promp/segmentation.hpp"
@@ -55,25 +54,6 @@ std::vector<Segment> inputs_of(const std::vector<SyntheticRecording>& recs) {
   return out;
 }
 
-// Adjusted Rand index of two labelings (Hubert and Arabie 1985), from the contingency table.
-double adjusted_rand(const std::vector<int>& a, const std::vector<int>& b) {
-  std::map<std::pair<int, int>, double> nij;
-  std::map<int, double> ai, bj;
-  for (size_t i = 0; i < a.size(); ++i) {
-    nij[{a[i], b[i]}] += 1;
-    ai[a[i]] += 1;
-    bj[b[i]] += 1;
-  }
-  auto c2 = [](double n) { return n * (n - 1) / 2; };
-  double index = 0, sa = 0, sb = 0;
-  for (auto& [k, v] : nij) index += c2(v);
-  for (auto& [k, v] : ai) sa += c2(v);
-  for (auto& [k, v] : bj) sb += c2(v);
-  const double expected = sa * sb / c2(static_cast<double>(a.size()));
-  const double max = (sa + sb) / 2;
-  return max == expected ? 1.0 : (index - expected) / (max - expected);
-}
-
 }  // namespace
 
 TEST_CASE("synthetic recordings join their primitives continuously", "[promp][segment]") {
@@ -119,7 +99,7 @@ TEST_CASE("segmentation recovers boundaries, labels and K of tic-tac-toe", "[pro
   // and ARI 0.94 (place_left after pick_near is confused with place_right in two recordings),
   // so the labels are held to 0.9 here and the miss is reported in docs/segmentation.md.
   CHECK(static_cast<double>(matched) >= 0.95 * total);
-  CHECK(adjusted_rand(truth, found) >= 0.9);
+  CHECK(adjusted_rand_index(truth, found) >= 0.9);
   // One line per recording in demos.txt, named p1..p7 by first appearance.
   const std::string demos = segmentation_demos_text(*seg);
   CHECK(std::count(demos.begin(), demos.end(), '\n') == static_cast<long>(recs.size()));
@@ -191,4 +171,12 @@ TEST_CASE("bad names files and recordings are errors", "[promp][segment]") {
   r = segment_recordings(in);
   REQUIRE_FALSE(r.ok());
   CHECK(r.error().find("DOF columns") != std::string::npos);
+}
+
+TEST_CASE("adjusted Rand index: renaming, crossing halves, by hand") {
+  // The same partition under other names is 1.
+  CHECK(adjusted_rand_index({0, 0, 1, 1, 2}, {5, 5, 3, 3, 9}) == Approx(1.0));
+  // {0,0,1,1} against {0,1,0,1}: no pair together in both (index 0), 2 pairs together in each,
+  // C(4,2) = 6 pairs, so expected = 2 * 2 / 6 and ARI = (0 - 2/3) / (2 - 2/3) = -1/2.
+  CHECK(adjusted_rand_index({0, 0, 1, 1}, {0, 1, 0, 1}) == Approx(-0.5));
 }
