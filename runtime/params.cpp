@@ -5,6 +5,7 @@
 #include "runtime/params.hpp"
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -12,6 +13,7 @@
 
 #include "runtime/promp/library.hpp"
 #include "runtime/promp/promp.hpp"
+#include "runtime/targets.hpp"
 
 namespace mpg::runtime {
 
@@ -57,6 +59,8 @@ std::size_t column_of(std::string_view text, std::size_t offset) {
 }
 
 Value point_value(const ParamInput& in, const Executable& exe, const std::string& what) {
+  if (in.kind == ParamInput::Kind::String)  // a primitive's name, or numbers as text
+    return Value::make_point(parse_point(in.text, what, exe));
   if (in.kind != ParamInput::Kind::List)
     throw ParamError{what + ": expected a 1-D array of numbers"};
   Eigen::VectorXd p(static_cast<Eigen::Index>(in.list.size()));
@@ -238,6 +242,109 @@ std::optional<std::size_t> missing_param(const Executable& exe,
   for (std::size_t i = 0; i < params.size(); ++i)
     if (!params[i] && !exe.param_defaults[i]) return i;
   return std::nullopt;
+}
+
+namespace {
+
+/// How StartInputs' surface spells each input in an error.
+struct InputNames {
+  InputSurface surface;
+
+  [[nodiscard]] bool cli() const { return surface == InputSurface::CommandLine; }
+  [[nodiscard]] std::string start() const { return cli() ? "--start" : "start"; }
+  [[nodiscard]] std::string targets() const { return cli() ? "--target" : "targets"; }
+  [[nodiscard]] std::string viapoints() const { return cli() ? "--viapoint" : "viapoints"; }
+  [[nodiscard]] std::string target(const std::string& key) const {
+    return cli() ? "--target " + key : "targets['" + key + "']";
+  }
+  [[nodiscard]] std::string param(const std::string& name) const {
+    return cli() ? "--param " + name : "params['" + name + "']";
+  }
+  /// What to give for parameter `name` that has no default.
+  [[nodiscard]] std::string missing(const std::string& name) const {
+    if (name == "initial")
+      return cli() ? "no start state: give --start q1,…,qD (or PRIMITIVE[@PHASE], a primitive's "
+                     "mean) or --start-file FILE"
+                   : "no start state: give start=[q1, …, qD] (or 'PRIMITIVE[@PHASE]', a "
+                     "primitive's mean)";
+    return cli() ? fmt::format("the start parameter '{}' has no default: give --param {}=…", name,
+                               name)
+                 : fmt::format("the start parameter '{}' has no default: give params={{'{}': …}}",
+                               name, name);
+  }
+};
+
+/// The slot of `name`, which `what` (a flag or keyword) needs.
+std::size_t needed_slot(const Executable& exe, const char* name, const std::string& what) {
+  const int i = exe.param_index(name);
+  if (i < 0)
+    throw ParamError{fmt::format("{} needs a start parameter '{}' (use sequencing)", what, name)};
+  return static_cast<std::size_t>(i);
+}
+
+/// Whether a target entry is one point rather than a list of them: a name, or numbers.
+bool one_point(const ParamInput& in) {
+  using K = ParamInput::Kind;
+  if (in.kind != K::List) return true;
+  return !in.list.empty() && std::all_of(in.list.begin(), in.list.end(), [](const ParamInput& e) {
+    return e.kind == K::Int || e.kind == K::Number;
+  });
+}
+
+/// Appends `given` to `list`: one point, or each point of a list of them.
+void append_points(Value& list, const ParamInput& given, const Executable& exe,
+                   const std::string& what) {
+  if (one_point(given)) {
+    list.list.push_back(point_value(given, exe, what));
+    return;
+  }
+  for (std::size_t k = 0; k < given.list.size(); ++k)
+    list.list.push_back(point_value(given.list[k], exe, fmt::format("{}[{}]", what, k)));
+}
+
+Value bind_targets(const Executable& exe, const StartInputs& in, const InputNames& names) {
+  Value m = Value::make_map();
+  for (const auto& [key, given] : in.targets) {
+    Value& list = m.at_key(key);
+    list.kind = Value::Kind::List;
+    append_points(list, given, exe, names.target(key));
+  }
+  if (auto unknown = first_unknown_target_key(exe, m))
+    throw ParamError{names.cli() ? fmt::format("--target {}=…: {}", unknown->key, unknown->reason)
+                                 : fmt::format("targets['{}']: {}", unknown->key, unknown->reason)};
+  return m;
+}
+
+}  // namespace
+
+std::vector<std::optional<Value>> bind_start(const Executable& exe, const StartInputs& in) {
+  const InputNames names{in.surface};
+  std::vector<std::optional<Value>> params(exe.param_names.size());
+  if (in.start) {
+    const std::size_t i = needed_slot(exe, "initial", names.start());
+    params[i] = point_value(*in.start, exe, names.start());
+  }
+  if (!in.targets.empty())
+    params[needed_slot(exe, "targets", names.targets())] = bind_targets(exe, in, names);
+  if (!in.viapoints.empty()) {
+    const std::size_t i = needed_slot(exe, "viapoints", names.viapoints());
+    Value l = Value::make_list();
+    for (const ParamInput& given : in.viapoints) append_points(l, given, exe, names.viapoints());
+    params[i] = std::move(l);
+  }
+  for (const auto& [name, given] : in.params) {
+    std::size_t i = 0;
+    try {
+      i = param_slot(exe, name);
+    } catch (const ParamError& e) {
+      throw ParamError{names.cli() ? fmt::format("--param {}={}: {}", name, given.text, e.message)
+                                   : e.message};
+    }
+    params[i] = names.cli() ? parse_param(given.text, exe.param_types[i], name, exe)
+                            : param_value(given, exe.param_types[i], exe, names.param(name));
+  }
+  if (auto i = missing_param(exe, params)) throw ParamError{names.missing(exe.param_names[*i])};
+  return params;
 }
 
 }  // namespace mpg::runtime

@@ -63,4 +63,30 @@ std::size_t param_slot(const Executable& exe, std::string_view name);
 std::optional<std::size_t> missing_param(const Executable& exe,
                                          const std::vector<std::optional<Value>>& params);
 
+/// Where the start inputs come from; it decides only how an error names them (`--target k`
+/// on the command line, `targets['k']` in Python).
+enum class InputSurface : std::uint8_t { CommandLine, Python };
+
+/// A run's start parameters as a user gives them, before they are checked: the flags of `mpgc
+/// run` (texts) or the keywords of Python's Program.run (values). Every point may be numbers
+/// (D of them, the library's DOFs) or a primitive's name, `PRIMITIVE[@PHASE]` (its mean there).
+struct StartInputs {
+  InputSurface surface = InputSurface::CommandLine;
+  /// The initial state, the parameter `initial` of `use sequencing`: one point.
+  std::optional<ParamInput> start;
+  /// Targets by keyword, appended in order: each entry one point, or (Python) a list of them.
+  std::vector<std::pair<std::string, ParamInput>> targets;
+  /// Via points, appended in order: each entry one point, or (Python) a list of them.
+  std::vector<ParamInput> viapoints;
+  /// Other start parameters by name: command line texts (read as `--param` reads them) or
+  /// values (Python), checked against the parameter's type.
+  std::vector<std::pair<std::string, ParamInput>> params;
+};
+
+/// The start parameters of `exe` bound from `in` (unset where not given, for their defaults):
+/// the one binder of `mpgc run`, `mpgc report` and Python. Throws ParamError for a malformed
+/// point, an unknown parameter or keyword, or a parameter without a default left unset; the
+/// message names the input as its surface spells it.
+std::vector<std::optional<Value>> bind_start(const Executable& exe, const StartInputs& in);
+
 }  // namespace mpg::runtime

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // Program.run and Program.run_many (python/): the attribute interpreter (runtime/) for targets
-// given as NumPy arrays. A Result carries the sequence, the parse tree, the trajectory as a
-// dict of arrays and, when no sequence satisfies the targets, the explanation.
+// given as NumPy arrays or primitive names, bound by runtime::bind_start as `mpgc run` binds
+// them. A Result carries the sequence, the parse tree, the trajectory as a dict of arrays and,
+// when no sequence satisfies the targets, the explanation.
 #include <tbb/parallel_for.h>
 
 #include <cmath>
@@ -69,46 +70,38 @@ runtime::ParamInput to_input(const py::handle& v) {
   return in;
 }
 
-runtime::Value to_value(const py::handle& v, ir::TypeId type, const runtime::Executable& exe,
-                        const std::string& what) {
-  const ir::TypeTable& types = exe.program->types;
-  runtime::ParamInput in = to_input(v);
-  // A single point where a list of points is expected is one element.
-  if (types.kind(type) == ir::TypeKind::List &&
-      types.kind(types.elem(type)) == ir::TypeKind::Point && py::isinstance<py::array>(v) &&
-      py::array(py::reinterpret_borrow<py::object>(v)).ndim() == 1) {
-    runtime::ParamInput one;
-    one.kind = runtime::ParamInput::Kind::List;
-    one.list.push_back(std::move(in));
-    in = std::move(one);
+/// Python's start keywords as runtime::bind_start takes them (None: not given).
+struct StartKeywords {
+  py::handle start, targets, viapoints, params;
+};
+
+runtime::StartInputs start_inputs(const StartKeywords& k) {
+  runtime::StartInputs in;
+  in.surface = runtime::InputSurface::Python;
+  if (!k.start.is_none()) in.start = to_input(k.start);
+  if (!k.targets.is_none()) {
+    if (!py::isinstance<py::dict>(k.targets))
+      raise_value_error("targets: expected a dict from keyword to a point or a list of points");
+    for (const auto& [key, v] : k.targets.cast<py::dict>())
+      in.targets.emplace_back(py::str(key), to_input(v));
   }
-  try {
-    return runtime::param_value(in, type, exe, what);
-  } catch (const runtime::ParamError& e) {
-    raise_value_error(e.message);
+  if (!k.viapoints.is_none()) in.viapoints.push_back(to_input(k.viapoints));
+  if (!k.params.is_none()) {
+    if (!py::isinstance<py::dict>(k.params))
+      raise_value_error("params: expected a dict from parameter name to value");
+    for (const auto& [key, v] : k.params.cast<py::dict>())
+      if (!v.is_none()) in.params.emplace_back(py::str(key), to_input(v));
   }
+  return in;
 }
 
 std::vector<std::optional<runtime::Value>> bind_params(const runtime::Executable& exe,
-                                                       const py::dict& given) {
-  std::vector<std::optional<runtime::Value>> params(exe.param_names.size());
-  for (const auto& [key, v] : given) {
-    if (v.is_none()) continue;
-    const std::string name = py::str(key);
-    std::size_t i = 0;
-    try {
-      i = runtime::param_slot(exe, name);
-    } catch (const runtime::ParamError& e) {
-      raise_value_error(e.message);
-    }
-    params[i] = to_value(v, exe.param_types[i], exe, name);
-    if (name == "targets")
-      if (auto unknown = runtime::first_unknown_target_key(exe, *params[i]))
-        raise_value_error("targets['" + unknown->key + "']: " + unknown->reason);
+                                                       const StartKeywords& given) {
+  try {
+    return runtime::bind_start(exe, start_inputs(given));
+  } catch (const runtime::ParamError& e) {
+    raise_value_error(e.message);
   }
-  if (auto i = runtime::missing_param(exe, params))
-    raise_value_error("the start parameter '" + exe.param_names[*i] + "' has no default: give it");
-  return params;
 }
 
 std::shared_ptr<LibraryHandle> resolve_library(const ProgramHandle& h, const py::handle& library) {
@@ -200,7 +193,7 @@ Result to_result(const runtime::Executable& exe, const runtime::RunResult& r, st
 
 /// Lowers the program against its library and runs it for every seed, in parallel.
 std::vector<Result> run_seeds(const ProgramHandle& h, const py::handle& library,
-                              const py::dict& params, const std::vector<std::uint64_t>& seeds,
+                              const StartKeywords& params, const std::vector<std::uint64_t>& seeds,
                               const RunSettings& s) {
   if (!(s.dt > 0) || !(s.n_std > 0) || !(s.speed > 0) || !std::isfinite(s.speed))
     raise_value_error("dt, n_std and speed must be > 0");
@@ -220,17 +213,6 @@ std::vector<Result> run_seeds(const ProgramHandle& h, const py::handle& library,
   for (std::size_t k = 0; k < seeds.size(); ++k)
     out.push_back(to_result(*exe, runs[k], seeds[k], h.sources, s.dt));
   return out;
-}
-
-py::dict params_of(const py::handle& start, const py::handle& targets, const py::handle& viapoints,
-                   const py::handle& params) {
-  py::dict all;
-  if (!params.is_none())
-    for (const auto& [k, v] : params.cast<py::dict>()) all[k] = v;
-  if (!start.is_none()) all["initial"] = start;
-  if (!targets.is_none()) all["targets"] = targets;
-  if (!viapoints.is_none()) all["viapoints"] = viapoints;
-  return all;
 }
 
 }  // namespace
@@ -269,7 +251,7 @@ void bind_run(py::module_& m) {
          std::uint64_t max_steps, std::uint64_t max_open, bool best, bool strict, double speed) {
         Result r =
             run_seeds(
-                h, library, params_of(start, targets, viapoints, params), {seed},
+                h, library, {start, targets, viapoints, params}, {seed},
                 {dt, n_std, free_end, max_depth, max_steps, max_open, best, strict, speed, {}, {}})
                 .front();
         if (!r.error.is_none()) raise_with(exceptions().run_error, py::str(r.error), {});
@@ -287,8 +269,9 @@ void bind_run(py::module_& m) {
       py::arg("max_depth") = kRunDefaults.max_depth, py::arg("max_steps") = kRunDefaults.max_steps,
       py::arg("max_open") = kRunDefaults.max_open, py::arg("best") = kRunDefaults.best,
       py::arg("strict") = kRunDefaults.strict, py::arg("speed") = kRunDefaults.speed,
-      "Runs the program once for targets (Sec. 8): `start` is the initial state (D values), "
-      "`targets` maps each keyword to a list of points, `viapoints` is a list of points, `params` "
+      "Runs the program once for targets (Sec. 8): `start` is the initial state, `targets` maps "
+      "each keyword to a point or a list of points, `viapoints` is a list of points (a point is D "
+      "numbers or a primitive's name, 'PRIMITIVE[@PHASE]', its mean there), `params` "
       "sets other start parameters by name. `library` is a promp.Library or a path (default: the "
       "program's `library \"...\"`). `best` returns the most probable satisfying derivation "
       "instead of one drawn in proportion to its probability. Returns a Result; raises "
@@ -302,7 +285,7 @@ void bind_run(py::module_& m) {
          const py::handle& params, double dt, double n_std, bool free_end, int max_depth,
          std::uint64_t max_steps, std::uint64_t max_open, bool best, bool strict, double speed) {
         return run_seeds(
-            h, library, params_of(start, targets, viapoints, params), seeds,
+            h, library, {start, targets, viapoints, params}, seeds,
             {dt, n_std, free_end, max_depth, max_steps, max_open, best, strict, speed, {}, {}});
       },
       py::arg("seeds"), py::arg("library") = py::none(), py::arg("start") = py::none(),

@@ -57,6 +57,26 @@ def test_run_matches_cli(setup, tmp_path):
     assert tree_symbols(r.tree)[0] == "START"
 
 
+def test_points_by_primitive_name_as_on_the_command_line(setup):
+    # `start="home"` is home's mean at phase 1, as `--start home` reads it: the run of the
+    # numbers computed here from the library (to rounding), and byte for byte the CLI's given
+    # the same names.
+    program, lib, end = setup
+    numbers = program.run(lib, start=end["home"], targets={"stone": [end["pick_far"]],
+                                                          "field": [end["place_left"]]}, seed=4)
+    c = cli("run", program.path, "--start", "home", "--target", "stone=pick_far", "--target",
+            "field=place_left", "--json", "--seed", 4, check=False)
+    assert c.returncode == 0, c.stderr
+    for targets in ({"stone": ["pick_far"], "field": ["place_left"]},
+                    {"stone": "pick_far", "field": "place_left@1"},
+                    {"stone": end["pick_far"], "field": [end["place_left"]]}):
+        named = program.run(lib, start="home", targets=targets, seed=4)
+        assert named.sequence == numbers.sequence
+        np.testing.assert_allclose(named.trajectory["q"], numbers.trajectory["q"], atol=1e-7)
+        if isinstance(targets["stone"], (str, list)) and isinstance(targets["stone"][0], str):
+            assert named.json == c.stdout.strip()
+
+
 def test_velocities_are_the_derivative_of_the_positions(setup):
     # Central differences of the sampled positions against the reported velocities, inside
     # primitives, on one global grid; held DOFs at rest with a zero band.
@@ -143,10 +163,12 @@ def test_run_errors_raise(setup, tmp_path):
         program.run(lib, start=np.zeros(3), targets=targets)
     with pytest.raises(ValueError, match="no parameter"):
         program.run(lib, start=end["home"], targets=targets, params={"nope": 1})
-    with pytest.raises(ValueError, match="no default"):
+    with pytest.raises(ValueError, match="'homee' is neither numbers nor a library primitive"):
+        program.run(lib, start="homee", targets=targets)
+    with pytest.raises(ValueError, match=r"targets\['stone'\]\[1\]: phase 2 outside"):
+        program.run(lib, start="home", targets={"stone": ["pick_far", "pick_far@2"]})
+    with pytest.raises(ValueError, match="no start state: give start="):
         program.run(lib, targets=targets)
-    with pytest.raises(ValueError):
-        program.run(lib, start="home", targets=targets)
     with pytest.raises(mpg.Error):
         program.run(tmp_path / "missing.json", start=end["home"], targets=targets)
     with pytest.raises(ValueError):
@@ -187,9 +209,9 @@ def test_list_params_are_python_values(tmp_path):
     for holes, only in (([3], "hole3"), ((2,), "hole2"), (np.array([1]), "hole1")):
         for seed in range(5):
             assert program.run(None, params={"holes": holes}, seed=seed).sequence == [only]
-    with pytest.raises(ValueError, match=r"holes\[1\]: not a int"):
+    with pytest.raises(ValueError, match=r"params\['holes'\]\[1\]: not a int"):
         program.run(None, params={"holes": [1, "two"]})
-    with pytest.raises(ValueError, match="holes: not a list<int>"):
+    with pytest.raises(ValueError, match=r"params\['holes'\]: not a list<int>"):
         program.run(None, params={"holes": {"a": 1}})
 
 

@@ -84,83 +84,39 @@ bool run_batch(std::size_t n, int max_depth, int threads, Evaluate& evaluate, Wr
   return started;
 }
 
-/// A point as runtime::parse_point reads it; a bad one is a usage error.
-Eigen::VectorXd point_arg(const std::string& text, const std::string& what,
-                          const runtime::Executable& exe) {
-  try {
-    return runtime::parse_point(text, what, exe);
-  } catch (const runtime::ParamError& e) {
-    throw UsageError{e.message};
-  }
+/// A text as the start inputs take it from a flag.
+runtime::ParamInput text_input(std::string text) {
+  runtime::ParamInput in;
+  in.kind = runtime::ParamInput::Kind::String;
+  in.text = std::move(text);
+  return in;
 }
 
-std::vector<std::optional<runtime::Value>> bind_params(const RunInputs& o,
-                                                       const runtime::Executable& exe) {
-  std::vector<std::optional<runtime::Value>> params(exe.param_names.size());
-  auto need = [&](const char* name, const char* flag) {
-    int i = exe.param_index(name);
-    if (i < 0)
-      throw UsageError{fmt::format("{} needs a start parameter '{}' (use sequencing)", flag, name)};
-    return static_cast<std::size_t>(i);
-  };
-  if (!o.start.empty() || !o.start_file.empty()) {
-    std::size_t i = need("initial", "--start");
-    std::string text = o.start;
-    if (!o.start_file.empty()) {
-      std::string error;
-      auto t = read_file(o.start_file, error);
-      if (!t) throw UsageError{error};
-      text = *t;
-    }
-    params[i] = runtime::Value::make_point(point_arg(text, "--start", exe));
+/// The flags' start inputs: KEY=… and NAME=… split, --start-file read. A malformed flag is a
+/// usage error.
+runtime::StartInputs start_inputs(const RunInputs& o) {
+  runtime::StartInputs in;
+  if (!o.start.empty()) in.start = text_input(o.start);
+  if (!o.start_file.empty()) {
+    std::string error;
+    auto t = read_file(o.start_file, error);
+    if (!t) throw UsageError{error};
+    in.start = text_input(std::move(*t));
   }
-  if (!o.targets.empty()) {
-    std::size_t i = need("targets", "--target");
-    runtime::Value m = runtime::Value::make_map();
-    for (const std::string& t : o.targets) {
-      auto eq = t.find('=');
-      if (eq == std::string::npos || eq == 0)
-        throw UsageError{fmt::format("--target {}: expected KEY=x1,…,xD", t)};
-      runtime::Value& list = m.at_key(t.substr(0, eq));
-      list.kind = runtime::Value::Kind::List;
-      list.list.push_back(runtime::Value::make_point(
-          point_arg(t.substr(eq + 1), "--target " + t.substr(0, eq), exe)));
-    }
-    if (auto unknown = runtime::first_unknown_target_key(exe, m))
-      throw UsageError{fmt::format("--target {}=…: {}", unknown->key, unknown->reason)};
-    params[i] = std::move(m);
+  for (const std::string& t : o.targets) {
+    auto eq = t.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw UsageError{fmt::format("--target {}: expected KEY=x1,…,xD", t)};
+    in.targets.emplace_back(t.substr(0, eq), text_input(t.substr(eq + 1)));
   }
-  if (!o.viapoints.empty()) {
-    std::size_t i = need("viapoints", "--viapoint");
-    runtime::Value l = runtime::Value::make_list();
-    for (const std::string& v : o.viapoints)
-      l.list.push_back(runtime::Value::make_point(point_arg(v, "--viapoint", exe)));
-    params[i] = std::move(l);
-  }
+  for (const std::string& v : o.viapoints) in.viapoints.push_back(text_input(v));
   for (const std::string& p : o.params) {
     auto eq = p.find('=');
     if (eq == std::string::npos)
       throw UsageError{fmt::format("--param {}: expected NAME=VALUE", p)};
-    std::string name = p.substr(0, eq);
-    std::size_t i = 0;
-    try {
-      i = runtime::param_slot(exe, name);
-    } catch (const runtime::ParamError& e) {
-      throw UsageError{fmt::format("--param {}: {}", p, e.message)};
-    }
-    try {
-      params[i] = runtime::parse_param(p.substr(eq + 1), exe.param_types[i], name, exe);
-    } catch (const runtime::ParamError& e) {
-      throw UsageError{e.message};
-    }
+    in.params.emplace_back(p.substr(0, eq), text_input(p.substr(eq + 1)));
   }
-  if (auto i = runtime::missing_param(exe, params))
-    throw UsageError{exe.param_names[*i] == "initial"
-                         ? std::string("the start parameter 'initial' has no default: give --start "
-                                       "q1,…,qD or --start-file FILE")
-                         : fmt::format("the start parameter '{}' has no default: give --param {}=…",
-                                       exe.param_names[*i], exe.param_names[*i])};
-  return params;
+  return in;
 }
 
 /// The trace of a run error as notes, innermost first; a note that repeats one already given
@@ -426,11 +382,13 @@ std::optional<std::vector<std::optional<runtime::Value>>> bind_start(const RunIn
                                                                      const runtime::Executable& exe,
                                                                      std::string& error) {
   try {
-    return bind_params(in, exe);
+    return runtime::bind_start(exe, start_inputs(in));
   } catch (const UsageError& e) {
     error = e.message;
-    return std::nullopt;
+  } catch (const runtime::ParamError& e) {
+    error = e.message;
   }
+  return std::nullopt;
 }
 
 bool check_depth(const RunInputs& in, std::string& error) {
