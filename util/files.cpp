@@ -5,6 +5,7 @@
 
 #include <dirent.h>
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -124,7 +125,27 @@ void fsync_folder(const fs::path& dir) {
   ::close(fd);
 }
 
-/// Removes `.NAME.tmpPID` in `dir` for every PID that no longer runs.
+/// Removes temporary `path` of process `pid` when it belongs to no running write. A writer
+/// holds an flock on its temporary from creation until the rename (replace_by_rename), so a
+/// temporary whose lock is free is stale even when its PID now names another process.
+void remove_if_stale(const std::string& path, pid_t pid) {
+  if (::kill(pid, 0) == -1 && errno == ESRCH) {
+    ::unlink(path.c_str());
+    return;
+  }
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+  if (fd < 0) return;
+  bool stale = ::flock(fd, LOCK_EX | LOCK_NB) == 0;
+  struct stat held {
+  }, now{};
+  // Still the file at `path` (its lock is held until the descriptor closes, after the unlink).
+  stale = stale && ::fstat(fd, &held) == 0 && ::lstat(path.c_str(), &now) == 0 &&
+          held.st_ino == now.st_ino && held.st_dev == now.st_dev;
+  if (stale) ::unlink(path.c_str());
+  ::close(fd);
+}
+
+/// Removes `.NAME.tmpPID` in `dir` for every write that no longer runs (remove_if_stale).
 void remove_stale_temps(const fs::path& dir, const std::string& name) {
   const std::string prefix = "." + name + ".tmp";
   DIR* d = ::opendir(dir.c_str());
@@ -137,9 +158,30 @@ void remove_stale_temps(const fs::path& dir, const std::string& name) {
       continue;
     const auto pid = static_cast<pid_t>(std::stol(std::string(digits)));
     if (pid == ::getpid()) continue;
-    if (::kill(pid, 0) == -1 && errno == ESRCH) ::unlink((dir / std::string(entry)).c_str());
+    remove_if_stale((dir / std::string(entry)).string(), pid);
   }
   ::closedir(d);
+}
+
+/// Creates temporary `tmp` (O_EXCL) and takes its flock through a second descriptor, kept
+/// until the rename; retries when a stale-temporary sweep removed the file in between. Returns
+/// the write descriptor (-1 and errno set on failure) and sets `lock`.
+int create_locked_temp(const std::string& tmp, int& lock) {
+  constexpr int kAttempts = 4;
+  for (int attempt = 0; attempt < kAttempts; ++attempt) {
+    ::unlink(tmp.c_str());  // our own leftover from an earlier write in this process
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0) return -1;
+    lock = ::open(tmp.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+    struct stat st {};
+    if (lock >= 0 && ::flock(lock, LOCK_EX) == 0 && ::fstat(lock, &st) == 0 && st.st_nlink > 0)
+      return fd;
+    if (lock >= 0) ::close(lock);
+    lock = -1;
+    ::close(fd);
+  }
+  errno = EAGAIN;
+  return -1;
 }
 
 /// `path` as errors name it: with the target it leads to when a link was followed.
@@ -172,8 +214,8 @@ bool replace_by_rename(const fs::path& target, std::string_view contents, const 
   remove_stale_temps(dir, name);
   const std::string tmp = (dir / fmt::format(".{}.tmp{}", name, ::getpid())).string();
   TempGuard guard(tmp);
-  ::unlink(tmp.c_str());  // our own leftover from an earlier write in this process
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  int lock = -1;
+  const int fd = create_locked_temp(tmp, lock);
   if (fd < 0) {
     error = fmt::format("cannot write: {}", reason());
     return false;
@@ -194,10 +236,9 @@ bool replace_by_rename(const fs::path& target, std::string_view contents, const 
     error = fmt::format("cannot replace: {}", reason());
     ok = false;
   }
-  if (!ok) {
-    ::unlink(tmp.c_str());
-    return false;
-  }
+  if (!ok) ::unlink(tmp.c_str());
+  ::close(lock);  // after the rename or the unlink: until then the temporary is in use
+  if (!ok) return false;
   fsync_folder(dir);
   return true;
 }

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 // Unit tests of util/files.hpp: atomic replacement leaves no temporary, stale temporaries of dead
-// processes are removed (those of live ones kept), in-place rewrites keep hard links, and the
-// writer handles every kind of path (files_kinds_test.cpp).
+// processes and unheld ones are removed (those of live writes kept), in-place rewrites keep hard
+// links, and the writer handles every kind of path (files_kinds_test.cpp).
 #include <catch2/catch.hpp>
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -81,11 +83,30 @@ TEST_CASE("files: temporaries of dead processes are removed, live ones kept", "[
     std::string error;
     REQUIRE(mpg::write_file_atomic(p.string(), "partial", error));
   }
+  // The live write holds its temporary's lock, as replace_by_rename does until the rename.
+  const int held = ::open(live.c_str(), O_RDONLY | O_CLOEXEC);
+  REQUIRE(held >= 0);
+  REQUIRE(::flock(held, LOCK_EX) == 0);
   std::string error;
   REQUIRE(mpg::write_file_atomic(out.string(), "{}", error));
   CHECK_FALSE(fs::exists(stale));
   CHECK(fs::exists(live));
   CHECK(fs::exists(other));  // another output's temporaries are its own run's business
+  ::close(held);
+}
+
+TEST_CASE("files: a temporary whose PID runs again but whose lock is free is removed", "[files]") {
+  // A write killed at PID P leaves .NAME.tmpP; when P is reused by a process that writes
+  // nothing, the next write still removes it: nobody holds its lock.
+  ScratchDir d;
+  const fs::path out = d.path / "g.mpg";
+  const fs::path reused = d.path / (".g.mpg.tmp" + std::to_string(::getppid()));
+  std::string error;
+  REQUIRE(mpg::write_file_atomic(reused.string(), "partial", error));
+  REQUIRE(mpg::write_file_atomic(out.string(), "grammar g\n", error));
+  CHECK_FALSE(fs::exists(reused));
+  CHECK(slurp(out) == "grammar g\n");
+  CHECK(entries(d.path) == 1);
 }
 
 TEST_CASE("files: in-place rewrite follows symlinks, keeps the mode and hard links", "[files]") {
