@@ -2,8 +2,8 @@
 // The Viterbi parse tree of the probabilistic Earley parser (grammar/): built from the chart's
 // back-pointers with an explicit stack (chains of 100,000 terminals are far deeper than the
 // call stack). A Leo completion stands for a whole deterministic reduction path whose items
-// were never made; the walk rebuilds that path's nodes from its links. Also format_tree and
-// tree_graph (the tree for the dot writer).
+// were never made; the walk rebuilds that path's nodes from its links. Also tree_graph (the
+// tree for the dot writer); format_tree is in parse_output.cpp.
 #include <algorithm>
 #include <cstdio>
 
@@ -167,34 +167,6 @@ ParseTree build_tree(const CompiledGrammar& g, const Chart& chart) {
 }
 
 }  // namespace detail
-
-std::string format_tree(const CompiledGrammar& grammar, const ParseTree& tree) {
-  std::string out;
-  if (tree.nodes.empty()) return out;
-  const ir::SymbolTable& symbols = grammar.symbols();
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> stack{{0, 0}};  // node, depth
-  while (!stack.empty()) {
-    auto [node, depth] = stack.back();
-    stack.pop_back();
-    const ParseTree::Node& nd = tree.nodes[node];
-    out.append(2 * std::size_t{depth}, ' ');
-    out += symbols.name(nd.symbol);
-    if (nd.production != kNone) {
-      out += " ->";
-      for (std::uint32_t code : grammar.rhs(nd.production)) {
-        out += ' ';
-        out += symbols.name(grammar.symbol_of(code));
-      }
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "  (%.6g)", grammar.prob(nd.production));
-      out += buf;
-    }
-    out += '\n';
-    const auto kids = tree.children(node);
-    for (auto it = kids.rbegin(); it != kids.rend(); ++it) stack.push_back({*it, depth + 1});
-  }
-  return out;
-}
 
 ir::DotGraph tree_graph(const CompiledGrammar& grammar, const ParseTree& tree) {
   ir::DotGraph graph;

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // `mpgc parse`, `mpgc sample`, `mpgc fit`: the PCFG engine (grammar/) on the command line
-// (tools/). Thin: load the grammar, read demonstrations, call the engine, print text or one JSON
-// object (docs/pcfg.md). `parse` streams its output through one buffered writer, the JSON too:
-// it holds the distinct sequences and their results, never the document.
+// (tools/): load the grammar, read demonstrations, call the engine, print text or one JSON
+// object (docs/pcfg.md). `parse` prints through grammar/parse_output.hpp, streamed: it holds
+// the distinct sequences and their results, never the document.
 #include <tbb/global_control.h>
 #include <unistd.h>
 
@@ -20,13 +20,14 @@
 #include "grammar/corpus.hpp"
 #include "grammar/earley.hpp"
 #include "grammar/inside_outside.hpp"
+#include "grammar/parse_output.hpp"
 #include "grammar/sampler.hpp"
 #include "ir/demos.hpp"
 #include "ir/printer.hpp"
 #include "report/graph.hpp"
 #include "tools/mpgc/driver.hpp"
 #include "tools/mpgc/json_output.hpp"
-#include "tools/mpgc/stream_output.hpp"
+#include "util/buffered_output.hpp"
 #include "util/memory.hpp"
 #include "util/threads.hpp"
 
@@ -138,134 +139,10 @@ std::optional<ir::Demonstrations> load_demos(const std::string& path, Engine& e)
   return d;
 }
 
-/// Appends the names of `s`, separated by spaces.
-void put_names(StdoutWriter& out, const ir::SymbolTable& symbols, const grammar::Sequence& s) {
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (i != 0) out.put(' ');
-    out.put(symbols.name(s[i]));
-  }
-}
-
 json terminals_json(const ir::SymbolTable& symbols, const grammar::Sequence& s) {
   json a = json::array();
   for (ir::SymbolId id : s) a.push_back(symbols.name(id));
   return a;
-}
-
-/// JSON text that a parse document repeats, dumped once by nlohmann::json (so the streamed
-/// document is byte for byte what dumping one object gives): every symbol's name as a JSON
-/// string, by symbol id, and every production's probability, by flat index.
-struct JsonText {
-  std::vector<std::string> names, probabilities;
-
-  explicit JsonText(const grammar::CompiledGrammar& g) {
-    const ir::SymbolTable& symbols = g.symbols();
-    names.reserve(symbols.size());
-    for (std::size_t id = 0; id < symbols.size(); ++id)
-      names.push_back(json(symbols.name(static_cast<ir::SymbolId>(id))).dump());
-    probabilities.reserve(g.production_count());
-    for (std::uint32_t p = 0; p < g.production_count(); ++p)
-      probabilities.push_back(json(g.prob(p)).dump());
-  }
-};
-
-/// Tree lines deeper than this start with a depth marker instead of more indentation, so a
-/// line costs O(kTreeIndentCap + its symbols) and a tree O(output) however deep it is.
-constexpr std::uint32_t kTreeIndentCap = 32;
-
-/// What every text tree line of a production ends with, formatted once per grammar:
-/// " -> a B c  (0.7)".
-std::vector<std::string> production_suffixes(const grammar::CompiledGrammar& g) {
-  const ir::SymbolTable& symbols = g.symbols();
-  std::vector<std::string> suffixes(g.production_count());
-  for (std::uint32_t p = 0; p < g.production_count(); ++p) {
-    std::string& s = suffixes[p];
-    s = " ->";
-    for (std::uint32_t code : g.rhs(p)) s.append(" ").append(symbols.name(g.symbol_of(code)));
-    s += fmt::format("  ({:.6g})", g.prob(p));
-  }
-  return suffixes;
-}
-
-/// Appends the Viterbi tree as text, one node per line, two spaces per level (capped),
-/// iteratively; `suffixes` from production_suffixes.
-void put_tree_text(StdoutWriter& out, const grammar::CompiledGrammar& g,
-                   const std::vector<std::string>& suffixes, const grammar::ParseTree& tree,
-                   std::string_view margin) {
-  if (tree.nodes.empty()) return;
-  const ir::SymbolTable& symbols = g.symbols();
-  static const std::string kIndent(std::size_t{2} * kTreeIndentCap, ' ');
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> stack{{0, 0}};  // node, depth
-  while (!stack.empty()) {
-    auto [node, depth] = stack.back();
-    stack.pop_back();
-    const grammar::ParseTree::Node& nd = tree.nodes[node];
-    out.put(margin);
-    out.put(std::string_view(kIndent).substr(0, std::size_t{2} * std::min(depth, kTreeIndentCap)));
-    if (depth > kTreeIndentCap) out.format("[depth {}] ", depth);
-    out.put(symbols.name(nd.symbol));
-    if (nd.production != grammar::kNone) out.put(suffixes[nd.production]);
-    out.put('\n');
-    const auto kids = tree.children(node);
-    for (auto it = kids.rbegin(); it != kids.rend(); ++it) stack.push_back({*it, depth + 1});
-  }
-}
-
-/// Appends the Viterbi tree as one-line JSON (": " and ", " as in the rest of the document)
-/// while walking it (no document in memory, no recursion): alternative, begin, children, end,
-/// probability, rule, symbol per production node; begin, end, symbol per terminal (the order
-/// nlohmann::json sorts keys in).
-void put_tree_json(StdoutWriter& out, const grammar::CompiledGrammar& g, const JsonText& text,
-                   const grammar::ParseTree& tree) {
-  struct Open {
-    std::uint32_t node;
-    std::size_t next;
-  };
-  auto open = [&](std::uint32_t id) {
-    const grammar::ParseTree::Node& n = tree.nodes[id];
-    if (n.production == grammar::kNone) {
-      out.put("{\"begin\": ");
-      out.put_uint(n.begin);
-      out.put(", \"end\": ");
-      out.put_uint(n.end);
-      out.put(", \"symbol\": ");
-      out.put(text.names[n.symbol]);
-      out.put('}');
-      return false;
-    }
-    out.put("{\"alternative\": ");
-    out.put_uint(g.ref(n.production).alternative);
-    out.put(", \"begin\": ");
-    out.put_uint(n.begin);
-    out.put(", \"children\": [");
-    return true;
-  };
-  if (tree.nodes.empty()) {
-    out.put("null");
-    return;
-  }
-  std::vector<Open> stack;
-  if (open(0)) stack.push_back({0, 0});
-  while (!stack.empty()) {
-    Open& top = stack.back();
-    const grammar::ParseTree::Node& n = tree.nodes[top.node];
-    if (top.next < n.child_count) {
-      if (top.next != 0) out.put(", ");
-      const std::uint32_t child = tree.child_ids[n.first_child + top.next++];
-      if (open(child)) stack.push_back({child, 0});
-      continue;
-    }
-    out.put("], \"end\": ");
-    out.put_uint(n.end);
-    out.put(", \"probability\": ");
-    out.put(text.probabilities[n.production]);
-    out.put(", \"rule\": ");
-    out.put_uint(g.ref(n.production).rule);
-    out.put(", \"symbol\": ");
-    out.put(text.names[n.symbol]);
-    out.put('}');
-    stack.pop_back();
-  }
 }
 
 /// Reports every demonstration outside the language at its failing terminal. Returns true when
@@ -343,101 +220,6 @@ bool plot_viterbi_tree(const ParseOpts& o, const Engine& e, const ir::Demonstrat
   return true;
 }
 
-/// What `parse` prints from: the demonstrations (lines and ranges; their sequences were moved
-/// into the corpus), each one's distinct index, and the results.
-struct Parsed {
-  const ParseOpts& o;
-  const Engine& e;
-  const ir::Demonstrations& demos;
-  const std::vector<std::uint32_t>& slot;
-  const grammar::Corpus& corpus;
-  const grammar::CorpusScore& scored;
-  bool all_ok;
-};
-
-/// One demonstration's object of the `sequences` array, keys sorted as nlohmann::json does.
-void put_sequence_json(StdoutWriter& out, const Parsed& p, const JsonText& text, std::size_t i) {
-  const grammar::ParseResult& r = p.scored.results[p.slot[i]];
-  const grammar::Sequence& seq = p.corpus.sequences[p.slot[i]];
-  out.put("    {\n");
-  if (!r.ok && !r.over_budget) out.format("      \"fail_position\": {},\n", r.fail_position);
-  out.format("      \"line\": {},\n", p.demos.lines[i]);
-  if (r.ok) out.format("      \"log_likelihood\": {},\n", json(r.log_prob).dump());
-  out.format("      \"ok\": {},\n", r.ok);
-  if (r.over_budget) out.put("      \"over_budget\": true,\n");
-  if (r.ok)
-    out.format("      \"parses\": {},\n      \"parses_saturated\": {},\n", r.parse_count,
-               r.parse_count == UINT64_MAX);
-  out.put("      \"terminals\": [");
-  for (std::size_t k = 0; k < seq.size(); ++k) {
-    out.put(k == 0 ? "\n        " : ",\n        ");
-    out.put(text.names[seq[k]]);
-  }
-  out.put(seq.empty() ? "]" : "\n      ]");
-  if (r.ok) {
-    if (r.tree) {
-      out.put(",\n      \"tree\": ");
-      put_tree_json(out, *p.e.compiled, text, *r.tree);
-    }
-    out.format(",\n      \"viterbi_log_likelihood\": {}", json(r.viterbi_log_prob).dump());
-  }
-  out.put("\n    }");
-}
-
-/// The one JSON object of `parse --json`, streamed in the order nlohmann::json sorts its keys;
-/// `errors` is dumped as one value (it holds the failures only).
-void put_parse_json(const Parsed& p, const json& errors) {
-  StdoutWriter out;
-  const JsonText text(*p.e.compiled);
-  std::string errors_text = errors.dump(2);  // indented one level deeper below
-  for (std::size_t at = 0; (at = errors_text.find('\n', at)) != std::string::npos; at += 3)
-    errors_text.replace(at, 1, "\n  ");
-  out.format("{{\n  \"demonstrations\": {},\n  \"distinct\": {},\n  \"errors\": {},\n",
-             p.slot.size(), p.corpus.distinct(), errors_text);
-  out.format("  \"grammar\": {},\n  \"log_likelihood\": {},\n  \"ok\": {}",
-             json(p.e.loaded.program->name).dump(), number_or_null(p.scored.log_likelihood).dump(),
-             p.all_ok);
-  if (!p.o.summary) {
-    out.put(",\n  \"sequences\": [");
-    for (std::size_t i = 0; i < p.slot.size(); ++i) {
-      out.put(i == 0 ? "\n" : ",\n");
-      put_sequence_json(out, p, text, i);
-      out.maybe_flush();
-    }
-    out.put(p.slot.empty() ? "]" : "\n  ]");
-  }
-  out.put("\n}\n");
-}
-
-/// The text of `parse`: a line per demonstration and its result (and tree), then the total.
-void put_parse_text(const Parsed& p) {
-  StdoutWriter out;
-  const ir::SymbolTable& symbols = p.e.loaded.program->symbols;
-  const std::vector<std::string> suffixes =
-      p.o.tree ? production_suffixes(*p.e.compiled) : std::vector<std::string>();
-  for (std::size_t i = 0; i < p.slot.size() && !p.o.summary; ++i) {
-    const grammar::ParseResult& r = p.scored.results[p.slot[i]];
-    out.format("{}:{}: ", p.o.demos, p.demos.lines[i]);
-    put_names(out, symbols, p.corpus.sequences[p.slot[i]]);
-    if (r.over_budget) {
-      out.put("\n  over the chart memory budget (--max-memory)\n");
-    } else if (!r.ok) {
-      out.format("\n  not in the language (fails at terminal {})\n", r.fail_position + 1);
-    } else {
-      out.format("\n  log-likelihood {:.9g} nats; Viterbi {:.9g} nats; ", r.log_prob,
-                 r.viterbi_log_prob);
-      if (r.parse_count == UINT64_MAX)
-        out.put(">= 18446744073709551615 parses\n");
-      else
-        out.format("{} parse{}\n", r.parse_count, r.parse_count == 1 ? "" : "s");
-      if (r.tree) put_tree_text(out, *p.e.compiled, suffixes, *r.tree, "    ");
-    }
-    out.maybe_flush();
-  }
-  out.format("total log-likelihood {:.9g} nats ({} demonstrations, {} distinct)\n",
-             p.scored.log_likelihood, p.slot.size(), p.corpus.distinct());
-}
-
 int run_parse(const ParseOpts& o) {
   json_errors().on = o.json;
   o.memory.apply();
@@ -463,11 +245,21 @@ int run_parse(const ParseOpts& o) {
     if (o.json) errors.push_back(json_errors().list.back());
     all_ok = false;
   }
-  const Parsed parsed{o, *e, *demos, slot, corpus, scored, all_ok};
+  const grammar::ParseListing listing{.grammar = *e->compiled,
+                                      .grammar_name = e->loaded.program->name,
+                                      .demos_path = o.demos,
+                                      .lines = demos->lines,
+                                      .slot = slot,
+                                      .corpus = corpus,
+                                      .scored = scored,
+                                      .all_ok = all_ok,
+                                      .summary = o.summary,
+                                      .tree = o.tree};
+  BufferedWriter out;
   if (o.json)
-    put_parse_json(parsed, errors);
+    grammar::write_parse_json(out, listing, errors.dump(2));
   else
-    put_parse_text(parsed);
+    grammar::write_parse_text(out, listing);
   return all_ok ? kExitOk : kExitDiagnostics;
 }
 
@@ -509,9 +301,9 @@ int run_sample(const SampleOpts& o) {
     std::cout << out.dump(2) << '\n';
     return kExitOk;
   }
-  StdoutWriter out;
+  BufferedWriter out;
   for (const grammar::Sequence& s : *samples) {
-    put_names(out, symbols, s);
+    grammar::put_sequence(out, symbols, s);
     out.put('\n');
     out.maybe_flush();
   }

@@ -26,7 +26,7 @@
 #include "runtime/targets.hpp"
 #include "tools/mpgc/driver.hpp"
 #include "tools/mpgc/run_inputs.hpp"
-#include "tools/mpgc/stream_output.hpp"
+#include "util/buffered_output.hpp"
 #include "util/threads.hpp"
 
 namespace mpg::cli {
@@ -239,7 +239,7 @@ int run_command(const RunFlags& o) {
   };
   runtime::RunResult first;
   int code = kExitOk;  // 1 if any run failed with an error, else 3 if any found no sequence
-  StdoutWriter out;
+  BufferedWriter out;
   auto evaluate = [&](std::size_t k) {
     runtime::RunResult r = runtime::run(*exe, options_for(k));
     Printed p = print_run(r, o.seed + k);
