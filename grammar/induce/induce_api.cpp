@@ -171,9 +171,8 @@ ir::Program induced_program(const std::vector<std::string>& alphabet, const Indu
   return program;
 }
 
-Expected<Score> score_program(const ir::SymbolTable& symbols, const ir::Grammar& grammar,
-                              std::span<const ir::Sequence> demos, const PriorParams& eta,
-                              bool fit) {
+InductionProblem alphabet_problem(const ir::SymbolTable& symbols, const ir::Grammar& grammar,
+                                  std::span<const ir::Sequence> demos) {
   InductionProblem problem;
   std::vector<ir::SymbolId> to_alpha(symbols.size(), UINT32_MAX);
   auto add = [&](ir::SymbolId id) {
@@ -191,12 +190,21 @@ Expected<Score> score_program(const ir::SymbolTable& symbols, const ir::Grammar&
     for (ir::SymbolId& t : s) t = to_alpha[t];
     problem.corpus.add(s);
   }
+  return problem;
+}
+
+Expected<Score> score_program(const ir::SymbolTable& symbols, const ir::Grammar& grammar,
+                              std::span<const ir::Sequence> demos, const PriorParams& eta,
+                              bool fit) {
+  InductionProblem problem = alphabet_problem(symbols, grammar, demos);
   problem.relation = ConnectivityRelation::everything(problem.alphabet.size());
   std::vector<double> log_probs;
   auto g = from_ir(symbols, grammar, problem.alphabet, &log_probs);
   if (!g) return make_error(g.error());
   if (!fit && dedup(*g).grammar.production_count() != g->production_count())
-    return make_error("duplicate productions; use fit");
+    return make_error(
+        "duplicate productions; score with fit, which merges them (mpgc score --fit, "
+        "Program.score(fit=True))");
   Scorer scorer(problem, eta);
   return scorer.score(*g, fit, log_probs);
 }

@@ -67,6 +67,13 @@ std::vector<double> rounded_log_probs(const InductionGrammar& grammar,
 ir::Program induced_program(const std::vector<std::string>& alphabet, const InduceResult& result,
                             const ir::ProgramSkeleton& skeleton, int digits = kDefaultDigits);
 
+/// The alphabet and corpus of a written grammar on demonstrations read against its symbols:
+/// the demonstrations' terminals in first-appearance order, then the grammar's other
+/// terminals, so |A| is what `mpgc induce` uses on the same demonstrations; the corpus is over
+/// that alphabet. The relation is left empty.
+InductionProblem alphabet_problem(const ir::SymbolTable& symbols, const ir::Grammar& grammar,
+                                  std::span<const ir::Sequence> demos);
+
 /// ln p(D|G), ln p(G) and the posterior of a written grammar on demonstrations read against
 /// its symbols (`mpgc score`). The alphabet is the demonstrations' terminals in first-appearance
 /// order, then the grammar's other terminals. With `fit`, ρ is re-estimated first; without it a

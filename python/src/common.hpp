@@ -9,6 +9,7 @@
 #include <pybind11/stl.h>
 
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -72,6 +73,10 @@ ir::Demonstrations read_demos(const py::handle& seqs, SourceManager& sources,
 
 /// Loads the library file `path` (str or os.PathLike); raises mpg.Error naming what is wrong.
 std::shared_ptr<LibraryHandle> load_library(const py::handle& path);
+
+/// A JSON value as Python objects: dicts, lists, str, int, float, bool and None (a non-finite
+/// double stays a float: the summaries keep −inf, which JSON text writes as null).
+py::object to_python(const nlohmann::json& value);
 
 /// A str or os.PathLike as a path string.
 std::string path_string(const py::handle& path);

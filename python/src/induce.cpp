@@ -7,6 +7,7 @@
 #include "frontend/frontend.hpp"
 #include "grammar/induce/induce_api.hpp"
 #include "grammar/induce/outliers.hpp"
+#include "grammar/induce/summary.hpp"
 #include "ir/printer.hpp"
 #include "python/src/common.hpp"
 #include "runtime/library_relation.hpp"
@@ -84,27 +85,7 @@ py::list outlier_list(const std::vector<grammar::Outlier>& outliers,
 
 py::dict report(const grammar::InduceResult& r, const grammar::InduceOptions& opt,
                 const std::vector<std::string>& unmatched) {
-  const auto pi = static_cast<std::size_t>(opt.prior);
-  py::dict priors;
-  for (std::size_t i = 0; i < grammar::kPriorCount; ++i)
-    priors[py::str(std::string(grammar::prior_name(static_cast<grammar::PriorKind>(i))))] =
-        r.best_score.log_priors[i];
-  const grammar::ChainResult& best = r.chains[static_cast<std::size_t>(r.best_chain)];
-  py::dict d;
-  d["prior"] = std::string(grammar::prior_name(opt.prior));
-  d["log_likelihood"] = r.best_score.log_likelihood;
-  d["log_prior"] = r.best_score.log_priors[pi];
-  d["log_posterior"] = r.best_score.log_posterior(opt.prior);
-  d["log_priors"] = priors;
-  d["iterations"] = r.iterations;
-  d["accepted"] = r.accepted;
-  d["chains"] = opt.chains;
-  d["best_chain"] = r.best_chain;
-  d["best_iteration"] = r.best_iteration;
-  d["polish_steps"] = best.polish_steps;
-  d["polish_budget_exhausted"] = best.polish_budget_exhausted;
-  d["rules"] = r.best_dedup.grammar.rules.size();
-  d["productions"] = r.best_dedup.grammar.production_count();
+  py::dict d = to_python(grammar::induce_summary(r, opt)).cast<py::dict>();
   d["unmatched"] = unmatched;
   d["trace"] = trace_arrays(r);
   return d;

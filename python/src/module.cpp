@@ -24,6 +24,33 @@ void raise_error(const std::string& message) {
   raise_with(exceptions().error, message, {});
 }
 
+py::object to_python(const nlohmann::json& value) {
+  switch (value.type()) {
+    case nlohmann::json::value_t::object: {
+      py::dict d;
+      for (const auto& [key, v] : value.items()) d[py::str(key)] = to_python(v);
+      return d;
+    }
+    case nlohmann::json::value_t::array: {
+      py::list l;
+      for (const auto& v : value) l.append(to_python(v));
+      return l;
+    }
+    case nlohmann::json::value_t::string:
+      return py::str(value.get<std::string>());
+    case nlohmann::json::value_t::boolean:
+      return py::bool_(value.get<bool>());
+    case nlohmann::json::value_t::number_integer:
+      return py::int_(value.get<std::int64_t>());
+    case nlohmann::json::value_t::number_unsigned:
+      return py::int_(value.get<std::uint64_t>());
+    case nlohmann::json::value_t::number_float:
+      return py::float_(value.get<double>());
+    default:
+      return py::none();
+  }
+}
+
 void raise_value_error(const std::string& message) {
   throw py::value_error(message);
 }

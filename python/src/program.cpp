@@ -10,6 +10,7 @@
 #include "grammar/corpus.hpp"
 #include "grammar/earley.hpp"
 #include "grammar/induce/induce_api.hpp"
+#include "grammar/induce/summary.hpp"
 #include "grammar/inside_outside.hpp"
 #include "grammar/sampler.hpp"
 #include "ir/printer.hpp"
@@ -173,21 +174,7 @@ py::dict score_demos(const ProgramHandle& h, const py::handle& seqs, const std::
                                      {eta_rules, eta_productions, eta_length}, fit));
   }
   if (!*s) raise_error(s->error());
-  const grammar::Score& sc = **s;
-  const auto pi = static_cast<std::size_t>(*kind);
-  py::dict priors;
-  for (std::size_t i = 0; i < grammar::kPriorCount; ++i)
-    priors[py::str(std::string(grammar::prior_name(static_cast<grammar::PriorKind>(i))))] =
-        sc.valid ? sc.log_priors[i] : -INFINITY;
-  py::dict d;
-  d["prior"] = std::string(grammar::prior_name(*kind));
-  d["fit"] = fit;
-  d["generates_all"] = sc.valid;
-  d["log_likelihood"] = sc.log_likelihood;
-  d["log_prior"] = sc.valid ? sc.log_priors[pi] : -INFINITY;
-  d["log_posterior"] = sc.valid ? sc.log_posterior(*kind) : -INFINITY;
-  d["log_priors"] = priors;
-  return d;
+  return to_python(grammar::score_summary(**s, *kind, fit)).cast<py::dict>();
 }
 
 py::list read_demonstrations(const py::handle& path) {

@@ -17,9 +17,12 @@ def test_induce_matches_cli(tictactoe, tmp_path):
     theirs = cli_json("induce", "--demos", demos, "-o", out, "--trace", trace, *SMALL_ARGS)
     program, report = mpg.induce(demos, name="small", **SMALL)
     assert program.format() == out.read_text()
-    for key in ("log_likelihood", "log_prior", "log_posterior", "iterations", "accepted",
-                "best_chain", "best_iteration", "rules", "productions", "polish_steps"):
+    for key in ("log_likelihood", "log_prior", "log_posterior", "iterations", "proposals",
+                "accepted", "best_chain", "best_iteration", "rules", "productions",
+                "polish_steps", "prior", "chains", "polish_budget_exhausted"):
         assert report[key] == theirs[key], key
+    # iterations is per chain, as asked; proposals are over both chains.
+    assert (report["iterations"], report["proposals"]) == (30, 60)
     assert report["log_priors"] == theirs["log_priors"]
     csv = np.genfromtxt(trace, delimiter=",", names=True, dtype=None, encoding="utf-8")
     t = report["trace"]

@@ -34,12 +34,13 @@ expect_exit 1 "$MPGC" induce --from $EX/table2.mpg --demos "$T/nt.txt" -o "$T/x.
 
 # --- induce --json: the fields, and the output passes check ---------------------------------
 expect_exit 0 "$MPGC" induce --demos $EX/demos.txt -o "$T/ttt.mpg" --json --seed 3 "${FAST[@]}"
-for f in output prior log_likelihood log_prior log_posterior log_priors iterations accepted chains \
+for f in output prior log_likelihood log_prior log_posterior log_priors iterations proposals accepted chains \
          best_chain best_iteration polish_steps polish_budget_exhausted rules productions \
          grammar-poisson geometric-poisson mdl poisson-mdl avg-poisson; do
   grep -q "\"$f\":" "$T/out" || fail "induce --json has no $f"
 done
-[ "$(json_num iterations)" = 120 ] || fail "iterations = $(json_num iterations), wanted 2 x 60"
+[ "$(json_num iterations)" = 60 ] || fail "iterations = $(json_num iterations), wanted 60 (per chain)"
+[ "$(json_num proposals)" = 120 ] || fail "proposals = $(json_num proposals), wanted 2 x 60"
 lp=$(json_num log_posterior) ll=$(json_num log_likelihood) pr=$(json_num log_prior)
 awk -v a="$lp" -v b="$ll" -v c="$pr" 'BEGIN { d = a - b - c; exit !(d < 1e-9 && d > -1e-9) }' ||
   fail "log_posterior $lp != log_likelihood $ll + log_prior $pr (Eq. 9)"

@@ -21,6 +21,7 @@
 #include "grammar/induce/induce_api.hpp"
 #include "grammar/induce/induce_report.hpp"
 #include "grammar/induce/outliers.hpp"
+#include "grammar/induce/summary.hpp"
 #include "ir/build.hpp"
 #include "ir/demos.hpp"
 #include "ir/names.hpp"
@@ -110,29 +111,6 @@ bool demonstrations_name_primitives(const std::string& library, const SourceMana
   return ok;
 }
 
-/// The alphabet of a grammar scored or extended on demonstrations: the demonstrations' terminals
-/// in first-appearance order, then the grammar's other terminals, so |A| is what `mpgc induce`
-/// uses on the same demonstrations. The corpus is over that alphabet.
-void alphabet_of(const ir::Program& program, const ir::Demonstrations& demos,
-                 grammar::InductionProblem& problem) {
-  std::vector<ir::SymbolId> to_alpha(program.symbols.size(), UINT32_MAX);
-  auto add = [&](ir::SymbolId id) {
-    if (to_alpha[id] != UINT32_MAX) return;
-    to_alpha[id] = static_cast<ir::SymbolId>(problem.alphabet.size());
-    problem.alphabet.push_back(program.symbols.name(id));
-  };
-  for (const grammar::Sequence& s : demos.sequences)
-    for (ir::SymbolId t : s) add(t);
-  for (const ir::Rule& rule : program.grammar.rules)
-    for (const ir::Production& p : rule.productions)
-      for (ir::SymbolId s : p.rhs)
-        if (program.symbols.is_terminal(s)) add(s);
-  for (grammar::Sequence s : demos.sequences) {
-    for (ir::SymbolId& t : s) t = to_alpha[t];
-    problem.corpus.add(s);
-  }
-}
-
 /// The grammar of `--from`: the checked program, its compact form over the problem's alphabet
 /// and the ir symbol of each of its non-terminals (from_ir's order: START, then rule order).
 struct FromGrammar {
@@ -165,7 +143,10 @@ std::optional<FromGrammar> load_from(const std::string& path, const std::string&
   if (!library.empty() &&
       !demonstrations_name_primitives(library, sources, *demos, f.program.symbols))
     return std::nullopt;
-  alphabet_of(f.program, *demos, problem);
+  grammar::InductionProblem alphabet =
+      grammar::alphabet_problem(f.program.symbols, f.program.grammar, demos->sequences);
+  problem.alphabet = std::move(alphabet.alphabet);
+  problem.corpus = std::move(alphabet.corpus);
   f.lines = distinct_lines(*demos);
   auto g = grammar::from_ir(f.program.symbols, f.program.grammar, problem.alphabet);
   if (!g) {
@@ -385,29 +366,10 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
   }
   const auto pi = static_cast<std::size_t>(opt.prior);
   if (o.json) {
-    json priors = json::object();
-    for (std::size_t i = 0; i < grammar::kPriorCount; ++i)
-      priors[std::string(grammar::prior_name(static_cast<grammar::PriorKind>(i)))] =
-          number_or_null(r.best_score.log_priors[i]);
-    json j = {{"output", o.output},
-              {"prior", grammar::prior_name(opt.prior)},
-              {"log_likelihood", number_or_null(r.best_score.log_likelihood)},
-              {"log_prior", number_or_null(r.best_score.log_priors[pi])},
-              {"log_posterior", number_or_null(r.best_score.log_posterior(opt.prior))},
-              {"log_priors", priors},
-              {"eta_rules", r.eta_R},
-              {"iterations", r.iterations},
-              {"accepted", r.accepted},
-              {"chains", opt.chains},
-              {"best_chain", r.best_chain},
-              {"best_iteration", r.best_iteration},
-              {"polish_steps", r.chains[static_cast<std::size_t>(r.best_chain)].polish_steps},
-              {"polish_budget_exhausted",
-               r.chains[static_cast<std::size_t>(r.best_chain)].polish_budget_exhausted},
-              {"rules", g.rules.size()},
-              {"productions", g.production_count()},
-              {"outliers", outliers_json(outliers, lines)},
-              {"outliers_dropped", o.drop_outliers && !outliers.empty()}};
+    json j = grammar::induce_summary(r, opt);
+    j["output"] = o.output;
+    j["outliers"] = outliers_json(outliers, lines);
+    j["outliers_dropped"] = o.drop_outliers && !outliers.empty();
     std::cout << j.dump() << '\n';
   } else {
     const auto cut = std::count_if(r.chains.begin(), r.chains.end(),
@@ -453,39 +415,19 @@ int run_score(const ScoreFlags& o) {
     print_command_error("score", "unknown prior '" + o.prior.prior + "'");
     return kExitUsage;
   }
-  grammar::InductionProblem problem;
-  alphabet_of(program, *demos, problem);
-  problem.relation = grammar::ConnectivityRelation::everything(problem.alphabet.size());
-  std::vector<double> log_probs;
-  auto g = grammar::from_ir(program.symbols, program.grammar, problem.alphabet, &log_probs);
-  if (!g) {
-    print_command_error("score", o.grammar + ": " + g.error());
+  auto scored = grammar::score_program(program.symbols, program.grammar, demos->sequences,
+                                       o.prior.params(), o.fit);
+  if (!scored) {
+    print_command_error("score", o.grammar + ": " + scored.error());
     return kExitDiagnostics;
   }
-  // Duplicate productions would be merged by the scorer; the file's ρ are kept as they are.
-  grammar::Scorer scorer(problem, o.prior.params());
-  const grammar::Deduplicated d = grammar::dedup(*g);
-  if (!o.fit && d.grammar.production_count() != g->production_count()) {
-    print_command_error("score", o.grammar + ": duplicate productions; use --fit");
-    return kExitDiagnostics;
-  }
-  const grammar::Score s = scorer.score(*g, o.fit, log_probs);
-  const auto pi = static_cast<std::size_t>(*kind);
+  const grammar::Score& s = *scored;
   if (o.json) {
-    json priors = json::object();
-    for (std::size_t i = 0; i < grammar::kPriorCount; ++i)
-      priors[std::string(grammar::prior_name(static_cast<grammar::PriorKind>(i)))] =
-          number_or_null(s.valid ? s.log_priors[i] : -INFINITY);
-    json j = {{"grammar", o.grammar},
-              {"prior", grammar::prior_name(*kind)},
-              {"fit", o.fit},
-              {"generates_all", s.valid},
-              {"log_likelihood", number_or_null(s.log_likelihood)},
-              {"log_prior", number_or_null(s.valid ? s.log_priors[pi] : -INFINITY)},
-              {"log_posterior", number_or_null(s.valid ? s.log_posterior(*kind) : -INFINITY)},
-              {"log_priors", priors}};
+    json j = grammar::score_summary(s, *kind, o.fit);
+    j["grammar"] = o.grammar;
     std::cout << j.dump() << '\n';
   } else if (s.valid) {
+    const auto pi = static_cast<std::size_t>(*kind);
     std::cout << fmt::format("log_likelihood {:.6f}\nlog_prior {:.6f}\nlog_posterior {:.6f}\n",
                              s.log_likelihood, s.log_priors[pi], s.log_posterior(*kind));
   } else {
