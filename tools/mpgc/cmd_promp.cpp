@@ -10,6 +10,7 @@
 
 #include "report/figures.hpp"
 #include "runtime/promp/connectivity.hpp"
+#include "runtime/promp/connectivity_output.hpp"
 #include "runtime/promp/demos.hpp"
 #include "runtime/promp/library.hpp"
 #include "runtime/promp/segments.hpp"
@@ -66,13 +67,6 @@ std::string dof_list(const std::vector<int>& dofs) {
   std::string s;
   for (size_t i = 0; i < dofs.size(); ++i) s += fmt::format("{}{}", i ? "," : "", dofs[i]);
   return s;
-}
-
-std::string category_list(const promp::ConnectivityRelation& rel, size_t i) {
-  std::string s;
-  for (int c : rel.categories[i])
-    s += (s.empty() ? "" : ",") + rel.category_names[static_cast<size_t>(c)];
-  return s.empty() ? "-" : s;
 }
 
 int run_learn(const std::vector<std::string>& inputs, const std::string& output, int basis_n,
@@ -172,89 +166,12 @@ int run_connect(const std::string& path, const std::string& demos_path, double a
           report::overlap_figure(*rel, *demos, path + ": transition overlap (Fig. 6)"), plot,
           error))
     return fail(error);
-  const size_t P = rel->primitives.size();
   if (rel->epsilon <= 0.0) {
     std::cerr << "mpgc promp: warning: epsilon is 0 (a demonstrated pair does not overlap at all), "
                  "so every "
                  "pair that shares a category counts as connectible\n";
   }
-  auto names_of = [&](const std::vector<int>& idx) {
-    std::vector<std::string> out;
-    out.reserve(idx.size());
-    for (int i : idx) out.push_back(rel->primitives[static_cast<size_t>(i)]);
-    return out;
-  };
-  if (as_json) {
-    nlohmann::json j;
-    j["library"] = path;
-    j["alpha"] = rel->alpha;
-    j["n_std"] = rel->n_std;
-    j["epsilon"] = rel->epsilon;
-    j["primitives"] = rel->primitives;
-    j["category_names"] = rel->category_names;
-    if (rel->min_pair_from >= 0) {
-      j["min_pair"] = {rel->primitives[static_cast<size_t>(rel->min_pair_from)],
-                       rel->primitives[static_cast<size_t>(rel->min_pair_to)]};
-    }
-    nlohmann::json overlap = nlohmann::json::array();
-    for (size_t i = 0; i < P; ++i) {
-      nlohmann::json row = nlohmann::json::array();
-      for (size_t k = 0; k < P; ++k) {
-        const double v = rel->overlap(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k));
-        row.push_back(std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v));
-      }
-      overlap.push_back(std::move(row));
-    }
-    j["overlap"] = std::move(overlap);
-    for (size_t i = 0; i < P; ++i) {
-      const std::string& n = rel->primitives[i];
-      std::vector<std::string> cats;
-      for (int c : rel->categories[i]) cats.push_back(rel->category_names[static_cast<size_t>(c)]);
-      j["categories"][n] = cats;
-      j["con_forward"][n] = names_of(rel->con_forward[i]);
-      j["con_backward"][n] = names_of(rel->con_backward[i]);
-    }
-    std::cout << j.dump(2) << "\n";
-    return kExitOk;
-  }
-  size_t width = 4;
-  for (const auto& n : rel->primitives) width = std::max(width, n.size());
-  std::cout << fmt::format(
-      "transition overlap, row -> column (n = {} std; '-' no shared category, "
-      "'*' connectible):\n",
-      rel->n_std);
-  std::string header = fmt::format("  {:<{}}", "", width);
-  for (const auto& n : rel->primitives)
-    header += fmt::format(" {:>{}}", n, std::max<size_t>(6, n.size()));
-  std::cout << header << "\n";
-  for (size_t i = 0; i < P; ++i) {
-    std::string row = fmt::format("  {:<{}}", rel->primitives[i], width);
-    for (size_t k = 0; k < P; ++k) {
-      const size_t w = std::max<size_t>(6, rel->primitives[k].size());
-      const double v = rel->overlap(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k));
-      const bool con = rel->connectible(static_cast<int>(i), static_cast<int>(k));
-      row += std::isnan(v) ? fmt::format(" {:>{}}", "-", w)
-                           : fmt::format(" {:>{}}", fmt::format("{}{:.2f}", con ? "*" : "", v), w);
-    }
-    std::cout << row << "\n";
-  }
-  if (rel->min_pair_from >= 0) {
-    const double m = rel->overlap(rel->min_pair_from, rel->min_pair_to);
-    std::cout << fmt::format(
-        "\nepsilon = alpha * min demonstrated overlap = {} * {:.4f} ({} -> {}) = {:.4f}\n",
-        rel->alpha, m, rel->primitives[static_cast<size_t>(rel->min_pair_from)],
-        rel->primitives[static_cast<size_t>(rel->min_pair_to)], rel->epsilon);
-  } else {
-    std::cout << fmt::format("\nepsilon = {:.4f}\n", rel->epsilon);
-  }
-  std::cout << "\ncategories and Con sets:\n";
-  for (size_t i = 0; i < P; ++i) {
-    std::cout << fmt::format("  {:<{}} [{}]\n", rel->primitives[i], width, category_list(*rel, i));
-    std::cout << fmt::format("  {:<{}}   Con-> {{{}}}\n", "", width,
-                             fmt::join(names_of(rel->con_forward[i]), ", "));
-    std::cout << fmt::format("  {:<{}}   Con<- {{{}}}\n", "", width,
-                             fmt::join(names_of(rel->con_backward[i]), ", "));
-  }
+  std::cout << (as_json ? promp::connectivity_json(*rel, path) : promp::format_connectivity(*rel));
   return kExitOk;
 }
 
