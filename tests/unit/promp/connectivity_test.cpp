@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
 // Unit tests of categories and connectivity (runtime/promp/categories.hpp, connectivity.hpp):
-// interval overlap closed forms, Eq. 7-8 on hand-built primitives, the demonstrated threshold
-// and the category-skipping sequence check of Sec. 6.
+// interval overlap closed forms, Eq. 7-8 on hand-built primitives, the demonstrated threshold,
+// the category-skipping sequence check of Sec. 6, and the table and JSON of connectivity_output.
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include "runtime/promp/categories.hpp"
 #include "runtime/promp/connectivity.hpp"
+#include "runtime/promp/connectivity_output.hpp"
 #include "runtime/promp/learn.hpp"
 
 using namespace mpg::promp;
@@ -146,4 +148,28 @@ TEST_CASE("a wider n_std increases the overlap of nearby ends", "[promp][connect
   CHECK(o1 < o2);
   CHECK(transition_overlap(a, b, {1}, 2.0) == Approx(1.0).margin(1e-6));
   CHECK(transition_overlap(a, b, {}, 2.0) == 1.0);
+}
+
+TEST_CASE("connectivity output: the table and the JSON say what the relation holds",
+          "[promp][connectivity]") {
+  const Library lib = two_chain_library();
+  auto rel = compute_connectivity(lib, {{0, 1, 2, 3, 0, 1, 2, 3}});
+  REQUIRE(rel.ok());
+  const nlohmann::json j = nlohmann::json::parse(connectivity_json(*rel, "lib.json"));
+  CHECK(j["library"] == "lib.json");
+  CHECK(j["primitives"] == nlohmann::json({"reach", "close", "back", "open", "far"}));
+  CHECK(j["overlap"][0][1].is_null());  // arm and hand share no category
+  CHECK(j["overlap"][0][2].get<double>() == Approx(1.0).margin(1e-3));
+  CHECK(j["con_forward"]["back"] == nlohmann::json({"reach", "far"}));
+  CHECK(j["categories"]["open"] == nlohmann::json({"hand"}));
+  CHECK(j["min_pair"].size() == 2);
+  const std::string text = format_connectivity(*rel);
+  // reach -> back connects (an asterisk), reach -> far does not, reach -> close is no pair.
+  const std::size_t row = text.find("\n  reach ");
+  REQUIRE(row != std::string::npos);
+  const std::string reach = text.substr(row + 1, text.find('\n', row + 1) - row - 1);
+  CHECK(reach.find("*1.00") != std::string::npos);
+  CHECK(reach.find(" - ") != std::string::npos);
+  CHECK(text.find("Con-> {reach, far}") != std::string::npos);
+  CHECK(text.find("epsilon = alpha * min demonstrated overlap = 0.95 * ") != std::string::npos);
 }
