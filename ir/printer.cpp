@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 // The canonical .mpg printer (ir/): what `mpgc fmt` writes and the inducer emits. Items come in a
-// fixed order, comments stay with the item, alternative or statement that follows them.
+// fixed order, comments stay with the item, alternative or statement that follows them, and
+// long terminal lists and productions wrap at 100 columns.
 #include "ir/printer.hpp"
 
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <string_view>
 
 #include "ir/names.hpp"
 #include "ir/printer_expr.hpp"
@@ -33,6 +35,39 @@ std::string format_probability(double log_prob) {
 }
 
 namespace {
+
+/// The canonical style's line width (columns): a terminal list or a production longer than
+/// this wraps at a space, continuing under its first name or symbol.
+constexpr std::size_t kLineWidth = 100;
+
+/// `text` wrapped at its spaces for a line that starts at `column`: a word that would end past
+/// kLineWidth starts a new line at `indent` (a word is never split, so a word longer than the
+/// width stands on a line of its own). `tail` (a block of values: never split) is one more word.
+std::string wrap_words(std::string_view text, std::size_t column, const std::string& indent,
+                       std::string_view tail = {}) {
+  std::string out;
+  std::size_t at = column;
+  auto add = [&](std::string_view word) {
+    if (!out.empty()) {
+      if (at + 1 + word.size() > kLineWidth) {
+        out += '\n' + indent;
+        at = indent.size();
+      } else {
+        out += ' ';
+        ++at;
+      }
+    }
+    out += word;
+    at += word.size();
+  };
+  for (std::size_t i = 0; i < text.size();) {
+    const std::size_t end = std::min(text.find(' ', i), text.size());
+    if (end > i) add(text.substr(i, end - i));
+    i = end + 1;
+  }
+  if (!tail.empty()) add(tail);
+  return out;
+}
 
 const char* kind_name(AttrKind k) {
   switch (k) {
@@ -281,7 +316,7 @@ void Printer::rules() {
       } else {
         out_ += lhs + " -> ";
       }
-      out_ += lines[k].text;
+      out_ += wrap_words(lines[k].text, column.size(), column);
       const auto& list = block_stmts(pr.block);
       if (has_visible_stmts(list))
         block(list, production_namer(p_.blocks[pr.block].layout), column + "  ", column);
@@ -316,14 +351,16 @@ std::string Printer::run() {
     std::string names;
     for (SymbolId s : t.symbols)
       names += (names.empty() ? "" : ", ") + format_name(p_.symbols.name(s));
-    out_ += "terminal " + names;
+    std::string values;
     if (!t.values.empty()) {
-      out_ += " {";
+      values = "{";
       for (std::size_t i = 0; i < t.values.size(); ++i)
-        out_ += fmt::format("{} {} = {}", i ? "," : "", p_.attributes[t.values[i].first].name,
-                            print_expr(p_, t.values[i].second, none));
-      out_ += " }";
+        values += fmt::format("{} {} = {}", i ? "," : "", p_.attributes[t.values[i].first].name,
+                              print_expr(p_, t.values[i].second, none));
+      values += " }";
     }
+    static const std::string kTerminalIndent(std::string_view("terminal ").size(), ' ');
+    out_ += "terminal " + wrap_words(names, kTerminalIndent.size(), kTerminalIndent, values);
     out_ += comments_.trailing(t.range) + "\n";
   }
   for (const AttrGroup& g : p_.attr_groups) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Round trips over every example (frontend/ + ir/): parse → print → parse gives the same IR,
 // fmt is idempotent, and the expanded form is a fixed point that checks on its own.
+#include <fmt/format.h>
 #include <catch2/catch.hpp>
 #include <filesystem>
 
@@ -62,4 +63,37 @@ TEST_CASE("comments survive formatting and formatting is idempotent") {
   auto twice = test::compile(printed);
   REQUIRE(twice->program);
   CHECK(ir::print_mpg(*twice->program) == printed);
+}
+
+TEST_CASE("long terminal lists and productions wrap within 100 columns and read back") {
+  // 40 terminals of 10 characters on one line (479 columns) and a production of all of them,
+  // with keywords and a grouped repetition in a second production.
+  std::string names, rhs;
+  for (int i = 0; i < 40; ++i) {
+    const std::string name = fmt::format("primitive{}", i);
+    names += (i ? ", " : "") + name;
+    rhs += (i ? " " : "") + name;
+  }
+  const std::string text = "grammar w\nuse sequencing\nterminal " + names +
+                           " { keywords = [\"part\", \"slot\"] }\nstart S\nS -> " + rhs +
+                           " (0.5)\n  | (primitive1 primitive2 | primitive3)+ " + rhs + " (0.5)\n";
+  auto once = test::compile(text);
+  INFO(once->messages());
+  REQUIRE(once->program);
+  const std::string printed = ir::print_mpg(*once->program);
+  INFO(printed);
+  std::size_t lines = 0;
+  for (std::size_t at = 0, end = 0; at < printed.size(); at = end + 1, ++lines) {
+    end = printed.find('\n', at);
+    CHECK(end - at <= 100);
+  }
+  CHECK(lines > 10);
+  // The same program read back, and a fixed point; no name is split.
+  auto twice = test::compile(printed);
+  REQUIRE(twice->program);
+  CHECK(twice->program->grammar == once->program->grammar);
+  CHECK(ir::print_json(*twice->program) == ir::print_json(*once->program));
+  CHECK(ir::print_mpg(*twice->program) == printed);
+  for (int i = 0; i < 40; ++i)
+    CHECK(printed.find(fmt::format("primitive{}", i)) != std::string::npos);
 }
