@@ -5,10 +5,12 @@ The names are those of the compiled extension mpg._mpg; mpg.promp holds the ProM
 """
 import sys as _sys
 
-from mpg._mpg import (CompileError, Error, Program, Result, RunError, Unsatisfiable,
-                      __version__, compile, induce, promp, read_demonstrations, segment)
+from mpg._mpg import (CompileError, Error, FileNotFoundError, Program, Result, RunError,
+                      Unsatisfiable, __version__, compile, induce, promp, read_demonstrations,
+                      segment)
 
 _sys.modules[__name__ + ".promp"] = promp
 
-__all__ = ["CompileError", "Error", "Program", "Result", "RunError", "Unsatisfiable",
+__all__ = ["CompileError", "Error", "FileNotFoundError", "Program", "Result", "RunError",
+           "Unsatisfiable",
            "compile", "induce", "promp", "read_demonstrations", "segment"]

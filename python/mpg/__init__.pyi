@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 # Type stubs of the mpg module (checked against the module by python/tests/test_stubs.py).
+import builtins
 import os
 from typing import Any, Mapping, Sequence, Union
 
@@ -23,6 +24,8 @@ class Unsatisfiable(Error):
     explanation: str
 
 class RunError(Error): ...
+
+class FileNotFoundError(Error, builtins.FileNotFoundError): ...
 
 class Result:
     @property

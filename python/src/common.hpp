@@ -43,6 +43,7 @@ struct ProgramHandle {
 /// The module's exception types (set once in module.cpp; the module keeps them alive).
 struct Exceptions {
   py::handle error, compile_error, unsatisfiable, run_error;
+  py::handle file_not_found;  ///< mpg.FileNotFoundError: mpg.Error and FileNotFoundError
 };
 Exceptions& exceptions();
 
@@ -51,6 +52,10 @@ Exceptions& exceptions();
 /// Raises `type(message)` with the attributes `attrs` set on the exception object.
 [[noreturn]] void raise_with(const py::handle& type, const std::string& message,
                              const py::dict& attrs);
+/// The text of the file at `path` (util/files.hpp's reader); raises mpg.FileNotFoundError when
+/// nothing is there, mpg.Error when it cannot be read.
+std::string read_input(const std::string& path);
+
 /// Raises ValueError(message) (bad arguments from Python).
 [[noreturn]] void raise_value_error(const std::string& message);
 

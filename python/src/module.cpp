@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // The Python module `mpg` (python/): its exceptions, version, and the conversions shared by the
 // bindings (common.hpp). The surface is documented in docs/python.md and mpg/__init__.pyi.
+#include <filesystem>
 #include <sstream>
 
 #include "python/src/common.hpp"
@@ -22,6 +23,15 @@ void raise_with(const py::handle& type, const std::string& message, const py::di
 
 void raise_error(const std::string& message) {
   raise_with(exceptions().error, message, {});
+}
+
+std::string read_input(const std::string& path) {
+  std::string error;
+  auto text = read_file(path, error);
+  if (text) return std::move(*text);
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) raise_with(exceptions().file_not_found, error, {});
+  raise_error(error);
 }
 
 py::object to_python(const nlohmann::json& value) {
@@ -93,6 +103,10 @@ namespace {
 
 std::string demonstration_line(const py::handle& item, std::size_t index) {
   if (py::isinstance<py::str>(item)) return item.cast<std::string>();
+  if (!py::isinstance<py::sequence>(item) && !py::isinstance<py::iterable>(item))
+    raise_value_error("demonstration " + std::to_string(index) +
+                      ": expected a str of space-separated terminals or a list of str, got " +
+                      std::string(py::str(item.get_type().attr("__name__"))));
   std::string line;
   for (const py::handle word : item) {
     if (!py::isinstance<py::str>(word))
@@ -111,10 +125,15 @@ std::string demonstration_line(const py::handle& item, std::size_t index) {
 std::string demonstrations_text(const py::handle& seqs, std::string& name) {
   if (py::isinstance<py::str>(seqs) || py::hasattr(seqs, "__fspath__")) {
     name = path_string(seqs);
-    std::string error;
-    auto text = read_file(name, error);
-    if (!text) raise_error(error);
-    return *text;
+    std::error_code ec;
+    // A string is a path; one that names no file but reads like terminals was meant as text.
+    if (py::isinstance<py::str>(seqs) && name.find_first_of(" \t\n") != std::string::npos &&
+        !std::filesystem::exists(name, ec))
+      raise_value_error("demonstrations: the string '" + name +
+                        "' is read as a path, and no such file exists; for demonstrations as "
+                        "text, pass a list of them: ['" +
+                        name + "']");
+    return read_input(name);
   }
   if (!py::isinstance<py::sequence>(seqs))
     raise_value_error("demonstrations: expected a path or a list of sequences");
@@ -123,6 +142,10 @@ std::string demonstrations_text(const py::handle& seqs, std::string& name) {
   std::size_t i = 0;
   for (const py::handle item : seqs) {
     std::string line = demonstration_line(item, i++);
+    if (line.find_first_not_of(" \t\r") == std::string::npos)
+      raise_value_error("demonstration " + std::to_string(i - 1) +
+                        " is empty: every demonstration needs a terminal (results are one per "
+                        "demonstration, in order)");
     if (line.find_first_of("\n#") != std::string::npos)
       raise_value_error("demonstration " + std::to_string(i - 1) + ": one line, no '#'");
     text += line + "\n";
@@ -195,6 +218,17 @@ PYBIND11_MODULE(_mpg, m) {
   e.unsatisfiable.attr("__doc__") =
       "No sequence satisfies the targets; .explanation says why every alternative failed.";
   e.run_error = py::exception<struct RunErrorTag>(m, "RunError", e.error.ptr()).release();
+  // Both an mpg.Error and the built-in FileNotFoundError (an OSError), so either except catches it.
+  py::dict file_not_found_attrs;
+  file_not_found_attrs["__module__"] = "mpg";
+  file_not_found_attrs["__doc__"] =
+      "A file given by path does not exist (mpg.Error, FileNotFoundError).";
+  e.file_not_found = py::module_::import("builtins")
+                         .attr("type")("FileNotFoundError",
+                                       py::make_tuple(e.error, py::handle(PyExc_FileNotFoundError)),
+                                       file_not_found_attrs)
+                         .release();
+  m.attr("FileNotFoundError") = e.file_not_found;
   e.run_error.attr("__doc__") = "A run stopped by an error (a failed builtin, a budget).";
   bind_program(m);
   bind_induce(m);

@@ -39,10 +39,7 @@ Handle compile_source(const py::handle& source, bool renormalize, bool warnings_
   std::string text;
   if (names_a_file(source)) {
     name = h->path = path_string(source);
-    std::string error;
-    auto t = read_file(name, error);
-    if (!t) raise_error(error);
-    text = std::move(*t);
+    text = read_input(name);
   } else {
     text = source.cast<std::string>();
   }

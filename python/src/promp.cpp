@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // mpg.promp (python/): ProMP libraries (runtime/promp/): learn from segments held as NumPy
 // arrays, load, save, the per-primitive distributions, conditioning and connectivity (Sec. 3-6).
+#include <filesystem>
 #include <random>
 
 #include "python/src/common.hpp"
@@ -48,10 +49,7 @@ std::vector<promp::Category> categories_of(const py::handle& categories,
   std::string text, name;
   if (py::isinstance<py::str>(categories) || py::hasattr(categories, "__fspath__")) {
     name = path_string(categories);
-    std::string error;
-    auto t = read_file(name, error);
-    if (!t) raise_error(error);
-    text = *t;
+    text = read_input(name);
   } else {
     name = "<categories>";
     py::dict doc;
@@ -126,13 +124,11 @@ py::dict segment(const py::sequence& recordings, const py::handle& dofs, const p
   if (!categories.is_none()) options.categories = categories_of(categories, recs.front().dof_names);
   if (!names.is_none()) {
     const std::string path = path_string(names);
-    std::string error;
-    auto text = read_file(path, error);
-    if (!text) raise_error(error);
+    const std::string text = read_input(path);
     std::vector<std::string> sources;
     sources.reserve(recs.size());
     for (const auto& r : recs) sources.push_back(r.source);
-    auto parsed = promp::parse_segment_names(*text, path, sources);
+    auto parsed = promp::parse_segment_names(text, path, sources);
     if (!parsed) raise_error(parsed.error());
     options.names = std::move(*parsed);
   }
@@ -318,6 +314,10 @@ void bind_promp_class(py::module_& m) {
 std::shared_ptr<LibraryHandle> load_library(const py::handle& path) {
   auto h = std::make_shared<LibraryHandle>();
   h->path = path_string(path);
+  std::error_code ec;
+  if (!std::filesystem::exists(h->path, ec))
+    raise_with(exceptions().file_not_found, h->path + ": cannot open: No such file or directory",
+               {});
   auto lib = promp::load_library(h->path);
   if (!lib) raise_error(lib.error());
   h->library = std::move(*lib);

@@ -105,6 +105,23 @@ def test_pcfg_errors_raise(tictactoe):
         p.parse(42)
     with pytest.raises(mpg.Error, match="cannot open"):
         p.parse(str(tictactoe / "missing.txt"))
+    # A missing file is both an mpg.Error and Python's FileNotFoundError.
+    for missing in (lambda: p.parse(tictactoe / "missing.txt"),
+                    lambda: mpg.compile(tictactoe / "missing.mpg"),
+                    lambda: mpg.promp.Library.load(tictactoe / "missing.json")):
+        with pytest.raises(FileNotFoundError) as e:
+            missing()
+        assert isinstance(e.value, mpg.Error) and isinstance(e.value, mpg.FileNotFoundError)
+    # A string is a path; one that reads like terminals says how to pass text.
+    with pytest.raises(ValueError, match=r"read as a path.*pass a list of them: \['a b'\]"):
+        p.parse("a b")
+    # Every item of a list is a demonstration: its index and what it should be.
+    with pytest.raises(ValueError, match="demonstration 1: expected a str of space-separated "
+                                         "terminals or a list of str, got int"):
+        p.parse(["a b", 3])
+    # An empty demonstration is refused with its index, so results stay one per input.
+    with pytest.raises(ValueError, match="demonstration 1 is empty"):
+        p.parse(["a b", "", "b"])
     with pytest.raises(mpg.Error):
         p.fit(["a a"])  # not in the language
     with pytest.raises(ValueError):
