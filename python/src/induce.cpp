@@ -8,6 +8,7 @@
 #include "grammar/induce/induce_api.hpp"
 #include "grammar/induce/outliers.hpp"
 #include "grammar/induce/summary.hpp"
+#include "ir/names.hpp"
 #include "ir/printer.hpp"
 #include "python/src/common.hpp"
 #include "runtime/library_relation.hpp"
@@ -118,6 +119,11 @@ py::tuple induce(const py::handle& seqs, const py::handle& library,
                  int threads, int digits, bool drop_outliers) {
   auto opt = grammar::make_induce_options(s);
   if (!opt) raise_value_error(opt.error());
+  // Checked before the search, not when the induced program is read back after it.
+  if (!ir::is_plain_identifier(name) || ir::is_keyword(name))
+    raise_value_error("name: '" + name +
+                      "' is not a grammar name (letters, digits and '_', not starting with a "
+                      "digit, and not a keyword)");
   SourceManager sources;
   ir::SymbolTable symbols;
   const ir::Demonstrations demos = read_demos(seqs, sources, symbols, ir::UnknownWords::intern);

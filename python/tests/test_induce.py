@@ -139,3 +139,10 @@ def test_induce_releases_the_gil(tictactoe):
     duration = span["end"] - span["start"]
     assert duration > 0.2, "the call is too short to tell"
     assert longest < 0.5 * duration, (longest, duration)
+
+
+def test_a_bad_name_is_refused_before_the_search(tictactoe):
+    # With 10^9 iterations the search would run for hours: the name is checked first.
+    for name in ("my-grammar", "1st", "grammar", ""):
+        with pytest.raises(ValueError, match="is not a grammar name"):
+            mpg.induce(tictactoe / "demos.txt", name=name, iterations=10**9)
