@@ -358,7 +358,7 @@ ChainResult run_chain(const InductionProblem& problem, const InduceOptions& opti
     result.trace.push_back(row);
   }
   const int n = options.iterations;
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < n && !options.cancelled(); ++i) {
     ++result.iterations;
     TraceRow row;
     row.chain = chain;
@@ -419,7 +419,7 @@ ChainResult run_chain(const InductionProblem& problem, const InduceOptions& opti
       options.progress(i + 1, result.accepted, best_lp);
   }
   result.chain_log_posterior = best_lp;
-  if (options.polish) {  // the deterministic greedy ascent from the chain's best
+  if (options.polish && !options.cancelled()) {  // the deterministic greedy ascent from the best
     PolishResult p = polish(problem, scorer, options.prior, result.best, options.tie, frames);
     result.polish_budget_exhausted = p.budget_exhausted;
     if (p.score.valid) {
@@ -457,6 +457,7 @@ InduceResult induce(const InductionProblem& given, const InduceOptions& options)
     InduceOptions chain_options = options;
     chain_options.generalise = false;
     tbb::parallel_for(0, nc + k, [&](int t) {
+      if (options.cancelled()) return;
       if (t < nc) {
         Scorer scorer(problem, options.eta);  // its results depend on the grammar alone
         polished[static_cast<std::size_t>(t)] =
@@ -468,7 +469,7 @@ InduceResult induce(const InductionProblem& given, const InduceOptions& options)
     std::vector<PolishResult> shared;
     for (auto& p : polished)
       if (p) shared.push_back(std::move(*p));
-    tbb::parallel_for(0, k, [&](int c) {
+    tbb::parallel_for(0, options.cancelled() ? 0 : k, [&](int c) {
       Scorer scorer(problem, chain_eta(options, c));
       keep_better_candidates(problem, options, scorer, frames, shared, true,
                              out.chains[static_cast<std::size_t>(c)]);

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -159,6 +160,12 @@ struct InduceOptions {
   bool trace = true;  ///< keep every TraceRow
   /// Called now and then from chain 0 with (iteration, accepted so far, best posterior).
   std::function<void(int, int, double)> progress;
+  /// When set and true (Ctrl-C in Python), every chain stops at its next iteration and skips
+  /// the polish: the result is incomplete, for the caller to discard.
+  const std::atomic<bool>* cancel = nullptr;
+  [[nodiscard]] bool cancelled() const {
+    return cancel != nullptr && cancel->load(std::memory_order_relaxed);
+  }
 };
 
 /// The paper's method as printed (--mode paper): Grammar Poisson prior, uniform chunk domain,

@@ -8,10 +8,14 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
+#include <chrono>
+#include <future>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "ir/demos.hpp"
@@ -52,6 +56,33 @@ Exceptions& exceptions();
 /// Raises `type(message)` with the attributes `attrs` set on the exception object.
 [[noreturn]] void raise_with(const py::handle& type, const std::string& message,
                              const py::dict& attrs);
+/// Runs `work`, which must not touch Python objects, on a thread of its own with the GIL
+/// released, while the calling thread checks for signals every 50 ms (PyErr_CheckSignals). On
+/// Ctrl-C (or any signal handler that raises) it sets `cancel`, which `work` polls, waits for
+/// `work` to stop and raises the handler's exception (KeyboardInterrupt); otherwise it returns
+/// what `work` returns, or rethrows what it threw.
+template <class Work>
+auto run_interruptible(std::atomic<bool>& cancel, Work&& work) -> decltype(work()) {
+  std::packaged_task<decltype(work())()> task(std::forward<Work>(work));
+  auto result = task.get_future();
+  bool interrupted = false;
+  {
+    py::gil_scoped_release release;
+    std::thread worker(std::move(task));
+    while (result.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
+      if (interrupted) continue;
+      py::gil_scoped_acquire gil;
+      if (PyErr_CheckSignals() != 0) {
+        interrupted = true;
+        cancel = true;
+      }
+    }
+    worker.join();
+  }
+  if (interrupted) throw py::error_already_set();
+  return result.get();
+}
+
 /// The text of the file at `path` (util/files.hpp's reader); raises mpg.FileNotFoundError when
 /// nothing is there, mpg.Error when it cannot be read.
 std::string read_input(const std::string& path);

@@ -158,20 +158,21 @@ py::tuple induce(const py::handle& seqs, const py::handle& library,
       raise_value_error("keywords need a library (keywords come with the sequencing scheme)");
     skel.keywords[t] = keys.cast<std::vector<std::string>>();
   }
+  std::atomic<bool> cancel{false};  // Ctrl-C stops the chains (run_interruptible)
+  opt->cancel = &cancel;
   std::optional<grammar::InduceResult> r;
-  {
-    py::gil_scoped_release release;
+  r.emplace(run_interruptible(cancel, [&] {
     const WorkerThreads workers(threads);
-    r.emplace(grammar::induce(problem, *opt));
-  }
+    return grammar::induce(problem, *opt);
+  }));
   if (!r->best_score.valid) raise_error("the initial grammar does not generate the demonstrations");
   const std::vector<grammar::Outlier> outliers =
       grammar::leave_one_out(problem, r->best_dedup.grammar, r->best_score.log_probs);
-  if (drop_outliers && !outliers.empty()) {
-    py::gil_scoped_release release;
-    const WorkerThreads workers(threads);
-    r.emplace(grammar::induce_without(problem, outliers, *opt));
-  }
+  if (drop_outliers && !outliers.empty())
+    r.emplace(run_interruptible(cancel, [&] {
+      const WorkerThreads workers(threads);
+      return grammar::induce_without(problem, outliers, *opt);
+    }));
   auto program = reread(grammar::induced_program(problem.alphabet, *r, skel, digits), lib);
   py::dict rep = report(*r, *opt, unmatched);
   rep["outliers"] = outlier_list(outliers, demos, symbols);

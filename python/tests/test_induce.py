@@ -1,6 +1,9 @@
 # SPDX-License-Identifier: Apache-2.0
 # mpg.induce against mpgc induce on the tic-tac-toe demonstrations: the same grammar, the same
 # scores and the same trace (as NumPy arrays and as the CLI's CSV).
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -146,3 +149,23 @@ def test_a_bad_name_is_refused_before_the_search(tictactoe):
     for name in ("my-grammar", "1st", "grammar", ""):
         with pytest.raises(ValueError, match="is not a grammar name"):
             mpg.induce(tictactoe / "demos.txt", name=name, iterations=10**9)
+
+
+def test_ctrl_c_stops_a_long_induction(tictactoe):
+    # 10^7 iterations would take hours; SIGINT after 1 s raises KeyboardInterrupt within moments
+    # (each chain stops at its next iteration and the polish is skipped).
+    code = (
+        "import os, signal, sys, threading, time\n"
+        "import mpg\n"
+        "threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT)).start()\n"
+        "t0 = time.monotonic()\n"
+        "try:\n"
+        f"    mpg.induce({str(tictactoe / 'demos.txt')!r}, iterations=10**7, chains=2)\n"
+        "    print('finished')\n"
+        "except KeyboardInterrupt:\n"
+        "    print(f'interrupted {time.monotonic() - t0:.3f}')\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    word, seconds = r.stdout.split()
+    assert word == "interrupted"
+    assert 1.0 <= float(seconds) < 30.0
