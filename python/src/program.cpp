@@ -85,9 +85,15 @@ py::dict parse_tree_dict(const grammar::CompiledGrammar& g, const grammar::Parse
   return d;
 }
 
-py::dict parse_demos(const ProgramHandle& h, const py::handle& seqs, bool trees, int threads) {
+py::dict parse_demos(const ProgramHandle& h, const py::handle& seqs, bool trees, int threads,
+                     bool allow_unknown) {
   SourceManager sources = h.sources;
-  const ir::Demonstrations demos = read_demos(seqs, sources, h.program.symbols);
+  // With allow_unknown, a word that is no symbol of the grammar is interned beyond its table:
+  // the parser fails that demonstration at the word, the others parse.
+  ir::SymbolTable symbols = h.program.symbols;
+  const ir::Demonstrations demos =
+      allow_unknown ? read_demos(seqs, sources, symbols, ir::UnknownWords::intern)
+                    : read_demos(seqs, sources, h.program.symbols);
   const grammar::CompiledGrammar g = engine(h);
   const grammar::Corpus corpus = grammar::Corpus::from(demos.sequences);
   grammar::CorpusScore scored;
@@ -103,7 +109,7 @@ py::dict parse_demos(const ProgramHandle& h, const py::handle& seqs, bool trees,
   for (const ir::Sequence& s : demos.sequences) {
     const grammar::ParseResult& r = scored.results[slot.at(s)];
     py::dict d;
-    d["terminals"] = symbol_names(h.program.symbols, s);
+    d["terminals"] = symbol_names(symbols, s);
     d["ok"] = r.ok;
     d["log_likelihood"] = r.log_prob;
     d["viterbi_log_likelihood"] = r.viterbi_log_prob;
@@ -241,10 +247,13 @@ void bind_program(py::module_& m) {
           "to_dot", [](const ProgramHandle& h) { return ir::print_dot(h.program); },
           "The grammar as a Graphviz digraph.")
       .def("parse", &parse_demos, py::arg("seqs"), py::arg("trees") = false, py::arg("threads") = 0,
+           py::arg("allow_unknown") = false,
            "Parses demonstrations (a path or a list of sequences): per demonstration the "
            "log-likelihood and Viterbi log-likelihood (nats), the number of parses, the failing "
            "position and, with trees=True, the Viterbi tree as nested dicts; and the total "
-           "ln p(D|G). The same numbers as `mpgc parse --json`.")
+           "ln p(D|G). The same numbers as `mpgc parse --json`. A word that is not a terminal of "
+           "the grammar raises mpg.CompileError at the word; with allow_unknown=True only its "
+           "demonstration fails (ok False, log-likelihood -inf, fail_position at the word).")
       .def("sample", &sample_sequences, py::arg("n") = 10, py::arg("seed") = 0,
            py::arg("max_depth") = 10000,
            "n terminal sequences drawn from the PCFG (same seed, same sequences as `mpgc sample`).")

@@ -90,6 +90,22 @@ def test_score_matches_cli(tictactoe, prior, fit):
     assert mine["log_priors"] == theirs["log_priors"]
 
 
+def test_parse_allow_unknown_fails_only_that_demonstration():
+    p = mpg.compile(CHAIN)
+    with pytest.raises(mpg.CompileError):
+        p.parse(["a b", "a zz b", "b"])
+    r = p.parse(["a b", "a zz b", "b"], allow_unknown=True)
+    ok = [s["ok"] for s in r["sequences"]]
+    assert ok == [True, False, True]
+    bad = r["sequences"][1]
+    assert bad["terminals"] == ["a", "zz", "b"]
+    assert bad["fail_position"] == 1 and bad["log_likelihood"] == -math.inf
+    # The others keep their closed forms: P(a b) = 0.3 * 0.7, P(b) = 0.7.
+    assert r["sequences"][0]["log_likelihood"] == pytest.approx(math.log(0.21), rel=1e-12)
+    assert r["sequences"][2]["log_likelihood"] == pytest.approx(math.log(0.7), rel=1e-12)
+    assert r["log_likelihood"] == -math.inf and not r["ok"]
+
+
 def test_pcfg_errors_raise(tictactoe):
     p = mpg.compile(CHAIN)
     with pytest.raises(mpg.CompileError) as e:
