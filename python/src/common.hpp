@@ -42,6 +42,7 @@ struct ProgramHandle {
   std::string path;
   py::list warnings;  ///< (file, line, col, severity, message) of the compile's warnings
   std::shared_ptr<LibraryHandle> library;
+  bool renormalized = false;  ///< compiled with renormalize=True (so a pickle compiles alike)
 };
 
 /// The module's exception types (set once in module.cpp; the module keeps them alive).

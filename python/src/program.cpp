@@ -33,16 +33,19 @@ bool names_a_file(const py::handle& source) {
   return s.find('\n') == std::string::npos && std::filesystem::is_regular_file(s, ec);
 }
 
-Handle compile_source(const py::handle& source, bool renormalize, bool warnings_as_errors) {
+/// A one-line str that names no file but looks like a path: meant as a file, not as text.
+bool looks_like_path(const std::string& s) {
+  return s.find('\n') == std::string::npos &&
+         (s.ends_with(".mpg") || s.find('/') != std::string::npos) &&
+         s.find("grammar ") == std::string::npos && s.find("module ") == std::string::npos;
+}
+
+/// Compiles `text` as file `name` into a new handle (path `path`).
+Handle compile_text_handle(std::string name, std::string text, std::string path, bool renormalize,
+                           bool warnings_as_errors) {
   auto h = std::make_shared<ProgramHandle>();
-  std::string name = "<string>";
-  std::string text;
-  if (names_a_file(source)) {
-    name = h->path = path_string(source);
-    text = read_input(name);
-  } else {
-    text = source.cast<std::string>();
-  }
+  h->path = std::move(path);
+  h->renormalized = renormalize;
   frontend::CompileOptions options;
   options.resolve_module = stdlib::find_module;
   options.renormalize = renormalize;
@@ -52,6 +55,37 @@ Handle compile_source(const py::handle& source, bool renormalize, bool warnings_
   if (!program) raise_compile_error(diags, h->sources);
   h->program = std::move(*program);
   h->warnings = diagnostic_tuples(diags, h->sources);
+  return h;
+}
+
+Handle compile_source(const py::handle& source, bool renormalize, bool warnings_as_errors) {
+  if (names_a_file(source)) {
+    std::string path = path_string(source);
+    std::string text = read_input(path);
+    return compile_text_handle(path, std::move(text), path, renormalize, warnings_as_errors);
+  }
+  std::string text = source.cast<std::string>();
+  if (looks_like_path(text))
+    raise_with(exceptions().file_not_found,
+               text +
+                   ": no such file (a str is compiled as a path when it names a file, "
+                   "otherwise as .mpg text, which starts with 'grammar NAME')",
+               {});
+  return compile_text_handle("<string>", std::move(text), "", renormalize, warnings_as_errors);
+}
+
+/// What a pickle of a Program holds: its source text and name, path, library and flags.
+py::tuple program_state(const ProgramHandle& h) {
+  const SourceFile& f = h.sources.file(0);
+  return py::make_tuple(std::string(f.name()), std::string(f.text()), h.path,
+                        h.library ? py::cast(h.library) : py::object(py::none()), h.renormalized);
+}
+
+Handle program_from_state(const py::tuple& t) {
+  if (t.size() != 5) raise_value_error("Program: not a pickled Program");
+  Handle h = compile_text_handle(t[0].cast<std::string>(), t[1].cast<std::string>(),
+                                 t[2].cast<std::string>(), t[4].cast<bool>(), false);
+  if (!t[3].is_none()) h->library = t[3].cast<std::shared_ptr<LibraryHandle>>();
   return h;
 }
 
@@ -207,6 +241,10 @@ void bind_program(py::module_& m) {
       .def_property_readonly(
           "name", [](const ProgramHandle& h) { return h.program.name; },
           "The grammar's name (`grammar NAME`).")
+      .def(py::pickle(&program_state, &program_from_state))
+      .def("__copy__", [](const Handle& h) { return h; })
+      .def(
+          "__deepcopy__", [](const Handle& h, const py::dict&) { return h; }, py::arg("memo"))
       .def_property_readonly(
           "path", [](const ProgramHandle& h) { return h.path; },
           "The file it was compiled from ('' for text).")

@@ -340,6 +340,20 @@ void bind_promp(py::module_& m) {
                                  "A ProMP library: primitives over the same DOFs, with categories.")
       .def_static("load", &load_library, py::arg("path"),
                   "Reads a library file (docs/promp-library.md).")
+      .def(py::pickle(
+          [](const LibraryHandle& h) {
+            // 17 significant digits: every double reads back to itself.
+            return py::make_tuple(promp::library_to_json(h.library, 17), h.path);
+          },
+          [](const py::tuple& t) {
+            if (t.size() != 2) raise_value_error("Library: not a pickled Library");
+            auto lib = promp::parse_library(t[0].cast<std::string>(), "<pickle>");
+            if (!lib) raise_error(lib.error());
+            auto h = std::make_shared<LibraryHandle>();
+            h->library = std::move(*lib);
+            h->path = t[1].cast<std::string>();
+            return h;
+          }))
       .def("save", &save, py::arg("path"), py::arg("digits") = 10,
            "Writes the library atomically (`mpgc promp learn -o`).")
       .def_property_readonly(

@@ -77,3 +77,42 @@ def test_renormalize():
 def test_version_matches_mpgc():
     assert cli("--version").stdout.strip() == f"mpgc {mpg.__version__}"
     assert mpg.__version__.count(".") == 2
+
+
+def _induce_small(path):
+    program, _ = mpg.induce(path, iterations=20, chains=1, seed=3)
+    return program
+
+
+def test_programs_and_libraries_pickle(tictactoe):
+    import concurrent.futures
+    import copy
+    import multiprocessing
+    import pickle
+    lib = mpg.promp.Library.load(tictactoe / "tictactoe.promp.json")
+    program = mpg.compile(tictactoe / "tictactoe.mpg")
+    again = pickle.loads(pickle.dumps(program))
+    assert again.format() == program.format() and again.path == program.path
+    demos = tictactoe / "demos.txt"
+    assert again.parse(demos)["log_likelihood"] == program.parse(demos)["log_likelihood"]
+    lib2 = pickle.loads(pickle.dumps(lib))
+    assert lib2.names == lib.names and lib2.path == lib.path
+    for name in lib.names:  # 17 digits: every number reads back exactly
+        assert (lib2[name].mean([0.0, 0.5, 1.0]) == lib[name].mean([0.0, 0.5, 1.0])).all()
+    start = lib["home"].mean([1.0])[0]
+    targets = {"stone": "pick_far", "field": "place_left"}
+    assert (again.run(lib2, start=start, targets=targets).json ==
+            program.run(lib, start=start, targets=targets).json)
+    assert copy.copy(program) is program and copy.deepcopy(program) is program
+    # A worker process can return a Program (it travels as a pickle).
+    with concurrent.futures.ProcessPoolExecutor(
+            1, mp_context=multiprocessing.get_context("spawn")) as pool:
+        induced = pool.submit(_induce_small, str(demos)).result(timeout=120)
+    assert induced.format() == _induce_small(str(demos)).format()
+
+
+def test_a_str_that_looks_like_a_missing_path_says_so(tmp_path):
+    with pytest.raises(mpg.FileNotFoundError, match="no such file.*as a path when it names"):
+        mpg.compile(str(tmp_path / "typo.mpg"))
+    with pytest.raises(FileNotFoundError):
+        mpg.compile("examples/nope/missing.mpg")
