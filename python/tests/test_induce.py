@@ -169,3 +169,15 @@ def test_ctrl_c_stops_a_long_induction(tictactoe):
     word, seconds = r.stdout.split()
     assert word == "interrupted"
     assert 1.0 <= float(seconds) < 30.0
+
+
+def test_to_json_makes_reports_json_ready(tictactoe):
+    import json
+    _, report = mpg.induce(tictactoe / "demos.txt", **SMALL)
+    with pytest.raises(TypeError):
+        json.dumps(report)  # NumPy arrays in the trace
+    ready = json.loads(json.dumps(mpg.to_json(report), allow_nan=False))
+    assert ready["log_posterior"] == report["log_posterior"]
+    assert ready["trace"]["log_posterior"][0] == report["trace"]["log_posterior"][0]
+    assert len(ready["trace"]["chain"]) == len(report["trace"]["chain"])
+    assert mpg.to_json({"x": [float("-inf"), np.float64(2.5)]}) == {"x": [None, 2.5]}

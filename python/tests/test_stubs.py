@@ -35,7 +35,10 @@ def stub_names(path):
 
 
 def signature_params(fn):
-    """Parameter names of a pybind11 function, from the first line of its docstring."""
+    """Parameter names of a pybind11 function, from the first line of its docstring (of a
+    function written in Python, from its signature)."""
+    if inspect.isfunction(fn):
+        return list(inspect.signature(fn).parameters)
     m = re.match(r"\w+\((.*?)\) ->", fn.__doc__ or "")
     assert m, fn
     return [p.split(":")[0].strip().lstrip("*") for p in m.group(1).split(",")
