@@ -6,6 +6,8 @@
 #include <fmt/format.h>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <set>
+#include <utility>
 
 #include "runtime/builtins.hpp"
 
@@ -345,6 +347,21 @@ std::string run_json(const Executable& exe, const RunResult& result, std::uint64
     out += '}';
   }
   return out;
+}
+
+void report_run_error(Diagnostics& diagnostics, const RunError& error, std::uint64_t seed) {
+  Diagnostic& d =
+      diagnostics.error(error.range, fmt::format("run failed (seed {}): {}", seed, error.message));
+  std::set<std::pair<std::uint32_t, std::uint32_t>> seen;
+  std::size_t repeats = 0;
+  for (auto it = error.trace.rbegin(); it != error.trace.rend(); ++it) {
+    if (!seen.insert({it->first.file, it->first.begin}).second) {
+      ++repeats;
+      continue;
+    }
+    d.notes.push_back({it->first, fmt::format("while evaluating '{}' here", it->second)});
+  }
+  if (repeats > 0) d.notes.push_back({{}, fmt::format("… and {} more like it", repeats)});
 }
 
 }  // namespace mpg::runtime

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Presenting a run (runtime/): the produced sequence, the Fig. 9-like parse tree, the JSON object
-// of `mpgc run --json`, the concatenated trajectory and its CSV, and the exit-3 explanation.
+// of `mpgc run --json`, the concatenated trajectory and its CSV, the exit-3 explanation and the
+// run-error diagnostic.
 #pragma once
 
 #include <Eigen/Core>
@@ -8,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "ir/diagnostics.hpp"
 #include "ir/dot.hpp"
 #include "ir/source.hpp"
 #include "runtime/runtime.hpp"
@@ -47,6 +49,12 @@ std::vector<double> transition_jumps(const Executable& exe, const TreeNode& tree
 /// CSV: `t,segment,primitive,<dof>…,<dof>_lo…,<dof>_hi…,<dof>_vel…,<dof>_acc…` with
 /// lo/hi = mean -/+ 2 sigma, velocities in units/s and accelerations in units/s^2.
 std::string trajectory_csv(const Executable& exe, const TreeNode& tree, const Trajectory& traj);
+
+/// The error that stopped run `seed` as a diagnostic in `diagnostics`: "run failed (seed S):
+/// MESSAGE" at its range, with the trace as notes, innermost first; a note repeating one
+/// already given (left recursion gives hundreds) is counted instead, in one closing note. What
+/// `mpgc run` prints and Python's RunError says.
+void report_run_error(Diagnostics& diagnostics, const RunError& error, std::uint64_t seed);
 
 /// One JSON object (no newline): ok, seed, sequence, tree, conditioning, trajectory summary;
 /// or ok=false with the explanation lines or the error.

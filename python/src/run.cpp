@@ -167,10 +167,7 @@ Result to_result(const runtime::Executable& exe, const runtime::RunResult& r, st
   out.json = runtime::run_json(exe, r, seed, &sources);
   if (r.error) {
     Diagnostics d;
-    auto& diag = d.error(r.error->range,
-                         "run failed (seed " + std::to_string(seed) + "): " + r.error->message);
-    for (auto it = r.error->trace.rbegin(); it != r.error->trace.rend(); ++it)
-      diag.notes.push_back({it->first, "while evaluating '" + it->second + "' here"});
+    runtime::report_run_error(d, *r.error, seed);
     std::ostringstream text;
     d.print(text, sources, false);
     out.error = py::str(text.str());

@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
-#include <set>
 #include <sstream>
 
 #include "report/figures.hpp"
@@ -119,23 +118,6 @@ runtime::StartInputs start_inputs(const RunInputs& o) {
   return in;
 }
 
-/// The trace of a run error as notes, innermost first; a note that repeats one already given
-/// (left recursion gives hundreds) is counted instead, and one closing note says how many.
-std::vector<DiagnosticNote> trace_notes(const runtime::RunError& error) {
-  std::vector<DiagnosticNote> notes;
-  std::set<std::pair<std::uint32_t, std::uint32_t>> seen;
-  std::size_t repeats = 0;
-  for (auto it = error.trace.rbegin(); it != error.trace.rend(); ++it) {
-    if (!seen.insert({it->first.file, it->first.begin}).second) {
-      ++repeats;
-      continue;
-    }
-    notes.push_back({it->first, fmt::format("while evaluating '{}' here", it->second)});
-  }
-  if (repeats > 0) notes.push_back({{}, fmt::format("… and {} more like it", repeats)});
-  return notes;
-}
-
 /// --report: the first run as one self-contained HTML page (report/html.hpp), written atomically.
 bool write_report(const RunFlags& o, const runtime::Executable& exe, const Loaded& loaded,
                   const runtime::TreeNode& tree, const std::string& library_path,
@@ -211,9 +193,7 @@ int run_command(const RunFlags& o) {
     Printed p;
     if (r.error) {
       Diagnostics d;
-      auto& diag =
-          d.error(r.error->range, fmt::format("run failed (seed {}): {}", seed, r.error->message));
-      diag.notes = trace_notes(*r.error);
+      runtime::report_run_error(d, *r.error, seed);
       std::ostringstream err;
       d.print(err, loaded.sources, false);
       p.err = err.str();
