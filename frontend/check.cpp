@@ -673,6 +673,7 @@ std::optional<ir::Program> Checker::run() {
   lower_start();
   check_grammar();
   if (!diagnostics_.has_errors()) check_definite_assignment(program_, diagnostics_);
+  if (!diagnostics_.has_errors()) check_threaded_flow(program_, diagnostics_);
   program_.comments = main.comments;
   if (diagnostics_.has_errors()) return std::nullopt;
   return std::move(program_);

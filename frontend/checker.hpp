@@ -173,6 +173,31 @@ ImpliedCopies implied_copies(ir::Program& program, const BlockInput& input,
                              const ir::FrameLayout& layout,
                              const std::vector<const std::vector<ir::StmtId>*>& explicit_stmts);
 
+/// Where a statement of Block::executed comes from, for the flow checks.
+struct StmtOrigin {
+  enum Kind : std::uint8_t { Written, Scheme, Implied, Eval } kind = Written;
+  const ast::Scheme* scheme = nullptr;  ///< for Scheme
+  std::uint32_t occurrence = 0;         ///< the occurrence a scheme part, copy or Eval is for
+};
+
+/// `nonterminal B in A`, `terminal a in A` or `start S`: how messages name a scheme.
+std::string scheme_label(const ast::Scheme& scheme);
+
+/// Warns about dead assignments in one production's executed statements (`origins` parallel to
+/// them): a whole-attribute assignment that a later one overwrites, at the top level, before a
+/// read or the symbol's evaluation (warning dead-assignment), and, when the later one is a
+/// scheme's, the scheme overwriting the grammar's or another scheme's value (warning
+/// scheme-overwrite). `reported` keeps each pair of statements to one warning.
+void check_dead_assignments(const ir::Program& program, const BlockInput& input,
+                            const ir::Block& block, const std::vector<StmtOrigin>& origins,
+                            Diagnostics& diagnostics, std::set<std::string>& reported);
+
+/// Definite assignment of threaded attributes without a default (docs/language.md, "Definite
+/// assignment"): the value that flows through the implied copies, the schemes and the written
+/// statements must come from an assignment (or a start parameter) on every path before it is
+/// read; otherwise an error at the read, with notes at the declaration and where it is lost.
+void check_threaded_flow(const ir::Program& program, Diagnostics& diagnostics);
+
 /// Applies schemes and orders evaluation for whole blocks, reporting each scheme error once.
 class BlockBuilder {
  public:
@@ -185,15 +210,23 @@ class BlockBuilder {
   ir::Block build(const BlockInput& input);
 
  private:
+  /// The statements of every scheme that applies to one occurrence, one part per scheme in
+  /// declaration order; part k is stmts[begin[k], end[k]) and evaluates the occurrence at
+  /// eval[k] (its first statement that needs it evaluated, or end[k]).
   struct Instance {
     std::vector<ir::StmtId> stmts;
     std::vector<Access> accesses;
+    std::vector<std::uint32_t> begin, end, eval;
+    std::vector<const ast::Scheme*> scheme;
   };
   Instance instantiate(const BlockInput& input, std::uint32_t occurrence, Scope& base);
   /// Places each occurrence's scheme instance, implied copies and Eval at its point `point[i]`
   /// (an index into the written statements) into `block.executed`.
   void assemble(const BlockInput& input, Scope& scope, const std::vector<std::uint32_t>& point,
                 ir::Block& block);
+  /// Reports a scheme statement that assigns an input of the occurrence after the scheme's
+  /// evaluation point, once per statement, with notes at the occurrence and the point.
+  void check_instance(const BlockInput& input, std::uint32_t occurrence, const Instance& inst);
 
   ir::Program& program_;
   Diagnostics& diagnostics_;

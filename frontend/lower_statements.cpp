@@ -169,7 +169,7 @@ void StatementLowering::note_write(ir::ExprId target, Scope& scope) {
   }
   if (x->kind != ir::ExprKind::Attr || scope.template_mode) return;
   const ir::AttrDecl& decl = program_.attributes[x->attr];
-  if (x->index >= 1 && decl.kind == ir::AttrKind::Inherited && !decl.host) {
+  if (x->index >= 1 && decl.kind != ir::AttrKind::Synthesized && !decl.host) {
     scope.accesses.push_back({Access::WriteInput, x->index, scope.statement, x->range, x->attr});
     return;
   }

@@ -9,6 +9,18 @@
 
 namespace mpg::frontend {
 
+std::string scheme_label(const ast::Scheme& s) {
+  switch (s.kind) {
+    case ir::SchemeKind::Terminal:
+      return fmt::format("terminal {} in {}", s.symbol_var.text, s.lhs_var.text);
+    case ir::SchemeKind::NonTerminal:
+      return fmt::format("nonterminal {} in {}", s.symbol_var.text, s.lhs_var.text);
+    case ir::SchemeKind::Start:
+      return fmt::format("start {}", s.symbol_var.text);
+  }
+  return "";
+}
+
 namespace {
 const char* scheme_title(const ast::Scheme& s) {
   switch (s.kind) {
@@ -50,10 +62,17 @@ BlockBuilder::Instance BlockBuilder::instantiate(const BlockInput& input, std::u
     StatementLowering lowering(program_, scratch);
     std::uint32_t offset = static_cast<std::uint32_t>(out.stmts.size());
     for (ir::StmtId s : lowering.lower_block(scheme->body, scope)) out.stmts.push_back(s);
+    const auto end = static_cast<std::uint32_t>(out.stmts.size());
+    std::uint32_t eval = end;
     for (Access a : scope.accesses) {
       a.statement += offset;
+      if (triggers_eval(a, occurrence)) eval = std::min(eval, a.statement);
       out.accesses.push_back(a);
     }
+    out.begin.push_back(offset);
+    out.end.push_back(end);
+    out.eval.push_back(eval);
+    out.scheme.push_back(scheme);
     base.local_count = scope.local_count;
     for (const Diagnostic& d : scratch.all()) {
       std::string key = fmt::format("{}|{}|{}|{}", static_cast<const void*>(scheme),
@@ -117,9 +136,11 @@ ir::Block BlockBuilder::build(const BlockInput& input) {
     std::string name = lowering.occurrence_name(i, scope);
     auto what = [&] { return name + "." + program_.attributes[a.attr].name; };
     if (a.kind == Access::WriteInput && a.statement >= point[i]) {
-      auto& d = diagnostics_.error(a.range, fmt::format("inherited attribute '{}' is assigned "
-                                                        "after '{}' is evaluated",
-                                                        what(), name));
+      const bool threaded = program_.attributes[a.attr].kind == ir::AttrKind::Threaded;
+      auto& d = diagnostics_.error(
+          a.range, fmt::format("{} attribute '{}' is assigned after '{}' is evaluated, so '{}' "
+                               "never sees it",
+                               threaded ? "threaded" : "inherited", what(), name, name));
       d.notes.push_back(
           {stmt_range(point[i]),
            forced_by[i] == i
@@ -150,6 +171,34 @@ ir::Block BlockBuilder::build(const BlockInput& input) {
   return block;
 }
 
+void BlockBuilder::check_instance(const BlockInput& input, std::uint32_t occurrence,
+                                  const Instance& inst) {
+  for (const Access& a : inst.accesses) {
+    if (a.kind != Access::WriteInput || a.occurrence != occurrence) continue;
+    std::size_t k = 0;
+    while (k + 1 < inst.scheme.size() && a.statement >= inst.end[k]) ++k;
+    if (a.statement < inst.eval[k]) continue;
+    if (!reported_.insert(fmt::format("late|{}|{}", a.range.file, a.range.begin)).second) continue;
+    const ir::AttrDecl& decl = program_.attributes[a.attr];
+    const char* kind = decl.kind == ir::AttrKind::Threaded ? "threaded" : "inherited";
+    auto& d = diagnostics_.error(
+        a.range, fmt::format("scheme assigns {} attribute '{}' after the symbol is evaluated, so "
+                             "the symbol never sees it",
+                             kind, decl.name));
+    d.notes.push_back(
+        {program_.stmts[inst.stmts[inst.eval[k]]].range,
+         fmt::format("the scheme evaluates '{}' here", inst.scheme[k]->symbol_var.text)});
+    d.notes.push_back({input.occurrence_ranges[occurrence],
+                       fmt::format("applied to '{}' here",
+                                   program_.symbols.name(input.occurrences[occurrence]))});
+    d.notes.push_back(
+        {{},
+         fmt::format("assign it before the scheme's first read of a result of '{}' "
+                     "(or its producible({}))",
+                     inst.scheme[k]->symbol_var.text, inst.scheme[k]->symbol_var.text)});
+  }
+}
+
 void BlockBuilder::assemble(const BlockInput& input, Scope& scope,
                             const std::vector<std::uint32_t>& point, ir::Block& block) {
   const auto n = static_cast<std::uint32_t>(input.occurrences.size());
@@ -163,36 +212,38 @@ void BlockBuilder::assemble(const BlockInput& input, Scope& scope,
   ImpliedCopies copies = implied_copies(program_, input, block.layout, explicit_stmts);
   // The scheme instance of each occurrence right before its point, with the occurrence's Eval
   // at the instance's own point, wrapped in the implied copies of its threaded attributes.
+  // Each occurrence's scheme parts are composed around one Eval: the part of every scheme
+  // before its own evaluation point (in declaration order), the implied copies into the
+  // occurrence, the Eval, the copies of its result, then the part of every scheme after its
+  // point, in the same order (docs/language.md, "Several schemes of one kind").
+  std::vector<StmtOrigin> origins;
+  auto push = [&](ir::StmtId id, StmtOrigin origin) {
+    block.executed.push_back(id);
+    origins.push_back(origin);
+  };
   auto emit_occurrence = [&](std::uint32_t i) {
     const Instance& inst = instances[i];
-    std::uint32_t q = static_cast<std::uint32_t>(inst.stmts.size());
-    for (const Access& a : inst.accesses)
-      if (triggers_eval(a, i)) q = std::min(q, a.statement);
-    for (const Access& a : inst.accesses)
-      if (a.kind == Access::WriteInput && a.occurrence == i && a.statement >= q)
-        diagnostics_.error(a.range, fmt::format("scheme assigns inherited attribute '{}' after "
-                                                "the symbol is evaluated",
-                                                program_.attributes[a.attr].name));
+    check_instance(input, i, inst);
+    auto part = [&](std::size_t k, std::uint32_t from, std::uint32_t to) {
+      for (std::uint32_t s = from; s < to; ++s)
+        push(inst.stmts[s], {StmtOrigin::Scheme, inst.scheme[k], i});
+    };
+    for (std::size_t k = 0; k < inst.scheme.size(); ++k) part(k, inst.begin[k], inst.eval[k]);
+    for (ir::StmtId c : copies.before_eval[i]) push(c, {StmtOrigin::Implied, nullptr, i});
     ir::Stmt eval;
     eval.kind = ir::StmtKind::Eval;
     eval.index = i;
     eval.range = input.occurrence_ranges[i];
-    auto emit_eval = [&] {
-      for (ir::StmtId c : copies.before_eval[i]) block.executed.push_back(c);
-      block.executed.push_back(program_.add(eval));
-      for (ir::StmtId c : copies.after_eval[i]) block.executed.push_back(c);
-    };
-    for (std::uint32_t k = 0; k < inst.stmts.size(); ++k) {
-      if (k == q) emit_eval();
-      block.executed.push_back(inst.stmts[k]);
-    }
-    if (q == inst.stmts.size()) emit_eval();
+    push(program_.add(eval), {StmtOrigin::Eval, nullptr, i});
+    for (ir::StmtId c : copies.after_eval[i]) push(c, {StmtOrigin::Implied, nullptr, i});
+    for (std::size_t k = 0; k < inst.scheme.size(); ++k) part(k, inst.eval[k], inst.end[k]);
   };
   for (std::uint32_t s = 0; s <= user_count; ++s) {
     for (std::uint32_t i = 1; i < n; ++i)
       if (point[i] == s) emit_occurrence(i);
-    if (s < user_count) block.executed.push_back(block.written[s]);
+    if (s < user_count) push(block.written[s], {StmtOrigin::Written, nullptr, 0});
   }
+  check_dead_assignments(program_, input, block, origins, diagnostics_, reported_);
 }
 
 }  // namespace mpg::frontend

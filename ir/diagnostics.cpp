@@ -10,8 +10,9 @@
 namespace mpg {
 
 namespace {
-constexpr const char* kWarningNames[] = {"unreachable", "renormalized", "unused-attribute",
-                                         "endless-recursion", "library"};
+constexpr const char* kWarningNames[] = {"unreachable",       "renormalized", "unused-attribute",
+                                         "endless-recursion", "library",      "dead-assignment",
+                                         "scheme-overwrite"};
 constexpr std::size_t kMaxShownLine = 160;
 
 // Replaces bytes that would garble a terminal (control bytes, invalid UTF-8) with '?', and

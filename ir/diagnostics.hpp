@@ -19,8 +19,10 @@ enum class Warning : std::uint8_t {
   Unreachable,   ///< a non-terminal that START never derives
   Renormalized,  ///< probabilities of a rule were rescaled by --renormalize
   UnusedAttribute,
-  LeftRecursion,  ///< a cycle the runtime evaluates before anything can fail (never terminates)
-  Library,        ///< `mpgc check`: the grammar's ProMP library is missing
+  LeftRecursion,    ///< a cycle the runtime evaluates before anything can fail (never terminates)
+  Library,          ///< `mpgc check`: the grammar's ProMP library is missing
+  DeadAssignment,   ///< a value overwritten before anything reads it
+  SchemeOverwrite,  ///< a scheme's statement overwrites the grammar's (or another scheme's)
   Count
 };
 /// The flag name of a warning, as in `-Wno-unreachable`.

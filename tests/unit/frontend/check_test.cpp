@@ -127,10 +127,20 @@ TEST_CASE("start parameters are typed, defaulted and read-only") {
 TEST_CASE("threaded attributes may be written on both sides and read after evaluation") {
   auto c = test::compile(
       "grammar g\nterminal a\nattributes S, B { threaded n: int = 0 }\nstart S\n"
-      "S -> B (1.0) { B.n = S.n + 1; assert producible(B); S.n = B.n; B.n = 0 }\n"
+      "S -> B (1.0) { B.n = S.n + 1; assert producible(B); S.n = B.n }\n"
       "B -> a (1.0) { B.n = B.n * 2 }\n");
   INFO(c->messages());
   CHECK(c->program);
+  // A child's threaded attribute written after the child is evaluated never reaches it
+  // (issue 25, item 2): an error like the inherited one, with the evaluation point as a note.
+  auto late = test::compile(
+      "grammar g\nterminal a\nattributes S, B { threaded n: int = 0 }\nstart S\n"
+      "S -> B (1.0) { B.n = S.n + 1; assert producible(B); S.n = B.n; B.n = 0 }\n"
+      "B -> a (1.0) { B.n = B.n * 2 }\n");
+  CHECK_FALSE(late->program);
+  CHECK(late->messages().find("threaded attribute 'B.n' is assigned after 'B' is evaluated") !=
+        std::string::npos);
+  CHECK(late->messages().find("note: 'B' is evaluated here") != std::string::npos);
 }
 
 TEST_CASE("a module cannot define rules and must be named as used") {
