@@ -395,7 +395,10 @@ std::string Printer::run() {
   }
   if (p_.grammar.start != kNoSymbol) {
     section();
-    comments_.leading(p_.start_range, "", out_);
+    // Without a `start` line the start range is the grammar's name, whose comments are printed
+    // there already.
+    const bool own_range = !(p_.start_range == p_.name_range);
+    if (own_range) comments_.leading(p_.start_range, "", out_);
     std::size_t count = o_.expand ? p_.start_params.size() : p_.user_start_param_count;
     out_ += "start " + format_name(p_.symbols.name(p_.grammar.start));
     if (count > 0) out_ += "(" + params(p_.start_params, count) + ")";
@@ -405,7 +408,7 @@ std::string Printer::run() {
       block(
           list, [&](std::uint32_t) { return format_name(p_.symbols.name(start)); }, "  ", "");
     }
-    out_ += comments_.trailing(p_.start_range) + "\n";
+    out_ += (own_range ? comments_.trailing(p_.start_range) : std::string()) + "\n";
   }
   if (!o_.expand)
     for (const Scheme& s : p_.schemes) {

@@ -21,6 +21,12 @@ namespace {
 
 using Json = nlohmann::json;
 
+// A type's name with its indefinite article: "an int", "a number", "a list<int>".
+std::string with_article(const std::string& name) {
+  const bool vowel = !name.empty() && std::string_view("aeiou").find(name[0]) != std::string::npos;
+  return (vowel ? "an " : "a ") + name;
+}
+
 ParamInput from_json(const Json& j) {
   ParamInput in;
   using K = ParamInput::Kind;
@@ -31,7 +37,7 @@ ParamInput from_json(const Json& j) {
              !(j.is_number_unsigned() && j.get<std::uint64_t>() > INT64_MAX)) {
     in.kind = K::Int;
     in.integer = j.get<std::int64_t>();
-  } else if (j.is_number()) {  // a fraction, or beyond an int: "not a int" where one is expected
+  } else if (j.is_number()) {  // a fraction, or beyond an int: "not an int" where one is expected
     in.kind = K::Number;
     in.number = j.get<double>();
   } else if (j.is_string()) {
@@ -153,7 +159,7 @@ Value param_value(const ParamInput& in, ir::TypeId type, const Executable& exe,
                   const std::string& what) {
   const ir::TypeTable& types = exe.program->types;
   using K = ParamInput::Kind;
-  auto mismatch = [&] { return ParamError{what + ": not a " + types.name(type)}; };
+  auto mismatch = [&] { return ParamError{what + ": not " + with_article(types.name(type))}; };
   switch (types.kind(type)) {
     case ir::TypeKind::Int:
       if (in.kind != K::Int) throw mismatch();
@@ -226,7 +232,7 @@ Value parse_param(const std::string& text, ir::TypeId type, const std::string& n
     }
   } catch (const std::logic_error&) {
   }
-  throw ParamError{fmt::format("{}: '{}' is not a {}", what, text, types.name(type))};
+  throw ParamError{fmt::format("{}: '{}' is not {}", what, text, with_article(types.name(type)))};
 }
 
 std::size_t param_slot(const Executable& exe, std::string_view name) {

@@ -46,7 +46,7 @@ ParamInput parse_json(std::string_view text, const std::string& what);
 
 /// Checks `in` against `type` and converts it: an int for int, a number (or int) for number, a
 /// bool, a string, an array of numbers for a point, an array for a list and an object for a
-/// map, elements checked in turn. A mismatch names the element: "{what}[2]: not a int".
+/// map, elements checked in turn. A mismatch names the element: "{what}[2]: not an int".
 Value param_value(const ParamInput& in, ir::TypeId type, const Executable& exe,
                   const std::string& what);
 

@@ -209,7 +209,7 @@ def test_list_params_are_python_values(tmp_path):
     for holes, only in (([3], "hole3"), ((2,), "hole2"), (np.array([1]), "hole1")):
         for seed in range(5):
             assert program.run(None, params={"holes": holes}, seed=seed).sequence == [only]
-    with pytest.raises(ValueError, match=r"params\['holes'\]\[1\]: not a int"):
+    with pytest.raises(ValueError, match=r"params\['holes'\]\[1\]: not an int"):
         program.run(None, params={"holes": [1, "two"]})
     with pytest.raises(ValueError, match=r"params\['holes'\]: not a list<int>"):
         program.run(None, params={"holes": {"a": 1}})

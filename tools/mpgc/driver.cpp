@@ -23,8 +23,8 @@ namespace mpg::cli {
 
 void CompileFlags::add_to(CLI::App& app) {
   app.add_option("-W", no_warnings,
-                 "-Wno-NAME disables warning NAME (unreachable, renormalized); -Werror makes "
-                 "warnings errors")
+                 "-Wno-NAME disables warning NAME (unreachable, renormalized, endless-recursion, "
+                 "library, dead-assignment, scheme-overwrite); -Werror makes warnings errors")
       ->type_name("FLAG")
       ->allow_extra_args(false);
   app.add_flag("-w", no_warnings_at_all, "Disable all warnings");
