@@ -101,8 +101,8 @@ class DeadAssignments {
     if (!reported_.insert(fmt::format("dead|{}|{}|{}|{}", at.file, at.begin, by.file, by.begin))
              .second)
       return;
-    const bool across = b.kind == StmtOrigin::Scheme &&
-                        (a.kind == StmtOrigin::Written || a.scheme != b.scheme);
+    const bool across =
+        b.kind == StmtOrigin::Scheme && (a.kind == StmtOrigin::Written || a.scheme != b.scheme);
     if (!across) {
       auto& w = d_.warning(Warning::DeadAssignment, at,
                            fmt::format("the value assigned to '{}' is overwritten before "
@@ -178,7 +178,8 @@ class ThreadedFlow {
       changed = false;
       for_each_production([&](ir::SymbolId lhs, const ir::Block& block) {
         for (bool in : {true, false}) {
-          FlowState end = simulate(block, [&](ir::AttrId) { return in; }, false);
+          FlowState end = simulate(
+              block, [&](ir::AttrId) { return in; }, false);
           for (ir::AttrId a : p_.symbol_attributes[lhs]) {
             if (!tracked(a) || end[{0, a}]) continue;
             auto& out = in ? out_if_produced_ : out_if_not_;
@@ -211,10 +212,16 @@ class ThreadedFlow {
 
   void each_block(bool report) {
     for_each_production([&](ir::SymbolId lhs, const ir::Block& block) {
-      simulate(block, [&](ir::AttrId a) { return !unproduced_in_.count({lhs, a}); }, report);
+      simulate(
+          block,
+          [&](ir::AttrId a) {
+            return !unproduced_in_.count({lhs, a});
+          },
+          report);
     });
     if (p_.start_block != ir::kNoBlock)
-      simulate(p_.blocks[p_.start_block], [](ir::AttrId) { return true; }, report);
+      simulate(
+          p_.blocks[p_.start_block], [](ir::AttrId) { return true; }, report);
   }
 
   template <typename In>
@@ -316,7 +323,7 @@ class ThreadedFlow {
   Diagnostics& d_;
   const ir::FrameLayout* layout_ = nullptr;
   bool report_ = false;
-  bool record_ = false;  // record inputs (after the results' fixpoint)
+  bool record_ = false;                             // record inputs (after the results' fixpoint)
   std::set<SymAttr> out_if_produced_, out_if_not_;  // results that may be unproduced
   std::set<SymAttr> unproduced_in_;                 // inputs that may arrive unproduced
   std::map<SymAttr, SourceRange> lost_;             // an occurrence evaluated without one

@@ -60,8 +60,9 @@ TEST_CASE("trials: the stack never exceeds the start parameter's bound in 1,000 
   }
 }
 
-TEST_CASE("trials: a step budget of one's own composes with use sequencing and reaches the "
-          "targets") {
+TEST_CASE(
+    "trials: a step budget of one's own composes with use sequencing and reaches the "
+    "targets") {
   auto c = std::make_unique<test::Compiled>();
   {
     Diagnostics d;
@@ -69,11 +70,11 @@ TEST_CASE("trials: a step budget of one's own composes with use sequencing and r
     opts.resolve_module = stdlib::find_module;
     opts.module_names = stdlib::module_names();
     opts.module_path = {kFlow};
-    c->program = frontend::compile_text(c->sources, kFlow + "screwdriver.mpg",
-                                        test::read_example("tests/golden/flow/screwdriver.mpg"),
-                                        opts, d);
-    auto lib = promp::load_library(std::string(MPG_SOURCE_DIR) +
-                                   "/examples/assembly/assembly.promp.json");
+    c->program =
+        frontend::compile_text(c->sources, kFlow + "screwdriver.mpg",
+                               test::read_example("tests/golden/flow/screwdriver.mpg"), opts, d);
+    auto lib =
+        promp::load_library(std::string(MPG_SOURCE_DIR) + "/examples/assembly/assembly.promp.json");
     REQUIRE(lib);
     c->library = std::move(lib.value());
     if (c->program) c->exe = runtime::lower(*c->program, &*c->library, d);
@@ -104,8 +105,8 @@ TEST_CASE("trials: a step budget of one's own composes with use sequencing and r
       runtime::Value& screws = targets.at_key("screw");
       screws.kind = runtime::Value::Kind::List;
       for (std::size_t i = 0; i < k; ++i)
-        screws.list.push_back(runtime::Value::make_point(
-            runtime::parse_point(screw_points[i], "--target", *c->exe)));
+        screws.list.push_back(
+            runtime::Value::make_point(runtime::parse_point(screw_points[i], "--target", *c->exe)));
       o.params[runtime::param_slot(*c->exe, "targets")] = targets;
       auto r = runtime::run(*c->exe, o);
       INFO("budget " << budget << ", " << k << " screws");
