@@ -15,7 +15,56 @@ bool has_double(const Rhs& p, Sym x) {
   return false;
 }
 
+// Whether rule k is S⁺ written right-recursively: its productions are exactly {s P, s : s ∈ S}.
+bool is_plus_rule(const std::vector<Rhs>& rule, Sym p) {
+  std::vector<Sym> once, looped;
+  for (const Rhs& r : rule) {
+    if (r.size() == 1 && r[0] != p)
+      once.push_back(r[0]);
+    else if (r.size() == 2 && r[1] == p && r[0] != p)
+      looped.push_back(r[0]);
+    else
+      return false;
+  }
+  std::sort(once.begin(), once.end());
+  std::sort(looped.begin(), looped.end());
+  return !once.empty() && once == looped;
+}
+
 }  // namespace
+
+std::optional<InductionGrammar> absorb_repetitions(const InductionGrammar& grammar) {
+  InductionGrammar g = grammar;
+  bool changed = false;
+  for (std::uint32_t k = 1; k < g.rules.size(); ++k) {
+    const Sym p = nonterminal_sym(k);
+    std::vector<Sym> units;
+    if (!is_plus_rule(g.rules[k], p)) continue;
+    for (const Rhs& r : g.rules[k])
+      if (r.size() == 1) units.push_back(r[0]);
+    for (std::uint32_t a = 0; a < g.rules.size(); ++a) {
+      if (a == k) continue;
+      for (Rhs& r : g.rules[a]) {
+        Rhs out;
+        for (Sym s : r) {
+          const bool unit = std::find(units.begin(), units.end(), s) != units.end();
+          if (!out.empty() && out.back() == p && (s == p || unit)) continue;  // P P, P s
+          if (s == p && !out.empty() &&
+              std::find(units.begin(), units.end(), out.back()) != units.end())
+            out.back() = p;  // s P
+          else
+            out.push_back(s);
+        }
+        changed = changed || out.size() != r.size();
+        r = std::move(out);
+      }
+      std::sort(g.rules[a].begin(), g.rules[a].end());
+      g.rules[a].erase(std::unique(g.rules[a].begin(), g.rules[a].end()), g.rules[a].end());
+    }
+  }
+  if (!changed) return std::nullopt;
+  return g;
+}
 
 std::vector<Sym> repeat_domain(const InductionGrammar& grammar) {
   std::vector<Sym> out;

@@ -25,6 +25,13 @@ std::optional<InductionGrammar> apply_repeat(const InductionGrammar& grammar, Sy
 /// choices). nullopt otherwise.
 std::optional<InductionGrammar> apply_factor(const InductionGrammar& grammar, std::uint32_t a);
 
+/// absorb: for every rule P whose productions are exactly s P and s for each s of a set S (the
+/// language S⁺), every P P, s P and P s (s ∈ S) in the other rules' productions becomes P (their
+/// languages are in L(P)), duplicates merged. A merge of two repetitions (d⁺ and e⁺ into (d | e)⁺)
+/// leaves `… P P …` beside `… P …`, two parses of every string of the second; the absorbed grammar
+/// has one and the same language. nullopt when nothing changes.
+std::optional<InductionGrammar> absorb_repetitions(const InductionGrammar& grammar);
+
 /// Every symbol that occurs twice in a row in some production (the domain of repeat).
 std::vector<Sym> repeat_domain(const InductionGrammar& grammar);
 

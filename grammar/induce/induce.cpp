@@ -19,6 +19,7 @@
 #include "grammar/induce/induce_report.hpp"
 #include "grammar/induce/readable.hpp"
 #include "grammar/induce/regular_candidates.hpp"
+#include "grammar/induce/run_folding.hpp"
 #include "grammar/inside_outside.hpp"
 
 namespace mpg::grammar {
@@ -315,6 +316,53 @@ bool prior_uses_eta(PriorKind prior) {
   return prior != PriorKind::Description;
 }
 
+// Whether some rule reaches itself: the language is infinite.
+bool has_recursion(const InductionGrammar& g) {
+  const std::size_t n = g.rules.size();
+  for (std::uint32_t k = 0; k < n; ++k) {
+    std::vector<char> seen(n, 0);
+    std::vector<std::uint32_t> stack{k};
+    while (!stack.empty()) {
+      const std::uint32_t a = stack.back();
+      stack.pop_back();
+      for (const Rhs& r : g.rules[a])
+        for (Sym s : r) {
+          if (!is_nonterminal_sym(s)) continue;
+          const std::uint32_t b = nonterminal_index(s);
+          if (b == k) return true;
+          if (!seen[b]) {
+            seen[b] = 1;
+            stack.push_back(b);
+          }
+        }
+    }
+  }
+  return false;
+}
+
+// Repetition from few counts (InduceOptions::repetition_log_odds): when the demonstrations show a
+// unit in consecutive counts, the grammar polished from their folded runs is the result unless
+// the search's best is more probable by more than the prior odds of the repetition.
+void prefer_folded_runs(const InductionProblem& problem, const InduceOptions& options,
+                        const Frames& frames, InduceResult& out) {
+  if (options.repetition_log_odds <= 0.0 || !options.polish || !options.generalise ||
+      !problem.initial.rules.empty() || options.prior != PriorKind::Description ||
+      !out.best_score.valid)
+    return;
+  const std::optional<RunFolding> f = fold_runs(problem.corpus);
+  if (!f || !f->consecutive_counts() || !is_valid(f->grammar, problem.alphabet.size())) return;
+  Scorer scorer(problem, options.eta);
+  const std::optional<PolishResult> p =
+      polish_candidate(problem, options, scorer, frames, canonicalize(f->grammar).grammar);
+  if (!p || (problem.unambiguous && p->score.ambiguous) || !has_recursion(p->grammar.grammar))
+    return;
+  const double best = out.best_score.log_posterior(options.prior);
+  if (p->score.log_posterior(options.prior) + options.repetition_log_odds <= best) return;
+  if (p->grammar.hash == out.best.hash) return;
+  out.best = p->grammar;
+  out.best_score = p->score;
+}
+
 }  // namespace
 
 ChainResult run_chain(const InductionProblem& problem, const InduceOptions& options, int chain) {
@@ -501,6 +549,7 @@ InduceResult induce(const InductionProblem& given, const InduceOptions& options)
       out.eta_R = eta_R;
     }
   }
+  prefer_folded_runs(problem, options, frames, out);
   PriorParams eta = options.eta;
   if (!options.eta_R_grid.empty()) eta.eta_R = out.eta_R;  // the joint MAP's own η_R
   Scorer scorer(problem, eta);

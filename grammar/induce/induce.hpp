@@ -151,6 +151,12 @@ struct InduceOptions {
   /// rules of their own; language and parse probabilities unchanged, the prior a few nats lower).
   /// Not used with InductionProblem::initial (`--from`).
   bool readable = true;
+  /// ln of the prior odds (nats) of a repetition for a unit that the demonstrations show in
+  /// consecutive counts (run_folding.hpp): the grammar polished from the folded runs replaces
+  /// the search's best unless the best's posterior exceeds it by more than this; 3 nats is
+  /// Kass & Raftery's "strong" evidence. Description prior only; 0 turns it off
+  /// (docs/induction.md, "Repetition from few counts").
+  double repetition_log_odds = 3.0;
   /// Only grammars under which every demonstration has exactly one parse tree are candidates
   /// (docs/induction.md, "One parse per demonstration"); off in paper_options(). Ignored with
   /// `--from` when the extended grammar is itself ambiguous on the demonstrations.

@@ -169,8 +169,12 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
       }
       return true;
     };
-    for (const auto& [j, k] : d.merge)
-      if (!consider(apply_merge(g, j, k))) break;
+    for (const auto& [j, k] : d.merge) {
+      const InductionGrammar merged = apply_merge(g, j, k);
+      if (!consider(merged)) break;
+      // Two repetitions merged: `… P P …` beside `… P …` is ambiguous, the absorbed grammar not.
+      if (auto a = absorb_repetitions(merged); a && !consider(*a)) break;
+    }
     for (std::uint32_t a : d.split) {
       if (out.budget_exhausted) break;
       const std::size_t r = g.rules[a].size(), nocc = occurrences(g, a);

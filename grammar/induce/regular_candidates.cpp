@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <map>
 
+#include "grammar/induce/run_folding.hpp"
+
 namespace mpg::grammar {
 
 namespace {
@@ -191,6 +193,13 @@ std::vector<InductionGrammar> regular_candidates(const Corpus& corpus, std::size
     if (std::find(seen.begin(), seen.end(), c.hash) != seen.end()) continue;
     seen.push_back(c.hash);
     out.push_back(std::move(c.grammar));
+  }
+  // The demonstrations' own runs folded, innermost first (run_folding.hpp): nested repetitions.
+  if (const std::optional<RunFolding> f = fold_runs(corpus);
+      f && is_valid(f->grammar, alphabet_size)) {
+    CanonicalGrammar c = canonicalize(f->grammar);
+    if (std::find(seen.begin(), seen.end(), c.hash) == seen.end())
+      out.push_back(std::move(c.grammar));
   }
   return out;
 }

@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: Apache-2.0
+// Repetitions read off the demonstrations themselves (grammar/induce/): every unit that a
+// demonstration shows twice in a row becomes a repetition UNITS -> UNIT UNITS | UNIT, innermost
+// (shortest) units first, so that a repetition of rows that each hold a repetition is found as
+// two nested rules. The inducer polishes the result like the merged-automaton candidates, and
+// prefers it when its unit was shown in consecutive counts and the enumerated counts are not
+// strongly supported (docs/induction.md, "Repetition from few counts").
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+#include "grammar/corpus.hpp"
+#include "grammar/induce/induce_grammar.hpp"
+
+namespace mpg::grammar {
+
+/// One fold: the unit (a string over terminals and earlier folds' repetitions) and the run
+/// counts it was shown in, one per folded occurrence.
+struct FoldedUnit {
+  Rhs unit;
+  std::vector<std::size_t> counts;
+};
+
+/// The demonstrations with their runs folded: START → every distinct folded demonstration, and
+/// for each fold P → X P | X (X → the unit when it has two or more symbols, else the symbol).
+struct RunFolding {
+  InductionGrammar grammar;
+  std::vector<FoldedUnit> units;  ///< in the order they were folded
+  /// Some unit was shown in two consecutive counts (c and c + 1 runs).
+  [[nodiscard]] bool consecutive_counts() const;
+};
+
+/// Folds repeatedly, at most `max_folds` times: the shortest unit (at most `max_unit` symbols)
+/// that occurs twice in a row in some demonstration, the one covering most symbols among those,
+/// is replaced by a new repetition symbol in every maximal run of two or more, and in every
+/// single occurrence whose left and right neighbours each occur beside such a run (the
+/// demonstration's start and end count as neighbours); every other occurrence of a unit of two
+/// or more symbols becomes its unit symbol X. nullopt when no demonstration has a
+/// unit twice in a row. Every demonstration is in the language of the result.
+std::optional<RunFolding> fold_runs(const Corpus& corpus, std::size_t max_unit = 8,
+                                    int max_folds = 16);
+
+}  // namespace mpg::grammar
