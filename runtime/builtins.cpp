@@ -142,12 +142,12 @@ void finish_terminal(const SymbolInfo& info, TerminalState& ts, const PrompSetti
   for (const Conditioning& c : ts.conditionings)
     if (c.label != "transition" && c.phase >= 1.0) end_pinned = true;
   if (!s.pin_end || end_pinned) {
-    ts.promp = conditioned(info, shaped, {{0.0, &ts.start}}, s);
+    ts.promp = conditioned(info, shaped, {{ts.phase0, &ts.start}}, s);
     return;
   }
   Eigen::VectorXd goal = end_mean(shaped);
   hold_undriven(info, ts, goal);
-  ts.promp = conditioned(info, shaped, {{0.0, &ts.start}, {1.0, &goal}}, s);
+  ts.promp = conditioned(info, shaped, {{ts.phase0, &ts.start}, {1.0, &goal}}, s);
   ts.conditionings.push_back({"goal", 1.0, goal, 0.0});
 }
 
@@ -268,9 +268,52 @@ Value builtin_remove(CallContext& ctx) {
   return v;
 }
 
+/// reachable(a, k) while re-planning (runtime/replan.hpp): the transition is the integer k, the
+/// number of executed primitives the derivation has passed. Below their count, `a` must be the
+/// next of them and is skipped; then `a` must be the current primitive, which starts at its
+/// phase from the robot's position, checked there as a transition point is at phase 0.
+Value replan_reachable(CallContext& ctx, const SymbolInfo& info, TerminalState& ts) {
+  const PrompSettings& s = *ctx.settings;
+  const auto k = static_cast<std::size_t>(std::max<std::int64_t>(ctx.values[1].integer, 0));
+  if (k < s.done.size()) {
+    if (info.name == s.done[k]) {
+      ts.skipped = static_cast<int>(k);
+      return Value::make_bool(true);
+    }
+    if (ctx.detail)
+      *ctx.detail =
+          fmt::format("executed primitive {} is '{}', not '{}'", k + 1, s.done[k], info.name);
+    return Value::make_bool(false);
+  }
+  if (info.name != s.current || ts.started) {
+    if (ctx.detail)
+      *ctx.detail = fmt::format("the current primitive is '{}', not '{}'", s.current, info.name);
+    return Value::make_bool(false);
+  }
+  const Eigen::VectorXd& q = s.replan_position;
+  check_size(ctx, q, "the robot's position");
+  const promp::ProMP& pr = shaped_promp(info, ts);
+  Eigen::VectorXd phi(pr.basis.n), tmp(pr.basis.n);
+  promp::basis_values(pr.basis, s.current_phase, phi);
+  Distance d = distance_at(pr, phi, q, info.dofs, tmp);
+  if (d.sigmas > s.current_n_std) {
+    if (ctx.detail)
+      *ctx.detail = fmt::format("the robot's position is {:.1f} σ from {} at phase {:.2f} (DOF {})",
+                                d.sigmas, info.name, s.current_phase,
+                                ctx.exe.dof_names[static_cast<std::size_t>(d.dof)]);
+    return Value::make_bool(false);
+  }
+  ts.start = q;
+  ts.phase0 = s.current_phase;
+  ts.conditionings.push_back({"transition", s.current_phase, q, d.sigmas});
+  ts.started = true;
+  return Value::make_bool(true);
+}
+
 Value builtin_reachable(CallContext& ctx) {
   const SymbolInfo& info = terminal_info(ctx, 0, "reachable");
   TerminalState& ts = ctx.terminal(0);
+  if (ctx.values[1].kind == Value::Kind::Int) return replan_reachable(ctx, info, ts);
   const Eigen::VectorXd& p = ctx.values[1].point;
   check_size(ctx, p, "the point given to reachable()");
   const promp::ProMP& pr = shaped_promp(info, ts);
@@ -295,6 +338,7 @@ Value builtin_reachable(CallContext& ctx) {
 Value builtin_traverse(CallContext& ctx) {
   const SymbolInfo& info = terminal_info(ctx, 0, "traverse");
   TerminalState& ts = ctx.terminal(0);
+  if (ts.skipped >= 0) return Value::make_bool(true);  // executed before the re-plan
   Value& points = *ctx.refs[1];
   std::string what = ctx.label.empty() ? "via point" : fmt::format("target '{}'", ctx.label);
   if (points.list.empty()) {
@@ -326,9 +370,11 @@ Value builtin_traverse(CallContext& ctx) {
   }
   Distance best{std::numeric_limits<double>::infinity(), 0};
   double best_z = 0.0;
-  // A started primitive's phase 0 is its transition point (pinned when it is evaluated): a
-  // via point or target there would pull the start off the previous end. Scan phases > 0.
-  for (int k = ts.started ? 1 : 0; k < n; ++k) {
+  // A started primitive's phase 0 (its phase when re-planning) is its transition point (pinned
+  // when it is evaluated): a via point or target there would pull the start off the previous
+  // end. Scan the phases after it.
+  const int first = ts.started ? static_cast<int>(std::floor(ts.phase0 * (n - 1) + 1e-9)) + 1 : 0;
+  for (int k = first; k < n; ++k) {
     if (worst[k] < best.sigmas) {
       best = {worst[k], worst_dof[k]};
       best_z = static_cast<double>(k) / (n - 1);

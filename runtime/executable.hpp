@@ -111,8 +111,9 @@ struct SymbolInfo {
   std::vector<Value> initial;              ///< initial slot values (defaults, terminal values)
   std::vector<ir::AttrKind> kinds;         ///< per attribute slot
   int keywords_slot = -1;                  ///< attribute index of `keywords`, for trees
-  int targets_slot = -1;   ///< attribute index of the threaded `targets` (non-terminals)
-  int endpoint_slot = -1;  ///< attribute index of the extern `endpoint`
+  int targets_slot = -1;     ///< attribute index of the threaded `targets` (non-terminals)
+  int transition_slot = -1;  ///< attribute index of the threaded `transition` (non-terminals)
+  int endpoint_slot = -1;    ///< attribute index of the extern `endpoint`
   const promp::ProMP* primitive = nullptr;  ///< bound library primitive (terminals)
   /// DOFs the primitive drives: the union of its categories' DOFs (all DOFs when it has none).
   std::vector<int> dofs;

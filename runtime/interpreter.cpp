@@ -312,8 +312,10 @@ bool Interpreter::exec(const Code& c, std::uint32_t cid, const Instr& in, Frame&
                                       "(give --library)",
                                       info.name),
                           in.range};
+        // An executed primitive passes the count on to the next (runtime/replan.hpp).
         f.slots[c.offset[in.index] + static_cast<std::uint32_t>(info.endpoint_slot)] =
-            Value::make_point(terminal_endpoint(info, ts));
+            ts.skipped >= 0 ? Value::make_int(ts.skipped + 1)
+                            : Value::make_point(terminal_endpoint(info, ts));
       }
       auto node = std::make_shared<TreeNode>();
       node->symbol = sym;

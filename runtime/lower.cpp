@@ -276,6 +276,8 @@ class Lowerer {
         if (a.name == "keywords") info.keywords_slot = static_cast<int>(k);
         if (a.name == "targets" && a.kind == ir::AttrKind::Threaded && !info.terminal)
           info.targets_slot = static_cast<int>(k);
+        if (a.name == "transition" && a.kind == ir::AttrKind::Threaded && !info.terminal)
+          info.transition_slot = static_cast<int>(k);
         if (a.host) {
           if (a.name == "endpoint")
             info.endpoint_slot = static_cast<int>(k);

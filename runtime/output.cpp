@@ -322,14 +322,15 @@ std::string run_json(const Executable& exe, const RunResult& result, std::uint64
     if (exe.library) {
       double duration = 0.0;
       for (const TreeNode* l : seq)
-        duration += current_promp(exe.symbols[l->symbol], l->terminal).duration;
+        duration += (1.0 - l->terminal.phase0) *
+                    current_promp(exe.symbols[l->symbol], l->terminal).duration;
       auto jumps = transition_jumps(exe, *result.tree);
       double mj = 0.0;
       for (double x : jumps) mj = std::max(mj, x);
       Eigen::VectorXd a, b, s;
       nlohmann::json summary{{"primitives", seq.size()}, {"duration", duration}, {"max_jump", mj}};
       if (!seq.empty()) {
-        state_at(exe, *seq.front(), 0.0, a, s);
+        state_at(exe, *seq.front(), seq.front()->terminal.phase0, a, s);
         state_at(exe, *seq.back(), 1.0, b, s);
         summary["start"] = point_json(a);
         summary["end"] = point_json(b);

@@ -52,7 +52,14 @@ struct RunSettings {
   /// Phase-rate factor of every primitive (--speed F) and per primitive (--speed NAME=F).
   double speed = 1.0;
   std::vector<std::pair<std::string, double>> speeds;
-  Eigen::VectorXd start_velocity;  ///< the robot's velocity at the start, units/s (empty: 0)
+  Eigen::VectorXd start_velocity;      ///< the robot's velocity at the start, units/s (empty: 0)
+  Eigen::VectorXd start_acceleration;  ///< its acceleration, units/s^2 (empty: 0, or free on
+                                       ///< a current primitive)
+  /// Re-planning (runtime/replan.hpp): the primitive running at the start state (empty: none),
+  /// its phase in [0, 1) and the primitives executed before it.
+  std::string current;
+  double current_phase = 0.0;
+  std::vector<std::string> done;
 
   /// The options of a run with `seed` and the bound start parameters (one per
   /// Executable::param_names; nullopt takes the default).
@@ -71,6 +78,10 @@ struct RunSettings {
     ro.promp.speed = speed;
     ro.promp.speeds = speeds;
     ro.promp.start_velocity = start_velocity;
+    ro.promp.start_acceleration = start_acceleration;
+    ro.promp.current = current;
+    ro.promp.current_phase = current_phase;
+    ro.promp.done = done;
     ro.sources = sources;
     return ro;
   }

@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "runtime/interpreter.hpp"
+#include "runtime/replan.hpp"
 #include "runtime/stack.hpp"
 #include "runtime/targets.hpp"
 #include "runtime/transitions.hpp"
@@ -97,7 +98,9 @@ struct Found {
 class Search {
  public:
   Search(const Executable& exe, Interpreter& in, State& st, const RunOptions& opts)
-      : exe_(exe), in_(in), st_(st), best_(opts.best) {}
+      : exe_(exe), in_(in), st_(st), best_(opts.best), replan_(!opts.promp.current.empty()) {
+    if (replan_) done_counts_ = done_keyword_counts(exe, opts.promp.done);
+  }
 
   /// Runs the search to the first complete derivation; throws EvalError at a budget.
   Found run() {
@@ -186,7 +189,8 @@ class Search {
       if (a.ip == c.top.size()) {
         if (c.lhs != ir::kNoSymbol)
           in_.log_event("producible", exe_.symbols[c.lhs].name, c, a.depth, &a.frame);
-        if (!a.caller) return true;
+        // Re-planning: a sentence that never reached the current primitive does not count.
+        if (!a.caller) return !replan_ || replan_placed(*a.frame.children[1]);
         ResultSet rs = in_.result_of(a.code, a.frame);
         std::shared_ptr<Activation> up = a.caller.use_count() == 1
                                              ? std::move(a.caller)
@@ -271,6 +275,12 @@ class Search {
     const int slot = exe_.symbols[c.occurrences[in.index]].targets_slot;
     if (tb.keys.empty() || slot < 0) return true;
     const Value& left = a.frame.slots[c.offset[in.index] + static_cast<std::uint32_t>(slot)];
+    // Re-planning: the executed primitives still to pass (the integer transition) take none.
+    std::size_t passed = SIZE_MAX;
+    if (const int ts = exe_.symbols[c.occurrences[in.index]].transition_slot; replan_ && ts >= 0)
+      if (const Value& t = a.frame.slots[c.offset[in.index] + static_cast<std::uint32_t>(ts)];
+          t.kind == Value::Kind::Int)
+        passed = static_cast<std::size_t>(std::max<std::int64_t>(t.integer, 0));
     std::size_t known = 0;
     std::int64_t total = 0;
     for (std::size_t q = 0; q < tb.min.size(); ++q) {
@@ -283,7 +293,9 @@ class Search {
           tb.rest_min[q][cid][0] + tb.rest_min[q][a.code][a.ip + 1] + a.outer_min[q];
       const std::int64_t hi = tb.rest_max[q][cid][0] + tb.rest_max[q][a.code][a.ip + 1] +
                               a.outer_max[q];  // at most 3 kUnbounded: no overflow
-      if (n < lo || n > hi) return false;
+      const std::int64_t skip =
+          passed < SIZE_MAX ? done_counts_[q][std::min(passed, done_counts_[q].size() - 1)] : 0;
+      if (n < lo - skip || n > hi - skip) return false;
     }
     // Keys that no terminal has: only their empty lists can be handed over.
     if (known < left.map.size())
@@ -309,6 +321,9 @@ class Search {
   Interpreter& in_;
   State& st_;
   const bool best_;
+  const bool replan_;  ///< a current primitive is given (runtime/replan.hpp)
+  /// Re-planning: [key][k], the keyword terminals among the executed primitives from k on.
+  std::vector<std::vector<std::int64_t>> done_counts_;
   std::vector<Open> queue_;  ///< a heap under `later`
   std::vector<Open> children_;
   std::uint64_t order_ = 0;
@@ -409,8 +424,18 @@ std::size_t evaluation_stack_bytes(int max_depth) {
   return kStackReserve + static_cast<std::size_t>(std::max(max_depth, 0)) * kStackPerLevel;
 }
 
-RunResult run(const Executable& exe, const RunOptions& options) {
+RunResult run(const Executable& exe, const RunOptions& given) {
   RunResult r;
+  RunOptions replanned;
+  if (!given.promp.current.empty() || !given.promp.done.empty()) {
+    replanned = given;
+    std::string error;
+    if (!prepare_replan(exe, replanned, error)) {
+      r.error = RunError{std::move(error), {}, {}};
+      return r;
+    }
+  }
+  const RunOptions& options = given.promp.current.empty() ? given : replanned;
   if (options.limits.max_depth < 0 || options.limits.max_depth > Limits::kMaxDepth) {
     r.error = RunError{fmt::format("the depth budget {} is outside [0, {}], the documented "
                                    "maximum",

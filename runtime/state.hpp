@@ -42,6 +42,12 @@ struct TerminalState {
   Eigen::VectorXd start;  ///< the transition point it starts from (once started)
   std::vector<Conditioning> conditionings;
   bool started = false;  ///< its start has been conditioned on a transition point
+  /// The phase it starts at: 0, or the current primitive's phase when re-planning
+  /// (runtime/replan.hpp), which it continues from there to 1.
+  double phase0 = 0.0;
+  /// Re-planning: its index among the primitives executed before the current one (it is not
+  /// part of the plan); -1 otherwise.
+  int skipped = -1;
 };
 
 struct TreeNode;
@@ -134,6 +140,19 @@ struct PrompSettings {
   std::vector<std::pair<std::string, double>> speeds;
   Eigen::VectorXd start_velocity;      ///< the robot's velocity at the start, units/s; empty: 0
   Eigen::VectorXd start_acceleration;  ///< its acceleration, units/s^2; empty: 0
+  /// Re-planning from a moving state (runtime/replan.hpp): the primitive the robot is running
+  /// (empty: none; the plan starts a new sequence), the phase it is at, in [0, 1), and the
+  /// primitives of the sequence it executed before it, in order.
+  std::string current;
+  double current_phase = 0.0;
+  std::vector<std::string> done;
+  /// The radius, in standard deviations of the current primitive's position distribution at
+  /// its phase (Eq. 5), within which the robot's position counts as reachable when
+  /// re-planning. Wider than n_std: the executed plan itself leaves the library primitive's
+  /// band (velocity-continuous transitions bend it; docs/runtime.md, "Re-planning").
+  double current_n_std = 20.0;
+  /// Set by runtime::run when re-planning: the robot's position (the bound `initial`), units.
+  Eigen::VectorXd replan_position;
 };
 
 /// The mutable state of one run: RNG seed, memo table, counters, log sink, explain switch.

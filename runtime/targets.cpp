@@ -174,6 +174,15 @@ std::vector<std::string> target_count_conflicts(const Executable& exe, const Run
   const Value& targets = *given_targets;
   std::vector<std::string> notes;
   std::int64_t total = 0;
+  // Re-planning: the executed primitives are in every sequence and take no target.
+  auto executed = [&](const std::string& key) {
+    std::int64_t n = 0;
+    for (const std::string& name : options.promp.done)
+      for (const SymbolInfo& info : exe.symbols)
+        if (info.terminal && info.name == name)
+          n += key.empty() ? keyword_count(info) : (has_keyword(info, key) ? 1 : 0);
+    return n;
+  };
   // Every keyword of the terminals, given or not (a key not given has 0 targets).
   for (const std::string& key : all_keywords(exe)) {
     auto it = std::find_if(targets.map.begin(), targets.map.end(),
@@ -181,7 +190,8 @@ std::vector<std::string> target_count_conflicts(const Executable& exe, const Run
     const auto given = it == targets.map.end() ? std::int64_t{0}
                                                : static_cast<std::int64_t>(it->second.list.size());
     total += given;
-    const std::int64_t least = keyword_counts(exe, key, false)[exe.start_symbol];
+    const std::int64_t skipped = executed(key);
+    const std::int64_t least = keyword_counts(exe, key, false)[exe.start_symbol] - skipped;
     if (given == 0 && least > 0)
       notes.push_back(
           fmt::format("no '{}' target given, but every sequence of the grammar has at "
@@ -194,6 +204,7 @@ std::vector<std::string> target_count_conflicts(const Executable& exe, const Run
                       "'{}')",
                       given, key, given == 1 ? "" : "s", least, least, least == 1 ? "" : "s", key));
     auto cap = keyword_capacity(exe, key);
+    if (cap) *cap -= skipped;
     if (!cap || *cap >= given) continue;
     notes.push_back(
         fmt::format("{} '{}' target{} given, but the grammar hands over at most {} "
@@ -201,7 +212,7 @@ std::vector<std::string> target_count_conflicts(const Executable& exe, const Run
                     given, key, given == 1 ? "" : "s", *cap, *cap, *cap == 1 ? "" : "s", key));
   }
   // Each terminal with keywords takes one target of each of its keys.
-  const std::int64_t least = keyword_counts(exe, "", false)[exe.start_symbol];
+  const std::int64_t least = keyword_counts(exe, "", false)[exe.start_symbol] - executed("");
   if (notes.empty() && least > total)
     notes.push_back(
         fmt::format("{} target{} given, but every sequence of the grammar has at least "

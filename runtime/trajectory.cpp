@@ -24,7 +24,8 @@ PlanSampler::PlanSampler(const Executable& exe, const TreeNode& tree) : n_dofs_(
     for (int d : info.dofs) s.driven[static_cast<std::size_t>(d)] = true;
     s.held = leaf->terminal.started ? leaf->terminal.start : Eigen::VectorXd::Zero(n_dofs_);
     s.t0 = duration_;
-    duration_ += s.promp->duration;
+    s.z0 = leaf->terminal.phase0;
+    duration_ += (1.0 - s.z0) * s.promp->duration;
     n = std::max(n, s.promp->basis.n);
     segments_.push_back(std::move(s));
   }
@@ -43,7 +44,7 @@ void PlanSampler::sample(std::size_t k, double t, int order, Eigen::Ref<Eigen::M
   const promp::ProMP& p = *s.promp;
   const Eigen::Index n = p.basis.n;
   const double T = p.duration;
-  const double z = std::clamp((t - s.t0) / T, 0.0, 1.0);
+  const double z = std::clamp(s.z0 + (t - s.t0) / T, 0.0, 1.0);
   auto phi = phi_.topRows(n);
   promp::basis_derivatives(p.basis, z, order, phi);
   double scale[4] = {1.0, 1.0 / T, 1.0 / (T * T), 1.0 / (T * T * T)};  // dz/dt = 1 / T
@@ -62,7 +63,7 @@ void PlanSampler::band(std::size_t k, double t, Eigen::Ref<Eigen::VectorXd> sigm
   const Segment& s = segments_[k];
   const promp::ProMP& p = *s.promp;
   const Eigen::Index n = p.basis.n;
-  const double z = std::clamp((t - s.t0) / p.duration, 0.0, 1.0);
+  const double z = std::clamp(s.z0 + (t - s.t0) / p.duration, 0.0, 1.0);
   auto phi = phi_.col(0).head(n);
   promp::basis_values(p.basis, z, phi);
   auto tmp = tmp_.head(n);

@@ -14,8 +14,9 @@
 namespace mpg::runtime {
 
 /// The plan as a function of time t in [0, duration()] seconds. Primitive k runs its executed
-/// ProMP (runtime/transitions.hpp) from t_k = sum_{j<k} T_j for T_k seconds at phase
-/// z = (t - t_k) / T_k; the DOFs it does not drive are held at its start, at rest.
+/// ProMP (runtime/transitions.hpp) from t_k = sum_{j<k} (1 - z0_j) T_j for (1 - z0_k) T_k
+/// seconds at phase z = z0_k + (t - t_k) / T_k, where z0_k is 0 but for a re-planned current
+/// primitive (its phase); the DOFs it does not drive are held at its start, at rest.
 /// Not thread-safe (one scratch workspace); cheap to make.
 class PlanSampler {
  public:
@@ -42,6 +43,7 @@ class PlanSampler {
     Eigen::VectorXd held;                    ///< positions of the held DOFs (the start)
     std::vector<bool> driven;                ///< per DOF
     double t0 = 0.0;                         ///< start time, s
+    double z0 = 0.0;  ///< the phase it starts at (the current primitive's when re-planning)
   };
   std::vector<Segment> segments_;
   double duration_ = 0.0;

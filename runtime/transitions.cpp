@@ -27,6 +27,31 @@ struct CopiedTree {
   std::vector<TreeNode*> leaves;
 };
 
+std::size_t count_leaves(const TreeNode& root) {
+  return leaves(root).size();
+}
+
+/// Removes the non-terminals left without a terminal below them (their terminals were all
+/// executed before a re-plan), bottom-up and without recursion.
+void drop_empty(const std::shared_ptr<TreeNode>& root) {
+  std::vector<std::pair<TreeNode*, bool>> stack{{root.get(), false}};
+  while (!stack.empty()) {
+    auto [n, visited] = stack.back();
+    stack.pop_back();
+    if (!visited) {
+      stack.emplace_back(n, true);
+      for (const TreePtr& c : n->children)
+        if (c && c->code >= 0) stack.emplace_back(const_cast<TreeNode*>(c.get()), false);
+      continue;
+    }
+    for (TreePtr& c : n->children)
+      if (c && c->code >= 0 &&
+          std::none_of(c->children.begin(), c->children.end(),
+                       [](const TreePtr& g) { return g != nullptr; }))
+        c.reset();
+  }
+}
+
 CopiedTree copy_tree(const TreeNode& root) {
   auto make = [](const TreeNode& n) {
     auto c = std::make_shared<TreeNode>();
@@ -48,12 +73,14 @@ CopiedTree copy_tree(const TreeNode& root) {
       continue;
     }
     for (std::size_t i = from->children.size(); i-- > 0;) {
-      if (!from->children[i]) continue;
+      // Re-planning: the primitives executed before the current one are not part of the plan.
+      if (!from->children[i] || from->children[i]->terminal.skipped >= 0) continue;
       auto c = make(*from->children[i]);
       stack.emplace_back(from->children[i].get(), c.get());
       to->children[i] = std::move(c);
     }
   }
+  if (out.leaves.size() < count_leaves(root)) drop_empty(out.root);
   return out;
 }
 
@@ -83,8 +110,8 @@ void observe(std::vector<promp::Observation>& rows, const std::vector<int>& dofs
 /// Where a velocity v (units/s) is farthest from the velocity distribution of `p` at phase 0
 /// (Eq. 6) over `dofs`, in standard deviations, and that DOF.
 std::pair<double, int> velocity_distance(const promp::ProMP& p, const std::vector<int>& dofs,
-                                         const Eigen::VectorXd& v) {
-  const promp::Gaussian g = promp::derivative_distribution(p, 0.0, 1);
+                                         const Eigen::VectorXd& v, double z) {
+  const promp::Gaussian g = promp::derivative_distribution(p, z, 1);
   std::pair<double, int> worst{0.0, dofs.empty() ? 0 : dofs.front()};
   for (int d : dofs) {
     const double s = std::abs(v[d] - g.mean[d]) / std::sqrt(std::max(g.cov(d, d), 1e-300));
@@ -141,19 +168,22 @@ bool execute_plan(const Executable& exe, TreePtr& tree, const PrompSettings& s,
         p = ts.shaped ? *ts.shaped : *info.primitive;
         p.duration /= speed;
         const double T = p.duration;
-        auto [sigmas, dof] = velocity_distance(p, info.dofs, v);
+        const double z0 = ts.phase0;  // 0, or the current primitive's phase (re-planning)
+        auto [sigmas, dof] = velocity_distance(p, info.dofs, v, z0);
         if (sigmas > s.velocity_n_std) {
           error = fmt::format(
               "the velocity at the transition into {} (primitive {} of the sequence) is {:.1f} σ "
-              "from its start velocity (DOF {}: {:.4f} units/s)",
-              info.name, k + 1, sigmas, exe.dof_names[static_cast<std::size_t>(dof)], v[dof]);
+              "from its velocity at phase {:.2f} (DOF {}: {:.4f} units/s)",
+              info.name, k + 1, sigmas, z0, exe.dof_names[static_cast<std::size_t>(dof)], v[dof]);
           return false;
         }
-        ts.conditionings.push_back({"transition_velocity", 0.0, v, sigmas});
+        ts.conditionings.push_back({"transition_velocity", z0, v, sigmas});
         std::vector<promp::Observation> rows;
-        observe(rows, info.dofs, 0.0, 0, ts.start);     // Eq. 5 at z = 0
-        observe(rows, info.dofs, 0.0, 1, v * T);        // Psi-dot: dy/dz = v T
-        observe(rows, info.dofs, 0.0, 2, a * (T * T));  // d^2y/dz^2 = a T^2
+        observe(rows, info.dofs, z0, 0, ts.start);  // Eq. 5 at z = z0
+        observe(rows, info.dofs, z0, 1, v * T);     // Psi-dot: dy/dz = v T
+        // The current primitive's acceleration is free unless the state gives it.
+        if (k > 0 || s.current.empty() || s.start_acceleration.size() == D)
+          observe(rows, info.dofs, z0, 2, a * (T * T));  // d^2y/dz^2 = a T^2
         bool traversed = false;
         for (const Conditioning& c : ts.conditionings) traversed = traversed || c.is_traversed();
         if (!traversed) observe(rows, info.dofs, 1.0, 0, end);

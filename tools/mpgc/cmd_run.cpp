@@ -20,6 +20,7 @@
 #include "runtime/output.hpp"
 #include "runtime/params.hpp"
 #include "runtime/promp/library.hpp"
+#include "runtime/replan.hpp"
 #include "runtime/runtime.hpp"
 #include "runtime/stack.hpp"
 #include "runtime/targets.hpp"
@@ -35,6 +36,7 @@ namespace {
 struct RunFlags : RunInputs {
   std::string file, library, dot, trajectory, log, plot, plot_tree, report;
   std::string joint_trajectory, joints, limits;
+  runtime::ReplanText replan;  // --start-velocity, --start-acceleration, --current, --done
   std::vector<std::string> speed;
   double rate = 0.0;  // Hz; 0: --dt
   bool fit_limits = false;
@@ -174,6 +176,10 @@ int run_command(const RunFlags& o) {
       print_command_error("run", r.error());
       return kExitUsage;
     }
+  }
+  if (auto r = runtime::apply_replan(o.replan, *exe, settings); !r) {
+    print_command_error("run", r.error());
+    return kExitUsage;
   }
   const double dt = settings.dt;
   std::string log;
@@ -422,6 +428,15 @@ void add_run_command(Registry& registry) {
   cmd->add_flag("--fit-limits", o->fit_limits,
                 "Slow the first run down (phase time scaling, the same path) until it respects "
                 "--limits, and print the factor");
+  cmd->add_option("--start-velocity", o->replan.velocity,
+                  "v1,…,vD: the robot's velocity at the start, units/s (re-planning)");
+  cmd->add_option("--start-acceleration", o->replan.acceleration,
+                  "a1,…,aD: its acceleration, units/s^2 (default 0, free with --current)");
+  cmd->add_option("--current", o->replan.current,
+                  "PRIMITIVE@PHASE: the primitive the robot is running at --start; the plan "
+                  "continues it from PHASE, then plans the rest with the targets left");
+  cmd->add_option("--done", o->replan.done,
+                  "A,B,…: the primitives of the sequence executed before --current, in order");
   o->flags.add_to(*cmd);
   cmd->callback([o, &registry] { registry.action = [o] { return run_command(*o); }; });
 }
