@@ -48,6 +48,10 @@ class Result:
     def error(self) -> str | None: ...
     @property
     def json(self) -> str: ...
+    @property
+    def joint_trajectory(self) -> str | None: ...
+    @property
+    def speed_factor(self) -> float: ...
 
 class Program:
     @property
@@ -79,7 +83,11 @@ class Program:
             viapoints: Sequence[Point] | None = None, params: Mapping[str, Any] | None = None,
             seed: int = 0, dt: float = 0.01, n_std: float = 2.0, free_end: bool = False,
             max_depth: int = 200, max_steps: int = 5000000, max_open: int = 1000000,
-            best: bool = False, strict: bool = False, speed: float = 1.0) -> Result: ...
+            best: bool = False, strict: bool = False, speed: float = 1.0,
+            start_velocity: Point | None = None, start_acceleration: Point | None = None,
+            current: str = "", done: Sequence[str] = (), rate: float | None = None,
+            joints: str = "", limits: str = "", fit_limits: bool = False,
+            joint_trajectory: bool = False) -> Result: ...
     def run_many(self, seeds: Sequence[int], library: promp.Library | Path | None = None,
                  start: Point | None = None,
                  targets: Mapping[str, Sequence[Point]] | None = None,
@@ -88,7 +96,9 @@ class Program:
                  free_end: bool = False, max_depth: int = 200,
                  max_steps: int = 5000000, max_open: int = 1000000,
                  best: bool = False, strict: bool = False,
-                 speed: float = 1.0) -> list[Result]: ...
+                 speed: float = 1.0, start_velocity: Point | None = None,
+                 start_acceleration: Point | None = None, current: str = "",
+                 done: Sequence[str] = ()) -> list[Result]: ...
 
 def compile(source: Path, renormalize: bool = False, warnings_as_errors: bool = False) -> Program: ...
 def read_demonstrations(path: Path) -> list[list[str]]: ...

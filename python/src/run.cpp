@@ -10,8 +10,10 @@
 #include <sstream>
 
 #include "python/src/common.hpp"
+#include "runtime/controller.hpp"
 #include "runtime/output.hpp"
 #include "runtime/params.hpp"
+#include "runtime/replan.hpp"
 #include "runtime/runtime.hpp"
 #include "runtime/targets.hpp"
 
@@ -27,7 +29,32 @@ struct Result {
              error = py::none();
   py::object message = py::none();  ///< the Unsatisfiable exception's text (not ok, no error)
   std::string tree_text, tree_dot, json;
+  py::object joint_trajectory = py::none();  ///< the JointTrajectory JSON (joint_trajectory=True)
+  double speed_factor = 1.0;                 ///< the slow-down fit_limits applied
 };
+
+/// What Program.run asks beyond a run (the re-planning state and the controller's plan), as
+/// Python gives it.
+struct RunExtras {
+  py::object start_velocity = py::none(), start_acceleration = py::none();
+  std::string current;
+  std::vector<std::string> done;
+  runtime::ControllerRequest controller;
+  bool controller_asked = false;  ///< joints, limits, fit_limits or joint_trajectory given
+};
+
+/// A 1-D array (or sequence) of numbers as a vector; empty for None.
+Eigen::VectorXd vector_of(const py::handle& v, const char* what) {
+  if (v.is_none()) return {};
+  py::array_t<double, py::array::c_style | py::array::forcecast> a;
+  try {
+    a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(v);
+  } catch (const py::error_already_set&) {
+  }
+  if (!a || a.ndim() != 1)
+    raise_value_error(std::string(what) + ": expected a 1-D array of numbers");
+  return Eigen::Map<const Eigen::VectorXd>(a.data(), a.shape(0));
+}
 
 /// Settings of a run besides its parameters (the flags of `mpgc run`).
 using runtime::RunSettings;
@@ -191,13 +218,17 @@ Result to_result(const runtime::Executable& exe, const runtime::RunResult& r, st
 /// Lowers the program against its library and runs it for every seed, in parallel.
 std::vector<Result> run_seeds(const ProgramHandle& h, const py::handle& library,
                               const StartKeywords& params, const std::vector<std::uint64_t>& seeds,
-                              const RunSettings& s) {
+                              RunSettings s, const RunExtras& extras) {
   if (!(s.dt > 0) || !(s.n_std > 0) || !(s.speed > 0) || !std::isfinite(s.speed))
     raise_value_error("dt, n_std and speed must be > 0");
   const auto lib = resolve_library(h, library);
   Diagnostics diags;
   auto exe = runtime::lower(h.program, lib ? &lib->library : nullptr, diags);
   if (!exe) raise_compile_error(diags, h.sources);
+  const runtime::ReplanInput replan{vector_of(extras.start_velocity, "start_velocity"),
+                                    vector_of(extras.start_acceleration, "start_acceleration"),
+                                    extras.current, extras.done};
+  if (auto ok = runtime::apply_replan(replan, *exe, s); !ok) raise_value_error(ok.error());
   const auto bound = bind_params(*exe, params);
   std::vector<runtime::RunResult> runs(seeds.size());
   {
@@ -206,9 +237,27 @@ std::vector<Result> run_seeds(const ProgramHandle& h, const py::handle& library,
       runs[k] = runtime::run(*exe, s.options(seeds[k], bound, &h.sources));
     });
   }
+  // The controller's plan of the first run, as `mpgc run --joints --limits --fit-limits
+  // --joint-trajectory` makes it.
+  std::optional<runtime::ControllerPlan> plan;
+  if (extras.controller_asked && !runs.empty() && runs[0].ok && runs[0].tree) {
+    runtime::ControllerRequest request = extras.controller;
+    request.dt = s.dt;
+    Expected<runtime::ControllerPlan> made = [&] {
+      py::gil_scoped_release release;
+      return runtime::controller_plan(*exe, runs[0].tree, request);
+    }();
+    if (!made) raise_with(exceptions().run_error, made.error(), {});
+    runs[0].tree = made->tree;
+    plan = std::move(*made);
+  }
   std::vector<Result> out;
   for (std::size_t k = 0; k < seeds.size(); ++k)
     out.push_back(to_result(*exe, runs[k], seeds[k], h.sources, s.dt));
+  if (plan) {
+    out[0].speed_factor = plan->factor;
+    if (extras.controller.joint_trajectory) out[0].joint_trajectory = py::str(plan->json);
+  }
   return out;
 }
 
@@ -234,6 +283,12 @@ void bind_run(py::module_& m) {
                     "Why no sequence satisfies the targets (ok False).")
       .def_readonly("error", &Result::error, "The error that stopped the run, or None.")
       .def_readonly("json", &Result::json, "The run as `mpgc run --json` prints it.")
+      .def_readonly("joint_trajectory", &Result::joint_trajectory,
+                    "The JointTrajectory-shaped JSON text (joint_trajectory=True), as `mpgc run "
+                    "--joint-trajectory` writes it; None otherwise.")
+      .def_readonly("speed_factor", &Result::speed_factor,
+                    "The speed factor fit_limits applied (every duration divided by it); 1.0 "
+                    "without it.")
       .def("__repr__", [](const Result& r) {
         return std::string("<mpg.Result ok=") + (r.ok ? "True" : "False") + ">";
       });
@@ -245,11 +300,34 @@ void bind_run(py::module_& m) {
       [](const ProgramHandle& h, const py::handle& library, const py::handle& start,
          const py::handle& targets, const py::handle& viapoints, const py::handle& params,
          std::uint64_t seed, double dt, double n_std, bool free_end, int max_depth,
-         std::uint64_t max_steps, std::uint64_t max_open, bool best, bool strict, double speed) {
+         std::uint64_t max_steps, std::uint64_t max_open, bool best, bool strict, double speed,
+         const py::handle& start_velocity, const py::handle& start_acceleration,
+         const std::string& current, const std::vector<std::string>& done, const py::handle& rate,
+         const std::string& joints, const std::string& limits, bool fit_limits,
+         bool joint_trajectory) {
+        if (!rate.is_none() && !(rate.cast<double>() > 0)) raise_value_error("rate must be > 0");
+        RunSettings settings = kRunDefaults;
+        settings.dt = rate.is_none() ? dt : 1.0 / rate.cast<double>();
+        settings.n_std = n_std;
+        settings.free_end = free_end;
+        settings.max_depth = max_depth;
+        settings.max_steps = max_steps;
+        settings.max_open = max_open;
+        settings.best = best;
+        settings.strict = strict;
+        settings.speed = speed;
+        RunExtras extras{py::reinterpret_borrow<py::object>(start_velocity),
+                         py::reinterpret_borrow<py::object>(start_acceleration),
+                         current,
+                         done,
+                         {.joints = joints,
+                          .limits = limits,
+                          .fit_limits = fit_limits,
+                          .dt = kRunDefaults.dt,
+                          .joint_trajectory = joint_trajectory},
+                         !joints.empty() || !limits.empty() || fit_limits || joint_trajectory};
         Result r =
-            run_seeds(
-                h, library, {start, targets, viapoints, params}, {seed},
-                {dt, n_std, free_end, max_depth, max_steps, max_open, best, strict, speed, {}, {}})
+            run_seeds(h, library, {start, targets, viapoints, params}, {seed}, settings, extras)
                 .front();
         if (!r.error.is_none()) raise_with(exceptions().run_error, py::str(r.error), {});
         if (!r.ok) {
@@ -266,12 +344,22 @@ void bind_run(py::module_& m) {
       py::arg("max_depth") = kRunDefaults.max_depth, py::arg("max_steps") = kRunDefaults.max_steps,
       py::arg("max_open") = kRunDefaults.max_open, py::arg("best") = kRunDefaults.best,
       py::arg("strict") = kRunDefaults.strict, py::arg("speed") = kRunDefaults.speed,
+      py::arg("start_velocity") = py::none(), py::arg("start_acceleration") = py::none(),
+      py::arg("current") = "", py::arg("done") = std::vector<std::string>{},
+      py::arg("rate") = py::none(), py::arg("joints") = "", py::arg("limits") = "",
+      py::arg("fit_limits") = false, py::arg("joint_trajectory") = false,
       "Runs the program once for targets (Sec. 8): `start` is the initial state, `targets` maps "
       "each keyword to a point or a list of points, `viapoints` is a list of points (a point is D "
       "numbers or a primitive's name, 'PRIMITIVE[@PHASE]', its mean there), `params` "
       "sets other start parameters by name. `library` is a promp.Library or a path (default: the "
       "program's `library \"...\"`). `best` returns the most probable satisfying derivation "
-      "instead of one drawn in proportion to its probability. Returns a Result; raises "
+      "instead of one drawn in proportion to its probability. Re-planning from a moving state: "
+      "`start_velocity` (units/s), `start_acceleration`, `current` (\"PRIMITIVE@PHASE\") and "
+      "`done` (the primitives executed before it) are `--start-velocity`, "
+      "`--start-acceleration`, `--current` and `--done`. A controller's plan: `rate` (Hz, "
+      "instead of dt), `joints` and `limits` (files), `fit_limits` and `joint_trajectory` (the "
+      "JSON in Result.joint_trajectory) are `--rate`, `--joints`, `--limits`, `--fit-limits` and "
+      "`--joint-trajectory`; a limit violation raises mpg.RunError. Returns a Result; raises "
       "mpg.Unsatisfiable (with "
       ".explanation) when no sequence satisfies the targets and mpg.RunError when the run stops "
       "on an error (`mpgc run`).");
@@ -280,10 +368,25 @@ void bind_run(py::module_& m) {
       [](const ProgramHandle& h, const std::vector<std::uint64_t>& seeds, const py::handle& library,
          const py::handle& start, const py::handle& targets, const py::handle& viapoints,
          const py::handle& params, double dt, double n_std, bool free_end, int max_depth,
-         std::uint64_t max_steps, std::uint64_t max_open, bool best, bool strict, double speed) {
-        return run_seeds(
-            h, library, {start, targets, viapoints, params}, seeds,
-            {dt, n_std, free_end, max_depth, max_steps, max_open, best, strict, speed, {}, {}});
+         std::uint64_t max_steps, std::uint64_t max_open, bool best, bool strict, double speed,
+         const py::handle& start_velocity, const py::handle& start_acceleration,
+         const std::string& current, const std::vector<std::string>& done) {
+        RunSettings settings = kRunDefaults;
+        settings.dt = dt;
+        settings.n_std = n_std;
+        settings.free_end = free_end;
+        settings.max_depth = max_depth;
+        settings.max_steps = max_steps;
+        settings.max_open = max_open;
+        settings.best = best;
+        settings.strict = strict;
+        settings.speed = speed;
+        RunExtras extras;
+        extras.start_velocity = py::reinterpret_borrow<py::object>(start_velocity);
+        extras.start_acceleration = py::reinterpret_borrow<py::object>(start_acceleration);
+        extras.current = current;
+        extras.done = done;
+        return run_seeds(h, library, {start, targets, viapoints, params}, seeds, settings, extras);
       },
       py::arg("seeds"), py::arg("library") = py::none(), py::arg("start") = py::none(),
       py::arg("targets") = py::none(), py::arg("viapoints") = py::none(),
@@ -292,6 +395,8 @@ void bind_run(py::module_& m) {
       py::arg("max_depth") = kRunDefaults.max_depth, py::arg("max_steps") = kRunDefaults.max_steps,
       py::arg("max_open") = kRunDefaults.max_open, py::arg("best") = kRunDefaults.best,
       py::arg("strict") = kRunDefaults.strict, py::arg("speed") = kRunDefaults.speed,
+      py::arg("start_velocity") = py::none(), py::arg("start_acceleration") = py::none(),
+      py::arg("current") = "", py::arg("done") = std::vector<std::string>{},
       "Runs once per seed, in parallel without the GIL (`mpgc run -n`). Returns one Result per "
       "seed; unsatisfiable runs have ok False and an explanation, failed runs an error.");
 }
