@@ -251,7 +251,7 @@ Figure run_figure(const runtime::Executable& exe, const runtime::TreeNode& tree,
       for (const runtime::Conditioning& c : ts.conditionings) {
         if (c.label == "transition" || c.label == "transition_velocity" || c.point.size() <= d)
           continue;
-        marks.x.push_back(traj.segment_start[k] + c.phase * duration);
+        marks.x.push_back(traj.segment_start[k] + (c.phase - ts.phase0) * duration);
         marks.y.push_back(c.point(d));
       }
     }
