@@ -95,9 +95,8 @@ Expected<void> apply_replan(const ReplanInput& in, const Executable& exe, RunSet
                                 std::pair{&in.acceleration, "--start-acceleration"}}) {
     if (v->size() == 0) continue;
     if (v->size() != exe.n_dofs)
-      return make_error(fmt::format("{}: expected {} values (the library's DOFs: {}), got {}",
-                                    what, exe.n_dofs, fmt::join(exe.dof_names, ", "),
-                                    v->size()));
+      return make_error(fmt::format("{}: expected {} values (the library's DOFs: {}), got {}", what,
+                                    exe.n_dofs, fmt::join(exe.dof_names, ", "), v->size()));
     if (!v->allFinite()) return make_error(fmt::format("{}: the values must be finite", what));
   }
   settings.start_velocity = in.velocity;
