@@ -2,7 +2,8 @@
 // bench/induce_bench.cpp: times the inducer (grammar/induce.hpp): 400 iterations of one chain on
 // tic-tac-toe and on the assembly task (targets < 0.1 s and < 1 s), and a scaling run on 1,000
 // demonstrations sampled from the assembly grammar. Prints one line per run. `--suite` prints the
-// generated task suite's table (bench/suite/task_suite.hpp, docs/induction.md).
+// generated task suite's table (bench/suite/task_suite.hpp, docs/induction.md), `--paper` the
+// paper mode's seeds under temperature schedules side by side.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -121,15 +122,16 @@ bool whole_turns(const Task& t, const InductionGrammar& g) {
   return std::all_of(t.turns.begin(), t.turns.end(), has);
 }
 
-// --table: seeds 1..20 for each prior × proposal on both tasks (docs/induction.md).
-int table(const std::string& root, int seeds, bool library, const std::string& filter, int chains,
-          double t0, double t_end, const double* eta_override, const double* w_override) {
-  Task ttt{
+// Tic-tac-toe and assembly with the η and η_op of Sec. 9 and the ln posterior of Tables 2 and 4
+// under the paper's prior; with `library`, the example libraries' connectivity. False when a
+// library cannot be read.
+bool paper_tasks(const std::string& root, bool library, Task& ttt, Task& as) {
+  ttt = Task{
       "tic-tac-toe", load(root + "/examples/tictactoe/demos.txt"), {5, 2, 3}, {}, {}, {}, 5, 0};
-  Task as{"assembly", load(root + "/examples/assembly/demos.txt"),
-          {9, 2, 2},  OpWeights{{1, 1, 2, 2}},
-          {},         {},
-          8,          0};
+  as = Task{"assembly", load(root + "/examples/assembly/demos.txt"),
+            {9, 2, 2},  OpWeights{{1, 1, 2, 2}},
+            {},         {},
+            8,          0};
   const Rhs l = terminals(ttt.problem, "close place_left open"),
             r = terminals(ttt.problem, "close place_right open");
   ttt.turns = {{l}, {r}};
@@ -148,13 +150,94 @@ int table(const std::string& root, int seeds, bool library, const std::string& f
     ttt.paper_table = s.score(t2).log_posterior(PriorKind::GrammarPoisson);
   }
   as.paper_table = -9.314344347245132;  // mpgc score examples/assembly/table4.mpg --fit
-  if (library) {
-    if (!use_library(ttt.problem, root + "/examples/tictactoe/tictactoe.promp.json") ||
-        !use_library(as.problem, root + "/examples/assembly/assembly.promp.json")) {
-      std::fprintf(stderr, "cannot load the example libraries\n");
-      return 1;
-    }
+  if (library && (!use_library(ttt.problem, root + "/examples/tictactoe/tictactoe.promp.json") ||
+                  !use_library(as.problem, root + "/examples/assembly/assembly.promp.json"))) {
+    std::fprintf(stderr, "cannot load the example libraries\n");
+    return false;
   }
+  return true;
+}
+
+/// What seeds 1..S of one method give on one task.
+struct SeedStats {
+  int turns = 0, plain = 0, above = 0, generates = 0;
+  double median = 0.0;  ///< of ln p(D|G) p(G) under the paper's prior (refitted)
+};
+
+// Seeds 1..`seeds` of `options` on `t`, scored under the paper's prior. `flagless` keeps the
+// options' η and η_op; otherwise the task's of Sec. 9 (then `eta_override` and `w_override`).
+SeedStats run_seeds(const Task& t, const InduceOptions& options, int seeds, bool flagless,
+                    const double* eta_override = nullptr, const double* w_override = nullptr) {
+  SeedStats st;
+  std::vector<double> lps;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    InduceOptions o = options;
+    o.seed = static_cast<std::uint64_t>(seed);
+    if (!flagless) {  // the per-task η and η_op of Sec. 9
+      o.eta_R_grid.clear();
+      o.eta = t.eta;
+      o.proposal.weights = t.weights;
+    }
+    if (eta_override) {
+      o.eta = PriorParams{eta_override[0], eta_override[1], eta_override[2]};
+      if (o.eta.eta_R > 0) o.eta_R_grid.clear();
+    }
+    if (w_override)
+      o.proposal.weights.eta = {w_override[0], w_override[1], w_override[2], w_override[3]};
+    o.trace = false;
+    const InduceResult res = induce(t.problem, o);
+    Scorer s(t.problem, t.eta);
+    const Score sc = s.score(res.best_dedup.grammar);
+    const double lp = sc.log_posterior(PriorKind::GrammarPoisson);
+    st.generates += sc.valid ? 1 : 0;
+    lps.push_back(lp);
+    st.turns += whole_turns(t, res.best_dedup.grammar) ? 1 : 0;
+    st.plain += longest_production(res.best_dedup.grammar) < t.verbatim ? 1 : 0;
+    st.above += lp >= t.paper_table - 1e-9 ? 1 : 0;
+  }
+  std::sort(lps.begin(), lps.end());
+  st.median =
+      lps.size() % 2 ? lps[lps.size() / 2] : 0.5 * (lps[lps.size() / 2 - 1] + lps[lps.size() / 2]);
+  return st;
+}
+
+// --paper [SEEDS]: `--mode paper` under temperature schedules side by side, seeds 1..S on both
+// tasks (docs/induction.md, "The paper's schedule"). The first row is the schedule of `--mode
+// paper` before T_i = 0.99^i (T from 1 to 0.1 over the run, geometric).
+int paper_schedules(const std::string& root, int seeds) {
+  Task ttt, as;
+  if (!paper_tasks(root, false, ttt, as)) return 1;
+  struct Row {
+    std::string name;
+    Schedule schedule;
+  };
+  using K = Schedule::Kind;
+  const std::vector<Row> rows = {
+      {"T 1 -> 0.1 over the run (before)", Schedule{K::Geometric, 1.0, 0.1}},
+      {"T_i = 0.99^i (--mode paper)", paper_options().schedule},
+      {"T_i = 0.98^i", Schedule{K::Decay, 1.0, 0.1, 0.98}},
+      {"T_i = 0.995^i", Schedule{K::Decay, 1.0, 0.1, 0.995}},
+      {"T_i = 0.3 * 0.99^i", Schedule{K::Decay, 0.3, 0.1, 0.99}},
+  };
+  std::printf(
+      "| schedule (400 iterations, one chain) | task | >= table | median ln post. (paper prior) "
+      "| whole turns | generates D |\n|---|---|---|---|---|---|\n");
+  for (const Row& row : rows)
+    for (const Task* t : {&ttt, &as}) {
+      InduceOptions o = paper_options();
+      o.schedule = row.schedule;
+      const SeedStats st = run_seeds(*t, o, seeds, false);
+      std::printf("| %s | %s | %d/%d | %.4f | %d/%d | %d/%d |\n", row.name.c_str(), t->name.c_str(),
+                  st.above, seeds, st.median, st.turns, seeds, st.generates, seeds);
+    }
+  return 0;
+}
+
+// --table: seeds 1..20 for each prior × proposal on both tasks (docs/induction.md).
+int table(const std::string& root, int seeds, bool library, const std::string& filter, int chains,
+          double t0, double t_end, const double* eta_override, const double* w_override) {
+  Task ttt, as;
+  if (!paper_tasks(root, library, ttt, as)) return 1;
   struct Combo {
     std::string name;
     InduceOptions options;
@@ -198,38 +281,10 @@ int table(const std::string& root, int seeds, bool library, const std::string& f
   for (const Combo& c : combos)
     for (Task* t : {&ttt, &as}) {
       if (!filter.empty() && c.name.find(filter) == std::string::npos) continue;
-      int turns = 0, plain = 0, above = 0, generates = 0;
-      std::vector<double> lps;
-      for (int seed = 1; seed <= seeds; ++seed) {
-        InduceOptions o = c.options;
-        o.seed = static_cast<std::uint64_t>(seed);
-        if (!c.flagless) {  // the per-task η and η_op of Sec. 9
-          o.eta_R_grid.clear();
-          o.eta = t->eta;
-          o.proposal.weights = t->weights;
-        }
-        if (eta_override) {
-          o.eta = PriorParams{eta_override[0], eta_override[1], eta_override[2]};
-          if (o.eta.eta_R > 0) o.eta_R_grid.clear();
-        }
-        if (w_override)
-          o.proposal.weights.eta = {w_override[0], w_override[1], w_override[2], w_override[3]};
-        o.trace = false;
-        const InduceResult res = induce(t->problem, o);
-        Scorer s(t->problem, t->eta);
-        const Score sc = s.score(res.best_dedup.grammar);
-        const double lp = sc.log_posterior(PriorKind::GrammarPoisson);
-        generates += sc.valid ? 1 : 0;
-        lps.push_back(lp);
-        turns += whole_turns(*t, res.best_dedup.grammar) ? 1 : 0;
-        plain += longest_production(res.best_dedup.grammar) < t->verbatim ? 1 : 0;
-        above += lp >= t->paper_table - 1e-9 ? 1 : 0;
-      }
-      std::sort(lps.begin(), lps.end());
-      const double med = lps.size() % 2 ? lps[lps.size() / 2]
-                                        : 0.5 * (lps[lps.size() / 2 - 1] + lps[lps.size() / 2]);
+      const SeedStats st = run_seeds(*t, c.options, seeds, c.flagless, eta_override, w_override);
       std::printf("| %s | %s | %d/%d | %d/%d | %d/%d | %d/%d | %.4f |\n", c.name.c_str(),
-                  t->name.c_str(), turns, seeds, plain, seeds, generates, seeds, above, seeds, med);
+                  t->name.c_str(), st.turns, seeds, st.plain, seeds, st.generates, seeds, st.above,
+                  seeds, st.median);
     }
   return 0;
 }
@@ -240,6 +295,8 @@ int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IONBF, 0);
   if (argc >= 2 && std::strcmp(argv[1], "--suite") == 0)
     return mpg::bench::suite_main(argc - 1, argv + 1);
+  if (argc >= 2 && std::strcmp(argv[1], "--paper") == 0)
+    return paper_schedules(MPG_SOURCE_DIR, argc >= 3 ? std::atoi(argv[2]) : 20);
   // --table [SEEDS] [--library]: the search-quality table (docs/induction.md).
   if (argc >= 2 && std::strcmp(argv[1], "--table") == 0) {
     bool library = false;

@@ -132,6 +132,7 @@ Score Scorer::score(const InductionGrammar& grammar, bool fit, std::span<const d
 }
 
 double Schedule::at(int i, int n) const {
+  if (kind == Kind::Decay) return t0 * std::pow(decay, static_cast<double>(i));
   if (kind == Kind::Constant || n <= 1) return t0;
   const double f = static_cast<double>(i) / static_cast<double>(n - 1);
   if (kind == Kind::Linear) return t0 + (t_end - t0) * f;
@@ -143,7 +144,9 @@ InduceOptions paper_options() {
   o.prior = PriorKind::GrammarPoisson;
   o.proposal.chunk = ChunkProposal::Uniform;
   o.mode = ProposalMode::Paper;
-  o.schedule = Schedule{Schedule::Kind::Geometric, 1.0, 0.1};
+  // The paper says only "a decaying temperature" (Sec. 7.3): T_i = 0.99^i from T_0 = 1 is the
+  // choice that reproduces Table 4 (docs/induction.md, "The paper's schedule").
+  o.schedule = Schedule{Schedule::Kind::Decay, 1.0, 0.1, 0.99};
   o.chains = 1;
   o.polish = false;
   o.generalise = false;

@@ -95,11 +95,14 @@ enum class TieBreak : std::uint8_t {
   First,      ///< the first one found (the paper)
 };
 
-/// Temperature schedule T_i, i = 0 … n−1.
+/// Temperature schedule T_i, i = 0 … n−1 (T of Eq. 21, dimensionless: it divides nats).
+/// Geometric: T_0 (T_end/T_0)^{i/(n−1)}; Linear: from T_0 to T_end; Constant: T_0;
+/// Decay: T_0 · decay^i, a fixed factor per iteration whatever n (the paper's method).
 struct Schedule {
-  enum class Kind : std::uint8_t { Geometric, Linear, Constant } kind = Kind::Geometric;
+  enum class Kind : std::uint8_t { Geometric, Linear, Constant, Decay } kind = Kind::Geometric;
   double t0 = 0.3;      ///< T_0
   double t_end = 0.03;  ///< T_{n−1} (Geometric, Linear)
+  double decay = 0.99;  ///< factor per iteration (Decay), in (0, 1]
   [[nodiscard]] double at(int i, int n) const;
 };
 
@@ -175,7 +178,7 @@ struct InduceOptions {
 };
 
 /// The paper's method as printed (--mode paper): Grammar Poisson prior, uniform chunk domain,
-/// Eq. 16-21 by formula, T from 1 decaying, one chain.
+/// Eq. 16-21 by formula, T_i = 0.99^i (Schedule::Kind::Decay from T_0 = 1), one chain.
 InduceOptions paper_options();
 
 struct ChainResult {

@@ -30,8 +30,10 @@ Expected<void> apply_named_choices(const InduceSettings& s, InduceOptions& opt) 
     opt.schedule.kind = K::Linear;
   else if (s.schedule == "constant")
     opt.schedule.kind = K::Constant;
+  else if (s.schedule == "decay")
+    opt.schedule.kind = K::Decay;
   else if (!s.schedule.empty())
-    return make_error("schedule must be geometric, linear or constant");
+    return make_error("schedule must be geometric, linear, constant or decay");
   if (s.tie_break == "structure")
     opt.tie = TieBreak::Structure;
   else if (s.tie_break == "actions")
@@ -95,8 +97,11 @@ Expected<InduceOptions> make_induce_options(const InduceSettings& s) {
   if (auto named = apply_named_choices(s, opt); !named) return make_error(named.error());
   if (s.t0) opt.schedule.t0 = *s.t0;
   if (s.t_end) opt.schedule.t_end = *s.t_end;
+  if (s.decay) opt.schedule.decay = *s.decay;
   if (!(opt.schedule.t0 > 0) || !(opt.schedule.t_end > 0))
     return make_error("temperatures must be positive");
+  if (!(opt.schedule.decay > 0 && opt.schedule.decay <= 1))
+    return make_error("decay must be in (0, 1]");
   if (s.chains) opt.chains = *s.chains;
   if (opt.chains < 1 || s.iterations < 0)
     return make_error("chains must be >= 1 and iterations >= 0");

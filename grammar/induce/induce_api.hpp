@@ -31,9 +31,10 @@ struct InduceSettings {
   bool fixed_eta_rules = false;
   std::string op_weights;           ///< η_op of Eq. 16: "merge=1,split=1,chunk=2,insert=2"
   std::string chunk;                ///< repeats or uniform
-  std::string schedule;             ///< geometric, linear or constant
+  std::string schedule;             ///< geometric, linear, constant or decay
   std::string tie_break;            ///< structure, actions or first
   std::optional<double> t0, t_end;  ///< temperatures T_0, T_{n-1} (> 0)
+  std::optional<double> decay;      ///< factor per iteration of the decay schedule, in (0, 1]
   std::optional<int> chains;        ///< independent chains (>= 1)
   int iterations = 400;             ///< MCMC iterations per chain (>= 0)
   std::uint64_t seed = 1;

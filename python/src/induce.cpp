@@ -189,10 +189,10 @@ void bind_induce(py::module_& m) {
          std::optional<int> chains, std::optional<std::string> prior,
          std::optional<double> eta_rules, double eta_productions, double eta_length,
          std::string op_weights, std::string mode, std::string chunk, std::string schedule,
-         std::optional<double> t0, std::optional<double> t_end, bool hastings, bool polish,
-         bool generalise, bool frames, std::string tie_break, bool trace, const std::string& name,
-         const py::dict& keywords, py::handle library_path, bool allow_unknown, int threads,
-         int digits, bool drop_outliers) {
+         std::optional<double> t0, std::optional<double> t_end, std::optional<double> decay,
+         bool hastings, bool polish, bool generalise, bool frames, std::string tie_break,
+         bool trace, const std::string& name, const py::dict& keywords, py::handle library_path,
+         bool allow_unknown, int threads, int digits, bool drop_outliers) {
         grammar::InduceSettings s;
         s.mode = std::move(mode);
         s.prior = std::move(prior);
@@ -204,6 +204,7 @@ void bind_induce(py::module_& m) {
         s.tie_break = std::move(tie_break);
         s.t0 = t0;
         s.t_end = t_end;
+        s.decay = decay;
         s.chains = chains;
         s.iterations = iterations;
         s.seed = seed;
@@ -222,12 +223,12 @@ void bind_induce(py::module_& m) {
       py::arg("eta_rules") = py::none(), py::arg("eta_productions") = 2.0,
       py::arg("eta_length") = 3.0, py::arg("op_weights") = "", py::arg("mode") = "default",
       py::arg("chunk") = "", py::arg("schedule") = "", py::arg("t0") = py::none(),
-      py::arg("t_end") = py::none(), py::arg("hastings") = true, py::arg("polish") = true,
-      py::arg("generalise") = true, py::arg("frames") = true, py::arg("tie_break") = "",
-      py::arg("trace") = true, py::arg("name") = "induced", py::arg("keywords") = py::dict(),
-      py::arg("library_path") = py::none(), py::arg("allow_unknown") = false,
-      py::arg("threads") = 0, py::arg("digits") = grammar::kDefaultDigits,
-      py::arg("drop_outliers") = false,
+      py::arg("t_end") = py::none(), py::arg("decay") = py::none(), py::arg("hastings") = true,
+      py::arg("polish") = true, py::arg("generalise") = true, py::arg("frames") = true,
+      py::arg("tie_break") = "", py::arg("trace") = true, py::arg("name") = "induced",
+      py::arg("keywords") = py::dict(), py::arg("library_path") = py::none(),
+      py::arg("allow_unknown") = false, py::arg("threads") = 0,
+      py::arg("digits") = grammar::kDefaultDigits, py::arg("drop_outliers") = false,
       "Induces a PCFG from demonstrations (a path or a list of sequences) by MCMC (Sec. 7), with "
       "the options of `mpgc induce` (docs/induction.md). `library` (a promp.Library or a path) "
       "restricts grammars to connectible primitives and adds `use sequencing`; a demonstration "

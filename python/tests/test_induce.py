@@ -82,7 +82,7 @@ def test_induce_errors_raise(tictactoe):
     demos = tictactoe / "demos.txt"
     for bad in (dict(mode="fast"), dict(prior="nope"), dict(chunk="x"), dict(schedule="x"),
                 dict(tie_break="x"), dict(t0=0.0), dict(chains=0), dict(iterations=-1),
-                dict(op_weights="merge=-1")):
+                dict(op_weights="merge=-1"), dict(decay=0.0), dict(decay=1.5)):
         with pytest.raises(ValueError):
             mpg.induce(demos, **bad)
     with pytest.raises(ValueError, match="no demonstrations"):

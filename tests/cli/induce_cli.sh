@@ -15,6 +15,11 @@ expect_exit 2 "$MPGC" induce --demos $EX/demos.txt -o "$T/x.mpg" --mode fast
 expect_exit 2 "$MPGC" induce --demos $EX/demos.txt -o "$T/x.mpg" --prior none
 expect_exit 2 "$MPGC" induce --demos $EX/demos.txt -o "$T/x.mpg" --op-weights merge=-1
 expect_exit 2 "$MPGC" induce --demos $EX/demos.txt -o "$T/x.mpg" --chains 0
+for bad in 0 1.5 -0.5; do  # the decay schedule's factor per iteration is in (0, 1]
+  expect_exit 2 "$MPGC" induce --demos $EX/demos.txt -o "$T/x.mpg" --schedule decay --decay $bad
+  grep -q "decay must be in (0, 1]" "$T/err" || fail "--decay $bad: no error naming the range"
+done
+expect_exit 2 "$MPGC" induce --demos $EX/demos.txt -o "$T/x.mpg" --schedule cool
 expect_exit 2 "$MPGC" induce --demos $EX/demos.txt -o "$T/x.mpg" --keyword home
 start=$(date +%s)
 expect_exit 2 timeout 60 "$MPGC" induce --demos $EX/demos.txt --library $EX/tictactoe.promp.json \
@@ -45,6 +50,13 @@ lp=$(json_num log_posterior) ll=$(json_num log_likelihood) pr=$(json_num log_pri
 awk -v a="$lp" -v b="$ll" -v c="$pr" 'BEGIN { d = a - b - c; exit !(d < 1e-9 && d > -1e-9) }' ||
   fail "log_posterior $lp != log_likelihood $ll + log_prior $pr (Eq. 9)"
 expect_exit 0 "$MPGC" check "$T/ttt.mpg"
+# --- the paper mode's schedule in the trace: T_i = 0.99^i, whatever --iterations --------------
+expect_exit 0 "$MPGC" induce --demos $EX/demos.txt -o "$T/p.mpg" --mode paper --iterations 50 \
+  --trace "$T/p.csv"
+awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "temperature") col = i; next }
+         { t = 0.99 ^ (NR > 2 ? NR - 3 : 0); d = $col - t; if (d > 1e-9 || d < -1e-9) bad = 1 }
+         END { exit bad || !col || NR != 52 }' "$T/p.csv" ||
+  fail "the paper mode's trace temperatures are not 0.99^i"
 
 # --- score: Table 2's posterior (closed form in tests/unit/induce/closed_form_test.cpp) ----------
 expect_exit 0 "$MPGC" score $EX/table2.mpg --demos $EX/demos.txt --fit --prior grammar-poisson --json

@@ -174,7 +174,7 @@ struct InduceFlags {
   std::vector<std::string> keywords;
   int iterations = 400, chains = 16, threads = 0, digits = grammar::kDefaultDigits;
   std::uint64_t seed = 1;
-  double t0 = 0.3, t_end = 0.03;
+  double t0 = 0.3, t_end = 0.03, decay = 0.99;
   bool json = false, no_hastings = false, no_polish = false, no_generalise = false,
        no_frames = false, allow_unknown = false, drop_outliers = false;
   PriorFlags prior;
@@ -274,6 +274,7 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
   settings.tie_break = o.tie_break;
   if (explicit_flag("--t0")) settings.t0 = o.t0;
   if (explicit_flag("--t-end")) settings.t_end = o.t_end;
+  if (explicit_flag("--decay")) settings.decay = o.decay;
   if (explicit_flag("--chains")) settings.chains = o.chains;
   settings.iterations = o.iterations;
   settings.seed = o.seed;
@@ -522,13 +523,17 @@ void add_induce_commands(Registry& registry) {
     cmd->add_option("--op-weights", o->op_weights,
                     "eta_op of Eq. 16, e.g. merge=1,split=1,chunk=2,insert=2");
     cmd->add_option("--mode", o->mode,
-                    "default, paper (Eq. 16-21 as printed, uniform chunks, one chain, T0 = 1) "
+                    "default, paper (Eq. 16-21 as printed, uniform chunks, one chain, "
+                    "T = 0.99^i) "
                     "or exact (enumerated proposal probabilities)");
     cmd->add_option("--chunk", o->chunk, "Chunk proposal: repeats (default) or uniform (paper)");
     cmd->add_option("--schedule", o->schedule,
-                    "Temperature: geometric (default), linear, constant");
+                    "Temperature: geometric (default), linear, constant, decay (paper mode)");
     cmd->add_option("--t0", o->t0, "Initial temperature (0.3; paper mode 1)");
-    cmd->add_option("--t-end", o->t_end, "Final temperature (0.03; paper mode 0.1)");
+    cmd->add_option("--t-end", o->t_end,
+                    "Final temperature of geometric and linear schedules (0.03)");
+    cmd->add_option("--decay", o->decay,
+                    "Factor per iteration of the decay schedule, T_i = T0 * decay^i (0.99)");
     cmd->add_flag("--no-hastings", o->no_hastings, "Drop q(G|G')/q(G'|G) from Eq. 21");
     cmd->add_flag("--no-polish", o->no_polish,
                   "Skip the greedy polish of each chain's best grammar (paper mode: skipped)");
