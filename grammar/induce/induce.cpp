@@ -84,6 +84,15 @@ Scorer::Scorer(const InductionProblem& problem, const PriorParams& params)
 }
 
 Score Scorer::score(const InductionGrammar& grammar, bool fit, std::span<const double> log_probs) {
+  return score_impl(grammar, fit, log_probs, false);
+}
+
+Score Scorer::score_unambiguous(const InductionGrammar& grammar) {
+  return score_impl(grammar, true, {}, true);
+}
+
+Score Scorer::score_impl(const InductionGrammar& grammar, bool fit,
+                         std::span<const double> log_probs, bool stop_if_ambiguous) {
   Score s;
   const Deduplicated d = dedup(grammar);
   if (problem_->admissible && !problem_->admissible(d.grammar)) return s;
@@ -101,9 +110,12 @@ Score Scorer::score(const InductionGrammar& grammar, bool fit, std::span<const d
   if (fit) {
     EmOptions em_options;
     em_options.parallel = false;
+    // The first E-step tells an unambiguous grammar (EM ends there) from an ambiguous one.
+    if (stop_if_ambiguous) em_options.max_iterations = 1;
     auto em = reestimate(*compiled, problem_->corpus, em_options);
     if (!em) return s;
     s.ambiguous = !em->unambiguous;
+    if (stop_if_ambiguous && s.ambiguous) return s;
     if (!em->counts.empty()) {  // the counts and ln p(D|G) at the estimate, without a parse
       counts = std::move(em->counts);
       ll = em->log_likelihood;

@@ -62,8 +62,15 @@ class Scorer {
   /// uniform starting values; otherwise `log_probs` (deduplicated, rule-major) are used as given.
   Score score(const InductionGrammar& grammar, bool fit = true,
               std::span<const double> log_probs = {});
+  /// score(grammar) for a caller that has no use for an ambiguous grammar (the polish under the
+  /// one-parse rule): when the first E-step finds a demonstration with more than one parse tree,
+  /// EM stops there and the result is only {valid = false, ambiguous = true}. An unambiguous
+  /// grammar's EM takes one E-step anyway, so its score is score(grammar)'s, bit for bit.
+  Score score_unambiguous(const InductionGrammar& grammar);
 
  private:
+  Score score_impl(const InductionGrammar& grammar, bool fit, std::span<const double> log_probs,
+                   bool stop_if_ambiguous);
   const InductionProblem* problem_;
   PriorParams params_;
   ir::SymbolTable symbols_;

@@ -157,11 +157,17 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
         return false;
       }
       ++out.scored;
-      Score sc = scorer.score(c.grammar);
+      // An ambiguous neighbour is never taken under the one-parse rule: its EM stops early.
+      Score sc =
+          problem.unambiguous ? scorer.score_unambiguous(c.grammar) : scorer.score(c.grammar);
       if (!sc.valid || (problem.unambiguous && sc.ambiguous)) return true;
-      it->second = {true, sc.log_posterior(prior),
-                    tie_key(c.grammar, sc, problem.relation, frames, tie)};
-      if (better(it->second.lp, it->second.key, best_lp, best_key, tie)) {
+      const double nlp = sc.log_posterior(prior);
+      // The key decides only within the tie tolerance of the best (better()): a neighbour below
+      // it needs none.
+      const bool contender = !(nlp < best_lp - kTieTolerance * std::max(1.0, std::abs(best_lp)));
+      it->second = {true, nlp,
+                    contender ? tie_key(c.grammar, sc, problem.relation, frames, tie) : TieKey{}};
+      if (contender && better(it->second.lp, it->second.key, best_lp, best_key, tie)) {
         best_lp = it->second.lp;
         best_key = it->second.key;
         best = std::move(c);

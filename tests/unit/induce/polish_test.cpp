@@ -3,6 +3,7 @@
 // frames, the frame-weighted chunk proposal, the tie key and the greedy ascent on tic-tac-toe.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <set>
 
 #include "grammar/induce/induce_polish.hpp"
@@ -239,4 +240,30 @@ TEST_CASE("the tie key prefers units that begin and end as a demonstration does"
   REQUIRE(r.score.valid);
   INFO(show(r.grammar.grammar, kAbcde));
   CHECK(has_nonterminal_for(r.grammar.grammar, {words(kAbcde, "a b e"), words(kAbcde, "c d e")}));
+}
+
+TEST_CASE("score_unambiguous is score on an unambiguous grammar and stops on an ambiguous one") {
+  const auto problem = induce_test::problem(kAbcde, "a b c x3 ; a b d x2 ; a e");
+  Scorer scorer(problem, PriorParams{});
+  // One parse tree per demonstration: EM ends after its first E-step either way.
+  const auto one = parse("START -> a N ; N -> b c | b d | e", kAbcde);
+  const Score full = scorer.score(one), quick = scorer.score_unambiguous(one);
+  REQUIRE(full.valid);
+  CHECK_FALSE(full.ambiguous);
+  CHECK(quick.valid);
+  CHECK(quick.log_likelihood == full.log_likelihood);  // bit for bit
+  CHECK(quick.log_priors == full.log_priors);
+  CHECK(quick.log_probs == full.log_probs);
+  CHECK(quick.usage == full.usage);
+  // ln p(D|G) in closed form: ρ(N → b c) = 3/6, ρ(N → b d) = 2/6, ρ(N → e) = 1/6.
+  CHECK(full.log_likelihood ==
+        Approx(3 * std::log(3.0 / 6) + 2 * std::log(2.0 / 6) + std::log(1.0 / 6)));
+  // `a b c` has two trees (N → b c, and M → b then c): the full score fits it, the quick one
+  // only says it is ambiguous.
+  const auto two = parse("START -> a N | a M c ; N -> b c | b d | e ; M -> b", kAbcde);
+  const Score fitted = scorer.score(two), stopped = scorer.score_unambiguous(two);
+  CHECK(fitted.valid);
+  CHECK(fitted.ambiguous);
+  CHECK_FALSE(stopped.valid);
+  CHECK(stopped.ambiguous);
 }
