@@ -51,7 +51,8 @@ Handle compile_text_handle(std::string name, std::string text, std::string path,
   options.renormalize = renormalize;
   Diagnostics diags;
   diags.set_warnings_as_errors(warnings_as_errors);
-  auto program = frontend::compile_text(h->sources, name, std::move(text), options, diags);
+  auto program =
+      frontend::compile_text(h->sources, std::move(name), std::move(text), options, diags);
   if (!program) raise_compile_error(diags, h->sources);
   h->program = std::move(*program);
   h->warnings = diagnostic_tuples(diags, h->sources);
