@@ -146,6 +146,21 @@ bool is_pure_builtin(std::string_view name);
 /// The suggestion for a misspelt name (ir/names.hpp, shared with the demonstrations reader).
 using ir::closest_name;
 
+/// Calls `visit(x)` for every attribute read (an ExprKind::Attr node `x`) in expression `id`,
+/// children before their siblings' subtrees are done, with an explicit stack (no recursion).
+template <class Visit>
+void for_each_attr_read(const ir::Program& program, ir::ExprId id, Visit&& visit) {
+  std::vector<ir::ExprId> work{id};
+  while (!work.empty()) {
+    const ir::ExprId e = work.back();
+    work.pop_back();
+    if (e == ir::kNoExpr) continue;
+    const ir::Expr& x = program.exprs[e];
+    for (ir::ExprId a : x.args) work.push_back(a);
+    if (x.kind == ir::ExprKind::Attr) visit(x);
+  }
+}
+
 }  // namespace mpg::frontend
 
 namespace mpg::frontend {

@@ -78,14 +78,8 @@ class DefiniteAssignment {
   }
 
   void expr(ir::ExprId id, const std::set<ir::AttrId>& assigned) {
-    std::vector<ir::ExprId> work{id};
-    while (!work.empty()) {
-      ir::ExprId e = work.back();
-      work.pop_back();
-      if (e == ir::kNoExpr) continue;
-      const ir::Expr& x = p_.exprs[e];
-      for (ir::ExprId a : x.args) work.push_back(a);
-      if (x.kind != ir::ExprKind::Attr || !tracked(x.attr)) continue;
+    for_each_attr_read(p_, id, [&](const ir::Expr& x) {
+      if (!tracked(x.attr)) return;
       if (x.index >= 1) {
         reads_.push_back({layout_->occurrences[x.index], x.attr, x.range});
       } else if (!assigned.count(x.attr) &&
@@ -97,7 +91,7 @@ class DefiniteAssignment {
         diag.notes.push_back(
             {decl.range, fmt::format("'{}' is declared here, without a default", decl.name)});
       }
-    }
+    });
   }
 
   void children() {

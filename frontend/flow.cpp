@@ -34,15 +34,7 @@ class DeadAssignments {
  private:
   // Every attribute an expression reads is no longer pending.
   void reads(ir::ExprId id) {
-    std::vector<ir::ExprId> work{id};
-    while (!work.empty()) {
-      ir::ExprId e = work.back();
-      work.pop_back();
-      if (e == ir::kNoExpr) continue;
-      const ir::Expr& x = p_.exprs[e];
-      for (ir::ExprId a : x.args) work.push_back(a);
-      if (x.kind == ir::ExprKind::Attr) pending_.erase({x.index, x.attr});
-    }
+    for_each_attr_read(p_, id, [&](const ir::Expr& x) { pending_.erase({x.index, x.attr}); });
   }
 
   // A statement nested in a loop: it may run any number of times, so its assignments neither
@@ -241,19 +233,13 @@ class ThreadedFlow {
   // Whether the value of `id` is produced; reports (in the report pass) each unproduced read.
   bool value(ir::ExprId id, const FlowState& state) {
     bool produced = true;
-    std::vector<ir::ExprId> work{id};
-    while (!work.empty()) {
-      ir::ExprId e = work.back();
-      work.pop_back();
-      if (e == ir::kNoExpr) continue;
-      const ir::Expr& x = p_.exprs[e];
-      for (ir::ExprId a : x.args) work.push_back(a);
-      if (x.kind != ir::ExprKind::Attr || !tracked(x.attr)) continue;
+    for_each_attr_read(p_, id, [&](const ir::Expr& x) {
+      if (!tracked(x.attr)) return;
       auto it = state.find({x.index, x.attr});
-      if (it == state.end() || it->second) continue;
+      if (it == state.end() || it->second) return;
       produced = false;
       if (report_) report(x);
-    }
+    });
     return produced;
   }
 

@@ -61,6 +61,24 @@ using runtime::RunSettings;
 /// The keyword arguments' defaults, the command line's.
 const RunSettings kRunDefaults;
 
+/// The keyword arguments shared by Program.run and run_many, as the run's settings (dt in
+/// seconds, n_std in standard deviations, speed a factor of the phase rate).
+RunSettings run_settings(double dt, double n_std, bool free_end, int max_depth,
+                         std::uint64_t max_steps, std::uint64_t max_open, bool best, bool strict,
+                         double speed) {
+  RunSettings settings = kRunDefaults;
+  settings.dt = dt;
+  settings.n_std = n_std;
+  settings.free_end = free_end;
+  settings.max_depth = max_depth;
+  settings.max_steps = max_steps;
+  settings.max_open = max_open;
+  settings.best = best;
+  settings.strict = strict;
+  settings.speed = speed;
+  return settings;
+}
+
 /// A Python value as runtime::param_value reads it: bool, int (or anything with __index__),
 /// float, str, a dict, a list, tuple or NumPy array (as nested lists).
 runtime::ParamInput to_input(const py::handle& v) {
@@ -306,16 +324,9 @@ void bind_run(py::module_& m) {
          const std::string& joints, const std::string& limits, bool fit_limits,
          bool joint_trajectory) {
         if (!rate.is_none() && !(rate.cast<double>() > 0)) raise_value_error("rate must be > 0");
-        RunSettings settings = kRunDefaults;
-        settings.dt = rate.is_none() ? dt : 1.0 / rate.cast<double>();
-        settings.n_std = n_std;
-        settings.free_end = free_end;
-        settings.max_depth = max_depth;
-        settings.max_steps = max_steps;
-        settings.max_open = max_open;
-        settings.best = best;
-        settings.strict = strict;
-        settings.speed = speed;
+        const RunSettings settings =
+            run_settings(rate.is_none() ? dt : 1.0 / rate.cast<double>(), n_std, free_end,
+                         max_depth, max_steps, max_open, best, strict, speed);
         RunExtras extras{py::reinterpret_borrow<py::object>(start_velocity),
                          py::reinterpret_borrow<py::object>(start_acceleration),
                          current,
@@ -371,16 +382,8 @@ void bind_run(py::module_& m) {
          std::uint64_t max_steps, std::uint64_t max_open, bool best, bool strict, double speed,
          const py::handle& start_velocity, const py::handle& start_acceleration,
          const std::string& current, const std::vector<std::string>& done) {
-        RunSettings settings = kRunDefaults;
-        settings.dt = dt;
-        settings.n_std = n_std;
-        settings.free_end = free_end;
-        settings.max_depth = max_depth;
-        settings.max_steps = max_steps;
-        settings.max_open = max_open;
-        settings.best = best;
-        settings.strict = strict;
-        settings.speed = speed;
+        const RunSettings settings =
+            run_settings(dt, n_std, free_end, max_depth, max_steps, max_open, best, strict, speed);
         RunExtras extras;
         extras.start_velocity = py::reinterpret_borrow<py::object>(start_velocity);
         extras.start_acceleration = py::reinterpret_borrow<py::object>(start_acceleration);
