@@ -52,7 +52,7 @@ TEST_CASE("Table 2's posterior under the paper's prior, eta = 5, 2, 3, in closed
         Approx(lp).epsilon(1e-9));
   CHECK(s.log_posterior(PriorKind::GrammarPoisson) == Approx(ll + lp).epsilon(1e-7));
   // The figure quoted in docs/induction.md, to four decimals.
-  CHECK(ll + lp == Approx(-25.0711).margin(5e-5));
+  CHECK(s.log_posterior(PriorKind::GrammarPoisson) == Approx(-25.0711).margin(5e-5));
 }
 
 TEST_CASE("the scorer's fitted likelihood equals a parse at the fitted probabilities", "[prior]") {

@@ -109,7 +109,16 @@ TEST_CASE("the tie key counts frame instances; better() uses it only on ties", "
   REQUIRE(ss.valid);
   const double lt = st.log_posterior(PriorKind::GrammarPoisson);
   const double ls = ss.log_posterior(PriorKind::GrammarPoisson);
-  CHECK(lt == Approx(-24.9798).margin(1e-4));
+  // By hand (as closed_form_test derives Table 2's): the ML ρ are the counts, START 7/15 left
+  // and 8/15 right, N1 4/7 far and 3/7 near, N2 5/8 and 3/8, so
+  // ln p(D|G) = 7 ln 7/15 + 8 ln 8/15 + 4 ln 4/7 + 3 ln 3/7 + 5 ln 5/8 + 3 ln 3/8. Eq. 13-15:
+  // START, N1 and N2 have two productions of length 2, γ = Pois(2;2) Pois(2;3) = 9e^-5; L and
+  // R one of length 3, γ = Pois(1;2) Pois(3;3) = 9e^-5; ln p(G) = ln Pois(5;5)/5 · 45e^-5.
+  const double ll_turns = 7 * std::log(7.0 / 15) + 8 * std::log(8.0 / 15) + 4 * std::log(4.0 / 7) +
+                          3 * std::log(3.0 / 7) + 5 * std::log(5.0 / 8) + 3 * std::log(3.0 / 8);
+  const double lp_turns = std::log(std::pow(5.0, 5) * std::exp(-5.0) / 120.0) - std::log(5.0) +
+                          std::log(45.0 * std::exp(-5.0));
+  CHECK(lt == Approx(ll_turns + lp_turns).epsilon(1e-9));
   CHECK(std::abs(lt - ls) < kTieTolerance * std::abs(lt));  // an exact tie
   const TieKey kt = tie_key(turns, st, p.relation, f, TieBreak::Structure);
   const TieKey ks = tie_key(split, ss, p.relation, f, TieBreak::Structure);
