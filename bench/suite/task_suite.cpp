@@ -373,26 +373,31 @@ Induced induce_task(const Task& task, std::span<const Sequence> demos,
   return out;
 }
 
-Induced fit(const Task& task, std::span<const Sequence> demos,
-            const grammar::InductionGrammar& grammar) {
+namespace {
+
+/// `grammar` fitted (EM) and scored on `demos` over the task's alphabet, default η.
+grammar::Score fitted_score(const Task& task, std::span<const Sequence> demos,
+                            const grammar::InductionGrammar& grammar) {
   grammar::InductionProblem problem;
   problem.alphabet = task.alphabet;
   problem.corpus = grammar::Corpus::from(demos);
   problem.relation = grammar::ConnectivityRelation::everything(problem.alphabet.size());
   grammar::Scorer scorer(problem, grammar::PriorParams{});
-  const grammar::Score s = scorer.score(grammar);
+  return scorer.score(grammar);
+}
+
+}  // namespace
+
+Induced fit(const Task& task, std::span<const Sequence> demos,
+            const grammar::InductionGrammar& grammar) {
+  const grammar::Score s = fitted_score(task, demos, grammar);
   if (!s.valid) throw std::invalid_argument("suite: the grammar does not generate the demos");
   return {grammar::dedup(grammar).grammar, s.log_probs};
 }
 
 double fitted_log_posterior(const Task& task, std::span<const Sequence> demos,
                             const grammar::InductionGrammar& grammar, grammar::PriorKind prior) {
-  grammar::InductionProblem problem;
-  problem.alphabet = task.alphabet;
-  problem.corpus = grammar::Corpus::from(demos);
-  problem.relation = grammar::ConnectivityRelation::everything(problem.alphabet.size());
-  grammar::Scorer scorer(problem, grammar::PriorParams{});
-  const grammar::Score s = scorer.score(grammar);
+  const grammar::Score s = fitted_score(task, demos, grammar);
   return s.valid ? s.log_posterior(prior) : -std::numeric_limits<double>::infinity();
 }
 

@@ -3,6 +3,7 @@
 // duplicate merging, structural validity, the initial grammar of Table 3 and conversion to ir.
 #include "grammar/induce/induce_grammar.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -294,6 +295,20 @@ Expected<InductionGrammar> from_ir(const ir::SymbolTable& symbols, const ir::Gra
       if (log_probs) log_probs->push_back(p.log_prob);
     }
   return g;
+}
+
+std::optional<CompiledGrammar> compile_induction_grammar(const InductionGrammar& grammar,
+                                                         std::size_t alphabet,
+                                                         std::span<const double> log_probs) {
+  ir::SymbolTable symbols;
+  for (std::size_t t = 0; t < alphabet; ++t)
+    symbols.intern(fmt::format("t{}", t), ir::SymbolKind::Terminal);
+  std::vector<ir::SymbolId> ids;
+  for (std::size_t k = 0; k < grammar.rules.size(); ++k)
+    ids.push_back(symbols.intern(fmt::format("N{}", k), ir::SymbolKind::NonTerminal));
+  auto c = CompiledGrammar::compile(symbols, to_ir(grammar, ids, log_probs));
+  if (!c) return std::nullopt;
+  return std::move(*c);
 }
 
 }  // namespace mpg::grammar

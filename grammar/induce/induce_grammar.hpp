@@ -5,10 +5,12 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "grammar/compiled_grammar.hpp"
 #include "grammar/corpus.hpp"
 #include "grammar/expected.hpp"
 #include "ir/grammar.hpp"
@@ -91,6 +93,13 @@ std::size_t occurrences(const InductionGrammar& grammar, std::uint32_t k);
 /// or, when empty, uniform probabilities per rule.
 ir::Grammar to_ir(const InductionGrammar& grammar, std::span<const ir::SymbolId> nonterminal_ids,
                   std::span<const double> log_probs = {});
+
+/// `grammar` compiled for the parser over `alphabet` terminals named t0, t1, … (terminal t is
+/// symbol t) and non-terminals N0, N1, …, with ρ = `log_probs` (rule-major) or uniform;
+/// nullopt when it does not compile.
+std::optional<CompiledGrammar> compile_induction_grammar(const InductionGrammar& grammar,
+                                                         std::size_t alphabet,
+                                                         std::span<const double> log_probs = {});
 
 /// Converts an ir grammar to the compact form: terminals by name into `alphabet`, START first,
 /// then the other non-terminals in rule order. `log_probs` (if given) receives ln ρ of every

@@ -17,24 +17,6 @@
 
 namespace mpg::grammar {
 
-namespace {
-
-/// `g` compiled over the problem's alphabet (terminal t = symbol t), ρ = `log_probs` or uniform.
-std::optional<CompiledGrammar> compile_over(const InductionGrammar& g, std::size_t alphabet,
-                                            std::span<const double> log_probs) {
-  ir::SymbolTable symbols;
-  for (std::size_t t = 0; t < alphabet; ++t)
-    symbols.intern(fmt::format("t{}", t), ir::SymbolKind::Terminal);
-  std::vector<ir::SymbolId> ids;
-  for (std::size_t k = 0; k < g.rules.size(); ++k)
-    ids.push_back(symbols.intern(fmt::format("N{}", k), ir::SymbolKind::NonTerminal));
-  auto c = CompiledGrammar::compile(symbols, to_ir(g, ids, log_probs));
-  if (!c) return std::nullopt;
-  return std::move(*c);
-}
-
-}  // namespace
-
 InductionProblem without_sequences(const InductionProblem& problem,
                                    std::span<const std::size_t> drop) {
   InductionProblem out = problem;
@@ -67,7 +49,7 @@ std::vector<Outlier> leave_one_out(const InductionProblem& problem, const Induct
   std::vector<Outlier> out;
   const std::size_t alphabet = problem.alphabet.size();
   const Corpus& corpus = problem.corpus;
-  auto compiled = compile_over(grammar, alphabet, log_probs);
+  auto compiled = compile_induction_grammar(grammar, alphabet, log_probs);
   if (!compiled) return out;
   // The productions each distinct demonstration's Viterbi tree uses (expected counts of the
   // unambiguous grammar are those of its one tree).
@@ -91,7 +73,7 @@ std::vector<Outlier> leave_one_out(const InductionProblem& problem, const Induct
     if (!own) continue;  // every production is also another's: G_{-d} = G
     const InductionGrammar rest = without_unused(grammar, others);
     if (rest.rules.empty() || !is_valid(rest, alphabet)) continue;
-    auto g_rest = compile_over(rest, alphabet, {});
+    auto g_rest = compile_induction_grammar(rest, alphabet, {});
     if (!g_rest) continue;
     const std::size_t drop[] = {i};
     const InductionProblem remaining = without_sequences(problem, drop);

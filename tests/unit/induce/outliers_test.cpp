@@ -24,22 +24,10 @@ using grammar::Sequence;
 
 namespace {
 
-std::optional<grammar::CompiledGrammar> compile(const InductionGrammar& g, std::size_t alphabet) {
-  ir::SymbolTable symbols;
-  for (std::size_t t = 0; t < alphabet; ++t)
-    symbols.intern(fmt::format("t{}", t), ir::SymbolKind::Terminal);
-  std::vector<ir::SymbolId> ids;
-  for (std::size_t k = 0; k < g.rules.size(); ++k)
-    ids.push_back(symbols.intern(fmt::format("N{}", k), ir::SymbolKind::NonTerminal));
-  auto c = grammar::CompiledGrammar::compile(symbols, grammar::to_ir(g, ids));
-  if (!c) return std::nullopt;
-  return std::move(*c);
-}
-
 /// demos[0] with one primitive inserted in its middle: the first primitive that differs from
 /// both neighbours and makes a sequence outside the truth's language.
 Sequence corrupted(const suite::Task& task, const Sequence& d) {
-  auto truth = compile(task.truth, task.alphabet.size());
+  auto truth = grammar::compile_induction_grammar(task.truth, task.alphabet.size());
   REQUIRE(truth);
   grammar::ParseWorkspace ws;
   for (std::size_t shift = 0; shift < d.size(); ++shift) {
@@ -96,8 +84,8 @@ TEST_CASE("outliers: one corrupted demonstration of 20 is found on every family"
     demos.pop_back();
     const grammar::InduceResult clean = grammar::induce(problem_of(task, demos), quick());
     CHECK(dropped.best_dedup.grammar == clean.best_dedup.grammar);
-    auto a = compile(dropped.best_dedup.grammar, task.alphabet.size());
-    auto b = compile(clean.best_dedup.grammar, task.alphabet.size());
+    auto a = grammar::compile_induction_grammar(dropped.best_dedup.grammar, task.alphabet.size());
+    auto b = grammar::compile_induction_grammar(clean.best_dedup.grammar, task.alphabet.size());
     REQUIRE(a);
     REQUIRE(b);
     grammar::ParseWorkspace ws;
