@@ -148,16 +148,15 @@ int run_grammar(const ReportFlags& o, Inputs& in, std::optional<runtime::Executa
   const auto params = bind_start(o, *exe, error);
   if (!params) return failure(kExitUsage, error);
   result = runtime::run(*exe, o.options(o.seed, *params, &in.loaded.sources));
-  if (result.error)
-    return failure(kExitDiagnostics,
-                   fmt::format("the run failed (seed {}): {}", o.seed, result.error->message));
-  if (!result.ok || !result.tree) {
-    std::string why = "no sequence satisfies the targets";
-    if (result.explanation)
-      why += "; every alternative failed:\n" +
-             runtime::format_explanation(*exe, *result.explanation, &in.loaded.sources);
-    return failure(kExitUnsatisfiable, why);
+  if (result.error) {  // at its position, with the trace, as `mpgc run` prints it
+    Diagnostics run_error;
+    runtime::report_run_error(run_error, *result.error, o.seed);
+    run_error.print(std::cerr, in.loaded.sources, ::isatty(STDERR_FILENO) != 0);
+    return kExitDiagnostics;
   }
+  if (!result.ok || !result.tree)
+    return failure(kExitUnsatisfiable, runtime::unsatisfiable_message(
+                                           *exe, result.explanation.get(), &in.loaded.sources));
   return kExitOk;
 }
 
