@@ -24,6 +24,7 @@
 
 using namespace mpg;
 using namespace mpg::grammar;
+using namespace mpg::induce;
 
 namespace {
 
@@ -185,7 +186,7 @@ SeedStats run_seeds(const Task& t, const InduceOptions& options, int seeds, bool
     if (w_override)
       o.proposal.weights.eta = {w_override[0], w_override[1], w_override[2], w_override[3]};
     o.trace = false;
-    const InduceResult res = induce(t.problem, o);
+    const InduceResult res = induce::induce(t.problem, o);
     Scorer s(t.problem, t.eta);
     const Score sc = s.score(res.best_dedup.grammar);
     const double lp = sc.log_posterior(PriorKind::GrammarPoisson);

@@ -19,7 +19,7 @@
 namespace mpg::bench {
 namespace {
 
-using grammar::InduceOptions;
+using induce::InduceOptions;
 
 struct SuiteArgs {
   std::vector<std::size_t> n{20};  ///< demonstrations per task, one table each
@@ -59,7 +59,7 @@ bool parse_args(int argc, char** argv, SuiteArgs& a) {
     else if (arg == "--chains" && has_value)
       a.options.chains = std::atoi(argv[++i]);
     else if (arg == "--prior" && has_value) {
-      const auto kind = mpg::grammar::parse_prior(argv[++i]);
+      const auto kind = mpg::induce::parse_prior(argv[++i]);
       if (!kind) {
         std::fprintf(stderr, "bench_induce --suite: unknown prior '%s'\n", argv[i]);
         return false;

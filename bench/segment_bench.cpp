@@ -122,7 +122,7 @@ Score run_task(const suite::Task* task, const promp::Library& lib,
     true_demos.push_back(std::move(t));
     seg_demos.push_back(std::move(s));
   }
-  const grammar::InduceOptions options;
+  const induce::InduceOptions options;
   const suite::Induced a = suite::induce_task(*task, true_demos, options);
   const suite::Induced b = suite::induce_task(*task, seg_demos, options);
   sc.end_to_end = suite::bounded_equal(a.grammar, 0, b.grammar, 0, 12, 20000);

@@ -129,7 +129,7 @@ Row run_task(const suite::Task& task, const Args& a, std::uint64_t seed) {
   Row row;
   row.tasks = 1;
   const auto demos = suite::sample_demonstrations(task, a.demos, seed);
-  grammar::InduceOptions options;  // `mpgc induce` with no flags (the trace is not kept)
+  induce::InduceOptions options;  // `mpgc induce` with no flags (the trace is not kept)
   options.trace = false;
   const suite::Induced induced = suite::induce_task(task, demos, options);
   promp::Library lib = suite::task_library(task);

@@ -151,9 +151,9 @@ Figure overlap_figure(const promp::ConnectivityRelation& rel,
   return fig;
 }
 
-Figure posterior_figure(const grammar::InduceResult& result, grammar::PriorKind prior,
+Figure posterior_figure(const induce::InduceResult& result, induce::PriorKind prior,
                         const std::string& title) {
-  using grammar::PriorKind;
+  using induce::PriorKind;
   Figure fig;
   fig.title = title;
   fig.columns = 2;
@@ -168,11 +168,11 @@ Figure posterior_figure(const grammar::InduceResult& result, grammar::PriorKind 
     const bool lik = panel == static_cast<int>(std::size(order));
     Axes a;
     a.title = lik ? std::string("likelihood ln p(D|G)")
-                  : fmt::format("posterior under {}", grammar::prior_name(order[panel]));
+                  : fmt::format("posterior under {}", induce::prior_name(order[panel]));
     a.x_label = "accepted grammar (index in its chain)";
     a.y_label = lik ? "ln p(D|G) (nats)" : "ln p(D|G) + ln p(G) (nats)";
     Series best{SeriesKind::markers,
-                fmt::format("best under {}", grammar::prior_name(prior)),
+                fmt::format("best under {}", induce::prior_name(prior)),
                 5,
                 {},
                 {},
@@ -190,7 +190,7 @@ Figure posterior_figure(const grammar::InduceResult& result, grammar::PriorKind 
                false,
                chosen ? 2.2 : 1.0};
       double top = -INFINITY;
-      for (const grammar::TraceRow& r : result.chains[c].trace) {
+      for (const induce::TraceRow& r : result.chains[c].trace) {
         if (!r.accepted || !r.valid) continue;
         const double y =
             r.log_likelihood + (lik ? 0.0 : r.log_priors[static_cast<size_t>(order[panel])]);

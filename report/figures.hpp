@@ -38,7 +38,7 @@ Figure overlap_figure(const promp::ConnectivityRelation& relation,
 /// ln p(D|G) + ln p(G) (nats) of every accepted grammar, over the index of the accepted
 /// grammar in its chain; the grammar with the best posterior under `prior` is a marker and
 /// its chain is drawn wider.
-Figure posterior_figure(const grammar::InduceResult& result, grammar::PriorKind prior,
+Figure posterior_figure(const induce::InduceResult& result, induce::PriorKind prior,
                         const std::string& title);
 
 /// A run's trajectory: one panel per DOF over time (s), each primitive of the sequence as its

@@ -56,13 +56,13 @@ struct RunPart {
   double dt = 0.01;                          ///< trajectory sample period, s
 };
 
-/// An induction (grammar::induce with a trace) and the chosen grammar as a program text.
+/// An induction (induce::induce with a trace) and the chosen grammar as a program text.
 struct InductionPart {
-  const grammar::InduceResult* result = nullptr;
-  grammar::PriorKind prior = grammar::PriorKind::Description;  ///< the search's prior
-  std::string name;                                            ///< the induced grammar's name
-  std::string grammar_text;                                    ///< the chosen grammar, printed
-  std::string demos_path;                                      ///< what it was induced from
+  const induce::InduceResult* result = nullptr;
+  induce::PriorKind prior = induce::PriorKind::Description;  ///< the search's prior
+  std::string name;                                          ///< the induced grammar's name
+  std::string grammar_text;                                  ///< the chosen grammar, printed
+  std::string demos_path;                                    ///< what it was induced from
 };
 
 struct ReportInput {

@@ -10,13 +10,13 @@
 
 namespace mpg::report {
 
-using grammar::ChainResult;
-using grammar::InduceResult;
-using grammar::kPriorCount;
-using grammar::op_name;
-using grammar::prior_name;
-using grammar::PriorKind;
-using grammar::TraceRow;
+using induce::ChainResult;
+using induce::InduceResult;
+using induce::kPriorCount;
+using induce::op_name;
+using induce::prior_name;
+using induce::PriorKind;
+using induce::TraceRow;
 
 namespace {
 

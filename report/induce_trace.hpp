@@ -12,8 +12,8 @@ namespace mpg::report {
 
 /// The trace of every chain as CSV: chain, iteration, operator, valid, accepted, temperature,
 /// log-likelihood, the log-prior under each prior, log-posterior (search prior), current.
-std::string trace_csv(const grammar::InduceResult& result, grammar::PriorKind prior);
+std::string trace_csv(const induce::InduceResult& result, induce::PriorKind prior);
 /// The same rows as one JSON array of objects.
-std::string trace_json(const grammar::InduceResult& result, grammar::PriorKind prior);
+std::string trace_json(const induce::InduceResult& result, induce::PriorKind prior);
 
 }  // namespace mpg::report

@@ -226,25 +226,25 @@ bool demos_section(const DemosPart& part, std::map<std::string, std::string>& li
 }
 
 std::string induction_section(const InductionPart& part) {
-  const grammar::InduceResult& r = *part.result;
-  const grammar::Score& s = r.best_score;
+  const induce::InduceResult& r = *part.result;
+  const induce::Score& s = r.best_score;
   std::string priors;
-  for (std::size_t i = 0; i < grammar::kPriorCount; ++i) {
-    const auto kind = static_cast<grammar::PriorKind>(i);
+  for (std::size_t i = 0; i < induce::kPriorCount; ++i) {
+    const auto kind = static_cast<induce::PriorKind>(i);
     priors += fmt::format("<tr><td>{}{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td></tr>\n",
-                          grammar::prior_name(kind), kind == part.prior ? " (searched)" : "",
+                          induce::prior_name(kind), kind == part.prior ? " (searched)" : "",
                           number(s.log_priors[i]), number(s.log_posterior(kind)));
   }
-  const grammar::InductionGrammar& g = r.best_dedup.grammar;
+  const induce::InductionGrammar& g = r.best_dedup.grammar;
   std::string body = fmt::format(
       "<p>Induced from {}: {} rules, {} productions; ln p(D|G) = {} nats, ln p(G) = {} ({}), "
       "ln posterior = {}; best at iteration {} of chain {}; {} of {} proposals accepted; η_R = "
       "{:.4g}.</p>\n<table><tr><th>prior</th><th>ln p(G) (nats)</th><th>ln p(D|G) + ln p(G)"
       "</th></tr>\n{}</table>\n",
       escape(part.demos_path), g.rules.size(), g.production_count(), number(s.log_likelihood, 6),
-      number(s.log_priors[static_cast<std::size_t>(part.prior)], 6),
-      grammar::prior_name(part.prior), number(s.log_posterior(part.prior), 6), r.best_iteration,
-      r.best_chain, r.accepted, r.iterations, r.eta_R, priors);
+      number(s.log_priors[static_cast<std::size_t>(part.prior)], 6), induce::prior_name(part.prior),
+      number(s.log_posterior(part.prior), 6), r.best_iteration, r.best_chain, r.accepted,
+      r.iterations, r.eta_R, priors);
   body += figure(svg_of(posterior_figure(r, part.prior, "induction")), "ind-",
                  "The posterior under every prior and the likelihood over the accepted grammars of "
                  "each chain (Fig. 8, 11); the chosen grammar marked");

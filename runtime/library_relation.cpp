@@ -27,7 +27,7 @@ Expected<LibraryRelation> library_relation(const promp::Library& library,
   }
   auto con = promp::compute_connectivity(library, demos);
   if (!con) return Error{con.error()};
-  grammar::ConnectivityRelation& rel = out.relation;
+  induce::ConnectivityRelation& rel = out.relation;
   rel.alphabet_size = alphabet.size();
   rel.category_names = con->category_names;
   rel.categories.resize(alphabet.size());

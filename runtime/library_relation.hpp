@@ -20,7 +20,7 @@ namespace mpg::runtime {
 
 /// The relation over an inducer alphabet, and the terminals the library does not have.
 struct LibraryRelation {
-  grammar::ConnectivityRelation relation;
+  induce::ConnectivityRelation relation;
   /// Alphabet terminals with no primitive in the library: in no category, so not subject to
   /// connectivity (the caller warns about them).
   std::vector<std::string> unmatched;

@@ -12,7 +12,7 @@ namespace mpg::suite {
 namespace {
 
 using State = Pfa::State;
-using grammar::Rhs;
+using induce::Rhs;
 
 Pfa prefix_tree(std::span<const Sequence> demos, std::size_t alphabet) {
   Pfa t;
@@ -190,11 +190,11 @@ Induced pfa_grammar(const Pfa& pfa, std::size_t alphabet) {
       const State& t = pfa.states[n];
       const double end = t.ends / t.passes;
       if (end < 1.0) {
-        out.grammar.rules[q].push_back({static_cast<grammar::Sym>(a), grammar::nonterminal_sym(n)});
+        out.grammar.rules[q].push_back({static_cast<induce::Sym>(a), induce::nonterminal_sym(n)});
         lp[q].push_back(std::log(p * (1.0 - end)));
       }
       if (end > 0.0) {
-        out.grammar.rules[q].push_back({static_cast<grammar::Sym>(a)});
+        out.grammar.rules[q].push_back({static_cast<induce::Sym>(a)});
         lp[q].push_back(std::log(p * end));
       }
     }
@@ -204,12 +204,12 @@ Induced pfa_grammar(const Pfa& pfa, std::size_t alphabet) {
   std::uint32_t kept = 0;
   for (std::size_t q = 0; q < id.size(); ++q)
     if (!out.grammar.rules[q].empty()) id[q] = kept++;
-  grammar::InductionGrammar g;
+  induce::InductionGrammar g;
   std::vector<std::vector<double>> glp;
   for (std::size_t q = 0; q < id.size(); ++q) {
     if (id[q] == Pfa::kNoState) continue;
     for (Rhs& p : out.grammar.rules[q])
-      if (p.size() == 2) p[1] = grammar::nonterminal_sym(id[grammar::nonterminal_index(p[1])]);
+      if (p.size() == 2) p[1] = induce::nonterminal_sym(id[induce::nonterminal_index(p[1])]);
     g.rules.push_back(std::move(out.grammar.rules[q]));
     glp.push_back(std::move(lp[q]));
   }

@@ -27,7 +27,7 @@ struct EngineGrammar {
   /// Terminal t is `alphabet[t]` (ir id t); non-terminal k is `names[k]` or "N<k>". `grammar`
   /// must be deduplicated; `log_probs` rule-major (empty: uniform).
   static EngineGrammar make(std::span<const std::string> alphabet,
-                            const grammar::InductionGrammar& grammar,
+                            const induce::InductionGrammar& grammar,
                             std::span<const double> log_probs,
                             std::span<const std::string> names = {});
 };

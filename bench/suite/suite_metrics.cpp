@@ -15,12 +15,12 @@
 namespace mpg::suite {
 namespace {
 
-using grammar::InductionGrammar;
-using grammar::is_nonterminal_sym;
-using grammar::nonterminal_index;
-using grammar::Rhs;
 using grammar::Rng;
-using grammar::Sym;
+using induce::InductionGrammar;
+using induce::is_nonterminal_sym;
+using induce::nonterminal_index;
+using induce::Rhs;
+using induce::Sym;
 
 /// Strings per sub-task of the bounded comparison, and the longest draw of the precision test.
 constexpr std::size_t kBoundedStrings = 2048;
@@ -29,7 +29,7 @@ constexpr std::size_t kMaxSampleLength = 2000;
 // Independent streams of one evaluation seed.
 enum class Stream : int { Precision = 1, Heldout = 2, Novel = 3 };
 std::uint64_t stream_seed(std::uint64_t seed, Stream s) {
-  return grammar::chain_seed(seed, static_cast<int>(s));
+  return induce::chain_seed(seed, static_cast<int>(s));
 }
 
 bool parses(const EngineGrammar& g, std::span<const ir::SymbolId> d, grammar::ParseWorkspace& ws) {
@@ -130,7 +130,7 @@ void recall(const Task& task, std::span<const Sequence> demos, const EngineGramm
   Rng rng(stream_seed(seed, Stream::Novel));
   for (std::size_t i = 0; i < options.novel_attempts; ++i) {
     Sequence d;
-    forced_expand(task, counts, grammar::nonterminal_sym(0), rng, d);
+    forced_expand(task, counts, induce::nonterminal_sym(0), rng, d);
     if (!seen.count(d)) novel.insert(std::move(d));
   }
   std::size_t heldout_in = 0, novel_in = 0;
@@ -155,7 +155,7 @@ std::size_t comparison_bound(const InductionGrammar& truth, std::uint32_t k, std
 
 void structure(const Task& task, std::span<const Sequence> demos, const Induced& induced,
                Metrics& m) {
-  const auto truth_finite = grammar::finite_languages(task.truth);
+  const auto truth_finite = induce::finite_languages(task.truth);
   std::size_t longest = 0;
   for (const Sequence& d : demos) longest = std::max(longest, d.size());
   std::map<std::size_t, std::vector<BoundedLanguage>> by_bound;  // induced, per bound
@@ -163,7 +163,7 @@ void structure(const Task& task, std::span<const Sequence> demos, const Induced&
   for (std::uint32_t k : task.subtasks) {
     bool found = false;
     if (truth_finite[k]) {
-      found = grammar::has_nonterminal_for(induced.grammar, *truth_finite[k]);
+      found = induce::has_nonterminal_for(induced.grammar, *truth_finite[k]);
     } else {
       const std::size_t bound = comparison_bound(task.truth, k, longest);
       const auto truth_k = bounded_languages(task.truth, bound, kBoundedStrings)[k];
@@ -224,7 +224,7 @@ EngineGrammar EngineGrammar::make(std::span<const std::string> alphabet,
     ids.push_back(
         e.symbols->intern(k < names.size() ? names[k] : name, ir::SymbolKind::NonTerminal));
   }
-  e.ir = grammar::to_ir(grammar, ids, log_probs);
+  e.ir = induce::to_ir(grammar, ids, log_probs);
   auto c = grammar::CompiledGrammar::compile(*e.symbols, e.ir);
   if (c)
     e.compiled = std::make_unique<grammar::CompiledGrammar>(std::move(*c));
@@ -327,7 +327,7 @@ std::map<std::uint32_t, std::size_t> longest_repetitions(const Task& task,
 
 Sequence sample_forced(const Task& task, const RepetitionCounts& counts, Rng& rng) {
   Sequence d;
-  forced_expand(task, counts, grammar::nonterminal_sym(0), rng, d);
+  forced_expand(task, counts, induce::nonterminal_sym(0), rng, d);
   return d;
 }
 

@@ -17,10 +17,10 @@
 namespace mpg::suite {
 namespace {
 
-using grammar::nonterminal_sym;
-using grammar::Rhs;
 using grammar::Rng;
-using grammar::Sym;
+using induce::nonterminal_sym;
+using induce::Rhs;
+using induce::Sym;
 
 constexpr std::size_t kMinAlphabet = 5, kMaxAlphabet = 25;
 constexpr int kTasksPerFamily = 6;
@@ -275,10 +275,10 @@ Task make_task(Family family, int index, Rng& rng) {
     // An optional non-terminal is a sub-task (its absence shows its edges), and so is one used
     // in two or more slots.
     for (const Slot& s : slots) {
-      if (!grammar::is_nonterminal_sym(s.sym)) continue;
+      if (!induce::is_nonterminal_sym(s.sym)) continue;
       const auto uses =
           std::count_if(slots.begin(), slots.end(), [&](const Slot& o) { return o.sym == s.sym; });
-      if (s.optional || uses >= 2) t.subtasks.push_back(grammar::nonterminal_index(s.sym));
+      if (s.optional || uses >= 2) t.subtasks.push_back(induce::nonterminal_index(s.sym));
     }
     b.finish(slots);
     std::sort(t.subtasks.begin(), t.subtasks.end());
@@ -306,7 +306,7 @@ std::vector<Task> make_suite(std::uint64_t seed) {
   std::vector<Task> tasks;
   for (int f = 0; f < kFamilyCount; ++f) {
     // One stream per family, so that a change to one family's generator leaves the others.
-    Rng rng(grammar::chain_seed(seed, f));
+    Rng rng(induce::chain_seed(seed, f));
     for (int i = 1; i <= kTasksPerFamily; ++i)
       tasks.push_back(make_task(static_cast<Family>(f), i, rng));
   }
@@ -314,7 +314,7 @@ std::vector<Task> make_suite(std::uint64_t seed) {
 }
 
 namespace {
-std::string source(const Task& task, const grammar::InductionGrammar& g,
+std::string source(const Task& task, const induce::InductionGrammar& g,
                    std::span<const double> log_probs, std::span<const std::string> names,
                    ir::ProgramSkeleton skel = {}) {
   const EngineGrammar e = EngineGrammar::make(task.alphabet, g, log_probs, names);
@@ -332,7 +332,7 @@ std::string truth_source(const Task& task) {
 std::string induced_source(const Task& task, const Induced& induced,
                            const ir::ProgramSkeleton& skeleton) {
   return source(task, induced.grammar, induced.log_probs,
-                grammar::nonterminal_names(induced.grammar, task.alphabet), skeleton);
+                induce::nonterminal_names(induced.grammar, task.alphabet), skeleton);
 }
 
 std::vector<Sequence> sample_demonstrations(const Task& task, std::size_t n, std::uint64_t seed) {
@@ -344,11 +344,11 @@ std::vector<Sequence> sample_demonstrations(const Task& task, std::size_t n, std
 }
 
 Induced induce_task(const Task& task, std::span<const Sequence> demos,
-                    const grammar::InduceOptions& options) {
+                    const induce::InduceOptions& options) {
   // The alphabet as `mpgc induce` builds it: the demonstrated terminals, first appearance first.
   std::vector<std::uint32_t> to_local(task.alphabet.size(), grammar::kNone);
   std::vector<Sym> to_task;
-  grammar::InductionProblem problem;
+  induce::InductionProblem problem;
   std::vector<Sequence> local;
   for (const Sequence& d : demos) {
     Sequence l;
@@ -363,41 +363,41 @@ Induced induce_task(const Task& task, std::span<const Sequence> demos,
     local.push_back(std::move(l));
   }
   problem.corpus = grammar::Corpus::from(local);
-  problem.relation = grammar::ConnectivityRelation::everything(problem.alphabet.size());
-  const grammar::InduceResult r = grammar::induce(problem, options);
+  problem.relation = induce::ConnectivityRelation::everything(problem.alphabet.size());
+  const induce::InduceResult r = induce::induce(problem, options);
   Induced out{r.best_dedup.grammar, r.best_score.log_probs};
   for (auto& rule : out.grammar.rules)
     for (Rhs& rhs : rule)
       for (Sym& s : rhs)
-        if (!grammar::is_nonterminal_sym(s)) s = to_task[s];
+        if (!induce::is_nonterminal_sym(s)) s = to_task[s];
   return out;
 }
 
 namespace {
 
 /// `grammar` fitted (EM) and scored on `demos` over the task's alphabet, default η.
-grammar::Score fitted_score(const Task& task, std::span<const Sequence> demos,
-                            const grammar::InductionGrammar& grammar) {
-  grammar::InductionProblem problem;
+induce::Score fitted_score(const Task& task, std::span<const Sequence> demos,
+                           const induce::InductionGrammar& grammar) {
+  induce::InductionProblem problem;
   problem.alphabet = task.alphabet;
   problem.corpus = grammar::Corpus::from(demos);
-  problem.relation = grammar::ConnectivityRelation::everything(problem.alphabet.size());
-  grammar::Scorer scorer(problem, grammar::PriorParams{});
+  problem.relation = induce::ConnectivityRelation::everything(problem.alphabet.size());
+  induce::Scorer scorer(problem, induce::PriorParams{});
   return scorer.score(grammar);
 }
 
 }  // namespace
 
 Induced fit(const Task& task, std::span<const Sequence> demos,
-            const grammar::InductionGrammar& grammar) {
-  const grammar::Score s = fitted_score(task, demos, grammar);
+            const induce::InductionGrammar& grammar) {
+  const induce::Score s = fitted_score(task, demos, grammar);
   if (!s.valid) throw std::invalid_argument("suite: the grammar does not generate the demos");
-  return {grammar::dedup(grammar).grammar, s.log_probs};
+  return {induce::dedup(grammar).grammar, s.log_probs};
 }
 
 double fitted_log_posterior(const Task& task, std::span<const Sequence> demos,
-                            const grammar::InductionGrammar& grammar, grammar::PriorKind prior) {
-  const grammar::Score s = fitted_score(task, demos, grammar);
+                            const induce::InductionGrammar& grammar, induce::PriorKind prior) {
+  const induce::Score s = fitted_score(task, demos, grammar);
   return s.valid ? s.log_posterior(prior) : -std::numeric_limits<double>::infinity();
 }
 

@@ -8,7 +8,7 @@
 //
 //   for (const suite::Task& task : suite::make_suite(1)) {
 //     const auto demos = suite::sample_demonstrations(task, 20, seed);
-//     const suite::Induced g = suite::induce_task(task, demos, grammar::InduceOptions{});
+//     const suite::Induced g = suite::induce_task(task, demos, induce::InduceOptions{});
 //     const suite::Metrics m = suite::evaluate(task, demos, g, seed);
 //   }
 //
@@ -52,7 +52,7 @@ struct Task {
   std::string name;  ///< "<family>-<k>", unique in the suite
   Family family = Family::Exclusive;
   std::vector<std::string> alphabet;  ///< the primitives, "a", "b", … in order of use
-  grammar::InductionGrammar truth;    ///< no duplicate productions; rule 0 = START
+  induce::InductionGrammar truth;     ///< no duplicate productions; rule 0 = START
   std::vector<double> log_probs;      ///< ln ρ of every production of `truth`, rule-major
   std::vector<std::string> names;     ///< a readable name per non-terminal of `truth`
   /// The sub-tasks: every non-terminal of `truth` other than START (structure metric).
@@ -75,11 +75,11 @@ std::vector<Sequence> sample_demonstrations(const Task& task, std::size_t n, std
 
 /// An induced grammar over the task's alphabet, with ln ρ of its productions (rule-major).
 struct Induced {
-  grammar::InductionGrammar grammar;  ///< deduplicated
+  induce::InductionGrammar grammar;  ///< deduplicated
   std::vector<double> log_probs;
 };
 
-/// An induced grammar as mpg source, with the inducer's names (grammar::nonterminal_names) and
+/// An induced grammar as mpg source, with the inducer's names (induce::nonterminal_names) and
 /// the `use` lines, library and keywords of `skeleton` (its name is the task's).
 std::string induced_source(const Task& task, const Induced& induced,
                            const ir::ProgramSkeleton& skeleton = {});
@@ -87,19 +87,19 @@ std::string induced_source(const Task& task, const Induced& induced,
 /// Runs the inducer as `mpgc induce` does with no library: the alphabet is the demonstrated
 /// terminals in order of first appearance, then the result is mapped back to task.alphabet.
 Induced induce_task(const Task& task, std::span<const Sequence> demos,
-                    const grammar::InduceOptions& options);
+                    const induce::InduceOptions& options);
 
 /// ρ of `grammar` (deduplicated, over task.alphabet) re-estimated by EM on `demos`, as the
 /// inducer's Scorer does; the grammar must generate every demonstration.
 Induced fit(const Task& task, std::span<const Sequence> demos,
-            const grammar::InductionGrammar& grammar);
+            const induce::InductionGrammar& grammar);
 
 /// ln p(D|G) + ln p(G) of `grammar` (over task.alphabet) on `demos` under `prior`, ρ fitted by
 /// EM as the inducer's Scorer does (nats); −∞ when it does not generate every demonstration.
 /// The induced grammar and the truth are compared with it ("posterior ≥ truth's").
 double fitted_log_posterior(const Task& task, std::span<const Sequence> demos,
-                            const grammar::InductionGrammar& grammar,
-                            grammar::PriorKind prior = grammar::PriorKind::Description);
+                            const induce::InductionGrammar& grammar,
+                            induce::PriorKind prior = induce::PriorKind::Description);
 
 /// L_k: the longest run of every repetition rule k (UNITS → UNIT UNITS | UNIT) in the truth's
 /// trees of `demos`; 1 for a repetition they never run.
@@ -167,17 +167,17 @@ Metrics evaluate(const Task& task, std::span<const Sequence> demos, const Induce
 /// whose productions pass `max_strings` partial concatenations, or that uses a saturated one:
 /// saturation only ever makes two languages compare unequal).
 struct BoundedLanguage {
-  std::vector<grammar::Rhs> strings;  ///< sorted, distinct
+  std::vector<induce::Rhs> strings;  ///< sorted, distinct
   bool saturated = false;
 };
-std::vector<BoundedLanguage> bounded_languages(const grammar::InductionGrammar& grammar,
+std::vector<BoundedLanguage> bounded_languages(const induce::InductionGrammar& grammar,
                                                std::size_t bound, std::size_t max_strings);
 
 /// True when non-terminal `a` of `ga` and `b` of `gb` have the same strings of at most `bound`
 /// terminals (both unsaturated at `max_strings`). Equal languages always pass; unequal ones pass
 /// only when they differ on longer strings alone.
-bool bounded_equal(const grammar::InductionGrammar& ga, std::uint32_t a,
-                   const grammar::InductionGrammar& gb, std::uint32_t b, std::size_t bound,
+bool bounded_equal(const induce::InductionGrammar& ga, std::uint32_t a,
+                   const induce::InductionGrammar& gb, std::uint32_t b, std::size_t bound,
                    std::size_t max_strings);
 
 /// Medians and worst decile of a column (the table's summary). NaNs are skipped.

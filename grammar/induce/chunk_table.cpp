@@ -4,7 +4,7 @@
 
 #include <algorithm>
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 namespace {
 
@@ -64,4 +64,4 @@ std::size_t ChunkTable::bytes() const {
          hashes_.capacity() * sizeof(std::uint64_t) + slots_.capacity() * sizeof(std::uint32_t);
 }
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

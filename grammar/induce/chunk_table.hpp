@@ -14,7 +14,7 @@
 
 #include "grammar/induce/induce_grammar.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 /// Distinct strings in insertion order; entry i is a span of its symbols.
 class ChunkTable {
@@ -46,4 +46,4 @@ class ChunkTable {
   std::vector<std::uint32_t> slots_;     ///< entry + 1, or 0 when empty; a power of two
 };
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

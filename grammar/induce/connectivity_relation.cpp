@@ -5,7 +5,7 @@
 
 #include <algorithm>
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 ConnectivityRelation ConnectivityRelation::everything(std::size_t alphabet_size) {
   ConnectivityRelation r;
@@ -107,4 +107,4 @@ std::vector<std::vector<std::uint64_t>> merge_signatures(const InductionGrammar&
   return sig;
 }
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

@@ -11,7 +11,7 @@
 
 #include "grammar/induce/induce_grammar.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 /// Which terminal may follow which, per category. Terminals are alphabet indices.
 struct ConnectivityRelation {
@@ -51,4 +51,4 @@ BoundarySets boundary_sets(const InductionGrammar& grammar, const ConnectivityRe
 std::vector<std::vector<std::uint64_t>> merge_signatures(const InductionGrammar& grammar,
                                                          const ConnectivityRelation& relation);
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

@@ -10,7 +10,7 @@
 #include "grammar/earley.hpp"
 #include "grammar/induce/induce_report.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 namespace {
 
@@ -141,7 +141,7 @@ void prune_declarations(ir::Program& p, const std::vector<ir::SymbolId>& ids,
 
 }  // namespace
 
-std::vector<std::size_t> uncovered(const InductionGrammar& grammar, const Corpus& corpus,
+std::vector<std::size_t> uncovered(const InductionGrammar& grammar, const grammar::Corpus& corpus,
                                    std::size_t alphabet_size) {
   std::vector<std::size_t> out;
   const CanonicalGrammar c = canonicalize(grammar);
@@ -157,14 +157,14 @@ std::vector<std::size_t> uncovered(const InductionGrammar& grammar, const Corpus
   std::vector<ir::SymbolId> ids;
   for (std::size_t k = 0; k < c.grammar.rules.size(); ++k)
     ids.push_back(symbols.intern(numbered('N', k), ir::SymbolKind::NonTerminal));
-  auto compiled = CompiledGrammar::compile(symbols, to_ir(dedup(c.grammar).grammar, ids));
-  ParseWorkspace& ws = thread_workspace();
+  auto compiled = grammar::CompiledGrammar::compile(symbols, to_ir(dedup(c.grammar).grammar, ids));
+  grammar::ParseWorkspace& ws = grammar::thread_workspace();
   for (std::size_t i = 0; i < corpus.sequences.size(); ++i)
-    if (!compiled || !parse(*compiled, corpus.sequences[i], ws).ok) out.push_back(i);
+    if (!compiled || !grammar::parse(*compiled, corpus.sequences[i], ws).ok) out.push_back(i);
   return out;
 }
 
-InductionGrammar extend_grammar(const InductionGrammar& grammar, const Corpus& corpus,
+InductionGrammar extend_grammar(const InductionGrammar& grammar, const grammar::Corpus& corpus,
                                 std::size_t alphabet_size) {
   InductionGrammar g = canonicalize(grammar).grammar;
   for (std::size_t i : uncovered(grammar, corpus, alphabet_size)) {
@@ -318,4 +318,4 @@ ir::Program rebuild_program(const ir::Program& from, std::span<const ir::SymbolI
   return p;
 }
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

@@ -15,20 +15,20 @@
 #include "grammar/induce/induce_grammar.hpp"
 #include "ir/program.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 /// "No counterpart" in a Carried map.
 inline constexpr std::uint32_t kNoOrigin = UINT32_MAX;
 
 /// Indices (into corpus.sequences) of the distinct demonstrations that `grammar` does not
 /// generate. Terminal t of the corpus is alphabet index t; `alphabet_size` is |A|.
-std::vector<std::size_t> uncovered(const InductionGrammar& grammar, const Corpus& corpus,
+std::vector<std::size_t> uncovered(const InductionGrammar& grammar, const grammar::Corpus& corpus,
                                    std::size_t alphabet_size);
 
 /// The start grammar of an incremental induction: `grammar` (unreachable rules dropped) with, for
 /// every demonstration d it does not generate, START → N_d and N_d → d added (Table 3 for the
 /// new demonstrations only), so that it generates the whole corpus.
-InductionGrammar extend_grammar(const InductionGrammar& grammar, const Corpus& corpus,
+InductionGrammar extend_grammar(const InductionGrammar& grammar, const grammar::Corpus& corpus,
                                 std::size_t alphabet_size);
 
 /// Where each part of an induced grammar `out` came from in the grammar `from` it started from.
@@ -75,4 +75,4 @@ ir::Program rebuild_program(const ir::Program& from, std::span<const ir::SymbolI
                             std::span<const std::string> alphabet,
                             std::span<const std::string> fresh_names);
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

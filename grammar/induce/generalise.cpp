@@ -4,7 +4,7 @@
 
 #include <algorithm>
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 namespace {
 
@@ -143,4 +143,4 @@ std::optional<InductionGrammar> apply_factor(const InductionGrammar& grammar, st
   return g;
 }
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

@@ -12,7 +12,7 @@
 
 #include "grammar/induce/induce_grammar.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 /// repeat(x): a new non-terminal P -> x P | x (the language x⁺). Every maximal run x^k with
 /// k ≥ 2 in a production is replaced by P; with `all_runs`, so is every run with k = 1 in the
@@ -35,4 +35,4 @@ std::optional<InductionGrammar> absorb_repetitions(const InductionGrammar& gramm
 /// Every symbol that occurs twice in a row in some production (the domain of repeat).
 std::vector<Sym> repeat_domain(const InductionGrammar& grammar);
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

@@ -22,7 +22,7 @@
 #include "grammar/induce/run_folding.hpp"
 #include "grammar/inside_outside.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 namespace {
 
@@ -103,16 +103,16 @@ Score Scorer::score_impl(const InductionGrammar& grammar, bool fit,
   }
   const ir::Grammar irg =
       to_ir(d.grammar, nonterminal_ids_, fit ? std::span<const double>{} : log_probs);
-  auto compiled = CompiledGrammar::compile(symbols_, irg);
+  auto compiled = grammar::CompiledGrammar::compile(symbols_, irg);
   if (!compiled) return s;
   std::vector<double> counts;
   double ll = 0.0;
   if (fit) {
-    EmOptions em_options;
+    grammar::EmOptions em_options;
     em_options.parallel = false;
     // The first E-step tells an unambiguous grammar (EM ends there) from an ambiguous one.
     if (stop_if_ambiguous) em_options.max_iterations = 1;
-    auto em = reestimate(*compiled, problem_->corpus, em_options);
+    auto em = grammar::reestimate(*compiled, problem_->corpus, em_options);
     if (!em) return s;
     s.ambiguous = !em->unambiguous;
     if (stop_if_ambiguous && s.ambiguous) return s;
@@ -123,11 +123,11 @@ Score Scorer::score_impl(const InductionGrammar& grammar, bool fit,
   }
   if (counts.empty()) {
     counts.assign(compiled->production_count(), 0.0);
-    ParseWorkspace& ws = thread_workspace();
-    const Corpus& corpus = problem_->corpus;
+    grammar::ParseWorkspace& ws = grammar::thread_workspace();
+    const grammar::Corpus& corpus = problem_->corpus;
     for (std::size_t i = 0; i < corpus.sequences.size(); ++i) {
-      const ParseResult r = expected_counts(*compiled, corpus.sequences[i], ws,
-                                            static_cast<double>(corpus.counts[i]), counts);
+      const grammar::ParseResult r = grammar::expected_counts(
+          *compiled, corpus.sequences[i], ws, static_cast<double>(corpus.counts[i]), counts);
       if (!r.ok) return s;
       s.ambiguous = s.ambiguous || r.parse_count != 1;
       ll += static_cast<double>(corpus.counts[i]) * r.log_prob;
@@ -171,8 +171,8 @@ InduceOptions paper_options() {
 
 std::uint64_t chain_seed(std::uint64_t seed, int chain) {
   std::uint64_t state = seed * 0x9e3779b97f4a7c15ull + static_cast<std::uint64_t>(chain) + 1;
-  splitmix64(state);
-  return splitmix64(state);
+  grammar::splitmix64(state);
+  return grammar::splitmix64(state);
 }
 
 ProposalProbs proposal_probs(ProposalMode mode, const OpWeights& w, const CanonicalGrammar& cur,
@@ -382,7 +382,7 @@ void prefer_folded_runs(const InductionProblem& problem, const InduceOptions& op
 
 ChainResult run_chain(const InductionProblem& problem, const InduceOptions& options, int chain) {
   ChainResult result;
-  Rng rng(chain_seed(options.seed, chain));
+  grammar::Rng rng(chain_seed(options.seed, chain));
   Scorer scorer(problem, chain_eta(options, chain));
   const std::size_t alphabet = problem.alphabet.size();
   const OpWeights& w = options.proposal.weights;
@@ -582,4 +582,4 @@ InduceResult induce(const InductionProblem& given, const InduceOptions& options)
   return out;
 }
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

@@ -21,13 +21,13 @@
 #include "grammar/induce/operators.hpp"
 #include "grammar/induce/prior.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 /// What to induce from: the terminal alphabet A, the demonstrations over it (terminal t is
 /// alphabet index t) and the connectivity relation.
 struct InductionProblem {
   std::vector<std::string> alphabet;
-  Corpus corpus;
+  grammar::Corpus corpus;
   ConnectivityRelation relation;  ///< ConnectivityRelation::everything() without a library
   /// Where every chain starts: empty for Table 3's initial grammar, else a grammar that
   /// generates the corpus (`--from`: extend_grammar of extend.hpp).
@@ -236,4 +236,4 @@ std::pair<double, double> log_prior_eta_R_integrated(double log_prior, std::size
 /// The per-chain seed: splitmix64 of (seed, chain).
 std::uint64_t chain_seed(std::uint64_t seed, int chain);
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

@@ -12,7 +12,7 @@
 
 #include "grammar/induce/induce_report.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 namespace {
 
 /// The search options after the mode: chunk, schedule and tie-break by name.
@@ -119,7 +119,7 @@ InductionProblem make_problem(const ir::SymbolTable& symbols, std::span<const ir
   InductionProblem problem;
   for (std::size_t i = 0; i < symbols.size(); ++i)
     problem.alphabet.push_back(symbols.name(static_cast<ir::SymbolId>(i)));
-  problem.corpus = Corpus::from(demos);
+  problem.corpus = grammar::Corpus::from(demos);
   problem.relation = ConnectivityRelation::everything(problem.alphabet.size());
   return problem;
 }
@@ -214,4 +214,4 @@ Expected<Score> score_program(const ir::SymbolTable& symbols, const ir::Grammar&
   return scorer.score(*g, fit, log_probs);
 }
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

@@ -15,7 +15,7 @@
 #include "ir/demos.hpp"
 #include "ir/program.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 /// "merge=1,split=1,chunk=2,insert=2" → η_op (Eq. 16); nullopt for an unknown operator, a
 /// missing '=' or a weight that is negative or not finite.
@@ -83,4 +83,4 @@ Expected<Score> score_program(const ir::SymbolTable& symbols, const ir::Grammar&
                               std::span<const ir::Sequence> demos, const PriorParams& eta,
                               bool fit);
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

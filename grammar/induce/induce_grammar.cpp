@@ -11,7 +11,7 @@
 
 #include "util/mix.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 namespace {
 
@@ -220,7 +220,7 @@ bool is_valid(const InductionGrammar& grammar, std::size_t alphabet_size) {
   return true;
 }
 
-InductionGrammar initial_grammar(const Corpus& corpus) {
+InductionGrammar initial_grammar(const grammar::Corpus& corpus) {
   InductionGrammar g;
   g.rules.resize(1 + corpus.sequences.size());
   for (std::size_t i = 0; i < corpus.sequences.size(); ++i) {
@@ -297,18 +297,17 @@ Expected<InductionGrammar> from_ir(const ir::SymbolTable& symbols, const ir::Gra
   return g;
 }
 
-std::optional<CompiledGrammar> compile_induction_grammar(const InductionGrammar& grammar,
-                                                         std::size_t alphabet,
-                                                         std::span<const double> log_probs) {
+std::optional<grammar::CompiledGrammar> compile_induction_grammar(
+    const InductionGrammar& grammar, std::size_t alphabet, std::span<const double> log_probs) {
   ir::SymbolTable symbols;
   for (std::size_t t = 0; t < alphabet; ++t)
     symbols.intern(fmt::format("t{}", t), ir::SymbolKind::Terminal);
   std::vector<ir::SymbolId> ids;
   for (std::size_t k = 0; k < grammar.rules.size(); ++k)
     ids.push_back(symbols.intern(fmt::format("N{}", k), ir::SymbolKind::NonTerminal));
-  auto c = CompiledGrammar::compile(symbols, to_ir(grammar, ids, log_probs));
+  auto c = grammar::CompiledGrammar::compile(symbols, to_ir(grammar, ids, log_probs));
   if (!c) return std::nullopt;
   return std::move(*c);
 }
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

@@ -15,7 +15,7 @@
 #include "grammar/expected.hpp"
 #include "ir/grammar.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 /// A symbol of an InductionGrammar: a terminal index t (into the alphabet) or a non-terminal
 /// index k with the top bit set.
@@ -83,7 +83,7 @@ bool is_valid(const InductionGrammar& grammar, std::size_t alphabet_size);
 
 /// Table 3: START → one non-terminal per distinct demonstration (ρ = relative frequency),
 /// each producing its sequence. Sequences are terminal indices into the alphabet.
-InductionGrammar initial_grammar(const Corpus& corpus);
+InductionGrammar initial_grammar(const grammar::Corpus& corpus);
 
 /// Number of occurrences N_A of non-terminal `k` across all productions, its own included.
 std::size_t occurrences(const InductionGrammar& grammar, std::uint32_t k);
@@ -97,9 +97,8 @@ ir::Grammar to_ir(const InductionGrammar& grammar, std::span<const ir::SymbolId>
 /// `grammar` compiled for the parser over `alphabet` terminals named t0, t1, … (terminal t is
 /// symbol t) and non-terminals N0, N1, …, with ρ = `log_probs` (rule-major) or uniform;
 /// nullopt when it does not compile.
-std::optional<CompiledGrammar> compile_induction_grammar(const InductionGrammar& grammar,
-                                                         std::size_t alphabet,
-                                                         std::span<const double> log_probs = {});
+std::optional<grammar::CompiledGrammar> compile_induction_grammar(
+    const InductionGrammar& grammar, std::size_t alphabet, std::span<const double> log_probs = {});
 
 /// Converts an ir grammar to the compact form: terminals by name into `alphabet`, START first,
 /// then the other non-terminals in rule order. `log_probs` (if given) receives ln ρ of every
@@ -109,4 +108,4 @@ Expected<InductionGrammar> from_ir(const ir::SymbolTable& symbols, const ir::Gra
                                    std::span<const std::string> alphabet,
                                    std::vector<double>* log_probs = nullptr);
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

@@ -11,7 +11,7 @@
 #include "grammar/induce/generalise.hpp"
 #include "grammar/induce/induce_report.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 std::optional<InductionGrammar> apply_shift(const InductionGrammar& grammar, const Shift& sh) {
   const std::uint32_t k = sh.k;
@@ -234,4 +234,4 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
   return out;
 }
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

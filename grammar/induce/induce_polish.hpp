@@ -10,7 +10,7 @@
 
 #include "grammar/induce/induce.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 /// A boundary shift of non-terminal k: one symbol moves across one end of k.
 ///   extend right: every occurrence of k is followed by the same symbol x; x is removed after
@@ -80,4 +80,4 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
                     const CanonicalGrammar& start, TieBreak tie, const Frames& frames,
                     const PolishOptions& options = {});
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

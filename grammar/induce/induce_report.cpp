@@ -10,7 +10,7 @@
 #include <set>
 #include <sstream>
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 std::vector<std::optional<std::set<Rhs>>> finite_languages(const InductionGrammar& grammar,
                                                            std::size_t max_strings,
@@ -114,4 +114,4 @@ std::size_t longest_production(const InductionGrammar& grammar) {
   return m;
 }
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

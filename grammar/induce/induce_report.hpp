@@ -11,7 +11,7 @@
 
 #include "grammar/induce/induce.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 /// Readable, unique names for the non-terminals of a (canonical, deduplicated) grammar: START
 /// for rule 0, otherwise derived from what each produces (docs/induction.md, "Names"). Equal
@@ -43,4 +43,4 @@ int complete_actions(const InductionGrammar& grammar, const ConnectivityRelation
 /// Longest production |r| of the grammar (symbols).
 std::size_t longest_production(const InductionGrammar& grammar);
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

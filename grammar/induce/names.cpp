@@ -15,7 +15,7 @@
 
 #include "grammar/induce/induce_report.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 namespace {
 
@@ -401,4 +401,4 @@ std::vector<std::string> nonterminal_names(const InductionGrammar& grammar,
   return names;
 }
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

@@ -8,11 +8,11 @@
 #include <cmath>
 #include <limits>
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 namespace {
 
-std::size_t uniform_index(Rng& rng, std::size_t n) {
+std::size_t uniform_index(grammar::Rng& rng, std::size_t n) {
   const auto i = static_cast<std::size_t>(rng.uniform() * static_cast<double>(n));
   return i < n ? i : n - 1;
 }
@@ -100,13 +100,13 @@ bool Frames::episode_shaped(std::span<const Sym> y) const {
          ends[y.back()] != 0;
 }
 
-Frames frequent_frames(const Corpus& corpus, std::size_t alphabet_size) {
+Frames frequent_frames(const grammar::Corpus& corpus, std::size_t alphabet_size) {
   Frames f;
   f.alphabet = alphabet_size;
   f.frequent.assign(alphabet_size * alphabet_size, 0);
   f.begins.assign(alphabet_size, 0);
   f.ends.assign(alphabet_size, 0);
-  for (const Sequence& s : corpus.sequences) {
+  for (const grammar::Sequence& s : corpus.sequences) {
     if (s.empty()) continue;
     if (s.front() < alphabet_size) f.begins[s.front()] = 1;
     if (s.back() < alphabet_size) f.ends[s.back()] = 1;
@@ -114,7 +114,7 @@ Frames frequent_frames(const Corpus& corpus, std::size_t alphabet_size) {
   // The first filler seen per frame (UINT32_MAX: none yet); a second distinct one makes it
   // frequent.
   std::vector<Sym> filler(alphabet_size * alphabet_size, UINT32_MAX);
-  for (const Sequence& s : corpus.sequences)
+  for (const grammar::Sequence& s : corpus.sequences)
     for (std::size_t i = 0; i + 2 < s.size(); ++i) {
       if (s[i] >= alphabet_size || s[i + 2] >= alphabet_size) continue;
       const std::size_t key = s[i] * alphabet_size + s[i + 2];
@@ -333,7 +333,7 @@ double log_split_assignment(std::size_t productions, std::size_t occurrences) {
 }
 
 Move sample_move(const InductionGrammar& grammar, const Domains& domains,
-                 const ProposalOptions& options, Rng& rng) {
+                 const ProposalOptions& options, grammar::Rng& rng) {
   double total = 0.0;
   for (Op o : kOps)
     if (domains.size(o) > 0) total += options.weights[o];
@@ -456,4 +456,4 @@ double exact_log_move_prob(const InductionGrammar& grammar, const Domains& domai
   return total;
 }
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

@@ -17,7 +17,7 @@
 #include "grammar/induce/induce_grammar.hpp"
 #include "grammar/sampler.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 /// ln 0 (nats), shared by the operators and the chains (one definition for unity builds).
 inline constexpr double kNegInf = -std::numeric_limits<double>::infinity();
@@ -65,7 +65,7 @@ struct Frames {
   /// demonstration: a unit shaped like a whole task (a turn from home to home).
   [[nodiscard]] bool episode_shaped(std::span<const Sym> y) const;
 };
-Frames frequent_frames(const Corpus& corpus, std::size_t alphabet_size);
+Frames frequent_frames(const grammar::Corpus& corpus, std::size_t alphabet_size);
 /// Whether r = a y b with a, b terminals forming a frequent frame (y any symbol).
 bool is_frame_instance(std::span<const Sym> r, const Frames& frames);
 
@@ -119,7 +119,7 @@ double log_split_assignment(std::size_t productions, std::size_t occurrences);
 /// Draws op' by Eq. 16, then an element of Ω_op' (chunk by q_chunk, the rest uniformly) and, for
 /// split, a uniform assignment with both sides non-empty. Requires some non-empty domain.
 Move sample_move(const InductionGrammar& grammar, const Domains& domains,
-                 const ProposalOptions& options, Rng& rng);
+                 const ProposalOptions& options, grammar::Rng& rng);
 
 /// ln q_op(G'|G) of Eq. 17-20 for this very move (without p(op|G)), by formula.
 double log_move_prob(const InductionGrammar& grammar, const Domains& domains, const Move& move);
@@ -131,4 +131,4 @@ double exact_log_move_prob(const InductionGrammar& grammar, const Domains& domai
                            std::uint64_t target_hash, std::uint32_t split_hint = UINT32_MAX,
                            std::size_t max_split_bits = 16);
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

@@ -15,12 +15,12 @@
 #include "grammar/induce/regular_candidates.hpp"
 #include "grammar/inside_outside.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 InductionProblem without_sequences(const InductionProblem& problem,
                                    std::span<const std::size_t> drop) {
   InductionProblem out = problem;
-  out.corpus = Corpus{};
+  out.corpus = grammar::Corpus{};
   for (std::size_t i = 0; i < problem.corpus.sequences.size(); ++i)
     if (std::find(drop.begin(), drop.end(), i) == drop.end())
       out.corpus.add(problem.corpus.sequences[i], problem.corpus.counts[i]);
@@ -36,9 +36,9 @@ InduceResult induce_without(const InductionProblem& problem, std::span<const Out
   return induce(rest, options);
 }
 
-std::vector<std::size_t> first_copies(std::span<const Sequence> demonstrations) {
+std::vector<std::size_t> first_copies(std::span<const grammar::Sequence> demonstrations) {
   std::vector<std::size_t> out;
-  std::set<Sequence> seen;
+  std::set<grammar::Sequence> seen;
   for (std::size_t i = 0; i < demonstrations.size(); ++i)
     if (seen.insert(demonstrations[i]).second) out.push_back(i);
   return out;
@@ -48,7 +48,7 @@ std::vector<Outlier> leave_one_out(const InductionProblem& problem, const Induct
                                    std::span<const double> log_probs) {
   std::vector<Outlier> out;
   const std::size_t alphabet = problem.alphabet.size();
-  const Corpus& corpus = problem.corpus;
+  const grammar::Corpus& corpus = problem.corpus;
   auto compiled = compile_induction_grammar(grammar, alphabet, log_probs);
   if (!compiled) return out;
   // The productions each distinct demonstration's Viterbi tree uses (expected counts of the
@@ -56,9 +56,10 @@ std::vector<Outlier> leave_one_out(const InductionProblem& problem, const Induct
   const std::size_t np = compiled->production_count();
   std::vector<std::vector<double>> uses(corpus.distinct(), std::vector<double>(np, 0.0));
   std::vector<double> log_p(corpus.distinct(), -INFINITY);
-  ParseWorkspace ws;
+  grammar::ParseWorkspace ws;
   for (std::size_t i = 0; i < corpus.distinct(); ++i) {
-    const ParseResult r = expected_counts(*compiled, corpus.sequences[i], ws, 1.0, uses[i]);
+    const grammar::ParseResult r =
+        grammar::expected_counts(*compiled, corpus.sequences[i], ws, 1.0, uses[i]);
     if (!r.ok) return out;  // the grammar does not generate the corpus: nothing to say
     log_p[i] = r.log_prob;
   }
@@ -77,9 +78,9 @@ std::vector<Outlier> leave_one_out(const InductionProblem& problem, const Induct
     if (!g_rest) continue;
     const std::size_t drop[] = {i};
     const InductionProblem remaining = without_sequences(problem, drop);
-    if (!reestimate(*g_rest, remaining.corpus)) continue;  // it lost another demonstration
-    const Sequence& d = corpus.sequences[i];
-    const double without = parse(*g_rest, d, ws).log_prob;
+    if (!grammar::reestimate(*g_rest, remaining.corpus)) continue;  // it lost another demonstration
+    const grammar::Sequence& d = corpus.sequences[i];
+    const double without = grammar::parse(*g_rest, d, ws).log_prob;
     const double chance =
         -static_cast<double>(d.size() + 1) * std::log(static_cast<double>(alphabet + 1));
     if (!(without < chance)) continue;
@@ -88,4 +89,4 @@ std::vector<Outlier> leave_one_out(const InductionProblem& problem, const Induct
   return out;
 }
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

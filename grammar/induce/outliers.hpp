@@ -9,7 +9,7 @@
 
 #include "grammar/induce/induce.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 /// One outlying distinct demonstration of the corpus.
 struct Outlier {
@@ -43,6 +43,6 @@ InduceResult induce_without(const InductionProblem& problem, std::span<const Out
 
 /// For each distinct demonstration (Corpus::from's order of first appearance), the index in
 /// `demonstrations` of its first copy: what a caller needs to name its line.
-std::vector<std::size_t> first_copies(std::span<const Sequence> demonstrations);
+std::vector<std::size_t> first_copies(std::span<const grammar::Sequence> demonstrations);
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 namespace {
 
@@ -153,4 +153,4 @@ std::array<double, kPriorCount> log_priors(const InductionGrammar& grammar,
   return out;
 }
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

@@ -11,7 +11,7 @@
 
 #include "grammar/induce/induce_grammar.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 /// The priors. GrammarPoisson is the paper's (Eq. 13); GeometricPoisson replaces the
 /// arithmetic mean of γ over the rules by the geometric mean.
@@ -65,4 +65,4 @@ std::array<double, kPriorCount> log_priors(const InductionGrammar& grammar,
                                            std::size_t alphabet_size, const PriorParams& params,
                                            std::span<const double> counts = {});
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

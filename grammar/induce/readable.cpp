@@ -4,7 +4,7 @@
 
 #include <algorithm>
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 namespace {
 
@@ -120,4 +120,4 @@ InductionGrammar readable(const InductionGrammar& grammar, const Frames& frames)
   return canonicalize(g).grammar;
 }
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

@@ -7,7 +7,7 @@
 #include "grammar/induce/induce_grammar.hpp"
 #include "grammar/induce/operators.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 /// Four language-preserving rewrites of a deduplicated grammar:
 ///   1. a repetition X → U X | U (or X → X U | U) whose unit U has ≥ 2 symbols gets the unit as
@@ -25,4 +25,4 @@ namespace mpg::grammar {
 /// production).
 InductionGrammar readable(const InductionGrammar& grammar, const Frames& frames);
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

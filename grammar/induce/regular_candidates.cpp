@@ -8,7 +8,7 @@
 
 #include "grammar/induce/run_folding.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 namespace {
 
@@ -168,7 +168,8 @@ std::optional<InductionGrammar> regex_grammar(RegexStore& store, std::uint32_t r
   return RegexGrammarBuilder(store, max_productions).build(re);
 }
 
-std::vector<InductionGrammar> regular_candidates(const Corpus& corpus, std::size_t alphabet_size) {
+std::vector<InductionGrammar> regular_candidates(const grammar::Corpus& corpus,
+                                                 std::size_t alphabet_size) {
   std::vector<InductionGrammar> out;
   std::vector<std::uint64_t> seen;
   // Nested futures of 1, 2 and 3 symbols, then equal ones of 1 and 2, then nested ones of 1
@@ -216,4 +217,4 @@ InductionGrammar without_unused(const InductionGrammar& grammar, std::span<const
   return canonicalize(g).grammar;
 }
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

@@ -14,7 +14,7 @@
 #include "grammar/induce/induce_grammar.hpp"
 #include "grammar/induce/state_merging.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 /// The grammar of expression `re` of `store`: START's productions are the alternatives of `re`,
 /// every other union is a choice non-terminal (shared when the same union occurs twice), x* in a
@@ -27,10 +27,11 @@ std::optional<InductionGrammar> regex_grammar(RegexStore& store, std::uint32_t r
 /// The distinct candidates of the merged automata with nested futures of k = 1, 2, 3 symbols and
 /// equal futures of k = 1, 2 (StateMergeOptions), canonical, before fitting. The demonstrations are
 /// in the language of each.
-std::vector<InductionGrammar> regular_candidates(const Corpus& corpus, std::size_t alphabet_size);
+std::vector<InductionGrammar> regular_candidates(const grammar::Corpus& corpus,
+                                                 std::size_t alphabet_size);
 
 /// `grammar` without the productions whose expected use in D is zero (`usage`, per production
 /// in rule-major order, as Score::usage), and without the rules that become unreachable.
 InductionGrammar without_unused(const InductionGrammar& grammar, std::span<const double> usage);
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

@@ -6,12 +6,12 @@
 #include <algorithm>
 #include <set>
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 namespace {
 
 // The neighbour of a demonstration's first and last symbol.
-constexpr Sym kRunBoundary = kNone;
+constexpr Sym kRunBoundary = grammar::kNone;
 
 bool unit_at(const Rhs& s, std::size_t i, const Rhs& unit) {
   return i + unit.size() <= s.size() &&
@@ -107,7 +107,8 @@ bool RunFolding::consecutive_counts() const {
   return false;
 }
 
-std::optional<RunFolding> fold_runs(const Corpus& corpus, std::size_t max_unit, int max_folds) {
+std::optional<RunFolding> fold_runs(const grammar::Corpus& corpus, std::size_t max_unit,
+                                    int max_folds) {
   std::vector<Rhs> seqs(corpus.sequences.begin(), corpus.sequences.end());
   RunFolding out;
   out.grammar.rules.emplace_back();  // START
@@ -131,4 +132,4 @@ std::optional<RunFolding> fold_runs(const Corpus& corpus, std::size_t max_unit, 
   return out;
 }
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

@@ -14,7 +14,7 @@
 #include "grammar/corpus.hpp"
 #include "grammar/induce/induce_grammar.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 /// One fold: the unit (a string over terminals and earlier folds' repetitions) and the run
 /// counts it was shown in, one per folded occurrence.
@@ -39,7 +39,7 @@ struct RunFolding {
 /// demonstration's start and end count as neighbours); every other occurrence of a unit of two
 /// or more symbols becomes its unit symbol X. nullopt when no demonstration has a
 /// unit twice in a row. Every demonstration is in the language of the result.
-std::optional<RunFolding> fold_runs(const Corpus& corpus, std::size_t max_unit = 8,
+std::optional<RunFolding> fold_runs(const grammar::Corpus& corpus, std::size_t max_unit = 8,
                                     int max_folds = 16);
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

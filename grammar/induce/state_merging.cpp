@@ -9,7 +9,7 @@
 #include <map>
 #include <set>
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 // ---------------------------------------------------------------------------------------------
 // RegexStore
@@ -145,9 +145,9 @@ using Tails = std::vector<Tail>;  // sorted, distinct
 class MergedAutomaton {
  public:
   // The prefix-tree acceptor of the distinct demonstrations; false beyond max_states states.
-  bool build(const Corpus& corpus, std::size_t max_states) {
+  bool build(const grammar::Corpus& corpus, std::size_t max_states) {
     add_state();
-    for (const Sequence& d : corpus.sequences) {
+    for (const grammar::Sequence& d : corpus.sequences) {
       std::uint32_t s = 0;
       for (const ir::SymbolId t : d) {
         auto it = next_[s].find(t);
@@ -275,9 +275,9 @@ std::optional<Tail> shortest_path(MergedAutomaton& m, std::uint32_t from, std::u
 }
 
 // Whether u u occurs in some demonstration: the evidence that a loop over u repeats.
-bool repeated_in(const Corpus& corpus, const Tail& u) {
+bool repeated_in(const grammar::Corpus& corpus, const Tail& u) {
   const std::size_t n = u.size();
-  for (const Sequence& d : corpus.sequences)
+  for (const grammar::Sequence& d : corpus.sequences)
     for (std::size_t i = 0; i + 2 * n <= d.size(); ++i) {
       bool twice = true;
       for (std::size_t j = 0; j < 2 * n && twice; ++j) twice = d[i + j] == u[j % n];
@@ -289,7 +289,7 @@ bool repeated_in(const Corpus& corpus, const Tail& u) {
 // Whether merging blue into red is supported: one's k-tails hold the other's, and when red reaches
 // blue (the merge closes a loop over the path u between them) u is repeated in some demonstration,
 // so that an optional part does not become a repeatable one.
-bool mergeable(MergedAutomaton& m, const Corpus& corpus, const StateMergeOptions& options,
+bool mergeable(MergedAutomaton& m, const grammar::Corpus& corpus, const StateMergeOptions& options,
                std::uint32_t red, const Tails& red_tails, std::uint32_t blue,
                const Tails& blue_tails) {
   if (options.same_depth && m.depth(red) != m.depth(blue)) return false;
@@ -300,8 +300,8 @@ bool mergeable(MergedAutomaton& m, const Corpus& corpus, const StateMergeOptions
 
 // Blue-fringe merging: the blue class of lowest rank merges into the first red class that is
 // `mergeable` with it, or becomes red. False when the red set passes `max_red`.
-bool merge_blue_fringe(MergedAutomaton& m, const Corpus& corpus, const StateMergeOptions& options,
-                       std::size_t max_red) {
+bool merge_blue_fringe(MergedAutomaton& m, const grammar::Corpus& corpus,
+                       const StateMergeOptions& options, std::size_t max_red) {
   const int k = options.k;
   std::vector<char> red(m.size(), 0);
   std::vector<std::uint32_t> reds{0};
@@ -395,8 +395,8 @@ class Eliminator {
 
 }  // namespace
 
-std::optional<std::uint32_t> merged_language(const Corpus& corpus, const StateMergeOptions& options,
-                                             RegexStore& store) {
+std::optional<std::uint32_t> merged_language(const grammar::Corpus& corpus,
+                                             const StateMergeOptions& options, RegexStore& store) {
   MergedAutomaton m;
   if (!m.build(corpus, options.max_states)) return std::nullopt;
   if (!merge_blue_fringe(m, corpus, options, /*max_red=*/500)) return std::nullopt;
@@ -423,4 +423,4 @@ std::optional<std::uint32_t> merged_language(const Corpus& corpus, const StateMe
   return e.run(n);
 }
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

@@ -14,7 +14,7 @@
 #include "grammar/corpus.hpp"
 #include "grammar/induce/induce_grammar.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 /// A regular expression over terminal indices, hash-consed in a RegexStore: equal expressions
 /// have equal ids.
@@ -74,7 +74,7 @@ struct StateMergeOptions {
 
 /// The language of the merged automaton as an expression in `store`, or nullopt when the prefix
 /// tree would exceed options.max_states. The language contains every demonstration of `corpus`.
-std::optional<std::uint32_t> merged_language(const Corpus& corpus, const StateMergeOptions& options,
-                                             RegexStore& store);
+std::optional<std::uint32_t> merged_language(const grammar::Corpus& corpus,
+                                             const StateMergeOptions& options, RegexStore& store);
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <string>
 
-namespace mpg::grammar {
+namespace mpg::induce {
 namespace {
 
 /// log_likelihood, log_prior, log_posterior and log_priors of `s` under `prior`.
@@ -48,4 +48,4 @@ nlohmann::json induce_summary(const InduceResult& result, const InduceOptions& o
   return j;
 }
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

@@ -8,7 +8,7 @@
 
 #include "grammar/induce/induce.hpp"
 
-namespace mpg::grammar {
+namespace mpg::induce {
 
 /// prior, fit, generates_all, log_likelihood, log_prior, log_posterior and log_priors (by
 /// prior name), in nats under `prior`. A grammar that does not generate every demonstration has
@@ -21,4 +21,4 @@ nlohmann::json score_summary(const Score& score, PriorKind prior, bool fit);
 /// under a prior with a rule-count term, eta_rules.
 nlohmann::json induce_summary(const InduceResult& result, const InduceOptions& options);
 
-}  // namespace mpg::grammar
+}  // namespace mpg::induce

@@ -19,8 +19,8 @@ namespace mpg::python {
 namespace {
 
 template <class T>
-py::array_t<T> column(const std::vector<grammar::TraceRow>& rows,
-                      T (*get)(const grammar::TraceRow&)) {
+py::array_t<T> column(const std::vector<induce::TraceRow>& rows,
+                      T (*get)(const induce::TraceRow&)) {
   py::array_t<T> a(static_cast<py::ssize_t>(rows.size()));
   auto r = a.template mutable_unchecked<1>();
   for (std::size_t i = 0; i < rows.size(); ++i) r(static_cast<py::ssize_t>(i)) = get(rows[i]);
@@ -28,46 +28,46 @@ py::array_t<T> column(const std::vector<grammar::TraceRow>& rows,
 }
 
 /// The trace of every chain, chain-major, with the column names of `mpgc induce --trace`.
-py::dict trace_arrays(const grammar::InduceResult& r) {
-  std::vector<grammar::TraceRow> rows;
-  for (const grammar::ChainResult& c : r.chains)
+py::dict trace_arrays(const induce::InduceResult& r) {
+  std::vector<induce::TraceRow> rows;
+  for (const induce::ChainResult& c : r.chains)
     rows.insert(rows.end(), c.trace.begin(), c.trace.end());
   py::dict d;
-  d["chain"] = column<int>(rows, [](const grammar::TraceRow& t) { return t.chain; });
-  d["iteration"] = column<int>(rows, [](const grammar::TraceRow& t) { return t.iteration; });
+  d["chain"] = column<int>(rows, [](const induce::TraceRow& t) { return t.chain; });
+  d["iteration"] = column<int>(rows, [](const induce::TraceRow& t) { return t.iteration; });
   py::list ops;
-  for (const grammar::TraceRow& t : rows)
-    ops.append(t.iteration == 0 ? std::string("initial") : std::string(grammar::op_name(t.op)));
+  for (const induce::TraceRow& t : rows)
+    ops.append(t.iteration == 0 ? std::string("initial") : std::string(induce::op_name(t.op)));
   d["operator"] = py::module_::import("numpy").attr("array")(ops);
-  d["valid"] = column<bool>(rows, [](const grammar::TraceRow& t) { return t.valid; });
-  d["accepted"] = column<bool>(rows, [](const grammar::TraceRow& t) { return t.accepted; });
-  d["temperature"] = column<double>(rows, [](const grammar::TraceRow& t) { return t.temperature; });
+  d["valid"] = column<bool>(rows, [](const induce::TraceRow& t) { return t.valid; });
+  d["accepted"] = column<bool>(rows, [](const induce::TraceRow& t) { return t.accepted; });
+  d["temperature"] = column<double>(rows, [](const induce::TraceRow& t) { return t.temperature; });
   d["log_likelihood"] =
-      column<double>(rows, [](const grammar::TraceRow& t) { return t.log_likelihood; });
-  for (std::size_t k = 0; k < grammar::kPriorCount; ++k) {
+      column<double>(rows, [](const induce::TraceRow& t) { return t.log_likelihood; });
+  for (std::size_t k = 0; k < induce::kPriorCount; ++k) {
     py::array_t<double> a(static_cast<py::ssize_t>(rows.size()));
     auto w = a.mutable_unchecked<1>();
     for (std::size_t i = 0; i < rows.size(); ++i)
       w(static_cast<py::ssize_t>(i)) = rows[i].log_priors[k];
-    d[py::str("log_prior_" +
-              std::string(grammar::prior_name(static_cast<grammar::PriorKind>(k))))] = a;
+    d[py::str("log_prior_" + std::string(induce::prior_name(static_cast<induce::PriorKind>(k))))] =
+        a;
   }
   d["log_posterior"] =
-      column<double>(rows, [](const grammar::TraceRow& t) { return t.log_posterior; });
+      column<double>(rows, [](const induce::TraceRow& t) { return t.log_posterior; });
   d["current_log_posterior"] =
-      column<double>(rows, [](const grammar::TraceRow& t) { return t.current_log_posterior; });
+      column<double>(rows, [](const induce::TraceRow& t) { return t.current_log_posterior; });
   d["current_hash"] =
-      column<std::uint64_t>(rows, [](const grammar::TraceRow& t) { return t.current_hash; });
+      column<std::uint64_t>(rows, [](const induce::TraceRow& t) { return t.current_hash; });
   return d;
 }
 
 /// The outliers as dicts: the index and line of the demonstration's first copy, its words and
-/// the nats of grammar::Outlier.
-py::list outlier_list(const std::vector<grammar::Outlier>& outliers,
-                      const ir::Demonstrations& demos, const ir::SymbolTable& symbols) {
-  const std::vector<std::size_t> first = grammar::first_copies(demos.sequences);
+/// the nats of induce::Outlier.
+py::list outlier_list(const std::vector<induce::Outlier>& outliers, const ir::Demonstrations& demos,
+                      const ir::SymbolTable& symbols) {
+  const std::vector<std::size_t> first = induce::first_copies(demos.sequences);
   py::list out;
-  for (const grammar::Outlier& x : outliers) {
+  for (const induce::Outlier& x : outliers) {
     const std::size_t i = first[x.sequence];
     py::list words;
     for (ir::SymbolId t : demos.sequences[i]) words.append(symbols.name(t));
@@ -84,9 +84,9 @@ py::list outlier_list(const std::vector<grammar::Outlier>& outliers,
   return out;
 }
 
-py::dict report(const grammar::InduceResult& r, const grammar::InduceOptions& opt,
+py::dict report(const induce::InduceResult& r, const induce::InduceOptions& opt,
                 const std::vector<std::string>& unmatched) {
-  py::dict d = to_python(grammar::induce_summary(r, opt)).cast<py::dict>();
+  py::dict d = to_python(induce::induce_summary(r, opt)).cast<py::dict>();
   d["unmatched"] = unmatched;
   d["trace"] = trace_arrays(r);
   return d;
@@ -113,11 +113,10 @@ std::shared_ptr<ProgramHandle> reread(const ir::Program& induced,
   return h;
 }
 
-py::tuple induce(const py::handle& seqs, const py::handle& library,
-                 const grammar::InduceSettings& s, const std::string& name,
-                 const py::dict& keywords, const py::handle& library_path, bool allow_unknown,
-                 int threads, int digits, bool drop_outliers) {
-  auto opt = grammar::make_induce_options(s);
+py::tuple induce(const py::handle& seqs, const py::handle& library, const induce::InduceSettings& s,
+                 const std::string& name, const py::dict& keywords, const py::handle& library_path,
+                 bool allow_unknown, int threads, int digits, bool drop_outliers) {
+  auto opt = induce::make_induce_options(s);
   if (!opt) raise_value_error(opt.error());
   // Checked before the search, not when the induced program is read back after it.
   if (!ir::is_plain_identifier(name) || ir::is_keyword(name))
@@ -128,7 +127,7 @@ py::tuple induce(const py::handle& seqs, const py::handle& library,
   ir::SymbolTable symbols;
   const ir::Demonstrations demos = read_demos(seqs, sources, symbols, ir::UnknownWords::intern);
   if (demos.sequences.empty()) raise_value_error("no demonstrations");
-  grammar::InductionProblem problem = grammar::make_problem(symbols, demos.sequences);
+  induce::InductionProblem problem = induce::make_problem(symbols, demos.sequences);
   const std::shared_ptr<LibraryHandle> lib = library_of(library);
   if (lib && !allow_unknown) {  // the check of `mpgc induce --library`, with its message
     Diagnostics diags;
@@ -160,20 +159,20 @@ py::tuple induce(const py::handle& seqs, const py::handle& library,
   }
   std::atomic<bool> cancel{false};  // Ctrl-C stops the chains (run_interruptible)
   opt->cancel = &cancel;
-  std::optional<grammar::InduceResult> r;
+  std::optional<induce::InduceResult> r;
   r.emplace(run_interruptible(cancel, [&] {
     const WorkerThreads workers(threads);
-    return grammar::induce(problem, *opt);
+    return induce::induce(problem, *opt);
   }));
   if (!r->best_score.valid) raise_error("the initial grammar does not generate the demonstrations");
-  const std::vector<grammar::Outlier> outliers =
-      grammar::leave_one_out(problem, r->best_dedup.grammar, r->best_score.log_probs);
+  const std::vector<induce::Outlier> outliers =
+      induce::leave_one_out(problem, r->best_dedup.grammar, r->best_score.log_probs);
   if (drop_outliers && !outliers.empty())
     r.emplace(run_interruptible(cancel, [&] {
       const WorkerThreads workers(threads);
-      return grammar::induce_without(problem, outliers, *opt);
+      return induce::induce_without(problem, outliers, *opt);
     }));
-  auto program = reread(grammar::induced_program(problem.alphabet, *r, skel, digits), lib);
+  auto program = reread(induce::induced_program(problem.alphabet, *r, skel, digits), lib);
   py::dict rep = report(*r, *opt, unmatched);
   rep["outliers"] = outlier_list(outliers, demos, symbols);
   rep["outliers_dropped"] = drop_outliers && !outliers.empty();
@@ -193,7 +192,7 @@ void bind_induce(py::module_& m) {
          bool hastings, bool polish, bool generalise, bool frames, std::string tie_break,
          bool trace, const std::string& name, const py::dict& keywords, py::handle library_path,
          bool allow_unknown, int threads, int digits, bool drop_outliers) {
-        grammar::InduceSettings s;
+        induce::InduceSettings s;
         s.mode = std::move(mode);
         s.prior = std::move(prior);
         s.eta = {eta_rules.value_or(5.0), eta_productions, eta_length};
@@ -228,7 +227,7 @@ void bind_induce(py::module_& m) {
       py::arg("tie_break") = "", py::arg("trace") = true, py::arg("name") = "induced",
       py::arg("keywords") = py::dict(), py::arg("library_path") = py::none(),
       py::arg("allow_unknown") = false, py::arg("threads") = 0,
-      py::arg("digits") = grammar::kDefaultDigits, py::arg("drop_outliers") = false,
+      py::arg("digits") = induce::kDefaultDigits, py::arg("drop_outliers") = false,
       "Induces a PCFG from demonstrations (a path or a list of sequences) by MCMC (Sec. 7), with "
       "the options of `mpgc induce` (docs/induction.md). `library` (a promp.Library or a path) "
       "restricts grammars to connectible primitives and adds `use sequencing`; a demonstration "

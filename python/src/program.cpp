@@ -201,18 +201,18 @@ Handle fit_program(const ProgramHandle& h, const py::handle& seqs, double tolera
 
 py::dict score_demos(const ProgramHandle& h, const py::handle& seqs, const std::string& prior,
                      bool fit, double eta_rules, double eta_productions, double eta_length) {
-  auto kind = grammar::parse_prior(prior);
+  auto kind = induce::parse_prior(prior);
   if (!kind) raise_value_error("unknown prior '" + prior + "'");
   SourceManager sources = h.sources;
   const ir::Demonstrations demos = read_demos(seqs, sources, h.program.symbols);
-  std::optional<Expected<grammar::Score>> s;
+  std::optional<Expected<induce::Score>> s;
   {
     py::gil_scoped_release release;
-    s.emplace(grammar::score_program(h.program.symbols, h.program.grammar, demos.sequences,
-                                     {eta_rules, eta_productions, eta_length}, fit));
+    s.emplace(induce::score_program(h.program.symbols, h.program.grammar, demos.sequences,
+                                    {eta_rules, eta_productions, eta_length}, fit));
   }
   if (!*s) raise_error(s->error());
-  return to_python(grammar::score_summary(**s, *kind, fit)).cast<py::dict>();
+  return to_python(induce::score_summary(**s, *kind, fit)).cast<py::dict>();
 }
 
 py::list read_demonstrations(const py::handle& path) {

@@ -57,7 +57,7 @@ struct PriorFlags {
                    "eta_RA: expected productions per rule (Eq. 14)");
     app.add_option("--eta-length", eta_length, "eta_r: expected symbols per production (Eq. 15)");
   }
-  [[nodiscard]] grammar::PriorParams params() const {
+  [[nodiscard]] induce::PriorParams params() const {
     return {eta_rules, eta_productions, eta_length};
   }
 };
@@ -115,7 +115,7 @@ bool demonstrations_name_primitives(const std::string& library, const SourceMana
 /// and the ir symbol of each of its non-terminals (from_ir's order: START, then rule order).
 struct FromGrammar {
   ir::Program program;
-  grammar::InductionGrammar grammar;
+  induce::InductionGrammar grammar;
   std::vector<ir::SymbolId> ids;
   std::vector<std::uint32_t> lines;  ///< the line of each distinct demonstration
 };
@@ -123,7 +123,7 @@ struct FromGrammar {
 /// The 1-based line of each distinct demonstration (its first copy), in the corpus's order.
 std::vector<std::uint32_t> distinct_lines(const ir::Demonstrations& demos) {
   std::vector<std::uint32_t> out;
-  for (std::size_t i : grammar::first_copies(demos.sequences)) out.push_back(demos.lines[i]);
+  for (std::size_t i : induce::first_copies(demos.sequences)) out.push_back(demos.lines[i]);
   return out;
 }
 
@@ -133,7 +133,7 @@ std::vector<std::uint32_t> distinct_lines(const ir::Demonstrations& demos) {
 /// demonstrations it does not generate.
 std::optional<FromGrammar> load_from(const std::string& path, const std::string& demos_path,
                                      const std::string& library,
-                                     grammar::InductionProblem& problem) {
+                                     induce::InductionProblem& problem) {
   Loaded loaded = load_program(path, CompileFlags{});
   if (!loaded.program) return std::nullopt;
   FromGrammar f{std::move(*loaded.program), {}, {}, {}};
@@ -143,12 +143,12 @@ std::optional<FromGrammar> load_from(const std::string& path, const std::string&
   if (!library.empty() &&
       !demonstrations_name_primitives(library, sources, *demos, f.program.symbols))
     return std::nullopt;
-  grammar::InductionProblem alphabet =
-      grammar::alphabet_problem(f.program.symbols, f.program.grammar, demos->sequences);
+  induce::InductionProblem alphabet =
+      induce::alphabet_problem(f.program.symbols, f.program.grammar, demos->sequences);
   problem.alphabet = std::move(alphabet.alphabet);
   problem.corpus = std::move(alphabet.corpus);
   f.lines = distinct_lines(*demos);
-  auto g = grammar::from_ir(f.program.symbols, f.program.grammar, problem.alphabet);
+  auto g = induce::from_ir(f.program.symbols, f.program.grammar, problem.alphabet);
   if (!g) {
     print_command_error("induce", path + ": " + g.error());
     return std::nullopt;
@@ -157,12 +157,12 @@ std::optional<FromGrammar> load_from(const std::string& path, const std::string&
   f.ids.push_back(f.program.grammar.start);
   for (const ir::Rule& r : f.program.grammar.rules)
     if (r.lhs != f.program.grammar.start) f.ids.push_back(r.lhs);
-  problem.initial = grammar::extend_grammar(f.grammar, problem.corpus, problem.alphabet.size());
-  auto pinned = grammar::written_blocks(f.program, f.ids);
+  problem.initial = induce::extend_grammar(f.grammar, problem.corpus, problem.alphabet.size());
+  auto pinned = induce::written_blocks(f.program, f.ids);
   if (!pinned.empty())
     problem.admissible = [from = f.grammar,
-                          pinned = std::move(pinned)](const grammar::InductionGrammar& candidate) {
-      return grammar::keeps_productions(from, pinned, candidate);
+                          pinned = std::move(pinned)](const induce::InductionGrammar& candidate) {
+      return induce::keeps_productions(from, pinned, candidate);
     };
   return f;
 }
@@ -172,7 +172,7 @@ struct InduceFlags {
                                                          tie_break;
   std::string op_weights;
   std::vector<std::string> keywords;
-  int iterations = 400, chains = 16, threads = 0, digits = grammar::kDefaultDigits;
+  int iterations = 400, chains = 16, threads = 0, digits = induce::kDefaultDigits;
   std::uint64_t seed = 1;
   double t0 = 0.3, t_end = 0.03, decay = 0.99;
   bool json = false, no_hastings = false, no_polish = false, no_generalise = false,
@@ -196,10 +196,10 @@ bool within_budget(std::string_view command, const std::string& path,
   return true;
 }
 
-json outliers_json(const std::vector<grammar::Outlier>& outliers,
+json outliers_json(const std::vector<induce::Outlier>& outliers,
                    const std::vector<std::uint32_t>& lines) {
   json out = json::array();
-  for (const grammar::Outlier& x : outliers)
+  for (const induce::Outlier& x : outliers)
     out.push_back({{"line", lines[x.sequence]},
                    {"nats", x.nats},
                    {"log_p", x.log_p},
@@ -209,10 +209,10 @@ json outliers_json(const std::vector<grammar::Outlier>& outliers,
 }
 
 /// One line per outlier after the summary: where it is and by how much it stands out.
-void print_outliers(const std::vector<grammar::Outlier>& outliers,
+void print_outliers(const std::vector<induce::Outlier>& outliers,
                     const std::vector<std::uint32_t>& lines, const std::string& path,
                     bool dropped) {
-  for (const grammar::Outlier& x : outliers)
+  for (const induce::Outlier& x : outliers)
     std::cout << fmt::format(
         "{}:{}: outlier: {:.2f} nats (ln p(d|G) = {:.4f}; without it: {}; by chance: "
         "{:.4f}){}\n",
@@ -225,7 +225,7 @@ void print_outliers(const std::vector<grammar::Outlier>& outliers,
 int run_induce(const InduceFlags& o, const CLI::App& cmd) {
   auto explicit_flag = [&](const char* name) { return cmd.get_option(name)->count() > 0; };
   o.memory.apply();
-  grammar::InductionProblem problem;
+  induce::InductionProblem problem;
   std::optional<FromGrammar> from;
   std::vector<std::uint32_t> lines;
   if (!o.from.empty()) {
@@ -255,14 +255,14 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
       return kExitDiagnostics;
   }
   if (o.library.empty()) {
-    problem.relation = grammar::ConnectivityRelation::everything(problem.alphabet.size());
+    problem.relation = induce::ConnectivityRelation::everything(problem.alphabet.size());
   } else {
     auto rel = library_relation("induce", o.library, problem.alphabet, problem.corpus);
     if (!rel) return kExitDiagnostics;
     problem.relation = std::move(*rel);
   }
   // Options: the defaults, or the paper's method, then every explicit flag on top.
-  grammar::InduceSettings settings;
+  induce::InduceSettings settings;
   settings.mode = o.mode;
   if (explicit_flag("--prior")) settings.prior = o.prior.prior;
   settings.eta = o.prior.params();
@@ -283,7 +283,7 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
   settings.generalise = !o.no_generalise;
   settings.frames = !o.no_frames;
   settings.trace = !o.trace.empty() || !o.plot.empty();
-  auto made = grammar::make_induce_options(settings);
+  auto made = induce::make_induce_options(settings);
   if (!made) {
     print_command_error("induce", made.error());
     return kExitUsage;
@@ -292,7 +292,7 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
     print_command_error("induce", fmt::format("--digits must be in 1..15, got {}", o.digits));
     return kExitUsage;
   }
-  grammar::InduceOptions opt = std::move(*made);
+  induce::InduceOptions opt = std::move(*made);
   std::map<std::string, std::vector<std::string>> keywords;
   for (const std::string& k : o.keywords) {
     const auto eq = k.find('=');
@@ -325,24 +325,24 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
                  stderr);
     };
   const WorkerThreads workers(o.threads);
-  grammar::InduceResult r = grammar::induce(problem, opt);
+  induce::InduceResult r = induce::induce(problem, opt);
   if (tty) std::fputs("\n", stderr);
   if (!r.best_score.valid) {
     print_command_error("induce", "the initial grammar does not generate the demonstrations");
     return kExitDiagnostics;
   }
-  const std::vector<grammar::Outlier> outliers =
-      grammar::leave_one_out(problem, r.best_dedup.grammar, r.best_score.log_probs);
+  const std::vector<induce::Outlier> outliers =
+      induce::leave_one_out(problem, r.best_dedup.grammar, r.best_score.log_probs);
   if (o.drop_outliers && !outliers.empty()) {
-    r = grammar::induce_without(problem, outliers, opt, from ? &from->grammar : nullptr);
+    r = induce::induce_without(problem, outliers, opt, from ? &from->grammar : nullptr);
     if (tty) std::fputs("\n", stderr);
   }
-  const grammar::InductionGrammar& g = r.best_dedup.grammar;
+  const induce::InductionGrammar& g = r.best_dedup.grammar;
   const std::string text =
-      from ? ir::print_mpg(grammar::rebuild_program(
+      from ? ir::print_mpg(induce::rebuild_program(
                  from->program, from->ids, from->grammar, g,
-                 grammar::rounded_log_probs(g, r.best_score.log_probs, o.digits), problem.alphabet,
-                 grammar::nonterminal_names(g, problem.alphabet)))
+                 induce::rounded_log_probs(g, r.best_score.log_probs, o.digits), problem.alphabet,
+                 induce::nonterminal_names(g, problem.alphabet)))
            : induced_program(r, problem.alphabet, o.output, o.library, keywords, o.digits);
   const std::string name = grammar_name(o.output);
   std::string error;
@@ -367,7 +367,7 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
   }
   const auto pi = static_cast<std::size_t>(opt.prior);
   if (o.json) {
-    json j = grammar::induce_summary(r, opt);
+    json j = induce::induce_summary(r, opt);
     j["output"] = o.output;
     j["outliers"] = outliers_json(outliers, lines);
     j["outliers_dropped"] = o.drop_outliers && !outliers.empty();
@@ -384,7 +384,7 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
         "{}: {} rules, {} productions; ln p(D|G) = {:.6f}, ln p(G) = {:.6f} ({}), ln posterior "
         "= {:.6f}; best at iteration {} of chain {}; {} of {} proposals accepted\n",
         o.output, g.rules.size(), g.production_count(), r.best_score.log_likelihood,
-        r.best_score.log_priors[pi], grammar::prior_name(opt.prior),
+        r.best_score.log_priors[pi], induce::prior_name(opt.prior),
         r.best_score.log_posterior(opt.prior), r.best_iteration, r.best_chain, r.accepted,
         r.iterations);
     print_outliers(outliers, lines, o.demos, o.drop_outliers);
@@ -411,20 +411,20 @@ int run_score(const ScoreFlags& o) {
   if (!within_budget("score", o.demos, *demos, program.grammar.rules.size(),
                      program.symbols.size()))
     return kExitDiagnostics;
-  auto kind = grammar::parse_prior(o.prior.prior);
+  auto kind = induce::parse_prior(o.prior.prior);
   if (!kind) {
     print_command_error("score", "unknown prior '" + o.prior.prior + "'");
     return kExitUsage;
   }
-  auto scored = grammar::score_program(program.symbols, program.grammar, demos->sequences,
-                                       o.prior.params(), o.fit);
+  auto scored = induce::score_program(program.symbols, program.grammar, demos->sequences,
+                                      o.prior.params(), o.fit);
   if (!scored) {
     print_command_error("score", o.grammar + ": " + scored.error());
     return kExitDiagnostics;
   }
-  const grammar::Score& s = *scored;
+  const induce::Score& s = *scored;
   if (o.json) {
-    json j = grammar::score_summary(s, *kind, o.fit);
+    json j = induce::score_summary(s, *kind, o.fit);
     j["grammar"] = o.grammar;
     std::cout << j.dump() << '\n';
   } else if (s.valid) {
@@ -441,7 +441,7 @@ int run_score(const ScoreFlags& o) {
 
 /// The library at `path` as the inducer's relation over `alphabet` (runtime/library_relation),
 /// with a warning per terminal that the library lacks.
-std::optional<grammar::ConnectivityRelation> library_relation(
+std::optional<induce::ConnectivityRelation> library_relation(
     std::string_view command, const std::string& path, const std::vector<std::string>& alphabet,
     const grammar::Corpus& corpus) {
   auto lib = promp::load_library(path);
@@ -475,7 +475,7 @@ std::string grammar_name(const std::string& path) {
   return stem;
 }
 
-std::string induced_program(const grammar::InduceResult& result,
+std::string induced_program(const induce::InduceResult& result,
                             const std::vector<std::string>& alphabet, const std::string& output,
                             const std::string& library,
                             const std::map<std::string, std::vector<std::string>>& keywords,
@@ -492,7 +492,7 @@ std::string induced_program(const grammar::InduceResult& result,
         std::filesystem::relative(std::filesystem::absolute(library), out_dir).generic_string();
   }
   skel.keywords = keywords;
-  return ir::print_mpg(grammar::induced_program(alphabet, result, skel, digits));
+  return ir::print_mpg(induce::induced_program(alphabet, result, skel, digits));
 }
 
 void add_induce_commands(Registry& registry) {

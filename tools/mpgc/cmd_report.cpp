@@ -67,7 +67,7 @@ std::string usage_problem(const ReportFlags& o) {
   if (o.demo != 0 && o.demos.empty()) return "--demo needs --demos";
   if (o.demo != 0 && o.grammar.empty()) return "--demo (a Viterbi tree) needs --grammar";
   if (o.iterations < 0 || o.chains < 1) return "--chains must be >= 1 and --iterations >= 0";
-  if (!grammar::parse_prior(o.prior)) return "unknown prior '" + o.prior + "'";
+  if (!induce::parse_prior(o.prior)) return "unknown prior '" + o.prior + "'";
   std::string error;
   return check_depth(o, error) ? std::string() : error;
 }
@@ -162,7 +162,7 @@ int run_grammar(const ReportFlags& o, Inputs& in, std::optional<runtime::Executa
 
 /// The induction on the demonstrations (their own alphabet), with the library's connectivity
 /// when there is one; exit code, 0 when it found a grammar.
-int induce_grammar(const ReportFlags& o, grammar::InduceResult& result, std::string& text,
+int induce_grammar(const ReportFlags& o, induce::InduceResult& result, std::string& text,
                    const std::string& library_path) {
   Diagnostics diags;
   SourceManager sources;
@@ -173,19 +173,19 @@ int induce_grammar(const ReportFlags& o, grammar::InduceResult& result, std::str
   auto demos = ir::read_demonstrations(sources, sources.add(o.demos, std::move(*demo_text)),
                                        symbols, diags, ir::UnknownWords::intern);
   if (!demos) return failure(kExitDiagnostics, o.demos + ": cannot be read for the induction");
-  grammar::InductionProblem problem = grammar::make_problem(symbols, demos->sequences);
+  induce::InductionProblem problem = induce::make_problem(symbols, demos->sequences);
   if (!library_path.empty()) {
     auto rel = library_relation("report", library_path, problem.alphabet, problem.corpus);
     if (!rel) return kExitDiagnostics;
     problem.relation = std::move(*rel);
   }
-  grammar::InduceOptions opt;
-  opt.prior = *grammar::parse_prior(o.prior);
+  induce::InduceOptions opt;
+  opt.prior = *induce::parse_prior(o.prior);
   opt.iterations = o.iterations;
   opt.chains = o.chains;
   opt.seed = o.induce_seed;
   opt.trace = true;
-  result = grammar::induce(problem, opt);
+  result = induce::induce(problem, opt);
   if (!result.best_score.valid)
     return failure(kExitDiagnostics, "the induction found no grammar of the demonstrations");
   text = induced_program(result, problem.alphabet, o.output, library_path, {});
@@ -218,7 +218,7 @@ int run_report(const ReportFlags& o) {
   runtime::RunResult run_result;
   if (o.wants_run())
     if (int code = run_grammar(o, in, exe, run_result); code != kExitOk) return code;
-  grammar::InduceResult induced;
+  induce::InduceResult induced;
   std::string induced_text;
   if (o.induce)
     if (int code = induce_grammar(o, induced, induced_text, in.library_path); code != kExitOk)
@@ -239,7 +239,7 @@ int run_report(const ReportFlags& o) {
   const report::RunPart run_part{
       .exe = exe ? &*exe : nullptr, .tree = run_result.tree.get(), .dt = o.dt};
   const report::InductionPart induction_part{.result = &induced,
-                                             .prior = *grammar::parse_prior(o.prior),
+                                             .prior = *induce::parse_prior(o.prior),
                                              .name = grammar_name(o.output),
                                              .grammar_text = induced_text,
                                              .demos_path = o.demos};

@@ -16,7 +16,7 @@ namespace mpg::cli {
 
 /// The library at `path` as the inducer's relation over `alphabet` (runtime/library_relation),
 /// with a warning per terminal that the library lacks; nullopt after printing why not.
-std::optional<grammar::ConnectivityRelation> library_relation(
+std::optional<induce::ConnectivityRelation> library_relation(
     std::string_view command, const std::string& path, const std::vector<std::string>& alphabet,
     const grammar::Corpus& corpus);
 
@@ -27,11 +27,11 @@ std::string grammar_name(const std::string& path);
 /// The chosen grammar of `result` as a program written to `output`: readable names, the
 /// re-estimated ρ and, with a library, `use sequencing`, the library's path relative to the
 /// folder of `output`, and `keywords` (terminal -> keys); ρ printed with at most `digits`
-/// significant digits (grammar::rounded_log_probs).
-std::string induced_program(const grammar::InduceResult& result,
+/// significant digits (induce::rounded_log_probs).
+std::string induced_program(const induce::InduceResult& result,
                             const std::vector<std::string>& alphabet, const std::string& output,
                             const std::string& library,
                             const std::map<std::string, std::vector<std::string>>& keywords,
-                            int digits = grammar::kDefaultDigits);
+                            int digits = induce::kDefaultDigits);
 
 }  // namespace mpg::cli

@@ -8,6 +8,7 @@
 #include "grammar/induce/chunk_table.hpp"
 
 using namespace mpg::grammar;
+using namespace mpg::induce;
 
 TEST_CASE("ChunkTable holds the distinct strings in first-insertion order", "[chunk]") {
   std::mt19937 rng(7);

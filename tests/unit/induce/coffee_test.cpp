@@ -22,6 +22,7 @@
 
 using namespace mpg;
 using namespace mpg::grammar;
+using namespace mpg::induce;
 
 namespace {
 
@@ -86,7 +87,7 @@ TEST_CASE("coffee: one parse per demonstration, the milk step whole, every true 
   options.iterations = 100;
   options.chains = 4;
   options.trace = false;
-  const InduceResult r = induce(problem, options);
+  const InduceResult r = induce::induce(problem, options);
   REQUIRE(r.best_score.valid);
   const InductionGrammar& g = r.best_dedup.grammar;
   INFO(induce_test::show(g, kCoffee));
@@ -126,7 +127,7 @@ TEST_CASE("coffee: rounded probabilities sum to 1 and refit to the same likeliho
   options.iterations = 50;
   options.chains = 2;
   options.trace = false;
-  const InduceResult r = induce(problem, options);
+  const InduceResult r = induce::induce(problem, options);
   REQUIRE(r.best_score.valid);
   const InductionGrammar& g = r.best_dedup.grammar;
   for (int digits : {1, 2, 4, 6}) {

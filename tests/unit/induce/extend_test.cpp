@@ -10,6 +10,7 @@
 
 using namespace mpg;
 using namespace mpg::grammar;
+using namespace mpg::induce;
 using induce_test::parse;
 
 TEST_CASE("extend_grammar: the uncovered demonstrations become new START alternatives",
@@ -71,12 +72,12 @@ TEST_CASE("extend: half + half reaches the posterior of both halves at once", "[
   opt.eta_R_grid.clear();
   opt.seed = 5;
   const InductionProblem half = induce_test::problem(ab, far);
-  const InduceResult first = induce(half, opt);
+  const InduceResult first = induce::induce(half, opt);
   REQUIRE(first.best_score.valid);
   InductionProblem all = induce_test::problem(ab, far + " ; " + near);
-  const InduceResult direct = induce(all, opt);
+  const InduceResult direct = induce::induce(all, opt);
   all.initial = extend_grammar(first.best_dedup.grammar, all.corpus, ab.size());
-  const InduceResult extended = induce(all, opt);
+  const InduceResult extended = induce::induce(all, opt);
   REQUIRE(extended.best_score.valid);
   // The measure: the posterior under the search prior within 0.01 nats, and the same (finite)
   // language: exactly the four demonstrated turns.

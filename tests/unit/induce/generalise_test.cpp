@@ -13,6 +13,7 @@
 #include "induce_test_util.hpp"
 
 using namespace mpg::grammar;
+using namespace mpg::induce;
 using mpg::induce_test::parse;
 using mpg::induce_test::problem;
 using mpg::induce_test::show;
@@ -92,7 +93,7 @@ TEST_CASE("one fixed sequence a^4 stays a^4", "[generalise]") {
   o.trace = false;
   o.chains = 4;
   o.iterations = 100;
-  const InduceResult r = induce(p, o);
+  const InduceResult r = induce::induce(p, o);
   INFO(show(r.best_dedup.grammar, al));
   const auto langs = finite_languages(r.best_dedup.grammar);
   REQUIRE(langs[0]);
@@ -130,7 +131,7 @@ TEST_CASE("20 demonstrations without repeated structure stay close to the data",
   o.trace = false;
   o.chains = 4;
   o.iterations = 200;
-  const InduceResult r = induce(p, o);
+  const InduceResult r = induce::induce(p, o);
   INFO(show(r.best_dedup.grammar, al));
   const auto langs = finite_languages(r.best_dedup.grammar, 4096, 64);
   REQUIRE(langs[0]);  // finite: no recursion was invented

@@ -17,9 +17,10 @@ namespace mpg::induce_test {
 /// Parses "START -> A | B ; A -> a b ; B -> c" into an InductionGrammar: upper-case words are
 /// non-terminals (START first, the others by first definition), lower-case words terminals of
 /// `alphabet`.
-inline grammar::InductionGrammar parse(const std::string& text,
-                                       const std::vector<std::string>& alphabet) {
+inline induce::InductionGrammar parse(const std::string& text,
+                                      const std::vector<std::string>& alphabet) {
   using namespace mpg::grammar;
+  using namespace mpg::induce;
   std::vector<std::string> rules;
   std::stringstream ss(text);
   std::string part;
@@ -60,9 +61,10 @@ inline grammar::InductionGrammar parse(const std::string& text,
 }
 
 /// A problem over `alphabet` from "a b x2 ; c b" (a trailing xN repeats the demonstration).
-inline grammar::InductionProblem problem(const std::vector<std::string>& alphabet,
-                                         const std::string& demos) {
+inline induce::InductionProblem problem(const std::vector<std::string>& alphabet,
+                                        const std::string& demos) {
   using namespace mpg::grammar;
+  using namespace mpg::induce;
   InductionProblem p;
   p.alphabet = alphabet;
   std::stringstream ss(demos);
@@ -89,7 +91,7 @@ inline grammar::InductionProblem problem(const std::vector<std::string>& alphabe
 
 /// examples/tictactoe/demos.txt as a problem: far-right x5, near-right x3, far-left x4,
 /// near-left x3 over the alphabet pick_far, pick_near, close, place_right, place_left, open, home.
-inline grammar::InductionProblem tictactoe_problem() {
+inline induce::InductionProblem tictactoe_problem() {
   return problem(
       {"pick_far", "pick_near", "close", "place_right", "place_left", "open", "home"},
       "pick_far close place_right open home x5 ; pick_near close place_right open home x3 ;"
@@ -101,9 +103,10 @@ inline grammar::InductionProblem tictactoe_problem() {
 namespace mpg::induce_test {
 
 /// "START -> N1 | N2 ; N1 -> a b" for messages.
-inline std::string show(const grammar::InductionGrammar& g,
+inline std::string show(const induce::InductionGrammar& g,
                         const std::vector<std::string>& alphabet) {
   using namespace mpg::grammar;
+  using namespace mpg::induce;
   std::ostringstream out;
   for (std::size_t k = 0; k < g.rules.size(); ++k) {
     if (k) out << " ; ";
@@ -123,9 +126,10 @@ inline std::string show(const grammar::InductionGrammar& g,
 
 // Every string over `alphabet_size` terminals of 1..max_length symbols that `grammar` generates,
 // found by parsing each of them.
-inline std::set<grammar::Rhs> language_up_to(const grammar::InductionGrammar& grammar,
-                                             std::size_t alphabet_size, std::size_t max_length) {
+inline std::set<induce::Rhs> language_up_to(const induce::InductionGrammar& grammar,
+                                            std::size_t alphabet_size, std::size_t max_length) {
   using namespace mpg::grammar;
+  using namespace mpg::induce;
   mpg::ir::SymbolTable symbols;
   for (std::size_t t = 0; t < alphabet_size; ++t)
     symbols.intern(std::string(1, static_cast<char>('a' + t)), mpg::ir::SymbolKind::Terminal);

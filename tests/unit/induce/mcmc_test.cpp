@@ -12,6 +12,7 @@
 
 using namespace mpg;
 using namespace mpg::grammar;
+using namespace mpg::induce;
 
 namespace {
 
@@ -165,11 +166,11 @@ TEST_CASE("the result depends only on the seed and the chain count", "[mcmc]") {
   InduceResult a, b;
   {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-    a = induce(problem, o);
+    a = induce::induce(problem, o);
   }
   {
     tbb::global_control four(tbb::global_control::max_allowed_parallelism, 4);
-    b = induce(problem, o);
+    b = induce::induce(problem, o);
   }
   CHECK(a.best.hash == b.best.hash);
   CHECK(a.best_chain == b.best_chain);
@@ -181,7 +182,7 @@ TEST_CASE("the result depends only on the seed and the chain count", "[mcmc]") {
       CHECK(a.chains[c].trace[i].current_hash == b.chains[c].trace[i].current_hash);
   }
   o.seed = 10;
-  const InduceResult c = induce(problem, o);
+  const InduceResult c = induce::induce(problem, o);
   CHECK(c.chains[0].trace.size() == a.chains[0].trace.size());
   bool differs = false;
   for (std::size_t i = 0; i < c.chains[0].trace.size(); ++i)
@@ -196,7 +197,7 @@ TEST_CASE("the best grammar generates every demonstration and beats Table 3", "[
       "pick_far close place_left open home x4 ; pick_near close place_left open home x3");
   InduceOptions o;
   o.seed = 1;
-  const InduceResult r = induce(problem, o);
+  const InduceResult r = induce::induce(problem, o);
   REQUIRE(r.best_score.valid);
   Scorer scorer(problem, o.eta);
   const Score s0 = scorer.score(initial_grammar(problem.corpus));

@@ -16,8 +16,8 @@
 #include "suite_fixture.hpp"
 
 using namespace mpg;
-using grammar::InductionGrammar;
-using grammar::Rhs;
+using induce::InductionGrammar;
+using induce::Rhs;
 
 namespace {
 
@@ -47,29 +47,29 @@ std::vector<bool> below(const InductionGrammar& g, std::uint32_t k) {
     const std::uint32_t j = todo.back();
     todo.pop_back();
     for (const Rhs& p : g.rules[j])
-      for (grammar::Sym s : p)
-        if (grammar::is_nonterminal_sym(s) && !seen[grammar::nonterminal_index(s)]) {
-          seen[grammar::nonterminal_index(s)] = true;
-          todo.push_back(grammar::nonterminal_index(s));
+      for (induce::Sym s : p)
+        if (induce::is_nonterminal_sym(s) && !seen[induce::nonterminal_index(s)]) {
+          seen[induce::nonterminal_index(s)] = true;
+          todo.push_back(induce::nonterminal_index(s));
         }
   }
   return seen;
 }
 
 /// The terminals written in the rules derivable from the symbols of `p`.
-std::set<grammar::Sym> terminals_of(const InductionGrammar& g, const Rhs& p) {
-  std::set<grammar::Sym> out;
-  for (grammar::Sym s : p) {
-    if (!grammar::is_nonterminal_sym(s)) {
+std::set<induce::Sym> terminals_of(const InductionGrammar& g, const Rhs& p) {
+  std::set<induce::Sym> out;
+  for (induce::Sym s : p) {
+    if (!induce::is_nonterminal_sym(s)) {
       out.insert(s);
       continue;
     }
-    const auto seen = below(g, grammar::nonterminal_index(s));
+    const auto seen = below(g, induce::nonterminal_index(s));
     for (std::size_t j = 0; j < g.rules.size(); ++j)
       if (seen[j])
         for (const Rhs& q : g.rules[j])
-          for (grammar::Sym t : q)
-            if (!grammar::is_nonterminal_sym(t)) out.insert(t);
+          for (induce::Sym t : q)
+            if (!induce::is_nonterminal_sym(t)) out.insert(t);
   }
   return out;
 }
@@ -93,7 +93,7 @@ void read_names(const InductionGrammar& g, const std::vector<std::string>& alpha
       vocabulary.insert(w + "S");
       vocabulary.insert(w + "ES");
     }
-  auto words_of_terminal = [&](grammar::Sym t) { return split(upper(alphabet[t])); };
+  auto words_of_terminal = [&](induce::Sym t) { return split(upper(alphabet[t])); };
   for (std::uint32_t k = 1; k < g.rules.size(); ++k) {
     const std::string& name = names[k];
     auto fail = [&](const std::string& why) {
@@ -114,13 +114,12 @@ void read_names(const InductionGrammar& g, const std::vector<std::string>& alpha
     for (const std::string& x : w)
       if (!vocabulary.count(x) && !connectors.count(x)) fail("'" + x + "' is not a whole word");
     const auto& rule = g.rules[k];
-    const grammar::Sym self = grammar::nonterminal_sym(k);
+    const induce::Sym self = induce::nonterminal_sym(k);
     // X → U X | U or X → X U | U.
     Rhs unit;
     // Y Y …, a repetition written out, is read as one too.
-    if (rule.size() == 1 && rule[0].size() >= 2 && grammar::is_nonterminal_sym(rule[0][0]) &&
-        std::all_of(rule[0].begin(), rule[0].end(),
-                    [&](grammar::Sym x) { return x == rule[0][0]; }))
+    if (rule.size() == 1 && rule[0].size() >= 2 && induce::is_nonterminal_sym(rule[0][0]) &&
+        std::all_of(rule[0].begin(), rule[0].end(), [&](induce::Sym x) { return x == rule[0][0]; }))
       unit = {rule[0][0]};
     if (rule.size() == 2)
       for (int b = 0; b < 2; ++b) {
@@ -136,11 +135,11 @@ void read_names(const InductionGrammar& g, const std::vector<std::string>& alpha
     if (!unit.empty()) {
       ++out.repetitions;
       std::set<std::string> plurals;
-      if (unit.size() == 1 && grammar::is_nonterminal_sym(unit[0])) {
-        const std::string last = split(names[grammar::nonterminal_index(unit[0])]).back();
+      if (unit.size() == 1 && induce::is_nonterminal_sym(unit[0])) {
+        const std::string last = split(names[induce::nonterminal_index(unit[0])]).back();
         plurals = {last + "S", last + "ES"};
       } else {
-        for (grammar::Sym t : terminals_of(g, unit))
+        for (induce::Sym t : terminals_of(g, unit))
           for (const std::string& x : words_of_terminal(t)) plurals.insert({x + "S", x + "ES"});
       }
       if (std::none_of(w.begin(), w.end(), [&](const std::string& x) { return plurals.count(x); }))
@@ -150,7 +149,7 @@ void read_names(const InductionGrammar& g, const std::vector<std::string>& alpha
       std::set<std::string> shared;
       for (std::size_t a = 0; a < rule.size(); ++a) {
         std::set<std::string> here;
-        for (grammar::Sym t : terminals_of(g, rule[a]))
+        for (induce::Sym t : terminals_of(g, rule[a]))
           for (const std::string& x : words_of_terminal(t)) here.insert(x);
         if (a == 0) {
           shared = here;
@@ -171,7 +170,7 @@ void read_names(const InductionGrammar& g, const std::vector<std::string>& alpha
       ++out.sequences;
       const auto mine = below(g, k);
       std::set<std::string> first_words, any_words;
-      for (grammar::Sym t : terminals_of(g, rule[0])) {
+      for (induce::Sym t : terminals_of(g, rule[0])) {
         bool alone = true;
         for (std::size_t j = 0; j < g.rules.size(); ++j)
           if (!mine[j])
@@ -191,7 +190,7 @@ void read_names(const InductionGrammar& g, const std::vector<std::string>& alpha
 }  // namespace
 
 TEST_CASE("names: 30 induced suite grammars read against the naming rules", "[names]") {
-  grammar::InduceOptions options;
+  induce::InduceOptions options;
   options.iterations = 20;
   options.chains = 1;
   options.trace = false;
@@ -211,7 +210,7 @@ TEST_CASE("names: 30 induced suite grammars read against the naming rules", "[na
     const auto demos = suite::sample_demonstrations(*t, 20, 1);
     options.seed = 1;
     const suite::Induced induced = suite::induce_task(*t, demos, options);
-    const auto names = grammar::nonterminal_names(induced.grammar, t->alphabet);
+    const auto names = induce::nonterminal_names(induced.grammar, t->alphabet);
     INFO(t->name << "\n" << suite::induced_source(*t, induced));
     const std::set<std::string> unique(names.begin(), names.end());
     CHECK(unique.size() == names.size());
@@ -234,7 +233,7 @@ TEST_CASE("names: hand-built grammars follow the rules", "[names]") {
   const std::vector<std::string> ab = {"espresso",  "lungo",       "grasp_milk",
                                        "pour_milk", "return_milk", "add_sugar",
                                        "stir",      "serve",       "home"};
-  using grammar::nonterminal_sym;
+  using induce::nonterminal_sym;
   // START → BREW MILK SUGARS stir serve home | BREW SUGARS stir serve home | BREW MILK stir …
   InductionGrammar g;
   const Rhs tail = {6, 7, 8};
@@ -248,7 +247,7 @@ TEST_CASE("names: hand-built grammars follow the rules", "[names]") {
              {{0}, {1}},
              {{2, 3, 4}},
              {{5, nonterminal_sym(3)}, {5}}};
-  const auto names = grammar::nonterminal_names(g, ab);
+  const auto names = induce::nonterminal_names(g, ab);
   CHECK(names[0] == "START");
   // espresso | lungo share no word: named for its slot, the primitive written after it.
   CHECK(names[1] == "BEFORE_STIR");

@@ -12,6 +12,7 @@
 
 using namespace mpg;
 using namespace mpg::grammar;
+using namespace mpg::induce;
 using induce_test::parse;
 
 namespace {

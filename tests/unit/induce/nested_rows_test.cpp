@@ -12,12 +12,12 @@
 #include "induce_test_util.hpp"
 
 using namespace mpg;
-using grammar::nonterminal_sym;
-using grammar::Rhs;
+using induce::nonterminal_sym;
+using induce::Rhs;
 
 namespace {
 
-constexpr grammar::Sym kAlign = 0, kPick = 1, kDrive = 2, kRetract = 3, kHome = 4;
+constexpr induce::Sym kAlign = 0, kPick = 1, kDrive = 2, kRetract = 3, kHome = 4;
 
 suite::Task screw_rows() {
   suite::Task t;
@@ -76,7 +76,7 @@ TEST_CASE("rows of screws are induced as nested repetitions", "[suite][nested]")
   for (std::uint64_t seed : {1, 2}) {
     INFO("seed " << seed);
     const auto demos = suite::sample_demonstrations(task, 20, seed);
-    grammar::InduceOptions options;
+    induce::InduceOptions options;
     options.trace = false;
     options.iterations = 50;
     options.chains = 2;

@@ -19,15 +19,15 @@
 #include "suite_fixture.hpp"
 
 using namespace mpg;
-using grammar::InductionGrammar;
 using grammar::Sequence;
+using induce::InductionGrammar;
 
 namespace {
 
 /// demos[0] with one primitive inserted in its middle: the first primitive that differs from
 /// both neighbours and makes a sequence outside the truth's language.
 Sequence corrupted(const suite::Task& task, const Sequence& d) {
-  auto truth = grammar::compile_induction_grammar(task.truth, task.alphabet.size());
+  auto truth = induce::compile_induction_grammar(task.truth, task.alphabet.size());
   REQUIRE(truth);
   grammar::ParseWorkspace ws;
   for (std::size_t shift = 0; shift < d.size(); ++shift) {
@@ -44,16 +44,16 @@ Sequence corrupted(const suite::Task& task, const Sequence& d) {
   return d;
 }
 
-grammar::InductionProblem problem_of(const suite::Task& task, const std::vector<Sequence>& demos) {
-  grammar::InductionProblem p;
+induce::InductionProblem problem_of(const suite::Task& task, const std::vector<Sequence>& demos) {
+  induce::InductionProblem p;
   p.alphabet = task.alphabet;
   p.corpus = grammar::Corpus::from(demos);
-  p.relation = grammar::ConnectivityRelation::everything(task.alphabet.size());
+  p.relation = induce::ConnectivityRelation::everything(task.alphabet.size());
   return p;
 }
 
-grammar::InduceOptions quick() {
-  grammar::InduceOptions o;
+induce::InduceOptions quick() {
+  induce::InduceOptions o;
   o.iterations = 30;
   o.chains = 2;
   o.trace = false;
@@ -70,22 +70,22 @@ TEST_CASE("outliers: one corrupted demonstration of 20 is found on every family"
     std::vector<Sequence> demos = suite::sample_demonstrations(task, 19, 1);
     const Sequence bad = corrupted(task, demos[0]);
     demos.push_back(bad);
-    const grammar::InductionProblem problem = problem_of(task, demos);
-    const grammar::InduceResult r = grammar::induce(problem, quick());
+    const induce::InductionProblem problem = problem_of(task, demos);
+    const induce::InduceResult r = induce::induce(problem, quick());
     REQUIRE(r.best_score.valid);
     const auto outliers =
-        grammar::leave_one_out(problem, r.best_dedup.grammar, r.best_score.log_probs);
+        induce::leave_one_out(problem, r.best_dedup.grammar, r.best_score.log_probs);
     REQUIRE(outliers.size() == 1);
     CHECK(problem.corpus.sequences[outliers[0].sequence] == bad);
     CHECK(outliers[0].log_p_without < outliers[0].log_chance);
     CHECK(outliers[0].nats > 0.0);
     // Induced again without it: the grammar (so the language) of the clean induction.
-    const grammar::InduceResult dropped = grammar::induce_without(problem, outliers, quick());
+    const induce::InduceResult dropped = induce::induce_without(problem, outliers, quick());
     demos.pop_back();
-    const grammar::InduceResult clean = grammar::induce(problem_of(task, demos), quick());
+    const induce::InduceResult clean = induce::induce(problem_of(task, demos), quick());
     CHECK(dropped.best_dedup.grammar == clean.best_dedup.grammar);
-    auto a = grammar::compile_induction_grammar(dropped.best_dedup.grammar, task.alphabet.size());
-    auto b = grammar::compile_induction_grammar(clean.best_dedup.grammar, task.alphabet.size());
+    auto a = induce::compile_induction_grammar(dropped.best_dedup.grammar, task.alphabet.size());
+    auto b = induce::compile_induction_grammar(clean.best_dedup.grammar, task.alphabet.size());
     REQUIRE(a);
     REQUIRE(b);
     grammar::ParseWorkspace ws;
@@ -103,12 +103,12 @@ TEST_CASE("outliers: a rare but real variant, 3 of 20, is not flagged", "[outlie
     std::vector<Sequence> demos = suite::sample_demonstrations(task, 17, 1);
     const Sequence variant = corrupted(task, demos[0]);
     for (int i = 0; i < 3; ++i) demos.push_back(variant);
-    const grammar::InductionProblem problem = problem_of(task, demos);
-    const grammar::InduceResult r = grammar::induce(problem, quick());
+    const induce::InductionProblem problem = problem_of(task, demos);
+    const induce::InduceResult r = induce::induce(problem, quick());
     REQUIRE(r.best_score.valid);
     const auto outliers =
-        grammar::leave_one_out(problem, r.best_dedup.grammar, r.best_score.log_probs);
-    for (const grammar::Outlier& x : outliers)
+        induce::leave_one_out(problem, r.best_dedup.grammar, r.best_score.log_probs);
+    for (const induce::Outlier& x : outliers)
       CHECK(problem.corpus.sequences[x.sequence] != variant);
   }
 }

@@ -12,6 +12,7 @@
 
 using namespace mpg;
 using namespace mpg::grammar;
+using namespace mpg::induce;
 using induce_test::parse;
 using induce_test::show;
 
@@ -190,12 +191,12 @@ TEST_CASE(
   o.eta = PriorParams{5, 2, 3};
   o.trace = false;
   o.seed = 1;
-  const InduceResult r = induce(p, o);
+  const InduceResult r = induce::induce(p, o);
   INFO(show(r.best_dedup.grammar, kTtt));
   CHECK(whole_turns(r.best_dedup.grammar));
   InduceOptions none;  // no flag: the description prior (Eq. D1)
   none.trace = false;
-  const InduceResult n = induce(p, none);
+  const InduceResult n = induce::induce(p, none);
   INFO(show(n.best_dedup.grammar, kTtt));
   // The two choices each in their own non-terminal, and the language their product: the four
   // demonstrated sequences (all four combinations were demonstrated).
@@ -215,7 +216,7 @@ TEST_CASE(
   InduceOptions paper = paper_options();
   paper.eta = o.eta;
   paper.trace = false;
-  const InduceResult q = induce(p, paper);
+  const InduceResult q = induce::induce(p, paper);
   for (const ChainResult& c : q.chains) CHECK(c.polish_steps == 0);
 }
 

@@ -11,6 +11,7 @@
 #include "induce_test_util.hpp"
 
 using namespace mpg::grammar;
+using namespace mpg::induce;
 using mpg::induce_test::language_up_to;
 using mpg::induce_test::parse;
 using mpg::induce_test::problem;

@@ -14,6 +14,7 @@
 #include "induce_test_util.hpp"
 
 using namespace mpg::grammar;
+using namespace mpg::induce;
 using mpg::induce_test::parse;
 using mpg::induce_test::problem;
 using mpg::induce_test::show;
@@ -114,13 +115,13 @@ TEST_CASE("a unit shown once and twice becomes a repetition within the prior odd
   // repetition instead.
   InduceOptions on;
   on.trace = false;
-  const InduceResult r = induce(p, on);
+  const InduceResult r = induce::induce(p, on);
   INFO(show(r.best_dedup.grammar, al));
   CHECK(generates_all(p, r.best_dedup.grammar, three));
   CHECK_FALSE(r.best_score.ambiguous);
   InduceOptions off = on;
   off.repetition_log_odds = 0.0;
-  const InduceResult r0 = induce(p, off);
+  const InduceResult r0 = induce::induce(p, off);
   INFO(show(r0.best_dedup.grammar, al));
   CHECK_FALSE(generates_all(p, r0.best_dedup.grammar, three));
 }
@@ -138,7 +139,7 @@ TEST_CASE("counts 1 and 2 that strongly support the bound stay enumerated", "[ru
   CHECK(fold_test_posterior(p, parse("START -> x P y ; P -> a P | a", al)) ==
         Approx(lp_rec).margin(1e-6));
   REQUIRE(lp_enum - lp_rec > 3.0);
-  const InduceResult r = induce(p, quick_options());
+  const InduceResult r = induce::induce(p, quick_options());
   INFO(show(r.best_dedup.grammar, al));
   const auto langs = finite_languages(r.best_dedup.grammar);
   REQUIRE(langs[0]);

@@ -11,6 +11,7 @@
 
 using namespace mpg;
 using namespace mpg::grammar;
+using namespace mpg::induce;
 
 namespace {
 

@@ -77,7 +77,7 @@ TEST_CASE(
   grammar::ParseWorkspace ws;
   // One production, the true sequence reversed: the only derivation, and not a true sequence.
   suite::Induced reversed;
-  reversed.grammar.rules = {{grammar::Rhs(truth.rbegin(), truth.rend())}};
+  reversed.grammar.rules = {{induce::Rhs(truth.rbegin(), truth.rend())}};
   reversed.log_probs = {0.0};
   REQUIRE_FALSE(grammar::parse(*engine.compiled, reversed.grammar.rules[0][0], ws).ok);
   const suite::TaskRun backwards(task, reversed, suite::task_library(task));
@@ -88,7 +88,7 @@ TEST_CASE(
   CHECK_FALSE(outside.truth_generated);
   // One production, the first primitive alone: the other targets cannot be traversed.
   suite::Induced first;
-  first.grammar.rules = {{grammar::Rhs{truth.front()}}};
+  first.grammar.rules = {{induce::Rhs{truth.front()}}};
   first.log_probs = {0.0};
   const suite::TaskRun short_run(task, first, suite::task_library(task));
   CHECK(short_run.run(truth).outcome == suite::Outcome::NotGenerated);
@@ -106,7 +106,7 @@ TEST_CASE("suite run slice: induced grammars run every held-out sequence in the 
   for (const char* name : names) {
     const suite::Task& task = task_named(name);
     const auto demos = suite::sample_demonstrations(task, 20, 1);
-    grammar::InduceOptions options;
+    induce::InduceOptions options;
     options.trace = false;
     const suite::TaskRun runner(task, suite::induce_task(task, demos, options),
                                 suite::task_library(task));

@@ -20,8 +20,8 @@
 #include "suite_fixture.hpp"
 
 using namespace mpg;
-using grammar::InductionGrammar;
-using grammar::Rhs;
+using induce::InductionGrammar;
+using induce::Rhs;
 using test::task_named;
 using test::the_suite;
 
@@ -32,8 +32,8 @@ InductionGrammar universal(std::size_t alphabet) {
   InductionGrammar g;
   g.rules.resize(1);
   for (std::size_t t = 0; t < alphabet; ++t) {
-    g.rules[0].push_back({static_cast<grammar::Sym>(t), grammar::nonterminal_sym(0)});
-    g.rules[0].push_back({static_cast<grammar::Sym>(t)});
+    g.rules[0].push_back({static_cast<induce::Sym>(t), induce::nonterminal_sym(0)});
+    g.rules[0].push_back({static_cast<induce::Sym>(t)});
   }
   return g;
 }
@@ -41,7 +41,7 @@ InductionGrammar universal(std::size_t alphabet) {
 // The inducer's names for `g` over `alphabet` are unique, upper-case identifiers, never a
 // primitive's name, START for START, and the same when computed again.
 void check_names(const InductionGrammar& g, const std::vector<std::string>& alphabet) {
-  const auto names = grammar::nonterminal_names(g, alphabet);
+  const auto names = induce::nonterminal_names(g, alphabet);
   REQUIRE(names.size() == g.rules.size());
   CHECK(names[0] == "START");
   const std::set<std::string> unique(names.begin(), names.end());
@@ -56,7 +56,7 @@ void check_names(const InductionGrammar& g, const std::vector<std::string>& alph
     }));
     CHECK(std::find(alphabet.begin(), alphabet.end(), n) == alphabet.end());
   }
-  CHECK(grammar::nonterminal_names(g, alphabet) == names);
+  CHECK(induce::nonterminal_names(g, alphabet) == names);
 }
 
 std::set<Rhs> strings_of(const suite::BoundedLanguage& l) {
@@ -76,7 +76,7 @@ TEST_CASE("suite: at least 40 tasks, every family, alphabets of 5-25 primitives"
     CHECK(t.alphabet.size() >= 5);
     CHECK(t.alphabet.size() <= 25);
     CHECK_FALSE(t.subtasks.empty());
-    REQUIRE(grammar::is_valid(t.truth, t.alphabet.size()));
+    REQUIRE(induce::is_valid(t.truth, t.alphabet.size()));
     // ρ sums to one per rule.
     std::size_t flat = 0;
     for (const auto& rule : t.truth.rules) {
@@ -90,14 +90,14 @@ TEST_CASE("suite: at least 40 tasks, every family, alphabets of 5-25 primitives"
       // UNITS → UNIT UNITS | UNIT.
       const auto& rule = t.truth.rules[k];
       REQUIRE(rule.size() == 2);
-      CHECK(rule[0] == Rhs{rule[1][0], grammar::nonterminal_sym(k)});
+      CHECK(rule[0] == Rhs{rule[1][0], induce::nonterminal_sym(k)});
     }
     // Every primitive is used.
-    std::set<grammar::Sym> used;
+    std::set<induce::Sym> used;
     for (const auto& rule : t.truth.rules)
       for (const Rhs& r : rule)
-        for (grammar::Sym s : r)
-          if (!grammar::is_nonterminal_sym(s)) used.insert(s);
+        for (induce::Sym s : r)
+          if (!induce::is_nonterminal_sym(s)) used.insert(s);
     CHECK(used.size() == t.alphabet.size());
   }
   CHECK(names.size() == tasks.size());
@@ -157,7 +157,7 @@ TEST_CASE("suite: the truth scores perfectly against itself") {
 TEST_CASE("suite: names are unique, stable identifiers on every task's truth") {
   for (const suite::Task& t : the_suite()) {
     INFO(t.name);
-    check_names(grammar::canonicalize(t.truth).grammar, t.alphabet);
+    check_names(induce::canonicalize(t.truth).grammar, t.alphabet);
   }
 }
 
@@ -188,7 +188,7 @@ TEST_CASE(
   const suite::Task& t = task_named("repeat-1");
   const auto demos = suite::sample_demonstrations(t, 20, 2);
   const grammar::Corpus corpus = grammar::Corpus::from(demos);
-  const suite::Induced g = suite::fit(t, demos, grammar::initial_grammar(corpus));
+  const suite::Induced g = suite::fit(t, demos, induce::initial_grammar(corpus));
   const suite::Metrics m = suite::evaluate(t, demos, g, 9);
   CHECK(m.precision == 1.0);
   CHECK(m.novel > 0);
@@ -200,7 +200,7 @@ TEST_CASE(
   suite::EvalOptions o;
   auto heldout =
       grammar::sample(*suite::EngineGrammar::make(t.alphabet, t.truth, t.log_probs).compiled,
-                      o.heldout_samples, grammar::chain_seed(9, 2));
+                      o.heldout_samples, induce::chain_seed(9, 2));
   REQUIRE(heldout);
   double expected = 0;
   for (const auto& d : *heldout) {
@@ -235,7 +235,7 @@ TEST_CASE(
   CHECK(m.recall_novel == 1.0);
   // The memorising grammar rejects every novel one: none is a demonstration.
   const suite::Induced g =
-      suite::fit(t, demos, grammar::initial_grammar(grammar::Corpus::from(demos)));
+      suite::fit(t, demos, induce::initial_grammar(grammar::Corpus::from(demos)));
   CHECK(suite::evaluate(t, demos, g, 4).recall_novel == 0.0);
 }
 
@@ -272,7 +272,7 @@ TEST_CASE("suite: summaries take the median and the nearest-rank 10th percentile
 // options of `mpgc induce` with 50 iterations of 2 chains. The thresholds sit below what the
 // method measured (docs/induction.md, "Task suite"); raise them when the method improves.
 TEST_CASE("suite slice: the inducer's figures on one task per family do not regress") {
-  grammar::InduceOptions options;
+  induce::InduceOptions options;
   options.iterations = 50;
   options.chains = 2;
   options.trace = false;

@@ -188,25 +188,25 @@ TEST_CASE("overlap figure: a cell per pair, the demonstrated pairs outlined", "[
 
 TEST_CASE("posterior figure: a line per chain in every panel, in nats, the best marked",
           "[report]") {
-  grammar::InduceResult r;
+  induce::InduceResult r;
   r.best_chain = 1;
   r.chains.resize(2);
   // Chain c, step k: ln p(D|G) = -10 - k^2/10 - c, ln p(G) under prior q = -q - 0.5 k; every
   // other step rejected (left out of the plot).
   for (int c = 0; c < 2; ++c)
     for (int k = 0; k < 8; ++k) {
-      grammar::TraceRow row;
+      induce::TraceRow row;
       row.chain = c;
       row.iteration = k;
       row.valid = true;
       row.accepted = k % 2 == 0;
       row.log_likelihood = -10.0 - 0.1 * k * k - c;
-      for (size_t q = 0; q < grammar::kPriorCount; ++q)
+      for (size_t q = 0; q < induce::kPriorCount; ++q)
         row.log_priors[q] = -static_cast<double>(q) - 0.5 * k;
       r.chains[static_cast<size_t>(c)].trace.push_back(row);
     }
-  const report::Figure fig = report::posterior_figure(r, grammar::PriorKind::Mdl, "test");
-  REQUIRE(fig.axes.size() == grammar::kPriorCount + 1);
+  const report::Figure fig = report::posterior_figure(r, induce::PriorKind::Mdl, "test");
+  REQUIRE(fig.axes.size() == induce::kPriorCount + 1);
   const std::vector<Path> paths =
       svg_readback::read_paths(report::render(fig, report::ImageFormat::svg));
   const std::vector<Path> fr = frames(paths, fig);
@@ -224,13 +224,13 @@ TEST_CASE("posterior figure: a line per chain in every panel, in nats, the best 
       ++markers;
   }
   CHECK(markers == static_cast<int>(fig.axes.size()));
-  const grammar::PriorKind order[] = {grammar::PriorKind::Description,
-                                      grammar::PriorKind::Marginal,
-                                      grammar::PriorKind::GrammarPoisson,
-                                      grammar::PriorKind::GeometricPoisson,
-                                      grammar::PriorKind::Mdl,
-                                      grammar::PriorKind::PoissonMdl,
-                                      grammar::PriorKind::AvgPoisson};
+  const induce::PriorKind order[] = {induce::PriorKind::Description,
+                                     induce::PriorKind::Marginal,
+                                     induce::PriorKind::GrammarPoisson,
+                                     induce::PriorKind::GeometricPoisson,
+                                     induce::PriorKind::Mdl,
+                                     induce::PriorKind::PoissonMdl,
+                                     induce::PriorKind::AvgPoisson};
   constexpr size_t kPriors = std::size(order);
   for (size_t k = 0; k < fig.axes.size(); ++k) {
     REQUIRE(lines[k].size() == 2);
