@@ -111,8 +111,8 @@ Figure psi_vel_figure(const promp::Library& lib, const std::string& title) {
   return fig;
 }
 
-Figure overlap_figure(const promp::ConnectivityRelation& rel,
-                      const std::vector<std::vector<int>>& demos, const std::string& title) {
+Figure overlap_figure(const promp::Connectivity& rel, const std::vector<std::vector<int>>& demos,
+                      const std::string& title) {
   Figure fig;
   fig.title = title;
   fig.columns = 2;

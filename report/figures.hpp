@@ -31,7 +31,7 @@ Figure psi_vel_figure(const promp::Library& library, const std::string& title);
 
 /// Fig. 6: one heat map per category of the overlap (Sec. 6) between its members (rows: from,
 /// columns: to), epsilon marked on the colour bar, the demonstrated pairs outlined.
-Figure overlap_figure(const promp::ConnectivityRelation& relation,
+Figure overlap_figure(const promp::Connectivity& relation,
                       const std::vector<std::vector<int>>& demos, const std::string& title);
 
 /// Fig. 8 / 11: one panel per prior and one for the likelihood, each with one line per chain:

@@ -33,19 +33,19 @@ double transition_overlap(const ProMP& from, const ProMP& to, const std::vector<
   return overlap;
 }
 
-bool ConnectivityRelation::subject(int i, int j) const {
+bool Connectivity::subject(int i, int j) const {
   const auto& a = categories[static_cast<size_t>(i)];
   const auto& b = categories[static_cast<size_t>(j)];
   return std::any_of(a.begin(), a.end(),
                      [&](int c) { return std::find(b.begin(), b.end(), c) != b.end(); });
 }
 
-bool ConnectivityRelation::connectible(int i, int j) const {
+bool Connectivity::connectible(int i, int j) const {
   return subject(i, j) && overlap(i, j) >= epsilon;
 }
 
-bool ConnectivityRelation::sequence_connectible(const std::vector<int>& seq, size_t* bad_from,
-                                                size_t* bad_to) const {
+bool Connectivity::sequence_connectible(const std::vector<int>& seq, size_t* bad_from,
+                                        size_t* bad_to) const {
   for (size_t c = 0; c < category_names.size(); ++c) {
     std::optional<size_t> prev;
     for (size_t k = 0; k < seq.size(); ++k) {
@@ -83,9 +83,9 @@ std::vector<std::pair<int, int>> demonstrated_pairs(
   return out;
 }
 
-Expected<ConnectivityRelation> compute_connectivity(const Library& library,
-                                                    const std::vector<std::vector<int>>& demos,
-                                                    const ConnectivityOptions& options) {
+Expected<Connectivity> compute_connectivity(const Library& library,
+                                            const std::vector<std::vector<int>>& demos,
+                                            const ConnectivityOptions& options) {
   if (library.categories.empty()) {
     return make_error(
         "the library defines no categories, so no primitive is subject to connectivity");
@@ -102,7 +102,7 @@ Expected<ConnectivityRelation> compute_connectivity(const Library& library,
       if (p < 0 || p >= P)
         return make_error(fmt::format("demonstration refers to primitive #{}", p));
 
-  ConnectivityRelation rel;
+  Connectivity rel;
   rel.primitives = library.names();
   rel.alpha = options.alpha;
   rel.n_std = options.n_std;

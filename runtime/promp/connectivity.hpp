@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // Connectibility of primitives (runtime/promp/, Sec. 6): per-DOF interval overlap of the end of
 // one ProMP and the start of the next, the threshold from the demonstrations, Con-> and Con<-.
-// The driver hands the resulting ConnectivityRelation (names only, no Eigen) to the inducer.
+// runtime/library_relation turns the result into the inducer's induce::ConnectivityRelation
+// (names and index sets, no Eigen).
 #pragma once
 
 #include <Eigen/Core>
@@ -32,8 +33,9 @@ struct ConnectivityOptions {
   std::optional<double> epsilon;
 };
 
-/// The connectivity relation of a library, by primitive index (library order).
-struct ConnectivityRelation {
+/// The connectivity of a library (Sec. 6): the overlaps, epsilon and the Con sets, by primitive
+/// index (library order). The inducer sees it as an induce::ConnectivityRelation.
+struct Connectivity {
   std::vector<std::string> primitives;       ///< names
   std::vector<std::string> category_names;   ///< library categories
   std::vector<std::vector<int>> categories;  ///< per primitive: category indices (Eq. 8)
@@ -67,8 +69,8 @@ std::vector<std::pair<int, int>> demonstrated_pairs(
 
 /// Computes categories (Eq. 7-8), the overlap matrix, epsilon and the Con sets. Errors: no
 /// categories in the library, no demonstrated pairs and no explicit epsilon, indices out of range.
-Expected<ConnectivityRelation> compute_connectivity(const Library& library,
-                                                    const std::vector<std::vector<int>>& demos,
-                                                    const ConnectivityOptions& options = {});
+Expected<Connectivity> compute_connectivity(const Library& library,
+                                            const std::vector<std::vector<int>>& demos,
+                                            const ConnectivityOptions& options = {});
 
 }  // namespace mpg::promp

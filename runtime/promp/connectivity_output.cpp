@@ -13,8 +13,7 @@ namespace mpg::promp {
 namespace {
 
 /// The names of primitives `indices`.
-std::vector<std::string> names_of(const ConnectivityRelation& rel,
-                                  const std::vector<int>& indices) {
+std::vector<std::string> names_of(const Connectivity& rel, const std::vector<int>& indices) {
   std::vector<std::string> out;
   out.reserve(indices.size());
   for (int i : indices) out.push_back(rel.primitives[static_cast<size_t>(i)]);
@@ -22,7 +21,7 @@ std::vector<std::string> names_of(const ConnectivityRelation& rel,
 }
 
 /// Primitive i's categories, comma-separated; "-" for none.
-std::string category_list(const ConnectivityRelation& rel, size_t i) {
+std::string category_list(const Connectivity& rel, size_t i) {
   std::string s;
   for (int c : rel.categories[i])
     s += (s.empty() ? "" : ",") + rel.category_names[static_cast<size_t>(c)];
@@ -31,7 +30,7 @@ std::string category_list(const ConnectivityRelation& rel, size_t i) {
 
 }  // namespace
 
-std::string connectivity_json(const ConnectivityRelation& rel, std::string_view library_path) {
+std::string connectivity_json(const Connectivity& rel, std::string_view library_path) {
   const size_t P = rel.primitives.size();
   nlohmann::json j;
   j["library"] = std::string(library_path);
@@ -65,7 +64,7 @@ std::string connectivity_json(const ConnectivityRelation& rel, std::string_view 
   return j.dump(2) + "\n";
 }
 
-std::string format_connectivity(const ConnectivityRelation& rel) {
+std::string format_connectivity(const Connectivity& rel) {
   const size_t P = rel.primitives.size();
   std::string out;
   size_t width = 4;

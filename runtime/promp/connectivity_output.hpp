@@ -12,11 +12,11 @@ namespace mpg::promp {
 
 /// The overlap table (row → column; '-' no shared category, '*' connectible), ε and how it
 /// was found, and each primitive's categories and Con sets; lines end in '\n'.
-std::string format_connectivity(const ConnectivityRelation& relation);
+std::string format_connectivity(const Connectivity& relation);
 
 /// The relation as one JSON object (indent 2, then '\n'): library (`library_path`), alpha,
 /// n_std, epsilon, primitives, category_names, min_pair, overlap (null where no category is
 /// shared), categories, con_forward and con_backward by primitive name.
-std::string connectivity_json(const ConnectivityRelation& relation, std::string_view library_path);
+std::string connectivity_json(const Connectivity& relation, std::string_view library_path);
 
 }  // namespace mpg::promp

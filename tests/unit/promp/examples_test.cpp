@@ -21,7 +21,7 @@ namespace {
 struct Example {
   Library library;
   std::vector<std::vector<int>> demos;
-  ConnectivityRelation rel;
+  Connectivity rel;
 };
 
 Example load_example(const std::string& task) {
