@@ -3,13 +3,13 @@
 // given as NumPy arrays or primitive names, bound by runtime::bind_start as `mpgc run` binds
 // them. A Result carries the sequence, the parse tree, the trajectory as a dict of arrays and,
 // when no sequence satisfies the targets, the explanation.
-#include <tbb/parallel_for.h>
 
 #include <cmath>
 #include <filesystem>
 #include <sstream>
 
 #include "python/src/common.hpp"
+#include "runtime/batch.hpp"
 #include "runtime/controller.hpp"
 #include "runtime/output.hpp"
 #include "runtime/params.hpp"
@@ -248,13 +248,18 @@ std::vector<Result> run_seeds(const ProgramHandle& h, const py::handle& library,
                                     extras.current, extras.done};
   if (auto ok = runtime::apply_replan(replan, *exe, s); !ok) raise_value_error(ok.error());
   const auto bound = bind_params(*exe, params);
-  std::vector<runtime::RunResult> runs(seeds.size());
+  std::vector<runtime::RunResult> runs;
+  runs.reserve(seeds.size());
+  std::string error;
+  bool started = false;
   {
     py::gil_scoped_release release;
-    tbb::parallel_for(std::size_t{0}, seeds.size(), [&](std::size_t k) {
-      runs[k] = runtime::run(*exe, s.options(seeds[k], bound, &h.sources));
-    });
+    started = runtime::run_batch<runtime::RunResult>(
+        seeds.size(), s.max_depth, 0,
+        [&](std::size_t k) { return runtime::run(*exe, s.options(seeds[k], bound, &h.sources)); },
+        [&](runtime::RunResult r) { runs.push_back(std::move(r)); }, error);
   }
+  if (!started) raise_with(exceptions().run_error, error, {});
   // The controller's plan of the first run, as `mpgc run --joints --limits --fit-limits
   // --joint-trajectory` makes it.
   std::optional<runtime::ControllerPlan> plan;

@@ -2,8 +2,6 @@
 // `mpgc run G.mpg [--library L] [--start …] [--target KEY=…] [--viapoint …] [--param N=V] …`:
 // binds the start parameters, runs the attribute interpreter for one or more seeds (tools/).
 #include <fmt/format.h>
-#include <tbb/global_control.h>
-#include <tbb/parallel_pipeline.h>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -15,6 +13,7 @@
 #include "report/figures.hpp"
 #include "report/graph.hpp"
 #include "report/html.hpp"
+#include "runtime/batch.hpp"
 #include "runtime/controller.hpp"
 #include "runtime/library_use.hpp"
 #include "runtime/output.hpp"
@@ -22,12 +21,10 @@
 #include "runtime/promp/library.hpp"
 #include "runtime/replan.hpp"
 #include "runtime/runtime.hpp"
-#include "runtime/stack.hpp"
 #include "runtime/targets.hpp"
 #include "tools/mpgc/driver.hpp"
 #include "tools/mpgc/run_inputs.hpp"
 #include "util/buffered_output.hpp"
-#include "util/threads.hpp"
 
 namespace mpg::cli {
 
@@ -49,41 +46,6 @@ struct RunFlags : RunInputs {
 struct UsageError {
   std::string message;
 };
-
-/// Stack of a batch's threads beyond what a run's evaluation needs (formatting), bytes.
-constexpr std::size_t kWorkerStackBytes = 8u << 20;
-/// Runs of a batch in flight at once: evaluated, formatted or waiting to be written.
-constexpr std::size_t kBatchTokens = 16;
-
-/// Runs 0 … n−1 of a batch: `evaluate(k)` (a run, formatted) in parallel, `write(result)` in
-/// the order of k as they end, with at most kBatchTokens runs in flight, so the bytes written do
-/// not depend on `threads` (0: all cores). The batch runs on a thread, and TBB workers, with
-/// the stack a run needs for `max_depth`, so runtime::run starts no thread of its own per run.
-/// Returns false after printing why when that thread cannot be started.
-template <class Evaluate, class Write>
-bool run_batch(std::size_t n, int max_depth, int threads, Evaluate& evaluate, Write& write) {
-  using Result = decltype(evaluate(std::size_t{0}));
-  const std::size_t stack = runtime::evaluation_stack_bytes(max_depth) + kWorkerStackBytes;
-  tbb::global_control worker_stack(tbb::global_control::thread_stack_size, stack);
-  const WorkerThreads workers(threads);  // after the stack size, which they start with
-  std::size_t next = 0;
-  auto seeds = [&](tbb::flow_control& fc) {
-    if (next == n) fc.stop();
-    return next++;
-  };
-  const bool started = runtime::run_on_stack(stack, [&] {
-    tbb::parallel_pipeline(
-        kBatchTokens,
-        tbb::make_filter<void, std::size_t>(tbb::filter_mode::serial_in_order, seeds) &
-            tbb::make_filter<std::size_t, Result>(tbb::filter_mode::parallel, evaluate) &
-            tbb::make_filter<Result, void>(tbb::filter_mode::serial_in_order, write));
-  });
-  if (!started)
-    print_command_error("run", fmt::format("cannot start a thread with a {} MiB stack for the "
-                                           "depth budget {} (lower --max-depth)",
-                                           stack >> 20, max_depth));
-  return started;
-}
 
 /// A text as the start inputs take it from a flag.
 runtime::ParamInput text_input(std::string text) {
@@ -142,171 +104,206 @@ bool write_report(const RunFlags& o, const runtime::Executable& exe, const Loade
   return write_file_atomic(o.report, html, error);
 }
 
-int run_command(const RunFlags& o) {
+/// What a run needs once the flags are checked: the compiled program bound to its library,
+/// the start parameters and the settings of every seed.
+struct PreparedRun {
+  Loaded loaded;
+  runtime::ProgramLibrary bound;
+  std::optional<runtime::Executable> exe;
+  std::vector<std::optional<runtime::Value>> params;
+  runtime::RunSettings settings;
+};
+
+/// Loads, lowers and binds; prints why and returns the exit code when it cannot (0 on success).
+int prepare_run(const RunFlags& o, PreparedRun& p) {
   std::string error;
   if (!check_depth(o, error)) {
     print_command_error("run", error);
     return kExitUsage;
   }
-  Loaded loaded = load_program(o.file, o.flags);
-  if (!loaded.program) return kExitDiagnostics;
-  loaded.diagnostics.clear();  // printed; the settings (-Werror, -Wno-…) stay
-  Diagnostics& diags = loaded.diagnostics;
-  runtime::ProgramLibrary bound =
-      runtime::load_program_library(*loaded.program, o.file, o.library, diags, false);
-  std::optional<runtime::Executable> exe;
-  if (!bound.failed)
-    exe = runtime::lower(*loaded.program, bound.library ? &*bound.library : nullptr, diags);
-  print_diagnostics(loaded);
-  if (!exe) return kExitDiagnostics;
-  const auto params = bind_start(o, *exe, error);
+  p.loaded = load_program(o.file, o.flags);
+  if (!p.loaded.program) return kExitDiagnostics;
+  p.loaded.diagnostics.clear();  // printed; the settings (-Werror, -Wno-…) stay
+  Diagnostics& diags = p.loaded.diagnostics;
+  p.bound = runtime::load_program_library(*p.loaded.program, o.file, o.library, diags, false);
+  if (!p.bound.failed)
+    p.exe = runtime::lower(*p.loaded.program, p.bound.library ? &*p.bound.library : nullptr, diags);
+  print_diagnostics(p.loaded);
+  if (!p.exe) return kExitDiagnostics;
+  auto params = bind_start(o, *p.exe, error);
   if (!params) {
     print_command_error("run", error);
     return kExitUsage;
   }
+  p.params = std::move(*params);
   if (o.count < 1) {
     print_command_error("run", "-n must be at least 1");
     return kExitUsage;
   }
-  auto n = static_cast<std::size_t>(o.count);
-  runtime::RunSettings settings = o;
-  if (o.rate > 0) settings.dt = 1.0 / o.rate;
-  for (const std::string& s : o.speed) {
-    if (auto r = runtime::parse_speed(s, *exe, settings.speed, settings.speeds); !r) {
+  p.settings = o;
+  if (o.rate > 0) p.settings.dt = 1.0 / o.rate;
+  for (const std::string& speed : o.speed) {
+    if (auto r = runtime::parse_speed(speed, *p.exe, p.settings.speed, p.settings.speeds); !r) {
       print_command_error("run", r.error());
       return kExitUsage;
     }
   }
-  if (auto r = runtime::apply_replan(o.replan, *exe, settings); !r) {
+  if (auto r = runtime::apply_replan(o.replan, *p.exe, p.settings); !r) {
     print_command_error("run", r.error());
     return kExitUsage;
   }
-  const double dt = settings.dt;
-  std::string log;
-  auto options_for = [&](std::size_t k) {
-    runtime::RunOptions ro = settings.options(o.seed + k, *params, &loaded.sources);
-    if (k == 0 && !o.log.empty()) ro.log = &log;
-    return ro;
-  };
-  // Each run is formatted as soon as it ends and only the first seed's result (for --dot,
-  // --plot-tree, --trajectory) is kept, so -n 10000 holds text, not 10000 trees of conditioned
-  // ProMPs.
-  struct Printed {
-    std::string out, err;
-    int code = kExitOk;
-  };
-  auto print_run = [&](const runtime::RunResult& r, std::uint64_t seed) {
-    Printed p;
-    if (r.error) {
-      Diagnostics d;
-      runtime::report_run_error(d, *r.error, seed);
-      std::ostringstream err;
-      d.print(err, loaded.sources, false);
-      p.err = err.str();
-      p.code = kExitDiagnostics;
-    }
-    if (o.json) {
-      p.out = runtime::run_json(*exe, r, seed, &loaded.sources) + "\n";
-      if (!r.ok && !r.error) p.code = kExitUnsatisfiable;
-      return p;
-    }
-    if (r.error) return p;
-    std::string prefix = n > 1 ? fmt::format("seed {}: ", seed) : "";
-    if (!r.ok) {
-      p.err =
-          fmt::format("mpgc run: {}{}", prefix,
-                      runtime::unsatisfiable_message(*exe, r.explanation.get(), &loaded.sources));
-      p.code = kExitUnsatisfiable;
-      return p;
-    }
-    p.out = prefix + "sequence: " + runtime::format_sequence(*exe, *r.tree) + "\n";
-    if (o.tree) p.out += runtime::format_tree(*exe, *r.tree);
-    return p;
-  };
-  runtime::RunResult first;
-  int code = kExitOk;  // 1 if any run failed with an error, else 3 if any found no sequence
-  BufferedWriter out;
+  return kExitOk;
+}
+
+/// One run as printed: stdout and stderr text and its exit code.
+struct PrintedRun {
+  std::string out, err;
+  int code = kExitOk;
+};
+
+/// The text of one run: its sequence (and tree), its JSON, or why it failed.
+PrintedRun print_run(const RunFlags& o, const PreparedRun& p, const runtime::RunResult& r,
+                     std::uint64_t seed) {
+  PrintedRun out;
+  const runtime::Executable& exe = *p.exe;
+  if (r.error) {
+    Diagnostics d;
+    runtime::report_run_error(d, *r.error, seed);
+    std::ostringstream err;
+    d.print(err, p.loaded.sources, false);
+    out.err = err.str();
+    out.code = kExitDiagnostics;
+  }
+  if (o.json) {
+    out.out = runtime::run_json(exe, r, seed, &p.loaded.sources) + "\n";
+    if (!r.ok && !r.error) out.code = kExitUnsatisfiable;
+    return out;
+  }
+  if (r.error) return out;
+  std::string prefix = o.count > 1 ? fmt::format("seed {}: ", seed) : "";
+  if (!r.ok) {
+    out.err =
+        fmt::format("mpgc run: {}{}", prefix,
+                    runtime::unsatisfiable_message(exe, r.explanation.get(), &p.loaded.sources));
+    out.code = kExitUnsatisfiable;
+    return out;
+  }
+  out.out = prefix + "sequence: " + runtime::format_sequence(exe, *r.tree) + "\n";
+  if (o.tree) out.out += runtime::format_tree(exe, *r.tree);
+  return out;
+}
+
+/// Runs every seed as a batch, printing each run as it ends. Only the first seed's result (for
+/// --dot, --plot-tree, --trajectory) is kept, so -n 10000 holds text, not 10000 trees of
+/// conditioned ProMPs. `code` becomes 1 if any run failed with an error, else 3 if any found no
+/// sequence. Returns false after printing why when the batch could not start.
+bool run_seeds(const RunFlags& o, const PreparedRun& p, BufferedWriter& out,
+               runtime::RunResult& first, std::string& log, int& code) {
   auto evaluate = [&](std::size_t k) {
-    runtime::RunResult r = runtime::run(*exe, options_for(k));
-    Printed p = print_run(r, o.seed + k);
+    runtime::RunOptions ro = p.settings.options(o.seed + k, p.params, &p.loaded.sources);
+    if (k == 0 && !o.log.empty()) ro.log = &log;
+    runtime::RunResult r = runtime::run(*p.exe, ro);
+    PrintedRun printed = print_run(o, p, r, o.seed + k);
     if (k == 0) first = std::move(r);
-    return p;
+    return printed;
   };
-  auto write = [&](const Printed& p) {
-    std::cerr << p.err;
-    out.put(p.out);
+  code = kExitOk;
+  auto deliver = [&](const PrintedRun& printed) {
+    std::cerr << printed.err;
+    out.put(printed.out);
     out.maybe_flush();
-    if (p.code == kExitDiagnostics) code = p.code;
-    if (p.code == kExitUnsatisfiable && code == kExitOk) code = p.code;
+    if (printed.code == kExitDiagnostics) code = printed.code;
+    if (printed.code == kExitUnsatisfiable && code == kExitOk) code = printed.code;
   };
-  if (!run_batch(n, o.max_depth, o.threads, evaluate, write)) return kExitDiagnostics;
+  std::string error;
+  if (!runtime::run_batch<PrintedRun>(static_cast<std::size_t>(o.count), o.max_depth, o.threads,
+                                      evaluate, deliver, error)) {
+    print_command_error("run", error);
+    return false;
+  }
   out.flush();
+  return true;
+}
+
+/// --joints, --limits, --fit-limits, --joint-trajectory: the controller's plan of the first run,
+/// which replaces its tree (re-timed). Returns false after printing why.
+bool write_controller_plan(const RunFlags& o, const PreparedRun& p, runtime::RunResult& first,
+                           BufferedWriter& out) {
+  const runtime::ControllerRequest request{.joints = o.joints,
+                                           .limits = o.limits,
+                                           .fit_limits = o.fit_limits,
+                                           .dt = p.settings.dt,
+                                           .joint_trajectory = !o.joint_trajectory.empty()};
+  auto plan = runtime::controller_plan(*p.exe, first.tree, request);
+  if (!plan) {
+    print_command_error("run", plan.error());
+    return false;
+  }
+  first.tree = plan->tree;
+  if (o.fit_limits)
+    out.put(fmt::format("speed factor: {:.4f} (--fit-limits: every duration x {:.4f})\n",
+                        plan->factor, 1.0 / plan->factor));
+  out.flush();
+  std::string error;
+  if (!o.joint_trajectory.empty() && !write_file_atomic(o.joint_trajectory, plan->json, error)) {
+    print_command_error("run", error);
+    return false;
+  }
+  return true;
+}
+
+/// --dot, --plot-tree, --report, --plot and --trajectory of the first run. Returns the exit
+/// code (0 when every file was written).
+int write_first_run(const RunFlags& o, const PreparedRun& p, const runtime::TreeNode& tree) {
+  const runtime::Executable& exe = *p.exe;
+  std::string error;
+  auto failed = [&] {
+    print_command_error("run", error);
+    return kExitDiagnostics;
+  };
+  if (!o.dot.empty() &&
+      !write_file_atomic(o.dot, ir::print_dot(runtime::tree_graph(exe, tree)), error))
+    return failed();
+  if (!o.plot_tree.empty() &&
+      !report::write_graph(runtime::tree_graph(exe, tree), o.plot_tree, error))
+    return failed();
+  if (!o.report.empty() && !write_report(o, exe, p.loaded, tree, p.bound.path, error))
+    return failed();
+  if ((!o.plot.empty() || !o.trajectory.empty()) && !exe.library) {
+    print_command_error(
+        "run", fmt::format("{} needs a ProMP library", o.plot.empty() ? "--trajectory" : "--plot"));
+    return kExitUsage;
+  }
+  if (!o.plot.empty()) {
+    auto traj = runtime::build_trajectory(exe, tree, p.settings.dt);
+    if (!report::write_figure(report::run_figure(exe, tree, traj, o.file), o.plot, error))
+      return failed();
+  }
+  if (!o.trajectory.empty()) {
+    auto traj = runtime::build_trajectory(exe, tree, p.settings.dt);
+    if (!write_file_atomic(o.trajectory, runtime::trajectory_csv(exe, tree, traj), error))
+      return failed();
+  }
+  return kExitOk;
+}
+
+int run_command(const RunFlags& o) {
+  PreparedRun p;
+  if (int code = prepare_run(o, p); code != kExitOk) return code;
+  runtime::RunResult first;
+  std::string log, error;
+  BufferedWriter out;
+  int code = kExitOk;
+  if (!run_seeds(o, p, out, first, log, code)) return kExitDiagnostics;
   if (!o.log.empty() && !write_file_atomic(o.log, log, error)) {
     print_command_error("run", error);
     return kExitDiagnostics;
   }
-  if (first.ok && first.tree &&
-      (!o.joint_trajectory.empty() || !o.limits.empty() || !o.joints.empty() || o.fit_limits)) {
-    const runtime::ControllerRequest request{.joints = o.joints,
-                                             .limits = o.limits,
-                                             .fit_limits = o.fit_limits,
-                                             .dt = dt,
-                                             .joint_trajectory = !o.joint_trajectory.empty()};
-    auto plan = runtime::controller_plan(*exe, first.tree, request);
-    if (!plan) {
-      print_command_error("run", plan.error());
-      return kExitDiagnostics;
-    }
-    first.tree = plan->tree;
-    if (o.fit_limits)
-      out.put(fmt::format("speed factor: {:.4f} (--fit-limits: every duration x {:.4f})\n",
-                          plan->factor, 1.0 / plan->factor));
-    out.flush();
-    if (!o.joint_trajectory.empty() && !write_file_atomic(o.joint_trajectory, plan->json, error)) {
-      print_command_error("run", error);
-      return kExitDiagnostics;
-    }
-  }
-  if (first.ok && first.tree) {
-    if (!o.dot.empty() &&
-        !write_file_atomic(o.dot, ir::print_dot(runtime::tree_graph(*exe, *first.tree)), error)) {
-      print_command_error("run", error);
-      return kExitDiagnostics;
-    }
-    if (!o.plot_tree.empty() &&
-        !report::write_graph(runtime::tree_graph(*exe, *first.tree), o.plot_tree, error)) {
-      print_command_error("run", error);
-      return kExitDiagnostics;
-    }
-    if (!o.report.empty() && !write_report(o, *exe, loaded, *first.tree, bound.path, error)) {
-      print_command_error("run", error);
-      return kExitDiagnostics;
-    }
-    if (!o.plot.empty()) {
-      if (!exe->library) {
-        print_command_error("run", "--plot needs a ProMP library");
-        return kExitUsage;
-      }
-      auto traj = runtime::build_trajectory(*exe, *first.tree, dt);
-      if (!report::write_figure(report::run_figure(*exe, *first.tree, traj, o.file), o.plot,
-                                error)) {
-        print_command_error("run", error);
-        return kExitDiagnostics;
-      }
-    }
-    if (!o.trajectory.empty()) {
-      if (!exe->library) {
-        print_command_error("run", "--trajectory needs a ProMP library");
-        return kExitUsage;
-      }
-      auto traj = runtime::build_trajectory(*exe, *first.tree, dt);
-      if (!write_file_atomic(o.trajectory, runtime::trajectory_csv(*exe, *first.tree, traj),
-                             error)) {
-        print_command_error("run", error);
-        return kExitDiagnostics;
-      }
-    }
-  }
+  if (!first.ok || !first.tree) return code;
+  if ((!o.joint_trajectory.empty() || !o.limits.empty() || !o.joints.empty() || o.fit_limits) &&
+      !write_controller_plan(o, p, first, out))
+    return kExitDiagnostics;
+  if (int written = write_first_run(o, p, *first.tree); written != kExitOk) return written;
   return code;
 }
 
