@@ -222,29 +222,22 @@ void print_outliers(const std::vector<induce::Outlier>& outliers,
         x.log_chance, dropped ? "; dropped, induced again without it" : "");
 }
 
-int run_induce(const InduceFlags& o, const CLI::App& cmd) {
-  auto explicit_flag = [&](const char* name) { return cmd.get_option(name)->count() > 0; };
-  o.memory.apply();
-  induce::InductionProblem problem;
-  std::optional<FromGrammar> from;
-  std::vector<std::uint32_t> lines;
+/// The demonstrations (from --demos, or --from's grammar and demonstrations), their lines and
+/// the connectivity relation. Returns false after printing why.
+bool load_problem(const InduceFlags& o, induce::InductionProblem& problem,
+                  std::optional<FromGrammar>& from, std::vector<std::uint32_t>& lines) {
   if (!o.from.empty()) {
-    if (!o.keywords.empty()) {
-      print_command_error("induce",
-                          "--keyword does not go with --from (the grammar declares its keywords)");
-      return kExitUsage;
-    }
     from = load_from(o.from, o.demos, o.allow_unknown ? "" : o.library, problem);
-    if (!from) return kExitDiagnostics;
+    if (!from) return false;
     lines = from->lines;
   } else {
     ir::SymbolTable symbols;
     SourceManager sources;
     auto demos = read_demos("induce", o.demos, sources, symbols, true);
-    if (!demos) return kExitDiagnostics;
+    if (!demos) return false;
     if (!o.library.empty() && !o.allow_unknown &&
         !demonstrations_name_primitives(o.library, sources, *demos, symbols))
-      return kExitDiagnostics;
+      return false;
     for (std::size_t i = 0; i < symbols.size(); ++i)
       problem.alphabet.push_back(symbols.name(static_cast<ir::SymbolId>(i)));
     problem.corpus = grammar::Corpus::from(demos->sequences);
@@ -252,16 +245,21 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
     // The initial grammar: START and one non-terminal per distinct demonstration.
     if (!within_budget("induce", o.demos, *demos, problem.corpus.distinct() + 1,
                        problem.corpus.distinct() + 1 + problem.alphabet.size()))
-      return kExitDiagnostics;
+      return false;
   }
   if (o.library.empty()) {
     problem.relation = induce::ConnectivityRelation::everything(problem.alphabet.size());
   } else {
     auto rel = library_relation("induce", o.library, problem.alphabet, problem.corpus);
-    if (!rel) return kExitDiagnostics;
+    if (!rel) return false;
     problem.relation = std::move(*rel);
   }
-  // Options: the defaults, or the paper's method, then every explicit flag on top.
+  return true;
+}
+
+/// The options: the defaults, or the paper's method, then every explicit flag on top.
+induce::InduceSettings induce_settings(const InduceFlags& o, const CLI::App& cmd) {
+  auto explicit_flag = [&](const char* name) { return cmd.get_option(name)->count() > 0; };
   induce::InduceSettings settings;
   settings.mode = o.mode;
   if (explicit_flag("--prior")) settings.prior = o.prior.prior;
@@ -283,7 +281,102 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
   settings.generalise = !o.no_generalise;
   settings.frames = !o.no_frames;
   settings.trace = !o.trace.empty() || !o.plot.empty();
-  auto made = induce::make_induce_options(settings);
+  return settings;
+}
+
+/// --keyword TERMINAL=KEY…, checked before the search so that a typo costs nothing. Returns
+/// false after printing why.
+bool parse_keywords(const InduceFlags& o, const induce::InductionProblem& problem,
+                    std::map<std::string, std::vector<std::string>>& keywords) {
+  for (const std::string& k : o.keywords) {
+    const auto eq = k.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == k.size()) {
+      print_command_error("induce", "--keyword wants TERMINAL=KEY");
+      return false;
+    }
+    keywords[k.substr(0, eq)].push_back(k.substr(eq + 1));
+  }
+  for (const auto& [t, keys] : keywords) {
+    if (std::find(problem.alphabet.begin(), problem.alphabet.end(), t) == problem.alphabet.end()) {
+      print_command_error("induce",
+                          "--keyword: '" + t + "' is not a terminal of the demonstrations");
+      return false;
+    }
+    if (o.library.empty()) {
+      print_command_error("induce",
+                          "--keyword needs --library (keywords come with the sequencing scheme)");
+      return false;
+    }
+  }
+  return true;
+}
+
+/// --trace and --plot of the search. Returns false after printing why.
+bool write_search_outputs(const InduceFlags& o, const induce::InduceResult& r,
+                          const induce::InduceOptions& opt) {
+  std::string error;
+  if (!o.trace.empty()) {
+    const bool as_json = o.trace.size() >= 5 && o.trace.substr(o.trace.size() - 5) == ".json";
+    const std::string t =
+        as_json ? report::trace_json(r, opt.prior) : report::trace_csv(r, opt.prior);
+    if (!write_file_atomic(o.trace, t, error)) {
+      print_command_error("induce", error);
+      return false;
+    }
+  }
+  if (!o.plot.empty() &&
+      !report::write_figure(report::posterior_figure(r, opt.prior, grammar_name(o.output)), o.plot,
+                            error)) {
+    print_command_error("induce", error);
+    return false;
+  }
+  return true;
+}
+
+/// The summary on stdout: one JSON object, or the one-line text with the outliers after it.
+void print_induce_summary(const InduceFlags& o, const induce::InduceResult& r,
+                          const induce::InduceOptions& opt,
+                          const std::vector<induce::Outlier>& outliers,
+                          const std::vector<std::uint32_t>& lines) {
+  if (o.json) {
+    json j = induce::induce_summary(r, opt);
+    j["output"] = o.output;
+    j["outliers"] = outliers_json(outliers, lines);
+    j["outliers_dropped"] = o.drop_outliers && !outliers.empty();
+    std::cout << j.dump() << '\n';
+    return;
+  }
+  const auto cut = std::count_if(r.chains.begin(), r.chains.end(),
+                                 [](const auto& c) { return c.polish_budget_exhausted; });
+  if (cut > 0)
+    std::cerr << fmt::format(
+        "mpgc induce: note: the polish stopped at its budget in {} of {} "
+        "chains (a large corpus; --no-polish skips it)\n",
+        cut, r.chains.size());
+  const induce::InductionGrammar& g = r.best_dedup.grammar;
+  const auto pi = static_cast<std::size_t>(opt.prior);
+  std::cout << fmt::format(
+      "{}: {} rules, {} productions; ln p(D|G) = {:.6f}, ln p(G) = {:.6f} ({}), ln posterior "
+      "= {:.6f}; best at iteration {} of chain {}; {} of {} proposals accepted\n",
+      o.output, g.rules.size(), g.production_count(), r.best_score.log_likelihood,
+      r.best_score.log_priors[pi], induce::prior_name(opt.prior),
+      r.best_score.log_posterior(opt.prior), r.best_iteration, r.best_chain, r.accepted,
+      r.iterations);
+  print_outliers(outliers, lines, o.demos, o.drop_outliers);
+}
+
+int run_induce(const InduceFlags& o, const CLI::App& cmd) {
+  o.memory.apply();
+  if (!o.from.empty() && !o.keywords.empty()) {
+    print_command_error("induce",
+                        "--keyword does not go with --from (the grammar declares its keywords)");
+    return kExitUsage;
+  }
+  induce::InductionProblem problem;
+  std::optional<FromGrammar> from;
+  std::vector<std::uint32_t> lines;
+  if (!load_problem(o, problem, from, lines)) return kExitDiagnostics;
+  auto made = induce::make_induce_options(induce_settings(o, cmd));
   if (!made) {
     print_command_error("induce", made.error());
     return kExitUsage;
@@ -294,27 +387,7 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
   }
   induce::InduceOptions opt = std::move(*made);
   std::map<std::string, std::vector<std::string>> keywords;
-  for (const std::string& k : o.keywords) {
-    const auto eq = k.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == k.size()) {
-      print_command_error("induce", "--keyword wants TERMINAL=KEY");
-      return kExitUsage;
-    }
-    keywords[k.substr(0, eq)].push_back(k.substr(eq + 1));
-  }
-  // Checked before the search, so that a typo costs nothing.
-  for (const auto& [t, keys] : keywords) {
-    if (std::find(problem.alphabet.begin(), problem.alphabet.end(), t) == problem.alphabet.end()) {
-      print_command_error("induce",
-                          "--keyword: '" + t + "' is not a terminal of the demonstrations");
-      return kExitUsage;
-    }
-    if (o.library.empty()) {
-      print_command_error("induce",
-                          "--keyword needs --library (keywords come with the sequencing scheme)");
-      return kExitUsage;
-    }
-  }
+  if (!parse_keywords(o, problem, keywords)) return kExitUsage;
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   if (tty)
     opt.progress = [&](int it, int acc, double best) {
@@ -344,51 +417,13 @@ int run_induce(const InduceFlags& o, const CLI::App& cmd) {
                  induce::rounded_log_probs(g, r.best_score.log_probs, o.digits), problem.alphabet,
                  induce::nonterminal_names(g, problem.alphabet)))
            : induced_program(r, problem.alphabet, o.output, o.library, keywords, o.digits);
-  const std::string name = grammar_name(o.output);
   std::string error;
   if (!write_file_atomic(o.output, text, error)) {
     print_command_error("induce", error);
     return kExitDiagnostics;
   }
-  if (!o.trace.empty()) {
-    const bool as_json = o.trace.size() >= 5 && o.trace.substr(o.trace.size() - 5) == ".json";
-    const std::string t =
-        as_json ? report::trace_json(r, opt.prior) : report::trace_csv(r, opt.prior);
-    if (!write_file_atomic(o.trace, t, error)) {
-      print_command_error("induce", error);
-      return kExitDiagnostics;
-    }
-  }
-  if (!o.plot.empty()) {
-    if (!report::write_figure(report::posterior_figure(r, opt.prior, name), o.plot, error)) {
-      print_command_error("induce", error);
-      return kExitDiagnostics;
-    }
-  }
-  const auto pi = static_cast<std::size_t>(opt.prior);
-  if (o.json) {
-    json j = induce::induce_summary(r, opt);
-    j["output"] = o.output;
-    j["outliers"] = outliers_json(outliers, lines);
-    j["outliers_dropped"] = o.drop_outliers && !outliers.empty();
-    std::cout << j.dump() << '\n';
-  } else {
-    const auto cut = std::count_if(r.chains.begin(), r.chains.end(),
-                                   [](const auto& c) { return c.polish_budget_exhausted; });
-    if (cut > 0)
-      std::cerr << fmt::format(
-          "mpgc induce: note: the polish stopped at its budget in {} of {} "
-          "chains (a large corpus; --no-polish skips it)\n",
-          cut, r.chains.size());
-    std::cout << fmt::format(
-        "{}: {} rules, {} productions; ln p(D|G) = {:.6f}, ln p(G) = {:.6f} ({}), ln posterior "
-        "= {:.6f}; best at iteration {} of chain {}; {} of {} proposals accepted\n",
-        o.output, g.rules.size(), g.production_count(), r.best_score.log_likelihood,
-        r.best_score.log_priors[pi], induce::prior_name(opt.prior),
-        r.best_score.log_posterior(opt.prior), r.best_iteration, r.best_chain, r.accepted,
-        r.iterations);
-    print_outliers(outliers, lines, o.demos, o.drop_outliers);
-  }
+  if (!write_search_outputs(o, r, opt)) return kExitDiagnostics;
+  print_induce_summary(o, r, opt, outliers, lines);
   return kExitOk;
 }
 
