@@ -22,6 +22,7 @@
 #include "runtime/runtime.hpp"
 #include "runtime/trajectory.hpp"
 #include "stdlib/stdlib.hpp"
+#include "util/files.hpp"
 
 using namespace mpg;
 using Clock = std::chrono::steady_clock;
@@ -39,7 +40,8 @@ struct Task {
 };
 
 bool load(Task& t, const std::string& dir, const std::string& name) {
-  auto text = promp::read_text_file(dir + name + ".mpg");
+  std::string error;
+  auto text = read_file(dir + name + ".mpg", error);
   if (!text) return false;
   auto lib = promp::load_library(dir + name + ".promp.json");
   if (!lib) return false;
@@ -146,6 +148,63 @@ std::optional<Figures> figures(Task& t, bool smooth, std::uint64_t seed,
   return measure(*t.exe, *r.tree);
 }
 
+/// The assembly task's targets: four boards and four screws, in joint space (rad).
+runtime::Value assembly_targets() {
+  runtime::Value m = runtime::Value::make_map();
+  std::vector<Eigen::VectorXd> boards, screws;
+  for (double a1 : {0.57, 0.59, 0.61, 0.63}) {
+    Eigen::VectorXd q(8);
+    q << a1, 0.31, -0.21, -1.60, 0.11, 1.92, 0.49, 0;
+    boards.push_back(q);
+  }
+  for (double a1 : {0.98, 0.995, 1.01, 1.025}) {
+    Eigen::VectorXd q(8);
+    q << a1, 0.50, 0.19, -1.30, -0.11, 1.71, 1.20, 0;
+    screws.push_back(q);
+  }
+  m.at_key("board") = point_list(boards);
+  m.at_key("screw") = point_list(screws);
+  return m;
+}
+
+/// 500 Hz sampling of the assembly plan: positions, velocities and accelerations per point,
+/// through build_trajectory and through PlanSampler alone. False when the run fails.
+bool time_sampling(Task& assembly, int repeats) {
+  runtime::TreePtr tree;
+  if (!figures(assembly, true, 0, &tree)) return false;
+  std::size_t points = 0;
+  double sink = 0;
+  auto t0 = Clock::now();
+  for (int r = 0; r < repeats; ++r) {
+    const runtime::Trajectory tr = runtime::build_trajectory(*assembly.exe, *tree, kDt, false);
+    points += tr.t.size();
+    sink += tr.velocity(static_cast<Eigen::Index>(r % tr.t.size()), 0);
+  }
+  const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+  std::printf(
+      "500 Hz sampling (assembly, %zu points x %d): %.3f us per point (build_trajectory, "
+      "no bands)%s\n",
+      points / static_cast<std::size_t>(repeats), repeats, s / static_cast<double>(points) * 1e6,
+      sink == 12345.678 ? "!" : "");
+  runtime::PlanSampler plan(*assembly.exe, *tree);
+  Eigen::MatrixXd state(assembly.exe->n_dofs, 3);
+  const auto grid = runtime::time_grid(plan.duration(), kDt);
+  t0 = Clock::now();
+  for (int r = 0; r < repeats; ++r) {
+    std::size_t k = 0;
+    for (double t : grid) {
+      while (k + 1 < plan.segments() && t >= plan.segment_start(k + 1)) ++k;
+      plan.sample(k, t, 2, state);
+      sink += state(0, 1);
+    }
+  }
+  const double s2 = std::chrono::duration<double>(Clock::now() - t0).count();
+  std::printf("500 Hz sampling (PlanSampler::sample alone): %.3f us per point%s\n",
+              s2 / static_cast<double>(grid.size() * static_cast<std::size_t>(repeats)) * 1e6,
+              sink == 12345.678 ? "!" : "");
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -162,23 +221,7 @@ int main(int argc, char** argv) {
     return 1;
   set(ttt, "initial", runtime::Value::make_point(end_of(ttt, "home")));
   set(assembly, "initial", runtime::Value::make_point(end_of(assembly, "home")));
-  {
-    runtime::Value m = runtime::Value::make_map();
-    std::vector<Eigen::VectorXd> boards, screws;
-    for (double a1 : {0.57, 0.59, 0.61, 0.63}) {
-      Eigen::VectorXd q(8);
-      q << a1, 0.31, -0.21, -1.60, 0.11, 1.92, 0.49, 0;
-      boards.push_back(q);
-    }
-    for (double a1 : {0.98, 0.995, 1.01, 1.025}) {
-      Eigen::VectorXd q(8);
-      q << a1, 0.50, 0.19, -1.30, -0.11, 1.71, 1.20, 0;
-      screws.push_back(q);
-    }
-    m.at_key("board") = point_list(boards);
-    m.at_key("screw") = point_list(screws);
-    set(assembly, "targets", m);
-  }
+  set(assembly, "targets", assembly_targets());
   auto ttt_targets = [&](const char* stone, const char* field) {
     runtime::Value m = runtime::Value::make_map();
     m.at_key("stone") = point_list({end_of(ttt, stone)});
@@ -222,38 +265,5 @@ int main(int argc, char** argv) {
       "largest position jump at a transition over the random runs: before %.2e, after %.2e\n",
       all_before.jump, all_after.jump);
 
-  // 500 Hz sampling of the assembly plan: positions, velocities and accelerations per point.
-  runtime::TreePtr tree;
-  if (!figures(assembly, true, 0, &tree)) return 1;
-  std::size_t points = 0;
-  double sink = 0;
-  auto t0 = Clock::now();
-  for (int r = 0; r < repeats; ++r) {
-    const runtime::Trajectory tr = runtime::build_trajectory(*assembly.exe, *tree, kDt, false);
-    points += tr.t.size();
-    sink += tr.velocity(static_cast<Eigen::Index>(r % tr.t.size()), 0);
-  }
-  const double s = std::chrono::duration<double>(Clock::now() - t0).count();
-  std::printf(
-      "500 Hz sampling (assembly, %zu points x %d): %.3f us per point (build_trajectory, "
-      "no bands)%s\n",
-      points / static_cast<std::size_t>(repeats), repeats, s / static_cast<double>(points) * 1e6,
-      sink == 12345.678 ? "!" : "");
-  runtime::PlanSampler plan(*assembly.exe, *tree);
-  Eigen::MatrixXd state(assembly.exe->n_dofs, 3);
-  const auto grid = runtime::time_grid(plan.duration(), kDt);
-  t0 = Clock::now();
-  for (int r = 0; r < repeats; ++r) {
-    std::size_t k = 0;
-    for (double t : grid) {
-      while (k + 1 < plan.segments() && t >= plan.segment_start(k + 1)) ++k;
-      plan.sample(k, t, 2, state);
-      sink += state(0, 1);
-    }
-  }
-  const double s2 = std::chrono::duration<double>(Clock::now() - t0).count();
-  std::printf("500 Hz sampling (PlanSampler::sample alone): %.3f us per point%s\n",
-              s2 / static_cast<double>(grid.size() * static_cast<std::size_t>(repeats)) * 1e6,
-              sink == 12345.678 ? "!" : "");
-  return 0;
+  return time_sampling(assembly, repeats) ? 0 : 1;
 }

@@ -110,6 +110,11 @@ class StatementLowering {
   ir::StmtId lower_stmt(const ast::Stmt& s, Scope& scope, int depth);
   ir::ExprId lower_expr(const ast::Expr& e, Scope& scope, bool as_argument = false);
   ir::ExprId lower_call(const ast::Expr& e, Scope& scope);
+  ir::ExprId lower_name(const ast::Expr& e, Scope& scope, bool as_argument);
+  ir::ExprId lower_member(const ast::Expr& e, Scope& scope);
+  /// List and map literals, `not` and unary minus (frontend/lower_forms.cpp).
+  ir::ExprId lower_collection(const ast::Expr& e, Scope& scope);
+  ir::ExprId lower_unary(const ast::Expr& e, Scope& scope);
   ir::ExprId lower_binary(const ast::Expr& e, Scope& scope);
   /// `if C then A else B` (frontend/lower_forms.cpp).
   ir::ExprId lower_cond(const ast::Expr& e, Scope& scope);

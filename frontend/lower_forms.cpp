@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
-// Typing of the conditional expression and of the pure builtins (frontend/): min and max over
-// numbers, range, and append and remove, which give a new list. Their result types follow from
-// the arguments, so the checker works them out here rather than from a declared signature.
+// Typing of the expression forms whose result type follows from their operands (frontend/): the
+// conditional, list and map literals, the unary operators, and the pure builtins min and max
+// over numbers, range, and append and remove, which give a new list. The checker works these
+// types out here rather than from a declared signature.
 #include <fmt/format.h>
 
 #include "frontend/checker.hpp"
@@ -91,6 +92,67 @@ ir::ExprId StatementLowering::lower_cond(const ast::Expr& e, Scope& scope) {
                                             types.name(ta), types.name(tb)));
   ir::ExprId id = make(ir::ExprKind::Cond, result, e.range);
   program_.exprs[id].args = {test, then, otherwise};
+  return id;
+}
+
+// A list or map literal: its element type is the widest of its elements'; map keys are strings.
+ir::ExprId StatementLowering::lower_collection(const ast::Expr& e, Scope& scope) {
+  auto& types = program_.types;
+  bool is_map = e.kind == ast::ExprKind::Map;
+  std::vector<ir::ExprId> args;
+  ir::TypeId elem = ir::kErrorType;
+  bool have_elem = false;
+  for (std::size_t i = 0; i < e.args.size(); ++i) {
+    ir::ExprId a = lower_expr(*e.args[i], scope);
+    args.push_back(a);
+    ir::TypeId t = program_.exprs[a].type;
+    if (is_map && i % 2 == 0) {
+      if (t != ir::kStringType && t != ir::kErrorType)
+        diagnostics_.error(e.args[i]->range,
+                           fmt::format("map keys are strings, not '{}'", types.name(t)));
+      continue;
+    }
+    if (t == ir::kErrorType) continue;
+    if (!have_elem) {
+      elem = t;
+      have_elem = true;
+    } else if (types.assignable(t, elem)) {
+    } else if (types.assignable(elem, t)) {
+      elem = t;
+    } else {
+      diagnostics_.error(e.args[i]->range,
+                         fmt::format("{} elements have different types: '{}' and '{}'",
+                                     is_map ? "map" : "list", types.name(elem), types.name(t)));
+    }
+  }
+  ir::TypeId type = !have_elem ? (e.args.empty() ? (is_map ? ir::kEmptyMapType : ir::kEmptyListType)
+                                                 : ir::kErrorType)
+                    : is_map   ? types.map_of(elem)
+                               : types.list_of(elem);
+  ir::ExprId id = make(is_map ? ir::ExprKind::Map : ir::ExprKind::List, type, e.range);
+  program_.exprs[id].args = std::move(args);
+  return id;
+}
+
+// `not A` on a bool, `-A` on a number or a point.
+ir::ExprId StatementLowering::lower_unary(const ast::Expr& e, Scope& scope) {
+  auto& types = program_.types;
+  ir::ExprId a = lower_expr(*e.args[0], scope);
+  ir::TypeId t = program_.exprs[a].type;
+  auto op = static_cast<ir::UnaryOp>(e.op);
+  ir::TypeId result = t;
+  if (t != ir::kErrorType) {
+    bool ok =
+        op == ir::UnaryOp::Not ? t == ir::kBoolType : (types.is_numeric(t) || t == ir::kPointType);
+    if (!ok) {
+      diagnostics_.error(e.range, fmt::format("'{}' cannot be applied to a value of type '{}'",
+                                              op == ir::UnaryOp::Not ? "not" : "-", types.name(t)));
+      result = ir::kErrorType;
+    }
+  }
+  ir::ExprId id = make(ir::ExprKind::Unary, result, e.range);
+  program_.exprs[id].op = e.op;
+  program_.exprs[id].args = {a};
   return id;
 }
 

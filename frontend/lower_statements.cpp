@@ -249,7 +249,6 @@ bool StatementLowering::report_start_param(const ast::Expr& e, const Scope& scop
 }
 
 ir::ExprId StatementLowering::lower_expr(const ast::Expr& e, Scope& scope, bool as_argument) {
-  auto& types = program_.types;
   switch (e.kind) {
     case ast::ExprKind::Number: {
       ir::ExprId id = make(ir::ExprKind::Number, ir::kNumberType, e.range);
@@ -270,146 +269,100 @@ ir::ExprId StatementLowering::lower_expr(const ast::Expr& e, Scope& scope, bool 
       return id;
     }
     case ast::ExprKind::List:
-    case ast::ExprKind::Map: {
-      bool is_map = e.kind == ast::ExprKind::Map;
-      std::vector<ir::ExprId> args;
-      ir::TypeId elem = ir::kErrorType;
-      bool have_elem = false;
-      for (std::size_t i = 0; i < e.args.size(); ++i) {
-        ir::ExprId a = lower_expr(*e.args[i], scope);
-        args.push_back(a);
-        ir::TypeId t = program_.exprs[a].type;
-        if (is_map && i % 2 == 0) {
-          if (t != ir::kStringType && t != ir::kErrorType)
-            diagnostics_.error(e.args[i]->range,
-                               fmt::format("map keys are strings, not '{}'", types.name(t)));
-          continue;
-        }
-        if (t == ir::kErrorType) continue;
-        if (!have_elem) {
-          elem = t;
-          have_elem = true;
-        } else if (types.assignable(t, elem)) {
-        } else if (types.assignable(elem, t)) {
-          elem = t;
-        } else {
-          diagnostics_.error(e.args[i]->range,
-                             fmt::format("{} elements have different types: '{}' and '{}'",
-                                         is_map ? "map" : "list", types.name(elem), types.name(t)));
-        }
-      }
-      ir::TypeId type = !have_elem
-                            ? (e.args.empty() ? (is_map ? ir::kEmptyMapType : ir::kEmptyListType)
-                                              : ir::kErrorType)
-                        : is_map ? types.map_of(elem)
-                                 : types.list_of(elem);
-      ir::ExprId id = make(is_map ? ir::ExprKind::Map : ir::ExprKind::List, type, e.range);
-      program_.exprs[id].args = std::move(args);
-      return id;
-    }
-    case ast::ExprKind::Name: {
-      for (auto it = scope.locals.rbegin(); it != scope.locals.rend(); ++it) {
-        if (it->name != e.text) continue;
-        ir::ExprId id = make(ir::ExprKind::Var, it->type, e.range);
-        program_.exprs[id].index = it->slot;
-        program_.exprs[id].text = e.text;
-        return id;
-      }
-      if (scope.params)
-        for (std::uint32_t i = 0; i < scope.params->size(); ++i) {
-          if ((*scope.params)[i].name != e.text) continue;
-          ir::ExprId id = make(ir::ExprKind::Param, (*scope.params)[i].type, e.range);
-          program_.exprs[id].index = i;
-          program_.exprs[id].text = e.text;
-          return id;
-        }
-      [[fallthrough]];
-    }
-    case ast::ExprKind::Index: {
-      if (auto occ = occurrence_of(e, scope, true)) {
-        ir::SymbolId sym = scope.occurrences[*occ];
-        bool terminal = sym != ir::kNoSymbol && program_.symbols.is_terminal(sym);
-        if (scope.template_mode)
-          terminal = scope.scheme->kind == ir::SchemeKind::Terminal && *occ == scope.scheme_target;
-        ir::ExprId id = make(ir::ExprKind::Symbol,
-                             terminal ? ir::kTerminalType : ir::kNonTerminalType, e.range);
-        program_.exprs[id].index = *occ;
-        if (!as_argument && !scope.template_mode) {
-          program_.exprs[id].text = occurrence_name(*occ, scope);
-          diagnostics_.error(e.range,
-                             fmt::format("'{}' is a symbol, not a value; use one of its "
-                                         "attributes, such as '{}.NAME'",
-                                         program_.exprs[id].text, program_.exprs[id].text));
-          program_.exprs[id].type = ir::kErrorType;
-        }
-        return id;
-      }
-      if (e.kind == ast::ExprKind::Index)
-        return index_of(e, lower_expr(*e.args[0], scope), lower_expr(*e.args[1], scope));
-      std::vector<std::string> names;
-      for (const auto& l : scope.locals) names.push_back(l.name);
-      if (scope.params)
-        for (const auto& p : *scope.params) names.push_back(p.name);
-      for (ir::SymbolId s : scope.occurrences)
-        if (s != ir::kNoSymbol) names.push_back(program_.symbols.name(s));
-      if (scope.template_mode) return error_expr(e.range);
-      for (const auto& [statement, name, at] : scope.lets) {
-        if (statement < scope.statement || name != e.text) continue;
-        auto& d = diagnostics_.error(e.range, fmt::format("local '{}' is read before it is "
-                                                          "assigned",
-                                                          e.text));
-        d.notes.push_back({at, fmt::format("'{}' is assigned here, later", e.text)});
-        return error_expr(e.range);
-      }
-      if (report_start_param(e, scope)) return error_expr(e.range);
-      diagnostics_.error(e.range,
-                         fmt::format("unknown name '{}'{}", e.text, did_you_mean(e.text, names)));
-      return error_expr(e.range);
-    }
-    case ast::ExprKind::Member: {
-      auto occ = occurrence_of(*e.args[0], scope, true);
-      if (!occ) {
-        ir::ExprId object = lower_expr(*e.args[0], scope);
-        if (program_.exprs[object].type != ir::kErrorType && program_.find_function(e.text))
-          diagnostics_.error(e.range, fmt::format("'.{0}' is not a method: call the builtin "
-                                                  "{0}(…) with the value as its first argument",
-                                                  e.text));
-        else if (program_.exprs[object].type != ir::kErrorType)
-          diagnostics_.error(e.range, fmt::format("only symbols have attributes; '.{}' is applied "
-                                                  "to a value of type '{}'",
-                                                  e.text, types.name(program_.exprs[object].type)));
-        return error_expr(e.range);
-      }
-      return lower_attr(e, *occ, scope);
-    }
+    case ast::ExprKind::Map:
+      return lower_collection(e, scope);
+    case ast::ExprKind::Name:
+    case ast::ExprKind::Index:
+      return lower_name(e, scope, as_argument);
+    case ast::ExprKind::Member:
+      return lower_member(e, scope);
     case ast::ExprKind::Call:
       return lower_call(e, scope);
-    case ast::ExprKind::Unary: {
-      ir::ExprId a = lower_expr(*e.args[0], scope);
-      ir::TypeId t = program_.exprs[a].type;
-      auto op = static_cast<ir::UnaryOp>(e.op);
-      ir::TypeId result = t;
-      if (t != ir::kErrorType) {
-        bool ok = op == ir::UnaryOp::Not ? t == ir::kBoolType
-                                         : (types.is_numeric(t) || t == ir::kPointType);
-        if (!ok) {
-          diagnostics_.error(e.range,
-                             fmt::format("'{}' cannot be applied to a value of type '{}'",
-                                         op == ir::UnaryOp::Not ? "not" : "-", types.name(t)));
-          result = ir::kErrorType;
-        }
-      }
-      ir::ExprId id = make(ir::ExprKind::Unary, result, e.range);
-      program_.exprs[id].op = e.op;
-      program_.exprs[id].args = {a};
-      return id;
-    }
+    case ast::ExprKind::Unary:
+      return lower_unary(e, scope);
     case ast::ExprKind::Binary:
       return lower_binary(e, scope);
     case ast::ExprKind::Cond:
       return lower_cond(e, scope);
   }
   return error_expr(e.range);
+}
+
+// A name (a local, a start parameter or a symbol occurrence) or an index A[i]; an unknown name
+// is reported with the names in scope.
+ir::ExprId StatementLowering::lower_name(const ast::Expr& e, Scope& scope, bool as_argument) {
+  for (auto it = scope.locals.rbegin(); it != scope.locals.rend(); ++it) {
+    if (it->name != e.text) continue;
+    ir::ExprId id = make(ir::ExprKind::Var, it->type, e.range);
+    program_.exprs[id].index = it->slot;
+    program_.exprs[id].text = e.text;
+    return id;
+  }
+  if (scope.params)
+    for (std::uint32_t i = 0; i < scope.params->size(); ++i) {
+      if ((*scope.params)[i].name != e.text) continue;
+      ir::ExprId id = make(ir::ExprKind::Param, (*scope.params)[i].type, e.range);
+      program_.exprs[id].index = i;
+      program_.exprs[id].text = e.text;
+      return id;
+    }
+  if (auto occ = occurrence_of(e, scope, true)) {
+    ir::SymbolId sym = scope.occurrences[*occ];
+    bool terminal = sym != ir::kNoSymbol && program_.symbols.is_terminal(sym);
+    if (scope.template_mode)
+      terminal = scope.scheme->kind == ir::SchemeKind::Terminal && *occ == scope.scheme_target;
+    ir::ExprId id =
+        make(ir::ExprKind::Symbol, terminal ? ir::kTerminalType : ir::kNonTerminalType, e.range);
+    program_.exprs[id].index = *occ;
+    if (!as_argument && !scope.template_mode) {
+      program_.exprs[id].text = occurrence_name(*occ, scope);
+      diagnostics_.error(e.range, fmt::format("'{}' is a symbol, not a value; use one of its "
+                                              "attributes, such as '{}.NAME'",
+                                              program_.exprs[id].text, program_.exprs[id].text));
+      program_.exprs[id].type = ir::kErrorType;
+    }
+    return id;
+  }
+  if (e.kind == ast::ExprKind::Index)
+    return index_of(e, lower_expr(*e.args[0], scope), lower_expr(*e.args[1], scope));
+  std::vector<std::string> names;
+  for (const auto& l : scope.locals) names.push_back(l.name);
+  if (scope.params)
+    for (const auto& p : *scope.params) names.push_back(p.name);
+  for (ir::SymbolId s : scope.occurrences)
+    if (s != ir::kNoSymbol) names.push_back(program_.symbols.name(s));
+  if (scope.template_mode) return error_expr(e.range);
+  for (const auto& [statement, name, at] : scope.lets) {
+    if (statement < scope.statement || name != e.text) continue;
+    auto& d = diagnostics_.error(e.range, fmt::format("local '{}' is read before it is "
+                                                      "assigned",
+                                                      e.text));
+    d.notes.push_back({at, fmt::format("'{}' is assigned here, later", e.text)});
+    return error_expr(e.range);
+  }
+  if (report_start_param(e, scope)) return error_expr(e.range);
+  diagnostics_.error(e.range,
+                     fmt::format("unknown name '{}'{}", e.text, did_you_mean(e.text, names)));
+  return error_expr(e.range);
+}
+
+// `X.attr` on a symbol occurrence; on a value, says why it is not one.
+ir::ExprId StatementLowering::lower_member(const ast::Expr& e, Scope& scope) {
+  auto& types = program_.types;
+  auto occ = occurrence_of(*e.args[0], scope, true);
+  if (!occ) {
+    ir::ExprId object = lower_expr(*e.args[0], scope);
+    if (program_.exprs[object].type != ir::kErrorType && program_.find_function(e.text))
+      diagnostics_.error(e.range, fmt::format("'.{0}' is not a method: call the builtin "
+                                              "{0}(…) with the value as its first argument",
+                                              e.text));
+    else if (program_.exprs[object].type != ir::kErrorType)
+      diagnostics_.error(e.range, fmt::format("only symbols have attributes; '.{}' is applied "
+                                              "to a value of type '{}'",
+                                              e.text, types.name(program_.exprs[object].type)));
+    return error_expr(e.range);
+  }
+  return lower_attr(e, *occ, scope);
 }
 
 ir::ExprId StatementLowering::lower_binary(const ast::Expr& e, Scope& scope) {

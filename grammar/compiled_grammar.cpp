@@ -109,6 +109,302 @@ std::uint32_t strong_components(const std::vector<std::uint32_t>& arc_begin,
   return components;
 }
 
+/// The steps of close() over their shared state: the non-terminals that occur in an edge (local
+/// indices), their arcs, the strongly connected components, and the rows R[a][·] filled in
+/// component order (successors first), with a dense scratch row reset after each use.
+class ClosureBuilder {
+ public:
+  ClosureBuilder(std::uint32_t nonterminals, const std::vector<Edge>& edges, const char* what,
+                 const CompiledGrammar& g)
+      : nonterminals_(nonterminals), what_(what), g_(g), local_(nonterminals, kNone) {
+    for (const Edge& e : edges)
+      for (std::uint32_t v : {e.from, e.to})
+        if (local_[v] == kNone) {
+          local_[v] = static_cast<std::uint32_t>(members_.size());
+          members_.push_back(v);
+        }
+    un_ = static_cast<std::uint32_t>(members_.size());
+    group_arcs(edges);
+    order_components();
+    row_.resize(un_);
+    acc_value_.assign(un_, 0.0);
+    acc_vit_.assign(un_, kNegInf);
+    acc_chains_.assign(un_, 0);
+    acc_first_.assign(un_, kNone);
+    mark_.assign(un_, 0);
+  }
+
+  Expected<Closure> run() {
+    for (std::uint32_t k = 0; k < ncomp_; ++k) {
+      const std::span<const std::uint32_t> nodes(comp_nodes_.data() + comp_begin_[k],
+                                                 comp_begin_[k + 1] - comp_begin_[k]);
+      auto inverse = invert_component(k, nodes);
+      if (!inverse) return make_error(inverse.error());
+      leaving_sums(k, nodes);
+      if (auto failed = combine_rows(nodes, *inverse)) return *failed;
+    }
+    return sparse_rows();
+  }
+
+ private:
+  static constexpr double kNegInf = -std::numeric_limits<double>::infinity();
+
+  struct Entry {
+    std::uint32_t to;
+    double value, viterbi_log;
+    std::uint64_t chains;
+    std::uint32_t first_production;
+  };
+  /// Q = (I − P_CC)⁻¹ and the best chains W inside one component, with the first production of
+  /// each best chain (row-major, size² entries); Q = 1 and W = 0 for an acyclic singleton.
+  struct ComponentInverse {
+    bool cyclic = false;
+    Eigen::MatrixXd q = Eigen::MatrixXd::Ones(1, 1), w = Eigen::MatrixXd::Zero(1, 1);
+    std::vector<std::uint32_t> first;
+  };
+
+  // Arcs grouped by source and sorted by target; stable, so parallel productions stay in
+  // production order (the first of equally probable ones is the Viterbi choice).
+  void group_arcs(const std::vector<Edge>& edges) {
+    arc_begin_.assign(un_ + 1, 0);
+    std::vector<std::uint32_t> order(edges.size());
+    std::iota(order.begin(), order.end(), 0U);
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) {
+      const std::uint32_t ax = local_[edges[x].from], ay = local_[edges[y].from];
+      return ax != ay ? ax < ay : local_[edges[x].to] < local_[edges[y].to];
+    });
+    std::uint32_t last_from = kNone;
+    for (std::uint32_t k : order) {
+      const Edge& e = edges[k];
+      const std::uint32_t a = local_[e.from], b = local_[e.to];
+      if (a != last_from || arcs_.back().to != b) {
+        arcs_.push_back({b, 0.0, 0, kNegInf, kNone});
+        ++arc_begin_[a + 1];
+        last_from = a;
+      }
+      Arc& arc = arcs_.back();
+      arc.prob += e.prob;
+      arc.mult = sat_add(arc.mult, 1);
+      const double lv = std::log(e.prob);
+      if (lv > arc.best_log) {
+        arc.best_log = lv;
+        arc.best_production = e.production;
+      }
+    }
+    std::partial_sum(arc_begin_.begin(), arc_begin_.end(), arc_begin_.begin());
+  }
+
+  // The components and, per component, its nodes in ascending local index.
+  void order_components() {
+    ncomp_ = strong_components(arc_begin_, arcs_, comp_);
+    comp_begin_.assign(ncomp_ + 1, 0);
+    comp_nodes_.resize(un_);
+    for (std::uint32_t v = 0; v < un_; ++v) ++comp_begin_[comp_[v] + 1];
+    std::partial_sum(comp_begin_.begin(), comp_begin_.end(), comp_begin_.begin());
+    std::vector<std::uint32_t> fill(comp_begin_.begin(), comp_begin_.end() - 1);
+    for (std::uint32_t v = 0; v < un_; ++v) comp_nodes_[fill[comp_[v]]++] = v;
+  }
+
+  Error inconsistent(std::span<const std::uint32_t> cycle, const std::string& detail) const {
+    std::vector<ir::SymbolId> names;
+    for (std::uint32_t v : cycle) names.push_back(g_.symbol_of(members_[v]));
+    std::string msg =
+        std::string("inconsistent grammar: the ") + what_ + " closure (I - P)^-1 " + detail;
+    if (!names.empty()) msg += " (cycle through " + join_names(g_.symbols(), names) + ")";
+    return Error{msg};
+  }
+
+  Expected<ComponentInverse> invert_component(std::uint32_t k,
+                                              std::span<const std::uint32_t> nodes) const {
+    ComponentInverse inv;
+    const auto m = static_cast<Eigen::Index>(nodes.size());
+    const auto um = nodes.size();
+    inv.first.assign(um * um, kNone);
+    inv.cyclic = um > 1;
+    for (std::uint32_t a : nodes)
+      for (std::uint32_t i = arc_begin_[a]; i < arc_begin_[a + 1]; ++i)
+        if (arcs_[i].to == a) inv.cyclic = true;
+    if (!inv.cyclic) return inv;
+    auto at = [&](std::uint32_t v) {
+      return static_cast<Eigen::Index>(std::lower_bound(nodes.begin(), nodes.end(), v) -
+                                       nodes.begin());
+    };
+    Eigen::MatrixXd p = Eigen::MatrixXd::Zero(m, m);
+    Eigen::MatrixXd& w = inv.w;
+    w = Eigen::MatrixXd::Constant(m, m, kNegInf);
+    for (Eigen::Index i = 0; i < m; ++i)
+      for (std::uint32_t x = arc_begin_[nodes[static_cast<std::size_t>(i)]];
+           x < arc_begin_[nodes[static_cast<std::size_t>(i)] + 1]; ++x) {
+        const Arc& arc = arcs_[x];
+        if (comp_[arc.to] != k) continue;
+        const Eigen::Index j = at(arc.to);
+        p(i, j) = arc.prob;
+        w(i, j) = arc.best_log;
+        inv.first[static_cast<std::size_t>(i) * um + static_cast<std::size_t>(j)] =
+            arc.best_production;
+      }
+    const Eigen::MatrixXd a = Eigen::MatrixXd::Identity(m, m) - p;
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(a);
+    lu.setThreshold(1e-12);
+    if (!lu.isInvertible())
+      return inconsistent(nodes, "is singular: a cycle carries probability 1");
+    inv.q = lu.inverse();
+    const double residual = (a * inv.q - Eigen::MatrixXd::Identity(m, m)).cwiseAbs().maxCoeff();
+    if (!std::isfinite(residual) || residual > 1e-8)
+      return inconsistent(nodes, "is numerically singular");
+    best_chains(um, inv);
+    return inv;
+  }
+
+  // Floyd–Warshall in the (max, +) semiring. Cycles have product < 1 once the inversion
+  // succeeded, so best chains are simple paths.
+  static void best_chains(std::size_t um, ComponentInverse& inv) {
+    Eigen::MatrixXd& w = inv.w;
+    for (std::size_t i = 0; i < um; ++i) {
+      w(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i)) = 0.0;
+      inv.first[i * um + i] = kNone;
+    }
+    for (std::size_t c = 0; c < um; ++c)
+      for (std::size_t i = 0; i < um; ++i) {
+        const double ic = w(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c));
+        if (ic == kNegInf) continue;
+        for (std::size_t j = 0; j < um; ++j) {
+          const double cand = ic + w(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(j));
+          double& ij = w(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+          if (cand > ij && i != j) {
+            ij = cand;
+            inv.first[i * um + j] = inv.first[i * um + c];
+          }
+        }
+      }
+  }
+
+  void touch(std::uint32_t x) {
+    if (!mark_[x]) {
+      mark_[x] = 1;
+      touched_.push_back(x);
+    }
+  }
+
+  // T_c (value), U_c (Viterbi) and K_c (counts) for each c of component k, over the arcs that
+  // leave the component (their rows are final).
+  void leaving_sums(std::uint32_t k, std::span<const std::uint32_t> nodes) {
+    t_.assign(nodes.size(), {});
+    for (std::size_t ci = 0; ci < nodes.size(); ++ci) {
+      const std::uint32_t c = nodes[ci];
+      touch(c);
+      acc_value_[c] = 1.0;
+      acc_vit_[c] = 0.0;
+      acc_chains_[c] = 1;
+      for (std::uint32_t x = arc_begin_[c]; x < arc_begin_[c + 1]; ++x) {
+        const Arc& arc = arcs_[x];
+        if (comp_[arc.to] == k) continue;
+        for (const Entry& e : row_[arc.to]) {
+          touch(e.to);
+          acc_value_[e.to] += arc.prob * e.value;
+          acc_chains_[e.to] = sat_add(acc_chains_[e.to], sat_mul(arc.mult, e.chains));
+          const double v = arc.best_log + e.viterbi_log;
+          if (v > acc_vit_[e.to]) {
+            acc_vit_[e.to] = v;
+            acc_first_[e.to] = arc.best_production;
+          }
+        }
+      }
+      std::sort(touched_.begin(), touched_.end());
+      for (std::uint32_t x : touched_) {
+        t_[ci].push_back({x, acc_value_[x], acc_vit_[x], acc_chains_[x], acc_first_[x]});
+        reset(x);
+      }
+      touched_.clear();
+    }
+  }
+
+  void reset(std::uint32_t x) {
+    acc_value_[x] = 0.0;
+    acc_vit_[x] = kNegInf;
+    acc_chains_[x] = 0;
+    acc_first_[x] = kNone;
+    mark_[x] = 0;
+  }
+
+  // R[a][·] = Σ_c Q[a][c] T_c and V[a][·] = max_c W[a][c] + U_c; the error when a row does not
+  // converge.
+  std::optional<Error> combine_rows(std::span<const std::uint32_t> nodes,
+                                    const ComponentInverse& inv) {
+    const std::size_t um = nodes.size();
+    for (std::size_t ai = 0; ai < um; ++ai) {
+      const std::uint32_t a = nodes[ai];
+      if (!inv.cyclic) {
+        row_[a] = std::move(t_[0]);
+      } else {
+        for (std::size_t ci = 0; ci < um; ++ci) {
+          const double qac = inv.q(static_cast<Eigen::Index>(ai), static_cast<Eigen::Index>(ci));
+          const double wac = inv.w(static_cast<Eigen::Index>(ai), static_cast<Eigen::Index>(ci));
+          for (const Entry& e : t_[ci]) {
+            touch(e.to);
+            acc_value_[e.to] += qac * e.value;
+            const double v = wac + e.viterbi_log;
+            if (v > acc_vit_[e.to]) {
+              acc_vit_[e.to] = v;
+              acc_first_[e.to] = ci == ai ? e.first_production : inv.first[ai * um + ci];
+            }
+          }
+        }
+        std::sort(touched_.begin(), touched_.end());
+        for (std::uint32_t x : touched_) {
+          row_[a].push_back(
+              {x, acc_value_[x], acc_vit_[x], kInfinite, x == a ? kNone : acc_first_[x]});
+          reset(x);
+        }
+        touched_.clear();
+      }
+      for (const Entry& e : row_[a])
+        if (!std::isfinite(e.value) || e.value <= 0.0 || e.value > 1e12)
+          return inconsistent(inv.cyclic ? nodes : std::span<const std::uint32_t>{},
+                              "does not converge: a cycle carries probability >= 1");
+    }
+    return std::nullopt;
+  }
+
+  // Sparse rows over codes: the diagonal first, then the others by local index.
+  Closure sparse_rows() const {
+    Closure out;
+    out.begin.assign(nonterminals_ + 1, 0);
+    for (std::uint32_t x = 0; x < nonterminals_; ++x) {
+      out.begin[x] = static_cast<std::uint32_t>(out.rows.size());
+      const std::uint32_t lx = local_[x];
+      if (lx == kNone) {
+        out.rows.push_back({x, 1.0, 0.0, 1, kNone});
+        continue;
+      }
+      for (const Entry& e : row_[lx])
+        if (e.to == lx) out.rows.push_back({x, e.value, 0.0, e.chains, kNone});
+      for (const Entry& e : row_[lx])
+        if (e.to != lx)
+          out.rows.push_back(
+              {members_[e.to], e.value, e.viterbi_log, e.chains, e.first_production});
+    }
+    out.begin[nonterminals_] = static_cast<std::uint32_t>(out.rows.size());
+    return out;
+  }
+
+  std::uint32_t nonterminals_;
+  const char* what_;
+  const CompiledGrammar& g_;
+  std::vector<std::uint32_t> local_, members_;
+  std::uint32_t un_ = 0;
+  std::vector<std::uint32_t> arc_begin_;
+  std::vector<Arc> arcs_;
+  std::vector<std::uint32_t> comp_, comp_begin_, comp_nodes_;
+  std::uint32_t ncomp_ = 0;
+  std::vector<std::vector<Entry>> row_;  ///< R, V and the counts per local index
+  std::vector<std::vector<Entry>> t_;    ///< T_c, U_c and K_c per c of the current component
+  std::vector<double> acc_value_, acc_vit_;
+  std::vector<std::uint64_t> acc_chains_;
+  std::vector<std::uint32_t> acc_first_, touched_;
+  std::vector<std::uint8_t> mark_;
+};
+
 /// R = (I − P)⁻¹ component by component. Ordering the non-terminals by strongly connected
 /// components makes P block triangular, so for a in component C
 ///   R[a][·] = Σ_{c∈C} Q[a][c] · T_c,  Q = (I − P_CC)⁻¹,  T_c = e_c + Σ_{c→y, y∉C} P[c][y] R[y][·],
@@ -119,232 +415,7 @@ std::uint32_t strong_components(const std::vector<std::uint32_t>& arc_begin,
 /// place of Q; chain counts are infinite from every node of a cyclic component.
 Expected<Closure> close(std::uint32_t nonterminals, const std::vector<Edge>& edges,
                         const char* what, const CompiledGrammar& g) {
-  constexpr double kNegInf = -std::numeric_limits<double>::infinity();
-  std::vector<std::uint32_t> local(nonterminals, kNone), members;
-  for (const Edge& e : edges)
-    for (std::uint32_t v : {e.from, e.to})
-      if (local[v] == kNone) {
-        local[v] = static_cast<std::uint32_t>(members.size());
-        members.push_back(v);
-      }
-  const auto un = static_cast<std::uint32_t>(members.size());
-
-  // Arcs grouped by source and sorted by target; stable, so parallel productions stay in
-  // production order (the first of equally probable ones is the Viterbi choice).
-  std::vector<std::uint32_t> arc_begin(un + 1, 0);
-  std::vector<Arc> arcs;
-  {
-    std::vector<std::uint32_t> order(edges.size());
-    std::iota(order.begin(), order.end(), 0U);
-    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) {
-      const std::uint32_t ax = local[edges[x].from], ay = local[edges[y].from];
-      return ax != ay ? ax < ay : local[edges[x].to] < local[edges[y].to];
-    });
-    std::uint32_t last_from = kNone;
-    for (std::uint32_t k : order) {
-      const Edge& e = edges[k];
-      const std::uint32_t a = local[e.from], b = local[e.to];
-      if (a != last_from || arcs.back().to != b) {
-        arcs.push_back({b, 0.0, 0, kNegInf, kNone});
-        ++arc_begin[a + 1];
-        last_from = a;
-      }
-      Arc& arc = arcs.back();
-      arc.prob += e.prob;
-      arc.mult = sat_add(arc.mult, 1);
-      const double lv = std::log(e.prob);
-      if (lv > arc.best_log) {
-        arc.best_log = lv;
-        arc.best_production = e.production;
-      }
-    }
-    std::partial_sum(arc_begin.begin(), arc_begin.end(), arc_begin.begin());
-  }
-
-  std::vector<std::uint32_t> comp;
-  const std::uint32_t ncomp = strong_components(arc_begin, arcs, comp);
-  std::vector<std::uint32_t> comp_begin(ncomp + 1, 0), comp_nodes(un);
-  for (std::uint32_t v = 0; v < un; ++v) ++comp_begin[comp[v] + 1];
-  std::partial_sum(comp_begin.begin(), comp_begin.end(), comp_begin.begin());
-  {
-    std::vector<std::uint32_t> fill(comp_begin.begin(), comp_begin.end() - 1);
-    for (std::uint32_t v = 0; v < un; ++v) comp_nodes[fill[comp[v]]++] = v;  // ascending v
-  }
-
-  auto inconsistent = [&](std::span<const std::uint32_t> cycle, const std::string& detail) {
-    std::vector<ir::SymbolId> names;
-    for (std::uint32_t v : cycle) names.push_back(g.symbol_of(members[v]));
-    std::string msg =
-        std::string("inconsistent grammar: the ") + what + " closure (I - P)^-1 " + detail;
-    if (!names.empty()) msg += " (cycle through " + join_names(g.symbols(), names) + ")";
-    return Error{msg};
-  };
-
-  // Rows in local indices, filled in component order (successors first).
-  struct Entry {
-    std::uint32_t to;
-    double value, viterbi_log;
-    std::uint64_t chains;
-    std::uint32_t first_production;
-  };
-  std::vector<std::vector<Entry>> row(un);
-  // Dense scratch over local indices with a touched list, reset after each use.
-  std::vector<double> acc_value(un, 0.0), acc_vit(un, kNegInf);
-  std::vector<std::uint64_t> acc_chains(un, 0);
-  std::vector<std::uint32_t> acc_first(un, kNone), touched;
-  std::vector<std::uint8_t> mark(un, 0);
-  auto touch = [&](std::uint32_t x) {
-    if (!mark[x]) {
-      mark[x] = 1;
-      touched.push_back(x);
-    }
-  };
-  std::vector<std::vector<Entry>> t;  // T_c (value), U_c (Viterbi) and K_c (counts) per c ∈ C
-  for (std::uint32_t k = 0; k < ncomp; ++k) {
-    const std::span<const std::uint32_t> nodes(comp_nodes.data() + comp_begin[k],
-                                               comp_begin[k + 1] - comp_begin[k]);
-    const auto m = static_cast<Eigen::Index>(nodes.size());
-    const auto um = nodes.size();
-    auto at = [&](std::uint32_t v) {
-      return static_cast<Eigen::Index>(std::lower_bound(nodes.begin(), nodes.end(), v) -
-                                       nodes.begin());
-    };
-    bool cyclic = um > 1;
-    for (std::uint32_t a : nodes)
-      for (std::uint32_t i = arc_begin[a]; i < arc_begin[a + 1]; ++i)
-        if (arcs[i].to == a) cyclic = true;
-    // Q = (I − P_CC)⁻¹ and the best chains W inside the component (with their first production).
-    Eigen::MatrixXd q = Eigen::MatrixXd::Ones(1, 1), w = Eigen::MatrixXd::Zero(1, 1);
-    std::vector<std::uint32_t> first(um * um, kNone);
-    if (cyclic) {
-      Eigen::MatrixXd p = Eigen::MatrixXd::Zero(m, m);
-      w = Eigen::MatrixXd::Constant(m, m, kNegInf);
-      for (Eigen::Index i = 0; i < m; ++i)
-        for (std::uint32_t x = arc_begin[nodes[static_cast<std::size_t>(i)]];
-             x < arc_begin[nodes[static_cast<std::size_t>(i)] + 1]; ++x) {
-          const Arc& arc = arcs[x];
-          if (comp[arc.to] != k) continue;
-          const Eigen::Index j = at(arc.to);
-          p(i, j) = arc.prob;
-          w(i, j) = arc.best_log;
-          first[static_cast<std::size_t>(i) * um + static_cast<std::size_t>(j)] =
-              arc.best_production;
-        }
-      const Eigen::MatrixXd a = Eigen::MatrixXd::Identity(m, m) - p;
-      Eigen::FullPivLU<Eigen::MatrixXd> lu(a);
-      lu.setThreshold(1e-12);
-      if (!lu.isInvertible())
-        return inconsistent(nodes, "is singular: a cycle carries probability 1");
-      q = lu.inverse();
-      const double residual = (a * q - Eigen::MatrixXd::Identity(m, m)).cwiseAbs().maxCoeff();
-      if (!std::isfinite(residual) || residual > 1e-8)
-        return inconsistent(nodes, "is numerically singular");
-      // Cycles have product < 1 once the inversion succeeded, so best chains are simple paths.
-      for (Eigen::Index i = 0; i < m; ++i) {
-        w(i, i) = 0.0;
-        first[static_cast<std::size_t>(i) * um + static_cast<std::size_t>(i)] = kNone;
-      }
-      for (std::size_t c = 0; c < um; ++c)
-        for (std::size_t i = 0; i < um; ++i) {
-          const double ic = w(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c));
-          if (ic == kNegInf) continue;
-          for (std::size_t j = 0; j < um; ++j) {
-            const double cand = ic + w(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(j));
-            double& ij = w(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
-            if (cand > ij && i != j) {
-              ij = cand;
-              first[i * um + j] = first[i * um + c];
-            }
-          }
-        }
-    }
-    // T_c over the arcs that leave the component (their rows are final).
-    t.assign(um, {});
-    for (std::size_t ci = 0; ci < um; ++ci) {
-      const std::uint32_t c = nodes[ci];
-      touch(c);
-      acc_value[c] = 1.0;
-      acc_vit[c] = 0.0;
-      acc_chains[c] = 1;
-      for (std::uint32_t x = arc_begin[c]; x < arc_begin[c + 1]; ++x) {
-        const Arc& arc = arcs[x];
-        if (comp[arc.to] == k) continue;
-        for (const Entry& e : row[arc.to]) {
-          touch(e.to);
-          acc_value[e.to] += arc.prob * e.value;
-          acc_chains[e.to] = sat_add(acc_chains[e.to], sat_mul(arc.mult, e.chains));
-          const double v = arc.best_log + e.viterbi_log;
-          if (v > acc_vit[e.to]) {
-            acc_vit[e.to] = v;
-            acc_first[e.to] = arc.best_production;
-          }
-        }
-      }
-      std::sort(touched.begin(), touched.end());
-      for (std::uint32_t x : touched) {
-        t[ci].push_back({x, acc_value[x], acc_vit[x], acc_chains[x], acc_first[x]});
-        acc_value[x] = 0.0;
-        acc_vit[x] = kNegInf;
-        acc_chains[x] = 0;
-        acc_first[x] = kNone;
-        mark[x] = 0;
-      }
-      touched.clear();
-    }
-    // R[a][·] = Σ_c Q[a][c] T_c and V[a][·] = max_c W[a][c] + U_c.
-    for (std::size_t ai = 0; ai < um; ++ai) {
-      const std::uint32_t a = nodes[ai];
-      if (!cyclic) {
-        row[a] = std::move(t[0]);
-      } else {
-        for (std::size_t ci = 0; ci < um; ++ci) {
-          const double qac = q(static_cast<Eigen::Index>(ai), static_cast<Eigen::Index>(ci));
-          const double wac = w(static_cast<Eigen::Index>(ai), static_cast<Eigen::Index>(ci));
-          for (const Entry& e : t[ci]) {
-            touch(e.to);
-            acc_value[e.to] += qac * e.value;
-            const double v = wac + e.viterbi_log;
-            if (v > acc_vit[e.to]) {
-              acc_vit[e.to] = v;
-              acc_first[e.to] = ci == ai ? e.first_production : first[ai * um + ci];
-            }
-          }
-        }
-        std::sort(touched.begin(), touched.end());
-        for (std::uint32_t x : touched) {
-          row[a].push_back({x, acc_value[x], acc_vit[x], kInfinite, x == a ? kNone : acc_first[x]});
-          acc_value[x] = 0.0;
-          acc_vit[x] = kNegInf;
-          acc_first[x] = kNone;
-          mark[x] = 0;
-        }
-        touched.clear();
-      }
-      for (const Entry& e : row[a])
-        if (!std::isfinite(e.value) || e.value <= 0.0 || e.value > 1e12)
-          return inconsistent(cyclic ? nodes : std::span<const std::uint32_t>{},
-                              "does not converge: a cycle carries probability >= 1");
-    }
-  }
-
-  // Sparse rows over codes: the diagonal first, then the others by local index.
-  Closure out;
-  out.begin.assign(nonterminals + 1, 0);
-  for (std::uint32_t x = 0; x < nonterminals; ++x) {
-    out.begin[x] = static_cast<std::uint32_t>(out.rows.size());
-    const std::uint32_t lx = local[x];
-    if (lx == kNone) {
-      out.rows.push_back({x, 1.0, 0.0, 1, kNone});
-      continue;
-    }
-    for (const Entry& e : row[lx])
-      if (e.to == lx) out.rows.push_back({x, e.value, 0.0, e.chains, kNone});
-    for (const Entry& e : row[lx])
-      if (e.to != lx)
-        out.rows.push_back({members[e.to], e.value, e.viterbi_log, e.chains, e.first_production});
-  }
-  out.begin[nonterminals] = static_cast<std::uint32_t>(out.rows.size());
-  return out;
+  return ClosureBuilder(nonterminals, edges, what, g).run();
 }
 
 }  // namespace

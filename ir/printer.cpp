@@ -36,6 +36,11 @@ std::string format_probability(double log_prob) {
 
 namespace {
 
+/// The occurrence namer of expressions outside productions (terminal values, defaults): none.
+std::string no_occurrence(std::uint32_t) {
+  return {};
+}
+
 /// The canonical style's line width (columns): a terminal list or a production longer than
 /// this wraps at a space, continuing under its first name or symbol.
 constexpr std::size_t kLineWidth = 100;
@@ -170,6 +175,12 @@ class Printer {
       out_ += "\n";
   }
   void anchors();
+  void header();
+  void terminals();
+  void attribute_groups();
+  void functions();
+  void start();
+  void schemes();
   void rules();
   /// Whether rules are printed as written with repetition, options and groups.
   bool sugared() const { return !o_.expand && sugar_.active(); }
@@ -325,8 +336,8 @@ void Printer::rules() {
   }
 }
 
-std::string Printer::run() {
-  anchors();
+// `grammar NAME`, the `use` lines and the `library` line.
+void Printer::header() {
   comments_.leading(p_.name_range, "", out_);
   out_ += fmt::format("grammar {}{}\n", p_.name, comments_.trailing(p_.name_range));
   if (!o_.expand && !p_.uses.empty()) {
@@ -341,7 +352,10 @@ std::string Printer::run() {
     comments_.leading(p_.library_range, "", out_);
     out_ += fmt::format("library {}{}\n", quote(*p_.library), comments_.trailing(p_.library_range));
   }
-  auto none = [](std::uint32_t) { return std::string(); };
+}
+
+// The `terminal` declarations, their names wrapped and their attribute values after them.
+void Printer::terminals() {
   bool first = true;
   for (const TerminalDecl& t : p_.terminal_decls) {
     if (!shown(t.origin) || t.symbols.empty()) continue;
@@ -356,13 +370,17 @@ std::string Printer::run() {
       values = "{";
       for (std::size_t i = 0; i < t.values.size(); ++i)
         values += fmt::format("{} {} = {}", i ? "," : "", p_.attributes[t.values[i].first].name,
-                              print_expr(p_, t.values[i].second, none));
+                              print_expr(p_, t.values[i].second, no_occurrence));
       values += " }";
     }
     static const std::string kTerminalIndent(std::string_view("terminal ").size(), ' ');
     out_ += "terminal " + wrap_words(names, kTerminalIndent.size(), kTerminalIndent, values);
     out_ += comments_.trailing(t.range) + "\n";
   }
+}
+
+// The `attributes` groups.
+void Printer::attribute_groups() {
   for (const AttrGroup& g : p_.attr_groups) {
     if (!shown(g.origin)) continue;
     section();
@@ -378,12 +396,17 @@ std::string Printer::run() {
       comments_.leading(d.range, "  ", out_);
       out_ += fmt::format("  {}{} {}: {}", d.host ? "extern " : "", kind_name(d.kind), d.name,
                           type(d.type));
-      if (d.default_value != kNoExpr) out_ += " = " + print_expr(p_, d.default_value, none);
+      if (d.default_value != kNoExpr)
+        out_ += " = " + print_expr(p_, d.default_value, no_occurrence);
       out_ += comments_.trailing(d.range) + "\n";
     }
     out_ += "}\n";
   }
-  first = true;
+}
+
+// The `extern` functions the program declares (not the intrinsic ones).
+void Printer::functions() {
+  bool first = true;
   for (const Function& f : p_.functions) {
     if (f.intrinsic || !shown(f.origin)) continue;
     if (first) section();
@@ -393,6 +416,10 @@ std::string Printer::run() {
     if (f.result != kVoidType) out_ += " -> " + type(f.result);
     out_ += comments_.trailing(f.range) + "\n";
   }
+}
+
+// The `start` line with its parameters and block.
+void Printer::start() {
   if (p_.grammar.start != kNoSymbol) {
     section();
     // Without a `start` line the start range is the grammar's name, whose comments are printed
@@ -410,6 +437,10 @@ std::string Printer::run() {
     }
     out_ += (own_range ? comments_.trailing(p_.start_range) : std::string()) + "\n";
   }
+}
+
+// The schemes, in declaration order (expanded into the rules with --expand).
+void Printer::schemes() {
   if (!o_.expand)
     for (const Scheme& s : p_.schemes) {
       if (!shown(s.origin)) continue;
@@ -426,6 +457,16 @@ std::string Printer::run() {
           s.body, [&](std::uint32_t occ) { return occ == 0 ? s.lhs_var : s.symbol_var; }, "  ", "");
       out_ += comments_.trailing(s.range) + "\n";
     }
+}
+
+std::string Printer::run() {
+  anchors();
+  header();
+  terminals();
+  attribute_groups();
+  functions();
+  start();
+  schemes();
   rules();
   if (o_.comments && !o_.expand) {
     std::string tail;

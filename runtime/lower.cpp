@@ -242,7 +242,15 @@ class Lowerer {
       exe_.n_dofs = static_cast<int>(library->dof_names.size());
       exe_.dof_names = library->dof_names;
     }
-    // Builtins.
+    lower_builtins();
+    lower_symbols();
+    apply_terminal_values();
+    if (library) bind_primitives(*library);
+    lower_productions();
+  }
+
+  /// The program's `extern` functions, bound to the runtime's builtins by name.
+  void lower_builtins() {
     for (const ir::Function& f : p_.functions) {
       Builtin b;
       b.name = f.name;
@@ -259,7 +267,10 @@ class Lowerer {
       }
       exe_.builtins.push_back(std::move(b));
     }
-    // Symbols: attribute kinds and initial values.
+  }
+
+  /// Per symbol: its attributes' kinds and initial values, and the slots the runtime reads.
+  void lower_symbols() {
     exe_.symbols.resize(p_.symbols.size());
     for (ir::SymbolId s = 0; s < p_.symbols.size(); ++s) {
       SymbolInfo& info = exe_.symbols[s];
@@ -288,6 +299,10 @@ class Lowerer {
         }
       }
     }
+  }
+
+  /// The values of `terminal … { attr = value }` declarations, over the attributes' defaults.
+  void apply_terminal_values() {
     for (const ir::TerminalDecl& td : p_.terminal_decls)
       for (const auto& [attr, value] : td.values) {
         auto v = constant(value);
@@ -297,35 +312,38 @@ class Lowerer {
           if (k >= 0) exe_.symbols[s].initial[static_cast<std::size_t>(k)] = *v;
         }
       }
-    // Terminals to primitives.
-    if (library) {
-      for (ir::SymbolId s = 0; s < p_.symbols.size(); ++s) {
-        SymbolInfo& info = exe_.symbols[s];
-        if (!info.terminal) continue;
-        info.primitive = library->find(info.name);
-        if (!info.primitive) {
-          d_.error(p_.symbols[s].range,
-                   fmt::format("terminal '{}' has no primitive in the library (it has: {})",
-                               info.name, fmt::join(library->names(), ", ")));
-          continue;
-        }
-        std::vector<bool> driven(static_cast<std::size_t>(exe_.n_dofs), false);
-        if (!library->categories.empty()) {
-          auto cats =
-              promp::assign_categories(promp::psi_vel(*info.primitive), library->categories);
-          for (int c : cats) {
-            info.categories.push_back(library->categories[static_cast<std::size_t>(c)].name);
-            for (int d : library->categories[static_cast<std::size_t>(c)].dofs)
-              driven[static_cast<std::size_t>(d)] = true;
-          }
-        }
-        for (int d = 0; d < exe_.n_dofs; ++d)
-          if (driven[static_cast<std::size_t>(d)]) info.dofs.push_back(d);
-        if (info.dofs.empty())
-          for (int d = 0; d < exe_.n_dofs; ++d) info.dofs.push_back(d);
+  }
+
+  /// Terminals to the library's primitives, with their categories and driven DOFs.
+  void bind_primitives(const promp::Library& library) {
+    for (ir::SymbolId s = 0; s < p_.symbols.size(); ++s) {
+      SymbolInfo& info = exe_.symbols[s];
+      if (!info.terminal) continue;
+      info.primitive = library.find(info.name);
+      if (!info.primitive) {
+        d_.error(p_.symbols[s].range,
+                 fmt::format("terminal '{}' has no primitive in the library (it has: {})",
+                             info.name, fmt::join(library.names(), ", ")));
+        continue;
       }
+      std::vector<bool> driven(static_cast<std::size_t>(exe_.n_dofs), false);
+      if (!library.categories.empty()) {
+        auto cats = promp::assign_categories(promp::psi_vel(*info.primitive), library.categories);
+        for (int c : cats) {
+          info.categories.push_back(library.categories[static_cast<std::size_t>(c)].name);
+          for (int d : library.categories[static_cast<std::size_t>(c)].dofs)
+            driven[static_cast<std::size_t>(d)] = true;
+        }
+      }
+      for (int d = 0; d < exe_.n_dofs; ++d)
+        if (driven[static_cast<std::size_t>(d)]) info.dofs.push_back(d);
+      if (info.dofs.empty())
+        for (int d = 0; d < exe_.n_dofs; ++d) info.dofs.push_back(d);
     }
-    // Productions, in rule order, then the start block.
+  }
+
+  /// Productions, in rule order, then the start block and the start parameters.
+  void lower_productions() {
     for (const ir::Rule& r : p_.grammar.rules) {
       int alt = 0;
       for (const ir::Production& prod : r.productions) {
