@@ -18,6 +18,7 @@
 #include "runtime/promp/library.hpp"
 #include "runtime/runtime.hpp"
 #include "stdlib/stdlib.hpp"
+#include "util/files.hpp"
 
 using namespace mpg;
 using Clock = std::chrono::steady_clock;
@@ -55,9 +56,10 @@ bool load(Task& t, const std::string& dir, const std::string& name,
   if (text_or_null) {
     text = text_or_null;
   } else {
-    auto read = promp::read_text_file(dir + name + ".mpg");
+    std::string error;
+    auto read = read_file(dir + name + ".mpg", error);
     if (!read) return false;
-    text = read.value();
+    text = std::move(*read);
   }
   auto lib = promp::load_library(dir + (library.empty() ? name : library) + ".promp.json");
   if (!lib) return false;

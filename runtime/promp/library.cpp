@@ -2,16 +2,15 @@
 // The ProMP library file (runtime/promp/): validation, versioned JSON parsing and writing.
 // nlohmann::json stays inside this file; its exceptions never cross the library boundary.
 #include "runtime/promp/library.hpp"
+#include "util/files.hpp"
 
 #include <fmt/format.h>
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 
 namespace mpg::promp {
 
@@ -397,18 +396,10 @@ Expected<Library> parse_library(std::string_view text, std::string_view filename
   return lib;
 }
 
-Expected<std::string> read_text_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return make_error(fmt::format("{}: cannot open file", path));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) return make_error(fmt::format("{}: read error", path));
-  return ss.str();
-}
-
 Expected<Library> load_library(const std::string& path) {
-  auto text = read_text_file(path);
-  if (!text) return make_error(text.error());
+  std::string error;
+  auto text = read_file(path, error);
+  if (!text) return make_error(error);
   return parse_library(*text, path);
 }
 

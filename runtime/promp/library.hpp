@@ -55,7 +55,4 @@ Expected<std::vector<Category>> parse_categories(std::string_view json_text,
                                                  std::string_view filename,
                                                  const std::vector<std::string>& dof_names);
 
-/// Reads a whole text file; the Error names the path.
-Expected<std::string> read_text_file(const std::string& path);
-
 }  // namespace mpg::promp

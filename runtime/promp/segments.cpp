@@ -2,6 +2,7 @@
 // Recorded segments (runtime/promp/): CSV reading/writing with positioned errors, and learning
 // a library from a set of segments.
 #include "runtime/promp/segments.hpp"
+#include "util/files.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -184,8 +185,9 @@ Expected<Segment> parse_segment_csv(std::string_view text, std::string_view file
 }
 
 Expected<Segment> read_segment_csv(const std::string& path) {
-  auto text = read_text_file(path);
-  if (!text) return make_error(text.error());
+  std::string error;
+  auto text = read_file(path, error);
+  if (!text) return make_error(error);
   return parse_segment_csv(*text, path);
 }
 

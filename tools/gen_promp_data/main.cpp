@@ -12,6 +12,7 @@
 #include <exception>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -49,24 +50,51 @@ struct Report {
   }
 };
 
-int run_task(const gen::Task& task, const fs::path& root, std::uint64_t seed) {
-  const fs::path dir = root / "examples" / task.name;
-  std::printf("== %s\n", task.name.c_str());
-  auto demo_text = promp::read_text_file((dir / "demos.txt").string());
-  if (!demo_text) {
-    std::fprintf(stderr, "%s\n", demo_text.error().c_str());
-    return 1;
-  }
-  std::vector<std::string> primitive_names;
-  for (const auto& entry : task.primitives) primitive_names.push_back(entry.first);
-  auto demos = promp::read_demos(*demo_text, primitive_names, (dir / "demos.txt").string());
+/// Reads a whole file through the project's one reader; prints its error.
+std::optional<std::string> read_text(const fs::path& path) {
+  std::string error;
+  auto text = read_file(path.string(), error);
+  if (!text) std::fprintf(stderr, "gen_promp_data: %s\n", error.c_str());
+  return text;
+}
+
+/// The task's demos.txt, its lines as indices into `names`; prints why it cannot.
+std::optional<std::vector<std::vector<int>>> read_task_demos(
+    const fs::path& dir, const std::vector<std::string>& names) {
+  const fs::path path = dir / "demos.txt";
+  auto text = read_text(path);
+  if (!text) return std::nullopt;
+  auto demos = promp::read_demos(*text, names, path.string());
   if (!demos) {
     std::fprintf(stderr, "%s\n", demos.error().c_str());
-    return 1;
+    return std::nullopt;
   }
+  return std::move(demos).value();
+}
 
-  // Replay the demonstrations (every line starts at home with the hand open) until every
-  // primitive has kDemosPerPrimitive segments.
+/// The primitives' names, in the task's order.
+std::vector<std::string> primitive_names(const gen::Task& task) {
+  std::vector<std::string> names;
+  for (const auto& entry : task.primitives) names.push_back(entry.first);
+  return names;
+}
+
+/// The robot at rest where a recording begins: parked near home (looser than home's own precise
+/// end), the hand open.
+Eigen::VectorXd rest_state(const gen::Task& task, std::mt19937_64& rng) {
+  auto normal = [](std::mt19937_64& g) { return promp::standard_normal(g); };
+  const gen::PrimitiveSpec& home = task.primitives.at("home");
+  Eigen::VectorXd state(8);
+  for (int j = 0; j < 7; ++j) state(j) = home.goal(j) + 0.02 * normal(rng);
+  state(7) = 0.02 * normal(rng);
+  return state;
+}
+
+/// Replays the demonstrations (every line starts at rest) until every primitive has
+/// kDemosPerPrimitive segments.
+std::map<std::string, std::vector<promp::Segment>> replay_segments(
+    const gen::Task& task, const std::vector<std::vector<int>>& demos,
+    const std::vector<std::string>& names, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::map<std::string, std::vector<promp::Segment>> segments;
   auto done = [&] {
@@ -75,36 +103,34 @@ int run_task(const gen::Task& task, const fs::path& root, std::uint64_t seed) {
     });
   };
   for (int pass = 0; pass < 20 && !done(); ++pass) {
-    for (const auto& demo : *demos) {
-      // The robot rests where a previous turn left it: at home (with home's spread), hand open.
-      auto normal = [](std::mt19937_64& g) { return promp::standard_normal(g); };
-      const gen::PrimitiveSpec& home = task.primitives.at("home");
-      // Recordings begin with the robot parked near home, looser than home's own precise end.
-      Eigen::VectorXd state(8);
-      for (int j = 0; j < 7; ++j) state(j) = home.goal(j) + 0.02 * normal(rng);
-      state(7) = 0.02 * normal(rng);
+    for (const auto& demo : demos) {
+      Eigen::VectorXd state = rest_state(task, rng);
       double clock = 0.0;
       for (int index : demo) {
-        const std::string& name = primitive_names[static_cast<std::size_t>(index)];
+        const std::string& name = names[static_cast<std::size_t>(index)];
         promp::Segment seg = gen::simulate(name, task.primitives.at(name), state, clock, rng);
         auto& list = segments[name];
         if (list.size() < static_cast<size_t>(kDemosPerPrimitive)) list.push_back(std::move(seg));
       }
     }
   }
+  return segments;
+}
 
+/// Replaces the CSVs of segments/ by `segments`, then learns the library from the shipped files,
+/// exactly as `mpgc promp learn` would, and writes and reloads it.
+std::optional<promp::Library> ship_library(
+    const gen::Task& task, const fs::path& dir,
+    const std::map<std::string, std::vector<promp::Segment>>& segments) {
   const fs::path seg_dir = dir / "segments";
   fs::create_directories(seg_dir);
   for (const auto& entry : fs::directory_iterator(seg_dir))
     if (entry.path().extension() == ".csv") fs::remove(entry.path());
-  for (const auto& [name, list] : segments) {
+  for (const auto& [name, list] : segments)
     for (size_t k = 0; k < list.size(); ++k) {
       const fs::path file = seg_dir / fmt::format("{}_{:02}.csv", name, k + 1);
-      if (!write_text(file, promp::segment_to_csv(list[k], kDigits))) return 1;
+      if (!write_text(file, promp::segment_to_csv(list[k], kDigits))) return std::nullopt;
     }
-  }
-
-  // Learn from the shipped files, exactly as `mpgc promp learn` would.
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(seg_dir))
     if (entry.path().extension() == ".csv") files.push_back(entry.path());
@@ -114,47 +140,44 @@ int run_task(const gen::Task& task, const fs::path& root, std::uint64_t seed) {
     auto s = promp::read_segment_csv(f.string());
     if (!s) {
       std::fprintf(stderr, "%s\n", s.error().c_str());
-      return 1;
+      return std::nullopt;
     }
     read_back.push_back(std::move(s).value());
   }
-  auto cats_text = promp::read_text_file((dir / "categories.json").string());
-  if (!cats_text) {
-    std::fprintf(stderr, "%s\n", cats_text.error().c_str());
-    return 1;
-  }
+  auto cats_text = read_text(dir / "categories.json");
+  if (!cats_text) return std::nullopt;
   auto cats =
       promp::parse_categories(*cats_text, (dir / "categories.json").string(), gen::dof_names());
   if (!cats) {
     std::fprintf(stderr, "%s\n", cats.error().c_str());
-    return 1;
+    return std::nullopt;
   }
-  const promp::LearnOptions options = gen::learn_options();
-  auto lib = promp::learn_library(read_back, options, *cats);
+  auto lib = promp::learn_library(read_back, gen::learn_options(), *cats);
   if (!lib) {
     std::fprintf(stderr, "%s\n", lib.error().c_str());
-    return 1;
+    return std::nullopt;
   }
   const fs::path lib_path = dir / (task.name + ".promp.json");
-  if (!write_text(lib_path, promp::library_to_json(*lib, 7))) return 1;
+  if (!write_text(lib_path, promp::library_to_json(*lib, 7))) return std::nullopt;
   auto loaded = promp::load_library(lib_path.string());
   if (!loaded) {
     std::fprintf(stderr, "reloading: %s\n", loaded.error().c_str());
-    return 1;
+    return std::nullopt;
   }
+  std::printf("  %zu segments, %zu primitives", files.size(), loaded->primitives.size());
+  return std::move(loaded).value();
+}
 
-  auto resolved = promp::read_demos(*demo_text, loaded->names(), (dir / "demos.txt").string());
-  if (!resolved) {
-    std::fprintf(stderr, "%s\n", resolved.error().c_str());
-    return 1;
-  }
-  auto rel = promp::compute_connectivity(*loaded, *resolved);
+/// Checks the designed categories and connectivity against the learned library's; the number
+/// of failed checks.
+int check_design(const gen::Task& task, const promp::Library& library,
+                 const std::vector<std::vector<int>>& demos) {
+  auto rel = promp::compute_connectivity(library, demos);
   if (!rel) {
     std::fprintf(stderr, "%s\n", rel.error().c_str());
     return 1;
   }
-  std::printf("  %zu segments, %zu primitives, epsilon = %.3f (min pair %s -> %s)\n", files.size(),
-              loaded->primitives.size(), rel->epsilon,
+  std::printf(", epsilon = %.3f (min pair %s -> %s)\n", rel->epsilon,
               rel->primitives[static_cast<size_t>(rel->min_pair_from)].c_str(),
               rel->primitives[static_cast<size_t>(rel->min_pair_to)].c_str());
   Report report;
@@ -167,8 +190,8 @@ int run_task(const gen::Task& task, const fs::path& root, std::uint64_t seed) {
         fmt::format("{} is exactly {} (psi arm max {:.3f}, hand {:.3f})", rel->primitives[i],
                     is_arm ? "arm" : "hand", psi.head(7).maxCoeff(), psi(7)));
   }
-  auto idx = [&](const std::string& n) { return loaded->index_of(n); };
-  for (const auto& [a, b] : promp::demonstrated_pairs(*resolved, rel->categories)) {
+  auto idx = [&](const std::string& n) { return library.index_of(n); };
+  for (const auto& [a, b] : promp::demonstrated_pairs(demos, rel->categories)) {
     report.check(rel->connectible(a, b),
                  fmt::format("demonstrated {} -> {} connects (overlap {:.3f})",
                              rel->primitives[static_cast<size_t>(a)],
@@ -184,8 +207,20 @@ int run_task(const gen::Task& task, const fs::path& root, std::uint64_t seed) {
                  fmt::format("undemonstrated {} -> {} connects (overlap {:.3f})", a, b,
                              rel->overlap(idx(a), idx(b))));
   }
+  return report.failures;
+}
 
-  return report.failures == 0 ? 0 : 1;
+int run_task(const gen::Task& task, const fs::path& root, std::uint64_t seed) {
+  const fs::path dir = root / "examples" / task.name;
+  std::printf("== %s\n", task.name.c_str());
+  const std::vector<std::string> names = primitive_names(task);
+  auto demos = read_task_demos(dir, names);
+  if (!demos) return 1;
+  auto library = ship_library(task, dir, replay_segments(task, *demos, names, seed));
+  if (!library) return 1;
+  auto resolved = read_task_demos(dir, library->names());
+  if (!resolved) return 1;
+  return check_design(task, *library, *resolved) == 0 ? 0 : 1;
 }
 
 // Continuous recordings for `mpgc segment` (docs/tutorial.md): every distinct demonstration
@@ -193,18 +228,9 @@ int run_task(const gen::Task& task, const fs::path& root, std::uint64_t seed) {
 // ended, in recordings/turn_NN.csv.
 int run_recordings(const gen::Task& task, const fs::path& root, std::uint64_t seed) {
   const fs::path dir = root / "examples" / task.name;
-  auto demo_text = promp::read_text_file((dir / "demos.txt").string());
-  if (!demo_text) {
-    std::fprintf(stderr, "%s\n", demo_text.error().c_str());
-    return 1;
-  }
-  std::vector<std::string> names;
-  for (const auto& entry : task.primitives) names.push_back(entry.first);
-  auto demos = promp::read_demos(*demo_text, names, (dir / "demos.txt").string());
-  if (!demos) {
-    std::fprintf(stderr, "%s\n", demos.error().c_str());
-    return 1;
-  }
+  const std::vector<std::string> names = primitive_names(task);
+  auto demos = read_task_demos(dir, names);
+  if (!demos) return 1;
   std::vector<std::vector<int>> order;
   for (const auto& d : *demos)
     if (std::find(order.begin(), order.end(), d) == order.end()) order.push_back(d);
@@ -214,11 +240,7 @@ int run_recordings(const gen::Task& task, const fs::path& root, std::uint64_t se
   int n = 0;
   for (int copy = 0; copy < 4; ++copy) {
     for (const auto& demo : order) {
-      auto normal = [](std::mt19937_64& g) { return promp::standard_normal(g); };
-      Eigen::VectorXd state(8);
-      const gen::PrimitiveSpec& home = task.primitives.at("home");
-      for (int j = 0; j < 7; ++j) state(j) = home.goal(j) + 0.02 * normal(rng);
-      state(7) = 0.02 * normal(rng);
+      Eigen::VectorXd state = rest_state(task, rng);
       double clock = 0.0;
       promp::Segment rec;
       rec.dof_names = gen::dof_names();

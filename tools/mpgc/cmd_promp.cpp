@@ -15,6 +15,7 @@
 #include "runtime/promp/library.hpp"
 #include "runtime/promp/segments.hpp"
 #include "tools/mpgc/driver.hpp"
+#include "util/files.hpp"
 
 namespace mpg::cli {
 
@@ -85,8 +86,9 @@ int run_learn(const std::vector<std::string>& inputs, const std::string& output,
   if (categories_path.empty()) {
     categories = promp::all_dofs_category(static_cast<int>(dofs.size()));
   } else {
-    auto text = promp::read_text_file(categories_path);
-    if (!text) return fail(text.error());
+    std::string read_error;
+    auto text = read_file(categories_path, read_error);
+    if (!text) return fail(read_error);
     auto cats = promp::parse_categories(*text, categories_path, dofs);
     if (!cats) return fail(cats.error());
     categories = std::move(cats).value();
@@ -151,8 +153,9 @@ int run_connect(const std::string& path, const std::string& demos_path, double a
                 bool as_json, const std::string& plot) {
   auto lib = promp::load_library(path);
   if (!lib) return fail(lib.error());
-  auto text = promp::read_text_file(demos_path);
-  if (!text) return fail(text.error());
+  std::string read_error;
+  auto text = read_file(demos_path, read_error);
+  if (!text) return fail(read_error);
   auto demos = promp::read_demos(*text, lib->names(), demos_path);
   if (!demos) return fail(demos.error());
   promp::ConnectivityOptions options;

@@ -9,6 +9,7 @@
 #include "runtime/promp/segmentation.hpp"
 #include "runtime/promp/segments.hpp"
 #include "tools/mpgc/driver.hpp"
+#include "util/files.hpp"
 
 namespace mpg::cli {
 
@@ -53,15 +54,17 @@ int run_segment(const SegmentFlags& f) {
   options.min_duration = f.min_duration;
   options.max_duration = f.max_duration;
   if (!f.categories.empty()) {
-    auto text = promp::read_text_file(f.categories);
-    if (!text) return fail(text.error());
+    std::string read_error;
+    auto text = read_file(f.categories, read_error);
+    if (!text) return fail(read_error);
     auto cats = promp::parse_categories(*text, f.categories, recordings.front().dof_names);
     if (!cats) return fail(cats.error());
     options.categories = std::move(cats).value();
   }
   if (!f.names.empty()) {
-    auto text = promp::read_text_file(f.names);
-    if (!text) return fail(text.error());
+    std::string read_error;
+    auto text = read_file(f.names, read_error);
+    if (!text) return fail(read_error);
     auto names = promp::parse_segment_names(*text, f.names, sources);
     if (!names) return fail(names.error());
     options.names = std::move(names).value();

@@ -12,6 +12,7 @@
 #include "runtime/promp/demos.hpp"
 #include "runtime/promp/library.hpp"
 #include "runtime/promp/segments.hpp"
+#include "util/files.hpp"
 
 using namespace mpg::promp;
 namespace fs = std::filesystem;
@@ -28,8 +29,9 @@ Example load_example(const std::string& task) {
   const std::string dir = std::string(MPG_SOURCE_DIR) + "/examples/" + task;
   auto lib = load_library(dir + "/" + task + ".promp.json");
   REQUIRE(lib.ok());
-  auto text = read_text_file(dir + "/demos.txt");
-  REQUIRE(text.ok());
+  std::string error;
+  auto text = mpg::read_file(dir + "/demos.txt", error);
+  REQUIRE(text);
   auto demos = read_demos(*text, lib->names(), dir + "/demos.txt");
   REQUIRE(demos.ok());
   auto rel = compute_connectivity(*lib, *demos);  // alpha 0.95, n = 2 as in Fig. 6

@@ -12,6 +12,7 @@
 #include "runtime/promp/demos.hpp"
 #include "runtime/promp/promp.hpp"
 #include "svg_readback.hpp"
+#include "util/files.hpp"
 
 using namespace mpg;
 using report::palette;
@@ -124,7 +125,8 @@ TEST_CASE("library figure: the drawn mean reads back as the ProMP's mean", "[rep
 
 TEST_CASE("overlap figure: a cell per pair, the demonstrated pairs outlined", "[report]") {
   const promp::Library lib = tictactoe_library();
-  auto text = promp::read_text_file(kDir + "demos.txt");
+  std::string error;
+  auto text = read_file(kDir + "demos.txt", error);
   REQUIRE(text);
   auto demos = promp::read_demos(*text, lib.names(), "demos.txt");
   REQUIRE(demos);

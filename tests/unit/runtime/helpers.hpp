@@ -14,6 +14,7 @@
 #include "runtime/promp/library.hpp"
 #include "runtime/runtime.hpp"
 #include "stdlib/stdlib.hpp"
+#include "util/files.hpp"
 
 namespace mpg::test {
 
@@ -47,9 +48,10 @@ inline std::unique_ptr<Compiled> compile(const std::string& text,
 }
 
 inline std::string read_example(const std::string& rel) {
-  auto t = promp::read_text_file(std::string(MPG_SOURCE_DIR) + "/" + rel);
-  if (!t) throw std::runtime_error(t.error());
-  return t.value();
+  std::string error;
+  auto t = read_file(std::string(MPG_SOURCE_DIR) + "/" + rel, error);
+  if (!t) throw std::runtime_error(error);
+  return std::move(*t);
 }
 
 }  // namespace mpg::test

@@ -12,6 +12,7 @@
 #include "ir/demos.hpp"
 #include "runtime/library_relation.hpp"
 #include "runtime/promp/library.hpp"
+#include "util/files.hpp"
 
 using namespace mpg;
 
@@ -27,8 +28,9 @@ Example load_tictactoe() {
   const std::string dir = std::string(MPG_SOURCE_DIR) + "/examples/tictactoe";
   auto lib = promp::load_library(dir + "/tictactoe.promp.json");
   REQUIRE(lib.ok());
-  auto text = promp::read_text_file(dir + "/demos.txt");
-  REQUIRE(text.ok());
+  std::string read_error;
+  auto text = read_file(dir + "/demos.txt", read_error);
+  REQUIRE(text);
   Example ex{std::move(lib).value(), {}, {}};
   SourceManager sources;
   const FileId f = sources.add("demos.txt", std::move(text).value());

@@ -16,6 +16,7 @@
 #include "runtime/controller.hpp"
 #include "runtime/trajectory.hpp"
 #include "runtime/transitions.hpp"
+#include "util/files.hpp"
 
 using namespace mpg;
 
@@ -279,9 +280,10 @@ TEST_CASE("Panda limits: checked on the plan, a violation names joint, time and 
   CHECK(fit->factor > 0.1);
   // The fitted plan passes; 1% faster than it does not (the factor is as large as it can be,
   // within the 0.1% steps).
-  auto text = promp::read_text_file(req.limits);
+  std::string read_error;
+  auto text = read_file(req.limits, read_error);
   REQUIRE(text);
-  auto limits = runtime::parse_limits(text.value(), req.limits, exe, fit->joints);
+  auto limits = runtime::parse_limits(*text, req.limits, exe, fit->joints);
   REQUIRE(limits);
   CHECK_FALSE(runtime::check_limits(exe, *fit->tree, *limits, fit->joints, kDt));
   CHECK(runtime::check_limits(exe, *runtime::scale_plan(*fit->tree, 1.01), *limits, fit->joints,
