@@ -7,6 +7,7 @@
 
 #include "report/figures.hpp"
 #include "report/html_parts.hpp"
+#include "report/recordings.hpp"
 #include "report/sections.hpp"
 
 namespace mpg::report {
@@ -137,6 +138,7 @@ bool report_html(const ReportInput& in, std::string& page, std::string& error) {
                               html::coloured_grammar(in.grammar->text, in.grammar->path, links) +
                               "</pre>\n");
   body += library + demos + run;
+  if (in.recordings) body += recordings_section(*in.recordings);
   if (in.induction) body += html::induction_section(*in.induction);
   page = fmt::format(
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{}</title>\n"

@@ -5,8 +5,9 @@
 // ProMP library (Fig. 5 and 10, ψ^vel against the thresholds, Eq. 7-8, and the connectivity
 // of Fig. 6 when demonstrations are given), the demonstrations (count, lengths, ln p(d|G) of
 // each, the failed parses with their position, one Viterbi tree, Fig. 9), a run (the sequence,
-// ln p of its tree, the jumps, which target was traversed where, its tree and trajectory) and
-// an induction (the posteriors of Fig. 8 and 11, the chosen grammar and its scores). Figures
+// ln p of its tree, the jumps, which target was traversed where, its tree and trajectory),
+// an induction (the posteriors of Fig. 8 and 11, the chosen grammar and its scores) and
+// continuous recordings with their segmentation (report/recordings.hpp). Figures
 // are inline SVG; no network, no external file; sections fold (<details>). A small script at
 // the end writes, into #mpg-selfcheck, how many figures the page holds, how many have an empty
 // bounding box, and the errors raised while loading (the headless-browser test reads them).
@@ -65,6 +66,8 @@ struct InductionPart {
   std::string demos_path;                                    ///< what it was induced from
 };
 
+struct RecordingsData;  // report/recordings.hpp
+
 struct ReportInput {
   std::string title{};    ///< the page's heading
   std::string command{};  ///< the command line that made the page
@@ -73,6 +76,7 @@ struct ReportInput {
   const DemosPart* demos = nullptr;
   const RunPart* run = nullptr;
   const InductionPart* induction = nullptr;
+  const RecordingsData* recordings = nullptr;  ///< continuous recordings and their segmentation
 };
 
 /// The page as HTML text; false and `error` set if a figure cannot be drawn (Graphviz, a tree

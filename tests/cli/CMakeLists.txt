@@ -5,7 +5,8 @@
 # the HTML report in headless Chromium (issue 14); induced grammars check whatever the words
 # (induce_words); cairo and Graphviz loaded only for a figure (plot_libraries, issue 12); output
 # files through links, FIFOs, devices and `-`, and misspelt demonstration words (output_files,
-# issue 27); `mpgc segment` bad recordings and its outputs through induce, check, run (issue 28).
+# issue 27); `mpgc segment` bad recordings and its outputs through induce, check, run, and
+# `mpgc report --recordings` (issue 28).
 if(TARGET mpgc)
   foreach(script determinism crash_safety induce_words)
     add_test(NAME cli_${script}
@@ -31,6 +32,10 @@ if(TARGET mpgc)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/segment_cli.sh $<TARGET_FILE:mpgc>
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli_segment PROPERTIES TIMEOUT 120)
+  add_test(NAME cli_report_recordings
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_recordings.sh $<TARGET_FILE:mpgc>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli_report_recordings PROPERTIES TIMEOUT 120)
   add_test(NAME cli_report_browser
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.sh $<TARGET_FILE:mpgc>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report_browser)

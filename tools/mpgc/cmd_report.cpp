@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
-// `mpgc report -o OUT.html [--grammar G] [--library L] [--demos D] [run flags] [--induce]`
-// (tools/): loads what was given, runs the grammar and the inducer when asked, and writes one
+// `mpgc report -o OUT.html [--grammar G] [--library L] [--demos D] [run flags] [--induce]
+// [--recordings R… [--segmentation S]]` (tools/): loads what was given (the recordings through
+// report::load_recordings), runs the grammar and the inducer when asked, and writes one
 // self-contained HTML page (report/html.hpp) atomically, then prints its sections. Flags and
 // loading only; the sections are report/'s. Whatever was given and cannot be loaded, run or
 // drawn is an error.
@@ -15,6 +16,7 @@
 #include "grammar/induce/induce_api.hpp"
 #include "ir/demos.hpp"
 #include "report/html.hpp"
+#include "report/recordings.hpp"
 #include "runtime/library_use.hpp"
 #include "runtime/output.hpp"
 #include "runtime/promp/demos.hpp"
@@ -28,7 +30,9 @@ namespace {
 
 struct ReportFlags : RunInputs {
   std::string output, grammar, library, demos, prior = "description";
-  std::size_t demo = 0;  ///< 1-based; 0: the first demonstration in the language
+  std::vector<std::string> recordings;  ///< continuous recordings (report/recordings.hpp)
+  std::string segmentation;             ///< their segmentation.json; empty: segment them
+  std::size_t demo = 0;                 ///< 1-based; 0: the first demonstration in the language
   bool run = false, induce = false;
   int iterations = 400, chains = 16;
   std::uint64_t induce_seed = 1;
@@ -59,8 +63,12 @@ int failure(int code, const std::string& message) {
 
 /// Flags that go together; an empty string when they do.
 std::string usage_problem(const ReportFlags& o) {
-  if (o.grammar.empty() && o.library.empty() && o.demos.empty())
-    return "nothing to report: give --grammar, --library or --demos";
+  if (o.grammar.empty() && o.library.empty() && o.demos.empty() && o.recordings.empty())
+    return "nothing to report: give --grammar, --library, --demos or --recordings";
+  if (!o.segmentation.empty() && o.recordings.empty()) return "--segmentation needs --recordings";
+  if (!o.recordings.empty() && !o.library.empty() && o.segmentation.empty())
+    return "--library with --recordings names the library of --segmentation; without "
+           "--segmentation the recordings are segmented and learn their own";
   if (o.wants_run() && o.grammar.empty())
     return "a run (--run, --start, --target, …) needs --grammar";
   if (o.induce && o.demos.empty()) return "--induce needs --demos";
@@ -200,6 +208,8 @@ std::string command_line(const ReportFlags& o) {
   if (!o.demos.empty()) c += " --demos " + o.demos;
   if (o.demo != 0) c += fmt::format(" --demo {}", o.demo);
   if (o.wants_run()) c += (o.run ? " --run" : "") + o.arguments();
+  if (!o.recordings.empty()) c += fmt::format(" --recordings {}", fmt::join(o.recordings, " "));
+  if (!o.segmentation.empty()) c += " --segmentation " + o.segmentation;
   if (o.induce)
     c += fmt::format(" --induce --prior {} --iterations {} --chains {} --induce-seed {}", o.prior,
                      o.iterations, o.chains, o.induce_seed);
@@ -223,11 +233,20 @@ int run_report(const ReportFlags& o) {
   if (o.induce)
     if (int code = induce_grammar(o, induced, induced_text, in.library_path); code != kExitOk)
       return code;
+  report::RecordingsData recordings;
+  if (!o.recordings.empty()) {
+    std::string error;
+    if (!report::load_recordings({o.recordings, o.segmentation, o.library}, recordings, error))
+      return failure(kExitDiagnostics, error);
+  }
   const report::GrammarPart grammar_part{
       .path = o.grammar, .text = o.grammar.empty() ? "" : in.loaded.sources.file(0).text()};
-  const report::LibraryPart library_part{.library = in.library ? &*in.library : nullptr,
-                                         .path = in.library_path,
-                                         .demos = in.promp_demos ? &*in.promp_demos : nullptr};
+  const bool segmented_library = !in.library && !o.recordings.empty();
+  const report::LibraryPart library_part{
+      .library = segmented_library ? &recordings.segmentation.library
+                                   : (in.library ? &*in.library : nullptr),
+      .path = segmented_library ? recordings.library_path : in.library_path,
+      .demos = in.promp_demos ? &*in.promp_demos : nullptr};
   const bool with_grammar = in.loaded.program.has_value();
   const report::DemosPart demos_part{
       .demos = in.demos ? &*in.demos : nullptr,
@@ -244,14 +263,18 @@ int run_report(const ReportFlags& o) {
                                              .grammar_text = induced_text,
                                              .demos_path = o.demos};
   const report::ReportInput page{
-      .title = "mpgc report: " +
-               (o.grammar.empty() ? (o.demos.empty() ? o.library : o.demos) : o.grammar),
+      .title = "mpgc report: " + (!o.grammar.empty()   ? o.grammar
+                                  : !o.demos.empty()   ? o.demos
+                                  : !o.library.empty() ? o.library
+                                                       : o.recordings.front() +
+                                                             (o.recordings.size() > 1 ? " …" : "")),
       .command = command_line(o),
       .grammar = with_grammar ? &grammar_part : nullptr,
-      .library = in.library ? &library_part : nullptr,
+      .library = library_part.library ? &library_part : nullptr,
       .demos = in.demos ? &demos_part : nullptr,
       .run = exe ? &run_part : nullptr,
-      .induction = o.induce ? &induction_part : nullptr};
+      .induction = o.induce ? &induction_part : nullptr,
+      .recordings = o.recordings.empty() ? nullptr : &recordings};
   std::string html, error;
   if (!report::report_html(page, html, error))
     return failure(kExitDiagnostics, o.output + ": " + error);
@@ -261,6 +284,7 @@ int run_report(const ReportFlags& o) {
                              {page.library != nullptr, "library"},
                              {page.demos != nullptr, "demonstrations"},
                              {page.run != nullptr, "run"},
+                             {page.recordings != nullptr, "recordings"},
                              {page.induction != nullptr, "induction"}})
     if (given) parts.emplace_back(name);
   std::cout << fmt::format("{}: {}\n", o.output, fmt::join(parts, ", "));
@@ -289,6 +313,13 @@ void add_report_command(Registry& registry) {
   cmd->add_flag("--run", o->run,
                 "Run the grammar (implied by --start, --target, --viapoint, --param)");
   o->add_to(*cmd);
+  cmd->add_option("--recordings", o->recordings,
+                  "Continuous recordings (CSV, as mpgc segment reads): each drawn with its "
+                  "segments, and the library they give");
+  cmd->add_option("--segmentation", o->segmentation,
+                  "segmentation.json of mpgc segment for --recordings (default: segment them "
+                  "as mpgc segment does with its defaults); its library is library.promp.json "
+                  "beside it, or --library");
   cmd->add_flag("--induce", o->induce, "Induce a grammar from the demonstrations (mpgc induce)");
   cmd->add_option("--prior", o->prior, "Prior of the induction (as mpgc induce --prior)")
       ->capture_default_str();
