@@ -4,6 +4,7 @@
 // with known boundaries and labels, drawn as one band per true segment in its primitive's colour
 // (the Figure and the SVG read back), and the file written then read with its errors.
 #include <fmt/format.h>
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
@@ -37,8 +38,9 @@ std::vector<promp::SyntheticRecording> turns() {
   for (const auto& turn : std::vector<std::vector<std::string>>{
            {"pick_far", "close", "place_right", "open", "home"},
            {"pick_near", "close", "place_left", "open", "home", "pick_far"}}) {
-    std::vector<int> seq;
-    for (const auto& n : turn) seq.push_back(lib.index_of(n));
+    std::vector<int> seq(turn.size());
+    std::transform(turn.begin(), turn.end(), seq.begin(),
+                   [&](const std::string& n) { return lib.index_of(n); });
     out.push_back(promp::synthesize_recording(lib, seq, {}, rng));
     out.back().recording.source = fmt::format("dir/turn_{}.csv", out.size());
   }
@@ -61,8 +63,9 @@ promp::Segmentation truth_of(const std::vector<promp::SyntheticRecording>& recs)
 }
 
 std::vector<promp::Segment> inputs_of(const std::vector<promp::SyntheticRecording>& recs) {
-  std::vector<promp::Segment> out;
-  for (const auto& r : recs) out.push_back(r.recording);
+  std::vector<promp::Segment> out(recs.size());
+  std::transform(recs.begin(), recs.end(), out.begin(),
+                 [](const promp::SyntheticRecording& r) { return r.recording; });
   return out;
 }
 
@@ -159,13 +162,13 @@ TEST_CASE("segmentation.json errors name the position", "[report][segment]") {
   auto syntax = promp::parse_segmentation_json("{\n  \"K\":\n}\n", "s.json", inputs, tictactoe());
   REQUIRE_FALSE(syntax.ok());
   CHECK(syntax.error().rfind("s.json:3:1: invalid JSON", 0) == 0);
-  const auto T1 = recs[1].recording.demo.time.size();
+  const auto samples = recs[1].recording.demo.time.size();
   nlohmann::json j = good;
-  j["recordings"][1]["boundaries"].back() = T1;
+  j["recordings"][1]["boundaries"].back() = samples;
   CHECK(error_of(j, inputs) ==
         fmt::format("s.json: recordings[1].boundaries[6]: ends at sample {}, but dir/turn_2.csv "
                     "has samples 0 to {}",
-                    T1, T1 - 1));
+                    samples, samples - 1));
   j = good;
   j["recordings"][0]["boundaries"][2] = j["recordings"][0]["boundaries"][1];
   CHECK(error_of(j, inputs).find("recordings[0].boundaries[2]:") != std::string::npos);
