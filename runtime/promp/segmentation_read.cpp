@@ -126,7 +126,10 @@ Expected<Segmentation> parse_segmentation_json(std::string_view text, std::strin
     return fail(
         "not a segmentation of this version (expected \"format\": \"mpg.segmentation\", "
         "\"version\": 1)");
-  if (!root.contains("K") || !root["K"].is_number_unsigned()) return fail("K: expected an integer");
+  if (!root.contains("K") || !root["K"].is_number_unsigned() ||
+      root["K"].get<std::uint64_t>() > library.primitives.size())
+    return fail(fmt::format("K: expected the number of primitives (at most the library's {})",
+                            library.primitives.size()));
   if (!root.contains("recordings") || !root["recordings"].is_array())
     return fail("recordings: expected an array");
   const SegmentationJson& recs = root["recordings"];

@@ -245,7 +245,9 @@ int run_report(const ReportFlags& o) {
   const report::LibraryPart library_part{
       .library = segmented_library ? &recordings.segmentation.library
                                    : (in.library ? &*in.library : nullptr),
-      .path = segmented_library ? recordings.library_path : in.library_path,
+      .path = segmented_library ? (recordings.library_path.empty() ? "(learned from the recordings)"
+                                                                   : recordings.library_path)
+                                : in.library_path,
       .demos = in.promp_demos ? &*in.promp_demos : nullptr};
   const bool with_grammar = in.loaded.program.has_value();
   const report::DemosPart demos_part{
