@@ -4,7 +4,8 @@
 # the library (mean ± 2σ per DOF), psi_vel against the thresholds and the overlap heat map; for
 # tic-tac-toe also a run (trajectory and parse tree), a demonstration's Viterbi tree and the
 # induction posteriors; and one reference PNG per figure kind (tictactoe_*.png, used in
-# docs/tutorial.md), and report.png, the page of `mpgc report` as headless Chromium shows it.
+# docs/tutorial.md), and report.png, the page of `mpgc report` as headless Chromium shows it,
+# and recording.png, one recording with its segments as `mpgc report --recordings` draws it.
 # Usage: scripts/figures.sh [BUILD_DIR] (default build).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -45,5 +46,25 @@ if [[ -x /usr/bin/chromium ]]; then
     --screenshot="$root/$out/report.png" "file://$page" >/dev/null 2>&1
 else
   echo "figures.sh: /usr/bin/chromium not found; $out/report.png not remade" >&2
+fi
+# One recording of tutorial section 6 with its segments (docs/report.md, `mpgc report
+# --recordings`): the first figure of the page's recordings section, alone on a page.
+$mpgc segment examples/tictactoe/recordings/*.csv --basis 8 \
+  --categories examples/tictactoe/categories.json -o "$tmp/seg" 2>/dev/null
+$mpgc report -o "$tmp/recordings.html" --recordings examples/tictactoe/recordings/*.csv \
+  --segmentation "$tmp/seg/segmentation.json" >/dev/null
+size=$(/usr/bin/python3 - "$tmp/recordings.html" "$tmp/recording.html" <<'PY'
+import re, sys
+page = open(sys.argv[1]).read()
+svg = re.search(r"<svg.*?</svg>", page[page.index('id="recordings"'):], re.S).group(0)
+w, h = (float(re.search(k + r'="([0-9.]+)pt"', svg).group(1)) for k in ("width", "height"))
+open(sys.argv[2], "w").write('<html><body style="margin:0">' + svg + "</body></html>")
+print(f"{round(w * 4 / 3)},{round(h * 4 / 3)}")  # pt -> CSS px
+PY
+)
+if [[ -x /usr/bin/chromium ]]; then
+  /usr/bin/chromium --headless --no-sandbox --disable-gpu --hide-scrollbars --no-first-run \
+    --user-data-dir="$tmp/profile" --window-size="$size" \
+    --screenshot="$root/$out/recording.png" "file://$tmp/recording.html" >/dev/null 2>&1
 fi
 echo "figures.sh: wrote $(ls "$out" | wc -l) figures in $out"
