@@ -95,8 +95,12 @@ bool read_k_scores(const SegmentationJson& scores, std::vector<KScore>& out, std
       error = fmt::format("scores[{}]: expected {{K, log_likelihood, bic, segments}}", i);
       return false;
     }
-    out.push_back({s["K"].get<int>(), s["log_likelihood"].get<double>(), s["bic"].get<double>(),
-                   s["segments"].get<int>()});
+    KScore score;
+    score.K = s["K"].get<int>();
+    score.log_likelihood = s["log_likelihood"].get<double>();
+    score.bic = s["bic"].get<double>();
+    score.segments = s["segments"].get<int>();
+    out.push_back(score);
   }
   return true;
 }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "report/recordings.hpp"
 #include "runtime/promp/segmentation_read.hpp"
@@ -53,12 +54,21 @@ promp::Segmentation truth_of(const std::vector<promp::SyntheticRecording>& recs)
   s.library = tictactoe();
   s.K = 7;
   for (const auto& r : recs) {
-    promp::RecordingSegmentation rs{r.boundaries, r.labels, {}};
+    promp::RecordingSegmentation rs;
+    rs.boundaries = r.boundaries;
+    rs.labels = r.labels;
     for (std::size_t i = 0; i < r.labels.size(); ++i)
       rs.log_likelihood.push_back(-static_cast<double>(i));
     s.recordings.push_back(std::move(rs));
   }
-  s.scores = {{6, -120.5, 300.25, 11}, {7, -100.5, 280.75, 11}};
+  for (const auto& [k, ll, bic] : {std::tuple{6, -120.5, 300.25}, std::tuple{7, -100.5, 280.75}}) {
+    promp::KScore score;
+    score.K = k;
+    score.log_likelihood = ll;
+    score.bic = bic;
+    score.segments = 11;
+    s.scores.push_back(score);
+  }
   return s;
 }
 
@@ -75,7 +85,9 @@ TEST_CASE("recording figure: one band per true segment, its primitive's colour a
           "[report][segment]") {
   const promp::Library& lib = tictactoe();
   for (const promp::SyntheticRecording& r : turns()) {
-    const promp::RecordingSegmentation seg{r.boundaries, r.labels, {}};
+    promp::RecordingSegmentation seg;
+    seg.boundaries = r.boundaries;
+    seg.labels = r.labels;
     const report::Figure fig = report::recording_figure(r.recording, seg, lib, "turn");
     const std::size_t D = lib.dof_names.size();
     REQUIRE(fig.axes.size() == D);
