@@ -60,4 +60,19 @@ Program make_program(const SymbolTable& symbols, const Grammar& grammar,
   return p;
 }
 
+std::map<std::string, std::vector<std::string>> terminal_keywords(const Program& program) {
+  std::map<std::string, std::vector<std::string>> out;
+  for (const TerminalDecl& decl : program.terminal_decls)
+    for (const auto& [attr, value] : decl.values) {
+      if (attr >= program.attributes.size() || program.attributes[attr].name != "keywords" ||
+          value >= program.exprs.size() || program.exprs[value].kind != ExprKind::List)
+        continue;
+      for (SymbolId t : decl.symbols)
+        for (ExprId k : program.exprs[value].args)
+          if (k < program.exprs.size() && program.exprs[k].kind == ExprKind::String)
+            out[program.symbols.name(t)].push_back(program.exprs[k].text);
+    }
+  return out;
+}
+
 }  // namespace mpg::ir

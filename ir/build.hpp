@@ -27,4 +27,9 @@ struct ProgramSkeleton {
 Program make_program(const SymbolTable& symbols, const Grammar& grammar,
                      const ProgramSkeleton& skeleton);
 
+/// Terminal ↦ its `keywords` as `program` declares them (`terminal a, b { keywords = […] }`,
+/// string literals), the form ProgramSkeleton::keywords takes; terminals without keywords are
+/// left out.
+std::map<std::string, std::vector<std::string>> terminal_keywords(const Program& program);
+
 }  // namespace mpg::ir

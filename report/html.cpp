@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "ide/ide.hpp"
+#include "ir/program.hpp"
 #include "report/figures.hpp"
 #include "report/html_parts.hpp"
 #include "report/sections.hpp"
@@ -63,10 +65,16 @@ std::string run_numbers(const RunPart& run) {
       rows);
 }
 
-/// The run: its numbers, its parse tree (non-terminals added to `links`) and its trajectory.
-bool run_section(const RunPart& run, std::map<std::string, std::string>& links, std::string& out,
-                 std::string& error) {
+/// The run: its numbers, its parse tree (non-terminals added to `links`) and its trajectory;
+/// its sequence and ln p(tree) in the summary.
+bool run_section(const RunPart& run, std::map<std::string, std::string>& links,
+                 html::Summary& summary, std::string& out, std::string& error) {
   const runtime::Executable& exe = *run.exe;
+  summary.numbers.push_back({"the run's sequence",
+                             fmt::format("<b>{}</b>, ln p(tree) = {} nats",
+                                         escape(runtime::format_sequence(exe, *run.tree)),
+                                         html::number(tree_log_prob(exe, *run.tree), 6)),
+                             "run"});
   ir::DotGraph tree = runtime::tree_graph(exe, *run.tree);
   html::link_nonterminals(tree, "tree-", links);
   std::string tree_html;
@@ -78,18 +86,74 @@ bool run_section(const RunPart& run, std::map<std::string, std::string>& links, 
   std::string body = run_numbers(run) + tree_html;
   if (exe.library) {
     const runtime::Trajectory traj = runtime::build_trajectory(exe, *run.tree, run.dt);
-    body +=
-        html::figure(render(run_figure(exe, *run.tree, traj, "trajectory"), ImageFormat::svg),
-                     "traj-", "Every DOF over time, mean ± 2σ per primitive, targets as markers");
+    body += html::plot_figure(run_figure(exe, *run.tree, traj, "trajectory"), "traj-",
+                              "Every DOF over time, mean ± 2σ per primitive, targets as markers");
   }
   out = html::section("run", "Run", body);
   return true;
 }
 
+/// The summary's rows of the inputs: each file given with its counts.
+html::Summary summary_of_inputs(const ReportInput& in) {
+  html::Summary s;
+  if (in.grammar) {
+    std::string counts;
+    const ide::Analysis analysis(in.grammar->text,
+                                 {.path = in.grammar->path, .load_library = false});
+    if (const ir::Program* p = analysis.program()) {
+      std::size_t terminals = 0;
+      for (ir::SymbolId k = 0; k < p->symbols.size(); ++k) terminals += p->symbols.is_terminal(k);
+      counts = fmt::format(": {} rules, {} productions, {} terminals", p->grammar.rules.size(),
+                           p->grammar.production_count(), terminals);
+    }
+    s.inputs.push_back(
+        {"grammar", fmt::format("<code>{}</code>{}", escape(in.grammar->path), counts), "grammar"});
+  }
+  if (in.library) {
+    const promp::Library& lib = *in.library->library;
+    s.inputs.push_back({"ProMP library",
+                        fmt::format("<code>{}</code>: {} primitives over {} DOFs, {} categories",
+                                    escape(in.library->path), lib.primitives.size(),
+                                    lib.dof_names.size(), lib.categories.size()),
+                        "library"});
+  }
+  return s;
+}
+
+/// The summary's rows of the induction: how it searched, and the induced grammar's size and
+/// ln posterior under the searched prior.
+void induction_summary(const InductionPart& part, html::Summary& summary) {
+  const induce::InduceResult& r = *part.result;
+  const induce::Score& s = r.best_score;
+  const std::size_t chains = r.chains.size();
+  summary.inputs.push_back(
+      {"induction",
+       fmt::format("from <code>{}</code>, prior {}, {} chains of {} iterations",
+                   escape(part.demos_path), induce::prior_name(part.prior), chains,
+                   chains == 0 ? 0 : static_cast<std::size_t>(r.iterations) / chains),
+       "induction"});
+  summary.numbers.push_back(
+      {"the induced grammar",
+       fmt::format("<code>{}</code>: {} rules, {} productions; ln p(D|G) + ln p(G) = {} nats "
+                   "({} prior), ln p(D|G) = {} nats",
+                   escape(part.name), r.best_dedup.grammar.rules.size(),
+                   r.best_dedup.grammar.production_count(),
+                   html::number(s.log_posterior(part.prior), 6), induce::prior_name(part.prior),
+                   html::number(s.log_likelihood, 6)),
+       "induction"});
+}
+
 constexpr const char* kStyle = R"css(
 body { font-family: "DejaVu Sans", Helvetica, sans-serif; margin: 1.5em; color: #222; }
 summary { font-size: 1.25em; font-weight: bold; cursor: pointer; margin: 0.6em 0; }
-figure { margin: 0.5em 0; } figure svg { max-width: 100%; height: auto; }
+figure { margin: 0.5em 0; overflow-x: auto; } figure svg { max-width: 100%; height: auto; }
+h1 { font-size: 1.5em; margin: 0.2em 0; } p.command { margin: 0.2em 0 0.6em; }
+p.command code { white-space: pre-wrap; word-break: break-all; font-size: 0.85em; color: #555; }
+table.summary { margin: 0.3em 0; } table.summary caption { text-align: left; font-weight: bold; }
+table.summary th { text-align: left; font-weight: normal; white-space: nowrap; }
+nav#contents ol { display: inline; padding: 0; } nav#contents li { display: inline; }
+nav#contents li + li::before { content: " · "; color: #777; }
+a.download { font-weight: bold; }
 table { border-collapse: collapse; margin: 0.4em 0; }
 td, th { border: 1px solid #bbb; padding: 0.2em 0.5em; }
 td.n { text-align: right; font-variant-numeric: tabular-nums; }
@@ -98,10 +162,10 @@ pre.grammar { background: #f7f7f7; padding: 0.8em; overflow-x: auto; }
 .com { color: #777; font-style: italic; } .str { color: #cc79a7; } .num { color: #56b4e9; }
 .attr { color: #e69f00; } .builtin, .mod { color: #0072b2; }
 .fail { color: #b00020; }
-#mpg-selfcheck { color: #777; font-size: 0.8em; }
 )css";
 
-/// Counts the figures and those with an empty bounding box; records errors raised on load.
+/// Counts the figures and those with an empty bounding box; records errors raised on load. Only
+/// as attributes of a hidden element, for tests: nothing of it shows on the page.
 constexpr const char* kSelfCheck = R"js(
 (function () {
   var errors = [];
@@ -116,8 +180,7 @@ constexpr const char* kSelfCheck = R"js(
     out.setAttribute('data-figures', figs.length);
     out.setAttribute('data-empty', empty);
     out.setAttribute('data-errors', errors.length);
-    out.textContent = 'figures ' + figs.length + ', empty ' + empty + ', errors ' + errors.length +
-                      (errors.length ? ': ' + errors.join('; ') : '');
+    if (errors.length) out.setAttribute('data-error-messages', errors.join('; '));
   });
 })();
 )js";
@@ -126,10 +189,12 @@ constexpr const char* kSelfCheck = R"js(
 
 bool report_html(const ReportInput& in, std::string& page, std::string& error) {
   std::map<std::string, std::string> links;  // non-terminal -> its first node in a tree
+  html::Summary summary = summary_of_inputs(in);
   std::string library, demos, run;
   if (in.library && !html::library_section(*in.library, library, error)) return false;
-  if (in.run && !run_section(*in.run, links, run, error)) return false;
-  if (in.demos && !html::demos_section(*in.demos, links, demos, error)) return false;
+  if (in.run && !run_section(*in.run, links, summary, run, error)) return false;
+  if (in.demos && !html::demos_section(*in.demos, links, summary, demos, error)) return false;
+  if (in.induction) induction_summary(*in.induction, summary);
   std::string body;
   if (in.grammar)
     body += html::section("grammar", "Grammar " + in.grammar->path,
@@ -141,8 +206,10 @@ bool report_html(const ReportInput& in, std::string& page, std::string& error) {
   page = fmt::format(
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{}</title>\n"
       "<style>{}</style>\n<script>{}</script>\n</head>\n<body>\n<h1>{}</h1>\n"
-      "<p><code>{}</code></p>\n{}<p id=\"mpg-selfcheck\"></p>\n</body>\n</html>\n",
-      escape(in.title), kStyle, kSelfCheck, escape(in.title), escape(in.command), body);
+      "<p class=\"command\"><code>{}</code></p>\n{}{}{}<p id=\"mpg-selfcheck\" hidden></p>\n"
+      "</body>\n</html>\n",
+      escape(in.title), kStyle, kSelfCheck, escape(in.title), escape(in.command),
+      html::summary_html(summary), html::contents_html(body), body);
   return true;
 }
 

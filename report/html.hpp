@@ -8,8 +8,11 @@
 // ln p of its tree, the jumps, which target was traversed where, its tree and trajectory) and
 // an induction (the posteriors of Fig. 8 and 11, the chosen grammar and its scores). Figures
 // are inline SVG; no network, no external file; sections fold (<details>). A small script at
-// the end writes, into #mpg-selfcheck, how many figures the page holds, how many have an empty
-// bounding box, and the errors raised while loading (the headless-browser test reads them).
+// the end writes, as data- attributes of the hidden #mpg-selfcheck, how many figures the page
+// holds, how many have an empty bounding box, and the errors raised while loading (the
+// headless-browser test reads them). The page opens with a summary of the inputs and the
+// headline numbers and a table of contents; a figure is shrunk to the page's width only as far
+// as its text stays 10 px high, and scrolls sideways beyond.
 #pragma once
 
 #include <string>
@@ -56,7 +59,8 @@ struct RunPart {
   double dt = 0.01;                          ///< trajectory sample period, s
 };
 
-/// An induction (induce::induce with a trace) and the chosen grammar as a program text.
+/// An induction (induce::induce with a trace) and the chosen grammar as a program text, shown
+/// and offered as the download NAME.mpg.
 struct InductionPart {
   const induce::InduceResult* result = nullptr;
   induce::PriorKind prior = induce::PriorKind::Description;  ///< the search's prior

@@ -8,6 +8,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <sstream>
 
 #include "ide/ide.hpp"
 #include "report/graph.hpp"
@@ -42,7 +43,35 @@ std::string section(const std::string& id, const std::string& title, const std::
                      escape(title), body);
 }
 
-std::string figure(const std::string& svg, const std::string& prefix, const std::string& caption) {
+namespace {
+
+/// The number that starts attribute `name`'s value in `tag` (`name="12.5pt"` → 12.5), or 0.
+double number_attribute(std::string_view tag, std::string_view name, std::size_t skip = 0) {
+  const std::string key = fmt::format(" {}=\"", name);
+  const auto at = tag.find(key);
+  if (at == std::string_view::npos) return 0;
+  std::istringstream in(std::string(tag.substr(at + key.size(), 64)));
+  double x = 0;
+  for (std::size_t i = 0; i <= skip; ++i)
+    if (!(in >> x)) return 0;
+  return x;
+}
+
+/// The smallest `font-size="…"` of the SVG's elements, user units; 0 when it has none.
+double smallest_font_size(std::string_view svg) {
+  double smallest = 0;
+  for (auto at = svg.find(" font-size=\""); at != std::string_view::npos;
+       at = svg.find(" font-size=\"", at + 1)) {
+    const double size = number_attribute(svg.substr(at, 40), "font-size");
+    if (size > 0 && (smallest == 0 || size < smallest)) smallest = size;
+  }
+  return smallest;
+}
+
+}  // namespace
+
+std::string figure(const std::string& svg, const std::string& prefix, const std::string& caption,
+                   double smallest_font) {
   std::string s = svg.substr(std::min(svg.find("<svg"), svg.size()));
   for (auto [from, to] : {std::pair<std::string, std::string>{"id=\"", "id=\"" + prefix},
                           {"href=\"#", "href=\"#" + prefix},
@@ -50,8 +79,25 @@ std::string figure(const std::string& svg, const std::string& prefix, const std:
     for (auto at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
       s.replace(at, from.size(), to);
   }
+  // No font-size at all: a report::Figure, whose text cairo draws as glyph outlines.
+  if (smallest_font <= 0) smallest_font = smallest_font_size(s);
+  if (smallest_font <= 0) smallest_font = kFontSize;
+  const std::size_t root_end = std::min(s.find('>'), s.size());
+  const std::string_view root = std::string_view(s).substr(0, root_end);
+  const double view_width = number_attribute(root, "viewBox", 2);      // user units
+  const double natural = number_attribute(root, "width") * 4.0 / 3.0;  // "Wpt" in CSS px
+  if (smallest_font > 0 && view_width > 0 && natural > 0 && root_end < s.size()) {
+    // Shrunk to the page's width, the text stays kMinTextPx high at this width or more.
+    const double keep = std::min(natural, std::ceil(kMinTextPx * view_width / smallest_font));
+    s.insert(root_end, fmt::format(" data-font-size=\"{:g}\" style=\"min-width: {:g}px\"",
+                                   smallest_font, keep));
+  }
   return fmt::format("<figure class=\"mpg-figure\">{}<figcaption>{}</figcaption></figure>\n", s,
                      escape(caption));
+}
+
+std::string plot_figure(const Figure& f, const std::string& prefix, const std::string& caption) {
+  return figure(render(f, ImageFormat::svg), prefix, caption, kFontSize);
 }
 
 std::string anchor_of(const std::string& nonterminal) {
@@ -139,6 +185,36 @@ std::string coloured_grammar(const std::string& text, const std::string& path,
     }
   }
   return out;
+}
+
+std::string summary_html(const Summary& summary) {
+  auto table = [](const char* caption, const std::vector<Summary::Row>& rows) {
+    std::string out;
+    for (const Summary::Row& r : rows)
+      out += fmt::format("<tr><th><a href=\"#{}\">{}</a></th><td>{}</td></tr>\n", escape(r.section),
+                         escape(r.label), r.html);
+    return rows.empty()
+               ? std::string()
+               : fmt::format("<table class=\"summary\"><caption>{}</caption>\n{}</table>\n",
+                             caption, out);
+  };
+  return "<section id=\"summary\">\n" + table("Inputs", summary.inputs) +
+         table("Results", summary.numbers) + "</section>\n";
+}
+
+std::string contents_html(const std::string& body) {
+  static const std::string kOpen = "<details open id=\"", kTitle = "\"><summary>";
+  std::string items;
+  for (auto at = body.find(kOpen); at != std::string::npos; at = body.find(kOpen, at + 1)) {
+    const std::size_t id = at + kOpen.size(), id_end = body.find(kTitle, id);
+    const std::size_t title_end = body.find("</summary>", id_end);
+    if (id_end == std::string::npos || title_end == std::string::npos) break;
+    const std::size_t title = id_end + kTitle.size();
+    items += fmt::format("<li><a href=\"#{}\">{}</a></li>", body.substr(id, id_end - id),
+                         body.substr(title, title_end - title));
+  }
+  return items.empty() ? std::string()
+                       : "<nav id=\"contents\"><b>Contents:</b> <ol>" + items + "</ol></nav>\n";
 }
 
 std::string number(double x, int digits) {

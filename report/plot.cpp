@@ -56,7 +56,7 @@ const Cairo& cairo() {
 }
 #undef MPG_CAIRO_FUNCTIONS
 
-constexpr double kTitle = 30, kPanelTitle = 20, kTick = 4, kFont = 10, kLegendRow = 16;
+constexpr double kTitle = 30, kPanelTitle = 20, kTick = 4, kFont = kFontSize, kLegendRow = 16;
 
 struct LegendEntry {
   std::string label;

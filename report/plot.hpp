@@ -73,6 +73,10 @@ struct Figure {
   std::vector<Axes> axes;
 };
 
+/// The size of a Figure's smallest text (tick and axis labels, legend, heat map values), pt;
+/// titles are larger. An SVG figure's user unit is 1 pt.
+inline constexpr double kFontSize = 10;
+
 enum class ImageFormat { svg, png };
 
 /// The format named by the file's extension (.svg, .png), SVG for the standard output (`-`,

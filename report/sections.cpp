@@ -6,6 +6,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
+#include <string_view>
 
 #include "grammar/corpus.hpp"
 #include "grammar/earley.hpp"
@@ -21,13 +23,22 @@ namespace {
 /// Rows of a table printed in full; the rest are counted.
 constexpr std::size_t kMaxRows = 200;
 
-std::string svg_of(const Figure& f) {
-  return render(f, ImageFormat::svg);
-}
-
 std::string words(const ir::SymbolTable& symbols, const ir::Sequence& s) {
   std::string out;
   for (ir::SymbolId t : s) out += (out.empty() ? "" : " ") + symbols.name(t);
+  return out;
+}
+
+/// `s` for a data: URL: every byte but the unreserved ones of RFC 3986 as %XX.
+std::string percent_encoded(std::string_view s) {
+  std::string out;
+  for (char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (std::isalnum(u) || c == '-' || c == '_' || c == '.' || c == '~')
+      out += c;
+    else
+      out += fmt::format("%{:02X}", static_cast<unsigned>(u));
+  }
   return out;
 }
 
@@ -89,35 +100,54 @@ bool connectivity_html(const LibraryPart& part, std::string& out, std::string& e
   out = fmt::format(
             "<p>ε_overlap = {:.4g} (α = {} times the smallest demonstrated overlap; {}).</p>\n",
             rel->epsilon, rel->alpha, escape(pair)) +
-        figure(svg_of(overlap_figure(*rel, *part.demos, "connectivity")), "ovl-",
-               "The overlap of every pair per category (Fig. 6), ε marked, demonstrated pairs "
-               "outlined");
+        plot_figure(overlap_figure(*rel, *part.demos, "connectivity"), "ovl-",
+                    "The overlap of every pair per category (Fig. 6), ε marked, demonstrated pairs "
+                    "outlined");
   return true;
 }
 
-/// One row per demonstration: line, length, the words, ln p(d|G) and of its Viterbi tree.
+/// Lines listed in a row of the demonstrations table; the rest are counted.
+constexpr std::size_t kMaxLines = 8;
+
+/// One row per distinct demonstration, the most frequent first (ties: the first seen first):
+/// how often and on which lines it occurs, its length, its words, ln p(d|G) and ln p of its
+/// Viterbi tree.
 std::string demo_rows(const DemosPart& part, const grammar::Corpus& corpus,
                       const std::vector<std::uint32_t>& slot, const grammar::CorpusScore* scored) {
+  std::vector<std::vector<std::uint32_t>> lines(corpus.distinct());
+  for (std::size_t i = 0; i < slot.size(); ++i) lines[slot[i]].push_back(part.demos->lines[i]);
+  std::vector<std::uint32_t> order(corpus.distinct());
+  for (std::uint32_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return corpus.counts[a] > corpus.counts[b];
+  });
   std::string rows;
-  for (std::size_t i = 0; i < slot.size() && i < kMaxRows; ++i) {
-    const ir::Sequence& seq = corpus.sequences[slot[i]];
+  for (std::size_t r = 0; r < order.size() && r < kMaxRows; ++r) {
+    const std::uint32_t k = order[r];
+    const std::vector<std::uint32_t>& at = lines[k];
+    std::string where = fmt::format(
+        "{}",
+        fmt::join(at.begin(),
+                  at.begin() + static_cast<std::ptrdiff_t>(std::min(at.size(), kMaxLines)), ", "));
+    if (at.size() > kMaxLines) where += fmt::format(" and {} more", at.size() - kMaxLines);
     std::string lp;
-    if (scored) {
-      const grammar::ParseResult& r = scored->results[slot[i]];
-      lp = fmt::format("<td class=\"n\">{}</td><td class=\"n\">{}</td>", number(r.log_prob),
-                       number(r.viterbi_log_prob));
-    }
+    if (scored)
+      lp = fmt::format("<td class=\"n\">{}</td><td class=\"n\">{}</td>",
+                       number(scored->results[k].log_prob),
+                       number(scored->results[k].viterbi_log_prob));
     rows += fmt::format(
-        "<tr><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}"
+        "<tr><td class=\"n\">{}</td><td class=\"n\">{}</td><td>{}</td><td class=\"n\">{}"
         "</td><td>{}</td>{}</tr>\n",
-        i + 1, part.demos->lines[i], seq.size(), escape(words(*part.symbols, seq)), lp);
+        r + 1, corpus.counts[k], where, corpus.sequences[k].size(),
+        escape(words(*part.symbols, corpus.sequences[k])), lp);
   }
-  if (slot.size() > kMaxRows)
-    rows += fmt::format("<tr><td colspan=\"6\">… and {} more</td></tr>\n", slot.size() - kMaxRows);
+  if (order.size() > kMaxRows)
+    rows += fmt::format("<tr><td colspan=\"7\">… and {} more distinct demonstrations</td></tr>\n",
+                        order.size() - kMaxRows);
   return fmt::format(
-      "<table><tr><th>#</th><th>line</th><th>length</th><th>demonstration</th>{}"
-      "</tr>\n{}</table>\n",
-      scored ? "<th>ln p(d|G) (nats)</th><th>ln p(Viterbi tree)</th>" : "", rows);
+      "<table class=\"demos\"><tr><th>#</th><th>count</th><th>lines</th><th>length</th>"
+      "<th>demonstration</th>{}</tr>\n{}</table>\n",
+      scored ? "<th>ln p(d|G) (nats, each)</th><th>ln p(Viterbi tree)</th>" : "", rows);
 }
 
 /// The failed parses, each at its position in the demonstrations file.
@@ -181,10 +211,10 @@ bool viterbi_html(const DemosPart& part, const grammar::Corpus& corpus,
 bool library_section(const LibraryPart& part, std::string& out, std::string& error) {
   const promp::Library& lib = *part.library;
   std::string body = library_numbers(lib);
-  body += figure(svg_of(library_figure(lib, "library")), "lib-",
-                 "Every primitive's mean ± 2σ per DOF over phase, by category (Fig. 5, 10)");
-  body += figure(svg_of(psi_vel_figure(lib, "psi_vel")), "psi-",
-                 "ψ^vel per DOF against each category's threshold ε (Eq. 7-8)");
+  body += plot_figure(library_figure(lib, "library"), "lib-",
+                      "Every primitive's mean ± 2σ per DOF over phase, by category (Fig. 5, 10)");
+  body += plot_figure(psi_vel_figure(lib, "psi_vel"), "psi-",
+                      "ψ^vel per DOF against each category's threshold ε (Eq. 7-8)");
   if (part.demos) {
     std::string connectivity;
     if (!connectivity_html(part, connectivity, error)) return false;
@@ -195,7 +225,7 @@ bool library_section(const LibraryPart& part, std::string& out, std::string& err
 }
 
 bool demos_section(const DemosPart& part, std::map<std::string, std::string>& links,
-                   std::string& out, std::string& error) {
+                   Summary& summary, std::string& out, std::string& error) {
   std::vector<std::uint32_t> slot;
   std::vector<ir::Sequence> sequences = part.demos->sequences;
   const grammar::Corpus corpus = grammar::Corpus::from(std::move(sequences), slot);
@@ -210,7 +240,10 @@ bool demos_section(const DemosPart& part, std::map<std::string, std::string>& li
       "<p>{} demonstrations, {} distinct; lengths {} to {} terminals, {:.2f} on average.</p>\n",
       slot.size(), corpus.distinct(), slot.empty() ? 0 : shortest, longest,
       slot.empty() ? 0.0 : static_cast<double>(total) / static_cast<double>(slot.size()));
+  const std::string counts = fmt::format("<code>{}</code>: {} demonstrations, {} distinct",
+                                         escape(part.path), slot.size(), corpus.distinct());
   if (!part.grammar) {
+    summary.inputs.push_back({"demonstrations", counts, "demos"});
     out = section("demos", "Demonstrations " + part.path,
                   body + demo_rows(part, corpus, slot, nullptr));
     return true;
@@ -218,6 +251,18 @@ bool demos_section(const DemosPart& part, std::map<std::string, std::string>& li
   const grammar::CorpusScore scored = grammar::score(*part.grammar, corpus);
   body += fmt::format("<p>ln p(D|G) = {} nats (the sum over the demonstrations, Eq. 10).</p>\n",
                       number(scored.log_likelihood, 6));
+  std::size_t outside = 0;
+  for (std::uint32_t k : slot) outside += scored.results[k].ok ? 0 : 1;
+  summary.inputs.push_back(
+      {"demonstrations",
+       counts + (outside
+                     ? fmt::format(", <span class=\"fail\">{} not in the language</span>", outside)
+                     : std::string(", all in the language")),
+       "demos"});
+  summary.numbers.push_back({"ln p(D|G)",
+                             fmt::format("{} nats (the demonstrations under the grammar, Eq. 10)",
+                                         number(scored.log_likelihood, 6)),
+                             "demos"});
   body += failures_html(part, corpus, slot, scored) + demo_rows(part, corpus, slot, &scored);
   std::string tree;
   if (!viterbi_html(part, corpus, slot, scored, links, tree, error)) return false;
@@ -245,12 +290,22 @@ std::string induction_section(const InductionPart& part) {
       number(s.log_priors[static_cast<std::size_t>(part.prior)], 6), induce::prior_name(part.prior),
       number(s.log_posterior(part.prior), 6), r.best_iteration, r.best_chain, r.accepted,
       r.iterations, r.eta_R, priors);
-  body += figure(svg_of(posterior_figure(r, part.prior, "induction")), "ind-",
-                 "The posterior under every prior and the likelihood over the accepted grammars of "
-                 "each chain (Fig. 8, 11); the chosen grammar marked");
-  body += "<p>The chosen grammar:</p>\n<pre class=\"grammar\">" +
-          coloured_grammar(part.grammar_text, part.name + ".mpg", {}) + "</pre>\n";
-  return section("induction", "Induction", body);
+  body += plot_figure(
+      posterior_figure(r, part.prior, "induction"), "ind-",
+      "The posterior under every prior and the likelihood over the accepted grammars of "
+      "each chain (Fig. 8, 11); the chosen grammar marked");
+  const std::string file = part.name + ".mpg";
+  body += fmt::format(
+      "<h3>The chosen grammar <code>{}</code></h3>\n<p><a class=\"download\" download=\"{}\" "
+      "href=\"data:text/plain;charset=utf-8,{}\">Download {}</a>{}</p>\n"
+      "<pre class=\"grammar\" id=\"induced-grammar\">{}</pre>\n",
+      escape(part.name), escape(file), percent_encoded(part.grammar_text), escape(file),
+      part.grammar_text.find("\nlibrary \"") == std::string::npos
+          ? ""
+          : " (save it next to this page: its <code>library</code> path is relative to the "
+            "page's folder)",
+      coloured_grammar(part.grammar_text, file, {}));
+  return section("induction", "Induced grammar " + part.name, body);
 }
 
 }  // namespace mpg::report::html

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "report/html.hpp"
+#include "report/html_parts.hpp"
 
 namespace mpg::report::html {
 
@@ -15,11 +16,12 @@ namespace mpg::report::html {
 /// cannot be computed from the demonstrations.
 bool library_section(const LibraryPart& part, std::string& out, std::string& error);
 
-/// Counts, lengths, ln p(d|G) per demonstration, the failed parses at their position and the
-/// Viterbi tree of the chosen one (its non-terminals added to `links`); false and `error` set
-/// when the chosen demonstration is not in the language or its tree cannot be drawn.
+/// Counts, lengths, the distinct demonstrations with their counts and ln p(d|G), the failed
+/// parses at their position and the Viterbi tree of the chosen one (its non-terminals added to
+/// `links`); the counts and ln p(D|G) added to `summary`. False and `error` set when the chosen
+/// demonstration is not in the language or its tree cannot be drawn.
 bool demos_section(const DemosPart& part, std::map<std::string, std::string>& links,
-                   std::string& out, std::string& error);
+                   Summary& summary, std::string& out, std::string& error);
 
 /// The posterior trace (Fig. 8/11), the chosen grammar, ln p(D|G) and ln p(G) under every prior.
 std::string induction_section(const InductionPart& part);

@@ -6,8 +6,12 @@
 # message and uncaught error as a CONSOLE line with --enable-logging), its self-check
 # (report/html.hpp) must count every figure of the page with a non-empty bounding box, and the
 # screenshot Chromium takes must be a non-blank PNG (png_check.py; docs/figures/report.png is
-# the committed one, made by scripts/figures.sh). Skipped (exit 77) only when chromium is not
-# installed; CI installs it.
+# the committed one, made by scripts/figures.sh). The page as a user sees it (issue 27): a copy
+# with report_geometry.js injected is laid out at 1280 px wide and report_geometry.py checks the
+# measurements it writes into the DOM: the summary above the fold (900 px), a table of contents
+# linking every section, every figure's text at least 10 px high, no visible self-check line and
+# the induced grammar's download. Skipped (exit 77) only when chromium is not installed; CI
+# installs it.
 # Usage: report_browser.sh MPGC SOURCE_DIR WORK_DIR
 set -euo pipefail
 mpgc=$1 root=$2 work=$3
@@ -36,6 +40,19 @@ browse() {
     --user-data-dir="$work/profile" --enable-logging=stderr --v=0 --window-size=1280,1500 "$@" \
     "file://$page"
 }
+# The page as laid out at 1280 px wide: a copy beside it (same folder) with the measuring script.
+geometry=$work/geometry.html
+{
+  sed 's|</body>||; s|</html>||' "$page"
+  printf '<script>\n'
+  cat "$root/tests/cli/report_geometry.js"
+  printf '</script>\n</body>\n</html>\n'
+} > "$geometry"
+timeout 60 "$chromium" --headless --no-sandbox --disable-gpu --hide-scrollbars --no-first-run \
+  --user-data-dir="$work/profile" --window-size=1280,900 --dump-dom "file://$geometry" \
+  > "$work/geometry_dom.html" 2> "$work/geometry.log"
+/usr/bin/python3 "$root/tests/cli/report_geometry.py" "$work/geometry_dom.html" 900 10 ||
+  { echo "FAIL: the page as a user sees it (above)"; exit 1; }
 browse --dump-dom > "$work/dom.html" 2> "$work/chromium.log"
 browse --screenshot="$work/report.png" > /dev/null 2>> "$work/chromium.log"
 if grep -q ':CONSOLE' "$work/chromium.log"; then
@@ -51,4 +68,4 @@ if [[ $check != *"$want"* ]]; then
 fi
 [[ -s $work/report.png ]] || { echo "FAIL: Chromium wrote no screenshot"; exit 1; }
 /usr/bin/python3 "$root/tests/cli/png_check.py" "$work/report.png"
-echo "ok: $page loaded in $chromium without console messages; ${check##*>}"
+echo "ok: $page loaded in $chromium without console messages; self-check: ${check#*hidden }"

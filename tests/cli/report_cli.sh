@@ -5,7 +5,9 @@
 # and an existing output left as it was; one section per part given and none for a part left
 # out; the numbers against closed forms from the grammar's probabilities; failed parses listed
 # at their line and column; every grammar link lands on a node of a tree; `run --report` the
-# same page writer; the induction as `mpgc induce` finds it; the same bytes twice.
+# same page writer; the induction as `mpgc induce` finds it; the same bytes twice; the summary,
+# the contents and the distinct demonstrations with their counts; the induced grammar as shown
+# passes `mpgc check` and runs (issue 27).
 # Usage: report_cli.sh MPGC SOURCE_DIR
 set -u
 MPGC=$1
@@ -82,10 +84,30 @@ want_total=$(awk '/^pick/ { p = ($1 == "pick_far" ? 0.6 : 0.4) * ($3 == "place_l
                              s += log(p) } END { printf "%.6f", s }' "$D")
 got_total=$(sed -n 's/.*ln p(D|G) = \(-[0-9.]*\) nats (the sum.*/\1/p' "$T/full.html")
 near "$got_total" "$want_total" 1e-5 || fail "ln p(D|G) = '$got_total', closed form $want_total"
-# Row 6 (line 8): pick_near ... place_right: ln(0.4 * 0.53).
-row6=$(grep -o '<tr><td class="n">6</td>.*' "$T/full.html" | head -1)
+# One row per distinct demonstration with its count and lines, the most frequent first:
+# pick_near close place_right open home has ln(0.4 * 0.53).
+demo_lines() { grep -v '^#' "$D" | grep -v '^ *$'; }
+want_rows=$(demo_lines | sort -u | wc -l)
+got_rows=$(grep -c '^<tr><td class="n">[0-9]*</td><td class="n">[0-9]*</td><td>[0-9, ]*</td>' "$T/full.html")
+[ "$got_rows" = "$want_rows" ] || fail "$got_rows demonstration rows, wanted $want_rows distinct"
+seq6="pick_near close place_right open home"
+want_count=$(demo_lines | grep -cx "$seq6")
+want_where=$(grep -nx "$seq6" "$D" | cut -d: -f1 | paste -sd, | sed 's/,/, /g')
 want6=$(awk 'BEGIN { printf "%.4f", log(0.4 * 0.53) }')
-[[ $row6 == *"<td class=\"n\">$want6</td>"* ]] || fail "row 6 lacks ln p = $want6: $row6"
+row6=$(grep -F "<td>$seq6</td>" "$T/full.html" | head -1)
+[[ $row6 == *"<td class=\"n\">$want_count</td><td>$want_where</td>"* ]] ||
+  fail "the row of '$seq6' lacks count $want_count on lines $want_where: $row6"
+[[ $row6 == *"<td class=\"n\">$want6</td>"* ]] || fail "the row of '$seq6' lacks ln p = $want6: $row6"
+most=$(demo_lines | sort | uniq -c | sort -k1,1nr | head -1 | awk '{ print $1 }')
+first=$(grep -o '^<tr><td class="n">1</td><td class="n">[0-9]*</td>' "$T/full.html" | sed 's/.*"n">//; s/<.*//')
+[ "$first" = "$most" ] || fail "the first row has count $first, the most frequent demonstration $most"
+# The summary at the top: the run's sequence and ln p(D|G), then contents linking every section.
+summary=$(sed -n '/<section id="summary">/,/<\/section>/p' "$T/full.html")
+[[ $summary == *"<b>pick_far close place_left open home</b>"* ]] || fail "the summary lacks the run: $summary"
+[[ $summary == *"$want_total nats"* ]] || fail "the summary lacks ln p(D|G) = $want_total: $summary"
+toc=$(grep -o '<nav id="contents">.*</nav>' "$T/full.html" | grep -o 'href="#[a-z]*"' | sed 's/href="#//; s/"//' | tr '\n' ' ')
+[ "$toc" = "$(sections "$T/full.html")" ] || fail "contents '$toc', sections '$(sections "$T/full.html")'"
+grep -q 'figures [0-9]*, empty' "$T/full.html" && fail "the page shows the self-check line"
 # The run: pick_far ... place_left, ln p(tree) = ln(0.6 * 0.47).
 want_run=$(awk 'BEGIN { printf "%.6f", log(0.6 * 0.47) }')
 grep -q "ln p(tree) = $want_run nats" "$T/full.html" || fail "the run's ln p(tree) is not $want_run"
@@ -117,6 +139,33 @@ grep -- '->' "$T/ind.mpg" | while IFS= read -r prod; do
   grep -qF -- "$prod" "$T/ind.txt" || echo "missing: $prod"
 done > "$T/missing"
 [ -s "$T/missing" ] && fail "the page's chosen grammar differs from induce's: $(cat "$T/missing")"
+# The induced grammar as shown (and as offered for download) is a program: it passes `mpgc
+# check` and, with the keywords of --grammar's terminals, runs for the targets the grammar runs
+# for; --keyword gives keywords without a grammar.
+shown() {  # PAGE OUT.mpg: the text of the page's induced grammar
+  sed -n '/<pre class="grammar" id="induced-grammar">/,/<\/pre>/p' "$1" |
+    sed 's/<[^>]*>//g; s/&gt;/>/g; s/&lt;/</g; s/&quot;/"/g; s/&amp;/\&/g' > "$2"
+}
+expect_exit 0 "$MPGC" report -o "$T/kw.html" --grammar "$G" --demos "$D" --induce "${IND[@]}"
+shown "$T/kw.html" "$T/tictactoe_induced.mpg"
+grep -q '^grammar tictactoe_induced$' "$T/tictactoe_induced.mpg" || fail "the induced grammar is not named tictactoe_induced: $(head -3 "$T/tictactoe_induced.mpg")"
+grep -q 'download="tictactoe_induced.mpg"' "$T/kw.html" || fail "no download named tictactoe_induced.mpg"
+grep -q '<summary>Induced grammar tictactoe_induced</summary>' "$T/kw.html" || fail "the induction section's title"
+for t in pick_near pick_far place_left place_right; do
+  grep -q "^terminal .*$t.*keywords" "$T/tictactoe_induced.mpg" || fail "$t lost its keywords: $(grep terminal "$T/tictactoe_induced.mpg")"
+done
+expect_exit 0 "$MPGC" check "$T/tictactoe_induced.mpg"
+expect_exit 0 "$MPGC" run "$T/tictactoe_induced.mpg" "${RUN[@]}"
+grep -q 'pick_far close place_left open home' "$T/out" || fail "the induced grammar's run: $(head -3 "$T/out")"
+expect_exit 0 "$MPGC" report -o "$T/kw2.html" --demos "$D" --library "$L" --induce "${IND[@]}" \
+  --keyword pick_far=stone --keyword pick_near=stone --keyword place_left=field --keyword place_right=field
+shown "$T/kw2.html" "$T/demos_induced.mpg"
+expect_exit 0 "$MPGC" check "$T/demos_induced.mpg"
+expect_exit 0 "$MPGC" run "$T/demos_induced.mpg" "${RUN[@]}"
+expect_exit 2 "$MPGC" report -o "$T/keep.html" --demos "$D" --library "$L" --induce --keyword wave=stone
+grep -q "'wave' is not a terminal of the demonstrations" "$T/err" || fail "--keyword wave: $(cat "$T/err")"
+expect_exit 2 "$MPGC" report -o "$T/keep.html" --demos "$D" --library "$L" --keyword pick_far=stone
+[ "$(cat "$T/keep.html")" = "old" ] || fail "a failed report changed its output"
 cp "$T/ind.html" "$T/ind1.html"
 expect_exit 0 "$MPGC" report -o "$T/ind.html" --demos "$D" --library "$L" --induce "${IND[@]}" --induce-seed 3
 cmp -s "$T/ind.html" "$T/ind1.html" || fail "two reports of the same inputs differ"

@@ -288,26 +288,9 @@ induce::InduceSettings induce_settings(const InduceFlags& o, const CLI::App& cmd
 /// false after printing why.
 bool parse_keywords(const InduceFlags& o, const induce::InductionProblem& problem,
                     std::map<std::string, std::vector<std::string>>& keywords) {
-  for (const std::string& k : o.keywords) {
-    const auto eq = k.find('=');
-    if (eq == std::string::npos || eq == 0 || eq + 1 == k.size()) {
-      print_command_error("induce", "--keyword wants TERMINAL=KEY");
-      return false;
-    }
-    keywords[k.substr(0, eq)].push_back(k.substr(eq + 1));
-  }
-  for (const auto& [t, keys] : keywords) {
-    if (std::find(problem.alphabet.begin(), problem.alphabet.end(), t) == problem.alphabet.end()) {
-      print_command_error("induce",
-                          "--keyword: '" + t + "' is not a terminal of the demonstrations");
-      return false;
-    }
-    if (o.library.empty()) {
-      print_command_error("induce",
-                          "--keyword needs --library (keywords come with the sequencing scheme)");
-      return false;
-    }
-  }
+  auto parsed = keyword_flags("induce", o.keywords, problem.alphabet, !o.library.empty());
+  if (!parsed) return false;
+  keywords = std::move(*parsed);
   return true;
 }
 
@@ -496,6 +479,33 @@ std::optional<induce::ConnectivityRelation> library_relation(
                    .c_str(),
                stderr);
   return std::move(rel->relation);
+}
+
+std::optional<std::map<std::string, std::vector<std::string>>> keyword_flags(
+    std::string_view command, const std::vector<std::string>& flags,
+    const std::vector<std::string>& alphabet, bool with_library) {
+  std::map<std::string, std::vector<std::string>> keywords;
+  for (const std::string& k : flags) {
+    const auto eq = k.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == k.size()) {
+      print_command_error(command, "--keyword wants TERMINAL=KEY, got '" + k + "'");
+      return std::nullopt;
+    }
+    keywords[k.substr(0, eq)].push_back(k.substr(eq + 1));
+  }
+  for (const auto& [t, keys] : keywords) {
+    if (std::find(alphabet.begin(), alphabet.end(), t) == alphabet.end()) {
+      print_command_error(command,
+                          "--keyword: '" + t + "' is not a terminal of the demonstrations");
+      return std::nullopt;
+    }
+    if (!with_library) {
+      print_command_error(command,
+                          "--keyword needs --library (keywords come with the sequencing scheme)");
+      return std::nullopt;
+    }
+  }
+  return keywords;
 }
 
 /// An identifier from a file name that is not a keyword: "out/tic-tac.mpg" → "tic_tac",

@@ -7,12 +7,15 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
 
 #include "grammar/compiled_grammar.hpp"
 #include "grammar/induce/induce_api.hpp"
+#include "ir/build.hpp"
 #include "ir/demos.hpp"
 #include "report/html.hpp"
 #include "runtime/library_use.hpp"
@@ -32,6 +35,7 @@ struct ReportFlags : RunInputs {
   bool run = false, induce = false;
   int iterations = 400, chains = 16;
   std::uint64_t induce_seed = 1;
+  std::vector<std::string> keywords;  ///< --keyword TERMINAL=KEY of the induced grammar
   CompileFlags flags;
   MemoryFlag memory;
 
@@ -64,6 +68,7 @@ std::string usage_problem(const ReportFlags& o) {
   if (o.wants_run() && o.grammar.empty())
     return "a run (--run, --start, --target, …) needs --grammar";
   if (o.induce && o.demos.empty()) return "--induce needs --demos";
+  if (!o.keywords.empty() && !o.induce) return "--keyword (of the induced grammar) needs --induce";
   if (o.demo != 0 && o.demos.empty()) return "--demo needs --demos";
   if (o.demo != 0 && o.grammar.empty()) return "--demo (a Viterbi tree) needs --grammar";
   if (o.iterations < 0 || o.chains < 1) return "--chains must be >= 1 and --iterations >= 0";
@@ -160,10 +165,17 @@ int run_grammar(const ReportFlags& o, Inputs& in, std::optional<runtime::Executa
   return kExitOk;
 }
 
+/// The induced grammar's name: the given grammar's, else the demonstrations file's, + "_induced".
+std::string induced_name(const ReportFlags& o, const Inputs& in) {
+  return (in.loaded.program ? in.loaded.program->name : grammar_name(o.demos)) + "_induced";
+}
+
 /// The induction on the demonstrations (their own alphabet), with the library's connectivity
-/// when there is one; exit code, 0 when it found a grammar.
-int induce_grammar(const ReportFlags& o, induce::InduceResult& result, std::string& text,
-                   const std::string& library_path) {
+/// when there is one; exit code, 0 when it found a grammar. The grammar, named `name`, keeps
+/// the keywords of the given grammar's terminals, --keyword replacing a terminal's.
+int induce_grammar(const ReportFlags& o, const Inputs& in, const std::string& name,
+                   induce::InduceResult& result, std::string& text) {
+  const std::string& library_path = in.library_path;
   Diagnostics diags;
   SourceManager sources;
   ir::SymbolTable symbols;
@@ -179,6 +191,13 @@ int induce_grammar(const ReportFlags& o, induce::InduceResult& result, std::stri
     if (!rel) return kExitDiagnostics;
     problem.relation = std::move(*rel);
   }
+  auto keywords = keyword_flags("report", o.keywords, problem.alphabet, !library_path.empty());
+  if (!keywords) return kExitUsage;
+  if (in.loaded.program && !library_path.empty())
+    for (auto& [terminal, keys] : ir::terminal_keywords(*in.loaded.program))
+      if (std::find(problem.alphabet.begin(), problem.alphabet.end(), terminal) !=
+          problem.alphabet.end())
+        keywords->emplace(terminal, std::move(keys));  // --keyword's stay
   induce::InduceOptions opt;
   opt.prior = *induce::parse_prior(o.prior);
   opt.iterations = o.iterations;
@@ -188,7 +207,12 @@ int induce_grammar(const ReportFlags& o, induce::InduceResult& result, std::stri
   result = induce::induce(problem, opt);
   if (!result.best_score.valid)
     return failure(kExitDiagnostics, "the induction found no grammar of the demonstrations");
-  text = induced_program(result, problem.alphabet, o.output, library_path, {});
+  // Written next to the page: its library path is relative to the page's folder.
+  const std::string beside =
+      is_standard_output(o.output)
+          ? name + ".mpg"
+          : (std::filesystem::absolute(o.output).parent_path() / (name + ".mpg")).string();
+  text = induced_program(result, problem.alphabet, beside, library_path, *keywords);
   return kExitOk;
 }
 
@@ -203,6 +227,7 @@ std::string command_line(const ReportFlags& o) {
   if (o.induce)
     c += fmt::format(" --induce --prior {} --iterations {} --chains {} --induce-seed {}", o.prior,
                      o.iterations, o.chains, o.induce_seed);
+  for (const std::string& k : o.keywords) c += " --keyword " + k;
   return c;
 }
 
@@ -221,7 +246,8 @@ int run_report(const ReportFlags& o) {
   induce::InduceResult induced;
   std::string induced_text;
   if (o.induce)
-    if (int code = induce_grammar(o, induced, induced_text, in.library_path); code != kExitOk)
+    if (int code = induce_grammar(o, in, induced_name(o, in), induced, induced_text);
+        code != kExitOk)
       return code;
   const report::GrammarPart grammar_part{
       .path = o.grammar, .text = o.grammar.empty() ? "" : in.loaded.sources.file(0).text()};
@@ -240,7 +266,7 @@ int run_report(const ReportFlags& o) {
       .exe = exe ? &*exe : nullptr, .tree = run_result.tree.get(), .dt = o.dt};
   const report::InductionPart induction_part{.result = &induced,
                                              .prior = *induce::parse_prior(o.prior),
-                                             .name = grammar_name(o.output),
+                                             .name = induced_name(o, in),
                                              .grammar_text = induced_text,
                                              .demos_path = o.demos};
   const report::ReportInput page{
@@ -296,6 +322,9 @@ void add_report_command(Registry& registry) {
       ->capture_default_str();
   cmd->add_option("--chains", o->chains, "Chains of the induction")->capture_default_str();
   cmd->add_option("--induce-seed", o->induce_seed, "Seed of the induction")->capture_default_str();
+  cmd->add_option("--keyword", o->keywords,
+                  "TERMINAL=KEY: a keyword of a terminal of the induced grammar (repeatable; "
+                  "default: the keywords of --grammar's terminals)");
   o->memory.add_to(*cmd);
   o->flags.add_to(*cmd);
   cmd->callback([o, &registry] { registry.action = [o] { return run_report(*o); }; });

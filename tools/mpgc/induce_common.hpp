@@ -20,6 +20,12 @@ std::optional<induce::ConnectivityRelation> library_relation(
     std::string_view command, const std::string& path, const std::vector<std::string>& alphabet,
     const grammar::Corpus& corpus);
 
+/// The `--keyword TERMINAL=KEY` flags as terminal -> keys; nullopt after printing why not (not
+/// TERMINAL=KEY, a terminal not in `alphabet`, keywords without a library).
+std::optional<std::map<std::string, std::vector<std::string>>> keyword_flags(
+    std::string_view command, const std::vector<std::string>& flags,
+    const std::vector<std::string>& alphabet, bool with_library);
+
 /// An identifier from a file name that is not a keyword: "out/tic-tac.mpg" → "tic_tac",
 /// "grammar.mpg" → "induced_grammar", "1x.mpg" → "induced_1x".
 std::string grammar_name(const std::string& path);

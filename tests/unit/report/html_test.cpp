@@ -126,3 +126,77 @@ TEST_CASE("html report: a part left out leaves its section out", "[report][html]
   CHECK(html.find("<figure") == std::string::npos);
   CHECK(html.find("<a class=\"nt\"") == std::string::npos);  // no tree to link to
 }
+
+TEST_CASE("html report: summary, contents, distinct demonstrations, readable figures",
+          "[report][html]") {
+  const std::string source = test::read_example("examples/tictactoe/tictactoe.mpg");
+  const test::TictactoeRun t = test::run_tictactoe("pick_far", "place_left");
+  REQUIRE(t.result.ok);
+  const test::Compiled* c = t.compiled.get();
+  // Three demonstrations of two distinct sequences: the second twice (lines 2 and 3).
+  const std::string demo_text =
+      "pick_far close place_right open home\npick_near close place_left open home\n"
+      "pick_near close place_left open home\n";
+  SourceManager sources;
+  Diagnostics diags;
+  const auto demos =
+      ir::read_demonstrations(sources, sources.add("d.txt", demo_text), c->program->symbols, diags);
+  REQUIRE(demos);
+  auto compiled = grammar::CompiledGrammar::compile(c->program->symbols, c->program->grammar);
+  REQUIRE(compiled);
+  const report::GrammarPart g{.path = "tictactoe.mpg", .text = source};
+  const report::LibraryPart l{.library = &*c->library, .path = "lib.json"};
+  const report::DemosPart d{.demos = &*demos,
+                            .sources = &sources,
+                            .symbols = &c->program->symbols,
+                            .grammar = &*compiled,
+                            .path = "d.txt"};
+  const report::RunPart run{.exe = &*c->exe, .tree = &*t.result.tree, .dt = 0.02};
+  std::string html, error;
+  REQUIRE(report::report_html(
+      {.title = "t", .grammar = &g, .library = &l, .demos = &d, .run = &run}, html, error));
+  // The summary comes before every section, then the contents link each section in order.
+  const auto summary = html.find("<section id=\"summary\">");
+  const auto contents = html.find("<nav id=\"contents\">");
+  REQUIRE(summary != std::string::npos);
+  REQUIRE(contents != std::string::npos);
+  CHECK(summary < contents);
+  CHECK(contents < html.find("<details"));
+  const std::string nav = html.substr(contents, html.find("</nav>", contents) - contents);
+  std::string order;
+  const std::regex href(R"re(href="#([a-z]+)")re");
+  for (auto it = std::sregex_iterator(nav.begin(), nav.end(), href); it != std::sregex_iterator();
+       ++it)
+    order += (*it)[1].str() + " ";
+  CHECK(order == "grammar library demos run ");
+  // ln p(D|G) = ln(0.6 · 0.53) + 2 ln(0.4 · 0.47) (Table 2), in the summary and the section.
+  const double lp = std::log(0.6 * 0.53) + 2 * std::log(0.4 * 0.47);
+  const std::string section = html.substr(summary, contents - summary);
+  CHECK(section.find(fmt::format("{:.6f} nats (the demonstrations", lp)) != std::string::npos);
+  CHECK(section.find("<b>pick_far close place_left open home</b>") != std::string::npos);
+  CHECK(section.find("3 demonstrations, 2 distinct") != std::string::npos);
+  // One row per distinct sequence, the most frequent first: count 2 on lines 2 and 3.
+  CHECK(html.find(fmt::format("<tr><td class=\"n\">1</td><td class=\"n\">2</td><td>2, 3</td><td "
+                              "class=\"n\">5</td><td>pick_near close place_left open home</td>"
+                              "<td class=\"n\">{:.4f}</td>",
+                              std::log(0.4 * 0.47))) != std::string::npos);
+  CHECK(html.find("<tr><td class=\"n\">2</td><td class=\"n\">1</td><td>1</td>") !=
+        std::string::npos);
+  CHECK(html.find("<tr><td class=\"n\">3</td>") == std::string::npos);
+  // Every figure keeps its smallest text at 10 px or more at its narrowest: font size (user
+  // units) × min-width (px) / viewBox width (user units).
+  const std::regex root(
+      R"re(<figure class="mpg-figure"><svg[^>]* width="([0-9.]+)pt"[^>]* viewBox="[0-9.]+ [0-9.]+ ([0-9.]+) [0-9.]+"[^>]* data-font-size="([0-9.]+)" style="min-width: ([0-9.]+)px")re");
+  std::size_t figures = 0;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), root); it != std::sregex_iterator();
+       ++it, ++figures) {
+    const double natural = std::stod((*it)[1]) * 4 / 3, view = std::stod((*it)[2]);
+    const double font = std::stod((*it)[3]), keep = std::stod((*it)[4]);
+    INFO("figure " << figures + 1 << ": " << natural << " px natural, min-width " << keep);
+    CHECK(font * keep / view >= 10.0);
+    CHECK(keep <= std::ceil(natural));
+  }
+  CHECK(figures == 5);  // library, psi_vel, Viterbi tree, run tree, trajectory
+  CHECK(html.find("figures ") == std::string::npos);
+  CHECK(html.find("<p id=\"mpg-selfcheck\" hidden></p>") != std::string::npos);
+}
