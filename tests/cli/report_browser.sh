@@ -35,12 +35,13 @@ found=$(grep -o '<figure class="mpg-figure">' "$page" | wc -l)
 for section in grammar library demos run induction; do
   grep -q "<details open id=\"$section\">" "$page" || { echo "FAIL: no $section section in $page"; exit 1; }
 done
-browse() {
+browse() {  # URL ARGS...: one headless load at 1280 px wide, its console on stderr
+  local url=$1; shift
   timeout 60 "$chromium" --headless --no-sandbox --disable-gpu --hide-scrollbars --no-first-run \
-    --user-data-dir="$work/profile" --enable-logging=stderr --v=0 --window-size=1280,1500 "$@" \
-    "file://$page"
+    --user-data-dir="$work/profile" --enable-logging=stderr --v=0 "$@" "$url"
 }
-# The page as laid out at 1280 px wide: a copy beside it (same folder) with the measuring script.
+# The page as laid out at 1280 px wide: a copy beside it (same folder) with the measuring script;
+# its DOM also holds the page's own self-check. The screenshot is of the page itself.
 geometry=$work/geometry.html
 {
   sed 's|</body>||; s|</html>||' "$page"
@@ -48,13 +49,11 @@ geometry=$work/geometry.html
   cat "$root/tests/cli/report_geometry.js"
   printf '</script>\n</body>\n</html>\n'
 } > "$geometry"
-timeout 60 "$chromium" --headless --no-sandbox --disable-gpu --hide-scrollbars --no-first-run \
-  --user-data-dir="$work/profile" --window-size=1280,900 --dump-dom "file://$geometry" \
-  > "$work/geometry_dom.html" 2> "$work/geometry.log"
-/usr/bin/python3 "$root/tests/cli/report_geometry.py" "$work/geometry_dom.html" 900 10 ||
+browse "file://$geometry" --window-size=1280,900 --dump-dom > "$work/dom.html" 2> "$work/chromium.log"
+browse "file://$page" --window-size=1280,1500 --screenshot="$work/report.png" > /dev/null \
+  2>> "$work/chromium.log"
+/usr/bin/python3 "$root/tests/cli/report_geometry.py" "$work/dom.html" 900 10 ||
   { echo "FAIL: the page as a user sees it (above)"; exit 1; }
-browse --dump-dom > "$work/dom.html" 2> "$work/chromium.log"
-browse --screenshot="$work/report.png" > /dev/null 2>> "$work/chromium.log"
 if grep -q ':CONSOLE' "$work/chromium.log"; then
   echo "FAIL: console messages while loading $page:"
   grep ':CONSOLE' "$work/chromium.log"
@@ -68,4 +67,4 @@ if [[ $check != *"$want"* ]]; then
 fi
 [[ -s $work/report.png ]] || { echo "FAIL: Chromium wrote no screenshot"; exit 1; }
 /usr/bin/python3 "$root/tests/cli/png_check.py" "$work/report.png"
-echo "ok: $page loaded in $chromium without console messages; self-check: ${check#*hidden }"
+echo "ok: $page loaded in $chromium without console messages; self-check: ${check#*hidden=\"\" }"
