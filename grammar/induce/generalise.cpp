@@ -3,6 +3,7 @@
 #include "grammar/induce/generalise.hpp"
 
 #include <algorithm>
+#include <cstdint>
 
 namespace mpg::induce {
 
@@ -29,6 +30,39 @@ bool is_plus_rule(const std::vector<Rhs>& rule, Sym p) {
   std::sort(once.begin(), once.end());
   std::sort(looped.begin(), looped.end());
   return !once.empty() && once == looped;
+}
+
+// `g` without the rules that START no longer reaches, the others renumbered in order.
+InductionGrammar without_unreachable(const InductionGrammar& g) {
+  const std::size_t n = g.rules.size();
+  std::vector<char> seen(n, 0);
+  std::vector<std::uint32_t> stack{0};
+  seen[0] = 1;
+  while (!stack.empty()) {
+    const std::uint32_t k = stack.back();
+    stack.pop_back();
+    for (const Rhs& p : g.rules[k])
+      for (Sym s : p)
+        if (is_nonterminal_sym(s) && !seen[nonterminal_index(s)]) {
+          seen[nonterminal_index(s)] = 1;
+          stack.push_back(nonterminal_index(s));
+        }
+  }
+  std::vector<std::uint32_t> index(n, 0);
+  std::uint32_t next = 0;
+  for (std::uint32_t k = 0; k < n; ++k)
+    if (seen[k]) index[k] = next++;
+  InductionGrammar out;
+  out.rules.reserve(next);
+  for (std::uint32_t k = 0; k < n; ++k) {
+    if (!seen[k]) continue;
+    std::vector<Rhs> rule = g.rules[k];
+    for (Rhs& p : rule)
+      for (Sym& s : p)
+        if (is_nonterminal_sym(s)) s = nonterminal_sym(index[nonterminal_index(s)]);
+    out.rules.push_back(std::move(rule));
+  }
+  return out;
 }
 
 }  // namespace
@@ -141,6 +175,44 @@ std::optional<InductionGrammar> apply_factor(const InductionGrammar& grammar, st
   if (varying < 2) return std::nullopt;  // one varying position: a plain merge of the choices
   g.rules[a] = {product};
   return g;
+}
+
+std::optional<InductionGrammar> apply_subsume(const InductionGrammar& grammar, std::uint32_t a,
+                                              std::uint32_t b) {
+  const std::size_t n = grammar.rules.size();
+  if (a == 0 || a == b || a >= n || b >= n) return std::nullopt;
+  const Sym sa = nonterminal_sym(a), sb = nonterminal_sym(b);
+  InductionGrammar g;
+  g.rules.reserve(n - 1);
+  bool any = false;
+  for (std::uint32_t k = 0; k < n; ++k) {
+    if (k == a) continue;
+    std::vector<Rhs> rule = grammar.rules[k];
+    for (Rhs& p : rule)
+      for (Sym& s : p) {
+        if (s == sa) {
+          s = sb;
+          any = true;
+        }
+        if (is_nonterminal_sym(s) && nonterminal_index(s) > a)
+          s = nonterminal_sym(nonterminal_index(s) - 1);
+      }
+    g.rules.push_back(std::move(rule));
+  }
+  if (!any) return std::nullopt;
+  return without_unreachable(g);
+}
+
+std::vector<std::uint32_t> subsume_targets(const InductionGrammar& grammar) {
+  std::vector<std::uint32_t> out;
+  for (std::uint32_t k = 1; k < grammar.rules.size(); ++k) {
+    const Sym sk = nonterminal_sym(k);
+    const bool recursive =
+        std::any_of(grammar.rules[k].begin(), grammar.rules[k].end(),
+                    [&](const Rhs& p) { return std::find(p.begin(), p.end(), sk) != p.end(); });
+    if (recursive) out.push_back(k);
+  }
+  return out;
 }
 
 }  // namespace mpg::induce

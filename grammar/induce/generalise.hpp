@@ -32,6 +32,19 @@ std::optional<InductionGrammar> apply_factor(const InductionGrammar& grammar, st
 /// has one and the same language. nullopt when nothing changes.
 std::optional<InductionGrammar> absorb_repetitions(const InductionGrammar& grammar);
 
+/// subsume(A, B): every occurrence of A (outside A's own rule) becomes B, and A's rule is removed
+/// with the rules that START no longer reaches (the others renumbered in order). When L(A) ⊆ L(B)
+/// the language grows by L(B) \ L(A) in A's places: `N → b c | b c R | a⁺` beside the repetition `R
+/// → (a | b c)⁺` becomes R itself, (a | b c)⁺, a step that no merge takes (the merged rule derives
+/// `b c` twice, so it is ambiguous). The demonstrations must still parse, so the posterior decides.
+/// nullopt when A is START, A = B, either is out of range or A occurs nowhere.
+std::optional<InductionGrammar> apply_subsume(const InductionGrammar& grammar, std::uint32_t a,
+                                              std::uint32_t b);
+
+/// The non-terminals whose rule uses itself directly (`B → … B …`): the targets of subsume, the
+/// repetitions into whose language another non-terminal may generalise.
+std::vector<std::uint32_t> subsume_targets(const InductionGrammar& grammar);
+
 /// Every symbol that occurs twice in a row in some production (the domain of repeat).
 std::vector<Sym> repeat_domain(const InductionGrammar& grammar);
 

@@ -222,6 +222,10 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
         if (auto r = apply_repeat(g, x, all_runs); r && !out.budget_exhausted) consider(*r);
     for (std::uint32_t k = 0; k < g.rules.size() && !out.budget_exhausted; ++k)
       if (auto f = apply_factor(g, k)) consider(*f);
+    // A non-terminal generalised into a repetition whose language may hold its own.
+    for (std::uint32_t b : subsume_targets(g))
+      for (std::uint32_t a = 1; a < g.rules.size() && !out.budget_exhausted; ++a)
+        if (auto sub = apply_subsume(g, a, b)) consider(*sub);
     // A step cut short by the budget still takes the best neighbour it saw.
     if (!best) break;
     out.grammar = std::move(*best);

@@ -137,3 +137,47 @@ TEST_CASE("20 demonstrations without repeated structure stay close to the data",
   REQUIRE(langs[0]);  // finite: no recursion was invented
   CHECK(langs[0]->size() <= 2 * demo_set.size());
 }
+
+TEST_CASE("subsume generalises a non-terminal into a repetition's language", "[generalise]") {
+  const std::vector<std::string> al = {"a", "b", "c", "d", "e", "f", "g"};
+  // N = b c | b c (a | b c)⁺ | a⁺ is a part of R = (a | b c)⁺; A (a⁺) is used by N alone.
+  const InductionGrammar g = parse(
+      "START -> N d e | N d e T ; N -> b c | b c R | A ; A -> a | a A ; R -> C | C R ;"
+      " C -> b c | a ; T -> f g",
+      al);
+  CHECK(subsume_targets(g) == std::vector<std::uint32_t>{2, 3});
+  const auto s = apply_subsume(g, 1, 3);
+  REQUIRE(s);
+  INFO(show(*s, al));
+  CHECK(is_valid(*s, al.size()));  // A is gone with N, the rules renumbered
+  CHECK(canon(*s) ==
+        canon(parse("START -> R d e | R d e T ; R -> C | C R ; C -> b c | a ; T -> f g", al)));
+  CHECK_FALSE(apply_subsume(g, 0, 3));  // START stays
+  CHECK_FALSE(apply_subsume(g, 3, 3));
+  CHECK_FALSE(apply_subsume(g, 1, 7));
+}
+
+TEST_CASE("the polish reaches a repetition whose unit is a choice", "[generalise]") {
+  // (a | b c)⁺ d e: the merged choice's repetition R exists beside N, and only subsume makes the
+  // demonstrations' prefix one repetition (merging N and R derives b c twice).
+  const std::vector<std::string> al = {"a", "b", "c", "d", "e"};
+  const InductionProblem p = problem(al,
+                                     "b c d e x3 ; a d e x2 ; b c a d e ; a a d e ; b c b c d e ;"
+                                     "b c a b c d e ; b c b c a d e ; a a a d e");
+  const InductionGrammar start = parse(
+      "START -> N d e ; N -> b c | b c R | A ; A -> a | a A ; R -> C | C R ; C -> b c | a", al);
+  Scorer scorer(p, PriorParams{});
+  const Score s0 = scorer.score(start);
+  REQUIRE(s0.valid);
+  REQUIRE_FALSE(s0.ambiguous);
+  const Frames frames = frequent_frames(p.corpus, al.size());
+  const PolishResult r =
+      polish(p, scorer, PriorKind::Description, canonicalize(start), TieBreak::Structure, frames);
+  INFO(show(r.grammar.grammar, al));
+  REQUIRE(r.score.valid);
+  CHECK_FALSE(r.score.ambiguous);
+  CHECK(r.score.log_posterior(PriorKind::Description) > s0.log_posterior(PriorKind::Description));
+  // Strings of (a | b c)⁺ d e that no demonstration shows: b c after a.
+  CHECK(generates(p, r.grammar.grammar, "a b c a d e ; a a b c d e ; a b c b c b c d e"));
+  CHECK_FALSE(generates(p, r.grammar.grammar, "d e"));
+}
