@@ -248,6 +248,8 @@ void run_table(const std::vector<suite::Task>& tasks, std::size_t n, SuiteArgs& 
       suite::Metrics m = suite::evaluate(task, demos, g, s);
       m.log_posterior = suite::fitted_log_posterior(task, demos, g.grammar, a.options.prior);
       m.truth_log_posterior = suite::fitted_log_posterior(task, demos, task.truth, a.options.prior);
+      m.search_log_posterior =
+          suite::fitted_log_posterior(task, demos, g.search_grammar, a.options.prior);
       by_family[static_cast<std::size_t>(task.family)].push_back(m);
       overall.push_back(m);
       if (a.peer) {
@@ -273,10 +275,10 @@ void run_table(const std::vector<suite::Task>& tasks, std::size_t n, SuiteArgs& 
         std::printf(
             "%-12s N %zu seed %d  precision %5.1f%%  recall %5.1f%% (novel %5.1f%% of "
             "%zu)  structure %zu/%zu  cuts respected %5.1f%%  held-out ln p %.3f (truth %.3f)  "
-            "ln post. %.2f (truth %.2f)\n",
+            "ln post. %.2f (search %.2f, truth %.2f)\n",
             task.name.c_str(), n, seed, 100 * m.precision, 100 * m.recall, 100 * m.recall_novel,
             m.novel, m.subtasks_found, task.subtasks.size(), 100 * m.cuts_respected, m.heldout_ll,
-            m.truth_ll, m.log_posterior, m.truth_log_posterior);
+            m.truth_ll, m.log_posterior, m.search_log_posterior, m.truth_log_posterior);
       if (a.show) std::printf("%s\n", suite::induced_source(task, g).c_str());
     }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -294,6 +296,19 @@ void run_table(const std::vector<suite::Task>& tasks, std::size_t n, SuiteArgs& 
       print_row(suite::family_name(static_cast<suite::Family>(f)),
                 by_family[static_cast<std::size_t>(f)]);
   print_row("**overall**", overall);
+  // The same count for the search's best before the readable rewrite: what separates a search
+  // that stops short of the truth from a printed grammar that pays for its sub-task rules.
+  std::size_t reached = 0;
+  double worst = 0.0;
+  for (const suite::Metrics& m : overall) {
+    const double gap = m.search_log_posterior - m.truth_log_posterior;
+    reached += gap >= -1e-6;
+    worst = std::min(worst, gap);
+  }
+  std::printf(
+      "\nthe search's best, before the readable rewrite: ln post. >= truth's on %zu/%zu "
+      "(worst %.2f)\n",
+      reached, overall.size(), worst + 0.0);
   if (a.peer) print_peer_table(peer_by_family, peer);
 }
 

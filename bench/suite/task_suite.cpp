@@ -365,11 +365,12 @@ Induced induce_task(const Task& task, std::span<const Sequence> demos,
   problem.corpus = grammar::Corpus::from(local);
   problem.relation = induce::ConnectivityRelation::everything(problem.alphabet.size());
   const induce::InduceResult r = induce::induce(problem, options);
-  Induced out{r.best_dedup.grammar, r.best_score.log_probs};
-  for (auto& rule : out.grammar.rules)
-    for (Rhs& rhs : rule)
-      for (Sym& s : rhs)
-        if (!induce::is_nonterminal_sym(s)) s = to_task[s];
+  Induced out{r.best_dedup.grammar, r.best_score.log_probs, r.search_best};
+  for (induce::InductionGrammar* g : {&out.grammar, &out.search_grammar})
+    for (auto& rule : g->rules)
+      for (Rhs& rhs : rule)
+        for (Sym& s : rhs)
+          if (!induce::is_nonterminal_sym(s)) s = to_task[s];
   return out;
 }
 

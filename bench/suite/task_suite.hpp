@@ -77,6 +77,9 @@ std::vector<Sequence> sample_demonstrations(const Task& task, std::size_t n, std
 struct Induced {
   induce::InductionGrammar grammar;  ///< deduplicated
   std::vector<double> log_probs;
+  /// The search's best before the readable rewrite (InduceResult::search_best), over the task's
+  /// alphabet; empty for a grammar that no search produced (ALERGIA's, the truth).
+  induce::InductionGrammar search_grammar;
 };
 
 /// An induced grammar as mpg source, with the inducer's names (induce::nonterminal_names) and
@@ -155,6 +158,8 @@ struct Metrics {
   /// fitted_log_posterior of the induced grammar and of the truth (nats); NaN when not measured.
   double log_posterior = std::numeric_limits<double>::quiet_NaN();
   double truth_log_posterior = std::numeric_limits<double>::quiet_NaN();
+  /// fitted_log_posterior of the search's best before the readable rewrite (nats).
+  double search_log_posterior = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Measures `induced` against `task`'s truth; `demos` are the demonstrations it was induced

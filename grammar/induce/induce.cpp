@@ -568,6 +568,7 @@ InduceResult induce(const InductionProblem& given, const InduceOptions& options)
   PriorParams eta = options.eta;
   if (!options.eta_R_grid.empty()) eta.eta_R = out.eta_R;  // the joint MAP's own η_R
   Scorer scorer(problem, eta);
+  out.search_best = dedup(out.best.grammar).grammar;
   if (options.readable && problem.initial.rules.empty() && out.best_score.valid) {
     CanonicalGrammar r = canonicalize(readable(dedup(out.best.grammar).grammar, frames));
     Score s = scorer.score(r.grammar);

@@ -204,6 +204,9 @@ struct InduceResult {
   CanonicalGrammar best;    ///< the state with the highest posterior seen over all chains
   Deduplicated best_dedup;  ///< its printed form: duplicates merged
   Score best_score;
+  /// The search's best before the readable rewrite (readable.hpp), deduplicated: the same
+  /// language and parse probabilities as `best`, with the posterior the search maximised.
+  InductionGrammar search_best;
   int best_chain = 0, best_iteration = 0;
   /// η_R of the result: with a grid, the value of the largest term of Eq. E1 (best_score is
   /// under it), else options.eta's.
