@@ -393,7 +393,7 @@ Induced fit(const Task& task, std::span<const Sequence> demos,
             const induce::InductionGrammar& grammar) {
   const induce::Score s = fitted_score(task, demos, grammar);
   if (!s.valid) throw std::invalid_argument("suite: the grammar does not generate the demos");
-  return {induce::dedup(grammar).grammar, s.log_probs};
+  return {induce::dedup(grammar).grammar, s.log_probs, {}};
 }
 
 double fitted_log_posterior(const Task& task, std::span<const Sequence> demos,
