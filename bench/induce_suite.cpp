@@ -241,7 +241,8 @@ void run_table(const std::vector<suite::Task>& tasks, std::size_t n, SuiteArgs& 
       const auto demos = suite::sample_demonstrations(task, n, s);
       a.options.seed = s;
       const auto t_mpg = std::chrono::steady_clock::now();
-      const suite::Induced g = suite::induce_task(task, demos, a.options);
+      induce::InductionGrammar search_best;
+      const suite::Induced g = suite::induce_task(task, demos, a.options, &search_best);
       PeerRun run;
       run.mpg_seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t_mpg).count();
@@ -249,7 +250,7 @@ void run_table(const std::vector<suite::Task>& tasks, std::size_t n, SuiteArgs& 
       m.log_posterior = suite::fitted_log_posterior(task, demos, g.grammar, a.options.prior);
       m.truth_log_posterior = suite::fitted_log_posterior(task, demos, task.truth, a.options.prior);
       m.search_log_posterior =
-          suite::fitted_log_posterior(task, demos, g.search_grammar, a.options.prior);
+          suite::fitted_log_posterior(task, demos, search_best, a.options.prior);
       by_family[static_cast<std::size_t>(task.family)].push_back(m);
       overall.push_back(m);
       if (a.peer) {

@@ -344,7 +344,7 @@ std::vector<Sequence> sample_demonstrations(const Task& task, std::size_t n, std
 }
 
 Induced induce_task(const Task& task, std::span<const Sequence> demos,
-                    const induce::InduceOptions& options) {
+                    const induce::InduceOptions& options, induce::InductionGrammar* search_best) {
   // The alphabet as `mpgc induce` builds it: the demonstrated terminals, first appearance first.
   std::vector<std::uint32_t> to_local(task.alphabet.size(), grammar::kNone);
   std::vector<Sym> to_task;
@@ -365,12 +365,14 @@ Induced induce_task(const Task& task, std::span<const Sequence> demos,
   problem.corpus = grammar::Corpus::from(local);
   problem.relation = induce::ConnectivityRelation::everything(problem.alphabet.size());
   const induce::InduceResult r = induce::induce(problem, options);
-  Induced out{r.best_dedup.grammar, r.best_score.log_probs, r.search_best};
-  for (induce::InductionGrammar* g : {&out.grammar, &out.search_grammar})
+  Induced out{r.best_dedup.grammar, r.best_score.log_probs};
+  induce::InductionGrammar search = r.search_best;
+  for (induce::InductionGrammar* g : {&out.grammar, &search})
     for (auto& rule : g->rules)
       for (Rhs& rhs : rule)
         for (Sym& s : rhs)
           if (!induce::is_nonterminal_sym(s)) s = to_task[s];
+  if (search_best) *search_best = std::move(search);
   return out;
 }
 
@@ -393,7 +395,7 @@ Induced fit(const Task& task, std::span<const Sequence> demos,
             const induce::InductionGrammar& grammar) {
   const induce::Score s = fitted_score(task, demos, grammar);
   if (!s.valid) throw std::invalid_argument("suite: the grammar does not generate the demos");
-  return {induce::dedup(grammar).grammar, s.log_probs, {}};
+  return {induce::dedup(grammar).grammar, s.log_probs};
 }
 
 double fitted_log_posterior(const Task& task, std::span<const Sequence> demos,

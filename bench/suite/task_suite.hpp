@@ -77,9 +77,6 @@ std::vector<Sequence> sample_demonstrations(const Task& task, std::size_t n, std
 struct Induced {
   induce::InductionGrammar grammar;  ///< deduplicated
   std::vector<double> log_probs;
-  /// The search's best before the readable rewrite (InduceResult::search_best), over the task's
-  /// alphabet; empty for a grammar that no search produced (ALERGIA's, the truth).
-  induce::InductionGrammar search_grammar;
 };
 
 /// An induced grammar as mpg source, with the inducer's names (induce::nonterminal_names) and
@@ -89,8 +86,11 @@ std::string induced_source(const Task& task, const Induced& induced,
 
 /// Runs the inducer as `mpgc induce` does with no library: the alphabet is the demonstrated
 /// terminals in order of first appearance, then the result is mapped back to task.alphabet.
+/// With `search_best`, also the search's best before the readable rewrite
+/// (InduceResult::search_best) over task.alphabet.
 Induced induce_task(const Task& task, std::span<const Sequence> demos,
-                    const induce::InduceOptions& options);
+                    const induce::InduceOptions& options,
+                    induce::InductionGrammar* search_best = nullptr);
 
 /// ρ of `grammar` (deduplicated, over task.alphabet) re-estimated by EM on `demos`, as the
 /// inducer's Scorer does; the grammar must generate every demonstration.
