@@ -228,6 +228,23 @@ int print_demos(const std::vector<suite::Task>& tasks, const SuiteArgs& a) {
   return 2;
 }
 
+// The count of print_row's "ln post. >= truth's" for the search's best before the readable
+// rewrite: what separates a search that stops short of the truth from a printed grammar that
+// pays for its sub-task rules.
+void print_search_count(const std::vector<suite::Metrics>& runs) {
+  std::size_t reached = 0;
+  double worst = 0.0;
+  for (const suite::Metrics& m : runs) {
+    const double gap = m.search_log_posterior - m.truth_log_posterior;
+    reached += gap >= -1e-6;
+    worst = std::min(worst, gap);
+  }
+  std::printf(
+      "\nthe search's best, before the readable rewrite: ln post. >= truth's on %zu/%zu "
+      "(worst %.2f)\n",
+      reached, runs.size(), worst + 0.0);
+}
+
 // Induces every task for seeds 1..S from n demonstrations and prints the table.
 void run_table(const std::vector<suite::Task>& tasks, std::size_t n, SuiteArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -297,19 +314,7 @@ void run_table(const std::vector<suite::Task>& tasks, std::size_t n, SuiteArgs& 
       print_row(suite::family_name(static_cast<suite::Family>(f)),
                 by_family[static_cast<std::size_t>(f)]);
   print_row("**overall**", overall);
-  // The same count for the search's best before the readable rewrite: what separates a search
-  // that stops short of the truth from a printed grammar that pays for its sub-task rules.
-  std::size_t reached = 0;
-  double worst = 0.0;
-  for (const suite::Metrics& m : overall) {
-    const double gap = m.search_log_posterior - m.truth_log_posterior;
-    reached += gap >= -1e-6;
-    worst = std::min(worst, gap);
-  }
-  std::printf(
-      "\nthe search's best, before the readable rewrite: ln post. >= truth's on %zu/%zu "
-      "(worst %.2f)\n",
-      reached, overall.size(), worst + 0.0);
+  print_search_count(overall);
   if (a.peer) print_peer_table(peer_by_family, peer);
 }
 
