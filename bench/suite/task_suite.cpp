@@ -344,7 +344,7 @@ std::vector<Sequence> sample_demonstrations(const Task& task, std::size_t n, std
 }
 
 Induced induce_task(const Task& task, std::span<const Sequence> demos,
-                    const induce::InduceOptions& options) {
+                    const induce::InduceOptions& options, induce::InductionGrammar* search_best) {
   // The alphabet as `mpgc induce` builds it: the demonstrated terminals, first appearance first.
   std::vector<std::uint32_t> to_local(task.alphabet.size(), grammar::kNone);
   std::vector<Sym> to_task;
@@ -366,10 +366,13 @@ Induced induce_task(const Task& task, std::span<const Sequence> demos,
   problem.relation = induce::ConnectivityRelation::everything(problem.alphabet.size());
   const induce::InduceResult r = induce::induce(problem, options);
   Induced out{r.best_dedup.grammar, r.best_score.log_probs};
-  for (auto& rule : out.grammar.rules)
-    for (Rhs& rhs : rule)
-      for (Sym& s : rhs)
-        if (!induce::is_nonterminal_sym(s)) s = to_task[s];
+  induce::InductionGrammar search = r.search_best;
+  for (induce::InductionGrammar* g : {&out.grammar, &search})
+    for (auto& rule : g->rules)
+      for (Rhs& rhs : rule)
+        for (Sym& s : rhs)
+          if (!induce::is_nonterminal_sym(s)) s = to_task[s];
+  if (search_best) *search_best = std::move(search);
   return out;
 }
 

@@ -86,8 +86,11 @@ std::string induced_source(const Task& task, const Induced& induced,
 
 /// Runs the inducer as `mpgc induce` does with no library: the alphabet is the demonstrated
 /// terminals in order of first appearance, then the result is mapped back to task.alphabet.
+/// With `search_best`, also the search's best before the readable rewrite
+/// (InduceResult::search_best) over task.alphabet.
 Induced induce_task(const Task& task, std::span<const Sequence> demos,
-                    const induce::InduceOptions& options);
+                    const induce::InduceOptions& options,
+                    induce::InductionGrammar* search_best = nullptr);
 
 /// ρ of `grammar` (deduplicated, over task.alphabet) re-estimated by EM on `demos`, as the
 /// inducer's Scorer does; the grammar must generate every demonstration.
@@ -155,6 +158,8 @@ struct Metrics {
   /// fitted_log_posterior of the induced grammar and of the truth (nats); NaN when not measured.
   double log_posterior = std::numeric_limits<double>::quiet_NaN();
   double truth_log_posterior = std::numeric_limits<double>::quiet_NaN();
+  /// fitted_log_posterior of the search's best before the readable rewrite (nats).
+  double search_log_posterior = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Measures `induced` against `task`'s truth; `demos` are the demonstrations it was induced

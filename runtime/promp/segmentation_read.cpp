@@ -12,6 +12,7 @@
 
 #include "ir/source.hpp"
 #include "runtime/promp/library.hpp"
+#include "util/files.hpp"
 
 namespace mpg::promp {
 
@@ -163,8 +164,9 @@ Expected<Segmentation> parse_segmentation_json(std::string_view text, std::strin
 Expected<Segmentation> read_segmentation_json(const std::string& path,
                                               const std::vector<Segment>& recordings,
                                               Library library) {
-  auto text = read_text_file(path);
-  if (!text) return make_error(text.error());
+  std::string error;
+  auto text = read_file(path, error);
+  if (!text) return make_error(error);
   return parse_segmentation_json(*text, path, recordings, std::move(library));
 }
 
