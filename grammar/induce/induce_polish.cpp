@@ -110,6 +110,79 @@ bool better(double lp, const TieKey& key, double best_lp, const TieKey& best_key
   return key.episodes > best_key.episodes;
 }
 
+namespace {
+
+// The splits of every splittable non-terminal a of g into two: each assignment of its
+// productions and of its occurrences to the two sides (production 0 stays on side 0, so an
+// assignment and its mirror image are not both tried). False once `visit` returned false.
+template <class Visit>
+bool visit_splits(const InductionGrammar& g, const Domains& d, const PolishOptions& options,
+                  Visit& visit) {
+  for (std::uint32_t a : d.split) {
+    const std::size_t r = g.rules[a].size(), nocc = occurrences(g, a);
+    if (r + nocc > options.max_split_bits) continue;
+    std::vector<char> ps(r), os(nocc);
+    for (std::uint64_t pm = 2; pm + 1 < (std::uint64_t{1} << r); pm += 2) {
+      for (std::size_t i = 0; i < r; ++i) ps[i] = static_cast<char>((pm >> i) & 1);
+      for (std::uint64_t om = 1; om + 1 < (std::uint64_t{1} << nocc); ++om) {
+        for (std::size_t i = 0; i < nocc; ++i) os[i] = static_cast<char>((om >> i) & 1);
+        if (!visit(apply_split(g, a, ps, os))) return false;
+      }
+    }
+  }
+  return true;
+}
+
+// Every neighbour of g under the polish's moves, in a fixed order, passed to `visit` as soon
+// as it is built (the neighbourhood is never held in memory: a grammar of n non-terminals has
+// O(n²) merges). Stops when `visit` returns false.
+template <class Visit>
+void visit_neighbours(const InductionProblem& problem, const InductionGrammar& g,
+                      const Frames& frames, const PolishOptions& options, Visit& visit) {
+  ProposalOptions all;
+  all.chunk = ChunkProposal::Uniform;
+  const Domains d = compute_domains(g, problem.relation, all, {});
+  for (const auto& [j, k] : d.merge) {
+    const InductionGrammar merged = apply_merge(g, j, k);
+    if (!visit(merged)) return;
+    // Two repetitions merged: `… P P …` beside `… P …` is ambiguous, the absorbed grammar not.
+    if (auto a = absorb_repetitions(merged); a && !visit(*a)) return;
+  }
+  if (!visit_splits(g, d, options, visit)) return;
+  for (std::size_t i = 0; i < d.chunk.size(); ++i)
+    if (!visit(apply_chunk(g, d.chunk[i]))) return;
+  ProposalOptions repeats;
+  repeats.chunk_uniform_mix = 0.0;
+  for (std::uint32_t a : d.insert) {
+    const InductionGrammar gi = apply_insert(g, a);
+    if (!visit(gi)) return;
+    // insert ∘ chunk: re-chunk the inserted material along a maximal repeat, frame instance
+    // or complete action (the chunks the proposal weights), skipping the intermediate grammar.
+    const std::vector<double> ones(gi.production_count(), 1.0);
+    const Domains di = compute_domains(gi, problem.relation, repeats, ones, &frames);
+    for (std::size_t i = 0; i < di.chunk.size(); ++i)
+      if (di.chunk_prob[i] > 0.0 && di.chunk_prob.size() > 1 &&
+          !visit(apply_chunk(gi, di.chunk[i])))
+        return;
+  }
+  for (std::uint32_t k = 1; k < g.rules.size(); ++k)
+    for (bool right : {false, true})
+      for (bool extend : {false, true})
+        if (auto sh = apply_shift(g, Shift{k, right, extend}); sh && !visit(*sh)) return;
+  // The generalising moves (generalise.hpp): recursion and factoring.
+  for (Sym x : repeat_domain(g))
+    for (bool all_runs : {false, true})
+      if (auto r = apply_repeat(g, x, all_runs); r && !visit(*r)) return;
+  for (std::uint32_t k = 0; k < g.rules.size(); ++k)
+    if (auto f = apply_factor(g, k); f && !visit(*f)) return;
+  // A non-terminal generalised into a repetition whose language may hold its own.
+  for (std::uint32_t b : subsume_targets(g))
+    for (std::uint32_t a = 1; a < g.rules.size(); ++a)
+      if (auto sub = apply_subsume(g, a, b); sub && !visit(*sub)) return;
+}
+
+}  // namespace
+
 PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind prior,
                     const CanonicalGrammar& start, TieBreak tie, const Frames& frames,
                     const PolishOptions& options) {
@@ -131,20 +204,16 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
       ambiguous_start ? -std::numeric_limits<double>::infinity() : out.score.log_posterior(prior);
   TieKey key = tie_key(out.grammar.grammar, out.score, problem.relation, frames, tie);
   seen[out.grammar.hash] = {true, lp, key};
-  ProposalOptions all;
-  all.chunk = ChunkProposal::Uniform;
   // Every scored neighbour costs one EM fit over the distinct demonstrations.
   const std::size_t cost = std::max<std::size_t>(1, problem.corpus.distinct());
   const std::size_t max_scored = std::max<std::size_t>(1, options.max_parses / cost);
   for (int step = 0; step < options.max_steps && !out.budget_exhausted; ++step) {
     const InductionGrammar& g = out.grammar.grammar;
-    const Domains d = compute_domains(g, problem.relation, all, {});
     std::optional<CanonicalGrammar> best;
     Score best_score;
     double best_lp = lp;
     TieKey best_key = key;
-    // Scores one neighbour as soon as it is built (the neighbourhood is never held in memory:
-    // a grammar of n non-terminals has O(n²) merges). False once the budget is spent.
+    // Scores one neighbour as soon as it is built. False once the budget is spent.
     auto consider = [&](const InductionGrammar& raw) {
       if (out.budget_exhausted) return false;
       if (!is_valid(raw, alphabet)) return true;
@@ -175,57 +244,7 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
       }
       return true;
     };
-    for (const auto& [j, k] : d.merge) {
-      const InductionGrammar merged = apply_merge(g, j, k);
-      if (!consider(merged)) break;
-      // Two repetitions merged: `… P P …` beside `… P …` is ambiguous, the absorbed grammar not.
-      if (auto a = absorb_repetitions(merged); a && !consider(*a)) break;
-    }
-    for (std::uint32_t a : d.split) {
-      if (out.budget_exhausted) break;
-      const std::size_t r = g.rules[a].size(), nocc = occurrences(g, a);
-      if (r + nocc > options.max_split_bits) continue;
-      std::vector<char> ps(r), os(nocc);
-      // Assignments and their mirror images give the same grammar: production 0 stays on side 0.
-      for (std::uint64_t pm = 2; pm + 1 < (std::uint64_t{1} << r) && !out.budget_exhausted;
-           pm += 2) {
-        for (std::size_t i = 0; i < r; ++i) ps[i] = static_cast<char>((pm >> i) & 1);
-        for (std::uint64_t om = 1; om + 1 < (std::uint64_t{1} << nocc) && !out.budget_exhausted;
-             ++om) {
-          for (std::size_t i = 0; i < nocc; ++i) os[i] = static_cast<char>((om >> i) & 1);
-          consider(apply_split(g, a, ps, os));
-        }
-      }
-    }
-    for (std::size_t i = 0; i < d.chunk.size(); ++i)
-      if (!consider(apply_chunk(g, d.chunk[i]))) break;
-    ProposalOptions repeats;
-    repeats.chunk_uniform_mix = 0.0;
-    for (std::uint32_t a : d.insert) {
-      const InductionGrammar gi = apply_insert(g, a);
-      if (!consider(gi)) break;
-      // insert ∘ chunk: re-chunk the inserted material along a maximal repeat, frame instance
-      // or complete action (the chunks the proposal weights), skipping the intermediate grammar.
-      const std::vector<double> ones(gi.production_count(), 1.0);
-      const Domains di = compute_domains(gi, problem.relation, repeats, ones, &frames);
-      for (std::size_t i = 0; i < di.chunk.size() && !out.budget_exhausted; ++i)
-        if (di.chunk_prob[i] > 0.0 && di.chunk_prob.size() > 1)
-          consider(apply_chunk(gi, di.chunk[i]));
-    }
-    for (std::uint32_t k = 1; k < g.rules.size() && !out.budget_exhausted; ++k)
-      for (bool right : {false, true})
-        for (bool extend : {false, true})
-          if (auto sh = apply_shift(g, Shift{k, right, extend})) consider(*sh);
-    // The generalising moves (generalise.hpp): recursion and factoring.
-    for (Sym x : repeat_domain(g))
-      for (bool all_runs : {false, true})
-        if (auto r = apply_repeat(g, x, all_runs); r && !out.budget_exhausted) consider(*r);
-    for (std::uint32_t k = 0; k < g.rules.size() && !out.budget_exhausted; ++k)
-      if (auto f = apply_factor(g, k)) consider(*f);
-    // A non-terminal generalised into a repetition whose language may hold its own.
-    for (std::uint32_t b : subsume_targets(g))
-      for (std::uint32_t a = 1; a < g.rules.size() && !out.budget_exhausted; ++a)
-        if (auto sub = apply_subsume(g, a, b)) consider(*sub);
+    visit_neighbours(problem, g, frames, options, consider);
     // A step cut short by the budget still takes the best neighbour it saw.
     if (!best) break;
     out.grammar = std::move(*best);

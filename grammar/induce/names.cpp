@@ -271,28 +271,37 @@ std::optional<std::string> shared_word(const NameFacts& f, const std::vector<Rhs
   return any;
 }
 
-}  // namespace
+/// The naming of one grammar's non-terminals (nonterminal_names): each rule named after its
+/// parts, depth first, with the names taken so far.
+class Namer {
+ public:
+  Namer(const InductionGrammar& grammar, const std::vector<std::string>& alphabet)
+      : grammar_(grammar),
+        alphabet_(alphabet),
+        f_(name_facts(grammar, alphabet.size())),
+        names_(grammar.rules.size()),
+        words_(grammar.rules.size()),
+        state_(grammar.rules.size(), 0),
+        taken_(alphabet.begin(), alphabet.end()) {}
 
-std::vector<std::string> nonterminal_names(const InductionGrammar& grammar,
-                                           const std::vector<std::string>& alphabet) {
-  const std::size_t n = grammar.rules.size();
-  const NameFacts f = name_facts(grammar, alphabet.size());
-  std::vector<std::string> names(n);
-  std::vector<Words> words(n);
-  std::vector<int> state(n, 0);  // 0 new, 1 in progress, 2 named
-  std::set<std::string> taken(alphabet.begin(), alphabet.end());
-  std::string start = "START";
-  for (const char* alt : {"START_RULE", "MAIN_START", "TASK_START"})
-    if (taken.count(start)) start = alt;
-  for (const char* q : kOrdinals)
-    if (taken.count(start)) start = std::string(q) + "_START";
-  taken.insert(start);
-  if (n > 0) names[0] = start;
+  std::vector<std::string> run() {
+    std::string start = "START";
+    for (const char* alt : {"START_RULE", "MAIN_START", "TASK_START"})
+      if (taken_.count(start)) start = alt;
+    for (const char* q : kOrdinals)
+      if (taken_.count(start)) start = std::string(q) + "_START";
+    taken_.insert(start);
+    if (!names_.empty()) names_[0] = start;
+    for (std::uint32_t k = 1; k < names_.size(); ++k) name(k);
+    return std::move(names_);
+  }
 
-  auto primitive = [&](Sym t) { return terminal_words(alphabet[t]); };
+ private:
+  Words primitive(Sym t) const { return terminal_words(alphabet_[t]); }
+
   // A sequence's candidates: its first distinctive primitive, then more of them.
-  auto sequence_candidates = [&](std::uint32_t k, const Rhs& y) {
-    const Rhs run = distinctive_run(f, k, y);
+  std::vector<Words> sequence_candidates(std::uint32_t k, const Rhs& y) const {
+    const Rhs run = distinctive_run(f_, k, y);
     std::vector<Words> c{fit(primitive(run[0]))};
     if (run.size() >= 2) {
       const auto [w0, w1] = telling_words(primitive(run[0]), primitive(run[1]), false);
@@ -302,40 +311,42 @@ std::vector<std::string> nonterminal_names(const InductionGrammar& grammar,
       c.push_back(fit(concat(primitive(run[0]), primitive(run[1]))));
     }
     return c;
-  };
-  std::function<void(std::uint32_t)> name;
+  }
+
   // The slot k fills: a primitive written right before it (AFTER_x) or right after it
   // (BEFORE_y) in one of its uses, those first; then the primitives its neighbours begin or end
   // with in its first use.
-  auto slot_candidates = [&](std::uint32_t k) {
+  std::vector<Words> slot_candidates(std::uint32_t k) const {
     std::vector<Words> c;
-    for (const auto& [r, a, i] : f.uses[k]) {
-      const Rhs& p = grammar.rules[r][a];
+    for (const auto& [r, a, i] : f_.uses[k]) {
+      const Rhs& p = grammar_.rules[r][a];
       if (i > 0 && !is_nonterminal_sym(p[i - 1]))
         c.push_back(fit(concat({"AFTER"}, primitive(p[i - 1]))));
       if (i + 1 < p.size() && !is_nonterminal_sym(p[i + 1]))
         c.push_back(fit(concat({"BEFORE"}, primitive(p[i + 1]))));
     }
-    if (f.uses[k].empty()) return c;
-    const auto [r, a, i] = f.uses[k].front();
-    const Rhs& p = grammar.rules[r][a];
+    if (f_.uses[k].empty()) return c;
+    const auto [r, a, i] = f_.uses[k].front();
+    const Rhs& p = grammar_.rules[r][a];
     if (i > 0) {
-      const Rhs before = yield_of(f, Rhs{p[i - 1]});
+      const Rhs before = yield_of(f_, Rhs{p[i - 1]});
       if (!before.empty()) c.push_back(fit(concat({"AFTER"}, primitive(before.back()))));
     }
     if (i + 1 < p.size()) {
-      const Rhs after = yield_of(f, Rhs{p[i + 1]});
+      const Rhs after = yield_of(f_, Rhs{p[i + 1]});
       if (!after.empty()) c.push_back(fit(concat({"BEFORE"}, primitive(after.front()))));
     }
     return c;
-  };
-  auto choose = [&](const std::vector<Words>& candidates) {
+  }
+
+  // The first candidate not taken yet; else an ordinal or a letter tag before the first.
+  Words choose(const std::vector<Words>& candidates) const {
     for (const Words& c : candidates)
-      if (!c.empty() && !taken.count(join_words(c))) return c;
+      if (!c.empty() && !taken_.count(join_words(c))) return c;
     const Words base = candidates.empty() ? Words{"RULE"} : candidates[0];
     for (const char* q : kOrdinals) {
       Words w = fit(concat({q}, base));
-      if (!taken.count(join_words(w))) return w;
+      if (!taken_.count(join_words(w))) return w;
     }
     // Beyond the ordinals, letters: ALT_A, ALT_B, …, ALT_AA, … (never a digit).
     for (std::size_t i = 0;; ++i) {
@@ -343,62 +354,85 @@ std::vector<std::string> nonterminal_names(const InductionGrammar& grammar,
       for (std::size_t x = i + 1; x > 0; x = (x - 1) / 26)
         tag.insert(tag.begin(), static_cast<char>('A' + (x - 1) % 26));
       Words w = fit({"ALT", tag, base[0]});
-      if (!taken.count(join_words(w))) return w;
+      if (!taken_.count(join_words(w))) return w;
     }
-  };
-  name = [&](std::uint32_t k) {
-    if (k == 0 || state[k] != 0) return;
-    state[k] = 1;
-    const auto& rule = grammar.rules[k];
+  }
+
+  // Names k after its parts (named first, so that a plural sees its unit's final name).
+  void name(std::uint32_t k) {
+    if (k == 0 || state_[k] != 0) return;
+    state_[k] = 1;
+    const auto& rule = grammar_.rules[k];
     for (const Rhs& p : rule)  // the parts first, so that a plural sees its unit's final name
       for (Sym s : p)
         if (is_nonterminal_sym(s)) name(nonterminal_index(s));
+    const std::vector<Words> candidates = candidates_for(k);
+    words_[k] = choose(candidates);
+    names_[k] = join_words(words_[k]);
+    taken_.insert(names_[k]);
+    state_[k] = 2;
+  }
+
+  // The names k may take, best first: a repetition's plural, a choice's shared word or slot, a
+  // sequence's distinctive primitives.
+  std::vector<Words> candidates_for(std::uint32_t k) const {
+    const auto& rule = grammar_.rules[k];
     std::vector<Words> candidates;
     if (const Rhs unit = repeated_unit(rule, k); !unit.empty()) {
-      const bool named_unit =
-          unit.size() == 1 && is_nonterminal_sym(unit[0]) && state[nonterminal_index(unit[0])] == 2;
-      const Words u = named_unit ? words[nonterminal_index(unit[0])]
-                                 : sequence_candidates(k, yield_of(f, unit))[0];
+      const bool named_unit = unit.size() == 1 && is_nonterminal_sym(unit[0]) &&
+                              state_[nonterminal_index(unit[0])] == 2;
+      const Words u = named_unit ? words_[nonterminal_index(unit[0])]
+                                 : sequence_candidates(k, yield_of(f_, unit))[0];
       candidates.push_back(plural(u));
       for (const Words& s : slot_candidates(k)) candidates.push_back(fit(concat(plural(u), s)));
     } else if (const std::vector<Rhs> units = repeated_choice(rule, k); !units.empty()) {
       // (u_1 | … | u_n)+: the plural of the choice's name, by a shared word or by the units.
-      if (const auto w = shared_word(f, units, alphabet)) candidates.push_back(plural({*w}));
+      if (const auto w = shared_word(f_, units, alphabet_)) candidates.push_back(plural({*w}));
       if (units.size() == 2) {
-        const Rhs a = distinctive_run(f, k, yield_of(f, units[0]));
-        const Rhs b = distinctive_run(f, k, yield_of(f, units[1]));
+        const Rhs a = distinctive_run(f_, k, yield_of(f_, units[0]));
+        const Rhs b = distinctive_run(f_, k, yield_of(f_, units[1]));
         const auto [wa, wb] = telling_words(primitive(a[0]), primitive(b[0]), true);
         candidates.push_back(plural({wa, "OR", wb}));
       }
       for (const Words& s : slot_candidates(k)) candidates.push_back(s);
     } else if (rule.size() >= 2) {
-      if (const auto w = shared_word(f, rule, alphabet)) candidates.push_back({*w});
+      if (const auto w = shared_word(f_, rule, alphabet_)) candidates.push_back({*w});
       for (const Words& s : slot_candidates(k)) candidates.push_back(s);
       if (rule.size() == 2) {
-        const Rhs a = distinctive_run(f, k, yield_of(f, rule[0]));
-        const Rhs b = distinctive_run(f, k, yield_of(f, rule[1]));
+        const Rhs a = distinctive_run(f_, k, yield_of(f_, rule[0]));
+        const Rhs b = distinctive_run(f_, k, yield_of(f_, rule[1]));
         const auto [wa, wb] = telling_words(primitive(a[0]), primitive(b[0]), true);
         candidates.push_back(fit({wa, "OR", wb}));
       }
     } else if (const Rhs& p = rule[0];
-               p.size() >= 2 && is_nonterminal_sym(p[0]) && state[nonterminal_index(p[0])] == 2 &&
+               p.size() >= 2 && is_nonterminal_sym(p[0]) && state_[nonterminal_index(p[0])] == 2 &&
                std::all_of(p.begin(), p.end(), [&](Sym s) { return s == p[0]; })) {
       // Y Y …: a repetition written out, the plural of Y.
-      candidates.push_back(plural(words[nonterminal_index(p[0])]));
+      candidates.push_back(plural(words_[nonterminal_index(p[0])]));
       for (const Words& s : slot_candidates(k))
-        candidates.push_back(fit(concat(plural(words[nonterminal_index(p[0])]), s)));
-      const auto more = sequence_candidates(k, yield_of(f, p));
+        candidates.push_back(fit(concat(plural(words_[nonterminal_index(p[0])]), s)));
+      const auto more = sequence_candidates(k, yield_of(f_, p));
       candidates.insert(candidates.end(), more.begin(), more.end());
     } else {
-      candidates = sequence_candidates(k, yield_of(f, rule[0]));
+      candidates = sequence_candidates(k, yield_of(f_, rule[0]));
     }
-    words[k] = choose(candidates);
-    names[k] = join_words(words[k]);
-    taken.insert(names[k]);
-    state[k] = 2;
-  };
-  for (std::uint32_t k = 1; k < n; ++k) name(k);
-  return names;
+    return candidates;
+  }
+
+  const InductionGrammar& grammar_;
+  const std::vector<std::string>& alphabet_;
+  const NameFacts f_;
+  std::vector<std::string> names_;
+  std::vector<Words> words_;
+  std::vector<int> state_;  ///< per non-terminal: 0 new, 1 in progress, 2 named
+  std::set<std::string> taken_;
+};
+
+}  // namespace
+
+std::vector<std::string> nonterminal_names(const InductionGrammar& grammar,
+                                           const std::vector<std::string>& alphabet) {
+  return Namer(grammar, alphabet).run();
 }
 
 }  // namespace mpg::induce
