@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bench/suite/alergia.hpp"
@@ -108,6 +109,20 @@ std::string pair_text(const suite::Summary& s) {
   return buf;
 }
 
+// The runs whose posterior (`posterior`: the printed grammar's or the search's) reaches the
+// truth's, to the EM fixpoint's rounding, and the worst gap below it, in nats.
+std::pair<std::size_t, double> reaching_truth(const std::vector<suite::Metrics>& runs,
+                                              double suite::Metrics::*posterior) {
+  std::size_t reached = 0;
+  double worst = 0.0;
+  for (const suite::Metrics& m : runs) {
+    const double gap = m.*posterior - m.truth_log_posterior;
+    reached += gap >= -1e-6;
+    worst = std::min(worst, gap);
+  }
+  return {reached, worst};
+}
+
 // One row of the table: medians and worst deciles of every metric over `runs`.
 void print_row(const std::string& label, const std::vector<suite::Metrics>& runs) {
   auto column = [&](auto get) {
@@ -116,15 +131,7 @@ void print_row(const std::string& label, const std::vector<suite::Metrics>& runs
     for (const suite::Metrics& m : runs) v.push_back(get(m));
     return pair_text(suite::summarize(std::move(v)));
   };
-  // Runs whose induced posterior reaches the truth's (to the EM fixpoint's rounding), and the
-  // worst gap below it.
-  std::size_t reached = 0;
-  double worst = 0.0;
-  for (const suite::Metrics& m : runs) {
-    const double gap = m.log_posterior - m.truth_log_posterior;
-    reached += gap >= -1e-6;
-    worst = std::min(worst, gap);
-  }
+  const auto [reached, worst] = reaching_truth(runs, &suite::Metrics::log_posterior);
   std::printf("| %s | %zu | %s | %s | %s | %s | %s | %s | %zu/%zu (worst %.2f) | %s |\n",
               label.c_str(), runs.size(),
               column([](const suite::Metrics& m) { return 100 * m.precision; }).c_str(),
@@ -232,13 +239,7 @@ int print_demos(const std::vector<suite::Task>& tasks, const SuiteArgs& a) {
 // rewrite: what separates a search that stops short of the truth from a printed grammar that
 // pays for its sub-task rules.
 void print_search_count(const std::vector<suite::Metrics>& runs) {
-  std::size_t reached = 0;
-  double worst = 0.0;
-  for (const suite::Metrics& m : runs) {
-    const double gap = m.search_log_posterior - m.truth_log_posterior;
-    reached += gap >= -1e-6;
-    worst = std::min(worst, gap);
-  }
+  const auto [reached, worst] = reaching_truth(runs, &suite::Metrics::search_log_posterior);
   std::printf(
       "\nthe search's best, before the readable rewrite: ln post. >= truth's on %zu/%zu "
       "(worst %.2f)\n",
