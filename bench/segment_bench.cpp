@@ -5,8 +5,9 @@
 // +-5 % of its segment's duration), the adjusted Rand index of the per-sample labels, K exact,
 // and end to end (segment then induce against induce from the true labels: equal languages up
 // to renaming). Usage: bench_segment [--tasks N] [--noise a,b,...] [--demos N] [--min-f1 X]
-// [--no-induce] [--speed]
+// [--no-induce] [--speed [--length S]]
 #include <fmt/format.h>
+#include <sys/resource.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -35,11 +36,13 @@ struct Args {
   double min_f1 = -1.0;  // with --min-f1: exit 1 when the mean F1 at the first level is lower
   bool speed = false;    // --speed: 10 recordings of 60 s at 100 Hz with 8 DOFs, timed
   bool induce = true;    // --no-induce: skip the end-to-end column (the ctest slice)
+  double length = 60.0;  // --length S: the speed test's recordings last about S seconds
 };
 
 struct Score {
   double f1 = 0, ari = 0, seconds = 0;
   bool k_exact = false, end_to_end = false;
+  int k_found = 0, k_true = 0;
 };
 
 // Boundary F1: a found interior boundary matches an unmatched true one within 5 % of the
@@ -102,7 +105,12 @@ Score run_task(const suite::Task* task, const promp::Library& lib,
   }
   sc.f1 = f1 / static_cast<double>(recs.size());
   sc.ari = promp::adjusted_rand_index(truth, found);
-  sc.k_exact = seg->K == static_cast<int>(used.size());
+  if (std::getenv("BENCH_SEGMENT_SCORES"))
+    for (const auto& k : seg->scores)
+      std::fprintf(stderr, "    K %d: ln L %.1f BIC %.1f\n", k.K, k.log_likelihood, k.bic);
+  sc.k_found = seg->K;
+  sc.k_true = static_cast<int>(used.size());
+  sc.k_exact = sc.k_found == sc.k_true;
   if (task == nullptr) return sc;
   // End to end: every found label renamed to the true primitive it overlaps most.
   std::map<int, std::map<int, int>> overlap;
@@ -129,27 +137,31 @@ Score run_task(const suite::Task* task, const promp::Library& lib,
   return sc;
 }
 
-// The speed figure of issue 28: 10 recordings of 60 s at 100 Hz over the 8 DOFs of the first
-// mixed task's library, primitives drawn uniformly (grammar-free), segmented once.
-int speed(const std::vector<suite::Task>& tasks) {
+// The speed figure of issue 28: 10 recordings of 60 s (--length) at 100 Hz over the 8 DOFs of
+// the first mixed task's library, primitives drawn uniformly (grammar-free), segmented once.
+int speed(const std::vector<suite::Task>& tasks, const Args& args) {
   const suite::Task& task = tasks[std::size_t{6} * 6];
   const promp::Library lib = suite::task_library(task);
   std::mt19937_64 rng(5);
   std::vector<promp::Segment> in;
   for (int r = 0; r < 10; ++r) {
     std::vector<int> seq;
-    seq.reserve(60);
-    for (int i = 0; i < 60; ++i) seq.push_back(static_cast<int>(rng() % lib.primitives.size()));
+    const int count = static_cast<int>(std::lround(args.length));  // about 1 s per primitive
+    for (int i = 0; i < count; ++i) seq.push_back(static_cast<int>(rng() % lib.primitives.size()));
     in.push_back(promp::synthesize_recording(lib, seq, {}, rng).recording);
   }
   const auto t0 = std::chrono::steady_clock::now();
   auto seg = promp::segment_recordings(in);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!seg) return 1;
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
   std::printf(
-      "speed: 10 recordings of %.1f s (%ld samples) x %zu DOFs: %.2f s, K = %d (true %zu)\n",
+      "speed: 10 recordings of %.1f s (%ld samples) x %zu DOFs: %.2f s, K = %d (true %zu), "
+      "peak resident %.1f MB\n",
       in[0].demo.time(in[0].demo.time.size() - 1), static_cast<long>(in[0].demo.time.size()),
-      lib.dof_names.size(), s, seg->K, lib.primitives.size());
+      lib.dof_names.size(), s, seg->K, lib.primitives.size(),
+      static_cast<double>(usage.ru_maxrss) / 1024.0);
   return 0;
 }
 
@@ -165,6 +177,9 @@ bool parse(int argc, char** argv, Args& a) {
       a.tasks = std::strtoul(argv[++i], nullptr, 10);
     } else if (arg == "--demos") {
       a.demos = std::strtoul(argv[++i], nullptr, 10);
+    } else if (arg == "--length") {
+      a.length = std::atof(argv[++i]);
+      if (!(a.length >= 1.0)) return false;
     } else if (arg == "--min-f1") {
       a.min_f1 = std::atof(argv[++i]);
     } else if (arg == "--noise") {
@@ -184,11 +199,11 @@ int run_bench(int argc, char** argv) {
   if (!parse(argc, argv, args)) {
     std::fprintf(stderr,
                  "usage: bench_segment [--tasks N] [--noise a,b,...] [--demos N] [--min-f1 X] "
-                 "[--no-induce] [--speed]\n");
+                 "[--no-induce] [--speed [--length S]]\n");
     return 2;
   }
   std::vector<suite::Task> tasks = suite::make_suite(1);
-  if (args.speed) return speed(tasks);
+  if (args.speed) return speed(tasks, args);
   if (args.tasks > 0 && args.tasks < tasks.size()) {
     // Interleave the families: task k of family f is at 6 f + k.
     std::vector<suite::Task> pick;
@@ -222,8 +237,8 @@ int run_bench(int argc, char** argv) {
       k += sc.k_exact;
       e2e += sc.end_to_end;
       if (std::getenv("BENCH_SEGMENT_VERBOSE"))
-        std::fprintf(stderr, "  %s noise %g: F1 %.3f ARI %.3f K %s e2e %s\n", tasks[t].name.c_str(),
-                     noise, sc.f1, sc.ari, sc.k_exact ? "exact" : "off",
+        std::fprintf(stderr, "  %s noise %g: F1 %.3f ARI %.3f K %d (true %d) e2e %s\n",
+                     tasks[t].name.c_str(), noise, sc.f1, sc.ari, sc.k_found, sc.k_true,
                      sc.end_to_end ? "equal" : "differs");
     }
     const double n = static_cast<double>(tasks.size());

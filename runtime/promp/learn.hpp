@@ -50,6 +50,23 @@ Eigen::MatrixXd ridge_weights(const Eigen::MatrixBase<DesignMatrix>& Phi,
   return A.ldlt().solve(rhs);
 }
 
+/// One demonstration's Eq. 2 fit, what learn_promp keeps of it.
+struct DemoFit {
+  Eigen::VectorXd w;            ///< D n stacked ridge weights, DOF-major (w_1 ... w_D)
+  Eigen::VectorXd residual_ss;  ///< per DOF: sum over samples of (tau - Phi w)^2, units^2
+  Eigen::Index samples = 0;     ///< T
+  double duration = 0.0;        ///< s, t_{T-1} - t_0
+};
+
+/// Eq. 2 for one demonstration that learn_promp would accept (checked by the caller).
+DemoFit fit_demonstration(const Demonstration& demo, const LearnOptions& options);
+
+/// Eq. 3 and Sigma_obs from the fits of the demonstrations (at least one, all of one D):
+/// learn_promp after its per-demonstration fits, the same numbers. The segmentation caches
+/// the fits of its candidate segments and re-learns primitives from them.
+ProMP promp_from_fits(const std::string& name, const std::vector<const DemoFit*>& fits,
+                      const LearnOptions& options);
+
 /// Learns one primitive from its demonstrations (Eq. 2-3). Every demonstration must have the
 /// same D >= 1, at least 2 samples, finite values and strictly increasing time. The duration
 /// is the mean demonstration length. An Error names the primitive and the demonstration.

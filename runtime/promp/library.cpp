@@ -107,9 +107,6 @@ std::optional<std::string> check_library(const Library& lib) {
   return std::nullopt;
 }
 
-namespace {
-
-// Turns a byte offset of `text` into "line:col" (1-based).
 std::string line_col(std::string_view text, size_t offset) {
   size_t line = 1, col = 1;
   for (size_t i = 0; i < offset && i < text.size(); ++i) {
@@ -122,6 +119,8 @@ std::string line_col(std::string_view text, size_t offset) {
   }
   return fmt::format("{}:{}", line, col);
 }
+
+namespace {
 
 // Each parser reports "<where>: field '<f>': <what>" through this context.
 struct Ctx {

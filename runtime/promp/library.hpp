@@ -55,4 +55,8 @@ Expected<std::vector<Category>> parse_categories(std::string_view json_text,
                                                  std::string_view filename,
                                                  const std::vector<std::string>& dof_names);
 
+/// "LINE:COL" (1-based; a tab is one column) of byte `offset` of `text`, for messages that
+/// point into a JSON or CSV file.
+std::string line_col(std::string_view text, size_t offset);
+
 }  // namespace mpg::promp

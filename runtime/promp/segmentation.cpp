@@ -11,6 +11,7 @@
 #include <random>
 
 #include "runtime/promp/segmentation_model.hpp"
+#include "util/threads.hpp"
 
 namespace mpg::promp {
 
@@ -183,10 +184,20 @@ std::vector<int> split_victims(const seg::Context& ctx, const Solution& s,
   return order;
 }
 
+// The cached Eq. 2 fit of segment i of recording r of `s` (a candidate segment: the EM's
+// boundaries are always candidates).
+const DemoFit& candidate_fit(const seg::Context& ctx, const Solution& s, size_t r, size_t i) {
+  const seg::Prepared& rec = ctx.recs[r];
+  const auto first = std::lower_bound(rec.cand.begin(), rec.cand.end(), s.bounds[r][i]);
+  const auto last = std::lower_bound(first, rec.cand.end(), s.bounds[r][i + 1]);
+  const auto c = static_cast<size_t>(first - rec.cand.begin());
+  const auto span = static_cast<size_t>(last - first);
+  return rec.fits[c * static_cast<size_t>(ctx.options->max_span) + span - 1];
+}
+
 // The M-step: one model per label from the segments of `s`. An empty label takes the segment
-// that its current model explains worst (deterministic). False when learning fails.
-bool m_step(const seg::Context& ctx, Solution& s, int K, std::vector<seg::Model>& models,
-            std::string& error) {
+// that its current model explains worst (deterministic). False when no label can spare one.
+bool m_step(const seg::Context& ctx, Solution& s, int K, std::vector<seg::Model>& models) {
   std::vector<std::vector<std::pair<size_t, size_t>>> members(static_cast<size_t>(K));
   for (size_t r = 0; r < s.labels.size(); ++r)
     for (size_t i = 0; i < s.labels[r].size(); ++i)
@@ -219,70 +230,78 @@ bool m_step(const seg::Context& ctx, Solution& s, int K, std::vector<seg::Model>
     members[static_cast<size_t>(k)].push_back(pick);
   }
   models.assign(static_cast<size_t>(K), {});
-  for (int k = 0; k < K; ++k) {
-    std::vector<Demonstration> demos;
-    for (auto [r, i] : members[static_cast<size_t>(k)])
-      demos.push_back(seg::slice(*ctx.recs[r].demo, s.bounds[r][i], s.bounds[r][i + 1]));
-    if (!seg::fit_model(ctx, demos, static_cast<double>(demos.size()) / s.segments,
-                        models[static_cast<size_t>(k)], error))
-      return false;
-  }
+  parallel_for(static_cast<unsigned>(K), [&](unsigned k) {
+    std::vector<const DemoFit*> fits;
+    for (auto [r, i] : members[k]) fits.push_back(&candidate_fit(ctx, s, r, i));
+    seg::fit_model(ctx, fits, static_cast<double>(fits.size()) / s.segments, models[k]);
+  });
   return true;
 }
 
-// The E-step: the best segmentation of every recording over its candidates (dynamic programming,
-// Viterbi over boundaries and labels) given the models.
-Solution e_step(const seg::Context& ctx, const std::vector<seg::Model>& models) {
-  Solution s;
-  s.log_likelihood = 0.0;
-  const int S = ctx.options->max_span;
-  for (size_t r = 0; r < ctx.recs.size(); ++r) {
-    const seg::Prepared& rec = ctx.recs[r];
-    const size_t C = rec.cand.size();
-    std::vector<double> best(C, -kInf);
-    std::vector<size_t> from(C, 0);
-    std::vector<int> lab(C, 0);
-    best[0] = 0.0;
-    for (size_t j = 1; j < C; ++j) {
-      for (size_t i = j - 1, span = 1; span <= static_cast<size_t>(S); --i, ++span) {
-        const double dur = rec.demo->time(rec.cand[j]) - rec.demo->time(rec.cand[i]);
-        if (span > 1 && dur > ctx.options->max_duration) break;
-        if (best[i] > -kInf) {
-          for (size_t k = 0; k < models.size(); ++k) {
-            const double v = best[i] + seg::table_score(ctx, r, i, span, k);
-            if (v > best[j]) {
-              best[j] = v;
-              from[j] = i;
-              lab[j] = static_cast<int>(k);
-            }
+// The best segmentation of recording r over its candidates given the models (Viterbi over
+// boundaries and labels). Scores are pruned exactly (bounded_score): ties keep the first
+// (span, label) in the loop's order, as without pruning.
+void best_path(const seg::Context& ctx, const std::vector<seg::Model>& models, size_t r,
+               std::vector<Eigen::Index>& b, std::vector<int>& l, double& log_likelihood) {
+  const size_t S = static_cast<size_t>(ctx.options->max_span);
+  const seg::Prepared& rec = ctx.recs[r];
+  const size_t C = rec.cand.size();
+  std::vector<double> best(C, -kInf);
+  std::vector<size_t> from(C, 0);
+  std::vector<int> lab(C, 0);
+  best[0] = 0.0;
+  for (size_t j = 1; j < C; ++j) {
+    for (size_t i = j - 1, span = 1; span <= S; --i, ++span) {
+      const double dur = rec.demo->time(rec.cand[j]) - rec.demo->time(rec.cand[i]);
+      if (span > 1 && dur > ctx.options->max_duration) break;
+      if (best[i] > -kInf) {
+        for (size_t k = 0; k < models.size(); ++k) {
+          const double v =
+              best[i] + seg::bounded_score(ctx, models[k], r, i, span, best[i], best[j]);
+          if (v > best[j]) {
+            best[j] = v;
+            from[j] = i;
+            lab[j] = static_cast<int>(k);
           }
         }
-        if (i == 0) break;
       }
+      if (i == 0) break;
     }
-    std::vector<Eigen::Index> b{rec.cand[C - 1]};
-    std::vector<int> l;
-    for (size_t j = C - 1; j > 0; j = from[j]) {
-      b.push_back(rec.cand[from[j]]);
-      l.push_back(lab[j]);
-    }
-    std::reverse(b.begin(), b.end());
-    std::reverse(l.begin(), l.end());
-    s.log_likelihood += best[C - 1];
-    s.segments += static_cast<int>(l.size());
-    s.bounds.push_back(std::move(b));
-    s.labels.push_back(std::move(l));
+  }
+  b = {rec.cand[C - 1]};
+  l.clear();
+  for (size_t j = C - 1; j > 0; j = from[j]) {
+    b.push_back(rec.cand[from[j]]);
+    l.push_back(lab[j]);
+  }
+  std::reverse(b.begin(), b.end());
+  std::reverse(l.begin(), l.end());
+  log_likelihood = best[C - 1];
+}
+
+// The E-step: every recording's best segmentation (one task per recording), the total summed in
+// recording order.
+Solution e_step(const seg::Context& ctx, const std::vector<seg::Model>& models) {
+  Solution s;
+  const size_t R = ctx.recs.size();
+  s.bounds.resize(R);
+  s.labels.resize(R);
+  std::vector<double> ll(R, 0.0);
+  parallel_for(static_cast<unsigned>(R),
+               [&](unsigned r) { best_path(ctx, models, r, s.bounds[r], s.labels[r], ll[r]); });
+  s.log_likelihood = 0.0;
+  for (size_t r = 0; r < R; ++r) {
+    s.log_likelihood += ll[r];
+    s.segments += static_cast<int>(s.labels[r].size());
   }
   return s;
 }
 
 // Hard EM from `s` until the segmentation repeats; returns the last E-step's solution.
-Solution hard_em(const seg::Context& ctx, Solution s, int K, std::vector<seg::Model>& models,
-                 std::string& error) {
+Solution hard_em(const seg::Context& ctx, Solution s, int K, std::vector<seg::Model>& models) {
   models.clear();
   for (int it = 0; it < ctx.options->iterations; ++it) {
-    if (!m_step(ctx, s, K, models, error)) return Solution{};
-    seg::fill_table(ctx, models);
+    if (!m_step(ctx, s, K, models)) return Solution{};
     Solution next = e_step(ctx, models);
     const bool same = next == s;
     s = std::move(next);
@@ -338,7 +357,6 @@ Expected<Segmentation> segment_recordings(const std::vector<Segment>& recordings
   double best_bic = kInf;
   std::vector<KScore> scores;
   int worse = 0;
-  std::string error;
   const int k_hi = std::min(options.k_max, ctx->initial_segments);
   Solution prev;
   std::vector<seg::Model> prev_models;
@@ -347,8 +365,8 @@ Expected<Segmentation> segment_recordings(const std::vector<Segment>& recordings
     std::vector<seg::Model> k_models;
     auto consider = [&](Solution start) {
       std::vector<seg::Model> models;
-      Solution s = hard_em(*ctx, std::move(start), K, models, error);
-      if (error.empty() && s.log_likelihood > k_best.log_likelihood) {
+      Solution s = hard_em(*ctx, std::move(start), K, models);
+      if (s.log_likelihood > k_best.log_likelihood) {
         k_best = std::move(s);
         k_models = std::move(models);
       }
@@ -360,7 +378,6 @@ Expected<Segmentation> segment_recordings(const std::vector<Segment>& recordings
       for (size_t v = 0; v < victims.size() && v < 3; ++v)
         consider(split_solution(*ctx, prev, victims[v], K, rng));
     }
-    if (!error.empty()) return make_error(error);
     if (k_models.empty()) break;
     const double b = bic(*ctx, k_best, K);
     scores.push_back(KScore{K, k_best.log_likelihood, b, k_best.segments});

@@ -76,8 +76,8 @@ Expected<Segmentation> segment_recordings(const std::vector<Segment>& recordings
                                           const SegmentationOptions& options = {});
 
 /// Parses a names file {"NAME": {"recording": FILE-or-index, "t0": s, "t1": s}, ...}. FILE is
-/// matched against `recording_sources` as given or by file name. Errors "FILE:LINE:COL: ..." for
-/// JSON syntax, "FILE: 'NAME': ..." otherwise.
+/// matched against `recording_sources` as given or by file name. Errors "FILE:LINE:COL: ..." at
+/// the JSON syntax error, or at the NAME key: "FILE:LINE:COL: 'NAME': ...".
 Expected<std::vector<NamedExample>> parse_segment_names(
     std::string_view json_text, std::string_view filename,
     const std::vector<std::string>& recording_sources);

@@ -11,6 +11,8 @@
 
 #include <Eigen/Cholesky>
 
+#include "util/threads.hpp"
+
 namespace mpg::promp::segmentation_detail {
 
 namespace {
@@ -84,20 +86,27 @@ Eigen::MatrixXd resample(const Demonstration& demo, Eigen::Index a, Eigen::Index
   return Y;
 }
 
+// The score of segment_score for the resampled segment Y; -inf as soon as offset + the score
+// cannot exceed `bound`. Every term is rounded monotonically, so the partial bound is at least
+// the full score in floating point too, and an unpruned score has the bits of the full sum.
 double raw_score(const Context& ctx, const Model& model, const Eigen::MatrixXd& Y, double samples,
-                 double duration) {
+                 double duration, double offset = 0.0,
+                 double bound = -std::numeric_limits<double>::infinity()) {
   const Eigen::Index M = ctx.phases.size();
+  const double z = (duration - model.dur_mean) / model.dur_sd;
+  const double dur = -0.5 * z * z - model.dur_log_norm;
+  const double weight = samples / static_cast<double>(M - 1);
   const Eigen::VectorXd start = (Y.row(0) - model.mean.row(0)).transpose();
   double quad = 0.0;
   for (Eigen::Index m = 1; m < M; ++m) {
-    const Eigen::VectorXd r = Y.row(m).transpose() - model.mean.row(m).transpose() -
-                              model.G[static_cast<size_t>(m)].cwiseProduct(start);
+    const auto r = Y.row(m).transpose() - model.mean.row(m).transpose() -
+                   model.G[static_cast<size_t>(m)].cwiseProduct(start);
     quad += (r.array().square() * model.inv_var.row(m).transpose().array()).sum();
+    if (offset + (weight * (model.log_norm - 0.5 * quad) + dur + model.log_pi) <= bound)
+      return -std::numeric_limits<double>::infinity();
   }
   const double fit = model.log_norm - 0.5 * quad;
-  const double z = (duration - model.dur_mean) / model.dur_sd;
-  const double dur = -0.5 * z * z - std::log(model.dur_sd * std::sqrt(2.0 * std::numbers::pi));
-  return samples / static_cast<double>(M - 1) * fit + dur + model.log_pi;
+  return weight * fit + dur + model.log_pi;
 }
 
 std::string check_options(const SegmentationOptions& o) {
@@ -155,7 +164,9 @@ Expected<Context> prepare(const std::vector<Segment>& recordings,
       return make_error(fmt::format(
           "{}: the recording lasts {:g} s ({} samples), shorter than the shortest primitive "
           "(min duration {:g} s)",
-          r.source, len, d.time.size(), options.min_duration));
+          // At its last sample, where it ends too early.
+          r.last_line > 0 ? fmt::format("{}:{}:1", r.source, r.last_line) : r.source, len,
+          d.time.size(), options.min_duration));
   }
   ctx.phases = linspace_phases(options.phases);
   const Eigen::VectorXd vscale = velocity_scales(recordings, ctx.D);
@@ -177,73 +188,75 @@ Expected<Context> prepare(const std::vector<Segment>& recordings,
     rec.radius = std::max<Eigen::Index>(1, std::lround(0.5 * options.min_duration / dt));
     const Eigen::Index h = std::max<Eigen::Index>(1, rec.radius / 2);
     find_candidates(speed_profile(r.demo, h, vscale), rec);
-    rec.resampled.resize(rec.cand.size() * S);
-    for (size_t i = 0; i + 1 < rec.cand.size(); ++i) {
-      for (size_t s = 1; s <= S && i + s < rec.cand.size(); ++s) {
-        const Eigen::Index a = rec.cand[i], b = rec.cand[i + s];
-        if (s > 1 && r.demo.time(b) - r.demo.time(a) > options.max_duration) break;
-        rec.resampled[i * S + s - 1] = resample(r.demo, a, b, ctx.phases);
-      }
-    }
     for (size_t c = 1; c < rec.cand.size(); ++c) ctx.initial_segments += rec.deep[c];
     ctx.recs.push_back(std::move(rec));
   }
+  // The candidate segments, resampled and fitted (Eq. 2), one recording per task.
+  parallel_for(static_cast<unsigned>(ctx.recs.size()), [&](unsigned r) {
+    Prepared& rec = ctx.recs[r];
+    const Demonstration& demo = *rec.demo;
+    rec.resampled.resize(rec.cand.size() * S);
+    rec.fits.resize(rec.cand.size() * S);
+    for (size_t i = 0; i + 1 < rec.cand.size(); ++i) {
+      for (size_t s = 1; s <= S && i + s < rec.cand.size(); ++s) {
+        const Eigen::Index a = rec.cand[i], b = rec.cand[i + s];
+        if (s > 1 && demo.time(b) - demo.time(a) > options.max_duration) break;
+        rec.resampled[i * S + s - 1] = resample(demo, a, b, ctx.phases);
+        rec.fits[i * S + s - 1] = fit_demonstration(slice(demo, a, b), options.learn);
+      }
+    }
+  });
   return ctx;
 }
 
-bool fit_model(const Context& ctx, const std::vector<Demonstration>& demos, double share,
-               Model& model, std::string& error) {
-  auto p = learn_promp("segment", demos, ctx.options->learn);
-  if (!p) {
-    error = p.error();
-    return false;
-  }
-  const Eigen::Index M = ctx.phases.size(), D = ctx.D, n = p->basis.n;
+void fit_model(const Context& ctx, const std::vector<const DemoFit*>& fits, double share,
+               Model& model) {
+  const ProMP p = promp_from_fits("segment", fits, ctx.options->learn);
+  const Eigen::Index M = ctx.phases.size(), D = ctx.D, n = p.basis.n;
   // Psi_z = I_D (x) phi(z)^T for every phase, then the blocks of the joint Gaussian.
   std::vector<Eigen::MatrixXd> Psi(static_cast<size_t>(M), Eigen::MatrixXd::Zero(D, D * n));
   Eigen::VectorXd phi(n);
   for (Eigen::Index m = 0; m < M; ++m) {
-    basis_values(p->basis, ctx.phases(m), phi);
+    basis_values(p.basis, ctx.phases(m), phi);
     for (Eigen::Index d = 0; d < D; ++d)
       Psi[static_cast<size_t>(m)].block(d, d * n, 1, n) = phi.transpose();
   }
-  const Eigen::MatrixXd Sigma_Psi0T = p->Sigma_w * Psi[0].transpose();  // Dn x D
+  const Eigen::MatrixXd Sigma_Psi0T = p.Sigma_w * Psi[0].transpose();  // Dn x D
   Eigen::MatrixXd S_00 = Psi[0] * Sigma_Psi0T;
-  S_00 += p->Sigma_obs;
+  S_00 += p.Sigma_obs;
   model.mean.resize(M, D);
   model.inv_var = Eigen::MatrixXd::Ones(M, D);
   model.G.assign(static_cast<size_t>(M), Eigen::VectorXd::Zero(D));
   model.log_norm = 0.0;
   for (Eigen::Index m = 0; m < M; ++m) {
     const Eigen::MatrixXd& Psi_m = Psi[static_cast<size_t>(m)];
-    model.mean.row(m) = (Psi_m * p->mu_w).transpose();  // Eq. 5
+    model.mean.row(m) = (Psi_m * p.mu_w).transpose();  // Eq. 5
     if (m == 0) continue;
     // Each DOF conditioned on its own start only (a diagonal gain).
     const Eigen::VectorXd S_z0 = (Psi_m * Sigma_Psi0T).diagonal();
-    const Eigen::VectorXd S_zz = (Psi_m * p->Sigma_w * Psi_m.transpose()).diagonal();
+    const Eigen::VectorXd S_zz = (Psi_m * p.Sigma_w * Psi_m.transpose()).diagonal();
     // The gain is clamped to [0, 1]: a start offset persists or fades, it never flips, so
     // one primitive cannot explain two opposite movements (close and open) by its start.
     const Eigen::VectorXd G = S_z0.cwiseQuotient(S_00.diagonal()).cwiseMax(0.0).cwiseMin(1.0);
     const Eigen::VectorXd var =
         (S_zz - 2.0 * G.cwiseProduct(S_z0) + G.cwiseProduct(G).cwiseProduct(S_00.diagonal()) +
-         p->Sigma_obs.diagonal())
+         p.Sigma_obs.diagonal())
             .cwiseMax(1e-12);
     model.G[static_cast<size_t>(m)] = G;
     model.inv_var.row(m) = var.cwiseInverse().transpose();
     model.log_norm += -0.5 * (2.0 * std::numbers::pi * var.array()).log().sum();
   }
   double sum = 0.0, sq = 0.0;
-  for (const Demonstration& d : demos) {
-    const double len = d.time(d.time.size() - 1) - d.time(0);
-    sum += len;
-    sq += len * len;
+  for (const DemoFit* f : fits) {
+    sum += f->duration;
+    sq += f->duration * f->duration;
   }
-  const auto count = static_cast<double>(demos.size());
+  const auto count = static_cast<double>(fits.size());
   model.dur_mean = sum / count;
   const double var = count > 1 ? std::max(0.0, (sq - sum * sum / count) / (count - 1)) : 0.0;
   model.dur_sd = std::max({std::sqrt(var), 0.05 * model.dur_mean, 1e-3});
+  model.dur_log_norm = std::log(model.dur_sd * std::sqrt(2.0 * std::numbers::pi));
   model.log_pi = std::log(share);
-  return true;
 }
 
 double segment_score(const Context& ctx, const Model& model, std::size_t r, Eigen::Index a,
@@ -254,30 +267,13 @@ double segment_score(const Context& ctx, const Model& model, std::size_t r, Eige
   return with_prior ? v : v - model.log_pi;
 }
 
-void fill_table(const Context& ctx, const std::vector<Model>& models) {
+double bounded_score(const Context& ctx, const Model& model, std::size_t r, std::size_t i,
+                     std::size_t span, double offset, double bound) {
+  const Prepared& rec = ctx.recs[r];
   const auto S = static_cast<size_t>(ctx.options->max_span);
-  const size_t K = models.size();
-  ctx.n_models = K;
-  for (const Prepared& rec : ctx.recs) {
-    rec.scores.assign(rec.resampled.size() * K, -std::numeric_limits<double>::infinity());
-    for (size_t i = 0; i + 1 < rec.cand.size(); ++i) {
-      for (size_t s = 1; s <= S && i + s < rec.cand.size(); ++s) {
-        const Eigen::MatrixXd& Y = rec.resampled[i * S + s - 1];
-        if (Y.size() == 0) break;
-        const Eigen::Index a = rec.cand[i], b = rec.cand[i + s];
-        const double dur = rec.demo->time(b) - rec.demo->time(a);
-        for (size_t k = 0; k < K; ++k)
-          rec.scores[(i * S + s - 1) * K + k] =
-              raw_score(ctx, models[k], Y, static_cast<double>(b - a), dur);
-      }
-    }
-  }
-}
-
-double table_score(const Context& ctx, std::size_t r, std::size_t i, std::size_t span,
-                   std::size_t k) {
-  const auto S = static_cast<size_t>(ctx.options->max_span);
-  return ctx.recs[r].scores[(i * S + span - 1) * ctx.n_models + k];
+  const Eigen::Index a = rec.cand[i], b = rec.cand[i + span];
+  return raw_score(ctx, model, rec.resampled[i * S + span - 1], static_cast<double>(b - a),
+                   rec.demo->time(b) - rec.demo->time(a), offset, bound);
 }
 
 }  // namespace mpg::promp::segmentation_detail

@@ -20,8 +20,9 @@ struct Prepared {
   /// Per (candidate i, span s): the segment cand[i]..cand[i+s] at the M phases, M x D
   /// (empty when longer than max_duration); index i * max_span + s - 1.
   std::vector<Eigen::MatrixXd> resampled;
-  /// Per (candidate, span, primitive): the score of table_score, filled by fill_table.
-  mutable std::vector<double> scores;
+  /// Per (candidate i, span s), as `resampled`: the segment's Eq. 2 fit, so that an M-step
+  /// re-learns a primitive from cached weights (promp_from_fits) instead of refitting.
+  std::vector<DemoFit> fits;
 };
 
 /// Everything the EM reads: the prepared recordings and the constants of the likelihood.
@@ -32,7 +33,6 @@ struct Context {
   Eigen::VectorXd scale;     ///< per DOF: the spread of its positions (for features), units
   Eigen::VectorXd phases;    ///< the M evaluation phases z_m = m / (M - 1)
   int initial_segments = 0;  ///< segments of the initial (deep-minimum) segmentation
-  mutable std::size_t n_models = 0;
 };
 
 /// One primitive of the EM: its ProMP (Eq. 2-3) at the M phases, each DOF conditioned on its
@@ -47,6 +47,7 @@ struct Model {
   double log_norm = 0.0;           ///< sum over m >= 1, d of -ln(2 pi var) / 2
   double dur_mean = 1.0;           ///< s
   double dur_sd = 0.1;             ///< s
+  double dur_log_norm = 0.0;       ///< ln(dur_sd sqrt(2 pi)), the duration density's norm
   double log_pi = 0.0;             ///< ln of the share of segments
 };
 
@@ -59,20 +60,23 @@ Eigen::RowVectorXd interpolate(const Demonstration& demo, Eigen::Index a, Eigen:
 /// The samples a..b (inclusive) as a demonstration.
 Demonstration slice(const Demonstration& demo, Eigen::Index a, Eigen::Index b);
 
-/// Learns a model from its segments (learn_promp with options.learn); `share` is its pi.
-bool fit_model(const Context& ctx, const std::vector<Demonstration>& demos, double share,
-               Model& model, std::string& error);
+/// Learns a model from the Eq. 2 fits of its segments (promp_from_fits with options.learn, the
+/// numbers of learn_promp on the segments); `share` is its pi.
+void fit_model(const Context& ctx, const std::vector<const DemoFit*>& fits, double share,
+               Model& model);
 
 /// ln p of the segment a..b of recording r under `model`: (T / (M - 1)) sum_{m>=1} sum_d
 /// ln N(tau_zm,d; conditional mean, variance) for its T = b - a sample steps,
 /// plus the duration term and ln pi (with_prior). Resamples on the fly.
 double segment_score(const Context& ctx, const Model& model, std::size_t r, Eigen::Index a,
                      Eigen::Index b, bool with_prior);
-/// Fills every recording's score table for `models`.
-void fill_table(const Context& ctx, const std::vector<Model>& models);
-/// The tabled score of the segment from candidate i over `span` candidates under model k.
-double table_score(const Context& ctx, std::size_t r, std::size_t i, std::size_t span,
-                   std::size_t k);
+/// The score of segment_score (with the prior) of the candidate segment from candidate i over
+/// `span` candidates of recording r, or -inf as soon as `offset` + the score cannot exceed
+/// `bound`: the fit term only decreases as the phases are added, so the partial sum bounds it
+/// from above (exact pruning of the E-step's dynamic programme: a pruned segment would not have
+/// been chosen). With bound = -inf it is the full score.
+double bounded_score(const Context& ctx, const Model& model, std::size_t r, std::size_t i,
+                     std::size_t span, double offset, double bound);
 
 /// Names the labels, cuts the segments, learns the library with learn_library and computes the
 /// per-segment log-likelihoods.

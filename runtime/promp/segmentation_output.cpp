@@ -131,6 +131,44 @@ Expected<Segmentation> finish(const Context& ctx, const std::vector<Segment>& re
 
 }  // namespace segmentation_detail
 
+namespace {
+
+// The keys of the top-level object of valid JSON `text` with the byte offsets of their opening
+// quotes, in order. Keys with escapes are left out (they are then named without a position).
+std::vector<std::pair<std::string, size_t>> top_level_keys(std::string_view text) {
+  std::vector<std::pair<std::string, size_t>> keys;
+  int depth = 0;
+  bool expect_key = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '"') {
+      size_t end = i + 1;
+      bool escaped = false;
+      while (end < text.size() && text[end] != '"') {
+        if (text[end] == '\\') {
+          escaped = true;
+          ++end;
+        }
+        ++end;
+      }
+      if (depth == 1 && expect_key && !escaped)
+        keys.emplace_back(std::string(text.substr(i + 1, end - i - 1)), i);
+      expect_key = false;
+      i = end;
+    } else if (c == '{' || c == '[') {
+      ++depth;
+      expect_key = c == '{' && depth == 1;
+    } else if (c == '}' || c == ']') {
+      --depth;
+    } else if (c == ',' && depth == 1) {
+      expect_key = true;
+    }
+  }
+  return keys;
+}
+
+}  // namespace
+
 Expected<std::vector<NamedExample>> parse_segment_names(
     std::string_view json_text, std::string_view filename,
     const std::vector<std::string>& recording_sources) {
@@ -138,24 +176,28 @@ Expected<std::vector<NamedExample>> parse_segment_names(
   try {
     j = nlohmann::json::parse(json_text);
   } catch (const nlohmann::json::parse_error& e) {
-    // The byte offset of the error, as line and column.
     const size_t at = std::min(e.byte > 0 ? e.byte - 1 : 0, json_text.size());
-    const std::string_view head = json_text.substr(0, at);
-    const auto line = 1 + std::count(head.begin(), head.end(), '\n');
-    const size_t nl = head.rfind('\n');
-    const size_t col = nl == std::string_view::npos ? at + 1 : at - nl;
-    return make_error(fmt::format("{}:{}:{}: invalid JSON", filename, line, col));
+    return make_error(fmt::format("{}:{}: invalid JSON", filename, line_col(json_text, at)));
   }
   if (!j.is_object())
-    return make_error(
-        fmt::format("{}: expected an object {{\"NAME\": {{recording, t0, t1}}}}", filename));
+    return make_error(fmt::format("{}:{}: expected an object {{\"NAME\": {{recording, t0, t1}}}}",
+                                  filename,
+                                  line_col(json_text, json_text.find_first_not_of(" \t\r\n"))));
+  const std::vector<std::pair<std::string, size_t>> keys = top_level_keys(json_text);
   std::vector<NamedExample> out;
   for (const auto& item : j.items()) {
     // Named references, not a structured binding: clang's lambdas cannot capture one.
     const std::string& name = item.key();
     const nlohmann::json& v = item.value();
     auto bad = [&](const std::string& what) {
-      return make_error(fmt::format("{}: '{}': {}", filename, name, what));
+      // At the name's last occurrence as a key (nlohmann keeps the last of duplicates).
+      size_t at = std::string_view::npos;
+      for (const auto& [key, offset] : keys)
+        if (key == name) at = offset;
+      if (at == std::string_view::npos)
+        return make_error(fmt::format("{}: '{}': {}", filename, name, what));
+      return make_error(
+          fmt::format("{}:{}: '{}': {}", filename, line_col(json_text, at), name, what));
     };
     if (name.empty()) return bad("empty primitive name");
     if (!v.is_object() || !v.contains("recording") || !v.contains("t0") || !v.contains("t1"))

@@ -179,6 +179,7 @@ Expected<Segment> parse_segment_csv(std::string_view text, std::string_view file
       Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
           values.data(), T, D);
   seg.primitive = primitive.empty() ? primitive_name_from_path(filename) : primitive;
+  seg.last_line = last_line;
   if (seg.primitive.empty())
     return make_error(fmt::format("{}: cannot tell the primitive from the file name", filename));
   return seg;

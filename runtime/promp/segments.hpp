@@ -19,6 +19,7 @@ struct Segment {
   std::vector<std::string> dof_names;  ///< the header's DOF columns, in order
   Demonstration demo;                  ///< time (s) and T x D positions
   std::string source;                  ///< file name, for messages
+  int last_line = 0;  ///< 1-based line of the last sample row in `source`; 0 if not parsed
 };
 
 /// The primitive named by a file path: the stem without a trailing "_<digits>" (or "-<digits>"),

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
 # CLI tests of `mpgc segment` (tests/cli/, issue 28): bad recordings (ragged rows, NaN, time that
-# does not increase, a recording shorter than any primitive) exit 1 with a position and write
-# nothing; the outputs feed `mpgc induce`, whose grammar passes `mpgc check` and `mpgc run`.
+# does not increase, a recording shorter than any primitive, a bad names file) exit 1 with a
+# position and write nothing; the outputs feed `mpgc induce`, whose grammar passes `mpgc check` and `mpgc run`.
 # Usage: segment_cli.sh MPGC REPO_ROOT
 set -u
 MPGC=$1
@@ -23,9 +23,18 @@ bad nan "nan.csv:4:5: 'nan' is not a finite number"
 { head -4 "${REC[0]}"; echo "0.01,0,0,0,0,0,0,0,0"; } >"$T/backwards.csv"
 bad backwards "backwards.csv:5:1: time 0.01 does not increase"
 head -4 "${REC[0]}" >"$T/short.csv"
-bad short "short.csv: the recording lasts 0.079412 s (3 samples), shorter than the shortest primitive"
+bad short "short.csv:4:1: the recording lasts 0.079412 s (3 samples), shorter than the shortest primitive"
 expect_exit 1 "$MPGC" segment "${REC[@]}" -o "$T/out_names" --names "$T/missing.json"
 [ -e "$T/out_names" ] && fail "a missing names file wrote the output folder"
+printf '{\n  "grasp": {"recording": "turn_01.csv", "t0": 1},\n}\n' >"$T/names.json"
+expect_exit 1 "$MPGC" segment "${REC[@]}" -o "$T/out_names" --names "$T/names.json"
+grep -qF "names.json:3:1: invalid JSON" "$T/err" || fail "bad names JSON: $(cat "$T/err")"
+[ -e "$T/out_names" ] && fail "a bad names file wrote the output folder"
+printf '{"grasp": {"recording": "turn_01.csv", "t0": 2, "t1": 1}}\n' >"$T/names.json"
+expect_exit 1 "$MPGC" segment "${REC[@]}" -o "$T/out_names" --names "$T/names.json"
+grep -qF "names.json:1:2: 'grasp': need t0 < t1, got 2 and 1" "$T/err" ||
+  fail "bad names times: $(cat "$T/err")"
+[ -e "$T/out_names" ] && fail "a bad names file wrote the output folder"
 expect_exit 2 "$MPGC" segment "${REC[@]}"
 expect_exit 1 "$MPGC" segment "${REC[@]}" -o -
 

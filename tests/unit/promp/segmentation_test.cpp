@@ -8,6 +8,7 @@
 
 #include "runtime/promp/segmentation.hpp"
 #include "runtime/promp/synthesize.hpp"
+#include "util/threads.hpp"
 
 using namespace mpg::promp;
 
@@ -119,6 +120,18 @@ TEST_CASE("segmentation is deterministic for a seed", "[promp][segment]") {
   CHECK(segmentation_files(*a, in) == segmentation_files(*b, in));
 }
 
+TEST_CASE("segmentation gives the same bytes on one and on four threads", "[promp][segment]") {
+  const std::vector<Segment> in = inputs_of(recordings(0.002, 5, 1));
+  std::vector<std::pair<std::string, std::string>> files[2];
+  for (int run = 0; run < 2; ++run) {
+    const mpg::WorkerThreads threads(run == 0 ? 1 : 4);
+    auto seg = segment_recordings(in);
+    REQUIRE(seg.ok());
+    files[run] = segmentation_files(*seg, in);
+  }
+  CHECK(files[0] == files[1]);
+}
+
 TEST_CASE("user names pick primitives by an example segment", "[promp][segment]") {
   const auto recs = recordings(0.002, 11, 1);
   const std::vector<Segment> in = inputs_of(recs);
@@ -147,25 +160,34 @@ TEST_CASE("bad names files and recordings are errors", "[promp][segment]") {
   const std::vector<std::string> src = {"a.csv"};
   CHECK(parse_segment_names("{\"x\": ", "n.json", src).error() == "n.json:1:7: invalid JSON");
   CHECK(parse_segment_names(R"({"x": {"recording": "b.csv", "t0": 0, "t1": 1}})", "n.json", src)
-            .error() == "n.json: 'x': 'b.csv' is not a recording");
+            .error() == "n.json:1:2: 'x': 'b.csv' is not a recording");
   CHECK(
       parse_segment_names(R"({"x": {"recording": 0, "t0": 1, "t1": 1}})", "n.json", src).error() ==
-      "n.json: 'x': need t0 < t1, got 1 and 1");
+      "n.json:1:2: 'x': need t0 < t1, got 1 and 1");
   CHECK(
       parse_segment_names(R"({"x": {"recording": 3, "t0": 0, "t1": 1}})", "n.json", src).error() ==
-      "n.json: 'x': recording 3 out of range (0..0)");
+      "n.json:1:2: 'x': recording 3 out of range (0..0)");
+  // The position is the key's, on its own line and column (a second key on line 3, column 3).
+  CHECK(parse_segment_names("{\"a\": {\"recording\": 0, \"t0\": 0, \"t1\": 1},\n\n  \"b\": 7}",
+                            "n.json", src)
+            .error() ==
+        "n.json:3:3: 'b': expected {\"recording\": FILE or index, \"t0\": s, \"t1\": s}");
+  CHECK(parse_segment_names("  [1]", "n.json", src).error() ==
+        "n.json:1:3: expected an object {\"NAME\": {recording, t0, t1}}");
 
   std::vector<Segment> in = inputs_of(recordings(0.002, 5, 1));
   Segment short_one = in.front();
   short_one.source = "short.csv";
   short_one.demo.time = short_one.demo.time.head(11).eval();
   short_one.demo.positions = short_one.demo.positions.topRows(11).eval();
+  short_one.last_line = 12;  // as read from a file: a header, then 11 rows
   in.push_back(short_one);
   auto r = segment_recordings(in);
   REQUIRE_FALSE(r.ok());
-  CHECK(r.error() ==
-        "short.csv: the recording lasts 0.1 s (11 samples), shorter than the shortest primitive "
-        "(min duration 0.3 s)");
+  CHECK(
+      r.error() ==
+      "short.csv:12:1: the recording lasts 0.1 s (11 samples), shorter than the shortest primitive "
+      "(min duration 0.3 s)");
   in.pop_back();
   in.back().dof_names.back() = "gripper";
   r = segment_recordings(in);
