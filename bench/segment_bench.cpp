@@ -145,8 +145,9 @@ int speed(const std::vector<suite::Task>& tasks, const Args& args) {
   std::mt19937_64 rng(5);
   std::vector<promp::Segment> in;
   for (int r = 0; r < 10; ++r) {
-    std::vector<int> seq;
     const int count = static_cast<int>(std::lround(args.length));  // about 1 s per primitive
+    std::vector<int> seq;
+    seq.reserve(static_cast<size_t>(count));
     for (int i = 0; i < count; ++i) seq.push_back(static_cast<int>(rng() % lib.primitives.size()));
     in.push_back(promp::synthesize_recording(lib, seq, {}, rng).recording);
   }

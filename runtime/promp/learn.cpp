@@ -32,10 +32,10 @@ DemoFit fit_demonstration(const Demonstration& demo, const LearnOptions& options
 
 ProMP promp_from_fits(const std::string& name, const std::vector<const DemoFit*>& fits,
                       const LearnOptions& options) {
-  const Eigen::Index Dn = fits.front()->w.size(), n = options.basis.n;
-  const Eigen::Index D = Dn / n;
+  const Eigen::Index dn = fits.front()->w.size(), n = options.basis.n;
+  const Eigen::Index D = dn / n;
   const auto M = static_cast<Eigen::Index>(fits.size());
-  Eigen::MatrixXd W(Dn, M);  // column m: stacked weights of demonstration m
+  Eigen::MatrixXd W(dn, M);  // column m: stacked weights of demonstration m
   Eigen::VectorXd residual_ss = Eigen::VectorXd::Zero(D);
   Eigen::Index residual_count = 0;
   double duration_sum = 0.0;
@@ -54,9 +54,9 @@ ProMP promp_from_fits(const std::string& name, const std::vector<const DemoFit*>
   p.n_demos = static_cast<int>(M);
   p.mu_w = W.rowwise().mean();  // Eq. 3
   const Eigen::MatrixXd centred = W.colwise() - p.mu_w;
-  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(Dn, Dn);
+  Eigen::MatrixXd S = Eigen::MatrixXd::Zero(dn, dn);
   if (M > 1) S.noalias() = centred * centred.transpose() / static_cast<double>(M - 1);
-  const double kappa = std::max(options.sigma_w_shrinkage * S.trace() / static_cast<double>(Dn),
+  const double kappa = std::max(options.sigma_w_shrinkage * S.trace() / static_cast<double>(dn),
                                 options.sigma_w_floor);
   p.Sigma_w = S;
   p.Sigma_w.diagonal().array() += kappa;
