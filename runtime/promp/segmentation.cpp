@@ -184,15 +184,21 @@ std::vector<int> split_victims(const seg::Context& ctx, const Solution& s,
   return order;
 }
 
-// The cached Eq. 2 fit of segment i of recording r of `s` (a candidate segment: the EM's
-// boundaries are always candidates).
-const DemoFit& candidate_fit(const seg::Context& ctx, const Solution& s, size_t r, size_t i) {
+// The Eq. 2 fit of segment i of recording r of `s`. The EM's boundaries are always candidates:
+// a segment within max_span candidates (and max_duration) has its fit cached; a longer one (an
+// initial deep-minimum segment may span more) is fitted here, into `own`.
+const DemoFit& segment_fit(const seg::Context& ctx, const Solution& s, size_t r, size_t i,
+                           DemoFit& own) {
   const seg::Prepared& rec = ctx.recs[r];
   const auto first = std::lower_bound(rec.cand.begin(), rec.cand.end(), s.bounds[r][i]);
   const auto last = std::lower_bound(first, rec.cand.end(), s.bounds[r][i + 1]);
   const auto c = static_cast<size_t>(first - rec.cand.begin());
   const auto span = static_cast<size_t>(last - first);
-  return rec.fits[c * static_cast<size_t>(ctx.options->max_span) + span - 1];
+  const auto S = static_cast<size_t>(ctx.options->max_span);
+  if (span <= S && rec.fits[c * S + span - 1].samples > 0) return rec.fits[c * S + span - 1];
+  own = fit_demonstration(seg::slice(*rec.demo, s.bounds[r][i], s.bounds[r][i + 1]),
+                          ctx.options->learn);
+  return own;
 }
 
 // The M-step: one model per label from the segments of `s`. An empty label takes the segment
@@ -231,8 +237,11 @@ bool m_step(const seg::Context& ctx, Solution& s, int K, std::vector<seg::Model>
   }
   models.assign(static_cast<size_t>(K), {});
   parallel_for(static_cast<unsigned>(K), [&](unsigned k) {
+    std::vector<DemoFit> own(members[k].size());
     std::vector<const DemoFit*> fits;
-    for (auto [r, i] : members[k]) fits.push_back(&candidate_fit(ctx, s, r, i));
+    fits.reserve(members[k].size());
+    for (size_t j = 0; j < members[k].size(); ++j)
+      fits.push_back(&segment_fit(ctx, s, members[k][j].first, members[k][j].second, own[j]));
     seg::fit_model(ctx, fits, static_cast<double>(fits.size()) / s.segments, models[k]);
   });
   return true;
