@@ -18,7 +18,7 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND)
 endif()
 
 pybind11_add_module(mpg_python MODULE NO_EXTRAS src/module.cpp src/program.cpp src/induce.cpp src/promp.cpp
-                    src/run.cpp)
+                    src/run.cpp src/parse.cpp)
 set_target_properties(mpg_python PROPERTIES OUTPUT_NAME _mpg
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/mpg)
 target_link_libraries(mpg_python PRIVATE mpg::frontend mpg::stdlib mpg::runtime mpg::induce

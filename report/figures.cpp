@@ -191,7 +191,7 @@ Figure posterior_figure(const induce::InduceResult& result, induce::PriorKind pr
                chosen ? 2.2 : 1.0};
       double top = -INFINITY;
       for (const induce::TraceRow& r : result.chains[c].trace) {
-        if (!r.accepted || !r.valid) continue;
+        if (!r.accepted || !r.valid || r.phase != induce::TracePhase::Mcmc) continue;
         const double y =
             r.log_likelihood + (lik ? 0.0 : r.log_priors[static_cast<size_t>(order[panel])]);
         s.x.push_back(static_cast<double>(s.x.size()));

@@ -34,6 +34,12 @@ std::string json_num(double x) {
   return std::isfinite(x) ? num(x) : "null";
 }
 
+// The operator column: "initial" for row 0, "-" for the rows after the MCMC (TracePhase).
+std::string_view operator_name(const TraceRow& r) {
+  if (r.phase != induce::TracePhase::Mcmc) return "-";
+  return r.iteration == 0 ? "initial" : op_name(r.op);
+}
+
 }  // namespace
 
 std::string trace_csv(const InduceResult& result, PriorKind prior) {
@@ -41,14 +47,14 @@ std::string trace_csv(const InduceResult& result, PriorKind prior) {
   o << "chain,iteration,operator,valid,accepted,temperature,log_likelihood";
   for (std::size_t i = 0; i < kPriorCount; ++i)
     o << ",log_prior_" << prior_name(static_cast<PriorKind>(i));
-  o << ",log_posterior,current_log_posterior\n";
+  o << ",log_posterior,current_log_posterior,phase\n";
   for (const ChainResult& c : result.chains)
     for (const TraceRow& r : c.trace) {
-      o << r.chain << ',' << r.iteration << ',' << (r.iteration == 0 ? "initial" : op_name(r.op))
-        << ',' << int(r.valid) << ',' << int(r.accepted) << ',' << num(r.temperature) << ','
-        << num(r.log_likelihood);
+      o << r.chain << ',' << r.iteration << ',' << operator_name(r) << ',' << int(r.valid) << ','
+        << int(r.accepted) << ',' << num(r.temperature) << ',' << num(r.log_likelihood);
       for (double p : r.log_priors) o << ',' << num(p);
-      o << ',' << num(r.log_posterior) << ',' << num(r.current_log_posterior) << '\n';
+      o << ',' << num(r.log_posterior) << ',' << num(r.current_log_posterior) << ','
+        << induce::phase_name(r.phase) << '\n';
     }
   (void)prior;
   return o.str();
@@ -61,8 +67,7 @@ std::string trace_json(const InduceResult& result, PriorKind prior) {
   for (const ChainResult& c : result.chains)
     for (const TraceRow& r : c.trace) {
       o << (first ? "\n" : ",\n") << "  {\"chain\": " << r.chain
-        << ", \"iteration\": " << r.iteration << ", \"operator\": \""
-        << (r.iteration == 0 ? "initial" : op_name(r.op))
+        << ", \"iteration\": " << r.iteration << ", \"operator\": \"" << operator_name(r)
         << "\", \"valid\": " << (r.valid ? "true" : "false")
         << ", \"accepted\": " << (r.accepted ? "true" : "false")
         << ", \"temperature\": " << json_num(r.temperature)
@@ -71,7 +76,8 @@ std::string trace_json(const InduceResult& result, PriorKind prior) {
         o << (i ? ", " : "") << '"' << prior_name(static_cast<PriorKind>(i))
           << "\": " << json_num(r.log_priors[i]);
       o << "}, \"log_posterior\": " << json_num(r.log_posterior)
-        << ", \"current_log_posterior\": " << json_num(r.current_log_posterior) << "}";
+        << ", \"current_log_posterior\": " << json_num(r.current_log_posterior) << ", \"phase\": \""
+        << induce::phase_name(r.phase) << "\"}";
       first = false;
     }
   o << "\n]\n";

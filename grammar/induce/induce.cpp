@@ -302,6 +302,45 @@ std::vector<PolishResult> polish_candidates(const InductionProblem& problem,
   return out;
 }
 
+}  // namespace
+
+std::string_view phase_name(TracePhase phase) {
+  switch (phase) {
+    case TracePhase::Mcmc:
+      return "mcmc";
+    case TracePhase::Polish:
+      return "polish";
+    case TracePhase::Candidate:
+      return "candidate";
+    case TracePhase::Result:
+      return "result";
+  }
+  return "mcmc";
+}
+
+namespace {
+
+// A trace row of `chain` after its MCMC (TracePhase): `score` is the row's grammar's, `best`
+// and `best_score` the chain's best after the step.
+void trace_step(ChainResult& chain, const InduceOptions& options, TracePhase phase,
+                const Score& score, bool accepted, const CanonicalGrammar& best,
+                const Score& best_score) {
+  if (!options.trace || chain.trace.empty()) return;
+  TraceRow row;
+  row.chain = chain.trace.front().chain;
+  row.iteration = chain.trace.back().iteration + 1;
+  row.phase = phase;
+  row.valid = score.valid;
+  row.accepted = accepted;
+  row.temperature = std::numeric_limits<double>::quiet_NaN();
+  row.log_likelihood = score.log_likelihood;
+  row.log_priors = score.log_priors;
+  row.log_posterior = score.valid ? score.log_posterior(options.prior) : kNegInf;
+  row.current_log_posterior = best_score.valid ? best_score.log_posterior(options.prior) : kNegInf;
+  row.current_hash = best.hash;
+  chain.trace.push_back(row);
+}
+
 // The chain keeps a polished candidate that beats its own result by `better`. A candidate
 // polished under another scorer (shared by the chains, as the prior ignores η) is scored again
 // under the chain's own η when it wins, so every chain reports what polishing it alone gives.
@@ -316,13 +355,19 @@ void keep_better_candidates(const InductionProblem& problem, const InduceOptions
   for (const PolishResult& p : polished) {
     const double lp = p.score.log_posterior(options.prior);
     const TieKey key = tie_key(p.grammar.grammar, p.score, problem.relation, frames, options.tie);
-    if (!better(lp, key, best_lp, best_key, options.tie)) continue;
+    if (!better(lp, key, best_lp, best_key, options.tie)) {
+      trace_step(result, options, TracePhase::Candidate, p.score, false, result.best,
+                 result.best_score);
+      continue;
+    }
     best_lp = lp;
     best_key = key;
     result.polish_steps = p.steps;
     result.polish_budget_exhausted = p.budget_exhausted;
     result.best = p.grammar;
     result.best_score = shared ? scorer.score(p.grammar.grammar) : p.score;
+    trace_step(result, options, TracePhase::Candidate, result.best_score, true, result.best,
+               result.best_score);
   }
 }
 
@@ -490,6 +535,8 @@ ChainResult run_chain(const InductionProblem& problem, const InduceOptions& opti
       result.best = std::move(p.grammar);
       result.best_score = std::move(p.score);
     }
+    trace_step(result, options, TracePhase::Polish, result.best_score, p.score.valid, result.best,
+               result.best_score);
     if (options.generalise && problem.initial.rules.empty()) {
       const auto own = polish_candidates(problem, options, scorer, frames);
       keep_better_candidates(problem, options, scorer, frames, own, false, result);
@@ -580,6 +627,9 @@ InduceResult induce(const InductionProblem& given, const InduceOptions& options)
   out.best_dedup = dedup(out.best.grammar);
   if (!options.eta_R_grid.empty() && out.best_score.valid)
     out.best_score = scorer.score(out.best.grammar);
+  if (!options.cancelled())  // the reported grammar, as a row of the chain that found it
+    trace_step(out.chains[static_cast<std::size_t>(out.best_chain)], options, TracePhase::Result,
+               out.best_score, true, out.best, out.best_score);
   return out;
 }
 

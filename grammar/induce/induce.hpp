@@ -113,10 +113,23 @@ struct Schedule {
   [[nodiscard]] double at(int i, int n) const;
 };
 
-/// One trace row: one MCMC iteration of one chain.
+/// Which step of the search a trace row records.
+enum class TracePhase : std::uint8_t {
+  Mcmc,       ///< an MCMC iteration (iteration 0: the initial grammar)
+  Polish,     ///< the greedy polish of the chain's best grammar (one row: its result)
+  Candidate,  ///< one polished merged-automaton candidate (regular_candidates.hpp)
+  Result,     ///< the reported grammar (after the readable rewrite), in the chosen chain
+};
+/// "mcmc", "polish", "candidate" or "result".
+std::string_view phase_name(TracePhase phase);
+
+/// One trace row: one MCMC iteration of one chain, or one step after the chain (`phase`). The
+/// rows after the MCMC continue its iteration count, have no operator and a NaN temperature;
+/// `accepted` says that the row's grammar became the chain's best (Result: always).
 struct TraceRow {
   int chain = 0;
   int iteration = 0;
+  TracePhase phase = TracePhase::Mcmc;
   Op op = Op::Merge;
   bool valid = false;  ///< the proposal was a valid grammar generating D
   bool accepted = false;

@@ -47,28 +47,33 @@ Expected<void> apply_named_choices(const InduceSettings& s, InduceOptions& opt) 
 
 }  // namespace
 
-std::optional<OpWeights> parse_op_weights(const std::string& text) {
+Expected<OpWeights> parse_op_weights(const std::string& text) {
   OpWeights w;
   std::istringstream in(text);
   std::string item;
+  const std::string want = "op weights want merge=X,split=X,chunk=X,insert=X with X >= 0";
   while (std::getline(in, item, ',')) {
     const auto eq = item.find('=');
-    if (eq == std::string::npos) return std::nullopt;
+    if (eq == std::string::npos) return make_error(want + ": '" + item + "' has no '='");
     const std::string key = item.substr(0, eq);
+    const std::string value = item.substr(eq + 1);
     double v = 0;
+    std::size_t used = 0;
     try {
-      v = std::stod(item.substr(eq + 1));
+      v = std::stod(value, &used);
     } catch (...) {
-      return std::nullopt;
+      used = 0;
     }
-    if (v < 0 || !std::isfinite(v)) return std::nullopt;
+    if (used == 0 || used != value.size() || v < 0 || !std::isfinite(v))
+      return make_error(want + ": the weight of '" + key + "' is '" + value +
+                        "', not a finite number >= 0");
     bool found = false;
     for (Op op : kOps)
       if (op_name(op) == key) {
         w.eta[static_cast<int>(op)] = v;
         found = true;
       }
-    if (!found) return std::nullopt;
+    if (!found) return make_error(want + ": '" + key + "' is not an operator");
   }
   return w;
 }
@@ -91,7 +96,7 @@ Expected<InduceOptions> make_induce_options(const InduceSettings& s) {
   if (s.fixed_eta_rules) opt.eta_R_grid.clear();
   if (!s.op_weights.empty()) {
     auto w = parse_op_weights(s.op_weights);
-    if (!w) return make_error("op weights want merge=X,split=X,chunk=X,insert=X with X >= 0");
+    if (!w) return make_error(w.error());
     opt.proposal.weights = *w;
   }
   if (auto named = apply_named_choices(s, opt); !named) return make_error(named.error());

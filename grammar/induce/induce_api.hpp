@@ -17,9 +17,9 @@
 
 namespace mpg::induce {
 
-/// "merge=1,split=1,chunk=2,insert=2" → η_op (Eq. 16); nullopt for an unknown operator, a
-/// missing '=' or a weight that is negative or not finite.
-std::optional<OpWeights> parse_op_weights(const std::string& text);
+/// "merge=1,split=1,chunk=2,insert=2" → η_op (Eq. 16); the error names the item that is an
+/// unknown operator, lacks its '=' or has a weight that is negative or not a finite number.
+Expected<OpWeights> parse_op_weights(const std::string& text);
 
 /// Induction options by name, as `mpgc induce` takes them. Empty strings and nullopt keep the
 /// mode's value (the defaults, or paper_options() for mode "paper").

@@ -28,6 +28,87 @@ namespace mpg::python {
 
 namespace py = pybind11;
 
+/// Whatever Python passes (the binding checks it): the check function of Typed.
+inline int any_object(PyObject* /*object*/) {
+  return 1;
+}
+
+/// An argument of any Python type, shown in signatures and help() as `Spelling::text`, the type
+/// the stubs (mpg/__init__.pyi) give it, where pybind11 would show `handle`.
+template <class Spelling>
+class Typed : public py::object {
+ public:
+  PYBIND11_OBJECT_DEFAULT(Typed, py::object, any_object)
+};
+
+// The spellings of the arguments' types (typing's names, as pybind11 writes its own types).
+struct DemonstrationsSpelling {
+  static constexpr char text[] = "Union[str, os.PathLike, Sequence[Union[str, Sequence[str]]]]";
+};
+struct PathSpelling {
+  static constexpr char text[] = "Union[str, os.PathLike]";
+};
+struct OptionalPathSpelling {
+  static constexpr char text[] = "Optional[Union[str, os.PathLike]]";
+};
+struct LibrarySpelling {
+  static constexpr char text[] = "Union[mpg.promp.Library, str, os.PathLike, None]";
+};
+struct ArraySpelling {
+  static constexpr char text[] = "numpy.typing.ArrayLike";
+};
+struct OptionalArraySpelling {
+  static constexpr char text[] = "Optional[numpy.typing.ArrayLike]";
+};
+struct PointSpelling {
+  static constexpr char text[] = "Union[numpy.typing.ArrayLike, str, None]";
+};
+struct TargetsSpelling {
+  static constexpr char text[] =
+      "Optional[Mapping[str, Union[numpy.typing.ArrayLike, str, "
+      "Sequence[Union[numpy.typing.ArrayLike, str]]]]]";
+};
+struct ViapointsSpelling {
+  static constexpr char text[] = "Optional[Sequence[Union[numpy.typing.ArrayLike, str]]]";
+};
+struct ParamsSpelling {
+  static constexpr char text[] = "Optional[Mapping[str, Any]]";
+};
+struct NamesSpelling {
+  static constexpr char text[] = "Optional[Sequence[str]]";
+};
+struct CategoriesSpelling {
+  static constexpr char text[] = "Union[str, os.PathLike, Sequence[Mapping[str, Any]], None]";
+};
+struct RecordingsSpelling {
+  static constexpr char text[] = "Sequence[Union[str, os.PathLike, numpy.typing.ArrayLike]]";
+};
+struct IndicesSpelling {
+  static constexpr char text[] = "Optional[Sequence[int]]";
+};
+struct RateSpelling {
+  static constexpr char text[] = "Optional[float]";
+};
+struct OpWeightsSpelling {
+  static constexpr char text[] = "Union[str, Mapping[str, float]]";
+};
+using DemonstrationsArg = Typed<DemonstrationsSpelling>;
+using PathArg = Typed<PathSpelling>;
+using OptionalPathArg = Typed<OptionalPathSpelling>;
+using LibraryArg = Typed<LibrarySpelling>;
+using ArrayArg = Typed<ArraySpelling>;
+using OptionalArrayArg = Typed<OptionalArraySpelling>;
+using PointArg = Typed<PointSpelling>;
+using TargetsArg = Typed<TargetsSpelling>;
+using ViapointsArg = Typed<ViapointsSpelling>;
+using ParamsArg = Typed<ParamsSpelling>;
+using NamesArg = Typed<NamesSpelling>;
+using CategoriesArg = Typed<CategoriesSpelling>;
+using RecordingsArg = Typed<RecordingsSpelling>;
+using OpWeightsArg = Typed<OpWeightsSpelling>;
+using IndicesArg = Typed<IndicesSpelling>;
+using RateArg = Typed<RateSpelling>;
+
 /// A ProMP library and the file it came from (empty when learned in memory).
 struct LibraryHandle {
   promp::Library library;
@@ -87,6 +168,8 @@ auto run_interruptible(std::atomic<bool>& cancel, Work&& work) -> decltype(work(
 /// The text of the file at `path` (util/files.hpp's reader); raises mpg.FileNotFoundError when
 /// nothing is there, mpg.Error when it cannot be read.
 std::string read_input(const std::string& path);
+/// Raises what read_input raises for `path`, whose read failed with `error`.
+[[noreturn]] void raise_read_error(const std::string& path, const std::string& error);
 
 /// Raises ValueError(message) (bad arguments from Python).
 [[noreturn]] void raise_value_error(const std::string& message);
@@ -96,6 +179,14 @@ py::list diagnostic_tuples(const Diagnostics& diagnostics, const SourceManager& 
 /// Raises mpg.CompileError with the printed diagnostics and their tuples.
 [[noreturn]] void raise_compile_error(const Diagnostics& diagnostics, const SourceManager& sources);
 
+/// The file name that positions in demonstrations given as a list are reported in.
+inline constexpr const char* kListName = "<demonstrations>";
+/// The path of demonstrations given as a str or os.PathLike, nullopt for anything else (a list).
+/// A str that names no file but reads like terminals ("a b c") raises ValueError.
+std::optional<std::string> demonstrations_path(const py::handle& seqs);
+/// Demonstrations given as a list, one line each (see demonstrations_text); ValueError with the
+/// index of a bad one.
+std::string demonstrations_list_text(const py::handle& seqs);
 /// Text of a demonstrations file from Python: a path (str or os.PathLike) is read; a list of
 /// demonstrations (each a str of space-separated terminals or a list of str) becomes one line
 /// each. `name` is set to the file name the reader reports positions in.
@@ -124,11 +215,24 @@ Eigen::VectorXd to_vector(const py::handle& values, const std::string& what);
 py::array_t<double> to_numpy(const Eigen::MatrixXd& m);
 py::array_t<double> to_numpy(const Eigen::VectorXd& v);
 
+/// The names of the symbols of `s`.
+py::list symbol_names(const ir::SymbolTable& symbols, const ir::Sequence& s);
+
 // One registrar per part of the surface.
 void bind_program(py::module_& m);
+/// Program.parse, Program.parse_many and mpg.ParseResults (parse.cpp).
+void bind_parse(py::module_& m, py::class_<ProgramHandle, std::shared_ptr<ProgramHandle>>& program);
 void bind_induce(py::module_& m);
 void bind_promp(py::module_& m);
 void bind_segment(py::module_& m);  ///< mpg.segment (promp.cpp)
 void bind_run(py::module_& m);
 
 }  // namespace mpg::python
+
+namespace pybind11::detail {
+/// The name of a Typed argument in signatures.
+template <class Spelling>
+struct handle_type_name<mpg::python::Typed<Spelling>> {
+  static constexpr auto name = const_name(Spelling::text);
+};
+}  // namespace pybind11::detail

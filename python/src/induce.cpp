@@ -3,6 +3,7 @@
 // `mpgc induce`; a ProMP library becomes the connectivity relation (runtime/library_relation).
 // The report carries the trace as a dict of NumPy arrays.
 #include <cmath>
+#include <sstream>
 
 #include "frontend/frontend.hpp"
 #include "grammar/induce/induce_api.hpp"
@@ -36,9 +37,16 @@ py::dict trace_arrays(const induce::InduceResult& r) {
   d["chain"] = column<int>(rows, [](const induce::TraceRow& t) { return t.chain; });
   d["iteration"] = column<int>(rows, [](const induce::TraceRow& t) { return t.iteration; });
   py::list ops;
-  for (const induce::TraceRow& t : rows)
-    ops.append(t.iteration == 0 ? std::string("initial") : std::string(induce::op_name(t.op)));
+  py::list phases;
+  for (const induce::TraceRow& t : rows) {
+    const bool mcmc = t.phase == induce::TracePhase::Mcmc;
+    ops.append(!mcmc              ? std::string("-")
+               : t.iteration == 0 ? std::string("initial")
+                                  : std::string(induce::op_name(t.op)));
+    phases.append(std::string(induce::phase_name(t.phase)));
+  }
   d["operator"] = py::module_::import("numpy").attr("array")(ops);
+  d["phase"] = py::module_::import("numpy").attr("array")(phases);
   d["valid"] = column<bool>(rows, [](const induce::TraceRow& t) { return t.valid; });
   d["accepted"] = column<bool>(rows, [](const induce::TraceRow& t) { return t.accepted; });
   d["temperature"] = column<double>(rows, [](const induce::TraceRow& t) { return t.temperature; });
@@ -90,6 +98,32 @@ py::dict report(const induce::InduceResult& r, const induce::InduceOptions& opt,
   d["unmatched"] = unmatched;
   d["trace"] = trace_arrays(r);
   return d;
+}
+
+/// op_weights as the CLI's text: a str as it is, a mapping {"merge": 2, ...} as "merge=2,...";
+/// induce::parse_op_weights then checks the operator names and the weights.
+std::string op_weights_text(const py::handle& weights) {
+  if (py::isinstance<py::str>(weights)) return weights.cast<std::string>();
+  if (!py::isinstance<py::dict>(weights))
+    raise_value_error(
+        "op_weights: expected a str such as 'merge=1,chunk=2' or a dict such as "
+        "{'merge': 1, 'chunk': 2}, got " +
+        std::string(py::str(weights.get_type().attr("__name__"))));
+  std::string text;
+  for (const auto& [key, value] : weights.cast<py::dict>()) {
+    const std::string k = py::str(key);
+    if (!py::isinstance<py::str>(key) || k.find_first_of(",=") != std::string::npos)
+      raise_value_error("op_weights: " + std::string(py::repr(key)) +
+                        " is not an operator (merge, split, chunk, insert)");
+    if (!py::isinstance<py::float_>(value) && !py::isinstance<py::int_>(value))
+      raise_value_error("op_weights: the weight of '" + k + "' is " + std::string(py::repr(value)) +
+                        ", not a number");
+    std::ostringstream x;
+    x.precision(17);
+    x << value.cast<double>();
+    text += (text.empty() ? "" : ",") + k + "=" + x.str();
+  }
+  return text;
 }
 
 std::shared_ptr<LibraryHandle> library_of(const py::handle& library) {
@@ -184,20 +218,21 @@ py::tuple induce(const py::handle& seqs, const py::handle& library, const induce
 void bind_induce(py::module_& m) {
   m.def(
       "induce",
-      [](const py::handle& seqs, const py::handle& library, int iterations, std::uint64_t seed,
-         std::optional<int> chains, std::optional<std::string> prior,
+      [](const DemonstrationsArg& seqs, const LibraryArg& library, int iterations,
+         std::uint64_t seed, std::optional<int> chains, std::optional<std::string> prior,
          std::optional<double> eta_rules, double eta_productions, double eta_length,
-         std::string op_weights, std::string mode, std::string chunk, std::string schedule,
+         const OpWeightsArg& op_weights, std::string mode, std::string chunk, std::string schedule,
          std::optional<double> t0, std::optional<double> t_end, std::optional<double> decay,
          bool hastings, bool polish, bool generalise, bool frames, std::string tie_break,
-         bool trace, const std::string& name, const py::dict& keywords, py::handle library_path,
-         bool allow_unknown, int threads, int digits, bool drop_outliers) {
+         bool trace, const std::string& name, const py::dict& keywords,
+         const OptionalPathArg& library_path, bool allow_unknown, int threads, int digits,
+         bool drop_outliers) {
         induce::InduceSettings s;
         s.mode = std::move(mode);
         s.prior = std::move(prior);
         s.eta = {eta_rules.value_or(5.0), eta_productions, eta_length};
         s.fixed_eta_rules = eta_rules.has_value();
-        s.op_weights = std::move(op_weights);
+        s.op_weights = op_weights_text(op_weights);
         s.chunk = std::move(chunk);
         s.schedule = std::move(schedule);
         s.tie_break = std::move(tie_break);

@@ -25,13 +25,17 @@ void raise_error(const std::string& message) {
   raise_with(exceptions().error, message, {});
 }
 
+void raise_read_error(const std::string& path, const std::string& error) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) raise_with(exceptions().file_not_found, error, {});
+  raise_error(error);
+}
+
 std::string read_input(const std::string& path) {
   std::string error;
   auto text = read_file(path, error);
   if (text) return std::move(*text);
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) raise_with(exceptions().file_not_found, error, {});
-  raise_error(error);
+  raise_read_error(path, error);
 }
 
 py::object to_python(const nlohmann::json& value) {
@@ -122,22 +126,23 @@ std::string demonstration_line(const py::handle& item, std::size_t index) {
 
 }  // namespace
 
-std::string demonstrations_text(const py::handle& seqs, std::string& name) {
-  if (py::isinstance<py::str>(seqs) || py::hasattr(seqs, "__fspath__")) {
-    name = path_string(seqs);
-    std::error_code ec;
-    // A string is a path; one that names no file but reads like terminals was meant as text.
-    if (py::isinstance<py::str>(seqs) && name.find_first_of(" \t\n") != std::string::npos &&
-        !std::filesystem::exists(name, ec))
-      raise_value_error("demonstrations: the string '" + name +
-                        "' is read as a path, and no such file exists; for demonstrations as "
-                        "text, pass a list of them: ['" +
-                        name + "']");
-    return read_input(name);
-  }
+std::optional<std::string> demonstrations_path(const py::handle& seqs) {
+  if (!py::isinstance<py::str>(seqs) && !py::hasattr(seqs, "__fspath__")) return std::nullopt;
+  std::string name = path_string(seqs);
+  std::error_code ec;
+  // A string is a path; one that names no file but reads like terminals was meant as text.
+  if (py::isinstance<py::str>(seqs) && name.find_first_of(" \t\n") != std::string::npos &&
+      !std::filesystem::exists(name, ec))
+    raise_value_error("demonstrations: the string '" + name +
+                      "' is read as a path, and no such file exists; for demonstrations as "
+                      "text, pass a list of them: ['" +
+                      name + "']");
+  return name;
+}
+
+std::string demonstrations_list_text(const py::handle& seqs) {
   if (!py::isinstance<py::sequence>(seqs))
     raise_value_error("demonstrations: expected a path or a list of sequences");
-  name = "<demonstrations>";
   std::string text;
   std::size_t i = 0;
   for (const py::handle item : seqs) {
@@ -151,6 +156,15 @@ std::string demonstrations_text(const py::handle& seqs, std::string& name) {
     text += line + "\n";
   }
   return text;
+}
+
+std::string demonstrations_text(const py::handle& seqs, std::string& name) {
+  if (auto path = demonstrations_path(seqs)) {
+    name = *path;
+    return read_input(name);
+  }
+  name = kListName;
+  return demonstrations_list_text(seqs);
 }
 
 ir::Demonstrations read_demos(const py::handle& seqs, SourceManager& sources,

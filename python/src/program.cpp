@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // mpg.compile and mpg.Program (python/): the front end, the printers and the PCFG engine
-// (parse, sample, fit, score) over a compiled program. Long calls run without the GIL.
+// (sample, fit, score; parse.cpp parses) over a compiled program. Long calls run without the GIL.
 #include <cmath>
 #include <filesystem>
-#include <map>
 
 #include "frontend/frontend.hpp"
 #include "grammar/compiled_grammar.hpp"
@@ -59,7 +58,7 @@ Handle compile_text_handle(std::string name, std::string text, std::string path,
   return h;
 }
 
-Handle compile_source(const py::handle& source, bool renormalize, bool warnings_as_errors) {
+Handle compile_source(const PathArg& source, bool renormalize, bool warnings_as_errors) {
   if (names_a_file(source)) {
     std::string path = path_string(source);
     std::string text = read_input(path);
@@ -96,75 +95,6 @@ grammar::CompiledGrammar engine(const ProgramHandle& h) {
   return std::move(*c);
 }
 
-py::list symbol_names(const ir::SymbolTable& symbols, const ir::Sequence& s) {
-  py::list out;
-  for (ir::SymbolId id : s) out.append(symbols.name(id));
-  return out;
-}
-
-py::dict parse_tree_dict(const grammar::CompiledGrammar& g, const grammar::ParseTree& tree,
-                         std::uint32_t node) {
-  const grammar::ParseTree::Node& n = tree.nodes[node];
-  py::dict d;
-  d["symbol"] = g.symbols().name(n.symbol);
-  d["begin"] = n.begin;
-  d["end"] = n.end;
-  if (n.production != grammar::kNone) {
-    d["rule"] = g.ref(n.production).rule;
-    d["alternative"] = g.ref(n.production).alternative;
-    d["probability"] = g.prob(n.production);
-    py::list kids;
-    for (std::uint32_t c : tree.children(node)) kids.append(parse_tree_dict(g, tree, c));
-    d["children"] = kids;
-  }
-  return d;
-}
-
-py::dict parse_demos(const ProgramHandle& h, const py::handle& seqs, bool trees, int threads,
-                     bool allow_unknown) {
-  SourceManager sources = h.sources;
-  // With allow_unknown, a word that is no symbol of the grammar is interned beyond its table:
-  // the parser fails that demonstration at the word, the others parse.
-  ir::SymbolTable symbols = h.program.symbols;
-  const ir::Demonstrations demos =
-      allow_unknown ? read_demos(seqs, sources, symbols, ir::UnknownWords::intern)
-                    : read_demos(seqs, sources, h.program.symbols);
-  const grammar::CompiledGrammar g = engine(h);
-  const grammar::Corpus corpus = grammar::Corpus::from(demos.sequences);
-  grammar::CorpusScore scored;
-  {
-    py::gil_scoped_release release;
-    const WorkerThreads workers(threads);
-    scored = grammar::score(g, corpus, {.trees = trees});
-  }
-  std::map<grammar::Sequence, std::size_t> slot;
-  for (std::size_t i = 0; i < corpus.sequences.size(); ++i) slot[corpus.sequences[i]] = i;
-  py::list per;
-  bool all_ok = true;
-  for (const ir::Sequence& s : demos.sequences) {
-    const grammar::ParseResult& r = scored.results[slot.at(s)];
-    py::dict d;
-    d["terminals"] = symbol_names(symbols, s);
-    d["ok"] = r.ok;
-    d["log_likelihood"] = r.log_prob;
-    d["viterbi_log_likelihood"] = r.viterbi_log_prob;
-    d["parses"] = r.parse_count;
-    d["parses_saturated"] = r.parse_count == UINT64_MAX;
-    d["fail_position"] = r.ok ? py::object(py::none()) : py::object(py::int_(r.fail_position));
-    d["tree"] = r.tree ? py::object(parse_tree_dict(g, *r.tree, 0)) : py::object(py::none());
-    all_ok = all_ok && r.ok;
-    per.append(d);
-  }
-  py::dict out;
-  out["grammar"] = h.program.name;
-  out["demonstrations"] = demos.sequences.size();
-  out["distinct"] = corpus.distinct();
-  out["ok"] = all_ok;
-  out["log_likelihood"] = scored.log_likelihood;
-  out["sequences"] = per;
-  return out;
-}
-
 py::list sample_sequences(const ProgramHandle& h, std::size_t n, std::uint64_t seed,
                           std::uint32_t max_depth) {
   const grammar::CompiledGrammar g = engine(h);
@@ -179,7 +109,7 @@ py::list sample_sequences(const ProgramHandle& h, std::size_t n, std::uint64_t s
   return out;
 }
 
-Handle fit_program(const ProgramHandle& h, const py::handle& seqs, double tolerance,
+Handle fit_program(const ProgramHandle& h, const DemonstrationsArg& seqs, double tolerance,
                    int max_iterations, double floor, int threads) {
   if (max_iterations < 1) raise_value_error("max_iterations must be at least 1");
   if (!(floor >= 1e-300 && floor <= 0.5)) raise_value_error("floor must be in [1e-300, 0.5]");
@@ -199,8 +129,9 @@ Handle fit_program(const ProgramHandle& h, const py::handle& seqs, double tolera
   return out;
 }
 
-py::dict score_demos(const ProgramHandle& h, const py::handle& seqs, const std::string& prior,
-                     bool fit, double eta_rules, double eta_productions, double eta_length) {
+py::dict score_demos(const ProgramHandle& h, const DemonstrationsArg& seqs,
+                     const std::string& prior, bool fit, double eta_rules, double eta_productions,
+                     double eta_length) {
   auto kind = induce::parse_prior(prior);
   if (!kind) raise_value_error("unknown prior '" + prior + "'");
   SourceManager sources = h.sources;
@@ -215,7 +146,7 @@ py::dict score_demos(const ProgramHandle& h, const py::handle& seqs, const std::
   return to_python(induce::score_summary(**s, *kind, fit)).cast<py::dict>();
 }
 
-py::list read_demonstrations(const py::handle& path) {
+py::list read_demonstrations(const PathArg& path) {
   SourceManager sources;
   ir::SymbolTable symbols;
   const ir::Demonstrations d = read_demos(path, sources, symbols, ir::UnknownWords::intern);
@@ -235,6 +166,12 @@ py::list symbols_of(const ProgramHandle& h, bool terminal) {
 
 }  // namespace
 
+py::list symbol_names(const ir::SymbolTable& symbols, const ir::Sequence& s) {
+  py::list out;
+  for (ir::SymbolId id : s) out.append(symbols.name(id));
+  return out;
+}
+
 void bind_program(py::module_& m) {
   py::class_<ProgramHandle, Handle> program(
       m, "Program", "A compiled .mpg program (immutable). Made by mpg.compile or mpg.induce.");
@@ -250,11 +187,7 @@ void bind_program(py::module_& m) {
           "path", [](const ProgramHandle& h) { return h.path; },
           "The file it was compiled from ('' for text).")
       .def_property_readonly(
-          "library",
-          [](const ProgramHandle& h) -> py::object {
-            if (!h.program.library) return py::none();
-            return py::str(*h.program.library);
-          },
+          "library", [](const ProgramHandle& h) { return h.program.library; },
           "The `library \"…\"` path as written, or None.")
       .def_property_readonly(
           "terminals", [](const ProgramHandle& h) { return symbols_of(h, true); },
@@ -285,14 +218,6 @@ void bind_program(py::module_& m) {
       .def(
           "to_dot", [](const ProgramHandle& h) { return ir::print_dot(h.program); },
           "The grammar as a Graphviz digraph.")
-      .def("parse", &parse_demos, py::arg("seqs"), py::arg("trees") = false, py::arg("threads") = 0,
-           py::arg("allow_unknown") = false,
-           "Parses demonstrations (a path or a list of sequences): per demonstration the "
-           "log-likelihood and Viterbi log-likelihood (nats), the number of parses, the failing "
-           "position and, with trees=True, the Viterbi tree as nested dicts; and the total "
-           "ln p(D|G). The same numbers as `mpgc parse --json`. A word that is not a terminal of "
-           "the grammar raises mpg.CompileError at the word; with allow_unknown=True only its "
-           "demonstration fails (ok False, log-likelihood -inf, fail_position at the word).")
       .def("sample", &sample_sequences, py::arg("n") = 10, py::arg("seed") = 0,
            py::arg("max_depth") = 10000,
            "n terminal sequences drawn from the PCFG (same seed, same sequences as `mpgc sample`).")
@@ -305,6 +230,7 @@ void bind_program(py::module_& m) {
            "ln p(D|G), ln p(G) and the log posterior (nats) under a prior (`mpgc score --json`).")
       .def("__repr__",
            [](const ProgramHandle& h) { return "<mpg.Program '" + h.program.name + "'>"; });
+  bind_parse(m, program);
   m.def("compile", &compile_source, py::arg("source"), py::arg("renormalize") = false,
         py::arg("warnings_as_errors") = false,
         "Compiles .mpg text, or the file a path names, into a Program. Raises mpg.CompileError "

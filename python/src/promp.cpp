@@ -62,7 +62,7 @@ std::vector<promp::Category> categories_of(const py::handle& categories,
 }
 
 Lib learn(const py::dict& segments, const std::vector<std::string>& dofs, int basis,
-          const std::string& basis_kind, const py::handle& categories) {
+          const std::string& basis_kind, const CategoriesArg& categories) {
   if (dofs.empty()) raise_value_error("dofs: at least one DOF name");
   if (basis < 1 || basis > 10000) raise_value_error("basis must be in [1, 10000]");
   auto kind = promp::basis_kind_from_name(basis_kind);
@@ -90,7 +90,9 @@ Lib learn(const py::dict& segments, const std::vector<std::string>& dofs, int ba
 }
 
 /// Recordings: paths of CSV files (read_segment_csv), or (T, 1 + D) arrays with `dofs`.
-std::vector<promp::Segment> recordings_of(const py::sequence& recordings, const py::handle& dofs) {
+std::vector<promp::Segment> recordings_of(const py::handle& recordings, const py::handle& dofs) {
+  if (!py::isinstance<py::sequence>(recordings) || py::isinstance<py::str>(recordings))
+    raise_value_error("recordings: expected a list of CSV paths or arrays");
   std::vector<promp::Segment> out;
   std::size_t i = 0;
   for (const py::handle r : recordings) {
@@ -109,9 +111,10 @@ std::vector<promp::Segment> recordings_of(const py::sequence& recordings, const 
   return out;
 }
 
-py::dict segment(const py::sequence& recordings, const py::handle& dofs, const py::handle& output,
-                 const py::handle& categories, const py::handle& names, std::uint64_t seed,
-                 int basis, const std::string& basis_kind, int k_min, int k_max) {
+py::dict segment(const RecordingsArg& recordings, const NamesArg& dofs,
+                 const OptionalPathArg& output, const CategoriesArg& categories,
+                 const OptionalPathArg& names, std::uint64_t seed, int basis,
+                 const std::string& basis_kind, int k_min, int k_max) {
   const std::vector<promp::Segment> recs = recordings_of(recordings, dofs);
   auto kind = promp::basis_kind_from_name(basis_kind);
   if (!kind) raise_value_error("basis_kind must be rbf or von_mises");
@@ -162,7 +165,7 @@ py::dict segment(const py::sequence& recordings, const py::handle& dofs, const p
                   py::arg("recordings") = per_recording);
 }
 
-void save(LibraryHandle& h, const py::handle& path, int digits) {
+void save(LibraryHandle& h, const PathArg& path, int digits) {
   if (digits < 6 || digits > 17) raise_value_error("digits must be in [6, 17]");
   const std::string p = path_string(path);
   std::string error;
@@ -183,7 +186,7 @@ Eigen::VectorXd phases_of(const py::handle& phases) {
   return z;
 }
 
-py::array_t<double> covariances(const promp::ProMP& p, const py::handle& phases) {
+py::array_t<double> covariances(const promp::ProMP& p, const ArrayArg& phases) {
   const Eigen::VectorXd z = phases_of(phases);
   py::array_t<double> out(
       {z.size(), static_cast<Eigen::Index>(p.n_dofs), static_cast<Eigen::Index>(p.n_dofs)});
@@ -197,7 +200,7 @@ py::array_t<double> covariances(const promp::ProMP& p, const py::handle& phases)
 }
 
 py::array_t<double> sample_promp(const promp::ProMP& p, int n, std::uint64_t seed,
-                                 const py::handle& phases, bool noise) {
+                                 const OptionalArrayArg& phases, bool noise) {
   if (n < 1) raise_value_error("n must be at least 1");
   const Eigen::VectorXd z = phases.is_none() ? promp::linspace_phases(101) : phases_of(phases);
   std::mt19937_64 rng(seed);
@@ -212,8 +215,8 @@ py::array_t<double> sample_promp(const promp::ProMP& p, int n, std::uint64_t see
   return out;
 }
 
-promp::ProMP condition_promp(const promp::ProMP& p, double phase, const py::handle& point,
-                             const py::handle& sigma, const py::handle& dofs) {
+promp::ProMP condition_promp(const promp::ProMP& p, double phase, const ArrayArg& point,
+                             const OptionalArrayArg& sigma, const IndicesArg& dofs) {
   promp::ViaPoint via;
   via.z = phase;
   via.y = to_vector(point, "point");
@@ -232,7 +235,7 @@ promp::ProMP condition_promp(const promp::ProMP& p, double phase, const py::hand
   return std::move(*c);
 }
 
-py::dict library_connectivity(const LibraryHandle& h, const py::handle& seqs, double alpha,
+py::dict library_connectivity(const LibraryHandle& h, const DemonstrationsArg& seqs, double alpha,
                               double n_std) {
   if (!(alpha > 0) || !(n_std > 0)) raise_value_error("alpha and n_std must be > 0");
   std::string name;
@@ -291,7 +294,7 @@ void bind_promp_class(py::module_& m) {
           "Observation noise Sigma_obs, shape (D, D).")
       .def(
           "mean",
-          [](const promp::ProMP& p, const py::handle& phases) {
+          [](const promp::ProMP& p, const ArrayArg& phases) {
             return to_numpy(promp::mean_trajectory(p, phases_of(phases)));
           },
           py::arg("phases"),
@@ -338,8 +341,9 @@ void bind_promp(py::module_& m) {
   bind_promp_class(m);
   py::class_<LibraryHandle, Lib>(m, "Library",
                                  "A ProMP library: primitives over the same DOFs, with categories.")
-      .def_static("load", &load_library, py::arg("path"),
-                  "Reads a library file (docs/promp-library.md).")
+      .def_static(
+          "load", [](const PathArg& path) { return load_library(path); }, py::arg("path"),
+          "Reads a library file (docs/promp-library.md).")
       .def(py::pickle(
           [](const LibraryHandle& h) {
             // 17 significant digits: every double reads back to itself.

@@ -320,12 +320,12 @@ void bind_run(py::module_& m) {
       py::object(m.attr("Program")));
   program.def(
       "run",
-      [](const ProgramHandle& h, const py::handle& library, const py::handle& start,
-         const py::handle& targets, const py::handle& viapoints, const py::handle& params,
+      [](const ProgramHandle& h, const LibraryArg& library, const PointArg& start,
+         const TargetsArg& targets, const ViapointsArg& viapoints, const ParamsArg& params,
          std::uint64_t seed, double dt, double n_std, bool free_end, int max_depth,
          std::uint64_t max_steps, std::uint64_t max_open, bool best, bool strict, double speed,
-         const py::handle& start_velocity, const py::handle& start_acceleration,
-         const std::string& current, const std::vector<std::string>& done, const py::handle& rate,
+         const OptionalArrayArg& start_velocity, const OptionalArrayArg& start_acceleration,
+         const std::string& current, const std::vector<std::string>& done, const RateArg& rate,
          const std::string& joints, const std::string& limits, bool fit_limits,
          bool joint_trajectory) {
         if (!rate.is_none() && !(rate.cast<double>() > 0)) raise_value_error("rate must be > 0");
@@ -381,11 +381,11 @@ void bind_run(py::module_& m) {
       "on an error (`mpgc run`).");
   program.def(
       "run_many",
-      [](const ProgramHandle& h, const std::vector<std::uint64_t>& seeds, const py::handle& library,
-         const py::handle& start, const py::handle& targets, const py::handle& viapoints,
-         const py::handle& params, double dt, double n_std, bool free_end, int max_depth,
+      [](const ProgramHandle& h, const std::vector<std::uint64_t>& seeds, const LibraryArg& library,
+         const PointArg& start, const TargetsArg& targets, const ViapointsArg& viapoints,
+         const ParamsArg& params, double dt, double n_std, bool free_end, int max_depth,
          std::uint64_t max_steps, std::uint64_t max_open, bool best, bool strict, double speed,
-         const py::handle& start_velocity, const py::handle& start_acceleration,
+         const OptionalArrayArg& start_velocity, const OptionalArrayArg& start_acceleration,
          const std::string& current, const std::vector<std::string>& done) {
         const RunSettings settings =
             run_settings(dt, n_std, free_end, max_depth, max_steps, max_open, best, strict, speed);

@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # mpg.induce against mpgc induce on the tic-tac-toe demonstrations: the same grammar, the same
 # scores and the same trace (as NumPy arrays and as the CLI's CSV).
+import re
 import subprocess
 import sys
 
@@ -29,7 +30,9 @@ def test_induce_matches_cli(tictactoe, tmp_path):
     assert report["log_priors"] == theirs["log_priors"]
     csv = np.genfromtxt(trace, delimiter=",", names=True, dtype=None, encoding="utf-8")
     t = report["trace"]
-    assert len(t["chain"]) == len(csv) == 2 * (30 + 1)
+    assert len(t["chain"]) == len(csv)
+    assert (t["phase"] == "mcmc").sum() == 2 * (30 + 1)
+    assert list(t["phase"]) == list(csv["phase"])
     assert np.array_equal(t["chain"], csv["chain"])
     assert np.array_equal(t["iteration"], csv["iteration"])
     assert list(t["operator"]) == list(csv["operator"])
@@ -181,3 +184,78 @@ def test_to_json_makes_reports_json_ready(tictactoe):
     assert ready["trace"]["log_posterior"][0] == report["trace"]["log_posterior"][0]
     assert len(ready["trace"]["chain"]) == len(report["trace"]["chain"])
     assert mpg.to_json({"x": [float("-inf"), np.float64(2.5)]}) == {"x": [None, 2.5]}
+
+
+def test_the_trace_follows_the_polish_and_the_candidates_to_the_result(tictactoe):
+    # Rows after the MCMC (phase polish, candidate, result) trace what raises the posterior
+    # beyond the chains' best, so the trace ends at the reported grammar.
+    _, report = mpg.induce(tictactoe / "demos.txt", **SMALL)
+    t = report["trace"]
+    phase = t["phase"]
+    assert (phase == "mcmc").sum() == report["proposals"] + report["chains"]
+    result = np.flatnonzero(phase == "result")
+    # The last row of the chosen chain (the rows are chain-major).
+    assert len(result) == 1
+    assert result[0] == np.flatnonzero(t["chain"] == report["best_chain"])[-1]
+    assert t["log_posterior"][result[0]] == report["log_posterior"]
+    assert t["log_likelihood"][result[0]] == report["log_likelihood"]
+    for c in range(report["chains"]):
+        rows = np.flatnonzero(t["chain"] == c)
+        mcmc = rows[phase[rows] == "mcmc"]
+        after = rows[(phase[rows] == "polish") | (phase[rows] == "candidate")]
+        assert (phase[rows] == "polish").sum() == 1
+        assert (phase[rows] == "candidate").sum() >= 1
+        # The rows continue the chain's iterations and their operator is "-".
+        assert list(t["iteration"][after]) == list(range(31, 31 + len(after)))
+        assert set(t["operator"][after]) == {"-"}
+        # The chain's best after each step: the best accepted posterior so far, never lower.
+        best = np.nanmax(t["log_posterior"][mcmc][t["accepted"][mcmc]])
+        for k in after:
+            if t["accepted"][k]:
+                assert t["log_posterior"][k] >= best - 1e-9
+                best = t["log_posterior"][k]
+            assert t["current_log_posterior"][k] == pytest.approx(best, abs=1e-9)
+
+
+def test_op_weights_as_a_dict_or_the_cli_string(tictactoe):
+    demos = tictactoe / "demos.txt"
+    only_chunk = {"merge": 0, "split": 0, "chunk": 1.0, "insert": 0}
+    a = mpg.induce(demos, op_weights=only_chunk, **SMALL)
+    b = mpg.induce(demos, op_weights="merge=0,split=0,chunk=1,insert=0", **SMALL)
+    assert a[0].format() == b[0].format()
+    ops = a[1]["trace"]["operator"]
+    assert list(ops) == list(b[1]["trace"]["operator"])
+    mcmc = (a[1]["trace"]["phase"] == "mcmc") & (a[1]["trace"]["iteration"] > 0)
+    assert mcmc.sum() > 0 and set(ops[mcmc]) == {"chunk"}  # only chunk has a weight
+    for bad, message in (({"mrege": 1}, "'mrege' is not an operator"),
+                         ({"merge": "2"}, "the weight of 'merge' is '2', not a number"),
+                         ({"merge": -1}, "the weight of 'merge' is '-1'"),
+                         ({1: 2}, "1 is not an operator"),
+                         ("merge=1,bogus=2", "'bogus' is not an operator"),
+                         ("merge=2x", "the weight of 'merge' is '2x'"),
+                         (3, "expected a str such as")):
+        with pytest.raises(ValueError, match=re.escape(message)):
+            mpg.induce(demos, op_weights=bad, **SMALL)
+
+
+def test_a_misspelt_keyword_names_the_closest_parameter(tictactoe):
+    demos = tictactoe / "demos.txt"
+    with pytest.raises(TypeError) as caught:
+        mpg.induce(demos, seeed=3)
+    assert str(caught.value) == "induce(): unknown keyword argument 'seeed'; did you mean 'seed'?"
+    program = mpg.compile(tictactoe / "tictactoe.mpg")
+    with pytest.raises(TypeError, match=r"^Program.parse\(\): unknown keyword argument 'tree'; "
+                                        r"did you mean 'trees'\?$"):
+        program.parse(demos, tree=True)
+    library = mpg.promp.Library.load(tictactoe / "tictactoe.promp.json")
+    with pytest.raises(TypeError, match=r"^promp.ProMP.mean\(\): .*'phase'; did you mean 'phases'"):
+        library["home"].mean(phase=[0.0])
+    with pytest.raises(TypeError, match=r"^promp.Library.load\(\): .*'pth'; did you mean 'path'"):
+        mpg.promp.Library.load(pth="x")
+    with pytest.raises(TypeError, match=r"'zzz'; its arguments are source, renormalize, "
+                                        r"warnings_as_errors$"):
+        mpg.compile("grammar g", zzz=1)
+    # Spelt right, the calls work, and a wrong type still gets pybind11's own TypeError.
+    assert program.parse(demos, trees=False)["ok"]
+    with pytest.raises(TypeError, match="incompatible function arguments"):
+        program.sample(n="many")

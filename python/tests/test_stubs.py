@@ -84,3 +84,38 @@ def test_every_function_and_class_has_a_docstring():
             obj = getattr(module, name)
             if callable(obj):
                 assert (obj.__doc__ or "").strip(), name
+
+
+def callables():
+    """Every public function and method of mpg and mpg.promp, with its qualified name."""
+    for module, prefix in ((mpg, ""), (mpg.promp, "promp.")):
+        for name in public(module):
+            obj = getattr(module, name)
+            if inspect.isclass(obj) and not issubclass(obj, BaseException):
+                for member in public(obj):
+                    attr = getattr(obj, member)
+                    if callable(attr) and not isinstance(inspect.getattr_static(obj, member),
+                                                         property):
+                        yield f"{prefix}{name}.{member}", attr
+            elif callable(obj) and not inspect.isclass(obj):
+                yield prefix + name, obj
+
+
+def test_signatures_name_the_types():
+    # help() shows each parameter's type as the stubs spell it, never pybind11's `handle`.
+    seen = 0
+    for name, fn in callables():
+        if fn is mpg.to_json:  # written in Python: it takes any value
+            continue
+        signature = inspect.signature(fn)
+        for p in signature.parameters.values():
+            if p.name == "self":
+                continue
+            assert p.annotation is not inspect.Parameter.empty, (name, p.name)
+            assert re.search(r"\b(handle|object)\b", repr(p.annotation)) is None, (name, p)
+        seen += 1
+    assert seen > 20
+    text = str(inspect.signature(mpg.induce))
+    assert "seqs: Union[str, os.PathLike, Sequence[Union[str, Sequence[str]]]]" in text
+    assert "op_weights: Union[str, Mapping[str, float]] = ''" in text
+    assert "library: Union[mpg.promp.Library, str, os.PathLike, None] = None" in text

@@ -53,10 +53,13 @@ expect_exit 0 "$MPGC" check "$T/ttt.mpg"
 # --- the paper mode's schedule in the trace: T_i = 0.99^i, whatever --iterations --------------
 expect_exit 0 "$MPGC" induce --demos $EX/demos.txt -o "$T/p.mpg" --mode paper --iterations 50 \
   --trace "$T/p.csv"
-awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "temperature") col = i; next }
-         { t = 0.99 ^ (NR > 2 ? NR - 3 : 0); d = $col - t; if (d > 1e-9 || d < -1e-9) bad = 1 }
-         END { exit bad || !col || NR != 52 }' "$T/p.csv" ||
-  fail "the paper mode's trace temperatures are not 0.99^i"
+awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) { if ($i == "temperature") col = i
+                                               if ($i == "phase") ph = i }; next }
+         $ph != "mcmc" { after[$ph]++; next }
+         { t = 0.99 ^ (n > 0 ? n - 1 : 0); ++n; d = $col - t; if (d > 1e-9 || d < -1e-9) bad = 1 }
+         END { exit bad || !col || !ph || n != 51 || after["result"] != 1 || after["polish"] }' \
+  "$T/p.csv" ||
+  fail "the paper mode's trace temperatures are not 0.99^i (51 MCMC rows, one result row)"
 
 # --- score: Table 2's posterior (closed form in tests/unit/induce/closed_form_test.cpp) ----------
 expect_exit 0 "$MPGC" score $EX/table2.mpg --demos $EX/demos.txt --fit --prior grammar-poisson --json
