@@ -5,6 +5,7 @@
 
 #include "ir/printer_sugar.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -51,10 +52,10 @@ Expected<OpWeights> parse_op_weights(const std::string& text) {
   OpWeights w;
   std::istringstream in(text);
   std::string item;
-  const std::string want = "op weights want merge=X,split=X,chunk=X,insert=X with X >= 0";
+  constexpr const char* kWant = "op weights want merge=X,split=X,chunk=X,insert=X with X >= 0";
   while (std::getline(in, item, ',')) {
     const auto eq = item.find('=');
-    if (eq == std::string::npos) return make_error(want + ": '" + item + "' has no '='");
+    if (eq == std::string::npos) return make_error(fmt::format("{}: '{}' has no '='", kWant, item));
     const std::string key = item.substr(0, eq);
     const std::string value = item.substr(eq + 1);
     double v = 0;
@@ -65,15 +66,15 @@ Expected<OpWeights> parse_op_weights(const std::string& text) {
       used = 0;
     }
     if (used == 0 || used != value.size() || v < 0 || !std::isfinite(v))
-      return make_error(want + ": the weight of '" + key + "' is '" + value +
-                        "', not a finite number >= 0");
+      return make_error(fmt::format("{}: the weight of '{}' is '{}', not a finite number >= 0",
+                                    kWant, key, value));
     bool found = false;
     for (Op op : kOps)
       if (op_name(op) == key) {
         w.eta[static_cast<int>(op)] = v;
         found = true;
       }
-    if (!found) return make_error(want + ": '" + key + "' is not an operator");
+    if (!found) return make_error(fmt::format("{}: '{}' is not an operator", kWant, key));
   }
   return w;
 }

@@ -33,7 +33,7 @@ inline int any_object(PyObject* /*object*/) {
   return 1;
 }
 
-/// An argument of any Python type, shown in signatures and help() as `Spelling::text`, the type
+/// An argument of any Python type, shown in signatures and help() as `Spelling::kText`, the type
 /// the stubs (mpg/__init__.pyi) give it, where pybind11 would show `handle`.
 template <class Spelling>
 class Typed : public py::object {
@@ -43,54 +43,54 @@ class Typed : public py::object {
 
 // The spellings of the arguments' types (typing's names, as pybind11 writes its own types).
 struct DemonstrationsSpelling {
-  static constexpr char text[] = "Union[str, os.PathLike, Sequence[Union[str, Sequence[str]]]]";
+  static constexpr char kText[] = "Union[str, os.PathLike, Sequence[Union[str, Sequence[str]]]]";
 };
 struct PathSpelling {
-  static constexpr char text[] = "Union[str, os.PathLike]";
+  static constexpr char kText[] = "Union[str, os.PathLike]";
 };
 struct OptionalPathSpelling {
-  static constexpr char text[] = "Optional[Union[str, os.PathLike]]";
+  static constexpr char kText[] = "Optional[Union[str, os.PathLike]]";
 };
 struct LibrarySpelling {
-  static constexpr char text[] = "Union[mpg.promp.Library, str, os.PathLike, None]";
+  static constexpr char kText[] = "Union[mpg.promp.Library, str, os.PathLike, None]";
 };
 struct ArraySpelling {
-  static constexpr char text[] = "numpy.typing.ArrayLike";
+  static constexpr char kText[] = "numpy.typing.ArrayLike";
 };
 struct OptionalArraySpelling {
-  static constexpr char text[] = "Optional[numpy.typing.ArrayLike]";
+  static constexpr char kText[] = "Optional[numpy.typing.ArrayLike]";
 };
 struct PointSpelling {
-  static constexpr char text[] = "Union[numpy.typing.ArrayLike, str, None]";
+  static constexpr char kText[] = "Union[numpy.typing.ArrayLike, str, None]";
 };
 struct TargetsSpelling {
-  static constexpr char text[] =
+  static constexpr char kText[] =
       "Optional[Mapping[str, Union[numpy.typing.ArrayLike, str, "
       "Sequence[Union[numpy.typing.ArrayLike, str]]]]]";
 };
 struct ViapointsSpelling {
-  static constexpr char text[] = "Optional[Sequence[Union[numpy.typing.ArrayLike, str]]]";
+  static constexpr char kText[] = "Optional[Sequence[Union[numpy.typing.ArrayLike, str]]]";
 };
 struct ParamsSpelling {
-  static constexpr char text[] = "Optional[Mapping[str, Any]]";
+  static constexpr char kText[] = "Optional[Mapping[str, Any]]";
 };
 struct NamesSpelling {
-  static constexpr char text[] = "Optional[Sequence[str]]";
+  static constexpr char kText[] = "Optional[Sequence[str]]";
 };
 struct CategoriesSpelling {
-  static constexpr char text[] = "Union[str, os.PathLike, Sequence[Mapping[str, Any]], None]";
+  static constexpr char kText[] = "Union[str, os.PathLike, Sequence[Mapping[str, Any]], None]";
 };
 struct RecordingsSpelling {
-  static constexpr char text[] = "Sequence[Union[str, os.PathLike, numpy.typing.ArrayLike]]";
+  static constexpr char kText[] = "Sequence[Union[str, os.PathLike, numpy.typing.ArrayLike]]";
 };
 struct IndicesSpelling {
-  static constexpr char text[] = "Optional[Sequence[int]]";
+  static constexpr char kText[] = "Optional[Sequence[int]]";
 };
 struct RateSpelling {
-  static constexpr char text[] = "Optional[float]";
+  static constexpr char kText[] = "Optional[float]";
 };
 struct OpWeightsSpelling {
-  static constexpr char text[] = "Union[str, Mapping[str, float]]";
+  static constexpr char kText[] = "Union[str, Mapping[str, float]]";
 };
 using DemonstrationsArg = Typed<DemonstrationsSpelling>;
 using PathArg = Typed<PathSpelling>;
@@ -233,6 +233,7 @@ namespace pybind11::detail {
 /// The name of a Typed argument in signatures.
 template <class Spelling>
 struct handle_type_name<mpg::python::Typed<Spelling>> {
-  static constexpr auto name = const_name(Spelling::text);
+  // NOLINTNEXTLINE(readability-identifier-naming): the member pybind11 reads
+  static constexpr auto name = const_name(Spelling::kText);
 };
 }  // namespace pybind11::detail
