@@ -2,7 +2,6 @@
 // The ProMP library file (runtime/promp/): validation, versioned JSON parsing and writing.
 // nlohmann::json stays inside this file; its exceptions never cross the library boundary.
 #include "runtime/promp/library.hpp"
-#include "util/files.hpp"
 
 #include <fmt/format.h>
 #include <Eigen/Cholesky>
@@ -11,6 +10,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
+
+#include "util/files.hpp"
 
 namespace mpg::promp {
 

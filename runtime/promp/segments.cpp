@@ -2,7 +2,6 @@
 // Recorded segments (runtime/promp/): CSV reading/writing with positioned errors, and learning
 // a library from a set of segments.
 #include "runtime/promp/segments.hpp"
-#include "util/files.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -10,7 +9,10 @@
 #include <charconv>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <set>
+
+#include "util/files.hpp"
 
 namespace mpg::promp {
 
@@ -59,17 +61,152 @@ std::vector<Field> split_fields(std::string_view line) {
 
 }  // namespace
 
+namespace {
+
+/// The state of one CSV's parse: the header's columns, then the rows' samples.
+class SegmentCsvParser {
+ public:
+  explicit SegmentCsvParser(std::string_view filename) : filename_(filename) {
+    seg_.source = std::string(filename);
+  }
+
+  /// One non-blank, non-comment line (`line_no` 1-based); the error at its position.
+  std::optional<Error> line(std::string_view line, int line_no) {
+    const std::vector<Field> fields = split_fields(line);
+    if (!have_header_) return header(fields, line_no);
+    if (fields.size() != n_fields_) {
+      const int col =
+          fields.size() > n_fields_ ? fields[n_fields_].column : static_cast<int>(line.size()) + 1;
+      return make_error(fmt::format("{}:{}:{}: ragged row: {} fields, the header has {}", filename_,
+                                    line_no, col, fields.size(), n_fields_));
+    }
+    last_line_ = line_no;
+    for (size_t i = 0; i < fields.size(); ++i)
+      if (auto e = field(fields[i], static_cast<int>(i), line_no)) return e;
+    for (int c : dof_cols_) {
+      double v = 0.0;
+      const Field& f = fields[static_cast<size_t>(c)];
+      const char* first = f.text.data();
+      if (*first == '+') ++first;
+      std::from_chars(first, f.text.data() + f.text.size(), v);
+      values_.push_back(v);
+    }
+    return std::nullopt;
+  }
+
+  /// The segment, once every line is read.
+  Expected<Segment> finish() {
+    if (!have_header_) return make_error(fmt::format("{}: empty file (no header)", filename_));
+    if (times_.size() < 2) {
+      return make_error(fmt::format("{}:{}:1: {} sample(s); a segment needs at least 2", filename_,
+                                    std::max(last_line_, 1), times_.size()));
+    }
+    const auto T = static_cast<Eigen::Index>(times_.size());
+    const auto D = static_cast<Eigen::Index>(dof_cols_.size());
+    seg_.demo.time = Eigen::Map<const Eigen::VectorXd>(times_.data(), T);
+    seg_.demo.positions =
+        Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+            values_.data(), T, D);
+    seg_.primitive = primitive_.empty() ? primitive_name_from_path(filename_) : primitive_;
+    seg_.last_line = last_line_;
+    if (seg_.primitive.empty())
+      return make_error(fmt::format("{}: cannot tell the primitive from the file name", filename_));
+    return std::move(seg_);
+  }
+
+ private:
+  // The header: `time` (or `t`), an optional `primitive`, and one column per DOF.
+  std::optional<Error> header(const std::vector<Field>& fields, int line_no) {
+    have_header_ = true;
+    n_fields_ = fields.size();
+    std::set<std::string_view> seen;
+    for (size_t i = 0; i < fields.size(); ++i) {
+      const Field& f = fields[i];
+      if (f.text.empty()) {
+        return make_error(
+            fmt::format("{}:{}:{}: empty column name in the header", filename_, line_no, f.column));
+      }
+      if (!seen.insert(f.text).second) {
+        return make_error(
+            fmt::format("{}:{}:{}: duplicate column '{}'", filename_, line_no, f.column, f.text));
+      }
+      if (f.text == "time" || f.text == "t") {
+        time_col_ = static_cast<int>(i);
+      } else if (f.text == "primitive") {
+        prim_col_ = static_cast<int>(i);
+      } else {
+        dof_cols_.push_back(static_cast<int>(i));
+        seg_.dof_names.emplace_back(f.text);
+      }
+    }
+    if (time_col_ < 0)
+      return make_error(
+          fmt::format("{}:{}:1: the header has no 'time' column", filename_, line_no));
+    if (dof_cols_.empty()) {
+      return make_error(
+          fmt::format("{}:{}:1: the header has no DOF columns (zero DOFs)", filename_, line_no));
+    }
+    return std::nullopt;
+  }
+
+  // One field of a row: the primitive's name (the same in every row), else a finite number,
+  // the time increasing.
+  std::optional<Error> field(const Field& f, int column, int line_no) {
+    if (column == prim_col_) {
+      if (primitive_.empty()) {
+        primitive_ = std::string(f.text);
+        if (primitive_.empty()) {
+          return make_error(
+              fmt::format("{}:{}:{}: empty primitive name", filename_, line_no, f.column));
+        }
+      } else if (f.text != primitive_) {
+        return make_error(
+            fmt::format("{}:{}:{}: primitive '{}' differs from '{}' in earlier rows "
+                        "(one segment per file)",
+                        filename_, line_no, f.column, f.text, primitive_));
+      }
+      return std::nullopt;
+    }
+    double v = 0.0;
+    const char* first = f.text.data();
+    const char* last = first + f.text.size();
+    if (!f.text.empty() && *first == '+') ++first;
+    auto [ptr, ec] = std::from_chars(first, last, v);
+    if (f.text.empty() || ec != std::errc() || ptr != last) {
+      return make_error(
+          fmt::format("{}:{}:{}: '{}' is not a number", filename_, line_no, f.column, f.text));
+    }
+    if (!std::isfinite(v)) {
+      return make_error(fmt::format("{}:{}:{}: '{}' is not a finite number", filename_, line_no,
+                                    f.column, f.text));
+    }
+    if (column == time_col_) {
+      if (!times_.empty() && !(v > times_.back())) {
+        return make_error(fmt::format("{}:{}:{}: time {} does not increase (previous {})",
+                                      filename_, line_no, f.column, v, times_.back()));
+      }
+      times_.push_back(v);
+    }
+    return std::nullopt;
+  }
+
+  std::string_view filename_;
+  Segment seg_;
+  int time_col_ = -1, prim_col_ = -1;
+  std::vector<int> dof_cols_;
+  size_t n_fields_ = 0;
+  bool have_header_ = false;
+  std::vector<double> times_;
+  std::vector<double> values_;  ///< row-major T x D
+  std::string primitive_;
+  int last_line_ = 0;
+};
+
+}  // namespace
+
 Expected<Segment> parse_segment_csv(std::string_view text, std::string_view filename) {
-  Segment seg;
-  seg.source = std::string(filename);
-  int time_col = -1, prim_col = -1;
-  std::vector<int> dof_cols;
-  size_t n_fields = 0;
-  bool have_header = false;
-  std::vector<double> times;
-  std::vector<double> values;  // row-major T x D
-  std::string primitive;
-  int line_no = 0, last_line = 0;
+  SegmentCsvParser parser(filename);
+  int line_no = 0;
   size_t pos = 0;
   while (pos < text.size()) {
     size_t end = text.find('\n', pos);
@@ -79,110 +216,9 @@ Expected<Segment> parse_segment_csv(std::string_view text, std::string_view file
     pos = end + 1;
     ++line_no;
     if (trim(line).empty() || trim(line).front() == '#') continue;
-    const std::vector<Field> fields = split_fields(line);
-    if (!have_header) {
-      have_header = true;
-      n_fields = fields.size();
-      std::set<std::string_view> seen;
-      for (size_t i = 0; i < fields.size(); ++i) {
-        const Field& f = fields[i];
-        if (f.text.empty()) {
-          return make_error(fmt::format("{}:{}:{}: empty column name in the header", filename,
-                                        line_no, f.column));
-        }
-        if (!seen.insert(f.text).second) {
-          return make_error(
-              fmt::format("{}:{}:{}: duplicate column '{}'", filename, line_no, f.column, f.text));
-        }
-        if (f.text == "time" || f.text == "t") {
-          time_col = static_cast<int>(i);
-        } else if (f.text == "primitive") {
-          prim_col = static_cast<int>(i);
-        } else {
-          dof_cols.push_back(static_cast<int>(i));
-          seg.dof_names.emplace_back(f.text);
-        }
-      }
-      if (time_col < 0) {
-        return make_error(
-            fmt::format("{}:{}:1: the header has no 'time' column", filename, line_no));
-      }
-      if (dof_cols.empty()) {
-        return make_error(
-            fmt::format("{}:{}:1: the header has no DOF columns (zero DOFs)", filename, line_no));
-      }
-      continue;
-    }
-    if (fields.size() != n_fields) {
-      const int col =
-          fields.size() > n_fields ? fields[n_fields].column : static_cast<int>(line.size()) + 1;
-      return make_error(fmt::format("{}:{}:{}: ragged row: {} fields, the header has {}", filename,
-                                    line_no, col, fields.size(), n_fields));
-    }
-    last_line = line_no;
-    for (size_t i = 0; i < fields.size(); ++i) {
-      const Field& f = fields[i];
-      if (static_cast<int>(i) == prim_col) {
-        if (primitive.empty()) {
-          primitive = std::string(f.text);
-          if (primitive.empty()) {
-            return make_error(
-                fmt::format("{}:{}:{}: empty primitive name", filename, line_no, f.column));
-          }
-        } else if (f.text != primitive) {
-          return make_error(
-              fmt::format("{}:{}:{}: primitive '{}' differs from '{}' in earlier rows "
-                          "(one segment per file)",
-                          filename, line_no, f.column, f.text, primitive));
-        }
-        continue;
-      }
-      double v = 0.0;
-      const char* first = f.text.data();
-      const char* last = first + f.text.size();
-      if (!f.text.empty() && *first == '+') ++first;
-      auto [ptr, ec] = std::from_chars(first, last, v);
-      if (f.text.empty() || ec != std::errc() || ptr != last) {
-        return make_error(
-            fmt::format("{}:{}:{}: '{}' is not a number", filename, line_no, f.column, f.text));
-      }
-      if (!std::isfinite(v)) {
-        return make_error(fmt::format("{}:{}:{}: '{}' is not a finite number", filename, line_no,
-                                      f.column, f.text));
-      }
-      if (static_cast<int>(i) == time_col) {
-        if (!times.empty() && !(v > times.back())) {
-          return make_error(fmt::format("{}:{}:{}: time {} does not increase (previous {})",
-                                        filename, line_no, f.column, v, times.back()));
-        }
-        times.push_back(v);
-      }
-    }
-    for (int c : dof_cols) {
-      double v = 0.0;
-      const Field& f = fields[static_cast<size_t>(c)];
-      const char* first = f.text.data();
-      if (*first == '+') ++first;
-      std::from_chars(first, f.text.data() + f.text.size(), v);
-      values.push_back(v);
-    }
+    if (auto e = parser.line(line, line_no)) return std::move(*e);
   }
-  if (!have_header) return make_error(fmt::format("{}: empty file (no header)", filename));
-  if (times.size() < 2) {
-    return make_error(fmt::format("{}:{}:1: {} sample(s); a segment needs at least 2", filename,
-                                  std::max(last_line, 1), times.size()));
-  }
-  const auto T = static_cast<Eigen::Index>(times.size());
-  const auto D = static_cast<Eigen::Index>(dof_cols.size());
-  seg.demo.time = Eigen::Map<const Eigen::VectorXd>(times.data(), T);
-  seg.demo.positions =
-      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-          values.data(), T, D);
-  seg.primitive = primitive.empty() ? primitive_name_from_path(filename) : primitive;
-  seg.last_line = last_line;
-  if (seg.primitive.empty())
-    return make_error(fmt::format("{}: cannot tell the primitive from the file name", filename));
-  return seg;
+  return parser.finish();
 }
 
 Expected<Segment> read_segment_csv(const std::string& path) {
