@@ -18,12 +18,32 @@ namespace {
 /// a result), bytes.
 constexpr std::size_t kWorkerStackBytes = 8u << 20;
 
+std::string stack_error(std::size_t stack, int max_depth) {
+  return fmt::format(
+      "cannot start a thread with a {} MiB stack for the depth budget {}: lower it (--max-depth, "
+      "max_depth=)",
+      stack >> 20, max_depth);
+}
+
 }  // namespace
 
 bool run_batch_in_slots(std::size_t count, int max_depth, int threads,
                         const std::function<void(std::size_t)>& evaluate,
                         const std::function<void(std::size_t)>& deliver, std::string& error) {
   const std::size_t stack = evaluation_stack_bytes(max_depth) + kWorkerStackBytes;
+  if (count <= 1) {
+    // One run needs no pool: it runs here, or on one thread of the stack it needs, which ends
+    // with it. A pool's workers would outlive the call with their stacks (Program.run called
+    // in a loop grew the RSS by 8.8 MB in 1,000 calls on a loaded machine).
+    const bool started = run_on_stack(stack, [&] {
+      for (std::size_t k = 0; k < count; ++k) {
+        evaluate(k);
+        deliver(k);
+      }
+    });
+    if (!started) error = stack_error(stack, max_depth);
+    return started;
+  }
   tbb::global_control worker_stack(tbb::global_control::thread_stack_size, stack);
   const WorkerThreads workers(threads);  // after the stack size, which they start with
   std::size_t next = 0;
@@ -44,11 +64,7 @@ bool run_batch_in_slots(std::size_t count, int max_depth, int threads,
             tbb::make_filter<std::size_t, std::size_t>(tbb::filter_mode::parallel, run) &
             tbb::make_filter<std::size_t, void>(tbb::filter_mode::serial_in_order, deliver));
   });
-  if (!started)
-    error = fmt::format(
-        "cannot start a thread with a {} MiB stack for the depth budget {}: lower it (--max-depth, "
-        "max_depth=)",
-        stack >> 20, max_depth);
+  if (!started) error = stack_error(stack, max_depth);
   return started;
 }
 

@@ -25,8 +25,9 @@ bool run_batch_in_slots(std::size_t count, int max_depth, int threads,
 /// up to `threads` threads (0: all cores), and `deliver(result)` in the order of k as they end,
 /// so what is delivered does not depend on `threads`. The batch runs on a thread, and TBB
 /// workers, whose stack fits a run with depth budget `max_depth`, so runtime::run starts no
-/// thread of its own per run. At most kBatchSlots results are held at once. Returns false, with
-/// `error` saying why, when that thread cannot be started; nothing was evaluated then.
+/// thread of its own per run; a batch of one runs without a pool. At most kBatchSlots results are
+/// held at once. Returns false, with `error` saying why, when that thread cannot be started;
+/// nothing was evaluated then.
 template <class Result, class Evaluate, class Deliver>
 bool run_batch(std::size_t count, int max_depth, int threads, Evaluate&& evaluate,
                Deliver&& deliver, std::string& error) {

@@ -423,66 +423,86 @@ void prefer_folded_runs(const InductionProblem& problem, const InduceOptions& op
   out.best_score = p->score;
 }
 
-}  // namespace
+/// One chain of the search (run_chain): its RNG, scorer, posterior cache, current state and
+/// best so far.
+class Chain {
+ public:
+  Chain(const InductionProblem& problem, const InduceOptions& options, int chain)
+      : problem_(problem),
+        options_(options),
+        chain_(chain),
+        rng_(chain_seed(options.seed, chain)),
+        scorer_(problem, chain_eta(options, chain)),
+        alphabet_(problem.alphabet.size()),
+        frames_(frequent_frames(problem.corpus, alphabet_)),
+        cache_(options.cache_bytes) {}
 
-ChainResult run_chain(const InductionProblem& problem, const InduceOptions& options, int chain) {
-  ChainResult result;
-  grammar::Rng rng(chain_seed(options.seed, chain));
-  Scorer scorer(problem, chain_eta(options, chain));
-  const std::size_t alphabet = problem.alphabet.size();
-  const OpWeights& w = options.proposal.weights;
-  const Frames frames = frequent_frames(problem.corpus, alphabet);
-  const Frames* chunk_frames = options.proposal.frames ? &frames : nullptr;
-  PosteriorCache cache(options.cache_bytes);
-  auto lookup = [&](const CanonicalGrammar& c) -> std::shared_ptr<const Entry> {
-    if (auto hit = cache.find(c.hash)) return hit;
-    auto entry = std::make_shared<Entry>();
-    entry->score = scorer.score(c.grammar);
-    if (entry->score.valid)
-      entry->domains = compute_domains(c.grammar, problem.relation, options.proposal,
-                                       entry->score.usage, chunk_frames);
-    entry->bytes = entry_bytes(*entry);
-    cache.insert(c.hash, entry);
-    return entry;
-  };
-  CanonicalGrammar cur = canonicalize(
-      problem.initial.rules.empty() ? initial_grammar(problem.corpus) : problem.initial);
-  std::shared_ptr<const Entry> ce = lookup(cur);
-  result.best = cur;
-  result.best_score = ce->score;
-  if (!ce->score.valid) return result;
-  double cur_lp = ce->score.log_posterior(options.prior);
-  double best_lp = cur_lp;
-  TieKey best_key = tie_key(cur.grammar, ce->score, problem.relation, frames, options.tie);
-  if (options.trace) {  // row 0: the initial grammar (index 0 of Fig. 8)
-    TraceRow row;
-    row.chain = chain;
-    row.valid = row.accepted = true;
-    row.temperature = options.schedule.at(0, options.iterations);
-    row.log_likelihood = ce->score.log_likelihood;
-    row.log_priors = ce->score.log_priors;
-    row.log_posterior = row.current_log_posterior = cur_lp;
-    row.current_hash = cur.hash;
-    result.trace.push_back(row);
+  ChainResult run() {
+    cur_ = canonicalize(problem_.initial.rules.empty() ? initial_grammar(problem_.corpus)
+                                                       : problem_.initial);
+    ce_ = lookup(cur_);
+    result_.best = cur_;
+    result_.best_score = ce_->score;
+    if (!ce_->score.valid) return std::move(result_);
+    cur_lp_ = ce_->score.log_posterior(options_.prior);
+    best_lp_ = cur_lp_;
+    best_key_ = tie_key(cur_.grammar, ce_->score, problem_.relation, frames_, options_.tie);
+    if (options_.trace) trace_initial();
+    const int n = options_.iterations;
+    for (int i = 0; i < n && !options_.cancelled(); ++i)
+      if (!iterate(i, n)) break;
+    result_.chain_log_posterior = best_lp_;
+    polish_best();
+    return std::move(result_);
   }
-  const int n = options.iterations;
-  for (int i = 0; i < n && !options.cancelled(); ++i) {
-    ++result.iterations;
+
+ private:
+  // The cached score and move domains of a state, computed on a miss.
+  std::shared_ptr<const Entry> lookup(const CanonicalGrammar& c) {
+    if (auto hit = cache_.find(c.hash)) return hit;
+    auto entry = std::make_shared<Entry>();
+    entry->score = scorer_.score(c.grammar);
+    if (entry->score.valid)
+      entry->domains =
+          compute_domains(c.grammar, problem_.relation, options_.proposal, entry->score.usage,
+                          options_.proposal.frames ? &frames_ : nullptr);
+    entry->bytes = entry_bytes(*entry);
+    cache_.insert(c.hash, entry);
+    return entry;
+  }
+
+  // Row 0 of the trace: the initial grammar (index 0 of Fig. 8).
+  void trace_initial() {
     TraceRow row;
-    row.chain = chain;
+    row.chain = chain_;
+    row.valid = row.accepted = true;
+    row.temperature = options_.schedule.at(0, options_.iterations);
+    row.log_likelihood = ce_->score.log_likelihood;
+    row.log_priors = ce_->score.log_priors;
+    row.log_posterior = row.current_log_posterior = cur_lp_;
+    row.current_hash = cur_.hash;
+    result_.trace.push_back(row);
+  }
+
+  // Iteration i of n: a move proposed and accepted or rejected (Metropolis-Hastings, Sec. 7.2).
+  // False when no move has a domain.
+  bool iterate(int i, int n) {
+    ++result_.iterations;
+    TraceRow row;
+    row.chain = chain_;
     row.iteration = i + 1;
-    row.temperature = options.schedule.at(i, n);
+    row.temperature = options_.schedule.at(i, n);
     row.log_likelihood = row.log_posterior = std::numeric_limits<double>::quiet_NaN();
     row.log_priors.fill(std::numeric_limits<double>::quiet_NaN());
     bool any = false;
-    for (Op o : kOps) any |= ce->domains.size(o) > 0 && w[o] > 0.0;
-    if (!any) break;
-    const Move m = sample_move(cur.grammar, ce->domains, options.proposal, rng);
+    for (Op o : kOps) any |= ce_->domains.size(o) > 0 && options_.proposal.weights[o] > 0.0;
+    if (!any) return false;
+    const Move m = sample_move(cur_.grammar, ce_->domains, options_.proposal, rng_);
     row.op = m.op;
-    const double u = rng.uniform();
-    const InductionGrammar raw = apply_move(cur.grammar, m);
+    const double u = rng_.uniform();
+    const InductionGrammar raw = apply_move(cur_.grammar, m);
     bool accept = false;
-    if (is_valid(raw, alphabet)) {
+    if (is_valid(raw, alphabet_)) {
       CanonicalGrammar nxt = canonicalize(raw);
       const std::shared_ptr<const Entry> next_entry = lookup(nxt);
       const Entry& ne = *next_entry;
@@ -490,59 +510,81 @@ ChainResult run_chain(const InductionProblem& problem, const InduceOptions& opti
         row.valid = true;
         row.log_likelihood = ne.score.log_likelihood;
         row.log_priors = ne.score.log_priors;
-        const double lp = ne.score.log_posterior(options.prior);
+        const double lp = ne.score.log_posterior(options_.prior);
         row.log_posterior = lp;
-        const ProposalProbs q =
-            proposal_probs(options.mode, w, cur, ce->domains, m, nxt, ne.domains);
+        const ProposalProbs q = proposal_probs(options_.mode, options_.proposal.weights, cur_,
+                                               ce_->domains, m, nxt, ne.domains);
         const double lq_f = q.log_forward, lq_r = q.log_reverse;
-        double log_alpha = (lp - cur_lp) / row.temperature;
-        if (options.hastings) log_alpha += lq_r - lq_f;
-        if (lq_r == kNegInf && options.hastings) log_alpha = kNegInf;
+        double log_alpha = (lp - cur_lp_) / row.temperature;
+        if (options_.hastings) log_alpha += lq_r - lq_f;
+        if (lq_r == kNegInf && options_.hastings) log_alpha = kNegInf;
         accept = std::log(u) < log_alpha;
         if (accept) {
-          cur = std::move(nxt);
-          ce = next_entry;
-          cur_lp = lp;
-          ++result.accepted;
+          cur_ = std::move(nxt);
+          ce_ = next_entry;
+          cur_lp_ = lp;
+          ++result_.accepted;
           const TieKey key =
-              options.tie == TieBreak::First
+              options_.tie == TieBreak::First
                   ? TieKey{}
-                  : tie_key(cur.grammar, ce->score, problem.relation, frames, options.tie);
-          const bool may_win = !(problem.unambiguous && ce->score.ambiguous);
-          if (may_win && better(lp, key, best_lp, best_key, options.tie)) {
-            best_lp = lp;
-            best_key = key;
-            result.best = cur;
-            result.best_score = ce->score;
-            result.best_iteration = i + 1;
+                  : tie_key(cur_.grammar, ce_->score, problem_.relation, frames_, options_.tie);
+          const bool may_win = !(problem_.unambiguous && ce_->score.ambiguous);
+          if (may_win && better(lp, key, best_lp_, best_key_, options_.tie)) {
+            best_lp_ = lp;
+            best_key_ = key;
+            result_.best = cur_;
+            result_.best_score = ce_->score;
+            result_.best_iteration = i + 1;
           }
         }
       }
     }
     row.accepted = accept;
-    row.current_log_posterior = cur_lp;
-    row.current_hash = cur.hash;
-    if (options.trace) result.trace.push_back(row);
-    if (options.progress && chain == 0 && ((i + 1) % 10 == 0 || i + 1 == n))
-      options.progress(i + 1, result.accepted, best_lp);
+    row.current_log_posterior = cur_lp_;
+    row.current_hash = cur_.hash;
+    if (options_.trace) result_.trace.push_back(row);
+    if (options_.progress && chain_ == 0 && ((i + 1) % 10 == 0 || i + 1 == n))
+      options_.progress(i + 1, result_.accepted, best_lp_);
+    return true;
   }
-  result.chain_log_posterior = best_lp;
-  if (options.polish && !options.cancelled()) {  // the deterministic greedy ascent from the best
-    PolishResult p = polish(problem, scorer, options.prior, result.best, options.tie, frames);
-    result.polish_budget_exhausted = p.budget_exhausted;
+
+  // The deterministic greedy ascent from the best, then the merged candidates.
+  void polish_best() {
+    if (!options_.polish || options_.cancelled()) return;
+    PolishResult p = polish(problem_, scorer_, options_.prior, result_.best, options_.tie, frames_);
+    result_.polish_budget_exhausted = p.budget_exhausted;
     if (p.score.valid) {
-      result.polish_steps = p.steps;
-      result.best = std::move(p.grammar);
-      result.best_score = std::move(p.score);
+      result_.polish_steps = p.steps;
+      result_.best = std::move(p.grammar);
+      result_.best_score = std::move(p.score);
     }
-    trace_step(result, options, TracePhase::Polish, result.best_score, p.score.valid, result.best,
-               result.best_score);
-    if (options.generalise && problem.initial.rules.empty()) {
-      const auto own = polish_candidates(problem, options, scorer, frames);
-      keep_better_candidates(problem, options, scorer, frames, own, false, result);
+    trace_step(result_, options_, TracePhase::Polish, result_.best_score, p.score.valid,
+               result_.best, result_.best_score);
+    if (options_.generalise && problem_.initial.rules.empty()) {
+      const auto own = polish_candidates(problem_, options_, scorer_, frames_);
+      keep_better_candidates(problem_, options_, scorer_, frames_, own, false, result_);
     }
   }
-  return result;
+
+  const InductionProblem& problem_;
+  const InduceOptions& options_;
+  const int chain_;
+  grammar::Rng rng_;
+  Scorer scorer_;
+  const std::size_t alphabet_;
+  const Frames frames_;
+  PosteriorCache cache_;
+  ChainResult result_;
+  CanonicalGrammar cur_;
+  std::shared_ptr<const Entry> ce_;
+  double cur_lp_ = 0.0, best_lp_ = 0.0;
+  TieKey best_key_;
+};
+
+}  // namespace
+
+ChainResult run_chain(const InductionProblem& problem, const InduceOptions& options, int chain) {
+  return Chain(problem, options, chain).run();
 }
 
 InduceResult induce(const InductionProblem& given, const InduceOptions& options) {

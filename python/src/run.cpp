@@ -284,9 +284,10 @@ std::vector<Result> run_seeds(const ProgramHandle& h, const py::handle& library,
   return out;
 }
 
-}  // namespace
+using ProgramClass = py::class_<ProgramHandle, std::shared_ptr<ProgramHandle>>;
 
-void bind_run(py::module_& m) {
+/// mpg.Result, the outcome of one run.
+void bind_result(py::module_& m) {
   py::class_<Result>(m, "Result", "The outcome of one run of a program (Program.run).")
       .def_readonly("ok", &Result::ok, "A sequence satisfies the targets.")
       .def_readonly("seed", &Result::seed, "The run's seed.")
@@ -315,9 +316,10 @@ void bind_run(py::module_& m) {
       .def("__repr__", [](const Result& r) {
         return std::string("<mpg.Result ok=") + (r.ok ? "True" : "False") + ">";
       });
+}
 
-  auto program = py::reinterpret_borrow<py::class_<ProgramHandle, std::shared_ptr<ProgramHandle>>>(
-      py::object(m.attr("Program")));
+/// Program.run: one run, raising on an error or when no sequence satisfies the targets.
+void bind_program_run(ProgramClass& program) {
   program.def(
       "run",
       [](const ProgramHandle& h, const LibraryArg& library, const PointArg& start,
@@ -379,6 +381,10 @@ void bind_run(py::module_& m) {
       "mpg.Unsatisfiable (with "
       ".explanation) when no sequence satisfies the targets and mpg.RunError when the run stops "
       "on an error (`mpgc run`).");
+}
+
+/// Program.run_many: one run per seed, in parallel.
+void bind_program_run_many(ProgramClass& program) {
   program.def(
       "run_many",
       [](const ProgramHandle& h, const std::vector<std::uint64_t>& seeds, const LibraryArg& library,
@@ -407,6 +413,15 @@ void bind_run(py::module_& m) {
       py::arg("current") = "", py::arg("done") = std::vector<std::string>{},
       "Runs once per seed, in parallel without the GIL (`mpgc run -n`). Returns one Result per "
       "seed; unsatisfiable runs have ok False and an explanation, failed runs an error.");
+}
+
+}  // namespace
+
+void bind_run(py::module_& m) {
+  bind_result(m);
+  auto program = py::reinterpret_borrow<ProgramClass>(py::object(m.attr("Program")));
+  bind_program_run(program);
+  bind_program_run_many(program);
 }
 
 }  // namespace mpg::python
