@@ -60,14 +60,22 @@ function(mpg_add_library name)
 endfunction()
 
 # add_mpg_test(NAME SOURCES... [DEPS targets...]) builds one Catch2 test binary and registers
-# every test case in it with CTest.
+# every test case in it with CTest. Under MPG_SANITIZE the cases tagged [quality] are not
+# registered: they measure rates and distributions over many runs of code that other cases
+# take under the sanitizers too (the MCMC's chi-square tests, the suite-wide names, outliers and
+# nested-rows checks), and run 5-15 times slower there. The Release build runs them all; the
+# sanitizer build's binaries still run them by hand (`induce_test '[quality]'`).
 function(add_mpg_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} mpg_catch_main)
   target_compile_definitions(${name} PRIVATE MPG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   mpg_target_options(${name})
-  catch_discover_tests(${name} TEST_PREFIX "${name}:" PROPERTIES TIMEOUT 300)
+  set(spec "")
+  if(MPG_SANITIZE)
+    set(spec TEST_SPEC "~[quality]")
+  endif()
+  catch_discover_tests(${name} TEST_PREFIX "${name}:" ${spec} PROPERTIES TIMEOUT 300)
 endfunction()
 
 # mpg_write_link_graph(FILE) writes the mpg targets each library (and mpgc, and the Python

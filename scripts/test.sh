@@ -3,7 +3,9 @@
 # Installs, builds and runs every test twice: a Release build with -Wall -Wextra -Werror, then an
 # ASan+UBSan build. After the Release build, clang-format and clang-tidy (scripts/lint.sh) on its
 # translation units. Both builds through ctest (Catch2 unit tests with the statistical ones among
-# them, golden, CLI, docs, LSP, Python and install tests), then the fuzz targets for 60 s each.
+# them, golden, CLI, docs, LSP, Python and install tests; the sanitizer build leaves out the
+# unit tests tagged [quality], rates measured over many runs, see add_mpg_test), then the fuzz
+# targets for 60 s each.
 # Each step prints its wall time.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)

@@ -8,10 +8,15 @@
 # issue 27); `mpgc segment` bad recordings and its outputs through induce, check, run, and
 # `mpgc report --recordings` (issue 28).
 if(TARGET mpgc)
+  # induce_words draws 40 trials, 12 under the sanitizers (each trial is three mpgc runs).
+  set(induce_words_args 40)
+  if(MPG_SANITIZE)
+    set(induce_words_args 12)
+  endif()
   foreach(script determinism crash_safety induce_words)
     add_test(NAME cli_${script}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script}.sh $<TARGET_FILE:mpgc>
-                     ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${script})
+                     ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${script} ${${script}_args})
     set_tests_properties(cli_${script} PROPERTIES TIMEOUT 300)
   endforeach()
   add_test(NAME cli_induce COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/induce_cli.sh $<TARGET_FILE:mpgc>

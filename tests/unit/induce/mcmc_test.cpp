@@ -138,16 +138,16 @@ void check_stationary(const std::string& demos, const OpWeights& w) {
 }  // namespace
 
 TEST_CASE("exact mode at T = 1 samples the posterior: merge and split (chi-square, fixed seed)",
-          "[mcmc]") {
+          "[mcmc][quality]") {
   check_stationary("a b x3 ; c b ; a c", OpWeights{{1, 1, 0, 0}});
 }
 
 TEST_CASE("exact mode at T = 1 samples the posterior: chunk and insert (chi-square, fixed seed)",
-          "[mcmc]") {
+          "[mcmc][quality]") {
   check_stationary("a b c x2 ; c b c ; a b", OpWeights{{0, 0, 1, 1}});
 }
 
-TEST_CASE("the chi-square test detects a chain without the Hastings term", "[mcmc]") {
+TEST_CASE("the chi-square test detects a chain without the Hastings term", "[mcmc][quality]") {
   // Dropping q(G|G')/q(G'|G) targets another distribution: the test above must be able to fail.
   const ChiSquare c = chi_square("a b c x2 ; c b c ; a b", OpWeights{{0, 0, 1, 1}}, false);
   REQUIRE(c.cells >= 3);

@@ -189,7 +189,7 @@ void read_names(const InductionGrammar& g, const std::vector<std::string>& alpha
 
 }  // namespace
 
-TEST_CASE("names: 30 induced suite grammars read against the naming rules", "[names]") {
+TEST_CASE("names: 30 induced suite grammars read against the naming rules", "[names][quality]") {
   induce::InduceOptions options;
   options.iterations = 20;
   options.chains = 1;

@@ -70,7 +70,7 @@ bool crosses_rows(const Rhs& w) {
 
 }  // namespace
 
-TEST_CASE("rows of screws are induced as nested repetitions", "[suite][nested]") {
+TEST_CASE("rows of screws are induced as nested repetitions", "[suite][nested][quality]") {
   const suite::Task task = screw_rows();
   CHECK(true_strings(9).size() == 4);  // the lister itself: one row of 1-3 screws, two of 1
   for (std::uint64_t seed : {1, 2}) {

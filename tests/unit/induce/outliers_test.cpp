@@ -62,7 +62,8 @@ induce::InduceOptions quick() {
 
 }  // namespace
 
-TEST_CASE("outliers: one corrupted demonstration of 20 is found on every family", "[outliers]") {
+TEST_CASE("outliers: one corrupted demonstration of 20 is found on every family",
+          "[outliers][quality]") {
   for (int f = 0; f < suite::kFamilyCount; ++f) {
     const suite::Task& task =
         test::task_named(std::string(suite::family_name(static_cast<suite::Family>(f))) + "-1");
