@@ -642,12 +642,13 @@ void Checker::check_grammar() {
 
 std::optional<ir::Program> Checker::run() {
   const ast::File& main = parsed_.main;
-  if (main.is_module) {
+  if (main.is_module && !options_.accept_module) {
     diagnostics_.error(main.name.range,
                        "this is a module; compile a file that starts with "
                        "'grammar NAME'");
     return std::nullopt;
   }
+  program_.is_module = main.is_module;
   program_.name = main.name.text;
   program_.name_range = main.name.range;
   for (const ast::Use& u : main.uses) program_.uses.push_back({u.module.text, u.range});
@@ -662,18 +663,23 @@ std::optional<ir::Program> Checker::run() {
   each_file([&](const ast::File& f, ir::ModuleId o) { terminal_values(f, o); });
   each_file([&](const ast::File& f, ir::ModuleId o) { declare_externs(f, o); });
   each_file([&](const ast::File& f, ir::ModuleId o) { declare_schemes(f, o); });
-  for (const ast::File& m : parsed_.modules)
-    if (!m.starts.empty())
-      diagnostics_.error(m.starts.front().range, "modules cannot declare a start symbol");
-  for (const ast::File& m : parsed_.modules)
-    if (m.library) diagnostics_.error(m.library_range, "modules cannot name a library");
-  declare_start();
-  reserve_arenas();
-  lower_rules();
-  lower_start();
-  check_grammar();
-  if (!diagnostics_.has_errors()) check_definite_assignment(program_, diagnostics_);
-  if (!diagnostics_.has_errors()) check_threaded_flow(program_, diagnostics_);
+  each_file([&](const ast::File& f, ir::ModuleId) {
+    if (!f.is_module) return;
+    if (!f.starts.empty())
+      diagnostics_.error(f.starts.front().range, "modules cannot declare a start symbol");
+    if (f.library) diagnostics_.error(f.library_range, "modules cannot name a library");
+  });
+  // A module checked on its own (CompileOptions::accept_module) has declarations only: no
+  // start, rules or grammar to check. Its schemes' bodies are typed where a grammar applies them.
+  if (!main.is_module) {
+    declare_start();
+    reserve_arenas();
+    lower_rules();
+    lower_start();
+    check_grammar();
+    if (!diagnostics_.has_errors()) check_definite_assignment(program_, diagnostics_);
+    if (!diagnostics_.has_errors()) check_threaded_flow(program_, diagnostics_);
+  }
   program_.comments = main.comments;
   if (diagnostics_.has_errors()) return std::nullopt;
   return std::move(program_);

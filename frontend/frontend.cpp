@@ -66,8 +66,9 @@ std::optional<ModuleSource> find_module_file(const ast::Name& use, const Compile
   return ModuleSource{std::move(*file), std::move(*text)};
 }
 
-/// True when the file at `p` starts, after white space and comments, with `module`: a module,
-/// not a grammar.
+/// True when the file at `p` starts, after white space and comments, with `module STEM`, STEM
+/// its file name without `.mpg`: a module that `use STEM` loads (not a grammar, nor a module
+/// under another name).
 bool declares_module(const fs::path& p) {
   std::string error;
   std::optional<std::string> text = read_file(p.string(), error);
@@ -85,8 +86,15 @@ bool declares_module(const fs::path& p) {
       if (end == std::string_view::npos) return false;
       t.remove_prefix(end + 2);
     } else {
-      return t.starts_with("module") && t.size() > 6 &&
-             std::isspace(static_cast<unsigned char>(t[6]));
+      if (!t.starts_with("module") || t.size() <= 6 ||
+          !std::isspace(static_cast<unsigned char>(t[6])))
+        return false;
+      t.remove_prefix(6);
+      t.remove_prefix(std::min(t.size(), t.find_first_not_of(" \t\r\n")));
+      const std::string stem = p.stem().string();
+      return t.starts_with(stem) &&
+             (t.size() == stem.size() ||
+              !(std::isalnum(static_cast<unsigned char>(t[stem.size()])) || t[stem.size()] == '_'));
     }
   }
 }

@@ -33,6 +33,10 @@ struct CompileOptions {
   double probability_tolerance = 1e-6;
   /// Depth limit of nested expressions and blocks (deeper input is reported, never a crash).
   int max_nesting = 256;
+  /// Accept a module file (`module NAME`) as the file compiled: its declarations are checked and
+  /// the program has no grammar (Program::is_module). `mpgc check`, `mpgc fmt` and the editor
+  /// set it; every command that runs a grammar refuses a module.
+  bool accept_module = false;
 };
 
 /// The module search path of the grammar file `grammar_path` (docs/language.md, "Modules of

@@ -106,6 +106,7 @@ frontend::CompileOptions compile_options_of(const AnalysisOptions& options) {
   frontend::CompileOptions o;
   o.resolve_module = stdlib::find_module;
   o.module_names = stdlib::module_names();
+  o.accept_module = true;  // a module of one's own is edited, checked and formatted too
   o.module_path =
       frontend::module_search_path(options.path.empty() ? "." : options.path, options.module_path);
   if (options.path.empty()) o.module_path.erase(o.module_path.begin());  // no folder of its own

@@ -336,10 +336,11 @@ void Printer::rules() {
   }
 }
 
-// `grammar NAME`, the `use` lines and the `library` line.
+// `grammar NAME` (or `module NAME`), the `use` lines and the `library` line.
 void Printer::header() {
   comments_.leading(p_.name_range, "", out_);
-  out_ += fmt::format("grammar {}{}\n", p_.name, comments_.trailing(p_.name_range));
+  out_ += fmt::format("{} {}{}\n", p_.is_module ? "module" : "grammar", p_.name,
+                      comments_.trailing(p_.name_range));
   if (!o_.expand && !p_.uses.empty()) {
     section();
     for (const ModuleUse& u : p_.uses) {

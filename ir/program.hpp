@@ -228,8 +228,11 @@ struct SugarRule {
 
 /// The whole checked program.
 struct Program {
-  std::string name;  ///< `grammar NAME`
+  std::string name;  ///< `grammar NAME`, or `module NAME` when is_module
   SourceRange name_range;
+  /// A module checked on its own (frontend::CompileOptions::accept_module): attributes,
+  /// externs, schemes and uses, with no rules, start symbol or library.
+  bool is_module = false;
   std::vector<ModuleUse> uses;
   std::vector<std::string> modules;  ///< names of the loaded modules (ModuleId k ↦ modules[k-1])
   std::optional<std::string> library;  ///< `library "…"`, as written

@@ -12,11 +12,12 @@ namespace {
 /// Compiles `file`, then checks it against its library: every terminal has a primitive, point
 /// literals have the library's DOF count, no left recursion the runtime cannot leave (a
 /// warning). A missing library file is an error, as for `mpgc run`; with `no_library` the
-/// grammar is checked alone.
+/// grammar is checked alone. A module file is checked alone (it has no library or rules).
 bool check_file(const std::string& file, const std::string& library, bool no_library,
                 const CompileFlags& flags) {
   Loaded loaded = load_program(file, flags);
   if (!loaded.program) return false;
+  if (loaded.program->is_module) return !loaded.diagnostics.has_errors();
   loaded.diagnostics.clear();  // printed; the settings (-Werror, -Wno-…) stay
   runtime::ProgramLibrary bound;
   if (!no_library) {
@@ -46,7 +47,7 @@ void add_check_command(Registry& registry) {
     CompileFlags flags;
   };
   auto opts = std::make_shared<Options>();
-  cmd->add_option("FILE", opts->files, "Grammar files")->required();
+  cmd->add_option("FILE", opts->files, "Grammar or module files")->required();
   cmd->add_option("--library", opts->library,
                   "ProMP library to check against (default: each grammar's `library \"…\"`, "
                   "relative to the grammar)");
@@ -54,6 +55,7 @@ void add_check_command(Registry& registry) {
                 "Check the grammar alone, without the ProMP library it names")
       ->excludes(cmd->get_option("--library"));
   opts->flags.add_to(*cmd);
+  opts->flags.accept_module = true;
   cmd->callback([opts, &registry] {
     registry.action = [opts] {
       int status = kExitOk;

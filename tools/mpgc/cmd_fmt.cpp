@@ -18,11 +18,12 @@ void add_fmt_command(Registry& registry) {
     CompileFlags flags;
   };
   auto opts = std::make_shared<Options>();
-  cmd->add_option("FILE", opts->files, "Grammar files")->required();
+  cmd->add_option("FILE", opts->files, "Grammar or module files")->required();
   auto* check = cmd->add_flag("--check", opts->check,
                               "Print nothing; exit 1 and name each file that is not canonical");
   cmd->add_flag("-i,--in-place", opts->in_place, "Rewrite each file in place")->excludes(check);
   opts->flags.add_to(*cmd);
+  opts->flags.accept_module = true;
   cmd->callback([opts, &registry] {
     registry.action = [opts] {
       int status = kExitOk;

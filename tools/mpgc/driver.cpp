@@ -139,6 +139,7 @@ Loaded load_program(const std::string& path, const CompileFlags& flags) {
   options.module_names = stdlib::module_names();
   options.module_path = frontend::module_search_path(path, flags.module_path);
   options.renormalize = flags.renormalize;
+  options.accept_module = flags.accept_module;
   loaded.program =
       frontend::compile_text(loaded.sources, path, std::move(*text), options, loaded.diagnostics);
   print_diagnostics(loaded);

@@ -39,6 +39,8 @@ struct CompileFlags {
   bool warnings_as_errors = false;       ///< -Werror
   bool renormalize = false;              ///< --renormalize
   std::vector<std::string> module_path;  ///< --module-path DIR (repeatable)
+  /// Not a flag: check and fmt accept a module file (frontend::CompileOptions::accept_module).
+  bool accept_module = false;
   void add_to(CLI::App& app);
 };
 

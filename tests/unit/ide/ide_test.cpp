@@ -332,6 +332,37 @@ TEST_CASE("a module of the user's beside the buffer: checked and navigated like 
   fs::remove_all(dir);
 }
 
+TEST_CASE("a module file in the editor: no error for being a module, formatted, checked", "[ide]") {
+  // The built-in module as a buffer of its own: it checks, and is kept canonical.
+  const std::string stdlib = read(std::filesystem::path(MPG_SOURCE_DIR) / "stdlib/sequencing.mpg");
+  Analysis s(stdlib, {});
+  CHECK(s.diagnostics().empty());
+  REQUIRE(s.program() != nullptr);
+  CHECK(s.program()->is_module);
+  auto same = s.format();
+  REQUIRE(same);
+  CHECK(*same == stdlib);
+  // A module written loosely formats to the canonical text (spelt out by hand here).
+  Analysis loose(
+      "module   mine\nattributes nonterminal {  inherited budget : int = 3 }\n"
+      "extern ready(a: terminal)->bool\n",
+      {});
+  CHECK(loose.diagnostics().empty());
+  auto formatted = loose.format();
+  REQUIRE(formatted);
+  CHECK(*formatted ==
+        "module mine\n\nattributes nonterminal {\n  inherited budget: int = 3\n}\n\n"
+        "extern ready(a: terminal) -> bool\n");
+  // What a module cannot hold is still an error, at the rule.
+  const std::string bad = "module bad\n\nterminal t\n\nS -> t (1.0)\n";
+  Analysis b(bad, {});
+  REQUIRE(b.diagnostics().size() == 1);
+  CHECK(b.diagnostics()[0].severity == mpg::Severity::Error);
+  CHECK(b.diagnostics()[0].message == "modules cannot define rules");
+  CHECK(b.diagnostic_sources().file(kMainFile).text().substr(b.diagnostics()[0].range.begin, 1) ==
+        "S");
+}
+
 TEST_CASE("repetition, options and groups: hover as written, names, every offset", "[ide]") {
   const std::string g =
       "grammar g\n\nterminal a, b, c\n\nstart S\n\n"
