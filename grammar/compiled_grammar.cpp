@@ -11,7 +11,8 @@
 #include <numeric>
 
 namespace mpg::grammar {
-namespace {
+// Named rather than anonymous: CompiledGrammar's closure cache holds a ClosureBuilder.
+namespace closure_build {
 
 constexpr std::uint64_t kInfinite = UINT64_MAX;
 
@@ -109,14 +110,24 @@ std::uint32_t strong_components(const std::vector<std::uint32_t>& arc_begin,
   return components;
 }
 
-/// The steps of close() over their shared state: the non-terminals that occur in an edge (local
+/// R = (I − P)⁻¹ component by component. Ordering the non-terminals by strongly connected
+/// components makes P block triangular, so for a in component C
+///   R[a][·] = Σ_{c∈C} Q[a][c] · T_c,  Q = (I − P_CC)⁻¹,  T_c = e_c + Σ_{c→y, y∉C} P[c][y] R[y][·],
+/// with the rows R[y] of later components already known. Q is 1 for an acyclic singleton and a
+/// guarded dense inverse only inside a cyclic component. For a non-negative P, R exists with
+/// R ≥ 0 exactly when every diagonal block has spectral radius below 1 (Σₖ Pᵏ converges). The
+/// Viterbi closure is the same recursion in the (max, +) semiring with a Floyd–Warshall W in
+/// place of Q; chain counts are infinite from every node of a cyclic component.
+///
+/// The builder holds the steps' shared state: the non-terminals that occur in an edge (local
 /// indices), their arcs, the strongly connected components, and the rows R[a][·] filled in
-/// component order (successors first), with a dense scratch row reset after each use.
+/// component order (successors first), with a dense scratch row reset after each use. The
+/// structure (members, arcs, components) depends only on which edges there are; set_values()
+/// gives the arcs new probabilities for the same edges, and run() computes the closure again.
 class ClosureBuilder {
  public:
-  ClosureBuilder(std::uint32_t nonterminals, const std::vector<Edge>& edges, const char* what,
-                 const CompiledGrammar& g)
-      : nonterminals_(nonterminals), what_(what), g_(g), local_(nonterminals, kNone) {
+  ClosureBuilder(std::uint32_t nonterminals, const std::vector<Edge>& edges, const char* what)
+      : nonterminals_(nonterminals), what_(what), local_(nonterminals, kNone) {
     for (const Edge& e : edges)
       for (std::uint32_t v : {e.from, e.to})
         if (local_[v] == kNone) {
@@ -134,7 +145,33 @@ class ClosureBuilder {
     mark_.assign(un_, 0);
   }
 
-  Expected<Closure> run() {
+  /// The arcs' P, best production and multiplicity from `edges`: the same edges (in the same
+  /// order) as the constructor's, with any probabilities. The sums run in the constructor's
+  /// order, so equal probabilities give equal bits.
+  void set_values(const std::vector<Edge>& edges) {
+    for (Arc& arc : arcs_) {
+      arc.prob = 0.0;
+      arc.mult = 0;
+      arc.best_log = kNegInf;
+      arc.best_production = kNone;
+    }
+    for (std::size_t i = 0; i < order_.size(); ++i) {
+      const Edge& e = edges[order_[i]];
+      Arc& arc = arcs_[arc_of_[i]];
+      arc.prob += e.prob;
+      arc.mult = sat_add(arc.mult, 1);
+      const double lv = std::log(e.prob);
+      if (lv > arc.best_log) {
+        arc.best_log = lv;
+        arc.best_production = e.production;
+      }
+    }
+  }
+
+  /// The closure of the current arc values; `g` names the symbols of an error.
+  Expected<Closure> run(const CompiledGrammar& g) {
+    g_ = &g;
+    for (std::vector<Entry>& row : row_) row.clear();
     for (std::uint32_t k = 0; k < ncomp_; ++k) {
       const std::span<const std::uint32_t> nodes(comp_nodes_.data() + comp_begin_[k],
                                                  comp_begin_[k + 1] - comp_begin_[k]);
@@ -167,31 +204,26 @@ class ClosureBuilder {
   // production order (the first of equally probable ones is the Viterbi choice).
   void group_arcs(const std::vector<Edge>& edges) {
     arc_begin_.assign(un_ + 1, 0);
-    std::vector<std::uint32_t> order(edges.size());
-    std::iota(order.begin(), order.end(), 0U);
-    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) {
+    order_.resize(edges.size());
+    std::iota(order_.begin(), order_.end(), 0U);
+    std::stable_sort(order_.begin(), order_.end(), [&](std::uint32_t x, std::uint32_t y) {
       const std::uint32_t ax = local_[edges[x].from], ay = local_[edges[y].from];
       return ax != ay ? ax < ay : local_[edges[x].to] < local_[edges[y].to];
     });
+    arc_of_.resize(order_.size());
     std::uint32_t last_from = kNone;
-    for (std::uint32_t k : order) {
-      const Edge& e = edges[k];
+    for (std::size_t i = 0; i < order_.size(); ++i) {
+      const Edge& e = edges[order_[i]];
       const std::uint32_t a = local_[e.from], b = local_[e.to];
       if (a != last_from || arcs_.back().to != b) {
         arcs_.push_back({b, 0.0, 0, kNegInf, kNone});
         ++arc_begin_[a + 1];
         last_from = a;
       }
-      Arc& arc = arcs_.back();
-      arc.prob += e.prob;
-      arc.mult = sat_add(arc.mult, 1);
-      const double lv = std::log(e.prob);
-      if (lv > arc.best_log) {
-        arc.best_log = lv;
-        arc.best_production = e.production;
-      }
+      arc_of_[i] = static_cast<std::uint32_t>(arcs_.size() - 1);
     }
     std::partial_sum(arc_begin_.begin(), arc_begin_.end(), arc_begin_.begin());
+    set_values(edges);
   }
 
   // The components and, per component, its nodes in ascending local index.
@@ -207,10 +239,10 @@ class ClosureBuilder {
 
   Error inconsistent(std::span<const std::uint32_t> cycle, const std::string& detail) const {
     std::vector<ir::SymbolId> names;
-    for (std::uint32_t v : cycle) names.push_back(g_.symbol_of(members_[v]));
+    for (std::uint32_t v : cycle) names.push_back(g_->symbol_of(members_[v]));
     std::string msg =
         std::string("inconsistent grammar: the ") + what_ + " closure (I - P)^-1 " + detail;
-    if (!names.empty()) msg += " (cycle through " + join_names(g_.symbols(), names) + ")";
+    if (!names.empty()) msg += " (cycle through " + join_names(g_->symbols(), names) + ")";
     return Error{msg};
   }
 
@@ -390,11 +422,13 @@ class ClosureBuilder {
 
   std::uint32_t nonterminals_;
   const char* what_;
-  const CompiledGrammar& g_;
+  const CompiledGrammar* g_ = nullptr;  ///< of the current run()
   std::vector<std::uint32_t> local_, members_;
   std::uint32_t un_ = 0;
   std::vector<std::uint32_t> arc_begin_;
   std::vector<Arc> arcs_;
+  std::vector<std::uint32_t> order_;   ///< edge indices, grouped by source, then by target
+  std::vector<std::uint32_t> arc_of_;  ///< the arc of each edge of order_
   std::vector<std::uint32_t> comp_, comp_begin_, comp_nodes_;
   std::uint32_t ncomp_ = 0;
   std::vector<std::vector<Entry>> row_;  ///< R, V and the counts per local index
@@ -405,20 +439,24 @@ class ClosureBuilder {
   std::vector<std::uint8_t> mark_;
 };
 
-/// R = (I − P)⁻¹ component by component. Ordering the non-terminals by strongly connected
-/// components makes P block triangular, so for a in component C
-///   R[a][·] = Σ_{c∈C} Q[a][c] · T_c,  Q = (I − P_CC)⁻¹,  T_c = e_c + Σ_{c→y, y∉C} P[c][y] R[y][·],
-/// with the rows R[y] of later components already known. Q is 1 for an acyclic singleton and a
-/// guarded dense inverse only inside a cyclic component. For a non-negative P, R exists with
-/// R ≥ 0 exactly when every diagonal block has spectral radius below 1 (Σₖ Pᵏ converges). The
-/// Viterbi closure is the same recursion in the (max, +) semiring with a Floyd–Warshall W in
-/// place of Q; chain counts are infinite from every node of a cyclic component.
-Expected<Closure> close(std::uint32_t nonterminals, const std::vector<Edge>& edges,
-                        const char* what, const CompiledGrammar& g) {
-  return ClosureBuilder(nonterminals, edges, what, g).run();
-}
+}  // namespace closure_build
 
-}  // namespace
+/// The closure builders of the last full build_closures() and which productions had ρ > 0 then.
+struct CompiledGrammar::ClosureCache::Impl {
+  std::vector<std::uint8_t> positive;
+  closure_build::ClosureBuilder unit, left_corner;
+};
+
+CompiledGrammar::ClosureCache::ClosureCache() = default;
+CompiledGrammar::ClosureCache::~ClosureCache() = default;
+CompiledGrammar::ClosureCache::ClosureCache(const ClosureCache& /*other*/) {}
+CompiledGrammar::ClosureCache& CompiledGrammar::ClosureCache::operator=(const ClosureCache& other) {
+  if (this != &other) impl.reset();
+  return *this;
+}
+CompiledGrammar::ClosureCache::ClosureCache(ClosureCache&& other) noexcept = default;
+CompiledGrammar::ClosureCache& CompiledGrammar::ClosureCache::operator=(
+    ClosureCache&& other) noexcept = default;
 
 Expected<CompiledGrammar> CompiledGrammar::compile(const ir::SymbolTable& symbols,
                                                    const ir::Grammar& grammar) {
@@ -513,7 +551,7 @@ Expected<void> CompiledGrammar::set_log_probs(std::span<const double> log_probs)
   return {};
 }
 
-Expected<void> CompiledGrammar::build_closures() {
+void CompiledGrammar::build_tables() {
   const std::uint32_t nnt = nonterminal_count_, ncode = code_count(), np = production_count();
   // Productions per non-terminal and by first symbol.
   nt_prods_begin_.assign(nnt + 1, 0);
@@ -527,17 +565,24 @@ Expected<void> CompiledGrammar::build_closures() {
   std::partial_sum(first_begin_.begin(), first_begin_.end(), first_begin_.begin());
   nt_prods_.assign(nt_prods_begin_.back(), 0);
   first_prods_.assign(first_begin_.back(), 0);
-  {
-    std::vector<std::uint32_t> fill_nt(nt_prods_begin_.begin(), nt_prods_begin_.end() - 1);
-    std::vector<std::uint32_t> fill_first(first_begin_.begin(), first_begin_.end() - 1);
-    for (std::uint32_t p = 0; p < np; ++p) {
-      if (prob_[p] <= 0.0) continue;
-      nt_prods_[fill_nt[lhs_[p]]++] = p;
-      if (!unit_[p]) first_prods_[fill_first[rhs(p)[0]]++] = p;
-    }
+  std::vector<std::uint32_t> fill_nt(nt_prods_begin_.begin(), nt_prods_begin_.end() - 1);
+  std::vector<std::uint32_t> fill_first(first_begin_.begin(), first_begin_.end() - 1);
+  for (std::uint32_t p = 0; p < np; ++p) {
+    if (prob_[p] <= 0.0) continue;
+    nt_prods_[fill_nt[lhs_[p]]++] = p;
+    if (!unit_[p]) first_prods_[fill_first[rhs(p)[0]]++] = p;
   }
+}
 
-  std::vector<Edge> unit_edges, lc_edges;
+Expected<void> CompiledGrammar::build_closures() {
+  const std::uint32_t nnt = nonterminal_count_, np = production_count();
+  // The closures' structure depends on which productions have ρ > 0: the last build's, reused
+  // while that set is the same (an EM fit's M-steps keep it).
+  std::vector<std::uint8_t> positive(np);
+  for (std::uint32_t p = 0; p < np; ++p) positive[p] = prob_[p] > 0.0 ? 1 : 0;
+  const bool same = closures_.impl && closures_.impl->positive == positive;
+  if (!same) build_tables();
+  std::vector<closure_build::Edge> unit_edges, lc_edges;
   for (std::uint32_t p = 0; p < np; ++p) {
     if (prob_[p] <= 0.0) continue;
     const std::uint32_t first = rhs(p)[0];
@@ -545,9 +590,17 @@ Expected<void> CompiledGrammar::build_closures() {
     lc_edges.push_back({lhs_[p], first, p, prob_[p]});
     if (unit_[p]) unit_edges.push_back({lhs_[p], first, p, prob_[p]});
   }
-  auto unit = close(nnt, unit_edges, "unit-production", *this);
+  if (same) {
+    closures_.impl->unit.set_values(unit_edges);
+    closures_.impl->left_corner.set_values(lc_edges);
+  } else {
+    closures_.impl.reset(new ClosureCache::Impl{
+        std::move(positive), closure_build::ClosureBuilder(nnt, unit_edges, "unit-production"),
+        closure_build::ClosureBuilder(nnt, lc_edges, "left-corner")});
+  }
+  auto unit = closures_.impl->unit.run(*this);
   if (!unit) return Error{unit.error()};
-  auto lc = close(nnt, lc_edges, "left-corner", *this);
+  auto lc = closures_.impl->left_corner.run(*this);
   if (!lc) return Error{lc.error()};
 
   unit_row_begin_ = std::move(unit->begin);
@@ -570,6 +623,7 @@ Expected<void> CompiledGrammar::build_closures() {
         unit_col_[fill[e.other]++] = t;
       }
   }
+  if (same) return {};  // the left-corner bitsets are structure
   lc_bits_.assign(std::size_t{nnt} * words_, 0);
   for (std::uint32_t y = 0; y < nnt; ++y)
     for (const ClosureEntry& e : left_corner_row(y))

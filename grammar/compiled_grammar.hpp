@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -127,6 +128,24 @@ class CompiledGrammar {
   }
 
  private:
+  /// The structure of the unit and left-corner closures (their arcs and strongly connected
+  /// components), which depends on which productions have ρ > 0 and not on ρ: kept so that
+  /// set_log_probs recomputes only the values while that set stays the same, with the same
+  /// arithmetic in the same order as a full build. A copy starts without it.
+  class ClosureCache {
+   public:
+    struct Impl;
+    ClosureCache();
+    ~ClosureCache();
+    ClosureCache(const ClosureCache& other);
+    ClosureCache& operator=(const ClosureCache& other);
+    ClosureCache(ClosureCache&& other) noexcept;
+    ClosureCache& operator=(ClosureCache&& other) noexcept;
+    std::unique_ptr<Impl> impl;
+  };
+
+  /// The productions with ρ > 0 per non-terminal and by first symbol.
+  void build_tables();
   Expected<void> build_closures();
 
   const ir::SymbolTable* symbols_ = nullptr;
@@ -151,6 +170,7 @@ class CompiledGrammar {
   std::vector<ClosureEntry> unit_col_, unit_row_, lc_row_;
   std::uint32_t words_ = 1;
   std::vector<std::uint64_t> lc_bits_;
+  ClosureCache closures_;
 };
 
 /// Writes `log_probs` (flat order of `compiled`) back into `grammar`'s productions, keeping

@@ -240,47 +240,120 @@ std::string parse_failure(const ParseResult& r, std::size_t i, const Corpus& cor
          std::to_string(r.fail_position + 1) + ")";
 }
 
+// Parses a sequence and, when it has exactly one parse tree, adds that tree's production uses
+// to `row`: the exact counts, which the outside pass gives up to rounding. No hypergraph is
+// recorded and no outside pass runs. A sequence with more than one tree leaves `row` untouched.
+ParseResult tree_counts(const CompiledGrammar& g, std::span<const ir::SymbolId> sequence,
+                        ParseWorkspace& workspace, std::span<double> row) {
+  Chart& chart = workspace.chart();
+  ParseResult result = chart.parse(g, sequence, false);
+  if (!result.ok || result.parse_count != 1) return result;
+  const ParseTree tree = detail::build_tree(g, chart);
+  for (const ParseTree::Node& node : tree.nodes)
+    if (node.production != kNone) row[node.production] += 1.0;
+  return result;
+}
+
+/// What one E-step gives: ln p(D|G) (nats), whether every sequence had one parse tree, and
+/// whether it stopped at an ambiguous one (EmOptions::stop_if_ambiguous).
+struct EStepSums {
+  double log_likelihood = 0.0;
+  bool unambiguous = true;
+  bool stopped = false;
+};
+
+/// The E-step of reestimate(): expected counts per distinct sequence, summed into `total` in
+/// corpus order whatever the threads did (one row per sequence when parallel; serially one row
+/// serves, with the same arithmetic). Serially, the first E-step counts each sequence from its
+/// one parse tree while every sequence so far has one (the M-step's rounding makes the outside
+/// pass's counts these same integers); at the first sequence with more, it starts again from
+/// the first sequence with the outside pass.
+class EStep {
+ public:
+  EStep(const CompiledGrammar& g, const Corpus& corpus, const EmOptions& options)
+      : g_(g),
+        corpus_(corpus),
+        options_(options),
+        np_(g.production_count()),
+        parallel_(options.parallel && corpus.distinct() > 1),
+        by_tree_(!parallel_),
+        rows_(parallel_ ? corpus.distinct() * np_ : np_),
+        results_(corpus.distinct()) {}
+
+  Expected<EStepSums> run(std::vector<double>& total) {
+    const std::size_t d = corpus_.distinct();
+    std::fill(total.begin(), total.end(), 0.0);
+    if (parallel_)
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, d, 8),
+                        [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t i = r.begin(); i < r.end(); ++i) count_one(i, row(i));
+                        });
+    EStepSums sums;
+    for (std::size_t i = 0; i < d; ++i) {
+      if (!parallel_ && by_tree_) {
+        std::fill(rows_.begin(), rows_.end(), 0.0);
+        results_[i] = tree_counts(g_, corpus_.sequences[i], thread_workspace(), rows_);
+      } else if (!parallel_) {
+        count_one(i, rows_);
+      }
+      const ParseResult& r = results_[i];
+      if (!r.ok) return Error{parse_failure(r, i, corpus_)};
+      if (r.parse_count != 1 && options_.stop_if_ambiguous) {
+        sums.unambiguous = false;
+        sums.stopped = true;
+        return sums;
+      }
+      if (r.parse_count != 1 && by_tree_) {  // again from the first sequence, with outside
+        by_tree_ = false;
+        return run(total);
+      }
+      sums.log_likelihood += static_cast<double>(corpus_.counts[i]) * r.log_prob;
+      sums.unambiguous = sums.unambiguous && r.parse_count == 1;
+      const auto w = static_cast<double>(corpus_.counts[i]);
+      const std::span<const double> counts = row(i);
+      for (std::size_t p = 0; p < np_; ++p) total[p] += w * counts[p];
+    }
+    by_tree_ = false;  // a second E-step follows only an ambiguous first one
+    return sums;
+  }
+
+ private:
+  std::span<double> row(std::size_t i) {
+    return parallel_ ? std::span<double>(rows_.data() + i * np_, np_) : std::span<double>(rows_);
+  }
+  void count_one(std::size_t i, std::span<double> row) {
+    std::fill(row.begin(), row.end(), 0.0);
+    results_[i] = expected_counts(g_, corpus_.sequences[i], thread_workspace(), 1.0, row);
+  }
+
+  const CompiledGrammar& g_;
+  const Corpus& corpus_;
+  const EmOptions& options_;
+  std::size_t np_;
+  bool parallel_, by_tree_;
+  std::vector<double> rows_;
+  std::vector<ParseResult> results_;
+};
+
 }  // namespace
 
 Expected<EmResult> reestimate(CompiledGrammar& grammar, const Corpus& corpus,
                               const EmOptions& options) {
-  const std::size_t d = corpus.distinct();
   const std::size_t np = grammar.production_count();
-  const bool parallel = options.parallel && d > 1;
-  // One row of expected counts per distinct sequence when parallel, so the sum below has a
-  // fixed order whatever the threads did; serially one row serves, with the same arithmetic.
-  std::vector<double> rows(parallel ? d * np : np);
-  std::vector<ParseResult> results(d);
   EmResult out;
   out.log_probs = grammar.log_probs();
   double previous = -std::numeric_limits<double>::infinity();
   std::vector<double> total(np);
-  auto count_one = [&](std::size_t i, std::span<double> row) {
-    std::fill(row.begin(), row.end(), 0.0);
-    results[i] = expected_counts(grammar, corpus.sequences[i], thread_workspace(), 1.0, row);
-  };
-  auto add_row = [&](std::size_t i, std::span<const double> row) {
-    const auto w = static_cast<double>(corpus.counts[i]);
-    for (std::size_t p = 0; p < np; ++p) total[p] += w * row[p];
-  };
+  EStep e_step(grammar, corpus, options);
   for (int it = 0; it < options.max_iterations; ++it) {
-    std::fill(total.begin(), total.end(), 0.0);
-    if (parallel) {  // E-step
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, d, 8),
-                        [&](const tbb::blocked_range<std::size_t>& r) {
-                          for (std::size_t i = r.begin(); i < r.end(); ++i)
-                            count_one(i, std::span<double>(rows.data() + i * np, np));
-                        });
+    auto sums = e_step.run(total);
+    if (!sums) return Error{sums.error()};
+    if (sums->stopped) {
+      out.iterations = 1;
+      return out;
     }
-    double ll = 0.0;
-    bool unambiguous = true;
-    for (std::size_t i = 0; i < d; ++i) {
-      if (!parallel) count_one(i, rows);
-      if (!results[i].ok) return Error{parse_failure(results[i], i, corpus)};
-      ll += static_cast<double>(corpus.counts[i]) * results[i].log_prob;
-      unambiguous = unambiguous && results[i].parse_count == 1;
-      add_row(i, parallel ? std::span<const double>(rows.data() + i * np, np) : rows);
-    }
+    const double ll = sums->log_likelihood;
+    const bool unambiguous = sums->unambiguous;
     if (it == 0) out.initial_log_likelihood = ll;
     out.log_likelihood = ll;
     out.iterations = it + 1;

@@ -35,6 +35,11 @@ struct EmOptions {
   /// left-hand side is never used by the corpus (c_A = 0) keeps its probabilities.
   double floor = 1e-6;
   bool parallel = true;  ///< E-step on all TBB worker threads (bit-identical to serial)
+  /// Stop at the first sequence (in corpus order) with more than one parse tree, before any
+  /// M-step: the result then has `unambiguous` false, one iteration, no counts, and `grammar`
+  /// keeps its probabilities. For a caller with no use for an ambiguous grammar (the inducer's
+  /// polish under the one-parse rule).
+  bool stop_if_ambiguous = false;
 };
 
 struct EmResult {

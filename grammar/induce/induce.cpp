@@ -112,6 +112,7 @@ Score Scorer::score_impl(const InductionGrammar& grammar, bool fit,
     em_options.parallel = false;
     // The first E-step tells an unambiguous grammar (EM ends there) from an ambiguous one.
     if (stop_if_ambiguous) em_options.max_iterations = 1;
+    em_options.stop_if_ambiguous = stop_if_ambiguous;
     auto em = grammar::reestimate(*compiled, problem_->corpus, em_options);
     if (!em) return s;
     s.ambiguous = !em->unambiguous;

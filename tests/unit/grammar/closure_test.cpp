@@ -142,7 +142,109 @@ void check_row(std::uint32_t a, std::span<const ClosureEntry> row, const Dense& 
   for (std::uint32_t b = 0; b < n; ++b) CHECK(seen[b] == (d.reach[a][b] ? 1 : 0));
 }
 
+// Every table of two compiled grammars, bit for bit: the closures' rows and columns, the
+// left-corner bitsets, the productions per non-terminal and by first symbol.
+void check_same_tables(const CompiledGrammar& x, const CompiledGrammar& y) {
+  REQUIRE(x.nonterminal_count() == y.nonterminal_count());
+  REQUIRE(x.production_count() == y.production_count());
+  CHECK(x.log_probs() == y.log_probs());
+  auto same = [](std::span<const ClosureEntry> u, std::span<const ClosureEntry> v) {
+    REQUIRE(u.size() == v.size());
+    for (std::size_t i = 0; i < u.size(); ++i) {
+      CHECK(u[i].other == v[i].other);
+      CHECK(u[i].value == v[i].value);
+      CHECK(u[i].viterbi_log == v[i].viterbi_log);
+      CHECK(u[i].chains == v[i].chains);
+      CHECK(u[i].first_production == v[i].first_production);
+    }
+  };
+  auto same_ids = [](std::span<const std::uint32_t> u, std::span<const std::uint32_t> v) {
+    CHECK(std::vector<std::uint32_t>(u.begin(), u.end()) ==
+          std::vector<std::uint32_t>(v.begin(), v.end()));
+  };
+  for (std::uint32_t a = 0; a < x.nonterminal_count(); ++a) {
+    same(x.unit_row(a), y.unit_row(a));
+    same(x.unit_column(a), y.unit_column(a));
+    same(x.left_corner_row(a), y.left_corner_row(a));
+    for (std::uint32_t w = 0; w < x.bitset_words(); ++w)
+      CHECK(x.left_corner_bits(a)[w] == y.left_corner_bits(a)[w]);
+    same_ids(x.productions_of(a), y.productions_of(a));
+  }
+  for (std::uint32_t c = 0; c < x.code_count(); ++c)
+    same_ids(x.starting_with(c), y.starting_with(c));
+}
+
+// New ln ρ for a grammar of random_grammar(): per rule, the last (terminal) production keeps at
+// least a fifth of the mass, so both closures still converge; with `drop`, the first production
+// of every third rule gets ρ = 0 (a different set of productions with ρ > 0).
+std::vector<double> random_log_probs(const CompiledGrammar& g, Rng& rng, bool drop) {
+  std::vector<double> w(g.production_count());
+  for (std::uint32_t p = 0; p < g.production_count(); ++p) w[p] = 0.05 + rng.uniform();
+  std::vector<double> lp(g.production_count());
+  for (std::uint32_t b = 0; b < g.production_count();) {
+    std::uint32_t e = b + 1;
+    while (e < g.production_count() && g.ref(e).rule == g.ref(b).rule) ++e;
+    const double terminal = e - b == 1 ? 1.0 : 0.2 + 0.3 * rng.uniform();
+    double total = 0.0;
+    for (std::uint32_t p = b; p + 1 < e; ++p) total += w[p];
+    for (std::uint32_t p = b; p + 1 < e; ++p) lp[p] = std::log((1 - terminal) * w[p] / total);
+    lp[e - 1] = std::log(terminal);
+    if (drop && e - b > 1 && g.ref(b).rule % 3 == 0) lp[b] = -INFINITY;
+    b = e;
+  }
+  return lp;
+}
+
 }  // namespace
+
+TEST_CASE("set_log_probs reuses the closures' structure: the bits of a full compile", "[closure]") {
+  // The closures' arcs and components are kept while the productions with ρ > 0 stay the same,
+  // and only their values are computed again; a full compile of the grammar with the same ρ
+  // is the reference, table by table and bit for bit. Step 2 changes which productions have
+  // ρ > 0 and step 3 changes them back: two full rebuilds between reuses.
+  Rng rng(2026);
+  for (int trial = 0; trial < 30; ++trial) {
+    const int n = 2 + trial % 7;
+    const std::string spec = random_grammar(rng, n);
+    INFO(spec);
+    test::Built b = build(spec);
+    CompiledGrammar g = compile_ok(b);
+    for (int step = 0; step < 4; ++step) {
+      const std::vector<double> lp = random_log_probs(g, rng, step == 2);
+      REQUIRE(g.set_log_probs(lp));
+      test::Built fresh = b;
+      apply_log_probs(g, lp, fresh.grammar);
+      check_same_tables(g, compile_ok(fresh));
+    }
+    // A copy starts without the kept structure and gives the same tables.
+    CompiledGrammar copy = g;
+    const std::vector<double> lp = random_log_probs(g, rng, false);
+    REQUIRE(g.set_log_probs(lp));
+    REQUIRE(copy.set_log_probs(lp));
+    check_same_tables(g, copy);
+  }
+}
+
+TEST_CASE("a singular set_log_probs on the kept structure leaves the grammar as it was",
+          "[closure]") {
+  // The same productions with ρ > 0, but the unit cycle S → S now carries probability 1.
+  test::Built b = build("S -> S : 0.5 | A : 0.25 | a : 0.25\nA -> S a : 0.5 | a : 0.5\n");
+  CompiledGrammar g = compile_ok(b);
+  const std::vector<double> before = g.log_probs();
+  const auto bad = g.set_log_probs(
+      std::vector<double>{0.0, std::log(0.25), std::log(0.25), std::log(0.5), std::log(0.5)});
+  REQUIRE_FALSE(bad);
+  CHECK(bad.error().find("inconsistent grammar") != std::string::npos);
+  CHECK(g.log_probs() == before);
+  check_same_tables(g, compile_ok(b));
+  // And the kept structure still serves the next change.
+  const std::vector<double> lp{std::log(0.3), std::log(0.3), std::log(0.4), std::log(0.9),
+                               std::log(0.1)};
+  REQUIRE(g.set_log_probs(lp));
+  test::Built fresh = b;
+  apply_log_probs(g, lp, fresh.grammar);
+  check_same_tables(g, compile_ok(fresh));
+}
 
 TEST_CASE("sparse closures equal the dense formula on random grammars with cycles", "[closure]") {
   Rng rng(1995);

@@ -217,3 +217,72 @@ TEST_CASE("EM reports a demonstration outside the language", "[inside-outside]")
   REQUIRE_FALSE(r);
   CHECK(r.error() == "demonstration 2 is not in the language (parsing fails at terminal 3)");
 }
+
+TEST_CASE("serial EM counts one-tree sequences from the tree: the bits of the outside pass",
+          "[inside-outside]") {
+  // Serially the first E-step takes each sequence's counts from its one tree while every
+  // sequence so far has one, and starts again with the outside pass at the first that has two
+  // ("a a a" below, after three with one); in parallel every sequence takes the outside pass.
+  auto b = build("S -> S S : 0.3 | a : 0.4 | b : 0.3\n");
+  const std::vector<Sequence> demos = {seq(b.symbols, "a"), seq(b.symbols, "a b"),
+                                       seq(b.symbols, "b"), seq(b.symbols, "a a a"),
+                                       seq(b.symbols, "a b")};
+  const Corpus corpus = Corpus::from(demos);
+  CompiledGrammar serial = compile_ok(b), parallel = compile_ok(b);
+  auto s = reestimate(serial, corpus, {.parallel = false});
+  auto p = reestimate(parallel, corpus, {.parallel = true});
+  REQUIRE(s);
+  REQUIRE(p);
+  CHECK(!s->unambiguous);
+  CHECK(s->iterations == p->iterations);
+  CHECK(s->iterations > 1);
+  CHECK(s->log_likelihood == p->log_likelihood);
+  CHECK(s->initial_log_likelihood == p->initial_log_likelihood);
+  CHECK(s->log_probs == p->log_probs);
+  CHECK(s->counts == p->counts);
+
+  // Table 2 is unambiguous: the counts are the hand counts of the 15 demonstrations, exactly.
+  auto t = build(kTable2);
+  const Corpus demos2 = tictactoe_demos(t.symbols);
+  CompiledGrammar g1 = compile_ok(t), g2 = compile_ok(t);
+  auto r1 = reestimate(g1, demos2, {.parallel = false});
+  auto r2 = reestimate(g2, demos2, {.parallel = true});
+  REQUIRE(r1);
+  REQUIRE(r2);
+  CHECK(r1->unambiguous);
+  // START → MOVE, MOVE → pick_near TO | pick_far TO, TO → LEFT home | RIGHT home, LEFT, RIGHT.
+  CHECK(r1->counts == std::vector<double>{15, 6, 9, 7, 8, 7, 8});
+  CHECK(r1->counts == r2->counts);
+  CHECK(r1->log_probs == r2->log_probs);
+  CHECK(r1->log_likelihood == r2->log_likelihood);
+}
+
+TEST_CASE("stop_if_ambiguous stops at the first sequence with two trees, before an M-step",
+          "[inside-outside]") {
+  auto b = build("S -> S S : 0.3 | a : 0.4 | b : 0.3\n");
+  const std::vector<Sequence> demos = {seq(b.symbols, "a b"), seq(b.symbols, "a a a"),
+                                       seq(b.symbols, "b")};
+  const Corpus corpus = Corpus::from(demos);
+  for (bool parallel : {false, true}) {
+    CompiledGrammar g = compile_ok(b);
+    const std::vector<double> before = g.log_probs();
+    auto r = reestimate(g, corpus, {.parallel = parallel, .stop_if_ambiguous = true});
+    REQUIRE(r);
+    CHECK(!r->unambiguous);
+    CHECK(r->iterations == 1);
+    CHECK(r->counts.empty());
+    CHECK(g.log_probs() == before);
+  }
+  // An unambiguous grammar is not stopped: the result of a plain EM, bit for bit.
+  auto t = build(kTable2);
+  const Corpus demos2 = tictactoe_demos(t.symbols);
+  CompiledGrammar g1 = compile_ok(t), g2 = compile_ok(t);
+  auto r1 = reestimate(g1, demos2, {.parallel = false, .stop_if_ambiguous = true});
+  auto r2 = reestimate(g2, demos2, {.parallel = false});
+  REQUIRE(r1);
+  REQUIRE(r2);
+  CHECK(r1->unambiguous);
+  CHECK(r1->log_probs == r2->log_probs);
+  CHECK(r1->counts == r2->counts);
+  CHECK(r1->log_likelihood == r2->log_likelihood);
+}
