@@ -240,20 +240,6 @@ std::string parse_failure(const ParseResult& r, std::size_t i, const Corpus& cor
          std::to_string(r.fail_position + 1) + ")";
 }
 
-// Parses a sequence and, when it has exactly one parse tree, adds that tree's production uses
-// to `row`: the exact counts, which the outside pass gives up to rounding. No hypergraph is
-// recorded and no outside pass runs. A sequence with more than one tree leaves `row` untouched.
-ParseResult tree_counts(const CompiledGrammar& g, std::span<const ir::SymbolId> sequence,
-                        ParseWorkspace& workspace, std::span<double> row) {
-  Chart& chart = workspace.chart();
-  ParseResult result = chart.parse(g, sequence, false);
-  if (!result.ok || result.parse_count != 1) return result;
-  const ParseTree tree = detail::build_tree(g, chart);
-  for (const ParseTree::Node& node : tree.nodes)
-    if (node.production != kNone) row[node.production] += 1.0;
-  return result;
-}
-
 /// What one E-step gives: ln p(D|G) (nats), whether every sequence had one parse tree, and
 /// whether it stopped at an ambiguous one (EmOptions::stop_if_ambiguous).
 struct EStepSums {
@@ -264,10 +250,7 @@ struct EStepSums {
 
 /// The E-step of reestimate(): expected counts per distinct sequence, summed into `total` in
 /// corpus order whatever the threads did (one row per sequence when parallel; serially one row
-/// serves, with the same arithmetic). Serially, the first E-step counts each sequence from its
-/// one parse tree while every sequence so far has one (the M-step's rounding makes the outside
-/// pass's counts these same integers); at the first sequence with more, it starts again from
-/// the first sequence with the outside pass.
+/// serves, with the same arithmetic).
 class EStep {
  public:
   EStep(const CompiledGrammar& g, const Corpus& corpus, const EmOptions& options)
@@ -276,7 +259,6 @@ class EStep {
         options_(options),
         np_(g.production_count()),
         parallel_(options.parallel && corpus.distinct() > 1),
-        by_tree_(!parallel_),
         rows_(parallel_ ? corpus.distinct() * np_ : np_),
         results_(corpus.distinct()) {}
 
@@ -290,12 +272,7 @@ class EStep {
                         });
     EStepSums sums;
     for (std::size_t i = 0; i < d; ++i) {
-      if (!parallel_ && by_tree_) {
-        std::fill(rows_.begin(), rows_.end(), 0.0);
-        results_[i] = tree_counts(g_, corpus_.sequences[i], thread_workspace(), rows_);
-      } else if (!parallel_) {
-        count_one(i, rows_);
-      }
+      if (!parallel_) count_one(i, rows_);
       const ParseResult& r = results_[i];
       if (!r.ok) return Error{parse_failure(r, i, corpus_)};
       if (r.parse_count != 1 && options_.stop_if_ambiguous) {
@@ -303,17 +280,12 @@ class EStep {
         sums.stopped = true;
         return sums;
       }
-      if (r.parse_count != 1 && by_tree_) {  // again from the first sequence, with outside
-        by_tree_ = false;
-        return run(total);
-      }
       sums.log_likelihood += static_cast<double>(corpus_.counts[i]) * r.log_prob;
       sums.unambiguous = sums.unambiguous && r.parse_count == 1;
       const auto w = static_cast<double>(corpus_.counts[i]);
       const std::span<const double> counts = row(i);
       for (std::size_t p = 0; p < np_; ++p) total[p] += w * counts[p];
     }
-    by_tree_ = false;  // a second E-step follows only an ambiguous first one
     return sums;
   }
 
@@ -330,7 +302,7 @@ class EStep {
   const Corpus& corpus_;
   const EmOptions& options_;
   std::size_t np_;
-  bool parallel_, by_tree_;
+  bool parallel_;
   std::vector<double> rows_;
   std::vector<ParseResult> results_;
 };

@@ -218,11 +218,9 @@ TEST_CASE("EM reports a demonstration outside the language", "[inside-outside]")
   CHECK(r.error() == "demonstration 2 is not in the language (parsing fails at terminal 3)");
 }
 
-TEST_CASE("serial EM counts one-tree sequences from the tree: the bits of the outside pass",
-          "[inside-outside]") {
-  // Serially the first E-step takes each sequence's counts from its one tree while every
-  // sequence so far has one, and starts again with the outside pass at the first that has two
-  // ("a a a" below, after three with one); in parallel every sequence takes the outside pass.
+TEST_CASE("EM serially and in parallel gives the same bits, ambiguous or not", "[inside-outside]") {
+  // "a a a" has two trees, the others one; the E-step's per-sequence rows are summed in corpus
+  // order either way.
   auto b = build("S -> S S : 0.3 | a : 0.4 | b : 0.3\n");
   const std::vector<Sequence> demos = {seq(b.symbols, "a"), seq(b.symbols, "a b"),
                                        seq(b.symbols, "b"), seq(b.symbols, "a a a"),
