@@ -5,7 +5,8 @@
 // +-5 % of its segment's duration), the adjusted Rand index of the per-sample labels, K exact,
 // and end to end (segment then induce against induce from the true labels: equal languages up
 // to renaming). Usage: bench_segment [--tasks N] [--noise a,b,...] [--demos N] [--min-f1 X]
-// [--no-induce] [--speed [--length S]]
+// [--no-induce] [--speed [--length S]] [--patience N]
+//   [--criterion tempered|exact|tied|evidence] [--prior-scale X]
 #include <fmt/format.h>
 #include <sys/resource.h>
 #include <algorithm>
@@ -37,6 +38,7 @@ struct Args {
   bool speed = false;    // --speed: 10 recordings of 60 s at 100 Hz with 8 DOFs, timed
   bool induce = true;    // --no-induce: skip the end-to-end column (the ctest slice)
   double length = 60.0;  // --length S: the speed test's recordings last about S seconds
+  promp::SegmentationOptions options;  // --patience, --criterion, --prior-scale
 };
 
 struct Score {
@@ -75,7 +77,8 @@ void sample_labels(const std::vector<Eigen::Index>& b, const std::vector<int>& l
 }
 
 Score run_task(const suite::Task* task, const promp::Library& lib,
-               const std::vector<std::vector<int>>& sequences, double noise, std::uint64_t seed) {
+               const std::vector<std::vector<int>>& sequences, double noise, std::uint64_t seed,
+               const promp::SegmentationOptions& options) {
   std::mt19937_64 rng(seed);
   promp::SynthesisOptions so;
   so.noise = noise;
@@ -87,7 +90,7 @@ Score run_task(const suite::Task* task, const promp::Library& lib,
     in.push_back(recs.back().recording);
   }
   const auto t0 = std::chrono::steady_clock::now();
-  auto seg = promp::segment_recordings(in);
+  auto seg = promp::segment_recordings(in, options);
   Score sc;
   sc.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!seg) {
@@ -105,9 +108,14 @@ Score run_task(const suite::Task* task, const promp::Library& lib,
   }
   sc.f1 = f1 / static_cast<double>(recs.size());
   sc.ari = promp::adjusted_rand_index(truth, found);
-  if (std::getenv("BENCH_SEGMENT_SCORES"))
+  if (std::getenv("BENCH_SEGMENT_SCORES")) {
+    std::fprintf(stderr, "    D %zu\n", lib.dof_names.size());
     for (const auto& k : seg->scores)
-      std::fprintf(stderr, "    K %d: ln L %.1f BIC %.1f\n", k.K, k.log_likelihood, k.bic);
+      std::fprintf(stderr,
+                   "    K %d: ln L %.1f exact %.1f BIC %.1f segments %d evidence %.1f tied %.1f\n",
+                   k.K, k.log_likelihood, k.exact_log_likelihood, k.bic, k.segments, k.evidence,
+                   k.tied_log_likelihood);
+  }
   sc.k_found = seg->K;
   sc.k_true = static_cast<int>(used.size());
   sc.k_exact = sc.k_found == sc.k_true;
@@ -130,9 +138,9 @@ Score run_task(const suite::Task* task, const promp::Library& lib,
     true_demos.push_back(std::move(t));
     seg_demos.push_back(std::move(s));
   }
-  const induce::InduceOptions options;
-  const suite::Induced a = suite::induce_task(*task, true_demos, options);
-  const suite::Induced b = suite::induce_task(*task, seg_demos, options);
+  const induce::InduceOptions induce_options;
+  const suite::Induced a = suite::induce_task(*task, true_demos, induce_options);
+  const suite::Induced b = suite::induce_task(*task, seg_demos, induce_options);
   sc.end_to_end = suite::bounded_equal(a.grammar, 0, b.grammar, 0, 12, 20000);
   return sc;
 }
@@ -152,7 +160,7 @@ int speed(const std::vector<suite::Task>& tasks, const Args& args) {
     in.push_back(promp::synthesize_recording(lib, seq, {}, rng).recording);
   }
   const auto t0 = std::chrono::steady_clock::now();
-  auto seg = promp::segment_recordings(in);
+  auto seg = promp::segment_recordings(in, args.options);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!seg) return 1;
   rusage usage{};
@@ -169,11 +177,12 @@ int speed(const std::vector<suite::Task>& tasks, const Args& args) {
 bool parse(int argc, char** argv, Args& a) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (i + 1 >= argc && arg != "--speed" && arg != "--no-induce") return false;
     if (arg == "--speed" || arg == "--no-induce") {
-      (arg == "--speed" ? a.speed : a.induce) = arg == "--speed";
+      if (arg == "--speed") a.speed = true;
+      if (arg == "--no-induce") a.induce = false;
       continue;
     }
+    if (i + 1 >= argc) return false;
     if (arg == "--tasks") {
       a.tasks = std::strtoul(argv[++i], nullptr, 10);
     } else if (arg == "--demos") {
@@ -181,6 +190,18 @@ bool parse(int argc, char** argv, Args& a) {
     } else if (arg == "--length") {
       a.length = std::atof(argv[++i]);
       if (!(a.length >= 1.0)) return false;
+    } else if (arg == "--criterion") {
+      using C = promp::SegmentationOptions::KCriterion;
+      const std::string c = argv[++i];
+      if (c != "tempered" && c != "exact" && c != "tied" && c != "evidence") return false;
+      a.options.criterion = c == "tempered" ? C::TemperedBic
+                            : c == "exact"  ? C::ExactBic
+                            : c == "tied"   ? C::TiedBic
+                                            : C::Evidence;
+    } else if (arg == "--prior-scale") {
+      a.options.prior_scale = std::atof(argv[++i]);
+    } else if (arg == "--patience") {
+      a.options.patience = std::atoi(argv[++i]);
     } else if (arg == "--min-f1") {
       a.min_f1 = std::atof(argv[++i]);
     } else if (arg == "--noise") {
@@ -200,7 +221,8 @@ int run_bench(int argc, char** argv) {
   if (!parse(argc, argv, args)) {
     std::fprintf(stderr,
                  "usage: bench_segment [--tasks N] [--noise a,b,...] [--demos N] [--min-f1 X] "
-                 "[--no-induce] [--speed [--length S]]\n");
+                 "[--no-induce] [--speed [--length S]] [--patience N] "
+                 "[--criterion tempered|exact|tied|evidence] [--prior-scale X]\n");
     return 2;
   }
   std::vector<suite::Task> tasks = suite::make_suite(1);
@@ -231,7 +253,8 @@ int run_bench(int argc, char** argv) {
         for (auto x : d) s.push_back(libs[t].index_of(tasks[t].alphabet[x]));
         seqs.push_back(std::move(s));
       }
-      const Score sc = run_task(args.induce ? &tasks[t] : nullptr, libs[t], seqs, noise, 7 + t);
+      const Score sc =
+          run_task(args.induce ? &tasks[t] : nullptr, libs[t], seqs, noise, 7 + t, args.options);
       f1 += sc.f1;
       ari += sc.ari;
       secs += sc.seconds;

@@ -346,12 +346,173 @@ void refine(const seg::Context& ctx, Solution& s, const std::vector<seg::Model>&
   }
 }
 
-// BIC = -2 ln L + p K ln N_seg with p = D n + D n (D n + 1) / 2 + 3: the ProMP's mu_w and
-// Sigma_w, the duration's mean and spread and the mixing weight; N_seg segments.
-double bic(const seg::Context& ctx, const Solution& s, int K) {
-  const double dn = static_cast<double>(ctx.D) * ctx.options->learn.basis.n;
-  const double p = dn + dn * (dn + 1.0) / 2.0 + 3.0;
-  return -2.0 * s.log_likelihood + p * K * std::log(static_cast<double>(std::max(s.segments, 2)));
+// The exact log-likelihood of `s` under `models`: every segment scored once by exact_score
+// (one task per recording, summed in recording order).
+double exact_log_likelihood(const seg::Context& ctx, const Solution& s,
+                            const std::vector<seg::Model>& models) {
+  std::vector<double> ll(s.labels.size(), 0.0);
+  parallel_for(static_cast<unsigned>(s.labels.size()), [&](unsigned r) {
+    for (size_t i = 0; i < s.labels[r].size(); ++i)
+      ll[r] += seg::exact_score(ctx, models[static_cast<size_t>(s.labels[r][i])], r, s.bounds[r][i],
+                                s.bounds[r][i + 1]);
+  });
+  double sum = 0.0;
+  for (double v : ll) sum += v;
+  return sum;
+}
+
+// The models of `models` with one covariance for all labels: per DOF the count-weighted mean
+// of the labels' Sigma_w,dd and Sigma_obs,dd; each label keeps its mean, duration and weight.
+std::vector<seg::Model> tied_models(const Solution& s, const std::vector<seg::Model>& models) {
+  std::vector<double> count(models.size(), 0.0);
+  double total = 0.0;
+  for (const auto& row : s.labels)
+    for (int l : row) {
+      count[static_cast<size_t>(l)] += 1.0;
+      total += 1.0;
+    }
+  const size_t D = models.front().chol_w.size();
+  std::vector<Eigen::MatrixXd> pooled(D);
+  Eigen::VectorXd obs = Eigen::VectorXd::Zero(models.front().sigma_obs.size());
+  for (size_t d = 0; d < D; ++d) {
+    pooled[d] =
+        Eigen::MatrixXd::Zero(models.front().chol_w[d].rows(), models.front().chol_w[d].cols());
+    for (size_t k = 0; k < models.size(); ++k)
+      pooled[d] += count[k] / total * models[k].chol_w[d] * models[k].chol_w[d].transpose();
+  }
+  for (size_t k = 0; k < models.size(); ++k) obs += count[k] / total * models[k].sigma_obs;
+  std::vector<seg::Model> tied = models;
+  for (size_t d = 0; d < D; ++d) {
+    const Eigen::MatrixXd L = pooled[d].llt().matrixL().toDenseMatrix();
+    for (seg::Model& m : tied) m.chol_w[d] = L;
+  }
+  for (seg::Model& m : tied) m.sigma_obs = obs;
+  return tied;
+}
+
+// BIC = -2 ln L + p K ln N_seg, N_seg segments, p the parameters of one label: with the tempered
+// likelihood p = D n + D n (D n + 1) / 2 + 3 (mu_w, the full Sigma_w, the duration's mean and
+// spread, pi); with the exact density per DOF block p = D (n + n (n + 1) / 2 + 1) + 3 (mu_w,d,
+// Sigma_w,dd and Sigma_obs,dd per DOF); tied p = D n + 3 (the shared covariance is the same
+// count for every K).
+double bic(const seg::Context& ctx, SegmentationOptions::KCriterion criterion,
+           double log_likelihood, int segments, int K) {
+  using C = SegmentationOptions::KCriterion;
+  const double D = static_cast<double>(ctx.D), n = ctx.options->learn.basis.n;
+  const double p = criterion == C::TemperedBic ? D * n + D * n * (D * n + 1.0) / 2.0 + 3.0
+                   : criterion == C::TiedBic   ? D * n + 3.0
+                                               : D * (n + n * (n + 1.0) / 2.0 + 1.0) + 3.0;
+  return -2.0 * log_likelihood + p * K * std::log(static_cast<double>(std::max(segments, 2)));
+}
+
+// The hyperparameters of the evidence, per DOF d (docs/segmentation.md, "Choosing K"): the
+// mean mu0_d and covariance Psi0_d of the Eq. 2 weights of every initial (deep-minimum) segment,
+// so the same for every K; nu0 = n + 2 (E[Sigma] = Lambda0 = prior_scale Psi0_d), kappa0 = 0.01.
+struct EvidencePrior {
+  std::vector<Eigen::VectorXd> mu0;
+  std::vector<Eigen::MatrixXd> Lambda0;
+  Eigen::VectorXd phi0;  // the basis at phase 0: the start tau_0,d = phi0^T w_d
+  double dur_mu0 = 1.0, dur_Lambda0 = 1.0;
+};
+
+constexpr double kKappa0 = 0.01;
+
+// The fits of the segments of `s`, by label, and their durations.
+void label_fits(const seg::Context& ctx, const Solution& s, int K,
+                std::vector<std::vector<DemoFit>>& fits) {
+  fits.assign(static_cast<size_t>(K), {});
+  for (size_t r = 0; r < s.labels.size(); ++r)
+    for (size_t i = 0; i < s.labels[r].size(); ++i) {
+      DemoFit own;
+      fits[static_cast<size_t>(s.labels[r][i])].push_back(segment_fit(ctx, s, r, i, own));
+    }
+}
+
+EvidencePrior evidence_prior(const seg::Context& ctx) {
+  Solution s;
+  for (const seg::Prepared& rec : ctx.recs) {
+    std::vector<Eigen::Index> b;
+    for (size_t c = 0; c < rec.cand.size(); ++c)
+      if (rec.deep[c]) b.push_back(rec.cand[c]);
+    s.labels.emplace_back(b.size() - 1, 0);
+    s.bounds.push_back(std::move(b));
+  }
+  std::vector<std::vector<DemoFit>> fits;
+  label_fits(ctx, s, 1, fits);
+  const std::vector<DemoFit>& all = fits.front();
+  const Eigen::Index n = ctx.options->learn.basis.n, N = static_cast<Eigen::Index>(all.size());
+  EvidencePrior p;
+  p.phi0.resize(n);
+  basis_values(ctx.options->learn.basis, 0.0, p.phi0);
+  Eigen::VectorXd dur(N);
+  for (Eigen::Index i = 0; i < N; ++i) dur(i) = all[static_cast<size_t>(i)].duration;
+  p.dur_mu0 = dur.mean();
+  p.dur_Lambda0 = std::max((dur.array() - p.dur_mu0).square().sum() / static_cast<double>(N), 1e-6);
+  for (Eigen::Index d = 0; d < ctx.D; ++d) {
+    Eigen::MatrixXd X(n, N);
+    for (Eigen::Index i = 0; i < N; ++i) X.col(i) = all[static_cast<size_t>(i)].w.segment(d * n, n);
+    const Eigen::VectorXd mu0 = X.rowwise().mean();
+    const Eigen::MatrixXd c = X.colwise() - mu0;
+    Eigen::MatrixXd Psi0 = c * c.transpose() / static_cast<double>(std::max<Eigen::Index>(N, 1));
+    Psi0.diagonal().array() += 1e-6 * Psi0.trace() / static_cast<double>(n) + 1e-12;
+    p.mu0.push_back(mu0);
+    p.Lambda0.push_back(ctx.options->prior_scale * Psi0);
+  }
+  return p;
+}
+
+// The evidence ln p(segments | K) of the solution `s` (docs/segmentation.md, "Choosing K"):
+// per label and DOF the NIW marginal of its segments' weights given their starts (the joint
+// marginal minus the marginal of the starts phi0^T w, whose prior is the projected NIW with
+// nu0 - n + 1), the NIW marginal of the durations, and the partition's Dirichlet-multinomial
+// (alpha = 1) times the K! labelings of one partition.
+double evidence(const seg::Context& ctx, const EvidencePrior& prior, const Solution& s, int K) {
+  std::vector<std::vector<DemoFit>> fits;
+  label_fits(ctx, s, K, fits);
+  const Eigen::Index n = ctx.options->learn.basis.n;
+  const double nu0 = static_cast<double>(n) + 2.0;
+  double ev = std::lgamma(K + 1.0) + std::lgamma(static_cast<double>(K)) -
+              std::lgamma(static_cast<double>(s.segments + K));
+  for (const auto& f : fits) {
+    const auto N = static_cast<Eigen::Index>(f.size());
+    ev += std::lgamma(static_cast<double>(N) + 1.0);
+    Eigen::MatrixXd dur(1, N);
+    for (Eigen::Index i = 0; i < N; ++i) dur(0, i) = f[static_cast<size_t>(i)].duration;
+    ev += seg::niw_log_marginal(dur, Eigen::VectorXd::Constant(1, prior.dur_mu0), kKappa0,
+                                Eigen::MatrixXd::Constant(1, 1, prior.dur_Lambda0), 3.0);
+    for (Eigen::Index d = 0; d < ctx.D; ++d) {
+      Eigen::MatrixXd X(n, N);
+      for (Eigen::Index i = 0; i < N; ++i) X.col(i) = f[static_cast<size_t>(i)].w.segment(d * n, n);
+      const auto ds = static_cast<size_t>(d);
+      const Eigen::MatrixXd starts = prior.phi0.transpose() * X;
+      ev += seg::niw_log_marginal(X, prior.mu0[ds], kKappa0, prior.Lambda0[ds], nu0) -
+            seg::niw_log_marginal(
+                starts, Eigen::VectorXd::Constant(1, prior.phi0.dot(prior.mu0[ds])), kKappa0,
+                Eigen::MatrixXd::Constant(1, 1, prior.phi0.dot(prior.Lambda0[ds] * prior.phi0)),
+                nu0 - static_cast<double>(n) + 1.0);
+    }
+  }
+  return ev;
+}
+
+// Every criterion of the solution `s` for K; `bic` is the one options.criterion picks K by.
+KScore score_k(const seg::Context& ctx, const EvidencePrior& prior, const Solution& s,
+               const std::vector<seg::Model>& models, int K) {
+  using C = SegmentationOptions::KCriterion;
+  const C criterion = ctx.options->criterion;
+  KScore score{K,
+               s.log_likelihood,
+               exact_log_likelihood(ctx, s, models),
+               exact_log_likelihood(ctx, s, tied_models(s, models)),
+               evidence(ctx, prior, s, K),
+               0.0,
+               s.segments};
+  const double ll = criterion == C::TemperedBic ? score.log_likelihood
+                    : criterion == C::TiedBic   ? score.tied_log_likelihood
+                                                : score.exact_log_likelihood;
+  score.bic =
+      criterion == C::Evidence ? -2.0 * score.evidence : bic(ctx, criterion, ll, s.segments, K);
+  return score;
 }
 
 }  // namespace
@@ -360,6 +521,7 @@ Expected<Segmentation> segment_recordings(const std::vector<Segment>& recordings
                                           const SegmentationOptions& options) {
   auto ctx = seg::prepare(recordings, options);
   if (!ctx) return make_error(ctx.error());
+  const EvidencePrior prior = evidence_prior(*ctx);
   std::mt19937_64 rng(options.seed);
   Solution best;
   std::vector<seg::Model> best_models;
@@ -369,7 +531,8 @@ Expected<Segmentation> segment_recordings(const std::vector<Segment>& recordings
   const int k_hi = std::min(options.k_max, ctx->initial_segments);
   Solution prev;
   std::vector<seg::Model> prev_models;
-  for (int K = std::max(1, options.k_min); K <= k_hi && worse < 3; ++K) {
+  for (int K = std::max(1, options.k_min); K <= k_hi && worse < std::max(1, options.patience);
+       ++K) {
     Solution k_best;
     std::vector<seg::Model> k_models;
     auto consider = [&](Solution start) {
@@ -388,12 +551,12 @@ Expected<Segmentation> segment_recordings(const std::vector<Segment>& recordings
         consider(split_solution(*ctx, prev, victims[v], K, rng));
     }
     if (k_models.empty()) break;
-    const double b = bic(*ctx, k_best, K);
-    scores.push_back(KScore{K, k_best.log_likelihood, b, k_best.segments});
+    const KScore score = score_k(*ctx, prior, k_best, k_models, K);
+    scores.push_back(score);
     prev = k_best;
     prev_models = k_models;
-    if (b < best_bic) {
-      best_bic = b;
+    if (score.bic < best_bic) {
+      best_bic = score.bic;
       best = std::move(k_best);
       best_models = std::move(k_models);
       worse = 0;

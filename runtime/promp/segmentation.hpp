@@ -39,6 +39,17 @@ struct SegmentationOptions {
   int restarts = 4;                  ///< k-means++ starts per K
   int phases = 25;                   ///< M, phases at which a segment's likelihood is evaluated
   std::uint64_t seed = 1;            ///< the only source of randomness (std::mt19937_64)
+  int patience = 3;  ///< the K scan stops after this many K without a lower criterion
+  /// How K is chosen (docs/segmentation.md, "Choosing K"); the scores of every criterion are
+  /// computed for every K tried, this one picks K.
+  enum class KCriterion {
+    TemperedBic,  ///< min BIC on the EM's tempered likelihood, the full Sigma_w counted
+    ExactBic,     ///< min BIC on the exact start-conditioned density, per DOF block
+    TiedBic,      ///< min BIC on the exact density with one Sigma_w,dd for all labels
+    Evidence      ///< max Bayesian evidence (Normal-inverse-Wishart marginal of the weights)
+  };
+  KCriterion criterion = KCriterion::TemperedBic;
+  double prior_scale = 1.0;  ///< Evidence: E[Sigma_w,dd] of the prior, this x the pooled one
 };
 
 /// One recording's segmentation. Segment i covers the samples b_i .. b_{i+1} (inclusive: the
@@ -50,12 +61,15 @@ struct RecordingSegmentation {
   std::vector<double> log_likelihood;
 };
 
-/// The criterion of one K: the complete-data log-likelihood of the best start and its BIC.
+/// The criteria of one K, for the best start (docs/segmentation.md, "Choosing K").
 struct KScore {
   int K = 0;
-  double log_likelihood = 0.0;  ///< tempered (docs/segmentation.md), nats
-  double bic = 0.0;             ///< -2 ln L + p K ln N_seg
-  int segments = 0;             ///< segments of that solution
+  double log_likelihood = 0.0;        ///< tempered, the EM's objective, nats
+  double exact_log_likelihood = 0.0;  ///< the exact start-conditioned density (exact_score), nats
+  double tied_log_likelihood = 0.0;   ///< the same with one Sigma_w,dd for all labels, nats
+  double evidence = 0.0;              ///< ln p(segments | K), the NIW evidence, nats
+  double bic = 0.0;  ///< the chosen criterion as -2 ln L + p K ln N_seg (Evidence: -2 evidence)
+  int segments = 0;  ///< segments of that solution
 };
 
 /// Everything segment_recordings finds.

@@ -257,6 +257,79 @@ void fit_model(const Context& ctx, const std::vector<const DemoFit*>& fits, doub
   model.dur_sd = std::max({std::sqrt(var), 0.05 * model.dur_mean, 1e-3});
   model.dur_log_norm = std::log(model.dur_sd * std::sqrt(2.0 * std::numbers::pi));
   model.log_pi = std::log(share);
+  model.mu_w = p.mu_w;
+  model.sigma_obs = p.Sigma_obs.diagonal();
+  model.chol_w.resize(static_cast<size_t>(D));
+  for (Eigen::Index d = 0; d < D; ++d)
+    model.chol_w[static_cast<size_t>(d)] =
+        p.Sigma_w.block(d * n, d * n, n, n).llt().matrixL().toDenseMatrix();
+}
+
+double conditioned_block_log_density(const Eigen::MatrixXd& Phi, const Eigen::VectorXd& y,
+                                     const Eigen::VectorXd& mu, const Eigen::MatrixXd& L,
+                                     double sigma2) {
+  const auto T = static_cast<double>(y.size());
+  const Eigen::Index n = mu.size();
+  constexpr double kLog2Pi = 1.8378770664093453;  // ln(2 pi)
+  // C = sigma2 I + U U^T with U = Phi L: C^-1 = (I - U B^-1 U^T / sigma2) / sigma2 and
+  // ln |C| = T ln sigma2 + ln |B| for B = I + U^T U / sigma2.
+  const Eigen::VectorXd r = y - Phi * mu;
+  const Eigen::MatrixXd U = Phi * L;
+  Eigen::MatrixXd B = Eigen::MatrixXd::Identity(n, n);
+  B.noalias() += U.transpose() * U / sigma2;
+  const Eigen::LLT<Eigen::MatrixXd> llt(B);
+  const Eigen::VectorXd q = U.transpose() * r;
+  const double quad = (r.squaredNorm() - q.dot(llt.solve(q)) / sigma2) / sigma2;
+  const double log_det =
+      T * std::log(sigma2) + 2.0 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
+  const double joint = -0.5 * (T * kLog2Pi + log_det + quad);
+  // The start's marginal: phi_0^T Sigma phi_0 + sigma2.
+  const double v0 = (L.transpose() * Phi.row(0).transpose()).squaredNorm() + sigma2;
+  const double start = -0.5 * (kLog2Pi + std::log(v0) + r(0) * r(0) / v0);
+  return joint - start;
+}
+
+double niw_log_marginal(const Eigen::MatrixXd& X, const Eigen::VectorXd& mu0, double kappa0,
+                        const Eigen::MatrixXd& Lambda0, double nu0) {
+  const Eigen::Index d = X.rows();
+  const auto N = static_cast<double>(X.cols());
+  const auto dd = static_cast<double>(d);
+  const double kappa_N = kappa0 + N, nu_N = nu0 + N;
+  const Eigen::VectorXd xbar = X.rowwise().mean();
+  const Eigen::MatrixXd centred = X.colwise() - xbar;
+  const Eigen::VectorXd shift = xbar - mu0;
+  Eigen::MatrixXd Lambda_N = Lambda0;
+  Lambda_N.noalias() += centred * centred.transpose();
+  Lambda_N.noalias() += (kappa0 * N / kappa_N) * shift * shift.transpose();
+  // ln Gamma_d(a) = d (d - 1) / 4 ln pi + sum_{j=1..d} ln Gamma(a + (1 - j) / 2).
+  const auto log_gamma_d = [&](double a) {
+    double v = dd * (dd - 1.0) / 4.0 * std::log(std::numbers::pi);
+    for (Eigen::Index j = 1; j <= d; ++j)
+      v += std::lgamma(a + (1.0 - static_cast<double>(j)) / 2.0);
+    return v;
+  };
+  const auto log_det = [](const Eigen::MatrixXd& A) {
+    const Eigen::LLT<Eigen::MatrixXd> llt(A);
+    return 2.0 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
+  };
+  return -0.5 * N * dd * std::log(std::numbers::pi) + log_gamma_d(nu_N / 2.0) -
+         log_gamma_d(nu0 / 2.0) + 0.5 * nu0 * log_det(Lambda0) - 0.5 * nu_N * log_det(Lambda_N) +
+         0.5 * dd * std::log(kappa0 / kappa_N);
+}
+
+double exact_score(const Context& ctx, const Model& model, std::size_t r, Eigen::Index a,
+                   Eigen::Index b) {
+  const Demonstration& demo = *ctx.recs[r].demo;
+  const Basis& basis = ctx.options->learn.basis;
+  const Eigen::Index n = basis.n;
+  const Eigen::MatrixXd Phi = basis_matrix(basis, phases_of(demo.time.segment(a, b - a + 1)));
+  double sum = 0.0;
+  for (Eigen::Index d = 0; d < ctx.D; ++d)
+    sum += conditioned_block_log_density(Phi, demo.positions.col(d).segment(a, b - a + 1),
+                                         model.mu_w.segment(d * n, n),
+                                         model.chol_w[static_cast<size_t>(d)], model.sigma_obs(d));
+  const double z = (demo.time(b) - demo.time(a) - model.dur_mean) / model.dur_sd;
+  return sum - 0.5 * z * z - model.dur_log_norm + model.log_pi;
 }
 
 double segment_score(const Context& ctx, const Model& model, std::size_t r, Eigen::Index a,

@@ -49,6 +49,11 @@ struct Model {
   double dur_sd = 0.1;             ///< s
   double dur_log_norm = 0.0;       ///< ln(dur_sd sqrt(2 pi)), the duration density's norm
   double log_pi = 0.0;             ///< ln of the share of segments
+  /// For the exact density (exact_score): mu_w (size D n), the Cholesky factor L_d of every
+  /// DOF's n x n block of Sigma_w (Sigma_w,dd = L_d L_d^T) and Sigma_obs,dd (units^2).
+  Eigen::VectorXd mu_w;
+  std::vector<Eigen::MatrixXd> chol_w;
+  Eigen::VectorXd sigma_obs;
 };
 
 /// Validates the recordings and options, finds the candidates and resamples the segments.
@@ -77,6 +82,34 @@ double segment_score(const Context& ctx, const Model& model, std::size_t r, Eige
 /// been chosen). With bound = -inf it is the full score.
 double bounded_score(const Context& ctx, const Model& model, std::size_t r, std::size_t i,
                      std::size_t span, double offset, double bound);
+
+/// One DOF's start-conditioned ProMP density (Eq. 5 with the full covariance over T samples):
+/// ln N(y_{1:T-1} | y_0) for y ~ N(Phi mu, Phi L L^T Phi^T + sigma2 I), i.e. the joint density
+/// (by Woodbury, O(T n^2)) minus ln N(y_0; phi_0^T mu, phi_0^T L L^T phi_0 + sigma2). Phi is
+/// T x n (row t: the basis at the sample's phase), y size T (units), mu size n, L n x n lower,
+/// sigma2 units^2. Nats.
+double conditioned_block_log_density(const Eigen::MatrixXd& Phi, const Eigen::VectorXd& y,
+                                     const Eigen::VectorXd& mu, const Eigen::MatrixXd& L,
+                                     double sigma2);
+
+/// The marginal likelihood of the N columns of X (d x N) under a Gaussian with a conjugate
+/// Normal-inverse-Wishart prior (mu | Sigma ~ N(mu0, Sigma / kappa0), Sigma ~ IW(Lambda0, nu0),
+/// nu0 > d - 1), integrated in closed form:
+///   ln p(X) = -(N d / 2) ln pi + ln Gamma_d(nu_N / 2) - ln Gamma_d(nu0 / 2)
+///             + (nu0 / 2) ln |Lambda0| - (nu_N / 2) ln |Lambda_N| + (d / 2) ln(kappa0 / kappa_N),
+/// kappa_N = kappa0 + N, nu_N = nu0 + N, Lambda_N = Lambda0 + S + kappa0 N / kappa_N (xbar - mu0)
+/// (xbar - mu0)^T, S the scatter about the mean xbar. In nats, per the units of X.
+double niw_log_marginal(const Eigen::MatrixXd& X, const Eigen::VectorXd& mu0, double kappa0,
+                        const Eigen::MatrixXd& Lambda0, double nu0);
+
+/// The exact start-conditioned density of the samples a..b of recording r under `model`, per DOF
+/// block (Eq. 5 with the full covariance over the segment's own samples, each DOF on its own):
+/// sum_d ln N(tau_{1:T,d} | tau_{0,d}; Phi mu_d, Phi Sigma_w,dd Phi^T + Sigma_obs,dd I), plus the
+/// duration term and ln pi. Each sample of a recording after its first is counted once over a
+/// segmentation (a boundary sample is the next segment's given start), so the sum over the
+/// segments is a density of the recording, comparable between segmentations. Nats.
+double exact_score(const Context& ctx, const Model& model, std::size_t r, Eigen::Index a,
+                   Eigen::Index b);
 
 /// Names the labels, cuts the segments, learns the library with learn_library and computes the
 /// per-segment log-likelihoods.

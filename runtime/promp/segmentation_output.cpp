@@ -272,6 +272,9 @@ std::string segmentation_to_json(const Segmentation& segmentation,
   for (const KScore& s : segmentation.scores)
     scores.push_back({{"K", s.K},
                       {"log_likelihood", s.log_likelihood},
+                      {"exact_log_likelihood", s.exact_log_likelihood},
+                      {"tied_log_likelihood", s.tied_log_likelihood},
+                      {"evidence", s.evidence},
                       {"bic", s.bic},
                       {"segments", s.segments}});
   j["scores"] = std::move(scores);
