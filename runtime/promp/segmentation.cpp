@@ -346,18 +346,27 @@ void refine(const seg::Context& ctx, Solution& s, const std::vector<seg::Model>&
   }
 }
 
-// The exact log-likelihood of `s` under `models`: every segment scored once by exact_score
-// (one task per recording, summed in recording order).
-double exact_log_likelihood(const seg::Context& ctx, const Solution& s,
-                            const std::vector<seg::Model>& models) {
-  std::vector<double> ll(s.labels.size(), 0.0);
+// The exact log-likelihoods of `s` under `models` and under `tied` (exact_score): every segment's
+// statistics computed once and scored under both (one task per recording, summed in recording
+// order).
+std::pair<double, double> exact_log_likelihoods(const seg::Context& ctx, const Solution& s,
+                                                const std::vector<seg::Model>& models,
+                                                const std::vector<seg::Model>& tied) {
+  std::vector<std::pair<double, double>> ll(s.labels.size(), {0.0, 0.0});
   parallel_for(static_cast<unsigned>(s.labels.size()), [&](unsigned r) {
-    for (size_t i = 0; i < s.labels[r].size(); ++i)
-      ll[r] += seg::exact_score(ctx, models[static_cast<size_t>(s.labels[r][i])], r, s.bounds[r][i],
-                                s.bounds[r][i + 1]);
+    for (size_t i = 0; i < s.labels[r].size(); ++i) {
+      const seg::SegmentStats st = seg::segment_stats(*ctx.recs[r].demo, s.bounds[r][i],
+                                                      s.bounds[r][i + 1], ctx.options->learn.basis);
+      const auto k = static_cast<size_t>(s.labels[r][i]);
+      ll[r].first += seg::exact_score(ctx, models[k], st);
+      ll[r].second += seg::exact_score(ctx, tied[k], st);
+    }
   });
-  double sum = 0.0;
-  for (double v : ll) sum += v;
+  std::pair<double, double> sum{0.0, 0.0};
+  for (const auto& v : ll) {
+    sum.first += v.first;
+    sum.second += v.second;
+  }
   return sum;
 }
 
@@ -500,13 +509,8 @@ KScore score_k(const seg::Context& ctx, const EvidencePrior& prior, const Soluti
                const std::vector<seg::Model>& models, int K) {
   using C = SegmentationOptions::KCriterion;
   const C criterion = ctx.options->criterion;
-  KScore score{K,
-               s.log_likelihood,
-               exact_log_likelihood(ctx, s, models),
-               exact_log_likelihood(ctx, s, tied_models(s, models)),
-               evidence(ctx, prior, s, K),
-               0.0,
-               s.segments};
+  const auto [exact, tied] = exact_log_likelihoods(ctx, s, models, tied_models(s, models));
+  KScore score{K, s.log_likelihood, exact, tied, evidence(ctx, prior, s, K), 0.0, s.segments};
   const double ll = criterion == C::TemperedBic ? score.log_likelihood
                     : criterion == C::TiedBic   ? score.tied_log_likelihood
                                                 : score.exact_log_likelihood;

@@ -265,27 +265,45 @@ void fit_model(const Context& ctx, const std::vector<const DemoFit*>& fits, doub
         p.Sigma_w.block(d * n, d * n, n, n).llt().matrixL().toDenseMatrix();
 }
 
-double conditioned_block_log_density(const Eigen::MatrixXd& Phi, const Eigen::VectorXd& y,
+SegmentStats segment_stats(const Demonstration& demo, Eigen::Index a, Eigen::Index b,
+                           const Basis& basis) {
+  const Eigen::MatrixXd Phi = basis_matrix(basis, phases_of(demo.time.segment(a, b - a + 1)));
+  const auto Y = demo.positions.middleRows(a, b - a + 1);
+  SegmentStats st;
+  st.G = Phi.transpose() * Phi;
+  st.phi0 = Phi.row(0).transpose();
+  st.h = Phi.transpose() * Y;
+  st.yy = Y.colwise().squaredNorm().transpose();
+  st.y0 = Y.row(0).transpose();
+  st.T = b - a + 1;
+  st.duration = demo.time(b) - demo.time(a);
+  return st;
+}
+
+double conditioned_block_log_density(const SegmentStats& st, Eigen::Index d,
                                      const Eigen::VectorXd& mu, const Eigen::MatrixXd& L,
                                      double sigma2) {
-  const auto T = static_cast<double>(y.size());
+  const auto T = static_cast<double>(st.T);
   const Eigen::Index n = mu.size();
   constexpr double kLog2Pi = 1.8378770664093453;  // ln(2 pi)
   // C = sigma2 I + U U^T with U = Phi L: C^-1 = (I - U B^-1 U^T / sigma2) / sigma2 and
-  // ln |C| = T ln sigma2 + ln |B| for B = I + U^T U / sigma2.
-  const Eigen::VectorXd r = y - Phi * mu;
-  const Eigen::MatrixXd U = Phi * L;
+  // ln |C| = T ln sigma2 + ln |B| for B = I + U^T U / sigma2 = I + L^T G L / sigma2. The
+  // residual r = y - Phi mu enters through Phi^T r = h - G mu and r^T r.
+  const Eigen::VectorXd Gmu = st.G * mu;
+  const Eigen::VectorXd PhiTr = st.h.col(d) - Gmu;
+  const double rr = st.yy(d) - 2.0 * mu.dot(st.h.col(d)) + mu.dot(Gmu);
   Eigen::MatrixXd B = Eigen::MatrixXd::Identity(n, n);
-  B.noalias() += U.transpose() * U / sigma2;
+  B.noalias() += L.transpose() * st.G * L / sigma2;
   const Eigen::LLT<Eigen::MatrixXd> llt(B);
-  const Eigen::VectorXd q = U.transpose() * r;
-  const double quad = (r.squaredNorm() - q.dot(llt.solve(q)) / sigma2) / sigma2;
+  const Eigen::VectorXd q = L.transpose() * PhiTr;
+  const double quad = (std::max(rr, 0.0) - q.dot(llt.solve(q)) / sigma2) / sigma2;
   const double log_det =
       T * std::log(sigma2) + 2.0 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
   const double joint = -0.5 * (T * kLog2Pi + log_det + quad);
   // The start's marginal: phi_0^T Sigma phi_0 + sigma2.
-  const double v0 = (L.transpose() * Phi.row(0).transpose()).squaredNorm() + sigma2;
-  const double start = -0.5 * (kLog2Pi + std::log(v0) + r(0) * r(0) / v0);
+  const double v0 = (L.transpose() * st.phi0).squaredNorm() + sigma2;
+  const double r0 = st.y0(d) - st.phi0.dot(mu);
+  const double start = -0.5 * (kLog2Pi + std::log(v0) + r0 * r0 / v0);
   return joint - start;
 }
 
@@ -317,18 +335,13 @@ double niw_log_marginal(const Eigen::MatrixXd& X, const Eigen::VectorXd& mu0, do
          0.5 * dd * std::log(kappa0 / kappa_N);
 }
 
-double exact_score(const Context& ctx, const Model& model, std::size_t r, Eigen::Index a,
-                   Eigen::Index b) {
-  const Demonstration& demo = *ctx.recs[r].demo;
-  const Basis& basis = ctx.options->learn.basis;
-  const Eigen::Index n = basis.n;
-  const Eigen::MatrixXd Phi = basis_matrix(basis, phases_of(demo.time.segment(a, b - a + 1)));
+double exact_score(const Context& ctx, const Model& model, const SegmentStats& stats) {
+  const Eigen::Index n = ctx.options->learn.basis.n;
   double sum = 0.0;
   for (Eigen::Index d = 0; d < ctx.D; ++d)
-    sum += conditioned_block_log_density(Phi, demo.positions.col(d).segment(a, b - a + 1),
-                                         model.mu_w.segment(d * n, n),
+    sum += conditioned_block_log_density(stats, d, model.mu_w.segment(d * n, n),
                                          model.chol_w[static_cast<size_t>(d)], model.sigma_obs(d));
-  const double z = (demo.time(b) - demo.time(a) - model.dur_mean) / model.dur_sd;
+  const double z = (stats.duration - model.dur_mean) / model.dur_sd;
   return sum - 0.5 * z * z - model.dur_log_norm + model.log_pi;
 }
 

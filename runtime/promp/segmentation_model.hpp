@@ -83,12 +83,27 @@ double segment_score(const Context& ctx, const Model& model, std::size_t r, Eige
 double bounded_score(const Context& ctx, const Model& model, std::size_t r, std::size_t i,
                      std::size_t span, double offset, double bound);
 
+/// What the exact density needs of a segment of T samples (Phi its T x n basis matrix at the
+/// samples' phases, Y its T x D positions): computed once, then scored under any model in O(D n^3).
+struct SegmentStats {
+  Eigen::MatrixXd G;      ///< n x n, Phi^T Phi
+  Eigen::VectorXd phi0;   ///< n, the basis at the first sample (phase 0)
+  Eigen::MatrixXd h;      ///< n x D, Phi^T Y
+  Eigen::VectorXd yy;     ///< D, per DOF y_d^T y_d (units^2)
+  Eigen::VectorXd y0;     ///< D, the first sample
+  Eigen::Index T = 0;     ///< samples
+  double duration = 0.0;  ///< s
+};
+
+/// The statistics of the samples a..b (inclusive) of `demo` under `basis`.
+SegmentStats segment_stats(const Demonstration& demo, Eigen::Index a, Eigen::Index b,
+                           const Basis& basis);
+
 /// One DOF's start-conditioned ProMP density (Eq. 5 with the full covariance over T samples):
 /// ln N(y_{1:T-1} | y_0) for y ~ N(Phi mu, Phi L L^T Phi^T + sigma2 I), i.e. the joint density
-/// (by Woodbury, O(T n^2)) minus ln N(y_0; phi_0^T mu, phi_0^T L L^T phi_0 + sigma2). Phi is
-/// T x n (row t: the basis at the sample's phase), y size T (units), mu size n, L n x n lower,
-/// sigma2 units^2. Nats.
-double conditioned_block_log_density(const Eigen::MatrixXd& Phi, const Eigen::VectorXd& y,
+/// (by Woodbury, from G = Phi^T Phi, h = Phi^T y and yy = y^T y) minus ln N(y_0; phi_0^T mu,
+/// phi_0^T L L^T phi_0 + sigma2). mu size n, L n x n lower, sigma2 units^2. Nats.
+double conditioned_block_log_density(const SegmentStats& stats, Eigen::Index d,
                                      const Eigen::VectorXd& mu, const Eigen::MatrixXd& L,
                                      double sigma2);
 
@@ -102,14 +117,13 @@ double conditioned_block_log_density(const Eigen::MatrixXd& Phi, const Eigen::Ve
 double niw_log_marginal(const Eigen::MatrixXd& X, const Eigen::VectorXd& mu0, double kappa0,
                         const Eigen::MatrixXd& Lambda0, double nu0);
 
-/// The exact start-conditioned density of the samples a..b of recording r under `model`, per DOF
-/// block (Eq. 5 with the full covariance over the segment's own samples, each DOF on its own):
+/// The exact start-conditioned density of a segment (its `stats`) under `model`, per DOF block
+/// (Eq. 5 with the full covariance over the segment's own samples, each DOF on its own):
 /// sum_d ln N(tau_{1:T,d} | tau_{0,d}; Phi mu_d, Phi Sigma_w,dd Phi^T + Sigma_obs,dd I), plus the
 /// duration term and ln pi. Each sample of a recording after its first is counted once over a
 /// segmentation (a boundary sample is the next segment's given start), so the sum over the
 /// segments is a density of the recording, comparable between segmentations. Nats.
-double exact_score(const Context& ctx, const Model& model, std::size_t r, Eigen::Index a,
-                   Eigen::Index b);
+double exact_score(const Context& ctx, const Model& model, const SegmentStats& stats);
 
 /// Names the labels, cuts the segments, learns the library with learn_library and computes the
 /// per-segment log-likelihoods.

@@ -66,8 +66,15 @@ TEST_CASE("the exact start-conditioned density is the direct multivariate normal
         }
         for (const Eigen::VectorXd& x : {y, far}) {
           const double want = direct_conditional(x, Phi * mu, C);
+          // As the second DOF of a recording that has other samples around the segment.
+          Eigen::VectorXd t_all(T + 3);
+          t_all << 0.0, 0.1, time, time(T - 1) + 0.5;
+          Eigen::MatrixXd q = Eigen::MatrixXd::Constant(T + 3, 2, 7.0);
+          q.col(1).segment(2, T) = x;
+          const auto st =
+              segmentation_detail::segment_stats(Demonstration{t_all, q}, 2, T + 1, basis);
           const double got =
-              segmentation_detail::conditioned_block_log_density(Phi, x, mu, L, sigma2);
+              segmentation_detail::conditioned_block_log_density(st, 1, mu, L, sigma2);
           CHECK(got == Approx(want).epsilon(1e-7).margin(1e-6));
         }
       }
