@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Probabilistic segmentation (runtime/promp/): speed-minimum candidates, hard EM over boundaries
-// and labels with ProMP likelihoods (Eq. 5) per K, K by BIC, local boundary refinement.
+// and labels with ProMP likelihoods (Eq. 5) per K, the K criteria (BIC on the tempered, the exact
+// or the tied density, or the NIW evidence), local boundary refinement.
 #include "runtime/promp/segmentation.hpp"
 
 #include <fmt/format.h>

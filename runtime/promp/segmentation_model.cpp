@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // The segmentation's data and likelihood (runtime/promp/): input checks, the speed profile and
-// its minima (candidate boundaries), resampled candidate segments and the ProMP scores (Eq. 5).
+// its minima (candidate boundaries), resampled candidate segments and the ProMP scores (Eq. 5):
+// the EM's tempered one, the exact start-conditioned density and the NIW evidence of K.
 #include "runtime/promp/segmentation_model.hpp"
 
 #include <fmt/format.h>

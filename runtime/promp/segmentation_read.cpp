@@ -82,7 +82,8 @@ bool read_recording_entry(const SegmentationJson& o, const std::string& where, c
   return true;
 }
 
-/// "scores": [{K, log_likelihood, bic, segments}, ...]; false and `error` set when malformed.
+/// "scores": [{K, log_likelihood, bic, segments}, ...], each with the optional
+/// exact_log_likelihood, tied_log_likelihood and evidence; false and `error` set when malformed.
 bool read_k_scores(const SegmentationJson& scores, std::vector<KScore>& out, std::string& error) {
   if (!scores.is_array()) {
     error = "scores: expected an array";
@@ -101,6 +102,16 @@ bool read_k_scores(const SegmentationJson& scores, std::vector<KScore>& out, std
     score.log_likelihood = s["log_likelihood"].get<double>();
     score.bic = s["bic"].get<double>();
     score.segments = s["segments"].get<int>();
+    for (const auto& [key, field] : {std::pair{"exact_log_likelihood", &score.exact_log_likelihood},
+                                     std::pair{"tied_log_likelihood", &score.tied_log_likelihood},
+                                     std::pair{"evidence", &score.evidence}}) {
+      if (!s.contains(key)) continue;
+      if (!s[key].is_number()) {
+        error = fmt::format("scores[{}]: {} is not a number", i, key);
+        return false;
+      }
+      *field = s[key].get<double>();
+    }
     out.push_back(score);
   }
   return true;

@@ -67,6 +67,9 @@ promp::Segmentation truth_of(const std::vector<promp::SyntheticRecording>& recs)
     score.log_likelihood = ll;
     score.bic = bic;
     score.segments = 11;
+    score.exact_log_likelihood = 2.0 * ll;
+    score.tied_log_likelihood = 3.0 * ll;
+    score.evidence = 0.5 * ll;
     s.scores.push_back(score);
   }
   return s;
@@ -157,6 +160,9 @@ TEST_CASE("segmentation.json reads back what segmentation_to_json wrote", "[repo
   REQUIRE(back->scores.size() == 2);
   CHECK(back->scores[1].K == 7);
   CHECK(back->scores[1].bic == 280.75);
+  CHECK(back->scores[1].exact_log_likelihood == -201.0);
+  CHECK(back->scores[1].tied_log_likelihood == -301.5);
+  CHECK(back->scores[1].evidence == -50.25);
   CHECK(back->library.names() == tictactoe().names());
 }
 
