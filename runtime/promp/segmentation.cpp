@@ -463,10 +463,10 @@ EvidencePrior evidence_prior(const seg::Context& ctx) {
     for (Eigen::Index i = 0; i < N; ++i) X.col(i) = all[static_cast<size_t>(i)].w.segment(d * n, n);
     const Eigen::VectorXd mu0 = X.rowwise().mean();
     const Eigen::MatrixXd c = X.colwise() - mu0;
-    Eigen::MatrixXd Psi0 = c * c.transpose() / static_cast<double>(std::max<Eigen::Index>(N, 1));
-    Psi0.diagonal().array() += 1e-6 * Psi0.trace() / static_cast<double>(n) + 1e-12;
+    Eigen::MatrixXd Psi_0 = c * c.transpose() / static_cast<double>(std::max<Eigen::Index>(N, 1));
+    Psi_0.diagonal().array() += 1e-6 * Psi_0.trace() / static_cast<double>(n) + 1e-12;
     p.mu0.push_back(mu0);
-    p.Lambda0.push_back(ctx.options->prior_scale * Psi0);
+    p.Lambda0.push_back(ctx.options->prior_scale * Psi_0);
   }
   return p;
 }

@@ -290,13 +290,13 @@ double conditioned_block_log_density(const SegmentStats& st, Eigen::Index d,
   // C = sigma2 I + U U^T with U = Phi L: C^-1 = (I - U B^-1 U^T / sigma2) / sigma2 and
   // ln |C| = T ln sigma2 + ln |B| for B = I + U^T U / sigma2 = I + L^T G L / sigma2. The
   // residual r = y - Phi mu enters through Phi^T r = h - G mu and r^T r.
-  const Eigen::VectorXd Gmu = st.G * mu;
-  const Eigen::VectorXd PhiTr = st.h.col(d) - Gmu;
-  const double rr = st.yy(d) - 2.0 * mu.dot(st.h.col(d)) + mu.dot(Gmu);
+  const Eigen::VectorXd G_mu = st.G * mu;
+  const Eigen::VectorXd Phi_r = st.h.col(d) - G_mu;
+  const double rr = st.yy(d) - 2.0 * mu.dot(st.h.col(d)) + mu.dot(G_mu);
   Eigen::MatrixXd B = Eigen::MatrixXd::Identity(n, n);
   B.noalias() += L.transpose() * st.G * L / sigma2;
   const Eigen::LLT<Eigen::MatrixXd> llt(B);
-  const Eigen::VectorXd q = L.transpose() * PhiTr;
+  const Eigen::VectorXd q = L.transpose() * Phi_r;
   const double quad = (std::max(rr, 0.0) - q.dot(llt.solve(q)) / sigma2) / sigma2;
   const double log_det =
       T * std::log(sigma2) + 2.0 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();

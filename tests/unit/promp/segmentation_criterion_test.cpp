@@ -116,11 +116,11 @@ double chain_rule_marginal(const Eigen::MatrixXd& X, Eigen::VectorXd mu, double 
 }  // namespace
 
 TEST_CASE("the NIW evidence is the numeric integral over mean and variance", "[promp][segment]") {
-  // d = 1: p(X) = int int prod_i N(x_i; mu, v) N(mu; mu0, v / kappa0) IG(v; nu0 / 2, Lambda0 / 2)
+  // d = 1: p(X) = int int prod_i N(x_i; mu, v) N(mu; mu0, v / kappa0) IG(v; nu0 / 2, Lambda_0 / 2)
   // dmu dv, by the trapezoid rule over mu and ln v, in log space.
   Eigen::MatrixXd X(1, 5);
   X << 0.3, -0.1, 0.45, 0.2, 0.05;
-  const double mu0 = 0.5, kappa0 = 0.7, Lambda0 = 0.2, nu0 = 3.0;
+  const double mu0 = 0.5, kappa0 = 0.7, Lambda_0 = 0.2, nu0 = 3.0;
   std::vector<double> logs;
   const int nv = 1500, nm = 1500;
   const double lv_lo = -12.0, lv_hi = 6.0, dlv = (lv_hi - lv_lo) / nv;
@@ -128,8 +128,8 @@ TEST_CASE("the NIW evidence is the numeric integral over mean and variance", "[p
   for (int a = 0; a <= nv; ++a) {
     const double lv = lv_lo + a * dlv, v = std::exp(lv), sd = std::sqrt(v);
     const double lo = -0.1 - 12.0 * sd, hi = 0.5 + 12.0 * sd, dmu = (hi - lo) / nm;
-    const double log_ig = nu0 / 2.0 * std::log(Lambda0 / 2.0) - std::lgamma(nu0 / 2.0) -
-                          (nu0 / 2.0 + 1.0) * lv - Lambda0 / (2.0 * v);
+    const double log_ig = nu0 / 2.0 * std::log(Lambda_0 / 2.0) - std::lgamma(nu0 / 2.0) -
+                          (nu0 / 2.0 + 1.0) * lv - Lambda_0 / (2.0 * v);
     for (int b = 0; b <= nm; ++b) {
       const double mu = lo + b * dmu;
       double l = log_ig + lv + std::log(dmu * dlv);  // dv = v d ln v
@@ -147,7 +147,7 @@ TEST_CASE("the NIW evidence is the numeric integral over mean and variance", "[p
   for (double l : logs) sum += std::exp(l - top);
   const double numeric = top + std::log(sum);
   const double closed = segmentation_detail::niw_log_marginal(
-      X, Eigen::VectorXd::Constant(1, mu0), kappa0, Eigen::MatrixXd::Constant(1, 1, Lambda0), nu0);
+      X, Eigen::VectorXd::Constant(1, mu0), kappa0, Eigen::MatrixXd::Constant(1, 1, Lambda_0), nu0);
   CHECK(closed == Approx(numeric).margin(1e-4));
   CHECK(dmu_sum > 0.0);
 }
@@ -161,10 +161,10 @@ TEST_CASE("the NIW evidence is the chain rule of its Student-t predictives", "[p
     Eigen::MatrixXd A(d, d);
     for (int i = 0; i < d; ++i) mu0(i) = standard_normal(rng);
     for (Eigen::Index i = 0; i < A.size(); ++i) A.data()[i] = standard_normal(rng);
-    const Eigen::MatrixXd Lambda0 =
+    const Eigen::MatrixXd Lambda_0 =
         0.1 * A * A.transpose() + 0.05 * Eigen::MatrixXd::Identity(d, d);
     const double nu0 = d + 1.5, kappa0 = 0.01;
-    CHECK(segmentation_detail::niw_log_marginal(X, mu0, kappa0, Lambda0, nu0) ==
-          Approx(chain_rule_marginal(X, mu0, kappa0, Lambda0, nu0)).epsilon(1e-10));
+    CHECK(segmentation_detail::niw_log_marginal(X, mu0, kappa0, Lambda_0, nu0) ==
+          Approx(chain_rule_marginal(X, mu0, kappa0, Lambda_0, nu0)).epsilon(1e-10));
   }
 }
