@@ -64,7 +64,8 @@ endfunction()
 # registered: they measure rates and distributions over many runs of code that other cases
 # take under the sanitizers too (the MCMC's chi-square tests, the suite-wide names, outliers and
 # nested-rows checks), and run 5-15 times slower there. The Release build runs them all; the
-# sanitizer build's binaries still run them by hand (`induce_test '[quality]'`).
+# sanitizer build's binaries still run them by hand (`induce_test '[quality]'`,
+# `suite_test '[quality]'`).
 function(add_mpg_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})

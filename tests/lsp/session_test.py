@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """Scripted LSP session on one example (tests/lsp/): initialize, didOpen with an error,
 publishDiagnostics (ranges checked), didChange to the clean text, hover, definition, references,
-completion (also in a half-typed buffer), rename, formatting, outline, semantic tokens,
-shutdown and exit. Expectations are derived from the example's text with regular expressions,
+completion (also in a half-typed buffer), rename, formatting, outline, semantic tokens, a
+module file opened beside it (no diagnostics, formatted as `mpgc fmt` does), shutdown and exit. Expectations are derived from the example's text with regular expressions,
 independently of the server (and, for formatting, from `mpgc fmt`).
 
 usage: session_test.py MPGC SOURCE_DIR EXAMPLE.mpg"""
@@ -49,6 +49,7 @@ class Model:
     """What the example declares, read with regular expressions."""
 
     def __init__(self, text, source_dir):
+        self.source_dir = source_dir
         code = strip_comments(text)
         self.code = code
         self.terminals = []
@@ -266,6 +267,22 @@ def half_typed(s):
     check(h is not None and x + " ->" in h["contents"]["value"], "hover in a half-typed buffer")
 
 
+def module_file(s):
+    """The built-in module as a document of its own: no diagnostics, and `mpgc fmt`'s text."""
+    c, text, uri, model, nonterminals, caps, doc, at, mpgc, path = s
+    module = os.path.join(model.source_dir, "stdlib", "sequencing.mpg")
+    mtext = open(module, encoding="utf-8").read()
+    muri = "file://" + module
+    c.notify("textDocument/didOpen", {"textDocument": {"uri": muri, "languageId": "mpg",
+                                                       "version": 1, "text": mtext}})
+    check(c.diagnostics(muri) == [], "a module file has no diagnostics")
+    fmt = subprocess.run([mpgc, "fmt", module], capture_output=True, text=True)
+    check(fmt.returncode == 0, f"mpgc fmt formats a module: {fmt.stderr}")
+    edits = c.result("textDocument/formatting", {"textDocument": {"uri": muri},
+                                                 "options": {"tabSize": 2, "insertSpaces": True}})
+    check(apply_edits(mtext, edits) == fmt.stdout, "a module's formatting gives mpgc fmt's text")
+
+
 def finish(s):
     """shutdown, exit, and a quiet stderr."""
     c, text, uri, model, nonterminals, caps, doc, at, mpgc, path = s
@@ -290,7 +307,8 @@ def main():
         return {"textDocument": doc, "position": utf16_position(t, offset)}
 
     s = (c, text, uri, model, nonterminals, caps, doc, at, mpgc, path)
-    for phase in (diagnostics, hovers, navigation, editing, outline, half_typed, finish):
+    for phase in (diagnostics, hovers, navigation, editing, outline, half_typed, module_file,
+                  finish):
         phase(s)
     print(f"{os.path.basename(path)}: {'FAILED' if FAILURES else 'ok'}")
     return 1 if FAILURES else 0
