@@ -388,6 +388,10 @@ std::optional<Executable> lower(const ir::Program& program, const promp::Library
   Executable exe;
   std::size_t before = diagnostics.error_count();
   Lowerer(program, exe, diagnostics).run(library);
+  // A module checked on its own (mpgc check) has its builtins and attributes lowered; with no
+  // grammar there is nothing to search or bound.
+  if (program.is_module)
+    return diagnostics.error_count() > before ? std::nullopt : std::optional(std::move(exe));
   if (library) check_point_literals(program, exe, diagnostics);
   compute_search_bounds(exe);
   compute_target_bounds(exe);

@@ -12,15 +12,15 @@ namespace {
 /// Compiles `file`, then checks it against its library: every terminal has a primitive, point
 /// literals have the library's DOF count, no left recursion the runtime cannot leave (a
 /// warning). A missing library file is an error, as for `mpgc run`; with `no_library` the
-/// grammar is checked alone. A module file is checked alone (it has no library or rules).
+/// grammar is checked alone. A module file has no library: its builtins are checked against
+/// the runtime's.
 bool check_file(const std::string& file, const std::string& library, bool no_library,
                 const CompileFlags& flags) {
   Loaded loaded = load_program(file, flags);
   if (!loaded.program) return false;
-  if (loaded.program->is_module) return !loaded.diagnostics.has_errors();
   loaded.diagnostics.clear();  // printed; the settings (-Werror, -Wno-…) stay
   runtime::ProgramLibrary bound;
-  if (!no_library) {
+  if (!no_library && !loaded.program->is_module) {
     bound =
         runtime::load_program_library(*loaded.program, file, library, loaded.diagnostics, false);
     if (bound.failed && !loaded.diagnostics.all().empty())
