@@ -143,15 +143,12 @@ ParamInput parse_json(std::string_view text, const std::string& what) {
   try {
     return from_json(Json::parse(text));
   } catch (const Json::parse_error& e) {
-    // "[json.exception.parse_error.101] parse error at line 1, column 4: REASON; last read: …"
-    std::string reason = e.what();
-    if (auto column = reason.find("column "); column != std::string::npos)
-      if (auto colon = reason.find(": ", column); colon != std::string::npos)
-        reason = reason.substr(colon + 2);
-    if (auto last = reason.find("; last read"); last != std::string::npos) reason.resize(last);
     std::size_t at = e.byte == 0 ? 0 : e.byte - 1;
     throw ParamError{fmt::format("{}: invalid JSON at column {} of '{}': {}", what,
-                                 column_of(text, at), text, reason)};
+                                 column_of(text, at), text, promp::json_error_reason(e))};
+  } catch (const Json::exception& e) {  // e.g. out_of_range.406: a number no double holds
+    throw ParamError{
+        fmt::format("{}: invalid JSON '{}': {}", what, text, promp::json_error_reason(e))};
   }
 }
 

@@ -108,6 +108,32 @@ std::optional<std::string> check_library(const Library& lib) {
   return std::nullopt;
 }
 
+std::string json_error_reason(const std::exception& e) {
+  // "[json.exception.parse_error.101] parse error at line 1, column 4: REASON; last read: …"
+  std::string reason = e.what();
+  if (auto id = reason.find("] ");
+      reason.starts_with("[json.exception.") && id != std::string::npos)
+    reason = reason.substr(id + 2);
+  if (reason.starts_with("parse error"))
+    if (auto column = reason.find("column "); column != std::string::npos)
+      if (auto colon = reason.find(": ", column); colon != std::string::npos)
+        reason = reason.substr(colon + 2);
+  if (auto last = reason.find("; last read"); last != std::string::npos) reason.resize(last);
+  return reason;
+}
+
+Expected<json> parse_json_text(std::string_view json_text, std::string_view filename) {
+  try {
+    return json::parse(json_text.begin(), json_text.end());
+  } catch (const json::parse_error& e) {
+    const size_t at = std::min(e.byte > 0 ? e.byte - 1 : 0, json_text.size());
+    return make_error(fmt::format("{}:{}: invalid JSON: {}", filename, line_col(json_text, at),
+                                  json_error_reason(e)));
+  } catch (const json::exception& e) {  // e.g. out_of_range.406: number overflow
+    return make_error(fmt::format("{}: invalid JSON: {}", filename, json_error_reason(e)));
+  }
+}
+
 std::string line_col(std::string_view text, size_t offset) {
   size_t line = 1, col = 1;
   for (size_t i = 0; i < offset && i < text.size(); ++i) {
@@ -319,16 +345,9 @@ bool read_primitive(Ctx& ctx, const json& j, size_t index, int D, ProMP& p) {
 }  // namespace
 
 Expected<Library> parse_library(std::string_view text, std::string_view filename) {
-  json root;
-  try {
-    root = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    const size_t at = e.byte > 0 ? e.byte - 1 : 0;
-    return make_error(
-        fmt::format("{}:{}: invalid JSON: {}", filename, line_col(text, at), e.what()));
-  } catch (const json::exception& e) {  // e.g. out_of_range.406: number overflow
-    return make_error(fmt::format("{}: invalid JSON: {}", filename, e.what()));
-  }
+  Expected<json> parsed = parse_json_text(text, filename);
+  if (!parsed) return make_error(parsed.error());
+  json root = std::move(*parsed);
   Ctx ctx{std::string(filename), std::nullopt};
   auto failed = [&]() {
     return make_error(ctx.error.value_or(std::string(filename) + ": invalid library"));
@@ -478,16 +497,9 @@ std::string library_to_json(const Library& lib, int digits) {
 
 Expected<std::vector<Category>> parse_categories(std::string_view text, std::string_view filename,
                                                  const std::vector<std::string>& dof_names) {
-  json root;
-  try {
-    root = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    const size_t at = e.byte > 0 ? e.byte - 1 : 0;
-    return make_error(
-        fmt::format("{}:{}: invalid JSON: {}", filename, line_col(text, at), e.what()));
-  } catch (const json::exception& e) {  // e.g. out_of_range.406: number overflow
-    return make_error(fmt::format("{}: invalid JSON: {}", filename, e.what()));
-  }
+  Expected<json> parsed = parse_json_text(text, filename);
+  if (!parsed) return make_error(parsed.error());
+  json root = std::move(*parsed);
   Ctx ctx{std::string(filename), std::nullopt};
   std::vector<Category> out;
   if (!root.is_object()) {

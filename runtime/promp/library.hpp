@@ -4,6 +4,8 @@
 // inducer can trust a loaded Library.
 #pragma once
 
+#include <exception>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -54,6 +56,16 @@ std::string library_to_json(const Library& library, int significant_digits = 10)
 Expected<std::vector<Category>> parse_categories(std::string_view json_text,
                                                  std::string_view filename,
                                                  const std::vector<std::string>& dof_names);
+
+/// The reason in a JSON parser's exception, without the parser's id, its position and what it
+/// last read: "syntax error while parsing array - unexpected end of input; expected ']'",
+/// "number overflow parsing '1e999'". Messages give the position in their own terms.
+std::string json_error_reason(const std::exception& e);
+
+/// Parses the JSON text (RFC 8259) of the file `filename`, for every JSON file the ProMP layer
+/// reads. Errors: "FILE:LINE:COL: invalid JSON: WHAT" for a syntax error, at its byte, and
+/// "FILE: invalid JSON: WHAT" for a number that no double holds (e.g. 1e999).
+Expected<nlohmann::json> parse_json_text(std::string_view json_text, std::string_view filename);
 
 /// "LINE:COL" (1-based; a tab is one column) of byte `offset` of `text`, for messages that
 /// point into a JSON or CSV file.

@@ -172,13 +172,9 @@ std::vector<std::pair<std::string, size_t>> top_level_keys(std::string_view text
 Expected<std::vector<NamedExample>> parse_segment_names(
     std::string_view json_text, std::string_view filename,
     const std::vector<std::string>& recording_sources) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(json_text);
-  } catch (const nlohmann::json::parse_error& e) {
-    const size_t at = std::min(e.byte > 0 ? e.byte - 1 : 0, json_text.size());
-    return make_error(fmt::format("{}:{}: invalid JSON", filename, line_col(json_text, at)));
-  }
+  Expected<nlohmann::json> parsed = parse_json_text(json_text, filename);
+  if (!parsed) return make_error(parsed.error());
+  nlohmann::json j = std::move(*parsed);
   if (!j.is_object())
     return make_error(fmt::format("{}:{}: expected an object {{\"NAME\": {{recording, t0, t1}}}}",
                                   filename,

@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "ir/source.hpp"
 #include "runtime/promp/library.hpp"
 #include "util/files.hpp"
 
@@ -122,17 +121,9 @@ bool read_k_scores(const SegmentationJson& scores, std::vector<KScore>& out, std
 Expected<Segmentation> parse_segmentation_json(std::string_view text, std::string_view filename,
                                                const std::vector<Segment>& recordings,
                                                Library library) {
-  SegmentationJson root;
-  try {
-    root = SegmentationJson::parse(text.begin(), text.end());
-  } catch (const SegmentationJson::parse_error& e) {
-    const SourceFile file{std::string(filename), std::string(text)};
-    const LineColumn at = file.line_column(static_cast<std::uint32_t>(e.byte > 0 ? e.byte - 1 : 0));
-    return make_error(
-        fmt::format("{}:{}:{}: invalid JSON: {}", filename, at.line, at.column, e.what()));
-  } catch (const SegmentationJson::exception& e) {  // e.g. a number that overflows
-    return make_error(fmt::format("{}: invalid JSON: {}", filename, e.what()));
-  }
+  Expected<SegmentationJson> parsed = parse_json_text(text, filename);
+  if (!parsed) return make_error(parsed.error());
+  SegmentationJson root = std::move(*parsed);
   auto fail = [&](const std::string& what) {
     return make_error(fmt::format("{}: {}", filename, what));
   };

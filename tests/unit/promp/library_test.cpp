@@ -74,6 +74,13 @@ TEST_CASE("malformed library: invalid JSON syntax has a position", "[promp][libr
              Catch::StartsWith("lib.json:3:") && Catch::Contains("invalid JSON"));
 }
 
+TEST_CASE("malformed library: a number no double holds", "[promp][library][malformed]") {
+  std::string text = library_to_json(small_library());
+  const auto at = text.find("\"mu_w\": [") + 9;
+  text.replace(at, 0, "1e999, ");
+  CHECK(error_of_text(text) == "lib.json: invalid JSON: number overflow parsing '1e999'");
+}
+
 TEST_CASE("malformed library: NaN", "[promp][library][malformed]") {
   // JSON has no NaN literal: a NaN written by a careless tool is a syntax error with a position.
   std::string text = library_to_json(small_library());

@@ -158,7 +158,12 @@ TEST_CASE("user names pick primitives by an example segment", "[promp][segment]"
 
 TEST_CASE("bad names files and recordings are errors", "[promp][segment]") {
   const std::vector<std::string> src = {"a.csv"};
-  CHECK(parse_segment_names("{\"x\": ", "n.json", src).error() == "n.json:1:7: invalid JSON");
+  CHECK_THAT(parse_segment_names("{\"x\": ", "n.json", src).error(),
+             Catch::StartsWith("n.json:1:7: invalid JSON: ") &&
+                 Catch::Contains("unexpected end of input"));
+  // A number no double holds is the JSON reader's error too, not an internal one.
+  CHECK(parse_segment_names(R"({"x": {"recording": 0, "t0": 1e999, "t1": 1}})", "n.json", src)
+            .error() == "n.json: invalid JSON: number overflow parsing '1e999'");
   CHECK(parse_segment_names(R"({"x": {"recording": "b.csv", "t0": 0, "t1": 1}})", "n.json", src)
             .error() == "n.json:1:2: 'x': 'b.csv' is not a recording");
   CHECK(

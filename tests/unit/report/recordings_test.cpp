@@ -180,6 +180,9 @@ TEST_CASE("segmentation.json errors name the position", "[report][segment]") {
   auto syntax = promp::parse_segmentation_json("{\n  \"K\":\n}\n", "s.json", inputs, tictactoe());
   REQUIRE_FALSE(syntax.ok());
   CHECK(syntax.error().rfind("s.json:3:1: invalid JSON", 0) == 0);
+  auto overflow = promp::parse_segmentation_json("{\"K\": 1e999}", "s.json", inputs, tictactoe());
+  REQUIRE_FALSE(overflow.ok());
+  CHECK(overflow.error() == "s.json: invalid JSON: number overflow parsing '1e999'");
   const auto samples = recs[1].recording.demo.time.size();
   nlohmann::json j = good;
   j["recordings"][1]["boundaries"].back() = samples;
