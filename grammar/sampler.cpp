@@ -3,6 +3,7 @@
 // expanded leftmost-first with an explicit stack, so deep grammars never exhaust the call stack.
 #include "grammar/sampler.hpp"
 
+#include <algorithm>
 #include <string>
 
 namespace mpg::grammar {
@@ -78,7 +79,7 @@ Expected<std::vector<Sequence>> sample(const CompiledGrammar& grammar, std::size
                                        std::uint64_t seed, const SampleOptions& options) {
   Rng rng(seed);
   std::vector<Sequence> out;
-  out.reserve(n);
+  out.reserve(std::min<std::size_t>(n, 4096));  // n may exceed what memory holds
   for (std::size_t i = 0; i < n; ++i) {
     auto s = sample(grammar, rng, options);
     if (!s) return Error{"sample " + std::to_string(i + 1) + ": " + s.error()};

@@ -109,8 +109,8 @@ Expected<InduceOptions> make_induce_options(const InduceSettings& s) {
   if (!(opt.schedule.decay > 0 && opt.schedule.decay <= 1))
     return make_error("decay must be in (0, 1]");
   if (s.chains) opt.chains = *s.chains;
-  if (opt.chains < 1 || s.iterations < 0)
-    return make_error("chains must be >= 1 and iterations >= 0");
+  if (opt.chains < 1 || opt.chains > kMaxChains || s.iterations < 0)
+    return make_error(fmt::format("chains must be 1 to {} and iterations >= 0", kMaxChains));
   if (!s.hastings) opt.hastings = false;
   if (!s.polish) opt.polish = false;
   if (!s.generalise) opt.generalise = false;

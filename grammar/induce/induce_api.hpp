@@ -23,6 +23,11 @@ Expected<OpWeights> parse_op_weights(const std::string& text);
 
 /// Induction options by name, as `mpgc induce` takes them. Empty strings and nullopt keep the
 /// mode's value (the defaults, or paper_options() for mode "paper").
+/// The most chains one induction runs: each keeps its result, best and trace, and more than
+/// this is not a search that finishes (tic-tac-toe's 15 demonstrations: 2.3 ms per chain of 10
+/// iterations, so 65,536 chains of 400 take about an hour on 2 cores).
+inline constexpr int kMaxChains = 65536;
+
 struct InduceSettings {
   std::string mode = "default";      ///< default, paper or exact
   std::optional<std::string> prior;  ///< description (default), marginal, grammar-poisson, …
@@ -35,7 +40,7 @@ struct InduceSettings {
   std::string tie_break;            ///< structure, actions or first
   std::optional<double> t0, t_end;  ///< temperatures T_0, T_{n-1} (> 0)
   std::optional<double> decay;      ///< factor per iteration of the decay schedule, in (0, 1]
-  std::optional<int> chains;        ///< independent chains (>= 1)
+  std::optional<int> chains;        ///< independent chains (1 to kMaxChains)
   int iterations = 400;             ///< MCMC iterations per chain (>= 0)
   std::uint64_t seed = 1;
   bool hastings = true;    ///< q(G|G')/q(G'|G) in Eq. 21

@@ -562,7 +562,8 @@ void add_induce_commands(Registry& registry) {
     cmd->add_option("--digits", o->digits,
                     "Significant digits of the printed probabilities (4; 1..15)");
     cmd->add_option("--chains", o->chains, "Independent chains, run in parallel (16; paper: 1)");
-    cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)");
+    cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")
+        ->check(CLI::Range(1, 1024));
     o->memory.add_to(*cmd);
     o->prior.add_to(*cmd);
     cmd->add_option("--op-weights", o->op_weights,

@@ -413,7 +413,8 @@ void add_pcfg_commands(Registry& registry) {
         ->capture_default_str();
     cmd->add_flag("--summary", o->summary,
                   "Print the total and the counts only, no line per demonstration");
-    cmd->add_option("-j,--threads", o->threads, "Worker threads (default: all cores)");
+    cmd->add_option("-j,--threads", o->threads, "Worker threads (default: all cores)")
+        ->check(CLI::Range(1, 1024));
     o->memory.add_to(*cmd);
     o->flags.add_to(*cmd);
     cmd->callback([o, &registry] { registry.action = [o] { return run_parse(*o); }; });
@@ -451,7 +452,8 @@ void add_pcfg_commands(Registry& registry) {
                     "Smallest probability of a production (zero-count policy, docs/pcfg.md)")
         ->capture_default_str()
         ->check(CLI::Range(1e-300, 0.5));
-    cmd->add_option("-j,--threads", o->threads, "Worker threads (default: all cores)");
+    cmd->add_option("-j,--threads", o->threads, "Worker threads (default: all cores)")
+        ->check(CLI::Range(1, 1024));
     cmd->add_flag("--json", o->json, "Print one JSON object on stdout (docs/pcfg.md)");
     o->memory.add_to(*cmd);
     o->flags.add_to(*cmd);

@@ -79,7 +79,8 @@ std::string usage_problem(const ReportFlags& o) {
   if (!o.keywords.empty() && !o.induce) return "--keyword (of the induced grammar) needs --induce";
   if (o.demo != 0 && o.demos.empty()) return "--demo needs --demos";
   if (o.demo != 0 && o.grammar.empty()) return "--demo (a Viterbi tree) needs --grammar";
-  if (o.iterations < 0 || o.chains < 1) return "--chains must be >= 1 and --iterations >= 0";
+  if (o.iterations < 0 || o.chains < 1 || o.chains > induce::kMaxChains)
+    return fmt::format("--chains must be 1 to {} and --iterations >= 0", induce::kMaxChains);
   if (!induce::parse_prior(o.prior)) return "unknown prior '" + o.prior + "'";
   std::string error;
   return check_depth(o, error) ? std::string() : error;

@@ -6,9 +6,11 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <unistd.h>
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -82,6 +84,48 @@ void add_max_errors_option(CLI::App& app) {
                        Diagnostics::kDefaultMaxErrors))
         ->type_name("N");
   }
+}
+
+namespace {
+
+/// A decimal integer, '-' allowed when `is_signed`, in the range of a 64-bit integer; leading
+/// zeros are dropped so that CLI11's base-0 conversion reads it as decimal.
+CLI::Validator decimal_integer(bool is_signed) {
+  return {[is_signed](std::string& text) -> std::string {
+            const bool minus = is_signed && text.starts_with('-');
+            const std::string_view digits = std::string_view(text).substr(minus ? 1 : 0);
+            if (digits.empty() || !std::all_of(digits.begin(), digits.end(),
+                                               [](char c) { return c >= '0' && c <= '9'; }))
+              return fmt::format("'{}' is not {}", text,
+                                 is_signed ? "a whole number" : "a whole number >= 0");
+            errno = 0;
+            if (minus) {
+              (void)std::strtoll(text.c_str(), nullptr, 10);
+            } else {
+              (void)std::strtoull(text.c_str(), nullptr, 10);
+            }
+            if (errno == ERANGE) return fmt::format("'{}' is out of range", text);
+            const std::size_t first = digits.find_first_not_of('0');
+            const std::string_view kept = first == std::string_view::npos
+                                              ? digits.substr(digits.size() - 1)
+                                              : digits.substr(first);
+            text = (minus ? "-" : "") + std::string(kept);
+            return {};
+          },
+          ""};
+}
+
+}  // namespace
+
+void add_integer_checks(CLI::App& app) {
+  for (CLI::Option* option : app.get_options()) {
+    const std::string full = option->get_type_name();  // "UINT:INT in [1 - 1024]"
+    const std::string type = full.substr(0, full.find(':'));
+    const bool integer = type == "UINT" || type == "INT" || option->get_name() == "--max-errors";
+    if (integer && option->get_expected_min() > 0)
+      option->transform(decimal_integer(type == "INT"));
+  }
+  for (CLI::App* sub : app.get_subcommands({})) add_integer_checks(*sub);
 }
 
 void MemoryFlag::add_to(CLI::App& app) {

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
+# Every integer flag of every subcommand (UINT or INT in its --help, and --max-errors) takes a
+# plain decimal number in range: a negative number for UINT, hexadecimal, a number past 2^64 and
+# trailing letters are usage errors (exit 2) naming the flag, never a wrapped, saturated or
+# octal value; leading zeros read as decimal.
+# Usage: integer_flags.sh MPGC SOURCE_DIR
+set -uo pipefail
+mpgc=$1; src=$2
+fail=0; pass=0; flags=0
+commands() {  # the subcommands of "$@" (their --help's Subcommands section)
+  "$mpgc" "$@" --help | awk '/^Subcommands:/ { on = 1; next } on && NF { print $1 }'
+}
+expect_usage() {  # COMMAND... -- FLAG VALUE
+  local out code
+  out=$("$mpgc" "$@" 2>&1); code=$?
+  local flag=${*: -2:1} value=${*: -1}
+  if [ "$code" = 2 ] && grep -qF -- "$flag" <<< "$out" && grep -qF -- "$value" <<< "$out"; then
+    pass=$((pass + 1))
+  else
+    echo "FAIL: mpgc $*: exit $code, expected 2 naming $flag and '$value': $out"
+    fail=$((fail + 1))
+  fi
+}
+check_command() {  # COMMAND...
+  local line flag type
+  while read -r line; do
+    read -r flag type < <(sed -E 's/^ *(-[A-Za-z0-9],)?(--?[A-Za-z0-9-]+) +([^ ]+).*/\2 \3/' <<< "$line")
+    [ "$flag" = --max-errors ] && type=UINT
+    case "$type" in UINT*|INT*) ;; *) continue ;; esac
+    flags=$((flags + 1))
+    [ "${type%%:*}" = UINT ] && expect_usage "$@" "$flag" -1
+    expect_usage "$@" "$flag" 0x10
+    expect_usage "$@" "$flag" 99999999999999999999999
+    expect_usage "$@" "$flag" 12abc
+  done < <("$mpgc" "$@" --help | grep -E '^  -' | grep -E ' (U?INT\b|N\b)')
+}
+for cmd in $(commands); do
+  sub=$(commands "$cmd")
+  if [ -n "$sub" ]; then
+    for s in $sub; do check_command "$cmd" "$s"; done
+  else
+    check_command "$cmd"
+  fi
+done
+[ "$flags" -ge 20 ] || { echo "FAIL: found only $flags integer flags in the --help texts"; fail=$((fail + 1)); }
+# Leading zeros are decimal: -n 010 --seed 07 is -n 10 --seed 7 (octal would be 8 sequences).
+grammar=$src/examples/tictactoe/table2.mpg
+if cmp -s <("$mpgc" sample "$grammar" -n 010 --seed 07) <("$mpgc" sample "$grammar" -n 10 --seed 7) &&
+   [ "$("$mpgc" sample "$grammar" -n 010 | wc -l)" = 10 ]; then
+  pass=$((pass + 1))
+else
+  echo "FAIL: -n 010 --seed 07 is not -n 10 --seed 7"; fail=$((fail + 1))
+fi
+echo "integer flags: $flags flags, $pass passed, $fail failed"
+[ "$fail" = 0 ]
