@@ -6,8 +6,8 @@
 # (induce_words); cairo and Graphviz loaded only for a figure (plot_libraries, issue 12); output
 # files through links, FIFOs, devices and `-`, and misspelt demonstration words (output_files,
 # issue 27); `mpgc segment` bad recordings and its outputs through induce, check, run, and
-# `mpgc report --recordings` (issue 28); every integer flag refuses what CLI11 would wrap,
-# saturate or read as octal (integer_flags).
+# `mpgc report --recordings` (issue 28); every number flag refuses what CLI11 would wrap,
+# saturate, read as octal or take as NaN (number_flags).
 if(TARGET mpgc)
   # induce_words draws 40 trials, 12 under the sanitizers (each trial is three mpgc runs).
   set(induce_words_args 40)
@@ -38,10 +38,10 @@ if(TARGET mpgc)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/segment_cli.sh $<TARGET_FILE:mpgc>
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli_segment PROPERTIES TIMEOUT 120)
-  add_test(NAME cli_integer_flags
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integer_flags.sh $<TARGET_FILE:mpgc>
+  add_test(NAME cli_number_flags
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/number_flags.sh $<TARGET_FILE:mpgc>
                    ${PROJECT_SOURCE_DIR})
-  set_tests_properties(cli_integer_flags PROPERTIES TIMEOUT 120)
+  set_tests_properties(cli_number_flags PROPERTIES TIMEOUT 120)
   add_test(NAME cli_report_recordings
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_recordings.sh $<TARGET_FILE:mpgc>
                    ${PROJECT_SOURCE_DIR})

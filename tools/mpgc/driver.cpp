@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -115,17 +116,32 @@ CLI::Validator decimal_integer(bool is_signed) {
           ""};
 }
 
+/// A finite number: CLI11 reads "nan" and "inf" as numbers, and a range check lets NaN pass.
+CLI::Validator finite_number() {
+  return {[](std::string& text) -> std::string {
+            char* end = nullptr;
+            const double x = std::strtod(text.c_str(), &end);
+            if (end == text.c_str() || *end != '\0')
+              return fmt::format("'{}' is not a number", text);
+            return std::isfinite(x) ? std::string()
+                                    : fmt::format("'{}' is not a finite number", text);
+          },
+          ""};
+}
+
 }  // namespace
 
-void add_integer_checks(CLI::App& app) {
+void add_number_checks(CLI::App& app) {
   for (CLI::Option* option : app.get_options()) {
+    if (option->get_expected_min() == 0) continue;     // a flag without a value
     const std::string full = option->get_type_name();  // "UINT:INT in [1 - 1024]"
     const std::string type = full.substr(0, full.find(':'));
-    const bool integer = type == "UINT" || type == "INT" || option->get_name() == "--max-errors";
-    if (integer && option->get_expected_min() > 0)
+    if (type == "UINT" || type == "INT" || option->get_name() == "--max-errors")
       option->transform(decimal_integer(type == "INT"));
+    else if (type == "FLOAT")
+      option->transform(finite_number());
   }
-  for (CLI::App* sub : app.get_subcommands({})) add_integer_checks(*sub);
+  for (CLI::App* sub : app.get_subcommands({})) add_number_checks(*sub);
 }
 
 void MemoryFlag::add_to(CLI::App& app) {

@@ -85,12 +85,13 @@ int route_standard_output(CLI::App& root);
 /// "... and M more errors" (Diagnostics::set_default_max_errors).
 void add_max_errors_option(CLI::App& app);
 
-/// Makes every integer flag of every subcommand (CLI11's type names UINT and INT, and
-/// `--max-errors`) take a plain decimal number in its type's range. CLI11 2.1 reads them with
-/// strtoull/strtoll in base 0, so "-1" wraps to 2^64 - 1, a number past 2^64 saturates, "010" is
-/// octal and "0x10" hexadecimal; each of these is now a usage error naming the flag (leading
-/// zeros are read as decimal).
-void add_integer_checks(CLI::App& app);
+/// Makes every number flag of every subcommand take a number it can mean. An integer flag
+/// (CLI11's type names UINT and INT, and `--max-errors`) takes a plain decimal number in its
+/// type's range: CLI11 2.1 reads them with strtoull/strtoll in base 0, so "-1" wraps to
+/// 2^64 - 1, a number past 2^64 saturates, "010" is octal and "0x10" hexadecimal; each of these
+/// is a usage error naming the flag (leading zeros are read as decimal). A FLOAT flag takes a
+/// finite number: "nan" passes CLI11's range checks, and "inf" fails them with a 309-digit bound.
+void add_number_checks(CLI::App& app);
 
 // One registrar per subcommand family, each in its own cmd_*.cpp.
 void add_check_command(Registry& registry);

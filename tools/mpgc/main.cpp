@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
   add_lsp_command(registry);
   // Further subcommand families register here (one line each).
   add_max_errors_option(app);
-  add_integer_checks(app);
+  add_number_checks(app);
   // A usage error names the subcommand it belongs to: "mpgc induce: --demos is required".
   app.failure_message([](const CLI::App* root, const CLI::Error& e) {
     const std::string command = command_path(*root);

@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
-# Every integer flag of every subcommand (UINT or INT in its --help, and --max-errors) takes a
-# plain decimal number in range: a negative number for UINT, hexadecimal, a number past 2^64 and
-# trailing letters are usage errors (exit 2) naming the flag, never a wrapped, saturated or
-# octal value; leading zeros read as decimal.
-# Usage: integer_flags.sh MPGC SOURCE_DIR
+# Every number flag of every subcommand, found from the --help texts, takes a number it can mean.
+# An integer flag (UINT or INT, and --max-errors) takes a plain decimal number in range: a
+# negative number for UINT, hexadecimal, a number past 2^64 and trailing letters are usage errors
+# (exit 2) naming the flag, never a wrapped, saturated or octal value; leading zeros read as
+# decimal. A FLOAT flag refuses nan, inf and trailing letters the same way.
+# Usage: number_flags.sh MPGC SOURCE_DIR
 set -uo pipefail
 mpgc=$1; src=$2
-fail=0; pass=0; flags=0
+fail=0; pass=0; flags=0; floats=0
 commands() {  # the subcommands of "$@" (their --help's Subcommands section)
   "$mpgc" "$@" --help | awk '/^Subcommands:/ { on = 1; next } on && NF { print $1 }'
 }
@@ -27,13 +28,20 @@ check_command() {  # COMMAND...
   while read -r line; do
     read -r flag type < <(sed -E 's/^ *(-[A-Za-z0-9],)?(--?[A-Za-z0-9-]+) +([^ ]+).*/\2 \3/' <<< "$line")
     [ "$flag" = --max-errors ] && type=UINT
-    case "$type" in UINT*|INT*) ;; *) continue ;; esac
+    case "$type" in
+      FLOAT*)
+        floats=$((floats + 1))
+        for value in nan inf 1.5x; do expect_usage "$@" "$flag" "$value"; done
+        continue ;;
+      UINT*|INT*) ;;
+      *) continue ;;
+    esac
     flags=$((flags + 1))
     [ "${type%%:*}" = UINT ] && expect_usage "$@" "$flag" -1
     expect_usage "$@" "$flag" 0x10
     expect_usage "$@" "$flag" 99999999999999999999999
     expect_usage "$@" "$flag" 12abc
-  done < <("$mpgc" "$@" --help | grep -E '^  -' | grep -E ' (U?INT\b|N\b)')
+  done < <("$mpgc" "$@" --help | grep -E '^  -' | grep -E ' (U?INT\b|N\b|FLOAT\b)')
 }
 for cmd in $(commands); do
   sub=$(commands "$cmd")
@@ -43,7 +51,8 @@ for cmd in $(commands); do
     check_command "$cmd"
   fi
 done
-[ "$flags" -ge 20 ] || { echo "FAIL: found only $flags integer flags in the --help texts"; fail=$((fail + 1)); }
+[ "$flags" -ge 20 ] && [ "$floats" -ge 10 ] ||
+  { echo "FAIL: found only $flags integer and $floats FLOAT flags in the --help texts"; fail=$((fail + 1)); }
 # Leading zeros are decimal: -n 010 --seed 07 is -n 10 --seed 7 (octal would be 8 sequences).
 grammar=$src/examples/tictactoe/table2.mpg
 if cmp -s <("$mpgc" sample "$grammar" -n 010 --seed 07) <("$mpgc" sample "$grammar" -n 10 --seed 7) &&
@@ -52,5 +61,5 @@ if cmp -s <("$mpgc" sample "$grammar" -n 010 --seed 07) <("$mpgc" sample "$gramm
 else
   echo "FAIL: -n 010 --seed 07 is not -n 10 --seed 7"; fail=$((fail + 1))
 fi
-echo "integer flags: $flags flags, $pass passed, $fail failed"
+echo "number flags: $flags integer and $floats FLOAT flags, $pass passed, $fail failed"
 [ "$fail" = 0 ]
