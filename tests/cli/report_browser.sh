@@ -10,7 +10,8 @@
 # with report_geometry.js injected is laid out at 1280 px wide and report_geometry.py checks the
 # measurements it writes into the DOM: the summary above the fold (900 px), a table of contents
 # linking every section, every figure's text at least 10 px high, no visible self-check line and
-# the induced grammar's download. Skipped (exit 77) only when chromium is not installed; CI
+# the induced grammar's download. The recordings page (`--recordings`) loads the same way, every
+# figure drawn. Skipped (exit 77) only when chromium is not installed; CI
 # installs it.
 # Usage: report_browser.sh MPGC SOURCE_DIR WORK_DIR
 set -euo pipefail
@@ -68,3 +69,27 @@ fi
 [[ -s $work/report.png ]] || { echo "FAIL: Chromium wrote no screenshot"; exit 1; }
 /usr/bin/python3 "$root/tests/cli/png_check.py" "$work/report.png"
 echo "ok: $page loaded in $chromium without console messages; self-check: ${check#*hidden=\"\" }"
+
+# The recordings page (issue 28 item 5): tic-tac-toe's 16 recordings segmented in the report,
+# one figure per recording beside the learned library's. It loads without a console message and
+# its self-check finds every figure of the page drawn.
+recordings=$work/recordings.html
+"$mpgc" report -o "$recordings" --recordings "$ex"/recordings/turn_*.csv > /dev/null
+n_recordings=$(ls "$ex"/recordings/turn_*.csv | wc -l)
+figures=$(grep -o '<figure class="mpg-figure">' "$recordings" | wc -l)
+[[ $figures -gt $n_recordings ]] ||
+  { echo "FAIL: $figures figures in $recordings, expected the $n_recordings recordings' and the library's"; exit 1; }
+browse "file://$recordings" --window-size=1280,900 --dump-dom > "$work/recordings_dom.html" \
+  2> "$work/recordings.log"
+if grep -q ':CONSOLE' "$work/recordings.log"; then
+  echo "FAIL: console messages while loading $recordings:"
+  grep ':CONSOLE' "$work/recordings.log"
+  exit 1
+fi
+check=$(grep -o '<p id="mpg-selfcheck"[^>]*>[^<]*' "$work/recordings_dom.html" || true)
+want="data-figures=\"$figures\" data-empty=\"0\" data-errors=\"0\""
+if [[ $check != *"$want"* ]]; then
+  echo "FAIL: the recordings page's self-check says '${check:-nothing}', expected $want"
+  exit 1
+fi
+echo "ok: $recordings ($figures figures, $(($(stat -c %s "$recordings") / 1024)) KiB) loaded without console messages"
