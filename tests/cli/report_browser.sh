@@ -41,6 +41,20 @@ browse() {  # URL ARGS...: one headless load at 1280 px wide, its console on std
   timeout 60 "$chromium" --headless --no-sandbox --disable-gpu --hide-scrollbars --no-first-run \
     --user-data-dir="$work/profile" --enable-logging=stderr --v=0 "$@" "$url"
 }
+check=""
+check_loaded() {  # PAGE LOG DOM FIGURES: no console message in LOG; DOM's self-check drew FIGURES
+  if grep -q ':CONSOLE' "$2"; then
+    echo "FAIL: console messages while loading $1:"
+    grep ':CONSOLE' "$2"
+    exit 1
+  fi
+  check=$(grep -o '<p id="mpg-selfcheck"[^>]*>[^<]*' "$3" || true)
+  local want="data-figures=\"$4\" data-empty=\"0\" data-errors=\"0\""
+  if [[ $check != *"$want"* ]]; then
+    echo "FAIL: $1's self-check says '${check:-nothing (the script did not run)}', expected $want"
+    exit 1
+  fi
+}
 # The page as laid out at 1280 px wide: a copy beside it (same folder) with the measuring script;
 # its DOM also holds the page's own self-check. The screenshot is of the page itself.
 geometry=$work/geometry.html
@@ -55,17 +69,7 @@ browse "file://$page" --window-size=1280,1500 --screenshot="$work/report.png" > 
   2>> "$work/chromium.log"
 /usr/bin/python3 "$root/tests/cli/report_geometry.py" "$work/dom.html" 900 10 ||
   { echo "FAIL: the page as a user sees it (above)"; exit 1; }
-if grep -q ':CONSOLE' "$work/chromium.log"; then
-  echo "FAIL: console messages while loading $page:"
-  grep ':CONSOLE' "$work/chromium.log"
-  exit 1
-fi
-check=$(grep -o '<p id="mpg-selfcheck"[^>]*>[^<]*' "$work/dom.html" || true)
-want="data-figures=\"$expected\" data-empty=\"0\" data-errors=\"0\""
-if [[ $check != *"$want"* ]]; then
-  echo "FAIL: the page's self-check says '${check:-nothing (the script did not run)}', expected $want"
-  exit 1
-fi
+check_loaded "$page" "$work/chromium.log" "$work/dom.html" "$expected"
 [[ -s $work/report.png ]] || { echo "FAIL: Chromium wrote no screenshot"; exit 1; }
 /usr/bin/python3 "$root/tests/cli/png_check.py" "$work/report.png"
 echo "ok: $page loaded in $chromium without console messages; self-check: ${check#*hidden=\"\" }"
@@ -81,15 +85,5 @@ figures=$(grep -o '<figure class="mpg-figure">' "$recordings" | wc -l)
   { echo "FAIL: $figures figures in $recordings, expected the $n_recordings recordings' and the library's"; exit 1; }
 browse "file://$recordings" --window-size=1280,900 --dump-dom > "$work/recordings_dom.html" \
   2> "$work/recordings.log"
-if grep -q ':CONSOLE' "$work/recordings.log"; then
-  echo "FAIL: console messages while loading $recordings:"
-  grep ':CONSOLE' "$work/recordings.log"
-  exit 1
-fi
-check=$(grep -o '<p id="mpg-selfcheck"[^>]*>[^<]*' "$work/recordings_dom.html" || true)
-want="data-figures=\"$figures\" data-empty=\"0\" data-errors=\"0\""
-if [[ $check != *"$want"* ]]; then
-  echo "FAIL: the recordings page's self-check says '${check:-nothing}', expected $want"
-  exit 1
-fi
+check_loaded "$recordings" "$work/recordings.log" "$work/recordings_dom.html" "$figures"
 echo "ok: $recordings ($figures figures, $(($(stat -c %s "$recordings") / 1024)) KiB) loaded without console messages"
