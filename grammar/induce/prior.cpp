@@ -79,6 +79,22 @@ double log_occam(const InductionGrammar& grammar, std::span<const double> log_pr
   return out;
 }
 
+std::vector<bool> name_rules(const InductionGrammar& grammar) {
+  std::vector<std::uint32_t> uses(grammar.rules.size(), 0);
+  std::vector<std::uint32_t> user(grammar.rules.size(), 0);
+  for (std::uint32_t a = 0; a < grammar.rules.size(); ++a)
+    for (const Rhs& p : grammar.rules[a])
+      for (Sym s : p)
+        if (is_nonterminal_sym(s) && nonterminal_index(s) < uses.size()) {
+          ++uses[nonterminal_index(s)];
+          user[nonterminal_index(s)] = a;
+        }
+  std::vector<bool> names(grammar.rules.size(), false);
+  for (std::uint32_t b = 1; b < grammar.rules.size(); ++b)
+    names[b] = grammar.rules[b].size() == 1 && uses[b] == 1 && user[b] != b;
+  return names;
+}
+
 double log_prior(PriorKind kind, const InductionGrammar& grammar, std::span<const double> log_probs,
                  std::size_t alphabet_size, const PriorParams& params,
                  std::span<const double> counts) {
@@ -91,12 +107,18 @@ double log_prior(PriorKind kind, const InductionGrammar& grammar, std::span<cons
     case PriorKind::Description: {
       // Eq. D1: ln p(G_R) = −Σ_A Σ_{r∈R_A} (1 + |r|) ln(|A| + |V|): every production coded as its
       // symbols and an end marker, each uniformly over the |A| + |V| symbols (the MDL of
-      // Sec. 7.1.2 in nats), with ρ integrated out as in Eq. M2.
-      const double log_symbols = std::log(static_cast<double>(alphabet_size + n_rules));
+      // Sec. 7.1.2 in nats), with ρ integrated out as in Eq. M2. Coded after inlining every
+      // name: a rule with one production, used once, not START (a name for a sub-sequence that
+      // occurs once changes neither the language nor a parse's probability; inlining it saves
+      // its reference and its end marker and one symbol of the alphabet).
+      const std::vector<bool> is_name = name_rules(grammar);
+      const auto names = static_cast<std::size_t>(std::count(is_name.begin(), is_name.end(), true));
+      const double log_symbols = std::log(static_cast<double>(alphabet_size + n_rules - names));
       double log_p = log_occam(grammar, log_probs, counts, 1.0);
+      double symbols = -2.0 * static_cast<double>(names);
       for (const auto& rule : grammar.rules)
-        for (const Rhs& p : rule) log_p -= (1.0 + static_cast<double>(p.size())) * log_symbols;
-      return log_p;
+        for (const Rhs& p : rule) symbols += 1.0 + static_cast<double>(p.size());
+      return log_p - symbols * log_symbols;
     }
     case PriorKind::GrammarPoisson:
     case PriorKind::GeometricPoisson: {

@@ -42,6 +42,35 @@ TEST_CASE("Grammar Poisson prior: Eq. 13-15 by hand", "[prior]") {
   CHECK(log_prior(PriorKind::AvgPoisson, g, lp, 3, eta) == Approx(avg));
 }
 
+TEST_CASE("description prior: Eq. D1 by hand, a name used once coded inline", "[prior]") {
+  const std::vector<std::string> abc = {"a", "b", "c"};
+  const PriorParams eta{};
+  // Single-production rules have no Occam factor (ln Γ(1 + c) − ln Γ(1) + ln Γ(1) − ln Γ(1 + c)).
+  // START -> A c ; A -> a b: A is a name (one production, one use), coded as START -> a b c:
+  // 1 + 3 symbols over |A| + |V| = 3 + 1.
+  const auto named = parse("START -> A c ; A -> a b", abc);
+  CHECK(log_prior(PriorKind::Description, named, std::vector<double>{0, 0}, 3, eta,
+                  std::vector<double>{5, 5}) == Approx(-4 * std::log(4.0)));
+  // START -> A A ; A -> a b: two uses, not a name: (1 + 2) + (1 + 2) symbols over 3 + 2.
+  const auto twice = parse("START -> A A ; A -> a b", abc);
+  CHECK(log_prior(PriorKind::Description, twice, std::vector<double>{0, 0}, 3, eta,
+                  std::vector<double>{5, 10}) == Approx(-6 * std::log(5.0)));
+  // START -> A | B ; A -> a b ; B -> c: two names, coded as START -> a b | c (5 symbols over
+  // 3 + 1), and START's Occam factor with counts 3 and 2 at rho = 0.6, 0.4 (Eq. M2).
+  const auto choice = parse("START -> A | B ; A -> a b ; B -> c", abc);
+  const std::vector<double> lp = {std::log(0.6), std::log(0.4), 0, 0};
+  const double occam = std::lgamma(4.0) + std::lgamma(3.0) + std::lgamma(2.0) - std::lgamma(7.0) -
+                       3 * std::log(0.6) - 2 * std::log(0.4);
+  CHECK(log_prior(PriorKind::Description, choice, lp, 3, eta, std::vector<double>{3, 2, 3, 2}) ==
+        Approx(occam - 5 * std::log(4.0)));
+  // A rule of two productions is never a name: START -> A c ; A -> a | b over 3 + 2.
+  const auto two = parse("START -> A c ; A -> a | b", abc);
+  const std::vector<double> half = {0, std::log(0.5), std::log(0.5)};
+  const double occam_a = 2 * std::lgamma(3.0) + std::lgamma(2.0) - std::lgamma(6.0) + 4 * std::log(2.0);
+  CHECK(log_prior(PriorKind::Description, two, half, 3, eta, std::vector<double>{4, 2, 2}) ==
+        Approx(occam_a - 7 * std::log(5.0)));
+}
+
 TEST_CASE("a prior is a probability: Grammar Poisson never exceeds 0", "[prior]") {
   const auto g = parse("START -> A | B | a ; A -> a b | b ; B -> c a b c", {"a", "b", "c"});
   const std::vector<double> lp(6, std::log(0.5));
