@@ -310,4 +310,20 @@ std::optional<grammar::CompiledGrammar> compile_induction_grammar(
   return std::move(*c);
 }
 
+std::vector<bool> name_rules(const InductionGrammar& grammar) {
+  std::vector<std::uint32_t> uses(grammar.rules.size(), 0);
+  std::vector<std::uint32_t> user(grammar.rules.size(), 0);
+  for (std::uint32_t a = 0; a < grammar.rules.size(); ++a)
+    for (const Rhs& p : grammar.rules[a])
+      for (Sym s : p)
+        if (is_nonterminal_sym(s) && nonterminal_index(s) < uses.size()) {
+          ++uses[nonterminal_index(s)];
+          user[nonterminal_index(s)] = a;
+        }
+  std::vector<bool> names(grammar.rules.size(), false);
+  for (std::uint32_t b = 1; b < grammar.rules.size(); ++b)
+    names[b] = grammar.rules[b].size() == 1 && uses[b] == 1 && user[b] != b;
+  return names;
+}
+
 }  // namespace mpg::induce

@@ -76,6 +76,11 @@ struct Deduplicated {
 };
 Deduplicated dedup(const InductionGrammar& grammar);
 
+/// The names of a grammar, indexed by non-terminal: rules with one production, used exactly
+/// once, not in their own production, and not START. Eq. D1 codes them inline (a name for a
+/// sub-sequence that occurs once changes neither the language nor a parse's probability).
+std::vector<bool> name_rules(const InductionGrammar& grammar);
+
 /// Structural validity of a state: non-empty START, every non-terminal reachable from START and
 /// productive, every symbol in range, no empty production and no cycle of unit productions
 /// A ⇒⁺ A. (That every demonstration is generated is checked by parsing.)

@@ -194,7 +194,7 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
   };
   std::unordered_map<std::uint64_t, Entry> seen;
   PolishResult out;
-  out.grammar = canonicalize(dedup(start.grammar).grammar);
+  out.grammar = canonicalize(dedup(inline_names(start.grammar)).grammar);
   out.score = scorer.score(out.grammar.grammar);
   if (!out.score.valid) return out;
   // An ambiguous start (a merged-automaton candidate) is left for its best unambiguous
@@ -217,7 +217,7 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
     auto consider = [&](const InductionGrammar& raw) {
       if (out.budget_exhausted) return false;
       if (!is_valid(raw, alphabet)) return true;
-      CanonicalGrammar c = canonicalize(dedup(raw).grammar);
+      CanonicalGrammar c = canonicalize(dedup(inline_names(raw)).grammar);
       if (!is_valid(c.grammar, alphabet)) return true;
       auto [it, fresh] = seen.try_emplace(c.hash);
       if (!fresh) return true;  // scored before: not better than a grammar already left behind

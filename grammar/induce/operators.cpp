@@ -301,6 +301,15 @@ InductionGrammar apply_insert(const InductionGrammar& grammar, std::uint32_t a) 
   return g;
 }
 
+InductionGrammar inline_names(InductionGrammar grammar) {
+  for (;;) {
+    const std::vector<bool> names = name_rules(grammar);
+    const auto last = std::find(names.rbegin(), names.rend(), true);
+    if (last == names.rend()) return grammar;
+    grammar = apply_insert(grammar, static_cast<std::uint32_t>(names.rend() - last - 1));
+  }
+}
+
 InductionGrammar apply_move(const InductionGrammar& grammar, const Move& move) {
   switch (move.op) {
     case Op::Merge:

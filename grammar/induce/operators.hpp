@@ -110,6 +110,9 @@ InductionGrammar apply_split(const InductionGrammar& grammar, std::uint32_t a,
                              std::span<const char> occurrence_side);
 InductionGrammar apply_chunk(const InductionGrammar& grammar, std::span<const Sym> r);
 InductionGrammar apply_insert(const InductionGrammar& grammar, std::uint32_t a);
+/// `grammar` with every name (name_rules) inserted where it is used: the form Eq. D1 codes,
+/// and the one the polish compares (a name costs nothing there, so it is not a step).
+InductionGrammar inline_names(InductionGrammar grammar);
 
 /// ln p(op | G, η) of Eq. 16 (−∞ when Ω_op is empty or all weights vanish).
 double log_op_prob(const Domains& domains, const OpWeights& weights, Op op);

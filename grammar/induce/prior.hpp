@@ -44,10 +44,6 @@ double log_add(double a, double b);
 /// ln Pois(k; λ) = k ln λ − λ − ln k!, for real k ≥ 0 (Γ continuation).
 double log_poisson(double k, double lambda);
 
-/// The rules Eq. D1 codes inline ("names"): one production, used exactly once in the grammar,
-/// not in their own production, and not START. Indexed by non-terminal.
-std::vector<bool> name_rules(const InductionGrammar& grammar);
-
 /// ln p(G) under `kind`. `grammar` must have no duplicate productions; `log_probs` holds ln ρ
 /// rule-major; `alphabet_size` is |A|.
 /// `counts` holds the expected uses c_r of every production in the demonstrations (same order

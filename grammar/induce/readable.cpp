@@ -2,8 +2,6 @@
 // Rules of their own for repeated units and optional runs (grammar/induce/readable.hpp).
 #include "grammar/induce/readable.hpp"
 
-#include "grammar/induce/prior.hpp"
-
 #include <algorithm>
 
 namespace mpg::induce {
@@ -114,13 +112,7 @@ void name_unit_alternatives(InductionGrammar& g, std::uint32_t k, const Frames& 
 InductionGrammar readable(const InductionGrammar& grammar, const Frames& frames) {
   // The search's own names (free under Eq. D1) go first, so that the names below are the
   // reader's, not the chain's.
-  InductionGrammar g = grammar;
-  for (;;) {
-    const std::vector<bool> names = name_rules(g);
-    const auto last = std::find(names.rbegin(), names.rend(), true);
-    if (last == names.rend()) break;
-    g = apply_insert(g, static_cast<std::uint32_t>(names.rend() - last - 1));
-  }
+  InductionGrammar g = inline_names(grammar);
   const auto original = static_cast<std::uint32_t>(g.rules.size());
   for (std::uint32_t k = 1; k < original; ++k) name_repeated_unit(g, k);
   for (std::uint32_t k = 0; k < original; ++k) name_optional_runs(g, k);
