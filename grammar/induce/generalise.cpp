@@ -177,6 +177,105 @@ std::optional<InductionGrammar> apply_factor(const InductionGrammar& grammar, st
   return g;
 }
 
+namespace {
+
+// Whether u is a proper prefix (with `right`, suffix) of p.
+bool has_affix(const Rhs& p, const Rhs& u, bool right) {
+  if (u.empty() || p.size() <= u.size()) return false;
+  return right ? std::equal(u.rbegin(), u.rend(), p.rbegin())
+               : std::equal(u.begin(), u.end(), p.begin());
+}
+
+// p without its affix of n symbols.
+Rhs without_affix(const Rhs& p, std::size_t n, bool right) {
+  return right ? Rhs(p.begin(), p.end() - static_cast<std::ptrdiff_t>(n))
+               : Rhs(p.begin() + static_cast<std::ptrdiff_t>(n), p.end());
+}
+
+// u Y (with `right`, Y u).
+Rhs with_affix(const Rhs& u, Sym y, bool right) {
+  Rhs p;
+  if (right) p.push_back(y);
+  p.insert(p.end(), u.begin(), u.end());
+  if (!right) p.push_back(y);
+  return p;
+}
+
+// The distinct elements of v, in order of first appearance.
+std::vector<Rhs> distinct(std::vector<Rhs> v) {
+  std::vector<Rhs> out;
+  for (Rhs& p : v)
+    if (std::find(out.begin(), out.end(), p) == out.end()) out.push_back(std::move(p));
+  return out;
+}
+
+}  // namespace
+
+std::optional<InductionGrammar> apply_prefix(const InductionGrammar& grammar, std::uint32_t a,
+                                             const Rhs& u, bool right) {
+  if (a >= grammar.rules.size()) return std::nullopt;
+  std::vector<Rhs> rest, kept;
+  for (const Rhs& p : grammar.rules[a]) {
+    if (has_affix(p, u, right))
+      rest.push_back(without_affix(p, u.size(), right));
+    else
+      kept.push_back(p);
+  }
+  rest = distinct(std::move(rest));
+  if (rest.size() < 2) return std::nullopt;
+  InductionGrammar g = grammar;
+  const auto y = static_cast<std::uint32_t>(g.rules.size());
+  kept.push_back(with_affix(u, nonterminal_sym(y), right));
+  g.rules[a] = std::move(kept);
+  g.rules.push_back(std::move(rest));
+  return g;
+}
+
+std::optional<InductionGrammar> apply_optional(const InductionGrammar& grammar, std::uint32_t a,
+                                               const Rhs& r, bool right) {
+  if (a >= grammar.rules.size() || r.empty()) return std::nullopt;
+  std::vector<Rhs> with, without;
+  for (const Rhs& p : grammar.rules[a]) {
+    if (has_affix(p, r, right))
+      with.push_back(without_affix(p, r.size(), right));
+    else if (p == r)
+      return std::nullopt;  // r alone: Y would derive ε
+    else
+      without.push_back(p);
+  }
+  bool shared = false;
+  for (const Rhs& v : with)
+    shared = shared || std::find(without.begin(), without.end(), v) != without.end();
+  if (!shared) return std::nullopt;
+  with.insert(with.end(), without.begin(), without.end());
+  InductionGrammar g = grammar;
+  const auto y = static_cast<std::uint32_t>(g.rules.size());
+  g.rules[a] = {with_affix(r, nonterminal_sym(y), right), Rhs{nonterminal_sym(y)}};
+  g.rules.push_back(distinct(std::move(with)));
+  return g;
+}
+
+std::optional<InductionGrammar> apply_drop(const InductionGrammar& grammar, std::uint32_t a,
+                                           std::size_t i) {
+  if (a >= grammar.rules.size() || grammar.rules[a].size() < 2 || i >= grammar.rules[a].size())
+    return std::nullopt;
+  InductionGrammar g = grammar;
+  g.rules[a].erase(g.rules[a].begin() + static_cast<std::ptrdiff_t>(i));
+  return without_unreachable(g);
+}
+
+std::vector<Rhs> affix_domain(const InductionGrammar& grammar, std::uint32_t a, bool right) {
+  std::vector<Rhs> out;
+  if (a >= grammar.rules.size()) return out;
+  for (const Rhs& p : grammar.rules[a])
+    for (std::size_t n = 1; n < p.size(); ++n) {
+      Rhs u = right ? Rhs(p.end() - static_cast<std::ptrdiff_t>(n), p.end())
+                    : Rhs(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(n));
+      if (std::find(out.begin(), out.end(), u) == out.end()) out.push_back(std::move(u));
+    }
+  return out;
+}
+
 std::optional<InductionGrammar> apply_subsume(const InductionGrammar& grammar, std::uint32_t a,
                                               std::uint32_t b) {
   const std::size_t n = grammar.rules.size();

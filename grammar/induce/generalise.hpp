@@ -25,6 +25,33 @@ std::optional<InductionGrammar> apply_repeat(const InductionGrammar& grammar, Sy
 /// choices). nullopt otherwise.
 std::optional<InductionGrammar> apply_factor(const InductionGrammar& grammar, std::uint32_t a);
 
+/// prefix(A, u): the productions u v_1, …, u v_m of A (m ≥ 2, every v_i non-empty) become one,
+/// u Y, with a new non-terminal Y → v_1 | … | v_m; A's other productions stay. With `right`, the
+/// mirror image: a common suffix, v_i u → Y u. The language is unchanged (START → l m n Y, Y →
+/// the eight ways on from l m n). nullopt when fewer than two productions have u as a proper
+/// prefix (suffix) or u is empty.
+std::optional<InductionGrammar> apply_prefix(const InductionGrammar& grammar, std::uint32_t a,
+                                             const Rhs& u, bool right);
+
+/// optional(A, r): when A's productions are r v for v ∈ V₁ and v for v ∈ V₂ (no other), with V₁
+/// and V₂ non-empty and sharing a v, A → r Y | Y and Y → V₁ ∪ V₂: the run r becomes optional
+/// before everything A derives (`(a b)? (c d e)? …` written without ε as a chain of such rules).
+/// The language grows by r V₂ \ r V₁ and V₁ \ V₂ (nothing when V₁ = V₂). With `right`, the mirror
+/// image (v r and v: A → Y r | Y). nullopt otherwise.
+std::optional<InductionGrammar> apply_optional(const InductionGrammar& grammar, std::uint32_t a,
+                                               const Rhs& r, bool right);
+
+/// drop(A, i): A without its production i (A keeps at least one), and without the rules that
+/// START no longer reaches. The language shrinks; the demonstrations must still parse, so the
+/// posterior decides (`N → i | N'` beside `N' → i N' | i`: the first i is redundant, and under
+/// the one-parse rule its demonstrations had two parses). nullopt when A has one production.
+std::optional<InductionGrammar> apply_drop(const InductionGrammar& grammar, std::uint32_t a,
+                                           std::size_t i);
+
+/// The candidate runs u of prefix and optional on rule A: every proper prefix (with `right`,
+/// suffix) of a production of A, each once, in order of first appearance.
+std::vector<Rhs> affix_domain(const InductionGrammar& grammar, std::uint32_t a, bool right);
+
 /// absorb: for every rule P whose productions are exactly s P and s for each s of a set S (the
 /// language S⁺), every P P, s P and P s (s ∈ S) in the other rules' productions becomes P (their
 /// languages are in L(P)), duplicates merged. A merge of two repetitions (d⁺ and e⁺ into (d | e)⁺)

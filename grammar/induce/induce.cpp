@@ -660,7 +660,11 @@ InduceResult induce(const InductionProblem& given, const InduceOptions& options)
   Scorer scorer(problem, eta);
   out.search_best = dedup(out.best.grammar).grammar;
   if (options.readable && problem.initial.rules.empty() && out.best_score.valid) {
-    CanonicalGrammar r = canonicalize(readable(dedup(out.best.grammar).grammar, frames));
+    // Under Eq. D1 the search's own names are free: they go first, so that the printed names
+    // are the reader's (readable.hpp), not the chain's.
+    const InductionGrammar searched = dedup(out.best.grammar).grammar;
+    CanonicalGrammar r = canonicalize(readable(
+        options.prior == PriorKind::Description ? inline_names(searched) : searched, frames));
     Score s = scorer.score(r.grammar);
     if (s.valid && !(problem.unambiguous && s.ambiguous)) {
       out.best = std::move(r);

@@ -135,10 +135,12 @@ bool visit_splits(const InductionGrammar& g, const Domains& d, const PolishOptio
 
 // Every neighbour of g under the polish's moves, in a fixed order, passed to `visit` as soon
 // as it is built (the neighbourhood is never held in memory: a grammar of n non-terminals has
-// O(n²) merges). Stops when `visit` returns false.
+// O(n²) merges). Stops when `visit` returns false. `affixes` adds drop, prefix and optional
+// (generalise.hpp), the moves that write optional runs as a chain of rules (Eq. D1 only).
 template <class Visit>
 void visit_neighbours(const InductionProblem& problem, const InductionGrammar& g,
-                      const Frames& frames, const PolishOptions& options, Visit& visit) {
+                      const Frames& frames, const PolishOptions& options, bool affixes,
+                      Visit& visit) {
   ProposalOptions all;
   all.chunk = ChunkProposal::Uniform;
   const Domains d = compute_domains(g, problem.relation, all, {});
@@ -175,6 +177,23 @@ void visit_neighbours(const InductionProblem& problem, const InductionGrammar& g
       if (auto r = apply_repeat(g, x, all_runs); r && !visit(*r)) return;
   for (std::uint32_t k = 0; k < g.rules.size(); ++k)
     if (auto f = apply_factor(g, k); f && !visit(*f)) return;
+  if (affixes)
+    for (std::uint32_t k = 0; k < g.rules.size(); ++k) {
+      for (std::size_t i = 0; g.rules[k].size() > 1 && i < g.rules[k].size(); ++i)
+        if (auto dr = apply_drop(g, k, i); dr && !visit(*dr)) return;
+      for (bool right : {false, true})
+        for (const Rhs& u : affix_domain(g, k, right)) {
+          if (auto f = apply_prefix(g, k, u, right); f && !visit(*f)) return;
+          const auto o = apply_optional(g, k, u, right);
+          if (!o) continue;
+          if (!visit(*o)) return;
+          // optional ∘ drop: V₁ ∪ V₂ may hold v beside a generalisation of it (`i j k` beside
+          // `I j k`, I → i I | i), two parses of v's demonstrations; without it, one.
+          const auto y = static_cast<std::uint32_t>(o->rules.size() - 1);
+          for (std::size_t i = 0; i < o->rules[y].size(); ++i)
+            if (auto od = apply_drop(*o, y, i); od && !visit(*od)) return;
+        }
+    }
   // A non-terminal generalised into a repetition whose language may hold its own.
   for (std::uint32_t b : subsume_targets(g))
     for (std::uint32_t a = 1; a < g.rules.size(); ++a)
@@ -193,8 +212,13 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
     TieKey key;
   };
   std::unordered_map<std::uint64_t, Entry> seen;
+  // Under Eq. D1 a name (name_rules) costs nothing, so grammars are compared with their names
+  // inlined and naming one is not a step; the other priors charge a name and keep it.
+  const auto name_free = [prior](const InductionGrammar& g) {
+    return prior == PriorKind::Description ? inline_names(g) : g;
+  };
   PolishResult out;
-  out.grammar = canonicalize(dedup(inline_names(start.grammar)).grammar);
+  out.grammar = canonicalize(dedup(name_free(start.grammar)).grammar);
   out.score = scorer.score(out.grammar.grammar);
   if (!out.score.valid) return out;
   // An ambiguous start (a merged-automaton candidate) is left for its best unambiguous
@@ -217,7 +241,7 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
     auto consider = [&](const InductionGrammar& raw) {
       if (out.budget_exhausted) return false;
       if (!is_valid(raw, alphabet)) return true;
-      CanonicalGrammar c = canonicalize(dedup(inline_names(raw)).grammar);
+      CanonicalGrammar c = canonicalize(dedup(name_free(raw)).grammar);
       if (!is_valid(c.grammar, alphabet)) return true;
       auto [it, fresh] = seen.try_emplace(c.hash);
       if (!fresh) return true;  // scored before: not better than a grammar already left behind
@@ -244,7 +268,7 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
       }
       return true;
     };
-    visit_neighbours(problem, g, frames, options, consider);
+    visit_neighbours(problem, g, frames, options, prior == PriorKind::Description, consider);
     // A step cut short by the budget still takes the best neighbour it saw.
     if (!best) break;
     out.grammar = std::move(*best);

@@ -110,9 +110,7 @@ void name_unit_alternatives(InductionGrammar& g, std::uint32_t k, const Frames& 
 }  // namespace
 
 InductionGrammar readable(const InductionGrammar& grammar, const Frames& frames) {
-  // The search's own names (free under Eq. D1) go first, so that the names below are the
-  // reader's, not the chain's.
-  InductionGrammar g = inline_names(grammar);
+  InductionGrammar g = grammar;
   const auto original = static_cast<std::uint32_t>(g.rules.size());
   for (std::uint32_t k = 1; k < original; ++k) name_repeated_unit(g, k);
   for (std::uint32_t k = 0; k < original; ++k) name_optional_runs(g, k);

@@ -181,3 +181,62 @@ TEST_CASE("the polish reaches a repetition whose unit is a choice", "[generalise
   CHECK(generates(p, r.grammar.grammar, "a b c a d e ; a a b c d e ; a b c b c b c d e"));
   CHECK_FALSE(generates(p, r.grammar.grammar, "d e"));
 }
+
+TEST_CASE("prefix and optional write optional runs as a chain of rules", "[generalise]") {
+  const std::vector<std::string> al = {"a", "b", "c", "d", "x"};
+  // prefix: the two productions starting x a share it; x d stays.
+  const InductionGrammar g = parse("START -> x a b | x a c | x d", al);
+  const auto pre = apply_prefix(g, 0, {4, 0}, false);
+  REQUIRE(pre);
+  CHECK(canon(*pre) == canon(parse("START -> x a Y | x d ; Y -> b | c", al)));
+  const auto suf = apply_prefix(parse("START -> a b | c b | d", al), 0, {1}, true);
+  REQUIRE(suf);
+  CHECK(canon(*suf) == canon(parse("START -> Y b | d ; Y -> a | c", al)));
+  CHECK_FALSE(apply_prefix(g, 0, {4, 3}, false));  // one production only
+  CHECK_FALSE(apply_prefix(g, 0, {}, false));
+  // optional: a b? before c | d, with and without the run: V1 = V2 = {c, d}.
+  const InductionGrammar opt = parse("START -> a b c | a b d | c | d", al);
+  const auto o = apply_optional(opt, 0, {0, 1}, false);
+  REQUIRE(o);
+  CHECK(canon(*o) == canon(parse("START -> a b Y | Y ; Y -> c | d", al)));
+  // V1 = {c}, V2 = {c, d}: the language grows by a b d.
+  const auto grown = apply_optional(parse("START -> a b c | c | d", al), 0, {0, 1}, false);
+  REQUIRE(grown);
+  CHECK(canon(*grown) == canon(parse("START -> a b Y | Y ; Y -> c | d", al)));
+  // The mirror image: c (a b)?
+  const auto right = apply_optional(parse("START -> c a b | c", al), 0, {0, 1}, true);
+  REQUIRE(right);
+  CHECK(canon(*right) == canon(parse("START -> Y a b | Y ; Y -> c", al)));
+  CHECK_FALSE(apply_optional(parse("START -> a b c | d", al), 0, {0, 1}, false));  // no v shared
+  CHECK_FALSE(apply_optional(parse("START -> a b c | a b | c", al), 0, {0, 1}, false));  // ε
+  CHECK(affix_domain(parse("START -> a b c | a d", al), 0, false) == std::vector<Rhs>{{0}, {0, 1}});
+}
+
+TEST_CASE("the polish writes two optional runs as a chain, the language exact", "[generalise]") {
+  // x w (a b)? (c d)? y, all four combinations demonstrated, the two runs independent (a b in 5
+  // of 10, c d in 3 of 5 with it and 3 of 5 without). Each step is cheaper under Eq. D1 (the
+  // Occam factors aside): prefix writes 24 symbols over 7 + 1 as 4 + 16 over 7 + 2 (24 ln 8 =
+  // 49.9 > 20 ln 9 = 43.9), optional then as 4 + 6 + 6 over 7 + 3 (16 ln 10 = 36.8), and the
+  // chain's likelihood equals the enumeration's at their ML estimates (independent runs).
+  const std::vector<std::string> al = {"x", "w", "a", "b", "c", "d", "y"};
+  const InductionProblem p =
+      problem(al, "x w a b c d y x3 ; x w a b y x2 ; x w c d y x3 ; x w y x2");
+  const InductionGrammar flat = parse("START -> x w a b c d y | x w a b y | x w c d y | x w y", al);
+  Scorer scorer(p, PriorParams{});
+  const Score s0 = scorer.score(flat);
+  const Frames frames = frequent_frames(p.corpus, al.size());
+  const PolishResult r =
+      polish(p, scorer, PriorKind::Description, canonicalize(flat), TieBreak::Structure, frames);
+  INFO(show(r.grammar.grammar, al));
+  REQUIRE(r.score.valid);
+  CHECK_FALSE(r.score.ambiguous);
+  CHECK(r.score.log_posterior(PriorKind::Description) > s0.log_posterior(PriorKind::Description));
+  // The same language: every combination, nothing else (no run twice, none out of order).
+  CHECK(generates(p, r.grammar.grammar, "x w a b c d y ; x w a b y ; x w c d y ; x w y"));
+  CHECK_FALSE(generates(p, r.grammar.grammar, "x w a b a b y"));
+  CHECK_FALSE(generates(p, r.grammar.grammar, "x w c d a b y"));
+  CHECK_FALSE(generates(p, r.grammar.grammar, "x w c d c d y"));
+  // Written as the chain: START → x w Y1, Y1 → a b Y2 | Y2, Y2 → c d y | y.
+  CHECK(canon(r.grammar.grammar) ==
+        canon(parse("START -> x w Y ; Y -> a b Z | Z ; Z -> c d y | y", al)));
+}

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "grammar/induce/operators.hpp"
 #include "induce_test_util.hpp"
 
 using namespace mpg;
@@ -63,10 +64,20 @@ TEST_CASE("description prior: Eq. D1 by hand, a name used once coded inline", "[
                        3 * std::log(0.6) - 2 * std::log(0.4);
   CHECK(log_prior(PriorKind::Description, choice, lp, 3, eta, std::vector<double>{3, 2, 3, 2}) ==
         Approx(occam - 5 * std::log(4.0)));
+  // The inlined form (operators.hpp) scores the same: the name costs nothing.
+  CHECK(log_prior(PriorKind::Description, inline_names(named), std::vector<double>{0}, 3, eta,
+                  std::vector<double>{5}) == Approx(-4 * std::log(4.0)));
+  CHECK(inline_names(twice).rules.size() == 2);
+  // A chain of names, START -> A ; A -> B c ; B -> a b: both inlined, START -> a b c.
+  const auto chain = parse("START -> A ; A -> B c ; B -> a b", abc);
+  CHECK(inline_names(chain).rules.size() == 1);
+  CHECK(log_prior(PriorKind::Description, chain, std::vector<double>{0, 0, 0}, 3, eta,
+                  std::vector<double>{5, 5, 5}) == Approx(-4 * std::log(4.0)));
   // A rule of two productions is never a name: START -> A c ; A -> a | b over 3 + 2.
   const auto two = parse("START -> A c ; A -> a | b", abc);
   const std::vector<double> half = {0, std::log(0.5), std::log(0.5)};
-  const double occam_a = 2 * std::lgamma(3.0) + std::lgamma(2.0) - std::lgamma(6.0) + 4 * std::log(2.0);
+  const double occam_a =
+      2 * std::lgamma(3.0) + std::lgamma(2.0) - std::lgamma(6.0) + 4 * std::log(2.0);
   CHECK(log_prior(PriorKind::Description, two, half, 3, eta, std::vector<double>{4, 2, 2}) ==
         Approx(occam_a - 7 * std::log(5.0)));
 }
