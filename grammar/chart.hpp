@@ -130,6 +130,33 @@ struct Edge {
   std::uint32_t target = 0, left = kNone, child = kNone;
 };
 
+/// The parse forest of one sequence: the chart's hypergraph (items, constituents, groups,
+/// edges, Leo links and completions) as the parser left it. Which of them exist depends on the
+/// sequence and on which productions have ρ > 0, not on ρ, so later E-steps of one EM run
+/// recompute the inner probabilities on it (Chart::replay) instead of parsing again. The arrays
+/// are exact copies of the chart's (their sizes, not its capacities).
+struct Forest {
+  std::uint32_t n = 0;
+  std::uint32_t root = kNone;
+  std::uint64_t parse_count = 0;  ///< the root's, which depends on the structure only
+  ChartArray<Item> items;
+  ChartArray<std::uint32_t> pos_begin;
+  ChartArray<Constituent> cons;
+  ChartArray<std::uint32_t> step_cons_begin;
+  ChartArray<Group> groups;
+  ChartArray<std::uint32_t> step_group_begin;
+  ChartArray<Edge> edges;
+  ChartArray<std::uint32_t> scan_edge_begin, scan_edge_end;
+  ChartArray<LeoLink> links;
+  ChartArray<LeoCompletion> completions;
+  ChartArray<double> inv_scale;
+  /// Per link: the index in unit_column(lhs) of its entry R_U[via][lhs].
+  ChartArray<std::uint32_t> link_entry;
+
+  /// Bytes held by the arrays.
+  [[nodiscard]] std::size_t memory_bytes() const;
+};
+
 /// The chart and every scratch array, reused from sequence to sequence: after the first few
 /// sequences the hot path allocates nothing.
 class alignas(64) Chart {
@@ -162,6 +189,19 @@ class alignas(64) Chart {
     leo = keep_leo;
     return false;
   }
+
+  /// Copies the hypergraph of the last successful parse with edges into `forest` (forest.cpp).
+  void save(const CompiledGrammar& g, Forest& forest) const;
+  /// Exchanges the hypergraph arrays (and n, root) of the chart with those of `forest`, in
+  /// O(1): swapped in, the chart holds the forest for replay() and the outside pass; swapped
+  /// back, the forest has its arrays again and the chart its own.
+  void swap(Forest& forest) noexcept;
+  /// Recomputes the inner probabilities (γ̃ of the items, β̃ and β̃' of the constituents, the Leo
+  /// links' products), the scales c_j and log_scale of the hypergraph the chart holds under
+  /// g's current ρ, with the forward pass's arithmetic in its order, so every value is
+  /// bit-identical to that of a new parse. g must have the support the hypergraph was built
+  /// with. Sets ok (false when the root's inner probability underflows, as run() would).
+  void replay(const CompiledGrammar& g, std::span<const std::uint32_t> link_entry);
 
   // Results of run().
   bool ok = false;
@@ -226,6 +266,12 @@ class alignas(64) Chart {
   void leo_complete(const CompiledGrammar& g, std::uint32_t link, double inside, double viterbi,
                     std::uint64_t count, std::uint32_t best_item);
   void end_step(const CompiledGrammar& g, std::uint32_t j);
+  // replay()'s steps (forest.cpp).
+  void replay_prepare(const CompiledGrammar& g);
+  void replay_edges(const CompiledGrammar& g, std::uint32_t begin, std::uint32_t end);
+  void replay_group(const CompiledGrammar& g, const Group& grp,
+                    std::span<const std::uint32_t> link_entry, std::uint32_t& links_done);
+  void replay_end_step(const CompiledGrammar& g, std::uint32_t j);
   [[nodiscard]] bool predicted(std::uint32_t position, std::uint32_t nt) const {
     return (pred_[std::size_t{position} * words_ + nt / 64] >> (nt % 64)) & 1U;
   }

@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -166,21 +167,88 @@ void outside_pass(const CompiledGrammar& g, Chart& c, double weight, std::span<d
 
 }  // namespace
 
+namespace {
+
+// The outside pass of a filled chart within the memory budget; false (the chart freed) when it
+// would go over.
+bool outside_within_budget(const CompiledGrammar& g, Chart& chart, double weight,
+                           std::span<double> counts) {
+  // The outside pass needs one double per item, constituent and link.
+  const std::size_t outside_bytes =
+      sizeof(double) * (chart.items.size() + chart.cons.size() + 2 * chart.links.size());
+  return chart.guarded([&] {
+    chart.check_budget(outside_bytes);
+    outside_pass(g, chart, weight, counts);
+  });
+}
+
+ParseResult over_budget() {
+  ParseResult over;
+  over.over_budget = true;
+  return over;
+}
+
+}  // namespace
+
 ParseResult expected_counts(const CompiledGrammar& grammar, std::span<const ir::SymbolId> sequence,
                             ParseWorkspace& workspace, double weight, std::span<double> counts) {
   Chart& chart = workspace.chart();
   ParseResult result = chart.parse(grammar, sequence, true);
   if (!result.ok) return result;
-  // The outside pass needs one double per item, constituent and link.
-  const std::size_t outside_bytes =
-      sizeof(double) * (chart.items.size() + chart.cons.size() + 2 * chart.links.size());
-  if (!chart.guarded([&] {
-        chart.check_budget(outside_bytes);
-        outside_pass(grammar, chart, weight, counts);
-      })) {
-    ParseResult over;
-    over.over_budget = true;
-    return over;
+  if (!outside_within_budget(grammar, chart, weight, counts)) return over_budget();
+  return result;
+}
+
+ParseForest::ParseForest() = default;
+ParseForest::~ParseForest() = default;
+ParseForest::ParseForest(ParseForest&&) noexcept = default;
+ParseForest& ParseForest::operator=(ParseForest&&) noexcept = default;
+
+bool ParseForest::empty() const {
+  return !forest_;
+}
+
+void ParseForest::clear() {
+  forest_.reset();
+}
+
+std::size_t ParseForest::memory_bytes() const {
+  return forest_ ? sizeof(detail::Forest) + forest_->memory_bytes() : 0;
+}
+
+ParseResult ParseForest::build(const CompiledGrammar& grammar,
+                               std::span<const ir::SymbolId> sequence, ParseWorkspace& workspace,
+                               double weight, std::span<double> counts) {
+  forest_.reset();
+  ParseResult result = expected_counts(grammar, sequence, workspace, weight, counts);
+  if (!result.ok) return result;
+  auto forest = std::make_unique<detail::Forest>();
+  workspace.chart().save(grammar, *forest);
+  forest_ = std::move(forest);
+  return result;
+}
+
+ParseResult ParseForest::recount(const CompiledGrammar& grammar, ParseWorkspace& workspace,
+                                 double weight, std::span<double> counts) {
+  ParseResult result;
+  if (!forest_) return result;
+  Chart& chart = workspace.chart();
+  chart.swap(*forest_);
+  chart.replay(grammar, forest_->link_entry);
+  if (!chart.ok) {
+    result.fail_position = chart.fail_position;
+    chart.swap(*forest_);
+    return result;
+  }
+  result.ok = true;
+  result.log_prob = std::log(chart.cons[chart.root].inside) + chart.log_scale;
+  result.viterbi_log_prob = std::numeric_limits<double>::quiet_NaN();
+  result.parse_count = forest_->parse_count;
+  const bool within = outside_within_budget(grammar, chart, weight, counts);
+  chart.swap(*forest_);
+  if (!within) {  // the chart was freed with the forest's arrays in it
+    forest_.reset();
+    return over_budget();
   }
   return result;
 }
@@ -240,6 +308,13 @@ std::string parse_failure(const ParseResult& r, std::size_t i, const Corpus& cor
          std::to_string(r.fail_position + 1) + ")";
 }
 
+// Which productions have ρ > 0: the support that a parse forest is valid for.
+std::vector<std::uint8_t> positive_productions(const CompiledGrammar& g) {
+  std::vector<std::uint8_t> out(g.production_count());
+  for (std::uint32_t p = 0; p < g.production_count(); ++p) out[p] = g.prob(p) > 0.0 ? 1 : 0;
+  return out;
+}
+
 /// What one E-step gives: ln p(D|G) (nats), whether every sequence had one parse tree, and
 /// whether it stopped at an ambiguous one (EmOptions::stop_if_ambiguous).
 struct EStepSums {
@@ -260,9 +335,14 @@ class EStep {
         np_(g.production_count()),
         parallel_(options.parallel && corpus.distinct() > 1),
         rows_(parallel_ ? corpus.distinct() * np_ : np_),
-        results_(corpus.distinct()) {}
+        results_(corpus.distinct()),
+        forests_(options.forest_bytes > 0 ? corpus.distinct() : 0) {}
 
-  Expected<EStepSums> run(std::vector<double>& total) {
+  /// E-step `iteration` (0-based) of the EM run. The first parses every sequence; the second
+  /// keeps each sequence's forest (within options.forest_bytes), and the later ones recount on
+  /// the forests. An unambiguous grammar (one E-step) never pays for a forest.
+  Expected<EStepSums> run(std::vector<double>& total, int iteration) {
+    keep_ = iteration >= 1 && !forests_.empty();
     const std::size_t d = corpus_.distinct();
     std::fill(total.begin(), total.end(), 0.0);
     if (parallel_)
@@ -289,13 +369,38 @@ class EStep {
     return sums;
   }
 
+  /// The support changed: the forests no longer describe the charts.
+  void drop_forests() {
+    for (ParseForest& f : forests_) f.clear();
+    forest_bytes_.store(0, std::memory_order_relaxed);
+  }
+
  private:
   std::span<double> row(std::size_t i) {
     return parallel_ ? std::span<double>(rows_.data() + i * np_, np_) : std::span<double>(rows_);
   }
   void count_one(std::size_t i, std::span<double> row) {
     std::fill(row.begin(), row.end(), 0.0);
-    results_[i] = expected_counts(g_, corpus_.sequences[i], thread_workspace(), 1.0, row);
+    ParseWorkspace& ws = thread_workspace();
+    if (!keep_) {
+      results_[i] = expected_counts(g_, corpus_.sequences[i], ws, 1.0, row);
+      return;
+    }
+    ParseForest& forest = forests_[i];
+    if (!forest.empty()) {
+      results_[i] = forest.recount(g_, ws, 1.0, row);
+      return;
+    }
+    if (forest_bytes_.load(std::memory_order_relaxed) >= options_.forest_bytes) {
+      results_[i] = expected_counts(g_, corpus_.sequences[i], ws, 1.0, row);
+      return;
+    }
+    results_[i] = forest.build(g_, corpus_.sequences[i], ws, 1.0, row);
+    const std::size_t bytes = forest.memory_bytes();
+    if (forest_bytes_.fetch_add(bytes, std::memory_order_relaxed) + bytes > options_.forest_bytes) {
+      forest.clear();  // over the cap: this sequence is parsed every time
+      forest_bytes_.fetch_sub(bytes, std::memory_order_relaxed);
+    }
   }
 
   const CompiledGrammar& g_;
@@ -305,6 +410,9 @@ class EStep {
   bool parallel_;
   std::vector<double> rows_;
   std::vector<ParseResult> results_;
+  std::vector<ParseForest> forests_;  ///< per distinct sequence; empty when forest_bytes = 0
+  std::atomic<std::size_t> forest_bytes_{0};
+  bool keep_ = false;
 };
 
 }  // namespace
@@ -317,8 +425,9 @@ Expected<EmResult> reestimate(CompiledGrammar& grammar, const Corpus& corpus,
   double previous = -std::numeric_limits<double>::infinity();
   std::vector<double> total(np);
   EStep e_step(grammar, corpus, options);
+  std::vector<std::uint8_t> support = positive_productions(grammar);
   for (int it = 0; it < options.max_iterations; ++it) {
-    auto sums = e_step.run(total);
+    auto sums = e_step.run(total, it);
     if (!sums) return Error{sums.error()};
     if (sums->stopped) {
       out.iterations = 1;
@@ -343,6 +452,10 @@ Expected<EmResult> reestimate(CompiledGrammar& grammar, const Corpus& corpus,
       break;
     }
     if (auto ok = grammar.set_log_probs(next); !ok) return Error{ok.error()};
+    if (std::vector<std::uint8_t> now = positive_productions(grammar); now != support) {
+      e_step.drop_forests();
+      support = std::move(now);
+    }
     out.log_probs = std::move(next);
     if (unambiguous) {  // the maximum-likelihood estimate: ln p(D|G) = Σ_p c_p ln ρ_p (Eq. 10)
       out.log_likelihood = 0.0;

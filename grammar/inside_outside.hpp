@@ -4,7 +4,9 @@
 // log-likelihood ln p(D|G) (Eq. 10) stops improving. Runs inside every MCMC step of the inducer.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -20,6 +22,42 @@ namespace mpg::grammar {
 /// d. Returns the parse result (no tree); counts are untouched on failure.
 ParseResult expected_counts(const CompiledGrammar& grammar, std::span<const ir::SymbolId> sequence,
                             ParseWorkspace& workspace, double weight, std::span<double> counts);
+
+namespace detail {
+struct Forest;
+}
+
+/// The parse forest of one sequence under one grammar: the Earley chart's hypergraph (its items,
+/// completions and Leo links), which depends on the sequence and on which productions have ρ > 0,
+/// not on ρ. Built once by a parse, it gives the expected counts under any later ρ of the same
+/// support without parsing again: bit-identical to expected_counts() on the same grammar, since
+/// the inner probabilities are recomputed with the parser's arithmetic in the parser's order.
+class ParseForest {
+ public:
+  ParseForest();
+  ~ParseForest();
+  ParseForest(ParseForest&&) noexcept;
+  ParseForest& operator=(ParseForest&&) noexcept;
+  ParseForest(const ParseForest&) = delete;
+  ParseForest& operator=(const ParseForest&) = delete;
+
+  /// expected_counts(), keeping the forest when the parse succeeds (empty() otherwise).
+  ParseResult build(const CompiledGrammar& grammar, std::span<const ir::SymbolId> sequence,
+                    ParseWorkspace& workspace, double weight, std::span<double> counts);
+  /// expected_counts() of the kept sequence under `grammar`'s current ρ, which must have the
+  /// support the forest was built with (the same compiled grammar after set_log_probs, say).
+  /// The result's viterbi_log_prob is NaN: the Viterbi scores are not recomputed. A chart that
+  /// goes over the memory budget empties the forest.
+  ParseResult recount(const CompiledGrammar& grammar, ParseWorkspace& workspace, double weight,
+                      std::span<double> counts);
+  [[nodiscard]] bool empty() const;
+  void clear();
+  /// Bytes the forest holds.
+  [[nodiscard]] std::size_t memory_bytes() const;
+
+ private:
+  std::unique_ptr<detail::Forest> forest_;
+};
 
 struct EmOptions {
   /// Stop when ln p(D|G) improves by less than this between two E-steps (nats).
@@ -40,6 +78,11 @@ struct EmOptions {
   /// keeps its probabilities. For a caller with no use for an ambiguous grammar (the inducer's
   /// polish under the one-parse rule).
   bool stop_if_ambiguous = false;
+  /// Bytes of parse forests (ParseForest) one EM run may keep: from the second E-step on, each
+  /// distinct sequence's forest is kept while they fit, and the later E-steps recount on it
+  /// instead of parsing again (bit-identical results); a sequence that does not fit is parsed
+  /// every time. A change of support (a ρ becoming 0) drops them. 0: none.
+  std::size_t forest_bytes = std::size_t{256} << 20;
 };
 
 struct EmResult {

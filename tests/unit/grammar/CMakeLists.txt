@@ -4,6 +4,7 @@ if(TARGET mpg::grammar)
   add_mpg_test(grammar_test
     SOURCES earley_test.cpp inside_outside_test.cpp sampler_test.cpp demos_test.cpp
             corpus_test.cpp closure_test.cpp leo_test.cpp parse_output_test.cpp
+            forest_test.cpp
     DEPS mpg::grammar)
 endif()
 # End to end through mpgc (needs the mpgc target built).
