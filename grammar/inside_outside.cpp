@@ -338,11 +338,14 @@ class EStep {
         results_(corpus.distinct()),
         forests_(options.forest_bytes > 0 ? corpus.distinct() : 0) {}
 
-  /// E-step `iteration` (0-based) of the EM run. The first parses every sequence; the second
-  /// keeps each sequence's forest (within options.forest_bytes), and the later ones recount on
+  /// E-step `iteration` (0-based) of the EM run. Each distinct sequence's forest is kept
+  /// (within options.forest_bytes) from the second E-step on, or in the first, serially, from
+  /// the first sequence with two trees on (EM will run again); the later E-steps recount on
   /// the forests. An unambiguous grammar (one E-step) never pays for a forest.
   Expected<EStepSums> run(std::vector<double>& total, int iteration) {
     keep_ = iteration >= 1 && !forests_.empty();
+    const bool keep_after_ambiguous = iteration == 0 && !forests_.empty() && !parallel_ &&
+                                      !options_.stop_if_ambiguous && options_.max_iterations > 1;
     const std::size_t d = corpus_.distinct();
     std::fill(total.begin(), total.end(), 0.0);
     if (parallel_)
@@ -362,6 +365,7 @@ class EStep {
       }
       sums.log_likelihood += static_cast<double>(corpus_.counts[i]) * r.log_prob;
       sums.unambiguous = sums.unambiguous && r.parse_count == 1;
+      if (keep_after_ambiguous && r.parse_count != 1) keep_ = true;
       const auto w = static_cast<double>(corpus_.counts[i]);
       const std::span<const double> counts = row(i);
       for (std::size_t p = 0; p < np_; ++p) total[p] += w * counts[p];

@@ -30,8 +30,8 @@ std::string fmt17(double x) {
 
 // A random grammar over N0..N{k-1} and terminals a, b, c whose derivations end with probability
 // 1: every rule has a terminal production of mass ≥ 0.3 and up to four of `t Nb` (right
-// recursion), `Nb t` (left recursion, Nb = the rule itself included), `Nb` (unit productions,
-// cycles included), `t Nb t` and `t t`, and at most 0.1 of `Nb Nc` (ambiguity).
+// recursion, and `t t Nb`), `Nb t` (left recursion, Nb = the rule itself included), `Nb` (unit
+// productions, cycles included) and `t Nb t`, and at most 0.1 of `Nb Nc` (ambiguity).
 std::string random_cyclic_grammar(Rng& rng, int k) {
   const char* terminal[3] = {"a", "b", "c"};
   auto t = [&] { return std::string(terminal[rng.next() % 3]); };
@@ -56,7 +56,7 @@ std::string random_cyclic_grammar(Rng& rng, int k) {
           rhs.push_back(cat(t(), " ", nt(), " ", t()));
           break;
         default:
-          rhs.push_back(cat(t(), " ", t()));
+          rhs.push_back(cat(t(), " ", t(), " ", nt()));
           break;
       }
       w.push_back(0.05 + rng.uniform());
@@ -103,7 +103,7 @@ TEST_CASE("a forest recounted under new rho equals a new parse, bit for bit", "[
     ParseWorkspace ws, fresh;
     ws.set_leo(leo);
     fresh.set_leo(leo);
-    for (int trial = 0; trial < 40; ++trial) {
+    for (int trial = 0; trial < 60; ++trial) {
       const std::string spec = random_cyclic_grammar(rng, 2 + trial % 4);
       CAPTURE(leo, spec);
       auto b = build(spec);
@@ -111,8 +111,8 @@ TEST_CASE("a forest recounted under new rho equals a new parse, bit for bit", "[
       if (!compiled) continue;  // an inconsistent unit or left-corner closure
       CompiledGrammar& g = *compiled;
       const std::vector<double> original = g.log_probs();
-      for (int k = 0; k < 8; ++k) {
-        auto s = sample(g, rng, {.max_depth = 200, .max_length = 40});
+      for (int k = 0; k < 15; ++k) {
+        auto s = sample(g, rng, {.max_depth = 200, .max_length = 60});
         if (!s || s->empty()) continue;
         CAPTURE(s->size());
         REQUIRE(g.set_log_probs(original));
