@@ -199,17 +199,61 @@ ParseResult expected_counts(const CompiledGrammar& grammar, std::span<const ir::
   return result;
 }
 
+namespace {
+
+/// Forests of finished fits, kept per thread with their arrays' capacity: the next fit's forests
+/// reuse that memory instead of allocating it again (in a worker thread's malloc arena, freed
+/// memory is trimmed and faulted in again, which cost more system than user time).
+struct ForestPool {
+  std::vector<std::unique_ptr<detail::Forest>> free;
+  std::size_t bytes = 0;
+};
+/// At most this many bytes of forests wait in a thread's pool; more are freed.
+constexpr std::size_t kForestPoolBytes = std::size_t{64} << 20;
+
+ForestPool& forest_pool() {
+  thread_local ForestPool pool;
+  return pool;
+}
+
+std::unique_ptr<detail::Forest> take_forest() {
+  ForestPool& pool = forest_pool();
+  if (pool.free.empty()) return std::make_unique<detail::Forest>();
+  std::unique_ptr<detail::Forest> f = std::move(pool.free.back());
+  pool.free.pop_back();
+  pool.bytes -= f->memory_bytes();
+  return f;
+}
+
+void give_back(std::unique_ptr<detail::Forest> f) {
+  ForestPool& pool = forest_pool();
+  const std::size_t bytes = f->memory_bytes();
+  if (pool.bytes + bytes > kForestPoolBytes) return;  // freed here
+  pool.bytes += bytes;
+  pool.free.push_back(std::move(f));
+}
+
+}  // namespace
+
 ParseForest::ParseForest() = default;
-ParseForest::~ParseForest() = default;
+ParseForest::~ParseForest() {
+  clear();
+}
 ParseForest::ParseForest(ParseForest&&) noexcept = default;
-ParseForest& ParseForest::operator=(ParseForest&&) noexcept = default;
+ParseForest& ParseForest::operator=(ParseForest&& other) noexcept {
+  if (this != &other) {
+    clear();
+    forest_ = std::move(other.forest_);
+  }
+  return *this;
+}
 
 bool ParseForest::empty() const {
   return !forest_;
 }
 
 void ParseForest::clear() {
-  forest_.reset();
+  if (forest_) give_back(std::move(forest_));
 }
 
 std::size_t ParseForest::memory_bytes() const {
@@ -219,10 +263,10 @@ std::size_t ParseForest::memory_bytes() const {
 ParseResult ParseForest::build(const CompiledGrammar& grammar,
                                std::span<const ir::SymbolId> sequence, ParseWorkspace& workspace,
                                double weight, std::span<double> counts) {
-  forest_.reset();
+  clear();
   ParseResult result = expected_counts(grammar, sequence, workspace, weight, counts);
   if (!result.ok) return result;
-  auto forest = std::make_unique<detail::Forest>();
+  std::unique_ptr<detail::Forest> forest = take_forest();
   workspace.chart().save(grammar, *forest);
   forest_ = std::move(forest);
   return result;
@@ -247,7 +291,7 @@ ParseResult ParseForest::recount(const CompiledGrammar& grammar, ParseWorkspace&
   const bool within = outside_within_budget(grammar, chart, weight, counts);
   chart.swap(*forest_);
   if (!within) {  // the chart was freed with the forest's arrays in it
-    forest_.reset();
+    clear();
     return over_budget();
   }
   return result;
