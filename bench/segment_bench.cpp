@@ -6,7 +6,8 @@
 // and end to end (segment then induce against induce from the true labels: equal languages up
 // to renaming). Usage: bench_segment [--tasks N] [--noise a,b,...] [--demos N] [--min-f1 X]
 // [--no-induce] [--speed [--length S]] [--patience N]
-//   [--criterion tempered|exact|tied|evidence] [--prior-scale X]
+//   [--criterion tempered|exact|tied|evidence] [--prior-scale X] [--split-merge N] [--diagnose]
+//   [--only TASK,...]
 #include <fmt/format.h>
 #include <sys/resource.h>
 #include <algorithm>
@@ -24,6 +25,7 @@
 #include "bench/suite/suite_run.hpp"
 #include "bench/suite/task_suite.hpp"
 #include "runtime/promp/segmentation.hpp"
+#include "runtime/promp/segmentation_em.hpp"
 #include "runtime/promp/synthesize.hpp"
 
 using namespace mpg;
@@ -37,8 +39,10 @@ struct Args {
   double min_f1 = -1.0;  // with --min-f1: exit 1 when the mean F1 at the first level is lower
   bool speed = false;    // --speed: 10 recordings of 60 s at 100 Hz with 8 DOFs, timed
   bool induce = true;    // --no-induce: skip the end-to-end column (the ctest slice)
+  bool diagnose = false;  // --diagnose: per task, the truth scored by the search's objective
   double length = 60.0;  // --length S: the speed test's recordings last about S seconds
   promp::SegmentationOptions options;  // --patience, --criterion, --prior-scale
+  std::set<std::string> only;          // --only a,b,...: these tasks, with their full-run seeds
 };
 
 struct Score {
@@ -76,9 +80,44 @@ void sample_labels(const std::vector<Eigen::Index>& b, const std::vector<int>& l
       out.push_back(l[i]);
 }
 
+// --diagnose: the true labelling on the candidates nearest the true boundaries, scored by the
+// EM's tempered objective (and after hard EM from it), against what the search found at the
+// true K and at the chosen K. The search is at fault where the truth scores higher.
+void diagnose(const std::vector<promp::SyntheticRecording>& recs,
+              const std::vector<promp::Segment>& in, const promp::SegmentationOptions& options,
+              const promp::Segmentation& seg, int k_true) {
+  std::vector<std::vector<Eigen::Index>> bounds;
+  std::vector<std::vector<int>> labels;
+  for (const auto& r : recs) {
+    bounds.push_back(r.boundaries);
+    labels.push_back(r.labels);
+  }
+  auto truth = promp::segmentation_detail::score_labelling(in, options, bounds, labels);
+  if (!truth) {
+    std::fprintf(stderr, "    diagnose: %s\n", truth.error().c_str());
+    return;
+  }
+  double found_ll = NAN, found_bic = NAN, chosen_bic = NAN;
+  for (const auto& k : seg.scores) {
+    if (k.K == k_true) {
+      found_ll = k.log_likelihood;
+      found_bic = k.bic;
+    }
+    if (k.K == seg.K) chosen_bic = k.bic;
+  }
+  std::fprintf(stderr,
+               "    diagnose: K true %d found %d | at K true: search ln L %.1f BIC %.1f, truth "
+               "ln L %.1f BIC %.1f (%d segments), EM from truth ln L %.1f BIC %.1f | chosen BIC "
+               "%.1f | %s\n",
+               k_true, seg.K, found_ll, found_bic, truth->log_likelihood, truth->bic,
+               truth->segments, truth->em_log_likelihood, truth->em_bic, chosen_bic,
+               truth->em_log_likelihood > found_ll || std::isnan(found_ll) ? "search at fault"
+                                                                           : "search ok");
+}
+
 Score run_task(const suite::Task* task, const promp::Library& lib,
                const std::vector<std::vector<int>>& sequences, double noise, std::uint64_t seed,
-               const promp::SegmentationOptions& options) {
+               const promp::SegmentationOptions& options, bool with_diagnosis) {
   std::mt19937_64 rng(seed);
   promp::SynthesisOptions so;
   so.noise = noise;
@@ -119,6 +158,7 @@ Score run_task(const suite::Task* task, const promp::Library& lib,
   sc.k_found = seg->K;
   sc.k_true = static_cast<int>(used.size());
   sc.k_exact = sc.k_found == sc.k_true;
+  if (with_diagnosis) diagnose(recs, in, options, *seg, sc.k_true);
   if (task == nullptr) return sc;
   // End to end: every found label renamed to the true primitive it overlaps most.
   std::map<int, std::map<int, int>> overlap;
@@ -177,9 +217,10 @@ int speed(const std::vector<suite::Task>& tasks, const Args& args) {
 bool parse(int argc, char** argv, Args& a) {
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg == "--speed" || arg == "--no-induce") {
+    if (arg == "--speed" || arg == "--no-induce" || arg == "--diagnose") {
       if (arg == "--speed") a.speed = true;
       if (arg == "--no-induce") a.induce = false;
+      if (arg == "--diagnose") a.diagnose = true;
       continue;
     }
     if (i + 1 >= argc) return false;
@@ -200,6 +241,12 @@ bool parse(int argc, char** argv, Args& a) {
                                             : C::Evidence;
     } else if (arg == "--prior-scale") {
       a.options.prior_scale = std::atof(argv[++i]);
+    } else if (arg == "--only") {
+      std::istringstream in(argv[++i]);
+      std::string item;
+      while (std::getline(in, item, ',')) a.only.insert(item);
+    } else if (arg == "--split-merge") {
+      a.options.split_merge_candidates = std::atoi(argv[++i]);
     } else if (arg == "--patience") {
       a.options.patience = std::atoi(argv[++i]);
     } else if (arg == "--min-f1") {
@@ -222,7 +269,8 @@ int run_bench(int argc, char** argv) {
     std::fprintf(stderr,
                  "usage: bench_segment [--tasks N] [--noise a,b,...] [--demos N] [--min-f1 X] "
                  "[--no-induce] [--speed [--length S]] [--patience N] "
-                 "[--criterion tempered|exact|tied|evidence] [--prior-scale X]\n");
+                 "[--criterion tempered|exact|tied|evidence] [--prior-scale X] [--split-merge N] "
+                 "[--diagnose] [--only TASK,...]\n");
     return 2;
   }
   std::vector<suite::Task> tasks = suite::make_suite(1);
@@ -246,6 +294,7 @@ int run_bench(int argc, char** argv) {
     double f1 = 0, ari = 0, secs = 0;
     int k = 0, e2e = 0;
     for (size_t t = 0; t < tasks.size(); ++t) {
+      if (!args.only.empty() && !args.only.count(tasks[t].name)) continue;
       std::vector<std::vector<int>> seqs;
       for (const auto& d : suite::sample_demonstrations(tasks[t], args.demos, 1)) {
         std::vector<int> s;
@@ -254,7 +303,8 @@ int run_bench(int argc, char** argv) {
         seqs.push_back(std::move(s));
       }
       const Score sc =
-          run_task(args.induce ? &tasks[t] : nullptr, libs[t], seqs, noise, 7 + t, args.options);
+          run_task(args.induce ? &tasks[t] : nullptr, libs[t], seqs, noise, 7 + t, args.options,
+                   args.diagnose);
       f1 += sc.f1;
       ari += sc.ari;
       secs += sc.seconds;
@@ -265,9 +315,9 @@ int run_bench(int argc, char** argv) {
                      tasks[t].name.c_str(), noise, sc.f1, sc.ari, sc.k_found, sc.k_true,
                      sc.end_to_end ? "equal" : "differs");
     }
-    const double n = static_cast<double>(tasks.size());
+    const double n = static_cast<double>(args.only.empty() ? tasks.size() : args.only.size());
     if (level == 0) first_f1 = f1 / n;
-    std::printf("| %g | %zu | %.3f | %.3f | %.0f %% | %.0f %% | %.2f |\n", noise, tasks.size(),
+    std::printf("| %g | %.0f | %.3f | %.3f | %.0f %% | %.0f %% | %.2f |\n", noise, n,
                 f1 / n, ari / n, 100.0 * k / n, 100.0 * e2e / n, secs / n);
   }
   return args.min_f1 >= 0 && first_f1 < args.min_f1 ? 1 : 0;

@@ -4,7 +4,7 @@
 # demonstrations file reader), not on the PCFG engine.
 mpg_add_library(promp
   SOURCES basis.cpp promp.cpp learn.cpp categories.cpp connectivity.cpp library.cpp
-          segments.cpp demos.cpp reachability.cpp segmentation.cpp
+          segments.cpp demos.cpp reachability.cpp segmentation.cpp segmentation_em.cpp
           segmentation_model.cpp segmentation_output.cpp segmentation_read.cpp synthesize.cpp
           connectivity_output.cpp
   DEPS Eigen3::Eigen fmt::fmt mpg::ir

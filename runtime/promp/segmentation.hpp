@@ -37,6 +37,10 @@ struct SegmentationOptions {
   int max_span = 6;                  ///< a segment may skip at most max_span - 1 candidates
   int iterations = 25;               ///< hard-EM iterations per K and start
   int restarts = 4;                  ///< k-means++ starts per K
+  /// Split-merge moves per K (docs/segmentation.md, step 4): proposals tried per round (0: no
+  /// moves, the search of 0.1.0's first segmentation) and at most this many accepted moves.
+  int split_merge_candidates = 5;
+  int split_merge_rounds = 30;
   int phases = 25;                   ///< M, phases at which a segment's likelihood is evaluated
   std::uint64_t seed = 1;            ///< the only source of randomness (std::mt19937_64)
   int patience = 3;  ///< the K scan stops after this many K without a lower criterion

@@ -207,3 +207,25 @@ TEST_CASE("adjusted Rand index: renaming, crossing halves, by hand") {
   // C(4,2) = 6 pairs, so expected = 2 * 2 / 6 and ARI = (0 - 2/3) / (2 - 2/3) = -1/2.
   CHECK(adjusted_rand_index({0, 0, 1, 1}, {0, 1, 0, 1}) == Approx(-0.5));
 }
+
+TEST_CASE("SCRATCH", "[scratch]") {
+  for (std::uint64_t seed : {11, 5, 3, 7}) {
+    const auto recs = recordings(0.002, seed);
+    const std::vector<Segment> in = inputs_of(recs);
+    for (int c : {0, 5}) {
+      SegmentationOptions o;
+      o.split_merge_candidates = c;
+      auto seg = segment_recordings(in, o);
+      REQUIRE(seg.ok());
+      std::vector<int> truth, found;
+      for (size_t r = 0; r < recs.size(); ++r) {
+        if (recs[r].labels.size() != seg->recordings[r].labels.size()) continue;
+        truth.insert(truth.end(), recs[r].labels.begin(), recs[r].labels.end());
+        found.insert(found.end(), seg->recordings[r].labels.begin(), seg->recordings[r].labels.end());
+      }
+      double ll = 0;
+      for (auto& k : seg->scores) if (k.K == 7) ll = k.log_likelihood;
+      fmt::print("seed {} c {} K {} ARI {:.3f} llK7 {:.1f}\n", seed, c, seg->K, adjusted_rand_index(truth, found), ll);
+    }
+  }
+}
