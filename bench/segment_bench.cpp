@@ -36,11 +36,11 @@ struct Args {
   std::size_t tasks = 0;  // 0: every task of the suite
   std::vector<double> noise{0.001, 0.002, 0.005, 0.01};
   std::size_t demos = 20;
-  double min_f1 = -1.0;  // with --min-f1: exit 1 when the mean F1 at the first level is lower
-  bool speed = false;    // --speed: 10 recordings of 60 s at 100 Hz with 8 DOFs, timed
-  bool induce = true;    // --no-induce: skip the end-to-end column (the ctest slice)
+  double min_f1 = -1.0;   // with --min-f1: exit 1 when the mean F1 at the first level is lower
+  bool speed = false;     // --speed: 10 recordings of 60 s at 100 Hz with 8 DOFs, timed
+  bool induce = true;     // --no-induce: skip the end-to-end column (the ctest slice)
   bool diagnose = false;  // --diagnose: per task, the truth scored by the search's objective
-  double length = 60.0;  // --length S: the speed test's recordings last about S seconds
+  double length = 60.0;   // --length S: the speed test's recordings last about S seconds
   promp::SegmentationOptions options;  // --patience, --criterion, --prior-scale
   std::set<std::string> only;          // --only a,b,...: these tasks, with their full-run seeds
 };
@@ -302,9 +302,8 @@ int run_bench(int argc, char** argv) {
         for (auto x : d) s.push_back(libs[t].index_of(tasks[t].alphabet[x]));
         seqs.push_back(std::move(s));
       }
-      const Score sc =
-          run_task(args.induce ? &tasks[t] : nullptr, libs[t], seqs, noise, 7 + t, args.options,
-                   args.diagnose);
+      const Score sc = run_task(args.induce ? &tasks[t] : nullptr, libs[t], seqs, noise, 7 + t,
+                                args.options, args.diagnose);
       f1 += sc.f1;
       ari += sc.ari;
       secs += sc.seconds;
@@ -317,8 +316,8 @@ int run_bench(int argc, char** argv) {
     }
     const double n = static_cast<double>(args.only.empty() ? tasks.size() : args.only.size());
     if (level == 0) first_f1 = f1 / n;
-    std::printf("| %g | %.0f | %.3f | %.3f | %.0f %% | %.0f %% | %.2f |\n", noise, n,
-                f1 / n, ari / n, 100.0 * k / n, 100.0 * e2e / n, secs / n);
+    std::printf("| %g | %.0f | %.3f | %.3f | %.0f %% | %.0f %% | %.2f |\n", noise, n, f1 / n,
+                ari / n, 100.0 * k / n, 100.0 * e2e / n, secs / n);
   }
   return args.min_f1 >= 0 && first_f1 < args.min_f1 ? 1 : 0;
 }

@@ -245,15 +245,15 @@ Expected<LabellingScore> score_labelling(const std::vector<Segment>& recordings,
       Eigen::Index end = cand.back();
       if (i + 1 < labels[r].size()) {
         const auto at = std::lower_bound(cand.begin(), cand.end(), bounds[r][i + 1]);
-        end = at == cand.begin() ? *at
+        end = at == cand.begin()                                                        ? *at
               : at == cand.end() || bounds[r][i + 1] - at[-1] <= *at - bounds[r][i + 1] ? at[-1]
-                                                                                          : *at;
+                                                                                        : *at;
       }
       if (end <= b.back()) continue;  // two true boundaries at one candidate: drop the segment
       const auto it = std::find(rename.begin(), rename.end(), labels[r][i]);
       if (it == rename.end()) rename.push_back(labels[r][i]);
-      l.push_back(static_cast<int>(std::find(rename.begin(), rename.end(), labels[r][i]) -
-                                   rename.begin()));
+      l.push_back(
+          static_cast<int>(std::find(rename.begin(), rename.end(), labels[r][i]) - rename.begin()));
       b.push_back(end);
     }
     s.segments += static_cast<int>(l.size());
@@ -315,8 +315,7 @@ std::vector<KSolution> scan_up(const seg::Context& ctx, const EvidencePrior& pri
     }
     if (k.models.empty()) break;
     // The moves draw from their own stream per K, so the starts are those without moves.
-    std::mt19937_64 moves_rng(options.seed +
-                              0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(K));
+    std::mt19937_64 moves_rng(options.seed + 0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(K));
     seg::split_merge(ctx, k.s, k.models, K, options.split_merge_candidates,
                      options.split_merge_rounds, moves_rng);
     k.score = score_k(ctx, prior, k.s, k.models, K);

@@ -37,13 +37,16 @@ struct SegmentationOptions {
   int max_span = 6;                  ///< a segment may skip at most max_span - 1 candidates
   int iterations = 25;               ///< hard-EM iterations per K and start
   int restarts = 4;                  ///< k-means++ starts per K
-  /// Split-merge moves per K (docs/segmentation.md, step 4): proposals tried per round (0: no
-  /// moves, the search of 0.1.0's first segmentation) and at most this many accepted moves.
-  int split_merge_candidates = 5;
-  int split_merge_rounds = 30;
-  int phases = 25;                   ///< M, phases at which a segment's likelihood is evaluated
-  std::uint64_t seed = 1;            ///< the only source of randomness (std::mt19937_64)
-  int patience = 3;  ///< the K scan stops after this many K without a lower criterion
+  /// Split-merge moves (docs/segmentation.md, "The search"): per K, merge two labels and split
+  /// a third, the proposals of a round tried in order of predicted gain, at most
+  /// split_merge_candidates per round and split_merge_rounds accepted moves; then merges from
+  /// K + 1 down the scan. 0 (the default): no moves. They raise the EM's likelihood at most K
+  /// but, under the tempered BIC, do not choose K better (measured), and cost 2-3 times the time.
+  int split_merge_candidates = 0;
+  int split_merge_rounds = 30;  ///< accepted split-merge moves per K, at most
+  int phases = 25;         ///< M, phases at which a segment's likelihood is evaluated
+  std::uint64_t seed = 1;  ///< the only source of randomness (std::mt19937_64)
+  int patience = 3;        ///< the K scan stops after this many K without a lower criterion
   /// How K is chosen (docs/segmentation.md, "Choosing K"); the scores of every criterion are
   /// computed for every K tried, this one picks K.
   enum class KCriterion {

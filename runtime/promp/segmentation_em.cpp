@@ -310,13 +310,12 @@ Solution hard_em(const seg::Context& ctx, Solution s, int K, std::vector<seg::Mo
 
 // Moves every interior boundary within +-radius samples to where its two segments, with their
 
-
 namespace {
 
 // The score of the segment a..b of recording r under `model` without ln pi: the cached
 // resampled candidate segment when a and b are candidates within max_span, else resampled here.
-double segment_fit_score(const seg::Context& ctx, const seg::Model& model, size_t r,
-                         Eigen::Index a, Eigen::Index b) {
+double segment_fit_score(const seg::Context& ctx, const seg::Model& model, size_t r, Eigen::Index a,
+                         Eigen::Index b) {
   const seg::Prepared& rec = ctx.recs[r];
   const auto first = std::lower_bound(rec.cand.begin(), rec.cand.end(), a);
   const auto last = std::lower_bound(first, rec.cand.end(), b);
@@ -503,16 +502,17 @@ Solution best_merge(const Context& ctx, const Solution& s, const std::vector<Mod
   return best;
 }
 
-int split_merge(const Context& ctx, Solution& s, std::vector<Model>& models, int K,
-                int candidates, int rounds, std::mt19937_64& rng) {
+int split_merge(const Context& ctx, Solution& s, std::vector<Model>& models, int K, int candidates,
+                int rounds, std::mt19937_64& rng) {
   if (K < 3 || candidates < 1) return 0;
   int accepted = 0;
   while (accepted < rounds) {
     const Eigen::MatrixXd score = cross_scores(ctx, s, models);
     std::vector<SplitProposal> splits;
     for (int k = 0; k < K; ++k) splits.push_back(propose_split(ctx, s, k, score, rng));
-    std::stable_sort(splits.begin(), splits.end(),
-                     [](const SplitProposal& a, const SplitProposal& b) { return a.gain > b.gain; });
+    std::stable_sort(
+        splits.begin(), splits.end(),
+        [](const SplitProposal& a, const SplitProposal& b) { return a.gain > b.gain; });
     std::vector<std::pair<double, std::pair<int, int>>> merges;
     for (int i = 0; i < K; ++i)
       for (int j = i + 1; j < K; ++j) merges.push_back({merge_cost(s, score, i, j), {i, j}});

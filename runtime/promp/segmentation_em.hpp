@@ -43,8 +43,7 @@ std::vector<int> split_victims(const Context& ctx, const Solution& s,
 
 /// The Eq. 2 fit of segment i of recording r of `s`: the cached one of its candidate segment, or
 /// (a segment over more candidates than max_span) fitted into `own`.
-const DemoFit& segment_fit(const Context& ctx, const Solution& s, size_t r, size_t i,
-                           DemoFit& own);
+const DemoFit& segment_fit(const Context& ctx, const Solution& s, size_t r, size_t i, DemoFit& own);
 
 /// The M-step: one model per label from the segments of `s`. An empty label takes the segment
 /// that its current model explains worst. False when no label can spare one.
@@ -69,8 +68,8 @@ double solution_log_likelihood(const Context& ctx, const Solution& s,
 /// that raises the log-likelihood; repeats until none of `candidates` proposals does or after
 /// `rounds` accepted moves. Returns the number of accepted moves; `s` and `models` hold the
 /// best solution.
-int split_merge(const Context& ctx, Solution& s, std::vector<Model>& models, int K,
-                int candidates, int rounds, std::mt19937_64& rng);
+int split_merge(const Context& ctx, Solution& s, std::vector<Model>& models, int K, int candidates,
+                int rounds, std::mt19937_64& rng);
 
 /// Merge moves from K + 1 labels to K: the `candidates` cheapest merges of two labels of `s`
 /// (the predicted loss of scoring one label's segments by the other's model), each followed by
@@ -82,12 +81,12 @@ Solution best_merge(const Context& ctx, const Solution& s, const std::vector<Mod
 /// scored by the search's objective: its boundaries moved to the nearest candidates, its labels
 /// renumbered 0..K-1 by first appearance.
 struct LabellingScore {
-  int K = 0;                        ///< labels used
-  int segments = 0;                 ///< segments after the move to candidates
-  double log_likelihood = 0.0;      ///< tempered complete-data ln L, the M-step's models, nats
-  double bic = 0.0;                 ///< its tempered BIC
-  double em_log_likelihood = 0.0;   ///< the same after hard EM from it, nats
-  double em_bic = 0.0;              ///< its tempered BIC
+  int K = 0;                       ///< labels used
+  int segments = 0;                ///< segments after the move to candidates
+  double log_likelihood = 0.0;     ///< tempered complete-data ln L, the M-step's models, nats
+  double bic = 0.0;                ///< its tempered BIC
+  double em_log_likelihood = 0.0;  ///< the same after hard EM from it, nats
+  double em_bic = 0.0;             ///< its tempered BIC
 };
 
 /// Scores `labels` on `bounds` (per recording, as RecordingSegmentation) by the EM's

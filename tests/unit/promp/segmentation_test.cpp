@@ -4,9 +4,11 @@
 #include <fmt/format.h>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "runtime/promp/segmentation.hpp"
+#include "runtime/promp/segmentation_em.hpp"
 #include "runtime/promp/synthesize.hpp"
 #include "util/threads.hpp"
 
@@ -97,8 +99,9 @@ TEST_CASE("segmentation recovers boundaries, labels and K of tic-tac-toe", "[pro
     found.insert(found.end(), seg->recordings[r].labels.begin(), seg->recordings[r].labels.end());
   }
   // The issue's targets are F1 >= 0.95 and ARI >= 0.95; this seed measures 47 of 48 boundaries
-  // and ARI 0.94 (place_left after pick_near is confused with place_right in two recordings),
-  // so the labels are held to 0.9 here and the miss is reported in docs/segmentation.md.
+  // and ARI 0.94 (place_left after pick_near is confused with place_right in two recordings;
+  // the split-merge moves, off by default, find the truth: the next test), so the labels are
+  // held to 0.9 here and the miss is reported in docs/segmentation.md.
   CHECK(static_cast<double>(matched) >= 0.95 * total);
   CHECK(adjusted_rand_index(truth, found) >= 0.9);
   // One line per recording in demos.txt, named p1..p7 by first appearance.
@@ -208,24 +211,72 @@ TEST_CASE("adjusted Rand index: renaming, crossing halves, by hand") {
   CHECK(adjusted_rand_index({0, 0, 1, 1}, {0, 1, 0, 1}) == Approx(-0.5));
 }
 
-TEST_CASE("SCRATCH", "[scratch]") {
-  for (std::uint64_t seed : {11, 5, 3, 7}) {
-    const auto recs = recordings(0.002, seed);
-    const std::vector<Segment> in = inputs_of(recs);
-    for (int c : {0, 5}) {
-      SegmentationOptions o;
-      o.split_merge_candidates = c;
-      auto seg = segment_recordings(in, o);
-      REQUIRE(seg.ok());
-      std::vector<int> truth, found;
-      for (size_t r = 0; r < recs.size(); ++r) {
-        if (recs[r].labels.size() != seg->recordings[r].labels.size()) continue;
-        truth.insert(truth.end(), recs[r].labels.begin(), recs[r].labels.end());
-        found.insert(found.end(), seg->recordings[r].labels.begin(), seg->recordings[r].labels.end());
-      }
-      double ll = 0;
-      for (auto& k : seg->scores) if (k.K == 7) ll = k.log_likelihood;
-      fmt::print("seed {} c {} K {} ARI {:.3f} llK7 {:.1f}\n", seed, c, seg->K, adjusted_rand_index(truth, found), ll);
-    }
+TEST_CASE("split-merge moves reach the generator's labelling where the starts alone do not",
+          "[promp][segment]") {
+  // The tic-tac-toe data of the K test (both searches choose the true K = 7 there). Without the
+  // moves (the search of the first version: 4 k-means++ starts and 3 splits of K - 1) the EM
+  // confuses place_left with place_right in two recordings, and the truth (the generator's
+  // boundaries and labels) scores higher under the EM's own objective: the search is at fault.
+  // With them (split-merge at each K, merges from K + 1) it reaches the truth's objective and
+  // labels. Held at K = 7 alone the moves do not get there: the scan's neighbours are needed.
+  const auto recs = recordings(0.002, 11);
+  const std::vector<Segment> in = inputs_of(recs);
+  SegmentationOptions with_moves;
+  with_moves.split_merge_candidates = 5;
+  SegmentationOptions without = with_moves;
+  without.split_merge_candidates = 0;
+  std::vector<std::vector<Eigen::Index>> bounds;
+  std::vector<std::vector<int>> labels;
+  for (const auto& r : recs) {
+    bounds.push_back(r.boundaries);
+    labels.push_back(r.labels);
   }
+  auto truth = segmentation_detail::score_labelling(in, with_moves, bounds, labels);
+  REQUIRE(truth.ok());
+  CHECK(truth->K == 7);
+  CHECK(truth->segments == static_cast<int>(recs.size()) * 5);
+  auto before = segment_recordings(in, without);
+  auto after = segment_recordings(in, with_moves);
+  REQUIRE(before.ok());
+  REQUIRE(after.ok());
+  REQUIRE(before->K == 7);
+  REQUIRE(after->K == 7);
+  const auto at_7 = [](const Segmentation& seg) {
+    for (const KScore& k : seg.scores)
+      if (k.K == 7) return k.log_likelihood;
+    return -std::numeric_limits<double>::infinity();
+  };
+  const double ll_before = at_7(*before);
+  const double ll_after = at_7(*after);
+  CHECK(ll_before < truth->log_likelihood);
+  CHECK(ll_after >= truth->log_likelihood - 1e-6 * std::abs(truth->log_likelihood));
+  // Per segment: the found labels against the generator's, up to renaming.
+  std::vector<int> truth_labels, found_before, found_after;
+  for (size_t r = 0; r < recs.size(); ++r) {
+    REQUIRE(before->recordings[r].labels.size() == recs[r].labels.size());
+    REQUIRE(after->recordings[r].labels.size() == recs[r].labels.size());
+    truth_labels.insert(truth_labels.end(), recs[r].labels.begin(), recs[r].labels.end());
+    found_before.insert(found_before.end(), before->recordings[r].labels.begin(),
+                        before->recordings[r].labels.end());
+    found_after.insert(found_after.end(), after->recordings[r].labels.begin(),
+                       after->recordings[r].labels.end());
+  }
+  CHECK(adjusted_rand_index(truth_labels, found_before) < 1.0);
+  CHECK(adjusted_rand_index(truth_labels, found_after) == 1.0);
+}
+
+TEST_CASE("the moves give the same bytes on one and on four threads", "[promp][segment]") {
+  const std::vector<Segment> in = inputs_of(recordings(0.002, 11));
+  SegmentationOptions options;
+  options.k_min = 6;
+  options.k_max = 8;
+  options.split_merge_candidates = 5;
+  std::vector<std::pair<std::string, std::string>> files[2];
+  for (int run = 0; run < 2; ++run) {
+    const mpg::WorkerThreads threads(run == 0 ? 1 : 4);
+    auto seg = segment_recordings(in, options);
+    REQUIRE(seg.ok());
+    files[run] = segmentation_files(*seg, in);
+  }
+  CHECK(files[0] == files[1]);
 }
