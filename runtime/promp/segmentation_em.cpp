@@ -509,6 +509,7 @@ int split_merge(const Context& ctx, Solution& s, std::vector<Model>& models, int
   while (accepted < rounds) {
     const Eigen::MatrixXd score = cross_scores(ctx, s, models);
     std::vector<SplitProposal> splits;
+    splits.reserve(static_cast<size_t>(K));
     for (int k = 0; k < K; ++k) splits.push_back(propose_split(ctx, s, k, score, rng));
     std::stable_sort(
         splits.begin(), splits.end(),
