@@ -44,9 +44,9 @@ struct SegmentationOptions {
   /// but, under the tempered BIC, do not choose K better (measured), and cost 2-3 times the time.
   int split_merge_candidates = 0;
   int split_merge_rounds = 30;  ///< accepted split-merge moves per K, at most
-  int phases = 25;         ///< M, phases at which a segment's likelihood is evaluated
-  std::uint64_t seed = 1;  ///< the only source of randomness (std::mt19937_64)
-  int patience = 3;        ///< the K scan stops after this many K without a lower criterion
+  int phases = 25;              ///< M, phases at which a segment's likelihood is evaluated
+  std::uint64_t seed = 1;       ///< the only source of randomness (std::mt19937_64)
+  int patience = 3;             ///< the K scan stops after this many K without a lower criterion
   /// How K is chosen (docs/segmentation.md, "Choosing K"); the scores of every criterion are
   /// computed for every K tried, this one picks K.
   enum class KCriterion {
