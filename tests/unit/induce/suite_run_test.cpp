@@ -95,13 +95,14 @@ TEST_CASE(
 }
 
 TEST_CASE("suite run slice: induced grammars run every held-out sequence in the true language") {
-  // One task per family (mixed-1 over-generalises: docs/runtime.md). Under AddressSanitizer,
-  // where induction is several times slower, the recursive families and a mixed task only.
+  // One task per family, and mixed-1 (its optional runs beside `i+`, over-generalised before
+  // names were free under Eq. D1: docs/runtime.md). Under AddressSanitizer, where induction is
+  // several times slower, the recursive families and a mixed task only.
 #if defined(__SANITIZE_ADDRESS__)
   const std::vector<const char*> names = {"repeat-1", "nested-1", "mixed-2"};
 #else
   const std::vector<const char*> names = {"exclusive-1", "factorial-1", "optional-1", "repeat-1",
-                                          "nested-1",    "shared-1",    "mixed-2"};
+                                          "nested-1",    "shared-1",    "mixed-1",    "mixed-2"};
 #endif
   for (const char* name : names) {
     const suite::Task& task = task_named(name);
