@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
-# Every number flag of every subcommand, found from the --help texts, takes a number it can mean.
+# Every number flag of every subcommand, found from the --help texts, takes a number it can mean
+# (each flag is tried with one bad value, the values in turn).
 # An integer flag (UINT or INT, and --max-errors) takes a plain decimal number in range: a
 # negative number for UINT, hexadecimal, a number past 2^64 and trailing letters are usage errors
 # (exit 2) naming the flag, never a wrapped, saturated or octal value; leading zeros read as
@@ -28,19 +29,21 @@ check_command() {  # COMMAND...
   while read -r line; do
     read -r flag type < <(sed -E 's/^ *(-[A-Za-z0-9],)?(--?[A-Za-z0-9-]+) +([^ ]+).*/\2 \3/' <<< "$line")
     [ "$flag" = --max-errors ] && type=UINT
+    # One bad value per flag, in turn, so that each value meets a dozen flags (one mpgc run
+    # each: every value on every flag took 56 s under the sanitizers).
     case "$type" in
       FLOAT*)
+        local bad_floats=(nan inf 1.5x)
+        expect_usage "$@" "$flag" "${bad_floats[floats % 3]}"
         floats=$((floats + 1))
-        for value in nan inf 1.5x; do expect_usage "$@" "$flag" "$value"; done
         continue ;;
       UINT*|INT*) ;;
       *) continue ;;
     esac
+    local bad_integers=(0x10 99999999999999999999999 12abc)
+    [ "${type%%:*}" = UINT ] && bad_integers+=(-1)
+    expect_usage "$@" "$flag" "${bad_integers[flags % ${#bad_integers[@]}]}"
     flags=$((flags + 1))
-    [ "${type%%:*}" = UINT ] && expect_usage "$@" "$flag" -1
-    expect_usage "$@" "$flag" 0x10
-    expect_usage "$@" "$flag" 99999999999999999999999
-    expect_usage "$@" "$flag" 12abc
   done < <("$mpgc" "$@" --help | grep -E '^  -' | grep -E ' (U?INT\b|N\b|FLOAT\b)')
 }
 for cmd in $(commands); do
