@@ -266,6 +266,9 @@ class alignas(64) Chart {
   void leo_complete(const CompiledGrammar& g, std::uint32_t link, double inside, double viterbi,
                     std::uint64_t count, std::uint32_t best_item);
   void end_step(const CompiledGrammar& g, std::uint32_t j);
+  /// Sizes the per-non-terminal completion arrays (β', β, Viterbi, counts, flags) to
+  /// nonterminal_count() and empties the touched lists; for a parse and a replay alike.
+  void reset_completion_workspace();
   // replay()'s steps (forest.cpp).
   void replay_prepare(const CompiledGrammar& g);
   void replay_edges(const CompiledGrammar& g, std::uint32_t begin, std::uint32_t end);

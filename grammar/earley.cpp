@@ -35,6 +35,25 @@ void Chart::check_budget(std::size_t extra) const {
   if (budget_ != 0 && memory_bytes() + extra > budget_) throw OverBudget{};
 }
 
+void Chart::reset_completion_workspace() {
+  if (beta_.size() < nnt_) {
+    beta_prime_.resize(nnt_);
+    beta_.resize(nnt_);
+    vit_prime_.resize(nnt_);
+    vit_.resize(nnt_);
+    wait_mass_.resize(nnt_);
+    count_prime_.resize(nnt_);
+    count_.resize(nnt_);
+    best_item_.resize(nnt_);
+    source_.resize(nnt_);
+    leo_of_.resize(nnt_);
+    flag_prime_.assign(nnt_, 0);
+    flag_.assign(nnt_, 0);
+  }
+  touched_prime_.clear();
+  touched_.clear();
+}
+
 void Chart::reset(const CompiledGrammar& g, std::uint32_t length) {
   budget_ = memory_budget();
   if (budget_ != 0 && table_bytes(g, length) > budget_) throw OverBudget{};
@@ -74,22 +93,7 @@ void Chart::reset(const CompiledGrammar& g, std::uint32_t length) {
   complete_head_.assign(positions, kNone);
   complete_stamp_.assign(positions, 0);
   heap_.clear();
-  if (beta_.size() < nnt_) {
-    beta_prime_.resize(nnt_);
-    beta_.resize(nnt_);
-    vit_prime_.resize(nnt_);
-    vit_.resize(nnt_);
-    wait_mass_.resize(nnt_);
-    count_prime_.resize(nnt_);
-    count_.resize(nnt_);
-    best_item_.resize(nnt_);
-    source_.resize(nnt_);
-    leo_of_.resize(nnt_);
-    flag_prime_.assign(nnt_, 0);
-    flag_.assign(nnt_, 0);
-  }
-  touched_prime_.clear();
-  touched_.clear();
+  reset_completion_workspace();
   if (table_key_.empty()) {
     table_key_.assign(1024, 0);
     table_val_.assign(1024, 0);

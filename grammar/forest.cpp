@@ -80,22 +80,7 @@ void Chart::replay_prepare(const CompiledGrammar& g) {
   pmass_written_.clear();
   const std::size_t positions = std::size_t{n} + 1;
   if (pmass_.size() < positions * nnt_) pmass_.resize(positions * nnt_, 0.0);
-  if (beta_.size() < nnt_) {
-    beta_prime_.resize(nnt_);
-    beta_.resize(nnt_);
-    vit_prime_.resize(nnt_);
-    vit_.resize(nnt_);
-    wait_mass_.resize(nnt_);
-    count_prime_.resize(nnt_);
-    count_.resize(nnt_);
-    best_item_.resize(nnt_);
-    source_.resize(nnt_);
-    leo_of_.resize(nnt_);
-    flag_prime_.assign(nnt_, 0);
-    flag_.assign(nnt_, 0);
-  }
-  touched_prime_.clear();
-  touched_.clear();
+  reset_completion_workspace();
 }
 
 // Edges [begin, end) in creation order: advance's γ(target) += γ(left) · β(child) and
