@@ -269,6 +269,14 @@ class alignas(64) Chart {
   /// Sizes the per-non-terminal completion arrays (β', β, Viterbi, counts, flags) to
   /// nonterminal_count() and empties the touched lists; for a parse and a replay alike.
   void reset_completion_workspace();
+  /// Adds the forward probability α = a_origin[lhs] · γ of an item waiting for `next` to the
+  /// waiting mass of `next` (a non-terminal) and returns it.
+  double add_waiting_mass(const CompiledGrammar& g, const Item& it, std::uint32_t next);
+  /// Rescales position j by 1 / c_j (c_j = 1 when it is 0 or not finite): its items
+  /// [item_begin, item_end) and constituents [step_cons_begin[j], cons_end); records the scale
+  /// and adds ln c_j to log_scale. Returns 1 / c_j.
+  double rescale_position(std::uint32_t j, double c, std::uint32_t item_begin,
+                          std::uint32_t item_end, std::size_t cons_end);
   // replay()'s steps (forest.cpp).
   void replay_prepare(const CompiledGrammar& g);
   void replay_edges(const CompiledGrammar& g, std::uint32_t begin, std::uint32_t end);

@@ -316,6 +316,34 @@ void Chart::finalize_group(const CompiledGrammar& g, std::uint32_t origin) {
   groups.push_back(grp);
 }
 
+double Chart::add_waiting_mass(const CompiledGrammar& g, const Item& it, std::uint32_t next) {
+  const std::uint32_t lhs = g.lhs(g.state_production(it.state));
+  const double alpha = pmass_[std::size_t{it.origin} * nnt_ + lhs] * it.inside;
+  if (next < nnt_) {
+    if (!flag_[next]) {
+      flag_[next] = 1;
+      touched_.push_back(next);
+      wait_mass_[next] = 0.0;
+    }
+    wait_mass_[next] += alpha;
+  }
+  return alpha;
+}
+
+double Chart::rescale_position(std::uint32_t j, double c, std::uint32_t item_begin,
+                               std::uint32_t item_end, std::size_t cons_end) {
+  if (!(c > 0.0) || !std::isfinite(c)) c = 1.0;
+  const double scale = 1.0 / c;
+  for (std::uint32_t idx = item_begin; idx < item_end; ++idx) items[idx].inside *= scale;
+  for (std::size_t ci = step_cons_begin[j]; ci < cons_end; ++ci) {
+    cons[ci].inside *= scale;
+    cons[ci].inside_prime *= scale;
+  }
+  inv_scale[j] = scale;
+  log_scale += std::log(c);
+  return scale;
+}
+
 // Position j is complete: link its waiting items, pick the scale c_j = Σ α̃ of the waiting items
 // (α = a_origin[lhs] · γ, Stolcke's forward probability), rescale everything ending at j, and
 // predict for j: the bitset of predicted non-terminals and a_j = Σ_Y α(waiting for Y) R_L[Y].
@@ -335,27 +363,9 @@ void Chart::end_step(const CompiledGrammar& g, std::uint32_t j) {
     }
     it.next = head;
     head = idx;
-    const std::uint32_t lhs = g.lhs(g.state_production(it.state));
-    const double alpha = pmass_[std::size_t{it.origin} * nnt_ + lhs] * it.inside;
-    c += alpha;
-    if (next < nnt_) {
-      if (!flag_[next]) {
-        flag_[next] = 1;
-        touched_.push_back(next);
-        wait_mass_[next] = 0.0;
-      }
-      wait_mass_[next] += alpha;
-    }
+    c += add_waiting_mass(g, it, next);
   }
-  if (!(c > 0.0) || !std::isfinite(c)) c = 1.0;
-  const double scale = 1.0 / c;
-  for (std::uint32_t idx = begin; idx < end; ++idx) items[idx].inside *= scale;
-  for (std::size_t ci = step_cons_begin[j]; ci < cons.size(); ++ci) {
-    cons[ci].inside *= scale;
-    cons[ci].inside_prime *= scale;
-  }
-  inv_scale[j] = scale;
-  log_scale += std::log(c);
+  const double scale = rescale_position(j, c, begin, end, cons.size());
   if (j < n) {
     std::uint64_t* bits = pred_.data() + std::size_t{j} * words_;
     const std::size_t row = std::size_t{j} * nnt_;

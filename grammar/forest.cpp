@@ -154,27 +154,9 @@ void Chart::replay_end_step(const CompiledGrammar& g, std::uint32_t j) {
     const Item& it = items[idx];
     const std::uint32_t next = g.state_next(it.state);
     if (next == kNone) continue;
-    const std::uint32_t lhs = g.lhs(g.state_production(it.state));
-    const double alpha = pmass_[std::size_t{it.origin} * nnt_ + lhs] * it.inside;
-    c += alpha;
-    if (next < nnt_) {
-      if (!flag_[next]) {
-        flag_[next] = 1;
-        touched_.push_back(next);
-        wait_mass_[next] = 0.0;
-      }
-      wait_mass_[next] += alpha;
-    }
+    c += add_waiting_mass(g, it, next);
   }
-  if (!(c > 0.0) || !std::isfinite(c)) c = 1.0;
-  const double scale = 1.0 / c;
-  for (std::uint32_t idx = begin; idx < end; ++idx) items[idx].inside *= scale;
-  for (std::uint32_t ci = step_cons_begin[j]; ci < step_cons_begin[j + 1]; ++ci) {
-    cons[ci].inside *= scale;
-    cons[ci].inside_prime *= scale;
-  }
-  inv_scale[j] = scale;
-  log_scale += std::log(c);
+  const double scale = rescale_position(j, c, begin, end, step_cons_begin[j + 1]);
   if (j < n) {
     const std::size_t row = std::size_t{j} * nnt_;
     for (std::uint32_t y : touched_) {
