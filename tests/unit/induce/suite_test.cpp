@@ -296,12 +296,14 @@ TEST_CASE("suite slice: the inducer's figures on one task per family do not regr
                 << m.cuts_respected << ", structure " << m.subtasks_found << "/"
                 << t.subtasks.size() << ", held-out ln p " << m.heldout_ll << " (truth "
                 << m.truth_ll << ")");
-    CHECK(m.precision >= 0.80);  // measured: 1.0 on six tasks, 0.84 on mixed-1
+    // Measured 25 December 2026: 1.0 on every task (mixed-1 was 0.84 before names were free
+    // under Eq. D1).
+    CHECK(m.precision >= 0.80);
     precision.push_back(m.precision);
     recall.push_back(m.recall);
     gap.push_back(m.heldout_ll - m.truth_ll);
     if (!std::isnan(m.cuts_respected)) cuts.push_back(m.cuts_respected);
-    CHECK((std::isnan(m.cuts_respected) || m.cuts_respected >= 0.75));  // measured: ≥ 0.89
+    CHECK((std::isnan(m.cuts_respected) || m.cuts_respected >= 0.75));  // measured: 1.0
     found += m.subtasks_found;
     subtasks += t.subtasks.size();
   }
@@ -311,13 +313,14 @@ TEST_CASE("suite slice: the inducer's figures on one task per family do not regr
     return s / static_cast<double>(v.size());
   };
   // Measured with the description prior, the merged-automaton candidates and the readable
-  // rewrite (15 December 2026): recall 1.0 on every task, 10 of 15 sub-tasks, mean gap −0.11 nats.
+  // rewrite (15 December 2026): recall 1.0 on every task, 10 of 15 sub-tasks, mean gap −0.11 nats;
+  // with names free under Eq. D1 (25 December 2026): recall 1.0, 14 of 15 sub-tasks.
   CHECK(mean(recall) >= 0.95);
   INFO("sub-tasks found " << found << " of " << subtasks);
   CHECK(found >= 9);
   CHECK(mean(gap) >= -0.5);
-  // Cuts respected, measured 15 December 2026: 1.0 on five tasks, 0.89 on mixed-1, none to
-  // judge on exclusive-1 (its grammar has START only).
+  // Cuts respected, measured 25 December 2026: 1.0 on six tasks (mixed-1 was 0.89 before names
+  // were free), none to judge on exclusive-1 (its grammar has START only).
   REQUIRE(cuts.size() >= 5);
   CHECK(mean(cuts) >= 0.95);
 }
