@@ -21,13 +21,14 @@ namespace mpg::induce {
 /// unknown operator, lacks its '=' or has a weight that is negative or not a finite number.
 Expected<OpWeights> parse_op_weights(const std::string& text);
 
-/// Induction options by name, as `mpgc induce` takes them. Empty strings and nullopt keep the
-/// mode's value (the defaults, or paper_options() for mode "paper").
 /// The most chains one induction runs: each keeps its result, best and trace, and more than
-/// this is not a search that finishes (tic-tac-toe's 15 demonstrations: 2.3 ms per chain of 10
-/// iterations, so 65,536 chains of 400 take about an hour on 2 cores).
+/// this is not a search that finishes (tic-tac-toe's 15 demonstrations: 10,000 chains of 10
+/// iterations took 22.8 s on 2 cores, so 65,536 chains of 400 would take about 1.7 hours,
+/// extrapolated, the polish not counted).
 inline constexpr int kMaxChains = 65536;
 
+/// Induction options by name, as `mpgc induce` takes them. Empty strings and nullopt keep the
+/// mode's value (the defaults, or paper_options() for mode "paper").
 struct InduceSettings {
   std::string mode = "default";      ///< default, paper or exact
   std::optional<std::string> prior;  ///< description (default), marginal, grammar-poisson, …

@@ -64,5 +64,14 @@ if cmp -s <("$mpgc" sample "$grammar" -n 010 --seed 07) <("$mpgc" sample "$gramm
 else
   echo "FAIL: -n 010 --seed 07 is not -n 10 --seed 7"; fail=$((fail + 1))
 fi
+# The bounds beyond the types': at most 65,536 chains (induce::kMaxChains), 1..1024 threads.
+demos=$src/examples/tictactoe/demos.txt
+out=$("$mpgc" induce --demos "$demos" --chains 65537 -o /dev/null 2>&1); code=$?
+if [ "$code" = 2 ] && grep -qF "chains must be 1 to 65536" <<< "$out"; then
+  pass=$((pass + 1))
+else
+  echo "FAIL: induce --chains 65537: exit $code: $out"; fail=$((fail + 1))
+fi
+expect_usage induce --demos "$demos" --threads -2
 echo "number flags: $flags integer and $floats FLOAT flags, $pass passed, $fail failed"
 [ "$fail" = 0 ]
