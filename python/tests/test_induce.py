@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # mpg.induce against mpgc induce on the tic-tac-toe demonstrations: the same grammar, the same
 # scores and the same trace (as NumPy arrays and as the CLI's CSV).
+import os
 import re
 import subprocess
 import sys
@@ -122,16 +123,19 @@ def test_induce_refuses_words_the_library_lacks_as_the_cli_does(tictactoe, tmp_p
 
 def test_induce_releases_the_gil(tictactoe):
     # While induce runs in a thread, this thread keeps running: the longest pause between two
-    # of its steps is a small part of the call (with the GIL held it would be all of it).
+    # of its steps is a small part of the call (with the GIL held it would be all of it). Under
+    # ASan the search runs many times slower, so fewer iterations make a call of a few seconds
+    # in both (measured 1.5 s under ASan and 3 s in Release; 40,000 took 135 s under ASan).
     import threading
     import time
     demos = mpg.read_demonstrations(tictactoe / "demos.txt")
     done = threading.Event()
     span = {}
+    iterations = 1000 if os.environ.get("MPG_SANITIZED") == "1" else 5000
 
     def work():
         span["start"] = time.monotonic()
-        mpg.induce(demos, iterations=40000, chains=8, seed=2)
+        mpg.induce(demos, iterations=iterations, chains=8, seed=2)
         span["end"] = time.monotonic()
         done.set()
 
