@@ -52,7 +52,7 @@ std::string scores_table(const promp::Segmentation& seg) {
 
 bool load_recordings(const RecordingsRequest& request, RecordingsData& out, std::string& error) {
   for (const std::string& path : request.paths) {
-    auto r = promp::read_segment_csv(path);
+    auto r = promp::read_recording_csv(path);
     if (!r) {
       error = r.error();
       return false;

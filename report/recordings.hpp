@@ -21,7 +21,7 @@ inline constexpr std::size_t kMaxRecordingFigures = 24;
 
 /// What `mpgc report --recordings` asks for.
 struct RecordingsRequest {
-  std::vector<std::string> paths;  ///< one CSV per recording (promp::read_segment_csv)
+  std::vector<std::string> paths;  ///< one CSV per recording (promp::read_recording_csv)
   /// segmentation.json of `mpgc segment`; empty: segment here with the defaults of `mpgc segment`
   std::string segmentation;
   /// The library the segmentation's labels name; empty: library.promp.json beside segmentation

@@ -89,7 +89,7 @@ Lib learn(const py::dict& segments, const std::vector<std::string>& dofs, int ba
   return h;
 }
 
-/// Recordings: paths of CSV files (read_segment_csv), or (T, 1 + D) arrays with `dofs`.
+/// Recordings: paths of CSV files (read_recording_csv), or (T, 1 + D) arrays with `dofs`.
 std::vector<promp::Segment> recordings_of(const py::handle& recordings, const py::handle& dofs) {
   if (!py::isinstance<py::sequence>(recordings) || py::isinstance<py::str>(recordings))
     raise_value_error("recordings: expected a list of CSV paths or arrays");
@@ -97,7 +97,7 @@ std::vector<promp::Segment> recordings_of(const py::handle& recordings, const py
   std::size_t i = 0;
   for (const py::handle r : recordings) {
     if (py::isinstance<py::str>(r) || py::hasattr(r, "__fspath__")) {
-      auto s = promp::read_segment_csv(path_string(r));
+      auto s = promp::read_recording_csv(path_string(r));
       if (!s) raise_error(s.error());
       out.push_back(std::move(*s));
     } else {

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <map>
@@ -66,7 +67,9 @@ namespace {
 /// The state of one CSV's parse: the header's columns, then the rows' samples.
 class SegmentCsvParser {
  public:
-  explicit SegmentCsvParser(std::string_view filename) : filename_(filename) {
+  /// `recording`: the rows may change primitive (a whole demonstration), else one per file.
+  SegmentCsvParser(std::string_view filename, bool recording)
+      : filename_(filename), recording_(recording) {
     seg_.source = std::string(filename);
   }
 
@@ -107,18 +110,29 @@ class SegmentCsvParser {
     seg_.demo.positions =
         Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
             values_.data(), T, D);
-    seg_.primitive = primitive_.empty() ? primitive_name_from_path(filename_) : primitive_;
     seg_.last_line = last_line_;
+    if (recording_) return std::move(seg_);  // its primitives are what segmentation finds
+    seg_.primitive = primitive_.empty() ? primitive_name_from_path(filename_) : primitive_;
     if (seg_.primitive.empty())
       return make_error(fmt::format("{}: cannot tell the primitive from the file name", filename_));
     return std::move(seg_);
   }
 
  private:
-  // The header: `time` (or `t`), an optional `primitive`, and one column per DOF.
+  // The header: `time` (or `t`), an optional `primitive`, and one column per DOF; or the
+  // header of `mpgc run --trajectory`, whose positions are the DOFs.
   std::optional<Error> header(const std::vector<Field>& fields, int line_no) {
     have_header_ = true;
     n_fields_ = fields.size();
+    if (const std::size_t dofs = trajectory_dofs(fields); dofs > 0) {
+      time_col_ = 0;
+      prim_col_ = 2;
+      for (std::size_t d = 0; d < dofs; ++d) {
+        dof_cols_.push_back(static_cast<int>(3 + d));
+        seg_.dof_names.emplace_back(fields[3 + d].text);
+      }
+      return std::nullopt;
+    }
     std::set<std::string_view> seen;
     for (size_t i = 0; i < fields.size(); ++i) {
       const Field& f = fields[i];
@@ -159,10 +173,11 @@ class SegmentCsvParser {
           return make_error(
               fmt::format("{}:{}:{}: empty primitive name", filename_, line_no, f.column));
         }
-      } else if (f.text != primitive_) {
+      } else if (f.text != primitive_ && !recording_) {
         return make_error(
             fmt::format("{}:{}:{}: primitive '{}' differs from '{}' in earlier rows "
-                        "(one segment per file)",
+                        "(one segment per file; a whole demonstration is a recording for "
+                        "`mpgc segment`)",
                         filename_, line_no, f.column, f.text, primitive_));
       }
       return std::nullopt;
@@ -190,7 +205,26 @@ class SegmentCsvParser {
     return std::nullopt;
   }
 
+  // D when `fields` are the header trajectory_csv writes (runtime/output.cpp): t, segment,
+  // primitive, D DOF names, then the same names with _lo, _hi, _vel and _acc; else 0.
+  static std::size_t trajectory_dofs(const std::vector<Field>& fields) {
+    if (fields.size() < 8 || (fields.size() - 3) % 5 != 0 || fields[0].text != "t" ||
+        fields[1].text != "segment" || fields[2].text != "primitive")
+      return 0;
+    const std::size_t dofs = (fields.size() - 3) / 5;
+    const std::array<std::string_view, 4> suffixes{"_lo", "_hi", "_vel", "_acc"};
+    std::set<std::string_view> names;
+    for (std::size_t d = 0; d < dofs; ++d) {
+      const std::string_view name = fields[3 + d].text;
+      if (name.empty() || !names.insert(name).second) return 0;
+      for (std::size_t k = 0; k < suffixes.size(); ++k)
+        if (fields[3 + (k + 1) * dofs + d].text != fmt::format("{}{}", name, suffixes[k])) return 0;
+    }
+    return dofs;
+  }
+
   std::string_view filename_;
+  bool recording_;
   Segment seg_;
   int time_col_ = -1, prim_col_ = -1;
   std::vector<int> dof_cols_;
@@ -204,8 +238,10 @@ class SegmentCsvParser {
 
 }  // namespace
 
-Expected<Segment> parse_segment_csv(std::string_view text, std::string_view filename) {
-  SegmentCsvParser parser(filename);
+namespace {
+
+Expected<Segment> parse_csv(std::string_view text, std::string_view filename, bool recording) {
+  SegmentCsvParser parser(filename, recording);
   int line_no = 0;
   size_t pos = 0;
   while (pos < text.size()) {
@@ -221,11 +257,29 @@ Expected<Segment> parse_segment_csv(std::string_view text, std::string_view file
   return parser.finish();
 }
 
-Expected<Segment> read_segment_csv(const std::string& path) {
+Expected<Segment> read_csv(const std::string& path, bool recording) {
   std::string error;
   auto text = read_file(path, error);
   if (!text) return make_error(error);
-  return parse_segment_csv(*text, path);
+  return parse_csv(*text, path, recording);
+}
+
+}  // namespace
+
+Expected<Segment> parse_segment_csv(std::string_view text, std::string_view filename) {
+  return parse_csv(text, filename, false);
+}
+
+Expected<Segment> read_segment_csv(const std::string& path) {
+  return read_csv(path, false);
+}
+
+Expected<Segment> parse_recording_csv(std::string_view text, std::string_view filename) {
+  return parse_csv(text, filename, true);
+}
+
+Expected<Segment> read_recording_csv(const std::string& path) {
+  return read_csv(path, true);
 }
 
 std::string segment_to_csv(const Segment& segment, int digits) {

@@ -28,11 +28,21 @@ std::string primitive_name_from_path(std::string_view path);
 
 /// Parses a CSV segment. Format: optional '#' comment lines; a header with a 'time' column, an
 /// optional 'primitive' column and one column per DOF; then one row of numbers per sample.
-/// Errors read "FILE:LINE:COL: ..." (ragged rows, non-numbers, non-increasing time) or
+/// The CSV of `mpgc run --trajectory` (runtime/output.hpp) reads as its positions, the
+/// 't' column as time and the 'primitive' column as the primitive. Errors read
+/// "FILE:LINE:COL: ..." (ragged rows, non-numbers, non-increasing time, a second primitive) or
 /// "FILE: ..." (no DOF columns, fewer than 2 samples).
 Expected<Segment> parse_segment_csv(std::string_view text, std::string_view filename);
 /// Reads and parses one CSV file.
 Expected<Segment> read_segment_csv(const std::string& path);
+
+/// Parses a CSV recording of a whole demonstration (`mpgc segment`, `mpgc report --recordings`):
+/// the segment format, except that a 'primitive' column may change between rows; it is not
+/// used, and `primitive` is left empty. So a run's trajectory CSV is a recording of its
+/// execution.
+Expected<Segment> parse_recording_csv(std::string_view text, std::string_view filename);
+/// Reads and parses one recording file.
+Expected<Segment> read_recording_csv(const std::string& path);
 
 /// Writes a segment as CSV ("time,<dofs>") with `significant_digits` per number.
 std::string segment_to_csv(const Segment& segment, int significant_digits = 5);

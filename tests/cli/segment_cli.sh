@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 # CLI tests of `mpgc segment` (tests/cli/, issue 28): bad recordings (ragged rows, NaN, time that
 # does not increase, a recording shorter than any primitive, a bad names file) exit 1 with a
-# position and write nothing; the outputs feed `mpgc induce`, whose grammar passes `mpgc check` and `mpgc run`.
+# position and write nothing; the outputs feed `mpgc induce`, whose grammar passes `mpgc check` and `mpgc run`;
+# the trajectories `mpgc run` writes segment back into their own primitives.
 # Usage: segment_cli.sh MPGC REPO_ROOT
 set -u
 MPGC=$1
@@ -62,5 +63,55 @@ grep -q "^sequence: $first" "$T/out" || fail "run did not produce a sequence fro
 expect_exit 0 "$MPGC" segment "${REC[@]}" -o "$T/seg2" --seed 3
 diff -r "$T/seg/segments" "$T/seg2/segments" >/dev/null || fail "segments differ between runs"
 cmp -s "$T/seg/segmentation.json" "$T/seg2/segmentation.json" || fail "segmentation.json differs"
+
+# --- the loop closed: what `mpgc run` plans is a recording of its execution ---------------------
+# Eight runs of the tic-tac-toe grammar (every target pair, two seeds each) write their
+# trajectories; `mpgc segment` reads them as recordings. Each run is five primitives, and the
+# trajectory's own `segment` column says where each begins: every found boundary must lie
+# within 5% of its segment's duration of a true one, and no found primitive may stand for two
+# true ones. (One true primitive may be found as several: a plan is noise-free, the same for
+# both seeds, and each primitive's mean bends with the neighbours it is conditioned on, so
+# the criterion may tell `open` after `place_left` from `open` after `place_right`.)
+TTT="$ROOT/examples/tictactoe"
+runs=()
+for stone in pick_near pick_far; do
+  for field in place_left place_right; do
+    for seed in 0 1; do
+      out="$T/run_${stone}_${field}_$seed.csv"
+      expect_exit 0 "$MPGC" run "$TTT/tictactoe.mpg" --start home --target "stone=$stone" \
+        --target "field=$field" --seed "$seed" --rate 50 --trajectory "$out"
+      runs+=("$out")
+    done
+  done
+done
+expect_exit 0 "$MPGC" segment "${runs[@]}" --basis 8 --categories "$TTT/categories.json" \
+  -o "$T/closed"
+/usr/bin/python3 - "$T/closed" "${runs[@]}" <<'PY' || fail "segmenting run trajectories"
+import csv, json, sys
+out, runs = sys.argv[1], sys.argv[2:]
+found = json.load(open(f"{out}/segmentation.json"))["recordings"]
+demos = [line.split() for line in open(f"{out}/demos.txt")]
+rename, bad = {}, []
+for path, rec, words in zip(runs, found, demos):
+    rows = list(csv.DictReader(open(path)))
+    t = [float(r["t"]) for r in rows]
+    starts = [i for i, r in enumerate(rows) if i == 0 or r["segment"] != rows[i - 1]["segment"]]
+    truth = [rows[i]["primitive"] for i in starts]
+    edges = starts + [len(rows) - 1]
+    got = rec["boundary_times"]
+    if len(got) != len(edges):
+        bad.append(f"{path}: {len(got) - 1} segments, the run has {len(edges) - 1}")
+        continue
+    durations = [t[edges[k + 1]] - t[edges[k]] for k in range(len(edges) - 1)]
+    for k, b in enumerate(got):
+        # as bench_segment counts it: within 5% of the duration of the segment it ends
+        if abs(b - t[edges[k]]) > 0.05 * durations[max(k - 1, 0)]:
+            bad.append(f"{path}: boundary {k} at {b} s, the run's at {t[edges[k]]} s")
+    for w, p in zip(words, truth):
+        if rename.setdefault(w, p) != p:
+            bad.append(f"{path}: {w} is {rename[w]} and {p}")
+print("\n".join(bad))
+sys.exit(1 if bad else 0)
+PY
 [ $fails = 0 ] && echo "segment_cli: ok"
 exit $((fails > 0))

@@ -41,7 +41,7 @@ int run_segment(const SegmentFlags& f) {
   std::vector<promp::Segment> recordings;
   std::vector<std::string> sources;
   for (const std::string& path : f.recordings) {
-    auto r = promp::read_segment_csv(path);
+    auto r = promp::read_recording_csv(path);
     if (!r) return fail(r.error());
     recordings.push_back(std::move(r).value());
     sources.push_back(path);

@@ -50,6 +50,47 @@ TEST_CASE("a primitive column overrides the file name", "[promp][csv]") {
              Catch::Contains(":3:5:") && Catch::Contains("differs"));
 }
 
+TEST_CASE("a run's trajectory CSV reads as its positions, a recording of its execution",
+          "[promp][csv]") {
+  // The columns of `mpgc run --trajectory` (docs/runtime.md): t, segment, primitive, the DOFs,
+  // then their bands, velocities and accelerations.
+  const std::string header =
+      "t,segment,primitive,x,y,x_lo,y_lo,x_hi,y_hi,x_vel,y_vel,x_acc,y_acc\n";
+  const std::string two = header +
+                          "0.00,0,reach,1.0,2.0,0.9,1.9,1.1,2.1,0,0,0,0\n"
+                          "0.01,0,reach,1.5,2.5,1.4,2.4,1.6,2.6,50,50,0,0\n"
+                          "0.02,1,grasp,3.0,4.0,2.9,3.9,3.1,4.1,150,150,0,0\n";
+  auto r = parse_recording_csv(two, "run.csv");
+  REQUIRE(r.ok());
+  CHECK(r->primitive.empty());
+  CHECK(r->dof_names == std::vector<std::string>{"x", "y"});
+  REQUIRE(r->demo.positions.rows() == 3);
+  REQUIRE(r->demo.positions.cols() == 2);
+  CHECK(r->demo.time(2) == 0.02);
+  CHECK(r->demo.positions(1, 0) == 1.5);
+  CHECK(r->demo.positions(2, 1) == 4.0);
+  // As one segment it holds two primitives: the error is at the second one's name.
+  CHECK_THAT(segment_error_of(two), Catch::Contains(":4:8:") && Catch::Contains("differs") &&
+                                        Catch::Contains("recording for `mpgc segment`"));
+  // A trajectory of one primitive is a segment of it.
+  auto one = parse_segment_csv(header +
+                                   "0,0,reach,1,2,0,0,0,0,0,0,0,0\n"
+                                   "1,0,reach,3,4,0,0,0,0,0,0,0,0\n",
+                               "run.csv");
+  REQUIRE(one.ok());
+  CHECK(one->primitive == "reach");
+  CHECK(one->dof_names == std::vector<std::string>{"x", "y"});
+  CHECK(one->demo.positions(1, 1) == 4.0);
+  // A header that only resembles it (a band named for another DOF) is an ordinary header.
+  auto plain = parse_recording_csv(
+      "t,segment,primitive,x,y,y_lo,x_lo,x_hi,y_hi,x_vel,y_vel,x_acc,y_acc\n"
+      "0,0,reach,1,2,0,0,0,0,0,0,0,0\n1,0,reach,3,4,0,0,0,0,0,0,0,0\n",
+      "run.csv");
+  REQUIRE(plain.ok());
+  CHECK(plain->dof_names.size() == 11);
+  CHECK(plain->dof_names.front() == "segment");
+}
+
 TEST_CASE("malformed CSV: ragged rows", "[promp][csv][malformed]") {
   CHECK_THAT(segment_error_of("time,j1,j2\n0,1,2\n1,2\n"),
              Catch::StartsWith("seg/pick_near_01.csv:3:") &&
