@@ -6,9 +6,11 @@
 #include "ir/printer_sugar.hpp"
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <numeric>
 
 #include "ir/names.hpp"
 #include "ir/printer.hpp"
@@ -63,6 +65,92 @@ const char* op_text(RepeatOp op) {
 
 double complement_probability(double p) {
   return std::strtod(fmt::format("{:.15g}", 1.0 - p).c_str(), nullptr);
+}
+
+std::vector<double> rounded_rule_log_probs(std::span<const double> log_probs, int digits) {
+  const std::size_t n = log_probs.size();
+  int d = digits;
+  while (d < 15 && static_cast<double>(n) > std::pow(10.0, d)) ++d;
+  const auto units = static_cast<std::int64_t>(std::llround(std::pow(10.0, d)));
+  // Floors, at least one unit each; then the missing units to the largest remainders (or the
+  // surplus of the one-unit minimums from the largest shares).
+  std::vector<std::int64_t> a(n);
+  std::vector<double> rest(n);
+  std::int64_t total = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = std::exp(log_probs[i]) * static_cast<double>(units);
+    a[i] = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::floor(x)));
+    rest[i] = x - static_cast<double>(a[i]);
+    total += a[i];
+  }
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t x, std::size_t y) { return rest[x] > rest[y]; });
+  for (std::size_t j = 0; n > 0 && total < units; j = (j + 1) % n, ++total) ++a[order[j]];
+  while (total > units) {
+    const auto big = std::max_element(a.begin(), a.end());
+    --*big;
+    --total;
+  }
+  std::vector<double> out(n);
+  for (std::size_t i = 0; i < n; ++i)
+    out[i] = std::log(static_cast<double>(a[i]) / static_cast<double>(units));
+  return out;
+}
+
+namespace {
+
+/// Each rule's written numbers rounded (the view is active), the expansions recomputed.
+void round_written_probabilities(Program& program, const SugarView& view, int digits) {
+  std::vector<Rule>& rules = program.grammar.rules;
+  std::vector<std::size_t> rule_of(program.symbols.size(), SIZE_MAX);
+  for (std::size_t r = 0; r < rules.size(); ++r) rule_of[rules[r].lhs] = r;
+  const double units = std::pow(10.0, digits);
+  for (SugarRule& sugar : program.sugar) {
+    const std::size_t r = rule_of[sugar.lhs];
+    const std::vector<SugarView::Resolved>& resolved = view.resolved(r);
+    std::vector<double> rho;
+    for (const SugarView::Resolved& a : resolved) rho.push_back(a.log_rho);
+    const std::vector<double> rounded = rounded_rule_log_probs(rho, digits);
+    for (std::size_t k = 0; k < sugar.alternatives.size(); ++k) {
+      SugarAlternative& a = sugar.alternatives[k];
+      a.log_probability = rounded[k];
+      std::size_t i = 0;
+      for (SugarItem& item : a.items) {
+        if (!is_optional(item)) continue;
+        const double u = std::clamp(std::round(resolved[k].present[i++] * units), 1.0, units - 1);
+        item.probability = u / units;
+      }
+    }
+  }
+  for (const SugarRule& sugar : program.sugar) {
+    Rule& rule = rules[rule_of[sugar.lhs]];
+    for (const SugarAlternative& a : sugar.alternatives) {
+      std::vector<double> present;
+      for (const SugarItem& item : a.items)
+        if (is_optional(item)) present.push_back(item.probability);
+      for (std::uint32_t k = 0; k < a.count; ++k)
+        rule.productions[a.first + k].log_prob = a.log_probability + log_factor(present, k);
+    }
+  }
+}
+
+}  // namespace
+
+void round_probabilities(Program& program, int digits) {
+  const SugarView view(program);
+  if (view.active()) {
+    round_written_probabilities(program, view, digits);
+    return;
+  }
+  for (Rule& rule : program.grammar.rules) {
+    std::vector<double> log_probs;
+    for (const Production& p : rule.productions) log_probs.push_back(p.log_prob);
+    const std::vector<double> rounded = rounded_rule_log_probs(log_probs, digits);
+    for (std::size_t k = 0; k < rule.productions.size(); ++k)
+      rule.productions[k].log_prob = rounded[k];
+  }
 }
 
 SugarView::SugarView(const Program& program) : p_(program) {

@@ -132,37 +132,14 @@ InductionProblem make_problem(const ir::SymbolTable& symbols, std::span<const ir
 
 std::vector<double> rounded_log_probs(const InductionGrammar& grammar,
                                       std::span<const double> log_probs, int digits) {
-  std::vector<double> out(log_probs.begin(), log_probs.end());
+  std::vector<double> out;
+  out.reserve(log_probs.size());
   std::size_t flat = 0;
   for (const auto& rule : grammar.rules) {
-    const std::size_t n = rule.size();
-    int d = digits;
-    while (d < 15 && static_cast<double>(n) > std::pow(10.0, d)) ++d;
-    const auto units = static_cast<std::int64_t>(std::llround(std::pow(10.0, d)));
-    // Floors, at least one unit each; then the missing units to the largest remainders (or the
-    // surplus of the one-unit minimums from the largest shares).
-    std::vector<std::int64_t> a(n);
-    std::vector<double> rest(n);
-    std::int64_t total = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double x = std::exp(log_probs[flat + i]) * static_cast<double>(units);
-      a[i] = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::floor(x)));
-      rest[i] = x - static_cast<double>(a[i]);
-      total += a[i];
-    }
-    std::vector<std::size_t> order(n);
-    for (std::size_t i = 0; i < n; ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t x, std::size_t y) { return rest[x] > rest[y]; });
-    for (std::size_t j = 0; total < units; j = (j + 1) % n, ++total) ++a[order[j]];
-    while (total > units) {
-      const auto big = std::max_element(a.begin(), a.end());
-      --*big;
-      --total;
-    }
-    for (std::size_t i = 0; i < n; ++i)
-      out[flat + i] = std::log(static_cast<double>(a[i]) / static_cast<double>(units));
-    flat += n;
+    const std::vector<double> rounded =
+        ir::rounded_rule_log_probs(log_probs.subspan(flat, rule.size()), digits);
+    out.insert(out.end(), rounded.begin(), rounded.end());
+    flat += rule.size();
   }
   return out;
 }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "grammar/induce/induce.hpp"
+#include "grammar/rounding.hpp"
 #include "ir/build.hpp"
 #include "ir/demos.hpp"
 #include "ir/program.hpp"
@@ -59,13 +60,10 @@ Expected<InduceOptions> make_induce_options(const InduceSettings& settings);
 InductionProblem make_problem(const ir::SymbolTable& symbols, std::span<const ir::Sequence> demos);
 
 /// The default of `digits` below: what `mpgc induce` prints without `--digits`.
-constexpr int kDefaultDigits = 4;
+constexpr int kDefaultDigits = grammar::kDefaultDigits;
 
-/// ln ρ of `grammar` (deduplicated, rule-major) rounded for people: every ρ of a rule becomes a
-/// multiple of 10^-d that is ≥ 10^-d, and the multiples of one rule sum to exactly 10^d (largest
-/// remainders), so each prints with at most d significant digits and the rule sums to 1 within
-/// the rounding of one division. d = `digits`, raised only when a rule has more than 10^d
-/// productions. `digits` is in 1..15.
+/// ln ρ of `grammar` (deduplicated, rule-major) rounded for people, each rule by
+/// ir::rounded_rule_log_probs: multiples of 10^-d summing to 1. `digits` is in 1..15.
 std::vector<double> rounded_log_probs(const InductionGrammar& grammar,
                                       std::span<const double> log_probs, int digits);
 

@@ -11,6 +11,7 @@
 #include "grammar/induce/induce_api.hpp"
 #include "grammar/induce/summary.hpp"
 #include "grammar/inside_outside.hpp"
+#include "grammar/rounding.hpp"
 #include "grammar/sampler.hpp"
 #include "ir/printer.hpp"
 #include "python/src/common.hpp"
@@ -110,22 +111,29 @@ py::list sample_sequences(const ProgramHandle& h, std::size_t n, std::uint64_t s
 }
 
 Handle fit_program(const ProgramHandle& h, const DemonstrationsArg& seqs, double tolerance,
-                   int max_iterations, double floor, int threads) {
+                   int max_iterations, double floor, int threads, int digits) {
   if (max_iterations < 1) raise_value_error("max_iterations must be at least 1");
+  if (digits < 1 || digits > 15)
+    raise_value_error("digits must be in 1..15, got " + std::to_string(digits));
   if (!(floor >= 1e-300 && floor <= 0.5)) raise_value_error("floor must be in [1e-300, 0.5]");
   auto out = std::make_shared<ProgramHandle>(h);
   const ir::Demonstrations demos = read_demos(seqs, out->sources, h.program.symbols);
   grammar::CompiledGrammar g = engine(h);
   const grammar::Corpus corpus = grammar::Corpus::from(demos.sequences);
   std::optional<Expected<grammar::EmResult>> em;
+  std::optional<Expected<grammar::RoundedFit>> rounded;
   {
     py::gil_scoped_release release;
     const WorkerThreads workers(threads);
     em.emplace(grammar::reestimate(
         g, corpus, {.tolerance = tolerance, .max_iterations = max_iterations, .floor = floor}));
+    if (*em) {
+      grammar::apply_log_probs(g, (**em).log_probs, out->program.grammar);
+      rounded.emplace(grammar::round_fit(g, corpus, out->program, digits));
+    }
   }
   if (!*em) raise_error(em->error());
-  grammar::apply_log_probs(g, (*em)->log_probs, out->program.grammar);
+  if (!*rounded) raise_error(rounded->error());
   return out;
 }
 
@@ -223,7 +231,9 @@ void bind_program(py::module_& m) {
            "n terminal sequences drawn from the PCFG (same seed, same sequences as `mpgc sample`).")
       .def("fit", &fit_program, py::arg("seqs"), py::arg("tolerance") = 1e-9,
            py::arg("max_iterations") = 200, py::arg("floor") = 1e-6, py::arg("threads") = 0,
-           "A new Program with probabilities re-estimated by inside-outside EM (`mpgc fit`).")
+           py::arg("digits") = grammar::kDefaultDigits,
+           "A new Program with probabilities re-estimated by inside-outside EM (`mpgc fit`), "
+           "rounded to `digits` significant digits (4, as `mpgc fit --digits`).")
       .def("score", &score_demos, py::arg("seqs"), py::arg("prior") = "description",
            py::arg("fit") = false, py::arg("eta_rules") = 5.0, py::arg("eta_productions") = 2.0,
            py::arg("eta_length") = 3.0,

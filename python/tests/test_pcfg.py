@@ -64,11 +64,17 @@ def test_sample_matches_cli(tictactoe):
 
 
 def test_fit_closed_form():
-    # S -> a (p) | b (1 - p) on a, a, b: the maximum-likelihood p is 2/3.
-    p = mpg.compile("grammar two\nterminal a, b\nstart S\nS -> a (0.5)\n  | b (0.5)\n").fit(["a", "a", "b"])
-    r = p.parse(["a", "b"])
+    # S -> a (p) | b (1 - p) on a, a, b: the maximum-likelihood p is 2/3, written with 15
+    # digits or, by default, 4 (0.6667 and 0.3333, summing to 1).
+    two = mpg.compile("grammar two\nterminal a, b\nstart S\nS -> a (0.5)\n  | b (0.5)\n")
+    r = two.fit(["a", "a", "b"], digits=15).parse(["a", "b"])
     assert [s["log_likelihood"] for s in r["sequences"]] == pytest.approx(
         [math.log(2 / 3), math.log(1 / 3)], rel=1e-9)
+    r = two.fit(["a", "a", "b"]).parse(["a", "b"])
+    assert [s["log_likelihood"] for s in r["sequences"]] == pytest.approx(
+        [math.log(0.6667), math.log(0.3333)], rel=1e-12)
+    with pytest.raises(ValueError, match="digits must be in 1..15"):
+        two.fit(["a"], digits=0)
 
 
 def test_fit_matches_cli(tictactoe, tmp_path):

@@ -21,6 +21,7 @@
 #include "grammar/earley.hpp"
 #include "grammar/inside_outside.hpp"
 #include "grammar/parse_output.hpp"
+#include "grammar/rounding.hpp"
 #include "grammar/sampler.hpp"
 #include "ir/demos.hpp"
 #include "ir/printer.hpp"
@@ -315,7 +316,7 @@ int run_sample(const SampleOpts& o) {
 struct FitOpts {
   std::string grammar, demos, output;
   double tolerance = 1e-9, floor = 1e-6;
-  int max_iterations = 200, threads = 0;
+  int max_iterations = 200, threads = 0, digits = grammar::kDefaultDigits;
   bool json = false;
   CompileFlags flags;
   MemoryFlag memory;
@@ -341,8 +342,16 @@ int run_fit(const FitOpts& o) {
     fail("fit", em.error());
     return failed();
   }
+  // What is written: the fit rounded to --digits, scored again on the same corpus.
   ir::Program program = *e->loaded.program;
   grammar::apply_log_probs(*e->compiled, em->log_probs, program.grammar);
+  auto rounded = grammar::round_fit(*e->compiled, corpus, program, o.digits);
+  if (!rounded) {
+    fail("fit", rounded.error());
+    return failed();
+  }
+  const std::vector<double>& written = rounded->log_probs;
+  const double written_log_likelihood = rounded->log_likelihood;
   std::string error;
   if (!write_file_atomic(o.output, ir::print_mpg(program), error)) {
     fail("fit", error);
@@ -357,8 +366,8 @@ int run_fit(const FitOpts& o) {
       for (std::uint32_t c : g.rhs(p)) rhs.push_back(symbols.name(g.symbol_of(c)));
       prods.push_back({{"lhs", symbols.name(g.symbol_of(g.lhs(p)))},
                        {"rhs", std::move(rhs)},
-                       {"probability", std::exp(em->log_probs[p])},
-                       {"log_prob", number_or_null(em->log_probs[p])}});
+                       {"probability", std::exp(written[p])},
+                       {"log_prob", number_or_null(written[p])}});
     }
     json out = {{"ok", true},
                 {"grammar", program.name},
@@ -369,7 +378,9 @@ int run_fit(const FitOpts& o) {
                 {"converged", em->converged},
                 {"unambiguous", em->unambiguous},
                 {"initial_log_likelihood", em->initial_log_likelihood},
-                {"log_likelihood", em->log_likelihood},
+                {"log_likelihood", written_log_likelihood},
+                {"unrounded_log_likelihood", em->log_likelihood},
+                {"digits", o.digits},
                 {"productions", std::move(prods)}};
     std::cout << out.dump(2) << '\n';
     return kExitOk;
@@ -378,14 +389,15 @@ int run_fit(const FitOpts& o) {
                     : em->converged ? "converged"
                                     : "stopped at --max-iterations";
   std::string text = fmt::format(
-      "fit: {} E-step{} ({}); log-likelihood {:.9g} -> {:.9g} nats over {} demonstrations\n",
+      "fit: {} E-step{} ({}); log-likelihood {:.9g} -> {:.9g} nats over {} demonstrations "
+      "({:.9g} before rounding to {} digits)\n",
       em->iterations, em->iterations == 1 ? "" : "s", why, em->initial_log_likelihood,
-      em->log_likelihood, corpus.total());
+      written_log_likelihood, corpus.total(), em->log_likelihood, o.digits);
   for (std::uint32_t p = 0; p < g.production_count(); ++p) {
     std::string rhs;
     for (std::uint32_t c : g.rhs(p)) rhs += " " + symbols.name(g.symbol_of(c));
     text += fmt::format("  {} ->{}  ({})\n", symbols.name(g.symbol_of(g.lhs(p))), rhs,
-                        ir::format_probability(em->log_probs[p]));
+                        ir::format_probability(written[p]));
   }
   text += fmt::format("wrote {}\n", o.output);
   std::fputs(text.c_str(), stdout);
@@ -452,6 +464,10 @@ void add_pcfg_commands(Registry& registry) {
                     "Smallest probability of a production (zero-count policy, docs/pcfg.md)")
         ->capture_default_str()
         ->check(CLI::Range(1e-300, 0.5));
+    cmd->add_option("--digits", o->digits,
+                    "Significant digits of the written probabilities (4; 1..15), each rule "
+                    "still summing to 1")
+        ->check(CLI::Range(1, 15));
     cmd->add_option("-j,--threads", o->threads, "Worker threads (default: all cores)")
         ->check(CLI::Range(1, 1024));
     cmd->add_flag("--json", o->json, "Print one JSON object on stdout (docs/pcfg.md)");

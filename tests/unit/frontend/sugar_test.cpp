@@ -175,3 +175,43 @@ TEST_CASE("a plain repetition rule prints as X+ once recorded, as the inducer's 
   ir::sugar_repetitions(q);
   CHECK(q.sugar.empty());
 }
+
+TEST_CASE("round_probabilities rounds the written numbers, each rule summing to 1", "[sugar]") {
+  // A fit of S -> a b?[p] (ρ) | c (1 - ρ) from 3 × `a b`, 1 × `a`, 3 × `c`: ρ = 4/7, p = 3/4.
+  // At 4 digits the written numbers are 0.5714, 0.4286 (4/7 = 0.571428…: floors 5714 and 4285,
+  // the missing unit to the larger remainder, 3/7's .71) and 0.75; the expansions are their
+  // products, so the sugar stays.
+  auto c = compile_ok(std::string(kHeader) + "S -> a b?[0.5] (0.5)\n   | c (0.5)\n");
+  ir::Program& p = *c->program;
+  ir::Rule* start = p.grammar.find_rule(p.grammar.start);
+  REQUIRE(start->productions.size() == 3);
+  start->productions[0].log_prob = std::log(3.0 / 7.0);  // a b
+  start->productions[1].log_prob = std::log(1.0 / 7.0);  // a
+  start->productions[2].log_prob = std::log(3.0 / 7.0);  // c
+  ir::round_probabilities(p, 4);
+  const std::string printed = ir::print_mpg(p);
+  CHECK(printed.find("S -> a b?[0.75] (0.5714)\n   | c (0.4286)\n") != std::string::npos);
+  CHECK(std::exp(start->productions[0].log_prob) == Approx(0.5714 * 0.75).epsilon(1e-12));
+  CHECK(std::exp(start->productions[1].log_prob) == Approx(0.5714 * 0.25).epsilon(1e-12));
+  // Read back, it is the same grammar.
+  auto back = compile_ok(printed);
+  CHECK(probability(*back, {"a", "b"}) == Approx(0.5714 * 0.75).epsilon(1e-12));
+  CHECK(probability(*back, {"c"}) == Approx(0.4286).epsilon(1e-12));
+
+  // Plain rules: thirds become 0.3334, 0.3333, 0.3333 (equal remainders: the unit to the first).
+  auto thirds = compile_ok(std::string(kHeader) + "S -> a (0.2) | b (0.3) | c (0.5)\n");
+  ir::Program& q = *thirds->program;
+  for (ir::Production& pr : q.grammar.find_rule(q.grammar.start)->productions)
+    pr.log_prob = std::log(1.0 / 3.0);
+  ir::round_probabilities(q, 4);
+  CHECK(ir::print_mpg(q).find("S -> a (0.3334)\n   | b (0.3333)\n   | c (0.3333)\n") !=
+        std::string::npos);
+  // No probability rounds to 0: 10^-6 becomes 0.0001 (one unit). The others, 4999.995 units
+  // each, floor to 4999; the one unit missing goes to the first of the equal remainders.
+  for (std::size_t k = 0; k < 3; ++k)
+    q.grammar.find_rule(q.grammar.start)->productions[k].log_prob =
+        std::log(k == 0 ? 1e-6 : (1.0 - 1e-6) / 2.0);
+  ir::round_probabilities(q, 4);
+  CHECK(ir::print_mpg(q).find("S -> a (0.0001)\n   | b (0.5)\n   | c (0.4999)\n") !=
+        std::string::npos);
+}

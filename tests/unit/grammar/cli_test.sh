@@ -28,9 +28,17 @@ grep -q '"symbol": "START"' "$work/parse.json" || fail "parse --json tree"
 "$mpgc" fit "$g" --demos "$d" -o "$work/fit.mpg" > "$work/fit.txt" || fail "fit exited $?"
 grep -q 'pick_near TO (0.4)' "$work/fit.mpg" || fail "fit: pick_near 0.4"
 grep -q 'pick_far TO (0.6)' "$work/fit.mpg" || fail "fit: pick_far 0.6"
-grep -q 'LEFT home (0.466666666666666' "$work/fit.mpg" || fail "fit: LEFT 7/15"
-grep -q 'RIGHT home (0.533333333333333' "$work/fit.mpg" || fail "fit: RIGHT 8/15"
+# 7/15 and 8/15, written with 4 significant digits by default and 15 with --digits 15.
+grep -q 'LEFT home (0.4667)' "$work/fit.mpg" || fail "fit: LEFT 7/15"
+grep -q 'RIGHT home (0.5333)' "$work/fit.mpg" || fail "fit: RIGHT 8/15"
 "$mpgc" check "$work/fit.mpg" || fail "check of the fitted grammar"
+"$mpgc" fit "$g" --demos "$d" -o "$work/fit15.mpg" --digits 15 > /dev/null || fail "fit --digits 15"
+grep -q 'LEFT home (0.466666666666667)' "$work/fit15.mpg" || fail "fit --digits 15: LEFT 7/15"
+grep -q 'RIGHT home (0.533333333333333)' "$work/fit15.mpg" || fail "fit --digits 15: RIGHT 8/15"
+if "$mpgc" fit "$g" --demos "$d" -o "$work/fit0.mpg" --digits 0 2> /dev/null; then
+  fail "fit --digits 0 exited 0"
+fi
+[ -e "$work/fit0.mpg" ] && fail "fit --digits 0 wrote its output"
 "$mpgc" fit "$g" --demos "$d" -o "$work/fit2.mpg" --json > "$work/fit.json" || fail "fit --json"
 grep -q '"converged": true' "$work/fit.json" || fail "fit --json converged"
 
