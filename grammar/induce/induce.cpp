@@ -402,21 +402,29 @@ bool has_recursion(const InductionGrammar& g) {
 }
 
 // Repetition from few counts (InduceOptions::repetition_log_odds): when the demonstrations show a
-// unit in consecutive counts, the grammar polished from their folded runs is the result unless
-// the search's best is more probable by more than the prior odds of the repetition.
+// unit in consecutive counts, the grammar polished from their folded runs (of a unit, or of a
+// choice of units: the better of the two) is the result unless the search's best is more
+// probable by more than the prior odds of the repetition.
 void prefer_folded_runs(const InductionProblem& problem, const InduceOptions& options,
                         const Frames& frames, InduceResult& out) {
   if (options.repetition_log_odds <= 0.0 || !options.polish || !options.generalise ||
       !problem.initial.rules.empty() || options.prior != PriorKind::Description ||
       !out.best_score.valid)
     return;
-  const std::optional<RunFolding> f = fold_runs(problem.corpus);
-  if (!f || !f->consecutive_counts() || !is_valid(f->grammar, problem.alphabet.size())) return;
   Scorer scorer(problem, options.eta);
-  const std::optional<PolishResult> p =
-      polish_candidate(problem, options, scorer, frames, canonicalize(f->grammar).grammar);
-  if (!p || (problem.unambiguous && p->score.ambiguous) || !has_recursion(p->grammar.grammar))
-    return;
+  std::optional<PolishResult> p;  // the better of the two foldings' polished grammars
+  for (const std::optional<RunFolding>& f :
+       {fold_runs(problem.corpus), fold_choice_runs(problem.corpus)}) {
+    if (!f || !f->consecutive_counts() || !is_valid(f->grammar, problem.alphabet.size()))
+      continue;
+    std::optional<PolishResult> q =
+        polish_candidate(problem, options, scorer, frames, canonicalize(f->grammar).grammar);
+    if (!q || (problem.unambiguous && q->score.ambiguous) || !has_recursion(q->grammar.grammar))
+      continue;
+    if (!p || q->score.log_posterior(options.prior) > p->score.log_posterior(options.prior))
+      p = std::move(q);
+  }
+  if (!p) return;
   const double best = out.best_score.log_posterior(options.prior);
   if (p->score.log_posterior(options.prior) + options.repetition_log_odds <= best) return;
   if (p->grammar.hash == out.best.hash) return;

@@ -195,12 +195,14 @@ std::vector<InductionGrammar> regular_candidates(const grammar::Corpus& corpus,
     seen.push_back(c.hash);
     out.push_back(std::move(c.grammar));
   }
-  // The demonstrations' own runs folded, innermost first (run_folding.hpp): nested repetitions.
-  if (const std::optional<RunFolding> f = fold_runs(corpus);
-      f && is_valid(f->grammar, alphabet_size)) {
+  // The demonstrations' own runs folded, innermost first (run_folding.hpp): nested repetitions,
+  // and repetitions of a choice.
+  for (const std::optional<RunFolding>& f : {fold_runs(corpus), fold_choice_runs(corpus)}) {
+    if (!f || !is_valid(f->grammar, alphabet_size)) continue;
     CanonicalGrammar c = canonicalize(f->grammar);
-    if (std::find(seen.begin(), seen.end(), c.hash) == seen.end())
-      out.push_back(std::move(c.grammar));
+    if (std::find(seen.begin(), seen.end(), c.hash) != seen.end()) continue;
+    seen.push_back(c.hash);
+    out.push_back(std::move(c.grammar));
   }
   return out;
 }

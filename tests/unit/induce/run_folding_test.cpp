@@ -145,3 +145,128 @@ TEST_CASE("counts 1 and 2 that strongly support the bound stay enumerated", "[ru
   REQUIRE(langs[0]);
   CHECK(*langs[0] == std::set<Rhs>{Rhs{0, 1, 2}, Rhs{0, 1, 1, 2}});
 }
+
+namespace {
+
+// x u y for every string u of one to `max_run` symbols over {d, e} (symbols 1 and 2 of x d e y).
+std::set<Rhs> choice_runs_between_x_and_y(std::size_t max_run) {
+  std::set<Rhs> out;
+  std::vector<Rhs> runs = {{}};
+  for (std::size_t len = 1; len <= max_run; ++len) {
+    std::vector<Rhs> longer;
+    for (const Rhs& r : runs)
+      for (Sym s : {Sym{1}, Sym{2}}) {
+        Rhs u = r;
+        u.push_back(s);
+        Rhs w = {0};
+        w.insert(w.end(), u.begin(), u.end());
+        w.push_back(3);
+        out.insert(w);
+        longer.push_back(std::move(u));
+      }
+    runs = std::move(longer);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("fold_choice_runs reads (d | e)+ off demonstrations that differ in one place",
+          "[run_folding]") {
+  const std::vector<std::string> al = {"x", "d", "e", "y"};
+  const InductionProblem p = problem(al, "x d y x3 ; x e y x2 ; x d e y ; x e d y");
+  // No unit is shown twice in a row, so the plain folding finds nothing.
+  CHECK_FALSE(fold_runs(p.corpus));
+  const auto f = fold_choice_runs(p.corpus);
+  REQUIRE(f);
+  INFO(show(f->grammar, al));
+  // C → d | e, P → C P | C, START → x P y.
+  CHECK(f->grammar.rules[1] == std::vector<Rhs>{{1}, {2}});
+  CHECK(f->grammar.rules[2] ==
+        (std::vector<Rhs>{{nonterminal_sym(1), nonterminal_sym(2)}, {nonterminal_sym(1)}}));
+  CHECK(f->grammar.rules[0] == std::vector<Rhs>{{0, nonterminal_sym(2), 3}});
+  REQUIRE(f->units.size() == 1);
+  CHECK(f->units[0].counts == std::vector<std::size_t>{1, 1, 2, 2});  // per distinct sequence
+  CHECK(f->consecutive_counts());
+  CHECK(mpg::induce_test::language_up_to(f->grammar, al.size(), 5) ==
+        choice_runs_between_x_and_y(3));
+}
+
+TEST_CASE("fold_choice_runs: runs in one fixed order are optional steps, not a repetition",
+          "[run_folding]") {
+  // a b and c d are substitutable (x a b y, x c d y) and a b c d is a run of both (x a b c d y
+  // against x e f y), but always in that order: no fold. Shown the other way round too, they
+  // fold.
+  const std::vector<std::string> al = {"x", "a", "b", "c", "d", "e", "f", "y"};
+  const std::string ordered = "x a b y ; x c d y ; x a b c d y ; x e f y ; x y";
+  CHECK_FALSE(fold_choice_runs(problem(al, ordered).corpus));
+  // a b twice before c d is a repetition of a b followed by c d, still one order.
+  CHECK_FALSE(fold_choice_runs(problem(al, ordered + " ; x a b a b c d y").corpus));
+  const auto f = fold_choice_runs(problem(al, ordered + " ; x c d a b y").corpus);
+  REQUIRE(f);
+  INFO(show(f->grammar, al));
+  CHECK(f->grammar.rules[1] == std::vector<Rhs>{{1, 2}, {3, 4}, {5, 6}});
+  // A unit always shown four times, and a single demonstration: nothing to substitute.
+  CHECK_FALSE(fold_choice_runs(problem({"x", "a", "y"}, "x a a a a y x5").corpus));
+}
+
+TEST_CASE("a choice unit shown once and twice becomes a repetition within the prior odds",
+          "[run_folding]") {
+  // x d y ×3, x e y ×2, x d e y, x e d y: |A| = 4.
+  const std::vector<std::string> al = {"x", "d", "e", "y"};
+  const InductionProblem p = problem(al, "x d y x3 ; x e y x2 ; x d e y ; x e d y");
+  // Closed forms of M1 + D1. The repetition: 13 symbols over 4 + 3, P used 9 times (2
+  // continuations), C 9 times (5 d, 4 e): −13 ln 7 − ln(10!/(1! 7!)) − ln(10!/(5! 4!)).
+  // The enumerated runs: 14 symbols over 4 + 2, Q's counts 3, 2, 1, 1 of 7:
+  // −14 ln 6 + ln(3! 3! 2! 1! 1! / 10!).
+  const InductionGrammar rec = parse("START -> x P y ; P -> C P | C ; C -> d | e", al);
+  const InductionGrammar enumerated = parse("START -> x Q y ; Q -> d | e | d e | e d", al);
+  const double lp_rec = -13 * std::log(7.0) - std::log(360.0) - std::log(1260.0);
+  const double lp_enum = -14 * std::log(6.0) + std::log(72.0) - std::lgamma(11.0);
+  CHECK(fold_test_posterior(p, rec) == Approx(lp_rec).margin(1e-6));
+  CHECK(fold_test_posterior(p, enumerated) == Approx(lp_enum).margin(1e-6));
+  REQUIRE(lp_enum - lp_rec > 0.0);
+  REQUIRE(lp_enum - lp_rec < 3.0);  // 2.41 nats: the bound is not strongly supported
+  InduceOptions on;
+  on.trace = false;
+  const InduceResult r = induce::induce(p, on);
+  INFO(show(r.best_dedup.grammar, al));
+  CHECK_FALSE(r.best_score.ambiguous);
+  CHECK(mpg::induce_test::language_up_to(r.best_dedup.grammar, al.size(), 6) ==
+        choice_runs_between_x_and_y(4));
+  InduceOptions off = on;
+  off.repetition_log_odds = 0.0;
+  const InduceResult r0 = induce::induce(p, off);
+  INFO(show(r0.best_dedup.grammar, al));
+  CHECK_FALSE(generates_all(p, r0.best_dedup.grammar, "x d e d y"));
+}
+
+TEST_CASE("a choice unit whose counts strongly support the bound stays enumerated",
+          "[run_folding]") {
+  // x d y, x e y, x d e y and x e d y twice each.
+  const std::vector<std::string> al = {"x", "d", "e", "y"};
+  const InductionProblem p = problem(al, "x d y x2 ; x e y x2 ; x d e y x2 ; x e d y x2");
+  // The enumeration: 14 symbols over 4 + 2, counts 2, 2, 2, 2 of 8. The repetitions: as C⁺
+  // (13 symbols over 4 + 3; P: 4 continuations, 8 ends; C: 6 d, 6 e) and as one rule
+  // P → d P | e P | d | e (14 symbols over 4 + 2; counts 2, 2, 4, 4 of 12).
+  const double lp_enum = -14 * std::log(6.0) + std::lgamma(4.0) + 4 * std::lgamma(3.0) -
+                         std::lgamma(12.0);
+  const double lp_rec_c = -13 * std::log(7.0) + std::lgamma(5.0) + std::lgamma(9.0) -
+                          std::lgamma(14.0) + 2 * std::lgamma(7.0) - std::lgamma(14.0);
+  const double lp_rec_p = -14 * std::log(6.0) + std::lgamma(4.0) + 2 * std::lgamma(3.0) +
+                          2 * std::lgamma(5.0) - std::lgamma(16.0);
+  CHECK(fold_test_posterior(p, parse("START -> x Q y ; Q -> d | e | d e | e d", al)) ==
+        Approx(lp_enum).margin(1e-6));
+  CHECK(fold_test_posterior(p, parse("START -> x P y ; P -> C P | C ; C -> d | e", al)) ==
+        Approx(lp_rec_c).margin(1e-6));
+  CHECK(fold_test_posterior(p, parse("START -> x P y ; P -> d P | e P | d | e", al)) ==
+        Approx(lp_rec_p).margin(1e-6));
+  REQUIRE(lp_enum - std::max(lp_rec_c, lp_rec_p) > 3.0);  // 5.43 nats
+  const InduceResult r = induce::induce(p, quick_options());
+  INFO(show(r.best_dedup.grammar, al));
+  const auto langs = finite_languages(r.best_dedup.grammar);
+  REQUIRE(langs[0]);
+  CHECK(langs[0]->contains(Rhs{0, 1, 2, 3}));
+  CHECK(langs[0]->contains(Rhs{0, 2, 1, 3}));
+  CHECK_FALSE(langs[0]->contains(Rhs{0, 1, 2, 1, 3}));
+}
