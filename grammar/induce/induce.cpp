@@ -415,8 +415,7 @@ void prefer_folded_runs(const InductionProblem& problem, const InduceOptions& op
   std::optional<PolishResult> p;  // the better of the two foldings' polished grammars
   for (const std::optional<RunFolding>& f :
        {fold_runs(problem.corpus), fold_choice_runs(problem.corpus)}) {
-    if (!f || !f->consecutive_counts() || !is_valid(f->grammar, problem.alphabet.size()))
-      continue;
+    if (!f || !f->consecutive_counts() || !is_valid(f->grammar, problem.alphabet.size())) continue;
     std::optional<PolishResult> q =
         polish_candidate(problem, options, scorer, frames, canonicalize(f->grammar).grammar);
     if (!q || (problem.unambiguous && q->score.ambiguous) || !has_recursion(q->grammar.grammar))

@@ -168,8 +168,7 @@ std::vector<Rhs> choice_atoms(const std::set<Rhs>& middles, std::size_t max_unit
   }
   for (const Rhs& a : atoms)
     for (const Rhs& b : atoms)
-      if (&a != &b && a.size() <= b.size() && std::equal(a.begin(), a.end(), b.begin()))
-        return {};
+      if (&a != &b && a.size() <= b.size() && std::equal(a.begin(), a.end(), b.begin())) return {};
   if (!mixed_run || atoms.size() < 2) return {};
   return atoms;
 }
@@ -244,8 +243,7 @@ std::optional<ChoiceUnit> best_choice_unit(const std::vector<Rhs>& seqs, std::si
 
 // Replaces the runs of the atoms by `p` as fold_unit does for one unit: every run of two or
 // more, and a single atom whose neighbours each occur beside such a run; records the counts.
-void fold_choice(std::vector<Rhs>& seqs, const std::vector<Rhs>& atoms, Sym p,
-                 FoldedUnit& record) {
+void fold_choice(std::vector<Rhs>& seqs, const std::vector<Rhs>& atoms, Sym p, FoldedUnit& record) {
   std::set<Sym> lefts, rights;
   for (const Rhs& s : seqs)
     for (std::size_t i = 0, end = 0; i < s.size(); i = std::max(i + 1, end))

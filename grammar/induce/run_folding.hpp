@@ -54,7 +54,7 @@ std::optional<RunFolding> fold_runs(const grammar::Corpus& corpus, std::size_t m
 /// C → atom_1 | … | atom_k, P → C P | C, every run of two or more atoms becomes P, and so does
 /// a single atom whose neighbours each occur beside such a run. The fold's counts are the runs'
 /// lengths in atoms. nullopt when no context qualifies. Every demonstration is in the language.
-std::optional<RunFolding> fold_choice_runs(const grammar::Corpus& corpus,
-                                           std::size_t max_unit = 8, int max_folds = 16);
+std::optional<RunFolding> fold_choice_runs(const grammar::Corpus& corpus, std::size_t max_unit = 8,
+                                           int max_folds = 16);
 
 }  // namespace mpg::induce

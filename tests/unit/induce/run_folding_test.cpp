@@ -249,8 +249,8 @@ TEST_CASE("a choice unit whose counts strongly support the bound stays enumerate
   // The enumeration: 14 symbols over 4 + 2, counts 2, 2, 2, 2 of 8. The repetitions: as C⁺
   // (13 symbols over 4 + 3; P: 4 continuations, 8 ends; C: 6 d, 6 e) and as one rule
   // P → d P | e P | d | e (14 symbols over 4 + 2; counts 2, 2, 4, 4 of 12).
-  const double lp_enum = -14 * std::log(6.0) + std::lgamma(4.0) + 4 * std::lgamma(3.0) -
-                         std::lgamma(12.0);
+  const double lp_enum =
+      -14 * std::log(6.0) + std::lgamma(4.0) + 4 * std::lgamma(3.0) - std::lgamma(12.0);
   const double lp_rec_c = -13 * std::log(7.0) + std::lgamma(5.0) + std::lgamma(9.0) -
                           std::lgamma(14.0) + 2 * std::lgamma(7.0) - std::lgamma(14.0);
   const double lp_rec_p = -14 * std::log(6.0) + std::lgamma(4.0) + 2 * std::lgamma(3.0) +
