@@ -197,7 +197,8 @@ std::vector<InductionGrammar> regular_candidates(const grammar::Corpus& corpus,
   }
   // The demonstrations' own runs folded, innermost first (run_folding.hpp): nested repetitions,
   // and repetitions of a choice.
-  for (const std::optional<RunFolding>& f : {fold_runs(corpus), fold_choice_runs(corpus)}) {
+  for (const std::optional<RunFolding>& f :
+       {fold_runs(corpus), fold_runs(corpus, 8, 16, true), fold_choice_runs(corpus)}) {
     if (!f || !is_valid(f->grammar, alphabet_size)) continue;
     CanonicalGrammar c = canonicalize(f->grammar);
     if (std::find(seen.begin(), seen.end(), c.hash) != seen.end()) continue;

@@ -69,7 +69,8 @@ Rhs shortest_tandem_unit(const std::vector<Rhs>& seqs, std::size_t max_unit) {
 
 // Replaces the runs of `unit` by `p` (see fold_runs), recording the counts folded; an
 // occurrence that is not folded becomes `x` (the unit's own symbol).
-void fold_unit(std::vector<Rhs>& seqs, const Rhs& unit, Sym x, Sym p, FoldedUnit& record) {
+void fold_unit(std::vector<Rhs>& seqs, const Rhs& unit, Sym x, Sym p, bool every_copy,
+               FoldedUnit& record) {
   const std::size_t n = unit.size();
   std::set<Sym> lefts, rights;
   for (const Rhs& s : seqs)
@@ -85,7 +86,7 @@ void fold_unit(std::vector<Rhs>& seqs, const Rhs& unit, Sym x, Sym p, FoldedUnit
       const std::size_t r = copies_at(s, i, unit);
       const Sym left = i == 0 ? kRunBoundary : s[i - 1];
       const Sym right = i + r * n >= s.size() ? kRunBoundary : s[i + r * n];
-      if (r >= 2 || (r == 1 && lefts.contains(left) && rights.contains(right))) {
+      if (r >= 2 || (r == 1 && (every_copy || (lefts.contains(left) && rights.contains(right))))) {
         out.push_back(p);
         record.counts.push_back(r);
         i += r * n;
@@ -286,7 +287,8 @@ bool RunFolding::consecutive_counts() const {
 namespace {
 
 // Folds exact tandem units of `seqs` into `out` until none repeats (see fold_runs).
-void fold_tandems(std::vector<Rhs>& seqs, RunFolding& out, std::size_t max_unit, int max_folds) {
+void fold_tandems(std::vector<Rhs>& seqs, RunFolding& out, std::size_t max_unit, int max_folds,
+                  bool every_copy) {
   for (int f = 0; f < max_folds; ++f) {
     const Rhs unit = shortest_tandem_unit(seqs, max_unit);
     if (unit.empty()) break;
@@ -298,7 +300,7 @@ void fold_tandems(std::vector<Rhs>& seqs, RunFolding& out, std::size_t max_unit,
     const Sym p = nonterminal_sym(static_cast<std::uint32_t>(out.grammar.rules.size()));
     out.grammar.rules.push_back({Rhs{x, p}, Rhs{x}});  // P -> X P | X
     out.units.push_back({unit, {}});
-    fold_unit(seqs, unit, x, p, out.units.back());
+    fold_unit(seqs, unit, x, p, every_copy, out.units.back());
   }
 }
 
@@ -314,11 +316,11 @@ std::optional<RunFolding> finish_folding(std::vector<Rhs> seqs, RunFolding out) 
 }  // namespace
 
 std::optional<RunFolding> fold_runs(const grammar::Corpus& corpus, std::size_t max_unit,
-                                    int max_folds) {
+                                    int max_folds, bool every_copy) {
   std::vector<Rhs> seqs(corpus.sequences.begin(), corpus.sequences.end());
   RunFolding out;
   out.grammar.rules.emplace_back();  // START
-  fold_tandems(seqs, out, max_unit, max_folds);
+  fold_tandems(seqs, out, max_unit, max_folds, every_copy);
   return finish_folding(std::move(seqs), std::move(out));
 }
 
@@ -335,7 +337,7 @@ std::optional<RunFolding> fold_choice_runs(const grammar::Corpus& corpus, std::s
   out.grammar.rules.push_back({Rhs{c, p}, Rhs{c}});  // P -> C P | C
   out.units.push_back({Rhs{c}, {}});
   fold_choice(seqs, choice->atoms, p, out.units.back());
-  fold_tandems(seqs, out, max_unit, max_folds - 1);
+  fold_tandems(seqs, out, max_unit, max_folds - 1, false);
   return finish_folding(std::move(seqs), std::move(out));
 }
 

@@ -38,10 +38,11 @@ struct RunFolding {
 /// is replaced by a new repetition symbol in every maximal run of two or more, and in every
 /// single occurrence whose left and right neighbours each occur beside such a run (the
 /// demonstration's start and end count as neighbours); every other occurrence of a unit of two
-/// or more symbols becomes its unit symbol X. nullopt when no demonstration has a
-/// unit twice in a row. Every demonstration is in the language of the result.
+/// or more symbols becomes its unit symbol X. With `every_copy`, every single occurrence becomes
+/// P as well. nullopt when no demonstration has a unit twice in a row. Every demonstration is
+/// in the language of the result.
 std::optional<RunFolding> fold_runs(const grammar::Corpus& corpus, std::size_t max_unit = 8,
-                                    int max_folds = 16);
+                                    int max_folds = 16, bool every_copy = false);
 
 /// Folds the runs of a unit that is a choice, then the tandem units of the result as fold_runs
 /// does. The choice's alternatives (atoms) are read off two demonstrations that differ in one

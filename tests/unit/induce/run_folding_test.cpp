@@ -81,6 +81,23 @@ TEST_CASE("fold_runs: a unit always shown four times has no consecutive counts",
   CHECK_FALSE(fold_runs(problem({"x", "a", "y"}, "x a y ; x y a").corpus));
 }
 
+TEST_CASE("fold_runs with every copy folds the single copies beside other neighbours",
+          "[run_folding]") {
+  // The run a a sits between x and y; the single a of x a z has the right neighbour z, which
+  // no run has: the plain folding keeps it, with every copy it is a repetition too.
+  const std::vector<std::string> al = {"x", "a", "y", "z"};
+  const InductionProblem p = problem(al, "x a a y ; x a z ; x a y");
+  const auto plain = fold_runs(p.corpus);
+  REQUIRE(plain);
+  const Sym rep = nonterminal_sym(1);
+  CHECK(plain->grammar.rules[0] == (std::vector<Rhs>{{0, 1, 3}, {0, rep, 2}}));
+  CHECK(plain->units[0].counts == std::vector<std::size_t>{2, 1});
+  const auto every = fold_runs(p.corpus, 8, 16, true);
+  REQUIRE(every);
+  CHECK(every->grammar.rules[0] == (std::vector<Rhs>{{0, rep, 2}, {0, rep, 3}}));
+  CHECK(every->units[0].counts == std::vector<std::size_t>{2, 1, 1});
+}
+
 TEST_CASE("absorb turns two merged repetitions into one, with one parse", "[generalise]") {
   const std::vector<std::string> al = {"a", "d", "e", "f"};
   // P = (d | e)+: a P P f ⊂ a P f, and d P ⊂ P.
