@@ -195,8 +195,9 @@ std::vector<InductionGrammar> regular_candidates(const grammar::Corpus& corpus,
     seen.push_back(c.hash);
     out.push_back(std::move(c.grammar));
   }
-  // The demonstrations' own runs folded, innermost first (run_folding.hpp): nested repetitions,
-  // and repetitions of a choice.
+  // The demonstrations' own runs folded, innermost first (run_folding.hpp): nested repetitions
+  // (the single copies folded only beside runs' neighbours, then every copy), and repetitions of
+  // a choice.
   for (const std::optional<RunFolding>& f :
        {fold_runs(corpus), fold_runs(corpus, 8, 16, true), fold_choice_runs(corpus)}) {
     if (!f || !is_valid(f->grammar, alphabet_size)) continue;

@@ -25,8 +25,9 @@ std::optional<InductionGrammar> regex_grammar(RegexStore& store, std::uint32_t r
                                               std::size_t max_productions = 64);
 
 /// The distinct candidates of the merged automata with nested futures of k = 1, 2, 3 symbols and
-/// equal futures of k = 1, 2 (StateMergeOptions), canonical, before fitting. The demonstrations are
-/// in the language of each.
+/// equal futures of k = 1, 2 (StateMergeOptions), then of the folded runs (fold_runs, plain and
+/// with every copy, and fold_choice_runs: run_folding.hpp), canonical, before fitting. The
+/// demonstrations are in the language of each.
 std::vector<InductionGrammar> regular_candidates(const grammar::Corpus& corpus,
                                                  std::size_t alphabet_size);
 
