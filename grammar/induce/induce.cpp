@@ -166,6 +166,7 @@ InduceOptions paper_options() {
   o.readable = false;
   o.tie = TieBreak::First;
   o.unambiguous = false;
+  o.demonstrated_recursion = false;
   o.eta_R_grid.clear();  // the paper's fixed η
   return o;
 }
@@ -415,7 +416,8 @@ void prefer_folded_runs(const InductionProblem& problem, const InduceOptions& op
   Scorer scorer(problem, options.eta);
   const std::optional<PolishResult> p =
       polish_candidate(problem, options, scorer, frames, canonicalize(f->grammar).grammar);
-  if (!p || (problem.unambiguous && p->score.ambiguous) || !has_recursion(p->grammar.grammar))
+  if (!p || (problem.unambiguous && p->score.ambiguous) || !has_recursion(p->grammar.grammar) ||
+      !recursion_admissible(problem, p->grammar.grammar))
     return;
   const double best = out.best_score.log_posterior(options.prior);
   if (p->score.log_posterior(options.prior) + options.repetition_log_odds <= best) return;
@@ -530,7 +532,8 @@ class Chain {
                   ? TieKey{}
                   : tie_key(cur_.grammar, ce_->score, problem_.relation, frames_, options_.tie);
           const bool may_win = !(problem_.unambiguous && ce_->score.ambiguous);
-          if (may_win && better(lp, key, best_lp_, best_key_, options_.tie)) {
+          if (may_win && better(lp, key, best_lp_, best_key_, options_.tie) &&
+              recursion_admissible(problem_, cur_.grammar)) {
             best_lp_ = lp;
             best_key_ = key;
             result_.best = cur_;
@@ -594,6 +597,9 @@ InduceResult induce(const InductionProblem& given, const InduceOptions& options)
   problem.unambiguous = options.unambiguous;
   if (problem.unambiguous && !problem.initial.rules.empty())
     problem.unambiguous = !Scorer(problem, options.eta).score(problem.initial).ambiguous;
+  problem.demonstrated_recursion = options.demonstrated_recursion &&
+                                   options.prior == PriorKind::Description &&
+                                   problem.initial.rules.empty();
   InduceResult out;
   const int k = std::max(1, options.chains);
   out.chains.resize(static_cast<std::size_t>(k));
@@ -666,7 +672,8 @@ InduceResult induce(const InductionProblem& given, const InduceOptions& options)
     CanonicalGrammar r = canonicalize(readable(
         options.prior == PriorKind::Description ? inline_names(searched) : searched, frames));
     Score s = scorer.score(r.grammar);
-    if (s.valid && !(problem.unambiguous && s.ambiguous)) {
+    if (s.valid && !(problem.unambiguous && s.ambiguous) &&
+        recursion_admissible(problem, r.grammar)) {
       out.best = std::move(r);
       out.best_score = std::move(s);
     }

@@ -39,7 +39,16 @@ struct InductionProblem {
   /// result: the chains may pass through it, but it is no chain's best, no polish step and no
   /// output (rules a person keeps; InduceOptions::unambiguous sets it in induce()).
   bool unambiguous = false;
+  /// When set, a grammar with a recursion that the demonstrations do not show going round
+  /// (recursion_support.hpp) is never a result, in the same places as `unambiguous`
+  /// (InduceOptions::demonstrated_recursion sets it in induce()).
+  bool demonstrated_recursion = false;
 };
+
+/// Whether `grammar` may be a result of `problem` by its recursions: always unless
+/// InductionProblem::demonstrated_recursion; then recursions_demonstrated (recursion_support.hpp)
+/// over the demonstrations' parse trees (a parse only when the grammar has a recursion).
+bool recursion_admissible(const InductionProblem& problem, const InductionGrammar& grammar);
 
 /// The score of one grammar state.
 struct Score {
@@ -184,6 +193,11 @@ struct InduceOptions {
   /// (docs/induction.md, "One parse per demonstration"); off in paper_options(). Ignored with
   /// `--from` when the extended grammar is itself ambiguous on the demonstrations.
   bool unambiguous = true;
+  /// Only grammars whose every recursion the demonstrations show going round are candidates
+  /// (recursion_support.hpp; docs/induction.md, "Demonstrated recursion"): a loop whose unit no
+  /// demonstration repeats, or whose units they show in one fixed order only, is never a result.
+  /// Description prior only; off in paper_options() and with `--from`.
+  bool demonstrated_recursion = true;
   /// How grammars of equal posterior are ordered (induce_polish.hpp); the paper: First.
   TieBreak tie = TieBreak::Structure;
   bool trace = true;  ///< keep every TraceRow

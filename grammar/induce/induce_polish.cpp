@@ -223,7 +223,9 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
   if (!out.score.valid) return out;
   // An ambiguous start (a merged-automaton candidate) is left for its best unambiguous
   // neighbour, whatever its posterior; with no such neighbour the polish has no result.
-  const bool ambiguous_start = problem.unambiguous && out.score.ambiguous;
+  // So is a start with a recursion the demonstrations do not show going round.
+  const bool ambiguous_start = (problem.unambiguous && out.score.ambiguous) ||
+                               !recursion_admissible(problem, out.grammar.grammar);
   double lp =
       ambiguous_start ? -std::numeric_limits<double>::infinity() : out.score.log_posterior(prior);
   TieKey key = tie_key(out.grammar.grammar, out.score, problem.relation, frames, tie);
@@ -260,7 +262,8 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
       const bool contender = !(nlp < best_lp - kTieTolerance * std::max(1.0, std::abs(best_lp)));
       it->second = {true, nlp,
                     contender ? tie_key(c.grammar, sc, problem.relation, frames, tie) : TieKey{}};
-      if (contender && better(it->second.lp, it->second.key, best_lp, best_key, tie)) {
+      if (contender && better(it->second.lp, it->second.key, best_lp, best_key, tie) &&
+          recursion_admissible(problem, c.grammar)) {
         best_lp = it->second.lp;
         best_key = it->second.key;
         best = std::move(c);
