@@ -100,6 +100,38 @@ std::optional<InductionGrammar> absorb_repetitions(const InductionGrammar& gramm
   return g;
 }
 
+std::optional<InductionGrammar> apply_unit_choice(const InductionGrammar& grammar,
+                                                  std::uint32_t k) {
+  if (k == 0 || k >= grammar.rules.size()) return std::nullopt;
+  const Sym p = nonterminal_sym(k);
+  const std::vector<Rhs>& rule = grammar.rules[k];
+  for (const bool right : {true, false}) {
+    // The productions must be exactly {s P, s : s ∈ S} (P s with `right` false), |S| ≥ 2.
+    std::vector<Rhs> once, looped;
+    bool shaped = true;
+    for (const Rhs& r : rule) {
+      const auto own = std::count(r.begin(), r.end(), p);
+      if (own == 0) {
+        once.push_back(r);
+      } else if (own == 1 && r.size() >= 2 && (right ? r.back() == p : r.front() == p)) {
+        looped.emplace_back(right ? r.begin() : r.begin() + 1, right ? r.end() - 1 : r.end());
+      } else {
+        shaped = false;
+        break;
+      }
+    }
+    std::sort(once.begin(), once.end());
+    std::sort(looped.begin(), looped.end());
+    if (!shaped || once.size() < 2 || once != looped) continue;
+    InductionGrammar g = grammar;
+    const Sym u = nonterminal_sym(static_cast<std::uint32_t>(g.rules.size()));
+    g.rules[k] = {right ? Rhs{u, p} : Rhs{p, u}, Rhs{u}};
+    g.rules.push_back(once);
+    return g;
+  }
+  return std::nullopt;
+}
+
 std::vector<Sym> repeat_domain(const InductionGrammar& grammar) {
   std::vector<Sym> out;
   for (const auto& rule : grammar.rules)

@@ -72,6 +72,14 @@ std::optional<InductionGrammar> apply_subsume(const InductionGrammar& grammar, s
 /// repetitions into whose language another non-terminal may generalise.
 std::vector<std::uint32_t> subsume_targets(const InductionGrammar& grammar);
 
+/// unit_choice(P): when P's productions are exactly s P and s for every s of a set S of two or
+/// more units (S⁺ written with the units as alternatives of the loop; with P first, the mirror
+/// image), P → U P | U with a new choice U → S: the same language and parses, the loop now
+/// over one unit, the choice (docs/induction.md, "Demonstrated recursion": a loop over a
+/// choice is demonstrated by any two iterations in a row, a loop whose alternatives are its
+/// units only by the units following each other both ways). nullopt otherwise.
+std::optional<InductionGrammar> apply_unit_choice(const InductionGrammar& grammar, std::uint32_t k);
+
 /// Every symbol that occurs twice in a row in some production (the domain of repeat).
 std::vector<Sym> repeat_domain(const InductionGrammar& grammar);
 

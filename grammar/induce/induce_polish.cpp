@@ -240,7 +240,7 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
     double best_lp = lp;
     TieKey best_key = key;
     // Scores one neighbour as soon as it is built. False once the budget is spent.
-    auto consider = [&](const InductionGrammar& raw) {
+    auto consider_impl = [&](auto& self, const InductionGrammar& raw) -> bool {
       if (out.budget_exhausted) return false;
       if (!is_valid(raw, alphabet)) return true;
       CanonicalGrammar c = canonicalize(dedup(name_free(raw)).grammar);
@@ -263,7 +263,14 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
       it->second = {true, nlp,
                     contender ? tie_key(c.grammar, sc, problem.relation, frames, tie) : TieKey{}};
       if (contender && better(it->second.lp, it->second.key, best_lp, best_key, tie) &&
-          recursion_admissible(problem, c.grammar)) {
+          !recursion_admissible(problem, c.grammar)) {
+        // A loop whose units the demonstrations show in one order only: the same loop over one
+        // choice of them may be demonstrated (apply_unit_choice), and is scored instead.
+        for (std::uint32_t k = 1; k < c.grammar.rules.size(); ++k)
+          if (auto u = apply_unit_choice(c.grammar, k); u && !self(self, *u)) return false;
+        return true;
+      }
+      if (contender && better(it->second.lp, it->second.key, best_lp, best_key, tie)) {
         best_lp = it->second.lp;
         best_key = it->second.key;
         best = std::move(c);
@@ -271,6 +278,7 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
       }
       return true;
     };
+    auto consider = [&](const InductionGrammar& raw) { return consider_impl(consider_impl, raw); };
     visit_neighbours(problem, g, frames, options, prior == PriorKind::Description, consider);
     // A step cut short by the budget still takes the best neighbour it saw.
     if (!best) break;

@@ -61,14 +61,39 @@ void name_optional_runs(InductionGrammar& g, std::uint32_t k) {
     }
 }
 
+// Whether [s, s + 3) of p cuts a run of two or more symbols that p holds twice without overlap
+// (a unit done twice, such as a sub-task shared between two places): it overlaps one
+// occurrence of the run without containing it.
+bool cuts_repeated_run(const Rhs& p, std::size_t s) {
+  const auto at = [&](std::size_t i, std::size_t j, std::size_t len) {
+    return std::equal(p.begin() + static_cast<std::ptrdiff_t>(i),
+                      p.begin() + static_cast<std::ptrdiff_t>(i + len),
+                      p.begin() + static_cast<std::ptrdiff_t>(j));
+  };
+  for (std::size_t len = 2; 2 * len <= p.size(); ++len)
+    for (std::size_t i = 0; i + len <= p.size(); ++i) {
+      bool repeated = false;
+      for (std::size_t j = 0; j + len <= p.size() && !repeated; ++j)
+        repeated = (j + len <= i || i + len <= j) && at(i, j, len);
+      const bool overlaps = i < s + 3 && s < i + len;
+      const bool contains = s <= i && i + len <= s + 3;
+      const bool inside = i <= s && s + 3 <= i + len;
+      if (repeated && overlaps && !contains && !inside) return true;
+    }
+  return false;
+}
+
 // Rewrite 3 on rule k: an instance a y b of a frequent frame inside a production of ≥ 4 symbols
-// becomes F, F → a y b, when no other instance in that production shares one of its symbols.
+// becomes F, F → a y b, when no other instance in that production shares one of its symbols
+// and it cuts no run that the production holds twice.
 void name_frame_instances(InductionGrammar& g, std::uint32_t k, const Frames& frames) {
   for (std::size_t i = 0; i < g.rules[k].size(); ++i) {
     const Rhs p = g.rules[k][i];
     if (p.size() < 4) continue;
     auto instance_at = [&](std::size_t s) {
-      return s + 3 <= p.size() && is_frame_instance(std::span<const Sym>(p).subspan(s, 3), frames);
+      return s + 3 <= p.size() &&
+             is_frame_instance(std::span<const Sym>(p).subspan(s, 3), frames) &&
+             !cuts_repeated_run(p, s);
     };
     Rhs out;
     for (std::size_t s = 0; s < p.size();) {
