@@ -8,6 +8,7 @@ if(TARGET mpg::induce)
             names_test.cpp coffee_test.cpp
             generalise_test.cpp state_merging_test.cpp readable_test.cpp cache_test.cpp
             chunk_table_test.cpp run_folding_test.cpp schedule_test.cpp
+            recursion_support_test.cpp
     DEPS mpg::induce)
 endif()
 if(TARGET mpg::task_suite)
