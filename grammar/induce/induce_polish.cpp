@@ -148,7 +148,14 @@ void visit_neighbours(const InductionProblem& problem, const InductionGrammar& g
     const InductionGrammar merged = apply_merge(g, j, k);
     if (!visit(merged)) return;
     // Two repetitions merged: `… P P …` beside `… P …` is ambiguous, the absorbed grammar not.
-    if (auto a = absorb_repetitions(merged); a && !visit(*a)) return;
+    const auto absorbed = absorb_repetitions(merged);
+    if (absorbed && !visit(*absorbed)) return;
+    // … and, under Eq. D1, their loop over one choice of the units (demonstrated by any two
+    // iterations in a row, where the units as the loop's alternatives must follow each other
+    // both ways: recursion_support.hpp).
+    const InductionGrammar& m = absorbed ? *absorbed : merged;
+    for (std::uint32_t r = 1; affixes && r < m.rules.size(); ++r)
+      if (auto u = apply_unit_choice(m, r); u && !visit(*u)) return;
   }
   if (!visit_splits(g, d, options, visit)) return;
   for (std::size_t i = 0; i < d.chunk.size(); ++i)
@@ -240,7 +247,7 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
     double best_lp = lp;
     TieKey best_key = key;
     // Scores one neighbour as soon as it is built. False once the budget is spent.
-    auto consider_impl = [&](auto& self, const InductionGrammar& raw) -> bool {
+    auto consider = [&](const InductionGrammar& raw) {
       if (out.budget_exhausted) return false;
       if (!is_valid(raw, alphabet)) return true;
       CanonicalGrammar c = canonicalize(dedup(name_free(raw)).grammar);
@@ -263,14 +270,7 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
       it->second = {true, nlp,
                     contender ? tie_key(c.grammar, sc, problem.relation, frames, tie) : TieKey{}};
       if (contender && better(it->second.lp, it->second.key, best_lp, best_key, tie) &&
-          !recursion_admissible(problem, c.grammar)) {
-        // A loop whose units the demonstrations show in one order only: the same loop over one
-        // choice of them may be demonstrated (apply_unit_choice), and is scored instead.
-        for (std::uint32_t k = 1; k < c.grammar.rules.size(); ++k)
-          if (auto u = apply_unit_choice(c.grammar, k); u && !self(self, *u)) return false;
-        return true;
-      }
-      if (contender && better(it->second.lp, it->second.key, best_lp, best_key, tie)) {
+          recursion_admissible(problem, c.grammar)) {
         best_lp = it->second.lp;
         best_key = it->second.key;
         best = std::move(c);
@@ -278,7 +278,6 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
       }
       return true;
     };
-    auto consider = [&](const InductionGrammar& raw) { return consider_impl(consider_impl, raw); };
     visit_neighbours(problem, g, frames, options, prior == PriorKind::Description, consider);
     // A step cut short by the budget still takes the best neighbour it saw.
     if (!best) break;
