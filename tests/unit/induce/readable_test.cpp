@@ -85,6 +85,24 @@ TEST_CASE("a frame instance written inline gets its own rule", "[readable]") {
   CHECK(readable_hash(readable(overlapping, fq)) == readable_hash(overlapping));
 }
 
+TEST_CASE("a frame instance that cuts a run done twice gets no rule", "[readable]") {
+  // shared-2 of the suite at N = 10: c d a b (e | f) a b, the sub-task a b done twice. The
+  // frame b _ a (fillers e and f) would take the end of one a b and the start of the other.
+  const std::vector<std::string> al = {"a", "b", "c", "d", "e", "f"};
+  const InductionProblem p = problem(al, "c d a b e a b x5 ; c d a b f a b x5");
+  const Frames f = frequent_frames(p.corpus, al.size());
+  REQUIRE(f.has(1, 0));
+  const InductionGrammar g = parse("START -> c d a b P a b ; P -> e | f", al);
+  CHECK(readable_hash(readable(g, f)) == readable_hash(g));
+  // With one a b only, nothing is cut and the instance b P a gets its rule as before.
+  const InductionProblem q = problem(al, "c d a b e a d x5 ; c d a b f a d x5");
+  const Frames fq = frequent_frames(q.corpus, al.size());
+  REQUIRE(fq.has(1, 0));
+  const InductionGrammar h = parse("START -> c d a b P a d ; P -> e | f", al);
+  CHECK(readable_hash(readable(h, fq)) ==
+        readable_hash(parse("START -> c d a F d ; F -> b P a ; P -> e | f", al)));
+}
+
 TEST_CASE("a choice between whole turns names each turn", "[readable]") {
   // Demonstrations begin with a or c and end with e: a b e and c d e are whole turns, c d is not.
   const InductionProblem p = problem(kReadableAlphabet, "a b e c d e ; c d e c d e");
