@@ -166,6 +166,7 @@ InduceOptions paper_options() {
   o.readable = false;
   o.tie = TieBreak::First;
   o.unambiguous = false;
+  o.demonstrated_recursion = false;
   o.eta_R_grid.clear();  // the paper's fixed η
   return o;
 }
@@ -418,7 +419,8 @@ void prefer_folded_runs(const InductionProblem& problem, const InduceOptions& op
     if (!f || !f->consecutive_counts() || !is_valid(f->grammar, problem.alphabet.size())) continue;
     std::optional<PolishResult> q =
         polish_candidate(problem, options, scorer, frames, canonicalize(f->grammar).grammar);
-    if (!q || (problem.unambiguous && q->score.ambiguous) || !has_recursion(q->grammar.grammar))
+    if (!q || (problem.unambiguous && q->score.ambiguous) || !has_recursion(q->grammar.grammar) ||
+        !recursion_admissible(problem, q->grammar.grammar))
       continue;
     if (!p || q->score.log_posterior(options.prior) > p->score.log_posterior(options.prior))
       p = std::move(q);
@@ -537,7 +539,8 @@ class Chain {
                   ? TieKey{}
                   : tie_key(cur_.grammar, ce_->score, problem_.relation, frames_, options_.tie);
           const bool may_win = !(problem_.unambiguous && ce_->score.ambiguous);
-          if (may_win && better(lp, key, best_lp_, best_key_, options_.tie)) {
+          if (may_win && better(lp, key, best_lp_, best_key_, options_.tie) &&
+              recursion_admissible(problem_, cur_.grammar)) {
             best_lp_ = lp;
             best_key_ = key;
             result_.best = cur_;
@@ -601,6 +604,9 @@ InduceResult induce(const InductionProblem& given, const InduceOptions& options)
   problem.unambiguous = options.unambiguous;
   if (problem.unambiguous && !problem.initial.rules.empty())
     problem.unambiguous = !Scorer(problem, options.eta).score(problem.initial).ambiguous;
+  problem.demonstrated_recursion = options.demonstrated_recursion &&
+                                   options.prior == PriorKind::Description &&
+                                   problem.initial.rules.empty();
   InduceResult out;
   const int k = std::max(1, options.chains);
   out.chains.resize(static_cast<std::size_t>(k));
@@ -673,7 +679,8 @@ InduceResult induce(const InductionProblem& given, const InduceOptions& options)
     CanonicalGrammar r = canonicalize(readable(
         options.prior == PriorKind::Description ? inline_names(searched) : searched, frames));
     Score s = scorer.score(r.grammar);
-    if (s.valid && !(problem.unambiguous && s.ambiguous)) {
+    if (s.valid && !(problem.unambiguous && s.ambiguous) &&
+        recursion_admissible(problem, r.grammar)) {
       out.best = std::move(r);
       out.best_score = std::move(s);
     }

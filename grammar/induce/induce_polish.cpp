@@ -148,7 +148,14 @@ void visit_neighbours(const InductionProblem& problem, const InductionGrammar& g
     const InductionGrammar merged = apply_merge(g, j, k);
     if (!visit(merged)) return;
     // Two repetitions merged: `… P P …` beside `… P …` is ambiguous, the absorbed grammar not.
-    if (auto a = absorb_repetitions(merged); a && !visit(*a)) return;
+    const auto absorbed = absorb_repetitions(merged);
+    if (absorbed && !visit(*absorbed)) return;
+    // … and, under Eq. D1, their loop over one choice of the units (demonstrated by any two
+    // iterations in a row, where the units as the loop's alternatives must follow each other
+    // both ways: recursion_support.hpp).
+    const InductionGrammar& m = absorbed ? *absorbed : merged;
+    for (std::uint32_t r = 1; affixes && r < m.rules.size(); ++r)
+      if (auto u = apply_unit_choice(m, r); u && !visit(*u)) return;
   }
   if (!visit_splits(g, d, options, visit)) return;
   for (std::size_t i = 0; i < d.chunk.size(); ++i)
@@ -223,7 +230,9 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
   if (!out.score.valid) return out;
   // An ambiguous start (a merged-automaton candidate) is left for its best unambiguous
   // neighbour, whatever its posterior; with no such neighbour the polish has no result.
-  const bool ambiguous_start = problem.unambiguous && out.score.ambiguous;
+  // So is a start with a recursion the demonstrations do not show going round.
+  const bool ambiguous_start = (problem.unambiguous && out.score.ambiguous) ||
+                               !recursion_admissible(problem, out.grammar.grammar);
   double lp =
       ambiguous_start ? -std::numeric_limits<double>::infinity() : out.score.log_posterior(prior);
   TieKey key = tie_key(out.grammar.grammar, out.score, problem.relation, frames, tie);
@@ -260,7 +269,8 @@ PolishResult polish(const InductionProblem& problem, Scorer& scorer, PriorKind p
       const bool contender = !(nlp < best_lp - kTieTolerance * std::max(1.0, std::abs(best_lp)));
       it->second = {true, nlp,
                     contender ? tie_key(c.grammar, sc, problem.relation, frames, tie) : TieKey{}};
-      if (contender && better(it->second.lp, it->second.key, best_lp, best_key, tie)) {
+      if (contender && better(it->second.lp, it->second.key, best_lp, best_key, tie) &&
+          recursion_admissible(problem, c.grammar)) {
         best_lp = it->second.lp;
         best_key = it->second.key;
         best = std::move(c);
