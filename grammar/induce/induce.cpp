@@ -18,6 +18,7 @@
 #include "grammar/induce/induce_polish.hpp"
 #include "grammar/induce/induce_report.hpp"
 #include "grammar/induce/readable.hpp"
+#include "grammar/induce/recursion_support.hpp"
 #include "grammar/induce/regular_candidates.hpp"
 #include "grammar/induce/run_folding.hpp"
 #include "grammar/inside_outside.hpp"
@@ -380,26 +381,7 @@ bool prior_uses_eta(PriorKind prior) {
 
 // Whether some rule reaches itself: the language is infinite.
 bool has_recursion(const InductionGrammar& g) {
-  const std::size_t n = g.rules.size();
-  for (std::uint32_t k = 0; k < n; ++k) {
-    std::vector<char> seen(n, 0);
-    std::vector<std::uint32_t> stack{k};
-    while (!stack.empty()) {
-      const std::uint32_t a = stack.back();
-      stack.pop_back();
-      for (const Rhs& r : g.rules[a])
-        for (Sym s : r) {
-          if (!is_nonterminal_sym(s)) continue;
-          const std::uint32_t b = nonterminal_index(s);
-          if (b == k) return true;
-          if (!seen[b]) {
-            seen[b] = 1;
-            stack.push_back(b);
-          }
-        }
-    }
-  }
-  return false;
+  return !recursive_rules(g).empty();
 }
 
 // Repetition from few counts (InduceOptions::repetition_log_odds): when the demonstrations show a
