@@ -110,8 +110,8 @@ void round_written_probabilities(Program& program, const SugarView& view, int di
   for (SugarRule& sugar : program.sugar) {
     const std::size_t r = rule_of[sugar.lhs];
     const std::vector<SugarView::Resolved>& resolved = view.resolved(r);
-    std::vector<double> rho;
-    for (const SugarView::Resolved& a : resolved) rho.push_back(a.log_rho);
+    std::vector<double> rho(resolved.size());
+    for (std::size_t k = 0; k < resolved.size(); ++k) rho[k] = resolved[k].log_rho;
     const std::vector<double> rounded = rounded_rule_log_probs(rho, digits);
     for (std::size_t k = 0; k < sugar.alternatives.size(); ++k) {
       SugarAlternative& a = sugar.alternatives[k];
