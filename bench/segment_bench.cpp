@@ -6,7 +6,7 @@
 // and end to end (segment then induce against induce from the true labels: equal languages up
 // to renaming). Usage: bench_segment [--tasks N] [--noise a,b,...] [--demos N] [--min-f1 X]
 // [--no-induce] [--speed [--length S]] [--patience N]
-//   [--criterion tempered|exact|tied|evidence] [--prior-scale X] [--split-merge N] [--diagnose]
+//   [--criterion tempered|exact|tied|evidence|composite] [--prior-scale X] [--split-merge N] [--diagnose]
 //   [--only TASK,...]
 #include <fmt/format.h>
 #include <sys/resource.h>
@@ -97,20 +97,25 @@ void diagnose(const std::vector<promp::SyntheticRecording>& recs,
     std::fprintf(stderr, "    diagnose: %s\n", truth.error().c_str());
     return;
   }
-  double found_ll = NAN, found_bic = NAN, chosen_bic = NAN;
+  double found_ll = NAN, found_bic = NAN, chosen_bic = NAN, found_cbic = NAN, chosen_cbic = NAN;
   for (const auto& k : seg.scores) {
     if (k.K == k_true) {
       found_ll = k.log_likelihood;
       found_bic = k.bic;
+      found_cbic = k.composite_bic;
     }
-    if (k.K == seg.K) chosen_bic = k.bic;
+    if (k.K == seg.K) {
+      chosen_bic = k.bic;
+      chosen_cbic = k.composite_bic;
+    }
   }
   std::fprintf(stderr,
                "    diagnose: K true %d found %d | at K true: search ln L %.1f BIC %.1f, truth "
                "ln L %.1f BIC %.1f (%d segments), EM from truth ln L %.1f BIC %.1f | chosen BIC "
-               "%.1f | %s\n",
+               "%.1f | composite BIC: search at K true %.1f, truth %.1f, chosen %.1f | %s\n",
                k_true, seg.K, found_ll, found_bic, truth->log_likelihood, truth->bic,
-               truth->segments, truth->em_log_likelihood, truth->em_bic, chosen_bic,
+               truth->segments, truth->em_log_likelihood, truth->em_bic, chosen_bic, found_cbic,
+               truth->composite_bic, chosen_cbic,
                truth->em_log_likelihood > found_ll || std::isnan(found_ll) ? "search at fault"
                                                                            : "search ok");
 }
@@ -151,9 +156,10 @@ Score run_task(const suite::Task* task, const promp::Library& lib,
     std::fprintf(stderr, "    D %zu\n", lib.dof_names.size());
     for (const auto& k : seg->scores)
       std::fprintf(stderr,
-                   "    K %d: ln L %.1f exact %.1f BIC %.1f segments %d evidence %.1f tied %.1f\n",
+                   "    K %d: ln L %.1f exact %.1f BIC %.1f segments %d evidence %.1f tied %.1f "
+                   "d* %.1f composite %.1f\n",
                    k.K, k.log_likelihood, k.exact_log_likelihood, k.bic, k.segments, k.evidence,
-                   k.tied_log_likelihood);
+                   k.tied_log_likelihood, k.effective_parameters, k.composite_bic);
   }
   sc.k_found = seg->K;
   sc.k_true = static_cast<int>(used.size());
@@ -234,11 +240,13 @@ bool parse(int argc, char** argv, Args& a) {
     } else if (arg == "--criterion") {
       using C = promp::SegmentationOptions::KCriterion;
       const std::string c = argv[++i];
-      if (c != "tempered" && c != "exact" && c != "tied" && c != "evidence") return false;
-      a.options.criterion = c == "tempered" ? C::TemperedBic
-                            : c == "exact"  ? C::ExactBic
-                            : c == "tied"   ? C::TiedBic
-                                            : C::Evidence;
+      if (c != "tempered" && c != "exact" && c != "tied" && c != "evidence" && c != "composite")
+        return false;
+      a.options.criterion = c == "tempered"   ? C::TemperedBic
+                            : c == "exact"    ? C::ExactBic
+                            : c == "tied"     ? C::TiedBic
+                            : c == "evidence" ? C::Evidence
+                                              : C::CompositeBic;
     } else if (arg == "--prior-scale") {
       a.options.prior_scale = std::atof(argv[++i]);
     } else if (arg == "--only") {
@@ -269,7 +277,7 @@ int run_bench(int argc, char** argv) {
     std::fprintf(stderr,
                  "usage: bench_segment [--tasks N] [--noise a,b,...] [--demos N] [--min-f1 X] "
                  "[--no-induce] [--speed [--length S]] [--patience N] "
-                 "[--criterion tempered|exact|tied|evidence] [--prior-scale X] [--split-merge N] "
+                 "[--criterion tempered|exact|tied|evidence|composite] [--prior-scale X] [--split-merge N] "
                  "[--diagnose] [--only TASK,...]\n");
     return 2;
   }

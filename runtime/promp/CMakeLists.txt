@@ -5,7 +5,7 @@
 mpg_add_library(promp
   SOURCES basis.cpp promp.cpp learn.cpp categories.cpp connectivity.cpp library.cpp
           segments.cpp demos.cpp reachability.cpp segmentation.cpp segmentation_em.cpp
-          segmentation_model.cpp segmentation_output.cpp segmentation_read.cpp synthesize.cpp
+          segmentation_model.cpp segmentation_dof.cpp segmentation_output.cpp segmentation_read.cpp synthesize.cpp
           connectivity_output.cpp
   DEPS Eigen3::Eigen fmt::fmt mpg::ir
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

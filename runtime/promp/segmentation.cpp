@@ -215,12 +215,18 @@ KScore score_k(const seg::Context& ctx, const EvidencePrior& prior, const Soluti
   using C = SegmentationOptions::KCriterion;
   const C criterion = ctx.options->criterion;
   const auto [exact, tied] = exact_log_likelihoods(ctx, s, models, tied_models(s, models));
-  KScore score{K, s.log_likelihood, exact, tied, evidence(ctx, prior, s, K), 0.0, s.segments};
+  KScore score{K, s.log_likelihood, exact, tied, evidence(ctx, prior, s, K)};
+  score.segments = s.segments;
+  for (double d : seg::effective_parameters(ctx, s, models)) score.effective_parameters += d;
+  score.composite_bic =
+      -2.0 * s.log_likelihood +
+      score.effective_parameters * std::log(static_cast<double>(std::max(s.segments, 2)));
   const double ll = criterion == C::TemperedBic ? score.log_likelihood
                     : criterion == C::TiedBic   ? score.tied_log_likelihood
                                                 : score.exact_log_likelihood;
-  score.bic =
-      criterion == C::Evidence ? -2.0 * score.evidence : bic(ctx, criterion, ll, s.segments, K);
+  score.bic = criterion == C::Evidence       ? -2.0 * score.evidence
+              : criterion == C::CompositeBic ? score.composite_bic
+                                             : bic(ctx, criterion, ll, s.segments, K);
   return score;
 }
 
@@ -268,6 +274,10 @@ Expected<LabellingScore> score_labelling(const std::vector<Segment>& recordings,
   using C = SegmentationOptions::KCriterion;
   out.log_likelihood = seg::solution_log_likelihood(*ctx, s, models);
   out.bic = bic(*ctx, C::TemperedBic, out.log_likelihood, s.segments, out.K);
+  double dims = 0.0;
+  for (double d : seg::effective_parameters(*ctx, s, models)) dims += d;
+  out.composite_bic = -2.0 * out.log_likelihood +
+                      dims * std::log(static_cast<double>(std::max(s.segments, 2)));
   const Solution em = seg::hard_em(*ctx, s, out.K, models);
   out.em_log_likelihood = em.log_likelihood;
   out.em_bic = bic(*ctx, C::TemperedBic, em.log_likelihood, em.segments, out.K);

@@ -53,7 +53,8 @@ struct SegmentationOptions {
     TemperedBic,  ///< min BIC on the EM's tempered likelihood, the full Sigma_w counted
     ExactBic,     ///< min BIC on the exact start-conditioned density, per DOF block
     TiedBic,      ///< min BIC on the exact density with one Sigma_w,dd for all labels
-    Evidence      ///< max Bayesian evidence (Normal-inverse-Wishart marginal of the weights)
+    Evidence,     ///< max Bayesian evidence (Normal-inverse-Wishart marginal of the weights)
+    CompositeBic  ///< min -2 ln L (tempered) + ln N_seg sum_k d*_k, d*_k = tr(H^+ J) per label
   };
   KCriterion criterion = KCriterion::TemperedBic;
   double prior_scale = 1.0;  ///< Evidence: E[Sigma_w,dd] of the prior, this x the pooled one
@@ -75,6 +76,9 @@ struct KScore {
   double exact_log_likelihood = 0.0;  ///< the exact start-conditioned density (exact_score), nats
   double tied_log_likelihood = 0.0;   ///< the same with one Sigma_w,dd for all labels, nats
   double evidence = 0.0;              ///< ln p(segments | K), the NIW evidence, nats
+  /// sum over the labels of d*_k, the tempered likelihood's effective parameters (dimensionless)
+  double effective_parameters = 0.0;
+  double composite_bic = 0.0;  ///< -2 log_likelihood + ln N_seg effective_parameters
   double bic = 0.0;  ///< the chosen criterion as -2 ln L + p K ln N_seg (Evidence: -2 evidence)
   int segments = 0;  ///< segments of that solution
 };

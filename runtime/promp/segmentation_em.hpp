@@ -77,6 +77,15 @@ int split_merge(const Context& ctx, Solution& s, std::vector<Model>& models, int
 Solution best_merge(const Context& ctx, const Solution& s, const std::vector<Model>& models,
                     int candidates, std::vector<Model>& out_models);
 
+/// Per label of `s` (models[k] its model), the effective number of parameters of the tempered
+/// likelihood, d*_k = sum_d tr(H_kd^+ J_kd) + 3 (docs/segmentation.md, "Choosing K"): per DOF
+/// block, H the Fisher information of the label's tempered phase terms (weighted by w_s =
+/// samples / (M - 1)) in (mu_w,d, Sigma_w,dd, Sigma_obs,dd) and J the covariance of its segments'
+/// scores, estimated from them (N / (N - 1) times the centred sum); + 3 for the duration's mean
+/// and spread and pi. A label with one segment counts w_s rank(H) per block. Dimensionless.
+std::vector<double> effective_parameters(const Context& ctx, const Solution& s,
+                                         const std::vector<Model>& models);
+
 /// A given segmentation (the generator's truth, for bench_segment --diagnose and the tests)
 /// scored by the search's objective: its boundaries moved to the nearest candidates, its labels
 /// renumbered 0..K-1 by first appearance.
@@ -85,6 +94,7 @@ struct LabellingScore {
   int segments = 0;                ///< segments after the move to candidates
   double log_likelihood = 0.0;     ///< tempered complete-data ln L, the M-step's models, nats
   double bic = 0.0;                ///< its tempered BIC
+  double composite_bic = 0.0;      ///< its composite BIC (effective_parameters)
   double em_log_likelihood = 0.0;  ///< the same after hard EM from it, nats
   double em_bic = 0.0;             ///< its tempered BIC
 };

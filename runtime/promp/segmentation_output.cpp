@@ -271,6 +271,8 @@ std::string segmentation_to_json(const Segmentation& segmentation,
                       {"exact_log_likelihood", s.exact_log_likelihood},
                       {"tied_log_likelihood", s.tied_log_likelihood},
                       {"evidence", s.evidence},
+                      {"effective_parameters", s.effective_parameters},
+                      {"composite_bic", s.composite_bic},
                       {"bic", s.bic},
                       {"segments", s.segments}});
   j["scores"] = std::move(scores);

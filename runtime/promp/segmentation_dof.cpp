@@ -1,0 +1,169 @@
+// SPDX-License-Identifier: Apache-2.0
+// The effective number of parameters of the segmentation's tempered likelihood, per label
+// (runtime/promp/): the composite-likelihood dimension d* = tr(H^+ J) of Varin, Reid & Firth
+// (2011) and Gao & Song (2010), for the composite BIC that chooses K (docs/segmentation.md,
+// "Choosing K").
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "runtime/promp/segmentation_em.hpp"
+#include "util/threads.hpp"
+
+namespace mpg::promp::segmentation_detail {
+
+namespace {
+
+// d(phi^T Sigma psi) / d theta for the coordinates theta of a symmetric n x n Sigma: one per
+// (a <= b), the basis matrix e_a e_b^T + e_b e_a^T off the diagonal and e_a e_a^T on it.
+void add_sym_grad(const Eigen::VectorXd& phi, const Eigen::VectorXd& psi, double scale,
+                  Eigen::Ref<Eigen::VectorXd> out) {
+  const Eigen::Index n = phi.size();
+  Eigen::Index i = 0;
+  for (Eigen::Index a = 0; a < n; ++a)
+    for (Eigen::Index b = a; b < n; ++b, ++i)
+      out(i) += scale * (a == b ? phi(a) * psi(a) : phi(a) * psi(b) + phi(b) * psi(a));
+}
+
+// One DOF of one label at one phase m >= 1: the conditional mean's derivatives E = mu_m +
+// g_m (tau_0 - mu_0) = P + c Q (c = tau_0 - mu_0) and the log-variance's derivative B, over
+// theta = (mu_w,d [n], Sigma_w,dd [n (n + 1) / 2], Sigma_obs,dd [1]); and the phase's variance.
+struct PhaseGrad {
+  Eigen::VectorXd P, Q, B;
+  double var = 1.0;
+};
+
+// The derivatives of the model of fit_model (segmentation_model.cpp) for DOF block (mu, Sigma,
+// sigma2) at phase z_m, with phi0 the basis at phase 0.
+PhaseGrad phase_grad(const Eigen::VectorXd& phi, const Eigen::VectorXd& phi0,
+                     const Eigen::MatrixXd& Sigma, double sigma2) {
+  const Eigen::Index n = phi.size(), q = n + n * (n + 1) / 2 + 1;
+  PhaseGrad g{Eigen::VectorXd::Zero(q), Eigen::VectorXd::Zero(q), Eigen::VectorXd::Zero(q), 1.0};
+  const double S00 = phi0.dot(Sigma * phi0) + sigma2, Sz0 = phi.dot(Sigma * phi0),
+               Szz = phi.dot(Sigma * phi);
+  const double raw = Sz0 / S00, gain = std::clamp(raw, 0.0, 1.0);
+  const bool free_gain = raw > 0.0 && raw < 1.0;  // clamped: d gain = 0
+  g.var = std::max(Szz - 2.0 * gain * Sz0 + gain * gain * S00 + sigma2, 1e-12);
+  // E: d/d mu = phi - gain phi0; d/d (Sigma, sigma2) = c d gain.
+  g.P.head(n) = phi - gain * phi0;
+  auto sig = [n](Eigen::VectorXd& v) { return v.segment(n, n * (n + 1) / 2); };
+  if (free_gain) {
+    Eigen::VectorXd dg = Eigen::VectorXd::Zero(n * (n + 1) / 2);
+    add_sym_grad(phi, phi0, 1.0 / S00, dg);
+    add_sym_grad(phi0, phi0, -gain / S00, dg);
+    sig(g.Q) = dg;
+    g.Q(q - 1) = -gain / S00;
+  }
+  // var = Szz - 2 gain Sz0 + gain^2 S00 + sigma2; d var / d gain = 0 where the gain is free
+  // (it minimises var), and d gain = 0 where it is clamped, so in both cases:
+  Eigen::VectorXd dv = Eigen::VectorXd::Zero(n * (n + 1) / 2);
+  add_sym_grad(phi, phi, 1.0, dv);
+  add_sym_grad(phi, phi0, -2.0 * gain, dv);
+  add_sym_grad(phi0, phi0, gain * gain, dv);
+  sig(g.B) = dv / g.var;
+  g.B(q - 1) = (gain * gain + 1.0) / g.var;
+  return g;
+}
+
+// tr(H^+ J) for symmetric H (pseudo-inverse over eigenvalues above 1e-10 of the largest).
+double trace_pinv_product(const Eigen::MatrixXd& H, const Eigen::MatrixXd& J) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(H);
+  const Eigen::VectorXd& lambda = eig.eigenvalues();
+  const double cut = 1e-10 * std::max(lambda.maxCoeff(), 0.0);
+  const Eigen::MatrixXd U = eig.eigenvectors();
+  double tr = 0.0;
+  for (Eigen::Index i = 0; i < lambda.size(); ++i)
+    if (lambda(i) > cut) tr += U.col(i).dot(J * U.col(i)) / lambda(i);
+  return tr;
+}
+
+// One label's segments as (recording, index in the recording).
+using Members = std::vector<std::pair<size_t, size_t>>;
+
+// d* of one label: per DOF block the sandwich tr(H^+ J) of its tempered terms, plus 3 (the
+// duration's mean and spread, an untempered likelihood, and pi).
+double label_dimension(const Context& ctx, const Solution& s, const Model& model,
+                       const Members& members) {
+  const Basis& basis = ctx.options->learn.basis;
+  const Eigen::Index n = basis.n, M = ctx.phases.size(), q = n + n * (n + 1) / 2 + 1;
+  const auto N = static_cast<double>(members.size());
+  Eigen::VectorXd phi0(n), phi(n);
+  basis_values(basis, 0.0, phi0);
+  // The segments at the M phases and their weights w_s = samples / (M - 1).
+  std::vector<Eigen::MatrixXd> Y;
+  std::vector<double> w;
+  for (const auto& [r, i] : members) {
+    const Eigen::Index a = s.bounds[r][i], b = s.bounds[r][i + 1];
+    Eigen::MatrixXd y(M, ctx.D);
+    for (Eigen::Index m = 0; m < M; ++m) y.row(m) = interpolate(*ctx.recs[r].demo, a, b, ctx.phases(m));
+    Y.push_back(std::move(y));
+    w.push_back(static_cast<double>(b - a) / static_cast<double>(M - 1));
+  }
+  double dim = 3.0;
+  for (Eigen::Index d = 0; d < ctx.D; ++d) {
+    const auto ds = static_cast<size_t>(d);
+    const Eigen::MatrixXd Sigma = model.chol_w[ds] * model.chol_w[ds].transpose();
+    const double sigma2 = model.sigma_obs(d), mu0 = model.mean(0, d);
+    std::vector<PhaseGrad> grads;
+    for (Eigen::Index m = 1; m < M; ++m) {
+      basis_values(basis, ctx.phases(m), phi);
+      grads.push_back(phase_grad(phi, phi0, Sigma, sigma2));
+    }
+    // Fisher H = sum_s w_s sum_m (a a^T / var + B B^T / 2), a = P + c_s Q; J = the scores'
+    // covariance, N / (N - 1) times the centred sum (unbiased).
+    double S0 = 0.0, S1 = 0.0, S2 = 0.0;
+    std::vector<Eigen::VectorXd> scores;
+    for (size_t k = 0; k < Y.size(); ++k) {
+      const double c = Y[k](0, d) - mu0;
+      S0 += w[k];
+      S1 += w[k] * c;
+      S2 += w[k] * c * c;
+      Eigen::VectorXd g = Eigen::VectorXd::Zero(q);
+      for (Eigen::Index m = 1; m < M; ++m) {
+        const PhaseGrad& pg = grads[static_cast<size_t>(m - 1)];
+        const double E = model.mean(m, d) + model.G[static_cast<size_t>(m)](d) * c;
+        const double r = Y[k](m, d) - E;
+        g += (r / pg.var) * (pg.P + c * pg.Q) + 0.5 * (r * r / pg.var - 1.0) * pg.B;
+      }
+      scores.push_back(w[k] * g);
+    }
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(q, q);
+    for (const PhaseGrad& pg : grads) {
+      H += (S0 * pg.P * pg.P.transpose() + S1 * (pg.P * pg.Q.transpose() + pg.Q * pg.P.transpose()) +
+            S2 * pg.Q * pg.Q.transpose()) /
+               pg.var +
+           0.5 * S0 * pg.B * pg.B.transpose();
+    }
+    if (members.size() < 2) {
+      // One segment: no spread to estimate J from; its correctly specified value w rank(H).
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(H);
+      const double cut = 1e-10 * std::max(eig.eigenvalues().maxCoeff(), 0.0);
+      dim += w.front() * static_cast<double>((eig.eigenvalues().array() > cut).count());
+      continue;
+    }
+    Eigen::VectorXd mean_score = Eigen::VectorXd::Zero(q);
+    for (const auto& g : scores) mean_score += g / N;
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(q, q);
+    for (const auto& g : scores) J += (g - mean_score) * (g - mean_score).transpose();
+    J *= N / (N - 1.0);
+    dim += trace_pinv_product(H, J);
+  }
+  return dim;
+}
+
+}  // namespace
+
+std::vector<double> effective_parameters(const Context& ctx, const Solution& s,
+                                         const std::vector<Model>& models) {
+  std::vector<Members> members(models.size());
+  for (size_t r = 0; r < s.labels.size(); ++r)
+    for (size_t i = 0; i < s.labels[r].size(); ++i)
+      members[static_cast<size_t>(s.labels[r][i])].emplace_back(r, i);
+  std::vector<double> dims(models.size(), 0.0);
+  parallel_for(static_cast<unsigned>(models.size()), [&](unsigned k) {
+    if (!members[k].empty()) dims[k] = label_dimension(ctx, s, models[k], members[k]);
+  });
+  return dims;
+}
+
+}  // namespace mpg::promp::segmentation_detail
