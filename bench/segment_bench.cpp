@@ -6,7 +6,8 @@
 // and end to end (segment then induce against induce from the true labels: equal languages up
 // to renaming). Usage: bench_segment [--tasks N] [--noise a,b,...] [--demos N] [--min-f1 X]
 // [--no-induce] [--speed [--length S]] [--patience N]
-//   [--criterion tempered|exact|tied|evidence|composite] [--prior-scale X] [--split-merge N] [--diagnose]
+//   [--criterion tempered|exact|tied|evidence|composite] [--prior-scale X] [--split-merge N]
+//   [--diagnose]
 //   [--only TASK,...]
 #include <fmt/format.h>
 #include <sys/resource.h>
@@ -274,11 +275,12 @@ bool parse(int argc, char** argv, Args& a) {
 int run_bench(int argc, char** argv) {
   Args args;
   if (!parse(argc, argv, args)) {
-    std::fprintf(stderr,
-                 "usage: bench_segment [--tasks N] [--noise a,b,...] [--demos N] [--min-f1 X] "
-                 "[--no-induce] [--speed [--length S]] [--patience N] "
-                 "[--criterion tempered|exact|tied|evidence|composite] [--prior-scale X] [--split-merge N] "
-                 "[--diagnose] [--only TASK,...]\n");
+    std::fprintf(
+        stderr,
+        "usage: bench_segment [--tasks N] [--noise a,b,...] [--demos N] [--min-f1 X] "
+        "[--no-induce] [--speed [--length S]] [--patience N] "
+        "[--criterion tempered|exact|tied|evidence|composite] [--prior-scale X] [--split-merge N] "
+        "[--diagnose] [--only TASK,...]\n");
     return 2;
   }
   std::vector<suite::Task> tasks = suite::make_suite(1);

@@ -276,8 +276,8 @@ Expected<LabellingScore> score_labelling(const std::vector<Segment>& recordings,
   out.bic = bic(*ctx, C::TemperedBic, out.log_likelihood, s.segments, out.K);
   double dims = 0.0;
   for (double d : seg::effective_parameters(*ctx, s, models)) dims += d;
-  out.composite_bic = -2.0 * out.log_likelihood +
-                      dims * std::log(static_cast<double>(std::max(s.segments, 2)));
+  out.composite_bic =
+      -2.0 * out.log_likelihood + dims * std::log(static_cast<double>(std::max(s.segments, 2)));
   const Solution em = seg::hard_em(*ctx, s, out.K, models);
   out.em_log_likelihood = em.log_likelihood;
   out.em_bic = bic(*ctx, C::TemperedBic, em.log_likelihood, em.segments, out.K);

@@ -77,91 +77,109 @@ double trace_pinv_product(const Eigen::MatrixXd& H, const Eigen::MatrixXd& J) {
   return tr;
 }
 
-// One label's segments as (recording, index in the recording).
-using Members = std::vector<std::pair<size_t, size_t>>;
+// The label's segments at the M phases (Y, M x D) and their weights w_s = samples / (M - 1).
+void label_segments(const Context& ctx, const Solution& s, int label,
+                    std::vector<Eigen::MatrixXd>& Y, std::vector<double>& w) {
+  const Eigen::Index M = ctx.phases.size();
+  for (size_t r = 0; r < s.labels.size(); ++r)
+    for (size_t i = 0; i < s.labels[r].size(); ++i) {
+      if (s.labels[r][i] != label) continue;
+      const Eigen::Index a = s.bounds[r][i], b = s.bounds[r][i + 1];
+      Eigen::MatrixXd y(M, ctx.D);
+      for (Eigen::Index m = 0; m < M; ++m)
+        y.row(m) = interpolate(*ctx.recs[r].demo, a, b, ctx.phases(m));
+      Y.push_back(std::move(y));
+      w.push_back(static_cast<double>(b - a) / static_cast<double>(M - 1));
+    }
+}
 
-// d* of one label: per DOF block the sandwich tr(H^+ J) of its tempered terms, plus 3 (the
-// duration's mean and spread, an untempered likelihood, and pi).
-double label_dimension(const Context& ctx, const Solution& s, const Model& model,
-                       const Members& members) {
+// H and J of DOF d (dof_sandwich) from the label's resampled segments.
+void sandwich(const Context& ctx, const Model& model, const std::vector<Eigen::MatrixXd>& Y,
+              const std::vector<double>& w, Eigen::Index d, Eigen::MatrixXd& H,
+              Eigen::MatrixXd& J) {
   const Basis& basis = ctx.options->learn.basis;
   const Eigen::Index n = basis.n, M = ctx.phases.size(), q = n + n * (n + 1) / 2 + 1;
-  const auto N = static_cast<double>(members.size());
+  const auto ds = static_cast<size_t>(d);
   Eigen::VectorXd phi0(n), phi(n);
   basis_values(basis, 0.0, phi0);
-  // The segments at the M phases and their weights w_s = samples / (M - 1).
+  const Eigen::MatrixXd Sigma = model.chol_w[ds] * model.chol_w[ds].transpose();
+  std::vector<PhaseGrad> grads;
+  for (Eigen::Index m = 1; m < M; ++m) {
+    basis_values(basis, ctx.phases(m), phi);
+    grads.push_back(phase_grad(phi, phi0, Sigma, model.sigma_obs(d)));
+  }
+  // Fisher H = sum_s w_s sum_m (a a^T / var + B B^T / 2) with a = P + c_s Q: the sums over the
+  // segments enter as S_j = sum_s w_s c_s^j. The scores g_s for J.
+  double S0 = 0.0, S1 = 0.0, S2 = 0.0;
+  std::vector<Eigen::VectorXd> scores;
+  for (size_t k = 0; k < Y.size(); ++k) {
+    const double c = Y[k](0, d) - model.mean(0, d);
+    S0 += w[k];
+    S1 += w[k] * c;
+    S2 += w[k] * c * c;
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(q);
+    for (Eigen::Index m = 1; m < M; ++m) {
+      const PhaseGrad& pg = grads[static_cast<size_t>(m - 1)];
+      const double r = Y[k](m, d) - model.mean(m, d) - model.G[static_cast<size_t>(m)](d) * c;
+      g += (r / pg.var) * (pg.P + c * pg.Q) + 0.5 * (r * r / pg.var - 1.0) * pg.B;
+    }
+    scores.push_back(w[k] * g);
+  }
+  H = Eigen::MatrixXd::Zero(q, q);
+  for (const PhaseGrad& pg : grads)
+    H += (S0 * pg.P * pg.P.transpose() + S1 * (pg.P * pg.Q.transpose() + pg.Q * pg.P.transpose()) +
+          S2 * pg.Q * pg.Q.transpose()) /
+             pg.var +
+         0.5 * S0 * pg.B * pg.B.transpose();
+  J = Eigen::MatrixXd::Zero(q, q);
+  const auto N = static_cast<double>(scores.size());
+  if (scores.size() < 2) return;
+  Eigen::VectorXd mean_score = Eigen::VectorXd::Zero(q);
+  for (const auto& g : scores) mean_score += g / N;
+  for (const auto& g : scores) J += (g - mean_score) * (g - mean_score).transpose();
+  J *= N / (N - 1.0);
+}
+
+// d* of one label: per DOF block tr(H^+ J), plus 3 (the duration's mean and spread, an
+// untempered likelihood, and pi). One segment: J cannot be estimated; w rank(H) per block, the
+// value for a correctly specified likelihood.
+double label_dimension(const Context& ctx, const Solution& s, const Model& model, int label) {
   std::vector<Eigen::MatrixXd> Y;
   std::vector<double> w;
-  for (const auto& [r, i] : members) {
-    const Eigen::Index a = s.bounds[r][i], b = s.bounds[r][i + 1];
-    Eigen::MatrixXd y(M, ctx.D);
-    for (Eigen::Index m = 0; m < M; ++m) y.row(m) = interpolate(*ctx.recs[r].demo, a, b, ctx.phases(m));
-    Y.push_back(std::move(y));
-    w.push_back(static_cast<double>(b - a) / static_cast<double>(M - 1));
-  }
+  label_segments(ctx, s, label, Y, w);
   double dim = 3.0;
+  Eigen::MatrixXd H, J;
   for (Eigen::Index d = 0; d < ctx.D; ++d) {
-    const auto ds = static_cast<size_t>(d);
-    const Eigen::MatrixXd Sigma = model.chol_w[ds] * model.chol_w[ds].transpose();
-    const double sigma2 = model.sigma_obs(d), mu0 = model.mean(0, d);
-    std::vector<PhaseGrad> grads;
-    for (Eigen::Index m = 1; m < M; ++m) {
-      basis_values(basis, ctx.phases(m), phi);
-      grads.push_back(phase_grad(phi, phi0, Sigma, sigma2));
-    }
-    // Fisher H = sum_s w_s sum_m (a a^T / var + B B^T / 2), a = P + c_s Q; J = the scores'
-    // covariance, N / (N - 1) times the centred sum (unbiased).
-    double S0 = 0.0, S1 = 0.0, S2 = 0.0;
-    std::vector<Eigen::VectorXd> scores;
-    for (size_t k = 0; k < Y.size(); ++k) {
-      const double c = Y[k](0, d) - mu0;
-      S0 += w[k];
-      S1 += w[k] * c;
-      S2 += w[k] * c * c;
-      Eigen::VectorXd g = Eigen::VectorXd::Zero(q);
-      for (Eigen::Index m = 1; m < M; ++m) {
-        const PhaseGrad& pg = grads[static_cast<size_t>(m - 1)];
-        const double E = model.mean(m, d) + model.G[static_cast<size_t>(m)](d) * c;
-        const double r = Y[k](m, d) - E;
-        g += (r / pg.var) * (pg.P + c * pg.Q) + 0.5 * (r * r / pg.var - 1.0) * pg.B;
-      }
-      scores.push_back(w[k] * g);
-    }
-    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(q, q);
-    for (const PhaseGrad& pg : grads) {
-      H += (S0 * pg.P * pg.P.transpose() + S1 * (pg.P * pg.Q.transpose() + pg.Q * pg.P.transpose()) +
-            S2 * pg.Q * pg.Q.transpose()) /
-               pg.var +
-           0.5 * S0 * pg.B * pg.B.transpose();
-    }
-    if (members.size() < 2) {
-      // One segment: no spread to estimate J from; its correctly specified value w rank(H).
-      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(H);
-      const double cut = 1e-10 * std::max(eig.eigenvalues().maxCoeff(), 0.0);
-      dim += w.front() * static_cast<double>((eig.eigenvalues().array() > cut).count());
+    sandwich(ctx, model, Y, w, d, H, J);
+    if (Y.size() >= 2) {
+      dim += trace_pinv_product(H, J);
       continue;
     }
-    Eigen::VectorXd mean_score = Eigen::VectorXd::Zero(q);
-    for (const auto& g : scores) mean_score += g / N;
-    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(q, q);
-    for (const auto& g : scores) J += (g - mean_score) * (g - mean_score).transpose();
-    J *= N / (N - 1.0);
-    dim += trace_pinv_product(H, J);
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(H);
+    const double cut = 1e-10 * std::max(eig.eigenvalues().maxCoeff(), 0.0);
+    dim += w.front() * static_cast<double>((eig.eigenvalues().array() > cut).count());
   }
   return dim;
 }
 
 }  // namespace
 
+void dof_sandwich(const Context& ctx, const Solution& s, const Model& model, int label,
+                  Eigen::Index d, Eigen::MatrixXd& H, Eigen::MatrixXd& J) {
+  std::vector<Eigen::MatrixXd> Y;
+  std::vector<double> w;
+  label_segments(ctx, s, label, Y, w);
+  sandwich(ctx, model, Y, w, d, H, J);
+}
+
 std::vector<double> effective_parameters(const Context& ctx, const Solution& s,
                                          const std::vector<Model>& models) {
-  std::vector<Members> members(models.size());
-  for (size_t r = 0; r < s.labels.size(); ++r)
-    for (size_t i = 0; i < s.labels[r].size(); ++i)
-      members[static_cast<size_t>(s.labels[r][i])].emplace_back(r, i);
+  std::vector<char> used(models.size(), 0);
+  for (const auto& row : s.labels)
+    for (int l : row) used[static_cast<size_t>(l)] = 1;
   std::vector<double> dims(models.size(), 0.0);
   parallel_for(static_cast<unsigned>(models.size()), [&](unsigned k) {
-    if (!members[k].empty()) dims[k] = label_dimension(ctx, s, models[k], members[k]);
+    if (used[k]) dims[k] = label_dimension(ctx, s, models[k], static_cast<int>(k));
   });
   return dims;
 }

@@ -86,6 +86,15 @@ Solution best_merge(const Context& ctx, const Solution& s, const std::vector<Mod
 std::vector<double> effective_parameters(const Context& ctx, const Solution& s,
                                          const std::vector<Model>& models);
 
+/// The two matrices of effective_parameters for label `label` of `s` and DOF d, over theta =
+/// (mu_w,d [n]; Sigma_w,dd [n (n + 1) / 2], one coordinate per a <= b along the symmetric basis
+/// matrix e_a e_b^T + e_b e_a^T, or e_a e_a^T on the diagonal, a outer; Sigma_obs,dd):
+/// H = sum_s w_s sum_{m>=1} (dE dE^T / var + dln(var) dln(var)^T / 2), the Fisher information of
+/// the tempered phase terms, and J = N / (N - 1) sum_s (g_s - gbar)(g_s - gbar)^T, g_s the
+/// gradient of segment s's tempered score (J = 0 for one segment).
+void dof_sandwich(const Context& ctx, const Solution& s, const Model& model, int label,
+                  Eigen::Index d, Eigen::MatrixXd& H, Eigen::MatrixXd& J);
+
 /// A given segmentation (the generator's truth, for bench_segment --diagnose and the tests)
 /// scored by the search's objective: its boundaries moved to the nearest candidates, its labels
 /// renumbered 0..K-1 by first appearance.

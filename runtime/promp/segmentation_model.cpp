@@ -210,9 +210,7 @@ Expected<Context> prepare(const std::vector<Segment>& recordings,
   return ctx;
 }
 
-void fit_model(const Context& ctx, const std::vector<const DemoFit*>& fits, double share,
-               Model& model) {
-  const ProMP p = promp_from_fits("segment", fits, ctx.options->learn);
+void set_phase_model(const Context& ctx, const ProMP& p, Model& model) {
   const Eigen::Index M = ctx.phases.size(), D = ctx.D, n = p.basis.n;
   // Psi_z = I_D (x) phi(z)^T for every phase, then the blocks of the joint Gaussian.
   std::vector<Eigen::MatrixXd> Psi(static_cast<size_t>(M), Eigen::MatrixXd::Zero(D, D * n));
@@ -247,6 +245,17 @@ void fit_model(const Context& ctx, const std::vector<const DemoFit*>& fits, doub
     model.inv_var.row(m) = var.cwiseInverse().transpose();
     model.log_norm += -0.5 * (2.0 * std::numbers::pi * var.array()).log().sum();
   }
+  model.mu_w = p.mu_w;
+  model.sigma_obs = p.Sigma_obs.diagonal();
+  model.chol_w.resize(static_cast<size_t>(D));
+  for (Eigen::Index d = 0; d < D; ++d)
+    model.chol_w[static_cast<size_t>(d)] =
+        p.Sigma_w.block(d * n, d * n, n, n).llt().matrixL().toDenseMatrix();
+}
+
+void fit_model(const Context& ctx, const std::vector<const DemoFit*>& fits, double share,
+               Model& model) {
+  set_phase_model(ctx, promp_from_fits("segment", fits, ctx.options->learn), model);
   double sum = 0.0, sq = 0.0;
   for (const DemoFit* f : fits) {
     sum += f->duration;
@@ -258,12 +267,6 @@ void fit_model(const Context& ctx, const std::vector<const DemoFit*>& fits, doub
   model.dur_sd = std::max({std::sqrt(var), 0.05 * model.dur_mean, 1e-3});
   model.dur_log_norm = std::log(model.dur_sd * std::sqrt(2.0 * std::numbers::pi));
   model.log_pi = std::log(share);
-  model.mu_w = p.mu_w;
-  model.sigma_obs = p.Sigma_obs.diagonal();
-  model.chol_w.resize(static_cast<size_t>(D));
-  for (Eigen::Index d = 0; d < D; ++d)
-    model.chol_w[static_cast<size_t>(d)] =
-        p.Sigma_w.block(d * n, d * n, n, n).llt().matrixL().toDenseMatrix();
 }
 
 SegmentStats segment_stats(const Demonstration& demo, Eigen::Index a, Eigen::Index b,

@@ -65,6 +65,11 @@ Eigen::RowVectorXd interpolate(const Demonstration& demo, Eigen::Index a, Eigen:
 /// The samples a..b (inclusive) as a demonstration.
 Demonstration slice(const Demonstration& demo, Eigen::Index a, Eigen::Index b);
 
+/// The phase part of a model (mean, gains, inverse variances, log_norm, mu_w, chol_w,
+/// sigma_obs) from the ProMP p (only its DOF blocks of Sigma_w are used); the duration and pi
+/// are left as they are.
+void set_phase_model(const Context& ctx, const ProMP& p, Model& model);
+
 /// Learns a model from the Eq. 2 fits of its segments (promp_from_fits with options.learn, the
 /// numbers of learn_promp on the segments); `share` is its pi.
 void fit_model(const Context& ctx, const std::vector<const DemoFit*>& fits, double share,

@@ -82,7 +82,8 @@ bool read_recording_entry(const SegmentationJson& o, const std::string& where, c
 }
 
 /// "scores": [{K, log_likelihood, bic, segments}, ...], each with the optional
-/// exact_log_likelihood, tied_log_likelihood and evidence; false and `error` set when malformed.
+/// exact_log_likelihood, tied_log_likelihood, evidence, effective_parameters and composite_bic;
+/// false and `error` set when malformed.
 bool read_k_scores(const SegmentationJson& scores, std::vector<KScore>& out, std::string& error) {
   if (!scores.is_array()) {
     error = "scores: expected an array";
@@ -103,7 +104,9 @@ bool read_k_scores(const SegmentationJson& scores, std::vector<KScore>& out, std
     score.segments = s["segments"].get<int>();
     for (const auto& [key, field] : {std::pair{"exact_log_likelihood", &score.exact_log_likelihood},
                                      std::pair{"tied_log_likelihood", &score.tied_log_likelihood},
-                                     std::pair{"evidence", &score.evidence}}) {
+                                     std::pair{"evidence", &score.evidence},
+                                     std::pair{"effective_parameters", &score.effective_parameters},
+                                     std::pair{"composite_bic", &score.composite_bic}}) {
       if (!s.contains(key)) continue;
       if (!s[key].is_number()) {
         error = fmt::format("scores[{}]: {} is not a number", i, key);

@@ -1,15 +1,21 @@
 // SPDX-License-Identifier: Apache-2.0
 // Unit tests of the segmentation's K criterion (runtime/promp/segmentation_model.hpp): the
 // exact start-conditioned ProMP density against a direct multivariate normal, and the Bayesian
-// evidence (Normal-inverse-Wishart marginal) against a numeric integral and the chain rule.
+// evidence (Normal-inverse-Wishart marginal) against a numeric integral and the chain rule, and
+// the composite BIC's Fisher information and score covariance against central differences.
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "runtime/promp/basis.hpp"
+#include "runtime/promp/library.hpp"
 #include "runtime/promp/promp.hpp"
+#include "runtime/promp/segmentation_em.hpp"
 #include "runtime/promp/segmentation_model.hpp"
+#include "runtime/promp/synthesize.hpp"
 
 using namespace mpg::promp;
 
@@ -166,5 +172,139 @@ TEST_CASE("the NIW evidence is the chain rule of its Student-t predictives", "[p
     const double nu0 = d + 1.5, kappa0 = 0.01;
     CHECK(segmentation_detail::niw_log_marginal(X, mu0, kappa0, Lambda_0, nu0) ==
           Approx(chain_rule_marginal(X, mu0, kappa0, Lambda_0, nu0)).epsilon(1e-10));
+  }
+}
+
+namespace {
+
+// Model `base` with DOF d's block of theta (dof_sandwich's coordinates) moved by h along
+// coordinate j: mu_w,d, then Sigma_w,dd along e_a e_b^T + e_b e_a^T (e_a e_a^T for a = b), then
+// Sigma_obs,dd.
+segmentation_detail::Model moved(const segmentation_detail::Context& ctx,
+                                 const segmentation_detail::Model& base, Eigen::Index d,
+                                 Eigen::Index j, double h) {
+  const Basis& basis = ctx.options->learn.basis;
+  const Eigen::Index n = basis.n, D = ctx.D;
+  ProMP p;
+  p.basis = basis;
+  p.n_dofs = static_cast<int>(D);
+  p.mu_w = base.mu_w;
+  p.Sigma_w = Eigen::MatrixXd::Zero(D * n, D * n);
+  for (Eigen::Index e = 0; e < D; ++e) {
+    const Eigen::MatrixXd& L = base.chol_w[static_cast<size_t>(e)];
+    p.Sigma_w.block(e * n, e * n, n, n) = L * L.transpose();
+  }
+  p.Sigma_obs = base.sigma_obs.asDiagonal();
+  if (j < n) {
+    p.mu_w(d * n + j) += h;
+  } else if (j == n + n * (n + 1) / 2) {
+    p.Sigma_obs(d, d) += h;
+  } else {
+    Eigen::Index i = n;
+    for (Eigen::Index a = 0; a < n; ++a)
+      for (Eigen::Index b = a; b < n; ++b, ++i)
+        if (i == j) {
+          p.Sigma_w(d * n + a, d * n + b) += h;
+          if (a != b) p.Sigma_w(d * n + b, d * n + a) += h;
+        }
+  }
+  segmentation_detail::Model m = base;
+  segmentation_detail::set_phase_model(ctx, p, m);
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("the composite BIC's H and J are the numeric Fisher information and score covariance",
+          "[promp][segment]") {
+  auto lib = load_library(std::string(MPG_SOURCE_DIR) + "/examples/tictactoe/tictactoe.promp.json");
+  REQUIRE(lib.ok());
+  std::mt19937_64 rng(3);
+  SynthesisOptions so;
+  so.noise = 0.002;
+  std::vector<Segment> in;
+  for (const auto& turn : {std::vector<std::string>{"pick_far", "close", "place_right", "open"},
+                           std::vector<std::string>{"pick_near", "close", "place_left", "open"}})
+    for (int copy = 0; copy < 3; ++copy) {
+      std::vector<int> seq;
+      for (const auto& name : turn) seq.push_back(lib->index_of(name));
+      in.push_back(synthesize_recording(*lib, seq, so, rng).recording);
+    }
+  SegmentationOptions options;
+  auto ctx = segmentation_detail::prepare(in, options);
+  REQUIRE(ctx.ok());
+  std::mt19937_64 starts(1);
+  segmentation_detail::Solution s = segmentation_detail::initial_solution(*ctx, 4, starts);
+  std::vector<segmentation_detail::Model> models;
+  REQUIRE(segmentation_detail::m_step(*ctx, s, 4, models));
+  // The label with the most segments; its segments and weights w_s = samples / (M - 1).
+  std::vector<int> count(4, 0);
+  for (const auto& row : s.labels)
+    for (int l : row) ++count[static_cast<size_t>(l)];
+  const int label = static_cast<int>(std::max_element(count.begin(), count.end()) - count.begin());
+  REQUIRE(count[static_cast<size_t>(label)] >= 3);
+  const Eigen::Index n = options.learn.basis.n, q = n + n * (n + 1) / 2 + 1, M = ctx->phases.size();
+  const segmentation_detail::Model& model = models[static_cast<size_t>(label)];
+  for (const Eigen::Index d : {Eigen::Index{0}, ctx->D - 1}) {
+    Eigen::MatrixXd H, J;
+    segmentation_detail::dof_sandwich(*ctx, s, model, label, d, H, J);
+    REQUIRE(H.rows() == q);
+    // Central differences of the model's per-phase mean and variance (for H) and of
+    // segment_score, the EM's own score (for J), per coordinate.
+    std::vector<Eigen::MatrixXd> dE;     // per segment: (M - 1) x q
+    Eigen::MatrixXd dlogv(M - 1, q);     // d ln var
+    std::vector<Eigen::VectorXd> grads;  // per segment: q
+    std::vector<double> w;
+    std::vector<std::pair<size_t, size_t>> members;
+    for (size_t r = 0; r < s.labels.size(); ++r)
+      for (size_t i = 0; i < s.labels[r].size(); ++i)
+        if (s.labels[r][i] == label) members.emplace_back(r, i);
+    for (const auto& [r, i] : members) {
+      dE.emplace_back(M - 1, q);
+      grads.emplace_back(q);
+      w.push_back(static_cast<double>(s.bounds[r][i + 1] - s.bounds[r][i]) /
+                  static_cast<double>(M - 1));
+    }
+    for (Eigen::Index j = 0; j < q; ++j) {
+      // Steps: 1e-6 units for the means, 1e-6 of the mean weight variance for Sigma_w,dd and
+      // 1e-4 of Sigma_obs,dd for the noise.
+      const double h = j < n       ? 1e-6
+                       : j < q - 1 ? 1e-6 * model.chol_w[static_cast<size_t>(d)].squaredNorm() /
+                                         static_cast<double>(n)
+                                   : 1e-4 * model.sigma_obs(d);
+      const auto up = moved(*ctx, model, d, j, h), down = moved(*ctx, model, d, j, -h);
+      for (Eigen::Index m = 1; m < M; ++m)
+        dlogv(m - 1, j) = (std::log(down.inv_var(m, d)) - std::log(up.inv_var(m, d))) / (2 * h);
+      for (size_t k = 0; k < members.size(); ++k) {
+        const auto [r, i] = members[k];
+        const Eigen::Index a = s.bounds[r][i], b = s.bounds[r][i + 1];
+        const double c_up =
+            segmentation_detail::interpolate(*ctx->recs[r].demo, a, b, 0.0)(d) - up.mean(0, d);
+        const double c_down =
+            segmentation_detail::interpolate(*ctx->recs[r].demo, a, b, 0.0)(d) - down.mean(0, d);
+        for (Eigen::Index m = 1; m < M; ++m)
+          dE[k](m - 1, j) = (up.mean(m, d) + up.G[static_cast<size_t>(m)](d) * c_up -
+                             down.mean(m, d) - down.G[static_cast<size_t>(m)](d) * c_down) /
+                            (2 * h);
+        grads[k](j) = (segmentation_detail::segment_score(*ctx, up, r, a, b, false) -
+                       segmentation_detail::segment_score(*ctx, down, r, a, b, false)) /
+                      (2 * h);
+      }
+    }
+    Eigen::MatrixXd H_num = Eigen::MatrixXd::Zero(q, q), J_num = Eigen::MatrixXd::Zero(q, q);
+    Eigen::VectorXd mean = Eigen::VectorXd::Zero(q);
+    const auto N = static_cast<double>(members.size());
+    for (size_t k = 0; k < members.size(); ++k) {
+      for (Eigen::Index m = 1; m < M; ++m) {
+        const double var = 1.0 / model.inv_var(m, d);
+        H_num += w[k] * (dE[k].row(m - 1).transpose() * dE[k].row(m - 1) / var +
+                         0.5 * dlogv.row(m - 1).transpose() * dlogv.row(m - 1));
+      }
+      mean += grads[k] / N;
+    }
+    for (const auto& g : grads) J_num += (g - mean) * (g - mean).transpose() * N / (N - 1.0);
+    CHECK((H - H_num).norm() <= 1e-4 * H_num.norm());
+    CHECK((J - J_num).norm() <= 1e-4 * J_num.norm());
+    CHECK(J_num.norm() > 0.0);
   }
 }

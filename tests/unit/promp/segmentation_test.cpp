@@ -135,6 +135,33 @@ TEST_CASE("segmentation gives the same bytes on one and on four threads", "[prom
   CHECK(files[0] == files[1]);
 }
 
+TEST_CASE("the composite BIC picks its minimum and gives the same bytes on one and four threads",
+          "[promp][segment]") {
+  const std::vector<Segment> in = inputs_of(recordings(0.002, 5, 1));
+  SegmentationOptions options;
+  options.criterion = SegmentationOptions::KCriterion::CompositeBic;
+  std::vector<std::pair<std::string, std::string>> files[2];
+  for (int run = 0; run < 2; ++run) {
+    const mpg::WorkerThreads threads(run == 0 ? 1 : 4);
+    auto seg = segment_recordings(in, options);
+    REQUIRE(seg.ok());
+    files[run] = segmentation_files(*seg, in);
+    // K is the tried K of least -2 ln L + ln(N_seg) d*, and every label costs more than the
+    // duration's two parameters and pi.
+    const KScore* best = nullptr;
+    for (const KScore& k : seg->scores) {
+      CHECK(k.composite_bic ==
+            -2.0 * k.log_likelihood +
+                k.effective_parameters * std::log(static_cast<double>(k.segments)));
+      CHECK(k.effective_parameters > 3.0 * k.K);
+      if (best == nullptr || k.composite_bic < best->composite_bic) best = &k;
+    }
+    REQUIRE(best != nullptr);
+    CHECK(seg->K == best->K);
+  }
+  CHECK(files[0] == files[1]);
+}
+
 TEST_CASE("user names pick primitives by an example segment", "[promp][segment]") {
   const auto recs = recordings(0.002, 11, 1);
   const std::vector<Segment> in = inputs_of(recs);

@@ -70,6 +70,8 @@ promp::Segmentation truth_of(const std::vector<promp::SyntheticRecording>& recs)
     score.exact_log_likelihood = 2.0 * ll;
     score.tied_log_likelihood = 3.0 * ll;
     score.evidence = 0.5 * ll;
+    score.effective_parameters = 0.25 * bic;
+    score.composite_bic = 4.0 * ll;
     s.scores.push_back(score);
   }
   return s;
@@ -163,6 +165,8 @@ TEST_CASE("segmentation.json reads back what segmentation_to_json wrote", "[repo
   CHECK(back->scores[1].exact_log_likelihood == -201.0);
   CHECK(back->scores[1].tied_log_likelihood == -301.5);
   CHECK(back->scores[1].evidence == -50.25);
+  CHECK(back->scores[1].effective_parameters == 70.1875);
+  CHECK(back->scores[1].composite_bic == -402.0);
   CHECK(back->library.names() == tictactoe().names());
 }
 
