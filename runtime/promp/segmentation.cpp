@@ -217,10 +217,14 @@ KScore score_k(const seg::Context& ctx, const EvidencePrior& prior, const Soluti
   const auto [exact, tied] = exact_log_likelihoods(ctx, s, models, tied_models(s, models));
   KScore score{K, s.log_likelihood, exact, tied, evidence(ctx, prior, s, K)};
   score.segments = s.segments;
-  for (double d : seg::effective_parameters(ctx, s, models)) score.effective_parameters += d;
-  score.composite_bic =
-      -2.0 * s.log_likelihood +
-      score.effective_parameters * std::log(static_cast<double>(std::max(s.segments, 2)));
+  // The composite BIC only when it picks K: its per-label sandwich costs about half the
+  // search's time again (docs/segmentation.md, "Choosing K").
+  if (criterion == C::CompositeBic) {
+    for (double d : seg::effective_parameters(ctx, s, models)) score.effective_parameters += d;
+    score.composite_bic =
+        -2.0 * s.log_likelihood +
+        score.effective_parameters * std::log(static_cast<double>(std::max(s.segments, 2)));
+  }
   const double ll = criterion == C::TemperedBic ? score.log_likelihood
                     : criterion == C::TiedBic   ? score.tied_log_likelihood
                                                 : score.exact_log_likelihood;

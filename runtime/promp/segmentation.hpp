@@ -47,8 +47,9 @@ struct SegmentationOptions {
   int phases = 25;              ///< M, phases at which a segment's likelihood is evaluated
   std::uint64_t seed = 1;       ///< the only source of randomness (std::mt19937_64)
   int patience = 3;             ///< the K scan stops after this many K without a lower criterion
-  /// How K is chosen (docs/segmentation.md, "Choosing K"); the scores of every criterion are
-  /// computed for every K tried, this one picks K.
+  /// How K is chosen (docs/segmentation.md, "Choosing K"); the scores of the first four
+  /// criteria are computed for every K tried (the composite BIC's only when it is chosen), this
+  /// one picks K.
   enum class KCriterion {
     TemperedBic,  ///< min BIC on the EM's tempered likelihood, the full Sigma_w counted
     ExactBic,     ///< min BIC on the exact start-conditioned density, per DOF block
@@ -76,9 +77,10 @@ struct KScore {
   double exact_log_likelihood = 0.0;  ///< the exact start-conditioned density (exact_score), nats
   double tied_log_likelihood = 0.0;   ///< the same with one Sigma_w,dd for all labels, nats
   double evidence = 0.0;              ///< ln p(segments | K), the NIW evidence, nats
-  /// sum over the labels of d*_k, the tempered likelihood's effective parameters (dimensionless)
+  /// sum over the labels of d*_k, the tempered likelihood's effective parameters
+  /// (dimensionless); computed only with KCriterion::CompositeBic, else 0
   double effective_parameters = 0.0;
-  double composite_bic = 0.0;  ///< -2 log_likelihood + ln N_seg effective_parameters
+  double composite_bic = 0.0;  ///< -2 log_likelihood + ln N_seg effective_parameters, or 0
   double bic = 0.0;  ///< the chosen criterion as -2 ln L + p K ln N_seg (Evidence: -2 evidence)
   int segments = 0;  ///< segments of that solution
 };

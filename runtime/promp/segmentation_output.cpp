@@ -265,16 +265,21 @@ std::string segmentation_to_json(const Segmentation& segmentation,
   }
   j["recordings"] = std::move(recs);
   nlohmann::ordered_json scores = nlohmann::ordered_json::array();
-  for (const KScore& s : segmentation.scores)
-    scores.push_back({{"K", s.K},
-                      {"log_likelihood", s.log_likelihood},
-                      {"exact_log_likelihood", s.exact_log_likelihood},
-                      {"tied_log_likelihood", s.tied_log_likelihood},
-                      {"evidence", s.evidence},
-                      {"effective_parameters", s.effective_parameters},
-                      {"composite_bic", s.composite_bic},
-                      {"bic", s.bic},
-                      {"segments", s.segments}});
+  for (const KScore& s : segmentation.scores) {
+    nlohmann::ordered_json k{{"K", s.K},
+                             {"log_likelihood", s.log_likelihood},
+                             {"exact_log_likelihood", s.exact_log_likelihood},
+                             {"tied_log_likelihood", s.tied_log_likelihood},
+                             {"evidence", s.evidence}};
+    // Computed only when the composite BIC picks K (d* >= 3 per label, so never 0 then).
+    if (s.effective_parameters > 0.0) {
+      k["effective_parameters"] = s.effective_parameters;
+      k["composite_bic"] = s.composite_bic;
+    }
+    k["bic"] = s.bic;
+    k["segments"] = s.segments;
+    scores.push_back(std::move(k));
+  }
   j["scores"] = std::move(scores);
   return j.dump(2) + "\n";
 }
