@@ -39,22 +39,22 @@ PhaseGrad phase_grad(const Eigen::VectorXd& phi, const Eigen::VectorXd& phi0,
                      const Eigen::MatrixXd& Sigma, double sigma2) {
   const Eigen::Index n = phi.size(), q = n + n * (n + 1) / 2 + 1;
   PhaseGrad g{Eigen::VectorXd::Zero(q), Eigen::VectorXd::Zero(q), Eigen::VectorXd::Zero(q), 1.0};
-  const double S00 = phi0.dot(Sigma * phi0) + sigma2, Sz0 = phi.dot(Sigma * phi0),
-               Szz = phi.dot(Sigma * phi);
-  const double raw = Sz0 / S00, gain = std::clamp(raw, 0.0, 1.0);
+  const double S_00 = phi0.dot(Sigma * phi0) + sigma2, S_z0 = phi.dot(Sigma * phi0),
+               S_zz = phi.dot(Sigma * phi);
+  const double raw = S_z0 / S_00, gain = std::clamp(raw, 0.0, 1.0);
   const bool free_gain = raw > 0.0 && raw < 1.0;  // clamped: d gain = 0
-  g.var = std::max(Szz - 2.0 * gain * Sz0 + gain * gain * S00 + sigma2, 1e-12);
+  g.var = std::max(S_zz - 2.0 * gain * S_z0 + gain * gain * S_00 + sigma2, 1e-12);
   // E: d/d mu = phi - gain phi0; d/d (Sigma, sigma2) = c d gain.
   g.P.head(n) = phi - gain * phi0;
   auto sig = [n](Eigen::VectorXd& v) { return v.segment(n, n * (n + 1) / 2); };
   if (free_gain) {
     Eigen::VectorXd dg = Eigen::VectorXd::Zero(n * (n + 1) / 2);
-    add_sym_grad(phi, phi0, 1.0 / S00, dg);
-    add_sym_grad(phi0, phi0, -gain / S00, dg);
+    add_sym_grad(phi, phi0, 1.0 / S_00, dg);
+    add_sym_grad(phi0, phi0, -gain / S_00, dg);
     sig(g.Q) = dg;
-    g.Q(q - 1) = -gain / S00;
+    g.Q(q - 1) = -gain / S_00;
   }
-  // var = Szz - 2 gain Sz0 + gain^2 S00 + sigma2; d var / d gain = 0 where the gain is free
+  // var = S_zz - 2 gain S_z0 + gain^2 S_00 + sigma2; d var / d gain = 0 where the gain is free
   // (it minimises var), and d gain = 0 where it is clamped, so in both cases:
   Eigen::VectorXd dv = Eigen::VectorXd::Zero(n * (n + 1) / 2);
   add_sym_grad(phi, phi, 1.0, dv);
@@ -70,7 +70,7 @@ double trace_pinv_product(const Eigen::MatrixXd& H, const Eigen::MatrixXd& J) {
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(H);
   const Eigen::VectorXd& lambda = eig.eigenvalues();
   const double cut = 1e-10 * std::max(lambda.maxCoeff(), 0.0);
-  const Eigen::MatrixXd U = eig.eigenvectors();
+  const Eigen::MatrixXd& U = eig.eigenvectors();
   double tr = 0.0;
   for (Eigen::Index i = 0; i < lambda.size(); ++i)
     if (lambda(i) > cut) tr += U.col(i).dot(J * U.col(i)) / lambda(i);
@@ -109,14 +109,14 @@ void sandwich(const Context& ctx, const Model& model, const std::vector<Eigen::M
     grads.push_back(phase_grad(phi, phi0, Sigma, model.sigma_obs(d)));
   }
   // Fisher H = sum_s w_s sum_m (a a^T / var + B B^T / 2) with a = P + c_s Q: the sums over the
-  // segments enter as S_j = sum_s w_s c_s^j. The scores g_s for J.
-  double S0 = 0.0, S1 = 0.0, S2 = 0.0;
+  // segments enter as s_j = sum_s w_s c_s^j. The scores g_s for J.
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0;
   std::vector<Eigen::VectorXd> scores;
   for (size_t k = 0; k < Y.size(); ++k) {
     const double c = Y[k](0, d) - model.mean(0, d);
-    S0 += w[k];
-    S1 += w[k] * c;
-    S2 += w[k] * c * c;
+    s0 += w[k];
+    s1 += w[k] * c;
+    s2 += w[k] * c * c;
     Eigen::VectorXd g = Eigen::VectorXd::Zero(q);
     for (Eigen::Index m = 1; m < M; ++m) {
       const PhaseGrad& pg = grads[static_cast<size_t>(m - 1)];
@@ -127,10 +127,10 @@ void sandwich(const Context& ctx, const Model& model, const std::vector<Eigen::M
   }
   H = Eigen::MatrixXd::Zero(q, q);
   for (const PhaseGrad& pg : grads)
-    H += (S0 * pg.P * pg.P.transpose() + S1 * (pg.P * pg.Q.transpose() + pg.Q * pg.P.transpose()) +
-          S2 * pg.Q * pg.Q.transpose()) /
+    H += (s0 * pg.P * pg.P.transpose() + s1 * (pg.P * pg.Q.transpose() + pg.Q * pg.P.transpose()) +
+          s2 * pg.Q * pg.Q.transpose()) /
              pg.var +
-         0.5 * S0 * pg.B * pg.B.transpose();
+         0.5 * s0 * pg.B * pg.B.transpose();
   J = Eigen::MatrixXd::Zero(q, q);
   const auto N = static_cast<double>(scores.size());
   if (scores.size() < 2) return;

@@ -226,8 +226,9 @@ TEST_CASE("the composite BIC's H and J are the numeric Fisher information and sc
   for (const auto& turn : {std::vector<std::string>{"pick_far", "close", "place_right", "open"},
                            std::vector<std::string>{"pick_near", "close", "place_left", "open"}})
     for (int copy = 0; copy < 3; ++copy) {
-      std::vector<int> seq;
-      for (const auto& name : turn) seq.push_back(lib->index_of(name));
+      std::vector<int> seq(turn.size());
+      std::transform(turn.begin(), turn.end(), seq.begin(),
+                     [&](const std::string& name) { return lib->index_of(name); });
       in.push_back(synthesize_recording(*lib, seq, so, rng).recording);
     }
   SegmentationOptions options;
