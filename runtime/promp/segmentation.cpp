@@ -25,7 +25,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 using seg::Solution;
 
 // Moves every interior boundary within +-radius samples to where its two segments, with their
-// labels, score best (two sweeps).
+// labels, score best (two sweeps), each segment keeping at least `radius` samples, as the
+// candidates do (half --min-duration).
 void refine(const seg::Context& ctx, Solution& s, const std::vector<seg::Model>& models) {
   for (int sweep = 0; sweep < 2; ++sweep) {
     for (size_t r = 0; r < s.bounds.size(); ++r) {
@@ -36,8 +37,8 @@ void refine(const seg::Context& ctx, Solution& s, const std::vector<seg::Model>&
         const seg::Model& right = models[static_cast<size_t>(s.labels[r][i])];
         Eigen::Index best_at = b[i];
         double best = -kInf;
-        for (Eigen::Index x = std::max(b[i - 1] + 2, b[i] - R);
-             x <= std::min(b[i + 1] - 2, b[i] + R); ++x) {
+        for (Eigen::Index x = std::max(b[i - 1] + R, b[i] - R);
+             x <= std::min(b[i + 1] - R, b[i] + R); ++x) {
           const double v = seg::segment_score(ctx, left, r, b[i - 1], x, true) +
                            seg::segment_score(ctx, right, r, x, b[i + 1], true);
           if (v > best) {

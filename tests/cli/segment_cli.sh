@@ -113,5 +113,65 @@ for path, rec, words in zip(runs, found, demos):
 print("\n".join(bad))
 sys.exit(1 if bad else 0)
 PY
+
+# --- recordings of runs of a repetition: no segment shorter than half --min-duration ----------
+# Twelve runs of `TURN+` (a board or a screw hand-over, 1-4 times) with the assembly library,
+# written at 50 Hz, with white sensor noise (sd 0.002, seeded) as a recording would have. One
+# of them ends in a short home segment, which the boundary refinement used to shrink to 6
+# sample intervals (0.12 s) where the candidates keep 8 (0.16 s, half of the 0.3 s default).
+ASM="$ROOT/examples/assembly"
+cat >"$T/turns.mpg" <<GRAMMAR
+grammar turns
+use sequencing
+library "$ASM/assembly.promp.json"
+terminal take_board { keywords = ["board"] }
+terminal take_screw { keywords = ["screw"] }
+terminal give_board, close_board, open_board, give_screw, close_screw, open_screw, home
+start START
+START -> TURNS (1.0)
+TURNS -> TURN TURNS (0.7) | TURN (0.3)
+TURN -> take_board close_board give_board open_board home (0.5)
+      | take_screw close_screw give_screw open_screw home (0.5)
+GRAMMAR
+/usr/bin/python3 - "$MPGC" "$T" <<'PY' || fail "running the turns"
+import random, subprocess, sys
+import numpy as np
+mpgc, out = sys.argv[1], sys.argv[2]
+random.seed(3)
+noise = np.random.default_rng(1)
+board = [0.31, -0.21, -1.60, 0.11, 1.92, 0.49, 0]
+screw = [0.50, 0.19, -1.30, -0.11, 1.71, 1.20, 0]
+for r in range(12):
+    args = [mpgc, "run", f"{out}/turns.mpg", "--start", "home", "--seed", str(r), "--rate", "50",
+            "--trajectory", f"{out}/turn_run.csv"]
+    for _ in range(random.randint(1, 4)):
+        kind = random.choice(["board", "screw"])
+        if kind == "board":
+            x = [0.57 + 0.06 * random.random()] + board
+        else:
+            x = [0.98 + 0.05 * random.random()] + screw
+        args += ["--target", kind + "=" + ",".join(f"{v:.3f}" for v in x)]
+    subprocess.run(args, check=True, capture_output=True)
+    rows = [line.split(",") for line in open(f"{out}/turn_run.csv").read().split()]
+    dofs = (len(rows[0]) - 3) // 5
+    with open(f"{out}/turn_{r:02d}.csv", "w") as f:
+        f.write("time," + ",".join(rows[0][3:3 + dofs]) + "\n")
+        for row in rows[1:]:
+            q = np.array([float(v) for v in row[3:3 + dofs]]) + noise.normal(0, 0.002, dofs)
+            f.write(row[0] + "," + ",".join(f"{v:.6f}" for v in q) + "\n")
+PY
+expect_exit 0 "$MPGC" segment "$T"/turn_??.csv --categories "$ASM/categories.json" -o "$T/turns"
+/usr/bin/python3 - "$T/turns" <<'PY' || fail "a segment shorter than half --min-duration"
+import json, sys
+bad = []
+for rec in json.load(open(f"{sys.argv[1]}/segmentation.json"))["recordings"]:
+    times = [float(line.split(",")[0]) for line in open(rec["recording"]).read().split()[1:]]
+    radius = max(1, round(0.5 * 0.3 / ((times[-1] - times[0]) / (len(times) - 1))))
+    b = rec["boundaries"]
+    bad += [f"{rec['recording']}: segment {i}: {b[i + 1] - b[i]} samples, fewer than {radius}"
+            for i in range(len(b) - 1) if b[i + 1] - b[i] < radius]
+print("\n".join(bad))
+sys.exit(1 if bad else 0)
+PY
 [ $fails = 0 ] && echo "segment_cli: ok"
 exit $((fails > 0))

@@ -108,7 +108,8 @@ void add_segment_command(Registry& registry) {
   cmd->add_option("--k-max", f->k_max, "Most primitives tried")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
-  cmd->add_option("--min-duration", f->min_duration, "Shortest primitive, s")
+  cmd->add_option("--min-duration", f->min_duration,
+                  "Shortest primitive, s (boundaries lie at least half of it apart)")
       ->check(CLI::Range(1e-6, 1e6))
       ->capture_default_str();
   cmd->add_option("--max-duration", f->max_duration, "Longest segment, s")

@@ -307,3 +307,26 @@ TEST_CASE("the moves give the same bytes on one and on four threads", "[promp][s
   }
   CHECK(files[0] == files[1]);
 }
+
+TEST_CASE("no segment is shorter than half --min-duration, boundaries refined included",
+          "[promp][segment]") {
+  // Candidates lie more than r = round(min_duration / 2 / dt) samples apart and from the ends,
+  // and the refinement keeps that: every segment spans at least r sample intervals.
+  const auto recs = recordings(0.002, 11);
+  for (double min_duration : {0.3, 0.8, 1.4}) {
+    SegmentationOptions options;
+    options.min_duration = min_duration;
+    auto seg = segment_recordings(inputs_of(recs), options);
+    REQUIRE(seg.ok());
+    for (size_t r = 0; r < recs.size(); ++r) {
+      const Eigen::VectorXd& t = recs[r].recording.demo.time;
+      const double dt = (t(t.size() - 1) - t(0)) / static_cast<double>(t.size() - 1);
+      const auto radius = std::max<Eigen::Index>(1, std::lround(0.5 * min_duration / dt));
+      const auto& b = seg->recordings[r].boundaries;
+      for (size_t i = 0; i + 1 < b.size(); ++i) {
+        INFO("min duration " << min_duration << ", recording " << r << ", segment " << i);
+        CHECK(b[i + 1] - b[i] >= radius);
+      }
+    }
+  }
+}
