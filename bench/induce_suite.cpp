@@ -72,9 +72,11 @@ bool parse_args(int argc, char** argv, SuiteArgs& a) {
       a.alergia_alpha = std::strtod(argv[++i], nullptr);
     else if (arg == "--heldout-seed" && has_value)
       a.heldout_seed = std::strtoull(argv[++i], nullptr, 10);
-    else if (arg == "--ambiguous")
-      a.options.unambiguous = false;  // the search before issue 26 (ambiguous grammars allowed)
-    else if (arg == "--no-alergia")
+    else if (arg == "--ambiguous") {
+      // The search before issue 26: ambiguous grammars and undemonstrated loops allowed.
+      a.options.unambiguous = false;
+      a.options.demonstrated_recursion = false;
+    } else if (arg == "--no-alergia")
       a.peer = false;
     else if (arg == "--verbose")
       a.verbose = true;
