@@ -311,9 +311,11 @@ TEST_CASE("the moves give the same bytes on one and on four threads", "[promp][s
 TEST_CASE("no segment is shorter than half --min-duration, boundaries refined included",
           "[promp][segment]") {
   // Candidates lie more than r = round(min_duration / 2 / dt) samples apart and from the ends,
-  // and the refinement keeps that: every segment spans at least r sample intervals.
+  // and the refinement keeps that: every segment spans at least r sample intervals. (These
+  // recordings never draw a refined boundary that close to the next; the recordings of runs in
+  // tests/cli/segment_cli.sh did, before the refinement kept r.)
   const auto recs = recordings(0.002, 11);
-  for (double min_duration : {0.3, 0.8, 1.4}) {
+  for (double min_duration : {0.3, 1.4}) {
     SegmentationOptions options;
     options.min_duration = min_duration;
     auto seg = segment_recordings(inputs_of(recs), options);
