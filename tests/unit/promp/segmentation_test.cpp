@@ -57,6 +57,19 @@ std::vector<Segment> inputs_of(const std::vector<SyntheticRecording>& recs) {
   return out;
 }
 
+/// segment_recordings of `in` on one and on four worker threads, in that order.
+std::vector<Segmentation> on_one_and_four_threads(const std::vector<Segment>& in,
+                                                  const SegmentationOptions& options = {}) {
+  std::vector<Segmentation> out;
+  for (unsigned threads : {1U, 4U}) {
+    const mpg::WorkerThreads workers(threads);
+    auto seg = segment_recordings(in, options);
+    REQUIRE(seg.ok());
+    out.push_back(std::move(*seg));
+  }
+  return out;
+}
+
 }  // namespace
 
 TEST_CASE("synthetic recordings join their primitives continuously", "[promp][segment]") {
@@ -125,14 +138,8 @@ TEST_CASE("segmentation is deterministic for a seed", "[promp][segment]") {
 
 TEST_CASE("segmentation gives the same bytes on one and on four threads", "[promp][segment]") {
   const std::vector<Segment> in = inputs_of(recordings(0.002, 5, 1));
-  std::vector<std::pair<std::string, std::string>> files[2];
-  for (int run = 0; run < 2; ++run) {
-    const mpg::WorkerThreads threads(run == 0 ? 1 : 4);
-    auto seg = segment_recordings(in);
-    REQUIRE(seg.ok());
-    files[run] = segmentation_files(*seg, in);
-  }
-  CHECK(files[0] == files[1]);
+  const std::vector<Segmentation> seg = on_one_and_four_threads(in);
+  CHECK(segmentation_files(seg[0], in) == segmentation_files(seg[1], in));
 }
 
 TEST_CASE("the composite BIC picks its minimum and gives the same bytes on one and four threads",
@@ -140,16 +147,13 @@ TEST_CASE("the composite BIC picks its minimum and gives the same bytes on one a
   const std::vector<Segment> in = inputs_of(recordings(0.002, 5, 1));
   SegmentationOptions options;
   options.criterion = SegmentationOptions::KCriterion::CompositeBic;
-  std::vector<std::pair<std::string, std::string>> files[2];
-  for (int run = 0; run < 2; ++run) {
-    const mpg::WorkerThreads threads(run == 0 ? 1 : 4);
-    auto seg = segment_recordings(in, options);
-    REQUIRE(seg.ok());
-    files[run] = segmentation_files(*seg, in);
+  const std::vector<Segmentation> segs = on_one_and_four_threads(in, options);
+  CHECK(segmentation_files(segs[0], in) == segmentation_files(segs[1], in));
+  for (const Segmentation& seg : segs) {
     // K is the tried K of least -2 ln L + ln(N_seg) d*, and every label costs more than the
     // duration's two parameters and pi.
     const KScore* best = nullptr;
-    for (const KScore& k : seg->scores) {
+    for (const KScore& k : seg.scores) {
       CHECK(k.composite_bic ==
             -2.0 * k.log_likelihood +
                 k.effective_parameters * std::log(static_cast<double>(k.segments)));
@@ -157,9 +161,8 @@ TEST_CASE("the composite BIC picks its minimum and gives the same bytes on one a
       if (best == nullptr || k.composite_bic < best->composite_bic) best = &k;
     }
     REQUIRE(best != nullptr);
-    CHECK(seg->K == best->K);
+    CHECK(seg.K == best->K);
   }
-  CHECK(files[0] == files[1]);
 }
 
 TEST_CASE("user names pick primitives by an example segment", "[promp][segment]") {
@@ -298,14 +301,8 @@ TEST_CASE("the moves give the same bytes on one and on four threads", "[promp][s
   options.k_min = 6;
   options.k_max = 8;
   options.split_merge_candidates = 5;
-  std::vector<std::pair<std::string, std::string>> files[2];
-  for (int run = 0; run < 2; ++run) {
-    const mpg::WorkerThreads threads(run == 0 ? 1 : 4);
-    auto seg = segment_recordings(in, options);
-    REQUIRE(seg.ok());
-    files[run] = segmentation_files(*seg, in);
-  }
-  CHECK(files[0] == files[1]);
+  const std::vector<Segmentation> seg = on_one_and_four_threads(in, options);
+  CHECK(segmentation_files(seg[0], in) == segmentation_files(seg[1], in));
 }
 
 TEST_CASE("no segment is shorter than half --min-duration, boundaries refined included",
